@@ -1,0 +1,211 @@
+//! Diagnostics from the syntax tree alone: ERROR and MISSING nodes, and
+//! reserved words used as names.
+
+use tree_sitter::{Node, Tree};
+
+use super::version::{MdlVersion, declared_version};
+use crate::diagnostic::{Diagnostic, Severity};
+
+/// Section 5.6: words reserved for future use. A name spelled like one of
+/// them parses as a `reserved_identifier` node, or as an ERROR where no
+/// name can stand.
+pub const FUTURE_RESERVED_WORDS: &[&str] = &[
+    "auto",
+    "catch",
+    "char",
+    "class",
+    "const_cast",
+    "delete",
+    "dynamic_cast",
+    "explicit",
+    "extern",
+    "external",
+    "foreach",
+    "friend",
+    "goto",
+    "graph",
+    "half",
+    "half2",
+    "half2x2",
+    "half2x3",
+    "half2x4",
+    "half3",
+    "half3x2",
+    "half3x3",
+    "half3x4",
+    "half4",
+    "half4x2",
+    "half4x3",
+    "half4x4",
+    "inline",
+    "inout",
+    "lambda",
+    "long",
+    "mutable",
+    "namespace",
+    "native",
+    "new",
+    "operator",
+    "out",
+    "phenomenon",
+    "private",
+    "protected",
+    "public",
+    "reinterpret_cast",
+    "sampler",
+    "shader",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "static_cast",
+    "technique",
+    "template",
+    "this",
+    "throw",
+    "try",
+    "typeid",
+    "typename",
+    "union",
+    "unsigned",
+    "virtual",
+    "void",
+    "volatile",
+    "wchar_t",
+];
+
+/// The longest piece of source text quoted in a message.
+const MAX_QUOTED_CHARS: usize = 32;
+
+/// Every syntax error of the tree, in source order, one per ERROR or
+/// MISSING node, plus reserved words used as names in modules whose
+/// version (1.4 or older, or none declared) reserves them.
+pub fn syntax_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
+    let reserves_future_words =
+        declared_version(tree, text).is_none_or(|version| version <= MdlVersion::V1_4);
+    let mut diagnostics = Vec::new();
+    let mut cursor = tree.walk();
+    'nodes: loop {
+        let node = cursor.node();
+        // An ERROR node is reported once, as a whole: what it swallowed is
+        // not reported again.
+        let mut descend = true;
+        if node.is_error() {
+            diagnostics.push(unexpected_input(node, text));
+            descend = false;
+        } else if node.is_missing() {
+            diagnostics.push(missing_token(node));
+        } else if node.kind() == "reserved_identifier" && reserves_future_words {
+            diagnostics.push(reserved_word_as_name(node, text));
+        }
+        if descend && cursor.goto_first_child() {
+            continue;
+        }
+        loop {
+            if cursor.goto_next_sibling() {
+                continue 'nodes;
+            }
+            if !cursor.goto_parent() {
+                break 'nodes;
+            }
+        }
+    }
+    diagnostics
+}
+
+fn unexpected_input(error: Node, text: &str) -> Diagnostic {
+    let first = first_leaf(error);
+    let single_line = error.start_position().row == error.end_position().row;
+    let range = if single_line || first == error {
+        error.byte_range()
+    } else {
+        first.byte_range()
+    };
+    let token = &text[first.byte_range()];
+    if error.named_child_count() == 0
+        && first.child_count() == 0
+        && error.byte_range() == first.byte_range()
+        && FUTURE_RESERVED_WORDS.contains(&token)
+    {
+        return reserved_word(first.byte_range(), token, "cannot be used here");
+    }
+    let message = if token.is_empty() {
+        "unexpected input".to_string()
+    } else if is_keyword(first, token) {
+        format!("unexpected keyword `{}`", quote(token))
+    } else {
+        format!("unexpected `{}`", quote(token))
+    };
+    Diagnostic {
+        code: "syntax-error",
+        severity: Severity::Error,
+        message,
+        range,
+    }
+}
+
+fn missing_token(node: Node) -> Diagnostic {
+    let message = if node.is_named() {
+        format!("expected {}", describe_named_kind(node.kind()))
+    } else {
+        format!("expected `{}`", node.kind())
+    };
+    Diagnostic {
+        code: "missing-token",
+        severity: Severity::Error,
+        message,
+        range: node.start_byte()..node.start_byte(),
+    }
+}
+
+fn reserved_word_as_name(node: Node, text: &str) -> Diagnostic {
+    reserved_word(
+        node.byte_range(),
+        &text[node.byte_range()],
+        "cannot be used as a name",
+    )
+}
+
+fn reserved_word(range: std::ops::Range<usize>, word: &str, what: &str) -> Diagnostic {
+    Diagnostic {
+        code: "reserved-word",
+        severity: Severity::Error,
+        message: format!("`{word}` is reserved for future use and {what} (MDL 1.4 section 5.6)"),
+        range,
+    }
+}
+
+fn first_leaf(node: Node) -> Node {
+    let mut current = node;
+    while let Some(child) = current.child(0) {
+        current = child;
+    }
+    current
+}
+
+fn is_keyword(node: Node, token: &str) -> bool {
+    !node.is_named()
+        && node.kind() == token
+        && token.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+fn describe_named_kind(kind: &str) -> String {
+    match kind {
+        "identifier" | "reserved_identifier" => "a name".to_string(),
+        "type_identifier" => "a type name".to_string(),
+        "float_literal" => "a floating-point literal".to_string(),
+        "integer_literal" => "an integer literal".to_string(),
+        "string_literal" => "a string literal".to_string(),
+        other => format!("a {}", other.replace('_', " ")),
+    }
+}
+
+fn quote(token: &str) -> String {
+    let first_line = token.lines().next().unwrap_or("");
+    if first_line.chars().count() > MAX_QUOTED_CHARS {
+        let head: String = first_line.chars().take(MAX_QUOTED_CHARS).collect();
+        format!("{head}…")
+    } else {
+        first_line.to_string()
+    }
+}

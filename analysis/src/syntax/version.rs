@@ -1,0 +1,72 @@
+//! The `mdl X.Y;` version declaration of section 4.1.
+
+use tree_sitter::Tree;
+
+/// An MDL language version such as 1.4.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct MdlVersion {
+    pub major: u32,
+    pub minor: u32,
+}
+
+impl MdlVersion {
+    /// The version whose rules this project checks.
+    pub const V1_4: MdlVersion = MdlVersion { major: 1, minor: 4 };
+
+    /// Reads `1.4` or `1.10` as written in a version declaration.
+    pub fn parse(text: &str) -> Option<MdlVersion> {
+        let (major, minor) = text.split_once('.')?;
+        Some(MdlVersion {
+            major: major.parse().ok()?,
+            minor: minor.parse().ok()?,
+        })
+    }
+}
+
+impl std::fmt::Display for MdlVersion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{}", self.major, self.minor)
+    }
+}
+
+/// The version that the module's first version declaration names, if any.
+pub fn declared_version(tree: &Tree, text: &str) -> Option<MdlVersion> {
+    let root = tree.root_node();
+    let mut cursor = root.walk();
+    let declaration = root
+        .named_children(&mut cursor)
+        .find(|child| child.kind() == "version_declaration")?;
+    let literal = declaration.child_by_field_name("version")?;
+    MdlVersion::parse(literal.utf8_text(text.as_bytes()).ok()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_one_and_two_digit_minor_versions() {
+        assert_eq!(MdlVersion::parse("1.4"), Some(MdlVersion::V1_4));
+        assert_eq!(
+            MdlVersion::parse("1.10"),
+            Some(MdlVersion {
+                major: 1,
+                minor: 10
+            })
+        );
+        assert!(MdlVersion::parse("1.10.2").is_none());
+        assert!(MdlVersion::parse("14").is_none());
+    }
+
+    #[test]
+    fn finds_the_declared_version() {
+        let text = "// header\nmdl 1.7;\nimport ::df::*;\n";
+        let tree = crate::syntax::parse(text);
+        assert_eq!(
+            declared_version(&tree, text),
+            Some(MdlVersion { major: 1, minor: 7 })
+        );
+        let text = "import ::df::*;\n";
+        assert_eq!(declared_version(&crate::syntax::parse(text), text), None);
+    }
+}

@@ -1,0 +1,63 @@
+//! The MDL (NVIDIA Material Definition Language) grammar for [tree-sitter].
+//!
+//! ```
+//! let mut parser = tree_sitter::Parser::new();
+//! parser
+//!     .set_language(&tree_sitter_mdl::LANGUAGE.into())
+//!     .expect("the MDL grammar loads");
+//! let tree = parser.parse("mdl 1.4;\nexport float half_of(float x) = x / 2.0;\n", None).unwrap();
+//! assert!(!tree.root_node().has_error());
+//! ```
+//!
+//! The query files live in `queries/` at the repository root: the top level
+//! uses nvim-treesitter's capture names, `queries/helix/` Helix's.
+//!
+//! [tree-sitter]: https://tree-sitter.github.io/
+
+use tree_sitter_language::LanguageFn;
+
+unsafe extern "C" {
+    fn tree_sitter_mdl() -> *const ();
+}
+
+/// The tree-sitter [`LanguageFn`] of the MDL grammar.
+pub const LANGUAGE: LanguageFn = unsafe { LanguageFn::from_raw(tree_sitter_mdl) };
+
+/// The content of the grammar's `node-types.json`.
+pub const NODE_TYPES: &str = include_str!("../../src/node-types.json");
+
+/// Syntax highlighting, nvim-treesitter capture names.
+pub const HIGHLIGHTS_QUERY: &str = include_str!("../../queries/highlights.scm");
+/// Scopes, definitions and references, nvim-treesitter capture names.
+pub const LOCALS_QUERY: &str = include_str!("../../queries/locals.scm");
+/// Language injections, nvim-treesitter capture names.
+pub const INJECTIONS_QUERY: &str = include_str!("../../queries/injections.scm");
+/// Folding ranges, nvim-treesitter capture names.
+pub const FOLDS_QUERY: &str = include_str!("../../queries/folds.scm");
+/// Indentation, nvim-treesitter capture names.
+pub const INDENTS_QUERY: &str = include_str!("../../queries/indents.scm");
+/// Text objects, nvim-treesitter-textobjects capture names.
+pub const TEXTOBJECTS_QUERY: &str = include_str!("../../queries/textobjects.scm");
+
+/// The query files for Helix, which uses its own capture names.
+pub mod helix {
+    /// Syntax highlighting, Helix scope names.
+    pub const HIGHLIGHTS_QUERY: &str = include_str!("../../queries/helix/highlights.scm");
+    /// Scopes, definitions and references for Helix.
+    pub const LOCALS_QUERY: &str = include_str!("../../queries/helix/locals.scm");
+    /// Indentation for Helix.
+    pub const INDENTS_QUERY: &str = include_str!("../../queries/helix/indents.scm");
+    /// Text objects for Helix.
+    pub const TEXTOBJECTS_QUERY: &str = include_str!("../../queries/helix/textobjects.scm");
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_language_loads() {
+        let mut parser = tree_sitter::Parser::new();
+        parser
+            .set_language(&super::LANGUAGE.into())
+            .expect("the MDL grammar loads");
+    }
+}
