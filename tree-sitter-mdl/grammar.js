@@ -21,8 +21,10 @@
 const PREC = {
   COMMA: -1,
   LET: 0,
+  // The conditional's alternative is an assignment expression (Appendix A),
+  // so `a ? b : c = d` is `a ? b : (c = d)`: both share one right-assoc level.
   ASSIGN: 1,
-  CONDITIONAL: 2,
+  CONDITIONAL: 1,
   LOGICAL_OR: 3,
   LOGICAL_AND: 4,
   BIT_OR: 5,
@@ -138,9 +140,6 @@ export default grammar({
     // `T[n] x;` declares, `a[n] = v;` assigns: only the token after `]` tells.
     [$.qualified_type, $.qualified_name],
     [$.array_type, $._expression],
-    // At module level `float f()` declares a function; `float v(1.0)` a
-    // (forbidden) global variable: the parameter list decides.
-    [$.parameter_list, $.argument_list],
   ],
 
   rules: {
@@ -153,7 +152,11 @@ export default grammar({
         $.using_declaration,
         $.module_annotation,
         $.package_annotation,
-        $._declaration,
+        $.constant_declaration,
+        $.typedef_declaration,
+        $.struct_declaration,
+        $.enum_declaration,
+        alias($._global_variable_declaration, $.variable_declaration),
         $.function_declaration,
         $.function_variant,
         $.annotation_declaration,
@@ -311,6 +314,24 @@ export default grammar({
         ';',
       ),
 
+    // Section 6.2 forbids variables at module level; they parse so that the
+    // analysis can say so. Only the `= value` form is accepted there:
+    // `float f();` must stay a function declaration.
+    _global_variable_declaration: ($) =>
+      seq(
+        optional($.export_keyword),
+        field('type', $._type),
+        commaSep1(field('declarator', alias($._global_variable_declarator, $.variable_declarator))),
+        ';',
+      ),
+
+    _global_variable_declarator: ($) =>
+      seq(
+        field('name', $._declarator_name),
+        optional(seq('=', field('value', $._expression))),
+        optional(field('annotations', $.annotation_block)),
+      ),
+
     variable_declarator: ($) =>
       seq(
         field('name', $._declarator_name),
@@ -322,22 +343,19 @@ export default grammar({
 
     // Sections 12 and 13.
     function_declaration: ($) =>
-      prec.dynamic(
-        1,
-        seq(
-          optional($.export_keyword),
-          optional($.declarative_keyword),
-          field('return_type', $._type),
-          optional(field('return_annotations', $.annotation_block)),
-          field('name', $._declarator_name),
-          field('parameters', $.parameter_list),
-          optional(field('frequency', $.frequency_qualifier)),
-          optional(field('annotations', $.annotation_block)),
-          choice(
-            ';',
-            field('body', $.compound_statement),
-            seq('=', field('body', $._full_expression), ';'),
-          ),
+      seq(
+        optional($.export_keyword),
+        optional($.declarative_keyword),
+        field('return_type', $._type),
+        optional(field('return_annotations', $.annotation_block)),
+        field('name', $._declarator_name),
+        field('parameters', $.parameter_list),
+        optional(field('frequency', $.frequency_qualifier)),
+        optional(field('annotations', $.annotation_block)),
+        choice(
+          ';',
+          field('body', $.compound_statement),
+          seq('=', field('body', $._full_expression), ';'),
         ),
       ),
 
