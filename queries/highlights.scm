@@ -5,7 +5,7 @@
 ; Names in general
 (identifier) @variable
 
-(reserved_identifier) @error
+(reserved_identifier) @keyword
 
 (type_identifier) @type
 

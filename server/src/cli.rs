@@ -23,7 +23,7 @@ enum Command {
         /// Also print each file's syntax tree.
         #[arg(long)]
         tree: bool,
-        /// The files to parse.
+        /// The files to parse; a directory stands for its `.mdl` files.
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },

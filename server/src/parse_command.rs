@@ -1,7 +1,7 @@
 //! `mdl-lsp parse`: the syntax tree and syntax errors of files.
 
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use codespan_reporting::diagnostic::{Diagnostic as Report, Label, Severity as ReportSeverity};
@@ -17,7 +17,14 @@ pub fn run(files: &[PathBuf], print_tree: bool) -> ExitCode {
     let mut io_failure = false;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
+    let mut paths = Vec::new();
     for path in files {
+        if let Err(error) = collect_mdl_files(path, &mut paths) {
+            eprintln!("error: cannot read {}: {error}", path.display());
+            io_failure = true;
+        }
+    }
+    for path in &paths {
         let text = match std::fs::read_to_string(path) {
             Ok(text) => text,
             Err(error) => {
@@ -54,8 +61,8 @@ pub fn run(files: &[PathBuf], print_tree: bool) -> ExitCode {
             writer,
             "{errors} syntax error{} in {} file{}",
             if errors == 1 { "" } else { "s" },
-            files.len(),
-            if files.len() == 1 { "" } else { "s" }
+            paths.len(),
+            if paths.len() == 1 { "" } else { "s" }
         );
     }
     if io_failure {
@@ -65,6 +72,25 @@ pub fn run(files: &[PathBuf], print_tree: bool) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// A file as named; a directory's `.mdl` files, recursively, sorted so that
+/// the output is deterministic.
+fn collect_mdl_files(path: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    if !path.is_dir() {
+        found.push(path.to_path_buf());
+        return Ok(());
+    }
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(path)?
+        .map(|entry| entry.map(|entry| entry.path()))
+        .collect::<Result<_, _>>()?;
+    entries.sort();
+    for entry in entries {
+        if entry.is_dir() || entry.extension().is_some_and(|ext| ext == "mdl") {
+            collect_mdl_files(&entry, found)?;
+        }
+    }
+    Ok(())
 }
 
 fn to_report(file_id: usize, diagnostic: Diagnostic) -> Report<usize> {

@@ -1,31 +1,63 @@
-import re, subprocess, sys
+#!/usr/bin/env python3
+"""Rewrites the expected trees of corpus files from the current parser.
+
+`tree-sitter test --update` drops field names and refuses cases with ERROR
+or MISSING nodes; this keeps both. Review every changed tree before
+committing: the point of the corpus is that a person checked each one.
+
+    python3 test/refresh_expected_trees.py test/corpus/errors.txt ...
+"""
+
+import re
+import subprocess
+import sys
+
+RULE = "-" * 80
+TOKEN = re.compile(r'\(|\)|"(?:[^"\\]|\\.)*"|[^\s()]+')
+
+
 def pretty(sexp):
-    out=[]; depth=0; i=0; line=""
-    tokens=re.findall(r'\(|\)|"(?:[^"\\]|\\.)*"|[^\s()]+', sexp)
-    res=""; pending_field=None; first=True
-    for t in tokens:
-        if t=="(":
-            if not first:
-                res+="\n"+"  "*depth
-            first=False
-            if pending_field: res+=pending_field+" "; pending_field=None
-            res+="("; depth+=1; need_space=False
-        elif t==")":
-            res+=")"; depth-=1
-        elif t.endswith(":"):
-            pending_field=t
+    result, depth, field = "", 0, None
+    for token in TOKEN.findall(sexp):
+        if token == "(":
+            if result:
+                result += "\n" + "  " * depth
+            if field:
+                result += field + " "
+                field = None
+            result += "("
+            depth += 1
+        elif token == ")":
+            result += ")"
+            depth -= 1
+        elif token.endswith(":"):
+            field = token
         else:
-            if res.endswith("("): res+=t
-            else: res+=" "+t
-    return res
-for fn in sys.argv[1:]:
-    s=open(fn).read()
-    parts=re.split(r"^(={80}\n.*?\n={80}\n)", s, flags=re.M)
-    out=parts[0]
-    for i in range(1,len(parts),2):
-        header=parts[i]; body=parts[i+1]
-        src,_=body.split("\n"+"-"*80+"\n",1)
-        src=src.strip("\n")
-        r=subprocess.run(["/tmp/sexp/target/debug/sexp"],input=src+"\n",capture_output=True,text=True)
-        out+=header+"\n"+src+"\n\n"+"-"*80+"\n\n"+pretty(r.stdout.strip())+"\n\n"
-    open(fn,"w").write(out)
+            result += token if result.endswith("(") else " " + token
+    return result
+
+
+def tree_of(source):
+    completed = subprocess.run(
+        ["cargo", "run", "-q", "--example", "sexp"],
+        input=source + "\n",
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return pretty(completed.stdout.strip())
+
+
+def main():
+    for path in sys.argv[1:]:
+        text = open(path).read()
+        parts = re.split(r"^(={80}\n.*?\n={80}\n)", text, flags=re.M)
+        out = parts[0]
+        for header, body in zip(parts[1::2], parts[2::2]):
+            source = body.split("\n" + RULE + "\n", 1)[0].strip("\n")
+            out += f"{header}\n{source}\n\n{RULE}\n\n{tree_of(source)}\n\n"
+        open(path, "w").write(out)
+
+
+if __name__ == "__main__":
+    main()

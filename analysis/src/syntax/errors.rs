@@ -209,3 +209,100 @@ fn quote(token: &str) -> String {
         first_line.to_string()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::syntax::parse;
+
+    fn diagnostics(text: &str) -> Vec<(String, &'static str, String)> {
+        let tree = parse(text);
+        syntax_diagnostics(&tree, text)
+            .into_iter()
+            .map(|d| (text[d.range.clone()].to_string(), d.code, d.message))
+            .collect()
+    }
+
+    #[test]
+    fn a_clean_module_has_no_syntax_diagnostics() {
+        assert!(diagnostics("mdl 1.4;\nexport float f(float x) = x;\n").is_empty());
+    }
+
+    #[test]
+    fn a_missing_token_is_reported_where_it_belongs() {
+        let text = "float f() {\n  float x = 1.0\n  return x;\n}\n";
+        let tree = parse(text);
+        let found = syntax_diagnostics(&tree, text);
+        assert_eq!(found.len(), 1);
+        assert_eq!(found[0].code, "missing-token");
+        assert_eq!(found[0].message, "expected `;`");
+        let after_literal = text.find("1.0").unwrap() + 3;
+        assert_eq!(found[0].range, after_literal..after_literal);
+    }
+
+    #[test]
+    fn unexpected_input_quotes_the_token() {
+        assert_eq!(
+            diagnostics("float f() {\n  x = 1 2;\n}\n"),
+            vec![(
+                "2".to_string(),
+                "syntax-error",
+                "unexpected `2`".to_string()
+            )]
+        );
+        assert_eq!(
+            diagnostics("float f() = 1 @ 2;\n")
+                .first()
+                .map(|d| d.2.clone()),
+            Some("unexpected `@`".to_string())
+        );
+    }
+
+    #[test]
+    fn keywords_out_of_place_are_named_as_keywords() {
+        let found = diagnostics("float f() {\n  float y = x +\n  return y;\n}\n");
+        assert_eq!(found[0].1, "syntax-error");
+        assert_eq!(found[0].2, "unexpected keyword `return`");
+    }
+
+    #[test]
+    fn reserved_words_as_names_are_errors_in_1_4_modules() {
+        // Section 5.6: "Using them results in an error."
+        let found = diagnostics("mdl 1.4;\nfloat f(float lambda) = lambda;\n");
+        assert_eq!(found.len(), 2);
+        assert!(
+            found
+                .iter()
+                .all(|d| d.0 == "lambda" && d.1 == "reserved-word")
+        );
+        assert!(found[0].2.contains("section 5.6"));
+        assert_eq!(diagnostics("float class();\n")[0].1, "reserved-word");
+    }
+
+    #[test]
+    fn newer_modules_may_use_future_words_as_the_mdl_sdk_accepts() {
+        // The 2025 MDL SDK's base.mdl (MDL 1.7) names a parameter `lambda`.
+        assert!(diagnostics("mdl 1.7;\nfloat f(float lambda) = lambda;\n").is_empty());
+    }
+
+    #[test]
+    fn a_reserved_word_where_no_name_may_stand_is_still_reported() {
+        let found = diagnostics("import class::x;\n");
+        assert_eq!(found[0].0, "class");
+        assert_eq!(found[0].1, "reserved-word");
+    }
+
+    #[test]
+    fn one_error_node_gives_one_diagnostic() {
+        let found = diagnostics("float f() = ((((( ;\nfloat g();\n");
+        assert!(!found.is_empty());
+        assert!(found.len() <= 2, "{found:?}");
+    }
+
+    #[test]
+    fn long_tokens_are_shortened_in_messages() {
+        let text = format!("float f() = 1 {};\n", "x".repeat(100));
+        let found = diagnostics(&text);
+        assert!(found[0].2.chars().count() < 60, "{}", found[0].2);
+    }
+}
