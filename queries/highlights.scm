@@ -175,7 +175,10 @@
 (version_declaration
   version: (float_literal) @number.float)
 
-(comment) @comment @spell
+; Neovim spell-checks comments; @spell is no colour, so it comes first.
+(comment) @spell
+
+(comment) @comment
 
 ((comment) @comment.documentation
   (#match? @comment.documentation "^/[*][*][^*/]"))
@@ -275,7 +278,9 @@
     ":"
   ] @keyword.conditional.ternary)
 
-(wildcard) @character.special
+; The import wildcard shares its token with multiplication.
+(wildcard
+  "*" @character.special)
 
 [
   "("

@@ -275,7 +275,9 @@
     ":"
   ] @keyword.operator)
 
-(wildcard) @special
+; The import wildcard shares its token with multiplication.
+(wildcard
+  "*" @special)
 
 [
   "("

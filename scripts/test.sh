@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Runs every test of the project: the grammar's generated sources are
+# current, tree-sitter's corpus and highlight tests, formatting, clippy and
+# the workspace's Rust tests. Checks against ../shared/corpus run when it
+# exists.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+export PATH="$HOME/.cargo/bin:$PATH"
+
+bash scripts/install-tools.sh
+
+js_runtime=native
+if command -v node >/dev/null 2>&1; then js_runtime=node; fi
+
+echo "== tree-sitter generate: the committed parser matches grammar.js"
+(cd tree-sitter-mdl && tree-sitter generate --js-runtime "$js_runtime")
+if ! git diff --quiet -- tree-sitter-mdl/src; then
+    git --no-pager diff --stat -- tree-sitter-mdl/src
+    echo "tree-sitter-mdl/src differs from what grammar.js generates: run tree-sitter generate and commit" >&2
+    exit 1
+fi
+
+echo "== tree-sitter test"
+(cd tree-sitter-mdl && tree-sitter test)
+
+echo "== cargo fmt --check"
+cargo fmt --all -- --check
+
+echo "== cargo clippy"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+corpus="$root/../shared/corpus"
+if [ -d "$corpus" ]; then
+    export MDL_REQUIRE_CORPUS=1
+    echo "== mdl-lsp parse over the shared corpus"
+    cargo run --quiet --locked -p mdl-lsp -- parse "$corpus"
+else
+    echo "== no ../shared/corpus: the corpus checks are left out"
+fi
+
+echo "== cargo test"
+cargo test --workspace --locked
