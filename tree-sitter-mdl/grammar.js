@@ -378,11 +378,15 @@ export default grammar({
 
     parameter_list: ($) => seq('(', commaSep($.parameter), optional(','), ')'),
 
+    // Section 14.1's example writes a parameter's default as `color p(0)`,
+    // the constructor form of a variable declaration (6.2).
     parameter: ($) =>
       seq(
         field('type', $._type),
         field('name', $._declarator_name),
-        optional(seq('=', field('default', $._expression))),
+        optional(
+          choice(seq('=', field('default', $._expression)), field('arguments', $.argument_list)),
+        ),
         optional(field('annotations', $.annotation_block)),
       ),
 
