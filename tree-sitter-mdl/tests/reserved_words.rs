@@ -102,12 +102,21 @@ const SPEC_FUTURE_WORDS: &[&str] = &[
 ];
 
 #[test]
-fn the_grammar_reserves_every_future_word_of_the_spec() {
-    let mut grammar_words = grammar_word_list("FUTURE_RESERVED");
-    grammar_words.sort();
+fn the_grammar_and_the_crate_reserve_every_future_word_of_the_spec() {
     let mut spec_words: Vec<String> = SPEC_FUTURE_WORDS.iter().map(|w| w.to_string()).collect();
     spec_words.sort();
-    assert_eq!(grammar_words, spec_words);
+    let mut grammar_words = grammar_word_list("FUTURE_RESERVED");
+    grammar_words.sort();
+    assert_eq!(grammar_words, spec_words, "grammar.js");
+    let mut crate_words: Vec<String> = tree_sitter_mdl::FUTURE_RESERVED_WORDS
+        .iter()
+        .map(|w| w.to_string())
+        .collect();
+    crate_words.sort();
+    assert_eq!(
+        crate_words, spec_words,
+        "tree_sitter_mdl::FUTURE_RESERVED_WORDS"
+    );
 }
 
 #[test]

@@ -6,74 +6,6 @@ use tree_sitter::{Node, Tree};
 use super::version::{MdlVersion, declared_version};
 use crate::diagnostic::{Diagnostic, Severity};
 
-/// Section 5.6: words reserved for future use. A name spelled like one of
-/// them parses as a `reserved_identifier` node, or as an ERROR where no
-/// name can stand.
-pub const FUTURE_RESERVED_WORDS: &[&str] = &[
-    "auto",
-    "catch",
-    "char",
-    "class",
-    "const_cast",
-    "delete",
-    "dynamic_cast",
-    "explicit",
-    "extern",
-    "external",
-    "foreach",
-    "friend",
-    "goto",
-    "graph",
-    "half",
-    "half2",
-    "half2x2",
-    "half2x3",
-    "half2x4",
-    "half3",
-    "half3x2",
-    "half3x3",
-    "half3x4",
-    "half4",
-    "half4x2",
-    "half4x3",
-    "half4x4",
-    "inline",
-    "inout",
-    "lambda",
-    "long",
-    "mutable",
-    "namespace",
-    "native",
-    "new",
-    "operator",
-    "out",
-    "phenomenon",
-    "private",
-    "protected",
-    "public",
-    "reinterpret_cast",
-    "sampler",
-    "shader",
-    "short",
-    "signed",
-    "sizeof",
-    "static",
-    "static_cast",
-    "technique",
-    "template",
-    "this",
-    "throw",
-    "try",
-    "typeid",
-    "typename",
-    "union",
-    "unsigned",
-    "virtual",
-    "void",
-    "volatile",
-    "wchar_t",
-];
-
 /// The longest piece of source text quoted in a message.
 const MAX_QUOTED_CHARS: usize = 32;
 
@@ -125,7 +57,7 @@ fn unexpected_input(error: Node, text: &str) -> Diagnostic {
     if error.named_child_count() == 0
         && first.child_count() == 0
         && error.byte_range() == first.byte_range()
-        && FUTURE_RESERVED_WORDS.contains(&token)
+        && tree_sitter_mdl::FUTURE_RESERVED_WORDS.contains(&token)
     {
         return reserved_word(first.byte_range(), token, "cannot be used here");
     }
