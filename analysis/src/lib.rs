@@ -1,11 +1,17 @@
 //! The MDL semantic engine.
 //!
-//! The analysis does no I/O: its host hands it file contents and gets back
-//! answers in files and byte offsets. So far it has the syntax layer: parsing
-//! with the tree-sitter grammar and turning the tree's errors into
-//! diagnostics.
+//! The analysis does no I/O: its host hands it file texts and the listing
+//! of the files on the search paths ([`AnalysisHost`]), and gets answers in
+//! files and byte offsets. Everything is computed on demand and memoized by
+//! salsa, so after an edit only what depends on it is recomputed.
 
+pub mod check;
+pub mod db;
 pub mod diagnostic;
+mod host;
+pub mod input;
+pub mod modules;
 pub mod syntax;
 
-pub use diagnostic::{Diagnostic, Severity};
+pub use diagnostic::{Diagnostic, Related, Severity};
+pub use host::{AnalysisHost, FileId, FileLocation};

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
 
 #[derive(Parser)]
 #[command(
@@ -16,8 +16,28 @@ struct Cli {
     command: Command,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+pub enum OutputFormat {
+    /// Messages with the source line and a caret, on standard error.
+    Human,
+    /// One JSON array of diagnostics on standard output.
+    Json,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Check MDL files and report their diagnostics (exit 1 if any is an error).
+    Check {
+        /// A search path, searched in the order given (repeatable).
+        #[arg(short = 'I', value_name = "DIR")]
+        include: Vec<PathBuf>,
+        /// How to print the diagnostics.
+        #[arg(long, value_enum, default_value = "human")]
+        format: OutputFormat,
+        /// The files to check; a directory stands for its `.mdl` files.
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+    },
     /// Parse MDL files and report their syntax errors (exit 1 if any).
     Parse {
         /// Also print each file's syntax tree.
@@ -45,6 +65,15 @@ pub fn run() -> ExitCode {
         }
     };
     match cli.command {
+        Command::Check {
+            include,
+            format,
+            paths,
+        } => crate::check_command::run(crate::check_command::CheckOptions {
+            include,
+            format,
+            paths,
+        }),
         Command::Parse { tree, files } => crate::parse_command::run(&files, tree),
     }
 }

@@ -1,7 +1,7 @@
 //! `mdl-lsp parse`: the syntax tree and syntax errors of files.
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use codespan_reporting::diagnostic::{Diagnostic as Report, Label, Severity as ReportSeverity};
@@ -19,9 +19,12 @@ pub fn run(files: &[PathBuf], print_tree: bool) -> ExitCode {
     let mut out = stdout.lock();
     let mut paths = Vec::new();
     for path in files {
-        if let Err(error) = collect_mdl_files(path, &mut paths) {
-            eprintln!("error: cannot read {}: {error}", path.display());
-            io_failure = true;
+        match crate::files::expand(path) {
+            Ok(found) => paths.extend(found),
+            Err(error) => {
+                eprintln!("error: cannot read {}: {error}", path.display());
+                io_failure = true;
+            }
         }
     }
     for path in &paths {
@@ -72,25 +75,6 @@ pub fn run(files: &[PathBuf], print_tree: bool) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
-}
-
-/// A file as named; a directory's `.mdl` files, recursively, sorted so that
-/// the output is deterministic.
-fn collect_mdl_files(path: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
-    if !path.is_dir() {
-        found.push(path.to_path_buf());
-        return Ok(());
-    }
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(path)?
-        .map(|entry| entry.map(|entry| entry.path()))
-        .collect::<Result<_, _>>()?;
-    entries.sort();
-    for entry in entries {
-        if entry.is_dir() || entry.extension().is_some_and(|ext| ext == "mdl") {
-            collect_mdl_files(&entry, found)?;
-        }
-    }
-    Ok(())
 }
 
 fn to_report(file_id: usize, diagnostic: Diagnostic) -> Report<usize> {

@@ -4,7 +4,7 @@
 use tree_sitter::{Node, Tree};
 
 use super::version::{MdlVersion, declared_version};
-use crate::diagnostic::{Diagnostic, Severity};
+use crate::diagnostic::Diagnostic;
 
 /// The longest piece of source text quoted in a message.
 const MAX_QUOTED_CHARS: usize = 32;
@@ -68,12 +68,7 @@ fn unexpected_input(error: Node, text: &str) -> Diagnostic {
     } else {
         format!("unexpected `{}`", quote(token))
     };
-    Diagnostic {
-        code: "syntax-error",
-        severity: Severity::Error,
-        message,
-        range,
-    }
+    Diagnostic::error("syntax-error", range, message)
 }
 
 fn missing_token(node: Node) -> Diagnostic {
@@ -82,12 +77,11 @@ fn missing_token(node: Node) -> Diagnostic {
     } else {
         format!("expected `{}`", node.kind())
     };
-    Diagnostic {
-        code: "missing-token",
-        severity: Severity::Error,
+    Diagnostic::error(
+        "missing-token",
+        node.start_byte()..node.start_byte(),
         message,
-        range: node.start_byte()..node.start_byte(),
-    }
+    )
 }
 
 fn reserved_word_as_name(node: Node, text: &str) -> Diagnostic {
@@ -99,12 +93,11 @@ fn reserved_word_as_name(node: Node, text: &str) -> Diagnostic {
 }
 
 fn reserved_word(range: std::ops::Range<usize>, word: &str, what: &str) -> Diagnostic {
-    Diagnostic {
-        code: "reserved-word",
-        severity: Severity::Error,
-        message: format!("`{word}` is reserved for future use and {what} (MDL 1.4 section 5.6)"),
+    Diagnostic::error(
+        "reserved-word",
         range,
-    }
+        format!("`{word}` is reserved for future use and {what} (MDL 1.4 section 5.6)"),
+    )
 }
 
 fn first_leaf(node: Node) -> Node {

@@ -9,6 +9,9 @@ pub use version::{MdlVersion, declared_version};
 
 use tree_sitter::{Parser, Tree};
 
+use crate::db::Db;
+use crate::input::SourceFile;
+
 /// Parses a whole module (or `package.pkg` file).
 pub fn parse(text: &str) -> Tree {
     parse_incrementally(text, None)
@@ -24,4 +27,31 @@ pub fn parse_incrementally(text: &str, old_tree: Option<&Tree>) -> Tree {
     parser
         .parse(text, old_tree)
         .expect("parsing without a timeout or cancellation flag always yields a tree")
+}
+
+/// The syntax tree of a file, memoized until its text changes.
+#[derive(Clone)]
+pub struct ParsedFile {
+    pub tree: Tree,
+}
+
+impl std::fmt::Debug for ParsedFile {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "ParsedFile({})", self.tree.root_node().kind())
+    }
+}
+
+// A new parse always counts as a change (`no_eq`): trees have no cheap
+// equality, and a text change almost always changes the tree.
+#[salsa::tracked(returns(ref), no_eq)]
+pub fn parse_file(db: &dyn Db, file: SourceFile) -> ParsedFile {
+    ParsedFile {
+        tree: parse(file.text(db)),
+    }
+}
+
+/// The module's declared version, memoized: most checks depend on it.
+#[salsa::tracked]
+pub fn file_version(db: &dyn Db, file: SourceFile) -> Option<MdlVersion> {
+    declared_version(&parse_file(db, file).tree, file.text(db))
 }

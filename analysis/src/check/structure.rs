@@ -1,0 +1,243 @@
+//! The shape of a module (sections 4, 6.2, 11.3, 15.1): the version
+//! declaration first, then imports, then the module annotation, then
+//! declarations; no variables at module level; `export` only there; and
+//! no syntax that only later MDL versions have.
+
+use std::ops::Range;
+
+use tree_sitter::{Node, Tree};
+
+use super::CHECKED_VERSION;
+use crate::diagnostic::Diagnostic;
+use crate::input::SourceFile;
+use crate::syntax::MdlVersion;
+
+pub fn version_declaration_range(tree: &Tree) -> Option<Range<usize>> {
+    let root = tree.root_node();
+    let mut cursor = root.walk();
+    root.named_children(&mut cursor)
+        .find(|item| item.kind() == "version_declaration")
+        .map(|item| item.byte_range())
+}
+
+pub fn check(
+    file: SourceFile,
+    tree: &Tree,
+    text: &str,
+    version: Option<MdlVersion>,
+) -> Vec<Diagnostic> {
+    let mut diagnostics = Vec::new();
+    check_module_order(file, tree, text, version, &mut diagnostics);
+    check_nodes(tree.root_node(), text, &mut diagnostics);
+    diagnostics
+}
+
+/// Where a module-level item may stand, in the order of Appendix A.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Stage {
+    Start,
+    Version,
+    Imports,
+    ModuleAnnotation,
+    Declarations,
+}
+
+fn check_module_order(
+    file: SourceFile,
+    tree: &Tree,
+    text: &str,
+    version: Option<MdlVersion>,
+    out: &mut Vec<Diagnostic>,
+) {
+    let root = tree.root_node();
+    let mut cursor = root.walk();
+    let items: Vec<Node> = root
+        .named_children(&mut cursor)
+        .filter(|item| item.kind() != "comment" && !item.is_error())
+        .collect();
+    let mut stage = Stage::Start;
+    let mut first_version: Option<Range<usize>> = None;
+    let mut first_module_annotation: Option<Range<usize>> = None;
+    for item in &items {
+        match item.kind() {
+            "version_declaration" => {
+                if first_version.is_some() {
+                    out.push(Diagnostic::error(
+                        "duplicate-version",
+                        item.byte_range(),
+                        "a module has one version declaration (MDL 1.4 section 4.1)",
+                    ));
+                    continue;
+                }
+                first_version = Some(item.byte_range());
+                if stage > Stage::Start {
+                    out.push(Diagnostic::error(
+                        "version-not-first",
+                        item.byte_range(),
+                        "the version declaration must come first in a module, before any import or declaration (MDL 1.4 section 4.1)",
+                    ));
+                }
+                check_version_number(*item, text, out);
+                stage = stage.max(Stage::Version);
+            }
+            "import_declaration" | "using_declaration" => {
+                if stage > Stage::Imports {
+                    out.push(Diagnostic::error(
+                        "import-after-declaration",
+                        item.byte_range(),
+                        "imports must come before the module annotation and all declarations (MDL 1.4 section 15.1)",
+                    ));
+                }
+                stage = stage.max(Stage::Imports);
+            }
+            "module_annotation" => {
+                if let Some(first) = &first_module_annotation {
+                    out.push(
+                        Diagnostic::error(
+                            "duplicate-module-annotation",
+                            item.byte_range(),
+                            "a module has at most one module annotation block (MDL 1.4 section 15.6)",
+                        )
+                        .with_related(file, first.clone(), "the first module annotation"),
+                    );
+                } else if stage > Stage::ModuleAnnotation {
+                    out.push(Diagnostic::error(
+                        "misplaced-module-annotation",
+                        item.byte_range(),
+                        "the module annotation must come after the imports and before all declarations (MDL 1.4 section 15.6)",
+                    ));
+                }
+                first_module_annotation.get_or_insert(item.byte_range());
+                stage = stage.max(Stage::ModuleAnnotation);
+            }
+            "package_annotation" => {}
+            "variable_declaration" => {
+                out.push(Diagnostic::error(
+                    "global-variable",
+                    item.byte_range(),
+                    "MDL has no global variables; declare a constant with `const` instead (MDL 1.4 sections 4.3 and 6.2)",
+                ));
+                stage = Stage::Declarations;
+            }
+            _ => stage = Stage::Declarations,
+        }
+    }
+    if first_version.is_none() && version.is_none() {
+        let range = items
+            .first()
+            .map_or(0..0, |item| item.start_byte()..item.start_byte());
+        out.push(Diagnostic::error(
+            "missing-version",
+            range,
+            format!("a module must start with its MDL version declaration, such as `mdl {CHECKED_VERSION};` (MDL 1.4 section 4.1)"),
+        ));
+    }
+}
+
+fn check_version_number(declaration: Node, text: &str, out: &mut Vec<Diagnostic>) {
+    let Some(literal) = declaration.child_by_field_name("version") else {
+        return;
+    };
+    let written = &text[literal.byte_range()];
+    let message = match MdlVersion::parse(written) {
+        None => format!(
+            "`{written}` is no MDL version: write the major and minor number, such as `{CHECKED_VERSION}` (MDL 1.4 section 4.1)"
+        ),
+        Some(version) if version.major == 0 => {
+            format!("there is no MDL {version}: the first version is 1.0")
+        }
+        Some(_) => return,
+    };
+    out.push(Diagnostic::error(
+        "invalid-version",
+        literal.byte_range(),
+        message,
+    ));
+}
+
+/// Syntax of MDL versions after 1.4 that the grammar accepts: the node's
+/// description ("... are") and the range to report.
+fn newer_feature(node: Node, text: &str) -> Option<(&'static str, Range<usize>)> {
+    let keyword = || {
+        node.child(0)
+            .map_or(node.byte_range(), |first| first.byte_range())
+    };
+    let field = |name| {
+        node.child_by_field_name(name)
+            .map(|child| child.byte_range())
+    };
+    match node.kind() {
+        "cast_expression" => Some(("cast expressions are", keyword())),
+        "auto_type" => Some(("the `auto` type is", node.byte_range())),
+        "declarative_keyword" => Some((
+            "declarative functions and structures are",
+            node.byte_range(),
+        )),
+        "struct_category_declaration" => Some(("structure categories are", keyword())),
+        "operator_call" => Some(("operator functions are", keyword())),
+        "unicode_identifier" => Some(("quoted module names are", node.byte_range())),
+        "builtin_type" if &text[node.byte_range()] == "hair_bsdf" => {
+            Some(("the `hair_bsdf` type is", node.byte_range()))
+        }
+        "struct_declaration" => field("category").map(|range| ("structure categories are", range)),
+        "annotation_declaration" => {
+            field("annotations").map(|range| ("annotations on annotation declarations are", range))
+        }
+        "," if node
+            .next_sibling()
+            .is_some_and(|next| matches!(next.kind(), ")" | "}" | "]]")) =>
+        {
+            Some(("trailing commas are", node.byte_range()))
+        }
+        _ => None,
+    }
+}
+
+fn check_nodes(root: Node, text: &str, out: &mut Vec<Diagnostic>) {
+    let mut cursor = root.walk();
+    'nodes: loop {
+        let node = cursor.node();
+        if let Some((feature, range)) = newer_feature(node, text) {
+            out.push(Diagnostic::error(
+                "newer-syntax",
+                range,
+                format!("{feature} not part of MDL {CHECKED_VERSION}, only of later versions"),
+            ));
+        }
+        match node.kind() {
+            "export_keyword"
+                if node
+                    .parent()
+                    .and_then(|p| p.parent())
+                    .is_some_and(|pp| pp.kind() != "source_file") =>
+            {
+                out.push(Diagnostic::error(
+                    "local-export",
+                    node.byte_range(),
+                    "only module-level declarations can be exported (MDL 1.4 section 15.2)",
+                ));
+            }
+            "return_statement"
+                if node.child_by_field_name("value").is_none() && !node.has_error() =>
+            {
+                out.push(Diagnostic::error(
+                    "return-without-value",
+                    node.byte_range(),
+                    "a return statement needs a value: MDL functions always return one (MDL 1.4 section 11.3)",
+                ));
+            }
+            _ => {}
+        }
+        if cursor.goto_first_child() {
+            continue;
+        }
+        loop {
+            if cursor.goto_next_sibling() {
+                continue 'nodes;
+            }
+            if !cursor.goto_parent() {
+                break 'nodes;
+            }
+        }
+    }
+}

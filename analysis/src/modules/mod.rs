@@ -1,0 +1,125 @@
+//! Modules and packages (sections 2.2 and 15): where each file sits on the
+//! search paths, what its import declarations name, and which module each
+//! import resolves to.
+
+pub mod file_resolution;
+mod import_path;
+mod imports;
+
+pub use import_path::{ImportPath, PathPrefix};
+pub use imports::{Import, ImportError, ImportedNames, ModuleRef, module_imports};
+
+use std::collections::HashMap;
+
+use crate::db::Db;
+use crate::input::{SourceFile, Workspace};
+use file_resolution::FileListing;
+
+/// The standard modules of section 16. An import that names one of them
+/// always refers to it, whatever the search paths hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum StdModule {
+    Std,
+    Limits,
+    Anno,
+    State,
+    Math,
+    Tex,
+    Debug,
+    Df,
+    /// Scene data lookup, added after MDL 1.4.
+    Scene,
+}
+
+impl StdModule {
+    pub const ALL: [StdModule; 9] = [
+        StdModule::Std,
+        StdModule::Limits,
+        StdModule::Anno,
+        StdModule::State,
+        StdModule::Math,
+        StdModule::Tex,
+        StdModule::Debug,
+        StdModule::Df,
+        StdModule::Scene,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            StdModule::Std => "std",
+            StdModule::Limits => "limits",
+            StdModule::Anno => "anno",
+            StdModule::State => "state",
+            StdModule::Math => "math",
+            StdModule::Tex => "tex",
+            StdModule::Debug => "debug",
+            StdModule::Df => "df",
+            StdModule::Scene => "scene",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<StdModule> {
+        StdModule::ALL
+            .into_iter()
+            .find(|module| module.name() == name)
+    }
+}
+
+/// Where a file sits: its search root (an index into the workspace's
+/// roots) and its canonical path below it.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct FileLocation {
+    pub root: usize,
+    pub canonical: String,
+}
+
+impl FileLocation {
+    /// The directory of the file as a canonical path with a trailing slash.
+    pub fn directory(&self) -> &str {
+        &self.canonical[..=self.canonical.rfind('/').unwrap_or(0)]
+    }
+
+    /// The module's fully qualified name, `::a::b::m` for `/a/b/m.mdl`.
+    pub fn module_name(&self) -> String {
+        let without_extension = self
+            .canonical
+            .strip_suffix(".mdl")
+            .unwrap_or(&self.canonical);
+        without_extension.replace('/', "::")
+    }
+}
+
+/// Where every file of the workspace sits. The first root that lists a
+/// file wins, as in file resolution.
+#[salsa::tracked(returns(ref))]
+pub fn file_locations(db: &dyn Db, workspace: Workspace) -> HashMap<SourceFile, FileLocation> {
+    let mut locations = HashMap::new();
+    for (root, search_root) in workspace.roots(db).iter().enumerate() {
+        for (canonical, file) in &search_root.files {
+            locations.entry(*file).or_insert_with(|| FileLocation {
+                root,
+                canonical: canonical.clone(),
+            });
+        }
+    }
+    locations
+}
+
+pub fn file_location(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Option<&FileLocation> {
+    file_locations(db, workspace).get(&file)
+}
+
+/// The workspace's search roots seen as a [`FileListing`].
+pub(crate) struct WorkspaceListing<'db> {
+    pub roots: &'db [crate::input::SearchRoot],
+}
+
+impl FileListing for WorkspaceListing<'_> {
+    fn root_count(&self) -> usize {
+        self.roots.len()
+    }
+
+    fn contains(&self, root: usize, canonical: &str) -> bool {
+        self.roots[root].files.contains_key(canonical)
+    }
+}

@@ -1,0 +1,305 @@
+//! Module-level checks through the host, on in-memory workspaces.
+//! Each test names the spec section whose rule it checks.
+
+use std::collections::BTreeMap;
+
+use mdl_analysis::{AnalysisHost, Diagnostic, FileId};
+
+/// A workspace of search roots, each a list of (canonical path, text).
+struct Fixture {
+    host: AnalysisHost,
+    files: BTreeMap<(usize, String), FileId>,
+}
+
+impl Fixture {
+    fn new(roots: &[&[(&str, &str)]]) -> Self {
+        let mut host = AnalysisHost::new();
+        let mut files = BTreeMap::new();
+        let mut listings = Vec::new();
+        for (index, root) in roots.iter().enumerate() {
+            let mut listing = BTreeMap::new();
+            for (path, text) in root.iter() {
+                let id = host.add_file(text.to_string());
+                listing.insert(path.to_string(), id);
+                files.insert((index, path.to_string()), id);
+            }
+            listings.push((format!("/root{index}"), listing));
+        }
+        host.set_search_roots(listings);
+        Fixture { host, files }
+    }
+
+    fn file(&self, root: usize, path: &str) -> FileId {
+        self.files[&(root, path.to_string())]
+    }
+
+    /// (code, the text the diagnostic covers) of a file's diagnostics.
+    fn findings(&self, root: usize, path: &str) -> Vec<(&'static str, String)> {
+        let file = self.file(root, path);
+        let text = self.host.file_text(file);
+        self.host
+            .diagnostics(file)
+            .iter()
+            .map(|d: &Diagnostic| (d.code, text[d.range.clone()].to_string()))
+            .collect()
+    }
+}
+
+fn single(text: &str) -> Vec<(&'static str, String)> {
+    Fixture::new(&[&[("/m.mdl", text)]]).findings(0, "/m.mdl")
+}
+
+fn codes(findings: &[(&'static str, String)]) -> Vec<&'static str> {
+    findings.iter().map(|(code, _)| *code).collect()
+}
+
+#[test]
+fn a_clean_module_has_no_diagnostics() {
+    assert!(single("mdl 1.4;\nimport ::df::*;\nexport float f() = 1.0;\n").is_empty());
+}
+
+#[test]
+fn standard_modules_always_resolve_section_16() {
+    let text = "mdl 1.4;\nimport ::anno::*, math::*, ::std::*, limits::*, state::*, tex::*, debug::*, df::*;\nusing df import fresnel_layer;\n";
+    assert!(single(text).is_empty());
+}
+
+#[test]
+fn a_missing_module_is_reported_at_its_path_section_15_1() {
+    let found = single("mdl 1.4;\nimport ::nowhere::lib::*;\n");
+    assert_eq!(
+        found,
+        vec![("module-not-found", "::nowhere::lib".to_string())]
+    );
+    let found = single("mdl 1.4;\nusing ::nowhere import x;\n");
+    assert_eq!(found, vec![("module-not-found", "::nowhere".to_string())]);
+}
+
+#[test]
+fn modules_are_found_on_the_search_paths_section_2_2() {
+    let fixture = Fixture::new(&[
+        &[("/lib/util.mdl", "mdl 1.4;\nexport float one() = 1.0;\n")],
+        &[
+            (
+                "/app/main.mdl",
+                "mdl 1.4;\nimport ::lib::util::one;\nimport lib::util::*;\nimport .::helper::*;\nimport helper::*;\n",
+            ),
+            ("/app/helper.mdl", "mdl 1.4;\n"),
+        ],
+    ]);
+    assert_eq!(fixture.findings(1, "/app/main.mdl"), vec![]);
+}
+
+#[test]
+fn parent_package_imports_section_15_1() {
+    let fixture = Fixture::new(&[&[
+        (
+            "/P1/user.mdl",
+            "mdl 1.4;\nimport ..::P2::M::example_material;\nimport ..::..::top::*;\n",
+        ),
+        (
+            "/P2/M.mdl",
+            "mdl 1.4;\nexport material example_material() = material();\n",
+        ),
+    ]]);
+    assert_eq!(
+        fixture.findings(0, "/P1/user.mdl"),
+        vec![("invalid-import-path", "..::..::top".to_string())]
+    );
+}
+
+#[test]
+fn strict_relative_imports_must_not_be_shadowed_check_1() {
+    let fixture = Fixture::new(&[
+        &[("/a/b/y.mdl", "mdl 1.4;\n")],
+        &[
+            ("/a/b/y.mdl", "mdl 1.4;\n"),
+            ("/a/b/test.mdl", "mdl 1.4;\nimport .::y::*;\n"),
+        ],
+    ]);
+    assert_eq!(
+        fixture.findings(1, "/a/b/test.mdl"),
+        vec![("module-shadowed", ".::y".to_string())]
+    );
+}
+
+#[test]
+fn weak_relative_imports_must_not_be_shadowed_in_the_module_directory_check_2() {
+    let fixture = Fixture::new(&[
+        &[("/a/b/y.mdl", "mdl 1.4;\n")],
+        &[
+            ("/a/b/y.mdl", "mdl 1.4;\n"),
+            (
+                "/a/b/test.mdl",
+                "mdl 1.4;\nimport y::*;\nimport ::a::b::y::*;\n",
+            ),
+        ],
+    ]);
+    assert_eq!(
+        codes(&fixture.findings(1, "/a/b/test.mdl")),
+        vec!["module-shadowed", "module-shadowed"]
+    );
+}
+
+#[test]
+fn an_import_must_name_a_declaration_or_all_section_15_1() {
+    let found = single("mdl 1.4;\nimport df;\n");
+    assert_eq!(found, vec![("incomplete-import", "import df;".to_string())]);
+}
+
+#[test]
+fn a_module_must_not_import_itself_section_15_1() {
+    let fixture = Fixture::new(&[&[("/m.mdl", "mdl 1.4;\nimport ::m::*;\n")]]);
+    assert_eq!(
+        fixture.findings(0, "/m.mdl"),
+        vec![("self-import", "::m".to_string())]
+    );
+}
+
+#[test]
+fn import_cycles_are_errors_in_every_module_of_the_cycle_section_15_1() {
+    let fixture = Fixture::new(&[&[
+        ("/a.mdl", "mdl 1.4;\nimport ::b::*;\n"),
+        ("/b.mdl", "mdl 1.4;\nimport ::c::*;\n"),
+        ("/c.mdl", "mdl 1.4;\nimport ::a::*;\nimport ::d::*;\n"),
+        ("/d.mdl", "mdl 1.4;\n"),
+    ]]);
+    for (path, import) in [("/a.mdl", "::b"), ("/b.mdl", "::c"), ("/c.mdl", "::a")] {
+        assert_eq!(
+            fixture.findings(0, path),
+            vec![("import-cycle", import.to_string())],
+            "{path}"
+        );
+    }
+    let a = fixture.file(0, "/a.mdl");
+    let diagnostic = &fixture.host.diagnostics(a)[0];
+    assert!(
+        diagnostic.message.contains("`::b` imports `::c`"),
+        "{}",
+        diagnostic.message
+    );
+    assert_eq!(diagnostic.related[0].file, fixture.file(0, "/c.mdl"));
+    assert!(fixture.findings(0, "/d.mdl").is_empty());
+}
+
+#[test]
+fn the_version_declaration_comes_first_section_4_1() {
+    assert_eq!(codes(&single("import ::df::*;\n")), vec!["missing-version"]);
+    assert_eq!(codes(&single("")), vec!["missing-version"]);
+    assert_eq!(
+        codes(&single("import ::df::*;\nmdl 1.4;\n")),
+        vec!["version-not-first"]
+    );
+    assert_eq!(
+        codes(&single("mdl 1.4;\nmdl 1.4;\n")),
+        vec!["duplicate-version"]
+    );
+    assert_eq!(codes(&single("mdl 0.9;\n")), vec!["invalid-version"]);
+    assert_eq!(codes(&single("mdl 1.4f;\n")), vec!["invalid-version"]);
+    assert!(
+        single("/* header */\n// more\nmdl 1.3;\n").is_empty(),
+        "older versions are checked as 1.4"
+    );
+}
+
+#[test]
+fn newer_modules_get_one_warning_instead_of_semantic_errors() {
+    let found = single(
+        "mdl 1.7;\nimport ::nowhere::*;\nfloat g = 1.0;\nfloat f(float lambda) = cast<float>(lambda);\n",
+    );
+    assert_eq!(found, vec![("unsupported-version", "mdl 1.7;".to_string())]);
+}
+
+#[test]
+fn imports_come_before_the_module_annotation_and_declarations_section_15_1() {
+    let found = single(
+        "mdl 1.4;\nimport ::anno::*;\nmodule [[ anno::author(\"x\") ]];\nimport ::df::*;\nfloat f();\nusing ::math import sin;\n",
+    );
+    assert_eq!(
+        codes(&found),
+        vec!["import-after-declaration", "import-after-declaration"]
+    );
+    let found = single(
+        "mdl 1.4;\nimport ::anno::*;\nfloat f();\nmodule [[ anno::author(\"x\") ]];\nmodule [[ ]];\n",
+    );
+    assert_eq!(
+        codes(&found),
+        vec!["misplaced-module-annotation", "duplicate-module-annotation"]
+    );
+}
+
+#[test]
+fn there_are_no_global_variables_section_4_3() {
+    assert_eq!(
+        single("mdl 1.4;\nfloat g = 1.0;\nconst float k = 2.0;\n"),
+        vec![("global-variable", "float g = 1.0;".to_string())]
+    );
+}
+
+#[test]
+fn only_module_level_declarations_are_exported_section_15_2() {
+    let found = single("mdl 1.4;\nexport float f() { export const int k = 1; return k; }\n");
+    assert_eq!(found, vec![("local-export", "export".to_string())]);
+}
+
+#[test]
+fn a_return_statement_needs_a_value_section_11_3() {
+    assert_eq!(
+        single("mdl 1.4;\nfloat f() { return; }\n"),
+        vec![("return-without-value", "return;".to_string())]
+    );
+}
+
+#[test]
+fn syntax_of_later_versions_is_reported_in_1_4_modules() {
+    let found = single(
+        "mdl 1.4;\nint f(float x) = cast<int>(x);\nauto g() = 1;\nexport declarative struct s in c { int a; };\nstruct_category c;\nfloat h(float a,) = a;\nhair_bsdf k();\nimport ::'ü'::*;\n",
+    );
+    let newer: Vec<String> = found
+        .iter()
+        .filter(|(code, _)| *code == "newer-syntax")
+        .map(|(_, t)| t.clone())
+        .collect();
+    assert_eq!(
+        newer,
+        vec![
+            "cast",
+            "auto",
+            "declarative",
+            "c",
+            "struct_category",
+            ",",
+            "hair_bsdf",
+            "'ü'"
+        ]
+    );
+}
+
+#[test]
+fn literals_follow_section_5_7() {
+    let found = single(
+        "mdl 1.4;\nconst int a = 089;\nconst int b = 2147483648;\nconst int c = -2147483648;\nconst int d = 0xFFFFFFFF;\nconst string s = \"\\q \\u00e9 \\x41 \\x414\";\n",
+    );
+    assert_eq!(
+        found,
+        vec![
+            ("invalid-octal-literal", "089".to_string()),
+            ("integer-overflow", "2147483648".to_string()),
+            ("invalid-escape", "\\q".to_string()),
+            ("invalid-escape", "\\x414".to_string()),
+        ]
+    );
+}
+
+#[test]
+fn fixing_a_file_updates_its_diagnostics_and_its_importers() {
+    let mut fixture = Fixture::new(&[&[
+        ("/a.mdl", "mdl 1.4;\nimport ::b::*;\n"),
+        ("/b.mdl", "mdl 1.4;\nimport ::a::*;\n"),
+    ]]);
+    assert_eq!(codes(&fixture.findings(0, "/a.mdl")), vec!["import-cycle"]);
+    let b = fixture.file(0, "/b.mdl");
+    fixture.host.set_file_text(b, "mdl 1.4;\n".to_string());
+    assert!(fixture.findings(0, "/a.mdl").is_empty());
+    assert!(fixture.findings(0, "/b.mdl").is_empty());
+}

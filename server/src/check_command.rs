@@ -1,0 +1,358 @@
+//! `mdl-lsp check`: every diagnostic of the named files, for people (like
+//! rustc) or for scripts (JSON). Modules they import are analysed but not
+//! reported.
+
+use std::collections::{BTreeMap, HashMap};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use codespan_reporting::diagnostic::{Diagnostic as Report, Label, Severity as ReportSeverity};
+use codespan_reporting::files::SimpleFiles;
+use codespan_reporting::term::{self, termcolor};
+use mdl_analysis::{AnalysisHost, Diagnostic, FileId, Severity};
+use serde::Serialize;
+
+use crate::cli::{EXIT_FAILURE, OutputFormat};
+use crate::files;
+use crate::line_index::LineIndex;
+
+pub struct CheckOptions {
+    pub include: Vec<PathBuf>,
+    pub format: OutputFormat,
+    pub paths: Vec<PathBuf>,
+}
+
+/// A file loaded from disk: where it is, how to name it in output.
+struct LoadedFile {
+    id: FileId,
+    display: String,
+}
+
+struct Workspace {
+    host: AnalysisHost,
+    files: HashMap<PathBuf, LoadedFile>,
+    /// The files to report, in the order the command line named them.
+    reported: Vec<PathBuf>,
+}
+
+pub fn run(options: CheckOptions) -> ExitCode {
+    let workspace = match load(&options) {
+        Ok(workspace) => workspace,
+        Err(message) => {
+            eprintln!("error: {message}");
+            return ExitCode::from(EXIT_FAILURE);
+        }
+    };
+    let mut errors = 0;
+    let mut findings = Vec::new();
+    for path in &workspace.reported {
+        let file = &workspace.files[path];
+        for diagnostic in workspace.host.diagnostics(file.id) {
+            if diagnostic.severity == Severity::Error {
+                errors += 1;
+            }
+            findings.push((file, diagnostic));
+        }
+    }
+    let printed = match options.format {
+        OutputFormat::Human => print_human(&workspace, &findings, errors),
+        OutputFormat::Json => print_json(&workspace, &findings),
+    };
+    if let Err(error) = printed {
+        eprintln!("error: cannot write the report: {error}");
+        return ExitCode::from(EXIT_FAILURE);
+    }
+    if errors > 0 {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// The search roots in priority order: `-I` directories, then
+/// `MDL_SYSTEM_PATH` and `MDL_USER_PATH` (the MDL SDK's convention), then
+/// every named directory and the directory of every named file that lies
+/// under none of them.
+fn load(options: &CheckOptions) -> Result<Workspace, String> {
+    let mut roots: Vec<PathBuf> = options
+        .include
+        .iter()
+        .map(|root| {
+            std::fs::canonicalize(root)
+                .map_err(|error| format!("cannot use search path {}: {error}", root.display()))
+        })
+        .collect::<Result<_, _>>()?;
+    // Environment entries often name optional folders: a missing one is
+    // noted, not fatal.
+    for variable in ["MDL_SYSTEM_PATH", "MDL_USER_PATH"] {
+        let Some(value) = std::env::var_os(variable) else {
+            continue;
+        };
+        for entry in std::env::split_paths(&value).filter(|path| !path.as_os_str().is_empty()) {
+            match std::fs::canonicalize(&entry) {
+                Ok(root) => roots.push(root),
+                Err(error) => eprintln!(
+                    "note: {variable} entry {} is ignored: {error}",
+                    entry.display()
+                ),
+            }
+        }
+    }
+
+    let mut reported = Vec::new();
+    let mut displays = HashMap::new();
+    for named in &options.paths {
+        let found = files::expand(named)
+            .map_err(|error| format!("cannot read {}: {error}", named.display()))?;
+        let named_dir = named.is_dir().then(|| named.clone());
+        for path in found {
+            let absolute = std::fs::canonicalize(&path)
+                .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+            if !roots.iter().any(|root| absolute.starts_with(root)) {
+                let own_root = match &named_dir {
+                    Some(dir) => std::fs::canonicalize(dir)
+                        .map_err(|error| format!("cannot read {}: {error}", dir.display()))?,
+                    None => absolute.parent().map(Path::to_path_buf).unwrap_or_default(),
+                };
+                roots.push(own_root);
+            }
+            displays
+                .entry(absolute.clone())
+                .or_insert_with(|| path.display().to_string());
+            if !reported.contains(&absolute) {
+                reported.push(absolute);
+            }
+        }
+    }
+
+    let mut host = AnalysisHost::new();
+    let mut loaded: HashMap<PathBuf, LoadedFile> = HashMap::new();
+    let mut listings = Vec::new();
+    for root in &roots {
+        let mut listing = BTreeMap::new();
+        let paths = files::mdl_files_under(root)
+            .map_err(|error| format!("cannot list {}: {error}", root.display()))?;
+        for path in paths {
+            let Some(canonical) = canonical_path(root, &path) else {
+                continue;
+            };
+            let absolute = std::fs::canonicalize(&path).unwrap_or(path.clone());
+            let file = match loaded.get(&absolute) {
+                Some(file) => file.id,
+                None => {
+                    let text = read_text(&path, reported.contains(&absolute))?;
+                    let id = host.add_file(text);
+                    let display = displays
+                        .get(&absolute)
+                        .cloned()
+                        .unwrap_or_else(|| path.display().to_string());
+                    loaded.insert(absolute, LoadedFile { id, display });
+                    id
+                }
+            };
+            listing.insert(canonical, file);
+        }
+        listings.push((root.display().to_string(), listing));
+    }
+    host.set_search_roots(listings);
+    Ok(Workspace {
+        host,
+        files: loaded,
+        reported,
+    })
+}
+
+/// Reads a file. A file that is not valid UTF-8 is an error when it is to
+/// be reported, and is read lossily when it is only on a search path.
+fn read_text(path: &Path, reported: bool) -> Result<String, String> {
+    let bytes =
+        std::fs::read(path).map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+    match String::from_utf8(bytes) {
+        Ok(text) => Ok(text),
+        Err(error) if reported => Err(format!(
+            "{} is not UTF-8 text (byte {} is invalid); MDL source files are UTF-8 (MDL 1.4 section 5.1)",
+            path.display(),
+            error.utf8_error().valid_up_to()
+        )),
+        Err(error) => Ok(String::from_utf8_lossy(error.as_bytes()).into_owned()),
+    }
+}
+
+/// `/a/b/m.mdl` for `<root>/a/b/m.mdl`.
+fn canonical_path(root: &Path, path: &Path) -> Option<String> {
+    let relative = path.strip_prefix(root).ok()?;
+    let names: Vec<String> = relative
+        .components()
+        .map(|component| component.as_os_str().to_str().map(str::to_string))
+        .collect::<Option<_>>()?;
+    Some(format!("/{}", names.join("/")))
+}
+
+fn severity_name(severity: Severity) -> &'static str {
+    match severity {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+        Severity::Information => "information",
+        Severity::Hint => "hint",
+    }
+}
+
+fn print_human(
+    workspace: &Workspace,
+    findings: &[(&LoadedFile, &Diagnostic)],
+    errors: usize,
+) -> std::io::Result<()> {
+    let mut sources = SimpleFiles::new();
+    let mut source_ids = HashMap::new();
+    let mut source_of = |file: FileId, display: &str| -> usize {
+        *source_ids.entry(file).or_insert_with(|| {
+            sources.add(
+                display.to_string(),
+                workspace.host.file_text(file).to_string(),
+            )
+        })
+    };
+    let display_of: HashMap<FileId, &str> = workspace
+        .files
+        .values()
+        .map(|loaded| (loaded.id, loaded.display.as_str()))
+        .collect();
+    let mut reports = Vec::new();
+    for (file, diagnostic) in findings {
+        let id = source_of(file.id, &file.display);
+        let mut labels = vec![Label::primary(id, diagnostic.range.clone())];
+        for related in &diagnostic.related {
+            let related_id = source_of(
+                related.file,
+                display_of.get(&related.file).copied().unwrap_or("?"),
+            );
+            labels.push(
+                Label::secondary(related_id, related.range.clone())
+                    .with_message(related.message.clone()),
+            );
+        }
+        let severity = match diagnostic.severity {
+            Severity::Error => ReportSeverity::Error,
+            Severity::Warning => ReportSeverity::Warning,
+            Severity::Information => ReportSeverity::Note,
+            Severity::Hint => ReportSeverity::Help,
+        };
+        reports.push(
+            Report::new(severity)
+                .with_code(diagnostic.code)
+                .with_message(diagnostic.message.clone())
+                .with_labels(labels),
+        );
+    }
+    let colour = if std::io::stderr().is_terminal() {
+        termcolor::ColorChoice::Auto
+    } else {
+        termcolor::ColorChoice::Never
+    };
+    let stream = termcolor::StandardStream::stderr(colour);
+    let mut writer = stream.lock();
+    let config = term::Config::default();
+    for report in &reports {
+        term::emit_to_write_style(&mut writer, &config, &sources, report)
+            .map_err(|error| std::io::Error::other(error.to_string()))?;
+    }
+    let warnings = findings
+        .iter()
+        .filter(|(_, d)| d.severity == Severity::Warning)
+        .count();
+    let files = workspace.reported.len();
+    writeln!(
+        writer,
+        "checked {files} file{}: {errors} error{}, {warnings} warning{}",
+        plural(files),
+        plural(errors),
+        plural(warnings)
+    )
+}
+
+fn plural(count: usize) -> &'static str {
+    if count == 1 { "" } else { "s" }
+}
+
+#[derive(Serialize)]
+struct JsonPosition {
+    line: usize,
+    column: usize,
+}
+
+#[derive(Serialize)]
+struct JsonRange {
+    start: JsonPosition,
+    end: JsonPosition,
+}
+
+#[derive(Serialize)]
+struct JsonRelated {
+    file: String,
+    range: JsonRange,
+    message: String,
+}
+
+#[derive(Serialize)]
+struct JsonDiagnostic {
+    file: String,
+    severity: &'static str,
+    code: &'static str,
+    message: String,
+    range: JsonRange,
+    related: Vec<JsonRelated>,
+}
+
+fn print_json(
+    workspace: &Workspace,
+    findings: &[(&LoadedFile, &Diagnostic)],
+) -> std::io::Result<()> {
+    let display_of: HashMap<FileId, &str> = workspace
+        .files
+        .values()
+        .map(|loaded| (loaded.id, loaded.display.as_str()))
+        .collect();
+    let range_in = |file: FileId, range: &std::ops::Range<usize>| {
+        let index = LineIndex::new(workspace.host.file_text(file));
+        let (start_line, start_column) = index.line_column(range.start);
+        let (end_line, end_column) = index.line_column(range.end);
+        JsonRange {
+            start: JsonPosition {
+                line: start_line,
+                column: start_column,
+            },
+            end: JsonPosition {
+                line: end_line,
+                column: end_column,
+            },
+        }
+    };
+    let diagnostics: Vec<JsonDiagnostic> = findings
+        .iter()
+        .map(|(file, diagnostic)| JsonDiagnostic {
+            file: file.display.clone(),
+            severity: severity_name(diagnostic.severity),
+            code: diagnostic.code,
+            message: diagnostic.message.clone(),
+            range: range_in(file.id, &diagnostic.range),
+            related: diagnostic
+                .related
+                .iter()
+                .map(|related| JsonRelated {
+                    file: display_of
+                        .get(&related.file)
+                        .copied()
+                        .unwrap_or("?")
+                        .to_string(),
+                    range: range_in(related.file, &related.range),
+                    message: related.message.clone(),
+                })
+                .collect(),
+        })
+        .collect();
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    serde_json::to_writer_pretty(&mut out, &diagnostics).map_err(std::io::Error::other)?;
+    writeln!(out)
+}

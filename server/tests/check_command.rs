@@ -1,0 +1,223 @@
+//! `mdl-lsp check` run as a real process on files written to disk.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn mdl_lsp(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_mdl-lsp"));
+    command
+        .args(args)
+        .env_remove("MDL_SYSTEM_PATH")
+        .env_remove("MDL_USER_PATH");
+    for (key, value) in env {
+        command.env(key, value);
+    }
+    command.output().expect("mdl-lsp runs")
+}
+
+/// A fresh directory with the given files.
+fn tree(name: &str, files: &[(&str, &str)]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mdl-lsp-check-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for (path, text) in files {
+        let path = dir.join(path);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    }
+    dir
+}
+
+fn json(output: &Output) -> serde_json::Value {
+    serde_json::from_slice(&output.stdout).unwrap_or_else(|error| {
+        panic!(
+            "not JSON ({error}): {}",
+            String::from_utf8_lossy(&output.stdout)
+        )
+    })
+}
+
+fn arg(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+#[test]
+fn a_clean_module_exits_zero() {
+    let dir = tree(
+        "clean",
+        &[(
+            "m.mdl",
+            "mdl 1.4;\nimport ::df::*;\nexport float f() = 1.0;\n",
+        )],
+    );
+    let output = mdl_lsp(&["check", arg(&dir.join("m.mdl"))], &[]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&output.stderr).contains("checked 1 file: 0 errors, 0 warnings")
+    );
+}
+
+#[test]
+fn json_output_has_the_documented_shape() {
+    let dir = tree(
+        "json",
+        &[(
+            "pkg/m.mdl",
+            "mdl 1.4;\nimport ::missing::*;\nstring g = \"Öl\";\n",
+        )],
+    );
+    let output = mdl_lsp(&["check", "--format", "json", arg(&dir)], &[]);
+    assert_eq!(output.status.code(), Some(1));
+    let report = json(&output);
+    let diagnostics = report.as_array().unwrap();
+    assert_eq!(diagnostics.len(), 2, "{report:#}");
+    let missing = &diagnostics[0];
+    assert_eq!(missing["file"], format!("{}/pkg/m.mdl", dir.display()));
+    assert_eq!(missing["severity"], "error");
+    assert_eq!(missing["code"], "module-not-found");
+    assert_eq!(
+        missing["range"]["start"],
+        serde_json::json!({"line": 2, "column": 8})
+    );
+    assert_eq!(
+        missing["range"]["end"],
+        serde_json::json!({"line": 2, "column": 17})
+    );
+    assert_eq!(missing["related"], serde_json::json!([]));
+    let global = &diagnostics[1];
+    assert_eq!(global["code"], "global-variable");
+    // `string g = "Öl";` is 16 characters but 17 bytes: columns count characters.
+    assert_eq!(
+        global["range"]["end"],
+        serde_json::json!({"line": 3, "column": 17})
+    );
+}
+
+#[test]
+fn search_paths_come_from_the_command_line_and_the_environment() {
+    let lib = tree(
+        "lib",
+        &[("lib/util.mdl", "mdl 1.4;\nexport float one() = 1.0;\n")],
+    );
+    let app = tree(
+        "app",
+        &[("main.mdl", "mdl 1.4;\nimport ::lib::util::one;\n")],
+    );
+    let main = app.join("main.mdl");
+    assert_eq!(mdl_lsp(&["check", arg(&main)], &[]).status.code(), Some(1));
+    assert_eq!(
+        mdl_lsp(&["check", "-I", arg(&lib), arg(&main)], &[])
+            .status
+            .code(),
+        Some(0)
+    );
+    for variable in ["MDL_SYSTEM_PATH", "MDL_USER_PATH"] {
+        let value = format!("/nonexistent-dir-is-skipped:{}", lib.display());
+        let output = mdl_lsp(&["check", arg(&main)], &[(variable, value.as_str())]);
+        assert_eq!(
+            output.status.code(),
+            Some(0),
+            "{variable}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+}
+
+#[test]
+fn only_the_named_files_are_reported() {
+    let dir = tree(
+        "named",
+        &[
+            ("main.mdl", "mdl 1.4;\nimport ::broken::*;\n"),
+            ("broken.mdl", "mdl 1.4;\nimport ::nowhere::*;\n"),
+        ],
+    );
+    let output = mdl_lsp(
+        &["check", "--format", "json", arg(&dir.join("main.mdl"))],
+        &[],
+    );
+    assert_eq!(output.status.code(), Some(0));
+    assert_eq!(json(&output), serde_json::json!([]));
+}
+
+#[test]
+fn related_locations_point_into_other_files() {
+    let dir = tree(
+        "cycle",
+        &[
+            ("a.mdl", "mdl 1.4;\nimport ::b::*;\n"),
+            ("b.mdl", "mdl 1.4;\nimport ::a::*;\n"),
+        ],
+    );
+    let output = mdl_lsp(&["check", "--format", "json", arg(&dir.join("a.mdl"))], &[]);
+    let report = json(&output);
+    assert_eq!(report[0]["code"], "import-cycle");
+    assert!(
+        report[0]["related"][0]["file"]
+            .as_str()
+            .unwrap()
+            .ends_with("b.mdl")
+    );
+    let human = mdl_lsp(&["check", arg(&dir.join("a.mdl"))], &[]);
+    let stderr = String::from_utf8_lossy(&human.stderr);
+    assert!(stderr.contains("error[import-cycle]"), "{stderr}");
+    assert!(stderr.contains("b.mdl:2:8"), "{stderr}");
+}
+
+#[test]
+fn usage_and_io_failures_exit_two() {
+    assert_eq!(mdl_lsp(&["check"], &[]).status.code(), Some(2));
+    assert_eq!(
+        mdl_lsp(&["check", "--format", "xml", "x.mdl"], &[])
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(
+        mdl_lsp(&["check", "/nonexistent/m.mdl"], &[]).status.code(),
+        Some(2)
+    );
+    assert_eq!(
+        mdl_lsp(&["check", "-I", "/nonexistent", "/tmp"], &[])
+            .status
+            .code(),
+        Some(2)
+    );
+    let dir = tree("binary", &[]);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("bad.mdl"), [0x6d, 0x64, 0xff, 0xfe]).unwrap();
+    let output = mdl_lsp(&["check", arg(&dir.join("bad.mdl"))], &[]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("not UTF-8"));
+}
+
+#[test]
+fn the_shared_corpus_checks_without_errors() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/corpus");
+    if !corpus.is_dir() {
+        assert!(
+            std::env::var_os("MDL_REQUIRE_CORPUS").is_none(),
+            "no corpus at {}",
+            corpus.display()
+        );
+        return;
+    }
+    for sdk in ["mdl-sdk-2019", "mdl-sdk-2025"] {
+        let root = corpus.join(sdk);
+        let output = mdl_lsp(
+            &["check", "--format", "json", "-I", arg(&root), arg(&root)],
+            &[],
+        );
+        assert_eq!(output.status.code(), Some(0), "{sdk}");
+        for diagnostic in json(&output).as_array().unwrap() {
+            assert_eq!(
+                diagnostic["code"], "unsupported-version",
+                "{sdk}: {diagnostic:#}"
+            );
+        }
+    }
+}
