@@ -8,6 +8,7 @@
 pub mod check;
 pub mod db;
 pub mod diagnostic;
+pub mod hir;
 mod host;
 pub mod input;
 pub mod modules;

@@ -303,3 +303,142 @@ fn fixing_a_file_updates_its_diagnostics_and_its_importers() {
     assert!(fixture.findings(0, "/a.mdl").is_empty());
     assert!(fixture.findings(0, "/b.mdl").is_empty());
 }
+
+/// Section 15.1's module `m` with `a`, `b`, `c` and module `n` with `d`.
+const M: &str = "mdl 1.4;\nexport float a() = 1.0;\nexport float b() = 2.0;\nexport float c() = 3.0;\nfloat hidden() = 4.0;\n";
+const N: &str = "mdl 1.4;\nexport float d() = 1.0;\n";
+
+fn with_m_and_n(main: &str) -> Vec<(&'static str, String)> {
+    Fixture::new(&[&[("/m.mdl", M), ("/n.mdl", N), ("/main.mdl", main)]]).findings(0, "/main.mdl")
+}
+
+#[test]
+fn the_import_forms_of_section_15_1() {
+    assert!(with_m_and_n("mdl 1.4;\nimport m::*, n::*;\n").is_empty());
+    assert!(with_m_and_n("mdl 1.4;\nimport m::a, m::b, n::d;\n").is_empty());
+    assert!(with_m_and_n("mdl 1.4;\nusing m import *;\n").is_empty());
+    assert!(with_m_and_n("mdl 1.4;\nusing m import a, b;\n").is_empty());
+    assert!(
+        with_m_and_n("mdl 1.4;\nimport m::*;\nusing m import a, b;\nimport m::a;\n").is_empty(),
+        "importing twice is fine"
+    );
+}
+
+#[test]
+fn imported_names_must_be_exported_section_15_2() {
+    assert_eq!(
+        with_m_and_n("mdl 1.4;\nimport m::hidden;\n"),
+        vec![("not-exported", "hidden".to_string())]
+    );
+    assert_eq!(
+        with_m_and_n("mdl 1.4;\nusing n import d, e;\n"),
+        vec![("unknown-import", "e".to_string())]
+    );
+}
+
+#[test]
+fn re_exports_make_names_importable_from_the_exporting_module_section_15_2() {
+    let fixture = Fixture::new(&[&[
+        ("/m.mdl", M),
+        ("/p.mdl", "mdl 1.4;\nexport using m import a, b;\n"),
+        (
+            "/example.mdl",
+            "mdl 1.4;\nusing p import a;\nimport p::b;\nimport p::c;\n",
+        ),
+    ]]);
+    assert_eq!(
+        fixture.findings(0, "/example.mdl"),
+        vec![("unknown-import", "c".to_string())]
+    );
+    assert!(fixture.findings(0, "/p.mdl").is_empty());
+}
+
+#[test]
+fn qualified_imports_cannot_be_exported_section_15_2() {
+    assert_eq!(
+        codes(&with_m_and_n("mdl 1.4;\nexport import m::a;\n")),
+        vec!["export-qualified-import"]
+    );
+}
+
+#[test]
+fn a_name_is_imported_unqualified_from_one_module_only_section_15_2() {
+    // The example of section 15.2: `p` re-exports `m::a`, and importing
+    // `a` unqualified from both is still an error.
+    let fixture = Fixture::new(&[&[
+        ("/m.mdl", M),
+        ("/p.mdl", "mdl 1.4;\nexport using m import a, b;\n"),
+        (
+            "/example.mdl",
+            "mdl 1.4;\nusing m import a;\nusing p import a;\n",
+        ),
+    ]]);
+    let file = fixture.file(0, "/example.mdl");
+    let found = fixture.findings(0, "/example.mdl");
+    assert_eq!(
+        found,
+        vec![("conflicting-unqualified-import", "a".to_string())]
+    );
+    assert_eq!(fixture.host.diagnostics(file)[0].related[0].file, file);
+}
+
+#[test]
+fn module_level_names_do_not_clash() {
+    let found = single(
+        "mdl 1.4;\nstruct s { int a; };\nfloat s() = 1.0;\nconst int k = 1;\nconst int k = 2;\nenum e { k2, k3 };\nconst int k3 = 3;\n",
+    );
+    assert_eq!(
+        found,
+        vec![
+            ("redeclaration", "s".to_string()),
+            ("redeclaration", "k".to_string()),
+            ("redeclaration", "k3".to_string()),
+        ]
+    );
+    assert!(
+        single("mdl 1.4;\nfloat f(int a) = 1.0;\nfloat f(float a) = 2.0;\nfloat f(float a);\n")
+            .is_empty(),
+        "overloads"
+    );
+    assert_eq!(
+        codes(&single("mdl 1.4;\nannotation f();\nfloat f() = 1.0;\n")),
+        vec!["redeclaration"],
+        "annotations share the name space with functions (section 14)"
+    );
+}
+
+#[test]
+fn overloads_are_exported_all_or_none_section_15_2() {
+    assert_eq!(
+        single("mdl 1.4;\nexport float f(int a) = 1.0;\nfloat f(float a) = 2.0;\n"),
+        vec![("mixed-export-overloads", "f".to_string())]
+    );
+}
+
+#[test]
+fn unqualified_imported_functions_may_get_more_overloads_section_15_3() {
+    assert!(with_m_and_n("mdl 1.4;\nusing m import a;\nfloat a(int x) = 2.0;\n").is_empty());
+    assert_eq!(
+        with_m_and_n("mdl 1.4;\nusing m import a;\nconst float a = 2.0;\n"),
+        vec![("redeclaration", "a".to_string())]
+    );
+    assert!(
+        with_m_and_n("mdl 1.4;\nimport m::a;\nconst float a = 2.0;\n").is_empty(),
+        "a qualified import does not bring `a` into the module's scope"
+    );
+}
+
+#[test]
+fn re_export_cycles_terminate() {
+    let fixture = Fixture::new(&[&[
+        (
+            "/a.mdl",
+            "mdl 1.4;\nexport using b import *;\nexport float fa() = 1.0;\n",
+        ),
+        (
+            "/b.mdl",
+            "mdl 1.4;\nexport using a import *;\nexport float fb() = 1.0;\n",
+        ),
+    ]]);
+    assert_eq!(codes(&fixture.findings(0, "/a.mdl")), vec!["import-cycle"]);
+}

@@ -29,7 +29,10 @@ fn emitted_codes() -> BTreeSet<String> {
 }
 
 fn documented_codes() -> BTreeSet<String> {
-    let catalogue = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/diagnostics.md")).unwrap();
+    let catalogue = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/diagnostics.md"),
+    )
+    .unwrap();
     catalogue
         .lines()
         .filter_map(|line| line.strip_prefix("### `"))
@@ -44,6 +47,12 @@ fn every_emitted_code_is_documented_and_every_documented_code_is_emitted() {
     assert!(emitted.len() > 15, "found only {emitted:?}");
     let undocumented: Vec<_> = emitted.difference(&documented).collect();
     let unused: Vec<_> = documented.difference(&emitted).collect();
-    assert!(undocumented.is_empty(), "codes missing from docs/diagnostics.md: {undocumented:?}");
-    assert!(unused.is_empty(), "documented codes that nothing emits: {unused:?}");
+    assert!(
+        undocumented.is_empty(),
+        "codes missing from docs/diagnostics.md: {undocumented:?}"
+    );
+    assert!(
+        unused.is_empty(),
+        "documented codes that nothing emits: {unused:?}"
+    );
 }

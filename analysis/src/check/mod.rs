@@ -5,6 +5,7 @@
 
 mod imports;
 mod literals;
+mod names;
 mod structure;
 
 use crate::db::Db;
@@ -35,6 +36,7 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(structure::check(file, tree, text, version));
         diagnostics.extend(literals::check(tree, text));
         diagnostics.extend(imports::check(db, workspace, file));
+        diagnostics.extend(names::check(db, workspace, file));
     }
     diagnostics.sort_by(|a, b| {
         (a.range.start, a.range.end, a.code).cmp(&(b.range.start, b.range.end, b.code))

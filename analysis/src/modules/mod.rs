@@ -2,10 +2,12 @@
 //! search paths, what its import declarations name, and which module each
 //! import resolves to.
 
+mod exports;
 pub mod file_resolution;
 mod import_path;
 mod imports;
 
+pub use exports::{Exported, ModuleExports, module_exports};
 pub use import_path::{ImportPath, PathPrefix};
 pub use imports::{Import, ImportError, ImportedNames, ModuleRef, module_imports};
 

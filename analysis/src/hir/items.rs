@@ -1,0 +1,160 @@
+//! The module-level declarations of a file: what each one is, its name and
+//! whether it is exported. Bodies are not looked at, so an edit inside a
+//! function body leaves this result equal to the last one (except for the
+//! ranges after the edit).
+
+use std::ops::Range;
+
+use tree_sitter::Node;
+
+use crate::db::Db;
+use crate::input::SourceFile;
+use crate::syntax::parse_file;
+
+/// What a module-level declaration declares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ItemKind {
+    Function,
+    /// `T f(*) = g(...)`: a function or material variant (12.6, 13.6).
+    Variant,
+    Struct,
+    Enum,
+    /// A value of an enum; enum values live in the enum's enclosing scope (9).
+    EnumValue,
+    Typedef,
+    Constant,
+    Annotation,
+    StructCategory,
+}
+
+impl ItemKind {
+    pub fn describe(self) -> &'static str {
+        match self {
+            ItemKind::Function => "function",
+            ItemKind::Variant => "variant",
+            ItemKind::Struct => "struct type",
+            ItemKind::Enum => "enum type",
+            ItemKind::EnumValue => "enum value",
+            ItemKind::Typedef => "typedef",
+            ItemKind::Constant => "constant",
+            ItemKind::Annotation => "annotation",
+            ItemKind::StructCategory => "struct category",
+        }
+    }
+
+    /// Functions and annotations may be overloaded (12.3, 14).
+    pub fn is_overloadable(self) -> bool {
+        matches!(self, ItemKind::Function | ItemKind::Annotation)
+    }
+}
+
+/// One module-level declaration (or enum value).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Item {
+    pub kind: ItemKind,
+    pub name: String,
+    pub name_range: Range<usize>,
+    /// The whole declaration.
+    pub range: Range<usize>,
+    pub exported: bool,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct ModuleItems {
+    /// In source order.
+    pub items: Vec<Item>,
+}
+
+impl ModuleItems {
+    pub fn named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Item> + 'a {
+        self.items.iter().filter(move |item| item.name == name)
+    }
+}
+
+#[salsa::tracked(returns(ref))]
+pub fn module_items(db: &dyn Db, file: SourceFile) -> ModuleItems {
+    let text = file.text(db);
+    let root = parse_file(db, file).tree.root_node();
+    let mut items = Vec::new();
+    let mut cursor = root.walk();
+    for node in root.named_children(&mut cursor) {
+        lower_item(node, text, &mut items);
+    }
+    ModuleItems { items }
+}
+
+fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
+    let kind = match node.kind() {
+        "function_declaration" => ItemKind::Function,
+        "function_variant" => ItemKind::Variant,
+        "struct_declaration" => ItemKind::Struct,
+        "enum_declaration" => ItemKind::Enum,
+        "typedef_declaration" => ItemKind::Typedef,
+        "annotation_declaration" => ItemKind::Annotation,
+        "struct_category_declaration" => ItemKind::StructCategory,
+        "constant_declaration" => {
+            let exported = is_exported(node);
+            let mut cursor = node.walk();
+            for declarator in node.children_by_field_name("declarator", &mut cursor) {
+                push_named(
+                    ItemKind::Constant,
+                    declarator,
+                    node.byte_range(),
+                    exported,
+                    text,
+                    items,
+                );
+            }
+            return;
+        }
+        _ => return,
+    };
+    let exported = is_exported(node);
+    push_named(kind, node, node.byte_range(), exported, text, items);
+    if kind == ItemKind::Enum
+        && let Some(body) = node.child_by_field_name("body")
+    {
+        let mut cursor = body.walk();
+        for value in body
+            .named_children(&mut cursor)
+            .filter(|n| n.kind() == "enumerator")
+        {
+            push_named(
+                ItemKind::EnumValue,
+                value,
+                value.byte_range(),
+                exported,
+                text,
+                items,
+            );
+        }
+    }
+}
+
+fn push_named(
+    kind: ItemKind,
+    node: Node,
+    range: Range<usize>,
+    exported: bool,
+    text: &str,
+    items: &mut Vec<Item>,
+) {
+    let Some(name) = node.child_by_field_name("name") else {
+        return;
+    };
+    if name.is_missing() || name.byte_range().is_empty() {
+        return;
+    }
+    items.push(Item {
+        kind,
+        name: text[name.byte_range()].to_string(),
+        name_range: name.byte_range(),
+        range,
+        exported,
+    });
+}
+
+fn is_exported(node: Node) -> bool {
+    node.child(0)
+        .is_some_and(|first| first.kind() == "export_keyword")
+}

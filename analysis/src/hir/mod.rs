@@ -1,0 +1,5 @@
+//! The semantic model's view of a module, lowered from the syntax tree.
+
+mod items;
+
+pub use items::{Item, ItemKind, ModuleItems, module_items};
