@@ -9,6 +9,7 @@ use crate::check::file_diagnostics;
 use crate::db::RootDatabase;
 use crate::diagnostic::Diagnostic;
 use crate::input::{SearchRoot, SourceFile, Workspace};
+use crate::modules::{STANDARD_ROOT_NAME, StdModule};
 
 pub use crate::modules::FileLocation;
 
@@ -18,6 +19,8 @@ pub type FileId = SourceFile;
 pub struct AnalysisHost {
     db: RootDatabase,
     workspace: Workspace,
+    /// The standard modules, always the first search root.
+    standard_root: SearchRoot,
 }
 
 impl Default for AnalysisHost {
@@ -29,8 +32,25 @@ impl Default for AnalysisHost {
 impl AnalysisHost {
     pub fn new() -> Self {
         let db = RootDatabase::default();
-        let workspace = Workspace::new(&db, Vec::new());
-        AnalysisHost { db, workspace }
+        let mut files = BTreeMap::new();
+        for module in StdModule::ALL {
+            if let Some(source) = module.source() {
+                files.insert(
+                    format!("/{}.mdl", module.name()),
+                    SourceFile::new(&db, source.to_string()),
+                );
+            }
+        }
+        let standard_root = SearchRoot {
+            name: STANDARD_ROOT_NAME.to_string(),
+            files,
+        };
+        let workspace = Workspace::new(&db, vec![standard_root.clone()]);
+        AnalysisHost {
+            db,
+            workspace,
+            standard_root,
+        }
     }
 
     /// A new file with its text; it takes part in module resolution once a
@@ -48,11 +68,15 @@ impl AnalysisHost {
     }
 
     /// The search roots in priority order: each a name (its directory, for
-    /// messages) and its files by canonical path (`/a/b/m.mdl`).
+    /// messages) and its files by canonical path (`/a/b/m.mdl`). The
+    /// standard modules come before them all.
     pub fn set_search_roots(&mut self, roots: Vec<(String, BTreeMap<String, FileId>)>) {
-        let roots = roots
-            .into_iter()
-            .map(|(name, files)| SearchRoot { name, files })
+        let roots = std::iter::once(self.standard_root.clone())
+            .chain(
+                roots
+                    .into_iter()
+                    .map(|(name, files)| SearchRoot { name, files }),
+            )
             .collect();
         self.workspace.set_roots(&mut self.db).to(roots);
     }

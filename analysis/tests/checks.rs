@@ -33,13 +33,15 @@ impl Fixture {
         self.files[&(root, path.to_string())]
     }
 
-    /// (code, the text the diagnostic covers) of a file's diagnostics.
+    /// (code, the text the diagnostic covers) of a file's diagnostics,
+    /// leaving out the unused-name warnings that `names.rs` tests.
     fn findings(&self, root: usize, path: &str) -> Vec<(&'static str, String)> {
         let file = self.file(root, path);
         let text = self.host.file_text(file);
         self.host
             .diagnostics(file)
             .iter()
+            .filter(|d| !d.code.starts_with("unused-"))
             .map(|d: &Diagnostic| (d.code, text[d.range.clone()].to_string()))
             .collect()
     }

@@ -7,6 +7,7 @@ mod imports;
 mod literals;
 mod names;
 mod structure;
+mod unresolved;
 
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
@@ -37,6 +38,7 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(literals::check(tree, text));
         diagnostics.extend(imports::check(db, workspace, file));
         diagnostics.extend(names::check(db, workspace, file));
+        diagnostics.extend(unresolved::check(db, workspace, file));
     }
     diagnostics.sort_by(|a, b| {
         (a.range.start, a.range.end, a.code).cmp(&(b.range.start, b.range.end, b.code))

@@ -57,6 +57,8 @@ pub struct Item {
     /// The whole declaration.
     pub range: Range<usize>,
     pub exported: bool,
+    /// For an enum value, the index of its enum in the same module.
+    pub parent: Option<usize>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
@@ -110,8 +112,11 @@ fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
         _ => return,
     };
     let exported = is_exported(node);
+    let index = items.len();
     push_named(kind, node, node.byte_range(), exported, text, items);
+    let named = items.len() > index;
     if kind == ItemKind::Enum
+        && named
         && let Some(body) = node.child_by_field_name("body")
     {
         let mut cursor = body.walk();
@@ -119,6 +124,7 @@ fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
             .named_children(&mut cursor)
             .filter(|n| n.kind() == "enumerator")
         {
+            let before = items.len();
             push_named(
                 ItemKind::EnumValue,
                 value,
@@ -127,6 +133,9 @@ fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
                 text,
                 items,
             );
+            if items.len() > before {
+                items[before].parent = Some(index);
+            }
         }
     }
 }
@@ -151,6 +160,7 @@ fn push_named(
         name_range: name.byte_range(),
         range,
         exported,
+        parent: None,
     });
 }
 

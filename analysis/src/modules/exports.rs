@@ -68,9 +68,9 @@ pub fn module_exports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
                 .names
                 .iter()
                 .for_each(|(name, decls)| add(name, decls)),
-            ImportedNames::Names(names) => {
-                for (name, _) in names {
-                    if let Some(declarations) = target_exports.names.get(name) {
+            ImportedNames::Names(_) => {
+                for (name, declarations) in &target_exports.names {
+                    if super::import_brings(db, workspace, import, name) {
                         add(name, declarations);
                     }
                 }

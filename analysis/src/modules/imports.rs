@@ -71,7 +71,8 @@ pub fn module_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
             && let [name] = path.segments.as_slice()
             && let Some(module) = StdModule::from_name(name)
         {
-            return Ok(ModuleRef::Standard(module));
+            return Ok(standard_module_file(listing.roots, module)
+                .map_or(ModuleRef::Standard(module), ModuleRef::File));
         }
         let resolved = resolve_file_path(&listing, current, &path.file_path())
             .map_err(ImportError::Unresolved)?;
@@ -157,6 +158,45 @@ pub fn module_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
         }
     }
     imports
+}
+
+/// The source of a standard module, when the workspace carries them as
+/// its first root (the host puts them there).
+fn standard_module_file(
+    roots: &[crate::input::SearchRoot],
+    module: StdModule,
+) -> Option<SourceFile> {
+    let root = roots
+        .first()
+        .filter(|root| root.name == super::STANDARD_ROOT_NAME)?;
+    root.files.get(&format!("/{}.mdl", module.name())).copied()
+}
+
+/// Whether the import makes `name` accessible: everything for `*`, else
+/// the names it lists and the values of the enums among them (importing
+/// an enum type imports its values, as the MDL SDK's modules rely on).
+pub fn import_brings(db: &dyn Db, workspace: Workspace, import: &Import, name: &str) -> bool {
+    let ImportedNames::Names(names) = &import.names else {
+        return true;
+    };
+    if names.iter().any(|(listed, _)| listed == name) {
+        return true;
+    }
+    let Ok(ModuleRef::File(target)) = import.target else {
+        return false;
+    };
+    let exports = super::module_exports(db, workspace, target);
+    let Some(declarations) = exports.names.get(name) else {
+        return false;
+    };
+    declarations.iter().any(|declaration| {
+        let items = &crate::hir::module_items(db, declaration.origin).items;
+        items[declaration.item].parent.is_some_and(|parent| {
+            names
+                .iter()
+                .any(|(listed, _)| *listed == items[parent].name)
+        })
+    })
 }
 
 fn has_export(declaration: tree_sitter::Node) -> bool {

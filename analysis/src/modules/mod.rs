@@ -9,13 +9,17 @@ mod imports;
 
 pub use exports::{Exported, ModuleExports, module_exports};
 pub use import_path::{ImportPath, PathPrefix};
-pub use imports::{Import, ImportError, ImportedNames, ModuleRef, module_imports};
+pub use imports::{Import, ImportError, ImportedNames, ModuleRef, import_brings, module_imports};
 
 use std::collections::HashMap;
 
 use crate::db::Db;
 use crate::input::{SourceFile, Workspace};
 use file_resolution::FileListing;
+
+/// The name of the search root that holds the standard modules; it comes
+/// first, though imports find the standard modules by name anyway.
+pub const STANDARD_ROOT_NAME: &str = "<standard modules>";
 
 /// The standard modules of section 16. An import that names one of them
 /// always refers to it, whatever the search paths hold.
@@ -64,6 +68,22 @@ impl StdModule {
         StdModule::ALL
             .into_iter()
             .find(|module| module.name() == name)
+    }
+
+    /// The module's MDL source, written from the specification; `None`
+    /// for `scene`, which came after MDL 1.4.
+    pub fn source(self) -> Option<&'static str> {
+        Some(match self {
+            StdModule::Std => include_str!("../../std/std.mdl"),
+            StdModule::Limits => include_str!("../../std/limits.mdl"),
+            StdModule::Anno => include_str!("../../std/anno.mdl"),
+            StdModule::State => include_str!("../../std/state.mdl"),
+            StdModule::Math => include_str!("../../std/math.mdl"),
+            StdModule::Tex => include_str!("../../std/tex.mdl"),
+            StdModule::Debug => include_str!("../../std/debug.mdl"),
+            StdModule::Df => include_str!("../../std/df.mdl"),
+            StdModule::Scene => return None,
+        })
     }
 }
 

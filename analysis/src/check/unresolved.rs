@@ -1,0 +1,110 @@
+//! Names that resolve to nothing (sections 4, 12, 14, 15.1), locals
+//! declared twice in one scope, and locals that nothing uses.
+
+use crate::db::Db;
+use crate::diagnostic::Diagnostic;
+use crate::hir::resolve::{LocalKind, Unresolved, UseKind, file_names};
+use crate::input::{SourceFile, Workspace};
+
+pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
+    let names = file_names(db, workspace, file);
+    let mut diagnostics = Vec::new();
+    for reference in &names.references {
+        let Err(unresolved) = &reference.resolution else {
+            continue;
+        };
+        let name = &reference.name;
+        let range = reference.range.clone();
+        diagnostics.push(match (unresolved, reference.use_kind) {
+            (Unresolved::Unknown, UseKind::Annotation) => Diagnostic::warning(
+                "unknown-annotation",
+                range,
+                format!("no annotation `{name}` is declared or imported; the annotation is ignored (MDL 1.4 section 14)"),
+            ),
+            (Unresolved::Unknown, use_kind) => Diagnostic::error(
+                "unknown-name",
+                range,
+                format!(
+                    "cannot find {} `{name}` in this scope",
+                    if use_kind == UseKind::Type { "type" } else { "name" }
+                ),
+            ),
+            (Unresolved::DeclaredLater { name_range }, _) => Diagnostic::error(
+                "used-before-declaration",
+                range,
+                format!("`{name}` is used before its declaration; declare it further up"),
+            )
+            .with_related(file, name_range.clone(), "declared here"),
+            (Unresolved::ModuleNotImported { qualifier }, use_kind) => {
+                let message = format!(
+                    "`{qualifier}` is not an imported module: add `import {qualifier}::*;` (MDL 1.4 section 15.1)"
+                );
+                if use_kind == UseKind::Annotation {
+                    Diagnostic::warning("unknown-annotation", range, message)
+                } else {
+                    Diagnostic::error("module-not-imported", range, message)
+                }
+            }
+            (Unresolved::NotInModule { qualifier }, use_kind) => {
+                let simple = name.rsplit("::").next().unwrap_or(name);
+                let message = format!("`{qualifier}` has no exported declaration named `{simple}`");
+                if use_kind == UseKind::Annotation {
+                    Diagnostic::warning("unknown-annotation", range, message)
+                } else {
+                    Diagnostic::error("unknown-name", range, message)
+                }
+            }
+            (Unresolved::NotImportedFrom { qualifier }, use_kind) => {
+                let simple = name.rsplit("::").next().unwrap_or(name);
+                let message = format!(
+                    "`{simple}` is not imported from `{qualifier}`: import it with `import {qualifier}::{simple};` or `import {qualifier}::*;` (MDL 1.4 section 15.1)"
+                );
+                if use_kind == UseKind::Annotation {
+                    Diagnostic::warning("unknown-annotation", range, message)
+                } else {
+                    Diagnostic::error("not-imported", range, message)
+                }
+            }
+        });
+    }
+    for &(second, first) in &names.redeclared_locals {
+        let (second, first) = (&names.locals[second], &names.locals[first]);
+        let message = if first.kind == LocalKind::Parameter {
+            format!(
+                "`{}` is a parameter; the function body cannot declare it again (MDL 1.4 section 12)",
+                second.name
+            )
+        } else {
+            format!("`{}` is already declared in this scope", second.name)
+        };
+        diagnostics.push(
+            Diagnostic::error("redeclaration", second.name_range.clone(), message).with_related(
+                file,
+                first.name_range.clone(),
+                "first declared here",
+            ),
+        );
+    }
+    for local in names
+        .locals
+        .iter()
+        .filter(|local| !local.used && !local.exempt_from_unused)
+    {
+        let range = local.name_range.clone();
+        let hint = "annotate it with `anno::unused()` if that is intended";
+        diagnostics.push(match local.kind {
+            LocalKind::Parameter => Diagnostic::warning(
+                "unused-parameter",
+                range,
+                format!("the parameter `{}` is never used; {hint}", local.name),
+            ),
+            LocalKind::Variable | LocalKind::Constant => Diagnostic::warning(
+                "unused-variable",
+                range,
+                format!("`{}` is declared but never used; {hint}", local.name),
+            ),
+            _ => continue,
+        });
+    }
+    diagnostics
+}

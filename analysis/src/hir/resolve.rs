@@ -1,0 +1,596 @@
+//! Name resolution (sections 4, 10, 11, 12, 15): every name used in a file,
+//! bound to the declaration it refers to, by the scoping rules of MDL:
+//! module scope, the function body scope that parameters belong to, nested
+//! blocks, for-initializers, switch cases (each its own scope), let
+//! expressions, and the size identifiers of size-deferred array parameters.
+//! Locals and module-level declarations are visible after their
+//! declaration only.
+
+use std::ops::Range;
+
+use tree_sitter::Node;
+
+use super::{ItemKind, module_items};
+use crate::db::Db;
+use crate::input::{SourceFile, Workspace};
+use crate::modules::{Import, ModuleRef, import_brings, module_exports, module_imports};
+use crate::syntax::parse_file;
+
+/// What a local name is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LocalKind {
+    Variable,
+    Constant,
+    Parameter,
+    /// `n` of a `T[<n>]` parameter (section 7).
+    SizeIdentifier,
+    Type,
+    EnumValue,
+}
+
+/// The declaration a name refers to.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Definition {
+    /// A local of this file, by the range of its name.
+    Local {
+        name_range: Range<usize>,
+        kind: LocalKind,
+    },
+    /// A module-level declaration, of this file or an imported one.
+    Item { file: SourceFile, index: usize },
+    /// Imported from a module whose declarations are not known here (a
+    /// standard module); resolution trusts the import.
+    External,
+}
+
+/// Why a name did not resolve.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Unresolved {
+    /// No declaration of that name is visible.
+    Unknown,
+    /// The module declares it, but further down.
+    DeclaredLater { name_range: Range<usize> },
+    /// `m::x` where no import has the qualifier `m`.
+    ModuleNotImported { qualifier: String },
+    /// `m::x` where `m` exports `x` but no import of `m` brings it in.
+    NotImportedFrom { qualifier: String },
+    /// `m::x` where `m` exports nothing of that name.
+    NotInModule { qualifier: String },
+}
+
+/// Where a name is used and what it is: a value, a type, an annotation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum UseKind {
+    Value,
+    Type,
+    Annotation,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Reference {
+    /// The whole name as written, `df::x` included.
+    pub range: Range<usize>,
+    pub name: String,
+    pub use_kind: UseKind,
+    pub resolution: Result<Definition, Unresolved>,
+}
+
+/// A local declared in the file and whether anything refers to it.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct LocalDeclaration {
+    pub name: String,
+    pub name_range: Range<usize>,
+    pub kind: LocalKind,
+    pub used: bool,
+    /// Carries `anno::unused()`, or is a parameter of a declaration without
+    /// a body: no unused warning.
+    pub exempt_from_unused: bool,
+    /// For a size identifier, the parameter whose type binds it: using the
+    /// size uses the parameter.
+    pub owner: Option<usize>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct FileNames {
+    pub references: Vec<Reference>,
+    pub locals: Vec<LocalDeclaration>,
+    /// Locals declared twice in one scope: (the second, the first) by
+    /// index into `locals`. Parameters and the top of the function body
+    /// share a scope (section 12).
+    pub redeclared_locals: Vec<(usize, usize)>,
+}
+
+#[salsa::tracked(returns(ref))]
+pub fn file_names(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileNames {
+    let text = file.text(db);
+    let tree = &parse_file(db, file).tree;
+    let mut resolver = Resolver {
+        db,
+        workspace,
+        file,
+        text,
+        imports: module_imports(db, workspace, file),
+        scopes: Vec::new(),
+        names: FileNames::default(),
+    };
+    resolver.walk(tree.root_node(), 0);
+    resolver.names
+}
+
+/// Deeper nesting than this is not resolved (it would only come from
+/// generated or hostile input, and recursion must not overflow the stack).
+const MAX_DEPTH: usize = 1000;
+
+struct Scope {
+    /// Indices into `FileNames::locals`.
+    locals: Vec<usize>,
+}
+
+struct Resolver<'db> {
+    db: &'db dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    text: &'db str,
+    imports: &'db [Import],
+    scopes: Vec<Scope>,
+    names: FileNames,
+}
+
+impl Resolver<'_> {
+    fn walk(&mut self, node: Node, depth: usize) {
+        if depth > MAX_DEPTH {
+            return;
+        }
+        match node.kind() {
+            "function_declaration" | "function_variant" => self.function(node, depth),
+            "compound_statement" | "switch_case" | "default_case" => {
+                self.scoped(node, depth, |this, node, depth| this.children(node, depth))
+            }
+            "for_statement" => {
+                self.scoped(node, depth, |this, node, depth| this.children(node, depth))
+            }
+            "let_expression" => {
+                self.scoped(node, depth, |this, node, depth| this.children(node, depth))
+            }
+            "variable_declaration" | "constant_declaration" => self.declaration(node, depth),
+            "struct_declaration" | "enum_declaration" | "typedef_declaration"
+                if !self.scopes.is_empty() =>
+            {
+                self.local_type(node, depth)
+            }
+            "struct_declaration" | "enum_declaration" | "typedef_declaration" => {
+                self.children_except_names(node, depth)
+            }
+            "deferred_size" => {}
+            "identifier" | "reserved_identifier" => self.reference(node, UseKind::Value),
+            "qualified_name" => self.reference(node, UseKind::Value),
+            "type_identifier" | "qualified_type" => self.reference(node, UseKind::Type),
+            "annotation" => {
+                if let Some(name) = node.child_by_field_name("name") {
+                    self.reference(name, UseKind::Annotation);
+                }
+                if let Some(arguments) = node.child_by_field_name("arguments") {
+                    self.walk(arguments, depth + 1);
+                }
+            }
+            "member_expression" => {
+                if let Some(object) = node.child_by_field_name("object") {
+                    self.walk(object, depth + 1);
+                }
+            }
+            "named_argument" => {
+                if let Some(value) = node.child_by_field_name("value") {
+                    self.walk(value, depth + 1);
+                }
+            }
+            // Names in these are declarations or module paths, not uses.
+            "import_declaration"
+            | "using_declaration"
+            | "version_declaration"
+            | "enumerator"
+            | "annotation_declaration"
+            | "struct_category_declaration" => {
+                if node.kind() == "enumerator"
+                    && let Some(value) = node.child_by_field_name("value")
+                {
+                    self.walk(value, depth + 1);
+                }
+                if node.kind() == "annotation_declaration"
+                    && let Some(parameters) = node.child_by_field_name("parameters")
+                {
+                    self.scoped(parameters, depth, |this, parameters, depth| {
+                        this.parameters(parameters, depth, true)
+                    });
+                }
+            }
+            _ if node.is_error() => {}
+            _ => self.children(node, depth),
+        }
+    }
+
+    fn children(&mut self, node: Node, depth: usize) {
+        let mut cursor = node.walk();
+        let children: Vec<Node> = node.named_children(&mut cursor).collect();
+        for child in children {
+            self.walk(child, depth + 1);
+        }
+    }
+
+    fn scoped(&mut self, node: Node, depth: usize, inside: impl FnOnce(&mut Self, Node, usize)) {
+        self.scopes.push(Scope { locals: Vec::new() });
+        inside(self, node, depth);
+        self.scopes.pop();
+    }
+
+    /// Section 12: parameters belong to the body's scope; size identifiers
+    /// are visible in the return type, the parameters and the body.
+    fn function(&mut self, node: Node, depth: usize) {
+        self.scopes.push(Scope { locals: Vec::new() });
+        if let Some(parameters) = node.child_by_field_name("parameters") {
+            let mut cursor = parameters.walk();
+            let deferred: Vec<Node> = parameters
+                .named_children(&mut cursor)
+                .filter_map(|parameter| parameter.child_by_field_name("type"))
+                .filter_map(|ty| find_deferred_size(ty))
+                .collect();
+            for size in deferred {
+                if let Some(name) = size.child_by_field_name("name") {
+                    self.declare(name, LocalKind::SizeIdentifier, true);
+                }
+            }
+        }
+        let mut cursor = node.walk();
+        let children: Vec<(Option<&str>, Node)> = node
+            .children(&mut cursor)
+            .enumerate()
+            .map(|(index, child)| (node.field_name_for_child(index as u32), child))
+            .collect();
+        for (field, child) in children {
+            match field {
+                Some("name") => {}
+                Some("parameters") => {
+                    let has_body = node.child_by_field_name("body").is_some();
+                    self.parameters(child, depth + 1, !has_body)
+                }
+                Some("body") if child.kind() == "compound_statement" => {
+                    // The body's own braces do not open a second scope.
+                    self.children(child, depth + 1);
+                }
+                _ if child.is_named() => self.walk(child, depth + 1),
+                _ => {}
+            }
+        }
+        self.scopes.pop();
+    }
+
+    fn parameters(&mut self, parameters: Node, depth: usize, without_body: bool) {
+        let mut cursor = parameters.walk();
+        let list: Vec<Node> = parameters
+            .named_children(&mut cursor)
+            .filter(|n| n.kind() == "parameter")
+            .collect();
+        for parameter in list {
+            for field in ["type", "default", "arguments", "annotations"] {
+                if let Some(child) = parameter.child_by_field_name(field) {
+                    self.walk(child, depth + 1);
+                }
+            }
+            if let Some(name) = parameter.child_by_field_name("name") {
+                let exempt = without_body || has_unused_annotation(parameter, self.text);
+                self.declare(name, LocalKind::Parameter, exempt);
+                let parameter_index = self.names.locals.len() - 1;
+                let size_name = parameter
+                    .child_by_field_name("type")
+                    .and_then(find_deferred_size)
+                    .and_then(|size| size.child_by_field_name("name"));
+                if let Some(size_name) = size_name
+                    && let Some(size) = self
+                        .names
+                        .locals
+                        .iter_mut()
+                        .rev()
+                        .find(|local| local.name_range == size_name.byte_range())
+                {
+                    size.owner = Some(parameter_index);
+                }
+            }
+        }
+    }
+
+    /// `T a = 1, b = a;`: each declarator is visible after itself.
+    fn declaration(&mut self, node: Node, depth: usize) {
+        if self.scopes.is_empty() {
+            // Module-level constants and (forbidden) variables are items.
+            self.children_except_names(node, depth);
+            return;
+        }
+        let kind = if node.kind() == "constant_declaration" {
+            LocalKind::Constant
+        } else {
+            LocalKind::Variable
+        };
+        if let Some(ty) = node.child_by_field_name("type") {
+            self.walk(ty, depth + 1);
+        }
+        let mut cursor = node.walk();
+        let declarators: Vec<Node> = node
+            .children_by_field_name("declarator", &mut cursor)
+            .collect();
+        for declarator in declarators {
+            for field in ["value", "arguments", "annotations"] {
+                if let Some(child) = declarator.child_by_field_name(field) {
+                    self.walk(child, depth + 1);
+                }
+            }
+            if let Some(name) = declarator.child_by_field_name("name") {
+                let marked = has_unused_annotation(declarator, self.text);
+                self.declare(name, kind, marked);
+            }
+        }
+    }
+
+    fn local_type(&mut self, node: Node, depth: usize) {
+        self.children_except_names(node, depth);
+        if let Some(name) = node.child_by_field_name("name") {
+            self.declare(name, LocalKind::Type, true);
+        }
+        if node.kind() == "enum_declaration"
+            && let Some(body) = node.child_by_field_name("body")
+        {
+            let mut cursor = body.walk();
+            let values: Vec<Node> = body
+                .named_children(&mut cursor)
+                .filter(|n| n.kind() == "enumerator")
+                .collect();
+            for value in values {
+                if let Some(name) = value.child_by_field_name("name") {
+                    self.declare(name, LocalKind::EnumValue, true);
+                }
+            }
+        }
+    }
+
+    /// Walks the named children of a declaration, skipping its `name`.
+    fn children_except_names(&mut self, node: Node, depth: usize) {
+        let mut cursor = node.walk();
+        let children: Vec<(Option<&str>, Node)> = node
+            .children(&mut cursor)
+            .enumerate()
+            .map(|(index, child)| (node.field_name_for_child(index as u32), child))
+            .collect();
+        for (field, child) in children {
+            match (field, child.kind()) {
+                (Some("name"), _) => {}
+                (_, "field_declaration_list") => {
+                    let mut fields_cursor = child.walk();
+                    let fields: Vec<Node> = child.named_children(&mut fields_cursor).collect();
+                    for field in fields {
+                        self.children_except_names(field, depth + 1);
+                    }
+                }
+                (_, "enumerator_list") => self.walk_enumerators(child, depth + 1),
+                (_, "variable_declarator" | "constant_declarator") => {
+                    self.children_except_names(child, depth + 1)
+                }
+                _ if child.is_named() => self.walk(child, depth + 1),
+                _ => {}
+            }
+        }
+    }
+
+    fn walk_enumerators(&mut self, list: Node, depth: usize) {
+        let mut cursor = list.walk();
+        let values: Vec<Node> = list.named_children(&mut cursor).collect();
+        for value in values {
+            self.walk(value, depth + 1);
+        }
+    }
+
+    fn declare(&mut self, name: Node, kind: LocalKind, exempt_from_unused: bool) {
+        if name.is_missing() || name.byte_range().is_empty() {
+            return;
+        }
+        let index = self.names.locals.len();
+        self.names.locals.push(LocalDeclaration {
+            name: self.text[name.byte_range()].to_string(),
+            name_range: name.byte_range(),
+            kind,
+            used: false,
+            exempt_from_unused,
+            owner: None,
+        });
+        if let Some(scope) = self.scopes.last_mut() {
+            let name = &self.names.locals[index].name;
+            if let Some(&first) = scope
+                .locals
+                .iter()
+                .find(|&&other| self.names.locals[other].name == *name)
+            {
+                self.names.redeclared_locals.push((index, first));
+            }
+            scope.locals.push(index);
+        }
+    }
+
+    fn reference(&mut self, node: Node, use_kind: UseKind) {
+        if node.has_error() || node.byte_range().is_empty() {
+            return;
+        }
+        let range = node.byte_range();
+        let name = self.text[range.clone()].to_string();
+        let resolution = match node.kind() {
+            "qualified_name" | "qualified_type" => self.resolve_qualified(node),
+            _ => self.resolve_unqualified(&name, range.start),
+        };
+        self.names.references.push(Reference {
+            range,
+            name,
+            use_kind,
+            resolution,
+        });
+    }
+
+    fn resolve_unqualified(&mut self, name: &str, at: usize) -> Result<Definition, Unresolved> {
+        for scope in self.scopes.iter().rev() {
+            if let Some(&index) = scope
+                .locals
+                .iter()
+                .rev()
+                .find(|&&index| self.names.locals[index].name == name)
+            {
+                let local = &mut self.names.locals[index];
+                local.used = true;
+                let definition = Definition::Local {
+                    name_range: local.name_range.clone(),
+                    kind: local.kind,
+                };
+                if let Some(owner) = local.owner {
+                    self.names.locals[owner].used = true;
+                }
+                return Ok(definition);
+            }
+        }
+        let items = &module_items(self.db, self.file).items;
+        let mut declared_later = None;
+        for (index, item) in items
+            .iter()
+            .enumerate()
+            .filter(|(_, item)| item.name == name)
+        {
+            if item.name_range.start <= at {
+                return Ok(Definition::Item {
+                    file: self.file,
+                    index,
+                });
+            }
+            declared_later.get_or_insert(item.name_range.clone());
+        }
+        let mut trusted = false;
+        for import in self.imports.iter().filter(|import| import.unqualified) {
+            if !import_brings(self.db, self.workspace, import, name) {
+                continue;
+            }
+            match import.target {
+                Ok(ModuleRef::File(target)) => {
+                    let exports = module_exports(self.db, self.workspace, target);
+                    if let Some(first) = exports
+                        .names
+                        .get(name)
+                        .and_then(|declarations| declarations.first())
+                    {
+                        return Ok(Definition::Item {
+                            file: first.origin,
+                            index: first.item,
+                        });
+                    }
+                    trusted |= !exports.complete;
+                }
+                _ => trusted = true,
+            }
+        }
+        if trusted {
+            return Ok(Definition::External);
+        }
+        Err(match declared_later {
+            Some(name_range) => Unresolved::DeclaredLater { name_range },
+            None => Unresolved::Unknown,
+        })
+    }
+
+    /// `m::x`, `::m::x`, `p::m::x`: `x` imported through an import whose
+    /// package path (without `::`, `.` or `..`) is `m` (section 15.1).
+    fn resolve_qualified(&mut self, node: Node) -> Result<Definition, Unresolved> {
+        let Some(name_node) = node.child_by_field_name("name") else {
+            return Err(Unresolved::Unknown);
+        };
+        let name = &self.text[name_node.byte_range()];
+        let mut cursor = node.walk();
+        let qualifier: Vec<&str> = node
+            .children_by_field_name("module", &mut cursor)
+            .map(|module| self.text[module.byte_range()].trim_matches('\''))
+            .collect();
+        let qualifier = qualifier.join("::");
+        if qualifier.is_empty() {
+            // `::x`: a declaration of the global scope of this module.
+            return self.resolve_unqualified(name, node.start_byte());
+        }
+        let mut module_imported = false;
+        let mut exported = false;
+        let mut trusted = false;
+        for import in self
+            .imports
+            .iter()
+            .filter(|import| import.path.qualifier() == qualifier)
+        {
+            module_imported = true;
+            if let Ok(ModuleRef::File(target)) = import.target {
+                let exports = module_exports(self.db, self.workspace, target);
+                exported |= !exports.complete || exports.names.contains_key(name);
+            }
+            if !import_brings(self.db, self.workspace, import, name) {
+                continue;
+            }
+            match import.target {
+                Ok(ModuleRef::File(target)) => {
+                    let exports = module_exports(self.db, self.workspace, target);
+                    if let Some(first) = exports
+                        .names
+                        .get(name)
+                        .and_then(|declarations| declarations.first())
+                    {
+                        return Ok(Definition::Item {
+                            file: first.origin,
+                            index: first.item,
+                        });
+                    }
+                    trusted |= !exports.complete;
+                }
+                _ => trusted = true,
+            }
+        }
+        if trusted {
+            return Ok(Definition::External);
+        }
+        let own_name = crate::modules::file_location(self.db, self.workspace, self.file)
+            .map(|location| location.module_name().trim_start_matches("::").to_string());
+        if own_name.as_deref() == Some(qualifier.as_str()) {
+            return self.resolve_unqualified(name, node.start_byte());
+        }
+        Err(if module_imported && exported {
+            Unresolved::NotImportedFrom { qualifier }
+        } else if module_imported {
+            Unresolved::NotInModule { qualifier }
+        } else {
+            Unresolved::ModuleNotImported { qualifier }
+        })
+    }
+}
+
+/// The `<n>` of a size-deferred array type, if the type is one.
+fn find_deferred_size(ty: Node) -> Option<Node> {
+    match ty.kind() {
+        "array_type" => ty
+            .child_by_field_name("size")
+            .filter(|size| size.kind() == "deferred_size"),
+        "frequency_qualified_type" => ty.child_by_field_name("type").and_then(find_deferred_size),
+        _ => None,
+    }
+}
+
+/// Whether a declarator or parameter carries `anno::unused(...)`.
+fn has_unused_annotation(node: Node, text: &str) -> bool {
+    let Some(block) = node.child_by_field_name("annotations") else {
+        return false;
+    };
+    let mut cursor = block.walk();
+    block.named_children(&mut cursor).any(|annotation| {
+        annotation
+            .child_by_field_name("name")
+            .is_some_and(|name| text[name.byte_range()].ends_with("unused"))
+    })
+}
+
+/// Whether the kind of module item is a type.
+pub fn is_type_item(kind: ItemKind) -> bool {
+    matches!(kind, ItemKind::Struct | ItemKind::Enum | ItemKind::Typedef)
+}

@@ -1,0 +1,247 @@
+//! Name resolution through the host: scopes, imports and the standard
+//! modules. Each test names the spec section of its rule.
+
+use std::collections::BTreeMap;
+
+use mdl_analysis::AnalysisHost;
+
+fn check_files(files: &[(&str, &str)], target: &str) -> Vec<(&'static str, String)> {
+    let mut host = AnalysisHost::new();
+    let mut listing = BTreeMap::new();
+    let mut wanted = None;
+    for (path, text) in files {
+        let id = host.add_file(text.to_string());
+        listing.insert(path.to_string(), id);
+        if *path == target {
+            wanted = Some(id);
+        }
+    }
+    host.set_search_roots(vec![("/root".to_string(), listing)]);
+    let file = wanted.expect("the target is among the files");
+    let text = host.file_text(file).to_string();
+    host.diagnostics(file)
+        .iter()
+        .map(|d| (d.code, text[d.range.clone()].to_string()))
+        .collect()
+}
+
+fn check(text: &str) -> Vec<(&'static str, String)> {
+    check_files(&[("/m.mdl", text)], "/m.mdl")
+}
+
+fn errors(text: &str) -> Vec<(&'static str, String)> {
+    check(text)
+        .into_iter()
+        .filter(|(code, _)| !code.starts_with("unused"))
+        .collect()
+}
+
+#[test]
+fn names_resolve_through_the_standard_modules_section_16() {
+    let text = "mdl 1.4;\nimport ::math::*;\nimport ::state::normal;\nimport ::anno::*;\nimport ::df::*;\n\
+        export float f(float x = 0.5 [[ anno::hard_range(0.0, 1.0) ]]) = math::sin(x) + state::normal().x + math::PI;\n\
+        export material m() = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf()));\n";
+    assert_eq!(check(text), vec![]);
+}
+
+#[test]
+fn std_re_exports_every_standard_module_section_16() {
+    let text = "mdl 1.4;\nimport std::*;\nexport float stdlib_example() { return std::sin(std::HALF_PI); }\n";
+    assert_eq!(check(text), vec![]);
+}
+
+#[test]
+fn misspelled_names_are_errors() {
+    assert_eq!(
+        errors("mdl 1.4;\nimport ::math::*;\nfloat f(float x) = math::sinn(x) + y;\n"),
+        vec![
+            ("unknown-name", "math::sinn".to_string()),
+            ("unknown-name", "y".to_string())
+        ]
+    );
+}
+
+#[test]
+fn a_module_must_be_imported_to_qualify_a_name_section_15_1() {
+    assert_eq!(
+        errors("mdl 1.4;\nfloat f(float x) = math::sin(x);\n"),
+        vec![("module-not-imported", "math::sin".to_string())]
+    );
+    assert_eq!(
+        errors("mdl 1.4;\nimport ::math::cos;\nfloat f(float x) = math::sin(x) + math::cos(x);\n"),
+        vec![("not-imported", "math::sin".to_string())]
+    );
+}
+
+#[test]
+fn unqualified_use_needs_a_using_import_section_15_1() {
+    assert_eq!(
+        errors("mdl 1.4;\nimport ::math::*;\nfloat f(float x) = sin(x);\n"),
+        vec![("unknown-name", "sin".to_string())]
+    );
+    assert_eq!(
+        errors("mdl 1.4;\nusing ::math import sin;\nfloat f(float x) = sin(x);\n"),
+        vec![]
+    );
+    assert_eq!(
+        errors("mdl 1.4;\nusing ::math import *;\nfloat f(float x) = sin(x) * PI;\n"),
+        vec![]
+    );
+}
+
+#[test]
+fn importing_an_enum_type_imports_its_values() {
+    // The MDL SDK's examples import `tex::gamma_mode` and use
+    // `tex::gamma_linear`; `using base import mono_mode` brings
+    // `mono_average` in unqualified.
+    let text = "mdl 1.4;\nimport ::tex::gamma_mode;\nusing ::df import scatter_mode;\n\
+        export tex::gamma_mode g() = tex::gamma_linear;\nexport scatter_mode s() = scatter_reflect;\n";
+    assert_eq!(check(text), vec![]);
+}
+
+#[test]
+fn module_level_declarations_are_visible_after_their_declaration() {
+    assert_eq!(
+        errors("mdl 1.4;\nfloat f() = g();\nfloat g() = 1.0;\n"),
+        vec![("used-before-declaration", "g".to_string())]
+    );
+    assert_eq!(
+        errors("mdl 1.4;\nfloat g();\nfloat f() = g();\nfloat g() = 1.0;\n"),
+        vec![],
+        "a prototype declares it"
+    );
+    assert_eq!(
+        errors(
+            "mdl 1.4;\nstruct s { int a; };\nenum e { one = 1, two = one + 1 };\nconst int k = two;\ns f(e v = two) = s(k);\n"
+        ),
+        vec![]
+    );
+}
+
+#[test]
+fn locals_follow_block_scopes_section_11() {
+    let text = "mdl 1.4;\nfloat f(int n) {\n  float sum = 0.0;\n  for (int i = 0; i < n; ++i) { float x = i; sum += x; }\n  \
+        switch (n) { case 0: { float y = 1.0; sum += y; } break; case 1: float z = 2.0; sum += z; break; }\n  \
+        return sum + i + x;\n}\n";
+    assert_eq!(
+        errors(text),
+        vec![
+            ("unknown-name", "i".to_string()),
+            ("unknown-name", "x".to_string())
+        ]
+    );
+}
+
+#[test]
+fn each_switch_case_is_its_own_scope() {
+    let text = "mdl 1.4;\nint f(int n) {\n  switch (n) { case 0: int a = 1; return a; case 1: return a; }\n  return 0;\n}\n";
+    assert_eq!(errors(text), vec![("unknown-name", "a".to_string())]);
+}
+
+#[test]
+fn a_local_is_visible_after_its_declarator() {
+    assert_eq!(
+        errors("mdl 1.4;\nfloat f() { float a = 1.0, b = a; return b; }\n"),
+        vec![]
+    );
+    assert_eq!(
+        errors("mdl 1.4;\nfloat f() { float b = a; float a = 1.0; return b + a; }\n"),
+        vec![("unknown-name", "a".to_string())]
+    );
+}
+
+#[test]
+fn parameters_share_the_body_scope_section_12() {
+    // "It is thus not possible to shadow function parameters immediately
+    // in the function body."
+    assert_eq!(
+        errors("mdl 1.4;\nfloat f(float x) { float x = 2.0; return x; }\n"),
+        vec![("redeclaration", "x".to_string())]
+    );
+    assert_eq!(
+        errors("mdl 1.4;\nfloat f(float x) { { float x = 2.0; return x; } }\n"),
+        vec![]
+    );
+    assert_eq!(
+        errors("mdl 1.4;\nfloat f() { float a; int a; return 1.0; }\n"),
+        vec![("redeclaration", "a".to_string())]
+    );
+}
+
+#[test]
+fn let_expressions_scope_their_variables_sections_12_7_and_13_8() {
+    let text = "mdl 1.4;\nimport ::df::*;\nmaterial m(color tint = color(1.0)) = let {\n  bsdf b = df::diffuse_reflection_bsdf(tint: tint);\n  \
+        material_surface s = material_surface(scattering: b);\n} in material(surface: s);\nfloat g() = b;\n";
+    assert_eq!(errors(text), vec![("unknown-name", "b".to_string())]);
+}
+
+#[test]
+fn size_identifiers_bind_in_parameters_return_type_and_body_section_12_5() {
+    let text = "mdl 1.4;\nint local_variable_example(int[<n>] a) {\n  int[n] b = a;\n  float[n] c;\n  return b[0] + n + int(c[0]);\n}\n\
+        float[N] copy(float[<N>] values) = values;\n";
+    assert_eq!(check(text), vec![]);
+}
+
+#[test]
+fn parameter_defaults_see_earlier_parameters() {
+    assert_eq!(
+        errors("mdl 1.4;\nint add(int a, int b = a + 1) = a + b;\n"),
+        vec![]
+    );
+}
+
+#[test]
+fn unknown_annotations_are_warnings_section_14() {
+    let found = check(
+        "mdl 1.4;\nimport ::anno::*;\nfloat f() [[ anno::no_such_thing(), my_marker() ]] = 1.0;\n",
+    );
+    assert_eq!(
+        found,
+        vec![
+            ("unknown-annotation", "anno::no_such_thing".to_string()),
+            ("unknown-annotation", "my_marker".to_string())
+        ]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nannotation my_marker();\nfloat f() [[ my_marker() ]] = 1.0;\n"),
+        vec![]
+    );
+}
+
+#[test]
+fn unused_variables_and_parameters_are_warnings() {
+    let found = check(
+        "mdl 1.4;\nimport ::anno::*;\nfloat f(float used, float unused_one, float quiet [[ anno::unused() ]]) {\n  \
+        float never = 1.0;\n  float also = 2.0 [[ anno::unused() ]];\n  return used;\n}\nfloat prototype(float x);\n",
+    );
+    assert_eq!(
+        found,
+        vec![
+            ("unused-parameter", "unused_one".to_string()),
+            ("unused-variable", "never".to_string())
+        ]
+    );
+}
+
+#[test]
+fn using_a_size_identifier_uses_its_parameter() {
+    assert_eq!(
+        check("mdl 1.4;\nexport int size(color[<L>] a) { return L; }\n"),
+        vec![]
+    );
+}
+
+#[test]
+fn names_resolve_across_user_modules() {
+    let files = [
+        (
+            "/lib.mdl",
+            "mdl 1.4;\nexport struct pair { float a; float b; };\nexport enum mode { fast, slow };\nexport pair make(mode m = fast) = pair(1.0, 2.0);\n",
+        ),
+        (
+            "/app.mdl",
+            "mdl 1.4;\nimport ::lib::*;\nusing ::lib import mode;\nexport float f(mode m = slow) = lib::make(m).a;\nexport lib::pair g() = lib::make(lib::fast);\n",
+        ),
+    ];
+    assert_eq!(check_files(&files, "/app.mdl"), vec![]);
+}
