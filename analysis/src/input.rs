@@ -3,11 +3,18 @@
 
 use std::collections::BTreeMap;
 
-/// One MDL source file (a module or a `package.pkg`).
+use crate::syntax::ParsedFile;
+
+/// One MDL source file (a module or a `package.pkg`): its text and the
+/// syntax tree of that text. The host keeps the two in step
+/// ([`crate::AnalysisHost`]), so that an edit can reuse the old tree
+/// (tree-sitter's incremental parsing) instead of parsing from scratch.
 #[salsa::input(debug)]
 pub struct SourceFile {
     #[returns(ref)]
     pub text: String,
+    #[returns(ref)]
+    pub syntax: ParsedFile,
 }
 
 /// One search root: the files below it by canonical path (`/a/b/m.mdl`).

@@ -444,3 +444,27 @@ fn re_export_cycles_terminate() {
     ]]);
     assert_eq!(codes(&fixture.findings(0, "/a.mdl")), vec!["import-cycle"]);
 }
+
+#[test]
+fn incremental_edits_give_the_diagnostics_of_a_fresh_parse() {
+    let text = "mdl 1.4;\nimport ::math::*;\nfloat f(float x) {\n  return math::sin(x) + 1.0;\n}\n";
+    let mut fixture = Fixture::new(&[&[("/m.mdl", text)]]);
+    let file = fixture.file(0, "/m.mdl");
+    // Type a misspelling into the call, then a missing semicolon, then fix both.
+    let at = text.find("sin(").unwrap() + 3;
+    fixture.host.edit_file(file, at..at, "n");
+    assert_eq!(
+        fixture.findings(0, "/m.mdl"),
+        vec![("unknown-name", "math::sinn".to_string())]
+    );
+    let semicolon = fixture.host.file_text(file).find("1.0;").unwrap() + 3;
+    fixture.host.edit_file(file, semicolon..semicolon + 1, "");
+    let edited = fixture.host.file_text(file).to_string();
+    let fresh = Fixture::new(&[&[("/m.mdl", edited.as_str())]]);
+    assert_eq!(fixture.findings(0, "/m.mdl"), fresh.findings(0, "/m.mdl"));
+    assert!(codes(&fresh.findings(0, "/m.mdl")).contains(&"missing-token"));
+    fixture.host.edit_file(file, semicolon..semicolon, ";");
+    fixture.host.edit_file(file, at..at + 1, "");
+    assert_eq!(fixture.host.file_text(file), text);
+    assert!(fixture.findings(0, "/m.mdl").is_empty());
+}

@@ -33,7 +33,12 @@ fn every_standard_module_checks_without_diagnostics() {
 
 fn count(module: StdModule, name: &str, kind: ItemKind) -> usize {
     let db = mdl_analysis::db::RootDatabase::default();
-    let file = mdl_analysis::input::SourceFile::new(&db, module.source().unwrap().to_string());
+    let source = module.source().unwrap();
+    let file = mdl_analysis::input::SourceFile::new(
+        &db,
+        source.to_string(),
+        mdl_analysis::syntax::ParsedFile::of(source),
+    );
     module_items(&db, file)
         .items
         .iter()

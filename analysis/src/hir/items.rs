@@ -3,6 +3,7 @@
 //! function body leaves this result equal to the last one (except for the
 //! ranges after the edit).
 
+use std::collections::BTreeMap;
 use std::ops::Range;
 
 use tree_sitter::Node;
@@ -65,11 +66,30 @@ pub struct Item {
 pub struct ModuleItems {
     /// In source order.
     pub items: Vec<Item>,
+    /// Indices into `items` by name, in source order.
+    by_name: BTreeMap<String, Vec<usize>>,
 }
 
 impl ModuleItems {
-    pub fn named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Item> + 'a {
-        self.items.iter().filter(move |item| item.name == name)
+    fn new(items: Vec<Item>) -> Self {
+        let mut by_name: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+        for (index, item) in items.iter().enumerate() {
+            by_name.entry(item.name.clone()).or_default().push(index);
+        }
+        ModuleItems { items, by_name }
+    }
+
+    /// The items of that name with their indices, in source order.
+    pub fn indexed_named<'a>(&'a self, name: &str) -> impl Iterator<Item = (usize, &'a Item)> + 'a {
+        self.by_name
+            .get(name)
+            .into_iter()
+            .flatten()
+            .map(|&index| (index, &self.items[index]))
+    }
+
+    pub fn named<'a>(&'a self, name: &str) -> impl Iterator<Item = &'a Item> + 'a {
+        self.indexed_named(name).map(|(_, item)| item)
     }
 }
 
@@ -82,7 +102,7 @@ pub fn module_items(db: &dyn Db, file: SourceFile) -> ModuleItems {
     for node in root.named_children(&mut cursor) {
         lower_item(node, text, &mut items);
     }
-    ModuleItems { items }
+    ModuleItems::new(items)
 }
 
 fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {

@@ -450,13 +450,9 @@ impl Resolver<'_> {
                 return Ok(definition);
             }
         }
-        let items = &module_items(self.db, self.file).items;
+        let items = module_items(self.db, self.file);
         let mut declared_later = None;
-        for (index, item) in items
-            .iter()
-            .enumerate()
-            .filter(|(_, item)| item.name == name)
-        {
+        for (index, item) in items.indexed_named(name) {
             if item.name_range.start <= at {
                 return Ok(Definition::Item {
                     file: self.file,

@@ -29,10 +29,16 @@ pub fn parse_incrementally(text: &str, old_tree: Option<&Tree>) -> Tree {
         .expect("parsing without a timeout or cancellation flag always yields a tree")
 }
 
-/// The syntax tree of a file, memoized until its text changes.
+/// The syntax tree of a file's current text.
 #[derive(Clone)]
 pub struct ParsedFile {
     pub tree: Tree,
+}
+
+impl ParsedFile {
+    pub fn of(text: &str) -> Self {
+        ParsedFile { tree: parse(text) }
+    }
 }
 
 impl std::fmt::Debug for ParsedFile {
@@ -41,13 +47,17 @@ impl std::fmt::Debug for ParsedFile {
     }
 }
 
-// A new parse always counts as a change (`no_eq`): trees have no cheap
-// equality, and a text change almost always changes the tree.
-#[salsa::tracked(returns(ref), no_eq)]
-pub fn parse_file(db: &dyn Db, file: SourceFile) -> ParsedFile {
-    ParsedFile {
-        tree: parse(file.text(db)),
+// A tree stands for its text, which is an input of its own: comparing two
+// trees is never needed, so every new tree counts as a change.
+impl PartialEq for ParsedFile {
+    fn eq(&self, _other: &Self) -> bool {
+        false
     }
+}
+
+/// The syntax tree of a file.
+pub fn parse_file(db: &dyn Db, file: SourceFile) -> &ParsedFile {
+    file.syntax(db)
 }
 
 /// The module's declared version, memoized: most checks depend on it.
