@@ -13,6 +13,7 @@ mod host;
 pub mod input;
 pub mod modules;
 pub mod syntax;
+pub mod types;
 
 pub use diagnostic::{Diagnostic, Related, Severity};
 pub use host::{AnalysisHost, FileId, FileLocation};
