@@ -39,6 +39,12 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(imports::check(db, workspace, file));
         diagnostics.extend(names::check(db, workspace, file));
         diagnostics.extend(unresolved::check(db, workspace, file));
+        diagnostics.extend(
+            crate::hir::infer::file_types(db, workspace, file)
+                .diagnostics
+                .iter()
+                .cloned(),
+        );
     }
     diagnostics.sort_by(|a, b| {
         (a.range.start, a.range.end, a.code).cmp(&(b.range.start, b.range.end, b.code))

@@ -10,7 +10,7 @@ use tree_sitter::Node;
 
 use crate::db::Db;
 use crate::input::SourceFile;
-use crate::syntax::parse_file;
+use crate::syntax::{MdlVersion, parse_file};
 
 /// What a module-level declaration declares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -60,6 +60,18 @@ pub struct Item {
     pub exported: bool,
     /// For an enum value, the index of its enum in the same module.
     pub parent: Option<usize>,
+    /// The versions that see the declaration: from `since` on, before
+    /// `until` (section 15.4). The standard modules say so with their
+    /// `added_in` and `removed_in` annotations.
+    pub since: Option<MdlVersion>,
+    pub until: Option<MdlVersion>,
+}
+
+impl Item {
+    pub fn available_in(&self, version: MdlVersion) -> bool {
+        self.since.is_none_or(|since| version >= since)
+            && self.until.is_none_or(|until| version < until)
+    }
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
@@ -135,6 +147,10 @@ fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
     let index = items.len();
     push_named(kind, node, node.byte_range(), exported, text, items);
     let named = items.len() > index;
+    if named && kind == ItemKind::Function {
+        items[index].since = version_gate(node, text, "added_in");
+        items[index].until = version_gate(node, text, "removed_in");
+    }
     if kind == ItemKind::Enum
         && named
         && let Some(body) = node.child_by_field_name("body")
@@ -181,7 +197,30 @@ fn push_named(
         range,
         exported,
         parent: None,
+        since: None,
+        until: None,
     });
+}
+
+/// The version of an `added_in(major, minor)`-like annotation on a
+/// function declaration.
+fn version_gate(node: Node, text: &str, annotation: &str) -> Option<MdlVersion> {
+    let block = node.child_by_field_name("annotations")?;
+    let mut cursor = block.walk();
+    let found = block.named_children(&mut cursor).find(|a| {
+        a.child_by_field_name("name")
+            .is_some_and(|name| &text[name.byte_range()] == annotation)
+    })?;
+    let arguments = found.child_by_field_name("arguments")?;
+    let mut cursor = arguments.walk();
+    let numbers: Vec<u32> = arguments
+        .named_children(&mut cursor)
+        .filter_map(|argument| text[argument.byte_range()].parse().ok())
+        .collect();
+    match numbers[..] {
+        [major, minor] => Some(MdlVersion { major, minor }),
+        _ => None,
+    }
 }
 
 fn is_exported(node: Node) -> bool {

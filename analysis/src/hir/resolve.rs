@@ -92,6 +92,7 @@ pub struct LocalDeclaration {
 
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub struct FileNames {
+    /// Sorted by range.
     pub references: Vec<Reference>,
     pub locals: Vec<LocalDeclaration>,
     /// Locals declared twice in one scope: (the second, the first) by
@@ -114,7 +115,24 @@ pub fn file_names(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileNa
         names: FileNames::default(),
     };
     resolver.walk(tree.root_node(), 0);
-    resolver.names
+    let mut names = resolver.names;
+    names
+        .references
+        .sort_by_key(|reference| (reference.range.start, reference.range.end));
+    names
+}
+
+impl FileNames {
+    /// The reference whose name covers exactly `range`.
+    pub fn reference_at(&self, range: &Range<usize>) -> Option<&Reference> {
+        let key = (range.start, range.end);
+        self.references
+            .binary_search_by_key(&key, |reference| {
+                (reference.range.start, reference.range.end)
+            })
+            .ok()
+            .map(|index| &self.references[index])
+    }
 }
 
 /// Deeper nesting than this is not resolved (it would only come from

@@ -1,0 +1,1053 @@
+//! Types of expressions (sections 6 to 13) and the checks that need them:
+//! calls resolved by the overload rules of section 12.4, operators, member
+//! selection, subscripts, assignments and `return` values. A type that
+//! cannot be determined is `Unknown`, which satisfies every rule, so one
+//! mistake gives one diagnostic and unmodeled constructs give none.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use tree_sitter::Node;
+
+use super::resolve::{Definition, FileNames, file_names};
+use super::signatures::{
+    Signature, constant_type, describe_type, function_signature, item_type, lower_type,
+    struct_fields,
+};
+use super::{ItemKind, module_items};
+use crate::db::Db;
+use crate::diagnostic::Diagnostic;
+use crate::input::{SourceFile, Workspace};
+use crate::modules::{ModuleRef, import_brings, module_exports, module_imports};
+use crate::syntax::parse_file;
+use crate::types::{
+    ArraySize, BinaryOperator, ItemRef, Scalar, Type, UnaryOperator, binary_result, unary_result,
+};
+
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct FileTypes {
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+#[salsa::tracked(returns(ref))]
+pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTypes {
+    let mut inferer = Inferer {
+        db,
+        workspace,
+        file,
+        text: file.text(db),
+        names: file_names(db, workspace, file),
+        locals: HashMap::new(),
+        return_type: None,
+        diagnostics: Vec::new(),
+    };
+    let root = parse_file(db, file).tree.root_node();
+    let mut cursor = root.walk();
+    for item in root.named_children(&mut cursor) {
+        inferer.item(item);
+    }
+    FileTypes {
+        diagnostics: inferer.diagnostics,
+    }
+}
+
+/// Deeper expressions are not typed (only generated input nests so deep).
+const MAX_DEPTH: usize = 500;
+
+struct Argument {
+    name: Option<(String, Range<usize>)>,
+    ty: Type,
+    range: Range<usize>,
+}
+
+/// Why a candidate does not match a call (section 12.4).
+enum Mismatch {
+    TooManyArguments,
+    UnknownParameter(usize),
+    SetTwice(usize),
+    ArgumentType { argument: usize, parameter: usize },
+    Missing(usize),
+}
+
+struct Inferer<'db> {
+    db: &'db dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    text: &'db str,
+    names: &'db FileNames,
+    /// The declared types of locals, by the range of their names.
+    locals: HashMap<(usize, usize), Type>,
+    /// The result type of the function whose body is being typed.
+    return_type: Option<Type>,
+    diagnostics: Vec<Diagnostic>,
+}
+
+impl<'db> Inferer<'db> {
+    fn describe(&self, ty: &Type) -> String {
+        describe_type(self.db, ty)
+    }
+
+    fn lower(&self, node: Option<Node>) -> Type {
+        node.map_or(Type::Unknown, |node| {
+            lower_type(self.db, self.workspace, self.file, node)
+        })
+    }
+
+    fn item(&mut self, node: Node) {
+        match node.kind() {
+            "function_declaration" => {
+                let result = self.lower(node.child_by_field_name("return_type"));
+                self.locals.clear();
+                if let Some(parameters) = node.child_by_field_name("parameters") {
+                    self.parameters(parameters);
+                }
+                self.return_type = Some(result.clone());
+                if let Some(body) = node.child_by_field_name("body") {
+                    if body.kind() == "compound_statement" {
+                        self.statement(body, 0);
+                    } else {
+                        let ty = self.expression(body, 0);
+                        self.check_return(body, &ty, &result);
+                    }
+                }
+                self.return_type = None;
+            }
+            "function_variant" => {
+                self.locals.clear();
+                if let Some(body) = node.child_by_field_name("body") {
+                    self.expression(body, 0);
+                }
+            }
+            "constant_declaration" | "variable_declaration" => self.declaration(node, 0),
+            "struct_declaration" => {
+                if let Some(body) = node.child_by_field_name("body") {
+                    let mut cursor = body.walk();
+                    let fields: Vec<Node> = body.named_children(&mut cursor).collect();
+                    for field in fields {
+                        if let Some(value) = field.child_by_field_name("value") {
+                            self.expression(value, 0);
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn parameters(&mut self, list: Node) {
+        let mut cursor = list.walk();
+        let parameters: Vec<Node> = list
+            .named_children(&mut cursor)
+            .filter(|n| n.kind() == "parameter")
+            .collect();
+        for parameter in parameters {
+            let ty = self.lower(parameter.child_by_field_name("type"));
+            if let Some(default) = parameter.child_by_field_name("default") {
+                self.expression(default, 0);
+            }
+            if let Some(arguments) = parameter.child_by_field_name("arguments") {
+                self.arguments(arguments, 0);
+            }
+            if let Some(name) = parameter.child_by_field_name("name") {
+                self.locals.insert((name.start_byte(), name.end_byte()), ty);
+            }
+        }
+    }
+
+    fn declaration(&mut self, node: Node, depth: usize) {
+        let ty = self.lower(node.child_by_field_name("type"));
+        let mut cursor = node.walk();
+        let declarators: Vec<Node> = node
+            .children_by_field_name("declarator", &mut cursor)
+            .collect();
+        for declarator in declarators {
+            if let Some(value) = declarator.child_by_field_name("value") {
+                self.expression(value, depth + 1);
+            }
+            if let Some(arguments) = declarator.child_by_field_name("arguments") {
+                self.arguments(arguments, depth + 1);
+            }
+            if let Some(name) = declarator.child_by_field_name("name") {
+                self.locals
+                    .insert((name.start_byte(), name.end_byte()), ty.clone());
+            }
+        }
+    }
+
+    fn check_return(&mut self, value: Node, ty: &Type, expected: &Type) {
+        if !ty.converts_to(expected) {
+            self.diagnostics.push(Diagnostic::error(
+                "return-type-mismatch",
+                value.byte_range(),
+                format!(
+                    "the function returns `{}`, and `{}` does not convert to it implicitly (MDL 1.4 section 11.3); write a constructor call such as `{}(...)` to convert explicitly",
+                    self.describe(expected),
+                    self.describe(ty),
+                    self.describe(expected)
+                ),
+            ));
+        }
+    }
+
+    fn statement(&mut self, node: Node, depth: usize) {
+        if depth > MAX_DEPTH || node.is_error() {
+            return;
+        }
+        match node.kind() {
+            "variable_declaration" | "constant_declaration" => self.declaration(node, depth),
+            "return_statement" => {
+                if let Some(value) = node.child_by_field_name("value") {
+                    let ty = self.expression(value, depth + 1);
+                    if let Some(expected) = self.return_type.clone() {
+                        self.check_return(value, &ty, &expected);
+                    }
+                }
+            }
+            "expression_statement" => {
+                if let Some(expression) = node.named_child(0) {
+                    self.expression(expression, depth + 1);
+                }
+            }
+            "struct_declaration" | "enum_declaration" | "typedef_declaration" => {}
+            _ => {
+                let mut cursor = node.walk();
+                let children: Vec<(Option<&str>, Node)> = node
+                    .children(&mut cursor)
+                    .enumerate()
+                    .map(|(index, child)| (node.field_name_for_child(index as u32), child))
+                    .collect();
+                for (field, child) in children {
+                    if !child.is_named() {
+                        continue;
+                    }
+                    match field {
+                        Some("condition" | "value" | "update") => {
+                            self.expression(child, depth + 1);
+                        }
+                        _ if child.kind().ends_with("_statement")
+                            || matches!(
+                                child.kind(),
+                                "variable_declaration"
+                                    | "constant_declaration"
+                                    | "switch_body"
+                                    | "switch_case"
+                                    | "default_case"
+                            ) =>
+                        {
+                            self.statement(child, depth + 1)
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+
+    fn expression(&mut self, node: Node, depth: usize) -> Type {
+        if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
+            return Type::Unknown;
+        }
+        let text = &self.text[node.byte_range()];
+        match node.kind() {
+            "boolean_literal" => Type::BOOL,
+            "integer_literal" => Type::INT,
+            "float_literal" => {
+                if text.ends_with(['d', 'D']) {
+                    Type::DOUBLE
+                } else {
+                    Type::FLOAT
+                }
+            }
+            "string_literal" | "concatenated_string" => Type::String,
+            "enum_literal" => Type::IntensityMode,
+            "identifier" | "reserved_identifier" | "qualified_name" => self.name_type(node),
+            "parenthesized_expression" => node
+                .named_child(0)
+                .map_or(Type::Unknown, |inner| self.expression(inner, depth + 1)),
+            "comma_expression" => {
+                if let Some(left) = node.child_by_field_name("left") {
+                    self.expression(left, depth + 1);
+                }
+                node.child_by_field_name("right")
+                    .map_or(Type::Unknown, |right| self.expression(right, depth + 1))
+            }
+            "call_expression" => self.call(node, depth),
+            "member_expression" => self.member(node, depth),
+            "subscript_expression" => self.subscript(node, depth),
+            "binary_expression" => self.binary(node, depth),
+            "unary_expression" | "update_expression" => self.unary(node, depth),
+            "assignment_expression" => self.assignment(node, depth),
+            "conditional_expression" => self.conditional(node, depth),
+            "let_expression" => {
+                let mut cursor = node.walk();
+                let declarations: Vec<Node> = node
+                    .children_by_field_name("declaration", &mut cursor)
+                    .collect();
+                for declaration in declarations {
+                    self.declaration(declaration, depth + 1);
+                }
+                node.child_by_field_name("body")
+                    .map_or(Type::Unknown, |body| self.expression(body, depth + 1))
+            }
+            "cast_expression" => {
+                if let Some(value) = node.child_by_field_name("value") {
+                    self.expression(value, depth + 1);
+                }
+                self.lower(node.child_by_field_name("type"))
+            }
+            "operator_call" => {
+                if let Some(arguments) = node.child_by_field_name("arguments") {
+                    self.arguments(arguments, depth);
+                }
+                Type::Unknown
+            }
+            _ => Type::Unknown,
+        }
+    }
+
+    fn name_type(&self, node: Node) -> Type {
+        let Some(reference) = self.names.reference_at(&node.byte_range()) else {
+            return Type::Unknown;
+        };
+        match &reference.resolution {
+            Ok(Definition::Local { name_range, .. }) => self
+                .locals
+                .get(&(name_range.start, name_range.end))
+                .cloned()
+                .unwrap_or(Type::Unknown),
+            Ok(Definition::Item { file, index }) => {
+                let item = ItemRef {
+                    file: *file,
+                    index: *index,
+                };
+                let Some(declaration) = module_items(self.db, *file).items.get(*index) else {
+                    return Type::Unknown;
+                };
+                match declaration.kind {
+                    ItemKind::Constant => constant_type(self.db, self.workspace, item),
+                    ItemKind::EnumValue => declaration.parent.map_or(Type::Unknown, |parent| {
+                        Type::Enum(ItemRef {
+                            file: *file,
+                            index: parent,
+                        })
+                    }),
+                    _ => Type::Unknown,
+                }
+            }
+            _ => Type::Unknown,
+        }
+    }
+
+    fn arguments(&mut self, list: Node, depth: usize) -> Vec<Argument> {
+        let mut cursor = list.walk();
+        let nodes: Vec<Node> = list
+            .named_children(&mut cursor)
+            .filter(|n| !n.is_extra())
+            .collect();
+        nodes
+            .into_iter()
+            .map(|argument| {
+                if argument.kind() == "named_argument" {
+                    let name = argument
+                        .child_by_field_name("name")
+                        .map(|name| (self.text[name.byte_range()].to_string(), name.byte_range()));
+                    let ty = argument
+                        .child_by_field_name("value")
+                        .map_or(Type::Unknown, |value| self.expression(value, depth + 1));
+                    let range = argument
+                        .child_by_field_name("value")
+                        .map_or(argument.byte_range(), |v| v.byte_range());
+                    Argument { name, ty, range }
+                } else {
+                    let ty = self.expression(argument, depth + 1);
+                    Argument {
+                        name: None,
+                        ty,
+                        range: argument.byte_range(),
+                    }
+                }
+            })
+            .collect()
+    }
+
+    fn call(&mut self, node: Node, depth: usize) -> Type {
+        let arguments = node
+            .child_by_field_name("arguments")
+            .map(|list| self.arguments(list, depth))
+            .unwrap_or_default();
+        // Appendix A: positional arguments come first, named ones after.
+        if let Some(first_named) = arguments
+            .iter()
+            .position(|argument| argument.name.is_some())
+            && let Some(late) = arguments[first_named..]
+                .iter()
+                .find(|argument| argument.name.is_none())
+        {
+            self.diagnostics.push(Diagnostic::error(
+                "positional-after-named",
+                late.range.clone(),
+                "a positional argument cannot follow a named one (MDL 1.4 section 12)",
+            ));
+            return Type::Unknown;
+        }
+        let Some(function) = node.child_by_field_name("function") else {
+            return Type::Unknown;
+        };
+        match function.kind() {
+            "builtin_type" => {
+                Type::builtin(&self.text[function.byte_range()]).unwrap_or(Type::Unknown)
+            }
+            "array_type" => match self.lower(Some(function)) {
+                Type::Array(element, ArraySize::Deferred(name)) if name.is_empty() => {
+                    Type::Array(element, ArraySize::Immediate(arguments.len() as u32))
+                }
+                other => other,
+            },
+            "identifier" | "qualified_name" => {
+                let Some(reference) = self.names.reference_at(&function.byte_range()) else {
+                    return Type::Unknown;
+                };
+                let Ok(Definition::Item { file, index }) = reference.resolution.clone() else {
+                    return Type::Unknown;
+                };
+                let item = ItemRef { file, index };
+                let Some(declaration) = module_items(self.db, file).items.get(index) else {
+                    return Type::Unknown;
+                };
+                match declaration.kind {
+                    ItemKind::Function => {
+                        let name = declaration.name.clone();
+                        let candidates =
+                            self.overload_candidates(function, &name, node.start_byte());
+                        self.resolve_call(node, function, &name, candidates, &arguments)
+                    }
+                    ItemKind::Struct | ItemKind::Enum | ItemKind::Typedef => {
+                        if declaration.kind == ItemKind::Struct {
+                            let _ = struct_fields(self.db, self.workspace, item);
+                        }
+                        item_type(self.db, self.workspace, item)
+                    }
+                    _ => Type::Unknown,
+                }
+            }
+            _ => {
+                self.expression(function, depth + 1);
+                Type::Unknown
+            }
+        }
+    }
+
+    /// The function declarations a call considers (section 12.4): those of
+    /// the scope the name is found in. Unqualified, that is this module's
+    /// overloads declared so far together with the overloads imported
+    /// unqualified (15.3); qualified, the overloads the named module
+    /// exports. Repeated declarations of one signature count once.
+    fn overload_candidates(&self, function: Node, name: &str, at: usize) -> Vec<Signature> {
+        let mut items: Vec<ItemRef> = Vec::new();
+        let imports = module_imports(self.db, self.workspace, self.file);
+        let add_exported = |target: SourceFile, items: &mut Vec<ItemRef>| {
+            if let Some(declarations) = module_exports(self.db, self.workspace, target)
+                .names
+                .get(name)
+            {
+                for declaration in declarations.iter().filter(|d| d.kind == ItemKind::Function) {
+                    items.push(ItemRef {
+                        file: declaration.origin,
+                        index: declaration.item,
+                    });
+                }
+            }
+        };
+        if function.kind() == "qualified_name" {
+            let mut cursor = function.walk();
+            let qualifier: Vec<&str> = function
+                .children_by_field_name("module", &mut cursor)
+                .map(|module| self.text[module.byte_range()].trim_matches('\''))
+                .collect();
+            let qualifier = qualifier.join("::");
+            for import in imports
+                .iter()
+                .filter(|import| import.path.qualifier() == qualifier)
+            {
+                if let Ok(ModuleRef::File(target)) = import.target
+                    && import_brings(self.db, self.workspace, import, name)
+                {
+                    add_exported(target, &mut items);
+                }
+            }
+            if items.is_empty() {
+                // `::f` or the module's own qualified name.
+                self.own_overloads(name, at, &mut items);
+            }
+        } else {
+            self.own_overloads(name, at, &mut items);
+            for import in imports.iter().filter(|import| import.unqualified) {
+                if let Ok(ModuleRef::File(target)) = import.target
+                    && import_brings(self.db, self.workspace, import, name)
+                {
+                    add_exported(target, &mut items);
+                }
+            }
+        }
+        // Section 15.4: a module sees the declarations of its own version.
+        let version = crate::syntax::file_version(self.db, self.file)
+            .unwrap_or(crate::syntax::MdlVersion::V1_4);
+        items.retain(|item| {
+            module_items(self.db, item.file)
+                .items
+                .get(item.index)
+                .is_some_and(|declaration| declaration.available_in(version))
+        });
+        let mut signatures: Vec<Signature> = Vec::new();
+        for item in items {
+            let Some(signature) = function_signature(self.db, self.workspace, item) else {
+                continue;
+            };
+            let duplicate = signatures.iter().any(|known| {
+                known.item == signature.item
+                    || (known.parameters.len() == signature.parameters.len()
+                        && known
+                            .parameters
+                            .iter()
+                            .zip(&signature.parameters)
+                            .all(|(a, b)| a.ty == b.ty))
+            });
+            if !duplicate {
+                signatures.push(signature);
+            }
+        }
+        signatures
+    }
+
+    fn own_overloads(&self, name: &str, at: usize, items: &mut Vec<ItemRef>) {
+        for (index, item) in module_items(self.db, self.file).indexed_named(name) {
+            if item.kind == ItemKind::Function && item.name_range.start <= at {
+                items.push(ItemRef {
+                    file: self.file,
+                    index,
+                });
+            }
+        }
+    }
+
+    /// Section 12.4: eliminate the candidates that do not match, then the
+    /// less specific ones, pairwise, until no more can go.
+    fn resolve_call(
+        &mut self,
+        call: Node,
+        function: Node,
+        name: &str,
+        candidates: Vec<Signature>,
+        arguments: &[Argument],
+    ) -> Type {
+        if candidates.is_empty() {
+            return Type::Unknown;
+        }
+        let mut matching: Vec<(&Signature, Vec<Option<usize>>)> = Vec::new();
+        let mut rejected: Vec<(&Signature, Mismatch)> = Vec::new();
+        for candidate in &candidates {
+            match match_call(candidate, arguments) {
+                Ok(binding) => matching.push((candidate, binding)),
+                Err(mismatch) => rejected.push((candidate, mismatch)),
+            }
+        }
+        if matching.is_empty() {
+            self.report_no_match(call, function, name, &rejected, arguments);
+            return Type::Unknown;
+        }
+        loop {
+            let count = matching.len();
+            let mut eliminated = None;
+            'pairs: for t in 0..count {
+                for u in 0..count {
+                    if t != u
+                        && less_specific(&matching[t], &matching[u], arguments)
+                        && !less_specific(&matching[u], &matching[t], arguments)
+                    {
+                        eliminated = Some(t);
+                        break 'pairs;
+                    }
+                }
+            }
+            match eliminated {
+                Some(t) => {
+                    matching.remove(t);
+                }
+                None => break,
+            }
+        }
+        if matching.len() == 1 {
+            return matching[0].0.result.clone();
+        }
+        let all_known = arguments.iter().all(|argument| argument.ty.is_known())
+            && matching
+                .iter()
+                .all(|(signature, _)| signature.parameters.iter().all(|p| p.ty.is_known()));
+        if all_known {
+            let mut diagnostic = Diagnostic::error(
+                "ambiguous-call",
+                function.byte_range(),
+                format!(
+                    "the call of `{name}` is ambiguous: {} overloads match equally well (MDL 1.4 section 12.4)",
+                    matching.len()
+                ),
+            );
+            for (signature, _) in &matching {
+                diagnostic =
+                    self.with_candidate(diagnostic, signature, name, "matches".to_string());
+            }
+            self.diagnostics.push(diagnostic);
+        }
+        matching[0].0.result.clone()
+    }
+
+    fn with_candidate(
+        &self,
+        diagnostic: Diagnostic,
+        signature: &Signature,
+        name: &str,
+        why: String,
+    ) -> Diagnostic {
+        let declaration = &module_items(self.db, signature.item.file).items[signature.item.index];
+        diagnostic.with_related(
+            signature.item.file,
+            declaration.name_range.clone(),
+            format!("`{}` {why}", signature.describe(self.db, name)),
+        )
+    }
+
+    fn report_no_match(
+        &mut self,
+        call: Node,
+        function: Node,
+        name: &str,
+        rejected: &[(&Signature, Mismatch)],
+        arguments: &[Argument],
+    ) {
+        let reason = |signature: &Signature, mismatch: &Mismatch| -> (Range<usize>, String) {
+            match mismatch {
+                Mismatch::TooManyArguments => (
+                    call.byte_range(),
+                    format!(
+                        "takes {} arguments, but {} are given",
+                        signature.parameters.len(),
+                        arguments.len()
+                    ),
+                ),
+                Mismatch::UnknownParameter(argument) => {
+                    let (argument_name, range) =
+                        arguments[*argument].name.clone().unwrap_or_default();
+                    (range, format!("has no parameter named `{argument_name}`"))
+                }
+                Mismatch::SetTwice(parameter) => (
+                    call.byte_range(),
+                    format!(
+                        "would get its parameter `{}` twice",
+                        signature.parameters[*parameter].name
+                    ),
+                ),
+                Mismatch::ArgumentType {
+                    argument,
+                    parameter,
+                } => {
+                    let parameter = &signature.parameters[*parameter];
+                    (
+                        arguments[*argument].range.clone(),
+                        format!(
+                            "expects `{}` for `{}`, and `{}` does not convert to it implicitly",
+                            describe_type(self.db, &parameter.ty),
+                            parameter.name,
+                            describe_type(self.db, &arguments[*argument].ty)
+                        ),
+                    )
+                }
+                Mismatch::Missing(parameter) => (
+                    call.byte_range(),
+                    format!(
+                        "needs an argument for its parameter `{}`, which has no default",
+                        signature.parameters[*parameter].name
+                    ),
+                ),
+            }
+        };
+        if let [(signature, mismatch)] = rejected {
+            let (range, why) = reason(signature, mismatch);
+            let message = format!("`{name}` {why} (MDL 1.4 section 12.4)");
+            let diagnostic = match mismatch {
+                Mismatch::ArgumentType { .. } => {
+                    Diagnostic::error("argument-type-mismatch", range, message)
+                }
+                Mismatch::UnknownParameter(_) => {
+                    Diagnostic::error("unknown-parameter", range, message)
+                }
+                Mismatch::Missing(_) => Diagnostic::error("missing-argument", range, message),
+                Mismatch::TooManyArguments => {
+                    Diagnostic::error("too-many-arguments", range, message)
+                }
+                Mismatch::SetTwice(_) => Diagnostic::error("parameter-set-twice", range, message),
+            };
+            let diagnostic =
+                self.with_candidate(diagnostic, signature, name, "is declared here".to_string());
+            self.diagnostics.push(diagnostic);
+            return;
+        }
+        let types: Vec<String> = arguments
+            .iter()
+            .map(|argument| match &argument.name {
+                Some((argument_name, _)) => {
+                    format!("{argument_name}: {}", describe_type(self.db, &argument.ty))
+                }
+                None => describe_type(self.db, &argument.ty),
+            })
+            .collect();
+        let mut diagnostic = Diagnostic::error(
+            "no-matching-overload",
+            function.byte_range(),
+            format!(
+                "no overload of `{name}` takes ({}); {} candidates were considered (MDL 1.4 section 12.4)",
+                types.join(", "),
+                rejected.len()
+            ),
+        );
+        for (signature, mismatch) in rejected {
+            let (_, why) = reason(signature, mismatch);
+            diagnostic = self.with_candidate(diagnostic, signature, name, why);
+        }
+        self.diagnostics.push(diagnostic);
+    }
+
+    fn member(&mut self, node: Node, depth: usize) -> Type {
+        let object = node
+            .child_by_field_name("object")
+            .map_or(Type::Unknown, |object| self.expression(object, depth + 1));
+        let Some(member) = node.child_by_field_name("member") else {
+            return Type::Unknown;
+        };
+        let name = &self.text[member.byte_range()];
+        let found = member_type(self.db, self.workspace, &object, name);
+        match found {
+            Some(ty) => ty,
+            None => {
+                let what = match &object {
+                    Type::Color => format!(
+                        "`color` has no members (MDL 1.4 section 6.11); `{name}` is not one"
+                    ),
+                    Type::Vector(_, n) => format!(
+                        "`{}` has the members {} only (MDL 1.4 section 6.8.3)",
+                        self.describe(&object),
+                        ["x", "y", "z", "w"][..*n as usize].join(", ")
+                    ),
+                    _ => format!("`{}` has no member `{name}`", self.describe(&object)),
+                };
+                self.diagnostics.push(Diagnostic::error(
+                    "unknown-member",
+                    member.byte_range(),
+                    what,
+                ));
+                Type::Unknown
+            }
+        }
+    }
+
+    fn subscript(&mut self, node: Node, depth: usize) -> Type {
+        let object = node
+            .child_by_field_name("object")
+            .map_or(Type::Unknown, |object| self.expression(object, depth + 1));
+        if let Some(index) = node.child_by_field_name("index") {
+            let index_type = self.expression(index, depth + 1);
+            if !index_type.converts_to(&Type::INT) {
+                self.diagnostics.push(Diagnostic::error(
+                    "index-not-int",
+                    index.byte_range(),
+                    format!(
+                        "an index is an `int`, not `{}` (MDL 1.4 section 7.4)",
+                        self.describe(&index_type)
+                    ),
+                ));
+            }
+        }
+        match &object {
+            Type::Array(element, _) => (**element).clone(),
+            Type::Vector(s, _) => Type::Scalar(*s),
+            Type::Matrix(s, _, rows) => Type::Vector(*s, *rows),
+            Type::Unknown => Type::Unknown,
+            other => {
+                self.diagnostics.push(Diagnostic::error(
+                    "not-indexable",
+                    node.byte_range(),
+                    format!(
+                        "`{}` cannot be indexed: only arrays, vectors and matrices can (MDL 1.4 sections 6.8.3, 6.9.3, 7.4)",
+                        self.describe(other)
+                    ),
+                ));
+                Type::Unknown
+            }
+        }
+    }
+
+    fn operator_text(&self, node: Node) -> &'db str {
+        node.child_by_field_name("operator")
+            .map_or("", |op| &self.text[op.byte_range()])
+    }
+
+    fn binary(&mut self, node: Node, depth: usize) -> Type {
+        let left = node
+            .child_by_field_name("left")
+            .map_or(Type::Unknown, |l| self.expression(l, depth + 1));
+        let right = node
+            .child_by_field_name("right")
+            .map_or(Type::Unknown, |r| self.expression(r, depth + 1));
+        let token = self.operator_text(node);
+        let Some(op) = BinaryOperator::from_token(token) else {
+            return Type::Unknown;
+        };
+        match binary_result(op, &left, &right) {
+            Some(ty) => ty,
+            None => {
+                let range = node
+                    .child_by_field_name("operator")
+                    .map_or(node.byte_range(), |op| op.byte_range());
+                self.diagnostics.push(Diagnostic::error(
+                    "no-matching-operator",
+                    range,
+                    format!(
+                        "`{token}` cannot be applied to `{}` and `{}` (MDL 1.4 section 6)",
+                        self.describe(&left),
+                        self.describe(&right)
+                    ),
+                ));
+                Type::Unknown
+            }
+        }
+    }
+
+    fn unary(&mut self, node: Node, depth: usize) -> Type {
+        let operand = node
+            .child_by_field_name("argument")
+            .map_or(Type::Unknown, |argument| {
+                self.expression(argument, depth + 1)
+            });
+        let token = self.operator_text(node);
+        let Some(op) = UnaryOperator::from_token(token) else {
+            return Type::Unknown;
+        };
+        match unary_result(op, &operand) {
+            Some(ty) => ty,
+            None => {
+                let range = node
+                    .child_by_field_name("operator")
+                    .map_or(node.byte_range(), |op| op.byte_range());
+                self.diagnostics.push(Diagnostic::error(
+                    "no-matching-operator",
+                    range,
+                    format!(
+                        "`{token}` cannot be applied to `{}` (MDL 1.4 section 6)",
+                        self.describe(&operand)
+                    ),
+                ));
+                Type::Unknown
+            }
+        }
+    }
+
+    fn assignment(&mut self, node: Node, depth: usize) -> Type {
+        let left_node = node.child_by_field_name("left");
+        let left = left_node.map_or(Type::Unknown, |l| self.expression(l, depth + 1));
+        let right_node = node.child_by_field_name("right");
+        let right = right_node.map_or(Type::Unknown, |r| self.expression(r, depth + 1));
+        let token = self.operator_text(node);
+        if let Some(left_node) = left_node
+            && !matches!(
+                left_node.kind(),
+                "identifier"
+                    | "reserved_identifier"
+                    | "member_expression"
+                    | "subscript_expression"
+                    | "parenthesized_expression"
+            )
+        {
+            self.diagnostics.push(Diagnostic::error(
+                "not-an-lvalue",
+                left_node.byte_range(),
+                "only variables, their fields and their elements can be assigned to (MDL 1.4 section 6.4)",
+            ));
+            return left;
+        }
+        let value = if token == "=" {
+            right.clone()
+        } else {
+            match BinaryOperator::from_token(token).and_then(|op| binary_result(op, &left, &right))
+            {
+                Some(ty) => ty,
+                None => {
+                    let range = node
+                        .child_by_field_name("operator")
+                        .map_or(node.byte_range(), |op| op.byte_range());
+                    self.diagnostics.push(Diagnostic::error(
+                        "no-matching-operator",
+                        range,
+                        format!(
+                            "`{token}` cannot be applied to `{}` and `{}` (MDL 1.4 section 6)",
+                            self.describe(&left),
+                            self.describe(&right)
+                        ),
+                    ));
+                    return left;
+                }
+            }
+        };
+        if !value.converts_to(&left)
+            && let Some(right_node) = right_node
+        {
+            self.diagnostics.push(Diagnostic::error(
+                "assignment-type-mismatch",
+                right_node.byte_range(),
+                format!(
+                    "`{}` does not convert implicitly to `{}`, the type assigned to (MDL 1.4 section 6.2)",
+                    self.describe(&value),
+                    self.describe(&left)
+                ),
+            ));
+        }
+        left
+    }
+
+    fn conditional(&mut self, node: Node, depth: usize) -> Type {
+        if let Some(condition) = node.child_by_field_name("condition") {
+            self.expression(condition, depth + 1);
+        }
+        let consequence = node
+            .child_by_field_name("consequence")
+            .map_or(Type::Unknown, |c| self.expression(c, depth + 1));
+        let alternative = node
+            .child_by_field_name("alternative")
+            .map_or(Type::Unknown, |a| self.expression(a, depth + 1));
+        if alternative.converts_to(&consequence) && consequence.is_known() {
+            consequence
+        } else if consequence.converts_to(&alternative) {
+            alternative
+        } else {
+            Type::Unknown
+        }
+    }
+}
+
+/// Positional arguments bind to parameters in order, named ones by name;
+/// every parameter without a default needs an argument. The binding gives
+/// each argument's parameter.
+fn match_call(
+    signature: &Signature,
+    arguments: &[Argument],
+) -> Result<Vec<Option<usize>>, Mismatch> {
+    let mut set = vec![false; signature.parameters.len()];
+    let mut binding = Vec::with_capacity(arguments.len());
+    let mut position = 0;
+    for (index, argument) in arguments.iter().enumerate() {
+        let parameter = match &argument.name {
+            None => {
+                if position >= signature.parameters.len() {
+                    return Err(Mismatch::TooManyArguments);
+                }
+                position += 1;
+                position - 1
+            }
+            Some((name, _)) => signature
+                .parameters
+                .iter()
+                .position(|parameter| parameter.name == *name)
+                .ok_or(Mismatch::UnknownParameter(index))?,
+        };
+        if set[parameter] {
+            return Err(Mismatch::SetTwice(parameter));
+        }
+        set[parameter] = true;
+        if !argument.ty.converts_to(&signature.parameters[parameter].ty) {
+            return Err(Mismatch::ArgumentType {
+                argument: index,
+                parameter,
+            });
+        }
+        binding.push(Some(parameter));
+    }
+    if let Some(missing) = (0..set.len()).find(|&p| !set[p] && !signature.parameters[p].has_default)
+    {
+        return Err(Mismatch::Missing(missing));
+    }
+    Ok(binding)
+}
+
+/// Section 12.4: T is less specific than U if, for every argument of the
+/// call, T's parameter type is U's or U's converts to it.
+fn less_specific(
+    t: &(&Signature, Vec<Option<usize>>),
+    u: &(&Signature, Vec<Option<usize>>),
+    arguments: &[Argument],
+) -> bool {
+    (0..arguments.len()).all(|index| match (t.1[index], u.1[index]) {
+        (Some(pt), Some(pu)) => {
+            let (tt, tu) = (&t.0.parameters[pt].ty, &u.0.parameters[pu].ty);
+            tt == tu || tu.converts_to(tt)
+        }
+        _ => true,
+    })
+}
+
+/// The type of `object.name`, or `None` when the object has no such
+/// member. Unknown objects have every member.
+pub fn member_type(db: &dyn Db, workspace: Workspace, object: &Type, name: &str) -> Option<Type> {
+    let float3 = Type::Vector(Scalar::Float, 3);
+    match object {
+        Type::Unknown => Some(Type::Unknown),
+        Type::Vector(s, n) => {
+            let index = ["x", "y", "z", "w"].iter().position(|c| *c == name)?;
+            (index < *n as usize).then_some(Type::Scalar(*s))
+        }
+        Type::Struct(item) => {
+            let fields = struct_fields(db, workspace, *item);
+            fields
+                .iter()
+                .find(|field| field.name == name)
+                .map(|field| field.ty.clone())
+        }
+        // Section 13.1 and 13.3: the fields of the material structs.
+        Type::Material => Some(match name {
+            "thin_walled" => Type::BOOL,
+            "surface" | "backface" => Type::MaterialSurface,
+            "ior" => Type::Color,
+            "volume" => Type::MaterialVolume,
+            "geometry" => Type::MaterialGeometry,
+            _ => return None,
+        }),
+        Type::MaterialSurface => Some(match name {
+            "scattering" => Type::Bsdf,
+            "emission" => Type::MaterialEmission,
+            _ => return None,
+        }),
+        Type::MaterialEmission => Some(match name {
+            "emission" => Type::Edf,
+            "intensity" => Type::Color,
+            "mode" => Type::IntensityMode,
+            _ => return None,
+        }),
+        Type::MaterialVolume => Some(match name {
+            "scattering" => Type::Vdf,
+            "absorption_coefficient" | "scattering_coefficient" => Type::Color,
+            _ => return None,
+        }),
+        Type::MaterialGeometry => Some(match name {
+            "displacement" | "normal" => float3,
+            "cutout_opacity" => Type::FLOAT,
+            _ => return None,
+        }),
+        Type::Color
+        | Type::Scalar(_)
+        | Type::Matrix(..)
+        | Type::String
+        | Type::Array(..)
+        | Type::Enum(_)
+        | Type::Bsdf
+        | Type::Edf
+        | Type::Vdf => None,
+        _ => Some(Type::Unknown),
+    }
+}

@@ -1,0 +1,257 @@
+//! The types that declarations give: of type syntax, of a typedef, of a
+//! function's parameters and result, of a struct's fields, of a constant.
+
+use tree_sitter::Node;
+
+use super::resolve::{Definition, file_names};
+use super::{ItemKind, module_items};
+use crate::db::Db;
+use crate::input::{SourceFile, Workspace};
+use crate::syntax::parse_file;
+use crate::types::{ArraySize, ItemRef, Type};
+
+/// One parameter of a function (or a field of a struct, for constructors).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Parameter {
+    pub name: String,
+    pub ty: Type,
+    pub has_default: bool,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Signature {
+    pub item: ItemRef,
+    pub result: Type,
+    pub parameters: Vec<Parameter>,
+}
+
+impl Signature {
+    /// `f(int a, float b = ...)`, for messages.
+    pub fn describe(&self, db: &dyn Db, name: &str) -> String {
+        let parameters: Vec<String> = self
+            .parameters
+            .iter()
+            .map(|p| {
+                let default = if p.has_default { " = ..." } else { "" };
+                format!("{} {}{default}", describe_type(db, &p.ty), p.name)
+            })
+            .collect();
+        format!("{name}({})", parameters.join(", "))
+    }
+}
+
+/// A type as MDL writes it, for messages.
+pub fn describe_type(db: &dyn Db, ty: &Type) -> String {
+    use crate::types::TextureShape;
+    let keyword = match ty {
+        Type::Scalar(s) => return s.name().to_string(),
+        Type::Vector(s, n) => return format!("{}{n}", s.name()),
+        Type::Matrix(s, c, r) => return format!("{}{c}x{r}", s.name()),
+        Type::Struct(item) | Type::Enum(item) => {
+            return module_items(db, item.file)
+                .items
+                .get(item.index)
+                .map_or_else(|| "?".to_string(), |declaration| declaration.name.clone());
+        }
+        Type::Array(element, size) => {
+            let element = describe_type(db, element);
+            return match size {
+                ArraySize::Immediate(n) => format!("{element}[{n}]"),
+                ArraySize::Deferred(name) if !name.is_empty() => format!("{element}[{name}]"),
+                _ => format!("{element}[]"),
+            };
+        }
+        Type::Color => "color",
+        Type::String => "string",
+        Type::Bsdf => "bsdf",
+        Type::Edf => "edf",
+        Type::Vdf => "vdf",
+        Type::HairBsdf => "hair_bsdf",
+        Type::LightProfile => "light_profile",
+        Type::BsdfMeasurement => "bsdf_measurement",
+        Type::Texture(TextureShape::TwoD) => "texture_2d",
+        Type::Texture(TextureShape::ThreeD) => "texture_3d",
+        Type::Texture(TextureShape::Cube) => "texture_cube",
+        Type::Texture(TextureShape::Ptex) => "texture_ptex",
+        Type::Material => "material",
+        Type::MaterialSurface => "material_surface",
+        Type::MaterialEmission => "material_emission",
+        Type::MaterialVolume => "material_volume",
+        Type::MaterialGeometry => "material_geometry",
+        Type::IntensityMode => "intensity_mode",
+        Type::Unknown => "?",
+    };
+    keyword.to_string()
+}
+
+/// The type that type syntax in `file` denotes.
+pub fn lower_type(db: &dyn Db, workspace: Workspace, file: SourceFile, node: Node) -> Type {
+    let text = file.text(db);
+    match node.kind() {
+        "builtin_type" => Type::builtin(&text[node.byte_range()]).unwrap_or(Type::Unknown),
+        "frequency_qualified_type" => node
+            .child_by_field_name("type")
+            .map_or(Type::Unknown, |inner| {
+                lower_type(db, workspace, file, inner)
+            }),
+        "type_identifier" | "qualified_type" => {
+            let names = file_names(db, workspace, file);
+            match names
+                .reference_at(&node.byte_range())
+                .map(|r| &r.resolution)
+            {
+                Some(Ok(Definition::Item { file, index })) => item_type(
+                    db,
+                    workspace,
+                    ItemRef {
+                        file: *file,
+                        index: *index,
+                    },
+                ),
+                _ => Type::Unknown,
+            }
+        }
+        "array_type" => {
+            let element = node
+                .child_by_field_name("element")
+                .map_or(Type::Unknown, |element| {
+                    lower_type(db, workspace, file, element)
+                });
+            let size = match node.child_by_field_name("size") {
+                None => ArraySize::Deferred(String::new()),
+                Some(size) if size.kind() == "deferred_size" => size
+                    .child_by_field_name("name")
+                    .map_or(ArraySize::Unknown, |name| {
+                        ArraySize::Deferred(text[name.byte_range()].to_string())
+                    }),
+                Some(size) if size.kind() == "integer_literal" => text[size.byte_range()]
+                    .parse()
+                    .map_or(ArraySize::Unknown, ArraySize::Immediate),
+                Some(size) if size.kind() == "identifier" => {
+                    let names = file_names(db, workspace, file);
+                    match names
+                        .reference_at(&size.byte_range())
+                        .map(|r| &r.resolution)
+                    {
+                        Some(Ok(Definition::Local {
+                            kind: super::resolve::LocalKind::SizeIdentifier,
+                            ..
+                        })) => ArraySize::Deferred(text[size.byte_range()].to_string()),
+                        _ => ArraySize::Unknown,
+                    }
+                }
+                Some(_) => ArraySize::Unknown,
+            };
+            Type::Array(Box::new(element), size)
+        }
+        _ => Type::Unknown,
+    }
+}
+
+/// The type a type-declaring item stands for.
+#[salsa::tracked(returns(clone))]
+pub fn item_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
+    let items = module_items(db, item.file);
+    let Some(declaration) = items.items.get(item.index) else {
+        return Type::Unknown;
+    };
+    match declaration.kind {
+        ItemKind::Struct => Type::Struct(item),
+        ItemKind::Enum => Type::Enum(item),
+        ItemKind::Typedef => item_node(db, item.file, &declaration.range, "typedef_declaration")
+            .and_then(|node| node.child_by_field_name("type"))
+            .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty)),
+        _ => Type::Unknown,
+    }
+}
+
+fn item_node<'db>(
+    db: &'db dyn Db,
+    file: SourceFile,
+    range: &std::ops::Range<usize>,
+    kind: &str,
+) -> Option<Node<'db>> {
+    let root = parse_file(db, file).tree.root_node();
+    let mut node = root.descendant_for_byte_range(range.start, range.end)?;
+    while node.kind() != kind || node.byte_range() != *range {
+        node = node.parent()?;
+    }
+    Some(node)
+}
+
+/// The signature of a function declaration.
+#[salsa::tracked(returns(clone))]
+pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Option<Signature> {
+    let declaration = module_items(db, item.file).items.get(item.index)?;
+    let node = item_node(db, item.file, &declaration.range, "function_declaration")?;
+    let result = node
+        .child_by_field_name("return_type")
+        .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty));
+    let text = item.file.text(db);
+    let mut parameters = Vec::new();
+    if let Some(list) = node.child_by_field_name("parameters") {
+        let mut cursor = list.walk();
+        for parameter in list
+            .named_children(&mut cursor)
+            .filter(|n| n.kind() == "parameter")
+        {
+            let ty = parameter
+                .child_by_field_name("type")
+                .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty));
+            let name = parameter
+                .child_by_field_name("name")
+                .map_or(String::new(), |n| text[n.byte_range()].to_string());
+            let has_default = parameter.child_by_field_name("default").is_some()
+                || parameter.child_by_field_name("arguments").is_some();
+            parameters.push(Parameter {
+                name,
+                ty,
+                has_default,
+            });
+        }
+    }
+    Some(Signature {
+        item,
+        result,
+        parameters,
+    })
+}
+
+/// The fields of a struct, in order, as the parameters of its constructor.
+#[salsa::tracked(returns(ref))]
+pub fn struct_fields(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Parameter> {
+    let Some(declaration) = module_items(db, item.file).items.get(item.index) else {
+        return Vec::new();
+    };
+    let Some(node) = item_node(db, item.file, &declaration.range, "struct_declaration") else {
+        return Vec::new();
+    };
+    let text = item.file.text(db);
+    let Some(body) = node.child_by_field_name("body") else {
+        return Vec::new();
+    };
+    let mut cursor = body.walk();
+    body.named_children(&mut cursor)
+        .filter(|n| n.kind() == "field_declaration")
+        .map(|field| Parameter {
+            name: field
+                .child_by_field_name("name")
+                .map_or(String::new(), |n| text[n.byte_range()].to_string()),
+            ty: field
+                .child_by_field_name("type")
+                .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty)),
+            has_default: field.child_by_field_name("value").is_some(),
+        })
+        .collect()
+}
+
+/// The declared type of a module-level constant.
+#[salsa::tracked(returns(clone))]
+pub fn constant_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
+    let Some(declaration) = module_items(db, item.file).items.get(item.index) else {
+        return Type::Unknown;
+    };
+    item_node(db, item.file, &declaration.range, "constant_declaration")
+        .and_then(|node| node.child_by_field_name("type"))
+        .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty))
+}

@@ -1,0 +1,249 @@
+//! Typing and overload resolution through the host. Each test names the
+//! spec section whose rule it checks.
+
+use std::collections::BTreeMap;
+
+use mdl_analysis::AnalysisHost;
+
+fn check(text: &str) -> Vec<(&'static str, String)> {
+    let mut host = AnalysisHost::new();
+    let id = host.add_file(text.to_string());
+    host.set_search_roots(vec![(
+        "/root".to_string(),
+        BTreeMap::from([("/m.mdl".to_string(), id)]),
+    )]);
+    host.diagnostics(id)
+        .iter()
+        .filter(|d| !d.code.starts_with("unused-"))
+        .map(|d| (d.code, text[d.range.clone()].to_string()))
+        .collect()
+}
+
+#[test]
+fn the_first_overload_example_of_section_12_4() {
+    let text = "mdl 1.4;\nusing ::std import max;\n\
+        int foo(float x) = 1;\nint foo(double x) = 2;\n\
+        int bar(int a, int b) = 3;\nint bar(float a, double b) = 4;\nint bar(double b, float c) = 5;\n\
+        float max(int a, float b) = 6.0;\n\
+        int overload_resolution_example() {\n\
+          foo(1);\n  foo(1.0f);\n  foo(1.0d);\n  bar(1, 1);\n  bar(1.0f, 1.0f);\n  max(1, 1);\n  max(1, 1.0f);\n  return 0;\n}\n";
+    assert_eq!(check(text), vec![("ambiguous-call", "bar".to_string())]);
+}
+
+#[test]
+fn the_named_argument_example_of_section_12_4() {
+    let text = "mdl 1.4;\nint foo(int a = 0, float b = 0) = 1;\nint foo(float b = 0, float a = 0) = 2;\n\
+        int overload_resolution_example() {\n\
+          foo();\n  foo(1);\n  foo(1.0f);\n  foo(a: 1);\n  foo(1, b: 1.0f);\n  foo(a: 1, b: 1.0f);\n  return 0;\n}\n";
+    assert_eq!(
+        check(text),
+        vec![("ambiguous-call", "foo".to_string())],
+        "only `foo()` is ambiguous"
+    );
+}
+
+#[test]
+fn a_single_candidate_reports_the_argument_at_fault_section_12_4() {
+    let found = check("mdl 1.4;\nfloat f(float x) = x;\nfloat g() = f(1.0d);\n");
+    assert_eq!(
+        found,
+        vec![("argument-type-mismatch", "1.0d".to_string())],
+        "a double where a float is needed"
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float x) = x;\nfloat g() = f(1.0, 2.0);\n"),
+        vec![("too-many-arguments", "f(1.0, 2.0)".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float x) = x;\nfloat g() = f();\n"),
+        vec![("missing-argument", "f()".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float x) = x;\nfloat g() = f(y: 1.0);\n"),
+        vec![("unknown-parameter", "y".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float x, float y = 0.0) = x;\nfloat g() = f(x: 1.0, 2.0);\n"),
+        vec![("positional-after-named", "2.0".to_string())]
+    );
+}
+
+#[test]
+fn no_matching_overload_lists_every_candidate() {
+    let text = "mdl 1.4;\nint f(int a) = a;\nint f(string s) = 0;\nint g() = f(color(1.0));\n";
+    let mut host = AnalysisHost::new();
+    let id = host.add_file(text.to_string());
+    host.set_search_roots(vec![(
+        "/r".to_string(),
+        BTreeMap::from([("/m.mdl".to_string(), id)]),
+    )]);
+    let diagnostic = host
+        .diagnostics(id)
+        .iter()
+        .find(|d| d.code == "no-matching-overload")
+        .expect("a no-matching-overload diagnostic");
+    assert!(
+        diagnostic
+            .message
+            .contains("no overload of `f` takes (color)"),
+        "{}",
+        diagnostic.message
+    );
+    assert_eq!(diagnostic.related.len(), 2);
+    assert!(
+        diagnostic.related[0].message.contains("f(int a)"),
+        "{}",
+        diagnostic.related[0].message
+    );
+}
+
+#[test]
+fn standard_library_calls_are_checked_section_20() {
+    assert_eq!(
+        check(
+            "mdl 1.4;\nimport ::math::*;\nfloat f(float3 v) = math::length(v) + math::max(1, 2.0);\n"
+        ),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nimport ::math::*;\nfloat f() = math::sin(\"x\");\n"),
+        vec![("no-matching-overload", "math::sin".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nimport ::df::*;\nbsdf b() = df::diffuse_reflection_bsdf(tint: 0.5);\n"),
+        vec![("argument-type-mismatch", "0.5".to_string())],
+        "no implicit conversion from float to color (6.11.2)"
+    );
+}
+
+#[test]
+fn standard_modules_follow_the_callers_version_section_15_4() {
+    // MDL 1.4 changed fresnel_layer's ior from color to float.
+    let call = "import ::df::*;\nbsdf b() = df::fresnel_layer(ior: color(1.5), layer: df::specular_bsdf());\n";
+    assert_eq!(check(&format!("mdl 1.2;\n{call}")), vec![]);
+    assert_eq!(
+        check(&format!("mdl 1.4;\n{call}")),
+        vec![("argument-type-mismatch", "color(1.5)".to_string())]
+    );
+}
+
+#[test]
+fn return_values_convert_implicitly_section_11_3() {
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { return 1.0d; }\n"),
+        vec![("return-type-mismatch", "1.0d".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\ndouble f() { return 1; }\nfloat g() = 2;\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\ncolor f() = 0.5;\n"),
+        vec![("return-type-mismatch", "0.5".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nmaterial m() = 1.0;\n"),
+        vec![("return-type-mismatch", "1.0".to_string())]
+    );
+}
+
+#[test]
+fn initialization_is_construction_but_assignment_is_not_section_6_2() {
+    // `float x = 1.0d;` is a legal explicit conversion; assigning is not.
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { float x = 1.0d; return x; }\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { float x; x = 1.0d; return x; }\n"),
+        vec![("assignment-type-mismatch", "1.0d".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nint f() { int x = 1; x += 2; x = x % 3; return x; }\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nint f() { 1 = 2; return 0; }\n"),
+        vec![("not-an-lvalue", "1".to_string())]
+    );
+}
+
+#[test]
+fn operators_follow_the_type_rules_section_6() {
+    assert_eq!(
+        check("mdl 1.4;\nfloat3 f(float3 x) = x - 1;\n"),
+        vec![],
+        "the example of 6.8.4"
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float a) = a % 2.0;\n"),
+        vec![("no-matching-operator", "%".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\ncolor f(color c) = 0.5 / c;\n"),
+        vec![("no-matching-operator", "/".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\ncolor f(color c) = c / 2 + c * 0.5;\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nbool f(int a) = a && true;\n"),
+        vec![("no-matching-operator", "&&".to_string())]
+    );
+    assert_eq!(
+        check(
+            "mdl 1.4;\nfloat2 f(float3x2 m, float3 v) = m * v;\nfloat3 g(float3x2 m, float3 v) = m * v;\n"
+        ),
+        vec![("return-type-mismatch", "m * v".to_string())],
+        "a 3-column, 2-row matrix times a float3 is a float2 (6.9.4)"
+    );
+}
+
+#[test]
+fn members_of_vectors_structs_and_materials_sections_6_8_3_8_13() {
+    assert_eq!(check("mdl 1.4;\nfloat f(float2 v) = v.x + v.y;\n"), vec![]);
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float2 v) = v.z;\n"),
+        vec![("unknown-member", "z".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(color c) = c.x;\n"),
+        vec![("unknown-member", "x".to_string())]
+    );
+    let text = "mdl 1.4;\nstruct pair { float a; color b = color(0.0); };\nfloat f(pair p) = p.a;\ncolor g(pair p) = p.c;\n\
+        color h(material m) = m.surface.emission.intensity + m.ior;\n";
+    assert_eq!(check(text), vec![("unknown-member", "c".to_string())]);
+}
+
+#[test]
+fn subscripts_apply_to_arrays_vectors_and_matrices_section_7_4() {
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float[<n>] a, float3 v, float3x3 m) = a[0] + v[1] + m[2].x;\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float a) = a[0];\n"),
+        vec![("not-indexable", "a[0]".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float3 v) = v[0.5];\n"),
+        vec![("index-not-int", "0.5".to_string())]
+    );
+}
+
+#[test]
+fn enum_values_convert_to_int_section_9() {
+    let text = "mdl 1.4;\nenum detail { low, medium = 5, high };\nint f(detail d = medium) = d + 1;\nint g() = f(high) + low;\nfloat h(int i) = i;\nfloat k() = h(high);\n";
+    assert_eq!(check(text), vec![]);
+}
+
+#[test]
+fn arrays_pass_to_size_deferred_parameters_section_7_3() {
+    let text = "mdl 1.4;\nfloat sum(float[<n>] values) = values[0];\nfloat f() { float[4] w(.2, .3, .5, 1.4); return sum(w) + sum(float[](1.0, 2.0)); }\n\
+        float g() = sum(1.0);\n";
+    assert_eq!(
+        check(text),
+        vec![("argument-type-mismatch", "1.0".to_string())]
+    );
+}
