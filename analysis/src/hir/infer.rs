@@ -598,7 +598,8 @@ impl<'db> Inferer<'db> {
             }
             self.diagnostics.push(diagnostic);
         }
-        matching[0].0.result.clone()
+        // Undecided: the result type is unknown, whichever it would be.
+        Type::Unknown
     }
 
     fn with_candidate(

@@ -295,8 +295,9 @@ impl Resolver<'_> {
             }
             if let Some(name) = parameter.child_by_field_name("name") {
                 let exempt = without_body || has_unused_annotation(parameter, self.text);
-                self.declare(name, LocalKind::Parameter, exempt);
-                let parameter_index = self.names.locals.len() - 1;
+                let Some(parameter_index) = self.declare(name, LocalKind::Parameter, exempt) else {
+                    continue;
+                };
                 let size_name = parameter
                     .child_by_field_name("type")
                     .and_then(find_deferred_size)
@@ -404,9 +405,10 @@ impl Resolver<'_> {
         }
     }
 
-    fn declare(&mut self, name: Node, kind: LocalKind, exempt_from_unused: bool) {
+    /// Declares a local in the innermost scope; `None` for a missing name.
+    fn declare(&mut self, name: Node, kind: LocalKind, exempt_from_unused: bool) -> Option<usize> {
         if name.is_missing() || name.byte_range().is_empty() {
-            return;
+            return None;
         }
         let index = self.names.locals.len();
         self.names.locals.push(LocalDeclaration {
@@ -428,6 +430,7 @@ impl Resolver<'_> {
             }
             scope.locals.push(index);
         }
+        Some(index)
     }
 
     fn reference(&mut self, node: Node, use_kind: UseKind) {

@@ -1,0 +1,372 @@
+//! Mutation testing on real MDL: single mistakes injected into the MDL 1.4
+//! (and older) modules of the shared corpus. Each mistake must give an
+//! error on the mutated line, and nothing else may change.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+use mdl_analysis::{AnalysisHost, FileId, Severity};
+use tree_sitter::Node;
+
+fn corpus_root() -> Option<PathBuf> {
+    let root = std::env::var_os("MDL_CORPUS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/corpus"))
+        .join("mdl-sdk-2019");
+    if root.is_dir() {
+        Some(root)
+    } else {
+        assert!(
+            std::env::var_os("MDL_REQUIRE_CORPUS").is_none(),
+            "no corpus at {}",
+            root.display()
+        );
+        None
+    }
+}
+
+fn load(root: &Path) -> (AnalysisHost, BTreeMap<String, FileId>) {
+    let mut host = AnalysisHost::new();
+    let mut ids = BTreeMap::new();
+    let mut pending = vec![root.to_path_buf()];
+    while let Some(dir) = pending.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if path.extension().is_some_and(|ext| ext == "mdl") {
+                let canonical = format!("/{}", path.strip_prefix(root).unwrap().to_string_lossy());
+                ids.insert(
+                    canonical,
+                    host.add_file(std::fs::read_to_string(&path).unwrap()),
+                );
+            }
+        }
+    }
+    host.set_search_roots(vec![(root.display().to_string(), ids.clone())]);
+    (host, ids)
+}
+
+/// (line, code) of every diagnostic, 1-based lines.
+fn findings(host: &AnalysisHost, file: FileId) -> BTreeSet<(usize, &'static str, Severity)> {
+    let text = host.file_text(file);
+    host.diagnostics(file)
+        .iter()
+        .map(|d| {
+            (
+                text[..d.range.start].matches('\n').count() + 1,
+                d.code,
+                d.severity,
+            )
+        })
+        .collect()
+}
+
+#[derive(Debug)]
+struct Mutation {
+    kind: &'static str,
+    range: std::ops::Range<usize>,
+    replacement: String,
+    /// The lines where errors may appear.
+    lines: BTreeSet<usize>,
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset].matches('\n').count() + 1
+}
+
+fn all_nodes(root: Node) -> Vec<Node> {
+    let mut nodes = Vec::new();
+    let mut cursor = root.walk();
+    'nodes: loop {
+        nodes.push(cursor.node());
+        if cursor.goto_first_child() {
+            continue;
+        }
+        loop {
+            if cursor.goto_next_sibling() {
+                continue 'nodes;
+            }
+            if !cursor.goto_parent() {
+                break 'nodes;
+            }
+        }
+    }
+    nodes
+}
+
+/// Functions declared exactly once in the module, by name: (parameter
+/// types as written, the declaration's start).
+fn single_functions<'t>(root: Node<'t>, text: &str) -> BTreeMap<String, (Vec<String>, usize)> {
+    let mut seen: BTreeMap<String, Vec<(Vec<String>, usize)>> = BTreeMap::new();
+    let mut cursor = root.walk();
+    for item in root.named_children(&mut cursor) {
+        if item.kind() != "function_declaration" {
+            continue;
+        }
+        let Some(name) = item.child_by_field_name("name") else {
+            continue;
+        };
+        let mut parameters = Vec::new();
+        if let Some(list) = item.child_by_field_name("parameters") {
+            let mut list_cursor = list.walk();
+            for parameter in list
+                .named_children(&mut list_cursor)
+                .filter(|n| n.kind() == "parameter")
+            {
+                let ty = parameter
+                    .child_by_field_name("type")
+                    .map_or("", |t| &text[t.byte_range()]);
+                parameters.push(ty.to_string());
+            }
+        }
+        seen.entry(text[name.byte_range()].to_string())
+            .or_default()
+            .push((parameters, item.start_byte()));
+    }
+    seen.into_iter()
+        .filter(|(_, declarations)| declarations.len() == 1)
+        .map(|(name, mut declarations)| (name, declarations.remove(0)))
+        .collect()
+}
+
+fn mutations(text: &str) -> Vec<Mutation> {
+    let tree = mdl_analysis::syntax::parse(text);
+    let root = tree.root_node();
+    let singles = single_functions(root, text);
+    let mut found = Vec::new();
+    let single_line = |range: &std::ops::Range<usize>| BTreeSet::from([line_of(text, range.start)]);
+    for node in all_nodes(root) {
+        let inside_body = std::iter::successors(node.parent(), |p| p.parent())
+            .any(|p| p.kind() == "compound_statement");
+        match node.kind() {
+            // A misspelled name: a local or parameter used in a body.
+            "identifier"
+                if inside_body
+                    && node.parent().is_some_and(|p| {
+                        matches!(
+                            p.kind(),
+                            "binary_expression" | "return_statement" | "argument_list"
+                        )
+                    }) =>
+            {
+                found.push(Mutation {
+                    kind: "misspelled name",
+                    range: node.byte_range(),
+                    replacement: format!("{}_misspelled", &text[node.byte_range()]),
+                    lines: single_line(&node.byte_range()),
+                });
+            }
+            "call_expression" => {
+                let Some(function) = node
+                    .child_by_field_name("function")
+                    .filter(|f| f.kind() == "identifier")
+                else {
+                    continue;
+                };
+                let Some((parameters, _)) = singles.get(&text[function.byte_range()]) else {
+                    continue;
+                };
+                let Some(arguments) = node.child_by_field_name("arguments") else {
+                    continue;
+                };
+                let mut cursor = arguments.walk();
+                let given: Vec<Node> = arguments.named_children(&mut cursor).collect();
+                let close = arguments.end_byte() - 1;
+                // Wrong arity: one argument more than there are parameters.
+                let extra = (given.len()..=parameters.len())
+                    .map(|_| "1")
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                found.push(Mutation {
+                    kind: "wrong arity",
+                    range: close..close,
+                    replacement: if given.is_empty() {
+                        extra
+                    } else {
+                        format!(", {extra}")
+                    },
+                    lines: (line_of(text, node.start_byte())..=line_of(text, close)).collect(),
+                });
+                // A wrong argument type: a string where no string is taken.
+                if let Some(first) = given.first().filter(|a| a.kind() != "named_argument")
+                    && parameters.first().is_some_and(|t| !t.contains("string"))
+                {
+                    found.push(Mutation {
+                        kind: "wrong argument type",
+                        range: first.byte_range(),
+                        replacement: "\"mutation\"".into(),
+                        lines: single_line(&first.byte_range()),
+                    });
+                }
+                // A double where a float is needed.
+                for (index, argument) in given.iter().enumerate() {
+                    if argument.kind() == "float_literal"
+                        && parameters.get(index).is_some_and(|t| {
+                            t.trim_start_matches("uniform ")
+                                .trim_start_matches("varying ")
+                                == "float"
+                        })
+                        && !text[argument.byte_range()].ends_with(['f', 'F', 'd', 'D'])
+                    {
+                        found.push(Mutation {
+                            kind: "double where float is needed",
+                            range: argument.end_byte()..argument.end_byte(),
+                            replacement: "d".into(),
+                            lines: single_line(&argument.byte_range()),
+                        });
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    // A call before the declaration: name a later function at the start of
+    // an earlier function body.
+    let mut cursor = root.walk();
+    let bodies: Vec<Node> = root
+        .named_children(&mut cursor)
+        .filter(|item| item.kind() == "function_declaration")
+        .filter_map(|item| {
+            item.child_by_field_name("body")
+                .filter(|b| b.kind() == "compound_statement")
+        })
+        .collect();
+    for (name, (_, declared_at)) in &singles {
+        if let Some(body) = bodies.iter().find(|body| body.end_byte() < *declared_at) {
+            let at = body.start_byte() + 1;
+            found.push(Mutation {
+                kind: "call before the declaration",
+                range: at..at,
+                replacement: format!(" {name}();"),
+                lines: single_line(&(at..at)),
+            });
+        }
+    }
+    // A missing import: drop an `import ::m::*;` the module uses.
+    let mut cursor = root.walk();
+    for import in root
+        .named_children(&mut cursor)
+        .filter(|n| n.kind() == "import_declaration")
+    {
+        let written = &text[import.byte_range()];
+        let Some(module) = written
+            .strip_prefix("import ")
+            .map(|rest| rest.trim_start_matches("::"))
+            .and_then(|rest| rest.strip_suffix("::*;"))
+        else {
+            continue;
+        };
+        // Unknown annotations are warnings (section 14), so dropping the
+        // import of `anno` gives no error.
+        if module.contains(['*', ',']) || module == "anno" {
+            continue;
+        }
+        let qualifier = format!("{module}::");
+        let is_name_char = |c: char| c.is_ascii_alphanumeric() || c == '_';
+        let lines: BTreeSet<usize> = text
+            .match_indices(&qualifier)
+            .filter(|(at, _)| *at > import.end_byte())
+            .filter(|(at, _)| {
+                // `m::` itself or `::m::`, not the tail of `p::m::`.
+                let before = &text[..*at];
+                match before.strip_suffix("::") {
+                    Some(outer) => !outer.ends_with(is_name_char),
+                    None => !before.ends_with(is_name_char),
+                }
+            })
+            .map(|(at, _)| line_of(text, at))
+            .collect();
+        if !lines.is_empty() {
+            found.push(Mutation {
+                kind: "missing import",
+                range: import.byte_range(),
+                replacement: String::new(),
+                lines,
+            });
+        }
+    }
+    found
+}
+
+#[test]
+fn every_injected_mistake_is_reported_on_its_line_and_nothing_else_changes() {
+    let Some(root) = corpus_root() else { return };
+    let (mut host, ids) = load(&root);
+    let mut tried: BTreeMap<&'static str, usize> = BTreeMap::new();
+    let mut failures = Vec::new();
+    for (path, &file) in &ids {
+        let original = host.file_text(file).to_string();
+        let before = findings(&host, file);
+        assert!(
+            before
+                .iter()
+                .all(|(_, _, severity)| *severity != Severity::Error),
+            "{path} is clean"
+        );
+        let all = mutations(&original);
+        // Spread the mutations over the file, at most 12 of each kind.
+        let mut by_kind: BTreeMap<&'static str, Vec<&Mutation>> = BTreeMap::new();
+        for mutation in &all {
+            by_kind.entry(mutation.kind).or_default().push(mutation);
+        }
+        for (kind, list) in by_kind {
+            let step = (list.len() / 12).max(1);
+            for mutation in list.into_iter().step_by(step).take(12) {
+                host.edit_file(file, mutation.range.clone(), &mutation.replacement);
+                let after = findings(&host, file);
+                host.edit_file(
+                    file,
+                    mutation.range.start..mutation.range.start + mutation.replacement.len(),
+                    &original[mutation.range.clone()],
+                );
+                *tried.entry(kind).or_default() += 1;
+                let line = line_of(&original, mutation.range.start);
+                let removed_lines = original[mutation.range.clone()].matches('\n').count();
+                let shift = |l: usize| if l > line { l + removed_lines } else { l };
+                let new: Vec<_> = after
+                    .iter()
+                    .map(|(l, code, severity)| (shift(*l), *code, *severity))
+                    .filter(|finding| !before.contains(finding))
+                    .collect();
+                let reported = new.iter().any(|(l, _, severity)| {
+                    *severity == Severity::Error && mutation.lines.contains(l)
+                });
+                let stray: Vec<_> = new
+                    .iter()
+                    .filter(|(l, _, severity)| {
+                        *severity == Severity::Error && !mutation.lines.contains(l)
+                    })
+                    .collect();
+                if !reported || !stray.is_empty() {
+                    failures.push(format!(
+                        "{path}:{line} {kind} ({:?} → {:?}): reported {reported}, stray {stray:?}, new {new:?}",
+                        &original[mutation.range.clone()],
+                        mutation.replacement
+                    ));
+                }
+            }
+        }
+        assert_eq!(host.file_text(file), original, "{path} is restored");
+    }
+    eprintln!("mutations tried: {tried:?}");
+    assert!(
+        failures.is_empty(),
+        "{} of the mutations went wrong:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    for kind in [
+        "misspelled name",
+        "wrong arity",
+        "wrong argument type",
+        "double where float is needed",
+        "call before the declaration",
+        "missing import",
+    ] {
+        assert!(
+            tried.get(kind).copied().unwrap_or(0) >= 3,
+            "too few `{kind}` mutations: {tried:?}"
+        );
+    }
+}
