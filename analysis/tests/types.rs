@@ -247,3 +247,102 @@ fn arrays_pass_to_size_deferred_parameters_section_7_3() {
         vec![("argument-type-mismatch", "1.0".to_string())]
     );
 }
+
+#[test]
+fn defaults_follow_required_parameters_section_12() {
+    assert_eq!(
+        check("mdl 1.4;\nfloat function_example(float a, float b = 0.0, float c = b) = a;\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float a = 0.0, float b) = a + b;\n"),
+        vec![("default-before-required", "b".to_string())]
+    );
+}
+
+#[test]
+fn repeated_declarations_section_12() {
+    // "It is not an error to have the same function declaration more than
+    // once in an MDL file if only the first declaration uses default
+    // initializers. The function definition must be unique."
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float a = 1.0);\nfloat f(float a);\nfloat f(float a) = a;\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float a);\nfloat f(float a = 1.0) = a;\n"),
+        vec![("repeated-default", "f".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float a) = a;\nfloat f(float a) = 2.0 * a;\n"),
+        vec![("duplicate-definition", "f".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float a) = a;\nint f(float b) = 1;\n"),
+        vec![("conflicting-return-type", "f".to_string())],
+        "overloads differ by more than the return type or parameter names (12.3)"
+    );
+}
+
+#[test]
+fn a_typedef_name_does_not_make_a_new_overload_section_10() {
+    assert_eq!(
+        check("mdl 1.4;\ntypedef float real;\nfloat f(float a) = a;\nfloat f(real a) = a;\n"),
+        vec![("duplicate-definition", "f".to_string())]
+    );
+}
+
+#[test]
+fn functions_cannot_be_recursive_section_12() {
+    assert_eq!(
+        check("mdl 1.4;\nint fact(int n) = n <= 1 ? 1 : n * fact(n - 1);\n"),
+        vec![("recursion", "fact".to_string())]
+    );
+    let found = check(
+        "mdl 1.4;\nint odd(int n);\nint even(int n) = n == 0 ? 1 : odd(n - 1);\nint odd(int n) = n == 0 ? 0 : even(n - 1);\n",
+    );
+    assert_eq!(
+        found,
+        vec![
+            ("recursion", "odd".to_string()),
+            ("recursion", "even".to_string())
+        ]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nint g(int n) = n;\nint f(int n) = g(g(n));\n"),
+        vec![]
+    );
+}
+
+#[test]
+fn break_and_continue_need_a_loop_section_11_3() {
+    assert_eq!(
+        check("mdl 1.4;\nint f() { break; return 0; }\n"),
+        vec![("break-outside-loop", "break;".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nint f(int x) { switch (x) { case 0: continue; } return 0; }\n"),
+        vec![("continue-outside-loop", "continue;".to_string())]
+    );
+    assert_eq!(
+        check(
+            "mdl 1.4;\nint f(int x) { while (x > 0) { switch (x) { case 1: break; default: continue; } x--; } return x; }\n"
+        ),
+        vec![]
+    );
+}
+
+#[test]
+fn switches_select_on_int_with_constant_labels_section_11_2() {
+    let text = "mdl 1.4;\nenum mode { a, b };\nconst int K = 3;\nint f(mode m, int y) {\n  switch (m) { case a: return 1; case b: return 2; }\n  \
+        switch (y) { case K: return 3; case K + 1: return 4; case -1: return 5; }\n  return 0;\n}\n";
+    assert_eq!(check(text), vec![]);
+    assert_eq!(
+        check("mdl 1.4;\nint f(float x) { switch (x) { case 0: break; } return 0; }\n"),
+        vec![("switch-not-int", "(x)".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nint f(int x, int y) { switch (x) { case y: break; } return 0; }\n"),
+        vec![("non-constant-case-label", "y".to_string())]
+    );
+}

@@ -9,7 +9,7 @@ use std::ops::Range;
 
 use tree_sitter::Node;
 
-use super::resolve::{Definition, FileNames, file_names};
+use super::resolve::{Definition, FileNames, LocalKind, file_names};
 use super::signatures::{
     Signature, constant_type, describe_type, function_signature, item_type, lower_type,
     struct_fields,
@@ -24,9 +24,20 @@ use crate::types::{
     ArraySize, BinaryOperator, ItemRef, Scalar, Type, UnaryOperator, binary_result, unary_result,
 };
 
+/// A call of a function, resolved to one declaration.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct ResolvedCall {
+    /// The function whose body (or default) makes the call.
+    pub caller: Option<ItemRef>,
+    pub callee: ItemRef,
+    /// The callee's name as written in the call.
+    pub range: Range<usize>,
+}
+
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub struct FileTypes {
     pub diagnostics: Vec<Diagnostic>,
+    pub calls: Vec<ResolvedCall>,
 }
 
 #[salsa::tracked(returns(ref))]
@@ -39,7 +50,10 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
         names: file_names(db, workspace, file),
         locals: HashMap::new(),
         return_type: None,
+        current_function: None,
+        enclosing: Vec::new(),
         diagnostics: Vec::new(),
+        calls: Vec::new(),
     };
     let root = parse_file(db, file).tree.root_node();
     let mut cursor = root.walk();
@@ -48,6 +62,7 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
     }
     FileTypes {
         diagnostics: inferer.diagnostics,
+        calls: inferer.calls,
     }
 }
 
@@ -79,7 +94,12 @@ struct Inferer<'db> {
     locals: HashMap<(usize, usize), Type>,
     /// The result type of the function whose body is being typed.
     return_type: Option<Type>,
+    /// The function whose declaration is being typed.
+    current_function: Option<ItemRef>,
+    /// The loops (`true`) and switches (`false`) around the statement.
+    enclosing: Vec<bool>,
     diagnostics: Vec<Diagnostic>,
+    calls: Vec<ResolvedCall>,
 }
 
 impl<'db> Inferer<'db> {
@@ -98,6 +118,16 @@ impl<'db> Inferer<'db> {
             "function_declaration" => {
                 let result = self.lower(node.child_by_field_name("return_type"));
                 self.locals.clear();
+                self.current_function = module_items(self.db, self.file)
+                    .items
+                    .iter()
+                    .position(|item| {
+                        item.range == node.byte_range() && item.kind == ItemKind::Function
+                    })
+                    .map(|index| ItemRef {
+                        file: self.file,
+                        index,
+                    });
                 if let Some(parameters) = node.child_by_field_name("parameters") {
                     self.parameters(parameters);
                 }
@@ -209,36 +239,100 @@ impl<'db> Inferer<'db> {
                 }
             }
             "struct_declaration" | "enum_declaration" | "typedef_declaration" => {}
-            _ => {
-                let mut cursor = node.walk();
-                let children: Vec<(Option<&str>, Node)> = node
-                    .children(&mut cursor)
-                    .enumerate()
-                    .map(|(index, child)| (node.field_name_for_child(index as u32), child))
-                    .collect();
-                for (field, child) in children {
-                    if !child.is_named() {
-                        continue;
-                    }
-                    match field {
-                        Some("condition" | "value" | "update") => {
-                            self.expression(child, depth + 1);
-                        }
-                        _ if child.kind().ends_with("_statement")
-                            || matches!(
-                                child.kind(),
-                                "variable_declaration"
-                                    | "constant_declaration"
-                                    | "switch_body"
-                                    | "switch_case"
-                                    | "default_case"
-                            ) =>
-                        {
-                            self.statement(child, depth + 1)
-                        }
-                        _ => {}
+            // Section 11.3: `break` ends a loop or a switch, `continue` a loop.
+            "break_statement" if self.enclosing.is_empty() => {
+                self.diagnostics.push(Diagnostic::error(
+                    "break-outside-loop",
+                    node.byte_range(),
+                    "`break` can only stand in a loop or a switch (MDL 1.4 section 11.3)",
+                ))
+            }
+            "continue_statement" if !self.enclosing.contains(&true) => {
+                self.diagnostics.push(Diagnostic::error(
+                    "continue-outside-loop",
+                    node.byte_range(),
+                    "`continue` can only stand in a loop (MDL 1.4 section 11.3)",
+                ))
+            }
+            "for_statement" | "while_statement" | "do_statement" | "switch_statement" => {
+                self.enclosing.push(node.kind() != "switch_statement");
+                if node.kind() == "switch_statement"
+                    && let Some(condition) = node.child_by_field_name("condition")
+                {
+                    let ty = self.expression(condition, depth + 1);
+                    if !ty.converts_to(&Type::INT) {
+                        self.diagnostics.push(Diagnostic::error(
+                            "switch-not-int",
+                            condition.byte_range(),
+                            format!("a switch selects on an `int` value, not on `{}` (MDL 1.4 section 11.2)", self.describe(&ty)),
+                        ));
                     }
                 }
+                self.statement_children(node, depth);
+                self.enclosing.pop();
+            }
+            "switch_case" => {
+                if let Some(value) = node.child_by_field_name("value")
+                    && let Some(variable) = self.first_variable_in(value)
+                {
+                    self.diagnostics.push(Diagnostic::error(
+                        "non-constant-case-label",
+                        variable,
+                        "a case label is a constant expression; this names a variable or parameter (MDL 1.4 sections 6.5 and 11.2)",
+                    ));
+                }
+                self.statement_children(node, depth);
+            }
+            _ => self.statement_children(node, depth),
+        }
+    }
+
+    /// The range of the first variable or parameter a constant expression
+    /// would have to do without.
+    fn first_variable_in(&self, node: Node) -> Option<Range<usize>> {
+        if matches!(node.kind(), "identifier" | "qualified_name")
+            && let Some(reference) = self.names.reference_at(&node.byte_range())
+            && let Ok(Definition::Local { kind, .. }) = &reference.resolution
+            && matches!(kind, LocalKind::Variable | LocalKind::Parameter)
+        {
+            return Some(node.byte_range());
+        }
+        let mut cursor = node.walk();
+        let children: Vec<Node> = node.named_children(&mut cursor).collect();
+        children
+            .into_iter()
+            .find_map(|child| self.first_variable_in(child))
+    }
+
+    fn statement_children(&mut self, node: Node, depth: usize) {
+        let mut cursor = node.walk();
+        let children: Vec<(Option<&str>, Node)> = node
+            .children(&mut cursor)
+            .enumerate()
+            .map(|(index, child)| (node.field_name_for_child(index as u32), child))
+            .collect();
+        for (field, child) in children {
+            if !child.is_named() {
+                continue;
+            }
+            match field {
+                Some("condition") if node.kind() == "switch_statement" => {}
+                Some("condition" | "value" | "update") => {
+                    self.expression(child, depth + 1);
+                }
+                _ if child.kind().ends_with("_statement")
+                    || matches!(
+                        child.kind(),
+                        "variable_declaration"
+                            | "constant_declaration"
+                            | "switch_body"
+                            | "switch_case"
+                            | "default_case"
+                    ) =>
+                {
+                    self.statement(child, depth + 1)
+                }
+                _ => {}
             }
         }
     }
@@ -419,7 +513,16 @@ impl<'db> Inferer<'db> {
                         let name = declaration.name.clone();
                         let candidates =
                             self.overload_candidates(function, &name, node.start_byte());
-                        self.resolve_call(node, function, &name, candidates, &arguments)
+                        let (result, chosen) =
+                            self.resolve_call(node, function, &name, candidates, &arguments);
+                        if let Some(callee) = chosen {
+                            self.calls.push(ResolvedCall {
+                                caller: self.current_function,
+                                callee,
+                                range: function.byte_range(),
+                            });
+                        }
+                        result
                     }
                     ItemKind::Struct | ItemKind::Enum | ItemKind::Typedef => {
                         if declaration.kind == ItemKind::Struct {
@@ -539,9 +642,9 @@ impl<'db> Inferer<'db> {
         name: &str,
         candidates: Vec<Signature>,
         arguments: &[Argument],
-    ) -> Type {
+    ) -> (Type, Option<ItemRef>) {
         if candidates.is_empty() {
-            return Type::Unknown;
+            return (Type::Unknown, None);
         }
         let mut matching: Vec<(&Signature, Vec<Option<usize>>)> = Vec::new();
         let mut rejected: Vec<(&Signature, Mismatch)> = Vec::new();
@@ -553,7 +656,7 @@ impl<'db> Inferer<'db> {
         }
         if matching.is_empty() {
             self.report_no_match(call, function, name, &rejected, arguments);
-            return Type::Unknown;
+            return (Type::Unknown, None);
         }
         loop {
             let count = matching.len();
@@ -577,7 +680,7 @@ impl<'db> Inferer<'db> {
             }
         }
         if matching.len() == 1 {
-            return matching[0].0.result.clone();
+            return (matching[0].0.result.clone(), Some(matching[0].0.item));
         }
         let all_known = arguments.iter().all(|argument| argument.ty.is_known())
             && matching
@@ -599,7 +702,7 @@ impl<'db> Inferer<'db> {
             self.diagnostics.push(diagnostic);
         }
         // Undecided: the result type is unknown, whichever it would be.
-        Type::Unknown
+        (Type::Unknown, None)
     }
 
     fn with_candidate(

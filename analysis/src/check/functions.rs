@@ -1,0 +1,229 @@
+//! Function declarations (section 12): parameters with defaults after
+//! those without, repeated declarations (defaults on the first only, one
+//! definition, one return type per parameter list), and no recursion,
+//! direct or through other functions.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use tree_sitter::Node;
+
+use crate::db::Db;
+use crate::diagnostic::Diagnostic;
+use crate::hir::infer::file_types;
+use crate::hir::signatures::{Signature, describe_type, function_signature};
+use crate::hir::{ItemKind, module_items};
+use crate::input::{SourceFile, Workspace};
+use crate::syntax::parse_file;
+use crate::types::ItemRef;
+
+pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
+    let mut diagnostics = Vec::new();
+    let root = parse_file(db, file).tree.root_node();
+    let mut cursor = root.walk();
+    for item in root.named_children(&mut cursor) {
+        if matches!(
+            item.kind(),
+            "function_declaration" | "annotation_declaration"
+        ) && let Some(parameters) = item.child_by_field_name("parameters")
+        {
+            check_default_order(parameters, &mut diagnostics);
+        }
+    }
+    let canonical = check_repeated_declarations(db, workspace, file, &mut diagnostics);
+    check_recursion(db, workspace, file, &canonical, &mut diagnostics);
+    diagnostics
+}
+
+/// Section 12: "Parameters with default initializer must follow parameters
+/// without initializer."
+fn check_default_order(parameters: Node, out: &mut Vec<Diagnostic>) {
+    let mut cursor = parameters.walk();
+    let mut defaulted = None;
+    for parameter in parameters
+        .named_children(&mut cursor)
+        .filter(|n| n.kind() == "parameter")
+    {
+        let has_default = parameter.child_by_field_name("default").is_some()
+            || parameter.child_by_field_name("arguments").is_some();
+        match (has_default, defaulted) {
+            (true, None) => defaulted = Some(parameter),
+            (false, Some(_)) => {
+                let name = parameter.child_by_field_name("name").unwrap_or(parameter);
+                out.push(Diagnostic::error(
+                    "default-before-required",
+                    name.byte_range(),
+                    "a parameter without a default cannot follow one with a default (MDL 1.4 section 12)",
+                ));
+                return;
+            }
+            _ => {}
+        }
+    }
+}
+
+fn same_parameters(a: &Signature, b: &Signature) -> bool {
+    a.parameters.len() == b.parameters.len()
+        && a.parameters
+            .iter()
+            .zip(&b.parameters)
+            .all(|(x, y)| x.ty == y.ty)
+}
+
+/// Groups the module's function declarations by name and parameter types
+/// (typedefs resolved, so a typedef name does not make a new overload,
+/// section 10). Returns, for every declaration, the first of its group.
+fn check_repeated_declarations(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    out: &mut Vec<Diagnostic>,
+) -> BTreeMap<usize, usize> {
+    let items = &module_items(db, file).items;
+    let root = parse_file(db, file).tree.root_node();
+    let mut canonical = BTreeMap::new();
+    let mut groups: BTreeMap<&str, Vec<(usize, Signature)>> = BTreeMap::new();
+    for (index, item) in items
+        .iter()
+        .enumerate()
+        .filter(|(_, item)| item.kind == ItemKind::Function)
+    {
+        let Some(signature) = function_signature(db, workspace, ItemRef { file, index }) else {
+            continue;
+        };
+        if signature.parameters.iter().any(|p| !p.ty.is_known()) {
+            canonical.insert(index, index);
+            continue;
+        }
+        let group = groups.entry(item.name.as_str()).or_default();
+        let first = group
+            .iter()
+            .find(|(_, known)| same_parameters(known, &signature))
+            .map(|(first, known)| (*first, known.clone()));
+        match first {
+            None => {
+                canonical.insert(index, index);
+                group.push((index, signature));
+            }
+            Some((first, first_signature)) => {
+                canonical.insert(index, first);
+                let here = items[index].name_range.clone();
+                let there = items[first].name_range.clone();
+                if first_signature.result != signature.result
+                    && first_signature.result.is_known()
+                    && signature.result.is_known()
+                {
+                    out.push(
+                        Diagnostic::error(
+                            "conflicting-return-type",
+                            here.clone(),
+                            format!(
+                                "`{}` is declared with these parameters already, returning `{}`; overloads cannot differ only in their return type (MDL 1.4 section 12.3)",
+                                items[index].name,
+                                describe_type(db, &first_signature.result)
+                            ),
+                        )
+                        .with_related(file, there.clone(), "first declared here"),
+                    );
+                    continue;
+                }
+                let node_of = |index: usize| {
+                    root.descendant_for_byte_range(items[index].range.start, items[index].range.end)
+                        .map(|mut node| {
+                            while node.kind() != "function_declaration" {
+                                match node.parent() {
+                                    Some(parent) => node = parent,
+                                    None => break,
+                                }
+                            }
+                            node
+                        })
+                };
+                let has_body = |index: usize| {
+                    node_of(index)
+                        .and_then(|node| node.child_by_field_name("body"))
+                        .is_some()
+                };
+                let earlier_definition = (0..index)
+                    .filter(|other| canonical.get(other) == Some(&first) && *other != index)
+                    .find(|other| has_body(*other));
+                if has_body(index)
+                    && let Some(earlier) = earlier_definition
+                {
+                    out.push(
+                        Diagnostic::error(
+                            "duplicate-definition",
+                            here.clone(),
+                            format!("`{}` with these parameters is defined already; the definition must be unique (MDL 1.4 section 12)", items[index].name),
+                        )
+                        .with_related(file, items[earlier].name_range.clone(), "first defined here"),
+                    );
+                }
+                if signature.parameters.iter().any(|p| p.has_default) {
+                    out.push(
+                        Diagnostic::error(
+                            "repeated-default",
+                            here,
+                            "only the first declaration of a function may give default initializers (MDL 1.4 section 12)",
+                        )
+                        .with_related(file, there, "first declared here"),
+                    );
+                }
+            }
+        }
+    }
+    canonical
+}
+
+/// Section 12: "Function calls are not allowed to be recursive."
+fn check_recursion(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    canonical: &BTreeMap<usize, usize>,
+    out: &mut Vec<Diagnostic>,
+) {
+    let id = |item: ItemRef| canonical.get(&item.index).copied().unwrap_or(item.index);
+    let calls = &file_types(db, workspace, file).calls;
+    let mut edges: BTreeMap<usize, BTreeSet<usize>> = BTreeMap::new();
+    for call in calls {
+        if let Some(caller) = call.caller
+            && call.callee.file == file
+        {
+            edges.entry(id(caller)).or_default().insert(id(call.callee));
+        }
+    }
+    let reaches = |from: usize, to: usize| -> bool {
+        let mut seen = BTreeSet::new();
+        let mut pending = vec![from];
+        while let Some(node) = pending.pop() {
+            if node == to {
+                return true;
+            }
+            if seen.insert(node) {
+                pending.extend(edges.get(&node).into_iter().flatten().copied());
+            }
+        }
+        false
+    };
+    let items = &module_items(db, file).items;
+    for call in calls {
+        let (Some(caller), true) = (call.caller, call.callee.file == file) else {
+            continue;
+        };
+        let (caller, callee) = (id(caller), id(call.callee));
+        if reaches(callee, caller) {
+            let message = if caller == callee {
+                format!(
+                    "`{}` calls itself; MDL functions cannot be recursive (MDL 1.4 section 12)",
+                    items[caller].name
+                )
+            } else {
+                format!(
+                    "`{}` calls `{}`, which calls `{}` again; MDL functions cannot be recursive (MDL 1.4 section 12)",
+                    items[caller].name, items[callee].name, items[caller].name
+                )
+            };
+            out.push(Diagnostic::error("recursion", call.range.clone(), message));
+        }
+    }
+}
