@@ -346,3 +346,53 @@ fn switches_select_on_int_with_constant_labels_section_11_2() {
         vec![("non-constant-case-label", "y".to_string())]
     );
 }
+
+#[test]
+fn built_in_constructors_sections_6_7_1_6_8_1_6_11_1() {
+    let text = "mdl 1.4;\nfloat f() {\n  bool b1 = true;\n  int i0 = 0, i4 = 4;\n  float s2 = 2.0, s3 = 3.0;\n  float4 v4(b1, s2, s3, i4);\n  float3 v3(i0, b1, s2);\n  bool3 vb3(v3);\n  \
+        float3 n = float3(x: 1.0, y: 2.0, z: 3.0);\n  color c = color(float3(0.5)) + color(1.0, 0.5, 0.2) + color(0.3);\n  float3 back = float3(c);\n  int i = int(2.5d);\n  \
+        return v4.x + vb3.x + n.y + back.z + i;\n}\n";
+    assert_eq!(check(text), vec![]);
+    assert_eq!(
+        check("mdl 1.4;\nfloat3 f() = float3(1.0, 2.0);\n"),
+        vec![("no-matching-overload", "float3".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat2 f(color c) = float2(c);\n"),
+        vec![("no-matching-overload", "float2".to_string())],
+        "only float3 converts from color"
+    );
+    assert_eq!(
+        check("mdl 1.4;\ncolor f() = color(1.0, 2.0);\n"),
+        vec![("no-matching-overload", "color".to_string())]
+    );
+}
+
+#[test]
+fn struct_constructors_section_8_1() {
+    let text = "mdl 1.4;\nstruct polygon { int sides; color fill_color = color(1,1,1); color edge_color = color(0,0,0); };\n\
+        polygon f() {\n  polygon triangle(3, color(1, 0, 0), color(0.5, 0.5, 0.5));\n  polygon nogon;\n  polygon copy(triangle);\n  \
+        return polygon(sides: 4, edge_color: color(1.0));\n}\n";
+    assert_eq!(check(text), vec![]);
+    let found = check(
+        "mdl 1.4;\nstruct polygon { int sides; color fill_color = color(1); };\npolygon f() = polygon(sides: 4, fill: color(0.0));\n",
+    );
+    assert_eq!(found, vec![("no-matching-overload", "polygon".to_string())]);
+}
+
+#[test]
+fn material_constructors_take_their_fields_by_name_section_13() {
+    let text = "mdl 1.4;\nimport ::df::*;\nmaterial m(color tint = color(0.5)) = material(\n  thin_walled: false,\n  \
+        surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint), emission: material_emission(intensity: color(0.0))),\n  \
+        volume: material_volume(absorption_coefficient: color(0.1)),\n  geometry: material_geometry(cutout_opacity: 1.0)\n);\n";
+    assert_eq!(check(text), vec![]);
+    assert_eq!(
+        check("mdl 1.4;\nmaterial m() = material(surfaces: material_surface());\n"),
+        vec![("no-matching-overload", "material".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nmaterial m() = material(ior: 1.5);\n"),
+        vec![("no-matching-overload", "material".to_string())],
+        "ior is a color, and a float does not convert to color (6.11.2)"
+    );
+}

@@ -11,8 +11,8 @@ use tree_sitter::Node;
 
 use super::resolve::{Definition, FileNames, LocalKind, file_names};
 use super::signatures::{
-    Signature, constant_type, describe_type, function_signature, item_type, lower_type,
-    struct_fields,
+    Signature, constant_type, constructors, describe_type, function_signature, item_type,
+    lower_type, struct_fields,
 };
 use super::{ItemKind, module_items};
 use crate::db::Db;
@@ -489,7 +489,9 @@ impl<'db> Inferer<'db> {
         };
         match function.kind() {
             "builtin_type" => {
-                Type::builtin(&self.text[function.byte_range()]).unwrap_or(Type::Unknown)
+                let ty = Type::builtin(&self.text[function.byte_range()]).unwrap_or(Type::Unknown);
+                self.construct(node, function, &ty, &arguments);
+                ty
             }
             "array_type" => match self.lower(Some(function)) {
                 Type::Array(element, ArraySize::Deferred(name)) if name.is_empty() => {
@@ -525,10 +527,9 @@ impl<'db> Inferer<'db> {
                         result
                     }
                     ItemKind::Struct | ItemKind::Enum | ItemKind::Typedef => {
-                        if declaration.kind == ItemKind::Struct {
-                            let _ = struct_fields(self.db, self.workspace, item);
-                        }
-                        item_type(self.db, self.workspace, item)
+                        let ty = item_type(self.db, self.workspace, item);
+                        self.construct(node, function, &ty, &arguments);
+                        ty
                     }
                     _ => Type::Unknown,
                 }
@@ -537,6 +538,15 @@ impl<'db> Inferer<'db> {
                 self.expression(function, depth + 1);
                 Type::Unknown
             }
+        }
+    }
+
+    /// A constructor call: resolved among the type's constructors like an
+    /// overloaded function. Its type is the constructed type either way.
+    fn construct(&mut self, call: Node, function: Node, ty: &Type, arguments: &[Argument]) {
+        if let Some(candidates) = constructors(self.db, self.workspace, ty) {
+            let name = self.text[function.byte_range()].to_string();
+            self.resolve_call(call, function, &name, candidates, arguments);
         }
     }
 
@@ -680,7 +690,7 @@ impl<'db> Inferer<'db> {
             }
         }
         if matching.len() == 1 {
-            return (matching[0].0.result.clone(), Some(matching[0].0.item));
+            return (matching[0].0.result.clone(), matching[0].0.item);
         }
         let all_known = arguments.iter().all(|argument| argument.ty.is_known())
             && matching
@@ -707,17 +717,23 @@ impl<'db> Inferer<'db> {
 
     fn with_candidate(
         &self,
-        diagnostic: Diagnostic,
+        mut diagnostic: Diagnostic,
         signature: &Signature,
         name: &str,
         why: String,
     ) -> Diagnostic {
-        let declaration = &module_items(self.db, signature.item.file).items[signature.item.index];
-        diagnostic.with_related(
-            signature.item.file,
-            declaration.name_range.clone(),
-            format!("`{}` {why}", signature.describe(self.db, name)),
-        )
+        let description = format!("`{}` {why}", signature.describe(self.db, name));
+        match signature.item {
+            Some(item) => {
+                let declaration = &module_items(self.db, item.file).items[item.index];
+                diagnostic.with_related(item.file, declaration.name_range.clone(), description)
+            }
+            // Built-in constructors have no declaration to point at.
+            None => {
+                diagnostic.message.push_str(&format!("\n  {description}"));
+                diagnostic
+            }
+        }
     }
 
     fn report_no_match(

@@ -20,7 +20,8 @@ pub struct Parameter {
 
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Signature {
-    pub item: ItemRef,
+    /// The declaration; `None` for the constructors of built-in types.
+    pub item: Option<ItemRef>,
     pub result: Type,
     pub parameters: Vec<Parameter>,
 }
@@ -211,7 +212,7 @@ pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> O
         }
     }
     Some(Signature {
-        item,
+        item: Some(item),
         result,
         parameters,
     })
@@ -254,4 +255,190 @@ pub fn constant_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
     item_node(db, item.file, &declaration.range, "constant_declaration")
         .and_then(|node| node.child_by_field_name("type"))
         .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty))
+}
+
+fn parameter(name: &str, ty: Type, has_default: bool) -> Parameter {
+    Parameter {
+        name: name.to_string(),
+        ty,
+        has_default,
+    }
+}
+
+fn constructor(result: &Type, item: Option<ItemRef>, parameters: Vec<Parameter>) -> Signature {
+    Signature {
+        item,
+        result: result.clone(),
+        parameters,
+    }
+}
+
+/// The constructors of a type (sections 6.7.1, 6.8.1, 6.10.1, 6.11.1, 8.1,
+/// 13): `None` where they are not modeled (matrices, textures, resources),
+/// so calls of those are not checked.
+pub fn constructors(db: &dyn Db, workspace: Workspace, ty: &Type) -> Option<Vec<Signature>> {
+    use crate::types::Scalar;
+    const SCALARS: [Scalar; 4] = [Scalar::Bool, Scalar::Int, Scalar::Float, Scalar::Double];
+    let default = |ty: &Type| constructor(ty, None, Vec::new());
+    let copy = |ty: &Type| constructor(ty, None, vec![parameter("value", ty.clone(), false)]);
+    let fields = |ty: &Type, item: Option<ItemRef>, fields: &[(&str, Type)]| {
+        constructor(
+            ty,
+            item,
+            fields
+                .iter()
+                .map(|(name, field)| parameter(name, field.clone(), true))
+                .collect(),
+        )
+    };
+    let float3 = Type::Vector(Scalar::Float, 3);
+    Some(match ty {
+        Type::Scalar(_) => {
+            std::iter::once(default(ty))
+                .chain(SCALARS.iter().map(|s| {
+                    constructor(ty, None, vec![parameter("value", Type::Scalar(*s), false)])
+                }))
+                .collect()
+        }
+        Type::Vector(element, n) => {
+            let components: Vec<Parameter> = ["x", "y", "z", "w"][..*n as usize]
+                .iter()
+                .map(|name| parameter(name, Type::Scalar(*element), false))
+                .collect();
+            let mut list = vec![
+                default(ty),
+                constructor(
+                    ty,
+                    None,
+                    vec![parameter("value", Type::Scalar(*element), false)],
+                ),
+                constructor(ty, None, components),
+            ];
+            list.extend(SCALARS.iter().map(|s| {
+                constructor(
+                    ty,
+                    None,
+                    vec![parameter("value", Type::Vector(*s, *n), false)],
+                )
+            }));
+            if *ty == float3 {
+                list.push(constructor(
+                    ty,
+                    None,
+                    vec![parameter("value", Type::Color, false)],
+                ));
+            }
+            list
+        }
+        Type::Color => vec![
+            default(ty),
+            constructor(ty, None, vec![parameter("value", Type::FLOAT, false)]),
+            copy(ty),
+            constructor(
+                ty,
+                None,
+                vec![
+                    parameter("r", Type::FLOAT, false),
+                    parameter("g", Type::FLOAT, false),
+                    parameter("b", Type::FLOAT, false),
+                ],
+            ),
+            constructor(ty, None, vec![parameter("rgb", float3.clone(), false)]),
+            constructor(
+                ty,
+                None,
+                vec![
+                    parameter(
+                        "wavelengths",
+                        Type::Array(Box::new(Type::FLOAT), ArraySize::Deferred("N".into())),
+                        false,
+                    ),
+                    parameter(
+                        "amplitudes",
+                        Type::Array(Box::new(Type::FLOAT), ArraySize::Deferred("N".into())),
+                        false,
+                    ),
+                ],
+            ),
+        ],
+        Type::String | Type::Bsdf | Type::Edf | Type::Vdf | Type::HairBsdf => {
+            vec![default(ty), copy(ty)]
+        }
+        // Section 13.1 and 13.3: the material structs' fields all have
+        // defaults, so their field-wise constructors are the default ones.
+        Type::Material => vec![
+            copy(ty),
+            fields(
+                ty,
+                None,
+                &[
+                    ("thin_walled", Type::BOOL),
+                    ("surface", Type::MaterialSurface),
+                    ("backface", Type::MaterialSurface),
+                    ("ior", Type::Color),
+                    ("volume", Type::MaterialVolume),
+                    ("geometry", Type::MaterialGeometry),
+                ],
+            ),
+        ],
+        Type::MaterialSurface => vec![
+            copy(ty),
+            fields(
+                ty,
+                None,
+                &[
+                    ("scattering", Type::Bsdf),
+                    ("emission", Type::MaterialEmission),
+                ],
+            ),
+        ],
+        Type::MaterialEmission => vec![
+            copy(ty),
+            fields(
+                ty,
+                None,
+                &[
+                    ("emission", Type::Edf),
+                    ("intensity", Type::Color),
+                    ("mode", Type::IntensityMode),
+                ],
+            ),
+        ],
+        Type::MaterialVolume => vec![
+            copy(ty),
+            fields(
+                ty,
+                None,
+                &[
+                    ("scattering", Type::Vdf),
+                    ("absorption_coefficient", Type::Color),
+                    ("scattering_coefficient", Type::Color),
+                ],
+            ),
+        ],
+        Type::MaterialGeometry => vec![
+            copy(ty),
+            fields(
+                ty,
+                None,
+                &[
+                    ("displacement", float3.clone()),
+                    ("cutout_opacity", Type::FLOAT),
+                    ("normal", float3),
+                ],
+            ),
+        ],
+        // Section 8.1: the default, copy and field-wise constructors. When
+        // every field has an initializer, the field-wise constructor called
+        // without arguments is the default constructor.
+        Type::Struct(item) => {
+            let fields = struct_fields(db, workspace, *item);
+            let mut list = vec![copy(ty), constructor(ty, Some(*item), fields.clone())];
+            if fields.iter().any(|field| !field.has_default) {
+                list.push(default(ty));
+            }
+            list
+        }
+        _ => return None,
+    })
 }
