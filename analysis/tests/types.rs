@@ -396,3 +396,80 @@ fn material_constructors_take_their_fields_by_name_section_13() {
         "ior is a color, and a float does not convert to color (6.11.2)"
     );
 }
+
+#[test]
+fn constants_are_initialized_with_constant_expressions_sections_6_5_and_6_6() {
+    let text = "mdl 1.4;\nimport ::math::*;\nconst float example_constant = 2 * 3.14159;\nenum e { a = 1, b = a + 1 };\n\
+        const int k = b * 3 - (1 << 2);\nconst float s = math::sin(0.5) + float(k);\nconst float3 v = float3(1.0, 2.0, 3.0);\nconst color c = color(v);\n";
+    assert_eq!(check(text), vec![]);
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() = 1.0;\nconst float k = f();\n"),
+        vec![("non-constant-initializer", "f".to_string())],
+        "user functions are not constant"
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float x) { const float k = x * 2.0; return k; }\n"),
+        vec![("non-constant-initializer", "x".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() = 1.0;\nenum e { a = 1, b = int(f()) };\n"),
+        vec![("non-constant-initializer", "f".to_string())]
+    );
+}
+
+#[test]
+fn division_by_zero_in_a_constant_is_an_error_section_6_5() {
+    assert_eq!(
+        check("mdl 1.4;\nconst int k = 1 / 0;\n"),
+        vec![("division-by-zero", "0".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nconst int z = 2 - 2;\nconst int k = 7 % z;\n"),
+        vec![("division-by-zero", "z".to_string())]
+    );
+    assert_eq!(check("mdl 1.4;\nconst int k = 1 / 2;\n"), vec![]);
+}
+
+#[test]
+fn array_sizes_are_constant_and_not_negative_section_7() {
+    let text = "mdl 1.4;\nconst int N = 4;\nenum e { two = 2 };\nfloat f(float[<n>] a) {\n  float[N * 2] b;\n  float[two] c;\n  float[n] d;\n  return a[0] + b[0] + c[0] + d[0];\n}\n";
+    assert_eq!(check(text), vec![]);
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(int n) { float[n] b; return b[0]; }\n"),
+        vec![("non-constant-array-size", "n".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nconst int N = 2;\ntypedef float[N - 3] bad;\n"),
+        vec![("negative-array-size", "N - 3".to_string())]
+    );
+}
+
+#[test]
+fn case_labels_are_constant_and_distinct_section_11_2() {
+    assert_eq!(
+        check(
+            "mdl 1.4;\nenum e { a, b = 3, c };\nint f(int x) { switch (x) { case a: return 1; case 0: return 2; case c: return 3; case 4: return 4; } return 0; }\n"
+        ),
+        vec![
+            ("duplicate-case-label", "0".to_string()),
+            ("duplicate-case-label", "4".to_string())
+        ]
+    );
+    assert_eq!(
+        check(
+            "mdl 1.4;\nint g() = 1;\nint f(int x) { switch (x) { case g(): break; } return 0; }\n"
+        ),
+        vec![("non-constant-case-label", "g".to_string())]
+    );
+}
+
+#[test]
+fn annotation_arguments_are_constant_section_14_1() {
+    let found = check(
+        "mdl 1.4;\nimport ::anno::*;\nfloat g() = 0.5;\nfloat f(float x = 0.5 [[ anno::hard_range(0.0, g()) ]]) = x;\n",
+    );
+    assert_eq!(
+        found,
+        vec![("non-constant-annotation-argument", "g".to_string())]
+    );
+}

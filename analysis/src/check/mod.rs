@@ -3,6 +3,7 @@
 //! syntax errors and one warning, until newer versions are supported: a
 //! false error is worse than none.
 
+mod constants;
 mod functions;
 mod imports;
 mod literals;
@@ -40,6 +41,7 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(imports::check(db, workspace, file));
         diagnostics.extend(names::check(db, workspace, file));
         diagnostics.extend(functions::check(db, workspace, file));
+        diagnostics.extend(constants::check(db, workspace, file));
         diagnostics.extend(unresolved::check(db, workspace, file));
         diagnostics.extend(
             crate::hir::infer::file_types(db, workspace, file)

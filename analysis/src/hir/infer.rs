@@ -9,7 +9,7 @@ use std::ops::Range;
 
 use tree_sitter::Node;
 
-use super::resolve::{Definition, FileNames, LocalKind, file_names};
+use super::resolve::{Definition, FileNames, file_names};
 use super::signatures::{
     Signature, constant_type, constructors, describe_type, function_signature, item_type,
     lower_type, struct_fields,
@@ -114,6 +114,7 @@ impl<'db> Inferer<'db> {
     }
 
     fn item(&mut self, node: Node) {
+        self.current_function = None;
         match node.kind() {
             "function_declaration" => {
                 let result = self.lower(node.child_by_field_name("return_type"));
@@ -272,36 +273,10 @@ impl<'db> Inferer<'db> {
                 self.enclosing.pop();
             }
             "switch_case" => {
-                if let Some(value) = node.child_by_field_name("value")
-                    && let Some(variable) = self.first_variable_in(value)
-                {
-                    self.diagnostics.push(Diagnostic::error(
-                        "non-constant-case-label",
-                        variable,
-                        "a case label is a constant expression; this names a variable or parameter (MDL 1.4 sections 6.5 and 11.2)",
-                    ));
-                }
                 self.statement_children(node, depth);
             }
             _ => self.statement_children(node, depth),
         }
-    }
-
-    /// The range of the first variable or parameter a constant expression
-    /// would have to do without.
-    fn first_variable_in(&self, node: Node) -> Option<Range<usize>> {
-        if matches!(node.kind(), "identifier" | "qualified_name")
-            && let Some(reference) = self.names.reference_at(&node.byte_range())
-            && let Ok(Definition::Local { kind, .. }) = &reference.resolution
-            && matches!(kind, LocalKind::Variable | LocalKind::Parameter)
-        {
-            return Some(node.byte_range());
-        }
-        let mut cursor = node.walk();
-        let children: Vec<Node> = node.named_children(&mut cursor).collect();
-        children
-            .into_iter()
-            .find_map(|child| self.first_variable_in(child))
     }
 
     fn statement_children(&mut self, node: Node, depth: usize) {
