@@ -114,6 +114,23 @@ impl AnalysisHost {
         crate::modules::file_location(&self.db, self.workspace, file)
     }
 
+    /// The symbol at a byte offset of the file: a use of a name or a
+    /// declaration's name.
+    pub fn symbol_at(&self, file: FileId, offset: usize) -> Option<crate::ide::SymbolInfo> {
+        crate::ide::symbol_at(&self.db, self.workspace, file, offset)
+    }
+
+    /// The type at a byte offset, as MDL writes it.
+    pub fn type_at(&self, file: FileId, offset: usize) -> Option<String> {
+        crate::ide::type_at(&self.db, self.workspace, file, offset)
+            .map(|ty| crate::hir::signatures::describe_type(&self.db, &ty))
+    }
+
+    /// The names visible at a byte offset.
+    pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
+        crate::ide::scope_at(&self.db, self.workspace, file, offset)
+    }
+
     /// Every diagnostic of the file, sorted by position.
     pub fn diagnostics(&self, file: FileId) -> &[Diagnostic] {
         file_diagnostics(&self.db, self.workspace, file)

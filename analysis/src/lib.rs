@@ -10,6 +10,7 @@ pub mod db;
 pub mod diagnostic;
 pub mod hir;
 mod host;
+pub mod ide;
 pub mod input;
 pub mod modules;
 pub mod syntax;

@@ -38,6 +38,21 @@ pub struct ResolvedCall {
 pub struct FileTypes {
     pub diagnostics: Vec<Diagnostic>,
     pub calls: Vec<ResolvedCall>,
+    /// The type of every typed expression, by its range.
+    pub expression_types: Vec<(Range<usize>, Type)>,
+    /// The declared type of every parameter and local, by its name's range.
+    pub declared_types: Vec<(Range<usize>, Type)>,
+}
+
+impl FileTypes {
+    /// The type of the innermost expression that contains `offset`.
+    pub fn type_at(&self, offset: usize) -> Option<&Type> {
+        self.expression_types
+            .iter()
+            .filter(|(range, _)| range.start <= offset && offset < range.end.max(range.start + 1))
+            .min_by_key(|(range, _)| range.len())
+            .map(|(_, ty)| ty)
+    }
 }
 
 #[salsa::tracked(returns(ref))]
@@ -54,6 +69,8 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
         enclosing: Vec::new(),
         diagnostics: Vec::new(),
         calls: Vec::new(),
+        expression_types: Vec::new(),
+        declared_types: Vec::new(),
     };
     let root = parse_file(db, file).tree.root_node();
     let mut cursor = root.walk();
@@ -63,6 +80,8 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
     FileTypes {
         diagnostics: inferer.diagnostics,
         calls: inferer.calls,
+        expression_types: inferer.expression_types,
+        declared_types: inferer.declared_types,
     }
 }
 
@@ -100,6 +119,8 @@ struct Inferer<'db> {
     enclosing: Vec<bool>,
     diagnostics: Vec<Diagnostic>,
     calls: Vec<ResolvedCall>,
+    expression_types: Vec<(Range<usize>, Type)>,
+    declared_types: Vec<(Range<usize>, Type)>,
 }
 
 impl<'db> Inferer<'db> {
@@ -180,6 +201,7 @@ impl<'db> Inferer<'db> {
                 self.arguments(arguments, 0);
             }
             if let Some(name) = parameter.child_by_field_name("name") {
+                self.declared_types.push((name.byte_range(), ty.clone()));
                 self.locals.insert((name.start_byte(), name.end_byte()), ty);
             }
         }
@@ -199,6 +221,7 @@ impl<'db> Inferer<'db> {
                 self.arguments(arguments, depth + 1);
             }
             if let Some(name) = declarator.child_by_field_name("name") {
+                self.declared_types.push((name.byte_range(), ty.clone()));
                 self.locals
                     .insert((name.start_byte(), name.end_byte()), ty.clone());
             }
@@ -313,6 +336,14 @@ impl<'db> Inferer<'db> {
     }
 
     fn expression(&mut self, node: Node, depth: usize) -> Type {
+        let ty = self.expression_type(node, depth);
+        if ty.is_known() {
+            self.expression_types.push((node.byte_range(), ty.clone()));
+        }
+        ty
+    }
+
+    fn expression_type(&mut self, node: Node, depth: usize) -> Type {
         if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
             return Type::Unknown;
         }

@@ -88,6 +88,9 @@ pub struct LocalDeclaration {
     /// For a size identifier, the parameter whose type binds it: using the
     /// size uses the parameter.
     pub owner: Option<usize>,
+    /// The range of the scope the local belongs to: it is visible there,
+    /// after its declaration.
+    pub scope: Range<usize>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
@@ -140,6 +143,8 @@ impl FileNames {
 const MAX_DEPTH: usize = 1000;
 
 struct Scope {
+    /// The range of the syntax that owns the scope.
+    range: Range<usize>,
     /// Indices into `FileNames::locals`.
     locals: Vec<usize>,
 }
@@ -235,7 +240,10 @@ impl Resolver<'_> {
     }
 
     fn scoped(&mut self, node: Node, depth: usize, inside: impl FnOnce(&mut Self, Node, usize)) {
-        self.scopes.push(Scope { locals: Vec::new() });
+        self.scopes.push(Scope {
+            range: node.byte_range(),
+            locals: Vec::new(),
+        });
         inside(self, node, depth);
         self.scopes.pop();
     }
@@ -243,7 +251,10 @@ impl Resolver<'_> {
     /// Section 12: parameters belong to the body's scope; size identifiers
     /// are visible in the return type, the parameters and the body.
     fn function(&mut self, node: Node, depth: usize) {
-        self.scopes.push(Scope { locals: Vec::new() });
+        self.scopes.push(Scope {
+            range: node.byte_range(),
+            locals: Vec::new(),
+        });
         if let Some(parameters) = node.child_by_field_name("parameters") {
             let mut cursor = parameters.walk();
             let deferred: Vec<Node> = parameters
@@ -418,6 +429,7 @@ impl Resolver<'_> {
             used: false,
             exempt_from_unused,
             owner: None,
+            scope: self.scopes.last().map_or(0..0, |scope| scope.range.clone()),
         });
         if let Some(scope) = self.scopes.last_mut() {
             let name = &self.names.locals[index].name;
