@@ -7,44 +7,11 @@ use std::collections::BTreeMap;
 
 use tree_sitter::Node;
 
-use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::hir::constant::ConstantContext;
-use crate::hir::resolve::{Definition, LocalKind, file_names};
-use crate::input::{SourceFile, Workspace};
-use crate::syntax::parse_file;
+use crate::hir::resolve::{Definition, LocalKind};
 
-pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
-    let context = ConstantContext {
-        db,
-        workspace,
-        file,
-        text: file.text(db),
-        names: file_names(db, workspace, file),
-    };
-    let mut diagnostics = Vec::new();
-    let mut cursor = parse_file(db, file).tree.walk();
-    'nodes: loop {
-        let node = cursor.node();
-        if !node.is_error() {
-            visit(&context, node, &mut diagnostics);
-        }
-        if !node.is_error() && cursor.goto_first_child() {
-            continue;
-        }
-        loop {
-            if cursor.goto_next_sibling() {
-                continue 'nodes;
-            }
-            if !cursor.goto_parent() {
-                break 'nodes;
-            }
-        }
-    }
-    diagnostics
-}
-
-fn visit(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     match node.kind() {
         "constant_declaration" => {
             let mut cursor = node.walk();

@@ -2,33 +2,16 @@
 //! with the digits 8 or 9, integers too large for `int`, unknown escape
 //! sequences and escapes of no Unicode scalar value.
 
-use tree_sitter::{Node, Tree};
+use tree_sitter::Node;
 
 use crate::diagnostic::Diagnostic;
 
-pub fn check(tree: &Tree, text: &str) -> Vec<Diagnostic> {
-    let mut diagnostics = Vec::new();
-    let mut cursor = tree.walk();
-    'nodes: loop {
-        let node = cursor.node();
-        match node.kind() {
-            "integer_literal" => check_integer(node, text, &mut diagnostics),
-            "escape_sequence" => check_escape(node, text, &mut diagnostics),
-            _ => {}
-        }
-        if cursor.goto_first_child() {
-            continue;
-        }
-        loop {
-            if cursor.goto_next_sibling() {
-                continue 'nodes;
-            }
-            if !cursor.goto_parent() {
-                break 'nodes;
-            }
-        }
+pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
+    match node.kind() {
+        "integer_literal" => check_integer(node, text, out),
+        "escape_sequence" => check_escape(node, text, out),
+        _ => {}
     }
-    diagnostics
 }
 
 fn check_integer(node: Node, text: &str, out: &mut Vec<Diagnostic>) {

@@ -14,7 +14,9 @@ mod unresolved;
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::input::{SourceFile, Workspace};
-use crate::syntax::{MdlVersion, file_version, parse_file, syntax_diagnostics};
+use crate::syntax::{
+    MdlVersion, file_version, parse_file, reserved_word_as_name, syntax_error_diagnostics,
+};
 
 /// The newest version whose rules are checked.
 pub const CHECKED_VERSION: MdlVersion = MdlVersion::V1_4;
@@ -23,8 +25,10 @@ pub const CHECKED_VERSION: MdlVersion = MdlVersion::V1_4;
 pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
     let text = file.text(db);
     let tree = &parse_file(db, file).tree;
-    let mut diagnostics = syntax_diagnostics(tree, text);
     let version = *file_version(db, file);
+    // Reserved words as names are reported with the other node checks for
+    // the modules whose version reserves them.
+    let mut diagnostics = syntax_error_diagnostics(tree, text);
     if let Some(version) = version.filter(|version| *version > CHECKED_VERSION) {
         let range = structure::version_declaration_range(tree).unwrap_or(0..0);
         diagnostics.push(Diagnostic::warning(
@@ -37,11 +41,10 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         ));
     } else {
         diagnostics.extend(structure::check(file, tree, text, version));
-        diagnostics.extend(literals::check(tree, text));
+        diagnostics.extend(node_checks(db, workspace, file));
         diagnostics.extend(imports::check(db, workspace, file));
         diagnostics.extend(names::check(db, workspace, file));
         diagnostics.extend(functions::check(db, workspace, file));
-        diagnostics.extend(constants::check(db, workspace, file));
         diagnostics.extend(unresolved::check(db, workspace, file));
         diagnostics.extend(
             crate::hir::infer::file_types(db, workspace, file)
@@ -53,5 +56,87 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
     diagnostics.sort_by(|a, b| {
         (a.range.start, a.range.end, a.code).cmp(&(b.range.start, b.range.end, b.code))
     });
+    diagnostics
+}
+
+/// The node kinds that the node checks look at, by kind id.
+fn interesting_kinds() -> &'static [bool] {
+    static KINDS: std::sync::OnceLock<Vec<bool>> = std::sync::OnceLock::new();
+    KINDS.get_or_init(|| {
+        let language: tree_sitter::Language = tree_sitter_mdl::LANGUAGE.into();
+        let mut table = vec![false; language.node_kind_count()];
+        let named = [
+            "integer_literal",
+            "escape_sequence",
+            "export_keyword",
+            "return_statement",
+            "constant_declaration",
+            "enumerator",
+            "array_type",
+            "switch_body",
+            "annotation",
+            "cast_expression",
+            "auto_type",
+            "declarative_keyword",
+            "struct_category_declaration",
+            "operator_call",
+            "unicode_identifier",
+            "builtin_type",
+            "struct_declaration",
+            "annotation_declaration",
+            "reserved_identifier",
+        ];
+        for kind in named {
+            table[usize::from(language.id_for_node_kind(kind, true))] = true;
+        }
+        table[usize::from(language.id_for_node_kind(",", false))] = true;
+        table
+    })
+}
+
+/// The checks that look at single nodes, in one walk of the tree (each walk
+/// of a large module costs milliseconds), calling them only for the kinds
+/// they look at. ERROR subtrees are skipped; their syntax error is reported
+/// already.
+fn node_checks(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
+    let text = file.text(db);
+    let context = crate::hir::constant::ConstantContext {
+        db,
+        workspace,
+        file,
+        text,
+        names: crate::hir::resolve::file_names(db, workspace, file),
+    };
+    let interesting = interesting_kinds();
+    let mut diagnostics = Vec::new();
+    let mut cursor = parse_file(db, file).tree.walk();
+    'nodes: loop {
+        let node = cursor.node();
+        if !node.is_error() {
+            if interesting
+                .get(usize::from(node.kind_id()))
+                .copied()
+                .unwrap_or(false)
+            {
+                if node.kind() == "reserved_identifier" {
+                    diagnostics.push(reserved_word_as_name(node, text));
+                }
+                structure::check_node(node, text, &mut diagnostics);
+                literals::check_node(node, text, &mut diagnostics);
+                constants::check_node(&context, node, &mut diagnostics);
+            }
+            if cursor.goto_first_child() {
+                continue;
+            }
+        }
+        loop {
+            if cursor.goto_next_sibling() {
+                continue 'nodes;
+            }
+            if !cursor.goto_parent() {
+                break 'nodes;
+            }
+        }
+    }
     diagnostics
 }

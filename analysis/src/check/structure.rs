@@ -28,7 +28,6 @@ pub fn check(
 ) -> Vec<Diagnostic> {
     let mut diagnostics = Vec::new();
     check_module_order(file, tree, text, version, &mut diagnostics);
-    check_nodes(tree.root_node(), text, &mut diagnostics);
     diagnostics
 }
 
@@ -193,51 +192,36 @@ fn newer_feature(node: Node, text: &str) -> Option<(&'static str, Range<usize>)>
     }
 }
 
-fn check_nodes(root: Node, text: &str, out: &mut Vec<Diagnostic>) {
-    let mut cursor = root.walk();
-    'nodes: loop {
-        let node = cursor.node();
-        if let Some((feature, range)) = newer_feature(node, text) {
+/// The checks of one node: later versions' syntax, `export` placement and
+/// `return` values.
+pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
+    if let Some((feature, range)) = newer_feature(node, text) {
+        out.push(Diagnostic::error(
+            "newer-syntax",
+            range,
+            format!("{feature} not part of MDL {CHECKED_VERSION}, only of later versions"),
+        ));
+    }
+    match node.kind() {
+        "export_keyword"
+            if node
+                .parent()
+                .and_then(|p| p.parent())
+                .is_some_and(|pp| pp.kind() != "source_file") =>
+        {
             out.push(Diagnostic::error(
-                "newer-syntax",
-                range,
-                format!("{feature} not part of MDL {CHECKED_VERSION}, only of later versions"),
+                "local-export",
+                node.byte_range(),
+                "only module-level declarations can be exported (MDL 1.4 section 15.2)",
             ));
         }
-        match node.kind() {
-            "export_keyword"
-                if node
-                    .parent()
-                    .and_then(|p| p.parent())
-                    .is_some_and(|pp| pp.kind() != "source_file") =>
-            {
-                out.push(Diagnostic::error(
-                    "local-export",
-                    node.byte_range(),
-                    "only module-level declarations can be exported (MDL 1.4 section 15.2)",
-                ));
-            }
-            "return_statement"
-                if node.child_by_field_name("value").is_none() && !node.has_error() =>
-            {
-                out.push(Diagnostic::error(
-                    "return-without-value",
-                    node.byte_range(),
-                    "a return statement needs a value: MDL functions always return one (MDL 1.4 section 11.3)",
-                ));
-            }
-            _ => {}
+        "return_statement" if node.child_by_field_name("value").is_none() && !node.has_error() => {
+            out.push(Diagnostic::error(
+                "return-without-value",
+                node.byte_range(),
+                "a return statement needs a value: MDL functions always return one (MDL 1.4 section 11.3)",
+            ));
         }
-        if cursor.goto_first_child() {
-            continue;
-        }
-        loop {
-            if cursor.goto_next_sibling() {
-                continue 'nodes;
-            }
-            if !cursor.goto_parent() {
-                break 'nodes;
-            }
-        }
+        _ => {}
     }
 }

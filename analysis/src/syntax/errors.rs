@@ -16,18 +16,31 @@ pub fn syntax_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
     let reserves_future_words =
         declared_version(tree, text).is_none_or(|version| version <= MdlVersion::V1_4);
     let mut diagnostics = Vec::new();
+    walk_syntax(tree, text, reserves_future_words, &mut diagnostics);
+    diagnostics
+}
+
+/// The ERROR and MISSING nodes only. Subtrees without an error are not
+/// visited, which makes this cheap on a module without mistakes.
+pub fn syntax_error_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
+    let mut diagnostics = Vec::new();
+    walk_syntax(tree, text, false, &mut diagnostics);
+    diagnostics
+}
+
+fn walk_syntax(tree: &Tree, text: &str, reserved_words: bool, diagnostics: &mut Vec<Diagnostic>) {
     let mut cursor = tree.walk();
     'nodes: loop {
         let node = cursor.node();
         // An ERROR node is reported once, as a whole: what it swallowed is
         // not reported again.
-        let mut descend = true;
+        let mut descend = reserved_words || node.has_error();
         if node.is_error() {
             diagnostics.push(unexpected_input(node, text));
             descend = false;
         } else if node.is_missing() {
             diagnostics.push(missing_token(node));
-        } else if node.kind() == "reserved_identifier" && reserves_future_words {
+        } else if reserved_words && node.kind() == "reserved_identifier" {
             diagnostics.push(reserved_word_as_name(node, text));
         }
         if descend && cursor.goto_first_child() {
@@ -42,7 +55,6 @@ pub fn syntax_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
             }
         }
     }
-    diagnostics
 }
 
 fn unexpected_input(error: Node, text: &str) -> Diagnostic {
@@ -84,7 +96,8 @@ fn missing_token(node: Node) -> Diagnostic {
     )
 }
 
-fn reserved_word_as_name(node: Node, text: &str) -> Diagnostic {
+/// The diagnostic for a reserved word used as a name (section 5.6).
+pub fn reserved_word_as_name(node: Node, text: &str) -> Diagnostic {
     reserved_word(
         node.byte_range(),
         &text[node.byte_range()],

@@ -4,7 +4,7 @@
 mod errors;
 mod version;
 
-pub use errors::syntax_diagnostics;
+pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
 pub use version::{MdlVersion, declared_version};
 
 use tree_sitter::{Parser, Tree};
