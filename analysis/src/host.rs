@@ -7,6 +7,7 @@ use std::ops::Range;
 use salsa::Setter;
 use tree_sitter::{InputEdit, Point};
 
+use crate::archive::ArchiveProblem;
 use crate::check::file_diagnostics;
 use crate::db::RootDatabase;
 use crate::diagnostic::Diagnostic;
@@ -18,6 +19,19 @@ pub use crate::modules::FileLocation;
 
 /// A file known to the analysis.
 pub type FileId = SourceFile;
+
+/// An opened archive: its manifest and modules as files of the analysis.
+#[derive(Clone, Debug)]
+pub struct ArchiveListing {
+    /// The index of its search root among the host's roots.
+    pub root: usize,
+    pub name: String,
+    pub manifest: FileId,
+    /// The modules by canonical path, as the search root lists them.
+    pub modules: Vec<(String, FileId)>,
+    /// Container rule violations found while opening it.
+    pub problems: Vec<ArchiveProblem>,
+}
 
 pub struct AnalysisHost {
     db: RootDatabase,
@@ -129,6 +143,77 @@ impl AnalysisHost {
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)
+    }
+
+    /// Opens an archive's bytes (section 24) and adds its manifest and
+    /// modules as files. The host then lists the modules in the archive's
+    /// search root like any other file, and asks for
+    /// [`Self::archive_diagnostics`].
+    pub fn open_archive(
+        &mut self,
+        root: usize,
+        file_name: &str,
+        bytes: &[u8],
+    ) -> Result<ArchiveListing, ArchiveProblem> {
+        let contents = crate::archive::open_archive(file_name, bytes)?;
+        let manifest = self.add_file(contents.manifest);
+        let modules = contents
+            .modules
+            .into_iter()
+            .map(|(canonical, text)| (canonical, self.add_file(text)))
+            .collect();
+        Ok(ArchiveListing {
+            root,
+            name: file_name.to_string(),
+            manifest,
+            modules,
+            problems: contents.problems,
+        })
+    }
+
+    /// The archive's problems: container rules, the manifest against the
+    /// modules, and modules that the search root also holds outside the
+    /// archive (24.1.3). All are located in the manifest.
+    pub fn archive_diagnostics(&self, archive: &ArchiveListing) -> Vec<Diagnostic> {
+        let mut diagnostics: Vec<Diagnostic> = archive
+            .problems
+            .iter()
+            .map(|problem| Diagnostic {
+                code: problem.code,
+                severity: problem.severity,
+                message: problem.message.clone(),
+                range: 0..0,
+                related: Vec::new(),
+            })
+            .collect();
+        let modules: Vec<SourceFile> = archive.modules.iter().map(|(_, file)| *file).collect();
+        diagnostics.extend(
+            crate::archive::manifest_diagnostics(
+                &self.db,
+                self.workspace,
+                archive.manifest,
+                modules,
+            )
+            .iter()
+            .cloned(),
+        );
+        // Host roots come after the standard modules' root.
+        if let Some(root) = self.workspace.roots(&self.db).get(archive.root + 1) {
+            for (canonical, file) in &archive.modules {
+                if root
+                    .files
+                    .get(canonical)
+                    .is_some_and(|listed| listed != file)
+                {
+                    diagnostics.push(Diagnostic::error(
+                        "archive-duplicate-content",
+                        0..0,
+                        format!("the search root holds `{canonical}` beside the archive that contains it; an archive's contents must not be duplicated in its search root (MDL 1.4 section 24.1.3)"),
+                    ));
+                }
+            }
+        }
+        diagnostics
     }
 
     /// Every diagnostic of the file, sorted by position.

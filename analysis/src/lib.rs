@@ -5,6 +5,7 @@
 //! files and byte offsets. Everything is computed on demand and memoized by
 //! salsa, so after an edit only what depends on it is recomputed.
 
+pub mod archive;
 pub mod check;
 pub mod db;
 pub mod diagnostic;
@@ -17,4 +18,4 @@ pub mod syntax;
 pub mod types;
 
 pub use diagnostic::{Diagnostic, Related, Severity};
-pub use host::{AnalysisHost, FileId, FileLocation};
+pub use host::{AnalysisHost, ArchiveListing, FileId, FileLocation};

@@ -15,7 +15,11 @@ fn emitted_codes() -> BTreeSet<String> {
                 continue;
             }
             let source = std::fs::read_to_string(&path).unwrap();
-            for constructor in ["Diagnostic::error(", "Diagnostic::warning("] {
+            for constructor in [
+                "Diagnostic::error(",
+                "Diagnostic::warning(",
+                "ArchiveProblem::error(",
+            ] {
                 for (at, _) in source.match_indices(constructor) {
                     let rest = source[at + constructor.len()..].trim_start();
                     if let Some(quoted) = rest.strip_prefix('"') {
