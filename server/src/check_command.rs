@@ -34,6 +34,9 @@ struct Workspace {
     files: HashMap<PathBuf, LoadedFile>,
     /// The files to report, in the order the command line named them.
     reported: Vec<PathBuf>,
+    /// The diagnostics of the archives under the named paths, each with
+    /// the file (a MANIFEST) it is located in.
+    archive_findings: Vec<(LoadedFile, Diagnostic)>,
 }
 
 pub fn run(options: CheckOptions) -> ExitCode {
@@ -44,17 +47,20 @@ pub fn run(options: CheckOptions) -> ExitCode {
             return ExitCode::from(EXIT_FAILURE);
         }
     };
-    let mut errors = 0;
     let mut findings = Vec::new();
     for path in &workspace.reported {
         let file = &workspace.files[path];
         for diagnostic in workspace.host.diagnostics(file.id) {
-            if diagnostic.severity == Severity::Error {
-                errors += 1;
-            }
             findings.push((file, diagnostic));
         }
     }
+    for (file, diagnostic) in &workspace.archive_findings {
+        findings.push((file, diagnostic));
+    }
+    let errors = findings
+        .iter()
+        .filter(|(_, diagnostic)| diagnostic.severity == Severity::Error)
+        .count();
     let printed = match options.format {
         OutputFormat::Human => print_human(&workspace, &findings, errors),
         OutputFormat::Json => print_json(&workspace, &findings),
@@ -102,7 +108,28 @@ fn load(options: &CheckOptions) -> Result<Workspace, String> {
 
     let mut reported = Vec::new();
     let mut displays = HashMap::new();
+    // Archives are reported when they lie under a named directory or are
+    // named themselves.
+    let mut archive_scopes: Vec<PathBuf> = Vec::new();
     for named in &options.paths {
+        let is_archive = named.extension().is_some_and(|ext| ext == "mdr");
+        if named.is_dir() || is_archive {
+            let absolute = std::fs::canonicalize(named)
+                .map_err(|error| format!("cannot read {}: {error}", named.display()))?;
+            let root = if is_archive {
+                absolute.parent().map(Path::to_path_buf).unwrap_or_default()
+            } else {
+                absolute.clone()
+            };
+            if !roots.iter().any(|known| root.starts_with(known)) {
+                roots.push(root);
+            }
+            displays.insert(absolute.clone(), named.display().to_string());
+            archive_scopes.push(absolute);
+            if is_archive {
+                continue;
+            }
+        }
         let found = files::expand(named)
             .map_err(|error| format!("cannot read {}: {error}", named.display()))?;
         let named_dir = named.is_dir().then(|| named.clone());
@@ -129,7 +156,9 @@ fn load(options: &CheckOptions) -> Result<Workspace, String> {
     let mut host = AnalysisHost::new();
     let mut loaded: HashMap<PathBuf, LoadedFile> = HashMap::new();
     let mut listings = Vec::new();
-    for root in &roots {
+    let mut archives = Vec::new();
+    let mut archive_findings = Vec::new();
+    for (root_index, root) in roots.iter().enumerate() {
         let mut listing = BTreeMap::new();
         let paths = files::mdl_files_under(root)
             .map_err(|error| format!("cannot list {}: {error}", root.display()))?;
@@ -153,14 +182,91 @@ fn load(options: &CheckOptions) -> Result<Workspace, String> {
             };
             listing.insert(canonical, file);
         }
+        // Section 24.1.3: archives are installed at the top level of a
+        // search root; their modules join the root's listing.
+        for path in top_level_archives(root)
+            .map_err(|error| format!("cannot list {}: {error}", root.display()))?
+        {
+            let file_name = path
+                .file_name()
+                .and_then(|name| name.to_str())
+                .unwrap_or_default()
+                .to_string();
+            let bytes = std::fs::read(&path)
+                .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+            let report = archive_scopes.iter().any(|scope| path.starts_with(scope));
+            let display = displays
+                .iter()
+                .find(|(absolute, _)| **absolute == path)
+                .map(|(_, shown)| shown.clone())
+                .or_else(|| {
+                    let scope = archive_scopes
+                        .iter()
+                        .find(|scope| path.starts_with(scope))?;
+                    let shown = displays.get(scope)?;
+                    Some(format!(
+                        "{shown}/{}",
+                        path.strip_prefix(scope).ok()?.display()
+                    ))
+                })
+                .unwrap_or_else(|| path.display().to_string());
+            match host.open_archive(root_index, &file_name, &bytes) {
+                Ok(archive) => {
+                    for (canonical, id) in &archive.modules {
+                        listing.entry(canonical.clone()).or_insert(*id);
+                    }
+                    if report {
+                        archives.push((display, archive));
+                    }
+                }
+                Err(problem) if report => {
+                    let id = host.add_file(String::new());
+                    let diagnostic = Diagnostic {
+                        code: problem.code,
+                        severity: problem.severity,
+                        message: problem.message,
+                        range: 0..0,
+                        related: Vec::new(),
+                    };
+                    archive_findings.push((LoadedFile { id, display }, diagnostic));
+                }
+                Err(_) => {}
+            }
+        }
         listings.push((root.display().to_string(), listing));
     }
     host.set_search_roots(listings);
+    for (display, archive) in &archives {
+        let manifest = LoadedFile {
+            id: archive.manifest,
+            display: format!("{display}/MANIFEST"),
+        };
+        for diagnostic in host.archive_diagnostics(archive) {
+            archive_findings.push((
+                LoadedFile {
+                    id: manifest.id,
+                    display: manifest.display.clone(),
+                },
+                diagnostic,
+            ));
+        }
+    }
     Ok(Workspace {
         host,
         files: loaded,
         reported,
+        archive_findings,
     })
+}
+
+/// The `.mdr` files directly in a search root, sorted.
+fn top_level_archives(root: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir(root)?
+        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+        .filter(|path| path.is_file() && path.extension().is_some_and(|ext| ext == "mdr"))
+        .collect();
+    found.sort();
+    Ok(found)
 }
 
 /// Reads a file. A file that is not valid UTF-8 is an error when it is to
@@ -216,6 +322,7 @@ fn print_human(
     let display_of: HashMap<FileId, &str> = workspace
         .files
         .values()
+        .chain(workspace.archive_findings.iter().map(|(file, _)| file))
         .map(|loaded| (loaded.id, loaded.display.as_str()))
         .collect();
     let mut reports = Vec::new();
@@ -311,6 +418,7 @@ fn print_json(
     let display_of: HashMap<FileId, &str> = workspace
         .files
         .values()
+        .chain(workspace.archive_findings.iter().map(|(file, _)| file))
         .map(|loaded| (loaded.id, loaded.display.as_str()))
         .collect();
     let range_in = |file: FileId, range: &std::ops::Range<usize>| {

@@ -221,3 +221,72 @@ fn the_shared_corpus_checks_without_errors() {
         }
     }
 }
+
+fn write_archive(path: &Path, entries: &[(&str, &str)]) {
+    use std::io::Write;
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    for (name, contents) in entries {
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored);
+        zip.start_file(*name, options).unwrap();
+        zip.write_all(contents.as_bytes()).unwrap();
+    }
+    let mut bytes = vec![0x4D, 0x44, 0x52, 0x00, 0x00, 0x01, 0x00, 0x00];
+    bytes.extend(zip.finish().unwrap().into_inner());
+    std::fs::write(path, bytes).unwrap();
+}
+
+#[test]
+fn archives_at_the_top_of_a_search_root_provide_modules_and_are_checked() {
+    let dir = tree(
+        "archive",
+        &[(
+            "user.mdl",
+            "mdl 1.4;\nimport ::pkg::f;\nexport float g() = pkg::f();\n",
+        )],
+    );
+    let manifest =
+        "mdl=\"1.4\"\nversion=\"1.0.0\"\nmodule=\"::pkg\"\nexports.function=\"::pkg::f\"\n";
+    write_archive(
+        &dir.join("pkg.mdr"),
+        &[
+            ("MANIFEST", manifest),
+            ("pkg.mdl", "mdl 1.4;\nexport float f() = 1.0;\n"),
+        ],
+    );
+    let output = mdl_lsp(&["check", "--format", "json", arg(&dir)], &[]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stdout)
+    );
+    assert_eq!(json(&output), serde_json::json!([]));
+
+    // A manifest that forgets an export is reported in the MANIFEST.
+    let incomplete = "mdl=\"1.4\"\nversion=\"1.0.0\"\nmodule=\"::pkg\"\n";
+    write_archive(
+        &dir.join("pkg.mdr"),
+        &[
+            ("MANIFEST", incomplete),
+            ("pkg.mdl", "mdl 1.4;\nexport float f() = 1.0;\n"),
+        ],
+    );
+    let output = mdl_lsp(&["check", "--format", "json", arg(&dir)], &[]);
+    assert_eq!(output.status.code(), Some(1));
+    let report = json(&output);
+    assert_eq!(report[0]["code"], "manifest-export-list");
+    assert_eq!(
+        report[0]["file"],
+        format!("{}/pkg.mdr/MANIFEST", dir.display())
+    );
+
+    // A file that is no archive at all.
+    std::fs::write(dir.join("broken.mdr"), b"not an archive").unwrap();
+    let output = mdl_lsp(
+        &["check", "--format", "json", arg(&dir.join("broken.mdr"))],
+        &[],
+    );
+    assert_eq!(output.status.code(), Some(1));
+    assert_eq!(json(&output)[0]["code"], "archive-invalid");
+}
