@@ -468,3 +468,30 @@ fn incremental_edits_give_the_diagnostics_of_a_fresh_parse() {
     assert_eq!(fixture.host.file_text(file), text);
     assert!(fixture.findings(0, "/m.mdl").is_empty());
 }
+
+#[test]
+fn package_files_hold_the_package_annotation_section_15_7() {
+    let fixture = Fixture::new(&[&[
+        (
+            "/pkg/package.pkg",
+            "mdl 1.3;\nimport anno::*;\npackage [[ anno::display_name(\"Example Package\") ]];\n",
+        ),
+        (
+            "/pkg/bad/package.pkg",
+            "mdl 1.4;\nmodule [[ ]];\nfloat f();\n",
+        ),
+        ("/pkg/m.mdl", "mdl 1.4;\npackage [[ ]];\n"),
+    ]]);
+    assert!(
+        fixture.findings(0, "/pkg/package.pkg").is_empty(),
+        "the example of 15.7"
+    );
+    assert_eq!(
+        codes(&fixture.findings(0, "/pkg/bad/package.pkg")),
+        vec!["module-annotation-in-package", "declaration-in-package"]
+    );
+    assert_eq!(
+        codes(&fixture.findings(0, "/pkg/m.mdl")),
+        vec!["package-annotation-in-module"]
+    );
+}

@@ -2,8 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-/// The `.mdl` files below `dir`, recursively, sorted by path so that every
-/// run sees them in the same order.
+/// The `.mdl` and `package.pkg` files below `dir`, recursively, sorted by
+/// path so that every run sees them in the same order.
 pub fn mdl_files_under(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut found = Vec::new();
     collect(dir, &mut found)?;
@@ -19,7 +19,9 @@ fn collect(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
     for entry in entries {
         if entry.is_dir() {
             collect(&entry, found)?;
-        } else if entry.extension().is_some_and(|ext| ext == "mdl") {
+        } else if entry.extension().is_some_and(|ext| ext == "mdl")
+            || entry.file_name().is_some_and(|name| name == "package.pkg")
+        {
             found.push(entry);
         }
     }

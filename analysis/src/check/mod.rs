@@ -40,7 +40,9 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
             ),
         ));
     } else {
-        diagnostics.extend(structure::check(file, tree, text, version));
+        let package_file = crate::modules::file_location(db, workspace, file)
+            .is_some_and(|location| location.canonical.ends_with("/package.pkg"));
+        diagnostics.extend(structure::check(file, tree, text, version, package_file));
         diagnostics.extend(node_checks(db, workspace, file));
         diagnostics.extend(imports::check(db, workspace, file));
         diagnostics.extend(names::check(db, workspace, file));

@@ -20,14 +20,41 @@ pub fn version_declaration_range(tree: &Tree) -> Option<Range<usize>> {
         .map(|item| item.byte_range())
 }
 
+/// `package_file`: the file is a `package.pkg` (section 15.7), which holds
+/// a version, imports and the package annotation only.
 pub fn check(
     file: SourceFile,
     tree: &Tree,
     text: &str,
     version: Option<MdlVersion>,
+    package_file: bool,
 ) -> Vec<Diagnostic> {
     let mut diagnostics = Vec::new();
     check_module_order(file, tree, text, version, &mut diagnostics);
+    let root = tree.root_node();
+    let mut cursor = root.walk();
+    for item in root.named_children(&mut cursor) {
+        match (item.kind(), package_file) {
+            ("package_annotation", false) => diagnostics.push(Diagnostic::error(
+                "package-annotation-in-module",
+                item.byte_range(),
+                "package annotations belong in the package's `package.pkg` file; a module has `module [[ ... ]];` (MDL 1.4 sections 15.6 and 15.7)",
+            )),
+            ("module_annotation", true) => diagnostics.push(Diagnostic::error(
+                "module-annotation-in-package",
+                item.byte_range(),
+                "a `package.pkg` file annotates its package with `package [[ ... ]];` (MDL 1.4 section 15.7)",
+            )),
+            ("version_declaration" | "import_declaration" | "using_declaration" | "package_annotation" | "comment", true)
+            | (_, false) => {}
+            (_, true) if !item.is_error() => diagnostics.push(Diagnostic::error(
+                "declaration-in-package",
+                item.byte_range(),
+                "a `package.pkg` file holds a version, imports and the package annotation only (MDL 1.4 section 15.7)",
+            )),
+            _ => {}
+        }
+    }
     diagnostics
 }
 
