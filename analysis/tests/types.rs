@@ -473,3 +473,35 @@ fn annotation_arguments_are_constant_section_14_1() {
         vec![("non-constant-annotation-argument", "g".to_string())]
     );
 }
+
+#[test]
+fn matrix_and_resource_constructors_sections_6_9_1_6_12_1() {
+    let text = "mdl 1.4;\nimport ::tex::*;\nfloat3x3 f() = float3x3(1.0);\nfloat4x3 g(float3 c) = float4x3(c, c, c, c);\nfloat3x2 h() = float3x2(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);\n\
+        double3x2 k(float3x2 m) = double3x2(m);\ntexture_2d t() = texture_2d(\"a.png\", tex::gamma_srgb);\nlight_profile l() = light_profile(\"a.ies\");\n";
+    assert_eq!(check(text), vec![]);
+    assert_eq!(
+        check("mdl 1.4;\nfloat3x2 f(float3 c) = float3x2(c, c);\n"),
+        vec![("no-matching-overload", "float3x2".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\ntexture_2d t() = texture_2d(1.0);\n"),
+        vec![("no-matching-overload", "texture_2d".to_string())]
+    );
+}
+
+#[test]
+fn annotations_resolve_like_functions_and_mismatches_are_warnings_section_14() {
+    let text = "mdl 1.4;\nimport ::anno::*;\nannotation annotation_example(float f, string s = \"\");\n\
+        material m(color p = color(0) [[ annotation_example(1.5, s: \"a string\"), anno::hard_range(0.0, 1.0), anno::display_name(\"P\") ]]) = material();\n";
+    assert_eq!(check(text), vec![]);
+    let found = check(
+        "mdl 1.4;\nimport ::anno::*;\nfloat f(float x = 0.5 [[ anno::display_name(1.0), anno::hard_range(0.0) ]]) = x;\n",
+    );
+    assert_eq!(
+        found,
+        vec![
+            ("annotation-mismatch", "1.0".to_string()),
+            ("annotation-mismatch", "anno::hard_range".to_string()),
+        ]
+    );
+}

@@ -77,6 +77,9 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
     for item in root.named_children(&mut cursor) {
         inferer.item(item);
     }
+    inferer.current_function = None;
+    inferer.locals.clear();
+    inferer.annotations(root);
     FileTypes {
         diagnostics: inferer.diagnostics,
         calls: inferer.calls,
@@ -519,8 +522,12 @@ impl<'db> Inferer<'db> {
                 match declaration.kind {
                     ItemKind::Function => {
                         let name = declaration.name.clone();
-                        let candidates =
-                            self.overload_candidates(function, &name, node.start_byte());
+                        let candidates = self.overload_candidates(
+                            function,
+                            &name,
+                            node.start_byte(),
+                            ItemKind::Function,
+                        );
                         let (result, chosen) =
                             self.resolve_call(node, function, &name, candidates, &arguments);
                         if let Some(callee) = chosen {
@@ -547,6 +554,75 @@ impl<'db> Inferer<'db> {
         }
     }
 
+    /// Section 14: annotations are resolved like function calls among the
+    /// annotation's overloads; one that matches none is a warning and is
+    /// ignored.
+    fn annotations(&mut self, root: Node) {
+        let mut cursor = root.walk();
+        let mut annotations = Vec::new();
+        'nodes: loop {
+            let node = cursor.node();
+            if node.kind() == "annotation" {
+                annotations.push(node);
+            }
+            if !node.is_error() && node.kind() != "annotation" && cursor.goto_first_child() {
+                continue;
+            }
+            loop {
+                if cursor.goto_next_sibling() {
+                    continue 'nodes;
+                }
+                if !cursor.goto_parent() {
+                    break 'nodes;
+                }
+            }
+        }
+        for annotation in annotations {
+            let (Some(name), Some(list)) = (
+                annotation.child_by_field_name("name"),
+                annotation.child_by_field_name("arguments"),
+            ) else {
+                continue;
+            };
+            let arguments = self.arguments(list, 0);
+            let Some(Ok(Definition::Item { file, index })) = self
+                .names
+                .reference_at(&name.byte_range())
+                .map(|r| r.resolution.clone())
+            else {
+                continue;
+            };
+            let Some(declaration) = module_items(self.db, file).items.get(index) else {
+                continue;
+            };
+            if declaration.kind != ItemKind::Annotation {
+                continue;
+            }
+            let simple = declaration.name.clone();
+            let candidates = self.overload_candidates(
+                name,
+                &simple,
+                annotation.start_byte(),
+                ItemKind::Annotation,
+            );
+            let before = self.diagnostics.len();
+            self.resolve_call(annotation, name, &simple, candidates, &arguments);
+            let found: Vec<Diagnostic> = self.diagnostics.drain(before..).collect();
+            for diagnostic in found {
+                let mut warning = Diagnostic::warning(
+                    "annotation-mismatch",
+                    diagnostic.range,
+                    format!(
+                        "{}; the annotation is ignored (MDL 1.4 section 14)",
+                        diagnostic.message
+                    ),
+                );
+                warning.related = diagnostic.related;
+                self.diagnostics.push(warning);
+            }
+        }
+    }
+
     /// A constructor call: resolved among the type's constructors like an
     /// overloaded function. Its type is the constructed type either way.
     fn construct(&mut self, call: Node, function: Node, ty: &Type, arguments: &[Argument]) {
@@ -561,7 +637,13 @@ impl<'db> Inferer<'db> {
     /// overloads declared so far together with the overloads imported
     /// unqualified (15.3); qualified, the overloads the named module
     /// exports. Repeated declarations of one signature count once.
-    fn overload_candidates(&self, function: Node, name: &str, at: usize) -> Vec<Signature> {
+    fn overload_candidates(
+        &self,
+        function: Node,
+        name: &str,
+        at: usize,
+        kind: ItemKind,
+    ) -> Vec<Signature> {
         let mut items: Vec<ItemRef> = Vec::new();
         let imports = module_imports(self.db, self.workspace, self.file);
         let add_exported = |target: SourceFile, items: &mut Vec<ItemRef>| {
@@ -569,7 +651,7 @@ impl<'db> Inferer<'db> {
                 .names
                 .get(name)
             {
-                for declaration in declarations.iter().filter(|d| d.kind == ItemKind::Function) {
+                for declaration in declarations.iter().filter(|d| d.kind == kind) {
                     items.push(ItemRef {
                         file: declaration.origin,
                         index: declaration.item,
@@ -596,10 +678,10 @@ impl<'db> Inferer<'db> {
             }
             if items.is_empty() {
                 // `::f` or the module's own qualified name.
-                self.own_overloads(name, at, &mut items);
+                self.own_overloads(name, at, kind, &mut items);
             }
         } else {
-            self.own_overloads(name, at, &mut items);
+            self.own_overloads(name, at, kind, &mut items);
             for import in imports.iter().filter(|import| import.unqualified) {
                 if let Ok(ModuleRef::File(target)) = import.target
                     && import_brings(self.db, self.workspace, import, name)
@@ -638,9 +720,9 @@ impl<'db> Inferer<'db> {
         signatures
     }
 
-    fn own_overloads(&self, name: &str, at: usize, items: &mut Vec<ItemRef>) {
+    fn own_overloads(&self, name: &str, at: usize, kind: ItemKind, items: &mut Vec<ItemRef>) {
         for (index, item) in module_items(self.db, self.file).indexed_named(name) {
-            if item.kind == ItemKind::Function && item.name_range.start <= at {
+            if item.kind == kind && item.name_range.start <= at {
                 items.push(ItemRef {
                     file: self.file,
                     index,

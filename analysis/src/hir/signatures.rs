@@ -180,11 +180,16 @@ fn item_node<'db>(
     Some(node)
 }
 
-/// The signature of a function declaration.
+/// The signature of a function (or annotation) declaration.
 #[salsa::tracked(returns(clone))]
 pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Option<Signature> {
     let declaration = module_items(db, item.file).items.get(item.index)?;
-    let node = item_node(db, item.file, &declaration.range, "function_declaration")?;
+    let kind = if declaration.kind == ItemKind::Annotation {
+        "annotation_declaration"
+    } else {
+        "function_declaration"
+    };
+    let node = item_node(db, item.file, &declaration.range, kind)?;
     let result = node
         .child_by_field_name("return_type")
         .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty));
@@ -364,6 +369,56 @@ pub fn constructors(db: &dyn Db, workspace: Workspace, ty: &Type) -> Option<Vec<
         Type::String | Type::Bsdf | Type::Edf | Type::Vdf | Type::HairBsdf => {
             vec![default(ty), copy(ty)]
         }
+        // Section 6.9.1, for floatCxR: C columns of R rows.
+        Type::Matrix(element, columns, rows) => {
+            let scalar = Type::Scalar(*element);
+            let elements: Vec<Parameter> = (0..*columns)
+                .flat_map(|c| (0..*rows).map(move |r| (c, r)))
+                .map(|(c, r)| parameter(&format!("m{c}{r}"), scalar.clone(), false))
+                .collect();
+            let vectors: Vec<Parameter> = (0..*columns)
+                .map(|c| parameter(&format!("col{c}"), Type::Vector(*element, *rows), false))
+                .collect();
+            let mut list = vec![
+                default(ty),
+                constructor(ty, None, vec![parameter("value", scalar, false)]),
+                constructor(ty, None, elements),
+                constructor(ty, None, vectors),
+            ];
+            for other in [Scalar::Float, Scalar::Double] {
+                list.push(constructor(
+                    ty,
+                    None,
+                    vec![parameter(
+                        "value",
+                        Type::Matrix(other, *columns, *rows),
+                        false,
+                    )],
+                ));
+            }
+            list
+        }
+        // Sections 6.12.1, 6.13.1 and 6.14.1: resources from a file path.
+        Type::Texture(_) => {
+            let gamma = standard_item_type(db, workspace, "tex", "gamma_mode");
+            vec![
+                default(ty),
+                copy(ty),
+                constructor(
+                    ty,
+                    None,
+                    vec![
+                        parameter("name", Type::String, false),
+                        parameter("gamma", gamma, true),
+                    ],
+                ),
+            ]
+        }
+        Type::LightProfile | Type::BsdfMeasurement => vec![
+            default(ty),
+            copy(ty),
+            constructor(ty, None, vec![parameter("name", Type::String, false)]),
+        ],
         // Section 13.1 and 13.3: the material structs' fields all have
         // defaults, so their field-wise constructors are the default ones.
         Type::Material => vec![
@@ -441,4 +496,21 @@ pub fn constructors(db: &dyn Db, workspace: Workspace, ty: &Type) -> Option<Vec<
         }
         _ => return None,
     })
+}
+
+/// The type of a declaration of a standard module, by name (`Unknown` if
+/// the workspace has no standard modules).
+fn standard_item_type(db: &dyn Db, workspace: Workspace, module: &str, name: &str) -> Type {
+    let Some(root) = workspace.roots(db).first() else {
+        return Type::Unknown;
+    };
+    let Some(file) = root.files.get(&format!("/{module}.mdl")) else {
+        return Type::Unknown;
+    };
+    module_items(db, *file)
+        .indexed_named(name)
+        .next()
+        .map_or(Type::Unknown, |(index, _)| {
+            item_type(db, workspace, ItemRef { file: *file, index })
+        })
 }
