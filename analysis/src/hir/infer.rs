@@ -565,7 +565,17 @@ impl<'db> Inferer<'db> {
             if node.kind() == "annotation" {
                 annotations.push(node);
             }
-            if !node.is_error() && node.kind() != "annotation" && cursor.goto_first_child() {
+            // Annotation blocks stand on declarations; expressions hold
+            // none but in the declarations of let-expressions.
+            let kind = node.kind();
+            let may_hold_annotations = !node.is_error()
+                && kind != "annotation"
+                && (!kind.ends_with("_expression") || kind == "let_expression")
+                && !matches!(
+                    kind,
+                    "argument_list" | "identifier" | "qualified_name" | "string_literal"
+                );
+            if may_hold_annotations && cursor.goto_first_child() {
                 continue;
             }
             loop {
@@ -577,6 +587,9 @@ impl<'db> Inferer<'db> {
                 }
             }
         }
+        // One module uses a few annotations many times: their imported
+        // overloads are looked up once per name as written.
+        let mut candidates_of: HashMap<String, Vec<Signature>> = HashMap::new();
         for annotation in annotations {
             let (Some(name), Some(list)) = (
                 annotation.child_by_field_name("name"),
@@ -599,12 +612,24 @@ impl<'db> Inferer<'db> {
                 continue;
             }
             let simple = declaration.name.clone();
-            let candidates = self.overload_candidates(
-                name,
-                &simple,
-                annotation.start_byte(),
-                ItemKind::Annotation,
-            );
+            let written = self.text[name.byte_range()].to_string();
+            let candidates = match candidates_of.get(&written) {
+                Some(known) => known.clone(),
+                None => {
+                    let found = self.overload_candidates(
+                        name,
+                        &simple,
+                        annotation.start_byte(),
+                        ItemKind::Annotation,
+                    );
+                    // Annotations of this module are visible after their
+                    // declaration only, so only imported ones are cached.
+                    if file != self.file {
+                        candidates_of.insert(written, found.clone());
+                    }
+                    found
+                }
+            };
             let before = self.diagnostics.len();
             self.resolve_call(annotation, name, &simple, candidates, &arguments);
             let found: Vec<Diagnostic> = self.diagnostics.drain(before..).collect();
