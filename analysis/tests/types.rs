@@ -505,3 +505,31 @@ fn annotations_resolve_like_functions_and_mismatches_are_warnings_section_14() {
         ]
     );
 }
+
+#[test]
+fn size_identifiers_bind_one_size_per_call_section_12_5() {
+    // "both arguments need to be of the same type, and here in particular
+    // of the same array size"
+    let text = "mdl 1.4;\nfloat inner_product(float[<n>] a, float[n] b) = a[0] * b[0];\n\
+        float f() = inner_product(float[](1.0, 2.0), float[](3.0, 4.0));\nfloat g() = inner_product(float[](1.0, 2.0), float[](3.0));\n";
+    assert_eq!(
+        check(text),
+        vec![("array-size-mismatch", "float[](3.0)".to_string())]
+    );
+}
+
+#[test]
+fn the_conditional_operator_section_6_4() {
+    assert_eq!(check("mdl 1.4;\nfloat f(bool b) = b ? 1 : 0.5;\n"), vec![]);
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(int i) = i ? 1.0 : 0.5;\n"),
+        vec![("condition-not-bool", "i".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\ncolor f(bool b) = b ? color(1.0) : 0.5;\n"),
+        vec![(
+            "conditional-type-mismatch",
+            "b ? color(1.0) : 0.5".to_string()
+        )]
+    );
+}

@@ -102,8 +102,16 @@ enum Mismatch {
     TooManyArguments,
     UnknownParameter(usize),
     SetTwice(usize),
-    ArgumentType { argument: usize, parameter: usize },
+    ArgumentType {
+        argument: usize,
+        parameter: usize,
+    },
     Missing(usize),
+    /// Section 12.5: two arrays of one size identifier with different sizes.
+    ArraySizes {
+        argument: usize,
+        size: String,
+    },
 }
 
 struct Inferer<'db> {
@@ -894,6 +902,12 @@ impl<'db> Inferer<'db> {
                         ),
                     )
                 }
+                Mismatch::ArraySizes { argument, size } => (
+                    arguments[*argument].range.clone(),
+                    format!(
+                        "needs all its arrays of size `{size}` to have one size, and this one differs"
+                    ),
+                ),
                 Mismatch::Missing(parameter) => (
                     call.byte_range(),
                     format!(
@@ -918,6 +932,9 @@ impl<'db> Inferer<'db> {
                     Diagnostic::error("too-many-arguments", range, message)
                 }
                 Mismatch::SetTwice(_) => Diagnostic::error("parameter-set-twice", range, message),
+                Mismatch::ArraySizes { .. } => {
+                    Diagnostic::error("array-size-mismatch", range, message)
+                }
             };
             let diagnostic =
                 self.with_candidate(diagnostic, signature, name, "is declared here".to_string());
@@ -1145,9 +1162,23 @@ impl<'db> Inferer<'db> {
         left
     }
 
+    /// Section 6.4: the first operand "must be of type bool", and the
+    /// other two "must have the same type", which is the type of the
+    /// expression. Operands that differ only by an implicit conversion
+    /// (`b ? 1 : 0.5`) take the wider type, as the MDL SDK does.
     fn conditional(&mut self, node: Node, depth: usize) -> Type {
         if let Some(condition) = node.child_by_field_name("condition") {
-            self.expression(condition, depth + 1);
+            let ty = self.expression(condition, depth + 1);
+            if ty.is_known() && ty != Type::BOOL {
+                self.diagnostics.push(Diagnostic::error(
+                    "condition-not-bool",
+                    condition.byte_range(),
+                    format!(
+                        "the condition of `?:` is a `bool`, not `{}` (MDL 1.4 section 6.4)",
+                        self.describe(&ty)
+                    ),
+                ));
+            }
         }
         let consequence = node
             .child_by_field_name("consequence")
@@ -1160,6 +1191,15 @@ impl<'db> Inferer<'db> {
         } else if consequence.converts_to(&alternative) {
             alternative
         } else {
+            self.diagnostics.push(Diagnostic::error(
+                "conditional-type-mismatch",
+                node.byte_range(),
+                format!(
+                    "the two results of `?:` have the types `{}` and `{}`; they must have the same type (MDL 1.4 section 6.4)",
+                    self.describe(&consequence),
+                    self.describe(&alternative)
+                ),
+            ));
             Type::Unknown
         }
     }
@@ -1205,6 +1245,23 @@ fn match_call(
     if let Some(missing) = (0..set.len()).find(|&p| !set[p] && !signature.parameters[p].has_default)
     {
         return Err(Mismatch::Missing(missing));
+    }
+    // Section 12.5: a size identifier binds to one size for the whole call.
+    let mut sizes: HashMap<&str, u32> = HashMap::new();
+    for (index, parameter) in binding.iter().enumerate() {
+        let Some(parameter) = parameter else { continue };
+        if let (
+            Type::Array(_, ArraySize::Deferred(name)),
+            Type::Array(_, ArraySize::Immediate(size)),
+        ) = (&signature.parameters[*parameter].ty, &arguments[index].ty)
+            && !name.is_empty()
+            && *sizes.entry(name.as_str()).or_insert(*size) != *size
+        {
+            return Err(Mismatch::ArraySizes {
+                argument: index,
+                size: name.clone(),
+            });
+        }
     }
     Ok(binding)
 }
