@@ -124,6 +124,14 @@ impl AnalysisHost {
         self.workspace.set_roots(&mut self.db).to(roots);
     }
 
+    /// A path for messages: the search root's name and the canonical path
+    /// (`<standard modules>/df.mdl` for a standard module).
+    pub fn file_path(&self, file: FileId) -> Option<String> {
+        let location = self.file_location(file)?;
+        let root = &self.workspace.roots(&self.db)[location.root];
+        Some(format!("{}{}", root.name, location.canonical))
+    }
+
     pub fn file_location(&self, file: FileId) -> Option<&FileLocation> {
         crate::modules::file_location(&self.db, self.workspace, file)
     }

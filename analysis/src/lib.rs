@@ -9,6 +9,7 @@ pub mod archive;
 pub mod check;
 pub mod db;
 pub mod diagnostic;
+mod diagnostic_hint;
 pub mod hir;
 mod host;
 pub mod ide;

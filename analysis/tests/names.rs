@@ -245,3 +245,29 @@ fn names_resolve_across_user_modules() {
     ];
     assert_eq!(check_files(&files, "/app.mdl"), vec![]);
 }
+
+#[test]
+fn misspellings_get_a_suggestion() {
+    let mut host = AnalysisHost::new();
+    let text = "mdl 1.4;\nimport ::df::*;\nbsdf f(color tint) = df::simple_glossy_bsdf(roughnes_u: 0.1, tint: tnit);\n";
+    let id = host.add_file(text.to_string());
+    host.set_search_roots(vec![(
+        "/root".to_string(),
+        BTreeMap::from([("/m.mdl".to_string(), id)]),
+    )]);
+    let messages: Vec<String> = host
+        .diagnostics(id)
+        .iter()
+        .map(|d| d.message.clone())
+        .collect();
+    assert!(
+        messages.iter().any(|m| m.contains("did you mean `tint`?")),
+        "{messages:?}"
+    );
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("did you mean `roughness_u`?")),
+        "{messages:?}"
+    );
+}

@@ -330,9 +330,13 @@ fn print_human(
         let id = source_of(file.id, &file.display);
         let mut labels = vec![Label::primary(id, diagnostic.range.clone())];
         for related in &diagnostic.related {
+            let fallback = workspace
+                .host
+                .file_path(related.file)
+                .unwrap_or_else(|| "?".to_string());
             let related_id = source_of(
                 related.file,
-                display_of.get(&related.file).copied().unwrap_or("?"),
+                display_of.get(&related.file).copied().unwrap_or(&fallback),
             );
             labels.push(
                 Label::secondary(related_id, related.range.clone())
@@ -448,11 +452,15 @@ fn print_json(
                 .related
                 .iter()
                 .map(|related| JsonRelated {
-                    file: display_of
-                        .get(&related.file)
-                        .copied()
-                        .unwrap_or("?")
-                        .to_string(),
+                    file: display_of.get(&related.file).map_or_else(
+                        || {
+                            workspace
+                                .host
+                                .file_path(related.file)
+                                .unwrap_or_else(|| "?".to_string())
+                        },
+                        |shown| shown.to_string(),
+                    ),
                     range: range_in(related.file, &related.range),
                     message: related.message.clone(),
                 })

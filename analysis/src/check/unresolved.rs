@@ -21,14 +21,20 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
                 range,
                 format!("no annotation `{name}` is declared or imported; the annotation is ignored (MDL 1.4 section 14)"),
             ),
-            (Unresolved::Unknown, use_kind) => Diagnostic::error(
-                "unknown-name",
-                range,
-                format!(
-                    "cannot find {} `{name}` in this scope",
-                    if use_kind == UseKind::Type { "type" } else { "name" }
-                ),
-            ),
+            (Unresolved::Unknown, use_kind) => {
+                let visible = crate::ide::scope_at(db, workspace, file, range.start);
+                let hint = crate::diagnostic_hint::closest(name, visible.iter().map(|entry| entry.name.as_str()))
+                    .map(|near| format!("; did you mean `{near}`?"))
+                    .unwrap_or_default();
+                Diagnostic::error(
+                    "unknown-name",
+                    range,
+                    format!(
+                        "cannot find {} `{name}` in this scope{hint}",
+                        if use_kind == UseKind::Type { "type" } else { "name" }
+                    ),
+                )
+            }
             (Unresolved::DeclaredLater { name_range }, _) => Diagnostic::error(
                 "used-before-declaration",
                 range,

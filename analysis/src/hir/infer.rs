@@ -878,7 +878,14 @@ impl<'db> Inferer<'db> {
                 Mismatch::UnknownParameter(argument) => {
                     let (argument_name, range) =
                         arguments[*argument].name.clone().unwrap_or_default();
-                    (range, format!("has no parameter named `{argument_name}`"))
+                    let names = signature.parameters.iter().map(|p| p.name.as_str());
+                    let hint = crate::diagnostic_hint::closest(&argument_name, names)
+                        .map(|near| format!(" (did you mean `{near}`?)"))
+                        .unwrap_or_default();
+                    (
+                        range,
+                        format!("has no parameter named `{argument_name}`{hint}"),
+                    )
                 }
                 Mismatch::SetTwice(parameter) => (
                     call.byte_range(),
