@@ -224,6 +224,55 @@ impl AnalysisHost {
         diagnostics
     }
 
+    /// Warnings for the archive's dependencies that the installed archives
+    /// do not satisfy (24.2.2): a dependency `name 1.2.3` needs an archive
+    /// `name.mdr` of a compatible version (the same major version, and not
+    /// older).
+    pub fn archive_dependency_diagnostics(
+        &self,
+        archive: &ArchiveListing,
+        installed: &[ArchiveListing],
+    ) -> Vec<Diagnostic> {
+        let version_of = |listing: &ArchiveListing| -> Option<semver::Version> {
+            let (fields, _) = crate::archive::parse_manifest(self.file_text(listing.manifest));
+            fields
+                .iter()
+                .find(|field| field.key == "version")
+                .and_then(|field| semver::Version::parse(&field.value).ok())
+        };
+        let (fields, _) = crate::archive::parse_manifest(self.file_text(archive.manifest));
+        let mut diagnostics = Vec::new();
+        for field in fields.iter().filter(|field| field.key == "dependency") {
+            let Some((name, required)) = field.value.split_once(' ') else {
+                continue;
+            };
+            let Ok(requirement) = semver::VersionReq::parse(&format!("^{required}")) else {
+                continue;
+            };
+            let found = installed
+                .iter()
+                .find(|other| other.name.strip_suffix(".mdr") == Some(name));
+            let message = match found.map(version_of) {
+                None => format!(
+                    "the dependency `{name}` is not installed: no search root holds `{name}.mdr` (MDL 1.4 section 24.2.2)"
+                ),
+                Some(Some(version)) if requirement.matches(&version) => continue,
+                Some(Some(version)) => format!(
+                    "the dependency `{name}` needs version {required} or a later compatible one, and the installed archive is {version} (MDL 1.4 section 24.2.2)"
+                ),
+                Some(None) => format!(
+                    "the installed `{name}.mdr` has no valid version to compare with {required}"
+                ),
+            };
+            diagnostics.push(Diagnostic::warning(
+                "archive-dependency",
+                field.value_range.clone(),
+                message,
+            ));
+        }
+        diagnostics
+    }
+
     /// Every diagnostic of the file, sorted by position.
     pub fn diagnostics(&self, file: FileId) -> &[Diagnostic] {
         file_diagnostics(&self.db, self.workspace, file)

@@ -234,3 +234,34 @@ fn manifest_syntax_section_24_2_1() {
     assert_eq!(errors.len(), 2);
     assert!(errors.iter().all(|e| e.code == "manifest-syntax"));
 }
+
+#[test]
+fn unsatisfied_dependencies_are_warnings_section_24_2_2() {
+    let main = archive(&[(
+        "MANIFEST",
+        "mdl=\"1.4\"\nversion=\"1.0.0\"\ndependency=\"base_lib 1.2.0\"\ndependency=\"absent 1.0.0\"\n",
+        false,
+    )]);
+    let old = archive(&[("MANIFEST", "mdl=\"1.4\"\nversion=\"1.1.9\"\n", false)]);
+    let new = archive(&[("MANIFEST", "mdl=\"1.4\"\nversion=\"1.4.0\"\n", false)]);
+    let mut host = AnalysisHost::new();
+    let listing = host.open_archive(0, "pkg.mdr", &main).unwrap();
+    let too_old = host.open_archive(0, "base_lib.mdr", &old).unwrap();
+    let good = host.open_archive(0, "base_lib.mdr", &new).unwrap();
+    host.set_search_roots(vec![("/root".to_string(), BTreeMap::new())]);
+    let text = host.file_text(listing.manifest).to_string();
+    let warned = |installed: &[mdl_analysis::ArchiveListing]| -> Vec<String> {
+        host.archive_dependency_diagnostics(&listing, installed)
+            .iter()
+            .map(|d| {
+                assert_eq!(d.severity, mdl_analysis::Severity::Warning);
+                text[d.range.clone()].to_string()
+            })
+            .collect()
+    };
+    assert_eq!(
+        warned(&[too_old]),
+        vec!["\"base_lib 1.2.0\"", "\"absent 1.0.0\""]
+    );
+    assert_eq!(warned(&[good]), vec!["\"absent 1.0.0\""]);
+}

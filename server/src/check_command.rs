@@ -157,6 +157,7 @@ fn load(options: &CheckOptions) -> Result<Workspace, String> {
     let mut loaded: HashMap<PathBuf, LoadedFile> = HashMap::new();
     let mut listings = Vec::new();
     let mut archives = Vec::new();
+    let mut other_archives = Vec::new();
     let mut archive_findings = Vec::new();
     for (root_index, root) in roots.iter().enumerate() {
         let mut listing = BTreeMap::new();
@@ -217,6 +218,8 @@ fn load(options: &CheckOptions) -> Result<Workspace, String> {
                     }
                     if report {
                         archives.push((display, archive));
+                    } else {
+                        other_archives.push(archive);
                     }
                 }
                 Err(problem) if report => {
@@ -236,12 +239,22 @@ fn load(options: &CheckOptions) -> Result<Workspace, String> {
         listings.push((root.display().to_string(), listing));
     }
     host.set_search_roots(listings);
+    let installed: Vec<_> = archives
+        .iter()
+        .map(|(_, archive)| archive.clone())
+        .chain(other_archives)
+        .collect();
     for (display, archive) in &archives {
         let manifest = LoadedFile {
             id: archive.manifest,
             display: format!("{display}/MANIFEST"),
         };
-        for diagnostic in host.archive_diagnostics(archive) {
+        let dependencies = host.archive_dependency_diagnostics(archive, &installed);
+        for diagnostic in host
+            .archive_diagnostics(archive)
+            .into_iter()
+            .chain(dependencies)
+        {
             archive_findings.push((
                 LoadedFile {
                     id: manifest.id,
