@@ -111,34 +111,23 @@ fn node_checks(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagn
     };
     let interesting = interesting_kinds();
     let mut diagnostics = Vec::new();
-    let mut cursor = parse_file(db, file).tree.walk();
-    'nodes: loop {
-        let node = cursor.node();
-        if !node.is_error() {
-            if interesting
-                .get(usize::from(node.kind_id()))
-                .copied()
-                .unwrap_or(false)
-            {
-                if node.kind() == "reserved_identifier" {
-                    diagnostics.push(reserved_word_as_name(node, text));
-                }
-                structure::check_node(node, text, &mut diagnostics);
-                literals::check_node(node, text, &mut diagnostics);
-                constants::check_node(&context, node, &mut diagnostics);
-            }
-            if cursor.goto_first_child() {
-                continue;
-            }
+    crate::syntax::preorder(&parse_file(db, file).tree, |node| {
+        if node.is_error() {
+            return false;
         }
-        loop {
-            if cursor.goto_next_sibling() {
-                continue 'nodes;
+        if interesting
+            .get(usize::from(node.kind_id()))
+            .copied()
+            .unwrap_or(false)
+        {
+            if node.kind() == "reserved_identifier" {
+                diagnostics.push(reserved_word_as_name(node, text));
             }
-            if !cursor.goto_parent() {
-                break 'nodes;
-            }
+            structure::check_node(node, text, &mut diagnostics);
+            literals::check_node(node, text, &mut diagnostics);
+            constants::check_node(&context, node, &mut diagnostics);
         }
-    }
+        true
+    });
     diagnostics
 }

@@ -79,12 +79,7 @@ impl ConstantContext<'_> {
             | "conditional_expression"
             | "argument_list"
             | "named_argument" => {
-                let mut cursor = node.walk();
-                let children: Vec<(Option<&str>, Node)> = node
-                    .children(&mut cursor)
-                    .enumerate()
-                    .map(|(index, child)| (node.field_name_for_child(index as u32), child))
-                    .collect();
+                let children = crate::syntax::children_with_fields(node);
                 children
                     .into_iter()
                     .filter(|(field, child)| {

@@ -79,7 +79,7 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
     }
     inferer.current_function = None;
     inferer.locals.clear();
-    inferer.annotations(root);
+    inferer.annotations();
     FileTypes {
         diagnostics: inferer.diagnostics,
         calls: inferer.calls,
@@ -314,12 +314,7 @@ impl<'db> Inferer<'db> {
     }
 
     fn statement_children(&mut self, node: Node, depth: usize) {
-        let mut cursor = node.walk();
-        let children: Vec<(Option<&str>, Node)> = node
-            .children(&mut cursor)
-            .enumerate()
-            .map(|(index, child)| (node.field_name_for_child(index as u32), child))
-            .collect();
+        let children = crate::syntax::children_with_fields(node);
         for (field, child) in children {
             if !child.is_named() {
                 continue;
@@ -565,36 +560,24 @@ impl<'db> Inferer<'db> {
     /// Section 14: annotations are resolved like function calls among the
     /// annotation's overloads; one that matches none is a warning and is
     /// ignored.
-    fn annotations(&mut self, root: Node) {
-        let mut cursor = root.walk();
+    fn annotations(&mut self) {
         let mut annotations = Vec::new();
-        'nodes: loop {
-            let node = cursor.node();
-            if node.kind() == "annotation" {
+        let tree = parse_file(self.db, self.file);
+        crate::syntax::preorder(&tree.tree, |node| {
+            let kind = node.kind();
+            if kind == "annotation" {
                 annotations.push(node);
             }
             // Annotation blocks stand on declarations; expressions hold
             // none but in the declarations of let-expressions.
-            let kind = node.kind();
-            let may_hold_annotations = !node.is_error()
+            !node.is_error()
                 && kind != "annotation"
                 && (!kind.ends_with("_expression") || kind == "let_expression")
                 && !matches!(
                     kind,
                     "argument_list" | "identifier" | "qualified_name" | "string_literal"
-                );
-            if may_hold_annotations && cursor.goto_first_child() {
-                continue;
-            }
-            loop {
-                if cursor.goto_next_sibling() {
-                    continue 'nodes;
-                }
-                if !cursor.goto_parent() {
-                    break 'nodes;
-                }
-            }
-        }
+                )
+        });
         // One module uses a few annotations many times: their imported
         // overloads are looked up once per name as written.
         let mut candidates_of: HashMap<String, Vec<Signature>> = HashMap::new();

@@ -268,12 +268,7 @@ impl Resolver<'_> {
                 }
             }
         }
-        let mut cursor = node.walk();
-        let children: Vec<(Option<&str>, Node)> = node
-            .children(&mut cursor)
-            .enumerate()
-            .map(|(index, child)| (node.field_name_for_child(index as u32), child))
-            .collect();
+        let children = crate::syntax::children_with_fields(node);
         for (field, child) in children {
             match field {
                 Some("name") => {}
@@ -382,12 +377,7 @@ impl Resolver<'_> {
 
     /// Walks the named children of a declaration, skipping its `name`.
     fn children_except_names(&mut self, node: Node, depth: usize) {
-        let mut cursor = node.walk();
-        let children: Vec<(Option<&str>, Node)> = node
-            .children(&mut cursor)
-            .enumerate()
-            .map(|(index, child)| (node.field_name_for_child(index as u32), child))
-            .collect();
+        let children = crate::syntax::children_with_fields(node);
         for (field, child) in children {
             match (field, child.kind()) {
                 (Some("name"), _) => {}

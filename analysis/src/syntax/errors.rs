@@ -29,32 +29,20 @@ pub fn syntax_error_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
 }
 
 fn walk_syntax(tree: &Tree, text: &str, reserved_words: bool, diagnostics: &mut Vec<Diagnostic>) {
-    let mut cursor = tree.walk();
-    'nodes: loop {
-        let node = cursor.node();
+    super::walk::preorder(tree, |node| {
         // An ERROR node is reported once, as a whole: what it swallowed is
         // not reported again.
-        let mut descend = reserved_words || node.has_error();
         if node.is_error() {
             diagnostics.push(unexpected_input(node, text));
-            descend = false;
-        } else if node.is_missing() {
+            return false;
+        }
+        if node.is_missing() {
             diagnostics.push(missing_token(node));
         } else if reserved_words && node.kind() == "reserved_identifier" {
             diagnostics.push(reserved_word_as_name(node, text));
         }
-        if descend && cursor.goto_first_child() {
-            continue;
-        }
-        loop {
-            if cursor.goto_next_sibling() {
-                continue 'nodes;
-            }
-            if !cursor.goto_parent() {
-                break 'nodes;
-            }
-        }
-    }
+        reserved_words || node.has_error()
+    });
 }
 
 fn unexpected_input(error: Node, text: &str) -> Diagnostic {

@@ -3,9 +3,11 @@
 
 mod errors;
 mod version;
+mod walk;
 
 pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
 pub use version::{MdlVersion, declared_version};
+pub use walk::{children_with_fields, preorder};
 
 use tree_sitter::{Parser, Tree};
 

@@ -1,0 +1,32 @@
+//! Walking syntax trees.
+
+use tree_sitter::{Node, Tree};
+
+/// Visits the nodes of the tree in pre-order; `visit` returns whether to
+/// descend into the node's children. A cursor, not recursion, so deep
+/// trees cannot overflow the stack.
+pub fn preorder<'tree>(tree: &'tree Tree, mut visit: impl FnMut(Node<'tree>) -> bool) {
+    let mut cursor = tree.walk();
+    'nodes: loop {
+        if visit(cursor.node()) && cursor.goto_first_child() {
+            continue;
+        }
+        loop {
+            if cursor.goto_next_sibling() {
+                continue 'nodes;
+            }
+            if !cursor.goto_parent() {
+                break 'nodes;
+            }
+        }
+    }
+}
+
+/// The children of a node, anonymous ones included, with their field names.
+pub fn children_with_fields<'tree>(node: Node<'tree>) -> Vec<(Option<&'tree str>, Node<'tree>)> {
+    let mut cursor = node.walk();
+    node.children(&mut cursor)
+        .enumerate()
+        .map(|(index, child)| (node.field_name_for_child(index as u32), child))
+        .collect()
+}
