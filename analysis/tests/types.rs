@@ -533,3 +533,40 @@ fn the_conditional_operator_section_6_4() {
         )]
     );
 }
+
+#[test]
+fn initializers_construct_the_declared_type_section_6_2() {
+    let text = "mdl 1.4;\nfloat f() {\n  float x = 1.0d;\n  color c = 0.5;\n  float3 v = 1;\n  float3 w(1.0, 2.0, 3.0);\n  int i = 2.7;\n  return x + v.x + w.y + i + c == color(0.5) ? 1.0 : 0.0;\n}\n";
+    assert!(
+        check(text)
+            .iter()
+            .all(|(code, _)| *code != "initializer-type-mismatch"),
+        "{:?}",
+        check(text)
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { float x = \"one\"; return x; }\n"),
+        vec![("initializer-type-mismatch", "\"one\"".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { float3 v(1.0, 2.0); return v.x; }\n"),
+        vec![("no-matching-overload", "float3".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float x = \"none\") = x;\n"),
+        vec![("initializer-type-mismatch", "\"none\"".to_string())],
+        "defaults are initializations too"
+    );
+}
+
+#[test]
+fn size_identifiers_and_constants_are_read_only() {
+    assert_eq!(
+        check("mdl 1.4;\nint f(float[<n>] a) { n = 2; return n; }\n"),
+        vec![("not-an-lvalue", "n".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nint f() { const int k = 1; k = 2; return k; }\n"),
+        vec![("not-an-lvalue", "k".to_string())]
+    );
+}

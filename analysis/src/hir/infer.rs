@@ -206,7 +206,8 @@ impl<'db> Inferer<'db> {
         for parameter in parameters {
             let ty = self.lower(parameter.child_by_field_name("type"));
             if let Some(default) = parameter.child_by_field_name("default") {
-                self.expression(default, 0);
+                let default_type = self.expression(default, 0);
+                self.check_initializer(default, &default_type, &ty);
             }
             if let Some(arguments) = parameter.child_by_field_name("arguments") {
                 self.arguments(arguments, 0);
@@ -224,18 +225,54 @@ impl<'db> Inferer<'db> {
         let declarators: Vec<Node> = node
             .children_by_field_name("declarator", &mut cursor)
             .collect();
+        let type_node = node.child_by_field_name("type");
         for declarator in declarators {
             if let Some(value) = declarator.child_by_field_name("value") {
-                self.expression(value, depth + 1);
+                let value_type = self.expression(value, depth + 1);
+                self.check_initializer(value, &value_type, &ty);
             }
-            if let Some(arguments) = declarator.child_by_field_name("arguments") {
-                self.arguments(arguments, depth + 1);
+            if let Some(list) = declarator.child_by_field_name("arguments") {
+                let arguments = self.arguments(list, depth + 1);
+                if let Some(type_node) = type_node {
+                    self.construct(declarator, type_node, &ty, &arguments);
+                }
             }
             if let Some(name) = declarator.child_by_field_name("name") {
                 self.declared_types.push((name.byte_range(), ty.clone()));
                 self.locals
                     .insert((name.start_byte(), name.end_byte()), ty.clone());
             }
+        }
+    }
+
+    /// Section 6.2: `T x = value;` constructs `T` from the value, so any
+    /// constructor of `T` that takes it will do, not only an implicit
+    /// conversion (`float x = 1.0d;` is legal).
+    fn check_initializer(&mut self, value: Node, ty: &Type, declared: &Type) {
+        if ty.converts_to(declared) {
+            return;
+        }
+        let Some(candidates) = constructors(self.db, self.workspace, declared) else {
+            return;
+        };
+        let argument = Argument {
+            name: None,
+            ty: ty.clone(),
+            range: value.byte_range(),
+        };
+        if candidates
+            .iter()
+            .all(|candidate| match_call(candidate, std::slice::from_ref(&argument)).is_err())
+        {
+            self.diagnostics.push(Diagnostic::error(
+                "initializer-type-mismatch",
+                value.byte_range(),
+                format!(
+                    "a `{}` cannot be initialized from `{}`: no implicit conversion and no constructor takes it (MDL 1.4 section 6.2)",
+                    self.describe(declared),
+                    self.describe(ty)
+                ),
+            ));
         }
     }
 
@@ -1096,6 +1133,21 @@ impl<'db> Inferer<'db> {
         let right_node = node.child_by_field_name("right");
         let right = right_node.map_or(Type::Unknown, |r| self.expression(r, depth + 1));
         let token = self.operator_text(node);
+        if let Some(left_node) = left_node
+            && let Some(reference) = self.names.reference_at(&left_node.byte_range())
+            && let Ok(Definition::Local { kind, .. }) = &reference.resolution
+            && matches!(
+                kind,
+                super::resolve::LocalKind::SizeIdentifier | super::resolve::LocalKind::Constant
+            )
+        {
+            self.diagnostics.push(Diagnostic::error(
+                "not-an-lvalue",
+                left_node.byte_range(),
+                "size identifiers and constants are read-only (MDL 1.4 sections 6.6 and 7)",
+            ));
+            return left;
+        }
         if let Some(left_node) = left_node
             && !matches!(
                 left_node.kind(),
