@@ -118,6 +118,15 @@ fn pathological_inputs_never_panic() {
             ")".repeat(400)
         ),
         format!("mdl 1.4;\nfloat f() {{ {} }}\n", "{".repeat(300)),
+        // Constant expressions are evaluated recursively (section 6.5).
+        format!(
+            "mdl 1.4;\nconst int k = {}1{};\nfloat[{}2{}] a;\n",
+            "(".repeat(5000),
+            ")".repeat(5000),
+            "-".repeat(3001),
+            "+1".repeat(3000)
+        ),
+        format!("mdl 1.4;\nconst float f = {}0.0;\n", "1.0 / ".repeat(2000)),
         format!("mdl 1.4;\nfloat f() = {};\n", vec!["1"; 2000].join(" + ")),
         "mdl 1.4;\nimport ::a::*;\nimport ::a::*;\nusing a import *;\n".to_string(),
         "mdl 1.4;\nstruct s { s next; };\ntypedef t t;\nenum e { a = a };\n".to_string(),

@@ -1,18 +1,17 @@
 //! Constant expressions (section 6.5): which expressions are constant, and
-//! the values of the integer ones, as array sizes, case labels and enum
-//! values need them.
+//! (through `const_eval`) their values.
 
-use std::collections::HashSet;
 use std::ops::Range;
 
 use tree_sitter::Node;
 
+use super::const_eval::ConstValue;
 use super::resolve::{Definition, FileNames, LocalKind};
 use super::{ItemKind, module_items};
 use crate::db::Db;
 use crate::input::{SourceFile, Workspace};
-use crate::modules::{STANDARD_ROOT_NAME, file_location};
-use crate::syntax::parse_file;
+
+const MAX_DEPTH: usize = 500;
 
 /// What keeps an expression from being constant, and where.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -34,6 +33,15 @@ impl ConstantContext<'_> {
     /// constant expression; `None` when it is constant (or when what it
     /// names is unknown, which is reported elsewhere).
     pub fn non_constant_part(&self, node: Node) -> Option<NotConstant> {
+        self.non_constant_part_within(node, 0)
+    }
+
+    fn non_constant_part_within(&self, node: Node, depth: usize) -> Option<NotConstant> {
+        // Deeper than any real expression: the rest is taken as constant
+        // rather than risking the stack.
+        if depth > MAX_DEPTH {
+            return None;
+        }
         let here = |reason| {
             Some(NotConstant {
                 range: node.byte_range(),
@@ -85,7 +93,7 @@ impl ConstantContext<'_> {
                     .filter(|(field, child)| {
                         child.is_named() && !matches!(*field, Some("member" | "name"))
                     })
-                    .find_map(|(_, child)| self.non_constant_part(child))
+                    .find_map(|(_, child)| self.non_constant_part_within(child, depth + 1))
             }
             "call_expression" => {
                 let function = node.child_by_field_name("function")?;
@@ -123,7 +131,7 @@ impl ConstantContext<'_> {
                     });
                 }
                 node.child_by_field_name("arguments")
-                    .and_then(|arguments| self.non_constant_part(arguments))
+                    .and_then(|arguments| self.non_constant_part_within(arguments, depth + 1))
             }
             "assignment_expression" | "update_expression" => {
                 here("an assignment is not a constant expression")
@@ -135,143 +143,19 @@ impl ConstantContext<'_> {
     }
 
     fn is_standard_math(&self, file: SourceFile) -> bool {
-        file_location(self.db, self.workspace, file).is_some_and(|location| {
-            self.workspace.roots(self.db)[location.root].name == STANDARD_ROOT_NAME
-                && location.canonical == "/math.mdl"
-        })
+        super::const_eval::is_standard_math(self.db, self.workspace, file)
     }
 
-    /// The value of a constant integer expression, `Err` for a division by
-    /// zero (at the divisor), `Ok(None)` where the value is not known here.
+    /// The value of a constant integer (or bool or enum) expression, `Err`
+    /// for a division by zero (at the divisor), `Ok(None)` where the value
+    /// is not known here.
     pub fn int_value(&self, node: Node) -> Result<Option<i64>, Range<usize>> {
-        self.int_value_guarded(node, &mut HashSet::new())
+        self.value(node)
+            .map(|value| value.as_ref().and_then(ConstValue::as_int))
     }
 
-    fn int_value_guarded(
-        &self,
-        node: Node,
-        visiting: &mut HashSet<(SourceFile, usize)>,
-    ) -> Result<Option<i64>, Range<usize>> {
-        let text = &self.text[node.byte_range()];
-        Ok(match node.kind() {
-            "integer_literal" => parse_integer(text),
-            "boolean_literal" => Some(i64::from(text == "true")),
-            "parenthesized_expression" => {
-                return node
-                    .named_child(0)
-                    .map_or(Ok(None), |n| self.int_value_guarded(n, visiting));
-            }
-            "unary_expression" => {
-                let Some(argument) = node.child_by_field_name("argument") else {
-                    return Ok(None);
-                };
-                let operator = node
-                    .child_by_field_name("operator")
-                    .map_or("", |o| &self.text[o.byte_range()]);
-                self.int_value_guarded(argument, visiting)?
-                    .and_then(|value| match operator {
-                        "-" => Some(value.wrapping_neg()),
-                        "+" => Some(value),
-                        "~" => Some(!value),
-                        _ => None,
-                    })
-            }
-            "binary_expression" => {
-                let (Some(left), Some(right)) = (
-                    node.child_by_field_name("left"),
-                    node.child_by_field_name("right"),
-                ) else {
-                    return Ok(None);
-                };
-                let operator = node
-                    .child_by_field_name("operator")
-                    .map_or("", |o| &self.text[o.byte_range()]);
-                let (a, b) = (
-                    self.int_value_guarded(left, visiting)?,
-                    self.int_value_guarded(right, visiting)?,
-                );
-                if matches!(operator, "/" | "%") && b == Some(0) {
-                    return Err(right.byte_range());
-                }
-                let (Some(a), Some(b)) = (a, b) else {
-                    return Ok(None);
-                };
-                let wrap = |value: i64| value as i32 as i64;
-                match operator {
-                    "+" => Some(wrap(a.wrapping_add(b))),
-                    "-" => Some(wrap(a.wrapping_sub(b))),
-                    "*" => Some(wrap(a.wrapping_mul(b))),
-                    "/" => Some(wrap(a.wrapping_div(b))),
-                    "%" => Some(wrap(a.wrapping_rem(b))),
-                    "<<" => Some(wrap(a.wrapping_shl(b as u32 & 31))),
-                    ">>" => Some(wrap(a >> (b as u32 & 31))),
-                    ">>>" => Some(wrap(((a as u32) >> (b as u32 & 31)) as i64)),
-                    "&" => Some(a & b),
-                    "|" => Some(a | b),
-                    "^" => Some(a ^ b),
-                    _ => None,
-                }
-            }
-            "identifier" | "qualified_name" => match self
-                .names
-                .reference_at(&node.byte_range())
-                .map(|r| &r.resolution)
-            {
-                Some(Ok(Definition::Item { file, index })) => {
-                    return self.item_value(*file, *index, visiting);
-                }
-                _ => None,
-            },
-            _ => None,
-        })
-    }
-
-    /// The integer value of a module-level constant or enum value.
-    fn item_value(
-        &self,
-        file: SourceFile,
-        index: usize,
-        visiting: &mut HashSet<(SourceFile, usize)>,
-    ) -> Result<Option<i64>, Range<usize>> {
-        if file != self.file || !visiting.insert((file, index)) {
-            return Ok(None);
-        }
-        let items = &module_items(self.db, file).items;
-        let item = &items[index];
-        let root = parse_file(self.db, file).tree.root_node();
-        let Some(name) = root.descendant_for_byte_range(item.name_range.start, item.name_range.end)
-        else {
-            return Ok(None);
-        };
-        let declarator = name.parent();
-        let value = declarator.and_then(|d| d.child_by_field_name("value"));
-        let result = match (item.kind, value) {
-            (ItemKind::Constant | ItemKind::EnumValue, Some(value)) => {
-                self.int_value_guarded(value, visiting).unwrap_or(None)
-            }
-            // Section 9: the first value is zero, the others one more than
-            // their predecessor.
-            (ItemKind::EnumValue, None) => match (index > 0).then(|| &items[index - 1]) {
-                Some(previous)
-                    if previous.kind == ItemKind::EnumValue && previous.parent == item.parent =>
-                {
-                    self.item_value(file, index - 1, visiting)?.map(|v| v + 1)
-                }
-                _ => Some(0),
-            },
-            _ => None,
-        };
-        visiting.remove(&(file, index));
-        Ok(result)
-    }
-}
-
-fn parse_integer(text: &str) -> Option<i64> {
-    if let Some(hex) = text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
-        i64::from_str_radix(hex, 16).ok()
-    } else if text.len() > 1 && text.starts_with('0') {
-        i64::from_str_radix(&text[1..], 8).ok()
-    } else {
-        text.parse().ok()
+    /// The value of a constant expression, `Err` for a division by zero.
+    pub fn value(&self, node: Node) -> Result<Option<ConstValue>, Range<usize>> {
+        super::const_eval::evaluate(self.db, self.workspace, self.file, node)
     }
 }

@@ -252,18 +252,22 @@ impl<'db> Inferer<'db> {
         if ty.converts_to(declared) {
             return;
         }
-        let Some(candidates) = constructors(self.db, self.workspace, declared) else {
-            return;
-        };
+        // Section 7: arrays have no constructors that take another array,
+        // so an array initializer must have the declared type (up to the
+        // conversion to a size-deferred array, 7.3).
+        let arrays = matches!((ty, declared), (Type::Array(..), Type::Array(..)));
         let argument = Argument {
             name: None,
             ty: ty.clone(),
             range: value.byte_range(),
         };
-        if candidates
-            .iter()
-            .all(|candidate| match_call(candidate, std::slice::from_ref(&argument)).is_err())
-        {
+        let no_constructor_takes_it = match constructors(self.db, self.workspace, declared) {
+            Some(candidates) => candidates
+                .iter()
+                .all(|candidate| match_call(candidate, std::slice::from_ref(&argument)).is_err()),
+            None => arrays,
+        };
+        if no_constructor_takes_it {
             self.diagnostics.push(Diagnostic::error(
                 "initializer-type-mismatch",
                 value.byte_range(),

@@ -138,14 +138,24 @@ pub fn lower_type(db: &dyn Db, workspace: Workspace, file: SourceFile, node: Nod
                             kind: super::resolve::LocalKind::SizeIdentifier,
                             ..
                         })) => ArraySize::Deferred(text[size.byte_range()].to_string()),
-                        _ => ArraySize::Unknown,
+                        _ => constant_size(db, workspace, file, size),
                     }
                 }
-                Some(_) => ArraySize::Unknown,
+                Some(size) => constant_size(db, workspace, file, size),
             };
             Type::Array(Box::new(element), size)
         }
         _ => Type::Unknown,
+    }
+}
+
+/// A size-immediate array's size (section 7): a constant non-negative int.
+fn constant_size(db: &dyn Db, workspace: Workspace, file: SourceFile, size: Node) -> ArraySize {
+    match super::const_eval::evaluate(db, workspace, file, size) {
+        Ok(Some(super::const_eval::ConstValue::Int(n))) => {
+            u32::try_from(n).map_or(ArraySize::Unknown, ArraySize::Immediate)
+        }
+        _ => ArraySize::Unknown,
     }
 }
 

@@ -32,6 +32,8 @@ pub struct SymbolInfo {
     pub declaration: Option<(SourceFile, Range<usize>)>,
     /// Its type, or a function's signature, as MDL writes it.
     pub detail: Option<String>,
+    /// A constant's or enum value's value, as MDL writes it (section 6.5).
+    pub value: Option<String>,
 }
 
 /// The symbol at `offset`: a use of a name, or a declaration's name.
@@ -115,6 +117,7 @@ fn describe(
                 kind: SymbolKind::Local(*kind),
                 declaration: Some((file, name_range.clone())),
                 detail,
+                value: None,
             }
         }
         Definition::Item {
@@ -154,6 +157,10 @@ fn describe(
                 kind: SymbolKind::Item(item.kind),
                 declaration: Some((*origin, item.name_range.clone())),
                 detail,
+                value: matches!(item.kind, ItemKind::Constant | ItemKind::EnumValue)
+                    .then(|| crate::hir::const_eval::item_value(db, workspace, *origin, *index))
+                    .flatten()
+                    .map(|value| value.to_string()),
             }
         }
         Definition::External => SymbolInfo {
@@ -162,6 +169,7 @@ fn describe(
             kind: SymbolKind::External,
             declaration: None,
             detail: None,
+            value: None,
         },
     }
 }

@@ -1,0 +1,947 @@
+//! The values of constant expressions (section 6.5): literals, the
+//! built-in operators, constructors of scalars, vectors and colors, vector
+//! components, the conditional operator, global constants and enum values
+//! (of any module), and calls of the standard math functions (section
+//! 20.2). Array sizes, case labels and enum values need the integer ones;
+//! the IDE shows the others.
+//!
+//! Matrices, arrays and structs are constant too, but their values are not
+//! needed anywhere yet, so they evaluate to "not known" rather than being
+//! modelled halfway.
+
+use std::collections::HashSet;
+use std::fmt;
+use std::ops::Range;
+
+use tree_sitter::Node;
+
+use super::resolve::{Definition, file_names};
+use super::{ItemKind, module_items};
+use crate::db::Db;
+use crate::input::{SourceFile, Workspace};
+use crate::modules::{STANDARD_ROOT_NAME, file_location};
+use crate::syntax::parse_file;
+use crate::types::{Scalar, Type};
+
+/// A constant's value. Vectors hold scalars of one kind.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConstValue {
+    Bool(bool),
+    Int(i32),
+    Float(f32),
+    Double(f64),
+    String(String),
+    Vector(Vec<ConstValue>),
+    Color([f32; 3]),
+}
+
+/// Where a constant expression in the evaluated file divides by zero.
+pub type DivisionByZero = Range<usize>;
+
+/// The value of the constant expression `node` of `file`; `Ok(None)` where
+/// it is not constant or its value is not modelled, `Err` at the divisor of
+/// a division by zero in this file.
+pub fn evaluate(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    node: Node,
+) -> Result<Option<ConstValue>, DivisionByZero> {
+    Evaluator {
+        db,
+        workspace,
+        visiting: HashSet::new(),
+        depth: 0,
+    }
+    .expression(file, node)
+}
+
+/// The value of a global constant or enum value, converted to its declared
+/// type.
+pub fn item_value(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    index: usize,
+) -> Option<ConstValue> {
+    Evaluator {
+        db,
+        workspace,
+        visiting: HashSet::new(),
+        depth: 0,
+    }
+    .item(file, index)
+}
+
+/// Whether `file` is the standard module `math`, whose functions are
+/// allowed in constant expressions.
+pub fn is_standard_math(db: &dyn Db, workspace: Workspace, file: SourceFile) -> bool {
+    file_location(db, workspace, file).is_some_and(|location| {
+        workspace.roots(db)[location.root].name == STANDARD_ROOT_NAME
+            && location.canonical == "/math.mdl"
+    })
+}
+
+struct Evaluator<'a> {
+    db: &'a dyn Db,
+    workspace: Workspace,
+    /// The items being evaluated, so that a constant that (wrongly) names
+    /// itself does not recurse forever.
+    visiting: HashSet<(SourceFile, usize)>,
+    /// How deeply the expressions being evaluated nest; past `MAX_DEPTH`
+    /// the value is "not known" instead of a stack overflow.
+    depth: usize,
+}
+
+const MAX_DEPTH: usize = 500;
+
+impl Evaluator<'_> {
+    fn expression(
+        &mut self,
+        file: SourceFile,
+        node: Node,
+    ) -> Result<Option<ConstValue>, DivisionByZero> {
+        if self.depth > MAX_DEPTH {
+            return Ok(None);
+        }
+        self.depth += 1;
+        let value = self.expression_value(file, node);
+        self.depth -= 1;
+        value
+    }
+
+    fn expression_value(
+        &mut self,
+        file: SourceFile,
+        node: Node,
+    ) -> Result<Option<ConstValue>, DivisionByZero> {
+        let text = &file.text(self.db)[node.byte_range()];
+        Ok(match node.kind() {
+            "integer_literal" => parse_integer(text).map(|v| ConstValue::Int(v as i32)),
+            "float_literal" => parse_float(text),
+            "boolean_literal" => Some(ConstValue::Bool(text == "true")),
+            "string_literal" | "concatenated_string" => {
+                Some(ConstValue::String(string_value(node, file.text(self.db))))
+            }
+            "parenthesized_expression" => match node.named_child(0) {
+                Some(inner) => return self.expression(file, inner),
+                None => None,
+            },
+            "unary_expression" => {
+                let Some(argument) = node.child_by_field_name("argument") else {
+                    return Ok(None);
+                };
+                let operator = operator_text(node, file.text(self.db));
+                self.expression(file, argument)?
+                    .and_then(|value| unary(operator, value))
+            }
+            "binary_expression" => {
+                let (Some(left), Some(right)) = (
+                    node.child_by_field_name("left"),
+                    node.child_by_field_name("right"),
+                ) else {
+                    return Ok(None);
+                };
+                let operator = operator_text(node, file.text(self.db));
+                let (a, b) = (self.expression(file, left)?, self.expression(file, right)?);
+                if matches!(operator, "/" | "%") && b.as_ref().is_some_and(has_zero) {
+                    return Err(right.byte_range());
+                }
+                match (a, b) {
+                    (Some(a), Some(b)) => binary(operator, a, b),
+                    _ => None,
+                }
+            }
+            "conditional_expression" => {
+                let (Some(condition), Some(consequence), Some(alternative)) = (
+                    node.child_by_field_name("condition"),
+                    node.child_by_field_name("consequence"),
+                    node.child_by_field_name("alternative"),
+                ) else {
+                    return Ok(None);
+                };
+                let condition = self.expression(file, condition)?;
+                let consequence = self.expression(file, consequence)?;
+                let alternative = self.expression(file, alternative)?;
+                match condition {
+                    Some(ConstValue::Bool(true)) => consequence,
+                    Some(ConstValue::Bool(false)) => alternative,
+                    _ => None,
+                }
+            }
+            "member_expression" => {
+                let (Some(object), Some(member)) = (
+                    node.child_by_field_name("object"),
+                    node.child_by_field_name("member"),
+                ) else {
+                    return Ok(None);
+                };
+                let member = &file.text(self.db)[member.byte_range()];
+                self.expression(file, object)?
+                    .and_then(|value| component(value, member))
+            }
+            "identifier" | "qualified_name" => {
+                match file_names(self.db, self.workspace, file)
+                    .reference_at(&node.byte_range())
+                    .map(|r| &r.resolution)
+                {
+                    Some(Ok(Definition::Item { file, index })) => self.item(*file, *index),
+                    _ => None,
+                }
+            }
+            "call_expression" => return self.call(file, node),
+            _ => None,
+        })
+    }
+
+    fn call(&mut self, file: SourceFile, node: Node) -> Result<Option<ConstValue>, DivisionByZero> {
+        let (Some(function), Some(arguments)) = (
+            node.child_by_field_name("function"),
+            node.child_by_field_name("arguments"),
+        ) else {
+            return Ok(None);
+        };
+        let mut cursor = arguments.walk();
+        let argument_nodes: Vec<Node> = arguments.named_children(&mut cursor).collect();
+        let mut values = Vec::with_capacity(argument_nodes.len());
+        let mut all_known = true;
+        for argument in argument_nodes {
+            // Named arguments are not evaluated: which parameter each one
+            // sets is the overload resolution's business.
+            if argument.kind() == "named_argument" {
+                all_known = false;
+                continue;
+            }
+            match self.expression(file, argument)? {
+                Some(value) => values.push(value),
+                None => all_known = false,
+            }
+        }
+        if !all_known {
+            return Ok(None);
+        }
+        let text = file.text(self.db);
+        Ok(match function.kind() {
+            "builtin_type" => {
+                Type::builtin(&text[function.byte_range()]).and_then(|ty| construct(&ty, values))
+            }
+            "identifier" | "qualified_name" => {
+                match file_names(self.db, self.workspace, file)
+                    .reference_at(&function.byte_range())
+                    .map(|r| &r.resolution)
+                {
+                    Some(Ok(Definition::Item { file, index }))
+                        if is_standard_math(self.db, self.workspace, *file) =>
+                    {
+                        let items = &module_items(self.db, *file).items;
+                        items
+                            .get(*index)
+                            .filter(|item| item.kind == ItemKind::Function)
+                            .and_then(|item| math_function(&item.name, values))
+                    }
+                    _ => None,
+                }
+            }
+            _ => None,
+        })
+    }
+
+    fn item(&mut self, file: SourceFile, index: usize) -> Option<ConstValue> {
+        if !self.visiting.insert((file, index)) {
+            return None;
+        }
+        let value = self.item_uncached(file, index);
+        self.visiting.remove(&(file, index));
+        value
+    }
+
+    fn item_uncached(&mut self, file: SourceFile, index: usize) -> Option<ConstValue> {
+        let items = &module_items(self.db, file).items;
+        let item = items.get(index)?;
+        let root = parse_file(self.db, file).tree.root_node();
+        let name = root.descendant_for_byte_range(item.name_range.start, item.name_range.end)?;
+        let declarator = name.parent()?;
+        match item.kind {
+            ItemKind::Constant => {
+                let declared = declarator
+                    .parent()
+                    .and_then(|declaration| declaration.child_by_field_name("type"))
+                    .and_then(|ty| {
+                        (ty.kind() == "builtin_type")
+                            .then(|| Type::builtin(&file.text(self.db)[ty.byte_range()]))
+                            .flatten()
+                    });
+                if let Some(value) = declarator.child_by_field_name("value") {
+                    let value = self.expression(file, value).ok().flatten()?;
+                    match declared {
+                        Some(ty) => convert(&ty, value),
+                        None => Some(value),
+                    }
+                } else {
+                    let arguments = declarator.child_by_field_name("arguments")?;
+                    let mut cursor = arguments.walk();
+                    let mut values = Vec::new();
+                    for argument in arguments.named_children(&mut cursor) {
+                        values.push(self.expression(file, argument).ok().flatten()?);
+                    }
+                    construct(&declared?, values)
+                }
+            }
+            ItemKind::EnumValue => match declarator.child_by_field_name("value") {
+                Some(value) => match self.expression(file, value).ok().flatten()? {
+                    ConstValue::Int(v) => Some(ConstValue::Int(v)),
+                    other => convert(&Type::Scalar(Scalar::Int), other),
+                },
+                // Section 9: the first value is zero, each other one more
+                // than its predecessor.
+                None => match index.checked_sub(1).map(|previous| &items[previous]) {
+                    Some(previous)
+                        if previous.kind == ItemKind::EnumValue
+                            && previous.parent == item.parent =>
+                    {
+                        match self.item(file, index - 1)? {
+                            ConstValue::Int(v) => Some(ConstValue::Int(v.wrapping_add(1))),
+                            _ => None,
+                        }
+                    }
+                    _ => Some(ConstValue::Int(0)),
+                },
+            },
+            _ => None,
+        }
+    }
+}
+
+impl ConstValue {
+    /// The value as an integer, where it is an int or bool (or an enum
+    /// value, which evaluates to its int).
+    pub fn as_int(&self) -> Option<i64> {
+        match self {
+            ConstValue::Int(v) => Some(i64::from(*v)),
+            ConstValue::Bool(b) => Some(i64::from(*b)),
+            _ => None,
+        }
+    }
+}
+
+/// MDL syntax for the value, as hover shows it.
+impl fmt::Display for ConstValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConstValue::Bool(b) => write!(f, "{b}"),
+            ConstValue::Int(v) => write!(f, "{v}"),
+            ConstValue::Float(v) => write!(f, "{}", float_text(f64::from(*v), "")),
+            ConstValue::Double(v) => write!(f, "{}", float_text(*v, "d")),
+            ConstValue::String(s) => write!(f, "{s:?}"),
+            ConstValue::Vector(elements) => {
+                let kind = match elements.first() {
+                    Some(ConstValue::Bool(_)) => "bool",
+                    Some(ConstValue::Int(_)) => "int",
+                    Some(ConstValue::Double(_)) => "double",
+                    _ => "float",
+                };
+                write!(f, "{kind}{}(", elements.len())?;
+                write_list(f, elements.iter().map(ToString::to_string))?;
+                write!(f, ")")
+            }
+            ConstValue::Color(rgb) => {
+                write!(f, "color(")?;
+                write_list(f, rgb.iter().map(|c| float_text(f64::from(*c), "")))?;
+                write!(f, ")")
+            }
+        }
+    }
+}
+
+fn write_list(f: &mut fmt::Formatter<'_>, items: impl Iterator<Item = String>) -> fmt::Result {
+    for (i, item) in items.enumerate() {
+        if i > 0 {
+            write!(f, ", ")?;
+        }
+        write!(f, "{item}")?;
+    }
+    Ok(())
+}
+
+fn float_text(value: f64, suffix: &str) -> String {
+    if value.is_finite() && value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("{value:.1}{suffix}")
+    } else {
+        format!("{value}{suffix}")
+    }
+}
+
+fn operator_text<'t>(node: Node, text: &'t str) -> &'t str {
+    node.child_by_field_name("operator")
+        .map_or("", |o| &text[o.byte_range()])
+}
+
+fn parse_integer(text: &str) -> Option<i64> {
+    if let Some(hex) = text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
+        i64::from_str_radix(hex, 16).ok()
+    } else if text.len() > 1 && text.starts_with('0') {
+        i64::from_str_radix(&text[1..], 8).ok()
+    } else {
+        text.parse().ok()
+    }
+}
+
+/// Section 5.7.5: a float literal is a float unless it has a `d` suffix.
+fn parse_float(text: &str) -> Option<ConstValue> {
+    match text.strip_suffix(['d', 'D']) {
+        Some(digits) => digits.parse().ok().map(ConstValue::Double),
+        None => text
+            .trim_end_matches(['f', 'F'])
+            .parse()
+            .ok()
+            .map(ConstValue::Float),
+    }
+}
+
+/// The text of a string literal, or of adjacent literals joined, with
+/// their escapes (section 5.7.6) applied.
+fn string_value(node: Node, text: &str) -> String {
+    let mut value = String::new();
+    let mut cursor = node.walk();
+    for part in node.named_children(&mut cursor) {
+        match part.kind() {
+            "string_content" => value.push_str(&text[part.byte_range()]),
+            "escape_sequence" => value.push_str(&unescape(&text[part.byte_range()])),
+            _ => value.push_str(&string_value(part, text)),
+        }
+    }
+    value
+}
+
+fn unescape(escape: &str) -> String {
+    let body = &escape[1..];
+    let simple = match body {
+        "a" => Some('\x07'),
+        "b" => Some('\x08'),
+        "f" => Some('\x0c'),
+        "n" => Some('\n'),
+        "r" => Some('\r'),
+        "t" => Some('\t'),
+        "v" => Some('\x0b'),
+        "\\" => Some('\\'),
+        "'" => Some('\''),
+        "\"" => Some('"'),
+        _ => None,
+    };
+    if let Some(c) = simple {
+        return c.to_string();
+    }
+    let code = if let Some(hex) = body.strip_prefix(['x', 'u', 'U']) {
+        u32::from_str_radix(hex, 16).ok()
+    } else {
+        u32::from_str_radix(body, 8).ok()
+    };
+    code.and_then(char::from_u32)
+        .map_or_else(|| escape.to_string(), |c| c.to_string())
+}
+
+/// The element values of a vector or color, or the value itself as one
+/// element.
+fn elements(value: &ConstValue) -> Vec<ConstValue> {
+    match value {
+        ConstValue::Vector(elements) => elements.clone(),
+        ConstValue::Color(rgb) => rgb.iter().map(|c| ConstValue::Float(*c)).collect(),
+        scalar => vec![scalar.clone()],
+    }
+}
+
+fn is_color(value: &ConstValue) -> bool {
+    matches!(value, ConstValue::Color(_))
+}
+
+fn has_zero(value: &ConstValue) -> bool {
+    elements(value).iter().any(|element| match element {
+        ConstValue::Int(v) => *v == 0,
+        ConstValue::Float(v) => *v == 0.0,
+        ConstValue::Double(v) => *v == 0.0,
+        _ => false,
+    })
+}
+
+/// Applies `f` to each element of a scalar, vector or color, keeping the
+/// shape.
+fn map(value: ConstValue, f: impl Fn(ConstValue) -> Option<ConstValue>) -> Option<ConstValue> {
+    match value {
+        ConstValue::Vector(elements) => elements
+            .into_iter()
+            .map(f)
+            .collect::<Option<Vec<_>>>()
+            .map(ConstValue::Vector),
+        ConstValue::Color(rgb) => {
+            let mapped = rgb
+                .iter()
+                .map(|c| f(ConstValue::Float(*c)))
+                .collect::<Option<Vec<_>>>()?;
+            to_color(mapped)
+        }
+        scalar => f(scalar),
+    }
+}
+
+/// Combines two values element by element; a scalar combines with each
+/// element of a vector or color (sections 6.8.4, 6.10).
+fn zip(
+    a: ConstValue,
+    b: ConstValue,
+    f: impl Fn(ConstValue, ConstValue) -> Option<ConstValue>,
+) -> Option<ConstValue> {
+    let color = is_color(&a) || is_color(&b);
+    let vector = matches!(a, ConstValue::Vector(_)) || matches!(b, ConstValue::Vector(_));
+    let (left, right) = (elements(&a), elements(&b));
+    let n = left.len().max(right.len());
+    if (left.len() != n && left.len() != 1) || (right.len() != n && right.len() != 1) {
+        return None;
+    }
+    let pick = |list: &[ConstValue], i: usize| list[if list.len() == 1 { 0 } else { i }].clone();
+    let combined = (0..n)
+        .map(|i| f(pick(&left, i), pick(&right, i)))
+        .collect::<Option<Vec<_>>>()?;
+    if color {
+        to_color(combined)
+    } else if vector {
+        Some(ConstValue::Vector(combined))
+    } else {
+        combined.into_iter().next()
+    }
+}
+
+fn to_color(elements: Vec<ConstValue>) -> Option<ConstValue> {
+    let rgb: Vec<f32> = elements
+        .into_iter()
+        .map(|e| match e {
+            ConstValue::Float(v) => Some(v),
+            ConstValue::Int(v) => Some(v as f32),
+            ConstValue::Double(v) => Some(v as f32),
+            _ => None,
+        })
+        .collect::<Option<_>>()?;
+    Some(ConstValue::Color(rgb.try_into().ok()?))
+}
+
+/// The rank of a scalar kind in the implicit conversions int → float →
+/// double (sections 6.7.2, 6.8.2); bool converts to int.
+fn rank(value: &ConstValue) -> Option<u8> {
+    match value {
+        ConstValue::Bool(_) => Some(0),
+        ConstValue::Int(_) => Some(1),
+        ConstValue::Float(_) => Some(2),
+        ConstValue::Double(_) => Some(3),
+        _ => None,
+    }
+}
+
+fn to_rank(value: ConstValue, rank: u8) -> Option<ConstValue> {
+    let scalar = match rank {
+        0 => Scalar::Bool,
+        1 => Scalar::Int,
+        2 => Scalar::Float,
+        _ => Scalar::Double,
+    };
+    convert_scalar(scalar, value)
+}
+
+/// Explicit conversion of a scalar (section 6.2's construction).
+fn convert_scalar(to: Scalar, value: ConstValue) -> Option<ConstValue> {
+    let as_f64 = match value {
+        ConstValue::Bool(b) => f64::from(u8::from(b)),
+        ConstValue::Int(v) => f64::from(v),
+        ConstValue::Float(v) => f64::from(v),
+        ConstValue::Double(v) => v,
+        _ => return None,
+    };
+    Some(match to {
+        Scalar::Bool => ConstValue::Bool(as_f64 != 0.0),
+        Scalar::Int => match value {
+            ConstValue::Int(v) => ConstValue::Int(v),
+            _ => ConstValue::Int(as_f64.trunc() as i32),
+        },
+        Scalar::Float => ConstValue::Float(as_f64 as f32),
+        Scalar::Double => ConstValue::Double(as_f64),
+    })
+}
+
+/// A value converted to `ty` as a constant of that type is initialized
+/// with it.
+fn convert(ty: &Type, value: ConstValue) -> Option<ConstValue> {
+    construct(ty, vec![value])
+}
+
+/// The constructors of the scalar, vector and color types (sections 6.1,
+/// 6.7, 6.8.2, 6.10), positional arguments only.
+fn construct(ty: &Type, values: Vec<ConstValue>) -> Option<ConstValue> {
+    match ty {
+        Type::Scalar(scalar) => match values.as_slice() {
+            [] => convert_scalar(*scalar, ConstValue::Int(0)),
+            [value] => convert_scalar(*scalar, value.clone()),
+            _ => None,
+        },
+        Type::Vector(scalar, n) => {
+            let n = usize::from(*n);
+            let flat: Vec<ConstValue> = match values.as_slice() {
+                [] => vec![ConstValue::Int(0); n],
+                [ConstValue::Vector(elements)] => elements.clone(),
+                [single] if rank(single).is_some() => vec![single.clone(); n],
+                _ => values.iter().flat_map(elements).collect(),
+            };
+            if flat.len() != n {
+                return None;
+            }
+            flat.into_iter()
+                .map(|e| convert_scalar(*scalar, e))
+                .collect::<Option<Vec<_>>>()
+                .map(ConstValue::Vector)
+        }
+        Type::Color => match values.as_slice() {
+            [] => Some(ConstValue::Color([0.0; 3])),
+            [ConstValue::Color(rgb)] => Some(ConstValue::Color(*rgb)),
+            [single] if rank(single).is_some() => to_color(vec![single.clone(); 3]),
+            [ConstValue::Vector(elements)] if elements.len() == 3 => to_color(elements.clone()),
+            [_, _, _] => to_color(values),
+            _ => None,
+        },
+        Type::String => match values.as_slice() {
+            [] => Some(ConstValue::String(String::new())),
+            [ConstValue::String(s)] => Some(ConstValue::String(s.clone())),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// The vector components of section 6.8.3 (`x`, `y`, `z`, `w`).
+fn component(value: ConstValue, member: &str) -> Option<ConstValue> {
+    let ConstValue::Vector(elements) = value else {
+        return None;
+    };
+    let index = ["x", "y", "z", "w"].iter().position(|c| *c == member)?;
+    elements.get(index).cloned()
+}
+
+fn unary(operator: &str, value: ConstValue) -> Option<ConstValue> {
+    map(value, |element| match (operator, element) {
+        ("+", scalar) => rank(&scalar).map(|_| scalar),
+        ("-", ConstValue::Int(v)) => Some(ConstValue::Int(v.wrapping_neg())),
+        ("-", ConstValue::Float(v)) => Some(ConstValue::Float(-v)),
+        ("-", ConstValue::Double(v)) => Some(ConstValue::Double(-v)),
+        ("~", ConstValue::Int(v)) => Some(ConstValue::Int(!v)),
+        ("!", ConstValue::Bool(b)) => Some(ConstValue::Bool(!b)),
+        _ => None,
+    })
+}
+
+fn binary(operator: &str, a: ConstValue, b: ConstValue) -> Option<ConstValue> {
+    if let (ConstValue::String(x), ConstValue::String(y)) = (&a, &b) {
+        return match operator {
+            "==" => Some(ConstValue::Bool(x == y)),
+            "!=" => Some(ConstValue::Bool(x != y)),
+            _ => None,
+        };
+    }
+    if matches!(operator, "==" | "!=") {
+        // Vectors and colors compare as a whole (sections 6.8.4, 6.10).
+        let equal = zip(a, b, |x, y| {
+            let r = rank(&x)?.max(rank(&y)?);
+            Some(ConstValue::Bool(to_rank(x, r)? == to_rank(y, r)?))
+        })?;
+        let all = elements(&equal)
+            .iter()
+            .all(|e| *e == ConstValue::Bool(true));
+        return Some(ConstValue::Bool(if operator == "==" { all } else { !all }));
+    }
+    zip(a, b, |x, y| scalar_binary(operator, x, y))
+}
+
+fn scalar_binary(operator: &str, a: ConstValue, b: ConstValue) -> Option<ConstValue> {
+    use ConstValue::{Bool, Double, Float, Int};
+    let logical = matches!(operator, "&&" | "||");
+    let r = if logical {
+        0
+    } else {
+        rank(&a)?.max(rank(&b)?).max(1)
+    };
+    let (a, b) = (to_rank(a, r)?, to_rank(b, r)?);
+    let compare = |ordering: Option<std::cmp::Ordering>| {
+        use std::cmp::Ordering::{Equal, Greater, Less};
+        let ordering = ordering?;
+        Some(Bool(match operator {
+            "<" => ordering == Less,
+            "<=" => ordering != Greater,
+            ">" => ordering == Greater,
+            ">=" => ordering != Less,
+            _ => ordering == Equal,
+        }))
+    };
+    match (a, b) {
+        (Bool(x), Bool(y)) => match operator {
+            "&&" => Some(Bool(x && y)),
+            "||" => Some(Bool(x || y)),
+            _ => None,
+        },
+        (Int(x), Int(y)) => match operator {
+            "+" => Some(Int(x.wrapping_add(y))),
+            "-" => Some(Int(x.wrapping_sub(y))),
+            "*" => Some(Int(x.wrapping_mul(y))),
+            "/" => x.checked_div(y).map(Int),
+            "%" => x.checked_rem(y).map(Int),
+            "<<" => Some(Int(x.wrapping_shl(y as u32))),
+            ">>" => Some(Int(x.wrapping_shr(y as u32))),
+            ">>>" => Some(Int((x as u32).wrapping_shr(y as u32) as i32)),
+            "&" => Some(Int(x & y)),
+            "|" => Some(Int(x | y)),
+            "^" => Some(Int(x ^ y)),
+            "<" | "<=" | ">" | ">=" => compare(Some(x.cmp(&y))),
+            _ => None,
+        },
+        (Float(x), Float(y)) => match operator {
+            "+" => Some(Float(x + y)),
+            "-" => Some(Float(x - y)),
+            "*" => Some(Float(x * y)),
+            "/" => Some(Float(x / y)),
+            "<" | "<=" | ">" | ">=" => compare(x.partial_cmp(&y)),
+            _ => None,
+        },
+        (Double(x), Double(y)) => match operator {
+            "+" => Some(Double(x + y)),
+            "-" => Some(Double(x - y)),
+            "*" => Some(Double(x * y)),
+            "/" => Some(Double(x / y)),
+            "<" | "<=" | ">" | ">=" => compare(x.partial_cmp(&y)),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// The standard math functions of section 20.2 that have constant
+/// arguments. Floating-point ones are computed in the precision of their
+/// (promoted) arguments.
+fn math_function(name: &str, arguments: Vec<ConstValue>) -> Option<ConstValue> {
+    let unary_float = |f: fn(f64) -> f64| match arguments.as_slice() {
+        [_] => elementwise(&arguments, |x| f(x[0])),
+        _ => None,
+    };
+    match name {
+        "abs" => {
+            let [value] = arguments.as_slice() else {
+                return None;
+            };
+            map(value.clone(), |e| match e {
+                ConstValue::Int(v) => Some(ConstValue::Int(v.wrapping_abs())),
+                ConstValue::Float(v) => Some(ConstValue::Float(v.abs())),
+                ConstValue::Double(v) => Some(ConstValue::Double(v.abs())),
+                _ => None,
+            })
+        }
+        "min" | "max" if integer_arguments(&arguments) => {
+            let [a, b] = arguments.as_slice() else {
+                return None;
+            };
+            zip(a.clone(), b.clone(), |x, y| match (x, y) {
+                (ConstValue::Int(x), ConstValue::Int(y)) => {
+                    Some(ConstValue::Int(if name == "min" {
+                        x.min(y)
+                    } else {
+                        x.max(y)
+                    }))
+                }
+                _ => None,
+            })
+        }
+        "clamp" if integer_arguments(&arguments) => {
+            let [a, low, high] = arguments.as_slice() else {
+                return None;
+            };
+            let lowered = zip(a.clone(), low.clone(), |x, l| int_pair(x, l, i32::max))?;
+            zip(lowered, high.clone(), |x, h| int_pair(x, h, i32::min))
+        }
+        "acos" => unary_float(f64::acos),
+        "asin" => unary_float(f64::asin),
+        "atan" => unary_float(f64::atan),
+        "ceil" => unary_float(f64::ceil),
+        "cos" => unary_float(f64::cos),
+        "degrees" => unary_float(f64::to_degrees),
+        "exp" => unary_float(f64::exp),
+        "exp2" => unary_float(f64::exp2),
+        "floor" => unary_float(f64::floor),
+        "frac" => unary_float(|x| x - x.floor()),
+        "log" => unary_float(f64::ln),
+        "log2" => unary_float(f64::log2),
+        "log10" => unary_float(f64::log10),
+        "radians" => unary_float(f64::to_radians),
+        "round" => unary_float(|x| (x + 0.5).floor()),
+        "rsqrt" => unary_float(|x| 1.0 / x.sqrt()),
+        "saturate" => unary_float(|x| x.clamp(0.0, 1.0)),
+        "sign" => unary_float(|x| if x == 0.0 { 0.0 } else { x.signum() }),
+        "sin" => unary_float(f64::sin),
+        "sqrt" => unary_float(f64::sqrt),
+        "tan" => unary_float(f64::tan),
+        "atan2" if arguments.len() == 2 => elementwise(&arguments, |v| v[0].atan2(v[1])),
+        "fmod" if arguments.len() == 2 => elementwise(&arguments, |v| v[0] % v[1]),
+        "pow" if arguments.len() == 2 => elementwise(&arguments, |v| v[0].powf(v[1])),
+        "min" if arguments.len() == 2 => elementwise(&arguments, |v| v[0].min(v[1])),
+        "max" if arguments.len() == 2 => elementwise(&arguments, |v| v[0].max(v[1])),
+        "step" if arguments.len() == 2 => {
+            elementwise(&arguments, |v| if v[1] < v[0] { 0.0 } else { 1.0 })
+        }
+        "clamp" if arguments.len() == 3 => elementwise(&arguments, |v| v[0].max(v[1]).min(v[2])),
+        "lerp" if arguments.len() == 3 => {
+            elementwise(&arguments, |v| v[0] * (1.0 - v[2]) + v[1] * v[2])
+        }
+        "smoothstep" if arguments.len() == 3 => elementwise(&arguments, |v| {
+            let t = ((v[2] - v[0]) / (v[1] - v[0])).clamp(0.0, 1.0);
+            t * t * (3.0 - 2.0 * t)
+        }),
+        "dot" | "length" | "distance" | "average" | "luminance" | "normalize" | "cross" => {
+            vector_function(name, arguments)
+        }
+        _ => None,
+    }
+}
+
+fn integer_arguments(arguments: &[ConstValue]) -> bool {
+    arguments
+        .iter()
+        .flat_map(elements)
+        .all(|e| matches!(e, ConstValue::Int(_)))
+}
+
+fn int_pair(x: ConstValue, y: ConstValue, f: fn(i32, i32) -> i32) -> Option<ConstValue> {
+    match (x, y) {
+        (ConstValue::Int(x), ConstValue::Int(y)) => Some(ConstValue::Int(f(x, y))),
+        _ => None,
+    }
+}
+
+/// Applies `f` element by element to arguments of one shape (a scalar
+/// argument combines with each element of the others), in the precision of
+/// the promoted arguments (float at least).
+fn elementwise(arguments: &[ConstValue], f: impl Fn(&[f64]) -> f64) -> Option<ConstValue> {
+    let lists: Vec<Vec<ConstValue>> = arguments.iter().map(elements).collect();
+    let n = lists.iter().map(Vec::len).max()?;
+    if lists.iter().any(|list| list.len() != n && list.len() != 1) {
+        return None;
+    }
+    let precision = lists
+        .iter()
+        .flatten()
+        .try_fold(2u8, |r, e| Some(r.max(rank(e)?)))?;
+    let results = (0..n)
+        .map(|i| {
+            let values: Vec<ConstValue> = lists
+                .iter()
+                .map(|list| list[if list.len() == 1 { 0 } else { i }].clone())
+                .collect();
+            apply_float(precision, &values, &f)
+        })
+        .collect::<Option<Vec<_>>>()?;
+    if arguments.iter().any(is_color) {
+        to_color(results)
+    } else if arguments.iter().any(|a| matches!(a, ConstValue::Vector(_))) {
+        Some(ConstValue::Vector(results))
+    } else {
+        results.into_iter().next()
+    }
+}
+
+/// Applies `f` to the arguments as doubles, and gives the result in the
+/// precision `rank` (float for 2, double for 3).
+fn apply_float(rank: u8, values: &[ConstValue], f: impl Fn(&[f64]) -> f64) -> Option<ConstValue> {
+    let numbers: Vec<f64> = values
+        .iter()
+        .map(|v| match convert_scalar(Scalar::Double, v.clone())? {
+            ConstValue::Double(x) => Some(x),
+            _ => None,
+        })
+        .collect::<Option<_>>()?;
+    let result = f(&numbers);
+    Some(if rank >= 3 {
+        ConstValue::Double(result)
+    } else {
+        ConstValue::Float(result as f32)
+    })
+}
+
+/// The geometric functions of section 20.2 on vectors and colors.
+fn vector_function(name: &str, arguments: Vec<ConstValue>) -> Option<ConstValue> {
+    let as_numbers = |value: &ConstValue| -> Option<(Vec<f64>, bool)> {
+        let mut double = false;
+        let numbers = elements(value)
+            .into_iter()
+            .map(|e| {
+                double |= matches!(e, ConstValue::Double(_));
+                match convert_scalar(Scalar::Double, e)? {
+                    ConstValue::Double(x) => Some(x),
+                    _ => None,
+                }
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some((numbers, double))
+    };
+    let scalar = |value: f64, double: bool| {
+        if double {
+            ConstValue::Double(value)
+        } else {
+            ConstValue::Float(value as f32)
+        }
+    };
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    match (name, arguments.as_slice()) {
+        ("length", [v]) => {
+            let (a, double) = as_numbers(v)?;
+            Some(scalar(dot(&a, &a).sqrt(), double))
+        }
+        ("average", [v]) => {
+            let (a, double) = as_numbers(v)?;
+            Some(scalar(a.iter().sum::<f64>() / a.len() as f64, double))
+        }
+        ("luminance", [v]) => {
+            let (a, _) = as_numbers(v)?;
+            let weights: &[f64] = if is_color(v) {
+                &[0.212671, 0.715160, 0.072169]
+            } else {
+                &[0.2126, 0.7152, 0.0722]
+            };
+            (a.len() == 3).then(|| scalar(dot(&a, weights), false))
+        }
+        ("normalize", [v]) => {
+            let length = {
+                let (a, _) = as_numbers(v)?;
+                dot(&a, &a).sqrt()
+            };
+            map(v.clone(), |e| {
+                apply_float(rank(&e)?.max(2), &[e], |x| x[0] / length)
+            })
+        }
+        ("dot" | "distance" | "cross", [x, y]) => {
+            let ((a, da), (b, db)) = (as_numbers(x)?, as_numbers(y)?);
+            if a.len() != b.len() {
+                return None;
+            }
+            let double = da || db;
+            match name {
+                "dot" => Some(scalar(dot(&a, &b), double)),
+                "distance" => {
+                    let d: Vec<f64> = a.iter().zip(&b).map(|(p, q)| p - q).collect();
+                    Some(scalar(dot(&d, &d).sqrt(), double))
+                }
+                _ if a.len() == 3 => Some(ConstValue::Vector(
+                    [
+                        a[1] * b[2] - a[2] * b[1],
+                        a[2] * b[0] - a[0] * b[2],
+                        a[0] * b[1] - a[1] * b[0],
+                    ]
+                    .into_iter()
+                    .map(|c| scalar(c, double))
+                    .collect(),
+                )),
+                _ => None,
+            }
+        }
+        _ => None,
+    }
+}
