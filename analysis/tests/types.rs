@@ -570,3 +570,40 @@ fn size_identifiers_and_constants_are_read_only() {
         vec![("not-an-lvalue", "k".to_string())]
     );
 }
+
+#[test]
+fn the_array_constructor_examples_of_section_7_1_and_7_2() {
+    let text = "mdl 1.4;\nfloat sum_array(float[<n>] a) = a[0];\n\
+        float array_examples(float[<count>] values) {\n\
+          int[4] channels(0, 1, 2, 3);\n  int[4] channels2 = int[](0, 1, 2, 3);\n\
+          float[3] weights = float[3]();\n  float[3] weights2;\n  float[3] copy = float[3](weights);\n\
+          float sum = sum_array(float[count]());\n\
+          return sum + sum_array(float[count](values)) + channels[0] + channels2[0] + weights2[0] + copy[0];\n}\n";
+    assert_eq!(check(text), vec![]);
+}
+
+#[test]
+fn array_constructors_take_positional_values_of_the_element_type_section_7_1() {
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { float[2] a = float[2](1.0, 2.0, 3.0); return a[0]; }\n"),
+        vec![("array-constructor-arity", "float[2]".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { float[2] a = float[2](x: 1.0, y: 2.0); return a[0]; }\n"),
+        vec![("named-array-constructor-argument", "x".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { float[] a = float[](1.0, \"two\"); return a[0]; }\n"),
+        vec![("array-element-type-mismatch", "\"two\"".to_string())]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() { int[2] a(1, 2.5d); return a[0]; }\n"),
+        vec![("array-element-type-mismatch", "2.5d".to_string())]
+    );
+    assert_eq!(
+        check(
+            "mdl 1.4;\nfloat f(float[<n>] v) { float[n] a = float[n](1.0, 2.0); return a[0] + v[0]; }\n"
+        ),
+        vec![("array-constructor-arity", "float[n]".to_string())]
+    );
+}

@@ -546,12 +546,16 @@ impl<'db> Inferer<'db> {
                 self.construct(node, function, &ty, &arguments);
                 ty
             }
-            "array_type" => match self.lower(Some(function)) {
-                Type::Array(element, ArraySize::Deferred(name)) if name.is_empty() => {
-                    Type::Array(element, ArraySize::Immediate(arguments.len() as u32))
+            "array_type" => {
+                let ty = self.lower(Some(function));
+                self.construct(node, function, &ty, &arguments);
+                match ty {
+                    Type::Array(element, ArraySize::Deferred(name)) if name.is_empty() => {
+                        Type::Array(element, ArraySize::Immediate(arguments.len() as u32))
+                    }
+                    other => other,
                 }
-                other => other,
-            },
+            }
             "identifier" | "qualified_name" => {
                 let Some(reference) = self.names.reference_at(&function.byte_range()) else {
                     return Type::Unknown;
@@ -683,9 +687,86 @@ impl<'db> Inferer<'db> {
     /// A constructor call: resolved among the type's constructors like an
     /// overloaded function. Its type is the constructed type either way.
     fn construct(&mut self, call: Node, function: Node, ty: &Type, arguments: &[Argument]) {
-        if let Some(candidates) = constructors(self.db, self.workspace, ty) {
+        if let Type::Array(element, size) = ty {
+            self.array_constructor(function, element, size, arguments);
+        } else if let Some(candidates) = constructors(self.db, self.workspace, ty) {
             let name = self.text[function.byte_range()].to_string();
             self.resolve_call(call, function, &name, candidates, arguments);
+        }
+    }
+
+    /// Sections 7.1 and 7.2: an array is constructed by default, copied
+    /// from an array of its type, or (size-immediate only) from one value
+    /// per element, all positional.
+    fn array_constructor(
+        &mut self,
+        function: Node,
+        element: &Type,
+        size: &ArraySize,
+        arguments: &[Argument],
+    ) {
+        if let Some(named) = arguments.iter().find(|argument| argument.name.is_some()) {
+            let range = named
+                .name
+                .as_ref()
+                .map_or(named.range.clone(), |(_, r)| r.clone());
+            self.diagnostics.push(Diagnostic::error(
+                "named-array-constructor-argument",
+                range,
+                "array constructors take positional arguments only (MDL 1.4 sections 7.1, 7.2)",
+            ));
+            return;
+        }
+        let array = Type::Array(Box::new(element.clone()), size.clone());
+        if let [single] = arguments
+            && single.ty.converts_to(&array)
+            && matches!(single.ty, Type::Array(..) | Type::Unknown)
+        {
+            return;
+        }
+        let expected = match size {
+            ArraySize::Immediate(n) => Some(*n as usize),
+            // `T[](...)` takes its size from its arguments.
+            ArraySize::Deferred(name) if name.is_empty() => None,
+            ArraySize::Deferred(_) => Some(0),
+            ArraySize::Unknown => None,
+        };
+        if let Some(expected) = expected
+            && !arguments.is_empty()
+            && arguments.len() != expected
+        {
+            let message = if matches!(size, ArraySize::Deferred(_)) {
+                format!(
+                    "a size-deferred array is constructed by default or copied from one array of its type, not from {} values (MDL 1.4 section 7.2)",
+                    arguments.len()
+                )
+            } else {
+                format!(
+                    "`{}` has {expected} elements, so it is constructed from {expected} values or one array of its type, not from {} (MDL 1.4 section 7.1)",
+                    self.text[function.byte_range()].trim(),
+                    arguments.len()
+                )
+            };
+            self.diagnostics.push(Diagnostic::error(
+                "array-constructor-arity",
+                function.byte_range(),
+                message,
+            ));
+            return;
+        }
+        for argument in arguments {
+            if !argument.ty.converts_to(element) {
+                self.diagnostics.push(Diagnostic::error(
+                    "array-element-type-mismatch",
+                    argument.range.clone(),
+                    format!(
+                        "an element of a `{}` array must be a `{}`, and a `{}` does not convert to it implicitly (MDL 1.4 section 7.1)",
+                        self.describe(element),
+                        self.describe(element),
+                        self.describe(&argument.ty)
+                    ),
+                ));
+            }
         }
     }
 
