@@ -271,3 +271,24 @@ fn misspellings_get_a_suggestion() {
         "{messages:?}"
     );
 }
+
+#[test]
+fn module_names_live_in_their_own_namespace_section_15_1() {
+    // "Package and module names live in a separate namespace. In case of
+    // ambiguities other declarations are preferred over a module."
+    let files = [
+        (
+            "/shapes/m.mdl",
+            "mdl 1.4;\nexport float size() = 1.0;\n",
+        ),
+        (
+            "/user.mdl",
+            "mdl 1.4;\nimport ::math::*;\nimport shapes::m::*;\n\
+             export float math(float x) = x;\n\
+             export struct m { float size; };\n\
+             export float shapes(float m) = m;\n\
+             export float g() {\n  m v = m(2.0);\n  float math = 0.5;\n  return math::sin(math) + math + v.size + shapes::m::size() + shapes(1.0);\n}\n",
+        ),
+    ];
+    assert_eq!(check_files(&files, "/user.mdl"), vec![]);
+}
