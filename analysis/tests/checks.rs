@@ -495,3 +495,52 @@ fn package_files_hold_the_package_annotation_section_15_7() {
         vec!["package-annotation-in-module"]
     );
 }
+
+#[test]
+fn every_path_through_a_function_body_returns_section_12() {
+    // "A function return value must be initialized with a return statement."
+    let ok = "mdl 1.4;\nenum mode { a, b };\n\
+        float branches(bool c) { if (c) return 1.0; else { return 2.0; } }\n\
+        float endless() { while (true) { } }\n\
+        float endless_for() { for (int i = 0; ; ++i) { if (i > 3) return 1.0; } }\n\
+        float exhaustive(mode m) { switch (m) { case a: return 1.0; case b: return 2.0; } }\n\
+        float with_default(int i) { switch (i) { case 0: return 1.0; default: return 2.0; } }\n\
+        float do_loop() { do { return 1.0; } while (false); }\n\
+        material expression_bodied() = material();\n";
+    assert_eq!(single(ok), vec![]);
+    let cases = [
+        "float f(bool c) { if (c) return 1.0; }",
+        "float f(int i) { while (i < 3) { return 1.0; } }",
+        "float f() { while (true) { break; } }",
+        "float f(int i) { switch (i) { case 0: return 1.0; } }",
+        "float f(int i) { switch (i) { case 0: return 1.0; default: break; } }",
+        "enum e { a, b };\nfloat f(e v) { switch (v) { case a: return 1.0; } }",
+        "float f() { float x = 1.0; }",
+    ];
+    for case in cases {
+        assert_eq!(
+            codes(&single(&format!("mdl 1.4;\n{case}\n"))),
+            vec!["missing-return"],
+            "{case}"
+        );
+    }
+}
+
+#[test]
+fn statements_after_a_jump_are_unreachable_section_11() {
+    assert_eq!(
+        single(
+            "mdl 1.4;\nfloat f(int i) {\n  while (i > 0) { break; i = 0; }\n  return 1.0;\n  i = 2;\n}\n"
+        ),
+        vec![
+            ("unreachable-code", "i = 0;".to_string()),
+            ("unreachable-code", "i = 2;".to_string())
+        ]
+    );
+    assert_eq!(
+        single(
+            "mdl 1.4;\nfloat f(int i) {\n  switch (i) { case 0: return 1.0; case 1: i = 3; break; }\n  return 2.0;\n}\n"
+        ),
+        vec![]
+    );
+}

@@ -277,10 +277,7 @@ fn module_names_live_in_their_own_namespace_section_15_1() {
     // "Package and module names live in a separate namespace. In case of
     // ambiguities other declarations are preferred over a module."
     let files = [
-        (
-            "/shapes/m.mdl",
-            "mdl 1.4;\nexport float size() = 1.0;\n",
-        ),
+        ("/shapes/m.mdl", "mdl 1.4;\nexport float size() = 1.0;\n"),
         (
             "/user.mdl",
             "mdl 1.4;\nimport ::math::*;\nimport shapes::m::*;\n\

@@ -4,6 +4,7 @@
 //! false error is worse than none.
 
 mod constants;
+mod flow;
 mod functions;
 mod imports;
 mod literals;
@@ -87,6 +88,7 @@ fn interesting_kinds() -> &'static [bool] {
             "struct_declaration",
             "annotation_declaration",
             "reserved_identifier",
+            "function_declaration",
         ];
         for kind in named {
             table[usize::from(language.id_for_node_kind(kind, true))] = true;
@@ -126,6 +128,7 @@ fn node_checks(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagn
             structure::check_node(node, text, &mut diagnostics);
             literals::check_node(node, text, &mut diagnostics);
             constants::check_node(&context, node, &mut diagnostics);
+            flow::check_node(&context, node, &mut diagnostics);
         }
         true
     });
