@@ -544,3 +544,53 @@ fn statements_after_a_jump_are_unreachable_section_11() {
         vec![]
     );
 }
+
+#[test]
+fn constants_are_neither_uniform_nor_varying_section_6_6() {
+    assert_eq!(
+        single("mdl 1.4;\nconst uniform float k = 1.0;\nconst float j = 2.0;\n"),
+        vec![("frequency-on-constant", "uniform".to_string())]
+    );
+}
+
+#[test]
+fn struct_fields_have_no_size_deferred_arrays_section_10() {
+    assert_eq!(
+        single("mdl 1.4;\nstruct s { float[<n>] a; float[3] b; };\n"),
+        vec![("deferred-array-field", "<n>".to_string())]
+    );
+}
+
+#[test]
+fn exported_signatures_name_only_exported_declarations_section_15_2() {
+    let text = "mdl 1.4;\n\
+        struct hidden { float a; };\nexport struct shown { float a; };\n\
+        enum hidden_mode { off, on };\nconst float hidden_default = 1.0;\nfloat helper() = 2.0;\n\
+        export float f(hidden h, shown s = shown(hidden_default)) = s.a;\n\
+        export hidden g() = hidden();\n\
+        export float k(float x = helper()) = x;\n\
+        export float m(int i = on) = 1.0;\n\
+        float internal(hidden h = hidden(helper())) = h.a;\n";
+    assert_eq!(
+        single(text),
+        vec![
+            ("unexported-in-exported-signature", "hidden".to_string()),
+            (
+                "unexported-in-exported-signature",
+                "hidden_default".to_string()
+            ),
+            ("unexported-in-exported-signature", "hidden".to_string()),
+            ("unexported-in-exported-signature", "helper".to_string()),
+            ("unexported-in-exported-signature", "on".to_string()),
+        ]
+    );
+    // Declarations of other modules are exported by them, which is enough.
+    let files: &[(&str, &str)] = &[
+        ("/a.mdl", "mdl 1.4;\nexport struct pair { float x; };\n"),
+        (
+            "/b.mdl",
+            "mdl 1.4;\nimport a::pair;\nexport float f(a::pair p = a::pair()) = p.x;\n",
+        ),
+    ];
+    assert_eq!(Fixture::new(&[files]).findings(0, "/b.mdl"), vec![]);
+}

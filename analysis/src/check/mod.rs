@@ -4,6 +4,7 @@
 //! false error is worse than none.
 
 mod constants;
+mod declarations;
 mod flow;
 mod functions;
 mod imports;
@@ -89,6 +90,7 @@ fn interesting_kinds() -> &'static [bool] {
             "annotation_declaration",
             "reserved_identifier",
             "function_declaration",
+            "field_declaration",
         ];
         for kind in named {
             table[usize::from(language.id_for_node_kind(kind, true))] = true;
@@ -129,6 +131,7 @@ fn node_checks(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagn
             literals::check_node(node, text, &mut diagnostics);
             constants::check_node(&context, node, &mut diagnostics);
             flow::check_node(&context, node, &mut diagnostics);
+            declarations::check_node(&context, node, &mut diagnostics);
         }
         true
     });

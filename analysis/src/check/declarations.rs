@@ -1,0 +1,105 @@
+//! Rules on what a declaration's types may be: no `uniform` or `varying`
+//! on constants (6.6), no size-deferred arrays as struct fields (10), and
+//! exported functions whose signatures name only what importers can reach
+//! (15.2).
+
+use tree_sitter::Node;
+
+use crate::diagnostic::Diagnostic;
+use crate::hir::constant::ConstantContext;
+use crate::hir::module_items;
+use crate::hir::resolve::Definition;
+
+pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+    match node.kind() {
+        "constant_declaration" => {
+            if let Some(qualifier) = node
+                .child_by_field_name("type")
+                .filter(|ty| ty.kind() == "frequency_qualified_type")
+                .and_then(|ty| ty.child_by_field_name("qualifier"))
+            {
+                out.push(Diagnostic::error(
+                    "frequency-on-constant",
+                    qualifier.byte_range(),
+                    format!(
+                        "a constant cannot be `{}`: the uniform and varying modifiers are not allowed on a constant's type (MDL 1.4 section 6.6)",
+                        &context.text[qualifier.byte_range()]
+                    ),
+                ));
+            }
+        }
+        "field_declaration" => {
+            if let Some(size) = node
+                .child_by_field_name("type")
+                .filter(|ty| ty.kind() == "array_type")
+                .and_then(|ty| ty.child_by_field_name("size"))
+                .filter(|size| size.kind() == "deferred_size")
+            {
+                out.push(Diagnostic::error(
+                    "deferred-array-field",
+                    size.byte_range(),
+                    "a struct field cannot have a size-deferred array type; give the array a constant size (MDL 1.4 section 10)",
+                ));
+            }
+        }
+        "function_declaration" if node.child(0).is_some_and(|c| c.kind() == "export_keyword") => {
+            check_exported_signature(context, node, out);
+        }
+        _ => {}
+    }
+}
+
+/// Section 15.2: "Parameter types and identifiers in default initializers
+/// of parameters of exported functions must be exported as well", and so
+/// must the return type; by this module or another one, so only this
+/// module's own unexported declarations are errors.
+fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut Vec<Diagnostic>) {
+    let mut parts = Vec::new();
+    if let Some(return_type) = function.child_by_field_name("return_type") {
+        parts.push((return_type, "its return type"));
+    }
+    if let Some(parameters) = function.child_by_field_name("parameters") {
+        let mut cursor = parameters.walk();
+        for parameter in parameters
+            .named_children(&mut cursor)
+            .filter(|p| p.kind() == "parameter")
+        {
+            if let Some(ty) = parameter.child_by_field_name("type") {
+                parts.push((ty, "a parameter type"));
+            }
+            for field in ["default", "arguments"] {
+                if let Some(default) = parameter.child_by_field_name(field) {
+                    parts.push((default, "a parameter default"));
+                }
+            }
+        }
+    }
+    let items = &module_items(context.db, context.file).items;
+    let function_name = function
+        .child_by_field_name("name")
+        .map_or("", |name| &context.text[name.byte_range()]);
+    for (part, role) in parts {
+        let mut stack = vec![part];
+        while let Some(node) = stack.pop() {
+            let Some(reference) = context.names.reference_at(&node.byte_range()) else {
+                let mut cursor = node.walk();
+                stack.extend(node.named_children(&mut cursor));
+                continue;
+            };
+            if let Ok(Definition::Item { file, index }) = reference.resolution
+                && file == context.file
+                && let Some(item) = items.get(index)
+                && !item.exported
+            {
+                out.push(Diagnostic::error(
+                    "unexported-in-exported-signature",
+                    node.byte_range(),
+                    format!(
+                        "`{function_name}` is exported, but `{}`, named in {role}, is not; modules importing `{function_name}` could not reach it (MDL 1.4 section 15.2)",
+                        item.name
+                    ),
+                ).with_related(context.file, item.name_range.clone(), "declared here without `export`"));
+            }
+        }
+    }
+}
