@@ -594,3 +594,21 @@ fn exported_signatures_name_only_exported_declarations_section_15_2() {
     ];
     assert_eq!(Fixture::new(&[files]).findings(0, "/b.mdl"), vec![]);
 }
+
+#[test]
+fn struct_fields_without_defaults_come_first_section_10() {
+    assert_eq!(
+        single(
+            "mdl 1.4;\nstruct s { float a; float b = 1.0; float c; int d = 2; };\nstruct t { float a; float b = 1.0; };\n"
+        ),
+        vec![("field-default-order", "c".to_string())]
+    );
+}
+
+#[test]
+fn an_enumerator_cannot_share_the_enum_name_section_9() {
+    assert_eq!(
+        single("mdl 1.4;\nenum e { a, e };\n"),
+        vec![("redeclaration", "e".to_string())]
+    );
+}

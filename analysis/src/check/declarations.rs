@@ -1,7 +1,7 @@
-//! Rules on what a declaration's types may be: no `uniform` or `varying`
-//! on constants (6.6), no size-deferred arrays as struct fields (10), and
-//! exported functions whose signatures name only what importers can reach
-//! (15.2).
+//! Rules on declarations' types and defaults: no `uniform` or `varying`
+//! on constants (6.6), no size-deferred arrays as struct fields and
+//! initialized fields after the others (10), and exported functions whose
+//! signatures name only what importers can reach (15.2).
 
 use tree_sitter::Node;
 
@@ -42,6 +42,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
                 ));
             }
         }
+        "struct_declaration" => check_field_default_order(context, node, out),
         "function_declaration" if node.child(0).is_some_and(|c| c.kind() == "export_keyword") => {
             check_exported_signature(context, node, out);
         }
@@ -100,6 +101,41 @@ fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut
                     ),
                 ).with_related(context.file, item.name_range.clone(), "declared here without `export`"));
             }
+        }
+    }
+}
+
+/// Section 10: "All uninitialized fields, if any, must precede the first
+/// initialized field."
+fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+    let Some(body) = node.child_by_field_name("body") else {
+        return;
+    };
+    let mut cursor = body.walk();
+    let mut first_initialized: Option<Node> = None;
+    for field in body
+        .named_children(&mut cursor)
+        .filter(|n| n.kind() == "field_declaration")
+    {
+        let name = field.child_by_field_name("name").unwrap_or(field);
+        match (field.child_by_field_name("value"), first_initialized) {
+            (Some(_), None) => first_initialized = Some(name),
+            (None, Some(initialized)) => out.push(
+                Diagnostic::error(
+                    "field-default-order",
+                    name.byte_range(),
+                    format!(
+                        "`{}` has no default but follows a field with one; fields without defaults come first (MDL 1.4 section 10)",
+                        &context.text[name.byte_range()]
+                    ),
+                )
+                .with_related(
+                    context.file,
+                    initialized.byte_range(),
+                    "the first field with a default",
+                ),
+            ),
+            _ => {}
         }
     }
 }

@@ -193,9 +193,9 @@ fn check_declarations(
                         "redeclaration",
                         item.name_range.clone(),
                         format!(
-                            "`{}` is already declared as a {} in this module (MDL 1.4 section 15)",
+                            "`{}` is already declared as {} in this module (MDL 1.4 section 15)",
                             item.name,
-                            first.kind.describe()
+                            first.kind.describe_with_article()
                         ),
                     )
                     .with_related(

@@ -43,6 +43,17 @@ impl ItemKind {
         }
     }
 
+    /// "an enum type", "a function", for messages.
+    pub fn describe_with_article(self) -> String {
+        let noun = self.describe();
+        let article = if noun.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "an"
+        } else {
+            "a"
+        };
+        format!("{article} {noun}")
+    }
+
     /// Functions and annotations may be overloaded (12.3, 14).
     pub fn is_overloadable(self) -> bool {
         matches!(self, ItemKind::Function | ItemKind::Annotation)
