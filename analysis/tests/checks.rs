@@ -612,3 +612,11 @@ fn an_enumerator_cannot_share_the_enum_name_section_9() {
         vec![("redeclaration", "e".to_string())]
     );
 }
+
+#[test]
+fn a_struct_cannot_contain_itself_section_10() {
+    assert_eq!(
+        single("mdl 1.4;\nstruct s { float a; s next; };\nstruct t { s inner; float[2] b; };\n"),
+        vec![("recursive-struct", "s".to_string())]
+    );
+}

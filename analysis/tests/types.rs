@@ -607,3 +607,49 @@ fn array_constructors_take_positional_values_of_the_element_type_section_7_1() {
         vec![("array-constructor-arity", "float[n]".to_string())]
     );
 }
+
+#[test]
+fn only_functions_and_types_can_be_called_section_12() {
+    assert_eq!(
+        check(
+            "mdl 1.4;\nconst int K = 1;\nfloat f(float x) {\n  float y = x(1.0);\n  return y + K(2);\n}\n"
+        ),
+        vec![
+            ("not-callable", "x".to_string()),
+            ("not-callable", "K".to_string())
+        ]
+    );
+    // A local struct type is called to construct a value.
+    assert_eq!(
+        check(
+            "mdl 1.4;\nfloat f() {\n  struct pair { float a; };\n  pair p = pair(1.0);\n  return p.a;\n}\n"
+        ),
+        vec![]
+    );
+}
+
+#[test]
+fn functions_and_types_are_not_values_section_6() {
+    assert_eq!(
+        check(
+            "mdl 1.4;\nstruct p { float a; };\nfloat g() = 1.0;\nfloat f() {\n  float z = g;\n  float w = p;\n  return z + w + g();\n}\n"
+        ),
+        vec![
+            ("not-a-value", "g".to_string()),
+            ("not-a-value", "p".to_string())
+        ]
+    );
+}
+
+#[test]
+fn case_labels_are_integral_constants_section_11_2() {
+    assert_eq!(
+        check(
+            "mdl 1.4;\nenum e { a, b };\nint f(int k, e m) {\n  switch (k) { case 1.5: return 1; case a: return 2; }\n  switch (m) { case b: return 3; case 0: return 4; case \"c\": return 5; }\n  return 0;\n}\n"
+        ),
+        vec![
+            ("case-label-type", "1.5".to_string()),
+            ("case-label-type", "\"c\"".to_string())
+        ]
+    );
+}

@@ -42,7 +42,10 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
                 ));
             }
         }
-        "struct_declaration" => check_field_default_order(context, node, out),
+        "struct_declaration" => {
+            check_field_default_order(context, node, out);
+            check_self_containment(context, node, out);
+        }
         "function_declaration" if node.child(0).is_some_and(|c| c.kind() == "export_keyword") => {
             check_exported_signature(context, node, out);
         }
@@ -136,6 +139,58 @@ fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Ve
                 ),
             ),
             _ => {}
+        }
+    }
+}
+
+/// Section 10: fields have built-in or other struct types; a struct that
+/// contains itself would be infinitely large.
+fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+    let (Some(name), Some(body)) = (
+        node.child_by_field_name("name"),
+        node.child_by_field_name("body"),
+    ) else {
+        return;
+    };
+    let items = &module_items(context.db, context.file).items;
+    let Some(own_index) = items
+        .iter()
+        .position(|item| item.name_range == name.byte_range())
+    else {
+        return;
+    };
+    let mut cursor = body.walk();
+    for field_type in body
+        .named_children(&mut cursor)
+        .filter(|n| n.kind() == "field_declaration")
+        .filter_map(|field| field.child_by_field_name("type"))
+    {
+        let mut stack = vec![field_type];
+        while let Some(part) = stack.pop() {
+            let refers_to_self =
+                context
+                    .names
+                    .reference_at(&part.byte_range())
+                    .is_some_and(|reference| {
+                        reference.resolution
+                            == Ok(Definition::Item {
+                                file: context.file,
+                                index: own_index,
+                            })
+                    });
+            if refers_to_self {
+                out.push(Diagnostic::error(
+                    "recursive-struct",
+                    part.byte_range(),
+                    format!(
+                        "struct `{}` cannot have a field of its own type: it would be infinitely large (MDL 1.4 section 10)",
+                        &context.text[name.byte_range()]
+                    ),
+                ));
+                continue;
+            }
+            let mut inner = part.walk();
+            stack.extend(part.named_children(&mut inner));
         }
     }
 }

@@ -9,7 +9,7 @@ use std::ops::Range;
 
 use tree_sitter::Node;
 
-use super::resolve::{Definition, FileNames, file_names};
+use super::resolve::{Definition, FileNames, LocalKind, file_names};
 use super::signatures::{
     Signature, constant_type, constructors, describe_type, function_signature, item_type,
     lower_type, struct_fields,
@@ -67,6 +67,7 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
         return_type: None,
         current_function: None,
         enclosing: Vec::new(),
+        switch_conditions: Vec::new(),
         diagnostics: Vec::new(),
         calls: Vec::new(),
         expression_types: Vec::new(),
@@ -128,6 +129,8 @@ struct Inferer<'db> {
     current_function: Option<ItemRef>,
     /// The loops (`true`) and switches (`false`) around the statement.
     enclosing: Vec<bool>,
+    /// The condition types of the switches around the statement typed.
+    switch_conditions: Vec<Type>,
     diagnostics: Vec<Diagnostic>,
     calls: Vec<ResolvedCall>,
     expression_types: Vec<(Range<usize>, Type)>,
@@ -343,11 +346,39 @@ impl<'db> Inferer<'db> {
                             format!("a switch selects on an `int` value, not on `{}` (MDL 1.4 section 11.2)", self.describe(&ty)),
                         ));
                     }
+                    self.switch_conditions.push(ty);
                 }
                 self.statement_children(node, depth);
+                if node.kind() == "switch_statement" {
+                    self.switch_conditions.pop();
+                }
                 self.enclosing.pop();
             }
             "switch_case" => {
+                if let Some(value) = node.child_by_field_name("value") {
+                    let label = self.expression(value, depth + 1);
+                    // The switch compares int values (an enum condition
+                    // converts to int), so a label is any constant that
+                    // converts to int.
+                    let condition = self
+                        .switch_conditions
+                        .last()
+                        .cloned()
+                        .unwrap_or(Type::Unknown);
+                    if condition.is_known()
+                        && condition.converts_to(&Type::INT)
+                        && !label.converts_to(&Type::INT)
+                    {
+                        self.diagnostics.push(Diagnostic::error(
+                            "case-label-type",
+                            value.byte_range(),
+                            format!(
+                                "a case label is a constant integral value, not a `{}` (MDL 1.4 section 11.2)",
+                                self.describe(&label)
+                            ),
+                        ));
+                    }
+                }
                 self.statement_children(node, depth);
             }
             _ => self.statement_children(node, depth),
@@ -362,6 +393,7 @@ impl<'db> Inferer<'db> {
             }
             match field {
                 Some("condition") if node.kind() == "switch_statement" => {}
+                Some("value") if node.kind() == "switch_case" => {}
                 Some("condition" | "value" | "update") => {
                     self.expression(child, depth + 1);
                 }
@@ -452,7 +484,7 @@ impl<'db> Inferer<'db> {
         }
     }
 
-    fn name_type(&self, node: Node) -> Type {
+    fn name_type(&mut self, node: Node) -> Type {
         let Some(reference) = self.names.reference_at(&node.byte_range()) else {
             return Type::Unknown;
         };
@@ -478,7 +510,31 @@ impl<'db> Inferer<'db> {
                             index: parent,
                         })
                     }),
-                    _ => Type::Unknown,
+                    kind => {
+                        let what = match kind {
+                            ItemKind::Function | ItemKind::Variant => {
+                                "a function: MDL has no function values, so call it"
+                            }
+                            ItemKind::Annotation => "an annotation, which only annotates",
+                            _ => "a type: construct a value of it with a call",
+                        };
+                        self.diagnostics.push(
+                            Diagnostic::error(
+                                "not-a-value",
+                                node.byte_range(),
+                                format!(
+                                    "`{}` is {what} (MDL 1.4 sections 6, 12)",
+                                    &self.text[node.byte_range()]
+                                ),
+                            )
+                            .with_related(
+                                *file,
+                                declaration.name_range.clone(),
+                                "declared here",
+                            ),
+                        );
+                        Type::Unknown
+                    }
                 }
             }
             _ => Type::Unknown,
@@ -560,7 +616,25 @@ impl<'db> Inferer<'db> {
                 let Some(reference) = self.names.reference_at(&function.byte_range()) else {
                     return Type::Unknown;
                 };
-                let Ok(Definition::Item { file, index }) = reference.resolution.clone() else {
+                let resolution = reference.resolution.clone();
+                if let Ok(Definition::Local { kind, name_range }) = &resolution
+                    && *kind != LocalKind::Type
+                {
+                    self.diagnostics.push(
+                        Diagnostic::error(
+                            "not-callable",
+                            function.byte_range(),
+                            format!(
+                                "`{}` is {}, not a function, and cannot be called (MDL 1.4 section 12)",
+                                &self.text[function.byte_range()],
+                                describe_local(*kind)
+                            ),
+                        )
+                        .with_related(self.file, name_range.clone(), "declared here"),
+                    );
+                    return Type::Unknown;
+                }
+                let Ok(Definition::Item { file, index }) = resolution else {
                     return Type::Unknown;
                 };
                 let item = ItemRef { file, index };
@@ -591,6 +665,21 @@ impl<'db> Inferer<'db> {
                         let ty = item_type(self.db, self.workspace, item);
                         self.construct(node, function, &ty, &arguments);
                         ty
+                    }
+                    ItemKind::Constant | ItemKind::EnumValue => {
+                        self.diagnostics.push(
+                            Diagnostic::error(
+                                "not-callable",
+                                function.byte_range(),
+                                format!(
+                                    "`{}` is {}, not a function, and cannot be called (MDL 1.4 section 12)",
+                                    &self.text[function.byte_range()],
+                                    declaration.kind.describe_with_article()
+                                ),
+                            )
+                            .with_related(file, declaration.name_range.clone(), "declared here"),
+                        );
+                        Type::Unknown
                     }
                     _ => Type::Unknown,
                 }
@@ -1466,5 +1555,16 @@ pub fn member_type(db: &dyn Db, workspace: Workspace, object: &Type, name: &str)
         | Type::Edf
         | Type::Vdf => None,
         _ => Some(Type::Unknown),
+    }
+}
+
+fn describe_local(kind: LocalKind) -> &'static str {
+    match kind {
+        LocalKind::Variable => "a variable",
+        LocalKind::Constant => "a constant",
+        LocalKind::Parameter => "a parameter",
+        LocalKind::SizeIdentifier => "an array size identifier",
+        LocalKind::Type => "a type",
+        LocalKind::EnumValue => "an enum value",
     }
 }
