@@ -620,3 +620,11 @@ fn a_struct_cannot_contain_itself_section_10() {
         vec![("recursive-struct", "s".to_string())]
     );
 }
+
+#[test]
+fn struct_field_names_are_distinct_section_10() {
+    assert_eq!(
+        single("mdl 1.4;\nstruct s { float x; int x; float y; };\n"),
+        vec![("duplicate-field", "x".to_string())]
+    );
+}

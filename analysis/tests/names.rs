@@ -289,3 +289,11 @@ fn module_names_live_in_their_own_namespace_section_15_1() {
     ];
     assert_eq!(check_files(&files, "/user.mdl"), vec![]);
 }
+
+#[test]
+fn a_parameter_declared_twice_is_one_error_section_12() {
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float a, float a) = a;\n"),
+        vec![("redeclaration", "a".to_string())]
+    );
+}

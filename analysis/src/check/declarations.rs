@@ -44,6 +44,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
         }
         "struct_declaration" => {
             check_field_default_order(context, node, out);
+            check_duplicate_fields(context, node, out);
             check_self_containment(context, node, out);
         }
         "function_declaration" if node.child(0).is_some_and(|c| c.kind() == "export_keyword") => {
@@ -191,6 +192,39 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
             }
             let mut inner = part.walk();
             stack.extend(part.named_children(&mut inner));
+        }
+    }
+}
+
+/// Section 10: a struct's fields have distinct names.
+fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+    let Some(body) = node.child_by_field_name("body") else {
+        return;
+    };
+    let mut seen: std::collections::HashMap<&str, Node> = std::collections::HashMap::new();
+    let mut cursor = body.walk();
+    for name in body
+        .named_children(&mut cursor)
+        .filter(|n| n.kind() == "field_declaration")
+        .filter_map(|field| field.child_by_field_name("name"))
+    {
+        let text = &context.text[name.byte_range()];
+        match seen.get(text) {
+            Some(first) => out.push(
+                Diagnostic::error(
+                    "duplicate-field",
+                    name.byte_range(),
+                    format!("the struct already has a field named `{text}` (MDL 1.4 section 10)"),
+                )
+                .with_related(
+                    context.file,
+                    first.byte_range(),
+                    "first declared here",
+                ),
+            ),
+            None => {
+                seen.insert(text, name);
+            }
         }
     }
 }

@@ -75,7 +75,12 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
     }
     for &(second, first) in &names.redeclared_locals {
         let (second, first) = (&names.locals[second], &names.locals[first]);
-        let message = if first.kind == LocalKind::Parameter {
+        let message = if first.kind == LocalKind::Parameter && second.kind == LocalKind::Parameter {
+            format!(
+                "`{}` is already a parameter of this function (MDL 1.4 section 12)",
+                second.name
+            )
+        } else if first.kind == LocalKind::Parameter {
             format!(
                 "`{}` is a parameter; the function body cannot declare it again (MDL 1.4 section 12)",
                 second.name
@@ -91,11 +96,16 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
             ),
         );
     }
-    for local in names
-        .locals
+    // A name declared twice is one mistake: its uses may bind to either
+    // declaration, so neither is reported as unused.
+    let redeclared: std::collections::HashSet<usize> = names
+        .redeclared_locals
         .iter()
-        .filter(|local| !local.used && !local.exempt_from_unused)
-    {
+        .flat_map(|&(second, first)| [second, first])
+        .collect();
+    for (_, local) in names.locals.iter().enumerate().filter(|(index, local)| {
+        !local.used && !local.exempt_from_unused && !redeclared.contains(index)
+    }) {
         let range = local.name_range.clone();
         let hint = "annotate it with `anno::unused()` if that is intended";
         diagnostics.push(match local.kind {
