@@ -628,3 +628,16 @@ fn struct_field_names_are_distinct_section_10() {
         vec![("duplicate-field", "x".to_string())]
     );
 }
+
+#[test]
+fn statements_without_effect_are_warned_about() {
+    assert_eq!(
+        single(
+            "mdl 1.4;\nimport ::debug::*;\nfloat f(float x) {\n  x == 1.0;\n  x + 1.0, x;\n  x = 2.0, x;\n  x++;\n  debug::breakpoint();\n  for (; x < 3.0; x += 1.0) ;\n  return x;\n}\n"
+        ),
+        vec![
+            ("no-effect", "x == 1.0".to_string()),
+            ("no-effect", "x + 1.0, x".to_string())
+        ]
+    );
+}

@@ -8,6 +8,7 @@ mod declarations;
 mod flow;
 mod functions;
 mod imports;
+mod lints;
 mod literals;
 mod names;
 mod structure;
@@ -91,6 +92,7 @@ fn interesting_kinds() -> &'static [bool] {
             "reserved_identifier",
             "function_declaration",
             "field_declaration",
+            "expression_statement",
         ];
         for kind in named {
             table[usize::from(language.id_for_node_kind(kind, true))] = true;
@@ -132,6 +134,7 @@ fn node_checks(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagn
             constants::check_node(&context, node, &mut diagnostics);
             flow::check_node(&context, node, &mut diagnostics);
             declarations::check_node(&context, node, &mut diagnostics);
+            lints::check_node(node, &mut diagnostics);
         }
         true
     });
