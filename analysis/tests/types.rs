@@ -653,3 +653,40 @@ fn case_labels_are_integral_constants_section_11_2() {
         ]
     );
 }
+
+#[test]
+fn the_function_variant_examples_of_section_12_6() {
+    // "it is legal for the call in a function variant to not provide
+    // arguments for parameters that have no initializers".
+    let text = "mdl 1.4;\n\
+        float example_function(float a, color b = color(0), bool c = false) = c ? a : 0.0;\n\
+        float example_variant(*) = example_function(c: true);\n\
+        float shared(*) = let { bool t = true; } in example_function(c: t);\n\
+        float twice(*) = example_variant(b: color(1.0));\n\
+        float f() = example_function(1.0) + example_variant(a: 2.0) + twice(3.0) + shared(4.0);\n";
+    assert_eq!(check(text), vec![]);
+}
+
+#[test]
+fn function_variants_are_calls_with_the_callee_return_type_section_12_6() {
+    let base = "mdl 1.4;\nfloat g(float a = 1.0) = a;\n";
+    assert_eq!(
+        check(&format!("{base}float v(*) = g() + 1.0;\n")),
+        vec![("variant-not-call", "g() + 1.0".to_string())]
+    );
+    assert_eq!(
+        check(&format!("{base}int v(*) = g(a: 2.0);\n")),
+        vec![("variant-return-type", "g(a: 2.0)".to_string())]
+    );
+    assert_eq!(
+        check(&format!(
+            "{base}float[2] h(float[2] x = float[2]()) = x;\nfloat[<n>] v(*) = h();\n"
+        )),
+        vec![("variant-deferred-return", "<n>".to_string())]
+    );
+    // Outside a variant, a parameter without default still needs an argument.
+    assert_eq!(
+        check("mdl 1.4;\nfloat g(float a) = a;\nfloat f() = g();\n"),
+        vec![("missing-argument", "g()".to_string())]
+    );
+}

@@ -1,6 +1,7 @@
 //! Rules on declarations' types and defaults: no `uniform` or `varying`
 //! on constants (6.6), no size-deferred arrays as struct fields and
-//! initialized fields after the others (10), and exported functions whose
+//! initialized fields after the others (10), function variants that are
+//! calls with a fixed-size result (12.6), and exported functions whose
 //! signatures name only what importers can reach (15.2).
 
 use tree_sitter::Node;
@@ -47,6 +48,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             check_duplicate_fields(context, node, out);
             check_self_containment(context, node, out);
         }
+        "function_variant" => check_variant(node, out),
         "function_declaration" if node.child(0).is_some_and(|c| c.kind() == "export_keyword") => {
             check_exported_signature(context, node, out);
         }
@@ -226,5 +228,39 @@ fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<D
                 seen.insert(text, name);
             }
         }
+    }
+}
+
+/// Section 12.6: "The only eligible expressions for the right-hand side
+/// are function calls or let-expressions" (whose result is such a call),
+/// and "Function variants cannot have size-deferred array types as return
+/// types."
+fn check_variant(node: Node, out: &mut Vec<Diagnostic>) {
+    if let Some(size) = node
+        .child_by_field_name("return_type")
+        .filter(|ty| ty.kind() == "array_type")
+        .and_then(|ty| ty.child_by_field_name("size"))
+        .filter(|size| size.kind() == "deferred_size")
+    {
+        out.push(Diagnostic::error(
+            "variant-deferred-return",
+            size.byte_range(),
+            "a function variant cannot return a size-deferred array (MDL 1.4 section 12.6)",
+        ));
+    }
+    let Some(body) = node.child_by_field_name("body") else {
+        return;
+    };
+    let result = if body.kind() == "let_expression" {
+        body.child_by_field_name("body")
+    } else {
+        Some(body)
+    };
+    if let Some(result) = result.filter(|r| r.kind() != "call_expression" && !r.has_error()) {
+        out.push(Diagnostic::error(
+            "variant-not-call",
+            result.byte_range(),
+            "a function variant is defined by a call of the function it varies (or a let-expression ending in one), not by another expression (MDL 1.4 section 12.6)",
+        ));
     }
 }

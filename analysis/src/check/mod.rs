@@ -93,6 +93,7 @@ fn interesting_kinds() -> &'static [bool] {
             "function_declaration",
             "field_declaration",
             "expression_statement",
+            "function_variant",
         ];
         for kind in named {
             table[usize::from(language.id_for_node_kind(kind, true))] = true;

@@ -68,6 +68,7 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
         current_function: None,
         enclosing: Vec::new(),
         switch_conditions: Vec::new(),
+        variant_call: None,
         diagnostics: Vec::new(),
         calls: Vec::new(),
         expression_types: Vec::new(),
@@ -131,6 +132,9 @@ struct Inferer<'db> {
     enclosing: Vec<bool>,
     /// The condition types of the switches around the statement typed.
     switch_conditions: Vec<Type>,
+    /// The call on the right of a function variant, which may leave
+    /// parameters without defaults unset (section 12.6).
+    variant_call: Option<Range<usize>>,
     diagnostics: Vec<Diagnostic>,
     calls: Vec<ResolvedCall>,
     expression_types: Vec<(Range<usize>, Type)>,
@@ -181,7 +185,30 @@ impl<'db> Inferer<'db> {
             "function_variant" => {
                 self.locals.clear();
                 if let Some(body) = node.child_by_field_name("body") {
-                    self.expression(body, 0);
+                    let call = if body.kind() == "let_expression" {
+                        body.child_by_field_name("body")
+                    } else {
+                        Some(body)
+                    };
+                    self.variant_call = call
+                        .filter(|call| call.kind() == "call_expression")
+                        .map(|call| call.byte_range());
+                    let ty = self.expression(body, 0);
+                    self.variant_call = None;
+                    let declared = self.lower(node.child_by_field_name("return_type"));
+                    // A size-deferred return type is an error of its own.
+                    let deferred = matches!(declared, Type::Array(_, ArraySize::Deferred(_)));
+                    if ty.is_known() && declared.is_known() && !deferred && ty != declared {
+                        self.diagnostics.push(Diagnostic::error(
+                            "variant-return-type",
+                            body.byte_range(),
+                            format!(
+                                "a function variant has the return type of the function it calls: this call gives `{}`, not `{}` (MDL 1.4 section 12.6)",
+                                self.describe(&ty),
+                                self.describe(&declared)
+                            ),
+                        ));
+                    }
                 }
             }
             "constant_declaration" | "variable_declaration" => self.declaration(node, 0),
@@ -265,9 +292,9 @@ impl<'db> Inferer<'db> {
             range: value.byte_range(),
         };
         let no_constructor_takes_it = match constructors(self.db, self.workspace, declared) {
-            Some(candidates) => candidates
-                .iter()
-                .all(|candidate| match_call(candidate, std::slice::from_ref(&argument)).is_err()),
+            Some(candidates) => candidates.iter().all(|candidate| {
+                match_call(candidate, std::slice::from_ref(&argument), false).is_err()
+            }),
             None => arrays,
         };
         if no_constructor_takes_it {
@@ -973,8 +1000,9 @@ impl<'db> Inferer<'db> {
         }
         let mut matching: Vec<(&Signature, Vec<Option<usize>>)> = Vec::new();
         let mut rejected: Vec<(&Signature, Mismatch)> = Vec::new();
+        let unset_allowed = self.variant_call.as_ref() == Some(&call.byte_range());
         for candidate in &candidates {
-            match match_call(candidate, arguments) {
+            match match_call(candidate, arguments, unset_allowed) {
                 Ok(binding) => matching.push((candidate, binding)),
                 Err(mismatch) => rejected.push((candidate, mismatch)),
             }
@@ -1424,9 +1452,13 @@ impl<'db> Inferer<'db> {
 /// Positional arguments bind to parameters in order, named ones by name;
 /// every parameter without a default needs an argument. The binding gives
 /// each argument's parameter.
+/// Matches a call's arguments to a candidate's parameters (section 12.4);
+/// `unset_allowed` lets parameters without defaults go unset, as in the
+/// call of a function variant (12.6).
 fn match_call(
     signature: &Signature,
     arguments: &[Argument],
+    unset_allowed: bool,
 ) -> Result<Vec<Option<usize>>, Mismatch> {
     let mut set = vec![false; signature.parameters.len()];
     let mut binding = Vec::with_capacity(arguments.len());
@@ -1458,7 +1490,8 @@ fn match_call(
         }
         binding.push(Some(parameter));
     }
-    if let Some(missing) = (0..set.len()).find(|&p| !set[p] && !signature.parameters[p].has_default)
+    if let Some(missing) =
+        (0..set.len()).find(|&p| !unset_allowed && !set[p] && !signature.parameters[p].has_default)
     {
         return Err(Mismatch::Missing(missing));
     }
