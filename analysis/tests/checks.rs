@@ -554,7 +554,7 @@ fn constants_are_neither_uniform_nor_varying_section_6_6() {
 }
 
 #[test]
-fn struct_fields_have_no_size_deferred_arrays_section_10() {
+fn struct_fields_have_no_size_deferred_arrays_section_8() {
     assert_eq!(
         single("mdl 1.4;\nstruct s { float[<n>] a; float[3] b; };\n"),
         vec![("deferred-array-field", "<n>".to_string())]
@@ -596,7 +596,7 @@ fn exported_signatures_name_only_exported_declarations_section_15_2() {
 }
 
 #[test]
-fn struct_fields_without_defaults_come_first_section_10() {
+fn struct_fields_without_defaults_come_first_section_8() {
     assert_eq!(
         single(
             "mdl 1.4;\nstruct s { float a; float b = 1.0; float c; int d = 2; };\nstruct t { float a; float b = 1.0; };\n"
@@ -614,7 +614,7 @@ fn an_enumerator_cannot_share_the_enum_name_section_9() {
 }
 
 #[test]
-fn a_struct_cannot_contain_itself_section_10() {
+fn a_struct_cannot_contain_itself_section_8() {
     assert_eq!(
         single("mdl 1.4;\nstruct s { float a; s next; };\nstruct t { s inner; float[2] b; };\n"),
         vec![("recursive-struct", "s".to_string())]
@@ -622,7 +622,7 @@ fn a_struct_cannot_contain_itself_section_10() {
 }
 
 #[test]
-fn struct_field_names_are_distinct_section_10() {
+fn struct_field_names_are_distinct_section_8() {
     assert_eq!(
         single("mdl 1.4;\nstruct s { float x; int x; float y; };\n"),
         vec![("duplicate-field", "x".to_string())]

@@ -290,6 +290,19 @@ fn a_typedef_name_does_not_make_a_new_overload_section_10() {
         check("mdl 1.4;\ntypedef float real;\nfloat f(float a) = a;\nfloat f(real a) = a;\n"),
         vec![("duplicate-definition", "f".to_string())]
     );
+    // The example of section 10 itself; its empty bodies stand for code
+    // and also lack a return.
+    let findings = check(
+        "mdl 1.4;\ntypedef int number;\nint overload_example( number x) {}\nint overload_example( int    x) {} // error -- redefinition of my_function\n",
+    );
+    let redefinitions: Vec<_> = findings
+        .iter()
+        .filter(|(code, _)| *code != "missing-return")
+        .collect();
+    assert_eq!(
+        redefinitions,
+        vec![&("duplicate-definition", "overload_example".to_string())]
+    );
 }
 
 #[test]
@@ -688,5 +701,59 @@ fn function_variants_are_calls_with_the_callee_return_type_section_12_6() {
     assert_eq!(
         check("mdl 1.4;\nfloat g(float a) = a;\nfloat f() = g();\n"),
         vec![("missing-argument", "g()".to_string())]
+    );
+}
+
+#[test]
+fn the_array_declaration_examples_of_section_7() {
+    let text = "mdl 1.4;\n\
+        float sum_array(float[<count>] values) = values[0];\n\
+        float inner_product(float[<n>] a, float[n] b) = a[0] * b[0];\n\
+        float f() {\n  int[4] channels;\n  float[3] weights;\n  bool[7] layer_active;\n\
+          return sum_array(weights) + inner_product(weights, weights) + channels[0] + (layer_active[0] ? 1.0 : 0.0);\n}\n";
+    assert_eq!(check(text), vec![]);
+    // "Two size-immediate arrays have the same type only if both the type
+    // of array element and their sizes are the same."
+    assert_eq!(
+        check("mdl 1.4;\nfloat f() {\n  float[3] a;\n  float[4] b = a;\n  return b[0];\n}\n"),
+        vec![("initializer-type-mismatch", "a".to_string())]
+    );
+}
+
+#[test]
+fn the_structure_examples_of_section_8() {
+    let text = "mdl 1.4;\n\
+        struct color_pair {\n  color dark = color(0.2, 0.2, 0.2);\n  color bright = color(1.0, 0.2, 0.1);\n};\n\
+        struct polygon {\n  int sides;\n  color fill_color = color(1,1,1);\n  color edge_color = color(0,0,0);\n};\n\
+        color f() {\n  color_pair checkerboard;\n\
+          polygon triangle( 3, color(1, 0, 0), color(0.5, 0.5, 0.5));\n  polygon nogon;\n\
+          polygon copy = polygon(triangle);\n  polygon named = polygon(sides: 4, edge_color: color(1));\n\
+          checkerboard.dark    = color(0.2, 0.2, 0.2);\n  checkerboard.bright = color(1.0, 0.2, 0.1);\n\
+          color tile_color = checkerboard.dark;\n\
+          return tile_color + nogon.fill_color + copy.edge_color + named.fill_color;\n}\n";
+    assert_eq!(check(text), vec![]);
+    // The field constructor's parameters are the fields, and `sides` has
+    // no default; the default and copy constructors do not take
+    // `fill_color` either.
+    assert_eq!(
+        check(
+            "mdl 1.4;\nstruct polygon { int sides; color fill_color = color(1); };\npolygon p() = polygon(fill_color: color(0));\n"
+        ),
+        vec![("no-matching-overload", "polygon".to_string())]
+    );
+}
+
+#[test]
+fn the_enumeration_examples_of_section_9() {
+    let text = "mdl 1.4;\n\
+        enum detail { low, medium, high };\n\
+        enum bool_states {\n  on    = 1,\n  yes   = 1,\n  off   = 0,\n  no    = 0\n};\n\
+        enum foo {\n  a = 2,\n  b = 1,\n  c    // c will implicitly be assigned the value 2\n};\n\
+        int f(detail d = detail()) {\n  int x = high + on + c;\n  detail e = medium;\n  return x + d + e;\n}\n";
+    assert_eq!(check(text), vec![]);
+    // An int does not convert to an enum implicitly.
+    assert_eq!(
+        check("mdl 1.4;\nenum detail { low, medium, high };\ndetail f() = 1;\n"),
+        vec![("return-type-mismatch", "1".to_string())]
     );
 }

@@ -1,6 +1,6 @@
 //! Rules on declarations' types and defaults: no `uniform` or `varying`
 //! on constants (6.6), no size-deferred arrays as struct fields and
-//! initialized fields after the others (10), function variants that are
+//! initialized fields after the others (8), function variants that are
 //! calls with a fixed-size result (12.6), and exported functions whose
 //! signatures name only what importers can reach (15.2).
 
@@ -39,7 +39,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
                 out.push(Diagnostic::error(
                     "deferred-array-field",
                     size.byte_range(),
-                    "a struct field cannot have a size-deferred array type; give the array a constant size (MDL 1.4 section 10)",
+                    "a struct field cannot have a size-deferred array type; give the array a constant size (MDL 1.4 section 8)",
                 ));
             }
         }
@@ -111,7 +111,7 @@ fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut
     }
 }
 
-/// Section 10: "All uninitialized fields, if any, must precede the first
+/// Section 8: "All uninitialized fields, if any, must precede the first
 /// initialized field."
 fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     let Some(body) = node.child_by_field_name("body") else {
@@ -131,7 +131,7 @@ fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Ve
                     "field-default-order",
                     name.byte_range(),
                     format!(
-                        "`{}` has no default but follows a field with one; fields without defaults come first (MDL 1.4 section 10)",
+                        "`{}` has no default but follows a field with one; fields without defaults come first (MDL 1.4 section 8)",
                         &context.text[name.byte_range()]
                     ),
                 )
@@ -146,7 +146,7 @@ fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Ve
     }
 }
 
-/// Section 10: fields have built-in or other struct types; a struct that
+/// Section 8: fields have built-in or other struct types; a struct that
 /// contains itself would be infinitely large.
 fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     let (Some(name), Some(body)) = (
@@ -186,7 +186,7 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
                     "recursive-struct",
                     part.byte_range(),
                     format!(
-                        "struct `{}` cannot have a field of its own type: it would be infinitely large (MDL 1.4 section 10)",
+                        "struct `{}` cannot have a field of its own type: it would be infinitely large (MDL 1.4 section 8)",
                         &context.text[name.byte_range()]
                     ),
                 ));
@@ -198,7 +198,7 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
     }
 }
 
-/// Section 10: a struct's fields have distinct names.
+/// Section 8: a struct's fields have distinct names.
 fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     let Some(body) = node.child_by_field_name("body") else {
         return;
@@ -216,7 +216,7 @@ fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<D
                 Diagnostic::error(
                     "duplicate-field",
                     name.byte_range(),
-                    format!("the struct already has a field named `{text}` (MDL 1.4 section 10)"),
+                    format!("the struct already has a field named `{text}` (MDL 1.4 section 8)"),
                 )
                 .with_related(
                     context.file,
