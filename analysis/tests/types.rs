@@ -757,3 +757,40 @@ fn the_enumeration_examples_of_section_9() {
         vec![("return-type-mismatch", "1".to_string())]
     );
 }
+
+#[test]
+fn the_size_deferred_parameter_examples_of_section_12_5() {
+    // The examples, with the accumulator the first one leaves undeclared
+    // and `local_variable_example`'s elided rest.
+    let text = "mdl 1.4;\n\
+        float sum_array( float[<count>] values) {\n  float result = 0.0;\n  for (int i = 0; i < count; ++i)\n    result += values[i];\n  return result;\n}\n\
+        float inner_product( float[<n>] a, float[<m>] b) {\n  if (n != m)\n    return 0.0;\n  float result = 0.0;\n  for (int i = 0; i < n; ++i)\n    result += a[i] * b[i];\n  return result;\n}\n\
+        float inner_product( float[<n>] a, float[n] b) {\n  float result = 0.0;\n  for (int i = 0; i < n; ++i)\n    result += a[i] * b[i];\n  return result;\n}\n\
+        float inner_product( float[2] a, float[2] b) {\n  return a[0]*b[0] + a[1]*b[1];\n}\n\
+        int[n] id( int[<n>] a) {\n  return a;\n}\n\
+        int local_variable_example( int[<n>] a) {\n  int[n] b = a;\n  float[n] c;\n  return b[0] + int(c[0]);\n}\n\
+        float[n] scale( int[<n>] a, float s) {\n  float[n] result;\n  for (int i = 0; i < n; ++i)\n    result[i] = s * a[i];\n  return result;\n}\n\
+        float magic_sum( float[<n>] a) {\n  float[3] b( 0, 1, 2);\n  return sum_array(a) + sum_array(b);\n}\n\
+        float initializer_example( float[<n>] a = float[] (1.0)) {\n  return sum_array(a);\n}\n\
+        float use() {\n  float[4] weights( .2, .3, .5, 1.4 );\n  float total_weight = sum_array(weights);\n\
+          float result = initializer_example( float[] (3.0, 4.0, 5.0));\n\
+          return total_weight + result + inner_product(weights, weights) + inner_product(float[2](1.0, 2.0), float[2](3.0, 4.0)) + scale(id(int[](1, 2)), 2.0)[0];\n}\n";
+    assert_eq!(check(text), vec![]);
+    // The size identifier of a return type must come from a parameter.
+    assert_eq!(
+        codes(&check("mdl 1.4;\nint[k] id(int[<n>] a) = a;\n")),
+        vec!["unknown-name"]
+    );
+}
+
+fn codes(findings: &[(&'static str, String)]) -> Vec<&'static str> {
+    findings.iter().map(|(code, _)| *code).collect()
+}
+
+#[test]
+fn size_deferred_arrays_do_not_convert_to_size_immediate_ones_section_12_5() {
+    assert_eq!(
+        check("mdl 1.4;\nfloat two(float[2] a) = a[0];\nfloat f(float[<n>] v) = two(v);\n"),
+        vec![("argument-type-mismatch", "v".to_string())]
+    );
+}

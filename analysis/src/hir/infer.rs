@@ -1525,10 +1525,36 @@ fn less_specific(
     (0..arguments.len()).all(|index| match (t.1[index], u.1[index]) {
         (Some(pt), Some(pu)) => {
             let (tt, tu) = (&t.0.parameters[pt].ty, &u.0.parameters[pu].ty);
-            tt == tu || tu.converts_to(tt)
+            // Section 7.3: a dependent size-deferred array (`T[n]` after a
+            // `T[<n>]`) converts to a defining one (`T[<m>]`), not the
+            // other way round.
+            let defining_to_dependent = defines_size(u.0, pu) && depends_on_size(t.0, pt);
+            tt == tu || (tu.converts_to(tt) && !defining_to_dependent)
         }
         _ => true,
     })
+}
+
+/// Whether parameter `index` declares its array size identifier (`T[<n>]`):
+/// no earlier parameter has an array of that size.
+fn defines_size(signature: &Signature, index: usize) -> bool {
+    deferred_size(&signature.parameters[index].ty).is_some_and(|name| {
+        signature.parameters[..index]
+            .iter()
+            .all(|earlier| deferred_size(&earlier.ty) != Some(name))
+    })
+}
+
+/// Whether parameter `index` uses the size identifier of an earlier one.
+fn depends_on_size(signature: &Signature, index: usize) -> bool {
+    deferred_size(&signature.parameters[index].ty).is_some() && !defines_size(signature, index)
+}
+
+fn deferred_size(ty: &Type) -> Option<&str> {
+    match ty {
+        Type::Array(_, ArraySize::Deferred(name)) if !name.is_empty() => Some(name),
+        _ => None,
+    }
 }
 
 /// The type of `object.name`, or `None` when the object has no such

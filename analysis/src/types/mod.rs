@@ -166,9 +166,10 @@ impl Type {
             (Array(a, _), Array(b, ArraySize::Deferred(_) | ArraySize::Unknown)) => {
                 a == b || !a.is_known() || !b.is_known()
             }
-            (Array(a, ArraySize::Unknown | ArraySize::Deferred(_)), Array(b, _)) => {
-                a == b || !a.is_known() || !b.is_known()
-            }
+            // An array whose size is not known here is given the benefit
+            // of the doubt; a size-deferred one never converts to a
+            // size-immediate one (12.5).
+            (Array(a, ArraySize::Unknown), Array(b, _)) => a == b || !a.is_known() || !b.is_known(),
             _ => false,
         }
     }
