@@ -794,3 +794,23 @@ fn size_deferred_arrays_do_not_convert_to_size_immediate_ones_section_12_5() {
         vec![("argument-type-mismatch", "v".to_string())]
     );
 }
+
+#[test]
+fn the_function_examples_of_sections_12_1_to_12_3() {
+    let text = "mdl 1.4;\nimport ::state::*;\n\
+        float function_example( float a, float b = 0.0, float c = b );\n\
+        float function_example( float a, float b, float c) { return a + b + c; }\n\
+        float3 uniform_function_example( float3 param) uniform;\n\
+        float3 varying_function_example( float3 param) varying {\n  return param + state::normal();\n}\n\
+        double use() {\n  double d = function_example( 5.0);\n  double e = function_example( 5.0, 0.0, 0.0);\n\
+          double d1 = function_example( a: 5.0);\n  double d2 = function_example( b: 0.0, a: 5.0);\n  double d3 = function_example( c: 0.0, a: 5.0);\n\
+          return d + e + d1 + d2 + d3;\n}\n";
+    assert_eq!(check(text), vec![]);
+    // A default may only name parameters declared before it.
+    assert_eq!(
+        codes(&check(
+            "mdl 1.4;\nfloat g(float a = b, float b = 0.0) = a + b;\n"
+        )),
+        vec!["unknown-name"]
+    );
+}
