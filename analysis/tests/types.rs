@@ -814,3 +814,16 @@ fn the_function_examples_of_sections_12_1_to_12_3() {
         vec!["unknown-name"]
     );
 }
+
+#[test]
+fn the_control_flow_examples_of_section_11() {
+    let text = "mdl 1.4;\nint f(int x, int n) {\n\
+        for (int i=0; i<10; i++) {\n    // ...\n}\n\
+        while (x<n) {           // a while loop\n    if (x==0) break;\n    x++;\n}\n\
+        do {                   // a do loop\n    x++;\n} while (x<n);\n\
+        if (x<n) {\n    x = 1;\n} else {\n    x = 2;\n}\n\
+        switch (x) {\n    case 0:\n        break;\n    case 1:\n        break;\n    case 2:\n        break;\n    default:\n        break;\n}\n\
+        typedef int number;\n  struct local_pair { number a; number b; };\n  enum local_mode { one, two };\n  const int K = 2;\n\
+        local_pair p(K, two);\n  return p.a + p.b;\n}\n";
+    assert_eq!(check(text), vec![]);
+}
