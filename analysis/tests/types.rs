@@ -827,3 +827,44 @@ fn the_control_flow_examples_of_section_11() {
         local_pair p(K, two);\n  return p.a + p.b;\n}\n";
     assert_eq!(check(text), vec![]);
 }
+
+#[test]
+fn the_type_examples_of_section_6() {
+    let text = "mdl 1.4;\nimport ::state::*;\n\
+        const float example_constant = 2 * 3.14159;\n\
+        float intensity(float wavelength) = wavelength / 1000.0;\n\
+        color create_color() {\n\
+          float[state::WAVELENGTH_BASE_MAX] wavelengths = state::wavelength_base();\n\
+          float[state::WAVELENGTH_BASE_MAX] values;\n\
+          for ( int i = 0; i < state::WAVELENGTH_BASE_MAX; ++i) {\n    values[i] = intensity( wavelengths[i]);\n  }\n\
+          return color( wavelengths, values);\n}\n\
+        float use() {\n\
+          float3 a = float3(0.3, 0.1, 0.7);\n  float3 b = float3(x: 0.3, y: 0.1, z: 0.7);\n\
+          float x(0.0);\n  float y = float(0.0);\n  float z = 0.0;\n\
+          float x5(5);\n  int   y5(x5);\n  bool  z5(x5);\n\
+          float3 f3;\n  int2   i2;\n  bool4  b4;\n\
+          bool   b1 = true;\n  int    i0 = 0,   i4 = 4;\n  float  s2 = 2.0, s3 = 3.0;\n\
+          float4 v4(b1, s2, s3, i4);\n  float3 v3(i0, b1, s2);\n  bool3  vb3(v3);\n\
+          float4 v = v4;\n  float sum = 0.0;\n  for (int i=0; i<4; i++)\n    sum += v[i];\n\
+          float3 x3(1, 2, 3);\n  float3 y3 = x3 - 1;\n\
+          float3 col0(1.0, 0.0, 0.0);\n  float3 col1(0.0, 1.0, 0.0);\n  float3 col2(0.0, 0.0, 1.0);\n  float3 col3(0.0, 0.5, 0.0);\n\
+          float4x3 mat(col0, col1, col2, col3);\n\
+          float4x3 mat2(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.5, 0.0);\n\
+          float3 col;\n  float element;\n  col = mat[1];\n  element = mat2[3][1];\n\
+          float3x2 m32(float2(1.0), float2(2.0), float2(3.0));\n  float3x2 copied = float3x2(double3x2(m32));\n\
+          return a.x + b.y + x + y + z + y5 + (z5 ? 1.0 : 0.0) + f3.x + i2.y + (b4.w ? 1.0 : 0.0) + vb3.x + sum + y3.z\n\
+            + col.y + element + copied[0][1] + example_constant + average(create_color());\n}\n";
+    let findings = check(&text.replace("average(", "math::average(").replace(
+        "import ::state::*;\n",
+        "import ::state::*;\nimport ::math::*;\n",
+    ));
+    assert_eq!(findings, vec![]);
+    // "The dimension of the vectors must be the same as the size of
+    // columns in the matrix" (6.9.2).
+    assert_eq!(
+        codes(&check(
+            "mdl 1.4;\nfloat4x3 m() = float4x3(float2(1.0), float2(1.0), float2(1.0), float2(1.0));\n"
+        )),
+        vec!["no-matching-overload"]
+    );
+}
