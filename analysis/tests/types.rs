@@ -128,6 +128,27 @@ fn standard_modules_follow_the_callers_version_section_15_4() {
 }
 
 #[test]
+fn what_mdl_1_4_added_is_not_seen_by_older_modules_section_26() {
+    // Section 26 lists what 1.4 added: the debug module, fresnel_factor,
+    // the color mixers and layerers, and four annotations.
+    let text = "import ::debug::*;
+import ::df::*;
+import ::anno::*;
+        bsdf b() = df::fresnel_factor(color(1.5), color(0.1));
+        export float f(float x = 1.0 [[ anno::ui_order(1), anno::hidden() ]]) { debug::breakpoint(); return x; }
+";
+    assert_eq!(check(&format!("mdl 1.4;\n{text}")), vec![]);
+    assert_eq!(
+        check(&format!("mdl 1.3;\n{text}")),
+        vec![
+            ("not-in-version", "df::fresnel_factor".to_string()),
+            ("annotation-not-in-version", "anno::ui_order".to_string()),
+            ("not-in-version", "debug::breakpoint".to_string()),
+        ]
+    );
+}
+
+#[test]
 fn return_values_convert_implicitly_section_11_3() {
     assert_eq!(
         check("mdl 1.4;\nfloat f() { return 1.0d; }\n"),

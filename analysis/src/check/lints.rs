@@ -1,7 +1,7 @@
 //! Warnings about code that is legal but does nothing: expression
 //! statements whose value is dropped and that assign nothing. Functions in
 //! MDL are pure (section 12), but calls stay exempt, as the `debug`
-//! functions (section 20.5) are called for what they do.
+//! functions (section 20.4) are called for what they do.
 
 use tree_sitter::Node;
 

@@ -886,13 +886,31 @@ impl<'db> Inferer<'db> {
         }
     }
 
+    /// The version that added a standard declaration, where it is not the
+    /// first.
+    fn added_in(&self, item: ItemRef) -> Option<crate::syntax::MdlVersion> {
+        let declaration = module_items(self.db, item.file).items.get(item.index)?;
+        declaration.since.or_else(|| {
+            if declaration.kind != ItemKind::Annotation {
+                return None;
+            }
+            let location = crate::modules::file_location(self.db, self.workspace, item.file)?;
+            let root = &self.workspace.roots(self.db)[location.root];
+            if root.name != crate::modules::STANDARD_ROOT_NAME {
+                return None;
+            }
+            let module = location.canonical.strip_prefix('/')?.strip_suffix(".mdl")?;
+            crate::modules::StdModule::from_name(module)?.annotation_added_in(&declaration.name)
+        })
+    }
+
     /// The function declarations a call considers (section 12.4): those of
     /// the scope the name is found in. Unqualified, that is this module's
     /// overloads declared so far together with the overloads imported
     /// unqualified (15.3); qualified, the overloads the named module
     /// exports. Repeated declarations of one signature count once.
     fn overload_candidates(
-        &self,
+        &mut self,
         function: Node,
         name: &str,
         at: usize,
@@ -947,12 +965,29 @@ impl<'db> Inferer<'db> {
         // Section 15.4: a module sees the declarations of its own version.
         let version = crate::syntax::file_version(self.db, self.file)
             .unwrap_or(crate::syntax::MdlVersion::V1_4);
+        let newer_only = items.iter().find_map(|item| self.added_in(*item));
+        let before = items.len();
         items.retain(|item| {
             module_items(self.db, item.file)
                 .items
                 .get(item.index)
                 .is_some_and(|declaration| declaration.available_in(version))
+                && self.added_in(*item).is_none_or(|since| version >= since)
         });
+        if before > 0
+            && items.is_empty()
+            && let Some(since) = newer_only.filter(|since| version < *since)
+        {
+            let message = format!(
+                "`{}` was added in MDL {since}, and this module declares MDL {version} (MDL 1.4 sections 15.4, 26)",
+                &self.text[function.byte_range()]
+            );
+            self.diagnostics.push(if kind == ItemKind::Annotation {
+                Diagnostic::warning("annotation-not-in-version", function.byte_range(), message)
+            } else {
+                Diagnostic::error("not-in-version", function.byte_range(), message)
+            });
+        }
         let mut signatures: Vec<Signature> = Vec::new();
         for item in items {
             let Some(signature) = function_signature(self.db, self.workspace, item) else {

@@ -70,6 +70,19 @@ impl StdModule {
             .find(|module| module.name() == name)
     }
 
+    /// When a later MDL version added a standard annotation (section 26
+    /// lists what 1.4 added). Functions say so with an `added_in`
+    /// annotation in the module source, but annotations on annotation
+    /// declarations are newer syntax than MDL 1.4, so these are listed here.
+    pub fn annotation_added_in(self, name: &str) -> Option<crate::syntax::MdlVersion> {
+        match (self, name) {
+            (StdModule::Anno, "ui_order" | "enable_if" | "thumbnail" | "usage") => {
+                Some(crate::syntax::MdlVersion::V1_4)
+            }
+            _ => None,
+        }
+    }
+
     /// The module's MDL source, written from the specification; `None`
     /// for `scene`, which came after MDL 1.4.
     pub fn source(self) -> Option<&'static str> {
