@@ -889,3 +889,13 @@ fn the_type_examples_of_section_6() {
         vec!["no-matching-overload"]
     );
 }
+
+#[test]
+fn the_uv_tile_parameters_are_new_in_mdl_1_4_section_26() {
+    let call = "import ::tex::*;\nint w(uniform texture_2d t) = tex::width(t, int2(0, 1)) + tex::height(t);\n";
+    assert_eq!(check(&format!("mdl 1.4;\n{call}")), vec![]);
+    assert_eq!(
+        codes(&check(&format!("mdl 1.3;\n{call}"))),
+        vec!["no-matching-overload"]
+    );
+}
