@@ -50,6 +50,17 @@ fn value_of_last(declaration: &str) -> Option<String> {
     value_of(declaration, &name)
 }
 
+/// Each declaration's constant has the value shown.
+fn assert_values(cases: &[(&str, &str)]) {
+    for (declaration, expected) in cases {
+        assert_eq!(
+            value_of_last(declaration).as_deref(),
+            Some(*expected),
+            "{declaration}"
+        );
+    }
+}
+
 fn check(text: &str) -> Vec<(&'static str, String)> {
     let (host, ids) = host_with(&[("/m.mdl", text)]);
     host.diagnostics(ids[0])
@@ -78,13 +89,7 @@ fn literals_and_operators_section_6_5() {
         ("const string s = \"a\\tb\" \"c\";", "\"a\\tbc\""),
         ("const bool b = \"x\" == \"x\";", "true"),
     ];
-    for (declaration, expected) in cases {
-        assert_eq!(
-            value_of_last(declaration).as_deref(),
-            Some(expected),
-            "{declaration}"
-        );
-    }
+    assert_values(&cases);
 }
 
 #[test]
@@ -140,13 +145,7 @@ fn constructors_components_and_vector_arithmetic_sections_6_7_to_6_10() {
         ),
         ("const bool b = int2(1, 2) != int2(1, 2);", "false"),
     ];
-    for (declaration, expected) in cases {
-        assert_eq!(
-            value_of_last(declaration).as_deref(),
-            Some(expected),
-            "{declaration}"
-        );
-    }
+    assert_values(&cases);
 }
 
 #[test]
@@ -193,13 +192,7 @@ fn standard_math_functions_on_constants_section_20_2() {
         ),
         ("const float f = math::step(0.5, 0.25);", "0.0"),
     ];
-    for (declaration, expected) in cases {
-        assert_eq!(
-            value_of_last(declaration).as_deref(),
-            Some(expected),
-            "{declaration}"
-        );
-    }
+    assert_values(&cases);
 }
 
 #[test]

@@ -30,12 +30,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             }
         }
         "field_declaration" => {
-            if let Some(size) = node
-                .child_by_field_name("type")
-                .filter(|ty| ty.kind() == "array_type")
-                .and_then(|ty| ty.child_by_field_name("size"))
-                .filter(|size| size.kind() == "deferred_size")
-            {
+            if let Some(size) = deferred_size_of(node, "type") {
                 out.push(Diagnostic::error(
                     "deferred-array-field",
                     size.byte_range(),
@@ -236,12 +231,7 @@ fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<D
 /// and "Function variants cannot have size-deferred array types as return
 /// types."
 fn check_variant(node: Node, out: &mut Vec<Diagnostic>) {
-    if let Some(size) = node
-        .child_by_field_name("return_type")
-        .filter(|ty| ty.kind() == "array_type")
-        .and_then(|ty| ty.child_by_field_name("size"))
-        .filter(|size| size.kind() == "deferred_size")
-    {
+    if let Some(size) = deferred_size_of(node, "return_type") {
         out.push(Diagnostic::error(
             "variant-deferred-return",
             size.byte_range(),
@@ -263,4 +253,13 @@ fn check_variant(node: Node, out: &mut Vec<Diagnostic>) {
             "a function variant is defined by a call of the function it varies (or a let-expression ending in one), not by another expression (MDL 1.4 section 12.6)",
         ));
     }
+}
+
+/// The `<n>` of a declaration's `T[<n>]` type in `field`.
+fn deferred_size_of<'t>(declaration: Node<'t>, field: &str) -> Option<Node<'t>> {
+    declaration
+        .child_by_field_name(field)
+        .filter(|ty| ty.kind() == "array_type")
+        .and_then(|ty| ty.child_by_field_name("size"))
+        .filter(|size| size.kind() == "deferred_size")
 }

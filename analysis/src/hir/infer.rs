@@ -647,17 +647,11 @@ impl<'db> Inferer<'db> {
                 if let Ok(Definition::Local { kind, name_range }) = &resolution
                     && *kind != LocalKind::Type
                 {
-                    self.diagnostics.push(
-                        Diagnostic::error(
-                            "not-callable",
-                            function.byte_range(),
-                            format!(
-                                "`{}` is {}, not a function, and cannot be called (MDL 1.4 section 12)",
-                                &self.text[function.byte_range()],
-                                describe_local(*kind)
-                            ),
-                        )
-                        .with_related(self.file, name_range.clone(), "declared here"),
+                    self.not_callable(
+                        function,
+                        describe_local(*kind),
+                        self.file,
+                        name_range.clone(),
                     );
                     return Type::Unknown;
                 }
@@ -694,18 +688,8 @@ impl<'db> Inferer<'db> {
                         ty
                     }
                     ItemKind::Constant | ItemKind::EnumValue => {
-                        self.diagnostics.push(
-                            Diagnostic::error(
-                                "not-callable",
-                                function.byte_range(),
-                                format!(
-                                    "`{}` is {}, not a function, and cannot be called (MDL 1.4 section 12)",
-                                    &self.text[function.byte_range()],
-                                    declaration.kind.describe_with_article()
-                                ),
-                            )
-                            .with_related(file, declaration.name_range.clone(), "declared here"),
-                        );
+                        let what = declaration.kind.describe_with_article();
+                        self.not_callable(function, &what, file, declaration.name_range.clone());
                         Type::Unknown
                     }
                     _ => Type::Unknown,
@@ -809,6 +793,27 @@ impl<'db> Inferer<'db> {
             let name = self.text[function.byte_range()].to_string();
             self.resolve_call(call, function, &name, candidates, arguments);
         }
+    }
+
+    /// Section 12: only functions and types can be called.
+    fn not_callable(
+        &mut self,
+        function: Node,
+        what: &str,
+        declared_in: SourceFile,
+        declaration: Range<usize>,
+    ) {
+        self.diagnostics.push(
+            Diagnostic::error(
+                "not-callable",
+                function.byte_range(),
+                format!(
+                    "`{}` is {what}, not a function, and cannot be called (MDL 1.4 section 12)",
+                    &self.text[function.byte_range()]
+                ),
+            )
+            .with_related(declared_in, declaration, "declared here"),
+        );
     }
 
     /// Sections 7.1 and 7.2: an array is constructed by default, copied
