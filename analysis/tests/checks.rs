@@ -215,14 +215,14 @@ fn newer_modules_get_one_warning_instead_of_semantic_errors() {
 #[test]
 fn imports_come_before_the_module_annotation_and_declarations_section_15_1() {
     let found = single(
-        "mdl 1.4;\nimport ::anno::*;\nmodule [[ anno::author(\"x\") ]];\nimport ::df::*;\nfloat f();\nusing ::math import sin;\n",
+        "mdl 1.4;\nimport ::anno::*;\nmodule [[ anno::author(\"x\") ]];\nimport ::df::*;\nfloat f() = 1.0;\nusing ::math import sin;\n",
     );
     assert_eq!(
         codes(&found),
         vec!["import-after-declaration", "import-after-declaration"]
     );
     let found = single(
-        "mdl 1.4;\nimport ::anno::*;\nfloat f();\nmodule [[ anno::author(\"x\") ]];\nmodule [[ ]];\n",
+        "mdl 1.4;\nimport ::anno::*;\nfloat f() = 1.0;\nmodule [[ anno::author(\"x\") ]];\nmodule [[ ]];\n",
     );
     assert_eq!(
         codes(&found),

@@ -212,7 +212,7 @@ fn unknown_annotations_are_warnings_section_14() {
 fn unused_variables_and_parameters_are_warnings() {
     let found = check(
         "mdl 1.4;\nimport ::anno::*;\nfloat f(float used, float unused_one, float quiet [[ anno::unused() ]]) {\n  \
-        float never = 1.0;\n  float also = 2.0 [[ anno::unused() ]];\n  return used;\n}\nfloat prototype(float x);\n",
+        float never = 1.0;\n  float also = 2.0 [[ anno::unused() ]];\n  return used;\n}\nfloat prototype(float x);\nfloat prototype(float x) = x;\n",
     );
     assert_eq!(
         found,

@@ -22,7 +22,13 @@ fn every_standard_module_checks_without_diagnostics() {
     }
     host.set_search_roots(vec![("/root".to_string(), listing)]);
     for (module, id) in files {
-        let diagnostics = host.diagnostics(id);
+        // Copied out of the standard root, their functions (built in, so
+        // declared without bodies) would count as never defined.
+        let diagnostics: Vec<_> = host
+            .diagnostics(id)
+            .iter()
+            .filter(|d| d.code != "missing-definition")
+            .collect();
         assert!(
             diagnostics.is_empty(),
             "{}: {diagnostics:#?}",

@@ -822,6 +822,7 @@ fn the_function_examples_of_sections_12_1_to_12_3() {
         float function_example( float a, float b = 0.0, float c = b );\n\
         float function_example( float a, float b, float c) { return a + b + c; }\n\
         float3 uniform_function_example( float3 param) uniform;\n\
+        float3 uniform_function_example( float3 param) uniform { return param; }\n\
         float3 varying_function_example( float3 param) varying {\n  return param + state::normal();\n}\n\
         double use() {\n  double d = function_example( 5.0);\n  double e = function_example( 5.0, 0.0, 0.0);\n\
           double d1 = function_example( a: 5.0);\n  double d2 = function_example( b: 0.0, a: 5.0);\n  double d3 = function_example( c: 0.0, a: 5.0);\n\
@@ -897,5 +898,20 @@ fn the_uv_tile_parameters_are_new_in_mdl_1_4_section_26() {
     assert_eq!(
         codes(&check(&format!("mdl 1.3;\n{call}"))),
         vec!["no-matching-overload"]
+    );
+}
+
+#[test]
+fn a_declared_function_is_defined_in_the_module_section_12() {
+    assert_eq!(
+        check(
+            "mdl 1.4;\nfloat f(float x);\nfloat g(float x);\nfloat g(float x) { return x; }\nfloat h() = f(1.0) + g(2.0);\n"
+        ),
+        vec![("missing-definition", "f".to_string())]
+    );
+    // An unknown parameter type is one error, not two.
+    assert_eq!(
+        codes(&check("mdl 1.4;\nfloat f(missing_type x);\n")),
+        vec!["unknown-name"]
     );
 }

@@ -1,7 +1,7 @@
 //! Function declarations (section 12): parameters with defaults after
 //! those without, repeated declarations (defaults on the first only, one
-//! definition, one return type per parameter list), and no recursion,
-//! direct or through other functions.
+//! definition and at least one, one return type per parameter list), and
+//! no recursion, direct or through other functions.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -82,6 +82,23 @@ fn check_repeated_declarations(
     let root = parse_file(db, file).tree.root_node();
     let mut canonical = BTreeMap::new();
     let mut groups: BTreeMap<&str, Vec<(usize, Signature)>> = BTreeMap::new();
+    let node_of = |index: usize| {
+        root.descendant_for_byte_range(items[index].range.start, items[index].range.end)
+            .map(|mut node| {
+                while node.kind() != "function_declaration" {
+                    match node.parent() {
+                        Some(parent) => node = parent,
+                        None => break,
+                    }
+                }
+                node
+            })
+    };
+    let has_body = |index: usize| {
+        node_of(index)
+            .and_then(|node| node.child_by_field_name("body"))
+            .is_some()
+    };
     for (index, item) in items
         .iter()
         .enumerate()
@@ -126,23 +143,6 @@ fn check_repeated_declarations(
                     );
                     continue;
                 }
-                let node_of = |index: usize| {
-                    root.descendant_for_byte_range(items[index].range.start, items[index].range.end)
-                        .map(|mut node| {
-                            while node.kind() != "function_declaration" {
-                                match node.parent() {
-                                    Some(parent) => node = parent,
-                                    None => break,
-                                }
-                            }
-                            node
-                        })
-                };
-                let has_body = |index: usize| {
-                    node_of(index)
-                        .and_then(|node| node.child_by_field_name("body"))
-                        .is_some()
-                };
                 let earlier_definition = (0..index)
                     .filter(|other| canonical.get(other) == Some(&first) && *other != index)
                     .find(|other| has_body(*other));
@@ -171,7 +171,53 @@ fn check_repeated_declarations(
             }
         }
     }
+    check_definitions_exist(db, workspace, file, &canonical, &has_body, out);
     canonical
+}
+
+/// Section 12: a function declared without a body is defined later in the
+/// module ("a separate function definition can occur later in the source
+/// file"). The standard modules only declare: their functions are built in.
+fn check_definitions_exist(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    canonical: &BTreeMap<usize, usize>,
+    has_body: &dyn Fn(usize) -> bool,
+    out: &mut Vec<Diagnostic>,
+) {
+    // A package file may not declare anything (15.7), which is reported
+    // already.
+    let exempt = crate::modules::file_location(db, workspace, file).is_some_and(|location| {
+        workspace.roots(db)[location.root].name == crate::modules::STANDARD_ROOT_NAME
+            || location.canonical.ends_with("/package.pkg")
+    });
+    if exempt {
+        return;
+    }
+    let items = &module_items(db, file).items;
+    for (&index, _) in canonical.iter().filter(|(index, first)| index == first) {
+        // A parameter of unknown type is reported already, and the
+        // declarations it belongs with cannot be told.
+        let signature = function_signature(db, workspace, ItemRef { file, index });
+        if signature.is_none_or(|s| s.parameters.iter().any(|p| !p.ty.is_known())) {
+            continue;
+        }
+        let defined = canonical
+            .iter()
+            .filter(|(_, first)| **first == index)
+            .any(|(declaration, _)| has_body(*declaration));
+        if !defined {
+            out.push(Diagnostic::error(
+                "missing-definition",
+                items[index].name_range.clone(),
+                format!(
+                    "`{}` is declared but never defined: give it a body here or in a later declaration (MDL 1.4 section 12)",
+                    items[index].name
+                ),
+            ));
+        }
+    }
 }
 
 /// Section 12: "Function calls are not allowed to be recursive."
