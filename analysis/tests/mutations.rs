@@ -75,23 +75,13 @@ fn line_of(text: &str, offset: usize) -> usize {
     text[..offset].matches('\n').count() + 1
 }
 
-fn all_nodes(root: Node) -> Vec<Node> {
+/// Every node of the tree in pre-order, anonymous ones included.
+fn all_nodes(tree: &tree_sitter::Tree) -> Vec<Node<'_>> {
     let mut nodes = Vec::new();
-    let mut cursor = root.walk();
-    'nodes: loop {
-        nodes.push(cursor.node());
-        if cursor.goto_first_child() {
-            continue;
-        }
-        loop {
-            if cursor.goto_next_sibling() {
-                continue 'nodes;
-            }
-            if !cursor.goto_parent() {
-                break 'nodes;
-            }
-        }
-    }
+    mdl_analysis::syntax::preorder(tree, |node| {
+        nodes.push(node);
+        true
+    });
     nodes
 }
 
@@ -136,7 +126,7 @@ fn mutations(text: &str) -> Vec<Mutation> {
     let singles = single_functions(root, text);
     let mut found = Vec::new();
     let single_line = |range: &std::ops::Range<usize>| BTreeSet::from([line_of(text, range.start)]);
-    for node in all_nodes(root) {
+    for node in all_nodes(&tree) {
         let inside_body = std::iter::successors(node.parent(), |p| p.parent())
             .any(|p| p.kind() == "compound_statement");
         match node.kind() {

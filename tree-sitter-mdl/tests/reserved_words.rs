@@ -14,10 +14,11 @@ fn grammar_word_list(name: &str) -> Vec<String> {
         .unwrap_or_else(|| panic!("grammar.js defines {name}"));
     let list = &grammar[start..];
     let list = &list[..list.find("];").expect("the list ends")];
+    // The words are the quoted pieces: every other piece between quotes.
     list.split('\'')
-        .skip(1)
-        .step_by(2)
-        .map(str::to_string)
+        .enumerate()
+        .filter(|(index, _)| index % 2 == 1)
+        .map(|(_, word)| word.to_string())
         .collect()
 }
 

@@ -188,10 +188,9 @@ fn check_definitions_exist(
 ) {
     // A package file may not declare anything (15.7), which is reported
     // already.
-    let exempt = crate::modules::file_location(db, workspace, file).is_some_and(|location| {
-        workspace.roots(db)[location.root].name == crate::modules::STANDARD_ROOT_NAME
-            || location.canonical.ends_with("/package.pkg")
-    });
+    let exempt = crate::modules::standard_module(db, workspace, file).is_some()
+        || crate::modules::file_location(db, workspace, file)
+            .is_some_and(|location| location.canonical.ends_with("/package.pkg"));
     if exempt {
         return;
     }

@@ -19,7 +19,7 @@ use super::resolve::{Definition, file_names};
 use super::{ItemKind, module_items};
 use crate::db::Db;
 use crate::input::{SourceFile, Workspace};
-use crate::modules::{STANDARD_ROOT_NAME, file_location};
+use crate::modules::{StdModule, standard_module};
 use crate::syntax::parse_file;
 use crate::types::{Scalar, Type};
 
@@ -47,13 +47,7 @@ pub fn evaluate(
     file: SourceFile,
     node: Node,
 ) -> Result<Option<ConstValue>, DivisionByZero> {
-    Evaluator {
-        db,
-        workspace,
-        visiting: HashSet::new(),
-        depth: 0,
-    }
-    .expression(file, node)
+    Evaluator::new(db, workspace).expression(file, node)
 }
 
 /// The value of a global constant or enum value, converted to its declared
@@ -64,22 +58,13 @@ pub fn item_value(
     file: SourceFile,
     index: usize,
 ) -> Option<ConstValue> {
-    Evaluator {
-        db,
-        workspace,
-        visiting: HashSet::new(),
-        depth: 0,
-    }
-    .item(file, index)
+    Evaluator::new(db, workspace).item(file, index)
 }
 
 /// Whether `file` is the standard module `math`, whose functions are
 /// allowed in constant expressions.
 pub fn is_standard_math(db: &dyn Db, workspace: Workspace, file: SourceFile) -> bool {
-    file_location(db, workspace, file).is_some_and(|location| {
-        workspace.roots(db)[location.root].name == STANDARD_ROOT_NAME
-            && location.canonical == "/math.mdl"
-    })
+    standard_module(db, workspace, file) == Some(StdModule::Math)
 }
 
 struct Evaluator<'a> {
@@ -95,7 +80,16 @@ struct Evaluator<'a> {
 
 const MAX_DEPTH: usize = 500;
 
-impl Evaluator<'_> {
+impl<'a> Evaluator<'a> {
+    fn new(db: &'a dyn Db, workspace: Workspace) -> Self {
+        Evaluator {
+            db,
+            workspace,
+            visiting: HashSet::new(),
+            depth: 0,
+        }
+    }
+
     fn expression(
         &mut self,
         file: SourceFile,

@@ -899,13 +899,8 @@ impl<'db> Inferer<'db> {
             if declaration.kind != ItemKind::Annotation {
                 return None;
             }
-            let location = crate::modules::file_location(self.db, self.workspace, item.file)?;
-            let root = &self.workspace.roots(self.db)[location.root];
-            if root.name != crate::modules::STANDARD_ROOT_NAME {
-                return None;
-            }
-            let module = location.canonical.strip_prefix('/')?.strip_suffix(".mdl")?;
-            crate::modules::StdModule::from_name(module)?.annotation_added_in(&declaration.name)
+            crate::modules::standard_module(self.db, self.workspace, item.file)?
+                .annotation_added_in(&declaration.name)
         })
     }
 
@@ -1323,21 +1318,25 @@ impl<'db> Inferer<'db> {
         match binary_result(op, &left, &right) {
             Some(ty) => ty,
             None => {
-                let range = node
-                    .child_by_field_name("operator")
-                    .map_or(node.byte_range(), |op| op.byte_range());
-                self.diagnostics.push(Diagnostic::error(
-                    "no-matching-operator",
-                    range,
-                    format!(
-                        "`{token}` cannot be applied to `{}` and `{}` (MDL 1.4 section 6)",
-                        self.describe(&left),
-                        self.describe(&right)
-                    ),
-                ));
+                let operands =
+                    format!("`{}` and `{}`", self.describe(&left), self.describe(&right));
+                self.no_matching_operator(node, token, &operands);
                 Type::Unknown
             }
         }
+    }
+
+    /// Section 6: no built-in overload of the operator takes the operands
+    /// (described as MDL writes their types); reported at the operator.
+    fn no_matching_operator(&mut self, node: Node, token: &str, operands: &str) {
+        let range = node
+            .child_by_field_name("operator")
+            .map_or(node.byte_range(), |op| op.byte_range());
+        self.diagnostics.push(Diagnostic::error(
+            "no-matching-operator",
+            range,
+            format!("`{token}` cannot be applied to {operands} (MDL 1.4 section 6)"),
+        ));
     }
 
     fn unary(&mut self, node: Node, depth: usize) -> Type {
@@ -1353,17 +1352,8 @@ impl<'db> Inferer<'db> {
         match unary_result(op, &operand) {
             Some(ty) => ty,
             None => {
-                let range = node
-                    .child_by_field_name("operator")
-                    .map_or(node.byte_range(), |op| op.byte_range());
-                self.diagnostics.push(Diagnostic::error(
-                    "no-matching-operator",
-                    range,
-                    format!(
-                        "`{token}` cannot be applied to `{}` (MDL 1.4 section 6)",
-                        self.describe(&operand)
-                    ),
-                ));
+                let operand = format!("`{}`", self.describe(&operand));
+                self.no_matching_operator(node, token, &operand);
                 Type::Unknown
             }
         }
@@ -1414,18 +1404,9 @@ impl<'db> Inferer<'db> {
             {
                 Some(ty) => ty,
                 None => {
-                    let range = node
-                        .child_by_field_name("operator")
-                        .map_or(node.byte_range(), |op| op.byte_range());
-                    self.diagnostics.push(Diagnostic::error(
-                        "no-matching-operator",
-                        range,
-                        format!(
-                            "`{token}` cannot be applied to `{}` and `{}` (MDL 1.4 section 6)",
-                            self.describe(&left),
-                            self.describe(&right)
-                        ),
-                    ));
+                    let operands =
+                        format!("`{}` and `{}`", self.describe(&left), self.describe(&right));
+                    self.no_matching_operator(node, token, &operands);
                     return left;
                 }
             }

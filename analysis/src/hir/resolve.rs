@@ -28,6 +28,15 @@ pub enum LocalKind {
     EnumValue,
 }
 
+/// A name looked up through one import.
+enum Imported {
+    Found(Definition),
+    /// The import's module is missing (reported at the import) or not all
+    /// of its declarations are known: the name may be there.
+    MaybeUnseen,
+    Absent,
+}
+
 /// The declaration a name refers to.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Definition {
@@ -489,22 +498,10 @@ impl Resolver<'_> {
             if !import_brings(self.db, self.workspace, import, name) {
                 continue;
             }
-            match import.target {
-                Ok(ModuleRef::File(target)) => {
-                    let exports = module_exports(self.db, self.workspace, target);
-                    if let Some(first) = exports
-                        .names
-                        .get(name)
-                        .and_then(|declarations| declarations.first())
-                    {
-                        return Ok(Definition::Item {
-                            file: first.origin,
-                            index: first.item,
-                        });
-                    }
-                    trusted |= !exports.complete;
-                }
-                _ => trusted = true,
+            match self.imported_declaration(import, name) {
+                Imported::Found(definition) => return Ok(definition),
+                Imported::MaybeUnseen => trusted = true,
+                Imported::Absent => {}
             }
         }
         if trusted {
@@ -514,6 +511,26 @@ impl Resolver<'_> {
             Some(name_range) => Unresolved::DeclaredLater { name_range },
             None => Unresolved::Unknown,
         })
+    }
+
+    /// What an import that brings `name` gives for it.
+    fn imported_declaration(&self, import: &Import, name: &str) -> Imported {
+        let Ok(ModuleRef::File(target)) = import.target else {
+            return Imported::MaybeUnseen;
+        };
+        let exports = module_exports(self.db, self.workspace, target);
+        match exports
+            .names
+            .get(name)
+            .and_then(|declarations| declarations.first())
+        {
+            Some(first) => Imported::Found(Definition::Item {
+                file: first.origin,
+                index: first.item,
+            }),
+            None if !exports.complete => Imported::MaybeUnseen,
+            None => Imported::Absent,
+        }
     }
 
     /// `m::x`, `::m::x`, `p::m::x`: `x` imported through an import whose
@@ -549,22 +566,10 @@ impl Resolver<'_> {
             if !import_brings(self.db, self.workspace, import, name) {
                 continue;
             }
-            match import.target {
-                Ok(ModuleRef::File(target)) => {
-                    let exports = module_exports(self.db, self.workspace, target);
-                    if let Some(first) = exports
-                        .names
-                        .get(name)
-                        .and_then(|declarations| declarations.first())
-                    {
-                        return Ok(Definition::Item {
-                            file: first.origin,
-                            index: first.item,
-                        });
-                    }
-                    trusted |= !exports.complete;
-                }
-                _ => trusted = true,
+            match self.imported_declaration(import, name) {
+                Imported::Found(definition) => return Ok(definition),
+                Imported::MaybeUnseen => trusted = true,
+                Imported::Absent => {}
             }
         }
         if trusted {

@@ -144,6 +144,17 @@ pub fn file_location(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Opt
     file_locations(db, workspace).get(&file)
 }
 
+/// The standard module that `file` is, if it is one (in the standard root
+/// that `AnalysisHost` puts first).
+pub fn standard_module(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Option<StdModule> {
+    let location = file_location(db, workspace, file)?;
+    if workspace.roots(db)[location.root].name != STANDARD_ROOT_NAME {
+        return None;
+    }
+    let name = location.canonical.strip_prefix('/')?.strip_suffix(".mdl")?;
+    StdModule::from_name(name)
+}
+
 /// The workspace's search roots seen as a [`FileListing`].
 pub(crate) struct WorkspaceListing<'db> {
     pub roots: &'db [crate::input::SearchRoot],
