@@ -32,6 +32,10 @@ pub struct Related {
     pub file: SourceFile,
     pub range: Range<usize>,
     pub message: String,
+    /// Set while the place is the name of item `index` of `file` whose
+    /// range is not known yet: the per-declaration analyses read no other
+    /// declaration's position, and the file-level results fill it in.
+    pub(crate) item_name: Option<usize>,
 }
 
 impl Diagnostic {
@@ -68,7 +72,47 @@ impl Diagnostic {
             file,
             range,
             message: message.into(),
+            item_name: None,
         });
+        self
+    }
+
+    /// Points at the name of item `index` of `file`; the range is filled in
+    /// by [`Diagnostic::locate`].
+    pub(crate) fn with_related_item(
+        mut self,
+        file: SourceFile,
+        index: usize,
+        message: impl Into<String>,
+    ) -> Self {
+        self.related.push(Related {
+            file,
+            range: 0..0,
+            message: message.into(),
+            item_name: Some(index),
+        });
+        self
+    }
+
+    /// Turns a diagnostic of a unit of `file` that starts at `start` into
+    /// one of the file: its own ranges and those of related places in the
+    /// unit move by `start`, and item names get their ranges.
+    pub(crate) fn locate(
+        mut self,
+        file: SourceFile,
+        start: usize,
+        item_name_range: impl Fn(SourceFile, usize) -> Range<usize>,
+    ) -> Self {
+        self.range = self.range.start + start..self.range.end + start;
+        for related in &mut self.related {
+            match related.item_name.take() {
+                Some(index) => related.range = item_name_range(related.file, index),
+                None if related.file == file => {
+                    related.range = related.range.start + start..related.range.end + start
+                }
+                None => {}
+            }
+        }
         self
     }
 }

@@ -9,7 +9,7 @@ use tree_sitter::{InputEdit, Point};
 
 use crate::archive::ArchiveProblem;
 use crate::check::file_diagnostics;
-use crate::db::RootDatabase;
+use crate::db::{ExecutionLog, RootDatabase};
 use crate::diagnostic::Diagnostic;
 use crate::input::{SearchRoot, SourceFile, Workspace};
 use crate::modules::{STANDARD_ROOT_NAME, StdModule};
@@ -48,7 +48,17 @@ impl Default for AnalysisHost {
 
 impl AnalysisHost {
     pub fn new() -> Self {
-        let db = RootDatabase::default();
+        Self::with_database(RootDatabase::default())
+    }
+
+    /// A host whose database records the queries it executes, for tests
+    /// of what an edit recomputes.
+    pub fn logging_executions() -> (Self, ExecutionLog) {
+        let (db, log) = RootDatabase::logging_executions();
+        (Self::with_database(db), log)
+    }
+
+    fn with_database(db: RootDatabase) -> Self {
         let mut files = BTreeMap::new();
         for module in StdModule::ALL {
             if let Some(source) = module.source() {

@@ -18,5 +18,6 @@ pub mod modules;
 pub mod syntax;
 pub mod types;
 
+pub use db::ExecutionLog;
 pub use diagnostic::{Diagnostic, Related, Severity};
 pub use host::{AnalysisHost, ArchiveListing, FileId, FileLocation};

@@ -153,9 +153,9 @@ fn export_key(
             }
         }
         ItemKind::Variant => {
-            let item = &module_items(db, file).items[index];
+            let range = crate::hir::item_range(db, file, index);
             let root = parse_file(db, file).tree.root_node();
-            let node = root.descendant_for_byte_range(item.range.start, item.range.end)?;
+            let node = root.descendant_for_byte_range(range.start, range.end)?;
             let text = file.text(db);
             let is_material = node
                 .child_by_field_name("return_type")

@@ -8,8 +8,8 @@ use tree_sitter::Node;
 
 use crate::diagnostic::Diagnostic;
 use crate::hir::constant::ConstantContext;
-use crate::hir::module_items;
 use crate::hir::resolve::Definition;
+use crate::hir::{item_name_range, module_items};
 
 pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     match node.kind() {
@@ -100,7 +100,7 @@ fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut
                         "`{function_name}` is exported, but `{}`, named in {role}, is not; modules importing `{function_name}` could not reach it (MDL 1.4 section 15.2)",
                         item.name
                     ),
-                ).with_related(context.file, item.name_range.clone(), "declared here without `export`"));
+                ).with_related(context.file, item_name_range(context.db, context.file, index), "declared here without `export`"));
             }
         }
     }
@@ -151,9 +151,8 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
         return;
     };
     let items = &module_items(context.db, context.file).items;
-    let Some(own_index) = items
-        .iter()
-        .position(|item| item.name_range == name.byte_range())
+    let Some(own_index) = (0..items.len())
+        .position(|index| item_name_range(context.db, context.file, index) == name.byte_range())
     else {
         return;
     };

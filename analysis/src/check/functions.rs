@@ -11,7 +11,7 @@ use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::hir::infer::file_types;
 use crate::hir::signatures::{Signature, describe_type, function_signature};
-use crate::hir::{ItemKind, module_items};
+use crate::hir::{ItemKind, item_name_range, item_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::syntax::parse_file;
 use crate::types::ItemRef;
@@ -83,7 +83,8 @@ fn check_repeated_declarations(
     let mut canonical = BTreeMap::new();
     let mut groups: BTreeMap<&str, Vec<(usize, Signature)>> = BTreeMap::new();
     let node_of = |index: usize| {
-        root.descendant_for_byte_range(items[index].range.start, items[index].range.end)
+        let range = item_range(db, file, index);
+        root.descendant_for_byte_range(range.start, range.end)
             .map(|mut node| {
                 while node.kind() != "function_declaration" {
                     match node.parent() {
@@ -123,8 +124,8 @@ fn check_repeated_declarations(
             }
             Some((first, first_signature)) => {
                 canonical.insert(index, first);
-                let here = items[index].name_range.clone();
-                let there = items[first].name_range.clone();
+                let here = item_name_range(db, file, index);
+                let there = item_name_range(db, file, first);
                 if first_signature.result != signature.result
                     && first_signature.result.is_known()
                     && signature.result.is_known()
@@ -155,7 +156,7 @@ fn check_repeated_declarations(
                             here.clone(),
                             format!("`{}` with these parameters is defined already; the definition must be unique (MDL 1.4 section 12)", items[index].name),
                         )
-                        .with_related(file, items[earlier].name_range.clone(), "first defined here"),
+                        .with_related(file, item_name_range(db, file, earlier), "first defined here"),
                     );
                 }
                 if signature.parameters.iter().any(|p| p.has_default) {
@@ -209,7 +210,7 @@ fn check_definitions_exist(
         if !defined {
             out.push(Diagnostic::error(
                 "missing-definition",
-                items[index].name_range.clone(),
+                item_name_range(db, file, index),
                 format!(
                     "`{}` is declared but never defined: give it a body here or in a later declaration (MDL 1.4 section 12)",
                     items[index].name

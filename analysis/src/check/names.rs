@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
-use crate::hir::{Item, ItemKind, module_items};
+use crate::hir::{Item, ItemKind, item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{
     FileLocation, Import, ImportedNames, ModuleRef, file_location, module_exports, module_imports,
@@ -60,9 +60,9 @@ fn check_imported_names(
                 continue;
             }
             let module = module_name(db, workspace, import);
-            let declared = module_items(db, *target).named(name).next();
+            let declared = module_items(db, *target).indexed_named(name).next();
             out.push(match declared {
-                Some(item) => Diagnostic::error(
+                Some((index, _)) => Diagnostic::error(
                     "not-exported",
                     range.clone(),
                     format!(
@@ -71,7 +71,7 @@ fn check_imported_names(
                 )
                 .with_related(
                     *target,
-                    item.name_range.clone(),
+                    item_name_range(db, *target, index),
                     format!("`{name}` is declared here without `export`"),
                 ),
                 None => Diagnostic::error(
@@ -166,18 +166,19 @@ fn check_declarations(
     out: &mut Vec<Diagnostic>,
 ) {
     let items = &module_items(db, file).items;
-    let mut first_of: BTreeMap<&str, &Item> = BTreeMap::new();
-    for item in items {
-        match first_of.get(item.name.as_str()) {
+    let mut first_of: BTreeMap<&str, (usize, &Item)> = BTreeMap::new();
+    for (index, item) in items.iter().enumerate() {
+        let here = || item_name_range(db, file, index);
+        match first_of.get(item.name.as_str()).copied() {
             None => {
-                first_of.insert(&item.name, item);
+                first_of.insert(&item.name, (index, item));
                 if let Some(source) = unqualified.get(&item.name)
                     && !(source.functions_only && item.kind == ItemKind::Function)
                 {
                     out.push(
                         Diagnostic::error(
                             "redeclaration",
-                            item.name_range.clone(),
+                            here(),
                             format!(
                                 "`{}` is imported unqualified from `{}`; only functions may add overloads to an imported name (MDL 1.4 section 15.3)",
                                 item.name, source.module_name
@@ -187,11 +188,11 @@ fn check_declarations(
                     );
                 }
             }
-            Some(first) if !may_share_name(first.kind, item.kind) => {
+            Some((first_index, first)) if !may_share_name(first.kind, item.kind) => {
                 out.push(
                     Diagnostic::error(
                         "redeclaration",
-                        item.name_range.clone(),
+                        here(),
                         format!(
                             "`{}` is already declared as {} in this module (MDL 1.4 section 15)",
                             item.name,
@@ -200,16 +201,18 @@ fn check_declarations(
                     )
                     .with_related(
                         file,
-                        first.name_range.clone(),
+                        item_name_range(db, file, first_index),
                         "first declared here",
                     ),
                 );
             }
-            Some(first) if first.exported != item.exported && item.kind == ItemKind::Function => {
+            Some((first_index, first))
+                if first.exported != item.exported && item.kind == ItemKind::Function =>
+            {
                 out.push(
                     Diagnostic::error(
                         "mixed-export-overloads",
-                        item.name_range.clone(),
+                        here(),
                         format!(
                             "the overloads of `{}` must all be exported or none: this one is {}, the first is {} (MDL 1.4 section 15.2)",
                             item.name,
@@ -217,7 +220,7 @@ fn check_declarations(
                             if first.exported { "exported" } else { "not" }
                         ),
                     )
-                    .with_related(file, first.name_range.clone(), "first declared here"),
+                    .with_related(file, item_name_range(db, file, first_index), "first declared here"),
                 );
             }
             Some(_) => {}

@@ -35,12 +35,12 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
                     ),
                 )
             }
-            (Unresolved::DeclaredLater { name_range }, _) => Diagnostic::error(
+            (Unresolved::DeclaredLater { index }, _) => Diagnostic::error(
                 "used-before-declaration",
                 range,
                 format!("`{name}` is used before its declaration; declare it further up"),
             )
-            .with_related(file, name_range.clone(), "declared here"),
+            .with_related(file, crate::hir::item_name_range(db, file, *index), "declared here"),
             (Unresolved::ModuleNotImported { qualifier }, use_kind) => {
                 let message = format!(
                     "`{qualifier}` is not an imported module: add `import {qualifier}::*;` (MDL 1.4 section 15.1)"

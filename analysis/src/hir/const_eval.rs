@@ -15,13 +15,12 @@ use std::ops::Range;
 
 use tree_sitter::Node;
 
-use super::resolve::{Definition, file_names};
-use super::{ItemKind, module_items};
+use super::resolve::Definition;
+use super::{ItemKind, SyntaxContext, item_name_syntax, module_items};
 use crate::db::Db;
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{StdModule, standard_module};
-use crate::syntax::parse_file;
-use crate::types::{Scalar, Type};
+use crate::types::{ItemRef, Scalar, Type};
 
 /// A constant's value. Vectors hold scalars of one kind.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,16 +37,16 @@ pub enum ConstValue {
 /// Where a constant expression in the evaluated file divides by zero.
 pub type DivisionByZero = Range<usize>;
 
-/// The value of the constant expression `node` of `file`; `Ok(None)` where
-/// it is not constant or its value is not modelled, `Err` at the divisor of
-/// a division by zero in this file.
+/// The value of the constant expression `node`, read in its context;
+/// `Ok(None)` where it is not constant or its value is not modelled, `Err`
+/// at the divisor of a division by zero in that syntax.
 pub fn evaluate(
     db: &dyn Db,
     workspace: Workspace,
-    file: SourceFile,
+    context: SyntaxContext<'_>,
     node: Node,
 ) -> Result<Option<ConstValue>, DivisionByZero> {
-    Evaluator::new(db, workspace).expression(file, node)
+    Evaluator::new(db, workspace).expression(context, node)
 }
 
 /// The value of a global constant or enum value, converted to its declared
@@ -92,41 +91,41 @@ impl<'a> Evaluator<'a> {
 
     fn expression(
         &mut self,
-        file: SourceFile,
+        context: SyntaxContext<'_>,
         node: Node,
     ) -> Result<Option<ConstValue>, DivisionByZero> {
         if self.depth > MAX_DEPTH {
             return Ok(None);
         }
         self.depth += 1;
-        let value = self.expression_value(file, node);
+        let value = self.expression_value(context, node);
         self.depth -= 1;
         value
     }
 
     fn expression_value(
         &mut self,
-        file: SourceFile,
+        context: SyntaxContext<'_>,
         node: Node,
     ) -> Result<Option<ConstValue>, DivisionByZero> {
-        let text = &file.text(self.db)[node.byte_range()];
+        let text = &context.text[node.byte_range()];
         Ok(match node.kind() {
             "integer_literal" => parse_integer(text).map(|v| ConstValue::Int(v as i32)),
             "float_literal" => parse_float(text),
             "boolean_literal" => Some(ConstValue::Bool(text == "true")),
             "string_literal" | "concatenated_string" => {
-                Some(ConstValue::String(string_value(node, file.text(self.db))))
+                Some(ConstValue::String(string_value(node, context.text)))
             }
             "parenthesized_expression" => match node.named_child(0) {
-                Some(inner) => return self.expression(file, inner),
+                Some(inner) => return self.expression(context, inner),
                 None => None,
             },
             "unary_expression" => {
                 let Some(argument) = node.child_by_field_name("argument") else {
                     return Ok(None);
                 };
-                let operator = operator_text(node, file.text(self.db));
-                self.expression(file, argument)?
+                let operator = operator_text(node, context.text);
+                self.expression(context, argument)?
                     .and_then(|value| unary(operator, value))
             }
             "binary_expression" => {
@@ -136,8 +135,11 @@ impl<'a> Evaluator<'a> {
                 ) else {
                     return Ok(None);
                 };
-                let operator = operator_text(node, file.text(self.db));
-                let (a, b) = (self.expression(file, left)?, self.expression(file, right)?);
+                let operator = operator_text(node, context.text);
+                let (a, b) = (
+                    self.expression(context, left)?,
+                    self.expression(context, right)?,
+                );
                 if matches!(operator, "/" | "%") && b.as_ref().is_some_and(has_zero) {
                     return Err(right.byte_range());
                 }
@@ -154,9 +156,9 @@ impl<'a> Evaluator<'a> {
                 ) else {
                     return Ok(None);
                 };
-                let condition = self.expression(file, condition)?;
-                let consequence = self.expression(file, consequence)?;
-                let alternative = self.expression(file, alternative)?;
+                let condition = self.expression(context, condition)?;
+                let consequence = self.expression(context, consequence)?;
+                let alternative = self.expression(context, alternative)?;
                 match condition {
                     Some(ConstValue::Bool(true)) => consequence,
                     Some(ConstValue::Bool(false)) => alternative,
@@ -170,12 +172,13 @@ impl<'a> Evaluator<'a> {
                 ) else {
                     return Ok(None);
                 };
-                let member = &file.text(self.db)[member.byte_range()];
-                self.expression(file, object)?
+                let member = &context.text[member.byte_range()];
+                self.expression(context, object)?
                     .and_then(|value| component(value, member))
             }
             "identifier" | "qualified_name" => {
-                match file_names(self.db, self.workspace, file)
+                match context
+                    .names
                     .reference_at(&node.byte_range())
                     .map(|r| &r.resolution)
                 {
@@ -183,12 +186,16 @@ impl<'a> Evaluator<'a> {
                     _ => None,
                 }
             }
-            "call_expression" => return self.call(file, node),
+            "call_expression" => return self.call(context, node),
             _ => None,
         })
     }
 
-    fn call(&mut self, file: SourceFile, node: Node) -> Result<Option<ConstValue>, DivisionByZero> {
+    fn call(
+        &mut self,
+        context: SyntaxContext<'_>,
+        node: Node,
+    ) -> Result<Option<ConstValue>, DivisionByZero> {
         let (Some(function), Some(arguments)) = (
             node.child_by_field_name("function"),
             node.child_by_field_name("arguments"),
@@ -206,7 +213,7 @@ impl<'a> Evaluator<'a> {
                 all_known = false;
                 continue;
             }
-            match self.expression(file, argument)? {
+            match self.expression(context, argument)? {
                 Some(value) => values.push(value),
                 None => all_known = false,
             }
@@ -214,13 +221,14 @@ impl<'a> Evaluator<'a> {
         if !all_known {
             return Ok(None);
         }
-        let text = file.text(self.db);
+        let text = context.text;
         Ok(match function.kind() {
             "builtin_type" => {
                 Type::builtin(&text[function.byte_range()]).and_then(|ty| construct(&ty, values))
             }
             "identifier" | "qualified_name" => {
-                match file_names(self.db, self.workspace, file)
+                match context
+                    .names
                     .reference_at(&function.byte_range())
                     .map(|r| &r.resolution)
                 {
@@ -252,8 +260,7 @@ impl<'a> Evaluator<'a> {
     fn item_uncached(&mut self, file: SourceFile, index: usize) -> Option<ConstValue> {
         let items = &module_items(self.db, file).items;
         let item = items.get(index)?;
-        let root = parse_file(self.db, file).tree.root_node();
-        let name = root.descendant_for_byte_range(item.name_range.start, item.name_range.end)?;
+        let (context, name) = item_name_syntax(self.db, self.workspace, ItemRef { file, index })?;
         let declarator = name.parent()?;
         match item.kind {
             ItemKind::Constant => {
@@ -262,11 +269,11 @@ impl<'a> Evaluator<'a> {
                     .and_then(|declaration| declaration.child_by_field_name("type"))
                     .and_then(|ty| {
                         (ty.kind() == "builtin_type")
-                            .then(|| Type::builtin(&file.text(self.db)[ty.byte_range()]))
+                            .then(|| Type::builtin(&context.text[ty.byte_range()]))
                             .flatten()
                     });
                 if let Some(value) = declarator.child_by_field_name("value") {
-                    let value = self.expression(file, value).ok().flatten()?;
+                    let value = self.expression(context, value).ok().flatten()?;
                     match declared {
                         Some(ty) => convert(&ty, value),
                         None => Some(value),
@@ -276,13 +283,13 @@ impl<'a> Evaluator<'a> {
                     let mut cursor = arguments.walk();
                     let mut values = Vec::new();
                     for argument in arguments.named_children(&mut cursor) {
-                        values.push(self.expression(file, argument).ok().flatten()?);
+                        values.push(self.expression(context, argument).ok().flatten()?);
                     }
                     construct(&declared?, values)
                 }
             }
             ItemKind::EnumValue => match declarator.child_by_field_name("value") {
-                Some(value) => match self.expression(file, value).ok().flatten()? {
+                Some(value) => match self.expression(context, value).ok().flatten()? {
                     ConstValue::Int(v) => Some(ConstValue::Int(v)),
                     other => convert(&Type::Scalar(Scalar::Int), other),
                 },

@@ -156,6 +156,11 @@ impl ConstantContext<'_> {
 
     /// The value of a constant expression, `Err` for a division by zero.
     pub fn value(&self, node: Node) -> Result<Option<ConstValue>, Range<usize>> {
-        super::const_eval::evaluate(self.db, self.workspace, self.file, node)
+        let context = super::SyntaxContext {
+            file: self.file,
+            text: self.text,
+            names: self.names,
+        };
+        super::const_eval::evaluate(self.db, self.workspace, context, node)
     }
 }

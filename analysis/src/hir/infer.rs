@@ -9,17 +9,17 @@ use std::ops::Range;
 
 use tree_sitter::Node;
 
-use super::resolve::{Definition, FileNames, LocalKind, file_names};
+use super::resolve::{Definition, FileNames, LocalKind};
 use super::signatures::{
     Signature, constant_type, constructors, describe_type, function_signature, item_type,
     lower_type, struct_fields,
 };
-use super::{ItemKind, module_items};
+use super::{ItemKind, SyntaxContext, module_items};
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{ModuleRef, import_brings, module_exports, module_imports};
-use crate::syntax::parse_file;
+use crate::syntax::units::{Unit, file_units, unit_starts, unit_tree};
 use crate::types::{
     ArraySize, BinaryOperator, ItemRef, Scalar, Type, UnaryOperator, binary_result, unary_result,
 };
@@ -55,14 +55,52 @@ impl FileTypes {
     }
 }
 
+/// The types of a whole file, with offsets in the file.
 #[salsa::tracked(returns(ref))]
 pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTypes {
+    let mut types = FileTypes::default();
+    let name_range = |file, index| super::item_name_range(db, file, index);
+    for (&unit, &start) in file_units(db, file).iter().zip(unit_starts(db, file)) {
+        let unit = unit_types(db, workspace, unit);
+        let shift = |range: &Range<usize>| range.start + start..range.end + start;
+        types.diagnostics.extend(
+            unit.diagnostics
+                .iter()
+                .map(|diagnostic| diagnostic.clone().locate(file, start, name_range)),
+        );
+        types
+            .calls
+            .extend(unit.calls.iter().map(|call| ResolvedCall {
+                range: shift(&call.range),
+                ..call.clone()
+            }));
+        types.expression_types.extend(
+            unit.expression_types
+                .iter()
+                .map(|(range, ty)| (shift(range), ty.clone())),
+        );
+        types.declared_types.extend(
+            unit.declared_types
+                .iter()
+                .map(|(range, ty)| (shift(range), ty.clone())),
+        );
+    }
+    types
+}
+
+/// The types of one unit, with offsets relative to the unit's start; its
+/// diagnostics name other items by index (see [`Diagnostic::locate`]).
+#[salsa::tracked(returns(ref))]
+pub fn unit_types<'db>(db: &'db dyn Db, workspace: Workspace, unit: Unit<'db>) -> FileTypes {
+    let context = SyntaxContext::of_unit(db, workspace, unit);
     let mut inferer = Inferer {
         db,
         workspace,
-        file,
-        text: file.text(db),
-        names: file_names(db, workspace, file),
+        file: context.file,
+        unit: *unit.ordinal(db),
+        tree: &unit_tree(db, unit).tree,
+        text: context.text,
+        names: context.names,
         locals: HashMap::new(),
         return_type: None,
         current_function: None,
@@ -74,7 +112,7 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
         expression_types: Vec::new(),
         declared_types: Vec::new(),
     };
-    let root = parse_file(db, file).tree.root_node();
+    let root = inferer.tree.root_node();
     let mut cursor = root.walk();
     for item in root.named_children(&mut cursor) {
         inferer.item(item);
@@ -120,6 +158,10 @@ struct Inferer<'db> {
     db: &'db dyn Db,
     workspace: Workspace,
     file: SourceFile,
+    /// The ordinal of the unit typed; `tree`, `text` and `names` are its
+    /// own, and so are the offsets of the results.
+    unit: usize,
+    tree: &'db tree_sitter::Tree,
     text: &'db str,
     names: &'db FileNames,
     /// The declared types of locals, by the range of their names.
@@ -142,13 +184,21 @@ struct Inferer<'db> {
 }
 
 impl<'db> Inferer<'db> {
+    fn context(&self) -> SyntaxContext<'db> {
+        SyntaxContext {
+            file: self.file,
+            text: self.text,
+            names: self.names,
+        }
+    }
+
     fn describe(&self, ty: &Type) -> String {
         describe_type(self.db, ty)
     }
 
     fn lower(&self, node: Option<Node>) -> Type {
         node.map_or(Type::Unknown, |node| {
-            lower_type(self.db, self.workspace, self.file, node)
+            lower_type(self.db, self.workspace, self.context(), node)
         })
     }
 
@@ -161,9 +211,7 @@ impl<'db> Inferer<'db> {
                 self.current_function = module_items(self.db, self.file)
                     .items
                     .iter()
-                    .position(|item| {
-                        item.range == node.byte_range() && item.kind == ItemKind::Function
-                    })
+                    .position(|item| item.unit == self.unit && item.kind == ItemKind::Function)
                     .map(|index| ItemRef {
                         file: self.file,
                         index,
@@ -554,9 +602,9 @@ impl<'db> Inferer<'db> {
                                     &self.text[node.byte_range()]
                                 ),
                             )
-                            .with_related(
+                            .with_related_item(
                                 *file,
-                                declaration.name_range.clone(),
+                                *index,
                                 "declared here",
                             ),
                         );
@@ -647,12 +695,12 @@ impl<'db> Inferer<'db> {
                 if let Ok(Definition::Local { kind, name_range }) = &resolution
                     && *kind != LocalKind::Type
                 {
-                    self.not_callable(
-                        function,
-                        describe_local(*kind),
+                    let diagnostic = self.not_callable(function, describe_local(*kind));
+                    self.diagnostics.push(diagnostic.with_related(
                         self.file,
                         name_range.clone(),
-                    );
+                        "declared here",
+                    ));
                     return Type::Unknown;
                 }
                 let Ok(Definition::Item { file, index }) = resolution else {
@@ -689,7 +737,12 @@ impl<'db> Inferer<'db> {
                     }
                     ItemKind::Constant | ItemKind::EnumValue => {
                         let what = declaration.kind.describe_with_article();
-                        self.not_callable(function, &what, file, declaration.name_range.clone());
+                        let diagnostic = self.not_callable(function, &what);
+                        self.diagnostics.push(diagnostic.with_related_item(
+                            file,
+                            index,
+                            "declared here",
+                        ));
                         Type::Unknown
                     }
                     _ => Type::Unknown,
@@ -707,8 +760,7 @@ impl<'db> Inferer<'db> {
     /// ignored.
     fn annotations(&mut self) {
         let mut annotations = Vec::new();
-        let tree = parse_file(self.db, self.file);
-        crate::syntax::preorder(&tree.tree, |node| {
+        crate::syntax::preorder(self.tree, |node| {
             let kind = node.kind();
             if kind == "annotation" {
                 annotations.push(node);
@@ -796,24 +848,15 @@ impl<'db> Inferer<'db> {
     }
 
     /// Section 12: only functions and types can be called.
-    fn not_callable(
-        &mut self,
-        function: Node,
-        what: &str,
-        declared_in: SourceFile,
-        declaration: Range<usize>,
-    ) {
-        self.diagnostics.push(
-            Diagnostic::error(
-                "not-callable",
-                function.byte_range(),
-                format!(
-                    "`{}` is {what}, not a function, and cannot be called (MDL 1.4 section 12)",
-                    &self.text[function.byte_range()]
-                ),
-            )
-            .with_related(declared_in, declaration, "declared here"),
-        );
+    fn not_callable(&self, function: Node, what: &str) -> Diagnostic {
+        Diagnostic::error(
+            "not-callable",
+            function.byte_range(),
+            format!(
+                "`{}` is {what}, not a function, and cannot be called (MDL 1.4 section 12)",
+                &self.text[function.byte_range()]
+            ),
+        )
     }
 
     /// Sections 7.1 and 7.2: an array is constructed by default, copied
@@ -1011,7 +1054,7 @@ impl<'db> Inferer<'db> {
 
     fn own_overloads(&self, name: &str, at: usize, kind: ItemKind, items: &mut Vec<ItemRef>) {
         for (index, item) in module_items(self.db, self.file).indexed_named(name) {
-            if item.kind == kind && item.name_range.start <= at {
+            if item.kind == kind && item.visible_at(self.unit, at) {
                 items.push(ItemRef {
                     file: self.file,
                     index,
@@ -1102,10 +1145,7 @@ impl<'db> Inferer<'db> {
     ) -> Diagnostic {
         let description = format!("`{}` {why}", signature.describe(self.db, name));
         match signature.item {
-            Some(item) => {
-                let declaration = &module_items(self.db, item.file).items[item.index];
-                diagnostic.with_related(item.file, declaration.name_range.clone(), description)
-            }
+            Some(item) => diagnostic.with_related_item(item.file, item.index, description),
             // Built-in constructors have no declaration to point at.
             None => {
                 diagnostic.message.push_str(&format!("\n  {description}"));

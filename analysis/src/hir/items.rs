@@ -1,7 +1,8 @@
 //! The module-level declarations of a file: what each one is, its name and
-//! whether it is exported. Bodies are not looked at, so an edit inside a
-//! function body leaves this result equal to the last one (except for the
-//! ranges after the edit).
+//! whether it is exported. Each is found in its unit (`syntax::units`), with
+//! its ranges relative to the unit's start, so an edit anywhere but in a
+//! declaration's name or kind leaves this result equal to the last one.
+//! [`item_name_range`] and [`item_range`] give the ranges in the file.
 
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -10,7 +11,8 @@ use tree_sitter::Node;
 
 use crate::db::Db;
 use crate::input::SourceFile;
-use crate::syntax::{MdlVersion, parse_file};
+use crate::syntax::MdlVersion;
+use crate::syntax::units::{Unit, file_unit, file_units, unit_node, unit_starts};
 
 /// What a module-level declaration declares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -65,9 +67,14 @@ impl ItemKind {
 pub struct Item {
     pub kind: ItemKind,
     pub name: String,
-    pub name_range: Range<usize>,
-    /// The whole declaration.
-    pub range: Range<usize>,
+    /// The ordinal of the unit (top-level declaration) that declares it.
+    pub unit: usize,
+    /// The name's range, relative to the unit's start.
+    pub name_in_unit: Range<usize>,
+    /// For an enum value, its enumerator's range relative to the unit's
+    /// start; `None` where the declaration is the whole unit. (A unit's
+    /// length is not kept here: it changes with every edit of a body.)
+    pub enumerator_in_unit: Option<Range<usize>>,
     pub exported: bool,
     /// For an enum value, the index of its enum in the same module.
     pub parent: Option<usize>,
@@ -79,6 +86,12 @@ pub struct Item {
 }
 
 impl Item {
+    /// Whether a use at offset `at` of unit `unit` comes after the item's
+    /// name: module-level declarations are visible from there on.
+    pub fn visible_at(&self, unit: usize, at: usize) -> bool {
+        self.unit < unit || (self.unit == unit && self.name_in_unit.start <= at)
+    }
+
     pub fn available_in(&self, version: MdlVersion) -> bool {
         self.since.is_none_or(|since| version >= since)
             && self.until.is_none_or(|until| version < until)
@@ -118,14 +131,53 @@ impl ModuleItems {
 
 #[salsa::tracked(returns(ref))]
 pub fn module_items(db: &dyn Db, file: SourceFile) -> ModuleItems {
-    let text = file.text(db);
-    let root = parse_file(db, file).tree.root_node();
     let mut items = Vec::new();
-    let mut cursor = root.walk();
-    for node in root.named_children(&mut cursor) {
-        lower_item(node, text, &mut items);
+    for &unit in file_units(db, file) {
+        let first = items.len();
+        items.extend(unit_items(db, unit).iter().cloned().map(|mut item| {
+            item.unit = *unit.ordinal(db);
+            item.parent = item.parent.map(|parent| parent + first);
+            item
+        }));
     }
     ModuleItems::new(items)
+}
+
+/// The declarations of one unit, with parents indexed within the unit.
+#[salsa::tracked(returns(ref))]
+fn unit_items<'db>(db: &'db dyn Db, unit: Unit<'db>) -> Vec<Item> {
+    let mut items = Vec::new();
+    if let Some(node) = unit_node(db, unit) {
+        lower_item(node, unit.text(db), &mut items);
+    }
+    items
+}
+
+/// The range of an item's name in its file.
+pub fn item_name_range(db: &dyn Db, file: SourceFile, index: usize) -> Range<usize> {
+    let item = &module_items(db, file).items[index];
+    shifted(&item.name_in_unit, unit_start(db, file, item.unit))
+}
+
+/// The range of an item's whole declaration in its file.
+pub fn item_range(db: &dyn Db, file: SourceFile, index: usize) -> Range<usize> {
+    let item = &module_items(db, file).items[index];
+    let start = unit_start(db, file, item.unit);
+    match &item.enumerator_in_unit {
+        Some(range) => shifted(range, start),
+        None => {
+            let length = file_unit(db, file, item.unit).map_or(0, |unit| unit.text(db).len());
+            start..start + length
+        }
+    }
+}
+
+fn unit_start(db: &dyn Db, file: SourceFile, ordinal: usize) -> usize {
+    unit_starts(db, file).get(ordinal).copied().unwrap_or(0)
+}
+
+fn shifted(range: &Range<usize>, by: usize) -> Range<usize> {
+    range.start + by..range.end + by
 }
 
 fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
@@ -204,8 +256,9 @@ fn push_named(
     items.push(Item {
         kind,
         name: text[name.byte_range()].to_string(),
-        name_range: name.byte_range(),
-        range,
+        unit: 0,
+        name_in_unit: name.byte_range(),
+        enumerator_in_unit: (kind == ItemKind::EnumValue).then_some(range),
         exported,
         parent: None,
         since: None,

@@ -2,9 +2,11 @@
 
 pub mod const_eval;
 pub mod constant;
+mod context;
 pub mod infer;
 mod items;
 pub mod resolve;
 pub mod signatures;
 
-pub use items::{Item, ItemKind, ModuleItems, module_items};
+pub use context::{SyntaxContext, item_name_syntax, item_syntax};
+pub use items::{Item, ItemKind, ModuleItems, item_name_range, item_range, module_items};

@@ -5,6 +5,11 @@
 //! expressions, and the size identifiers of size-deferred array parameters.
 //! Locals and module-level declarations are visible after their
 //! declaration only.
+//!
+//! Names are resolved per unit (`syntax::units`), in the unit's own tree:
+//! [`unit_names`] reads no other unit's text, so an edit elsewhere in the
+//! file leaves it valid. [`file_names`] joins the units' results with
+//! offsets in the file.
 
 use std::ops::Range;
 
@@ -14,7 +19,7 @@ use super::{ItemKind, module_items};
 use crate::db::Db;
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{Import, ModuleRef, import_brings, module_exports, module_imports};
-use crate::syntax::parse_file;
+use crate::syntax::units::{Unit, file_units, unit_starts, unit_tree};
 
 /// What a local name is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -57,8 +62,8 @@ pub enum Definition {
 pub enum Unresolved {
     /// No declaration of that name is visible.
     Unknown,
-    /// The module declares it, but further down.
-    DeclaredLater { name_range: Range<usize> },
+    /// The module declares it, but further down: its item index.
+    DeclaredLater { index: usize },
     /// `m::x` where no import has the qualifier `m`.
     ModuleNotImported { qualifier: String },
     /// `m::x` where `m` exports `x` but no import of `m` brings it in.
@@ -113,20 +118,31 @@ pub struct FileNames {
     pub redeclared_locals: Vec<(usize, usize)>,
 }
 
+/// The names of a whole file, with offsets in the file.
 #[salsa::tracked(returns(ref))]
 pub fn file_names(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileNames {
-    let text = file.text(db);
-    let tree = &parse_file(db, file).tree;
+    let mut names = FileNames::default();
+    for (&unit, &start) in file_units(db, file).iter().zip(unit_starts(db, file)) {
+        names.append_shifted(unit_names(db, workspace, unit), start);
+    }
+    names
+}
+
+/// The names of one unit, with offsets relative to the unit's start.
+#[salsa::tracked(returns(ref))]
+pub fn unit_names<'db>(db: &'db dyn Db, workspace: Workspace, unit: Unit<'db>) -> FileNames {
+    let file = *unit.file(db);
     let mut resolver = Resolver {
         db,
         workspace,
         file,
-        text,
+        unit: *unit.ordinal(db),
+        text: unit.text(db),
         imports: module_imports(db, workspace, file),
         scopes: Vec::new(),
         names: FileNames::default(),
     };
-    resolver.walk(tree.root_node(), 0);
+    resolver.walk(unit_tree(db, unit).tree.root_node(), 0);
     let mut names = resolver.names;
     names
         .references
@@ -135,6 +151,36 @@ pub fn file_names(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileNa
 }
 
 impl FileNames {
+    /// Adds the names of a unit that starts at `start`.
+    fn append_shifted(&mut self, unit: &FileNames, start: usize) {
+        let shift = |range: &Range<usize>| range.start + start..range.end + start;
+        let first_local = self.locals.len();
+        self.references
+            .extend(unit.references.iter().map(|reference| Reference {
+                range: shift(&reference.range),
+                resolution: match &reference.resolution {
+                    Ok(Definition::Local { name_range, kind }) => Ok(Definition::Local {
+                        name_range: shift(name_range),
+                        kind: *kind,
+                    }),
+                    other => other.clone(),
+                },
+                ..reference.clone()
+            }));
+        self.locals
+            .extend(unit.locals.iter().map(|local| LocalDeclaration {
+                name_range: shift(&local.name_range),
+                scope: shift(&local.scope),
+                owner: local.owner.map(|owner| owner + first_local),
+                ..local.clone()
+            }));
+        self.redeclared_locals.extend(
+            unit.redeclared_locals
+                .iter()
+                .map(|(second, first)| (second + first_local, first + first_local)),
+        );
+    }
+
     /// The reference whose name covers exactly `range`.
     pub fn reference_at(&self, range: &Range<usize>) -> Option<&Reference> {
         let key = (range.start, range.end);
@@ -162,6 +208,8 @@ struct Resolver<'db> {
     db: &'db dyn Db,
     workspace: Workspace,
     file: SourceFile,
+    /// The ordinal of the unit resolved; `text` and offsets are its own.
+    unit: usize,
     text: &'db str,
     imports: &'db [Import],
     scopes: Vec<Scope>,
@@ -485,13 +533,13 @@ impl Resolver<'_> {
         let items = module_items(self.db, self.file);
         let mut declared_later = None;
         for (index, item) in items.indexed_named(name) {
-            if item.name_range.start <= at {
+            if item.visible_at(self.unit, at) {
                 return Ok(Definition::Item {
                     file: self.file,
                     index,
                 });
             }
-            declared_later.get_or_insert(item.name_range.clone());
+            declared_later.get_or_insert(index);
         }
         let mut trusted = false;
         for import in self.imports.iter().filter(|import| import.unqualified) {
@@ -508,7 +556,7 @@ impl Resolver<'_> {
             return Ok(Definition::External);
         }
         Err(match declared_later {
-            Some(name_range) => Unresolved::DeclaredLater { name_range },
+            Some(index) => Unresolved::DeclaredLater { index },
             None => Unresolved::Unknown,
         })
     }

@@ -3,11 +3,10 @@
 
 use tree_sitter::Node;
 
-use super::resolve::{Definition, file_names};
-use super::{ItemKind, module_items};
+use super::resolve::Definition;
+use super::{ItemKind, SyntaxContext, item_syntax, module_items};
 use crate::db::Db;
-use crate::input::{SourceFile, Workspace};
-use crate::syntax::parse_file;
+use crate::input::Workspace;
 use crate::types::{ArraySize, ItemRef, Type};
 
 /// One parameter of a function (or a field of a struct, for constructors).
@@ -85,38 +84,41 @@ pub fn describe_type(db: &dyn Db, ty: &Type) -> String {
     keyword.to_string()
 }
 
-/// The type that type syntax in `file` denotes.
-pub fn lower_type(db: &dyn Db, workspace: Workspace, file: SourceFile, node: Node) -> Type {
-    let text = file.text(db);
+/// The type that type syntax denotes, read in its context.
+pub fn lower_type(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    node: Node,
+) -> Type {
+    let text = context.text;
     match node.kind() {
         "builtin_type" => Type::builtin(&text[node.byte_range()]).unwrap_or(Type::Unknown),
         "frequency_qualified_type" => node
             .child_by_field_name("type")
             .map_or(Type::Unknown, |inner| {
-                lower_type(db, workspace, file, inner)
+                lower_type(db, workspace, context, inner)
             }),
-        "type_identifier" | "qualified_type" => {
-            let names = file_names(db, workspace, file);
-            match names
-                .reference_at(&node.byte_range())
-                .map(|r| &r.resolution)
-            {
-                Some(Ok(Definition::Item { file, index })) => item_type(
-                    db,
-                    workspace,
-                    ItemRef {
-                        file: *file,
-                        index: *index,
-                    },
-                ),
-                _ => Type::Unknown,
-            }
-        }
+        "type_identifier" | "qualified_type" => match context
+            .names
+            .reference_at(&node.byte_range())
+            .map(|r| &r.resolution)
+        {
+            Some(Ok(Definition::Item { file, index })) => item_type(
+                db,
+                workspace,
+                ItemRef {
+                    file: *file,
+                    index: *index,
+                },
+            ),
+            _ => Type::Unknown,
+        },
         "array_type" => {
             let element = node
                 .child_by_field_name("element")
                 .map_or(Type::Unknown, |element| {
-                    lower_type(db, workspace, file, element)
+                    lower_type(db, workspace, context, element)
                 });
             let size = match node.child_by_field_name("size") {
                 None => ArraySize::Deferred(String::new()),
@@ -128,20 +130,18 @@ pub fn lower_type(db: &dyn Db, workspace: Workspace, file: SourceFile, node: Nod
                 Some(size) if size.kind() == "integer_literal" => text[size.byte_range()]
                     .parse()
                     .map_or(ArraySize::Unknown, ArraySize::Immediate),
-                Some(size) if size.kind() == "identifier" => {
-                    let names = file_names(db, workspace, file);
-                    match names
-                        .reference_at(&size.byte_range())
-                        .map(|r| &r.resolution)
-                    {
-                        Some(Ok(Definition::Local {
-                            kind: super::resolve::LocalKind::SizeIdentifier,
-                            ..
-                        })) => ArraySize::Deferred(text[size.byte_range()].to_string()),
-                        _ => constant_size(db, workspace, file, size),
-                    }
-                }
-                Some(size) => constant_size(db, workspace, file, size),
+                Some(size) if size.kind() == "identifier" => match context
+                    .names
+                    .reference_at(&size.byte_range())
+                    .map(|r| &r.resolution)
+                {
+                    Some(Ok(Definition::Local {
+                        kind: super::resolve::LocalKind::SizeIdentifier,
+                        ..
+                    })) => ArraySize::Deferred(text[size.byte_range()].to_string()),
+                    _ => constant_size(db, workspace, context, size),
+                },
+                Some(size) => constant_size(db, workspace, context, size),
             };
             Type::Array(Box::new(element), size)
         }
@@ -150,8 +150,13 @@ pub fn lower_type(db: &dyn Db, workspace: Workspace, file: SourceFile, node: Nod
 }
 
 /// A size-immediate array's size (section 7): a constant non-negative int.
-fn constant_size(db: &dyn Db, workspace: Workspace, file: SourceFile, size: Node) -> ArraySize {
-    match super::const_eval::evaluate(db, workspace, file, size) {
+fn constant_size(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    size: Node,
+) -> ArraySize {
+    match super::const_eval::evaluate(db, workspace, context, size) {
         Ok(Some(super::const_eval::ConstValue::Int(n))) => {
             u32::try_from(n).map_or(ArraySize::Unknown, ArraySize::Immediate)
         }
@@ -169,25 +174,13 @@ pub fn item_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
     match declaration.kind {
         ItemKind::Struct => Type::Struct(item),
         ItemKind::Enum => Type::Enum(item),
-        ItemKind::Typedef => item_node(db, item.file, &declaration.range, "typedef_declaration")
-            .and_then(|node| node.child_by_field_name("type"))
-            .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty)),
+        ItemKind::Typedef => item_syntax(db, workspace, item, "typedef_declaration")
+            .and_then(|(context, node)| Some((context, node.child_by_field_name("type")?)))
+            .map_or(Type::Unknown, |(context, ty)| {
+                lower_type(db, workspace, context, ty)
+            }),
         _ => Type::Unknown,
     }
-}
-
-fn item_node<'db>(
-    db: &'db dyn Db,
-    file: SourceFile,
-    range: &std::ops::Range<usize>,
-    kind: &str,
-) -> Option<Node<'db>> {
-    let root = parse_file(db, file).tree.root_node();
-    let mut node = root.descendant_for_byte_range(range.start, range.end)?;
-    while node.kind() != kind || node.byte_range() != *range {
-        node = node.parent()?;
-    }
-    Some(node)
 }
 
 /// The signature of a function (or annotation) declaration.
@@ -199,11 +192,11 @@ pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> O
     } else {
         "function_declaration"
     };
-    let node = item_node(db, item.file, &declaration.range, kind)?;
+    let (context, node) = item_syntax(db, workspace, item, kind)?;
     let result = node
         .child_by_field_name("return_type")
-        .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty));
-    let text = item.file.text(db);
+        .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
+    let text = context.text;
     let mut parameters = Vec::new();
     if let Some(list) = node.child_by_field_name("parameters") {
         let mut cursor = list.walk();
@@ -213,7 +206,7 @@ pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> O
         {
             let ty = parameter
                 .child_by_field_name("type")
-                .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty));
+                .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
             let name = parameter
                 .child_by_field_name("name")
                 .map_or(String::new(), |n| text[n.byte_range()].to_string());
@@ -236,13 +229,9 @@ pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> O
 /// The fields of a struct, in order, as the parameters of its constructor.
 #[salsa::tracked(returns(ref))]
 pub fn struct_fields(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Parameter> {
-    let Some(declaration) = module_items(db, item.file).items.get(item.index) else {
+    let Some((context, node)) = item_syntax(db, workspace, item, "struct_declaration") else {
         return Vec::new();
     };
-    let Some(node) = item_node(db, item.file, &declaration.range, "struct_declaration") else {
-        return Vec::new();
-    };
-    let text = item.file.text(db);
     let Some(body) = node.child_by_field_name("body") else {
         return Vec::new();
     };
@@ -252,10 +241,10 @@ pub fn struct_fields(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Pa
         .map(|field| Parameter {
             name: field
                 .child_by_field_name("name")
-                .map_or(String::new(), |n| text[n.byte_range()].to_string()),
+                .map_or(String::new(), |n| context.text[n.byte_range()].to_string()),
             ty: field
                 .child_by_field_name("type")
-                .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty)),
+                .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty)),
             has_default: field.child_by_field_name("value").is_some(),
         })
         .collect()
@@ -264,12 +253,11 @@ pub fn struct_fields(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Pa
 /// The declared type of a module-level constant.
 #[salsa::tracked(returns(clone))]
 pub fn constant_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
-    let Some(declaration) = module_items(db, item.file).items.get(item.index) else {
-        return Type::Unknown;
-    };
-    item_node(db, item.file, &declaration.range, "constant_declaration")
-        .and_then(|node| node.child_by_field_name("type"))
-        .map_or(Type::Unknown, |ty| lower_type(db, workspace, item.file, ty))
+    item_syntax(db, workspace, item, "constant_declaration")
+        .and_then(|(context, node)| Some((context, node.child_by_field_name("type")?)))
+        .map_or(Type::Unknown, |(context, ty)| {
+            lower_type(db, workspace, context, ty)
+        })
 }
 
 fn parameter(name: &str, ty: Type, has_default: bool) -> Parameter {

@@ -8,7 +8,7 @@ use crate::db::Db;
 use crate::hir::infer::file_types;
 use crate::hir::resolve::{Definition, LocalKind, file_names};
 use crate::hir::signatures::{constant_type, describe_type, function_signature, item_type};
-use crate::hir::{ItemKind, module_items};
+use crate::hir::{ItemKind, item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{ImportedNames, ModuleRef, module_exports, module_imports};
 use crate::types::{ItemRef, Type};
@@ -80,18 +80,19 @@ pub fn symbol_at(
         ));
     }
     let items = module_items(db, file);
-    let (index, item) = items
+    let (index, item, name_range) = items
         .items
         .iter()
         .enumerate()
-        .find(|(_, item)| contains(&item.name_range))?;
+        .map(|(index, item)| (index, item, item_name_range(db, file, index)))
+        .find(|(_, _, name_range)| contains(name_range))?;
     let definition = Definition::Item { file, index };
     Some(describe(
         db,
         workspace,
         file,
         &item.name,
-        item.name_range.clone(),
+        name_range,
         &definition,
     ))
 }
@@ -155,7 +156,7 @@ fn describe(
                 name: name.to_string(),
                 range,
                 kind: SymbolKind::Item(item.kind),
-                declaration: Some((*origin, item.name_range.clone())),
+                declaration: Some((*origin, item_name_range(db, *origin, *index))),
                 detail,
                 value: matches!(item.kind, ItemKind::Constant | ItemKind::EnumValue)
                     .then(|| crate::hir::const_eval::item_value(db, workspace, *origin, *index))
@@ -229,10 +230,11 @@ pub fn scope_at(
     for local in locals {
         push(&local.name, SymbolKind::Local(local.kind), &mut entries);
     }
-    for item in module_items(db, file)
+    for (_, item) in module_items(db, file)
         .items
         .iter()
-        .filter(|item| item.name_range.start < offset)
+        .enumerate()
+        .filter(|(index, _)| item_name_range(db, file, *index).start < offset)
     {
         push(&item.name, SymbolKind::Item(item.kind), &mut entries);
     }

@@ -2,6 +2,7 @@
 //! diagnostics that the tree alone can give.
 
 mod errors;
+pub mod units;
 mod version;
 mod walk;
 
@@ -22,13 +23,24 @@ pub fn parse(text: &str) -> Tree {
 /// Reparses `text`, reusing the unchanged parts of `old_tree`, which must
 /// already have been told of the edits with [`Tree::edit`].
 pub fn parse_incrementally(text: &str, old_tree: Option<&Tree>) -> Tree {
+    // A file is parsed once and then each of its units alone, thousands of
+    // small parses: one parser per thread saves setting one up each time.
+    thread_local! {
+        static PARSER: std::cell::RefCell<Parser> = std::cell::RefCell::new(mdl_parser());
+    }
+    PARSER.with_borrow_mut(|parser| {
+        parser
+            .parse(text, old_tree)
+            .expect("parsing without a timeout or cancellation flag always yields a tree")
+    })
+}
+
+fn mdl_parser() -> Parser {
     let mut parser = Parser::new();
     parser
         .set_language(&tree_sitter_mdl::LANGUAGE.into())
         .expect("the MDL grammar's ABI matches the tree-sitter library");
     parser
-        .parse(text, old_tree)
-        .expect("parsing without a timeout or cancellation flag always yields a tree")
 }
 
 /// The syntax tree of a file's current text.
