@@ -272,3 +272,14 @@ fn a_constant_that_names_itself_has_no_value_and_no_hang() {
     // evaluation just must not recurse forever.
     assert_eq!(value_of("const int k = k + 1;", "k"), None);
 }
+
+#[test]
+fn implementation_defined_constants_have_no_value_sections_6_11_and_19_1() {
+    assert_eq!(value_of("import ::state::*;\nconst int n = state::WAVELENGTH_BASE_MAX;", "n"), None);
+    assert_eq!(value_of("import ::limits::*;\nconst float low = limits::WAVELENGTH_MIN;", "low"), None);
+    // The other limits are fixed by section 17.
+    assert_eq!(
+        value_of("import ::limits::*;\nconst int top = limits::INT_MAX;", "top").as_deref(),
+        Some("2147483647")
+    );
+}

@@ -915,3 +915,17 @@ fn a_declared_function_is_defined_in_the_module_section_12() {
         vec!["unknown-name"]
     );
 }
+
+#[test]
+fn wavelength_constants_are_the_renderers_sections_6_11_and_19_1() {
+    // `state::WAVELENGTH_BASE_MAX` and the `limits` wavelength range are
+    // "provided by the renderer implementation": code written for a
+    // renderer with three base wavelengths is valid MDL, so the checker
+    // must not assume any one count.
+    let text = "mdl 1.4;\nimport ::state::*;\nimport ::limits::*;\n\
+        float first_two() {\n\
+          float[3] three = state::wavelength_base();\n\
+          float[limits::WAVELENGTH_MAX > 700.0 ? 2 : 1] sized;\n\
+          return three[0] + three[1] + sized[0];\n}\n";
+    assert_eq!(check(text), vec![]);
+}

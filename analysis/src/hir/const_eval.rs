@@ -260,6 +260,11 @@ impl<'a> Evaluator<'a> {
     fn item_uncached(&mut self, file: SourceFile, index: usize) -> Option<ConstValue> {
         let items = &module_items(self.db, file).items;
         let item = items.get(index)?;
+        if standard_module(self.db, self.workspace, file)
+            .is_some_and(|module| module.constant_is_implementation_defined(&item.name))
+        {
+            return None;
+        }
         let (context, name) = item_name_syntax(self.db, self.workspace, ItemRef { file, index })?;
         let declarator = name.parent()?;
         match item.kind {

@@ -83,6 +83,18 @@ impl StdModule {
         }
     }
 
+    /// Whether the constant's value is the renderer's to choose (sections
+    /// 6.11 and 19.1): the source gives it some value so that it has a type,
+    /// but constant evaluation must not rely on that value, or a module
+    /// written for another renderer's value would get false errors.
+    pub fn constant_is_implementation_defined(self, name: &str) -> bool {
+        matches!(
+            (self, name),
+            (StdModule::State, "WAVELENGTH_BASE_MAX")
+                | (StdModule::Limits, "WAVELENGTH_MIN" | "WAVELENGTH_MAX")
+        )
+    }
+
     /// The module's MDL source, written from the specification; `None`
     /// for `scene`, which came after MDL 1.4.
     pub fn source(self) -> Option<&'static str> {
