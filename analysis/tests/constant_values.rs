@@ -275,11 +275,114 @@ fn a_constant_that_names_itself_has_no_value_and_no_hang() {
 
 #[test]
 fn implementation_defined_constants_have_no_value_sections_6_11_and_19_1() {
-    assert_eq!(value_of("import ::state::*;\nconst int n = state::WAVELENGTH_BASE_MAX;", "n"), None);
-    assert_eq!(value_of("import ::limits::*;\nconst float low = limits::WAVELENGTH_MIN;", "low"), None);
+    assert_eq!(
+        value_of(
+            "import ::state::*;\nconst int n = state::WAVELENGTH_BASE_MAX;",
+            "n"
+        ),
+        None
+    );
+    assert_eq!(
+        value_of(
+            "import ::limits::*;\nconst float low = limits::WAVELENGTH_MIN;",
+            "low"
+        ),
+        None
+    );
     // The other limits are fixed by section 17.
     assert_eq!(
-        value_of("import ::limits::*;\nconst int top = limits::INT_MAX;", "top").as_deref(),
+        value_of(
+            "import ::limits::*;\nconst int top = limits::INT_MAX;",
+            "top"
+        )
+        .as_deref(),
         Some("2147483647")
     );
+}
+
+#[test]
+fn matrices_arrays_and_structs_have_values_sections_6_9_1_7_and_8() {
+    let cases = [
+        // 6.9.1: zero, the diagonal, column-major scalars, columns.
+        (
+            "const float2x2 m = float2x2();",
+            "float2x2(float2(0.0, 0.0), float2(0.0, 0.0))",
+        ),
+        (
+            "const float3x2 m = float3x2(1.0);",
+            "float3x2(float2(1.0, 0.0), float2(0.0, 1.0), float2(0.0, 0.0))",
+        ),
+        (
+            "const float2x2 m = float2x2(1, 2, 3, 4);",
+            "float2x2(float2(1.0, 2.0), float2(3.0, 4.0))",
+        ),
+        (
+            "const float2x3 m = float2x3(float3(1.0), float3(2.0));",
+            "float2x3(float3(1.0, 1.0, 1.0), float3(2.0, 2.0, 2.0))",
+        ),
+        (
+            "const double2x2 m(float2x2(2.0));",
+            "double2x2(double2(2.0d, 0.0d), double2(0.0d, 2.0d))",
+        ),
+        // 6.9.3: a matrix's elements are its columns.
+        ("const float k = float2x2(1, 2, 3, 4)[1][0];", "3.0"),
+        // 7.1, 7.2: array constructors, default-constructed elements.
+        ("const int[3] a = int[](1, 2, 3);", "int[](1, 2, 3)"),
+        ("const float[2] a = float[2]();", "float[](0.0, 0.0)"),
+        ("const float[] a = float[](1, 2.5);", "float[](1.0, 2.5)"),
+        ("const int k = int[](4, 5, 6)[2];", "6"),
+    ];
+    assert_values(&cases);
+    // 8.1, 8.2: a struct from a value for each field; its fields.
+    let pair = "struct pair { float a; int b; };";
+    for (declaration, name, expected) in [
+        ("const pair p = pair(1, 2);", "p", "pair(1.0, 2)"),
+        ("const pair p(0.5, 1);", "p", "pair(0.5, 1)"),
+        ("const int k = pair(1, 7).b;", "k", "7"),
+        (
+            "const pair[2] ps = pair[](pair(1, 2), pair(3, 4));",
+            "ps",
+            "pair[](pair(1.0, 2), pair(3.0, 4))",
+        ),
+    ] {
+        assert_eq!(
+            value_of(&format!("{pair}\n{declaration}"), name).as_deref(),
+            Some(expected),
+            "{declaration}"
+        );
+    }
+    // Not known: a field left to its default, an index out of bounds.
+    assert_eq!(
+        value_of(
+            "struct pair { float a; int b = 1; };\nconst pair p = pair(1.0);",
+            "p"
+        ),
+        None
+    );
+    assert_eq!(value_of("const int k = int[](1, 2)[2];", "k"), None);
+}
+
+#[test]
+fn an_array_constants_element_sizes_an_array_section_7() {
+    assert_eq!(
+        check(
+            "mdl 1.4;\nconst int[2] sizes = int[](2, 3);\nfloat f() {\n  float[sizes[1]] a = float[3](1.0, 2.0, 3.0);\n  float[sizes[0]] b = float[3](1.0, 2.0, 3.0);\n  return a[0] + b[0];\n}\n"
+        ),
+        vec![(
+            "initializer-type-mismatch",
+            "float[3](1.0, 2.0, 3.0)".to_string()
+        )]
+    );
+}
+
+#[test]
+fn constants_whose_types_name_themselves_neither_hang_nor_panic() {
+    for text in [
+        "mdl 1.4;\nconst float[a[0]] a = float[](1.0);\n",
+        "mdl 1.4;\nstruct S { float[s.n] f; int n; };\nconst S s = S(float[](1.0), 1);\n",
+        "mdl 1.4;\ntypedef float[x[0]] T;\nconst int[1] x = int[](1);\nconst T t = T();\n",
+    ] {
+        let _ = check(text);
+        let _ = value_of_last(text.lines().last().unwrap());
+    }
 }

@@ -5,9 +5,10 @@
 //! 20.2). Array sizes, case labels and enum values need the integer ones;
 //! the IDE shows the others.
 //!
-//! Matrices, arrays and structs are constant too, but their values are not
-//! needed anywhere yet, so they evaluate to "not known" rather than being
-//! modelled halfway.
+//! Matrices (6.9.1), arrays (7.1, 7.2) and structs (8.1) are values too:
+//! their constructors with positional arguments, array and matrix
+//! subscripts (7.4, 6.9.3) and struct fields (8.2). Calls that leave struct
+//! fields to their defaults, and named arguments, are "not known".
 
 use std::collections::HashSet;
 use std::fmt;
@@ -16,11 +17,12 @@ use std::ops::Range;
 use tree_sitter::Node;
 
 use super::resolve::Definition;
-use super::{ItemKind, SyntaxContext, item_name_syntax, module_items};
+use super::signatures::describe_type;
+use super::{ItemKind, SyntaxContext, item_name_syntax, item_syntax, module_items};
 use crate::db::Db;
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{StdModule, standard_module};
-use crate::types::{ItemRef, Scalar, Type};
+use crate::types::{ArraySize, ItemRef, Scalar, Type};
 
 /// A constant's value. Vectors hold scalars of one kind.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,7 +33,19 @@ pub enum ConstValue {
     Double(f64),
     String(String),
     Vector(Vec<ConstValue>),
+    /// Columns, each a `Vector` of the rows' elements.
+    Matrix(Vec<ConstValue>),
     Color([f32; 3]),
+    /// The element type as MDL writes it, and the elements.
+    Array {
+        element: String,
+        values: Vec<ConstValue>,
+    },
+    /// The struct type's name and its fields in order.
+    Struct {
+        name: String,
+        fields: Vec<(String, ConstValue)>,
+    },
 }
 
 /// Where a constant expression in the evaluated file divides by zero.
@@ -186,6 +200,20 @@ impl<'a> Evaluator<'a> {
                     _ => None,
                 }
             }
+            "subscript_expression" => {
+                let (Some(object), Some(index)) = (
+                    node.child_by_field_name("object"),
+                    node.child_by_field_name("index"),
+                ) else {
+                    return Ok(None);
+                };
+                let object = self.expression(context, object)?;
+                let index = self.expression(context, index)?;
+                match (object, index.as_ref().and_then(ConstValue::as_int)) {
+                    (Some(object), Some(index)) => subscript(object, index),
+                    _ => None,
+                }
+            }
             "call_expression" => return self.call(context, node),
             _ => None,
         })
@@ -226,6 +254,7 @@ impl<'a> Evaluator<'a> {
             "builtin_type" => {
                 Type::builtin(&text[function.byte_range()]).and_then(|ty| construct(&ty, values))
             }
+            "array_type" => self.array(context, function, values),
             "identifier" | "qualified_name" => {
                 match context
                     .names
@@ -241,10 +270,138 @@ impl<'a> Evaluator<'a> {
                             .filter(|item| item.kind == ItemKind::Function)
                             .and_then(|item| math_function(&item.name, values))
                     }
+                    Some(Ok(Definition::Item { file, index })) => self.struct_value(
+                        ItemRef {
+                            file: *file,
+                            index: *index,
+                        },
+                        values,
+                    ),
                     _ => None,
                 }
             }
             _ => None,
+        })
+    }
+
+    /// `T[](...)` or `T[n](...)` (sections 7.1, 7.2); `T[n]()` default
+    /// constructs its elements.
+    fn array(
+        &mut self,
+        context: SyntaxContext<'_>,
+        array_type: Node,
+        values: Vec<ConstValue>,
+    ) -> Option<ConstValue> {
+        let element = array_type.child_by_field_name("element")?;
+        let element_type = self.declared_type(context, element);
+        if element_type == Type::Unknown {
+            return None;
+        }
+        let size = match array_type.child_by_field_name("size") {
+            None => None,
+            Some(size) => match self.expression(context, size).ok().flatten()?.as_int()? {
+                n if n < 0 => return None,
+                n => Some(usize::try_from(n).ok()?),
+            },
+        };
+        let values = match (size, values.len()) {
+            (Some(n), 0) => vec![construct(&element_type, Vec::new())?; n],
+            (Some(n), given) if n != given => return None,
+            _ => values
+                .into_iter()
+                .map(|value| match &element_type {
+                    Type::Struct(_) | Type::Enum(_) | Type::Array(..) => Some(value),
+                    ty => convert(ty, value),
+                })
+                .collect::<Option<Vec<_>>>()?,
+        };
+        Some(ConstValue::Array {
+            element: describe_type(self.db, &element_type),
+            values,
+        })
+    }
+
+    /// What a constant's type syntax says about its value, without
+    /// evaluating array sizes or typedefs: those may name the constant
+    /// being evaluated, and a plain lowering would then recurse unguarded.
+    fn declared_type(&self, context: SyntaxContext<'_>, ty: Node) -> Type {
+        match ty.kind() {
+            "builtin_type" => {
+                Type::builtin(&context.text[ty.byte_range()]).unwrap_or(Type::Unknown)
+            }
+            "array_type" => Type::Array(Box::new(Type::Unknown), ArraySize::Unknown),
+            "type_identifier" | "qualified_type" => match context
+                .names
+                .reference_at(&ty.byte_range())
+                .map(|r| &r.resolution)
+            {
+                Some(Ok(Definition::Item { file, index })) => {
+                    let item = ItemRef {
+                        file: *file,
+                        index: *index,
+                    };
+                    match module_items(self.db, *file)
+                        .items
+                        .get(*index)
+                        .map(|i| i.kind)
+                    {
+                        Some(ItemKind::Struct) => Type::Struct(item),
+                        Some(ItemKind::Enum) => Type::Enum(item),
+                        _ => Type::Unknown,
+                    }
+                }
+                _ => Type::Unknown,
+            },
+            _ => Type::Unknown,
+        }
+    }
+
+    /// A struct constructed from a value for each field, in order (8.1).
+    fn struct_value(&mut self, item: ItemRef, values: Vec<ConstValue>) -> Option<ConstValue> {
+        let declaration = module_items(self.db, item.file).items.get(item.index)?;
+        if declaration.kind != ItemKind::Struct {
+            return None;
+        }
+        // The fields are read here rather than through `struct_fields`, whose
+        // array sizes may name the constant being evaluated.
+        let (struct_context, node) =
+            item_syntax(self.db, self.workspace, item, "struct_declaration")?;
+        let body = node.child_by_field_name("body")?;
+        let mut cursor = body.walk();
+        let fields: Vec<(String, Type)> = body
+            .named_children(&mut cursor)
+            .filter(|n| n.kind() == "field_declaration")
+            .map(|field| {
+                let name = field
+                    .child_by_field_name("name")
+                    .map_or(String::new(), |n| {
+                        struct_context.text[n.byte_range()].to_string()
+                    });
+                let ty = field
+                    .child_by_field_name("type")
+                    .map_or(Type::Unknown, |ty| self.declared_type(struct_context, ty));
+                (name, ty)
+            })
+            .collect();
+        if fields.len() != values.len() {
+            return None;
+        }
+        let fields = fields
+            .into_iter()
+            .zip(values)
+            .map(|((name, ty), value)| {
+                let value = match ty {
+                    Type::Scalar(_) | Type::Vector(..) | Type::Matrix(..) | Type::Color => {
+                        convert(&ty, value)?
+                    }
+                    _ => value,
+                };
+                Some((name, value))
+            })
+            .collect::<Option<Vec<_>>>()?;
+        Some(ConstValue::Struct {
+            name: declaration.name.clone(),
+            fields,
         })
     }
 
@@ -272,16 +429,14 @@ impl<'a> Evaluator<'a> {
                 let declared = declarator
                     .parent()
                     .and_then(|declaration| declaration.child_by_field_name("type"))
-                    .and_then(|ty| {
-                        (ty.kind() == "builtin_type")
-                            .then(|| Type::builtin(&context.text[ty.byte_range()]))
-                            .flatten()
-                    });
+                    .map_or(Type::Unknown, |ty| self.declared_type(context, ty));
                 if let Some(value) = declarator.child_by_field_name("value") {
                     let value = self.expression(context, value).ok().flatten()?;
                     match declared {
-                        Some(ty) => convert(&ty, value),
-                        None => Some(value),
+                        Type::Struct(_) | Type::Enum(_) | Type::Array(..) | Type::Unknown => {
+                            Some(value)
+                        }
+                        ty => convert(&ty, value),
                     }
                 } else {
                     let arguments = declarator.child_by_field_name("arguments")?;
@@ -290,7 +445,10 @@ impl<'a> Evaluator<'a> {
                     for argument in arguments.named_children(&mut cursor) {
                         values.push(self.expression(context, argument).ok().flatten()?);
                     }
-                    construct(&declared?, values)
+                    match declared {
+                        Type::Struct(item) => self.struct_value(item, values),
+                        ty => construct(&ty, values),
+                    }
                 }
             }
             ItemKind::EnumValue => match declarator.child_by_field_name("value") {
@@ -353,6 +511,30 @@ impl fmt::Display for ConstValue {
             ConstValue::Color(rgb) => {
                 write!(f, "color(")?;
                 write_list(f, rgb.iter().map(|c| float_text(f64::from(*c), "")))?;
+                write!(f, ")")
+            }
+            ConstValue::Matrix(columns) => {
+                let rows = columns.first().map_or(0, |column| elements(column).len());
+                let kind = match columns
+                    .first()
+                    .map(elements)
+                    .and_then(|e| e.first().cloned())
+                {
+                    Some(ConstValue::Double(_)) => "double",
+                    _ => "float",
+                };
+                write!(f, "{kind}{}x{rows}(", columns.len())?;
+                write_list(f, columns.iter().map(ToString::to_string))?;
+                write!(f, ")")
+            }
+            ConstValue::Array { element, values } => {
+                write!(f, "{element}[](")?;
+                write_list(f, values.iter().map(ToString::to_string))?;
+                write!(f, ")")
+            }
+            ConstValue::Struct { name, fields } => {
+                write!(f, "{name}(")?;
+                write_list(f, fields.iter().map(|(_, value)| value.to_string()))?;
                 write!(f, ")")
             }
         }
@@ -610,6 +792,9 @@ fn construct(ty: &Type, values: Vec<ConstValue>) -> Option<ConstValue> {
             [_, _, _] => to_color(values),
             _ => None,
         },
+        Type::Matrix(scalar, columns, rows) => {
+            construct_matrix(*scalar, usize::from(*columns), usize::from(*rows), values)
+        }
         Type::String => match values.as_slice() {
             [] => Some(ConstValue::String(String::new())),
             [ConstValue::String(s)] => Some(ConstValue::String(s.clone())),
@@ -619,13 +804,90 @@ fn construct(ty: &Type, values: Vec<ConstValue>) -> Option<ConstValue> {
     }
 }
 
-/// The vector components of section 6.8.3 (`x`, `y`, `z`, `w`).
-fn component(value: ConstValue, member: &str) -> Option<ConstValue> {
-    let ConstValue::Vector(elements) = value else {
-        return None;
+/// The matrix constructors of section 6.9.1: zero, a scalar on the
+/// diagonal, every element in column-major order, one vector a column, or
+/// a matrix of the same dimensions.
+fn construct_matrix(
+    scalar: Scalar,
+    columns: usize,
+    rows: usize,
+    values: Vec<ConstValue>,
+) -> Option<ConstValue> {
+    let zero = || convert_scalar(scalar, ConstValue::Int(0));
+    let flat: Vec<ConstValue> = match values.as_slice() {
+        [] => vec![zero()?; columns * rows],
+        [ConstValue::Matrix(other)] => {
+            if other.len() != columns {
+                return None;
+            }
+            other.iter().flat_map(elements).collect()
+        }
+        [single] if rank(single).is_some() => {
+            let diagonal = convert_scalar(scalar, single.clone())?;
+            (0..columns * rows)
+                .map(|i| {
+                    if i / rows == i % rows {
+                        Some(diagonal.clone())
+                    } else {
+                        zero()
+                    }
+                })
+                .collect::<Option<Vec<_>>>()?
+        }
+        _ if values
+            .iter()
+            .all(|v| matches!(v, ConstValue::Vector(e) if e.len() == rows)) =>
+        {
+            if values.len() != columns {
+                return None;
+            }
+            values.iter().flat_map(elements).collect()
+        }
+        _ if values.iter().all(|v| rank(v).is_some()) => values,
+        _ => return None,
     };
-    let index = ["x", "y", "z", "w"].iter().position(|c| *c == member)?;
-    elements.get(index).cloned()
+    if flat.len() != columns * rows {
+        return None;
+    }
+    let converted = flat
+        .into_iter()
+        .map(|element| convert_scalar(scalar, element))
+        .collect::<Option<Vec<_>>>()?;
+    Some(ConstValue::Matrix(
+        converted
+            .chunks(rows)
+            .map(|column| ConstValue::Vector(column.to_vec()))
+            .collect(),
+    ))
+}
+
+/// The vector components of section 6.8.3 (`x`, `y`, `z`, `w`) and the
+/// fields of a struct (8.2).
+fn component(value: ConstValue, member: &str) -> Option<ConstValue> {
+    match value {
+        ConstValue::Vector(elements) => {
+            let index = ["x", "y", "z", "w"].iter().position(|c| *c == member)?;
+            elements.get(index).cloned()
+        }
+        ConstValue::Struct { fields, .. } => fields
+            .into_iter()
+            .find(|(name, _)| name == member)
+            .map(|(_, value)| value),
+        _ => None,
+    }
+}
+
+/// `a[i]` of an array (7.4), a vector (6.8.3) or a matrix, whose elements
+/// are its columns (6.9.3); out of bounds is "not known".
+fn subscript(value: ConstValue, index: i64) -> Option<ConstValue> {
+    let index = usize::try_from(index).ok()?;
+    match value {
+        ConstValue::Array { values, .. } => values.into_iter().nth(index),
+        ConstValue::Vector(elements) | ConstValue::Matrix(elements) => {
+            elements.into_iter().nth(index)
+        }
+        _ => None,
+    }
 }
 
 fn unary(operator: &str, value: ConstValue) -> Option<ConstValue> {
