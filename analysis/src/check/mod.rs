@@ -51,6 +51,9 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(names::check(db, workspace, file));
         diagnostics.extend(functions::check(db, workspace, file));
         diagnostics.extend(unresolved::check(db, workspace, file));
+        diagnostics.extend(crate::hir::uniformity::file_uniformity_diagnostics(
+            db, workspace, file,
+        ));
         diagnostics.extend(
             crate::hir::infer::file_types(db, workspace, file)
                 .diagnostics

@@ -7,6 +7,7 @@ pub mod infer;
 mod items;
 pub mod resolve;
 pub mod signatures;
+pub mod uniformity;
 
 pub use context::{SyntaxContext, item_name_syntax, item_syntax};
 pub use items::{Item, ItemKind, ModuleItems, item_name_range, item_range, module_items};

@@ -8,7 +8,7 @@ mod walk;
 
 pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
 pub use version::{MdlVersion, declared_version};
-pub use walk::{children_with_fields, preorder};
+pub use walk::{children_with_fields, preorder, preorder_from};
 
 use tree_sitter::{Parser, Tree};
 

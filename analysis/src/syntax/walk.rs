@@ -5,8 +5,13 @@ use tree_sitter::{Node, Tree};
 /// Visits the nodes of the tree in pre-order; `visit` returns whether to
 /// descend into the node's children. A cursor, not recursion, so deep
 /// trees cannot overflow the stack.
-pub fn preorder<'tree>(tree: &'tree Tree, mut visit: impl FnMut(Node<'tree>) -> bool) {
-    let mut cursor = tree.walk();
+pub fn preorder<'tree>(tree: &'tree Tree, visit: impl FnMut(Node<'tree>) -> bool) {
+    preorder_from(tree.root_node(), visit);
+}
+
+/// [`preorder`] of the subtree of `node`.
+pub fn preorder_from<'tree>(node: Node<'tree>, mut visit: impl FnMut(Node<'tree>) -> bool) {
+    let mut cursor = node.walk();
     'nodes: loop {
         if visit(cursor.node()) && cursor.goto_first_child() {
             continue;
