@@ -10,6 +10,7 @@ mod functions;
 mod imports;
 mod lints;
 mod literals;
+mod materials;
 mod names;
 mod structure;
 mod unresolved;
@@ -51,6 +52,7 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(names::check(db, workspace, file));
         diagnostics.extend(functions::check(db, workspace, file));
         diagnostics.extend(unresolved::check(db, workspace, file));
+        diagnostics.extend(materials::check(db, workspace, file));
         diagnostics.extend(crate::hir::uniformity::file_uniformity_diagnostics(
             db, workspace, file,
         ));

@@ -1,0 +1,282 @@
+//! The material rules of section 13: which declarations may use the
+//! material and distribution function types, the form of a material
+//! definition, and let-expression variables (13.8).
+
+use std::collections::HashSet;
+
+use tree_sitter::Node;
+
+use crate::db::Db;
+use crate::diagnostic::Diagnostic;
+use crate::hir::SyntaxContext;
+use crate::hir::infer::file_types;
+use crate::hir::resolve::Definition;
+use crate::hir::signatures::{describe_type, lower_type, struct_fields};
+use crate::input::{SourceFile, Workspace};
+use crate::syntax::parse_file;
+use crate::types::Type;
+
+pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
+    // The standard modules declare the distribution functions themselves.
+    if crate::modules::standard_module(db, workspace, file).is_some() {
+        return Vec::new();
+    }
+    let context = SyntaxContext::of_file(db, workspace, file);
+    let tree = &parse_file(db, file).tree;
+    let mut checker = Checker {
+        db,
+        workspace,
+        context,
+        diagnostics: Vec::new(),
+    };
+    let root = tree.root_node();
+    let mut cursor = root.walk();
+    for node in root.named_children(&mut cursor) {
+        if node.kind() == "function_declaration" {
+            checker.declaration(node);
+        }
+    }
+    checker.let_assignments(tree);
+    checker.diagnostics
+}
+
+struct Checker<'db> {
+    db: &'db dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'db>,
+    diagnostics: Vec<Diagnostic>,
+}
+
+/// How deep struct fields are followed (recursive structs are an error of
+/// their own).
+const MAX_NESTING: usize = 16;
+
+impl Checker<'_> {
+    fn lower(&self, node: Node) -> Type {
+        lower_type(self.db, self.workspace, self.context, node)
+    }
+
+    /// The type of section 13's list that `ty` is or holds (13.1: structs,
+    /// arrays and typedefs of them are restricted alike), by name.
+    fn restricted_part(&self, ty: &Type, depth: usize) -> Option<String> {
+        match ty {
+            Type::Material
+            | Type::MaterialSurface
+            | Type::MaterialEmission
+            | Type::MaterialVolume
+            | Type::MaterialGeometry
+            | Type::Bsdf
+            | Type::Edf
+            | Type::Vdf
+            | Type::HairBsdf => Some(describe_type(self.db, ty)),
+            Type::Array(element, _) => self.restricted_part(element, depth),
+            Type::Struct(item) if depth < MAX_NESTING => {
+                struct_fields(self.db, self.workspace, *item)
+                    .iter()
+                    .find_map(|field| self.restricted_part(&field.ty, depth + 1))
+            }
+            _ => None,
+        }
+    }
+
+    fn declaration(&mut self, node: Node) {
+        let Some(return_type) = node.child_by_field_name("return_type") else {
+            return;
+        };
+        let result = self.lower(return_type);
+        if result == Type::Material {
+            self.material_definition(node);
+        } else {
+            self.function(node, return_type, &result);
+        }
+    }
+
+    /// Section 13.5: parameters of any function parameter type or
+    /// `material`, and a body that is an expression.
+    fn material_definition(&mut self, node: Node) {
+        for (ty_node, ty) in self.parameter_types(node) {
+            let allowed = matches!(&ty, Type::Material)
+                || matches!(&ty, Type::Array(element, _) if **element == Type::Material);
+            if allowed {
+                continue;
+            }
+            if let Some(part) = self.restricted_part(&ty, 0) {
+                self.diagnostics.push(Diagnostic::error(
+                    "material-parameter-type",
+                    ty_node.byte_range(),
+                    format!(
+                        "a material's parameters cannot be of type `{part}`; of the material types only `material` is allowed (MDL 1.4 sections 13.5, 13.7)"
+                    ),
+                ));
+            }
+        }
+        if let Some(body) = node.child_by_field_name("body")
+            && body.kind() == "compound_statement"
+        {
+            let name = node
+                .child_by_field_name("name")
+                .map_or("", |name| &self.context.text[name.byte_range()]);
+            self.diagnostics.push(Diagnostic::error(
+                "material-body",
+                body.byte_range(),
+                format!(
+                    "material `{name}` needs `= expression;` instead of a function body: a material definition is an expression of type `material` (MDL 1.4 section 13.5)"
+                ),
+            ));
+        }
+    }
+
+    /// Section 13: "user-defined functions shall not have parameters,
+    /// return types, or local variables using these types".
+    fn function(&mut self, node: Node, return_type: Node, result: &Type) {
+        let mut signature_ok = true;
+        if let Some(part) = self.restricted_part(result, 0) {
+            signature_ok = false;
+            self.restricted_in_function(return_type, &part, "return type");
+        }
+        for (ty_node, ty) in self.parameter_types(node) {
+            if let Some(part) = self.restricted_part(&ty, 0) {
+                signature_ok = false;
+                self.restricted_in_function(ty_node, &part, "parameter");
+            }
+        }
+        let Some(body) = node.child_by_field_name("body") else {
+            return;
+        };
+        let mut reported = Vec::new();
+        let mut declarations = Vec::new();
+        crate::syntax::preorder_from(body, |node| {
+            if node.kind() == "variable_declaration" || node.kind() == "constant_declaration" {
+                declarations.push(node);
+            }
+            !node.is_error()
+        });
+        for declaration in declarations {
+            let Some(ty_node) = declaration.child_by_field_name("type") else {
+                continue;
+            };
+            if let Some(part) = self.restricted_part(&self.lower(ty_node), 0) {
+                self.restricted_in_function(ty_node, &part, "variable");
+                reported.push(declaration.byte_range());
+            }
+        }
+        if signature_ok {
+            self.restricted_values(body, &reported);
+        }
+    }
+
+    fn restricted_in_function(&mut self, at: Node, part: &str, role: &str) {
+        self.diagnostics.push(Diagnostic::error(
+            "material-type-in-function",
+            at.byte_range(),
+            format!(
+                "a function cannot have a {role} of type `{part}`: only materials and their let-expressions use it (MDL 1.4 section 13)"
+            ),
+        ));
+    }
+
+    /// Values of material or distribution function types computed in a
+    /// function body: there is nothing a function may do with them. The
+    /// outermost one is reported.
+    fn restricted_values(&mut self, body: Node, reported: &[std::ops::Range<usize>]) {
+        let types = file_types(self.db, self.workspace, self.context.file);
+        let mut found: Vec<(std::ops::Range<usize>, String)> = types
+            .expression_types
+            .iter()
+            .filter(|(range, _)| body.start_byte() <= range.start && range.end <= body.end_byte())
+            .filter(|(range, _)| {
+                !reported
+                    .iter()
+                    .any(|r| r.start <= range.start && range.end <= r.end)
+            })
+            .filter_map(|(range, ty)| Some((range.clone(), self.restricted_part(ty, 0)?)))
+            .collect();
+        found.sort_by_key(|(range, _)| (range.start, std::cmp::Reverse(range.end)));
+        let mut covered_until = 0;
+        for (range, part) in found {
+            if range.start < covered_until {
+                continue;
+            }
+            covered_until = range.end;
+            self.diagnostics.push(Diagnostic::error(
+                "material-type-in-function",
+                range,
+                format!(
+                    "this value is of type `{part}`, which a function cannot use: only materials and their let-expressions do (MDL 1.4 section 13)"
+                ),
+            ));
+        }
+    }
+
+    fn parameter_types<'t>(&self, node: Node<'t>) -> Vec<(Node<'t>, Type)> {
+        let Some(list) = node.child_by_field_name("parameters") else {
+            return Vec::new();
+        };
+        let mut cursor = list.walk();
+        list.named_children(&mut cursor)
+            .filter(|n| n.kind() == "parameter")
+            .filter_map(|parameter| parameter.child_by_field_name("type"))
+            .map(|ty| (ty, self.lower(ty)))
+            .collect()
+    }
+
+    /// Section 13.8: "Variables are read-only".
+    fn let_assignments(&mut self, tree: &tree_sitter::Tree) {
+        let mut let_variables = HashSet::new();
+        let mut assignments = Vec::new();
+        crate::syntax::preorder(tree, |node| {
+            match node.kind() {
+                "let_expression" => {
+                    let body = node.child_by_field_name("body");
+                    let mut cursor = node.walk();
+                    for declaration in node
+                        .named_children(&mut cursor)
+                        .filter(|child| Some(*child) != body)
+                    {
+                        let mut declarators = declaration.walk();
+                        for declarator in
+                            declaration.children_by_field_name("declarator", &mut declarators)
+                        {
+                            if let Some(name) = declarator.child_by_field_name("name") {
+                                let_variables.insert((name.start_byte(), name.end_byte()));
+                            }
+                        }
+                    }
+                }
+                "assignment_expression" => {
+                    if let Some(left) = node.child_by_field_name("left") {
+                        assignments.push(left);
+                    }
+                }
+                "update_expression" => {
+                    if let Some(argument) = node.child_by_field_name("argument") {
+                        assignments.push(argument);
+                    }
+                }
+                _ => {}
+            }
+            !node.is_error()
+        });
+        for target in assignments {
+            if let Some(Ok(Definition::Local { name_range, .. })) = self
+                .context
+                .names
+                .reference_at(&target.byte_range())
+                .map(|reference| &reference.resolution)
+                && let_variables.contains(&(name_range.start, name_range.end))
+            {
+                let name = &self.context.text[target.byte_range()];
+                self.diagnostics.push(
+                    Diagnostic::error(
+                        "let-variable-assignment",
+                        target.byte_range(),
+                        format!(
+                            "`{name}` is a variable of a let-expression, which is read-only (MDL 1.4 section 13.8)"
+                        ),
+                    )
+                    .with_related(self.context.file, name_range.clone(), "declared here"),
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,151 @@
+//! The material rules of MDL 1.4 section 13: the spec's examples of 13.4 to
+//! 13.9 check clean, and each restriction is reported once.
+
+use std::collections::BTreeMap;
+
+use mdl_analysis::AnalysisHost;
+
+fn check(text: &str) -> Vec<(&'static str, String)> {
+    let mut host = AnalysisHost::new();
+    let file = host.add_file(text.to_string());
+    host.set_search_roots(vec![(
+        "/root".to_string(),
+        BTreeMap::from([("/m.mdl".to_string(), file)]),
+    )]);
+    host.diagnostics(file)
+        .iter()
+        .filter(|d| !d.code.starts_with("unused-"))
+        .map(|d| (d.code, text[d.range.clone()].to_string()))
+        .collect()
+}
+
+fn module(body: &str) -> String {
+    format!("mdl 1.4;\nimport ::df::*;\nimport ::state::*;\n{body}\n")
+}
+
+#[test]
+fn the_examples_of_sections_13_4_to_13_8() {
+    // The examples of 13.7 and 13.8 call `fresnel_layer` and
+    // `specular_bsdf` unqualified, as after `using ::df import *;`. They
+    // also declare `float ior = 1.5` before `material base`, which the rule
+    // of section 12 (defaults after the parameters without) forbids; the
+    // literal text gets exactly that error, and with the order swapped the
+    // examples are clean.
+    let literal = format!(
+        "using ::df import *;\n{}",
+        module(
+            "material green_material_instance()\n\
+         = material(\n    surface : material_surface(\n        scattering : df::diffuse_reflection_bsdf(\n            tint : color( 0.5, 1.0, 0.5)\n        )\n    )\n);\n\
+         material diffuse_material( color tint = color( 1.0))\n\
+         = material(\n  surface : material_surface(\n    scattering : df::diffuse_reflection_bsdf(\n      tint : tint\n    )\n  )\n);\n\
+         material green_material( )\n= diffuse_material( color( 0.5, 1.0, 0.5));\n\
+         material green_variant( * )\n    = diffuse_material( color( 0.5, 1.0, 0.5 ) );\n\
+         material light_green_material( * )\n    = green_variant( color( 0.7, 1.0, 0.7 ) );\n\
+         material thin_walled_material( material base)\n    = material(\n        thin_walled : true,\n        surface      : base.surface,\n        volume       : base.volume,\n        geometry     : base.geometry\n    );\n\
+         material add_clear_coat( float    ior = 1.5,\n                        material base )\n    = material(\n        volume   : base.volume,\n        geometry : base.geometry,\n        surface  : material_surface(\n            emission : base.surface.emission,\n            scattering : fresnel_layer(\n                layer : specular_bsdf(),\n                base  : base.surface.scattering,\n                ior   : ior\n            )\n        )\n    );\n\
+         material add_clear_coat_let( float   ior = 1.5,\n                        material base)\n= let {\n    bsdf coat = specular_bsdf();\n    bsdf coated_scattering = fresnel_layer(\n        layer : coat,\n        base  : base.surface.scattering,\n        ior   : ior\n    );\n    material_surface coated_surface(\n        emission : base.surface.emission,\n        scattering : coated_scattering\n    );\n} in\nmaterial(\n    volume : base.volume,\n    geometry : base.geometry,\n    surface  : coated_surface\n);",
+        )
+    );
+    let literal = literal.replacen(
+        "using ::df import *;\nmdl 1.4;\n",
+        "mdl 1.4;\nusing ::df import *;\n",
+        1,
+    );
+    assert_eq!(
+        check(&literal),
+        vec![
+            ("default-before-required", "base".to_string()),
+            ("default-before-required", "base".to_string())
+        ]
+    );
+    let reordered = literal
+        .replace(
+            "float    ior = 1.5,\n                        material base )",
+            "material base,\n                        float    ior = 1.5 )",
+        )
+        .replace(
+            "float   ior = 1.5,\n                        material base)",
+            "material base,\n                        float   ior = 1.5)",
+        );
+    assert_eq!(check(&reordered), vec![]);
+}
+
+#[test]
+fn functions_cannot_use_the_material_types_section_13() {
+    assert_eq!(
+        check(&module(
+            "bsdf make() { return df::diffuse_reflection_bsdf(); }"
+        )),
+        vec![("material-type-in-function", "bsdf".to_string())]
+    );
+    assert_eq!(
+        check(&module("float f(material m) { return 1.0; }")),
+        vec![("material-type-in-function", "material".to_string())]
+    );
+    assert_eq!(
+        check(&module(
+            "float f() {\n  material_surface s = material_surface();\n  return 1.0;\n}"
+        )),
+        vec![("material-type-in-function", "material_surface".to_string())]
+    );
+    // Structs and arrays that hold them are restricted alike (13.1).
+    assert_eq!(
+        check(&module(
+            "struct layered { bsdf top; float weight; };\nfloat f(layered l) { return l.weight; }"
+        )),
+        vec![("material-type-in-function", "layered".to_string())]
+    );
+    assert_eq!(
+        check(&module("float f(edf[2] e) { return 1.0; }")),
+        vec![("material-type-in-function", "edf[2]".to_string())]
+    );
+    // A distribution function called in a function body: one error for
+    // the outermost value.
+    assert_eq!(
+        check(&module(
+            "float f() {\n  df::weighted_layer(weight: 0.5, layer: df::specular_bsdf());\n  return 1.0;\n}"
+        )),
+        vec![(
+            "material-type-in-function",
+            "df::weighted_layer(weight: 0.5, layer: df::specular_bsdf())".to_string()
+        )]
+    );
+}
+
+#[test]
+fn material_parameters_may_be_materials_but_not_their_parts_section_13_5() {
+    assert_eq!(
+        check(&module(
+            "material m(bsdf scattering) = material(surface: material_surface(scattering: scattering));"
+        )),
+        vec![("material-parameter-type", "bsdf".to_string())]
+    );
+    assert_eq!(
+        check(&module(
+            "material m(material_geometry g) = material(geometry: g);"
+        )),
+        vec![("material-parameter-type", "material_geometry".to_string())]
+    );
+    assert_eq!(
+        check(&module("material m(material base, float w = 1.0) = base;")),
+        vec![]
+    );
+}
+
+#[test]
+fn a_material_definition_is_an_expression_section_13_5() {
+    assert_eq!(
+        check(&module("material m() { return material(); }")),
+        vec![("material-body", "{ return material(); }".to_string())]
+    );
+}
+
+#[test]
+fn let_variables_are_read_only_section_13_8() {
+    assert_eq!(
+        check(&module(
+            "material m(float w = 0.5) = let {\n  float a = w;\n  float b = (a = 2.0);\n} in material();"
+        )),
+        vec![("let-variable-assignment", "a".to_string())]
+    );
+}
