@@ -43,7 +43,10 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             check_duplicate_fields(context, node, out);
             check_self_containment(context, node, out);
         }
-        "function_variant" => check_variant(node, out),
+        "function_variant" => {
+            check_variant(node, out);
+            check_variant_default_order(context, node, out);
+        }
         "function_declaration" if node.child(0).is_some_and(|c| c.kind() == "export_keyword") => {
             check_exported_signature(context, node, out);
         }
@@ -252,6 +255,81 @@ fn check_variant(node: Node, out: &mut Vec<Diagnostic>) {
             "a function variant is defined by a call of the function it varies (or a let-expression ending in one), not by another expression (MDL 1.4 section 12.6)",
         ));
     }
+}
+
+/// Section 12.6: "parameters with default initializer must follow
+/// parameters without initializer in the resulting signature of a function
+/// variant": an argument of the variant's call gives its parameter a
+/// default, so a later parameter left without one is an error.
+fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+    let Some(name) = node.child_by_field_name("name") else {
+        return;
+    };
+    let items = &module_items(context.db, context.file).items;
+    let Some(index) = (0..items.len())
+        .find(|&index| item_name_range(context.db, context.file, index) == name.byte_range())
+    else {
+        return;
+    };
+    let variant = crate::types::ItemRef {
+        file: context.file,
+        index,
+    };
+    let Some(call) = crate::hir::signatures::variant_call(node) else {
+        return;
+    };
+    let Some(underlying) =
+        crate::hir::signatures::variant_callee(context.db, context.workspace, variant)
+    else {
+        return;
+    };
+    let Some(original) =
+        crate::hir::signatures::function_signature(context.db, context.workspace, underlying)
+    else {
+        return;
+    };
+    let set = crate::hir::signatures::variant_set_parameters(call, context.text, &original);
+    let has_default = |i: usize| original.parameters[i].has_default || set.contains(&i);
+    let Some(required) = (0..original.parameters.len())
+        .rev()
+        .find(|&i| !has_default(i))
+    else {
+        return;
+    };
+    // The first parameter before `required` that only this call defaults.
+    let Some(defaulted) =
+        (0..required).find(|&i| set.contains(&i) && !original.parameters[i].has_default)
+    else {
+        return;
+    };
+    let mut cursor = call
+        .child_by_field_name("arguments")
+        .map(|arguments| arguments.walk());
+    let argument = call.child_by_field_name("arguments").and_then(|arguments| {
+        let cursor = cursor.as_mut()?;
+        let mut positional = 0;
+        arguments.named_children(cursor).find(|argument| {
+            let index = if argument.kind() == "named_argument" {
+                let name = argument
+                    .child_by_field_name("name")
+                    .map_or("", |name| &context.text[name.byte_range()]);
+                original.parameters.iter().position(|p| p.name == name)
+            } else {
+                positional += 1;
+                Some(positional - 1)
+            };
+            index == Some(defaulted)
+        })
+    });
+    let range = argument.map_or(call.byte_range(), |argument| argument.byte_range());
+    out.push(Diagnostic::error(
+        "variant-default-order",
+        range,
+        format!(
+            "this argument gives `{}` a default, but `{}` after it has none: in a variant's signature the parameters with defaults must follow those without (MDL 1.4 section 12.6)",
+            original.parameters[defaulted].name, original.parameters[required].name
+        ),
+    ));
 }
 
 /// The `<n>` of a declaration's `T[<n>]` type in `field`.

@@ -90,7 +90,7 @@ pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTy
 
 /// The types of one unit, with offsets relative to the unit's start; its
 /// diagnostics name other items by index (see [`Diagnostic::locate`]).
-#[salsa::tracked(returns(ref))]
+#[salsa::tracked(returns(ref), cycle_initial = |_, _, _, _, _| FileTypes::default())]
 pub fn unit_types<'db>(db: &'db dyn Db, workspace: Workspace, unit: Unit<'db>) -> FileTypes {
     let context = SyntaxContext::of_unit(db, workspace, unit);
     let mut inferer = Inferer {
@@ -711,14 +711,22 @@ impl<'db> Inferer<'db> {
                     return Type::Unknown;
                 };
                 match declaration.kind {
-                    ItemKind::Function => {
+                    ItemKind::Function | ItemKind::Variant => {
                         let name = declaration.name.clone();
-                        let candidates = self.overload_candidates(
-                            function,
-                            &name,
-                            node.start_byte(),
-                            ItemKind::Function,
-                        );
+                        // A variant is not overloaded (12.6): it is the one
+                        // candidate.
+                        let candidates = if declaration.kind == ItemKind::Variant {
+                            function_signature(self.db, self.workspace, item)
+                                .into_iter()
+                                .collect()
+                        } else {
+                            self.overload_candidates(
+                                function,
+                                &name,
+                                node.start_byte(),
+                                ItemKind::Function,
+                            )
+                        };
                         let (result, chosen) =
                             self.resolve_call(node, function, &name, candidates, &arguments);
                         if let Some(callee) = chosen {

@@ -183,10 +183,16 @@ pub fn item_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
     }
 }
 
-/// The signature of a function (or annotation) declaration.
-#[salsa::tracked(returns(clone))]
+/// The signature of a function (or annotation) declaration. A variant's
+/// signature reads the types of its unit, which (through a variant that
+/// calls itself, or modules that import each other) may ask for this
+/// signature again: the cycle starts from "not known".
+#[salsa::tracked(returns(clone), cycle_initial = |_, _, _, _, _| None)]
 pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Option<Signature> {
     let declaration = module_items(db, item.file).items.get(item.index)?;
+    if declaration.kind == ItemKind::Variant {
+        return variant_signature(db, workspace, item);
+    }
     let kind = if declaration.kind == ItemKind::Annotation {
         "annotation_declaration"
     } else {
@@ -224,6 +230,69 @@ pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> O
         result,
         parameters,
     })
+}
+
+/// A variant has the parameters of the function it calls, those that the
+/// call sets now with defaults (sections 12.6, 13.6), and its own return
+/// type.
+fn variant_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Option<Signature> {
+    let (context, node) = item_syntax(db, workspace, item, "function_variant")?;
+    let call = variant_call(node)?;
+    let underlying = variant_callee(db, workspace, item)?;
+    let mut signature = function_signature(db, workspace, underlying)?;
+    for parameter in variant_set_parameters(call, context.text, &signature) {
+        signature.parameters[parameter].has_default = true;
+    }
+    signature.item = Some(item);
+    signature.result = node
+        .child_by_field_name("return_type")
+        .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
+    Some(signature)
+}
+
+/// The call on the right of a variant, inside a let-expression or not.
+pub fn variant_call(variant: Node) -> Option<Node> {
+    let mut body = variant.child_by_field_name("body")?;
+    while body.kind() == "let_expression" {
+        body = body.child_by_field_name("body")?;
+    }
+    (body.kind() == "call_expression").then_some(body)
+}
+
+/// The function or variant that a variant's call resolves to.
+pub fn variant_callee(db: &dyn Db, workspace: Workspace, variant: ItemRef) -> Option<ItemRef> {
+    let (_, node) = item_syntax(db, workspace, variant, "function_variant")?;
+    let function = variant_call(node)?.child_by_field_name("function")?;
+    let declaration = module_items(db, variant.file).items.get(variant.index)?;
+    let unit = *crate::syntax::units::file_units(db, variant.file).get(declaration.unit)?;
+    super::infer::unit_types(db, workspace, unit)
+        .calls
+        .iter()
+        .find(|call| call.range == function.byte_range())
+        .map(|call| call.callee)
+}
+
+/// The parameters of `signature` that a variant's call gives arguments.
+pub fn variant_set_parameters(call: Node, text: &str, signature: &Signature) -> Vec<usize> {
+    let Some(arguments) = call.child_by_field_name("arguments") else {
+        return Vec::new();
+    };
+    let mut cursor = arguments.walk();
+    let mut positional = 0;
+    let mut set = Vec::new();
+    for argument in arguments.named_children(&mut cursor) {
+        let index = if argument.kind() == "named_argument" {
+            let name = argument
+                .child_by_field_name("name")
+                .map_or("", |name| &text[name.byte_range()]);
+            signature.parameters.iter().position(|p| p.name == name)
+        } else {
+            positional += 1;
+            Some(positional - 1).filter(|i| *i < signature.parameters.len())
+        };
+        set.extend(index);
+    }
+    set
 }
 
 /// The fields of a struct, in order, as the parameters of its constructor.
