@@ -30,7 +30,7 @@ fn archive(entries: &[(&str, &str, bool)]) -> Vec<u8> {
 }
 
 const LEAD: &str = "mdl 1.4;\nexport using ::pkg::impl import red;\n";
-const IMPL: &str = "mdl 1.4;\nexport material red() = material();\nexport const int K = 1;\nexport float helper() = 1.0;\n";
+const IMPL: &str = "mdl 1.4;\nexport material red() = material();\nexport const int K = 1;\nexport float helper() { return 1.0; }\n";
 const MANIFEST: &str = "# an example MANIFEST\nmdl=\"1.4\"\nversion=\"1.0.0-alpha.1\"\nmodule=\"::pkg\"\nmodule=\"::pkg::impl\"\n\
     exports.material=\"::pkg::impl::red\"\nexports.const=\"::pkg::impl::K\"\nexports.function=\"::pkg::impl::helper\"\n\
     description=\"A package\"\n  \" over two lines\"\ncreated=\"2026-12-13, first release\"\n";
@@ -151,7 +151,11 @@ fn manifest_fields_are_checked_section_24_2() {
     let manifest = "mdl=\"1.4\"\nversion=\"1.0.0+build.5\"\ndescription=\"a\"\ndescription=\"b\"\ncreated=\"13.12.2026\"\ndependency=\"other 1.2\"\n";
     let bytes = archive(&[
         ("MANIFEST", manifest, false),
-        ("pkg.mdl", "mdl 1.4;\nexport float f() = 1.0;\n", false),
+        (
+            "pkg.mdl",
+            "mdl 1.4;\nexport float f() { return 1.0; }\n",
+            false,
+        ),
     ]);
     let (host, listing, _) = install(&bytes, "mdl 1.4;\n");
     let mut found = codes(&host, &listing);
@@ -180,7 +184,11 @@ fn lists_must_be_correct_and_an_archive_holds_no_newer_modules_section_24_2_2() 
     let manifest = "mdl=\"1.3\"\nversion=\"2.0.0\"\nmodule=\"::pkg\"\nmodule=\"::pkg::ghost\"\nexports.function=\"::pkg::f\"\nexports.function=\"::pkg::g\"\n";
     let bytes = archive(&[
         ("MANIFEST", manifest, false),
-        ("pkg.mdl", "mdl 1.4;\nexport float f() = 1.0;\n", false),
+        (
+            "pkg.mdl",
+            "mdl 1.4;\nexport float f() { return 1.0; }\n",
+            false,
+        ),
     ]);
     let (host, listing, _) = install(&bytes, "mdl 1.4;\n");
     let found = host.archive_diagnostics(&listing);

@@ -57,7 +57,7 @@ fn codes(findings: &[(&'static str, String)]) -> Vec<&'static str> {
 
 #[test]
 fn a_clean_module_has_no_diagnostics() {
-    assert!(single("mdl 1.4;\nimport ::df::*;\nexport float f() = 1.0;\n").is_empty());
+    assert!(single("mdl 1.4;\nimport ::df::*;\nexport float f() { return 1.0; }\n").is_empty());
 }
 
 #[test]
@@ -80,7 +80,10 @@ fn a_missing_module_is_reported_at_its_path_section_15_1() {
 #[test]
 fn modules_are_found_on_the_search_paths_section_2_2() {
     let fixture = Fixture::new(&[
-        &[("/lib/util.mdl", "mdl 1.4;\nexport float one() = 1.0;\n")],
+        &[(
+            "/lib/util.mdl",
+            "mdl 1.4;\nexport float one() { return 1.0; }\n",
+        )],
         &[
             (
                 "/app/main.mdl",
@@ -207,7 +210,7 @@ fn the_version_declaration_comes_first_section_4_1() {
 #[test]
 fn newer_modules_get_one_warning_instead_of_semantic_errors() {
     let found = single(
-        "mdl 1.7;\nimport ::nowhere::*;\nfloat g = 1.0;\nfloat f(float lambda) = cast<float>(lambda);\n",
+        "mdl 1.7;\nimport ::nowhere::*;\nfloat g = 1.0;\nfloat f(float lambda) { return cast<float>(lambda); }\n",
     );
     assert_eq!(found, vec![("unsupported-version", "mdl 1.7;".to_string())]);
 }
@@ -215,14 +218,14 @@ fn newer_modules_get_one_warning_instead_of_semantic_errors() {
 #[test]
 fn imports_come_before_the_module_annotation_and_declarations_section_15_1() {
     let found = single(
-        "mdl 1.4;\nimport ::anno::*;\nmodule [[ anno::author(\"x\") ]];\nimport ::df::*;\nfloat f() = 1.0;\nusing ::math import sin;\n",
+        "mdl 1.4;\nimport ::anno::*;\nmodule [[ anno::author(\"x\") ]];\nimport ::df::*;\nfloat f() { return 1.0; }\nusing ::math import sin;\n",
     );
     assert_eq!(
         codes(&found),
         vec!["import-after-declaration", "import-after-declaration"]
     );
     let found = single(
-        "mdl 1.4;\nimport ::anno::*;\nfloat f() = 1.0;\nmodule [[ anno::author(\"x\") ]];\nmodule [[ ]];\n",
+        "mdl 1.4;\nimport ::anno::*;\nfloat f() { return 1.0; }\nmodule [[ anno::author(\"x\") ]];\nmodule [[ ]];\n",
     );
     assert_eq!(
         codes(&found),
@@ -255,7 +258,7 @@ fn a_return_statement_needs_a_value_section_11_3() {
 #[test]
 fn syntax_of_later_versions_is_reported_in_1_4_modules() {
     let found = single(
-        "mdl 1.4;\nint f(float x) = cast<int>(x);\nauto g() = 1;\nexport declarative struct s in c { int a; };\nstruct_category c;\nfloat h(float a,) = a;\nhair_bsdf k();\nimport ::'ü'::*;\n",
+        "mdl 1.4;\nint f(float x) { return cast<int>(x); }\nauto g() { return 1; }\nexport declarative struct s in c { int a; };\nstruct_category c;\nfloat h(float a,) { return a; }\nhair_bsdf k();\nimport ::'ü'::*;\n",
     );
     let newer: Vec<String> = found
         .iter()
@@ -307,8 +310,8 @@ fn fixing_a_file_updates_its_diagnostics_and_its_importers() {
 }
 
 /// Section 15.1's module `m` with `a`, `b`, `c` and module `n` with `d`.
-const M: &str = "mdl 1.4;\nexport float a() = 1.0;\nexport float b() = 2.0;\nexport float c() = 3.0;\nfloat hidden() = 4.0;\n";
-const N: &str = "mdl 1.4;\nexport float d() = 1.0;\n";
+const M: &str = "mdl 1.4;\nexport float a() { return 1.0; }\nexport float b() { return 2.0; }\nexport float c() { return 3.0; }\nfloat hidden() { return 4.0; }\n";
+const N: &str = "mdl 1.4;\nexport float d() { return 1.0; }\n";
 
 fn with_m_and_n(main: &str) -> Vec<(&'static str, String)> {
     Fixture::new(&[&[("/m.mdl", M), ("/n.mdl", N), ("/main.mdl", main)]]).findings(0, "/main.mdl")
@@ -387,7 +390,7 @@ fn a_name_is_imported_unqualified_from_one_module_only_section_15_2() {
 #[test]
 fn module_level_names_do_not_clash() {
     let found = single(
-        "mdl 1.4;\nstruct s { int a; };\nfloat s() = 1.0;\nconst int k = 1;\nconst int k = 2;\nenum e { k2, k3 };\nconst int k3 = 3;\n",
+        "mdl 1.4;\nstruct s { int a; };\nfloat s() { return 1.0; }\nconst int k = 1;\nconst int k = 2;\nenum e { k2, k3 };\nconst int k3 = 3;\n",
     );
     assert_eq!(
         found,
@@ -398,12 +401,14 @@ fn module_level_names_do_not_clash() {
         ]
     );
     assert!(
-        single("mdl 1.4;\nfloat f(int a) = 1.0;\nfloat f(float a) = 2.0;\nfloat f(float a);\n")
+        single("mdl 1.4;\nfloat f(int a) { return 1.0; }\nfloat f(float a) { return 2.0; }\nfloat f(float a);\n")
             .is_empty(),
         "overloads"
     );
     assert_eq!(
-        codes(&single("mdl 1.4;\nannotation f();\nfloat f() = 1.0;\n")),
+        codes(&single(
+            "mdl 1.4;\nannotation f();\nfloat f() { return 1.0; }\n"
+        )),
         vec!["redeclaration"],
         "annotations share the name space with functions (section 14)"
     );
@@ -412,14 +417,18 @@ fn module_level_names_do_not_clash() {
 #[test]
 fn overloads_are_exported_all_or_none_section_15_2() {
     assert_eq!(
-        single("mdl 1.4;\nexport float f(int a) = 1.0;\nfloat f(float a) = 2.0;\n"),
+        single(
+            "mdl 1.4;\nexport float f(int a) { return 1.0; }\nfloat f(float a) { return 2.0; }\n"
+        ),
         vec![("mixed-export-overloads", "f".to_string())]
     );
 }
 
 #[test]
 fn unqualified_imported_functions_may_get_more_overloads_section_15_3() {
-    assert!(with_m_and_n("mdl 1.4;\nusing m import a;\nfloat a(int x) = 2.0;\n").is_empty());
+    assert!(
+        with_m_and_n("mdl 1.4;\nusing m import a;\nfloat a(int x) { return 2.0; }\n").is_empty()
+    );
     assert_eq!(
         with_m_and_n("mdl 1.4;\nusing m import a;\nconst float a = 2.0;\n"),
         vec![("redeclaration", "a".to_string())]
@@ -435,11 +444,11 @@ fn re_export_cycles_terminate() {
     let fixture = Fixture::new(&[&[
         (
             "/a.mdl",
-            "mdl 1.4;\nexport using b import *;\nexport float fa() = 1.0;\n",
+            "mdl 1.4;\nexport using b import *;\nexport float fa() { return 1.0; }\n",
         ),
         (
             "/b.mdl",
-            "mdl 1.4;\nexport using a import *;\nexport float fb() = 1.0;\n",
+            "mdl 1.4;\nexport using a import *;\nexport float fb() { return 1.0; }\n",
         ),
     ]]);
     assert_eq!(codes(&fixture.findings(0, "/a.mdl")), vec!["import-cycle"]);
@@ -565,12 +574,12 @@ fn struct_fields_have_no_size_deferred_arrays_section_8() {
 fn exported_signatures_name_only_exported_declarations_section_15_2() {
     let text = "mdl 1.4;\n\
         struct hidden { float a; };\nexport struct shown { float a; };\n\
-        enum hidden_mode { off, on };\nconst float hidden_default = 1.0;\nfloat helper() = 2.0;\n\
-        export float f(hidden h, shown s = shown(hidden_default)) = s.a;\n\
-        export hidden g() = hidden();\n\
-        export float k(float x = helper()) = x;\n\
-        export float m(int i = on) = 1.0;\n\
-        float internal(hidden h = hidden(helper())) = h.a;\n";
+        enum hidden_mode { off, on };\nconst float hidden_default = 1.0;\nfloat helper() { return 2.0; }\n\
+        export float f(hidden h, shown s = shown(hidden_default)) { return s.a; }\n\
+        export hidden g() { return hidden(); }\n\
+        export float k(float x = helper()) { return x; }\n\
+        export float m(int i = on) { return 1.0; }\n\
+        float internal(hidden h = hidden(helper())) { return h.a; }\n";
     assert_eq!(
         single(text),
         vec![
@@ -589,7 +598,7 @@ fn exported_signatures_name_only_exported_declarations_section_15_2() {
         ("/a.mdl", "mdl 1.4;\nexport struct pair { float x; };\n"),
         (
             "/b.mdl",
-            "mdl 1.4;\nimport a::pair;\nexport float f(a::pair p = a::pair()) = p.x;\n",
+            "mdl 1.4;\nimport a::pair;\nexport float f(a::pair p = a::pair()) { return p.x; }\n",
         ),
     ];
     assert_eq!(Fixture::new(&[files]).findings(0, "/b.mdl"), vec![]);

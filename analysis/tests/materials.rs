@@ -149,3 +149,32 @@ fn let_variables_are_read_only_section_13_8() {
         vec![("let-variable-assignment", "a".to_string())]
     );
 }
+
+#[test]
+fn functions_have_statement_bodies_in_mdl_1_4_sections_12_and_13_5() {
+    assert_eq!(
+        check(&module("float sq(float x) = x * x;")),
+        vec![("newer-syntax", "x * x".to_string())]
+    );
+    // Variants and materials keep `=`.
+    assert_eq!(
+        check(&module(
+            "float g(float a = 1.0) { return a; }\nfloat v(*) = g(a: 2.0);\nmaterial m() = material();"
+        )),
+        vec![]
+    );
+}
+
+#[test]
+fn let_expressions_belong_to_materials_and_variants_sections_12_7_and_13_8() {
+    assert_eq!(
+        check(&module("float f() { return let float a = 1.0; in a; }")),
+        vec![("let-outside-material", "let".to_string())]
+    );
+    assert_eq!(
+        check(&module(
+            "float g(float a = 1.0) { return a; }\nfloat v(*) = let { float t = 2.0; } in g(a: t);"
+        )),
+        vec![]
+    );
+}

@@ -39,7 +39,7 @@ fn errors(text: &str) -> Vec<(&'static str, String)> {
 #[test]
 fn names_resolve_through_the_standard_modules_section_16() {
     let text = "mdl 1.4;\nimport ::math::*;\nimport ::state::normal;\nimport ::anno::*;\nimport ::df::*;\n\
-        export float f(float x = 0.5 [[ anno::hard_range(0.0, 1.0) ]]) = math::sin(x) + state::normal().x + math::PI;\n\
+        export float f(float x = 0.5 [[ anno::hard_range(0.0, 1.0) ]]) { return math::sin(x) + state::normal().x + math::PI; }\n\
         export material m() = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf()));\n";
     assert_eq!(check(text), vec![]);
 }
@@ -53,7 +53,7 @@ fn std_re_exports_every_standard_module_section_16() {
 #[test]
 fn misspelled_names_are_errors() {
     assert_eq!(
-        errors("mdl 1.4;\nimport ::math::*;\nfloat f(float x) = math::sinn(x) + y;\n"),
+        errors("mdl 1.4;\nimport ::math::*;\nfloat f(float x) { return math::sinn(x) + y; }\n"),
         vec![
             ("unknown-name", "math::sinn".to_string()),
             ("unknown-name", "y".to_string())
@@ -64,11 +64,13 @@ fn misspelled_names_are_errors() {
 #[test]
 fn a_module_must_be_imported_to_qualify_a_name_section_15_1() {
     assert_eq!(
-        errors("mdl 1.4;\nfloat f(float x) = math::sin(x);\n"),
+        errors("mdl 1.4;\nfloat f(float x) { return math::sin(x); }\n"),
         vec![("module-not-imported", "math::sin".to_string())]
     );
     assert_eq!(
-        errors("mdl 1.4;\nimport ::math::cos;\nfloat f(float x) = math::sin(x) + math::cos(x);\n"),
+        errors(
+            "mdl 1.4;\nimport ::math::cos;\nfloat f(float x) { return math::sin(x) + math::cos(x); }\n"
+        ),
         vec![("not-imported", "math::sin".to_string())]
     );
 }
@@ -76,15 +78,15 @@ fn a_module_must_be_imported_to_qualify_a_name_section_15_1() {
 #[test]
 fn unqualified_use_needs_a_using_import_section_15_1() {
     assert_eq!(
-        errors("mdl 1.4;\nimport ::math::*;\nfloat f(float x) = sin(x);\n"),
+        errors("mdl 1.4;\nimport ::math::*;\nfloat f(float x) { return sin(x); }\n"),
         vec![("unknown-name", "sin".to_string())]
     );
     assert_eq!(
-        errors("mdl 1.4;\nusing ::math import sin;\nfloat f(float x) = sin(x);\n"),
+        errors("mdl 1.4;\nusing ::math import sin;\nfloat f(float x) { return sin(x); }\n"),
         vec![]
     );
     assert_eq!(
-        errors("mdl 1.4;\nusing ::math import *;\nfloat f(float x) = sin(x) * PI;\n"),
+        errors("mdl 1.4;\nusing ::math import *;\nfloat f(float x) { return sin(x) * PI; }\n"),
         vec![]
     );
 }
@@ -95,24 +97,24 @@ fn importing_an_enum_type_imports_its_values() {
     // `tex::gamma_linear`; `using base import mono_mode` brings
     // `mono_average` in unqualified.
     let text = "mdl 1.4;\nimport ::tex::gamma_mode;\nusing ::df import scatter_mode;\n\
-        export tex::gamma_mode g() = tex::gamma_linear;\nexport scatter_mode s() = scatter_reflect;\n";
+        export tex::gamma_mode g() { return tex::gamma_linear; }\nexport scatter_mode s() { return scatter_reflect; }\n";
     assert_eq!(check(text), vec![]);
 }
 
 #[test]
 fn module_level_declarations_are_visible_after_their_declaration() {
     assert_eq!(
-        errors("mdl 1.4;\nfloat f() = g();\nfloat g() = 1.0;\n"),
+        errors("mdl 1.4;\nfloat f() { return g(); }\nfloat g() { return 1.0; }\n"),
         vec![("used-before-declaration", "g".to_string())]
     );
     assert_eq!(
-        errors("mdl 1.4;\nfloat g();\nfloat f() = g();\nfloat g() = 1.0;\n"),
+        errors("mdl 1.4;\nfloat g();\nfloat f() { return g(); }\nfloat g() { return 1.0; }\n"),
         vec![],
         "a prototype declares it"
     );
     assert_eq!(
         errors(
-            "mdl 1.4;\nstruct s { int a; };\nenum e { one = 1, two = one + 1 };\nconst int k = two;\ns f(e v = two) = s(k);\n"
+            "mdl 1.4;\nstruct s { int a; };\nenum e { one = 1, two = one + 1 };\nconst int k = two;\ns f(e v = two) { return s(k); }\n"
         ),
         vec![]
     );
@@ -171,21 +173,21 @@ fn parameters_share_the_body_scope_section_12() {
 #[test]
 fn let_expressions_scope_their_variables_sections_12_7_and_13_8() {
     let text = "mdl 1.4;\nimport ::df::*;\nmaterial m(color tint = color(1.0)) = let {\n  bsdf b = df::diffuse_reflection_bsdf(tint: tint);\n  \
-        material_surface s = material_surface(scattering: b);\n} in material(surface: s);\nfloat g() = b;\n";
+        material_surface s = material_surface(scattering: b);\n} in material(surface: s);\nfloat g() { return b; }\n";
     assert_eq!(errors(text), vec![("unknown-name", "b".to_string())]);
 }
 
 #[test]
 fn size_identifiers_bind_in_parameters_return_type_and_body_section_12_5() {
     let text = "mdl 1.4;\nint local_variable_example(int[<n>] a) {\n  int[n] b = a;\n  float[n] c;\n  return b[0] + n + int(c[0]);\n}\n\
-        float[N] copy(float[<N>] values) = values;\n";
+        float[N] copy(float[<N>] values) { return values; }\n";
     assert_eq!(check(text), vec![]);
 }
 
 #[test]
 fn parameter_defaults_see_earlier_parameters() {
     assert_eq!(
-        errors("mdl 1.4;\nint add(int a, int b = a + 1) = a + b;\n"),
+        errors("mdl 1.4;\nint add(int a, int b = a + 1) { return a + b; }\n"),
         vec![]
     );
 }
@@ -193,7 +195,7 @@ fn parameter_defaults_see_earlier_parameters() {
 #[test]
 fn unknown_annotations_are_warnings_section_14() {
     let found = check(
-        "mdl 1.4;\nimport ::anno::*;\nfloat f() [[ anno::no_such_thing(), my_marker() ]] = 1.0;\n",
+        "mdl 1.4;\nimport ::anno::*;\nfloat f() [[ anno::no_such_thing(), my_marker() ]] { return 1.0; }\n",
     );
     assert_eq!(
         found,
@@ -203,7 +205,7 @@ fn unknown_annotations_are_warnings_section_14() {
         ]
     );
     assert_eq!(
-        check("mdl 1.4;\nannotation my_marker();\nfloat f() [[ my_marker() ]] = 1.0;\n"),
+        check("mdl 1.4;\nannotation my_marker();\nfloat f() [[ my_marker() ]] { return 1.0; }\n"),
         vec![]
     );
 }
@@ -212,7 +214,7 @@ fn unknown_annotations_are_warnings_section_14() {
 fn unused_variables_and_parameters_are_warnings() {
     let found = check(
         "mdl 1.4;\nimport ::anno::*;\nfloat f(float used, float unused_one, float quiet [[ anno::unused() ]]) {\n  \
-        float never = 1.0;\n  float also = 2.0 [[ anno::unused() ]];\n  return used;\n}\nfloat prototype(float x);\nfloat prototype(float x) = x;\n",
+        float never = 1.0;\n  float also = 2.0 [[ anno::unused() ]];\n  return used;\n}\nfloat prototype(float x);\nfloat prototype(float x) { return x; }\n",
     );
     assert_eq!(
         found,
@@ -236,11 +238,11 @@ fn names_resolve_across_user_modules() {
     let files = [
         (
             "/lib.mdl",
-            "mdl 1.4;\nexport struct pair { float a; float b; };\nexport enum mode { fast, slow };\nexport pair make(mode m = fast) = pair(1.0, 2.0);\n",
+            "mdl 1.4;\nexport struct pair { float a; float b; };\nexport enum mode { fast, slow };\nexport pair make(mode m = fast) { return pair(1.0, 2.0); }\n",
         ),
         (
             "/app.mdl",
-            "mdl 1.4;\nimport ::lib::*;\nusing ::lib import mode;\nexport float f(mode m = slow) = lib::make(m).a;\nexport lib::pair g() = lib::make(lib::fast);\n",
+            "mdl 1.4;\nimport ::lib::*;\nusing ::lib import mode;\nexport float f(mode m = slow) { return lib::make(m).a; }\nexport lib::pair g() { return lib::make(lib::fast); }\n",
         ),
     ];
     assert_eq!(check_files(&files, "/app.mdl"), vec![]);
@@ -249,7 +251,7 @@ fn names_resolve_across_user_modules() {
 #[test]
 fn misspellings_get_a_suggestion() {
     let mut host = AnalysisHost::new();
-    let text = "mdl 1.4;\nimport ::df::*;\nbsdf f(color tint) = df::simple_glossy_bsdf(roughnes_u: 0.1, tint: tnit);\n";
+    let text = "mdl 1.4;\nimport ::df::*;\nmaterial f(color tint) = material(surface: material_surface(scattering: df::simple_glossy_bsdf(roughnes_u: 0.1, tint: tnit)));\n";
     let id = host.add_file(text.to_string());
     host.set_search_roots(vec![(
         "/root".to_string(),
@@ -277,13 +279,16 @@ fn module_names_live_in_their_own_namespace_section_15_1() {
     // "Package and module names live in a separate namespace. In case of
     // ambiguities other declarations are preferred over a module."
     let files = [
-        ("/shapes/m.mdl", "mdl 1.4;\nexport float size() = 1.0;\n"),
+        (
+            "/shapes/m.mdl",
+            "mdl 1.4;\nexport float size() { return 1.0; }\n",
+        ),
         (
             "/user.mdl",
             "mdl 1.4;\nimport ::math::*;\nimport shapes::m::*;\n\
-             export float math(float x) = x;\n\
+             export float math(float x) { return x; }\n\
              export struct m { float size; };\n\
-             export float shapes(float m) = m;\n\
+             export float shapes(float m) { return m; }\n\
              export float g() {\n  m v = m(2.0);\n  float math = 0.5;\n  return math::sin(math) + math + v.size + shapes::m::size() + shapes(1.0);\n}\n",
         ),
     ];
@@ -293,7 +298,7 @@ fn module_names_live_in_their_own_namespace_section_15_1() {
 #[test]
 fn a_parameter_declared_twice_is_one_error_section_12() {
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float a, float a) = a;\n"),
+        check("mdl 1.4;\nfloat f(float a, float a) { return a; }\n"),
         vec![("redeclaration", "a".to_string())]
     );
 }

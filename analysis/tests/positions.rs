@@ -40,7 +40,7 @@ fn the_symbol_at_a_use_points_to_its_declaration() {
 #[test]
 fn the_symbol_of_a_standard_function_is_its_declaration_in_the_standard_module() {
     let (host, file, offset) =
-        fixture("mdl 1.4;\nimport ::math::*;\nfloat f(float x) = math::si$0n(x);\n");
+        fixture("mdl 1.4;\nimport ::math::*;\nfloat f(float x) { return math::si$0n(x); }\n");
     let symbol = host.symbol_at(file, offset).expect("a symbol");
     assert_eq!(symbol.name, "math::sin");
     assert_eq!(symbol.kind, SymbolKind::Item(ItemKind::Function));
@@ -60,9 +60,10 @@ fn the_symbol_at_a_declaration_is_itself() {
 
 #[test]
 fn the_type_at_an_expression_is_the_innermost_one() {
-    let (host, file, offset) = fixture("mdl 1.4;\nfloat f(float3 v) = v.x + 2.0 * $0v.y;\n");
+    let (host, file, offset) =
+        fixture("mdl 1.4;\nfloat f(float3 v) { return v.x + 2.0 * $0v.y; }\n");
     assert_eq!(host.type_at(file, offset).as_deref(), Some("float3"));
-    let (host, file, offset) = fixture("mdl 1.4;\ncolor f(color c) = c * 0.$05;\n");
+    let (host, file, offset) = fixture("mdl 1.4;\ncolor f(color c) { return c * 0.$05; }\n");
     assert_eq!(host.type_at(file, offset).as_deref(), Some("float"));
     let (host, file, offset) = fixture("mdl 1.4;\nfloat f() { int cou$0nt = 3; return count; }\n");
     assert_eq!(host.type_at(file, offset).as_deref(), Some("int"));
@@ -71,7 +72,7 @@ fn the_type_at_an_expression_is_the_innermost_one() {
 #[test]
 fn the_scope_at_a_position_lists_what_is_visible_there() {
     let (host, file, offset) = fixture(
-        "mdl 1.4;\nimport ::df::*;\nusing ::math import sin;\nconst float K = 1.0;\nfloat f(float a) {\n  float b = a;\n  { float c = b; }\n  $0\n  float later = 2.0;\n  return later;\n}\nfloat g() = 1.0;\n",
+        "mdl 1.4;\nimport ::df::*;\nusing ::math import sin;\nconst float K = 1.0;\nfloat f(float a) {\n  float b = a;\n  { float c = b; }\n  $0\n  float later = 2.0;\n  return later;\n}\nfloat g() { return 1.0; }\n",
     );
     let names: Vec<String> = host
         .scope_at(file, offset)

@@ -113,7 +113,7 @@ fn pathological_inputs_never_panic() {
         "\u{feff}".to_string(),
         "mdl 1.4;".repeat(1000),
         format!(
-            "mdl 1.4;\nfloat f() = {}1{};\n",
+            "mdl 1.4;\nfloat f() {{ return {}1{}; }}\n",
             "(".repeat(400),
             ")".repeat(400)
         ),
@@ -127,10 +127,13 @@ fn pathological_inputs_never_panic() {
             "+1".repeat(3000)
         ),
         format!("mdl 1.4;\nconst float f = {}0.0;\n", "1.0 / ".repeat(2000)),
-        format!("mdl 1.4;\nfloat f() = {};\n", vec!["1"; 2000].join(" + ")),
+        format!(
+            "mdl 1.4;\nfloat f() {{ return {}; }}\n",
+            vec!["1"; 2000].join(" + ")
+        ),
         "mdl 1.4;\nimport ::a::*;\nimport ::a::*;\nusing a import *;\n".to_string(),
         "mdl 1.4;\nstruct s { s next; };\ntypedef t t;\nenum e { a = a };\n".to_string(),
-        "mdl 1.4;\nfloat f(float[<n>] a, float[<n>] b, int n) = a[n];\n".to_string(),
+        "mdl 1.4;\nfloat f(float[<n>] a, float[<n>] b, int n) { return a[n]; }\n".to_string(),
         "\0\0\0mdl\0".to_string(),
     ];
     for input in inputs {

@@ -27,7 +27,10 @@ fn every_standard_module_checks_without_diagnostics() {
         let diagnostics: Vec<_> = host
             .diagnostics(id)
             .iter()
-            .filter(|d| d.code != "missing-definition")
+            // Copied out of the standard root, the modules' built-in
+            // functions read as user functions that are never defined, and
+            // df's as functions returning distribution functions.
+            .filter(|d| d.code != "missing-definition" && d.code != "material-type-in-function")
             .collect();
         assert!(
             diagnostics.is_empty(),

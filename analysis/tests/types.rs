@@ -22,9 +22,9 @@ fn check(text: &str) -> Vec<(&'static str, String)> {
 #[test]
 fn the_first_overload_example_of_section_12_4() {
     let text = "mdl 1.4;\nusing ::std import max;\n\
-        int foo(float x) = 1;\nint foo(double x) = 2;\n\
-        int bar(int a, int b) = 3;\nint bar(float a, double b) = 4;\nint bar(double b, float c) = 5;\n\
-        float max(int a, float b) = 6.0;\n\
+        int foo(float x) { return 1; }\nint foo(double x) { return 2; }\n\
+        int bar(int a, int b) { return 3; }\nint bar(float a, double b) { return 4; }\nint bar(double b, float c) { return 5; }\n\
+        float max(int a, float b) { return 6.0; }\n\
         int overload_resolution_example() {\n\
           foo(1);\n  foo(1.0f);\n  foo(1.0d);\n  bar(1, 1);\n  bar(1.0f, 1.0f);\n  max(1, 1);\n  max(1, 1.0f);\n  return 0;\n}\n";
     assert_eq!(check(text), vec![("ambiguous-call", "bar".to_string())]);
@@ -32,7 +32,7 @@ fn the_first_overload_example_of_section_12_4() {
 
 #[test]
 fn the_named_argument_example_of_section_12_4() {
-    let text = "mdl 1.4;\nint foo(int a = 0, float b = 0) = 1;\nint foo(float b = 0, float a = 0) = 2;\n\
+    let text = "mdl 1.4;\nint foo(int a = 0, float b = 0) { return 1; }\nint foo(float b = 0, float a = 0) { return 2; }\n\
         int overload_resolution_example() {\n\
           foo();\n  foo(1);\n  foo(1.0f);\n  foo(a: 1);\n  foo(1, b: 1.0f);\n  foo(a: 1, b: 1.0f);\n  return 0;\n}\n";
     assert_eq!(
@@ -44,33 +44,35 @@ fn the_named_argument_example_of_section_12_4() {
 
 #[test]
 fn a_single_candidate_reports_the_argument_at_fault_section_12_4() {
-    let found = check("mdl 1.4;\nfloat f(float x) = x;\nfloat g() = f(1.0d);\n");
+    let found = check("mdl 1.4;\nfloat f(float x) { return x; }\nfloat g() { return f(1.0d); }\n");
     assert_eq!(
         found,
         vec![("argument-type-mismatch", "1.0d".to_string())],
         "a double where a float is needed"
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float x) = x;\nfloat g() = f(1.0, 2.0);\n"),
+        check("mdl 1.4;\nfloat f(float x) { return x; }\nfloat g() { return f(1.0, 2.0); }\n"),
         vec![("too-many-arguments", "f(1.0, 2.0)".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float x) = x;\nfloat g() = f();\n"),
+        check("mdl 1.4;\nfloat f(float x) { return x; }\nfloat g() { return f(); }\n"),
         vec![("missing-argument", "f()".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float x) = x;\nfloat g() = f(y: 1.0);\n"),
+        check("mdl 1.4;\nfloat f(float x) { return x; }\nfloat g() { return f(y: 1.0); }\n"),
         vec![("unknown-parameter", "y".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float x, float y = 0.0) = x;\nfloat g() = f(x: 1.0, 2.0);\n"),
+        check(
+            "mdl 1.4;\nfloat f(float x, float y = 0.0) { return x; }\nfloat g() { return f(x: 1.0, 2.0); }\n"
+        ),
         vec![("positional-after-named", "2.0".to_string())]
     );
 }
 
 #[test]
 fn no_matching_overload_lists_every_candidate() {
-    let text = "mdl 1.4;\nint f(int a) = a;\nint f(string s) = 0;\nint g() = f(color(1.0));\n";
+    let text = "mdl 1.4;\nint f(int a) { return a; }\nint f(string s) { return 0; }\nint g() { return f(color(1.0)); }\n";
     let mut host = AnalysisHost::new();
     let id = host.add_file(text.to_string());
     host.set_search_roots(vec![(
@@ -101,16 +103,18 @@ fn no_matching_overload_lists_every_candidate() {
 fn standard_library_calls_are_checked_section_20() {
     assert_eq!(
         check(
-            "mdl 1.4;\nimport ::math::*;\nfloat f(float3 v) = math::length(v) + math::max(1, 2.0);\n"
+            "mdl 1.4;\nimport ::math::*;\nfloat f(float3 v) { return math::length(v) + math::max(1, 2.0); }\n"
         ),
         vec![]
     );
     assert_eq!(
-        check("mdl 1.4;\nimport ::math::*;\nfloat f() = math::sin(\"x\");\n"),
+        check("mdl 1.4;\nimport ::math::*;\nfloat f() { return math::sin(\"x\"); }\n"),
         vec![("no-matching-overload", "math::sin".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nimport ::df::*;\nbsdf b() = df::diffuse_reflection_bsdf(tint: 0.5);\n"),
+        check(
+            "mdl 1.4;\nimport ::df::*;\nmaterial b() = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: 0.5)));\n"
+        ),
         vec![("argument-type-mismatch", "0.5".to_string())],
         "no implicit conversion from float to color (6.11.2)"
     );
@@ -119,7 +123,7 @@ fn standard_library_calls_are_checked_section_20() {
 #[test]
 fn standard_modules_follow_the_callers_version_section_15_4() {
     // MDL 1.4 changed fresnel_layer's ior from color to float.
-    let call = "import ::df::*;\nbsdf b() = df::fresnel_layer(ior: color(1.5), layer: df::specular_bsdf());\n";
+    let call = "import ::df::*;\nmaterial b() = material(surface: material_surface(scattering: df::fresnel_layer(ior: color(1.5), layer: df::specular_bsdf())));\n";
     assert_eq!(check(&format!("mdl 1.2;\n{call}")), vec![]);
     assert_eq!(
         check(&format!("mdl 1.4;\n{call}")),
@@ -134,7 +138,7 @@ fn what_mdl_1_4_added_is_not_seen_by_older_modules_section_26() {
     let text = "import ::debug::*;
 import ::df::*;
 import ::anno::*;
-        bsdf b() = df::fresnel_factor(color(1.5), color(0.1));
+        material b() = material(surface: material_surface(scattering: df::fresnel_factor(color(1.5), color(0.1))));
         export float f(float x = 1.0 [[ anno::ui_order(1), anno::hidden() ]]) { debug::breakpoint(); return x; }
 ";
     assert_eq!(check(&format!("mdl 1.4;\n{text}")), vec![]);
@@ -155,11 +159,11 @@ fn return_values_convert_implicitly_section_11_3() {
         vec![("return-type-mismatch", "1.0d".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\ndouble f() { return 1; }\nfloat g() = 2;\n"),
+        check("mdl 1.4;\ndouble f() { return 1; }\nfloat g() { return 2; }\n"),
         vec![]
     );
     assert_eq!(
-        check("mdl 1.4;\ncolor f() = 0.5;\n"),
+        check("mdl 1.4;\ncolor f() { return 0.5; }\n"),
         vec![("return-type-mismatch", "0.5".to_string())]
     );
     assert_eq!(
@@ -192,29 +196,29 @@ fn initialization_is_construction_but_assignment_is_not_section_6_2() {
 #[test]
 fn operators_follow_the_type_rules_section_6() {
     assert_eq!(
-        check("mdl 1.4;\nfloat3 f(float3 x) = x - 1;\n"),
+        check("mdl 1.4;\nfloat3 f(float3 x) { return x - 1; }\n"),
         vec![],
         "the example of 6.8.4"
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float a) = a % 2.0;\n"),
+        check("mdl 1.4;\nfloat f(float a) { return a % 2.0; }\n"),
         vec![("no-matching-operator", "%".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\ncolor f(color c) = 0.5 / c;\n"),
+        check("mdl 1.4;\ncolor f(color c) { return 0.5 / c; }\n"),
         vec![("no-matching-operator", "/".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\ncolor f(color c) = c / 2 + c * 0.5;\n"),
+        check("mdl 1.4;\ncolor f(color c) { return c / 2 + c * 0.5; }\n"),
         vec![]
     );
     assert_eq!(
-        check("mdl 1.4;\nbool f(int a) = a && true;\n"),
+        check("mdl 1.4;\nbool f(int a) { return a && true; }\n"),
         vec![("no-matching-operator", "&&".to_string())]
     );
     assert_eq!(
         check(
-            "mdl 1.4;\nfloat2 f(float3x2 m, float3 v) = m * v;\nfloat3 g(float3x2 m, float3 v) = m * v;\n"
+            "mdl 1.4;\nfloat2 f(float3x2 m, float3 v) { return m * v; }\nfloat3 g(float3x2 m, float3 v) { return m * v; }\n"
         ),
         vec![("return-type-mismatch", "m * v".to_string())],
         "a 3-column, 2-row matrix times a float3 is a float2 (6.9.4)"
@@ -223,46 +227,51 @@ fn operators_follow_the_type_rules_section_6() {
 
 #[test]
 fn members_of_vectors_structs_and_materials_sections_6_8_3_8_13() {
-    assert_eq!(check("mdl 1.4;\nfloat f(float2 v) = v.x + v.y;\n"), vec![]);
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float2 v) = v.z;\n"),
+        check("mdl 1.4;\nfloat f(float2 v) { return v.x + v.y; }\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(float2 v) { return v.z; }\n"),
         vec![("unknown-member", "z".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(color c) = c.x;\n"),
+        check("mdl 1.4;\nfloat f(color c) { return c.x; }\n"),
         vec![("unknown-member", "x".to_string())]
     );
-    let text = "mdl 1.4;\nstruct pair { float a; color b = color(0.0); };\nfloat f(pair p) = p.a;\ncolor g(pair p) = p.c;\n\
-        color h(material m) = m.surface.emission.intensity + m.ior;\n";
+    let text = "mdl 1.4;\nstruct pair { float a; color b = color(0.0); };\nfloat f(pair p) { return p.a; }\ncolor g(pair p) { return p.c; }\n\
+        material h(material m) = material(ior: m.surface.emission.intensity + m.ior);\n";
     assert_eq!(check(text), vec![("unknown-member", "c".to_string())]);
 }
 
 #[test]
 fn subscripts_apply_to_arrays_vectors_and_matrices_section_7_4() {
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float[<n>] a, float3 v, float3x3 m) = a[0] + v[1] + m[2].x;\n"),
+        check(
+            "mdl 1.4;\nfloat f(float[<n>] a, float3 v, float3x3 m) { return a[0] + v[1] + m[2].x; }\n"
+        ),
         vec![]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float a) = a[0];\n"),
+        check("mdl 1.4;\nfloat f(float a) { return a[0]; }\n"),
         vec![("not-indexable", "a[0]".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float3 v) = v[0.5];\n"),
+        check("mdl 1.4;\nfloat f(float3 v) { return v[0.5]; }\n"),
         vec![("index-not-int", "0.5".to_string())]
     );
 }
 
 #[test]
 fn enum_values_convert_to_int_section_9() {
-    let text = "mdl 1.4;\nenum detail { low, medium = 5, high };\nint f(detail d = medium) = d + 1;\nint g() = f(high) + low;\nfloat h(int i) = i;\nfloat k() = h(high);\n";
+    let text = "mdl 1.4;\nenum detail { low, medium = 5, high };\nint f(detail d = medium) { return d + 1; }\nint g() { return f(high) + low; }\nfloat h(int i) { return i; }\nfloat k() { return h(high); }\n";
     assert_eq!(check(text), vec![]);
 }
 
 #[test]
 fn arrays_pass_to_size_deferred_parameters_section_7_3() {
-    let text = "mdl 1.4;\nfloat sum(float[<n>] values) = values[0];\nfloat f() { float[4] w(.2, .3, .5, 1.4); return sum(w) + sum(float[](1.0, 2.0)); }\n\
-        float g() = sum(1.0);\n";
+    let text = "mdl 1.4;\nfloat sum(float[<n>] values) { return values[0]; }\nfloat f() { float[4] w(.2, .3, .5, 1.4); return sum(w) + sum(float[](1.0, 2.0)); }\n\
+        float g() { return sum(1.0); }\n";
     assert_eq!(
         check(text),
         vec![("argument-type-mismatch", "1.0".to_string())]
@@ -272,11 +281,13 @@ fn arrays_pass_to_size_deferred_parameters_section_7_3() {
 #[test]
 fn defaults_follow_required_parameters_section_12() {
     assert_eq!(
-        check("mdl 1.4;\nfloat function_example(float a, float b = 0.0, float c = b) = a;\n"),
+        check(
+            "mdl 1.4;\nfloat function_example(float a, float b = 0.0, float c = b) { return a; }\n"
+        ),
         vec![]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float a = 0.0, float b) = a + b;\n"),
+        check("mdl 1.4;\nfloat f(float a = 0.0, float b) { return a + b; }\n"),
         vec![("default-before-required", "b".to_string())]
     );
 }
@@ -287,19 +298,21 @@ fn repeated_declarations_section_12() {
     // once in an MDL file if only the first declaration uses default
     // initializers. The function definition must be unique."
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float a = 1.0);\nfloat f(float a);\nfloat f(float a) = a;\n"),
+        check(
+            "mdl 1.4;\nfloat f(float a = 1.0);\nfloat f(float a);\nfloat f(float a) { return a; }\n"
+        ),
         vec![]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float a);\nfloat f(float a = 1.0) = a;\n"),
+        check("mdl 1.4;\nfloat f(float a);\nfloat f(float a = 1.0) { return a; }\n"),
         vec![("repeated-default", "f".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float a) = a;\nfloat f(float a) = 2.0 * a;\n"),
+        check("mdl 1.4;\nfloat f(float a) { return a; }\nfloat f(float a) { return 2.0 * a; }\n"),
         vec![("duplicate-definition", "f".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float a) = a;\nint f(float b) = 1;\n"),
+        check("mdl 1.4;\nfloat f(float a) { return a; }\nint f(float b) { return 1; }\n"),
         vec![("conflicting-return-type", "f".to_string())],
         "overloads differ by more than the return type or parameter names (12.3)"
     );
@@ -308,7 +321,9 @@ fn repeated_declarations_section_12() {
 #[test]
 fn a_typedef_name_does_not_make_a_new_overload_section_10() {
     assert_eq!(
-        check("mdl 1.4;\ntypedef float real;\nfloat f(float a) = a;\nfloat f(real a) = a;\n"),
+        check(
+            "mdl 1.4;\ntypedef float real;\nfloat f(float a) { return a; }\nfloat f(real a) { return a; }\n"
+        ),
         vec![("duplicate-definition", "f".to_string())]
     );
     // The example of section 10 itself; its empty bodies stand for code
@@ -329,11 +344,11 @@ fn a_typedef_name_does_not_make_a_new_overload_section_10() {
 #[test]
 fn functions_cannot_be_recursive_section_12() {
     assert_eq!(
-        check("mdl 1.4;\nint fact(int n) = n <= 1 ? 1 : n * fact(n - 1);\n"),
+        check("mdl 1.4;\nint fact(int n) { return n <= 1 ? 1 : n * fact(n - 1); }\n"),
         vec![("recursion", "fact".to_string())]
     );
     let found = check(
-        "mdl 1.4;\nint odd(int n);\nint even(int n) = n == 0 ? 1 : odd(n - 1);\nint odd(int n) = n == 0 ? 0 : even(n - 1);\n",
+        "mdl 1.4;\nint odd(int n);\nint even(int n) { return n == 0 ? 1 : odd(n - 1); }\nint odd(int n) { return n == 0 ? 0 : even(n - 1); }\n",
     );
     assert_eq!(
         found,
@@ -343,7 +358,7 @@ fn functions_cannot_be_recursive_section_12() {
         ]
     );
     assert_eq!(
-        check("mdl 1.4;\nint g(int n) = n;\nint f(int n) = g(g(n));\n"),
+        check("mdl 1.4;\nint g(int n) { return n; }\nint f(int n) { return g(g(n)); }\n"),
         vec![]
     );
 }
@@ -388,16 +403,16 @@ fn built_in_constructors_sections_6_7_1_6_8_1_6_11_1() {
         return v4.x + vb3.x + n.y + back.z + i;\n}\n";
     assert_eq!(check(text), vec![]);
     assert_eq!(
-        check("mdl 1.4;\nfloat3 f() = float3(1.0, 2.0);\n"),
+        check("mdl 1.4;\nfloat3 f() { return float3(1.0, 2.0); }\n"),
         vec![("no-matching-overload", "float3".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat2 f(color c) = float2(c);\n"),
+        check("mdl 1.4;\nfloat2 f(color c) { return float2(c); }\n"),
         vec![("no-matching-overload", "float2".to_string())],
         "only float3 converts from color"
     );
     assert_eq!(
-        check("mdl 1.4;\ncolor f() = color(1.0, 2.0);\n"),
+        check("mdl 1.4;\ncolor f() { return color(1.0, 2.0); }\n"),
         vec![("no-matching-overload", "color".to_string())]
     );
 }
@@ -409,7 +424,7 @@ fn struct_constructors_section_8_1() {
         return polygon(sides: 4, edge_color: color(1.0));\n}\n";
     assert_eq!(check(text), vec![]);
     let found = check(
-        "mdl 1.4;\nstruct polygon { int sides; color fill_color = color(1); };\npolygon f() = polygon(sides: 4, fill: color(0.0));\n",
+        "mdl 1.4;\nstruct polygon { int sides; color fill_color = color(1); };\npolygon f() { return polygon(sides: 4, fill: color(0.0)); }\n",
     );
     assert_eq!(found, vec![("no-matching-overload", "polygon".to_string())]);
 }
@@ -437,7 +452,7 @@ fn constants_are_initialized_with_constant_expressions_sections_6_5_and_6_6() {
         const int k = b * 3 - (1 << 2);\nconst float s = math::sin(0.5) + float(k);\nconst float3 v = float3(1.0, 2.0, 3.0);\nconst color c = color(v);\n";
     assert_eq!(check(text), vec![]);
     assert_eq!(
-        check("mdl 1.4;\nfloat f() = 1.0;\nconst float k = f();\n"),
+        check("mdl 1.4;\nfloat f() { return 1.0; }\nconst float k = f();\n"),
         vec![("non-constant-initializer", "f".to_string())],
         "user functions are not constant"
     );
@@ -446,7 +461,7 @@ fn constants_are_initialized_with_constant_expressions_sections_6_5_and_6_6() {
         vec![("non-constant-initializer", "x".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f() = 1.0;\nenum e { a = 1, b = int(f()) };\n"),
+        check("mdl 1.4;\nfloat f() { return 1.0; }\nenum e { a = 1, b = int(f()) };\n"),
         vec![("non-constant-initializer", "f".to_string())]
     );
 }
@@ -491,7 +506,7 @@ fn case_labels_are_constant_and_distinct_section_11_2() {
     );
     assert_eq!(
         check(
-            "mdl 1.4;\nint g() = 1;\nint f(int x) { switch (x) { case g(): break; } return 0; }\n"
+            "mdl 1.4;\nint g() { return 1; }\nint f(int x) { switch (x) { case g(): break; } return 0; }\n"
         ),
         vec![("non-constant-case-label", "g".to_string())]
     );
@@ -500,7 +515,7 @@ fn case_labels_are_constant_and_distinct_section_11_2() {
 #[test]
 fn annotation_arguments_are_constant_section_14_1() {
     let found = check(
-        "mdl 1.4;\nimport ::anno::*;\nfloat g() = 0.5;\nfloat f(float x = 0.5 [[ anno::hard_range(0.0, g()) ]]) = x;\n",
+        "mdl 1.4;\nimport ::anno::*;\nfloat g() { return 0.5; }\nfloat f(float x = 0.5 [[ anno::hard_range(0.0, g()) ]]) { return x; }\n",
     );
     assert_eq!(
         found,
@@ -510,15 +525,15 @@ fn annotation_arguments_are_constant_section_14_1() {
 
 #[test]
 fn matrix_and_resource_constructors_sections_6_9_1_6_12_1() {
-    let text = "mdl 1.4;\nimport ::tex::*;\nfloat3x3 f() = float3x3(1.0);\nfloat4x3 g(float3 c) = float4x3(c, c, c, c);\nfloat3x2 h() = float3x2(1.0, 0.0, 0.0, 1.0, 0.0, 0.0);\n\
-        double3x2 k(float3x2 m) = double3x2(m);\ntexture_2d t() = texture_2d(\"a.png\", tex::gamma_srgb);\nlight_profile l() = light_profile(\"a.ies\");\n";
+    let text = "mdl 1.4;\nimport ::tex::*;\nfloat3x3 f() { return float3x3(1.0); }\nfloat4x3 g(float3 c) { return float4x3(c, c, c, c); }\nfloat3x2 h() { return float3x2(1.0, 0.0, 0.0, 1.0, 0.0, 0.0); }\n\
+        double3x2 k(float3x2 m) { return double3x2(m); }\ntexture_2d t() { return texture_2d(\"a.png\", tex::gamma_srgb); }\nlight_profile l() { return light_profile(\"a.ies\"); }\n";
     assert_eq!(check(text), vec![]);
     assert_eq!(
-        check("mdl 1.4;\nfloat3x2 f(float3 c) = float3x2(c, c);\n"),
+        check("mdl 1.4;\nfloat3x2 f(float3 c) { return float3x2(c, c); }\n"),
         vec![("no-matching-overload", "float3x2".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\ntexture_2d t() = texture_2d(1.0);\n"),
+        check("mdl 1.4;\ntexture_2d t() { return texture_2d(1.0); }\n"),
         vec![("no-matching-overload", "texture_2d".to_string())]
     );
 }
@@ -529,7 +544,7 @@ fn annotations_resolve_like_functions_and_mismatches_are_warnings_section_14() {
         material m(color p = color(0) [[ annotation_example(1.5, s: \"a string\"), anno::hard_range(0.0, 1.0), anno::display_name(\"P\") ]]) = material();\n";
     assert_eq!(check(text), vec![]);
     let found = check(
-        "mdl 1.4;\nimport ::anno::*;\nfloat f(float x = 0.5 [[ anno::display_name(1.0), anno::hard_range(0.0) ]]) = x;\n",
+        "mdl 1.4;\nimport ::anno::*;\nfloat f(float x = 0.5 [[ anno::display_name(1.0), anno::hard_range(0.0) ]]) { return x; }\n",
     );
     assert_eq!(
         found,
@@ -544,8 +559,8 @@ fn annotations_resolve_like_functions_and_mismatches_are_warnings_section_14() {
 fn size_identifiers_bind_one_size_per_call_section_12_5() {
     // "both arguments need to be of the same type, and here in particular
     // of the same array size"
-    let text = "mdl 1.4;\nfloat inner_product(float[<n>] a, float[n] b) = a[0] * b[0];\n\
-        float f() = inner_product(float[](1.0, 2.0), float[](3.0, 4.0));\nfloat g() = inner_product(float[](1.0, 2.0), float[](3.0));\n";
+    let text = "mdl 1.4;\nfloat inner_product(float[<n>] a, float[n] b) { return a[0] * b[0]; }\n\
+        float f() { return inner_product(float[](1.0, 2.0), float[](3.0, 4.0)); }\nfloat g() { return inner_product(float[](1.0, 2.0), float[](3.0)); }\n";
     assert_eq!(
         check(text),
         vec![("array-size-mismatch", "float[](3.0)".to_string())]
@@ -554,13 +569,16 @@ fn size_identifiers_bind_one_size_per_call_section_12_5() {
 
 #[test]
 fn the_conditional_operator_section_6_4() {
-    assert_eq!(check("mdl 1.4;\nfloat f(bool b) = b ? 1 : 0.5;\n"), vec![]);
     assert_eq!(
-        check("mdl 1.4;\nfloat f(int i) = i ? 1.0 : 0.5;\n"),
+        check("mdl 1.4;\nfloat f(bool b) { return b ? 1 : 0.5; }\n"),
+        vec![]
+    );
+    assert_eq!(
+        check("mdl 1.4;\nfloat f(int i) { return i ? 1.0 : 0.5; }\n"),
         vec![("condition-not-bool", "i".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\ncolor f(bool b) = b ? color(1.0) : 0.5;\n"),
+        check("mdl 1.4;\ncolor f(bool b) { return b ? color(1.0) : 0.5; }\n"),
         vec![(
             "conditional-type-mismatch",
             "b ? color(1.0) : 0.5".to_string()
@@ -587,7 +605,7 @@ fn initializers_construct_the_declared_type_section_6_2() {
         vec![("no-matching-overload", "float3".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\nfloat f(float x = \"none\") = x;\n"),
+        check("mdl 1.4;\nfloat f(float x = \"none\") { return x; }\n"),
         vec![("initializer-type-mismatch", "\"none\"".to_string())],
         "defaults are initializations too"
     );
@@ -607,7 +625,7 @@ fn size_identifiers_and_constants_are_read_only() {
 
 #[test]
 fn the_array_constructor_examples_of_section_7_1_and_7_2() {
-    let text = "mdl 1.4;\nfloat sum_array(float[<n>] a) = a[0];\n\
+    let text = "mdl 1.4;\nfloat sum_array(float[<n>] a) { return a[0]; }\n\
         float array_examples(float[<count>] values) {\n\
           int[4] channels(0, 1, 2, 3);\n  int[4] channels2 = int[](0, 1, 2, 3);\n\
           float[3] weights = float[3]();\n  float[3] weights2;\n  float[3] copy = float[3](weights);\n\
@@ -666,7 +684,7 @@ fn only_functions_and_types_can_be_called_section_12() {
 fn functions_and_types_are_not_values_section_6() {
     assert_eq!(
         check(
-            "mdl 1.4;\nstruct p { float a; };\nfloat g() = 1.0;\nfloat f() {\n  float z = g;\n  float w = p;\n  return z + w + g();\n}\n"
+            "mdl 1.4;\nstruct p { float a; };\nfloat g() { return 1.0; }\nfloat f() {\n  float z = g;\n  float w = p;\n  return z + w + g();\n}\n"
         ),
         vec![
             ("not-a-value", "g".to_string()),
@@ -693,17 +711,17 @@ fn the_function_variant_examples_of_section_12_6() {
     // "it is legal for the call in a function variant to not provide
     // arguments for parameters that have no initializers".
     let text = "mdl 1.4;\n\
-        float example_function(float a, color b = color(0), bool c = false) = c ? a : 0.0;\n\
+        float example_function(float a, color b = color(0), bool c = false) { return c ? a : 0.0; }\n\
         float example_variant(*) = example_function(c: true);\n\
         float shared(*) = let { bool t = true; } in example_function(c: t);\n\
         float twice(*) = example_variant(b: color(1.0));\n\
-        float f() = example_function(1.0) + example_variant(a: 2.0) + twice(3.0) + shared(4.0);\n";
+        float f() { return example_function(1.0) + example_variant(a: 2.0) + twice(3.0) + shared(4.0); }\n";
     assert_eq!(check(text), vec![]);
 }
 
 #[test]
 fn function_variants_are_calls_with_the_callee_return_type_section_12_6() {
-    let base = "mdl 1.4;\nfloat g(float a = 1.0) = a;\n";
+    let base = "mdl 1.4;\nfloat g(float a = 1.0) { return a; }\n";
     assert_eq!(
         check(&format!("{base}float v(*) = g() + 1.0;\n")),
         vec![("variant-not-call", "g() + 1.0".to_string())]
@@ -714,13 +732,13 @@ fn function_variants_are_calls_with_the_callee_return_type_section_12_6() {
     );
     assert_eq!(
         check(&format!(
-            "{base}float[2] h(float[2] x = float[2]()) = x;\nfloat[<n>] v(*) = h();\n"
+            "{base}float[2] h(float[2] x = float[2]()) {{ return x; }}\nfloat[<n>] v(*) = h();\n"
         )),
         vec![("variant-deferred-return", "<n>".to_string())]
     );
     // Outside a variant, a parameter without default still needs an argument.
     assert_eq!(
-        check("mdl 1.4;\nfloat g(float a) = a;\nfloat f() = g();\n"),
+        check("mdl 1.4;\nfloat g(float a) { return a; }\nfloat f() { return g(); }\n"),
         vec![("missing-argument", "g()".to_string())]
     );
 }
@@ -728,8 +746,8 @@ fn function_variants_are_calls_with_the_callee_return_type_section_12_6() {
 #[test]
 fn the_array_declaration_examples_of_section_7() {
     let text = "mdl 1.4;\n\
-        float sum_array(float[<count>] values) = values[0];\n\
-        float inner_product(float[<n>] a, float[n] b) = a[0] * b[0];\n\
+        float sum_array(float[<count>] values) { return values[0]; }\n\
+        float inner_product(float[<n>] a, float[n] b) { return a[0] * b[0]; }\n\
         float f() {\n  int[4] channels;\n  float[3] weights;\n  bool[7] layer_active;\n\
           return sum_array(weights) + inner_product(weights, weights) + channels[0] + (layer_active[0] ? 1.0 : 0.0);\n}\n";
     assert_eq!(check(text), vec![]);
@@ -758,7 +776,7 @@ fn the_structure_examples_of_section_8() {
     // `fill_color` either.
     assert_eq!(
         check(
-            "mdl 1.4;\nstruct polygon { int sides; color fill_color = color(1); };\npolygon p() = polygon(fill_color: color(0));\n"
+            "mdl 1.4;\nstruct polygon { int sides; color fill_color = color(1); };\npolygon p() { return polygon(fill_color: color(0)); }\n"
         ),
         vec![("no-matching-overload", "polygon".to_string())]
     );
@@ -774,7 +792,7 @@ fn the_enumeration_examples_of_section_9() {
     assert_eq!(check(text), vec![]);
     // An int does not convert to an enum implicitly.
     assert_eq!(
-        check("mdl 1.4;\nenum detail { low, medium, high };\ndetail f() = 1;\n"),
+        check("mdl 1.4;\nenum detail { low, medium, high };\ndetail f() { return 1; }\n"),
         vec![("return-type-mismatch", "1".to_string())]
     );
 }
@@ -799,7 +817,7 @@ fn the_size_deferred_parameter_examples_of_section_12_5() {
     assert_eq!(check(text), vec![]);
     // The size identifier of a return type must come from a parameter.
     assert_eq!(
-        codes(&check("mdl 1.4;\nint[k] id(int[<n>] a) = a;\n")),
+        codes(&check("mdl 1.4;\nint[k] id(int[<n>] a) { return a; }\n")),
         vec!["unknown-name"]
     );
 }
@@ -811,7 +829,9 @@ fn codes(findings: &[(&'static str, String)]) -> Vec<&'static str> {
 #[test]
 fn size_deferred_arrays_do_not_convert_to_size_immediate_ones_section_12_5() {
     assert_eq!(
-        check("mdl 1.4;\nfloat two(float[2] a) = a[0];\nfloat f(float[<n>] v) = two(v);\n"),
+        check(
+            "mdl 1.4;\nfloat two(float[2] a) { return a[0]; }\nfloat f(float[<n>] v) { return two(v); }\n"
+        ),
         vec![("argument-type-mismatch", "v".to_string())]
     );
 }
@@ -831,7 +851,7 @@ fn the_function_examples_of_sections_12_1_to_12_3() {
     // A default may only name parameters declared before it.
     assert_eq!(
         codes(&check(
-            "mdl 1.4;\nfloat g(float a = b, float b = 0.0) = a + b;\n"
+            "mdl 1.4;\nfloat g(float a = b, float b = 0.0) { return a + b; }\n"
         )),
         vec!["unknown-name"]
     );
@@ -854,7 +874,7 @@ fn the_control_flow_examples_of_section_11() {
 fn the_type_examples_of_section_6() {
     let text = "mdl 1.4;\nimport ::state::*;\n\
         const float example_constant = 2 * 3.14159;\n\
-        float intensity(float wavelength) = wavelength / 1000.0;\n\
+        float intensity(float wavelength) { return wavelength / 1000.0; }\n\
         color create_color() {\n\
           float[state::WAVELENGTH_BASE_MAX] wavelengths = state::wavelength_base();\n\
           float[state::WAVELENGTH_BASE_MAX] values;\n\
@@ -885,7 +905,7 @@ fn the_type_examples_of_section_6() {
     // columns in the matrix" (6.9.2).
     assert_eq!(
         codes(&check(
-            "mdl 1.4;\nfloat4x3 m() = float4x3(float2(1.0), float2(1.0), float2(1.0), float2(1.0));\n"
+            "mdl 1.4;\nfloat4x3 m() { return float4x3(float2(1.0), float2(1.0), float2(1.0), float2(1.0)); }\n"
         )),
         vec!["no-matching-overload"]
     );
@@ -893,7 +913,7 @@ fn the_type_examples_of_section_6() {
 
 #[test]
 fn the_uv_tile_parameters_are_new_in_mdl_1_4_section_26() {
-    let call = "import ::tex::*;\nint w(uniform texture_2d t) = tex::width(t, int2(0, 1)) + tex::height(t);\n";
+    let call = "import ::tex::*;\nint w(uniform texture_2d t) { return tex::width(t, int2(0, 1)) + tex::height(t); }\n";
     assert_eq!(check(&format!("mdl 1.4;\n{call}")), vec![]);
     assert_eq!(
         codes(&check(&format!("mdl 1.3;\n{call}"))),
@@ -905,7 +925,7 @@ fn the_uv_tile_parameters_are_new_in_mdl_1_4_section_26() {
 fn a_declared_function_is_defined_in_the_module_section_12() {
     assert_eq!(
         check(
-            "mdl 1.4;\nfloat f(float x);\nfloat g(float x);\nfloat g(float x) { return x; }\nfloat h() = f(1.0) + g(2.0);\n"
+            "mdl 1.4;\nfloat f(float x);\nfloat g(float x);\nfloat g(float x) { return x; }\nfloat h() { return f(1.0) + g(2.0); }\n"
         ),
         vec![("missing-definition", "f".to_string())]
     );

@@ -229,7 +229,7 @@ fn the_material_switch_of_section_13_9() {
     );
     assert_eq!(
         check(&module(
-            "bsdf pick(material m) = m.surface.scattering;\n\
+            "material pick(material m) = material(surface: material_surface(scattering: m.surface.scattering));\n\
              material switched(color c) = material(surface: material_surface(\n  scattering: state::normal().x > 0.0 ? df::diffuse_reflection_bsdf(tint: c) : df::specular_bsdf()));"
         )),
         vec![(
@@ -240,7 +240,7 @@ fn the_material_switch_of_section_13_9() {
     // A color conditional may have a varying condition.
     assert_eq!(
         check(&module(
-            "color c() = state::normal().x > 0.0 ? color(1.0) : color(0.0);"
+            "color c() { return state::normal().x > 0.0 ? color(1.0) : color(0.0); }"
         )),
         vec![]
     );
@@ -276,9 +276,8 @@ fn let_variables_and_loops_carry_the_property_sections_6_3_and_13_5() {
     );
     assert_eq!(
         check(&module(
-            "float f() = let { float n = state::normal().x; } in n;\n\
-             uniform float g() = let { float n = state::normal().x; } in n;"
+            "material pick(material a, material b) = let { bool c = state::normal().x > 0.0; } in c ? a : b;"
         )),
-        vec![("varying-return", "n".to_string())]
+        vec![("varying-material-condition", "c".to_string())]
     );
 }

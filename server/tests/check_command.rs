@@ -46,7 +46,7 @@ fn a_clean_module_exits_zero() {
         "clean",
         &[(
             "m.mdl",
-            "mdl 1.4;\nimport ::df::*;\nexport float f() = 1.0;\n",
+            "mdl 1.4;\nimport ::df::*;\nexport float f() { return 1.0; }\n",
         )],
     );
     let output = mdl_lsp(&["check", arg(&dir.join("m.mdl"))], &[]);
@@ -101,7 +101,10 @@ fn json_output_has_the_documented_shape() {
 fn search_paths_come_from_the_command_line_and_the_environment() {
     let lib = tree(
         "lib",
-        &[("lib/util.mdl", "mdl 1.4;\nexport float one() = 1.0;\n")],
+        &[(
+            "lib/util.mdl",
+            "mdl 1.4;\nexport float one() { return 1.0; }\n",
+        )],
     );
     let app = tree(
         "app",
@@ -242,7 +245,7 @@ fn archives_at_the_top_of_a_search_root_provide_modules_and_are_checked() {
         "archive",
         &[(
             "user.mdl",
-            "mdl 1.4;\nimport ::pkg::f;\nexport float g() = pkg::f();\n",
+            "mdl 1.4;\nimport ::pkg::f;\nexport float g() { return pkg::f(); }\n",
         )],
     );
     let manifest =
@@ -251,7 +254,7 @@ fn archives_at_the_top_of_a_search_root_provide_modules_and_are_checked() {
         &dir.join("pkg.mdr"),
         &[
             ("MANIFEST", manifest),
-            ("pkg.mdl", "mdl 1.4;\nexport float f() = 1.0;\n"),
+            ("pkg.mdl", "mdl 1.4;\nexport float f() { return 1.0; }\n"),
         ],
     );
     let output = mdl_lsp(&["check", "--format", "json", arg(&dir)], &[]);
@@ -269,7 +272,7 @@ fn archives_at_the_top_of_a_search_root_provide_modules_and_are_checked() {
         &dir.join("pkg.mdr"),
         &[
             ("MANIFEST", incomplete),
-            ("pkg.mdl", "mdl 1.4;\nexport float f() = 1.0;\n"),
+            ("pkg.mdl", "mdl 1.4;\nexport float f() { return 1.0; }\n"),
         ],
     );
     let output = mdl_lsp(&["check", "--format", "json", arg(&dir)], &[]);

@@ -22,7 +22,7 @@ fn write_temp(name: &str, text: &str) -> PathBuf {
 fn a_clean_file_exits_zero_and_prints_nothing() {
     let path = write_temp(
         "clean.mdl",
-        "mdl 1.4;\nexport float f(float x) = x * 2.0;\n",
+        "mdl 1.4;\nexport float f(float x) { return x * 2.0; }\n",
     );
     let output = mdl_lsp(&["parse", path.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(0));

@@ -143,6 +143,18 @@ impl Checker<'_> {
         let Some(body) = node.child_by_field_name("body") else {
             return;
         };
+        if body.kind() != "compound_statement" {
+            // Section 12's grammar: a function body is a compound
+            // statement; `= expression;` defines materials (13.5) and, in
+            // later versions, functions too.
+            self.diagnostics.push(Diagnostic::error(
+                "newer-syntax",
+                body.byte_range(),
+                "functions defined by an expression are not part of MDL 1.4, only of later versions: in MDL 1.4 only materials have `= expression;`, so write `{ return ...; }` (MDL 1.4 sections 12, 13.5)",
+            ));
+        } else {
+            self.lets_in_function(body);
+        }
         let mut reported = Vec::new();
         let mut declarations = Vec::new();
         crate::syntax::preorder_from(body, |node| {
@@ -162,6 +174,27 @@ impl Checker<'_> {
         }
         if signature_ok {
             self.restricted_values(body, &reported);
+        }
+    }
+
+    /// Sections 12.7 and 13.8: let-expressions belong to function variants
+    /// and materials.
+    fn lets_in_function(&mut self, body: Node) {
+        let mut lets = Vec::new();
+        crate::syntax::preorder_from(body, |node| {
+            if node.kind() == "let_expression" {
+                lets.push(node);
+                return false;
+            }
+            !node.is_error()
+        });
+        for node in lets {
+            let keyword = node.child(0).map_or(node.byte_range(), |k| k.byte_range());
+            self.diagnostics.push(Diagnostic::error(
+                "let-outside-material",
+                keyword,
+                "a let-expression can only define a material or a function variant, not appear in a function body: declare the variables as locals (MDL 1.4 sections 12.7, 13.8)",
+            ));
         }
     }
 
