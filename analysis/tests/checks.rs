@@ -527,11 +527,13 @@ fn every_path_through_a_function_body_returns_section_12() {
         "float f() { float x = 1.0; }",
     ];
     for case in cases {
-        assert_eq!(
-            codes(&single(&format!("mdl 1.4;\n{case}\n"))),
-            vec!["missing-return"],
-            "{case}"
-        );
+        // The enum case also gets its `unhandled-enum-value` warning.
+        let found = single(&format!("mdl 1.4;\n{case}\n"));
+        let found: Vec<&str> = codes(&found)
+            .into_iter()
+            .filter(|code| *code != "unhandled-enum-value")
+            .collect();
+        assert_eq!(found, vec!["missing-return"], "{case}");
     }
 }
 

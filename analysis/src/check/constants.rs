@@ -21,6 +21,9 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             for declarator in declarators {
                 for field in ["value", "arguments"] {
                     if let Some(value) = declarator.child_by_field_name(field) {
+                        if check_self_reference(context, declarator, value, out) {
+                            continue;
+                        }
                         require_constant(
                             context,
                             value,
@@ -33,14 +36,23 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             }
         }
         "enumerator" => {
-            if let Some(value) = node.child_by_field_name("value") {
-                require_constant(
+            if let Some(value) = node.child_by_field_name("value")
+                && require_constant(
                     context,
                     value,
                     "non-constant-initializer",
                     "an enum value",
                     out,
-                );
+                )
+                && let Some(kind) = non_integral(context, value)
+            {
+                out.push(Diagnostic::error(
+                    "enum-value-not-int",
+                    value.byte_range(),
+                    format!(
+                        "enum values are integers, and this value is {kind} (MDL 1.4 section 9)"
+                    ),
+                ));
             }
         }
         "array_type" => {
@@ -59,7 +71,16 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
                 "non-constant-array-size",
                 "an array size",
                 out,
-            ) && let Ok(Some(value)) = context.int_value(size)
+            ) && let Some(kind) = non_integral(context, size)
+            {
+                out.push(Diagnostic::error(
+                    "array-size-not-int",
+                    size.byte_range(),
+                    format!(
+                        "an array size is an integer, and this size is {kind} (MDL 1.4 section 7)"
+                    ),
+                ));
+            } else if let Ok(Some(value)) = context.int_value(size)
                 && value < 0
             {
                 out.push(Diagnostic::error(
@@ -87,6 +108,68 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             }
         }
         _ => {}
+    }
+}
+
+/// Section 6.6: a module-level constant's value is computed before the
+/// constant exists, so it cannot name the constant itself. True when it
+/// does (reported here).
+fn check_self_reference(
+    context: &ConstantContext,
+    declarator: Node,
+    value: Node,
+    out: &mut Vec<Diagnostic>,
+) -> bool {
+    let Some(name) = declarator.child_by_field_name("name") else {
+        return false;
+    };
+    let mut found = None;
+    crate::syntax::preorder_from(value, |node| {
+        if found.is_none()
+            && matches!(node.kind(), "identifier" | "qualified_name")
+            && let Some(Ok(crate::hir::resolve::Definition::Item { file, index })) = context
+                .names
+                .reference_at(&node.byte_range())
+                .map(|reference| &reference.resolution)
+            && *file == context.file
+            && crate::hir::item_name_range(context.db, *file, *index) == name.byte_range()
+        {
+            found = Some(node);
+        }
+        found.is_none()
+    });
+    let Some(use_) = found else {
+        return false;
+    };
+    out.push(
+        Diagnostic::error(
+            "self-reference",
+            use_.byte_range(),
+            format!(
+                "the value of `{}` cannot use `{}` itself (MDL 1.4 section 6.6)",
+                &context.text[name.byte_range()],
+                &context.text[use_.byte_range()]
+            ),
+        )
+        .with_related(context.file, name.byte_range(), "declared here"),
+    );
+    true
+}
+
+/// What kind of value a constant expression has when it is not an integer
+/// (nor a bool or an enum value, which convert to `int`): "a `float`".
+fn non_integral(context: &ConstantContext, node: Node) -> Option<&'static str> {
+    use crate::hir::const_eval::ConstValue;
+    match context.value(node).ok()?? {
+        ConstValue::Int(_) | ConstValue::Bool(_) => None,
+        ConstValue::Float(_) => Some("a `float`"),
+        ConstValue::Double(_) => Some("a `double`"),
+        ConstValue::String(_) => Some("a `string`"),
+        ConstValue::Vector(_) => Some("a vector"),
+        ConstValue::Matrix(_) => Some("a matrix"),
+        ConstValue::Color(_) => Some("a `color`"),
+        ConstValue::Array { .. } => Some("an array"),
+        ConstValue::Struct { .. } => Some("a struct"),
     }
 }
 
@@ -148,10 +231,20 @@ fn check_case_labels(context: &ConstantContext, body: Node, out: &mut Vec<Diagno
         .named_children(&mut cursor)
         .filter(|n| n.kind() == "switch_case")
         .collect();
+    let mut all_labels_known = true;
+    let has_default = {
+        let mut cursor = body.walk();
+        body.named_children(&mut cursor)
+            .any(|n| n.kind() == "default_case")
+    };
     for case in cases {
         let Some(value) = case.child_by_field_name("value") else {
+            all_labels_known = false;
             continue;
         };
+        if !matches!(context.int_value(value), Ok(Some(_))) {
+            all_labels_known = false;
+        }
         if !require_constant(
             context,
             value,
@@ -176,4 +269,67 @@ fn check_case_labels(context: &ConstantContext, body: Node, out: &mut Vec<Diagno
             }
         }
     }
+    if !has_default && all_labels_known {
+        check_enum_coverage(context, body, &seen, out);
+    }
+}
+
+/// A switch on an enum without `default` that leaves values out: legal,
+/// but usually an oversight (the MDL SDK warns too).
+fn check_enum_coverage(
+    context: &ConstantContext,
+    body: Node,
+    labels: &BTreeMap<i64, std::ops::Range<usize>>,
+    out: &mut Vec<Diagnostic>,
+) {
+    let Some(condition) = body
+        .parent()
+        .and_then(|switch| switch.child_by_field_name("condition"))
+    else {
+        return;
+    };
+    let types = crate::hir::infer::file_types(context.db, context.workspace, context.file);
+    let inner = |node: Node| -> std::ops::Range<usize> {
+        if node.kind() == "parenthesized_expression" {
+            node.named_child(0)
+                .map_or(node.byte_range(), |n| n.byte_range())
+        } else {
+            node.byte_range()
+        }
+    };
+    let Some(crate::types::Type::Enum(item)) = types
+        .expression_types
+        .iter()
+        .find(|(range, _)| *range == condition.byte_range() || *range == inner(condition))
+        .map(|(_, ty)| ty)
+    else {
+        return;
+    };
+    let missing: Vec<String> = crate::hir::module_items(context.db, item.file)
+        .items
+        .iter()
+        .enumerate()
+        .filter(|(_, value)| value.parent == Some(item.index))
+        .filter(|(index, _)| {
+            crate::hir::const_eval::item_value(context.db, context.workspace, item.file, *index)
+                .and_then(|value| value.as_int())
+                .is_some_and(|value| !labels.contains_key(&value))
+        })
+        .map(|(_, value)| format!("`{}`", value.name))
+        .collect();
+    if missing.is_empty() {
+        return;
+    }
+    let keyword = body
+        .parent()
+        .and_then(|switch| switch.child(0))
+        .map_or(condition.byte_range(), |k| k.byte_range());
+    out.push(Diagnostic::warning(
+        "unhandled-enum-value",
+        keyword,
+        format!(
+            "this switch has no case for {} and no `default` (MDL 1.4 section 11.2)",
+            missing.join(", ")
+        ),
+    ));
 }

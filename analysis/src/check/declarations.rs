@@ -38,6 +38,13 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
                 ));
             }
         }
+        "array_type" => {
+            if node.child_by_field_name("size").is_none() {
+                check_unsized_array(node, out);
+            }
+            check_nested_array(context, node, out);
+        }
+        "switch_body" => check_default_labels(context, node, out),
         "struct_declaration" => {
             check_field_default_order(context, node, out);
             check_duplicate_fields(context, node, out);
@@ -47,8 +54,17 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             check_variant(node, out);
             check_variant_default_order(context, node, out);
         }
-        "function_declaration" if node.child(0).is_some_and(|c| c.kind() == "export_keyword") => {
-            check_exported_signature(context, node, out);
+        "function_declaration" => {
+            if let Some(size) = deferred_size_of(node, "return_type") {
+                out.push(Diagnostic::error(
+                    "deferred-size-in-return",
+                    size.byte_range(),
+                    "a return type cannot declare a size identifier: `T[<n>]` belongs in the parameters, and the return type may then use `T[n]` (MDL 1.4 sections 7, 12.5)",
+                ));
+            }
+            if node.child(0).is_some_and(|c| c.kind() == "export_keyword") {
+                check_exported_signature(context, node, out);
+            }
         }
         _ => {}
     }
@@ -201,6 +217,7 @@ fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<D
         return;
     };
     let mut seen: std::collections::HashMap<&str, Node> = std::collections::HashMap::new();
+    let struct_name = node.child_by_field_name("name");
     let mut cursor = body.walk();
     for name in body
         .named_children(&mut cursor)
@@ -208,6 +225,20 @@ fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<D
         .filter_map(|field| field.child_by_field_name("name"))
     {
         let text = &context.text[name.byte_range()];
+        // Section 8: a field "cannot have the same name as the structure
+        // type", whose constructor the name is.
+        if let Some(struct_name) = struct_name
+            && &context.text[struct_name.byte_range()] == text
+        {
+            out.push(
+                Diagnostic::error(
+                    "field-named-like-struct",
+                    name.byte_range(),
+                    format!("a field of `{text}` cannot be named `{text}` too (MDL 1.4 section 8)"),
+                )
+                .with_related(context.file, struct_name.byte_range(), "the struct"),
+            );
+        }
         match seen.get(text) {
             Some(first) => out.push(
                 Diagnostic::error(
@@ -328,6 +359,113 @@ fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut 
         format!(
             "this argument gives `{}` a default, but `{}` after it has none: in a variant's signature the parameters with defaults must follow those without (MDL 1.4 section 12.6)",
             original.parameters[defaulted].name, original.parameters[required].name
+        ),
+    ));
+}
+
+/// Section 7: "Multi-dimensional arrays are not available in MDL", also
+/// not through a typedef of an array type.
+fn check_nested_array(context: &ConstantContext, array_type: Node, out: &mut Vec<Diagnostic>) {
+    let Some(element) = array_type.child_by_field_name("element") else {
+        return;
+    };
+    if !matches!(element.kind(), "type_identifier" | "qualified_type") {
+        return;
+    }
+    let syntax = crate::hir::SyntaxContext {
+        file: context.file,
+        text: context.text,
+        names: context.names,
+    };
+    let ty = crate::hir::signatures::lower_type(context.db, context.workspace, syntax, element);
+    if let crate::types::Type::Array(..) = ty {
+        out.push(Diagnostic::error(
+            "nested-array",
+            array_type.byte_range(),
+            format!(
+                "`{}` is an array type already, and arrays of arrays are not available in MDL (MDL 1.4 section 7)",
+                &context.text[element.byte_range()]
+            ),
+        ));
+    }
+}
+
+/// Section 11.2: "an optional default case", one per switch.
+fn check_default_labels(context: &ConstantContext, body: Node, out: &mut Vec<Diagnostic>) {
+    let mut cursor = body.walk();
+    let defaults: Vec<Node> = body
+        .named_children(&mut cursor)
+        .filter(|n| n.kind() == "default_case")
+        .collect();
+    if let [first, rest @ ..] = defaults.as_slice() {
+        for later in rest {
+            let keyword = later
+                .child(0)
+                .map_or(later.byte_range(), |k| k.byte_range());
+            out.push(
+                Diagnostic::error(
+                    "duplicate-default",
+                    keyword,
+                    "a switch has at most one `default` case (MDL 1.4 section 11.2)",
+                )
+                .with_related(
+                    context.file,
+                    first
+                        .child(0)
+                        .map_or(first.byte_range(), |k| k.byte_range()),
+                    "the first `default`",
+                ),
+            );
+        }
+    }
+}
+
+/// Section 7: an array type has a size, a constant or a size identifier
+/// `<n>`; `T[]` takes its size from an initializer, so it stands only in
+/// array constructors and in variables and constants that have one.
+fn check_unsized_array(array_type: Node, out: &mut Vec<Diagnostic>) {
+    let mut holder = array_type.parent();
+    while let Some(node) = holder.filter(|n| n.kind() == "frequency_qualified_type") {
+        holder = node.parent();
+    }
+    let Some(holder) = holder else {
+        return;
+    };
+    let role = match holder.kind() {
+        "call_expression" => return,
+        "variable_declaration" | "constant_declaration" => {
+            let mut cursor = holder.walk();
+            let uninitialized = holder
+                .children_by_field_name("declarator", &mut cursor)
+                .any(|declarator| {
+                    declarator.child_by_field_name("value").is_none()
+                        && declarator.child_by_field_name("arguments").is_none()
+                });
+            if !uninitialized {
+                return;
+            }
+            "a variable without an initializer"
+        }
+        // Section 18 declares `anno::key_words(string[] words)` so.
+        "parameter"
+            if holder
+                .parent()
+                .and_then(|list| list.parent())
+                .is_some_and(|declaration| declaration.kind() == "annotation_declaration") =>
+        {
+            return;
+        }
+        "parameter" => "a parameter (a size-deferred `T[<n>]` takes any size)",
+        "function_declaration" | "function_variant" => "a return type",
+        "typedef_declaration" => "a typedef",
+        "field_declaration" => "a struct field",
+        _ => return,
+    };
+    out.push(Diagnostic::error(
+        "unsized-array",
+        array_type.byte_range(),
+        format!(
+            "an array type without a size is only for array constructors and initialized variables, not for {role} (MDL 1.4 section 7)"
         ),
     ));
 }

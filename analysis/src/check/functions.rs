@@ -144,6 +144,39 @@ fn check_repeated_declarations(
                     );
                     continue;
                 }
+                // Section 12: named arguments make the parameter names
+                // part of a declaration; a repeated declaration is the
+                // same declaration.
+                if let Some(position) = signature
+                    .parameters
+                    .iter()
+                    .zip(&first_signature.parameters)
+                    .position(|(here, there)| here.name != there.name)
+                {
+                    let parameter_name = node_of(index)
+                        .and_then(|node| node.child_by_field_name("parameters"))
+                        .and_then(|list| {
+                            let mut cursor = list.walk();
+                            list.named_children(&mut cursor)
+                                .filter(|n| n.kind() == "parameter")
+                                .nth(position)
+                        })
+                        .and_then(|parameter| parameter.child_by_field_name("name"))
+                        .map_or(here.clone(), |name| name.byte_range());
+                    out.push(
+                        Diagnostic::error(
+                            "parameter-name-mismatch",
+                            parameter_name,
+                            format!(
+                                "this declaration of `{}` names its parameter `{}`, the first one `{}`: named arguments need one name (MDL 1.4 section 12)",
+                                items[index].name,
+                                signature.parameters[position].name,
+                                first_signature.parameters[position].name
+                            ),
+                        )
+                        .with_related(file, there.clone(), "first declared here"),
+                    );
+                }
                 let earlier_definition = (0..index)
                     .filter(|other| canonical.get(other) == Some(&first) && *other != index)
                     .find(|other| has_body(*other));

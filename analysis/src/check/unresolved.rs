@@ -3,15 +3,74 @@
 
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
-use crate::hir::resolve::{LocalKind, Unresolved, UseKind, file_names};
+use crate::hir::resolve::{
+    Definition, LocalKind, Reference, Unresolved, UseKind, file_names, is_type_item,
+};
+use crate::hir::{item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
+
+/// Sections 6 and 10: a name in a type position names a type (a struct, an
+/// enum, a typedef, or a local one of those), not a function, a value or
+/// an annotation.
+fn not_a_type(
+    db: &dyn Db,
+    file: SourceFile,
+    reference: &Reference,
+    definition: &Definition,
+) -> Option<Diagnostic> {
+    let (what, related) = match definition {
+        Definition::Local { kind, .. } if *kind == LocalKind::Type => return None,
+        Definition::Local { name_range, kind } => {
+            let what = match kind {
+                LocalKind::Parameter => "a parameter",
+                LocalKind::Constant => "a constant",
+                LocalKind::EnumValue => "an enum value",
+                _ => "a variable",
+            };
+            (what.to_string(), (file, name_range.clone()))
+        }
+        Definition::Item {
+            file: origin,
+            index,
+        } => {
+            let item = module_items(db, *origin).items.get(*index)?;
+            if is_type_item(item.kind) {
+                return None;
+            }
+            (
+                item.kind.describe_with_article(),
+                (*origin, item_name_range(db, *origin, *index)),
+            )
+        }
+        Definition::External => return None,
+    };
+    Some(
+        Diagnostic::error(
+            "not-a-type",
+            reference.range.clone(),
+            format!(
+                "`{}` is {what}, not a type (MDL 1.4 sections 6, 10)",
+                reference.name
+            ),
+        )
+        .with_related(related.0, related.1, "declared here"),
+    )
+}
 
 pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
     let names = file_names(db, workspace, file);
     let mut diagnostics = Vec::new();
     for reference in &names.references {
-        let Err(unresolved) = &reference.resolution else {
-            continue;
+        let unresolved = match &reference.resolution {
+            Ok(definition) => {
+                if reference.use_kind == UseKind::Type
+                    && let Some(diagnostic) = not_a_type(db, file, reference, definition)
+                {
+                    diagnostics.push(diagnostic);
+                }
+                continue;
+            }
+            Err(unresolved) => unresolved,
         };
         let name = &reference.name;
         let range = reference.range.clone();

@@ -460,6 +460,31 @@ impl<'db> Inferer<'db> {
         }
     }
 
+    /// Sections 11.1 and 11.2: `if` and the loops test a `bool`; nothing
+    /// converts to `bool` implicitly (6.7.2), so `if (n)` with an `int` is
+    /// an error, not C's "not zero".
+    fn check_statement_condition(&mut self, statement: Node, condition: Node, ty: &Type) {
+        if !ty.is_known() || *ty == Type::BOOL {
+            return;
+        }
+        let keyword = match statement.kind() {
+            "if_statement" => "if",
+            "while_statement" => "while",
+            "do_statement" => "do ... while",
+            "for_statement" => "for",
+            _ => return,
+        };
+        let section = if keyword == "if" { "11.1" } else { "11.2" };
+        self.diagnostics.push(Diagnostic::error(
+            "condition-not-bool",
+            condition.byte_range(),
+            format!(
+                "the condition of `{keyword}` is a `bool`, not `{}`; compare it explicitly, for example `!= 0` (MDL 1.4 section {section})",
+                self.describe(ty)
+            ),
+        ));
+    }
+
     fn statement_children(&mut self, node: Node, depth: usize) {
         let children = crate::syntax::children_with_fields(node);
         for (field, child) in children {
@@ -469,7 +494,11 @@ impl<'db> Inferer<'db> {
             match field {
                 Some("condition") if node.kind() == "switch_statement" => {}
                 Some("value") if node.kind() == "switch_case" => {}
-                Some("condition" | "value" | "update") => {
+                Some("condition") => {
+                    let ty = self.expression(child, depth + 1);
+                    self.check_statement_condition(node, child, &ty);
+                }
+                Some("value" | "update") => {
                     self.expression(child, depth + 1);
                 }
                 _ if child.kind().ends_with("_statement")
@@ -1326,6 +1355,8 @@ impl<'db> Inferer<'db> {
                         self.describe(&index_type)
                     ),
                 ));
+            } else {
+                self.check_bounds(&object, index);
             }
         }
         match &object {
@@ -1344,6 +1375,37 @@ impl<'db> Inferer<'db> {
                 ));
                 Type::Unknown
             }
+        }
+    }
+
+    /// Section 7.4: an index outside the array "may not be checked" at run
+    /// time and is undefined behavior; where the index is a constant and
+    /// the size known, it is certainly a mistake.
+    fn check_bounds(&mut self, object: &Type, index: Node) {
+        let length = match object {
+            Type::Array(_, ArraySize::Immediate(n)) => i64::from(*n),
+            Type::Vector(_, n) => i64::from(*n),
+            Type::Matrix(_, columns, _) => i64::from(*columns),
+            _ => return,
+        };
+        let Ok(Some(value)) =
+            super::const_eval::evaluate(self.db, self.workspace, self.context(), index)
+        else {
+            return;
+        };
+        let Some(value) = value.as_int() else {
+            return;
+        };
+        if !(0..length).contains(&value) {
+            self.diagnostics.push(Diagnostic::warning(
+                "index-out-of-bounds",
+                index.byte_range(),
+                format!(
+                    "index {value} is outside `{}`, whose indices are 0 to {} (MDL 1.4 section 7.4)",
+                    self.describe(object),
+                    length - 1
+                ),
+            ));
         }
     }
 
