@@ -648,7 +648,9 @@ fn statements_without_effect_are_warned_about() {
         ),
         vec![
             ("no-effect", "x == 1.0".to_string()),
-            ("no-effect", "x + 1.0, x".to_string())
+            ("no-effect", "x + 1.0, x".to_string()),
+            // The loop's work is in its update; its `;` body is a lint.
+            ("empty-body", ";".to_string())
         ]
     );
 }

@@ -210,3 +210,103 @@ fn constant_indices_stay_inside_the_array_section_7_4() {
         ]
     );
 }
+
+fn check_files(files: &[(&str, &str)]) -> Vec<(String, &'static str, String)> {
+    let mut host = AnalysisHost::new();
+    let mut listing = BTreeMap::new();
+    let mut ids = Vec::new();
+    for (path, text) in files {
+        let id = host.add_file(text.to_string());
+        listing.insert(path.to_string(), id);
+        ids.push((path.to_string(), id, text.to_string()));
+    }
+    host.set_search_roots(vec![("/root".to_string(), listing)]);
+    let mut found = Vec::new();
+    for (path, id, text) in ids {
+        for d in host.diagnostics(id) {
+            found.push((path.clone(), d.code, text[d.range.clone()].to_string()));
+        }
+    }
+    found
+}
+
+#[test]
+fn an_imported_module_with_syntax_errors_is_named_at_the_import() {
+    let found = check_files(&[
+        ("/m.mdl", "mdl 1.4;\nimport ::broken::*;\n"),
+        ("/broken.mdl", "mdl 1.4;\nexport float f( { return 1.0; }\n"),
+    ]);
+    let at_import: Vec<_> = found.iter().filter(|(path, ..)| path == "/m.mdl").collect();
+    assert_eq!(at_import.len(), 1, "{found:?}");
+    assert_eq!(at_import[0].1, "imported-module-errors");
+    assert_eq!(at_import[0].2, "::broken");
+}
+
+#[test]
+fn relative_imports_need_mdl_1_3_section_2_2() {
+    let found = check_files(&[
+        ("/p/m.mdl", "mdl 1.2;\nimport .::n::*;\n"),
+        ("/p/n.mdl", "mdl 1.2;\n"),
+    ]);
+    assert_eq!(
+        found,
+        vec![("/p/m.mdl".to_string(), "newer-syntax", ".::n".to_string())]
+    );
+    let found = check_files(&[
+        ("/p/m.mdl", "mdl 1.3;\nimport .::n::*;\n"),
+        ("/p/n.mdl", "mdl 1.3;\n"),
+    ]);
+    assert_eq!(found, vec![]);
+}
+
+#[test]
+fn annotation_declarations_section_14() {
+    assert_eq!(
+        check(&module(
+            "float g() { return 1.0; }\nannotation a(float x = g());"
+        )),
+        one("non-constant-initializer", "g")
+    );
+    assert_eq!(
+        check(&module("annotation a(texture_2d t);")),
+        one("annotation-parameter-type", "texture_2d")
+    );
+    assert_eq!(
+        check(&module("annotation a(string[] words, float f = 1.0);")),
+        vec![]
+    );
+    assert_eq!(
+        check(&module(
+            "import ::math::*;\nfloat f() [[ math::sin(1.0) ]] { return 1.0; }"
+        )),
+        one("not-an-annotation", "math::sin")
+    );
+}
+
+#[test]
+fn lints_on_statements_and_operands() {
+    assert_eq!(
+        check(&module("float f(bool c) { if (c); return 1.0; }")),
+        one("empty-body", ";")
+    );
+    assert_eq!(
+        check(&module(
+            "float f(bool c) { bool b = false; if (b = c) return 1.0; if ((b = c)) return 2.0; return 0.0; }"
+        )),
+        one("assignment-as-condition", "b = c")
+    );
+    assert_eq!(
+        check(&module("float f(float x) { return x - x; }")),
+        one("identical-operands", "x - x")
+    );
+    assert_eq!(
+        check(&module("float f(float x) { return x * x + x; }")),
+        vec![]
+    );
+    assert_eq!(
+        check(&module(
+            "float f(float x) { if (x > 0.0) { float x = 2.0; return x; } return x; }"
+        )),
+        one("shadowed-parameter", "x")
+    );
+}

@@ -162,7 +162,8 @@ fn parameters_share_the_body_scope_section_12() {
     );
     assert_eq!(
         errors("mdl 1.4;\nfloat f(float x) { { float x = 2.0; return x; } }\n"),
-        vec![]
+        // Legal in a nested block; only the shadowing lint.
+        vec![("shadowed-parameter", "x".to_string())]
     );
     assert_eq!(
         errors("mdl 1.4;\nfloat f() { float a; int a; return 1.0; }\n"),

@@ -93,6 +93,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             }
         }
         "switch_body" => check_case_labels(context, node, out),
+        "annotation_declaration" => check_annotation_parameters(context, node, out),
         "annotation" => {
             if let Some(arguments) = node.child_by_field_name("arguments")
                 && let Some(problem) = context.non_constant_part(arguments)
@@ -108,6 +109,71 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             }
         }
         _ => {}
+    }
+}
+
+/// Section 14: "Annotation parameters can have default initializers with
+/// constant expressions as values"; and since annotation arguments are
+/// constant expressions, parameters of types that have no constants
+/// (resources, distribution functions, materials) could never be set.
+fn check_annotation_parameters(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+    let Some(list) = node.child_by_field_name("parameters") else {
+        return;
+    };
+    let syntax = crate::hir::SyntaxContext {
+        file: context.file,
+        text: context.text,
+        names: context.names,
+    };
+    let mut cursor = list.walk();
+    let parameters: Vec<Node> = list
+        .named_children(&mut cursor)
+        .filter(|n| n.kind() == "parameter")
+        .collect();
+    for parameter in parameters {
+        if let Some(default) = parameter.child_by_field_name("default") {
+            require_constant(
+                context,
+                default,
+                "non-constant-initializer",
+                "an annotation parameter's default",
+                out,
+            );
+        }
+        let Some(ty_node) = parameter.child_by_field_name("type") else {
+            continue;
+        };
+        use crate::types::Type;
+        let ty = crate::hir::signatures::lower_type(context.db, context.workspace, syntax, ty_node);
+        let element = match &ty {
+            Type::Array(element, _) => element.as_ref(),
+            other => other,
+        };
+        let forbidden = matches!(
+            element,
+            Type::Texture(_)
+                | Type::LightProfile
+                | Type::BsdfMeasurement
+                | Type::Bsdf
+                | Type::Edf
+                | Type::Vdf
+                | Type::HairBsdf
+                | Type::Material
+                | Type::MaterialSurface
+                | Type::MaterialEmission
+                | Type::MaterialVolume
+                | Type::MaterialGeometry
+        );
+        if forbidden {
+            out.push(Diagnostic::error(
+                "annotation-parameter-type",
+                ty_node.byte_range(),
+                format!(
+                    "an annotation parameter cannot be of type `{}`: annotation arguments are constant expressions, and this type has none (MDL 1.4 sections 6.5, 14)",
+                    crate::hir::signatures::describe_type(context.db, &ty)
+                ),
+            ));
+        }
     }
 }
 

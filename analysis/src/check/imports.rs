@@ -7,13 +7,29 @@ use std::collections::{HashMap, VecDeque};
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::input::{SourceFile, Workspace};
+use crate::modules::PathPrefix;
 use crate::modules::file_resolution::FileResolutionError;
 use crate::modules::{FileLocation, Import, ImportError, ModuleRef, file_location, module_imports};
 
 pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
     let roots = workspace.roots(db);
     let mut diagnostics = Vec::new();
+    let version = *crate::syntax::file_version(db, file);
     for import in module_imports(db, workspace, file) {
+        // Relative package paths came with MDL 1.3 (section 2.2's strict
+        // relative paths).
+        if version.is_some_and(|v| v < crate::syntax::MdlVersion { major: 1, minor: 3 })
+            && matches!(
+                import.path.prefix,
+                PathPrefix::Current | PathPrefix::Parent(_)
+            )
+        {
+            diagnostics.push(Diagnostic::error(
+                "newer-syntax",
+                import.path_range.clone(),
+                "relative imports (`.::`, `..::`) are not part of this module's MDL version, only of MDL 1.3 and later (MDL 1.4 section 2.2)",
+            ));
+        }
         match &import.target {
             Err(error) => {
                 diagnostics.push(unresolved(import, error, |root| roots[root].name.clone()))
@@ -27,11 +43,43 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
                 if let Some(cycle) = path_back_to(db, workspace, *target, file) {
                     diagnostics.push(cycle_diagnostic(db, workspace, file, import, &cycle));
                 }
+                if let Some(diagnostic) = broken_module(db, workspace, import, *target) {
+                    diagnostics.push(diagnostic);
+                }
             }
             Ok(ModuleRef::Standard(_)) => {}
         }
     }
     diagnostics
+}
+
+/// An imported module that does not parse: its declarations may be
+/// missing here, which an editor user should hear at the import (the MDL
+/// SDK rejects the importing module too). Only syntax errors count, so
+/// modules importing each other cannot make this recurse.
+fn broken_module(
+    db: &dyn Db,
+    workspace: Workspace,
+    import: &Import,
+    target: SourceFile,
+) -> Option<Diagnostic> {
+    let tree = &crate::syntax::parse_file(db, target).tree;
+    if !tree.root_node().has_error() {
+        return None;
+    }
+    let first = crate::syntax::syntax_error_diagnostics(tree, target.text(db))
+        .into_iter()
+        .next()?;
+    let module = file_location(db, workspace, target)
+        .map_or_else(|| import.path.to_string(), FileLocation::module_name);
+    Some(
+        Diagnostic::error(
+            "imported-module-errors",
+            import.path_range.clone(),
+            format!("the imported module `{module}` has syntax errors, so some of its declarations may be missing"),
+        )
+        .with_related(target, first.range, first.message),
+    )
 }
 
 fn unresolved(

@@ -99,6 +99,11 @@ fn interesting_kinds() -> &'static [bool] {
             "field_declaration",
             "expression_statement",
             "function_variant",
+            "if_statement",
+            "while_statement",
+            "for_statement",
+            "do_statement",
+            "binary_expression",
         ];
         for kind in named {
             table[usize::from(language.id_for_node_kind(kind, true))] = true;
@@ -140,7 +145,7 @@ fn node_checks(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagn
             constants::check_node(&context, node, &mut diagnostics);
             flow::check_node(&context, node, &mut diagnostics);
             declarations::check_node(&context, node, &mut diagnostics);
-            lints::check_node(node, &mut diagnostics);
+            lints::check_node(node, text, &mut diagnostics);
         }
         true
     });

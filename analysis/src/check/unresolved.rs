@@ -4,9 +4,10 @@
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::hir::resolve::{
-    Definition, LocalKind, Reference, Unresolved, UseKind, file_names, is_type_item,
+    Definition, LocalDeclaration, LocalKind, Reference, Unresolved, UseKind, file_names,
+    is_type_item,
 };
-use crate::hir::{item_name_range, module_items};
+use crate::hir::{ItemKind, item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
 
 /// Sections 6 and 10: a name in a type position names a type (a struct, an
@@ -67,6 +68,27 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
                     && let Some(diagnostic) = not_a_type(db, file, reference, definition)
                 {
                     diagnostics.push(diagnostic);
+                }
+                if reference.use_kind == UseKind::Annotation
+                    && let Definition::Item {
+                        file: origin,
+                        index,
+                    } = definition
+                    && let Some(item) = module_items(db, *origin).items.get(*index)
+                    && item.kind != ItemKind::Annotation
+                {
+                    diagnostics.push(
+                        Diagnostic::warning(
+                            "not-an-annotation",
+                            reference.range.clone(),
+                            format!(
+                                "`{}` is {}, not an annotation; the annotation is ignored (MDL 1.4 section 14)",
+                                reference.name,
+                                item.kind.describe_with_article()
+                            ),
+                        )
+                        .with_related(*origin, item_name_range(db, *origin, *index), "declared here"),
+                    );
                 }
                 continue;
             }
@@ -154,6 +176,46 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
                 "first declared here",
             ),
         );
+    }
+    // A local of a nested block named like a parameter hides it there
+    // (the same scope would be a redeclaration, reported above).
+    let mut parameters: std::collections::HashMap<&str, Vec<&LocalDeclaration>> =
+        std::collections::HashMap::new();
+    for parameter in names
+        .locals
+        .iter()
+        .filter(|local| local.kind == LocalKind::Parameter)
+    {
+        parameters
+            .entry(&parameter.name)
+            .or_default()
+            .push(parameter);
+    }
+    for local in names
+        .locals
+        .iter()
+        .filter(|local| matches!(local.kind, LocalKind::Variable | LocalKind::Constant))
+    {
+        let candidates = parameters
+            .get(local.name.as_str())
+            .map_or(&[][..], |v| v.as_slice());
+        if let Some(parameter) = candidates.iter().find(|parameter| {
+            parameter.scope != local.scope
+                && parameter.scope.start <= local.scope.start
+                && local.scope.end <= parameter.scope.end
+        }) {
+            diagnostics.push(
+                Diagnostic::warning(
+                    "shadowed-parameter",
+                    local.name_range.clone(),
+                    format!(
+                        "`{}` hides the parameter of that name in this block",
+                        local.name
+                    ),
+                )
+                .with_related(file, parameter.name_range.clone(), "the parameter"),
+            );
+        }
     }
     // A name declared twice is one mistake: its uses may bind to either
     // declaration, so neither is reported as unused.
