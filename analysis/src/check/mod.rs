@@ -3,6 +3,7 @@
 //! syntax errors and one warning, until newer versions are supported: a
 //! false error is worse than none.
 
+mod annotations;
 mod constants;
 mod declarations;
 mod flow;
@@ -53,6 +54,7 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(functions::check(db, workspace, file));
         diagnostics.extend(unresolved::check(db, workspace, file));
         diagnostics.extend(materials::check(db, workspace, file));
+        diagnostics.extend(annotations::check(db, workspace, file));
         diagnostics.extend(crate::hir::uniformity::file_uniformity_diagnostics(
             db, workspace, file,
         ));

@@ -1,5 +1,6 @@
 //! The semantic model's view of a module, lowered from the syntax tree.
 
+pub mod annotations;
 pub mod const_eval;
 pub mod constant;
 mod context;
