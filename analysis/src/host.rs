@@ -158,6 +158,31 @@ impl AnalysisHost {
             .map(|ty| crate::hir::signatures::describe_type(&self.db, &ty))
     }
 
+    /// The `anno::enable_if` conditions of the parameters of the function
+    /// or material `name` declared in `file` (its first declaration of
+    /// that name), each evaluated (section 18) for the `given` argument
+    /// values by parameter name; the other parameters take their defaults.
+    pub fn enable_if_conditions(
+        &self,
+        file: FileId,
+        name: &str,
+        given: &std::collections::HashMap<String, crate::hir::enable_if::ArgumentValue>,
+    ) -> Vec<crate::hir::enable_if::EvaluatedCondition> {
+        let items = crate::hir::module_items(&self.db, file);
+        let Some((index, _)) = items
+            .indexed_named(name)
+            .find(|(_, item)| item.kind == crate::hir::ItemKind::Function)
+        else {
+            return Vec::new();
+        };
+        crate::hir::enable_if::evaluate_item_conditions(
+            &self.db,
+            self.workspace,
+            crate::types::ItemRef { file, index },
+            given,
+        )
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

@@ -49,6 +49,19 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
         }
     }
     check_deprecated_uses(db, workspace, file, &mut out);
+    let root = parse_file(db, file).tree.root_node();
+    let mut cursor = root.walk();
+    for declaration in root
+        .named_children(&mut cursor)
+        .filter(|node| node.kind() == "function_declaration")
+    {
+        out.extend(crate::hir::enable_if::check_declaration(
+            db,
+            workspace,
+            context,
+            declaration,
+        ));
+    }
     out
 }
 

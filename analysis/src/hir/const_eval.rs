@@ -761,7 +761,7 @@ fn convert(ty: &Type, value: ConstValue) -> Option<ConstValue> {
 
 /// The constructors of the scalar, vector and color types (sections 6.1,
 /// 6.7, 6.8.2, 6.10), positional arguments only.
-fn construct(ty: &Type, values: Vec<ConstValue>) -> Option<ConstValue> {
+pub(crate) fn construct(ty: &Type, values: Vec<ConstValue>) -> Option<ConstValue> {
     match ty {
         Type::Scalar(scalar) => match values.as_slice() {
             [] => convert_scalar(*scalar, ConstValue::Int(0)),
@@ -890,7 +890,7 @@ fn subscript(value: ConstValue, index: i64) -> Option<ConstValue> {
     }
 }
 
-fn unary(operator: &str, value: ConstValue) -> Option<ConstValue> {
+pub(crate) fn unary(operator: &str, value: ConstValue) -> Option<ConstValue> {
     map(value, |element| match (operator, element) {
         ("+", scalar) => rank(&scalar).map(|_| scalar),
         ("-", ConstValue::Int(v)) => Some(ConstValue::Int(v.wrapping_neg())),
@@ -902,7 +902,7 @@ fn unary(operator: &str, value: ConstValue) -> Option<ConstValue> {
     })
 }
 
-fn binary(operator: &str, a: ConstValue, b: ConstValue) -> Option<ConstValue> {
+pub(crate) fn binary(operator: &str, a: ConstValue, b: ConstValue) -> Option<ConstValue> {
     if let (ConstValue::String(x), ConstValue::String(y)) = (&a, &b) {
         return match operator {
             "==" => Some(ConstValue::Bool(x == y)),
@@ -988,7 +988,7 @@ fn scalar_binary(operator: &str, a: ConstValue, b: ConstValue) -> Option<ConstVa
 /// The standard math functions of section 20.2 that have constant
 /// arguments. Floating-point ones are computed in the precision of their
 /// (promoted) arguments.
-fn math_function(name: &str, arguments: Vec<ConstValue>) -> Option<ConstValue> {
+pub(crate) fn math_function(name: &str, arguments: Vec<ConstValue>) -> Option<ConstValue> {
     let unary_float = |f: fn(f64) -> f64| match arguments.as_slice() {
         [_] => elementwise(&arguments, |x| f(x[0])),
         _ => None,

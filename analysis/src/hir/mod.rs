@@ -4,6 +4,7 @@ pub mod annotations;
 pub mod const_eval;
 pub mod constant;
 mod context;
+pub mod enable_if;
 pub mod infer;
 mod items;
 pub mod resolve;
