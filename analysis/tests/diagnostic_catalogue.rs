@@ -19,6 +19,9 @@ fn emitted_codes() -> BTreeSet<String> {
                 "Diagnostic::error(",
                 "Diagnostic::warning(",
                 "ArchiveProblem::error(",
+                // Checkers whose helper places a diagnostic (the
+                // enable_if conditions) name the code first too.
+                "self.error(",
             ] {
                 for (at, _) in source.match_indices(constructor) {
                     let rest = source[at + constructor.len()..].trim_start();
