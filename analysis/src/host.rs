@@ -183,6 +183,22 @@ impl AnalysisHost {
         )
     }
 
+    /// What the module offers importers, for `mdl-lsp inspect`.
+    pub fn module_summary(&self, file: FileId) -> crate::ide::inspect::ModuleSummary {
+        crate::ide::inspect::module_summary(&self.db, self.workspace, file)
+    }
+
+    /// The file of a module named `::a::b` (or `a::b`), if a search root
+    /// lists it.
+    pub fn module_file(&self, name: &str) -> Option<FileId> {
+        let wanted = format!("::{}", name.trim_start_matches("::"));
+        crate::modules::file_locations(&self.db, self.workspace)
+            .iter()
+            .filter(|(_, location)| location.module_name() == wanted)
+            .min_by_key(|(_, location)| location.root)
+            .map(|(file, _)| *file)
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

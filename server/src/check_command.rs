@@ -24,16 +24,16 @@ pub struct CheckOptions {
 }
 
 /// A file loaded from disk: where it is, how to name it in output.
-struct LoadedFile {
-    id: FileId,
-    display: String,
+pub(crate) struct LoadedFile {
+    pub(crate) id: FileId,
+    pub(crate) display: String,
 }
 
-struct Workspace {
-    host: AnalysisHost,
-    files: HashMap<PathBuf, LoadedFile>,
+pub(crate) struct Workspace {
+    pub(crate) host: AnalysisHost,
+    pub(crate) files: HashMap<PathBuf, LoadedFile>,
     /// The files to report, in the order the command line named them.
-    reported: Vec<PathBuf>,
+    pub(crate) reported: Vec<PathBuf>,
     /// The diagnostics of the archives under the named paths, each with
     /// the file (a MANIFEST) it is located in.
     archive_findings: Vec<(LoadedFile, Diagnostic)>,
@@ -80,7 +80,7 @@ pub fn run(options: CheckOptions) -> ExitCode {
 /// `MDL_SYSTEM_PATH` and `MDL_USER_PATH` (the MDL SDK's convention), then
 /// every named directory and the directory of every named file that lies
 /// under none of them.
-fn load(options: &CheckOptions) -> Result<Workspace, String> {
+pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
     let mut roots: Vec<PathBuf> = options
         .include
         .iter()

@@ -38,6 +38,21 @@ enum Command {
         #[arg(required = true)]
         paths: Vec<PathBuf>,
     },
+    /// Print what a module exports: materials, functions, types, constants
+    /// and annotations, with parameters, defaults, annotations and
+    /// enable_if values (JSON documented in docs/inspect.md).
+    Inspect {
+        /// A search path, searched in the order given (repeatable).
+        #[arg(short = 'I', value_name = "DIR")]
+        include: Vec<PathBuf>,
+        /// How to print the summary: text, or one JSON object on standard
+        /// output.
+        #[arg(long, value_enum, default_value = "human")]
+        format: OutputFormat,
+        /// A module file, or a module's qualified name (`::pkg::module`)
+        /// found on the search paths.
+        module: String,
+    },
     /// Parse MDL files and report their syntax errors (exit 1 if any).
     Parse {
         /// Also print each file's syntax tree.
@@ -73,6 +88,15 @@ pub fn run() -> ExitCode {
             include,
             format,
             paths,
+        }),
+        Command::Inspect {
+            include,
+            format,
+            module,
+        } => crate::inspect_command::run(crate::inspect_command::InspectOptions {
+            include,
+            format,
+            module,
         }),
         Command::Parse { tree, files } => crate::parse_command::run(&files, tree),
     }

@@ -3,6 +3,7 @@
 mod check_command;
 mod cli;
 mod files;
+mod inspect_command;
 mod line_index;
 mod parse_command;
 

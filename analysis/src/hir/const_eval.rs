@@ -494,7 +494,7 @@ impl fmt::Display for ConstValue {
         match self {
             ConstValue::Bool(b) => write!(f, "{b}"),
             ConstValue::Int(v) => write!(f, "{v}"),
-            ConstValue::Float(v) => write!(f, "{}", float_text(f64::from(*v), "")),
+            ConstValue::Float(v) => write!(f, "{}", single_text(*v)),
             ConstValue::Double(v) => write!(f, "{}", float_text(*v, "d")),
             ConstValue::String(s) => write!(f, "{s:?}"),
             ConstValue::Vector(elements) => {
@@ -510,7 +510,7 @@ impl fmt::Display for ConstValue {
             }
             ConstValue::Color(rgb) => {
                 write!(f, "color(")?;
-                write_list(f, rgb.iter().map(|c| float_text(f64::from(*c), "")))?;
+                write_list(f, rgb.iter().map(|c| single_text(*c)))?;
                 write!(f, ")")
             }
             ConstValue::Matrix(columns) => {
@@ -549,6 +549,16 @@ fn write_list(f: &mut fmt::Formatter<'_>, items: impl Iterator<Item = String>) -
         write!(f, "{item}")?;
     }
     Ok(())
+}
+
+/// A `float` in the fewest digits that read back as the same `float`
+/// (`0.3`, not the `0.30000001192092896` of its double).
+fn single_text(value: f32) -> String {
+    if value.is_finite() && value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("{value:.1}")
+    } else {
+        format!("{value}")
+    }
 }
 
 fn float_text(value: f64, suffix: &str) -> String {

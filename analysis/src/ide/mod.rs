@@ -2,6 +2,8 @@
 //! under the cursor and where it is declared, the type there, and the
 //! names in scope there.
 
+pub mod inspect;
+
 use std::ops::Range;
 
 use crate::db::Db;
