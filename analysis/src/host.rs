@@ -70,7 +70,7 @@ impl AnalysisHost {
             name: STANDARD_ROOT_NAME.to_string(),
             files,
         };
-        let workspace = Workspace::new(&db, vec![standard_root.clone()]);
+        let workspace = Workspace::new(&db, vec![standard_root.clone()], Vec::new());
         AnalysisHost {
             db,
             workspace,
@@ -132,6 +132,17 @@ impl AnalysisHost {
             )
             .collect();
         self.workspace.set_roots(&mut self.db).to(roots);
+    }
+
+    /// The resource files (textures, light profiles, measurements, images)
+    /// below each search root set by [`Self::set_search_roots`], in the
+    /// same order, by canonical path (`/a/b/tex.png`).
+    pub fn set_resource_files(
+        &mut self,
+        resources: Vec<BTreeMap<String, crate::input::ResourceFile>>,
+    ) {
+        let resources = std::iter::once(BTreeMap::new()).chain(resources).collect();
+        self.workspace.set_resources(&mut self.db).to(resources);
     }
 
     /// A path for messages: the search root's name and the canonical path

@@ -25,9 +25,25 @@ pub struct SearchRoot {
     pub files: BTreeMap<String, SourceFile>,
 }
 
-/// The search roots in priority order, as the host lists them.
+/// A file that MDL references as a resource (a texture, light profile,
+/// BSDF measurement or thumbnail, sections 2.3-2.5): its size and its
+/// first bytes, which are enough to tell its format and check its header.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct ResourceFile {
+    pub size: u64,
+    pub head: Vec<u8>,
+}
+
+/// How many leading bytes of a resource file hosts hand over.
+pub const RESOURCE_HEAD_BYTES: usize = 64 * 1024;
+
+/// The search roots in priority order, as the host lists them, and the
+/// resource files below each (by canonical path, index for index with the
+/// roots; the standard root has none).
 #[salsa::input(debug)]
 pub struct Workspace {
     #[returns(ref)]
     pub roots: Vec<SearchRoot>,
+    #[returns(ref)]
+    pub resources: Vec<BTreeMap<String, ResourceFile>>,
 }

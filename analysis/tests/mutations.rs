@@ -5,6 +5,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
+use mdl_analysis::input::{RESOURCE_HEAD_BYTES, ResourceFile};
 use mdl_analysis::{AnalysisHost, FileId, Severity};
 use tree_sitter::Node;
 
@@ -28,22 +29,36 @@ fn corpus_root() -> Option<PathBuf> {
 fn load(root: &Path) -> (AnalysisHost, BTreeMap<String, FileId>) {
     let mut host = AnalysisHost::new();
     let mut ids = BTreeMap::new();
+    let mut resources = BTreeMap::new();
     let mut pending = vec![root.to_path_buf()];
     while let Some(dir) = pending.pop() {
         for entry in std::fs::read_dir(&dir).unwrap().flatten() {
             let path = entry.path();
+            let canonical = format!("/{}", path.strip_prefix(root).unwrap().to_string_lossy());
             if path.is_dir() {
                 pending.push(path);
             } else if path.extension().is_some_and(|ext| ext == "mdl") {
-                let canonical = format!("/{}", path.strip_prefix(root).unwrap().to_string_lossy());
                 ids.insert(
                     canonical,
                     host.add_file(std::fs::read_to_string(&path).unwrap()),
+                );
+            } else {
+                // The textures, light profiles and measurements the
+                // modules name; their first bytes are enough.
+                let bytes = std::fs::read(&path).unwrap();
+                let head = bytes[..bytes.len().min(RESOURCE_HEAD_BYTES)].to_vec();
+                resources.insert(
+                    canonical,
+                    ResourceFile {
+                        size: bytes.len() as u64,
+                        head,
+                    },
                 );
             }
         }
     }
     host.set_search_roots(vec![(root.display().to_string(), ids.clone())]);
+    host.set_resource_files(vec![resources]);
     (host, ids)
 }
 

@@ -526,14 +526,17 @@ fn annotation_arguments_are_constant_section_14_1() {
 #[test]
 fn matrix_and_resource_constructors_sections_6_9_1_6_12_1() {
     let text = "mdl 1.4;\nimport ::tex::*;\nfloat3x3 f() { return float3x3(1.0); }\nfloat4x3 g(float3 c) { return float4x3(c, c, c, c); }\nfloat3x2 h() { return float3x2(1.0, 0.0, 0.0, 1.0, 0.0, 0.0); }\n\
-        double3x2 k(float3x2 m) { return double3x2(m); }\ntexture_2d t() { return texture_2d(\"a.png\", tex::gamma_srgb); }\nlight_profile l() { return light_profile(\"a.ies\"); }\n";
+        double3x2 k(float3x2 m) { return double3x2(m); }\n\
+        export material m(uniform texture_2d t = texture_2d(\"\", tex::gamma_srgb), uniform light_profile l = light_profile(\"\")) = material();\n";
     assert_eq!(check(text), vec![]);
     assert_eq!(
         check("mdl 1.4;\nfloat3x2 f(float3 c) { return float3x2(c, c); }\n"),
         vec![("no-matching-overload", "float3x2".to_string())]
     );
     assert_eq!(
-        check("mdl 1.4;\ntexture_2d t() { return texture_2d(1.0); }\n"),
+        check(
+            "mdl 1.4;\nexport material m(uniform texture_2d t = texture_2d(1.0)) = material();\n"
+        ),
         vec![("no-matching-overload", "texture_2d".to_string())]
     );
 }

@@ -156,6 +156,7 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
     let mut host = AnalysisHost::new();
     let mut loaded: HashMap<PathBuf, LoadedFile> = HashMap::new();
     let mut listings = Vec::new();
+    let mut resources = Vec::new();
     let mut archives = Vec::new();
     let mut other_archives = Vec::new();
     let mut archive_findings = Vec::new();
@@ -237,8 +238,21 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
             }
         }
         listings.push((root.display().to_string(), listing));
+        let mut resource_listing = BTreeMap::new();
+        for path in files::resource_files_under(root)
+            .map_err(|error| format!("cannot list {}: {error}", root.display()))?
+        {
+            let Some(canonical) = canonical_path(root, &path) else {
+                continue;
+            };
+            let resource = files::read_resource(&path)
+                .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+            resource_listing.insert(canonical, resource);
+        }
+        resources.push(resource_listing);
     }
     host.set_search_roots(listings);
+    host.set_resource_files(resources);
     let installed: Vec<_> = archives
         .iter()
         .map(|(_, archive)| archive.clone())

@@ -28,6 +28,46 @@ fn collect(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
+/// The extensions of the files that MDL references as resources (sections
+/// 2.3-2.5 and 18).
+const RESOURCE_EXTENSIONS: [&str; 7] = ["png", "jpg", "jpeg", "exr", "ptx", "ies", "mbsdf"];
+
+/// The resource files below `dir` (textures, light profiles, BSDF
+/// measurements), recursively, sorted.
+pub fn resource_files_under(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut found = Vec::new();
+    collect_resources(dir, &mut found)?;
+    found.sort();
+    Ok(found)
+}
+
+fn collect_resources(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for entry in std::fs::read_dir(dir)? {
+        let path = entry?.path();
+        if path.is_dir() {
+            collect_resources(&path, found)?;
+        } else if path
+            .extension()
+            .and_then(|ext| ext.to_str())
+            .is_some_and(|ext| RESOURCE_EXTENSIONS.contains(&ext.to_ascii_lowercase().as_str()))
+        {
+            found.push(path);
+        }
+    }
+    Ok(())
+}
+
+/// A resource file's size and first bytes, as the analysis takes them.
+pub fn read_resource(path: &Path) -> std::io::Result<mdl_analysis::input::ResourceFile> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    let size = file.metadata()?.len();
+    let mut head = Vec::new();
+    file.take(mdl_analysis::input::RESOURCE_HEAD_BYTES as u64)
+        .read_to_end(&mut head)?;
+    Ok(mdl_analysis::input::ResourceFile { size, head })
+}
+
 /// A file as named, or a directory's `.mdl` files.
 pub fn expand(path: &Path) -> std::io::Result<Vec<PathBuf>> {
     if path.is_dir() {

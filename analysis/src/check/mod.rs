@@ -13,6 +13,7 @@ mod lints;
 mod literals;
 mod materials;
 mod names;
+mod resources;
 mod structure;
 mod unresolved;
 
@@ -55,6 +56,7 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(unresolved::check(db, workspace, file));
         diagnostics.extend(materials::check(db, workspace, file));
         diagnostics.extend(annotations::check(db, workspace, file));
+        diagnostics.extend(resources::check(db, workspace, file));
         diagnostics.extend(crate::hir::uniformity::file_uniformity_diagnostics(
             db, workspace, file,
         ));

@@ -1,0 +1,768 @@
+//! Resources (sections 2.2-2.5, 6.12-6.14, 18, Appendix B): the files that
+//! texture, light profile and BSDF measurement constructors and
+//! `anno::thumbnail` name, resolved like module files (2.2) relative to the
+//! module, with their extensions, uv-tileset markers and file formats; and
+//! where resource types may be used at all.
+
+use std::collections::BTreeMap;
+use std::ops::Range;
+
+use tree_sitter::Node;
+
+use crate::db::Db;
+use crate::diagnostic::Diagnostic;
+use crate::hir::SyntaxContext;
+use crate::hir::annotations::annotation_uses;
+use crate::hir::const_eval::{ConstValue, evaluate};
+use crate::hir::signatures::lower_type;
+use crate::input::{ResourceFile, SourceFile, Workspace};
+use crate::modules::file_location;
+use crate::modules::file_resolution::{
+    CurrentModule, FileListing, FileResolutionError, resolve_file_path,
+};
+use crate::syntax::parse_file;
+use crate::types::{TextureShape, Type};
+
+/// What a file path names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ResourceKind {
+    Texture(TextureShape),
+    LightProfile,
+    BsdfMeasurement,
+    Thumbnail,
+}
+
+impl ResourceKind {
+    fn of(ty: &Type) -> Option<ResourceKind> {
+        match ty {
+            Type::Texture(shape) => Some(ResourceKind::Texture(*shape)),
+            Type::LightProfile => Some(ResourceKind::LightProfile),
+            Type::BsdfMeasurement => Some(ResourceKind::BsdfMeasurement),
+            _ => None,
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            ResourceKind::Texture(_) => "texture",
+            ResourceKind::LightProfile => "light profile",
+            ResourceKind::BsdfMeasurement => "BSDF measurement",
+            ResourceKind::Thumbnail => "thumbnail",
+        }
+    }
+
+    /// The extensions of sections 2.3-2.5 (and 18 for thumbnails).
+    fn extensions(self) -> &'static [&'static str] {
+        match self {
+            ResourceKind::Texture(TextureShape::Ptex) => &["ptx"],
+            ResourceKind::Texture(_) => &["png", "exr", "jpg", "jpeg", "ptx"],
+            ResourceKind::LightProfile => &["ies"],
+            ResourceKind::BsdfMeasurement => &["mbsdf"],
+            ResourceKind::Thumbnail => &["png", "jpg", "jpeg"],
+        }
+    }
+
+    fn section(self) -> &'static str {
+        match self {
+            ResourceKind::Texture(_) => "2.3, 6.12.1",
+            ResourceKind::LightProfile => "2.4, 6.13.1",
+            ResourceKind::BsdfMeasurement => "2.5, 6.14.1",
+            ResourceKind::Thumbnail => "18",
+        }
+    }
+}
+
+/// A file path written in the module.
+struct Reference {
+    kind: ResourceKind,
+    path: String,
+    /// The string literal.
+    range: Range<usize>,
+}
+
+pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
+    if crate::modules::standard_module(db, workspace, file).is_some() {
+        return Vec::new();
+    }
+    let context = SyntaxContext::of_file(db, workspace, file);
+    let tree = &parse_file(db, file).tree;
+    let mut out = Vec::new();
+    let mut references = Vec::new();
+    let mut nodes = Vec::new();
+    crate::syntax::preorder(tree, |node| {
+        if matches!(
+            node.kind(),
+            "call_expression"
+                | "parameter"
+                | "annotation_block"
+                | "variable_declaration"
+                | "field_declaration"
+                | "function_declaration"
+                | "array_type"
+        ) {
+            nodes.push(node);
+        }
+        !node.is_error()
+    });
+    for node in nodes {
+        match node.kind() {
+            "call_expression" => references.extend(constructor_path(db, workspace, context, node)),
+            "parameter" => {
+                references.extend(parameter_default_path(db, workspace, context, node));
+                check_parameter_use(db, workspace, context, node, &mut out);
+            }
+            "annotation_block" => {
+                for annotation in annotation_uses(db, workspace, context, node) {
+                    if annotation.is_standard("thumbnail")
+                        && let Some(argument) = annotation.argument("name")
+                        && let (Some(ConstValue::String(path)), Some(range)) =
+                            (&argument.value, &argument.range)
+                    {
+                        references.push(Reference {
+                            kind: ResourceKind::Thumbnail,
+                            path: path.clone(),
+                            range: range.clone(),
+                        });
+                    }
+                }
+            }
+            _ => check_type_use(db, workspace, context, node, &mut out),
+        }
+    }
+    let listing = ResourceListing {
+        roots: workspace.resources(db),
+        count: workspace.roots(db).len(),
+    };
+    let current = file_location(db, workspace, file)
+        .map(|location| (location.root, location.directory().to_string()));
+    for reference in references {
+        check_reference(&listing, current.as_ref(), &reference, &mut out);
+    }
+    out
+}
+
+/// `texture_2d("a.png", ...)`: the name argument, where it is a literal.
+fn constructor_path(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    call: Node,
+) -> Option<Reference> {
+    let function = call.child_by_field_name("function")?;
+    if function.kind() != "builtin_type" {
+        return None;
+    }
+    let kind = ResourceKind::of(&Type::builtin(&context.text[function.byte_range()])?)?;
+    let arguments = call.child_by_field_name("arguments")?;
+    let mut cursor = arguments.walk();
+    let first = arguments.named_children(&mut cursor).find(|argument| {
+        argument.kind() != "named_argument"
+            || argument
+                .child_by_field_name("name")
+                .is_some_and(|name| &context.text[name.byte_range()] == "name")
+    })?;
+    let value = if first.kind() == "named_argument" {
+        first.child_by_field_name("value")?
+    } else {
+        first
+    };
+    literal_path(db, workspace, context, value).map(|path| Reference {
+        kind,
+        path,
+        range: value.byte_range(),
+    })
+}
+
+/// Section 6.12.1 with 12: a string literal as the default of a resource
+/// parameter constructs the resource.
+fn parameter_default_path(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    parameter: Node,
+) -> Option<Reference> {
+    let ty = lower_type(
+        db,
+        workspace,
+        context,
+        parameter.child_by_field_name("type")?,
+    );
+    let kind = ResourceKind::of(&ty)?;
+    let default = parameter.child_by_field_name("default")?;
+    if !matches!(default.kind(), "string_literal" | "concatenated_string") {
+        return None;
+    }
+    literal_path(db, workspace, context, default).map(|path| Reference {
+        kind,
+        path,
+        range: default.byte_range(),
+    })
+}
+
+/// The path of a string literal argument; a path computed otherwise is
+/// not a literal, which 6.12.1 requires (the type check reports the
+/// parameter type), and is not followed here.
+fn literal_path(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    node: Node,
+) -> Option<String> {
+    if !matches!(node.kind(), "string_literal" | "concatenated_string") {
+        return None;
+    }
+    match evaluate(db, workspace, context, node).ok()?? {
+        ConstValue::String(path) => Some(path),
+        _ => None,
+    }
+}
+
+/// The resource files below the search roots.
+struct ResourceListing<'a> {
+    roots: &'a [BTreeMap<String, ResourceFile>],
+    count: usize,
+}
+
+impl FileListing for ResourceListing<'_> {
+    fn root_count(&self) -> usize {
+        self.count
+    }
+
+    fn contains(&self, root: usize, canonical: &str) -> bool {
+        self.roots
+            .get(root)
+            .is_some_and(|files| files.contains_key(canonical))
+    }
+}
+
+impl ResourceListing<'_> {
+    fn file(&self, root: usize, canonical: &str) -> Option<&ResourceFile> {
+        self.roots.get(root)?.get(canonical)
+    }
+}
+
+const MARKERS: [&str; 3] = ["<UDIM>", "<UVTILE0>", "<UVTILE1>"];
+
+fn check_reference(
+    listing: &ResourceListing,
+    current: Option<&(usize, String)>,
+    reference: &Reference,
+    out: &mut Vec<Diagnostic>,
+) {
+    let path = &reference.path;
+    if path.is_empty() {
+        // `texture_2d("")`: an invalid reference, a common idiom.
+        return;
+    }
+    let kind = reference.kind;
+    let error = |code: &'static str, message: String| {
+        if kind == ResourceKind::Thumbnail {
+            Diagnostic::warning("invalid-thumbnail", reference.range.clone(), message)
+        } else {
+            match code {
+                "invalid-resource-path" => {
+                    Diagnostic::error("invalid-resource-path", reference.range.clone(), message)
+                }
+                "resource-extension" => {
+                    Diagnostic::error("resource-extension", reference.range.clone(), message)
+                }
+                "resource-not-found" => {
+                    Diagnostic::error("resource-not-found", reference.range.clone(), message)
+                }
+                "resource-shadowed" => {
+                    Diagnostic::error("resource-shadowed", reference.range.clone(), message)
+                }
+                "duplicate-tile" => {
+                    Diagnostic::error("duplicate-tile", reference.range.clone(), message)
+                }
+                _ => Diagnostic::error("resource-format", reference.range.clone(), message),
+            }
+        }
+    };
+    if let Some(bad) = path
+        .chars()
+        .find(|c| (*c as u32) < 32 || *c as u32 == 127 || *c == ':' || *c == '\\')
+    {
+        out.push(error(
+            "invalid-resource-path",
+            format!(
+                "a file path cannot contain {:?}: control codes, `:` and `\\` are not allowed (MDL 1.4 section 2.2)",
+                bad
+            ),
+        ));
+        return;
+    }
+    let extension = path
+        .rsplit('/')
+        .next()
+        .and_then(|name| name.rsplit_once('.'))
+        .map(|(_, extension)| extension.to_ascii_lowercase());
+    let allowed = kind.extensions();
+    if !extension.as_deref().is_some_and(|e| allowed.contains(&e)) {
+        out.push(error(
+            "resource-extension",
+            format!(
+                "a {} file ends in {} (MDL 1.4 section {})",
+                kind.describe(),
+                allowed
+                    .iter()
+                    .map(|e| format!("`.{e}`"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                kind.section()
+            ),
+        ));
+        return;
+    }
+    let current_module = current.map(|(root, directory)| CurrentModule {
+        root: *root,
+        directory,
+    });
+    let marker = MARKERS.iter().find(|marker| path.contains(**marker));
+    if let Some(marker) = marker
+        && matches!(kind, ResourceKind::Texture(TextureShape::TwoD))
+    {
+        check_tileset(listing, current_module, path, marker, &error, out);
+        return;
+    }
+    match resolve_file_path(listing, current_module, path) {
+        Ok(found) => {
+            if let Some(file) = listing.file(found.root, &found.canonical)
+                && let Some(problem) =
+                    format_problem(kind, extension.as_deref().unwrap_or(""), file)
+            {
+                out.push(error(
+                    "resource-format",
+                    format!("`{path}`: {problem} (MDL 1.4 section {})", kind.section()),
+                ));
+            }
+        }
+        Err(problem) => out.push(resolution_error(kind, path, &problem, &error)),
+    }
+}
+
+fn resolution_error(
+    kind: ResourceKind,
+    path: &str,
+    problem: &FileResolutionError,
+    error: &dyn Fn(&'static str, String) -> Diagnostic,
+) -> Diagnostic {
+    use FileResolutionError::*;
+    match problem {
+        NotFound { canonical } => error(
+            "resource-not-found",
+            format!(
+                "cannot find the {} file `{path}`: no search path holds `{canonical}` (MDL 1.4 sections 2.2, {})",
+                kind.describe(),
+                kind.section()
+            ),
+        ),
+        ShadowedStrictRelative { canonical, .. } | ShadowedInCurrentDirectory { canonical, .. } => {
+            error(
+                "resource-shadowed",
+                format!(
+                    "`{path}` resolves to `{canonical}` of another search path than the module's, which hides the file beside it (MDL 1.4 section 2.2, checks 1 and 2)"
+                ),
+            )
+        }
+        MalformedPath => error(
+            "invalid-resource-path",
+            format!(
+                "`{path}` is not a valid file path: `.` only first and once, `..` only at the start, no empty names (MDL 1.4 section 2.2)"
+            ),
+        ),
+        AboveSearchRoot => error(
+            "invalid-resource-path",
+            format!("`{path}` leads above the search path (MDL 1.4 section 2.2)"),
+        ),
+        RelativeWithoutModule => error(
+            "invalid-resource-path",
+            format!(
+                "`{path}` is relative, but the module lies under no search path (MDL 1.4 section 2.2)"
+            ),
+        ),
+    }
+}
+
+/// Section 2.3: a uv-tileset names the files whose names match the
+/// marker's pattern, in the directory the path resolves to; two files for
+/// one tile are an error.
+fn check_tileset(
+    listing: &ResourceListing,
+    current: Option<CurrentModule>,
+    path: &str,
+    marker: &str,
+    error: &dyn Fn(&'static str, String) -> Diagnostic,
+    out: &mut Vec<Diagnostic>,
+) {
+    let (directory, name) = match path.rsplit_once('/') {
+        Some((directory, name)) => (format!("{directory}/"), name),
+        None => (String::new(), path),
+    };
+    let Some((prefix, suffix)) = name.split_once(marker) else {
+        return;
+    };
+    // The directories to look in, in the order 2.2 resolves a file there.
+    let mut candidates: Vec<(Option<usize>, String)> = Vec::new();
+    if let Some(absolute) = directory.strip_prefix('/') {
+        candidates.push((None, format!("/{absolute}")));
+    } else if directory.starts_with("./") || directory.starts_with("../") {
+        let Some(current) = current else {
+            out.push(error("invalid-resource-path", format!("`{path}` is relative, but the module lies under no search path (MDL 1.4 section 2.2)")));
+            return;
+        };
+        let mut parts: Vec<&str> = current
+            .directory
+            .split('/')
+            .filter(|p| !p.is_empty())
+            .collect();
+        for segment in directory.trim_end_matches('/').split('/') {
+            match segment {
+                "." => {}
+                ".." => {
+                    if parts.pop().is_none() {
+                        out.push(error(
+                            "invalid-resource-path",
+                            format!("`{path}` leads above the search path (MDL 1.4 section 2.2)"),
+                        ));
+                        return;
+                    }
+                }
+                other => parts.push(other),
+            }
+        }
+        let normalized = if parts.is_empty() {
+            "/".to_string()
+        } else {
+            format!("/{}/", parts.join("/"))
+        };
+        candidates.push((Some(current.root), normalized));
+    } else {
+        if let Some(current) = current {
+            candidates.push((
+                Some(current.root),
+                format!("{}{directory}", current.directory),
+            ));
+        }
+        candidates.push((None, format!("/{directory}")));
+    }
+    for (only_root, directory) in candidates {
+        for root in 0..listing.roots.len() {
+            if only_root.is_some_and(|only| only != root) {
+                continue;
+            }
+            let mut tiles: BTreeMap<(i64, i64), Vec<String>> = BTreeMap::new();
+            for canonical in listing.roots[root].keys() {
+                let Some(file_name) = canonical.strip_prefix(directory.as_str()) else {
+                    continue;
+                };
+                if file_name.contains('/') {
+                    continue;
+                }
+                if let Some(tile) = tile_of(file_name, prefix, suffix, marker) {
+                    tiles.entry(tile).or_default().push(canonical.clone());
+                }
+            }
+            if tiles.is_empty() {
+                continue;
+            }
+            for ((u, v), files) in &tiles {
+                if files.len() > 1 {
+                    out.push(error(
+                        "duplicate-tile",
+                        format!(
+                            "the files {} all map to tile ({u}, {v}) of `{path}` (MDL 1.4 section 2.3)",
+                            files
+                                .iter()
+                                .map(|f| format!("`{f}`"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    ));
+                }
+            }
+            return;
+        }
+    }
+    out.push(error(
+        "resource-not-found",
+        format!("no file matches the uv-tileset `{path}` on the search paths (MDL 1.4 sections 2.2, 2.3)"),
+    ));
+}
+
+/// The (u, v) index a file name stands for under a tileset pattern.
+fn tile_of(name: &str, prefix: &str, suffix: &str, marker: &str) -> Option<(i64, i64)> {
+    let middle = name.strip_prefix(prefix)?.strip_suffix(suffix)?;
+    match marker {
+        "<UDIM>" => {
+            if middle.len() != 4 || !middle.bytes().all(|b| b.is_ascii_digit()) {
+                return None;
+            }
+            let number: i64 = middle.parse().ok()?;
+            (number >= 1001).then(|| ((number - 1001) % 10, (number - 1001) / 10))
+        }
+        _ => {
+            let rest = middle.strip_prefix("_u")?;
+            let (u, v) = rest.split_once("_v")?;
+            let integer = |text: &str| -> Option<i64> {
+                let digits = text.strip_prefix('-').unwrap_or(text);
+                (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+                    .then(|| text.parse().ok())
+                    .flatten()
+            };
+            let (u, v) = (integer(u)?, integer(v)?);
+            if marker == "<UVTILE1>" {
+                Some((u - 1, v - 1))
+            } else {
+                Some((u, v))
+            }
+        }
+    }
+}
+
+/// Whether the file's contents are in the format its extension names.
+fn format_problem(kind: ResourceKind, extension: &str, file: &ResourceFile) -> Option<String> {
+    let head = &file.head;
+    let magic_ok = |magic: &[u8]| head.starts_with(magic);
+    match extension {
+        "png" if !magic_ok(b"\x89PNG\r\n\x1a\n") => Some("the file is not a PNG image".to_string()),
+        "jpg" | "jpeg" if !magic_ok(b"\xff\xd8\xff") => {
+            Some("the file is not a JPEG image".to_string())
+        }
+        "exr" if !magic_ok(b"\x76\x2f\x31\x01") => {
+            Some("the file is not an OpenEXR image".to_string())
+        }
+        "ptx" if !magic_ok(b"Ptex") => Some("the file is not a PTEX texture".to_string()),
+        "mbsdf" if kind == ResourceKind::BsdfMeasurement => mbsdf_problem(file),
+        "ies" if kind == ResourceKind::LightProfile => ies_problem(file),
+        _ => None,
+    }
+}
+
+/// Appendix B: the magic line, printable meta-data lines, then a data
+/// block `MBSDF_DATA=`, `MBSDF_DATA_REFLECTION=` or
+/// `MBSDF_DATA_TRANSMISSION=` with its type, resolution and the data
+/// that fills the file.
+fn mbsdf_problem(file: &ResourceFile) -> Option<String> {
+    let head = &file.head;
+    const MAGIC: &[u8] = b"NVIDIA ARC MBSDF V1\n";
+    if !head.starts_with(MAGIC) {
+        return Some(
+            "an MBSDF file starts with `NVIDIA ARC MBSDF V1` (Appendix B, 23.1)".to_string(),
+        );
+    }
+    let mut at = MAGIC.len();
+    let mut blocks = 0;
+    loop {
+        let Some(line_end) = head[at..].iter().position(|b| *b == b'\n') else {
+            // The header reaches past the bytes at hand: nothing more to say.
+            return None;
+        };
+        let line = &head[at..at + line_end];
+        at += line_end + 1;
+        if line.iter().any(|b| !(32..127).contains(b)) {
+            return Some(
+                "the MBSDF header has a line that is not printable ASCII (Appendix B, 23.1)"
+                    .to_string(),
+            );
+        }
+        match line {
+            b"MBSDF_DATA=" | b"MBSDF_DATA_REFLECTION=" | b"MBSDF_DATA_TRANSMISSION=" => {}
+            _ if line.ends_with(b"=") && !line.contains(&b'"') => {
+                return Some(format!(
+                    "`{}` is not a data block identifier of Appendix B, 23.2",
+                    String::from_utf8_lossy(line)
+                ));
+            }
+            _ if blocks == 0 => continue,
+            _ => {
+                return Some(
+                    "the data after the first block is not a second block (Appendix B, 23.2)"
+                        .to_string(),
+                );
+            }
+        };
+        let numbers: Vec<u32> = (0..3)
+            .filter_map(|i| {
+                let start = at + 4 * i;
+                head.get(start..start + 4)
+                    .map(|bytes| u32::from_le_bytes(bytes.try_into().expect("four bytes")))
+            })
+            .collect();
+        let [kind, theta, phi] = numbers[..] else {
+            return None;
+        };
+        if kind > 1 {
+            return Some(format!(
+                "the measurement type is {kind}, but only 0 (scalar) and 1 (RGB) exist (Appendix B, 23.2)"
+            ));
+        }
+        if theta == 0 || phi == 0 {
+            return Some(
+                "the angular resolutions must be greater than zero (Appendix B, 23.2)".to_string(),
+            );
+        }
+        // The measurement data is not checked against the file's size:
+        // the MDL SDK's own example measurements are shorter than
+        // n_phi * n_theta^2 samples by a few hundred bytes and load.
+        let sample = if kind == 0 { 4u64 } else { 12 };
+        let data = u64::from(phi) * u64::from(theta) * u64::from(theta) * sample;
+        let block_end = at as u64 + 12 + data;
+        blocks += 1;
+        if blocks == 2 || block_end >= file.size {
+            break;
+        }
+        // A second block follows directly; read on if it is at hand.
+        let Ok(next) = usize::try_from(block_end) else {
+            break;
+        };
+        if next >= head.len() {
+            break;
+        }
+        at = next;
+    }
+    None
+}
+
+/// IES LM-63: the format line, keyword lines, `TILT=`, then the numbers
+/// (lamps, lumens, multiplier, vertical and horizontal angle counts,
+/// photometric type 1-3, units 1-2, width, length, height; ballast, future
+/// use, watts; the angles and the candela values).
+fn ies_problem(file: &ResourceFile) -> Option<String> {
+    let text = String::from_utf8_lossy(&file.head);
+    let mut lines = text.lines();
+    let first = lines.next().unwrap_or("").trim();
+    if !(first.starts_with("IESNA") || first.starts_with("[")) {
+        return Some(
+            "an IES file starts with its format line, `IESNA:LM-63-2002` or the like".to_string(),
+        );
+    }
+    let mut tilt = None;
+    for line in lines.by_ref() {
+        let line = line.trim();
+        if let Some(value) = line.strip_prefix("TILT=") {
+            tilt = Some(value.to_string());
+            break;
+        }
+    }
+    let Some(tilt) = tilt else {
+        return Some("an IES file has a `TILT=` line before its photometric data".to_string());
+    };
+    let rest: String = lines.collect::<Vec<_>>().join(" ");
+    let mut numbers = rest.split_whitespace().map(|n| n.parse::<f64>());
+    if tilt.trim() == "INCLUDE" {
+        // Lamp-to-luminaire geometry, angle count, angles and factors.
+        let _geometry = numbers.next();
+        let count = numbers.next().and_then(|n| n.ok()).unwrap_or(0.0) as usize;
+        for _ in 0..2 * count {
+            numbers.next();
+        }
+    }
+    let values: Vec<f64> = numbers.by_ref().take(13).filter_map(Result::ok).collect();
+    if values.len() < 13 {
+        return (file.size as usize <= file.head.len())
+            .then(|| "the IES photometric data is incomplete".to_string());
+    }
+    let (vertical, horizontal) = (values[3], values[4]);
+    if vertical < 1.0 || horizontal < 1.0 || vertical.fract() != 0.0 || horizontal.fract() != 0.0 {
+        return Some("the IES angle counts must be positive integers".to_string());
+    }
+    if !(1.0..=3.0).contains(&values[5]) || values[5].fract() != 0.0 {
+        return Some(format!(
+            "the IES photometric type is {}, but only 1 (C), 2 (B) and 3 (A) exist",
+            values[5]
+        ));
+    }
+    if values[6] != 1.0 && values[6] != 2.0 {
+        return Some(format!(
+            "the IES units type is {}, but only 1 (feet) and 2 (meters) exist",
+            values[6]
+        ));
+    }
+    if file.size as usize <= file.head.len() {
+        let expected = (vertical + horizontal + vertical * horizontal) as usize;
+        let found = numbers.filter(Result::is_ok).count();
+        if found < expected {
+            return Some(format!(
+                "the IES file has {found} angle and candela values, but its counts call for {expected}"
+            ));
+        }
+    }
+    None
+}
+
+/// Sections 6.12-6.14: resource types only for uniform parameters.
+fn check_parameter_use(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    parameter: Node,
+    out: &mut Vec<Diagnostic>,
+) {
+    let Some(ty_node) = parameter.child_by_field_name("type") else {
+        return;
+    };
+    // Annotation parameters of these types are reported on their own.
+    let in_annotation = parameter
+        .parent()
+        .and_then(|list| list.parent())
+        .is_some_and(|declaration| declaration.kind() == "annotation_declaration");
+    if in_annotation {
+        return;
+    }
+    let ty = lower_type(db, workspace, context, ty_node);
+    if ResourceKind::of(&ty).is_none() {
+        return;
+    }
+    let uniform = ty_node.kind() == "frequency_qualified_type"
+        && ty_node
+            .child_by_field_name("qualifier")
+            .is_some_and(|q| &context.text[q.byte_range()] == "uniform");
+    if !uniform {
+        out.push(Diagnostic::error(
+            "resource-not-uniform",
+            ty_node.byte_range(),
+            format!(
+                "a `{}` parameter must be declared `uniform` (MDL 1.4 sections 6.12-6.14)",
+                &context.text[ty_node.byte_range()]
+            ),
+        ));
+    }
+}
+
+/// Sections 6.12-6.14: no variables (but in let-expressions), struct
+/// fields, array elements or return values of resource types.
+fn check_type_use(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    node: Node,
+    out: &mut Vec<Diagnostic>,
+) {
+    let (ty_node, role) = match node.kind() {
+        "variable_declaration" => {
+            if node.parent().is_some_and(|p| p.kind() == "let_expression") {
+                return;
+            }
+            (node.child_by_field_name("type"), "a variable")
+        }
+        "field_declaration" => (node.child_by_field_name("type"), "a struct field"),
+        "function_declaration" => (node.child_by_field_name("return_type"), "a return type"),
+        "array_type" => (node.child_by_field_name("element"), "an array element"),
+        _ => return,
+    };
+    let Some(ty_node) = ty_node else {
+        return;
+    };
+    let ty = lower_type(db, workspace, context, ty_node);
+    if ResourceKind::of(&ty).is_some() {
+        out.push(Diagnostic::error(
+            "resource-type-use",
+            ty_node.byte_range(),
+            format!(
+                "`{}` cannot be {role}: resources are only uniform parameters and let-expression variables (MDL 1.4 sections 6.12-6.14)",
+                &context.text[ty_node.byte_range()]
+            ),
+        ));
+    }
+}
