@@ -84,6 +84,9 @@ struct Mutation {
     replacement: String,
     /// The lines where errors may appear.
     lines: BTreeSet<usize>,
+    /// What the mistake must give there: an error, or for an annotation
+    /// (section 14) a warning.
+    expected: Severity,
 }
 
 fn line_of(text: &str, offset: usize) -> usize {
@@ -160,6 +163,7 @@ fn mutations(text: &str) -> Vec<Mutation> {
                     range: node.byte_range(),
                     replacement: format!("{}_misspelled", &text[node.byte_range()]),
                     lines: single_line(&node.byte_range()),
+                    expected: Severity::Error,
                 });
             }
             "call_expression" => {
@@ -192,6 +196,7 @@ fn mutations(text: &str) -> Vec<Mutation> {
                         format!(", {extra}")
                     },
                     lines: (line_of(text, node.start_byte())..=line_of(text, close)).collect(),
+                    expected: Severity::Error,
                 });
                 // A wrong argument type: a string where no string is taken.
                 if let Some(first) = given.first().filter(|a| a.kind() != "named_argument")
@@ -202,6 +207,7 @@ fn mutations(text: &str) -> Vec<Mutation> {
                         range: first.byte_range(),
                         replacement: "\"mutation\"".into(),
                         lines: single_line(&first.byte_range()),
+                        expected: Severity::Error,
                     });
                 }
                 // A double where a float is needed.
@@ -219,6 +225,7 @@ fn mutations(text: &str) -> Vec<Mutation> {
                             range: argument.end_byte()..argument.end_byte(),
                             replacement: "d".into(),
                             lines: single_line(&argument.byte_range()),
+                            expected: Severity::Error,
                         });
                     }
                 }
@@ -245,6 +252,7 @@ fn mutations(text: &str) -> Vec<Mutation> {
                 range: at..at,
                 replacement: format!(" {name}();"),
                 lines: single_line(&(at..at)),
+                expected: Severity::Error,
             });
         }
     }
@@ -288,6 +296,154 @@ fn mutations(text: &str) -> Vec<Mutation> {
                 range: import.byte_range(),
                 replacement: String::new(),
                 lines,
+                expected: Severity::Error,
+            });
+        }
+    }
+    found.extend(material_mutations(text, &tree));
+    found
+}
+
+/// The mistakes of the material rules (issue: uniform/varying, materials,
+/// annotations, resources, exports), each where the corpus allows it.
+fn material_mutations(text: &str, tree: &tree_sitter::Tree) -> Vec<Mutation> {
+    let mut found = Vec::new();
+    let root = tree.root_node();
+    let imports_state = text.contains("import ::state::*;") || text.contains("import state::*;");
+    let line_span = |node: Node| -> BTreeSet<usize> {
+        (line_of(text, node.start_byte())..=line_of(text, node.end_byte())).collect()
+    };
+    for node in all_nodes(tree) {
+        match node.kind() {
+            // 12.2: a varying value into a uniform parameter, as its default.
+            "parameter" if imports_state => {
+                let (Some(ty), Some(default)) = (
+                    node.child_by_field_name("type"),
+                    node.child_by_field_name("default"),
+                ) else {
+                    continue;
+                };
+                if &text[ty.byte_range()] == "uniform float" {
+                    found.push(Mutation {
+                        kind: "varying value into a uniform parameter",
+                        range: default.byte_range(),
+                        replacement: "::state::normal().x".into(),
+                        lines: line_span(default),
+                        expected: Severity::Error,
+                    });
+                }
+            }
+            // 6.12.1: a texture file that does not exist.
+            "call_expression" => {
+                let Some(function) = node.child_by_field_name("function") else {
+                    continue;
+                };
+                if &text[function.byte_range()] != "texture_2d" {
+                    continue;
+                }
+                let Some(path) = node
+                    .child_by_field_name("arguments")
+                    .and_then(|arguments| arguments.named_child(0))
+                    .filter(|argument| {
+                        argument.kind() == "string_literal"
+                            && &text[argument.byte_range()] != "\"\""
+                    })
+                else {
+                    continue;
+                };
+                found.push(Mutation {
+                    kind: "missing texture file",
+                    range: path.byte_range(),
+                    replacement: "\"mutation_missing.png\"".into(),
+                    lines: line_span(path),
+                    expected: Severity::Error,
+                });
+            }
+            // 14: a wrongly typed annotation argument is a warning.
+            "annotation" => {
+                let Some(name) = node.child_by_field_name("name") else {
+                    continue;
+                };
+                if !matches!(
+                    &text[name.byte_range()],
+                    "anno::display_name" | "anno::description"
+                ) {
+                    continue;
+                }
+                let Some(argument) = node
+                    .child_by_field_name("arguments")
+                    .and_then(|arguments| arguments.named_child(0))
+                    .filter(|argument| argument.kind() == "string_literal")
+                else {
+                    continue;
+                };
+                found.push(Mutation {
+                    kind: "wrongly typed annotation argument",
+                    range: argument.byte_range(),
+                    replacement: "42".into(),
+                    lines: line_span(argument),
+                    expected: Severity::Warning,
+                });
+            }
+            _ => {}
+        }
+    }
+    let mut cursor = root.walk();
+    for item in root
+        .named_children(&mut cursor)
+        .filter(|item| item.kind() == "function_declaration")
+    {
+        let (Some(return_type), Some(parameters), Some(body)) = (
+            item.child_by_field_name("return_type"),
+            item.child_by_field_name("parameters"),
+            item.child_by_field_name("body"),
+        ) else {
+            continue;
+        };
+        let is_material = &text[return_type.byte_range()] == "material";
+        let close = parameters.end_byte() - 1;
+        let separator = if parameters.named_child_count() == 0 {
+            ""
+        } else {
+            ", "
+        };
+        if !is_material {
+            // 13: a function with a distribution function parameter; a
+            // default keeps its calls valid.
+            found.push(Mutation {
+                kind: "bsdf parameter on a function",
+                range: close..close,
+                replacement: format!("{separator}bsdf mutation_b = bsdf()"),
+                lines: BTreeSet::from([line_of(text, close)]),
+                expected: Severity::Error,
+            });
+        }
+        // 13.9: a material conditional whose condition is varying.
+        if is_material && imports_state && body.kind() == "call_expression" {
+            found.push(Mutation {
+                kind: "varying condition on a material conditional",
+                range: body.start_byte()..body.start_byte(),
+                replacement: "::state::normal().x > 0.0 ? material() : ".into(),
+                lines: BTreeSet::from([line_of(text, body.start_byte())]),
+                expected: Severity::Error,
+            });
+        }
+        // 15.2: an exported function with a parameter of a type this
+        // module does not export: the struct goes on the declaration's
+        // first line, the parameter at the end of the list.
+        if item
+            .child(0)
+            .is_some_and(|first| first.kind() == "export_keyword")
+        {
+            let declaration = &text[item.start_byte()..close];
+            found.push(Mutation {
+                kind: "non-exported parameter type of an exported function",
+                range: item.start_byte()..close,
+                replacement: format!(
+                    "struct mutation_hidden {{ float a = 0.0; }}; {declaration}{separator}mutation_hidden mutation_h = mutation_hidden()"
+                ),
+                lines: (line_of(text, item.start_byte())..=line_of(text, close)).collect(),
+                expected: Severity::Error,
             });
         }
     }
@@ -327,15 +483,24 @@ fn every_injected_mistake_is_reported_on_its_line_and_nothing_else_changes() {
                 );
                 *tried.entry(kind).or_default() += 1;
                 let line = line_of(&original, mutation.range.start);
+                // Lines after the edit move by the lines it removes less
+                // those it inserts.
                 let removed_lines = original[mutation.range.clone()].matches('\n').count();
-                let shift = |l: usize| if l > line { l + removed_lines } else { l };
+                let inserted_lines = mutation.replacement.matches('\n').count();
+                let shift = |l: usize| {
+                    if l > line {
+                        l + removed_lines - inserted_lines
+                    } else {
+                        l
+                    }
+                };
                 let new: Vec<_> = after
                     .iter()
                     .map(|(l, code, severity)| (shift(*l), *code, *severity))
                     .filter(|finding| !before.contains(finding))
                     .collect();
                 let reported = new.iter().any(|(l, _, severity)| {
-                    *severity == Severity::Error && mutation.lines.contains(l)
+                    *severity == mutation.expected && mutation.lines.contains(l)
                 });
                 let stray: Vec<_> = new
                     .iter()
@@ -368,6 +533,12 @@ fn every_injected_mistake_is_reported_on_its_line_and_nothing_else_changes() {
         "double where float is needed",
         "call before the declaration",
         "missing import",
+        "varying value into a uniform parameter",
+        "bsdf parameter on a function",
+        "varying condition on a material conditional",
+        "missing texture file",
+        "wrongly typed annotation argument",
+        "non-exported parameter type of an exported function",
     ] {
         assert!(
             tried.get(kind).copied().unwrap_or(0) >= 3,

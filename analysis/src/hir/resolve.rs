@@ -270,10 +270,12 @@ impl Resolver<'_> {
             | "enumerator"
             | "annotation_declaration"
             | "struct_category_declaration" => {
-                if node.kind() == "enumerator"
-                    && let Some(value) = node.child_by_field_name("value")
-                {
-                    self.walk(value, depth + 1);
+                if node.kind() == "enumerator" {
+                    for field in ["value", "annotations"] {
+                        if let Some(child) = node.child_by_field_name(field) {
+                            self.walk(child, depth + 1);
+                        }
+                    }
                 }
                 if node.kind() == "annotation_declaration"
                     && let Some(parameters) = node.child_by_field_name("parameters")
