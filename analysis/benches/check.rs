@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use mdl_analysis::input::{RESOURCE_HEAD_BYTES, ResourceFile};
 use mdl_analysis::{AnalysisHost, FileId};
 
 const COLD_RUNS: usize = 10;
@@ -21,11 +22,14 @@ fn main() {
         return;
     }
     let files = mdl_files(&root);
+    // The textures and measurements the corpus names: read before timing,
+    // as a host reads them once.
+    let resources = resource_files(&root);
 
     let mut cold = Vec::new();
     for _ in 0..COLD_RUNS {
         let start = Instant::now();
-        let (host, ids) = load(&root, &files);
+        let (host, ids) = load(&root, &files, &resources);
         let diagnostics: usize = ids.values().map(|id| host.diagnostics(*id).len()).sum();
         cold.push(start.elapsed());
         assert_eq!(diagnostics, 0, "the corpus checks clean");
@@ -37,7 +41,7 @@ fn main() {
         median(cold).as_secs_f64() * 1e3
     );
 
-    let (mut host, ids) = load(&root, &files);
+    let (mut host, ids) = load(&root, &files, &resources);
     for id in ids.values() {
         host.diagnostics(*id);
     }
@@ -65,7 +69,11 @@ fn median(mut samples: Vec<Duration>) -> Duration {
     samples[samples.len() / 2]
 }
 
-fn load(root: &Path, files: &[(PathBuf, String)]) -> (AnalysisHost, BTreeMap<String, FileId>) {
+fn load(
+    root: &Path,
+    files: &[(PathBuf, String)],
+    resources: &BTreeMap<String, ResourceFile>,
+) -> (AnalysisHost, BTreeMap<String, FileId>) {
     let mut host = AnalysisHost::new();
     let mut ids = BTreeMap::new();
     for (path, text) in files {
@@ -79,7 +87,43 @@ fn load(root: &Path, files: &[(PathBuf, String)]) -> (AnalysisHost, BTreeMap<Str
         ids.insert(canonical, host.add_file(text.clone()));
     }
     host.set_search_roots(vec![(root.display().to_string(), ids.clone())]);
+    host.set_resource_files(vec![resources.clone()]);
     (host, ids)
+}
+
+/// Every file of the corpus that is not MDL, as a resource.
+fn resource_files(root: &Path) -> BTreeMap<String, ResourceFile> {
+    let mut found = BTreeMap::new();
+    let mut pending = vec![root.to_path_buf()];
+    while let Some(dir) = pending.pop() {
+        for entry in std::fs::read_dir(&dir)
+            .expect("a readable corpus")
+            .flatten()
+        {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if path.extension().is_some_and(|ext| ext != "mdl") {
+                let bytes = std::fs::read(&path).expect("a readable resource");
+                let canonical = format!(
+                    "/{}",
+                    path.strip_prefix(root)
+                        .unwrap()
+                        .to_string_lossy()
+                        .replace('\\', "/")
+                );
+                let head = bytes[..bytes.len().min(RESOURCE_HEAD_BYTES)].to_vec();
+                found.insert(
+                    canonical,
+                    ResourceFile {
+                        size: bytes.len() as u64,
+                        head,
+                    },
+                );
+            }
+        }
+    }
+    found
 }
 
 /// A digit of a numeric literal inside a function body, past the middle.

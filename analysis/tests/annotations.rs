@@ -174,3 +174,26 @@ fn uses_of_deprecated_declarations_are_warned_about_section_18() {
         ]
     );
 }
+
+#[test]
+fn standard_annotations_stand_where_they_mean_something_sections_14_1_and_18() {
+    assert_eq!(
+        check(&module(
+            "export material m(float x = 0.5 [[ anno::hard_range(0.0, 1.0) ]], float y = 0.0 [[ anno::enable_if(\"x > 0.1\") ]])\n\
+             [[ anno::thumbnail(\"\"), anno::display_name(\"M\") ]] = material();"
+        )),
+        vec![]
+    );
+    assert_eq!(
+        check(&module(
+            "export material m() [[ anno::enable_if(\"true\"), anno::version(1, 0, 0) ]] = material();"
+        )),
+        vec![
+            (
+                "misplaced-annotation",
+                "anno::enable_if(\"true\")".to_string()
+            ),
+            ("misplaced-annotation", "anno::version(1, 0, 0)".to_string()),
+        ]
+    );
+}

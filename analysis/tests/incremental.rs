@@ -80,6 +80,10 @@ fn an_edit_inside_a_function_body_recomputes_that_function_alone() {
     let entries = executions(&log);
     assert_eq!(count(&entries, "unit_names"), 1, "{entries:#?}");
     assert_eq!(count(&entries, "unit_types"), 1, "{entries:#?}");
+    // The uniform/varying analysis and the material, annotation and
+    // resource rules are per declaration too.
+    assert_eq!(count(&entries, "unit_uniformity"), 1, "{entries:#?}");
+    assert_eq!(count(&entries, "unit_diagnostics"), 1, "{entries:#?}");
     // Only the edited function's own signature is read again, and found
     // unchanged, which is why `second`, its caller, is not retyped.
     assert_eq!(count(&entries, "function_signature"), 1, "{entries:#?}");

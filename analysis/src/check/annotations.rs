@@ -9,24 +9,27 @@ use tree_sitter::Node;
 
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
+use crate::hir::SyntaxContext;
 use crate::hir::annotations::{
     AnnotationUse, annotation_uses, int_argument, item_deprecation, string_argument,
 };
 use crate::hir::const_eval::{ConstValue, evaluate};
-use crate::hir::resolve::{Definition, file_names};
-use crate::hir::{SyntaxContext, item_name_range};
+use crate::hir::resolve::Definition;
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{ModuleRef, file_location, module_imports};
 use crate::syntax::parse_file;
 use crate::types::ItemRef;
 
-pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
-    if crate::modules::standard_module(db, workspace, file).is_some() {
-        return Vec::new();
-    }
-    let context = SyntaxContext::of_file(db, workspace, file);
+/// The annotation checks of one unit (see `check::unit_diagnostics`).
+pub fn check_unit(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    tree: &tree_sitter::Tree,
+) -> Vec<Diagnostic> {
+    let file = context.file;
     let mut blocks = Vec::new();
-    crate::syntax::preorder(&parse_file(db, file).tree, |node| {
+    crate::syntax::preorder(tree, |node| {
         if node.kind() == "annotation_block" {
             blocks.push(node);
         }
@@ -35,6 +38,7 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
     let mut out = Vec::new();
     for block in blocks {
         let uses = annotation_uses(db, workspace, context, block);
+        check_placement(block, &uses, &mut out);
         check_ranges(db, workspace, context, block, &uses, &mut out);
         for annotation in &uses {
             if annotation.is_standard("created") || annotation.is_standard("modified") {
@@ -48,8 +52,8 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
             }
         }
     }
-    check_deprecated_uses(db, workspace, file, &mut out);
-    let root = parse_file(db, file).tree.root_node();
+    check_deprecated_uses(db, workspace, context, &mut out);
+    let root = tree.root_node();
     let mut cursor = root.walk();
     for declaration in root
         .named_children(&mut cursor)
@@ -63,6 +67,73 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
         ));
     }
     out
+}
+
+/// What an annotation block annotates (section 14.1).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Annotated {
+    Module,
+    Package,
+    Function,
+    ReturnValue,
+    Parameter,
+    Type,
+    Field,
+    Value,
+    Variable,
+}
+
+fn annotated(block: Node) -> Option<Annotated> {
+    let parent = block.parent()?;
+    Some(match parent.kind() {
+        "module_annotation" => Annotated::Module,
+        "package_annotation" => Annotated::Package,
+        "function_declaration" | "function_variant"
+            if parent
+                .child_by_field_name("return_annotations")
+                .is_some_and(|b| b.id() == block.id()) =>
+        {
+            Annotated::ReturnValue
+        }
+        "function_declaration" | "function_variant" => Annotated::Function,
+        "parameter" => Annotated::Parameter,
+        "struct_declaration" | "enum_declaration" => Annotated::Type,
+        "field_declaration" => Annotated::Field,
+        "enumerator" => Annotated::Value,
+        _ => Annotated::Variable,
+    })
+}
+
+/// Where the standard annotations mean something (section 18): a range or
+/// `enable_if` on a parameter (or field), a thumbnail on a material or
+/// function, a version or dependency on the module. Elsewhere they are
+/// ignored, which the author should know.
+fn check_placement(block: Node, uses: &[AnnotationUse], out: &mut Vec<Diagnostic>) {
+    let Some(place) = annotated(block) else {
+        return;
+    };
+    for annotation in uses.iter().filter(|a| a.standard) {
+        let (allowed, what): (&[Annotated], &str) = match annotation.name.as_str() {
+            "soft_range" | "hard_range" => (
+                &[Annotated::Parameter, Annotated::Field, Annotated::Variable],
+                "a parameter, field or variable",
+            ),
+            "enable_if" => (&[Annotated::Parameter], "a parameter"),
+            "thumbnail" => (&[Annotated::Function], "a material or function"),
+            "version" | "dependency" => (&[Annotated::Module], "the module (`module [[ ... ]];`)"),
+            _ => continue,
+        };
+        if !allowed.contains(&place) {
+            out.push(Diagnostic::warning(
+                "misplaced-annotation",
+                annotation.range.clone(),
+                format!(
+                    "`{}` annotates {what} and is ignored here (MDL 1.4 sections 14.1, 18)",
+                    annotation.written
+                ),
+            ));
+        }
+    }
 }
 
 /// The numbers of a scalar, vector or color value, component-wise.
@@ -349,10 +420,10 @@ fn module_version(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Option
 fn check_deprecated_uses(
     db: &dyn Db,
     workspace: Workspace,
-    file: SourceFile,
+    context: SyntaxContext<'_>,
     out: &mut Vec<Diagnostic>,
 ) {
-    for reference in &file_names(db, workspace, file).references {
+    for reference in &context.names.references {
         let Ok(Definition::Item {
             file: origin,
             index,
@@ -378,11 +449,7 @@ fn check_deprecated_uses(
                 reference.range.clone(),
                 format!("`{}` is deprecated{why}", reference.name),
             )
-            .with_related(
-                *origin,
-                item_name_range(db, *origin, *index),
-                "deprecated here",
-            ),
+            .with_related_item(*origin, *index, "deprecated here"),
         );
     }
 }

@@ -364,10 +364,8 @@ fn check_enum_coverage(
         }
     };
     let Some(crate::types::Type::Enum(item)) = types
-        .expression_types
-        .iter()
-        .find(|(range, _)| *range == condition.byte_range() || *range == inner(condition))
-        .map(|(_, ty)| ty)
+        .type_of(&condition.byte_range())
+        .or_else(|| types.type_of(&inner(condition)))
     else {
         return;
     };

@@ -9,26 +9,35 @@ use tree_sitter::Node;
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::hir::SyntaxContext;
-use crate::hir::infer::file_types;
+use crate::hir::infer::FileTypes;
 use crate::hir::resolve::Definition;
 use crate::hir::signatures::{describe_type, lower_type, struct_fields};
-use crate::input::{SourceFile, Workspace};
-use crate::syntax::parse_file;
+use crate::input::Workspace;
 use crate::types::Type;
 
-pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
-    // The standard modules declare the distribution functions themselves.
-    if crate::modules::standard_module(db, workspace, file).is_some() {
-        return Vec::new();
-    }
-    let context = SyntaxContext::of_file(db, workspace, file);
-    let tree = &parse_file(db, file).tree;
+/// The material rules of one unit (see `check::unit_diagnostics`).
+pub fn check_unit(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    tree: &tree_sitter::Tree,
+    types: &FileTypes,
+) -> Vec<Diagnostic> {
     let mut checker = Checker {
         db,
         workspace,
         context,
+        restricted_values: Vec::new(),
         diagnostics: Vec::new(),
     };
+    // The values of restricted types in the file, once: few, and each
+    // function body looks up its own among them.
+    checker.restricted_values = types
+        .expression_types
+        .iter()
+        .filter(|(_, ty)| is_restricted_candidate(ty))
+        .filter_map(|(range, ty)| Some((range.clone(), checker.restricted_part(ty, 0)?)))
+        .collect();
     let root = tree.root_node();
     let mut cursor = root.walk();
     for node in root.named_children(&mut cursor) {
@@ -44,7 +53,29 @@ struct Checker<'db> {
     db: &'db dyn Db,
     workspace: Workspace,
     context: SyntaxContext<'db>,
+    /// The expressions of the file whose type is restricted, sorted by
+    /// range, with the restricted type's name.
+    restricted_values: Vec<(std::ops::Range<usize>, String)>,
     diagnostics: Vec<Diagnostic>,
+}
+
+/// Types that may hold a restricted part: the material and df types,
+/// structs and arrays (the others never do).
+fn is_restricted_candidate(ty: &Type) -> bool {
+    !matches!(
+        ty,
+        Type::Scalar(_)
+            | Type::Vector(..)
+            | Type::Matrix(..)
+            | Type::Color
+            | Type::String
+            | Type::Enum(_)
+            | Type::Texture(_)
+            | Type::LightProfile
+            | Type::BsdfMeasurement
+            | Type::IntensityMode
+            | Type::Unknown
+    )
 }
 
 /// How deep struct fields are followed (recursive structs are an error of
@@ -212,17 +243,19 @@ impl Checker<'_> {
     /// function body: there is nothing a function may do with them. The
     /// outermost one is reported.
     fn restricted_values(&mut self, body: Node, reported: &[std::ops::Range<usize>]) {
-        let types = file_types(self.db, self.workspace, self.context.file);
-        let mut found: Vec<(std::ops::Range<usize>, String)> = types
-            .expression_types
+        let first = self
+            .restricted_values
+            .partition_point(|(range, _)| range.start < body.start_byte());
+        let mut found: Vec<(std::ops::Range<usize>, String)> = self.restricted_values[first..]
             .iter()
-            .filter(|(range, _)| body.start_byte() <= range.start && range.end <= body.end_byte())
+            .take_while(|(range, _)| range.start < body.end_byte())
+            .filter(|(range, _)| range.end <= body.end_byte())
             .filter(|(range, _)| {
                 !reported
                     .iter()
                     .any(|r| r.start <= range.start && range.end <= r.end)
             })
-            .filter_map(|(range, ty)| Some((range.clone(), self.restricted_part(ty, 0)?)))
+            .cloned()
             .collect();
         found.sort_by_key(|(range, _)| (range.start, std::cmp::Reverse(range.end)));
         let mut covered_until = 0;

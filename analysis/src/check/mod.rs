@@ -54,9 +54,7 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(names::check(db, workspace, file));
         diagnostics.extend(functions::check(db, workspace, file));
         diagnostics.extend(unresolved::check(db, workspace, file));
-        diagnostics.extend(materials::check(db, workspace, file));
-        diagnostics.extend(annotations::check(db, workspace, file));
-        diagnostics.extend(resources::check(db, workspace, file));
+        diagnostics.extend(file_unit_diagnostics(db, workspace, file));
         diagnostics.extend(crate::hir::uniformity::file_uniformity_diagnostics(
             db, workspace, file,
         ));
@@ -71,6 +69,44 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         (a.range.start, a.range.end, a.code).cmp(&(b.range.start, b.range.end, b.code))
     });
     diagnostics
+}
+
+/// The checks that run per unit (the material rules, the annotations'
+/// meaning, resources), joined for the file: an edit re-runs those of the
+/// edited declaration only.
+fn file_unit_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
+    // The standard modules declare the distribution functions and
+    // annotations themselves.
+    if crate::modules::standard_module(db, workspace, file).is_some() {
+        return Vec::new();
+    }
+    let name_range = |file, index| crate::hir::item_name_range(db, file, index);
+    let units = crate::syntax::units::file_units(db, file);
+    let starts = crate::syntax::units::unit_starts(db, file);
+    units
+        .iter()
+        .zip(starts)
+        .flat_map(|(&unit, &start)| {
+            unit_diagnostics(db, workspace, unit)
+                .iter()
+                .map(move |diagnostic| diagnostic.clone().locate(file, start, name_range))
+        })
+        .collect()
+}
+
+#[salsa::tracked(returns(ref))]
+fn unit_diagnostics<'db>(
+    db: &'db dyn Db,
+    workspace: Workspace,
+    unit: crate::syntax::units::Unit<'db>,
+) -> Vec<Diagnostic> {
+    let context = crate::hir::SyntaxContext::of_unit(db, workspace, unit);
+    let tree = &crate::syntax::units::unit_tree(db, unit).tree;
+    let types = crate::hir::infer::unit_types(db, workspace, unit);
+    let mut out = materials::check_unit(db, workspace, context, tree, types);
+    out.extend(annotations::check_unit(db, workspace, context, tree));
+    out.extend(resources::check_unit(db, workspace, context, tree));
+    out
 }
 
 /// The node kinds that the node checks look at, by kind id.

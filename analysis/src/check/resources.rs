@@ -15,12 +15,11 @@ use crate::hir::SyntaxContext;
 use crate::hir::annotations::annotation_uses;
 use crate::hir::const_eval::{ConstValue, evaluate};
 use crate::hir::signatures::lower_type;
-use crate::input::{ResourceFile, SourceFile, Workspace};
+use crate::input::{ResourceFile, Workspace};
 use crate::modules::file_location;
 use crate::modules::file_resolution::{
     CurrentModule, FileListing, FileResolutionError, resolve_file_path,
 };
-use crate::syntax::parse_file;
 use crate::types::{TextureShape, Type};
 
 /// What a file path names.
@@ -80,12 +79,14 @@ struct Reference {
     range: Range<usize>,
 }
 
-pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
-    if crate::modules::standard_module(db, workspace, file).is_some() {
-        return Vec::new();
-    }
-    let context = SyntaxContext::of_file(db, workspace, file);
-    let tree = &parse_file(db, file).tree;
+/// The resource checks of one unit (see `check::unit_diagnostics`).
+pub fn check_unit(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    tree: &tree_sitter::Tree,
+) -> Vec<Diagnostic> {
+    let file = context.file;
     let mut out = Vec::new();
     let mut references = Vec::new();
     let mut nodes = Vec::new();

@@ -45,6 +45,16 @@ pub struct FileTypes {
 }
 
 impl FileTypes {
+    /// The type of the expression that spans exactly `range`
+    /// (`expression_types` is sorted by range).
+    pub fn type_of(&self, range: &Range<usize>) -> Option<&Type> {
+        let key = (range.start, range.end);
+        self.expression_types
+            .binary_search_by_key(&key, |(r, _)| (r.start, r.end))
+            .ok()
+            .map(|index| &self.expression_types[index].1)
+    }
+
     /// The type of the innermost expression that contains `offset`.
     pub fn type_at(&self, offset: usize) -> Option<&Type> {
         self.expression_types
@@ -120,10 +130,12 @@ pub fn unit_types<'db>(db: &'db dyn Db, workspace: Workspace, unit: Unit<'db>) -
     inferer.current_function = None;
     inferer.locals.clear();
     inferer.annotations();
+    let mut expression_types = inferer.expression_types;
+    expression_types.sort_by_key(|(range, _)| (range.start, range.end));
     FileTypes {
         diagnostics: inferer.diagnostics,
         calls: inferer.calls,
-        expression_types: inferer.expression_types,
+        expression_types,
         declared_types: inferer.declared_types,
     }
 }
