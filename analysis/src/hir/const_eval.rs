@@ -91,7 +91,7 @@ struct Evaluator<'a> {
     depth: usize,
 }
 
-const MAX_DEPTH: usize = 500;
+const MAX_DEPTH: usize = 200;
 
 impl<'a> Evaluator<'a> {
     fn new(db: &'a dyn Db, workspace: Workspace) -> Self {

@@ -11,7 +11,7 @@ use super::{ItemKind, module_items};
 use crate::db::Db;
 use crate::input::{SourceFile, Workspace};
 
-const MAX_DEPTH: usize = 500;
+const MAX_DEPTH: usize = 200;
 
 /// What keeps an expression from being constant, and where.
 #[derive(Clone, Debug, PartialEq, Eq)]
