@@ -332,6 +332,40 @@ impl AnalysisHost {
                 message,
             ));
         }
+        // Section 24.2.2: "a warning ... if dependencies are detected that
+        // are missing in the manifest": a module of this archive imports
+        // one of another archive that no `dependency` names.
+        let declared: Vec<&str> = fields
+            .iter()
+            .filter(|field| field.key == "dependency")
+            .filter_map(|field| field.value.split_once(' ').map(|(name, _)| name))
+            .collect();
+        let mut reported = Vec::new();
+        for (_, module) in &archive.modules {
+            for import in crate::modules::module_imports(&self.db, self.workspace, *module) {
+                let Ok(crate::modules::ModuleRef::File(target)) = import.target else {
+                    continue;
+                };
+                let Some(other) = installed.iter().find(|other| {
+                    other.name != archive.name && other.modules.iter().any(|(_, id)| *id == target)
+                }) else {
+                    continue;
+                };
+                let name = other.name.trim_end_matches(".mdr");
+                if declared.contains(&name) || reported.contains(&name) {
+                    continue;
+                }
+                reported.push(name);
+                diagnostics.push(Diagnostic::warning(
+                    "archive-dependency",
+                    0..0,
+                    format!(
+                        "modules of this archive import `{}` from `{name}.mdr`, but the manifest declares no `dependency` on `{name}` (MDL 1.4 section 24.2.2)",
+                        import.path
+                    ),
+                ));
+            }
+        }
         diagnostics
     }
 

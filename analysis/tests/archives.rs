@@ -273,3 +273,50 @@ fn unsatisfied_dependencies_are_warnings_section_24_2_2() {
     );
     assert_eq!(warned(&[good]), vec!["\"absent 1.0.0\""]);
 }
+
+#[test]
+fn imports_from_another_archive_need_a_dependency_section_24_2_2() {
+    let main = archive(&[
+        (
+            "MANIFEST",
+            "mdl=\"1.4\"\nversion=\"1.0.0\"\nmodule=\"::pkg\"\n",
+            false,
+        ),
+        ("pkg.mdl", "mdl 1.4;\nimport ::base_lib::*;\n", false),
+    ]);
+    let library = archive(&[
+        (
+            "MANIFEST",
+            "mdl=\"1.4\"\nversion=\"1.0.0\"\nmodule=\"::base_lib\"\n",
+            false,
+        ),
+        (
+            "base_lib.mdl",
+            "mdl 1.4;\nexport float f() { return 1.0; }\n",
+            false,
+        ),
+    ]);
+    let mut host = AnalysisHost::new();
+    let listing = host.open_archive(0, "pkg.mdr", &main).unwrap();
+    let base = host.open_archive(0, "base_lib.mdr", &library).unwrap();
+    let files: BTreeMap<String, mdl_analysis::FileId> = listing
+        .modules
+        .iter()
+        .chain(&base.modules)
+        .cloned()
+        .collect();
+    host.set_search_roots(vec![("/root".to_string(), files)]);
+    let warnings = host.archive_dependency_diagnostics(&listing, &[listing.clone(), base.clone()]);
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert_eq!(warnings[0].code, "archive-dependency");
+    assert!(
+        warnings[0].message.contains("base_lib"),
+        "{}",
+        warnings[0].message
+    );
+    // The library itself imports nothing from others.
+    assert!(
+        host.archive_dependency_diagnostics(&base, &[listing, base.clone()])
+            .is_empty()
+    );
+}

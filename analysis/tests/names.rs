@@ -303,3 +303,27 @@ fn a_parameter_declared_twice_is_one_error_section_12() {
         vec![("redeclaration", "a".to_string())]
     );
 }
+
+#[test]
+fn enum_values_imported_with_their_types_clash_like_other_names_section_15_1() {
+    // `using ::a import e1;` brings `e1`'s values unqualified, so two
+    // enums with a value `red` imported unqualified from two modules
+    // clash.
+    let mut host = AnalysisHost::new();
+    let a = host.add_file("mdl 1.4;\nexport enum e1 { red, green };\n".to_string());
+    let b = host.add_file("mdl 1.4;\nexport enum e2 { red, blue };\n".to_string());
+    let m = host.add_file(
+        "mdl 1.4;\nusing ::a import e1;\nusing ::b import e2;\nint f() { return green + blue; }\n"
+            .to_string(),
+    );
+    host.set_search_roots(vec![(
+        "/root".to_string(),
+        BTreeMap::from([
+            ("/a.mdl".to_string(), a),
+            ("/b.mdl".to_string(), b),
+            ("/m.mdl".to_string(), m),
+        ]),
+    )]);
+    let codes: Vec<&str> = host.diagnostics(m).iter().map(|d| d.code).collect();
+    assert_eq!(codes, ["conflicting-unqualified-import"]);
+}

@@ -114,7 +114,29 @@ fn check_unqualified_imports(
                 .keys()
                 .map(|name| (name.clone(), import.path_range.clone()))
                 .collect(),
-            ImportedNames::Names(names) => names.clone(),
+            // Importing an enum type brings its values (sections 9, 15.1),
+            // which may clash like any other name.
+            ImportedNames::Names(names) => names
+                .iter()
+                .flat_map(|(name, range)| {
+                    let values: Vec<(String, Range<usize>)> = exports
+                        .names
+                        .get(name)
+                        .into_iter()
+                        .flatten()
+                        .filter(|declaration| declaration.kind == ItemKind::Enum)
+                        .flat_map(|declaration| {
+                            module_items(db, declaration.origin)
+                                .items
+                                .iter()
+                                .filter(|item| item.parent == Some(declaration.item))
+                                .map(|item| (item.name.clone(), range.clone()))
+                                .collect::<Vec<_>>()
+                        })
+                        .collect();
+                    std::iter::once((name.clone(), range.clone())).chain(values)
+                })
+                .collect(),
         };
         for (name, range) in names {
             let Some(declarations) = exports.names.get(&name) else {
