@@ -197,3 +197,22 @@ fn standard_annotations_stand_where_they_mean_something_sections_14_1_and_18() {
         ]
     );
 }
+
+#[test]
+fn the_examples_of_section_14() {
+    // 14 and 14.1: a declared annotation applied to a material parameter
+    // initialized in constructor form; one used before its declaration is
+    // unknown there, a warning.
+    let text = "mdl 1.4;\n\
+        annotation annotation_example( float f, string s = \"\" );\n\
+        material material_example(\n  color p(0) [[ annotation_example( 1.5, s : \"a string\") ]]\n)\n= material();\n\
+        float f() [[ later_one() ]] { return 1.0; }\n\
+        annotation later_one();\n";
+    assert_eq!(
+        check(text)
+            .into_iter()
+            .map(|(code, at)| (code, at))
+            .collect::<Vec<_>>(),
+        vec![("unknown-annotation", "later_one".to_string())]
+    );
+}

@@ -281,3 +281,53 @@ fn let_variables_and_loops_carry_the_property_sections_6_3_and_13_5() {
         vec![("varying-material-condition", "c".to_string())]
     );
 }
+
+#[test]
+fn the_state_functions_are_uniform_or_varying_as_section_19_lists() {
+    let host = AnalysisHost::new();
+    let state = host
+        .module_file("::state")
+        .expect("the standard module state");
+    let summary = host.module_summary(state);
+    let frequency = |name: &str| {
+        summary
+            .functions
+            .iter()
+            .find(|f| f.name == name)
+            .map(|f| f.frequency)
+            .unwrap_or_else(|| panic!("state::{name}"))
+    };
+    for name in [
+        "position",
+        "normal",
+        "geometry_normal",
+        "motion",
+        "texture_space_max",
+        "texture_coordinate",
+        "texture_tangent_u",
+        "texture_tangent_v",
+        "tangent_space",
+        "geometry_tangent_u",
+        "geometry_tangent_v",
+        "direction",
+        "animation_time",
+    ] {
+        assert_eq!(frequency(name), "varying", "state::{name}");
+    }
+    for name in [
+        "object_id",
+        "wavelength_base",
+        "wavelength_min",
+        "wavelength_max",
+        "transform",
+        "transform_point",
+        "meters_per_scene_unit",
+        "scene_units_per_meter",
+    ] {
+        assert_eq!(frequency(name), "uniform", "state::{name}");
+    }
+    // Section 20: every math function is uniform.
+    let math = host.module_summary(host.module_file("::math").unwrap());
+    assert!(math.functions.len() > 100);
+    assert!(math.functions.iter().all(|f| f.frequency == "uniform"));
+}

@@ -116,6 +116,15 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
                     ),
                 )
             }
+            // Section 14: "Annotations must be declared before they are
+            // used. An unknown ... annotation shall issue a warning and will
+            // be suppressed."
+            (Unresolved::DeclaredLater { index }, UseKind::Annotation) => Diagnostic::warning(
+                "unknown-annotation",
+                range,
+                format!("the annotation `{name}` is declared further down; annotations must be declared before use, so it is ignored here (MDL 1.4 section 14)"),
+            )
+            .with_related(file, crate::hir::item_name_range(db, file, *index), "declared here"),
             (Unresolved::DeclaredLater { index }, _) => Diagnostic::error(
                 "used-before-declaration",
                 range,
