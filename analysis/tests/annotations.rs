@@ -209,10 +209,7 @@ fn the_examples_of_section_14() {
         float f() [[ later_one() ]] { return 1.0; }\n\
         annotation later_one();\n";
     assert_eq!(
-        check(text)
-            .into_iter()
-            .map(|(code, at)| (code, at))
-            .collect::<Vec<_>>(),
+        check(text),
         vec![("unknown-annotation", "later_one".to_string())]
     );
 }
