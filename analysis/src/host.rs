@@ -194,6 +194,24 @@ impl AnalysisHost {
         )
     }
 
+    /// The module-level declarations of a file in source order, for an
+    /// outline: (item, whole range, name range); enum values follow their
+    /// enum with `parent` set.
+    pub fn outline(&self, file: FileId) -> Vec<(crate::hir::Item, Range<usize>, Range<usize>)> {
+        crate::hir::module_items(&self.db, file)
+            .items
+            .iter()
+            .enumerate()
+            .map(|(index, item)| {
+                (
+                    item.clone(),
+                    crate::hir::item_range(&self.db, file, index),
+                    crate::hir::item_name_range(&self.db, file, index),
+                )
+            })
+            .collect()
+    }
+
     /// What the module offers importers, for `mdl-lsp inspect`.
     pub fn module_summary(&self, file: FileId) -> crate::ide::inspect::ModuleSummary {
         crate::ide::inspect::module_summary(&self.db, self.workspace, file)

@@ -313,7 +313,7 @@ fn read_text(path: &Path, reported: bool) -> Result<String, String> {
 }
 
 /// `/a/b/m.mdl` for `<root>/a/b/m.mdl`.
-fn canonical_path(root: &Path, path: &Path) -> Option<String> {
+pub(crate) fn canonical_path(root: &Path, path: &Path) -> Option<String> {
     let relative = path.strip_prefix(root).ok()?;
     let names: Vec<String> = relative
         .components()

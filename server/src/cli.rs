@@ -12,8 +12,12 @@ use clap::{Parser, Subcommand, ValueEnum};
     about = "Language server and tools for NVIDIA's Material Definition Language"
 )]
 struct Cli {
+    /// Serve the Language Server Protocol over standard input and output
+    /// (also what `mdl-lsp` without a subcommand does).
+    #[arg(long)]
+    stdio: bool,
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -79,7 +83,14 @@ pub fn run() -> ExitCode {
             };
         }
     };
-    match cli.command {
+    let Some(command) = cli.command else {
+        return crate::lsp::serve();
+    };
+    if cli.stdio {
+        eprintln!("error: --stdio serves the language server and takes no subcommand");
+        return ExitCode::from(EXIT_FAILURE);
+    }
+    match command {
         Command::Check {
             include,
             format,

@@ -1,10 +1,12 @@
-//! `mdl-lsp`: the MDL language server and its command-line tools.
+//! `mdl-lsp`: the MDL language server (without a subcommand, or with
+//! `--stdio`) and its command-line tools.
 
 mod check_command;
 mod cli;
 mod files;
 mod inspect_command;
 mod line_index;
+mod lsp;
 mod parse_command;
 
 use std::process::ExitCode;

@@ -1,0 +1,181 @@
+//! `mdl-lsp` as a language server over stdio (tower-lsp-server): text
+//! synchronization, diagnostics, hover, go to definition, completion of the
+//! names in scope and document symbols. `docs/server.md` lists what it
+//! offers and its settings.
+//!
+//! tower-lsp-server runs several handlers at once, so `didChange`
+//! notifications could be applied out of order; the server runs with a
+//! concurrency of one, and one mutex owns the analysis, so every request
+//! sees the document changes before it in the order they came.
+
+mod positions;
+mod state;
+
+use std::sync::Mutex;
+
+use tower_lsp_server::jsonrpc::Result;
+use tower_lsp_server::ls_types::*;
+use tower_lsp_server::{Client, LanguageServer, LspService, Server};
+
+use positions::Encoding;
+use state::State;
+
+pub fn serve() -> std::process::ExitCode {
+    let runtime = match tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+    {
+        Ok(runtime) => runtime,
+        Err(error) => {
+            eprintln!("error: cannot start the server: {error}");
+            return std::process::ExitCode::from(crate::cli::EXIT_FAILURE);
+        }
+    };
+    runtime.block_on(async {
+        let (service, socket) = LspService::new(|client| Backend {
+            client,
+            state: Mutex::new(State::default()),
+        });
+        Server::new(tokio::io::stdin(), tokio::io::stdout(), socket)
+            .concurrency_level(1)
+            .serve(service)
+            .await;
+    });
+    std::process::ExitCode::SUCCESS
+}
+
+struct Backend {
+    client: Client,
+    state: Mutex<State>,
+}
+
+impl Backend {
+    fn state(&self) -> std::sync::MutexGuard<'_, State> {
+        // A handler that panicked left the state as it was before its
+        // change: keep serving with it.
+        self.state
+            .lock()
+            .unwrap_or_else(|poison| poison.into_inner())
+    }
+
+    /// Publishes the diagnostics of every open document: an edit of one
+    /// can change those of the modules that import it.
+    async fn publish(&self) {
+        let batches = self.state().all_diagnostics();
+        for (uri, diagnostics, version) in batches {
+            self.client
+                .publish_diagnostics(uri, diagnostics, version)
+                .await;
+        }
+    }
+}
+
+impl LanguageServer for Backend {
+    async fn initialize(&self, params: InitializeParams) -> Result<InitializeResult> {
+        let offers_utf8 = params
+            .capabilities
+            .general
+            .as_ref()
+            .and_then(|general| general.position_encodings.as_ref())
+            .is_some_and(|encodings| encodings.contains(&PositionEncodingKind::UTF8));
+        let encoding = if offers_utf8 {
+            Encoding::Utf8
+        } else {
+            Encoding::Utf16
+        };
+        self.state().initialize(&params, encoding);
+        Ok(InitializeResult {
+            capabilities: ServerCapabilities {
+                position_encoding: Some(if offers_utf8 {
+                    PositionEncodingKind::UTF8
+                } else {
+                    PositionEncodingKind::UTF16
+                }),
+                text_document_sync: Some(TextDocumentSyncCapability::Options(
+                    TextDocumentSyncOptions {
+                        open_close: Some(true),
+                        change: Some(TextDocumentSyncKind::INCREMENTAL),
+                        save: Some(TextDocumentSyncSaveOptions::Supported(true)),
+                        ..Default::default()
+                    },
+                )),
+                hover_provider: Some(HoverProviderCapability::Simple(true)),
+                definition_provider: Some(OneOf::Left(true)),
+                completion_provider: Some(CompletionOptions {
+                    trigger_characters: Some(vec![":".to_string(), ".".to_string()]),
+                    ..Default::default()
+                }),
+                document_symbol_provider: Some(OneOf::Left(true)),
+                ..Default::default()
+            },
+            server_info: Some(ServerInfo {
+                name: "mdl-lsp".to_string(),
+                version: Some(env!("CARGO_PKG_VERSION").to_string()),
+            }),
+            offset_encoding: None,
+        })
+    }
+
+    async fn shutdown(&self) -> Result<()> {
+        Ok(())
+    }
+
+    async fn did_open(&self, params: DidOpenTextDocumentParams) {
+        let document = params.text_document;
+        self.state()
+            .open(&document.uri, document.text, document.version);
+        self.publish().await;
+    }
+
+    async fn did_change(&self, params: DidChangeTextDocumentParams) {
+        self.state().change(
+            &params.text_document.uri,
+            params.text_document.version,
+            params.content_changes,
+        );
+        self.publish().await;
+    }
+
+    async fn did_close(&self, params: DidCloseTextDocumentParams) {
+        let uri = params.text_document.uri;
+        self.state().close(&uri);
+        self.client.publish_diagnostics(uri, Vec::new(), None).await;
+        self.publish().await;
+    }
+
+    async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
+        let position = params.text_document_position_params;
+        Ok(self
+            .state()
+            .hover(&position.text_document.uri, position.position))
+    }
+
+    async fn goto_definition(
+        &self,
+        params: GotoDefinitionParams,
+    ) -> Result<Option<GotoDefinitionResponse>> {
+        let position = params.text_document_position_params;
+        Ok(self
+            .state()
+            .definition(&position.text_document.uri, position.position)
+            .map(GotoDefinitionResponse::Scalar))
+    }
+
+    async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
+        let position = params.text_document_position;
+        Ok(self
+            .state()
+            .completion(&position.text_document.uri, position.position)
+            .map(CompletionResponse::Array))
+    }
+
+    async fn document_symbol(
+        &self,
+        params: DocumentSymbolParams,
+    ) -> Result<Option<DocumentSymbolResponse>> {
+        Ok(self
+            .state()
+            .document_symbols(&params.text_document.uri)
+            .map(DocumentSymbolResponse::Nested))
+    }
+}

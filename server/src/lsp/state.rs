@@ -1,0 +1,374 @@
+//! What the language server knows: the analysis with the search roots'
+//! files (open documents take precedence over disk), and the answers to
+//! requests in LSP terms.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::PathBuf;
+
+use mdl_analysis::ide::SymbolKind as AnalysisSymbolKind;
+use mdl_analysis::{AnalysisHost, FileId, Severity};
+use tower_lsp_server::ls_types::*;
+
+use super::positions::{self, Encoding};
+use crate::files;
+
+#[derive(Default)]
+pub struct State {
+    host: AnalysisHost,
+    encoding: Option<Encoding>,
+    /// The search roots in priority order.
+    roots: Vec<PathBuf>,
+    /// Every known file by its file-system path, and back.
+    by_path: HashMap<PathBuf, FileId>,
+    paths: HashMap<FileId, PathBuf>,
+    /// The open documents and their versions.
+    open: BTreeMap<PathBuf, i32>,
+}
+
+impl State {
+    fn encoding(&self) -> Encoding {
+        self.encoding.unwrap_or(Encoding::Utf16)
+    }
+
+    /// Search roots: `initializationOptions.searchPaths` in order, then
+    /// `MDL_SYSTEM_PATH` and `MDL_USER_PATH`, then the workspace folders.
+    pub fn initialize(&mut self, params: &InitializeParams, encoding: Encoding) {
+        self.encoding = Some(encoding);
+        let mut roots = Vec::new();
+        if let Some(paths) = params
+            .initialization_options
+            .as_ref()
+            .and_then(|options| options.get("searchPaths"))
+            .and_then(|paths| paths.as_array())
+        {
+            roots.extend(paths.iter().filter_map(|p| p.as_str()).map(PathBuf::from));
+        }
+        for variable in ["MDL_SYSTEM_PATH", "MDL_USER_PATH"] {
+            if let Some(value) = std::env::var_os(variable) {
+                roots.extend(std::env::split_paths(&value).filter(|p| !p.as_os_str().is_empty()));
+            }
+        }
+        for folder in params.workspace_folders.iter().flatten() {
+            if let Some(path) = folder.uri.to_file_path() {
+                roots.push(path.into_owned());
+            }
+        }
+        #[allow(deprecated)]
+        if let Some(path) = params.root_uri.as_ref().and_then(|uri| uri.to_file_path()) {
+            roots.push(path.into_owned());
+        }
+        for root in roots {
+            if let Ok(root) = std::fs::canonicalize(&root)
+                && !self.roots.contains(&root)
+            {
+                self.roots.push(root);
+            }
+        }
+        self.reload_roots();
+    }
+
+    /// Lists the roots' files again and hands them to the analysis; the
+    /// open documents keep their text.
+    fn reload_roots(&mut self) {
+        let mut listings = Vec::new();
+        let mut resources = Vec::new();
+        for root in self.roots.clone() {
+            let mut listing = BTreeMap::new();
+            for path in files::mdl_files_under(&root).unwrap_or_default() {
+                let Some(canonical) = crate::check_command::canonical_path(&root, &path) else {
+                    continue;
+                };
+                let path = std::fs::canonicalize(&path).unwrap_or(path);
+                let id = match self.by_path.get(&path) {
+                    Some(id) => *id,
+                    None => {
+                        let text = std::fs::read_to_string(&path).unwrap_or_default();
+                        let id = self.host.add_file(text);
+                        self.by_path.insert(path.clone(), id);
+                        self.paths.insert(id, path.clone());
+                        id
+                    }
+                };
+                listing.insert(canonical, id);
+            }
+            let mut resource_listing = BTreeMap::new();
+            for path in files::resource_files_under(&root).unwrap_or_default() {
+                if let (Some(canonical), Ok(resource)) = (
+                    crate::check_command::canonical_path(&root, &path),
+                    files::read_resource(&path),
+                ) {
+                    resource_listing.insert(canonical, resource);
+                }
+            }
+            listings.push((root.display().to_string(), listing));
+            resources.push(resource_listing);
+        }
+        self.host.set_search_roots(listings);
+        self.host.set_resource_files(resources);
+    }
+
+    fn path_of(uri: &Uri) -> Option<PathBuf> {
+        let path = uri.to_file_path()?.into_owned();
+        Some(std::fs::canonicalize(&path).unwrap_or(path))
+    }
+
+    fn file_of(&self, uri: &Uri) -> Option<FileId> {
+        self.by_path.get(&Self::path_of(uri)?).copied()
+    }
+
+    pub fn open(&mut self, uri: &Uri, text: String, version: i32) {
+        let Some(path) = Self::path_of(uri) else {
+            return;
+        };
+        match self.by_path.get(&path) {
+            Some(&id) => self.host.set_file_text(id, text),
+            None => {
+                let id = self.host.add_file(text);
+                self.by_path.insert(path.clone(), id);
+                self.paths.insert(id, path.clone());
+            }
+        }
+        // A file under no search root is read with its own directory as
+        // one, as `mdl-lsp check` does.
+        if !self.roots.iter().any(|root| path.starts_with(root))
+            && let Some(directory) = path.parent()
+        {
+            self.roots.push(directory.to_path_buf());
+            self.reload_roots();
+        }
+        self.open.insert(path, version);
+    }
+
+    pub fn change(
+        &mut self,
+        uri: &Uri,
+        version: i32,
+        changes: Vec<TextDocumentContentChangeEvent>,
+    ) {
+        let Some(path) = Self::path_of(uri) else {
+            return;
+        };
+        let Some(&id) = self.by_path.get(&path) else {
+            return;
+        };
+        let encoding = self.encoding();
+        for change in changes {
+            match change.range {
+                Some(range) => {
+                    let text = self.host.file_text(id);
+                    let start = positions::offset(text, range.start, encoding);
+                    let end = positions::offset(text, range.end, encoding).max(start);
+                    self.host.edit_file(id, start..end, &change.text);
+                }
+                None => self.host.set_file_text(id, change.text),
+            }
+        }
+        self.open.insert(path, version);
+    }
+
+    /// The document goes back to what the disk holds.
+    pub fn close(&mut self, uri: &Uri) {
+        let Some(path) = Self::path_of(uri) else {
+            return;
+        };
+        self.open.remove(&path);
+        if let Some(&id) = self.by_path.get(&path)
+            && let Ok(text) = std::fs::read_to_string(&path)
+        {
+            self.host.set_file_text(id, text);
+        }
+    }
+
+    pub fn all_diagnostics(&self) -> Vec<(Uri, Vec<Diagnostic>, Option<i32>)> {
+        self.open
+            .iter()
+            .filter_map(|(path, version)| {
+                let id = *self.by_path.get(path)?;
+                let uri = Uri::from_file_path(path)?;
+                Some((uri, self.diagnostics(id), Some(*version)))
+            })
+            .collect()
+    }
+
+    fn diagnostics(&self, file: FileId) -> Vec<Diagnostic> {
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        self.host
+            .diagnostics(file)
+            .iter()
+            .map(|diagnostic| Diagnostic {
+                range: positions::range(text, &diagnostic.range, encoding),
+                severity: Some(match diagnostic.severity {
+                    Severity::Error => DiagnosticSeverity::ERROR,
+                    Severity::Warning => DiagnosticSeverity::WARNING,
+                    Severity::Information => DiagnosticSeverity::INFORMATION,
+                    Severity::Hint => DiagnosticSeverity::HINT,
+                }),
+                code: Some(NumberOrString::String(diagnostic.code.to_string())),
+                source: Some("mdl".to_string()),
+                message: diagnostic.message.clone(),
+                related_information: Some(
+                    diagnostic
+                        .related
+                        .iter()
+                        .filter_map(|related| {
+                            let path = self.paths.get(&related.file)?;
+                            let related_text = self.host.file_text(related.file);
+                            Some(DiagnosticRelatedInformation {
+                                location: Location::new(
+                                    Uri::from_file_path(path)?,
+                                    positions::range(related_text, &related.range, encoding),
+                                ),
+                                message: related.message.clone(),
+                            })
+                        })
+                        .collect(),
+                ),
+                ..Default::default()
+            })
+            .collect()
+    }
+
+    fn offset_of(&self, file: FileId, position: Position) -> usize {
+        positions::offset(self.host.file_text(file), position, self.encoding())
+    }
+
+    pub fn hover(&self, uri: &Uri, position: Position) -> Option<Hover> {
+        let file = self.file_of(uri)?;
+        let offset = self.offset_of(file, position);
+        let text = self.host.file_text(file);
+        if let Some(symbol) = self.host.symbol_at(file, offset) {
+            let mut lines = vec![format!(
+                "```mdl\n{}\n```",
+                symbol.detail.as_deref().map_or_else(
+                    || symbol.name.clone(),
+                    |detail| format!("{}: {detail}", symbol.name)
+                )
+            )];
+            if let Some(value) = &symbol.value {
+                lines.push(format!("value: `{value}`"));
+            }
+            lines.push(describe_kind(&symbol.kind).to_string());
+            return Some(Hover {
+                contents: HoverContents::Markup(MarkupContent {
+                    kind: MarkupKind::Markdown,
+                    value: lines.join("\n\n"),
+                }),
+                range: Some(positions::range(text, &symbol.range, self.encoding())),
+            });
+        }
+        let ty = self.host.type_at(file, offset)?;
+        Some(Hover {
+            contents: HoverContents::Markup(MarkupContent {
+                kind: MarkupKind::Markdown,
+                value: format!("```mdl\n{ty}\n```"),
+            }),
+            range: None,
+        })
+    }
+
+    pub fn definition(&self, uri: &Uri, position: Position) -> Option<Location> {
+        let file = self.file_of(uri)?;
+        let offset = self.offset_of(file, position);
+        let symbol = self.host.symbol_at(file, offset)?;
+        let (declared_in, range) = symbol.declaration?;
+        let path = self.paths.get(&declared_in)?;
+        Some(Location::new(
+            Uri::from_file_path(path)?,
+            positions::range(self.host.file_text(declared_in), &range, self.encoding()),
+        ))
+    }
+
+    pub fn completion(&self, uri: &Uri, position: Position) -> Option<Vec<CompletionItem>> {
+        let file = self.file_of(uri)?;
+        let offset = self.offset_of(file, position);
+        Some(
+            self.host
+                .scope_at(file, offset)
+                .into_iter()
+                .map(|entry| CompletionItem {
+                    label: entry.name.clone(),
+                    kind: Some(completion_kind(&entry.kind)),
+                    detail: Some(describe_kind(&entry.kind).to_string()),
+                    ..Default::default()
+                })
+                .collect(),
+        )
+    }
+
+    #[allow(deprecated)]
+    pub fn document_symbols(&self, uri: &Uri) -> Option<Vec<DocumentSymbol>> {
+        use mdl_analysis::hir::ItemKind;
+        let file = self.file_of(uri)?;
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let outline = self.host.outline(file);
+        let mut symbols: Vec<DocumentSymbol> = Vec::new();
+        // Index of each item's symbol among the top-level ones.
+        let mut top_level: HashMap<usize, usize> = HashMap::new();
+        for (index, (item, range, name_range)) in outline.iter().enumerate() {
+            let symbol = DocumentSymbol {
+                name: item.name.clone(),
+                detail: Some(item.kind.describe().to_string()),
+                kind: match item.kind {
+                    ItemKind::Function | ItemKind::Variant => SymbolKind::FUNCTION,
+                    ItemKind::Struct => SymbolKind::STRUCT,
+                    ItemKind::Enum => SymbolKind::ENUM,
+                    ItemKind::EnumValue => SymbolKind::ENUM_MEMBER,
+                    ItemKind::Typedef => SymbolKind::TYPE_PARAMETER,
+                    ItemKind::Constant => SymbolKind::CONSTANT,
+                    ItemKind::Annotation => SymbolKind::INTERFACE,
+                    ItemKind::StructCategory => SymbolKind::CLASS,
+                },
+                tags: None,
+                deprecated: None,
+                range: positions::range(text, range, encoding),
+                selection_range: positions::range(text, name_range, encoding),
+                children: None,
+            };
+            match item.parent.and_then(|parent| top_level.get(&parent)) {
+                Some(&parent) => symbols[parent]
+                    .children
+                    .get_or_insert_with(Vec::new)
+                    .push(symbol),
+                None => {
+                    top_level.insert(index, symbols.len());
+                    symbols.push(symbol);
+                }
+            }
+        }
+        Some(symbols)
+    }
+}
+
+fn describe_kind(kind: &AnalysisSymbolKind) -> &'static str {
+    match kind {
+        AnalysisSymbolKind::Local(_) => "local",
+        AnalysisSymbolKind::Item(item) => item.describe(),
+        AnalysisSymbolKind::External => "declaration of a standard module",
+    }
+}
+
+fn completion_kind(kind: &AnalysisSymbolKind) -> CompletionItemKind {
+    use mdl_analysis::hir::ItemKind;
+    use mdl_analysis::hir::resolve::LocalKind;
+    match kind {
+        AnalysisSymbolKind::Local(LocalKind::Parameter | LocalKind::Variable) => {
+            CompletionItemKind::VARIABLE
+        }
+        AnalysisSymbolKind::Local(LocalKind::Constant) => CompletionItemKind::CONSTANT,
+        AnalysisSymbolKind::Local(LocalKind::Type) => CompletionItemKind::STRUCT,
+        AnalysisSymbolKind::Local(LocalKind::EnumValue) => CompletionItemKind::ENUM_MEMBER,
+        AnalysisSymbolKind::Local(LocalKind::SizeIdentifier) => CompletionItemKind::VARIABLE,
+        AnalysisSymbolKind::Item(ItemKind::Function | ItemKind::Variant) => {
+            CompletionItemKind::FUNCTION
+        }
+        AnalysisSymbolKind::Item(ItemKind::Struct | ItemKind::Typedef) => {
+            CompletionItemKind::STRUCT
+        }
+        AnalysisSymbolKind::Item(ItemKind::Enum) => CompletionItemKind::ENUM,
+        AnalysisSymbolKind::Item(ItemKind::EnumValue) => CompletionItemKind::ENUM_MEMBER,
+        AnalysisSymbolKind::Item(ItemKind::Constant) => CompletionItemKind::CONSTANT,
+        AnalysisSymbolKind::Item(_) | AnalysisSymbolKind::External => CompletionItemKind::TEXT,
+    }
+}

@@ -1,0 +1,318 @@
+//! `mdl-lsp` as a language server, driven over real stdio by a small
+//! JSON-RPC client: text synchronization in order (incremental edits,
+//! UTF-16 positions past non-ASCII text), pushed diagnostics with versions
+//! and related locations, hover, go to definition across modules,
+//! completion and document symbols.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
+use std::time::Duration;
+
+use serde_json::{Value, json};
+
+struct Client {
+    child: Child,
+    stdin: ChildStdin,
+    stdout: BufReader<ChildStdout>,
+    next_id: i64,
+    /// Notifications read while waiting for responses.
+    pending: Vec<Value>,
+}
+
+impl Client {
+    fn start() -> Client {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_mdl-lsp"))
+            .env_remove("MDL_SYSTEM_PATH")
+            .env_remove("MDL_USER_PATH")
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("mdl-lsp starts");
+        let stdin = child.stdin.take().unwrap();
+        let stdout = BufReader::new(child.stdout.take().unwrap());
+        // A server that stops answering must not hang the test run.
+        let id = child.id();
+        std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_secs(120));
+            let _ = Command::new("kill").arg("-9").arg(id.to_string()).status();
+        });
+        Client {
+            child,
+            stdin,
+            stdout,
+            next_id: 1,
+            pending: Vec::new(),
+        }
+    }
+
+    fn send(&mut self, message: &Value) {
+        let body = message.to_string();
+        write!(self.stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).unwrap();
+        self.stdin.flush().unwrap();
+    }
+
+    fn read(&mut self) -> Value {
+        let mut length = None;
+        loop {
+            let mut line = String::new();
+            assert!(
+                self.stdout.read_line(&mut line).unwrap() > 0,
+                "the server closed its output"
+            );
+            let line = line.trim_end();
+            if line.is_empty() {
+                break;
+            }
+            if let Some(value) = line.strip_prefix("Content-Length: ") {
+                length = Some(value.parse::<usize>().unwrap());
+            }
+        }
+        let mut body = vec![0; length.expect("a Content-Length header")];
+        self.stdout.read_exact(&mut body).unwrap();
+        serde_json::from_slice(&body).unwrap()
+    }
+
+    fn notify(&mut self, method: &str, params: Value) {
+        self.send(&json!({"jsonrpc": "2.0", "method": method, "params": params}));
+    }
+
+    fn request(&mut self, method: &str, params: Value) -> Value {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.send(&json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
+        loop {
+            let message = self.read();
+            if message.get("id") == Some(&json!(id)) && message.get("method").is_none() {
+                assert!(message.get("error").is_none(), "{message}");
+                return message["result"].clone();
+            }
+            if message.get("id").is_some() && message.get("method").is_some() {
+                // A request from the server (configuration, registration).
+                let reply = json!({"jsonrpc": "2.0", "id": message["id"], "result": null});
+                self.send(&reply);
+                continue;
+            }
+            self.pending.push(message);
+        }
+    }
+
+    /// The next diagnostics published for `uri`.
+    fn diagnostics_for(&mut self, uri: &str) -> Value {
+        loop {
+            if let Some(at) = self.pending.iter().position(|m| {
+                m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uri
+            }) {
+                return self.pending.remove(at)["params"].clone();
+            }
+            let message = self.read();
+            self.pending.push(message);
+        }
+    }
+
+    fn stop(mut self) {
+        self.request("shutdown", Value::Null);
+        self.notify("exit", Value::Null);
+        let status = self.child.wait().unwrap();
+        assert!(status.success(), "{status}");
+    }
+}
+
+fn uri(path: &Path) -> String {
+    format!("file://{}", path.display())
+}
+
+fn workspace() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mdl-lsp-server-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("lib")).unwrap();
+    std::fs::write(
+        dir.join("lib/shapes.mdl"),
+        "mdl 1.4;\nexport float scale(float x, float factor = 2.0) { return x * factor; }\nexport const int COUNT = 3;\n",
+    )
+    .unwrap();
+    std::fs::canonicalize(dir).unwrap()
+}
+
+const MAIN: &str = "mdl 1.4;\nimport ::lib::shapes::*;\n// a comment\nexport float f(float v) { /* Ö😀 */ return lib::shapes::scale(v) + undefined_name; }\nenum mode { a, b };\n";
+
+fn initialize(client: &mut Client, root: &Path) -> Value {
+    let result = client.request(
+        "initialize",
+        json!({
+            "processId": null,
+            "rootUri": uri(root),
+            "workspaceFolders": [{"uri": uri(root), "name": "test"}],
+            "capabilities": {"general": {"positionEncodings": ["utf-16"]}}
+        }),
+    );
+    client.notify("initialized", json!({}));
+    result
+}
+
+#[test]
+fn a_session_over_stdio() {
+    let root = workspace();
+    let main = root.join("main.mdl");
+    std::fs::write(&main, MAIN).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    let capabilities = initialize(&mut client, &root);
+    assert_eq!(capabilities["capabilities"]["positionEncoding"], "utf-16");
+    assert_eq!(
+        capabilities["capabilities"]["textDocumentSync"]["change"],
+        2
+    );
+
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": MAIN}}),
+    );
+    let published = client.diagnostics_for(&main_uri);
+    assert_eq!(published["version"], 1);
+    let diagnostics = published["diagnostics"].as_array().unwrap();
+    let unknown = diagnostics
+        .iter()
+        .find(|d| d["code"] == "unknown-name")
+        .expect("the undefined name is reported");
+    // Line 3 (0-based), the name's UTF-16 column.
+    let line = MAIN.lines().nth(3).unwrap();
+    let column = line[..line.find("undefined_name").unwrap()]
+        .encode_utf16()
+        .count();
+    assert_eq!(
+        unknown["range"]["start"],
+        json!({"line": 3, "character": column})
+    );
+
+    // An incremental edit fixes it: `undefined_name` becomes `v`.
+    let end = column + "undefined_name".len();
+    client.notify(
+        "textDocument/didChange",
+        json!({
+            "textDocument": {"uri": main_uri, "version": 2},
+            "contentChanges": [{
+                "range": {"start": {"line": 3, "character": column}, "end": {"line": 3, "character": end}},
+                "text": "v"
+            }]
+        }),
+    );
+    let published = client.diagnostics_for(&main_uri);
+    assert_eq!(published["version"], 2);
+    let errors: Vec<&Value> = published["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["severity"] == 1)
+        .collect();
+    assert!(errors.is_empty(), "{errors:?}");
+
+    // Hover on the call names the resolved function with its signature.
+    let call = line.find("scale").unwrap();
+    let call_column = line[..call].encode_utf16().count() + 1;
+    let hover = client.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": main_uri}, "position": {"line": 3, "character": call_column}}),
+    );
+    let shown = hover["contents"]["value"].as_str().unwrap();
+    assert!(
+        shown.contains("scale(float x, float factor = ...)"),
+        "{shown}"
+    );
+
+    // Go to definition lands in the library module.
+    let definition = client.request(
+        "textDocument/definition",
+        json!({"textDocument": {"uri": main_uri}, "position": {"line": 3, "character": call_column}}),
+    );
+    assert_eq!(definition["uri"], uri(&root.join("lib/shapes.mdl")));
+    assert_eq!(definition["range"]["start"]["line"], 1);
+
+    // Completion inside the body offers the parameter and the module's
+    // declarations.
+    let body = line.find("return").unwrap();
+    let completion = client.request(
+        "textDocument/completion",
+        json!({"textDocument": {"uri": main_uri}, "position": {"line": 3, "character": line[..body].encode_utf16().count()}}),
+    );
+    let labels: Vec<&str> = completion
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|item| item["label"].as_str())
+        .collect();
+    assert!(labels.contains(&"v"), "{labels:?}");
+    assert!(labels.contains(&"f"), "{labels:?}");
+
+    // The outline: the function, the enum with its values as children.
+    let symbols = client.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    let names: Vec<&str> = symbols
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|s| s["name"].as_str())
+        .collect();
+    assert_eq!(names, ["f", "mode"]);
+    assert_eq!(symbols[1]["children"].as_array().unwrap().len(), 2);
+
+    // Requests about unknown documents or positions past the end are
+    // answered, not fatal.
+    let nothing = client.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": "file:///nowhere.mdl"}, "position": {"line": 999, "character": 999}}),
+    );
+    assert!(nothing.is_null());
+    let past_end = client.request(
+        "textDocument/hover",
+        json!({"textDocument": {"uri": main_uri}, "position": {"line": 999, "character": 999}}),
+    );
+    let _ = past_end;
+
+    client.notify(
+        "textDocument/didClose",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    let cleared = client.diagnostics_for(&main_uri);
+    assert!(cleared["diagnostics"].as_array().unwrap().is_empty());
+    client.stop();
+}
+
+#[test]
+fn utf8_positions_when_the_client_offers_them() {
+    let root = workspace();
+    let main = root.join("utf8.mdl");
+    std::fs::write(&main, MAIN).unwrap();
+    let mut client = Client::start();
+    let result = client.request(
+        "initialize",
+        json!({
+            "processId": null,
+            "rootUri": uri(&root),
+            "capabilities": {"general": {"positionEncodings": ["utf-8", "utf-16"]}}
+        }),
+    );
+    client.notify("initialized", json!({}));
+    assert_eq!(result["capabilities"]["positionEncoding"], "utf-8");
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri(&main), "languageId": "mdl", "version": 1, "text": MAIN}}),
+    );
+    let published = client.diagnostics_for(&uri(&main));
+    let unknown = published["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["code"] == "unknown-name")
+        .cloned()
+        .unwrap();
+    let line = MAIN.lines().nth(3).unwrap();
+    assert_eq!(
+        unknown["range"]["start"]["character"],
+        line.find("undefined_name").unwrap()
+    );
+    client.stop();
+}
