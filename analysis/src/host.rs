@@ -212,6 +212,76 @@ impl AnalysisHost {
             .collect()
     }
 
+    /// The files of the search roots the host set (the standard modules'
+    /// aside), each once.
+    fn user_files(&self) -> Vec<FileId> {
+        let mut files: Vec<FileId> = self
+            .workspace
+            .roots(&self.db)
+            .iter()
+            .skip(1)
+            .flat_map(|root| root.files.values().copied())
+            .collect();
+        files.sort_by_key(|file| format!("{file:?}"));
+        files.dedup();
+        files
+    }
+
+    /// Every place that names what the name at `offset` names, its
+    /// declarations included, across the search roots' files.
+    pub fn references(&self, file: FileId, offset: usize) -> Vec<(FileId, Range<usize>)> {
+        let Some((target, _)) =
+            crate::ide::references::target_at(&self.db, self.workspace, file, offset)
+        else {
+            return Vec::new();
+        };
+        let mut files = self.user_files();
+        if !files.contains(&file) {
+            files.push(file);
+        }
+        crate::ide::references::references(&self.db, self.workspace, &files, &target)
+    }
+
+    /// The edits that rename what the name at `offset` names, or why that
+    /// is refused.
+    pub fn rename(
+        &self,
+        file: FileId,
+        offset: usize,
+        new_name: &str,
+    ) -> Result<Vec<(FileId, Range<usize>)>, String> {
+        let (target, _) = crate::ide::references::target_at(&self.db, self.workspace, file, offset)
+            .ok_or_else(|| "there is no name to rename here".to_string())?;
+        if let Some(problem) =
+            crate::ide::references::rename_problem(&self.db, self.workspace, &target, new_name)
+        {
+            return Err(problem);
+        }
+        Ok(self.references(file, offset))
+    }
+
+    /// The name at `offset` that a rename would change, if one may be.
+    pub fn rename_range(&self, file: FileId, offset: usize) -> Option<Range<usize>> {
+        let (target, name) =
+            crate::ide::references::target_at(&self.db, self.workspace, file, offset)?;
+        if crate::modules::standard_module(&self.db, self.workspace, target.file()).is_some() {
+            return None;
+        }
+        self.references(file, offset)
+            .into_iter()
+            .find(|(in_file, range)| {
+                *in_file == file && range.start <= offset && offset <= range.end
+            })
+            .map(|(_, range)| range)
+            .filter(|range| range.len() == name.len())
+    }
+
+    /// The file's syntax tree, for the editor features that read syntax
+    /// alone (folding).
+    pub fn syntax_tree(&self, file: FileId) -> &tree_sitter::Tree {
+        &file.syntax(&self.db).tree
+    }
+
     /// What the module offers importers, for `mdl-lsp inspect`.
     pub fn module_summary(&self, file: FileId) -> crate::ide::inspect::ModuleSummary {
         crate::ide::inspect::module_summary(&self.db, self.workspace, file)

@@ -123,8 +123,8 @@ fn uri(path: &Path) -> String {
     format!("file://{}", path.display())
 }
 
-fn workspace() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mdl-lsp-server-{}", std::process::id()));
+fn workspace(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mdl-lsp-server-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("lib")).unwrap();
     std::fs::write(
@@ -153,7 +153,7 @@ fn initialize(client: &mut Client, root: &Path) -> Value {
 
 #[test]
 fn a_session_over_stdio() {
-    let root = workspace();
+    let root = workspace("session");
     let main = root.join("main.mdl");
     std::fs::write(&main, MAIN).unwrap();
     let main_uri = uri(&main);
@@ -283,7 +283,7 @@ fn a_session_over_stdio() {
 
 #[test]
 fn utf8_positions_when_the_client_offers_them() {
-    let root = workspace();
+    let root = workspace("utf8");
     let main = root.join("utf8.mdl");
     std::fs::write(&main, MAIN).unwrap();
     let mut client = Client::start();
@@ -314,5 +314,103 @@ fn utf8_positions_when_the_client_offers_them() {
         unknown["range"]["start"]["character"],
         line.find("undefined_name").unwrap()
     );
+    client.stop();
+}
+
+#[test]
+fn references_rename_folding_and_pulled_diagnostics() {
+    let root = workspace("references");
+    let main = root.join("refs.mdl");
+    let text = "mdl 1.4;\nimport ::lib::shapes::*;\nexport float f(float v) {\n  float w = lib::shapes::scale(v);\n  return w + lib::shapes::scale(w, 3.0);\n}\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let library_uri = uri(&root.join("lib/shapes.mdl"));
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    client.diagnostics_for(&main_uri);
+    let at = |needle: &str, nth: usize| -> Value {
+        let offset = text.match_indices(needle).nth(nth).unwrap().0 + 1;
+        let line = text[..offset].matches('\n').count();
+        let column = offset - text[..offset].rfind('\n').map_or(0, |i| i + 1);
+        json!({"line": line, "character": column})
+    };
+
+    // `scale`: its declaration in the library and both calls here.
+    let references = client.request(
+        "textDocument/references",
+        json!({"textDocument": {"uri": main_uri}, "position": at("scale", 0), "context": {"includeDeclaration": true}}),
+    );
+    let references = references.as_array().unwrap();
+    assert_eq!(references.len(), 3, "{references:?}");
+    assert!(references.iter().any(|r| r["uri"] == library_uri));
+    let without = client.request(
+        "textDocument/references",
+        json!({"textDocument": {"uri": main_uri}, "position": at("scale", 0), "context": {"includeDeclaration": false}}),
+    );
+    assert_eq!(without.as_array().unwrap().len(), 2);
+
+    // The local `w`: its declaration and two uses, highlighted.
+    let highlights = client.request(
+        "textDocument/documentHighlight",
+        json!({"textDocument": {"uri": main_uri}, "position": at("w =", 0)}),
+    );
+    assert_eq!(highlights.as_array().unwrap().len(), 3);
+
+    // Renaming `w` edits the three places; a keyword or a clash is refused.
+    let prepared = client.request(
+        "textDocument/prepareRename",
+        json!({"textDocument": {"uri": main_uri}, "position": at("w =", 0)}),
+    );
+    assert_eq!(prepared["start"]["line"], 3);
+    let edit = client.request(
+        "textDocument/rename",
+        json!({"textDocument": {"uri": main_uri}, "position": at("w =", 0), "newName": "width"}),
+    );
+    assert_eq!(edit["changes"][&main_uri].as_array().unwrap().len(), 3);
+    let id = client.next_id;
+    client.next_id += 1;
+    client.send(&json!({"jsonrpc": "2.0", "id": id, "method": "textDocument/rename",
+        "params": {"textDocument": {"uri": main_uri}, "position": at("w =", 0), "newName": "float"}}));
+    let refused = loop {
+        let message = client.read();
+        if message.get("id") == Some(&json!(id)) {
+            break message;
+        }
+        client.pending.push(message);
+    };
+    assert!(refused.get("error").is_some(), "{refused}");
+    // Renaming the library's function reaches into the library.
+    let edit = client.request(
+        "textDocument/rename",
+        json!({"textDocument": {"uri": main_uri}, "position": at("scale", 1), "newName": "enlarge"}),
+    );
+    assert_eq!(edit["changes"][&main_uri].as_array().unwrap().len(), 2);
+    assert_eq!(edit["changes"][&library_uri].as_array().unwrap().len(), 1);
+
+    // The function body folds.
+    let folds = client.request(
+        "textDocument/foldingRange",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    assert!(
+        folds
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f["startLine"] == 2 && f["endLine"] == 5),
+        "{folds}"
+    );
+
+    // Pulled diagnostics are those pushed.
+    let pulled = client.request(
+        "textDocument/diagnostic",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    assert_eq!(pulled["kind"], "full");
+    assert!(pulled["items"].as_array().unwrap().is_empty(), "{pulled}");
     client.stop();
 }

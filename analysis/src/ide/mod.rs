@@ -3,6 +3,7 @@
 //! names in scope there.
 
 pub mod inspect;
+pub mod references;
 
 use std::ops::Range;
 

@@ -296,6 +296,136 @@ impl State {
         )
     }
 
+    fn location(&self, file: FileId, range: &std::ops::Range<usize>) -> Option<Location> {
+        let path = self.paths.get(&file)?;
+        Some(Location::new(
+            Uri::from_file_path(path)?,
+            positions::range(self.host.file_text(file), range, self.encoding()),
+        ))
+    }
+
+    pub fn references(
+        &self,
+        uri: &Uri,
+        position: Position,
+        include_declaration: bool,
+    ) -> Vec<Location> {
+        let Some(file) = self.file_of(uri) else {
+            return Vec::new();
+        };
+        let offset = self.offset_of(file, position);
+        let declaration = self
+            .host
+            .symbol_at(file, offset)
+            .and_then(|symbol| symbol.declaration);
+        self.host
+            .references(file, offset)
+            .into_iter()
+            .filter(|(in_file, range)| {
+                include_declaration
+                    || declaration
+                        .as_ref()
+                        .is_none_or(|(declared, at)| declared != in_file || at != range)
+            })
+            .filter_map(|(in_file, range)| self.location(in_file, &range))
+            .collect()
+    }
+
+    pub fn highlights(&self, uri: &Uri, position: Position) -> Vec<DocumentHighlight> {
+        let Some(file) = self.file_of(uri) else {
+            return Vec::new();
+        };
+        let offset = self.offset_of(file, position);
+        let text = self.host.file_text(file);
+        self.host
+            .references(file, offset)
+            .into_iter()
+            .filter(|(in_file, _)| *in_file == file)
+            .map(|(_, range)| DocumentHighlight {
+                range: positions::range(text, &range, self.encoding()),
+                kind: None,
+            })
+            .collect()
+    }
+
+    pub fn prepare_rename(&self, uri: &Uri, position: Position) -> Option<Range> {
+        let file = self.file_of(uri)?;
+        let offset = self.offset_of(file, position);
+        let range = self.host.rename_range(file, offset)?;
+        Some(positions::range(
+            self.host.file_text(file),
+            &range,
+            self.encoding(),
+        ))
+    }
+
+    pub fn rename(
+        &self,
+        uri: &Uri,
+        position: Position,
+        new_name: &str,
+    ) -> Result<WorkspaceEdit, String> {
+        let file = self.file_of(uri).ok_or("the document is not known")?;
+        let offset = self.offset_of(file, position);
+        let edits = self.host.rename(file, offset, new_name)?;
+        let mut changes: HashMap<Uri, Vec<TextEdit>> = HashMap::new();
+        for (in_file, range) in edits {
+            let location = self
+                .location(in_file, &range)
+                .ok_or("a declaration to rename lies in a file without a path")?;
+            changes
+                .entry(location.uri)
+                .or_default()
+                .push(TextEdit::new(location.range, new_name.to_string()));
+        }
+        Ok(WorkspaceEdit {
+            changes: Some(changes),
+            ..Default::default()
+        })
+    }
+
+    /// Blocks, lists and annotation blocks that span lines, and runs of
+    /// comment lines.
+    pub fn folding_ranges(&self, uri: &Uri) -> Option<Vec<FoldingRange>> {
+        let file = self.file_of(uri)?;
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let mut ranges = Vec::new();
+        mdl_analysis::syntax::preorder(self.host.syntax_tree(file), |node| {
+            let foldable = matches!(
+                node.kind(),
+                "compound_statement"
+                    | "parameter_list"
+                    | "argument_list"
+                    | "annotation_block"
+                    | "field_declaration_list"
+                    | "enumerator_list"
+                    | "switch_body"
+                    | "comment"
+            );
+            if foldable {
+                let start = positions::position(text, node.start_byte(), encoding);
+                let end = positions::position(text, node.end_byte(), encoding);
+                if end.line > start.line {
+                    ranges.push(FoldingRange {
+                        start_line: start.line,
+                        end_line: end.line,
+                        kind: (node.kind() == "comment").then_some(FoldingRangeKind::Comment),
+                        ..Default::default()
+                    });
+                }
+            }
+            true
+        });
+        Some(ranges)
+    }
+
+    pub fn document_diagnostics(&self, uri: &Uri) -> Vec<Diagnostic> {
+        self.file_of(uri)
+            .map(|file| self.diagnostics(file))
+            .unwrap_or_default()
+    }
+
     #[allow(deprecated)]
     pub fn document_symbols(&self, uri: &Uri) -> Option<Vec<DocumentSymbol>> {
         use mdl_analysis::hir::ItemKind;
