@@ -276,6 +276,27 @@ impl AnalysisHost {
             .filter(|range| range.len() == name.len())
     }
 
+    /// The file's imports that resolve to a module file: the package
+    /// path's range and the module.
+    pub fn import_targets(&self, file: FileId) -> Vec<(Range<usize>, FileId)> {
+        crate::modules::module_imports(&self.db, self.workspace, file)
+            .iter()
+            .filter_map(|import| match import.target {
+                Ok(crate::modules::ModuleRef::File(target)) => {
+                    Some((import.path_range.clone(), target))
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The resource paths of the file that resolve (section 2.2): the
+    /// string literal's range, the search root's index (0 is the standard
+    /// modules') and the canonical path.
+    pub fn resource_targets(&self, file: FileId) -> Vec<(Range<usize>, usize, String)> {
+        crate::check::resource_targets(&self.db, self.workspace, file)
+    }
+
     /// The file's syntax tree, for the editor features that read syntax
     /// alone (folding).
     pub fn syntax_tree(&self, file: FileId) -> &tree_sitter::Tree {

@@ -414,3 +414,66 @@ fn references_rename_folding_and_pulled_diagnostics() {
     assert!(pulled["items"].as_array().unwrap().is_empty(), "{pulled}");
     client.stop();
 }
+
+#[test]
+fn colour_swatches_and_document_links() {
+    let root = workspace("colours");
+    std::fs::create_dir_all(root.join("lib/textures")).unwrap();
+    std::fs::write(root.join("lib/textures/wood.png"), b"\x89PNG\r\n\x1a\n").unwrap();
+    let main = root.join("lib/paint.mdl");
+    let text = "mdl 1.4;\nimport ::lib::shapes::*;\nexport material m(color tint = color(0.25, 0.5, 1.0), uniform texture_2d t = texture_2d(\"textures/wood.png\")) = material();\nexport color grey() { return color(0.5); }\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    // The texture resolves: no error, only the unused-parameter warnings.
+    let published = client.diagnostics_for(&main_uri);
+    assert!(
+        published["diagnostics"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|d| d["severity"] == 2),
+        "{published}"
+    );
+    let colours = client.request(
+        "textDocument/documentColor",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    let colours = colours.as_array().unwrap();
+    assert_eq!(colours.len(), 2, "{colours:?}");
+    assert_eq!(
+        colours[0]["color"],
+        json!({"red": 0.25, "green": 0.5, "blue": 1.0, "alpha": 1.0})
+    );
+    let presentation = client.request(
+        "textDocument/colorPresentation",
+        json!({"textDocument": {"uri": main_uri},
+               "color": {"red": 0.1, "green": 0.2, "blue": 0.3, "alpha": 1.0},
+               "range": colours[0]["range"]}),
+    );
+    assert_eq!(presentation[0]["label"], "color(0.1, 0.2, 0.3)");
+    let links = client.request(
+        "textDocument/documentLink",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    let targets: Vec<&str> = links
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|link| link["target"].as_str())
+        .collect();
+    assert!(
+        targets.contains(&uri(&root.join("lib/shapes.mdl")).as_str()),
+        "{targets:?}"
+    );
+    assert!(
+        targets.contains(&uri(&root.join("lib/textures/wood.png")).as_str()),
+        "{targets:?}"
+    );
+    client.stop();
+}

@@ -109,6 +109,17 @@ fn unit_diagnostics<'db>(
     out
 }
 
+/// The resource paths of a file that resolve, for document links: the
+/// literal's range, the search root's index and the canonical path.
+pub fn resource_targets(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+) -> Vec<(std::ops::Range<usize>, usize, String)> {
+    let context = crate::hir::SyntaxContext::of_file(db, workspace, file);
+    resources::resolved_paths(db, workspace, context, &parse_file(db, file).tree)
+}
+
 /// The node kinds that the node checks look at, by kind id.
 fn interesting_kinds() -> &'static [bool] {
     static KINDS: std::sync::OnceLock<Vec<bool>> = std::sync::OnceLock::new();

@@ -142,6 +142,47 @@ pub fn check_unit(
     out
 }
 
+/// The resource paths of a file that resolve to a file (not tilesets):
+/// the literal's range, the search root and the canonical path.
+pub fn resolved_paths(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    tree: &tree_sitter::Tree,
+) -> Vec<(Range<usize>, usize, String)> {
+    let mut nodes = Vec::new();
+    crate::syntax::preorder(tree, |node| {
+        if matches!(node.kind(), "call_expression" | "parameter") {
+            nodes.push(node);
+        }
+        !node.is_error()
+    });
+    let references: Vec<Reference> = nodes
+        .into_iter()
+        .filter_map(|node| match node.kind() {
+            "call_expression" => constructor_path(db, workspace, context, node),
+            _ => parameter_default_path(db, workspace, context, node),
+        })
+        .collect();
+    let listing = ResourceListing {
+        roots: workspace.resources(db),
+        count: workspace.roots(db).len(),
+    };
+    let current = file_location(db, workspace, context.file);
+    let current = current.map(|location| CurrentModule {
+        root: location.root,
+        directory: location.directory(),
+    });
+    references
+        .into_iter()
+        .filter(|reference| !reference.path.is_empty())
+        .filter_map(|reference| {
+            let found = resolve_file_path(&listing, current, &reference.path).ok()?;
+            Some((reference.range, found.root, found.canonical))
+        })
+        .collect()
+}
+
 /// `texture_2d("a.png", ...)`: the name argument, where it is a literal.
 fn constructor_path(
     db: &dyn Db,

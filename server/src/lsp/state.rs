@@ -420,6 +420,86 @@ impl State {
         Some(ranges)
     }
 
+    /// `color(r, g, b)` and `color(v)` with number literals: a swatch and a
+    /// picker in the editor.
+    pub fn colors(&self, uri: &Uri) -> Vec<ColorInformation> {
+        let Some(file) = self.file_of(uri) else {
+            return Vec::new();
+        };
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let mut colors = Vec::new();
+        mdl_analysis::syntax::preorder(self.host.syntax_tree(file), |node| {
+            if node.kind() == "call_expression"
+                && let Some(function) = node.child_by_field_name("function")
+                && &text[function.byte_range()] == "color"
+                && let Some(arguments) = node.child_by_field_name("arguments")
+            {
+                let mut cursor = arguments.walk();
+                let values: Option<Vec<f32>> = arguments
+                    .named_children(&mut cursor)
+                    .map(|argument| literal_number(&text[argument.byte_range()], argument.kind()))
+                    .collect();
+                let rgb = match values.as_deref() {
+                    Some([v]) => Some([*v, *v, *v]),
+                    Some([r, g, b]) => Some([*r, *g, *b]),
+                    _ => None,
+                };
+                if let Some([red, green, blue]) = rgb {
+                    colors.push(ColorInformation {
+                        range: positions::range(text, &node.byte_range(), encoding),
+                        color: Color {
+                            red: red.clamp(0.0, 1.0),
+                            green: green.clamp(0.0, 1.0),
+                            blue: blue.clamp(0.0, 1.0),
+                            alpha: 1.0,
+                        },
+                    });
+                }
+            }
+            true
+        });
+        colors
+    }
+
+    /// Import paths open the imported module; resource paths (textures,
+    /// light profiles, measurements) open the file.
+    pub fn links(&self, uri: &Uri) -> Vec<DocumentLink> {
+        let Some(file) = self.file_of(uri) else {
+            return Vec::new();
+        };
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let mut links = Vec::new();
+        for (range, target) in self.host.import_targets(file) {
+            if let Some(path) = self.paths.get(&target)
+                && let Some(target) = Uri::from_file_path(path)
+            {
+                links.push(DocumentLink {
+                    range: positions::range(text, &range, encoding),
+                    target: Some(target),
+                    tooltip: Some(path.display().to_string()),
+                    data: None,
+                });
+            }
+        }
+        for (range, root, canonical) in self.host.resource_targets(file) {
+            let Some(root) = root.checked_sub(1).and_then(|index| self.roots.get(index)) else {
+                continue;
+            };
+            let path = root.join(canonical.trim_start_matches('/'));
+            if let Some(target) = Uri::from_file_path(&path) {
+                links.push(DocumentLink {
+                    range: positions::range(text, &range, encoding),
+                    target: Some(target),
+                    tooltip: Some(path.display().to_string()),
+                    data: None,
+                });
+            }
+        }
+        links
+    }
+
     pub fn document_diagnostics(&self, uri: &Uri) -> Vec<Diagnostic> {
         self.file_of(uri)
             .map(|file| self.diagnostics(file))
@@ -468,6 +548,43 @@ impl State {
             }
         }
         Some(symbols)
+    }
+}
+
+/// A colour written back as `color(r, g, b)`.
+pub fn color_presentations(color: Color, range: Range) -> Vec<ColorPresentation> {
+    let number = |v: f32| {
+        let text = format!("{:.3}", v);
+        let text = text.trim_end_matches('0');
+        if text.ends_with('.') {
+            format!("{text}0")
+        } else {
+            text.to_string()
+        }
+    };
+    let label = if color.red == color.green && color.green == color.blue {
+        format!("color({})", number(color.red))
+    } else {
+        format!(
+            "color({}, {}, {})",
+            number(color.red),
+            number(color.green),
+            number(color.blue)
+        )
+    };
+    vec![ColorPresentation {
+        label: label.clone(),
+        text_edit: Some(TextEdit::new(range, label)),
+        additional_text_edits: None,
+    }]
+}
+
+/// The value of an integer or float literal, `f`/`d` suffixes allowed.
+fn literal_number(text: &str, kind: &str) -> Option<f32> {
+    match kind {
+        "integer_literal" => text.parse::<i64>().ok().map(|v| v as f32),
+        "float_literal" => text.trim_end_matches(['f', 'F', 'd', 'D']).parse().ok(),
+        _ => None,
     }
 }
 
