@@ -297,6 +297,16 @@ impl AnalysisHost {
         crate::check::resource_targets(&self.db, self.workspace, file)
     }
 
+    /// The overloads of the call around `offset`, the resolved one and the
+    /// parameter at the cursor.
+    pub fn signature_help(
+        &self,
+        file: FileId,
+        offset: usize,
+    ) -> Option<crate::ide::signature_help::SignatureHelp> {
+        crate::ide::signature_help::signature_help(&self.db, self.workspace, file, offset)
+    }
+
     /// The file's syntax tree, for the editor features that read syntax
     /// alone (folding).
     pub fn syntax_tree(&self, file: FileId) -> &tree_sitter::Tree {

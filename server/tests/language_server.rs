@@ -477,3 +477,40 @@ fn colour_swatches_and_document_links() {
     );
     client.stop();
 }
+
+#[test]
+fn signature_help_names_the_overloads_and_the_active_parameter() {
+    let root = workspace("signatures");
+    let main = root.join("sig.mdl");
+    let text = "mdl 1.4;\nfloat mix(float a, float b, float t = 0.5) { return a + (b - a) * t; }\nfloat mix(color a, color b) { return 1.0; }\nfloat f() { return mix(1.0, 2.0, t: 0.25); }\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    client.diagnostics_for(&main_uri);
+    let line = text.lines().nth(3).unwrap();
+    let at = |needle: &str| json!({"line": 3, "character": line.find(needle).unwrap()});
+    let help = client.request(
+        "textDocument/signatureHelp",
+        json!({"textDocument": {"uri": main_uri}, "position": at("2.0")}),
+    );
+    let signatures = help["signatures"].as_array().unwrap();
+    assert_eq!(signatures.len(), 2, "{help}");
+    assert_eq!(
+        signatures[0]["label"],
+        "float mix(float a, float b, float t = ...)"
+    );
+    assert_eq!(help["activeSignature"], 0);
+    assert_eq!(help["activeParameter"], 1);
+    // Inside the named argument `t:` the active parameter is `t`.
+    let help = client.request(
+        "textDocument/signatureHelp",
+        json!({"textDocument": {"uri": main_uri}, "position": at("0.25")}),
+    );
+    assert_eq!(help["activeParameter"], 2);
+    client.stop();
+}

@@ -4,6 +4,7 @@
 
 pub mod inspect;
 pub mod references;
+pub mod signature_help;
 
 use std::ops::Range;
 

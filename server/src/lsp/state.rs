@@ -420,6 +420,42 @@ impl State {
         Some(ranges)
     }
 
+    pub fn signature_help(&self, uri: &Uri, position: Position) -> Option<SignatureHelp> {
+        let file = self.file_of(uri)?;
+        let offset = self.offset_of(file, position);
+        let help = self.host.signature_help(file, offset)?;
+        let offsets = |label: &str, range: &std::ops::Range<usize>| -> [u32; 2] {
+            // Parameter offsets within the label in the negotiated units.
+            let units = |text: &str| match self.encoding() {
+                Encoding::Utf8 => text.len() as u32,
+                Encoding::Utf16 => text.encode_utf16().count() as u32,
+            };
+            [units(&label[..range.start]), units(&label[..range.end])]
+        };
+        Some(SignatureHelp {
+            signatures: help
+                .signatures
+                .iter()
+                .map(|(label, parameters)| SignatureInformation {
+                    label: label.clone(),
+                    documentation: None,
+                    parameters: Some(
+                        parameters
+                            .iter()
+                            .map(|range| ParameterInformation {
+                                label: ParameterLabel::LabelOffsets(offsets(label, range)),
+                                documentation: None,
+                            })
+                            .collect(),
+                    ),
+                    active_parameter: None,
+                })
+                .collect(),
+            active_signature: Some(help.active_signature as u32),
+            active_parameter: help.active_parameter.map(|p| p as u32),
+        })
+    }
+
     /// `color(r, g, b)` and `color(v)` with number literals: a swatch and a
     /// picker in the editor.
     pub fn colors(&self, uri: &Uri) -> Vec<ColorInformation> {
