@@ -58,10 +58,34 @@ impl Backend {
             .unwrap_or_else(|poison| poison.into_inner())
     }
 
+    /// Runs a request's work on the state. A panic in it is logged and
+    /// answered as an internal error, and the server keeps serving.
+    fn answer<T>(&self, work: impl FnOnce(&mut State) -> T) -> Result<T> {
+        let mut state = self.state();
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&mut state))).map_err(
+            |panic| {
+                let why = panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                eprintln!("mdl-lsp: a request failed and was answered as an error: {why}");
+                tower_lsp_server::jsonrpc::Error::internal_error()
+            },
+        )
+    }
+
+    /// A notification's work, guarded like a request's.
+    fn apply(&self, work: impl FnOnce(&mut State)) {
+        let _ = self.answer(work);
+    }
+
     /// Publishes the diagnostics of every open document: an edit of one
     /// can change those of the modules that import it.
     async fn publish(&self) {
-        let batches = self.state().all_diagnostics();
+        let batches = self
+            .answer(|state| state.all_diagnostics())
+            .unwrap_or_default();
         for (uri, diagnostics, version) in batches {
             self.client
                 .publish_diagnostics(uri, diagnostics, version)
@@ -83,7 +107,7 @@ impl LanguageServer for Backend {
         } else {
             Encoding::Utf16
         };
-        self.state().initialize(&params, encoding);
+        self.apply(|state| state.initialize(&params, encoding));
         Ok(InitializeResult {
             capabilities: ServerCapabilities {
                 position_encoding: Some(if offers_utf8 {
@@ -147,104 +171,92 @@ impl LanguageServer for Backend {
 
     async fn did_open(&self, params: DidOpenTextDocumentParams) {
         let document = params.text_document;
-        self.state()
-            .open(&document.uri, document.text, document.version);
+        self.apply(|state| state.open(&document.uri, document.text, document.version));
         self.publish().await;
     }
 
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
-        self.state().change(
-            &params.text_document.uri,
-            params.text_document.version,
-            params.content_changes,
-        );
+        let document = params.text_document;
+        self.apply(|state| state.change(&document.uri, document.version, params.content_changes));
         self.publish().await;
     }
 
     async fn did_close(&self, params: DidCloseTextDocumentParams) {
         let uri = params.text_document.uri;
-        self.state().close(&uri);
+        self.apply(|state| state.close(&uri));
         self.client.publish_diagnostics(uri, Vec::new(), None).await;
         self.publish().await;
     }
 
     async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
-        let position = params.text_document_position_params;
-        Ok(self
-            .state()
-            .hover(&position.text_document.uri, position.position))
+        let at = params.text_document_position_params;
+        self.answer(|state| state.hover(&at.text_document.uri, at.position))
     }
 
     async fn goto_definition(
         &self,
         params: GotoDefinitionParams,
     ) -> Result<Option<GotoDefinitionResponse>> {
-        let position = params.text_document_position_params;
-        Ok(self
-            .state()
-            .definition(&position.text_document.uri, position.position)
-            .map(GotoDefinitionResponse::Scalar))
+        let at = params.text_document_position_params;
+        self.answer(|state| {
+            state
+                .definition(&at.text_document.uri, at.position)
+                .map(GotoDefinitionResponse::Scalar)
+        })
     }
 
     async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
-        let position = params.text_document_position;
-        Ok(self
-            .state()
-            .completion(&position.text_document.uri, position.position)
-            .map(CompletionResponse::Array))
+        let at = params.text_document_position;
+        self.answer(|state| {
+            state
+                .completion(&at.text_document.uri, at.position)
+                .map(CompletionResponse::Array)
+        })
     }
 
     async fn references(&self, params: ReferenceParams) -> Result<Option<Vec<Location>>> {
-        let position = params.text_document_position;
-        Ok(Some(self.state().references(
-            &position.text_document.uri,
-            position.position,
-            params.context.include_declaration,
-        )))
+        let at = params.text_document_position;
+        let include_declaration = params.context.include_declaration;
+        self.answer(|state| {
+            Some(state.references(&at.text_document.uri, at.position, include_declaration))
+        })
     }
 
     async fn document_highlight(
         &self,
         params: DocumentHighlightParams,
     ) -> Result<Option<Vec<DocumentHighlight>>> {
-        let position = params.text_document_position_params;
-        Ok(Some(self.state().highlights(
-            &position.text_document.uri,
-            position.position,
-        )))
+        let at = params.text_document_position_params;
+        self.answer(|state| Some(state.highlights(&at.text_document.uri, at.position)))
     }
 
     async fn prepare_rename(
         &self,
         params: TextDocumentPositionParams,
     ) -> Result<Option<PrepareRenameResponse>> {
-        Ok(self
-            .state()
-            .prepare_rename(&params.text_document.uri, params.position)
-            .map(PrepareRenameResponse::Range))
+        self.answer(|state| {
+            state
+                .prepare_rename(&params.text_document.uri, params.position)
+                .map(PrepareRenameResponse::Range)
+        })
     }
 
     async fn rename(&self, params: RenameParams) -> Result<Option<WorkspaceEdit>> {
-        let position = params.text_document_position;
-        self.state()
-            .rename(
-                &position.text_document.uri,
-                position.position,
-                &params.new_name,
-            )
+        let at = params.text_document_position;
+        self.answer(|state| state.rename(&at.text_document.uri, at.position, &params.new_name))?
             .map(Some)
             .map_err(tower_lsp_server::jsonrpc::Error::invalid_params)
     }
 
     async fn folding_range(&self, params: FoldingRangeParams) -> Result<Option<Vec<FoldingRange>>> {
-        Ok(self.state().folding_ranges(&params.text_document.uri))
+        self.answer(|state| state.folding_ranges(&params.text_document.uri))
     }
 
     async fn diagnostic(
         &self,
         params: DocumentDiagnosticParams,
     ) -> Result<DocumentDiagnosticReportResult> {
-        let items = self.state().document_diagnostics(&params.text_document.uri);
+        let items = self.answer(|state| state.document_diagnostics(&params.text_document.uri))?;
         Ok(DocumentDiagnosticReportResult::Report(
             DocumentDiagnosticReport::Full(RelatedFullDocumentDiagnosticReport {
                 related_documents: None,
@@ -257,14 +269,12 @@ impl LanguageServer for Backend {
     }
 
     async fn signature_help(&self, params: SignatureHelpParams) -> Result<Option<SignatureHelp>> {
-        let position = params.text_document_position_params;
-        Ok(self
-            .state()
-            .signature_help(&position.text_document.uri, position.position))
+        let at = params.text_document_position_params;
+        self.answer(|state| state.signature_help(&at.text_document.uri, at.position))
     }
 
     async fn document_color(&self, params: DocumentColorParams) -> Result<Vec<ColorInformation>> {
-        Ok(self.state().colors(&params.text_document.uri))
+        self.answer(|state| state.colors(&params.text_document.uri))
     }
 
     async fn color_presentation(
@@ -275,16 +285,17 @@ impl LanguageServer for Backend {
     }
 
     async fn document_link(&self, params: DocumentLinkParams) -> Result<Option<Vec<DocumentLink>>> {
-        Ok(Some(self.state().links(&params.text_document.uri)))
+        self.answer(|state| Some(state.links(&params.text_document.uri)))
     }
 
     async fn document_symbol(
         &self,
         params: DocumentSymbolParams,
     ) -> Result<Option<DocumentSymbolResponse>> {
-        Ok(self
-            .state()
-            .document_symbols(&params.text_document.uri)
-            .map(DocumentSymbolResponse::Nested))
+        self.answer(|state| {
+            state
+                .document_symbols(&params.text_document.uri)
+                .map(DocumentSymbolResponse::Nested)
+        })
     }
 }
