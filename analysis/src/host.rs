@@ -329,6 +329,16 @@ impl AnalysisHost {
             .map(|(file, _)| *file)
     }
 
+    /// What to offer at a byte offset: module members after `m::`, members
+    /// after `value.`, else the names in scope.
+    pub fn completions(
+        &self,
+        file: FileId,
+        offset: usize,
+    ) -> Vec<crate::ide::completion::Completion> {
+        crate::ide::completion::completions(&self.db, self.workspace, file, offset)
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

@@ -2,6 +2,7 @@
 //! under the cursor and where it is declared, the type there, and the
 //! names in scope there.
 
+pub mod completion;
 pub mod inspect;
 pub mod references;
 pub mod signature_help;

@@ -282,14 +282,21 @@ impl State {
     pub fn completion(&self, uri: &Uri, position: Position) -> Option<Vec<CompletionItem>> {
         let file = self.file_of(uri)?;
         let offset = self.offset_of(file, position);
+        use mdl_analysis::ide::completion::CompletionKind as Kind;
         Some(
             self.host
-                .scope_at(file, offset)
+                .completions(file, offset)
                 .into_iter()
                 .map(|entry| CompletionItem {
-                    label: entry.name.clone(),
-                    kind: Some(completion_kind(&entry.kind)),
-                    detail: Some(describe_kind(&entry.kind).to_string()),
+                    label: entry.label.clone(),
+                    kind: Some(match &entry.kind {
+                        Kind::Symbol(kind) => completion_kind(kind),
+                        Kind::Member => CompletionItemKind::FIELD,
+                    }),
+                    detail: entry.detail.clone().or_else(|| match &entry.kind {
+                        Kind::Symbol(kind) => Some(describe_kind(kind).to_string()),
+                        Kind::Member => None,
+                    }),
                     ..Default::default()
                 })
                 .collect(),

@@ -1,0 +1,150 @@
+//! Completion by context: after `m::` the declarations a module exports,
+//! after `value.` the members of its type (struct fields, vector
+//! components, the fields of the material types), and elsewhere the names
+//! in scope (`scope_at`).
+
+use crate::db::Db;
+use crate::hir::ItemKind;
+use crate::hir::infer::member_type;
+use crate::hir::signatures::{describe_type, struct_fields};
+use crate::input::{SourceFile, Workspace};
+use crate::modules::{ModuleRef, module_exports, module_imports};
+use crate::types::Type;
+
+use super::{SymbolKind, scope_at, type_at};
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Completion {
+    pub label: String,
+    pub kind: CompletionKind,
+    /// A type or what the name is.
+    pub detail: Option<String>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum CompletionKind {
+    Symbol(SymbolKind),
+    Member,
+}
+
+pub fn completions(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    offset: usize,
+) -> Vec<Completion> {
+    let text = file.text(db);
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let partial = before
+        .trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_')
+        .len();
+    let head = &before[..partial];
+    if let Some(qualifier) = head.strip_suffix("::") {
+        let start = qualifier
+            .trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_' || c == ':')
+            .len();
+        let qualifier = qualifier[start..].trim_start_matches("::");
+        return module_members(db, workspace, file, qualifier);
+    }
+    if let Some(object_end) = head.strip_suffix('.').map(str::len)
+        && object_end > 0
+        && let Some(ty) = type_at(db, workspace, file, object_end - 1)
+    {
+        return members(db, workspace, &ty);
+    }
+    scope_at(db, workspace, file, offset)
+        .into_iter()
+        .map(|entry| Completion {
+            label: entry.name,
+            kind: CompletionKind::Symbol(entry.kind),
+            detail: None,
+        })
+        .collect()
+}
+
+/// What the module imported with that qualifier exports.
+fn module_members(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    qualifier: &str,
+) -> Vec<Completion> {
+    let mut found = Vec::new();
+    for import in module_imports(db, workspace, file)
+        .iter()
+        .filter(|import| import.path.qualifier().trim_start_matches("::") == qualifier)
+    {
+        let Ok(ModuleRef::File(target)) = import.target else {
+            continue;
+        };
+        for (name, declarations) in &module_exports(db, workspace, target).names {
+            if !crate::modules::import_brings(db, workspace, import, name) {
+                continue;
+            }
+            let Some(first) = declarations.first() else {
+                continue;
+            };
+            let kind = first.kind;
+            if found.iter().any(|c: &Completion| c.label == *name) {
+                continue;
+            }
+            found.push(Completion {
+                label: name.clone(),
+                kind: CompletionKind::Symbol(SymbolKind::Item(kind)),
+                detail: Some(if declarations.len() > 1 && kind == ItemKind::Function {
+                    format!("{} ({} overloads)", kind.describe(), declarations.len())
+                } else {
+                    kind.describe().to_string()
+                }),
+            });
+        }
+    }
+    found
+}
+
+/// The members of a value of type `ty`.
+fn members(db: &dyn Db, workspace: Workspace, ty: &Type) -> Vec<Completion> {
+    let names: Vec<String> = match ty {
+        Type::Struct(item) => struct_fields(db, workspace, *item)
+            .iter()
+            .map(|field| field.name.clone())
+            .collect(),
+        Type::Vector(_, n) => ["x", "y", "z", "w"][..usize::from(*n)]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        Type::Material => [
+            "thin_walled",
+            "surface",
+            "backface",
+            "ior",
+            "volume",
+            "geometry",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        Type::MaterialSurface => vec!["scattering".into(), "emission".into()],
+        Type::MaterialEmission => vec!["emission".into(), "intensity".into(), "mode".into()],
+        Type::MaterialVolume => vec![
+            "scattering".into(),
+            "absorption_coefficient".into(),
+            "scattering_coefficient".into(),
+        ],
+        Type::MaterialGeometry => vec![
+            "displacement".into(),
+            "cutout_opacity".into(),
+            "normal".into(),
+        ],
+        _ => Vec::new(),
+    };
+    names
+        .into_iter()
+        .map(|name| Completion {
+            detail: member_type(db, workspace, ty, &name).map(|t| describe_type(db, &t)),
+            label: name,
+            kind: CompletionKind::Member,
+        })
+        .collect()
+}
