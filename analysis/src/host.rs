@@ -339,6 +339,11 @@ impl AnalysisHost {
         crate::ide::completion::completions(&self.db, self.workspace, file, offset)
     }
 
+    /// What every name of the file is, for semantic highlighting.
+    pub fn semantic_tokens(&self, file: FileId) -> Vec<crate::ide::semantic::Token> {
+        crate::ide::semantic::semantic_tokens(&self.db, self.workspace, file)
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

@@ -514,3 +514,56 @@ fn signature_help_names_the_overloads_and_the_active_parameter() {
     assert_eq!(help["activeParameter"], 2);
     client.stop();
 }
+
+#[test]
+fn semantic_tokens_are_encoded_with_the_legend() {
+    let root = workspace("tokens");
+    let main = root.join("tok.mdl");
+    let text = "mdl 1.4;\nstruct pair { float a; };\nfloat f(pair p) { return p.a; }\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    let capabilities = initialize(&mut client, &root);
+    let legend = &capabilities["capabilities"]["semanticTokensProvider"]["legend"];
+    let types: Vec<&str> = legend["tokenTypes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|t| t.as_str())
+        .collect();
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    client.diagnostics_for(&main_uri);
+    let tokens = client.request(
+        "textDocument/semanticTokens/full",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    let data: Vec<u64> = tokens["data"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(data.len() % 5, 0);
+    // Decode: the first token is `pair` at line 1, column 7, a struct.
+    assert_eq!(&data[..3], &[1, 7, 4]);
+    assert_eq!(types[data[3] as usize], "struct");
+    let lines: Vec<(u64, u64, &str)> = {
+        let (mut line, mut start) = (0, 0);
+        data.chunks(5)
+            .map(|chunk| {
+                if chunk[0] > 0 {
+                    start = 0;
+                }
+                line += chunk[0];
+                start += chunk[1];
+                (line, start, types[chunk[3] as usize])
+            })
+            .collect()
+    };
+    assert!(lines.contains(&(2, 8, "struct")), "{lines:?}");
+    assert!(lines.contains(&(2, 13, "parameter")), "{lines:?}");
+    client.stop();
+}

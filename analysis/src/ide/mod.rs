@@ -5,6 +5,7 @@
 pub mod completion;
 pub mod inspect;
 pub mod references;
+pub mod semantic;
 pub mod signature_help;
 
 use std::ops::Range;

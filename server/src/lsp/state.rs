@@ -463,6 +463,55 @@ impl State {
         })
     }
 
+    /// The semantic tokens of the document (or of a range of it), encoded
+    /// relative to each other as LSP wants them.
+    pub fn semantic_tokens(&self, uri: &Uri, range: Option<Range>) -> Option<SemanticTokens> {
+        let file = self.file_of(uri)?;
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let (from, to) = match range {
+            Some(range) => (
+                positions::offset(text, range.start, encoding),
+                positions::offset(text, range.end, encoding),
+            ),
+            None => (0, text.len()),
+        };
+        let mut data = Vec::new();
+        let (mut previous_line, mut previous_start) = (0, 0);
+        for token in self.host.semantic_tokens(file) {
+            if token.range.start < from || token.range.end > to {
+                continue;
+            }
+            let start = positions::position(text, token.range.start, encoding);
+            let end = positions::position(text, token.range.end, encoding);
+            if end.line != start.line {
+                continue;
+            }
+            let delta_line = start.line - previous_line;
+            let delta_start = if delta_line == 0 {
+                start.character - previous_start
+            } else {
+                start.character
+            };
+            data.push(SemanticToken {
+                delta_line,
+                delta_start,
+                length: end.character - start.character,
+                token_type: mdl_analysis::ide::semantic::TokenKind::ALL
+                    .iter()
+                    .position(|kind| *kind == token.kind)
+                    .unwrap_or(0) as u32,
+                token_modifiers_bitset: token.modifiers,
+            });
+            previous_line = start.line;
+            previous_start = start.character;
+        }
+        Some(SemanticTokens {
+            result_id: None,
+            data,
+        })
+    }
+
     /// `color(r, g, b)` and `color(v)` with number literals: a swatch and a
     /// picker in the editor.
     pub fn colors(&self, uri: &Uri) -> Vec<ColorInformation> {
@@ -591,6 +640,21 @@ impl State {
             }
         }
         Some(symbols)
+    }
+}
+
+/// The token types and modifiers the server's semantic tokens use.
+pub fn semantic_legend() -> SemanticTokensLegend {
+    use mdl_analysis::ide::semantic::{MODIFIER_NAMES, TokenKind};
+    SemanticTokensLegend {
+        token_types: TokenKind::ALL
+            .iter()
+            .map(|kind| SemanticTokenType::new(kind.name()))
+            .collect(),
+        token_modifiers: MODIFIER_NAMES
+            .iter()
+            .map(|name| SemanticTokenModifier::new(name))
+            .collect(),
     }
 }
 
