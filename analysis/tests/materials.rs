@@ -178,3 +178,21 @@ fn let_expressions_belong_to_materials_and_variants_sections_12_7_and_13_8() {
         vec![]
     );
 }
+
+#[test]
+fn a_function_variant_s_let_variables_have_parameter_types_section_12_7() {
+    assert_eq!(
+        check(&module(
+            "float g(float a = 1.0) { return a; }\nfloat v(*) = let { bsdf b = df::specular_bsdf(); } in g(a: 2.0);"
+        )),
+        vec![("material-type-in-function", "bsdf".to_string())]
+    );
+    // A material variant's let may hold any type (13.8).
+    assert_eq!(
+        check(&module(
+            "material base(color tint = color(1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n\
+             material v(*) = let { color c = color(0.5); } in base(tint: c);"
+        )),
+        vec![]
+    );
+}

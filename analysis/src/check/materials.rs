@@ -44,6 +44,9 @@ pub fn check_unit(
         if node.kind() == "function_declaration" {
             checker.declaration(node);
         }
+        if node.kind() == "function_variant" {
+            checker.function_variant_lets(node);
+        }
     }
     checker.let_assignments(tree);
     checker.diagnostics
@@ -205,6 +208,35 @@ impl Checker<'_> {
         }
         if signature_ok {
             self.restricted_values(body, &reported);
+        }
+    }
+
+    /// Section 12.7: the variables of a function variant's let-expression
+    /// "can be of any MDL type permitted for function parameters", which
+    /// excludes the material and distribution function types; a material
+    /// variant's may be of any type (13.8).
+    fn function_variant_lets(&mut self, variant: Node) {
+        let is_material = variant
+            .child_by_field_name("return_type")
+            .is_some_and(|ty| self.lower(ty) == Type::Material);
+        let Some(body) = variant.child_by_field_name("body") else {
+            return;
+        };
+        if is_material || body.kind() != "let_expression" {
+            return;
+        }
+        let mut cursor = body.walk();
+        let declarations: Vec<Node> = body
+            .named_children(&mut cursor)
+            .filter(|child| child.kind() == "variable_declaration")
+            .collect();
+        for declaration in declarations {
+            let Some(ty_node) = declaration.child_by_field_name("type") else {
+                continue;
+            };
+            if let Some(part) = self.restricted_part(&self.lower(ty_node), 0) {
+                self.restricted_in_function(ty_node, &part, "let variable of a function variant");
+            }
         }
     }
 
