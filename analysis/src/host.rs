@@ -344,6 +344,24 @@ impl AnalysisHost {
         crate::ide::semantic::semantic_tokens(&self.db, self.workspace, file)
     }
 
+    /// The modules on the search paths (the standard ones included) that
+    /// export a declaration of that name, by qualified name, sorted.
+    pub fn modules_exporting(&self, name: &str) -> Vec<String> {
+        let mut found: Vec<String> = crate::modules::file_locations(&self.db, self.workspace)
+            .iter()
+            .filter(|(file, location)| {
+                location.canonical.ends_with(".mdl")
+                    && crate::modules::module_exports(&self.db, self.workspace, **file)
+                        .names
+                        .contains_key(name)
+            })
+            .map(|(_, location)| location.module_name())
+            .collect();
+        found.sort();
+        found.dedup();
+        found
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

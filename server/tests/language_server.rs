@@ -567,3 +567,51 @@ fn semantic_tokens_are_encoded_with_the_legend() {
     assert!(lines.contains(&(2, 13, "parameter")), "{lines:?}");
     client.stop();
 }
+
+#[test]
+fn quick_fixes_add_imports_and_the_version_line() {
+    let root = workspace("fixes");
+    let main = root.join("fix.mdl");
+    let text = "mdl 1.4;\nfloat f() { return lib::shapes::scale(1.0) + scale(2.0); }\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    let published = client.diagnostics_for(&main_uri);
+    let diagnostics = published["diagnostics"].clone();
+    let actions = client.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": main_uri},
+               "range": {"start": {"line": 1, "character": 0}, "end": {"line": 1, "character": 60}},
+               "context": {"diagnostics": diagnostics}}),
+    );
+    let titles: Vec<&str> = actions
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|action| action["title"].as_str())
+        .collect();
+    assert!(
+        titles.contains(&"Add `import ::lib::shapes::*;`"),
+        "{titles:?}"
+    );
+    assert!(
+        titles.contains(&"Add `using ::lib::shapes import scale;`"),
+        "{titles:?}"
+    );
+    // The edit goes after the version line.
+    let import = actions
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|action| action["title"] == "Add `import ::lib::shapes::*;`")
+        .unwrap();
+    let edit = &import["edit"]["changes"][&main_uri][0];
+    assert_eq!(edit["range"]["start"], json!({"line": 0, "character": 8}));
+    assert_eq!(edit["newText"], "\nimport ::lib::shapes::*;");
+    client.stop();
+}

@@ -512,6 +512,104 @@ impl State {
         })
     }
 
+    /// Quick fixes for the diagnostics in the request: the import of a
+    /// module named but not imported, a `using` import for an unknown
+    /// name that a module exports, and a missing version line.
+    pub fn code_actions(&self, uri: &Uri, context: &CodeActionContext) -> CodeActionResponse {
+        let Some(file) = self.file_of(uri) else {
+            return Vec::new();
+        };
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let after_imports = self.import_insertion(file);
+        let insert = |at: usize, line: String| {
+            let position = positions::position(text, at, encoding);
+            TextEdit::new(Range::new(position, position), line)
+        };
+        let mut actions = Vec::new();
+        let mut offer = |title: String, edit: TextEdit, diagnostic: &Diagnostic| {
+            actions.push(CodeActionOrCommand::CodeAction(CodeAction {
+                title,
+                kind: Some(CodeActionKind::QUICKFIX),
+                diagnostics: Some(vec![diagnostic.clone()]),
+                edit: Some(WorkspaceEdit {
+                    changes: Some(HashMap::from([(uri.clone(), vec![edit])])),
+                    ..Default::default()
+                }),
+                is_preferred: Some(true),
+                ..Default::default()
+            }));
+        };
+        for diagnostic in &context.diagnostics {
+            let code = match &diagnostic.code {
+                Some(NumberOrString::String(code)) => code.as_str(),
+                _ => continue,
+            };
+            let start = positions::offset(text, diagnostic.range.start, encoding);
+            let end = positions::offset(text, diagnostic.range.end, encoding);
+            let written = text.get(start..end).unwrap_or("");
+            match code {
+                "missing-version" => offer(
+                    "Insert `mdl 1.4;`".to_string(),
+                    insert(0, "mdl 1.4;\n".to_string()),
+                    diagnostic,
+                ),
+                "module-not-imported" => {
+                    let qualifier = written
+                        .rsplit_once("::")
+                        .map_or(written, |(qualifier, _)| qualifier)
+                        .trim_start_matches("::");
+                    if self.host.module_file(qualifier).is_some() {
+                        let line = format!("\nimport ::{qualifier}::*;");
+                        offer(
+                            format!("Add `import ::{qualifier}::*;`"),
+                            insert(after_imports, line),
+                            diagnostic,
+                        );
+                    }
+                }
+                "unknown-name" if !written.contains("::") => {
+                    for module in self.host.modules_exporting(written).into_iter().take(5) {
+                        let line = format!("\nusing {module} import {written};");
+                        offer(
+                            format!("Add `using {module} import {written};`"),
+                            insert(after_imports, line.clone()),
+                            diagnostic,
+                        );
+                        let qualified = format!("\nimport {module}::{written};");
+                        offer(
+                            format!(
+                                "Add `import {module}::{written};` (then write `{}::{written}`)",
+                                module.trim_start_matches("::")
+                            ),
+                            insert(after_imports, qualified),
+                            diagnostic,
+                        );
+                    }
+                }
+                _ => {}
+            }
+        }
+        actions
+    }
+
+    /// Where a new import goes: after the last import (or the version
+    /// line).
+    fn import_insertion(&self, file: FileId) -> usize {
+        let root = self.host.syntax_tree(file).root_node();
+        let mut cursor = root.walk();
+        root.named_children(&mut cursor)
+            .filter(|node| {
+                matches!(
+                    node.kind(),
+                    "import_declaration" | "using_declaration" | "version_declaration"
+                )
+            })
+            .map(|node| node.end_byte())
+            .max()
+            .unwrap_or(0)
+    }
+
     /// `color(r, g, b)` and `color(v)` with number literals: a swatch and a
     /// picker in the editor.
     pub fn colors(&self, uri: &Uri) -> Vec<ColorInformation> {
