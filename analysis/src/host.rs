@@ -362,6 +362,12 @@ impl AnalysisHost {
         found
     }
 
+    /// What the annotations of the symbol at a byte offset say: display
+    /// name, description, ranges, deprecation, a parameter's enable_if.
+    pub fn hover_notes(&self, file: FileId, offset: usize) -> Vec<String> {
+        crate::ide::hover_notes::hover_notes(&self.db, self.workspace, file, offset)
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

@@ -92,3 +92,28 @@ fn the_scope_at_a_position_lists_what_is_visible_there() {
         );
     }
 }
+
+#[test]
+fn hover_notes_come_from_the_standard_annotations_section_18() {
+    let text = "mdl 1.4;\nimport ::anno::*;\n\
+        export material m(\n  bool coated = false,\n  float weight = 0.5 [[ anno::display_name(\"Weight\"), anno::description(\"How much\"), anno::hard_range(0.0, 1.0), anno::enable_if(\"coated\") ]]\n) [[ anno::description(\"A material\") ]] = material();\n\
+        export material n() = m(weight: 0.25);\n";
+    let mut host = mdl_analysis::AnalysisHost::new();
+    let file = host.add_file(text.to_string());
+    host.set_search_roots(vec![(
+        "/root".to_string(),
+        std::collections::BTreeMap::from([("/m.mdl".to_string(), file)]),
+    )]);
+    let weight = text.find("weight =").unwrap() + 1;
+    assert_eq!(
+        host.hover_notes(file, weight),
+        [
+            "**Weight**",
+            "How much",
+            "range 0.0 to 1.0",
+            "enabled if `coated`: false for the defaults"
+        ]
+    );
+    let use_of_m = text.rfind("m(weight").unwrap();
+    assert_eq!(host.hover_notes(file, use_of_m), ["A material"]);
+}

@@ -3,6 +3,7 @@
 //! names in scope there.
 
 pub mod completion;
+pub mod hover_notes;
 pub mod inspect;
 pub mod references;
 pub mod semantic;

@@ -248,6 +248,7 @@ impl State {
             if let Some(value) = &symbol.value {
                 lines.push(format!("value: `{value}`"));
             }
+            lines.extend(self.host.hover_notes(file, offset));
             lines.push(describe_kind(&symbol.kind).to_string());
             return Some(Hover {
                 contents: HoverContents::Markup(MarkupContent {
