@@ -368,6 +368,81 @@ impl AnalysisHost {
         crate::ide::hover_notes::hover_notes(&self.db, self.workspace, file, offset)
     }
 
+    /// Parameter names for the positional arguments of the resolved calls
+    /// in `range`: (the argument's start, the parameter's name).
+    pub fn parameter_hints(&self, file: FileId, range: Range<usize>) -> Vec<(usize, String)> {
+        let types = crate::hir::infer::file_types(&self.db, self.workspace, file);
+        let root = file.syntax(&self.db).tree.root_node();
+        let mut hints = Vec::new();
+        for call in types
+            .calls
+            .iter()
+            .filter(|call| range.start <= call.range.start && call.range.end <= range.end)
+        {
+            let Some(signature) =
+                crate::hir::signatures::function_signature(&self.db, self.workspace, call.callee)
+            else {
+                continue;
+            };
+            let Some(arguments) = root
+                .descendant_for_byte_range(call.range.start, call.range.end)
+                .and_then(|name| {
+                    std::iter::successors(Some(name), |n| n.parent())
+                        .find(|n| n.kind() == "call_expression")
+                })
+                .and_then(|call| call.child_by_field_name("arguments"))
+            else {
+                continue;
+            };
+            let mut cursor = arguments.walk();
+            for (argument, parameter) in arguments
+                .named_children(&mut cursor)
+                .take_while(|argument| argument.kind() != "named_argument")
+                .zip(&signature.parameters)
+            {
+                // `f(x)` where the argument already says the name.
+                if self.file_text(file)[argument.byte_range()] != parameter.name {
+                    hints.push((argument.start_byte(), parameter.name.clone()));
+                }
+            }
+        }
+        hints.sort();
+        hints
+    }
+
+    /// Module-level declarations of the search roots' files whose names
+    /// contain the query's characters in order: (file, item, name range).
+    pub fn workspace_symbols(&self, query: &str) -> Vec<(FileId, crate::hir::Item, Range<usize>)> {
+        let query = query.to_lowercase();
+        let matches = |name: &str| {
+            let mut wanted = query.chars().peekable();
+            for c in name.to_lowercase().chars() {
+                if wanted.peek() == Some(&c) {
+                    wanted.next();
+                }
+            }
+            wanted.peek().is_none()
+        };
+        let mut found = Vec::new();
+        for file in self.user_files() {
+            for (index, item) in crate::hir::module_items(&self.db, file)
+                .items
+                .iter()
+                .enumerate()
+            {
+                if matches(&item.name) {
+                    found.push((
+                        file,
+                        item.clone(),
+                        crate::hir::item_name_range(&self.db, file, index),
+                    ));
+                }
+            }
+        }
+        found.truncate(500);
+        found
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

@@ -615,3 +615,41 @@ fn quick_fixes_add_imports_and_the_version_line() {
     assert_eq!(edit["newText"], "\nimport ::lib::shapes::*;");
     client.stop();
 }
+
+#[test]
+fn inlay_hints_and_workspace_symbols() {
+    let root = workspace("hints");
+    let main = root.join("hints.mdl");
+    let text = "mdl 1.4;\nimport ::lib::shapes::*;\nfloat f(float x) { return lib::shapes::scale(1.0, factor: 3.0) + lib::shapes::scale(x); }\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    client.diagnostics_for(&main_uri);
+    let hints = client.request(
+        "textDocument/inlayHint",
+        json!({"textDocument": {"uri": main_uri},
+               "range": {"start": {"line": 0, "character": 0}, "end": {"line": 3, "character": 0}}}),
+    );
+    let labels: Vec<&str> = hints
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|hint| hint["label"].as_str())
+        .collect();
+    // `1.0` gets `x:`; the named `factor:` needs none; `scale(x)` says it.
+    assert_eq!(labels, ["x:"]);
+    let symbols = client.request("workspace/symbol", json!({"query": "scl"}));
+    let names: Vec<&str> = symbols
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|s| s["name"].as_str())
+        .collect();
+    assert_eq!(names, ["scale"]);
+    client.stop();
+}

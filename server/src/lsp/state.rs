@@ -611,6 +611,49 @@ impl State {
             .unwrap_or(0)
     }
 
+    /// The parameter names of positional arguments.
+    pub fn inlay_hints(&self, uri: &Uri, range: Range) -> Option<Vec<InlayHint>> {
+        let file = self.file_of(uri)?;
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let bytes = positions::offset(text, range.start, encoding)
+            ..positions::offset(text, range.end, encoding);
+        Some(
+            self.host
+                .parameter_hints(file, bytes)
+                .into_iter()
+                .map(|(at, name)| InlayHint {
+                    position: positions::position(text, at, encoding),
+                    label: InlayHintLabel::String(format!("{name}:")),
+                    kind: Some(InlayHintKind::PARAMETER),
+                    text_edits: None,
+                    tooltip: None,
+                    padding_left: None,
+                    padding_right: Some(true),
+                    data: None,
+                })
+                .collect(),
+        )
+    }
+
+    #[allow(deprecated)]
+    pub fn workspace_symbols(&self, query: &str) -> Vec<SymbolInformation> {
+        self.host
+            .workspace_symbols(query)
+            .into_iter()
+            .filter_map(|(file, item, range)| {
+                Some(SymbolInformation {
+                    name: item.name.clone(),
+                    kind: symbol_kind(item.kind),
+                    tags: None,
+                    deprecated: None,
+                    location: self.location(file, &range)?,
+                    container_name: None,
+                })
+            })
+            .collect()
+    }
+
     /// `color(r, g, b)` and `color(v)` with number literals: a swatch and a
     /// picker in the editor.
     pub fn colors(&self, uri: &Uri) -> Vec<ColorInformation> {
@@ -699,7 +742,6 @@ impl State {
 
     #[allow(deprecated)]
     pub fn document_symbols(&self, uri: &Uri) -> Option<Vec<DocumentSymbol>> {
-        use mdl_analysis::hir::ItemKind;
         let file = self.file_of(uri)?;
         let text = self.host.file_text(file);
         let encoding = self.encoding();
@@ -711,16 +753,7 @@ impl State {
             let symbol = DocumentSymbol {
                 name: item.name.clone(),
                 detail: Some(item.kind.describe().to_string()),
-                kind: match item.kind {
-                    ItemKind::Function | ItemKind::Variant => SymbolKind::FUNCTION,
-                    ItemKind::Struct => SymbolKind::STRUCT,
-                    ItemKind::Enum => SymbolKind::ENUM,
-                    ItemKind::EnumValue => SymbolKind::ENUM_MEMBER,
-                    ItemKind::Typedef => SymbolKind::TYPE_PARAMETER,
-                    ItemKind::Constant => SymbolKind::CONSTANT,
-                    ItemKind::Annotation => SymbolKind::INTERFACE,
-                    ItemKind::StructCategory => SymbolKind::CLASS,
-                },
+                kind: symbol_kind(item.kind),
                 tags: None,
                 deprecated: None,
                 range: positions::range(text, range, encoding),
@@ -791,6 +824,20 @@ fn literal_number(text: &str, kind: &str) -> Option<f32> {
         "integer_literal" => text.parse::<i64>().ok().map(|v| v as f32),
         "float_literal" => text.trim_end_matches(['f', 'F', 'd', 'D']).parse().ok(),
         _ => None,
+    }
+}
+
+fn symbol_kind(kind: mdl_analysis::hir::ItemKind) -> SymbolKind {
+    use mdl_analysis::hir::ItemKind;
+    match kind {
+        ItemKind::Function | ItemKind::Variant => SymbolKind::FUNCTION,
+        ItemKind::Struct => SymbolKind::STRUCT,
+        ItemKind::Enum => SymbolKind::ENUM,
+        ItemKind::EnumValue => SymbolKind::ENUM_MEMBER,
+        ItemKind::Typedef => SymbolKind::TYPE_PARAMETER,
+        ItemKind::Constant => SymbolKind::CONSTANT,
+        ItemKind::Annotation => SymbolKind::INTERFACE,
+        ItemKind::StructCategory => SymbolKind::CLASS,
     }
 }
 
