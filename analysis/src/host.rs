@@ -443,6 +443,24 @@ impl AnalysisHost {
         found
     }
 
+    /// The declaration of the struct or enum type of what is at `offset`
+    /// (a name or an expression): its file and name range.
+    pub fn type_definition(&self, file: FileId, offset: usize) -> Option<(FileId, Range<usize>)> {
+        let ty = crate::ide::type_at(&self.db, self.workspace, file, offset)?;
+        let item = match ty {
+            crate::types::Type::Struct(item) | crate::types::Type::Enum(item) => item,
+            crate::types::Type::Array(element, _) => match *element {
+                crate::types::Type::Struct(item) | crate::types::Type::Enum(item) => item,
+                _ => return None,
+            },
+            _ => return None,
+        };
+        Some((
+            item.file,
+            crate::hir::item_name_range(&self.db, item.file, item.index),
+        ))
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

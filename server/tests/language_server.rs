@@ -653,3 +653,55 @@ fn inlay_hints_and_workspace_symbols() {
     assert_eq!(names, ["scale"]);
     client.stop();
 }
+
+#[test]
+fn type_definition_and_selection_ranges() {
+    let root = workspace("typedef");
+    let main = root.join("types.mdl");
+    let text = "mdl 1.4;\nstruct pair { float a; };\nfloat f(pair p) { return p.a; }\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    client.diagnostics_for(&main_uri);
+    let line = text.lines().nth(2).unwrap();
+    let use_of_p = line.rfind("p.a").unwrap();
+    let target = client.request(
+        "textDocument/typeDefinition",
+        json!({"textDocument": {"uri": main_uri}, "position": {"line": 2, "character": use_of_p}}),
+    );
+    assert_eq!(target["range"]["start"], json!({"line": 1, "character": 7}));
+    let selections = client.request(
+        "textDocument/selectionRange",
+        json!({"textDocument": {"uri": main_uri}, "positions": [{"line": 2, "character": use_of_p + 2}]}),
+    );
+    // Innermost first: `a`, then `p.a`, ..., up to the whole file.
+    let mut depth = 0;
+    let mut selection = &selections[0];
+    while !selection["parent"].is_null() {
+        depth += 1;
+        selection = &selection["parent"];
+    }
+    assert!(depth >= 4, "{selections}");
+    assert_eq!(
+        selection["range"]["start"],
+        json!({"line": 0, "character": 0})
+    );
+    // Keywords complete too.
+    let completion = client.request(
+        "textDocument/completion",
+        json!({"textDocument": {"uri": main_uri}, "position": {"line": 2, "character": use_of_p}}),
+    );
+    assert!(
+        completion
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|item| item["label"] == "float3")
+    );
+    client.stop();
+}

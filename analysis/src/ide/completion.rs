@@ -25,6 +25,7 @@ pub struct Completion {
 pub enum CompletionKind {
     Symbol(SymbolKind),
     Member,
+    Keyword,
 }
 
 pub fn completions(
@@ -53,15 +54,74 @@ pub fn completions(
     {
         return members(db, workspace, &ty);
     }
-    scope_at(db, workspace, file, offset)
+    let mut found: Vec<Completion> = scope_at(db, workspace, file, offset)
         .into_iter()
         .map(|entry| Completion {
             label: entry.name,
             kind: CompletionKind::Symbol(entry.kind),
             detail: None,
         })
-        .collect()
+        .collect();
+    // The built-in types and the keywords (5.5, 5.6), after the names.
+    found.extend(KEYWORDS.iter().map(|keyword| Completion {
+        label: keyword.to_string(),
+        kind: CompletionKind::Keyword,
+        detail: None,
+    }));
+    found
 }
+
+/// The keywords and built-in type names of MDL 1.4 an author types.
+const KEYWORDS: [&str; 48] = [
+    "bool",
+    "bool2",
+    "bool3",
+    "bool4",
+    "int",
+    "int2",
+    "int3",
+    "int4",
+    "float",
+    "float2",
+    "float3",
+    "float4",
+    "double",
+    "double2",
+    "double3",
+    "double4",
+    "float2x2",
+    "float3x3",
+    "float4x4",
+    "color",
+    "string",
+    "texture_2d",
+    "texture_3d",
+    "texture_cube",
+    "texture_ptex",
+    "light_profile",
+    "bsdf_measurement",
+    "bsdf",
+    "edf",
+    "vdf",
+    "material",
+    "uniform",
+    "varying",
+    "const",
+    "export",
+    "import",
+    "using",
+    "struct",
+    "enum",
+    "typedef",
+    "annotation",
+    "if",
+    "else",
+    "for",
+    "while",
+    "return",
+    "switch",
+    "let",
+];
 
 /// What the module imported with that qualifier exports.
 fn module_members(

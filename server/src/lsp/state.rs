@@ -293,10 +293,11 @@ impl State {
                     kind: Some(match &entry.kind {
                         Kind::Symbol(kind) => completion_kind(kind),
                         Kind::Member => CompletionItemKind::FIELD,
+                        Kind::Keyword => CompletionItemKind::KEYWORD,
                     }),
                     detail: entry.detail.clone().or_else(|| match &entry.kind {
                         Kind::Symbol(kind) => Some(describe_kind(kind).to_string()),
-                        Kind::Member => None,
+                        Kind::Member | Kind::Keyword => None,
                     }),
                     ..Default::default()
                 })
@@ -609,6 +610,52 @@ impl State {
             .map(|node| node.end_byte())
             .max()
             .unwrap_or(0)
+    }
+
+    pub fn type_definition(&self, uri: &Uri, position: Position) -> Option<Location> {
+        let file = self.file_of(uri)?;
+        let offset = self.offset_of(file, position);
+        let (declared_in, range) = self.host.type_definition(file, offset)?;
+        self.location(declared_in, &range)
+    }
+
+    /// For each position, the syntax nodes around it, innermost first.
+    pub fn selection_ranges(
+        &self,
+        uri: &Uri,
+        positions: &[Position],
+    ) -> Option<Vec<SelectionRange>> {
+        let file = self.file_of(uri)?;
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let root = self.host.syntax_tree(file).root_node();
+        Some(
+            positions
+                .iter()
+                .map(|position| {
+                    let offset = positions::offset(text, *position, encoding);
+                    let mut ranges = Vec::new();
+                    let mut node = root.descendant_for_byte_range(offset, offset);
+                    while let Some(current) = node {
+                        if ranges.last() != Some(&current.byte_range()) {
+                            ranges.push(current.byte_range());
+                        }
+                        node = current.parent();
+                    }
+                    let mut selection: Option<SelectionRange> = None;
+                    for range in ranges.into_iter().rev() {
+                        selection = Some(SelectionRange {
+                            range: positions::range(text, &range, encoding),
+                            parent: selection.map(Box::new),
+                        });
+                    }
+                    selection.unwrap_or(SelectionRange {
+                        range: Range::new(*position, *position),
+                        parent: None,
+                    })
+                })
+                .collect(),
+        )
     }
 
     /// The parameter names of positional arguments.
