@@ -705,3 +705,79 @@ fn type_definition_and_selection_ranges() {
     );
     client.stop();
 }
+
+#[test]
+fn large_and_pathological_documents_are_answered() {
+    let root = workspace("robust");
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    // 10 MB: a long comment, many small functions, then a mistake.
+    let mut big = String::from("mdl 1.4;\n");
+    let comment = format!("// {}\n", "x".repeat(1000));
+    while big.len() < 9 * 1024 * 1024 {
+        big.push_str(&comment);
+    }
+    for i in 0..2000 {
+        big.push_str(&format!("float f{i}(float x) {{ return x * {i}.0; }}\n"));
+    }
+    big.push_str("float last() { return nothing; }\n");
+    let big_path = root.join("big.mdl");
+    let big_uri = uri(&big_path);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": big_uri, "languageId": "mdl", "version": 1, "text": big}}),
+    );
+    let published = client.diagnostics_for(&big_uri);
+    assert!(
+        published["diagnostics"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|d| d["code"] == "unknown-name")
+    );
+    let lines = big.matches('\n').count();
+    let hover = client.request(
+        "textDocument/hover",
+        // `x` of `float f1999(float x)`.
+        json!({"textDocument": {"uri": big_uri}, "position": {"line": lines - 2, "character": 18}}),
+    );
+    assert!(!hover.is_null());
+    // Deep nesting and half-typed text.
+    for (name, text) in [
+        (
+            "deep.mdl",
+            format!(
+                "mdl 1.4;\nfloat f() {{ return {}1{}; }}\n",
+                "(".repeat(3000),
+                ")".repeat(3000)
+            ),
+        ),
+        (
+            "half.mdl",
+            "mdl 1.4;\nexport material m(color c = color(0.5\n".to_string(),
+        ),
+        ("binary.mdl", "\u{0}\u{1}mdl\u{ffff} 1.4;;;{{{{".to_string()),
+    ] {
+        let path = root.join(name);
+        client.notify(
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": uri(&path), "languageId": "mdl", "version": 1, "text": text}}),
+        );
+        client.diagnostics_for(&uri(&path));
+        for request in [
+            "textDocument/hover",
+            "textDocument/completion",
+            "textDocument/signatureHelp",
+        ] {
+            client.request(
+                request,
+                json!({"textDocument": {"uri": uri(&path)}, "position": {"line": 1, "character": 30}}),
+            );
+        }
+        client.request(
+            "textDocument/semanticTokens/full",
+            json!({"textDocument": {"uri": uri(&path)}}),
+        );
+    }
+    client.stop();
+}
