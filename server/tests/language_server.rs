@@ -781,3 +781,47 @@ fn large_and_pathological_documents_are_answered() {
     }
     client.stop();
 }
+
+#[test]
+fn a_configuration_change_sets_the_search_paths() {
+    let root = workspace("configured");
+    let extra = root.join("extra_root");
+    std::fs::create_dir_all(extra.join("vendor")).unwrap();
+    std::fs::write(
+        extra.join("vendor/paints.mdl"),
+        "mdl 1.4;\nexport float gloss() { return 0.5; }\n",
+    )
+    .unwrap();
+    let project = root.join("project");
+    std::fs::create_dir_all(&project).unwrap();
+    let main = project.join("uses.mdl");
+    let text =
+        "mdl 1.4;\nimport ::vendor::paints::*;\nfloat f() { return vendor::paints::gloss(); }\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    initialize(&mut client, &project);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    let before = client.diagnostics_for(&main_uri);
+    assert!(
+        before["diagnostics"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|d| d["code"] == "module-not-found"),
+        "{before}"
+    );
+    client.notify(
+        "workspace/didChangeConfiguration",
+        json!({"settings": {"mdl": {"searchPaths": [extra.display().to_string()]}}}),
+    );
+    let after = client.diagnostics_for(&main_uri);
+    assert!(
+        after["diagnostics"].as_array().unwrap().is_empty(),
+        "{after}"
+    );
+    client.stop();
+}

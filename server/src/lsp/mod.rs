@@ -201,6 +201,11 @@ impl LanguageServer for Backend {
         self.publish().await;
     }
 
+    async fn did_change_configuration(&self, params: DidChangeConfigurationParams) {
+        self.apply(|state| state.configure(&params.settings));
+        self.publish().await;
+    }
+
     async fn did_close(&self, params: DidCloseTextDocumentParams) {
         let uri = params.text_document.uri;
         self.apply(|state| state.close(&uri));

@@ -16,8 +16,15 @@ use crate::files;
 pub struct State {
     host: AnalysisHost,
     encoding: Option<Encoding>,
-    /// The search roots in priority order.
+    /// The search roots in priority order (computed from the next three
+    /// and the environment).
     roots: Vec<PathBuf>,
+    /// `initializationOptions.searchPaths` or the `mdl.searchPaths`
+    /// setting.
+    configured: Vec<PathBuf>,
+    folders: Vec<PathBuf>,
+    /// Directories of opened files that lay under no other root.
+    own_directories: Vec<PathBuf>,
     /// Every known file by its file-system path, and back.
     by_path: HashMap<PathBuf, FileId>,
     paths: HashMap<FileId, PathBuf>,
@@ -34,29 +41,61 @@ impl State {
     /// `MDL_SYSTEM_PATH` and `MDL_USER_PATH`, then the workspace folders.
     pub fn initialize(&mut self, params: &InitializeParams, encoding: Encoding) {
         self.encoding = Some(encoding);
-        let mut roots = Vec::new();
         if let Some(paths) = params
             .initialization_options
             .as_ref()
             .and_then(|options| options.get("searchPaths"))
             .and_then(|paths| paths.as_array())
         {
-            roots.extend(paths.iter().filter_map(|p| p.as_str()).map(PathBuf::from));
+            self.configured = paths
+                .iter()
+                .filter_map(|p| p.as_str())
+                .map(PathBuf::from)
+                .collect();
         }
+        for folder in params.workspace_folders.iter().flatten() {
+            if let Some(path) = folder.uri.to_file_path() {
+                self.folders.push(path.into_owned());
+            }
+        }
+        #[allow(deprecated)]
+        if let Some(path) = params.root_uri.as_ref().and_then(|uri| uri.to_file_path()) {
+            self.folders.push(path.into_owned());
+        }
+        self.compute_roots();
+    }
+
+    /// `workspace/didChangeConfiguration` with `{"mdl": {"searchPaths":
+    /// [...]}}`: the search paths change and every module is resolved
+    /// again.
+    pub fn configure(&mut self, settings: &serde_json::Value) {
+        let Some(paths) = settings
+            .get("mdl")
+            .and_then(|mdl| mdl.get("searchPaths"))
+            .and_then(|paths| paths.as_array())
+        else {
+            return;
+        };
+        self.configured = paths
+            .iter()
+            .filter_map(|p| p.as_str())
+            .map(PathBuf::from)
+            .collect();
+        self.compute_roots();
+    }
+
+    /// The configured search paths, the environment's, the workspace
+    /// folders, and the directories of opened files under none of them.
+    fn compute_roots(&mut self) {
+        let mut roots = self.configured.clone();
         for variable in ["MDL_SYSTEM_PATH", "MDL_USER_PATH"] {
             if let Some(value) = std::env::var_os(variable) {
                 roots.extend(std::env::split_paths(&value).filter(|p| !p.as_os_str().is_empty()));
             }
         }
-        for folder in params.workspace_folders.iter().flatten() {
-            if let Some(path) = folder.uri.to_file_path() {
-                roots.push(path.into_owned());
-            }
-        }
-        #[allow(deprecated)]
-        if let Some(path) = params.root_uri.as_ref().and_then(|uri| uri.to_file_path()) {
-            roots.push(path.into_owned());
-        }
+        roots.extend(self.folders.iter().cloned());
+        roots.extend(self.own_directories.iter().cloned());
+        self.roots.clear();
         for root in roots {
             if let Ok(root) = std::fs::canonicalize(&root)
                 && !self.roots.contains(&root)
@@ -133,8 +172,8 @@ impl State {
         if !self.roots.iter().any(|root| path.starts_with(root))
             && let Some(directory) = path.parent()
         {
-            self.roots.push(directory.to_path_buf());
-            self.reload_roots();
+            self.own_directories.push(directory.to_path_buf());
+            self.compute_roots();
         }
         self.open.insert(path, version);
     }
