@@ -825,3 +825,37 @@ fn a_configuration_change_sets_the_search_paths() {
     );
     client.stop();
 }
+
+#[test]
+fn a_preview_lens_on_each_material_explains_that_the_preview_is_absent() {
+    let root = workspace("lens");
+    let main = root.join("lens.mdl");
+    let text = "mdl 1.4;\nexport material plain() = material();\nfloat f() { return 1.0; }\nexport material variant(*) = plain();\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    let capabilities = initialize(&mut client, &root);
+    assert_eq!(
+        capabilities["capabilities"]["executeCommandProvider"]["commands"],
+        json!(["mdl.previewMaterial"])
+    );
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    client.diagnostics_for(&main_uri);
+    let lenses = client.request(
+        "textDocument/codeLens",
+        json!({"textDocument": {"uri": main_uri}}),
+    );
+    let lenses = lenses.as_array().unwrap();
+    assert_eq!(lenses.len(), 2, "{lenses:?}");
+    assert_eq!(lenses[0]["command"]["title"], "Preview material");
+    let answer = client.request(
+        "workspace/executeCommand",
+        json!({"command": "mdl.previewMaterial", "arguments": lenses[0]["command"]["arguments"]}),
+    );
+    assert_eq!(answer["shown"], false);
+    assert!(answer["message"].as_str().unwrap().contains("plain"));
+    client.stop();
+}

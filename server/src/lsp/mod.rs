@@ -44,6 +44,10 @@ pub fn serve() -> std::process::ExitCode {
     std::process::ExitCode::SUCCESS
 }
 
+/// The command of the "Preview material" code lens: arguments are the
+/// document's URI and the material's name (`docs/server.md`).
+pub const PREVIEW_COMMAND: &str = "mdl.previewMaterial";
+
 struct Backend {
     client: Client,
     state: Mutex<State>,
@@ -138,6 +142,13 @@ impl LanguageServer for Backend {
                 })),
                 folding_range_provider: Some(FoldingRangeProviderCapability::Simple(true)),
                 color_provider: Some(ColorProviderCapability::Simple(true)),
+                code_lens_provider: Some(CodeLensOptions {
+                    resolve_provider: Some(false),
+                }),
+                execute_command_provider: Some(ExecuteCommandOptions {
+                    commands: vec![PREVIEW_COMMAND.to_string()],
+                    work_done_progress_options: Default::default(),
+                }),
                 type_definition_provider: Some(TypeDefinitionProviderCapability::Simple(true)),
                 selection_range_provider: Some(SelectionRangeProviderCapability::Simple(true)),
                 inlay_hint_provider: Some(OneOf::Left(true)),
@@ -356,6 +367,35 @@ impl LanguageServer for Backend {
         params: SelectionRangeParams,
     ) -> Result<Option<Vec<SelectionRange>>> {
         self.answer(|state| state.selection_ranges(&params.text_document.uri, &params.positions))
+    }
+
+    async fn code_lens(&self, params: CodeLensParams) -> Result<Option<Vec<CodeLens>>> {
+        self.answer(|state| Some(state.code_lenses(&params.text_document.uri)))
+    }
+
+    async fn execute_command(
+        &self,
+        params: ExecuteCommandParams,
+    ) -> Result<Option<serde_json::Value>> {
+        if params.command != PREVIEW_COMMAND {
+            return Err(tower_lsp_server::jsonrpc::Error::invalid_params(format!(
+                "unknown command `{}`",
+                params.command
+            )));
+        }
+        let material = params
+            .arguments
+            .get(1)
+            .and_then(|name| name.as_str())
+            .unwrap_or("the material")
+            .to_string();
+        let message = format!(
+            "The material preview is not part of mdl-lsp yet, so `{material}` cannot be shown; it comes with the preview renderer."
+        );
+        self.client.show_message(MessageType::INFO, &message).await;
+        Ok(Some(
+            serde_json::json!({ "shown": false, "message": message }),
+        ))
     }
 
     async fn document_color(&self, params: DocumentColorParams) -> Result<Vec<ColorInformation>> {

@@ -697,6 +697,41 @@ impl State {
         )
     }
 
+    /// A "Preview material" lens on every material definition.
+    pub fn code_lenses(&self, uri: &Uri) -> Vec<CodeLens> {
+        let Some(file) = self.file_of(uri) else {
+            return Vec::new();
+        };
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        self.host
+            .outline(file)
+            .into_iter()
+            .filter(|(item, _, _)| {
+                matches!(
+                    item.kind,
+                    mdl_analysis::hir::ItemKind::Function | mdl_analysis::hir::ItemKind::Variant
+                )
+            })
+            .filter(|(_, range, _)| {
+                text.get(range.clone())
+                    .is_some_and(|declaration| is_material_declaration(declaration))
+            })
+            .map(|(item, _, name_range)| CodeLens {
+                range: positions::range(text, &name_range, encoding),
+                command: Some(Command {
+                    title: "Preview material".to_string(),
+                    command: super::PREVIEW_COMMAND.to_string(),
+                    arguments: Some(vec![
+                        serde_json::Value::String(uri.to_string()),
+                        serde_json::Value::String(item.name.clone()),
+                    ]),
+                }),
+                data: None,
+            })
+            .collect()
+    }
+
     /// The parameter names of positional arguments.
     pub fn inlay_hints(&self, uri: &Uri, range: Range) -> Option<Vec<InlayHint>> {
         let file = self.file_of(uri)?;
@@ -902,6 +937,19 @@ pub fn color_presentations(color: Color, range: Range) -> Vec<ColorPresentation>
         text_edit: Some(TextEdit::new(range, label)),
         additional_text_edits: None,
     }]
+}
+
+/// Whether a declaration's text declares a material: its return type,
+/// after an optional `export`, is `material`.
+fn is_material_declaration(declaration: &str) -> bool {
+    let declaration = declaration.trim_start();
+    let declaration = declaration
+        .strip_prefix("export")
+        .unwrap_or(declaration)
+        .trim_start();
+    declaration
+        .strip_prefix("material")
+        .is_some_and(|rest| rest.starts_with(|c: char| c.is_whitespace() || c == '['))
 }
 
 /// The value of an integer or float literal, `f`/`d` suffixes allowed.
