@@ -713,10 +713,7 @@ impl State {
                     mdl_analysis::hir::ItemKind::Function | mdl_analysis::hir::ItemKind::Variant
                 )
             })
-            .filter(|(_, range, _)| {
-                text.get(range.clone())
-                    .is_some_and(|declaration| is_material_declaration(declaration))
-            })
+            .filter(|(_, range, _)| text.get(range.clone()).is_some_and(is_material_declaration))
             .map(|(item, _, name_range)| CodeLens {
                 range: positions::range(text, &name_range, encoding),
                 command: Some(Command {
