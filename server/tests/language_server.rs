@@ -859,3 +859,35 @@ fn a_preview_lens_on_each_material_explains_that_the_preview_is_absent() {
     assert!(answer["message"].as_str().unwrap().contains("plain"));
     client.stop();
 }
+
+#[test]
+fn workspace_diagnostics_cover_every_module_on_the_search_paths() {
+    let root = workspace("everything");
+    std::fs::write(
+        root.join("broken.mdl"),
+        "mdl 1.4;\nfloat f() { return missing; }\n",
+    )
+    .unwrap();
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    let report = client.request("workspace/diagnostic", json!({"previousResultIds": []}));
+    let items = report["items"].as_array().unwrap();
+    let broken = items
+        .iter()
+        .find(|item| item["uri"] == uri(&root.join("broken.mdl")))
+        .expect("the module that is not open is reported too");
+    assert_eq!(broken["kind"], "full");
+    assert!(
+        broken["items"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|d| d["code"] == "unknown-name")
+    );
+    let library = items
+        .iter()
+        .find(|item| item["uri"] == uri(&root.join("lib/shapes.mdl")))
+        .unwrap();
+    assert!(library["items"].as_array().unwrap().is_empty());
+    client.stop();
+}

@@ -852,6 +852,20 @@ impl State {
         links
     }
 
+    /// The diagnostics of every module on the search paths (open ones with
+    /// their versions), in path order.
+    pub fn workspace_diagnostics(&self) -> Vec<(Uri, Option<i32>, Vec<Diagnostic>)> {
+        let mut files: Vec<(&PathBuf, &FileId)> = self.by_path.iter().collect();
+        files.sort_by_key(|(path, _)| *path);
+        files
+            .into_iter()
+            .filter_map(|(path, id)| {
+                let uri = Uri::from_file_path(path)?;
+                Some((uri, self.open.get(path).copied(), self.diagnostics(*id)))
+            })
+            .collect()
+    }
+
     pub fn document_diagnostics(&self, uri: &Uri) -> Vec<Diagnostic> {
         self.file_of(uri)
             .map(|file| self.diagnostics(file))
