@@ -461,6 +461,48 @@ impl AnalysisHost {
         ))
     }
 
+    /// For the resolved call around `offset`: its positional arguments with
+    /// the parameter names they bind, as (argument range, name).
+    pub fn positional_arguments(&self, file: FileId, offset: usize) -> Vec<(Range<usize>, String)> {
+        let root = file.syntax(&self.db).tree.root_node();
+        let Some(call) = root
+            .descendant_for_byte_range(offset, offset)
+            .and_then(|node| {
+                std::iter::successors(Some(node), |n| n.parent())
+                    .find(|n| n.kind() == "call_expression")
+            })
+        else {
+            return Vec::new();
+        };
+        let Some(function) = call.child_by_field_name("function") else {
+            return Vec::new();
+        };
+        let types = crate::hir::infer::file_types(&self.db, self.workspace, file);
+        let Some(callee) = types
+            .calls
+            .iter()
+            .find(|c| c.range == function.byte_range())
+            .map(|c| c.callee)
+        else {
+            return Vec::new();
+        };
+        let Some(signature) =
+            crate::hir::signatures::function_signature(&self.db, self.workspace, callee)
+        else {
+            return Vec::new();
+        };
+        let Some(arguments) = call.child_by_field_name("arguments") else {
+            return Vec::new();
+        };
+        let mut cursor = arguments.walk();
+        arguments
+            .named_children(&mut cursor)
+            .take_while(|argument| argument.kind() != "named_argument")
+            .zip(&signature.parameters)
+            .map(|(argument, parameter)| (argument.byte_range(), parameter.name.clone()))
+            .collect()
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

@@ -891,3 +891,38 @@ fn workspace_diagnostics_cover_every_module_on_the_search_paths() {
     assert!(library["items"].as_array().unwrap().is_empty());
     client.stop();
 }
+
+#[test]
+fn positional_arguments_can_become_named() {
+    let root = workspace("named");
+    let main = root.join("named.mdl");
+    let text =
+        "mdl 1.4;\nimport ::lib::shapes::*;\nfloat f() { return lib::shapes::scale(1.0, 3.0); }\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    client.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
+    );
+    client.diagnostics_for(&main_uri);
+    let line = text.lines().nth(2).unwrap();
+    let inside = line.find("1.0").unwrap();
+    let actions = client.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": main_uri},
+               "range": {"start": {"line": 2, "character": inside}, "end": {"line": 2, "character": inside}},
+               "context": {"diagnostics": []}}),
+    );
+    let action = actions
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|a| a["title"] == "Name the positional arguments")
+        .expect("the refactoring is offered");
+    let edits = action["edit"]["changes"][&main_uri].as_array().unwrap();
+    let inserted: Vec<&str> = edits.iter().filter_map(|e| e["newText"].as_str()).collect();
+    assert_eq!(inserted, ["x: ", "factor: "]);
+    client.stop();
+}

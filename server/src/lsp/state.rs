@@ -556,7 +556,12 @@ impl State {
     /// Quick fixes for the diagnostics in the request: the import of a
     /// module named but not imported, a `using` import for an unknown
     /// name that a module exports, and a missing version line.
-    pub fn code_actions(&self, uri: &Uri, context: &CodeActionContext) -> CodeActionResponse {
+    pub fn code_actions(
+        &self,
+        uri: &Uri,
+        range: Range,
+        context: &CodeActionContext,
+    ) -> CodeActionResponse {
         let Some(file) = self.file_of(uri) else {
             return Vec::new();
         };
@@ -630,6 +635,25 @@ impl State {
                 }
                 _ => {}
             }
+        }
+        // A refactoring at the cursor: the positional arguments of the call
+        // there become named ones (section 12).
+        let at = positions::offset(text, range.start, encoding);
+        let positional = self.host.positional_arguments(file, at);
+        if !positional.is_empty() {
+            let edits: Vec<TextEdit> = positional
+                .iter()
+                .map(|(argument, name)| insert(argument.start, format!("{name}: ")))
+                .collect();
+            actions.push(CodeActionOrCommand::CodeAction(CodeAction {
+                title: "Name the positional arguments".to_string(),
+                kind: Some(CodeActionKind::REFACTOR_REWRITE),
+                edit: Some(WorkspaceEdit {
+                    changes: Some(HashMap::from([(uri.clone(), edits)])),
+                    ..Default::default()
+                }),
+                ..Default::default()
+            }));
         }
         actions
     }
