@@ -63,3 +63,12 @@ fn elsewhere_the_names_in_scope() {
     assert!(found.contains(&"width".to_string()), "{found:?}");
     assert!(found.contains(&"f".to_string()), "{found:?}");
 }
+
+#[test]
+fn inside_a_call_the_parameters_not_set_yet_as_named_arguments() {
+    let found = labels(
+        "mdl 1.4;\nfloat mix(float a, float b, float t = 0.5) { return a + b * t; }\nfloat f() { return mix(a: 1.0, $0); }\n",
+    );
+    assert_eq!(&found[..2], ["b:", "t:"], "{found:?}");
+    assert!(!found.contains(&"a:".to_string()));
+}

@@ -26,6 +26,8 @@ pub enum CompletionKind {
     Symbol(SymbolKind),
     Member,
     Keyword,
+    /// `name:` inside a call.
+    NamedArgument,
 }
 
 pub fn completions(
@@ -54,20 +56,76 @@ pub fn completions(
     {
         return members(db, workspace, &ty);
     }
-    let mut found: Vec<Completion> = scope_at(db, workspace, file, offset)
-        .into_iter()
-        .map(|entry| Completion {
-            label: entry.name,
-            kind: CompletionKind::Symbol(entry.kind),
-            detail: None,
-        })
-        .collect();
+    // Inside a call's parentheses: `name:` for the parameters of its
+    // overloads that no argument sets yet, first.
+    let mut found = named_arguments(db, workspace, file, offset);
+    found.extend(
+        scope_at(db, workspace, file, offset)
+            .into_iter()
+            .map(|entry| Completion {
+                label: entry.name,
+                kind: CompletionKind::Symbol(entry.kind),
+                detail: None,
+            }),
+    );
     // The built-in types and the keywords (5.5, 5.6), after the names.
     found.extend(KEYWORDS.iter().map(|keyword| Completion {
         label: keyword.to_string(),
         kind: CompletionKind::Keyword,
         detail: None,
     }));
+    found
+}
+
+fn named_arguments(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    offset: usize,
+) -> Vec<Completion> {
+    let Some(help) = super::signature_help::signature_help(db, workspace, file, offset) else {
+        return Vec::new();
+    };
+    let text = file.text(db);
+    // The names set already by `name:` arguments of this call.
+    let root = crate::syntax::parse_file(db, file).tree.root_node();
+    let call = root
+        .descendant_for_byte_range(offset, offset)
+        .and_then(|node| {
+            std::iter::successors(Some(node), |n| n.parent()).find(|n| n.kind() == "argument_list")
+        });
+    let set: Vec<String> = call
+        .map(|list| {
+            let mut cursor = list.walk();
+            list.named_children(&mut cursor)
+                .filter(|argument| argument.kind() == "named_argument")
+                .filter_map(|argument| argument.child_by_field_name("name"))
+                .map(|name| text[name.byte_range()].to_string())
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut found: Vec<Completion> = Vec::new();
+    for (label, parameters) in &help.signatures {
+        for range in parameters {
+            let parameter = &label[range.clone()];
+            let name = parameter
+                .split_whitespace()
+                .nth(1)
+                .unwrap_or("")
+                .to_string();
+            if name.is_empty()
+                || set.contains(&name)
+                || found.iter().any(|c| c.label == format!("{name}:"))
+            {
+                continue;
+            }
+            found.push(Completion {
+                label: format!("{name}:"),
+                kind: CompletionKind::NamedArgument,
+                detail: Some(parameter.to_string()),
+            });
+        }
+    }
     found
 }
 

@@ -333,10 +333,11 @@ impl State {
                         Kind::Symbol(kind) => completion_kind(kind),
                         Kind::Member => CompletionItemKind::FIELD,
                         Kind::Keyword => CompletionItemKind::KEYWORD,
+                        Kind::NamedArgument => CompletionItemKind::FIELD,
                     }),
                     detail: entry.detail.clone().or_else(|| match &entry.kind {
                         Kind::Symbol(kind) => Some(describe_kind(kind).to_string()),
-                        Kind::Member | Kind::Keyword => None,
+                        Kind::Member | Kind::Keyword | Kind::NamedArgument => None,
                     }),
                     ..Default::default()
                 })
