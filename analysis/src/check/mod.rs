@@ -80,18 +80,7 @@ fn file_unit_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) ->
     if crate::modules::standard_module(db, workspace, file).is_some() {
         return Vec::new();
     }
-    let name_range = |file, index| crate::hir::item_name_range(db, file, index);
-    let units = crate::syntax::units::file_units(db, file);
-    let starts = crate::syntax::units::unit_starts(db, file);
-    units
-        .iter()
-        .zip(starts)
-        .flat_map(|(&unit, &start)| {
-            unit_diagnostics(db, workspace, unit)
-                .iter()
-                .map(move |diagnostic| diagnostic.clone().locate(file, start, name_range))
-        })
-        .collect()
+    crate::hir::located_unit_diagnostics(db, file, |unit| unit_diagnostics(db, workspace, unit))
 }
 
 #[salsa::tracked(returns(ref))]

@@ -38,6 +38,24 @@ impl<'db> SyntaxContext<'db> {
     }
 }
 
+/// The diagnostics of every unit of a file, in file offsets: each unit's
+/// own (`per_unit`) moved by the unit's start, with related item names
+/// located (`Diagnostic::locate`).
+pub fn located_unit_diagnostics<'db>(
+    db: &'db dyn Db,
+    file: SourceFile,
+    per_unit: impl Fn(Unit<'db>) -> &'db [crate::diagnostic::Diagnostic],
+) -> Vec<crate::diagnostic::Diagnostic> {
+    let name_range = |file, index| super::item_name_range(db, file, index);
+    crate::syntax::units::units_with_starts(db, file)
+        .flat_map(|(unit, start)| {
+            per_unit(unit)
+                .iter()
+                .map(move |diagnostic| diagnostic.clone().locate(file, start, name_range))
+        })
+        .collect()
+}
+
 /// An item's declaration node (of `kind`) in its unit's tree, with that
 /// unit's context. For an enum value, the enumerator.
 pub fn item_syntax<'db>(

@@ -19,7 +19,7 @@ use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{ModuleRef, import_brings, module_exports, module_imports};
-use crate::syntax::units::{Unit, file_units, unit_starts, unit_tree};
+use crate::syntax::units::{Unit, unit_tree, units_with_starts};
 use crate::types::{
     ArraySize, BinaryOperator, ItemRef, Scalar, Type, UnaryOperator, binary_result, unary_result,
 };
@@ -68,16 +68,15 @@ impl FileTypes {
 /// The types of a whole file, with offsets in the file.
 #[salsa::tracked(returns(ref))]
 pub fn file_types(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileTypes {
-    let mut types = FileTypes::default();
-    let name_range = |file, index| super::item_name_range(db, file, index);
-    for (&unit, &start) in file_units(db, file).iter().zip(unit_starts(db, file)) {
+    let mut types = FileTypes {
+        diagnostics: super::located_unit_diagnostics(db, file, |unit| {
+            &unit_types(db, workspace, unit).diagnostics
+        }),
+        ..FileTypes::default()
+    };
+    for (unit, start) in units_with_starts(db, file) {
         let unit = unit_types(db, workspace, unit);
         let shift = |range: &Range<usize>| range.start + start..range.end + start;
-        types.diagnostics.extend(
-            unit.diagnostics
-                .iter()
-                .map(|diagnostic| diagnostic.clone().locate(file, start, name_range)),
-        );
         types
             .calls
             .extend(unit.calls.iter().map(|call| ResolvedCall {

@@ -11,5 +11,5 @@ pub mod resolve;
 pub mod signatures;
 pub mod uniformity;
 
-pub use context::{SyntaxContext, item_name_syntax, item_syntax};
+pub use context::{SyntaxContext, item_name_syntax, item_syntax, located_unit_diagnostics};
 pub use items::{Item, ItemKind, ModuleItems, item_name_range, item_range, module_items};

@@ -19,7 +19,7 @@ use super::{ItemKind, module_items};
 use crate::db::Db;
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{Import, ModuleRef, import_brings, module_exports, module_imports};
-use crate::syntax::units::{Unit, file_units, unit_starts, unit_tree};
+use crate::syntax::units::{Unit, unit_tree, units_with_starts};
 
 /// What a local name is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -122,7 +122,7 @@ pub struct FileNames {
 #[salsa::tracked(returns(ref))]
 pub fn file_names(db: &dyn Db, workspace: Workspace, file: SourceFile) -> FileNames {
     let mut names = FileNames::default();
-    for (&unit, &start) in file_units(db, file).iter().zip(unit_starts(db, file)) {
+    for (unit, start) in units_with_starts(db, file) {
         names.append_shifted(unit_names(db, workspace, unit), start);
     }
     names

@@ -21,7 +21,7 @@ use super::{ItemKind, SyntaxContext, module_items};
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
 use crate::input::{SourceFile, Workspace};
-use crate::syntax::units::{Unit, file_units, unit_starts, unit_tree};
+use crate::syntax::units::{Unit, file_units, unit_tree};
 use crate::types::{ItemRef, Type};
 
 /// A `uniform` or `varying` modifier as written.
@@ -155,16 +155,7 @@ pub fn file_uniformity_diagnostics(
     workspace: Workspace,
     file: SourceFile,
 ) -> Vec<Diagnostic> {
-    let name_range = |file, index| super::item_name_range(db, file, index);
-    file_units(db, file)
-        .iter()
-        .zip(unit_starts(db, file))
-        .flat_map(|(&unit, &start)| {
-            unit_uniformity(db, workspace, unit)
-                .iter()
-                .map(move |diagnostic| diagnostic.clone().locate(file, start, name_range))
-        })
-        .collect()
+    super::located_unit_diagnostics(db, file, |unit| unit_uniformity(db, workspace, unit))
 }
 
 /// The uniform/varying diagnostics of one unit, in its own offsets.

@@ -46,6 +46,14 @@ pub fn unit_starts(db: &dyn Db, file: SourceFile) -> Vec<usize> {
         .collect()
 }
 
+/// The units of a file with where each starts in it.
+pub fn units_with_starts(db: &dyn Db, file: SourceFile) -> impl Iterator<Item = (Unit<'_>, usize)> {
+    file_units(db, file)
+        .iter()
+        .copied()
+        .zip(unit_starts(db, file).iter().copied())
+}
+
 /// The syntax tree of a unit's text alone: a `source_file` holding the one
 /// declaration.
 #[salsa::tracked(returns(ref), no_eq)]
