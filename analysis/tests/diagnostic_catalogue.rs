@@ -15,18 +15,21 @@ fn emitted_codes() -> BTreeSet<String> {
                 continue;
             }
             let source = std::fs::read_to_string(&path).unwrap();
-            for constructor in [
-                "Diagnostic::error(",
-                "Diagnostic::warning(",
-                "ArchiveProblem::error(",
-                // Checkers whose helper places a diagnostic (the
-                // enable_if conditions) name the code first too.
-                "self.error(",
-            ] {
+            // Every constructor and helper names the code first:
+            // `Diagnostic::error("code", ...)`, `self.error("code", ...)`,
+            // `error("code", ...)`.
+            for constructor in ["error(", "warning("] {
                 for (at, _) in source.match_indices(constructor) {
                     let rest = source[at + constructor.len()..].trim_start();
                     if let Some(quoted) = rest.strip_prefix('"') {
-                        codes.insert(quoted[..quoted.find('"').unwrap()].to_string());
+                        let code = &quoted[..quoted.find('"').unwrap()];
+                        // Codes are kebab-case; other helpers take a message.
+                        if code
+                            .bytes()
+                            .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
+                        {
+                            codes.insert(code.to_string());
+                        }
                     }
                 }
             }

@@ -301,24 +301,7 @@ fn check_reference(
         if kind == ResourceKind::Thumbnail {
             Diagnostic::warning("invalid-thumbnail", reference.range.clone(), message)
         } else {
-            match code {
-                "invalid-resource-path" => {
-                    Diagnostic::error("invalid-resource-path", reference.range.clone(), message)
-                }
-                "resource-extension" => {
-                    Diagnostic::error("resource-extension", reference.range.clone(), message)
-                }
-                "resource-not-found" => {
-                    Diagnostic::error("resource-not-found", reference.range.clone(), message)
-                }
-                "resource-shadowed" => {
-                    Diagnostic::error("resource-shadowed", reference.range.clone(), message)
-                }
-                "duplicate-tile" => {
-                    Diagnostic::error("duplicate-tile", reference.range.clone(), message)
-                }
-                _ => Diagnostic::error("resource-format", reference.range.clone(), message),
-            }
+            Diagnostic::error(code, reference.range.clone(), message)
         }
     };
     if let Some(bad) = path
