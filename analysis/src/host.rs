@@ -503,6 +503,11 @@ impl AnalysisHost {
             .collect()
     }
 
+    /// The colour literals of the file: each call's range and its colour.
+    pub fn color_literals(&self, file: FileId) -> Vec<(Range<usize>, [f32; 3])> {
+        crate::ide::colors::color_literals(&self.db, file)
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

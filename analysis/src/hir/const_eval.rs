@@ -122,14 +122,12 @@ impl<'a> Evaluator<'a> {
         context: SyntaxContext<'_>,
         node: Node,
     ) -> Result<Option<ConstValue>, DivisionByZero> {
-        let text = &context.text[node.byte_range()];
         Ok(match node.kind() {
-            "integer_literal" => parse_integer(text).map(|v| ConstValue::Int(v as i32)),
-            "float_literal" => parse_float(text),
-            "boolean_literal" => Some(ConstValue::Bool(text == "true")),
-            "string_literal" | "concatenated_string" => {
-                Some(ConstValue::String(string_value(node, context.text)))
-            }
+            "integer_literal"
+            | "float_literal"
+            | "boolean_literal"
+            | "string_literal"
+            | "concatenated_string" => literal(node, context.text),
             "parenthesized_expression" => match node.named_child(0) {
                 Some(inner) => return self.expression(context, inner),
                 None => None,
@@ -572,6 +570,21 @@ fn float_text(value: f64, suffix: &str) -> String {
 fn operator_text<'t>(node: Node, text: &'t str) -> &'t str {
     node.child_by_field_name("operator")
         .map_or("", |o| &text[o.byte_range()])
+}
+
+/// The value of a literal node of `text` (section 5.7): hex and octal
+/// integers, `f` and `d` floats, strings with their escapes.
+pub(crate) fn literal(node: Node, text: &str) -> Option<ConstValue> {
+    let source = &text[node.byte_range()];
+    match node.kind() {
+        "integer_literal" => parse_integer(source).map(|v| ConstValue::Int(v as i32)),
+        "float_literal" => parse_float(source),
+        "boolean_literal" => Some(ConstValue::Bool(source == "true")),
+        "string_literal" | "concatenated_string" => {
+            Some(ConstValue::String(string_value(node, text)))
+        }
+        _ => None,
+    }
 }
 
 fn parse_integer(text: &str) -> Option<i64> {

@@ -73,6 +73,8 @@ pub struct Condition {
     /// Where in the context the condition's characters start, when they
     /// map one to one (no escapes).
     content_start: Option<usize>,
+    /// The condition inside `PREFIX` and `SUFFIX`, which `tree` parses.
+    wrapped: String,
     tree: tree_sitter::Tree,
 }
 
@@ -95,6 +97,7 @@ impl Condition {
             literal,
             content_start,
             tree: crate::syntax::parse(&wrapped),
+            wrapped,
         }
     }
 
@@ -964,32 +967,8 @@ impl ConditionEvaluator<'_> {
                     _ => Value::NotAValue,
                 }
             }
-            _ => literal_value(node, self.condition).map_or(Value::NotAValue, Value::Known),
+            _ => const_eval::literal(node, &self.condition.wrapped)
+                .map_or(Value::NotAValue, Value::Known),
         }
     }
-}
-
-/// The value of a literal or of a constructor of literals in a condition.
-fn literal_value(node: Node, condition: &Condition) -> Option<ConstValue> {
-    let text = condition.source(node);
-    match node.kind() {
-        "boolean_literal" => Some(ConstValue::Bool(text == "true")),
-        "integer_literal" => text.parse::<i32>().ok().map(ConstValue::Int),
-        "float_literal" => match text.strip_suffix(['d', 'D']) {
-            Some(digits) => digits.parse().ok().map(ConstValue::Double),
-            None => text
-                .trim_end_matches(['f', 'F'])
-                .parse()
-                .ok()
-                .map(ConstValue::Float),
-        },
-        "string_literal" => Some(ConstValue::String(text.trim_matches('"').to_string())),
-        _ => None,
-    }
-}
-
-/// Whether a parameter type can be the subject of a condition: used by the
-/// IDE to offer names in conditions.
-pub fn is_condition_type(ty: &Type) -> bool {
-    condition_type(ty) || is_resource(ty)
 }

@@ -2,6 +2,7 @@
 //! under the cursor and where it is declared, the type there, and the
 //! names in scope there.
 
+pub mod colors;
 pub mod completion;
 pub mod hover_notes;
 pub mod inspect;

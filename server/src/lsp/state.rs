@@ -805,38 +805,19 @@ impl State {
         };
         let text = self.host.file_text(file);
         let encoding = self.encoding();
-        let mut colors = Vec::new();
-        mdl_analysis::syntax::preorder(self.host.syntax_tree(file), |node| {
-            if node.kind() == "call_expression"
-                && let Some(function) = node.child_by_field_name("function")
-                && &text[function.byte_range()] == "color"
-                && let Some(arguments) = node.child_by_field_name("arguments")
-            {
-                let mut cursor = arguments.walk();
-                let values: Option<Vec<f32>> = arguments
-                    .named_children(&mut cursor)
-                    .map(|argument| literal_number(&text[argument.byte_range()], argument.kind()))
-                    .collect();
-                let rgb = match values.as_deref() {
-                    Some([v]) => Some([*v, *v, *v]),
-                    Some([r, g, b]) => Some([*r, *g, *b]),
-                    _ => None,
-                };
-                if let Some([red, green, blue]) = rgb {
-                    colors.push(ColorInformation {
-                        range: positions::range(text, &node.byte_range(), encoding),
-                        color: Color {
-                            red: red.clamp(0.0, 1.0),
-                            green: green.clamp(0.0, 1.0),
-                            blue: blue.clamp(0.0, 1.0),
-                            alpha: 1.0,
-                        },
-                    });
-                }
-            }
-            true
-        });
-        colors
+        self.host
+            .color_literals(file)
+            .into_iter()
+            .map(|(range, [red, green, blue])| ColorInformation {
+                range: positions::range(text, &range, encoding),
+                color: Color {
+                    red: red.clamp(0.0, 1.0),
+                    green: green.clamp(0.0, 1.0),
+                    blue: blue.clamp(0.0, 1.0),
+                    alpha: 1.0,
+                },
+            })
+            .collect()
     }
 
     /// Import paths open the imported module; resource paths (textures,
@@ -986,15 +967,6 @@ fn is_material_declaration(declaration: &str) -> bool {
     declaration
         .strip_prefix("material")
         .is_some_and(|rest| rest.starts_with(|c: char| c.is_whitespace() || c == '['))
-}
-
-/// The value of an integer or float literal, `f`/`d` suffixes allowed.
-fn literal_number(text: &str, kind: &str) -> Option<f32> {
-    match kind {
-        "integer_literal" => text.parse::<i64>().ok().map(|v| v as f32),
-        "float_literal" => text.trim_end_matches(['f', 'F', 'd', 'D']).parse().ok(),
-        _ => None,
-    }
 }
 
 fn symbol_kind(kind: mdl_analysis::hir::ItemKind) -> SymbolKind {
