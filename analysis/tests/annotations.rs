@@ -2,37 +2,9 @@
 //! versions and dependencies (with the section's own example), and
 //! deprecation.
 
-use std::collections::BTreeMap;
+mod common;
 
-use mdl_analysis::AnalysisHost;
-
-fn check_files(files: &[(&str, &str)]) -> Vec<(String, &'static str, String)> {
-    let mut host = AnalysisHost::new();
-    let mut listing = BTreeMap::new();
-    let mut ids = Vec::new();
-    for (path, text) in files {
-        let id = host.add_file(text.to_string());
-        listing.insert(path.to_string(), id);
-        ids.push((path.to_string(), id, text.to_string()));
-    }
-    host.set_search_roots(vec![("/root".to_string(), listing)]);
-    let mut found = Vec::new();
-    for (path, id, text) in ids {
-        for d in host.diagnostics(id) {
-            if !d.code.starts_with("unused-") {
-                found.push((path.clone(), d.code, text[d.range.clone()].to_string()));
-            }
-        }
-    }
-    found
-}
-
-fn check(text: &str) -> Vec<(&'static str, String)> {
-    check_files(&[("/m.mdl", text)])
-        .into_iter()
-        .map(|(_, code, text)| (code, text))
-        .collect()
-}
+use common::{check, check_files};
 
 fn module(body: &str) -> String {
     format!("mdl 1.4;\nimport ::anno::*;\n{body}\n")

@@ -3,23 +3,9 @@
 //! enum values (9), array types (7), struct fields (8), switch labels
 //! (11.2), constants (6.6), repeated declarations (12), indices (7.4).
 
-use std::collections::BTreeMap;
+mod common;
 
-use mdl_analysis::AnalysisHost;
-
-fn check(text: &str) -> Vec<(&'static str, String)> {
-    let mut host = AnalysisHost::new();
-    let file = host.add_file(text.to_string());
-    host.set_search_roots(vec![(
-        "/root".to_string(),
-        BTreeMap::from([("/m.mdl".to_string(), file)]),
-    )]);
-    host.diagnostics(file)
-        .iter()
-        .filter(|d| !d.code.starts_with("unused-"))
-        .map(|d| (d.code, text[d.range.clone()].to_string()))
-        .collect()
-}
+use common::{check, check_files};
 
 fn module(body: &str) -> String {
     format!("mdl 1.4;\n{body}\n")
@@ -209,25 +195,6 @@ fn constant_indices_stay_inside_the_array_section_7_4() {
             ("index-out-of-bounds", "-1".to_string()),
         ]
     );
-}
-
-fn check_files(files: &[(&str, &str)]) -> Vec<(String, &'static str, String)> {
-    let mut host = AnalysisHost::new();
-    let mut listing = BTreeMap::new();
-    let mut ids = Vec::new();
-    for (path, text) in files {
-        let id = host.add_file(text.to_string());
-        listing.insert(path.to_string(), id);
-        ids.push((path.to_string(), id, text.to_string()));
-    }
-    host.set_search_roots(vec![("/root".to_string(), listing)]);
-    let mut found = Vec::new();
-    for (path, id, text) in ids {
-        for d in host.diagnostics(id) {
-            found.push((path.clone(), d.code, text[d.range.clone()].to_string()));
-        }
-    }
-    found
 }
 
 #[test]

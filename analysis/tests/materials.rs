@@ -1,23 +1,9 @@
 //! The material rules of MDL 1.4 section 13: the spec's examples of 13.4 to
 //! 13.9 check clean, and each restriction is reported once.
 
-use std::collections::BTreeMap;
+mod common;
 
-use mdl_analysis::AnalysisHost;
-
-fn check(text: &str) -> Vec<(&'static str, String)> {
-    let mut host = AnalysisHost::new();
-    let file = host.add_file(text.to_string());
-    host.set_search_roots(vec![(
-        "/root".to_string(),
-        BTreeMap::from([("/m.mdl".to_string(), file)]),
-    )]);
-    host.diagnostics(file)
-        .iter()
-        .filter(|d| !d.code.starts_with("unused-"))
-        .map(|d| (d.code, text[d.range.clone()].to_string()))
-        .collect()
-}
+use common::check;
 
 fn module(body: &str) -> String {
     format!("mdl 1.4;\nimport ::df::*;\nimport ::state::*;\n{body}\n")

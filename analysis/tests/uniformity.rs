@@ -3,25 +3,13 @@
 //! the cases that must stay free of errors because the property is not
 //! known (auto-typed parameters take it from each call).
 
+mod common;
+
+use common::check;
+
 use std::collections::BTreeMap;
 
 use mdl_analysis::AnalysisHost;
-
-/// The findings of a module as (code, the text of the range), unused
-/// warnings aside.
-fn check(text: &str) -> Vec<(&'static str, String)> {
-    let mut host = AnalysisHost::new();
-    let file = host.add_file(text.to_string());
-    host.set_search_roots(vec![(
-        "/root".to_string(),
-        BTreeMap::from([("/m.mdl".to_string(), file)]),
-    )]);
-    host.diagnostics(file)
-        .iter()
-        .filter(|d| !d.code.starts_with("unused-"))
-        .map(|d| (d.code, text[d.range.clone()].to_string()))
-        .collect()
-}
 
 fn module(body: &str) -> String {
     format!("mdl 1.4;\nimport ::state::*;\nimport ::df::*;\nimport ::math::*;\n{body}\n")

@@ -1,37 +1,9 @@
 //! Function and material variants (MDL 1.4 sections 12.6, 12.7, 13.6):
 //! their signatures, calls of them, and their rules.
 
-use std::collections::BTreeMap;
+mod common;
 
-use mdl_analysis::AnalysisHost;
-
-fn check_files(files: &[(&str, &str)]) -> Vec<(String, &'static str, String)> {
-    let mut host = AnalysisHost::new();
-    let mut listing = BTreeMap::new();
-    let mut ids = Vec::new();
-    for (path, text) in files {
-        let id = host.add_file(text.to_string());
-        listing.insert(path.to_string(), id);
-        ids.push((path.to_string(), id, text.to_string()));
-    }
-    host.set_search_roots(vec![("/root".to_string(), listing)]);
-    let mut found = Vec::new();
-    for (path, id, text) in ids {
-        for d in host.diagnostics(id) {
-            if !d.code.starts_with("unused-") {
-                found.push((path.clone(), d.code, text[d.range.clone()].to_string()));
-            }
-        }
-    }
-    found
-}
-
-fn check(text: &str) -> Vec<(&'static str, String)> {
-    check_files(&[("/m.mdl", text)])
-        .into_iter()
-        .map(|(_, code, text)| (code, text))
-        .collect()
-}
+use common::{check, check_files};
 
 const EXAMPLE: &str = "mdl 1.4;\n\
     float example_function( float a, color b = color(0), bool c = false) { return c ? a : 0.0; }\n\
