@@ -5,121 +5,19 @@
 //! with every corpus file open. `cargo bench -p mdl-lsp`; the figures go to
 //! `docs/benchmarks.md`.
 
-use std::io::{BufRead, BufReader, Read, Write};
+#[path = "../tests/lsp_client/mod.rs"]
+mod lsp_client;
+
 use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use serde_json::{Value, json};
-
-struct Client {
-    child: Child,
-    stdin: ChildStdin,
-    stdout: BufReader<ChildStdout>,
-    next_id: i64,
-}
-
-impl Client {
-    fn start() -> Client {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_mdl-lsp"))
-            .env_remove("MDL_SYSTEM_PATH")
-            .env_remove("MDL_USER_PATH")
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .spawn()
-            .expect("mdl-lsp starts");
-        let stdin = child.stdin.take().unwrap();
-        let stdout = BufReader::new(child.stdout.take().unwrap());
-        Client {
-            child,
-            stdin,
-            stdout,
-            next_id: 1,
-        }
-    }
-
-    fn send(&mut self, message: &Value) {
-        let body = message.to_string();
-        write!(self.stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).unwrap();
-        self.stdin.flush().unwrap();
-    }
-
-    fn read(&mut self) -> Value {
-        let mut length = 0;
-        loop {
-            let mut line = String::new();
-            assert!(self.stdout.read_line(&mut line).unwrap() > 0);
-            let line = line.trim_end();
-            if line.is_empty() {
-                break;
-            }
-            if let Some(value) = line.strip_prefix("Content-Length: ") {
-                length = value.parse().unwrap();
-            }
-        }
-        let mut body = vec![0; length];
-        self.stdout.read_exact(&mut body).unwrap();
-        serde_json::from_slice(&body).unwrap()
-    }
-
-    fn notify(&mut self, method: &str, params: Value) {
-        self.send(&json!({"jsonrpc": "2.0", "method": method, "params": params}));
-    }
-
-    fn request(&mut self, method: &str, params: Value) -> Value {
-        let id = self.next_id;
-        self.next_id += 1;
-        self.send(&json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
-        loop {
-            let message = self.read();
-            if message.get("id") == Some(&json!(id)) {
-                return message["result"].clone();
-            }
-        }
-    }
-
-    fn diagnostics_for(&mut self, uri: &str, version: Option<i64>) -> Value {
-        loop {
-            let message = self.read();
-            if message["method"] == "textDocument/publishDiagnostics"
-                && message["params"]["uri"] == uri
-                && version.is_none_or(|v| message["params"]["version"] == v)
-            {
-                return message["params"].clone();
-            }
-        }
-    }
-
-    fn resident_kib(&self) -> Option<u64> {
-        let status = std::fs::read_to_string(format!("/proc/{}/status", self.child.id())).ok()?;
-        status
-            .lines()
-            .find_map(|line| line.strip_prefix("VmRSS:"))
-            .and_then(|value| value.trim().trim_end_matches("kB").trim().parse().ok())
-    }
-
-    fn stop(mut self) {
-        self.request("shutdown", Value::Null);
-        self.notify("exit", Value::Null);
-        let _ = self.child.wait();
-    }
-}
-
-fn uri(path: &Path) -> String {
-    format!("file://{}", path.display())
-}
+use lsp_client::{Client, uri};
+use serde_json::json;
 
 fn percentile(mut samples: Vec<Duration>, p: f64) -> f64 {
     samples.sort();
     let index = ((samples.len() as f64 - 1.0) * p).round() as usize;
     samples[index].as_secs_f64() * 1e3
-}
-
-fn open(client: &mut Client, path: &Path, text: &str) {
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": uri(path), "languageId": "mdl", "version": 1, "text": text}}),
-    );
 }
 
 fn main() {
@@ -149,8 +47,7 @@ fn main() {
                "capabilities": {}}),
     );
     client.notify("initialized", json!({}));
-    open(&mut client, &importer, importer_text);
-    client.diagnostics_for(&uri(&importer), None);
+    client.open(&importer, importer_text);
     let cold = started.elapsed();
     client.stop();
     println!(
@@ -167,8 +64,7 @@ fn main() {
     client.notify("initialized", json!({}));
     let base = root.join("base.mdl");
     let text = std::fs::read_to_string(&base).unwrap();
-    open(&mut client, &base, &text);
-    client.diagnostics_for(&uri(&base), Some(1));
+    client.open(&base, &text);
     let body = text.len() / 2 + text[text.len() / 2..].find("return ").unwrap();
     let digit = body + text[body..].find(|c: char| c.is_ascii_digit()).unwrap();
     let line = text[..digit].matches('\n').count();
@@ -184,7 +80,7 @@ fn main() {
                                                   "end": {"line": line, "character": column + 1}},
                                        "text": ((run % 10) as u8 + b'0').to_string()}]}),
         );
-        client.diagnostics_for(&uri(&base), Some(version as i64));
+        client.diagnostics_for_version(&uri(&base), version as i64);
         edits.push(started.elapsed());
     }
     let position = json!({"line": line, "character": column});
@@ -227,8 +123,7 @@ fn main() {
                 pending.push(path);
             } else if path.extension().is_some_and(|ext| ext == "mdl") && path != base {
                 let text = std::fs::read_to_string(&path).unwrap();
-                open(&mut client, &path, &text);
-                client.diagnostics_for(&uri(&path), Some(1));
+                client.open(&path, &text);
                 opened += 1;
             }
         }

@@ -4,124 +4,12 @@
 //! and related locations, hover, go to definition across modules,
 //! completion and document symbols.
 
-use std::io::{BufRead, BufReader, Read, Write};
+mod lsp_client;
+
 use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
-use std::time::Duration;
 
+use lsp_client::{Client, uri};
 use serde_json::{Value, json};
-
-struct Client {
-    child: Child,
-    stdin: ChildStdin,
-    stdout: BufReader<ChildStdout>,
-    next_id: i64,
-    /// Notifications read while waiting for responses.
-    pending: Vec<Value>,
-}
-
-impl Client {
-    fn start() -> Client {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_mdl-lsp"))
-            .env_remove("MDL_SYSTEM_PATH")
-            .env_remove("MDL_USER_PATH")
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("mdl-lsp starts");
-        let stdin = child.stdin.take().unwrap();
-        let stdout = BufReader::new(child.stdout.take().unwrap());
-        // A server that stops answering must not hang the test run.
-        let id = child.id();
-        std::thread::spawn(move || {
-            std::thread::sleep(Duration::from_secs(120));
-            let _ = Command::new("kill").arg("-9").arg(id.to_string()).status();
-        });
-        Client {
-            child,
-            stdin,
-            stdout,
-            next_id: 1,
-            pending: Vec::new(),
-        }
-    }
-
-    fn send(&mut self, message: &Value) {
-        let body = message.to_string();
-        write!(self.stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).unwrap();
-        self.stdin.flush().unwrap();
-    }
-
-    fn read(&mut self) -> Value {
-        let mut length = None;
-        loop {
-            let mut line = String::new();
-            assert!(
-                self.stdout.read_line(&mut line).unwrap() > 0,
-                "the server closed its output"
-            );
-            let line = line.trim_end();
-            if line.is_empty() {
-                break;
-            }
-            if let Some(value) = line.strip_prefix("Content-Length: ") {
-                length = Some(value.parse::<usize>().unwrap());
-            }
-        }
-        let mut body = vec![0; length.expect("a Content-Length header")];
-        self.stdout.read_exact(&mut body).unwrap();
-        serde_json::from_slice(&body).unwrap()
-    }
-
-    fn notify(&mut self, method: &str, params: Value) {
-        self.send(&json!({"jsonrpc": "2.0", "method": method, "params": params}));
-    }
-
-    fn request(&mut self, method: &str, params: Value) -> Value {
-        let id = self.next_id;
-        self.next_id += 1;
-        self.send(&json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
-        loop {
-            let message = self.read();
-            if message.get("id") == Some(&json!(id)) && message.get("method").is_none() {
-                assert!(message.get("error").is_none(), "{message}");
-                return message["result"].clone();
-            }
-            if message.get("id").is_some() && message.get("method").is_some() {
-                // A request from the server (configuration, registration).
-                let reply = json!({"jsonrpc": "2.0", "id": message["id"], "result": null});
-                self.send(&reply);
-                continue;
-            }
-            self.pending.push(message);
-        }
-    }
-
-    /// The next diagnostics published for `uri`.
-    fn diagnostics_for(&mut self, uri: &str) -> Value {
-        loop {
-            if let Some(at) = self.pending.iter().position(|m| {
-                m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uri
-            }) {
-                return self.pending.remove(at)["params"].clone();
-            }
-            let message = self.read();
-            self.pending.push(message);
-        }
-    }
-
-    fn stop(mut self) {
-        self.request("shutdown", Value::Null);
-        self.notify("exit", Value::Null);
-        let status = self.child.wait().unwrap();
-        assert!(status.success(), "{status}");
-    }
-}
-
-fn uri(path: &Path) -> String {
-    format!("file://{}", path.display())
-}
 
 fn workspace(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("mdl-lsp-server-{name}-{}", std::process::id()));
@@ -165,11 +53,7 @@ fn a_session_over_stdio() {
         2
     );
 
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": MAIN}}),
-    );
-    let published = client.diagnostics_for(&main_uri);
+    let published = client.open(&main, MAIN);
     assert_eq!(published["version"], 1);
     let diagnostics = published["diagnostics"].as_array().unwrap();
     let unknown = diagnostics
@@ -297,11 +181,7 @@ fn utf8_positions_when_the_client_offers_them() {
     );
     client.notify("initialized", json!({}));
     assert_eq!(result["capabilities"]["positionEncoding"], "utf-8");
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": uri(&main), "languageId": "mdl", "version": 1, "text": MAIN}}),
-    );
-    let published = client.diagnostics_for(&uri(&main));
+    let published = client.open(&main, MAIN);
     let unknown = published["diagnostics"]
         .as_array()
         .unwrap()
@@ -327,11 +207,7 @@ fn references_rename_folding_and_pulled_diagnostics() {
     let library_uri = uri(&root.join("lib/shapes.mdl"));
     let mut client = Client::start();
     initialize(&mut client, &root);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    client.diagnostics_for(&main_uri);
+    client.open(&main, text);
     let at = |needle: &str, nth: usize| -> Value {
         let offset = text.match_indices(needle).nth(nth).unwrap().0 + 1;
         let line = text[..offset].matches('\n').count();
@@ -426,12 +302,8 @@ fn colour_swatches_and_document_links() {
     let main_uri = uri(&main);
     let mut client = Client::start();
     initialize(&mut client, &root);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
     // The texture resolves: no error, only the unused-parameter warnings.
-    let published = client.diagnostics_for(&main_uri);
+    let published = client.open(&main, text);
     assert!(
         published["diagnostics"]
             .as_array()
@@ -487,11 +359,7 @@ fn signature_help_names_the_overloads_and_the_active_parameter() {
     let main_uri = uri(&main);
     let mut client = Client::start();
     initialize(&mut client, &root);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    client.diagnostics_for(&main_uri);
+    client.open(&main, text);
     let line = text.lines().nth(3).unwrap();
     let at = |needle: &str| json!({"line": 3, "character": line.find(needle).unwrap()});
     let help = client.request(
@@ -531,11 +399,7 @@ fn semantic_tokens_are_encoded_with_the_legend() {
         .iter()
         .filter_map(|t| t.as_str())
         .collect();
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    client.diagnostics_for(&main_uri);
+    client.open(&main, text);
     let tokens = client.request(
         "textDocument/semanticTokens/full",
         json!({"textDocument": {"uri": main_uri}}),
@@ -577,11 +441,7 @@ fn quick_fixes_add_imports_and_the_version_line() {
     let main_uri = uri(&main);
     let mut client = Client::start();
     initialize(&mut client, &root);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    let published = client.diagnostics_for(&main_uri);
+    let published = client.open(&main, text);
     let diagnostics = published["diagnostics"].clone();
     let actions = client.request(
         "textDocument/codeAction",
@@ -625,11 +485,7 @@ fn inlay_hints_and_workspace_symbols() {
     let main_uri = uri(&main);
     let mut client = Client::start();
     initialize(&mut client, &root);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    client.diagnostics_for(&main_uri);
+    client.open(&main, text);
     let hints = client.request(
         "textDocument/inlayHint",
         json!({"textDocument": {"uri": main_uri},
@@ -663,11 +519,7 @@ fn type_definition_and_selection_ranges() {
     let main_uri = uri(&main);
     let mut client = Client::start();
     initialize(&mut client, &root);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    client.diagnostics_for(&main_uri);
+    client.open(&main, text);
     let line = text.lines().nth(2).unwrap();
     let use_of_p = line.rfind("p.a").unwrap();
     let target = client.request(
@@ -723,11 +575,7 @@ fn large_and_pathological_documents_are_answered() {
     big.push_str("float last() { return nothing; }\n");
     let big_path = root.join("big.mdl");
     let big_uri = uri(&big_path);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": big_uri, "languageId": "mdl", "version": 1, "text": big}}),
-    );
-    let published = client.diagnostics_for(&big_uri);
+    let published = client.open(&big_path, &big);
     assert!(
         published["diagnostics"]
             .as_array()
@@ -759,11 +607,7 @@ fn large_and_pathological_documents_are_answered() {
         ("binary.mdl", "\u{0}\u{1}mdl\u{ffff} 1.4;;;{{{{".to_string()),
     ] {
         let path = root.join(name);
-        client.notify(
-            "textDocument/didOpen",
-            json!({"textDocument": {"uri": uri(&path), "languageId": "mdl", "version": 1, "text": text}}),
-        );
-        client.diagnostics_for(&uri(&path));
+        client.open(&path, &text);
         for request in [
             "textDocument/hover",
             "textDocument/completion",
@@ -801,11 +645,7 @@ fn a_configuration_change_sets_the_search_paths() {
     let main_uri = uri(&main);
     let mut client = Client::start();
     initialize(&mut client, &project);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    let before = client.diagnostics_for(&main_uri);
+    let before = client.open(&main, text);
     assert!(
         before["diagnostics"]
             .as_array()
@@ -839,11 +679,7 @@ fn a_preview_lens_on_each_material_explains_that_the_preview_is_absent() {
         capabilities["capabilities"]["executeCommandProvider"]["commands"],
         json!(["mdl.previewMaterial"])
     );
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    client.diagnostics_for(&main_uri);
+    client.open(&main, text);
     let lenses = client.request(
         "textDocument/codeLens",
         json!({"textDocument": {"uri": main_uri}}),
@@ -902,11 +738,7 @@ fn positional_arguments_can_become_named() {
     let main_uri = uri(&main);
     let mut client = Client::start();
     initialize(&mut client, &root);
-    client.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": main_uri, "languageId": "mdl", "version": 1, "text": text}}),
-    );
-    client.diagnostics_for(&main_uri);
+    client.open(&main, text);
     let line = text.lines().nth(2).unwrap();
     let inside = line.find("1.0").unwrap();
     let actions = client.request(
