@@ -443,6 +443,17 @@ impl AnalysisHost {
         found
     }
 
+    /// For the function whose name is at `name_range`: the name ranges of
+    /// its first declaration and of the declaration with its body
+    /// (section 12: a prototype may come first).
+    pub fn function_declarations(
+        &self,
+        file: FileId,
+        name_range: Range<usize>,
+    ) -> Option<(Range<usize>, Option<Range<usize>>)> {
+        crate::ide::function_declarations(&self.db, self.workspace, file, name_range)
+    }
+
     /// The declaration of the struct or enum type of what is at `offset`
     /// (a name or an expression): its file and name range.
     pub fn type_definition(&self, file: FileId, offset: usize) -> Option<(FileId, Range<usize>)> {

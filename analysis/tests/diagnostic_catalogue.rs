@@ -66,3 +66,25 @@ fn every_emitted_code_is_documented_and_every_documented_code_is_emitted() {
         "documented codes that nothing emits: {unused:?}"
     );
 }
+
+/// The language server links each diagnostic to `diagnostics.md#code`, so
+/// every entry needs that anchor right above its heading.
+#[test]
+fn every_documented_code_has_its_link_anchor() {
+    let catalogue = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/diagnostics.md"),
+    )
+    .unwrap();
+    let lines: Vec<&str> = catalogue.lines().collect();
+    for (index, line) in lines.iter().enumerate() {
+        let Some(rest) = line.strip_prefix("### `") else {
+            continue;
+        };
+        let code = &rest[..rest.find('`').unwrap()];
+        let anchor = format!("<a id=\"{code}\"></a>");
+        assert!(
+            index > 0 && lines[index - 1] == anchor,
+            "`{code}` lacks the line {anchor} above its heading"
+        );
+    }
+}

@@ -186,7 +186,7 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
         }
         // Section 24.1.3: archives are installed at the top level of a
         // search root; their modules join the root's listing.
-        for path in top_level_archives(root)
+        for path in files::top_level_archives(root)
             .map_err(|error| format!("cannot list {}: {error}", root.display()))?
         {
             let file_name = path
@@ -284,16 +284,6 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
         reported,
         archive_findings,
     })
-}
-
-/// The `.mdr` files directly in a search root, sorted.
-fn top_level_archives(root: &Path) -> std::io::Result<Vec<PathBuf>> {
-    let mut found: Vec<PathBuf> = std::fs::read_dir(root)?
-        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
-        .filter(|path| path.is_file() && path.extension().is_some_and(|ext| ext == "mdr"))
-        .collect();
-    found.sort();
-    Ok(found)
 }
 
 /// Reads a file. A file that is not valid UTF-8 is an error when it is to

@@ -30,7 +30,7 @@ fn collect(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
 
 /// The extensions of the files that MDL references as resources (sections
 /// 2.3-2.5 and 18).
-const RESOURCE_EXTENSIONS: [&str; 7] = ["png", "jpg", "jpeg", "exr", "ptx", "ies", "mbsdf"];
+pub const RESOURCE_EXTENSIONS: [&str; 7] = ["png", "jpg", "jpeg", "exr", "ptx", "ies", "mbsdf"];
 
 /// The resource files below `dir` (textures, light profiles, BSDF
 /// measurements), recursively, sorted.
@@ -76,4 +76,14 @@ pub fn expand(path: &Path) -> std::io::Result<Vec<PathBuf>> {
         std::fs::metadata(path)?;
         Ok(vec![path.to_path_buf()])
     }
+}
+
+/// The `.mdr` files directly in a search root, sorted.
+pub fn top_level_archives(root: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut found: Vec<PathBuf> = std::fs::read_dir(root)?
+        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+        .filter(|path| path.is_file() && path.extension().is_some_and(|ext| ext == "mdr"))
+        .collect();
+    found.sort();
+    Ok(found)
 }

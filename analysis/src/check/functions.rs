@@ -61,7 +61,7 @@ fn check_default_order(parameters: Node, out: &mut Vec<Diagnostic>) {
     }
 }
 
-fn same_parameters(a: &Signature, b: &Signature) -> bool {
+pub(crate) fn same_parameters(a: &Signature, b: &Signature) -> bool {
     a.parameters.len() == b.parameters.len()
         && a.parameters
             .iter()

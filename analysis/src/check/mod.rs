@@ -7,7 +7,7 @@ mod annotations;
 mod constants;
 mod declarations;
 mod flow;
-mod functions;
+pub(crate) mod functions;
 mod imports;
 mod lints;
 mod literals;

@@ -267,3 +267,47 @@ pub fn scope_at(
     }
     entries
 }
+
+/// The declarations of the function whose name is at `name_range` in
+/// `file` that have its parameter types: a function may be declared by a
+/// prototype first and defined with its body later (section 12). Returns
+/// the name ranges of the first declaration and of the one with the body.
+pub fn function_declarations(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    name_range: Range<usize>,
+) -> Option<(Range<usize>, Option<Range<usize>>)> {
+    let items = &module_items(db, file).items;
+    let index = (0..items.len()).find(|&index| {
+        items[index].kind == ItemKind::Function && item_name_range(db, file, index) == name_range
+    })?;
+    let signature = function_signature(db, workspace, ItemRef { file, index })?;
+    let root = crate::syntax::parse_file(db, file).tree.root_node();
+    let has_body = |index: usize| {
+        let range = crate::hir::item_range(db, file, index);
+        let mut node = root.descendant_for_byte_range(range.start, range.end);
+        while let Some(found) = node
+            && found.kind() != "function_declaration"
+        {
+            node = found.parent();
+        }
+        node.and_then(|node| node.child_by_field_name("body"))
+            .is_some()
+    };
+    let same: Vec<usize> = (0..items.len())
+        .filter(|&other| {
+            items[other].kind == ItemKind::Function
+                && items[other].name == items[index].name
+                && function_signature(db, workspace, ItemRef { file, index: other }).is_some_and(
+                    |other| crate::check::functions::same_parameters(&other, &signature),
+                )
+        })
+        .collect();
+    let first = *same.first()?;
+    let with_body = same.iter().copied().find(|&other| has_body(other));
+    Some((
+        item_name_range(db, file, first),
+        with_body.map(|other| item_name_range(db, file, other)),
+    ))
+}

@@ -10,8 +10,11 @@
 
 mod positions;
 mod state;
+mod trace;
 
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::{Mutex, OnceLock};
+use std::time::Instant;
 
 use tower_lsp_server::jsonrpc::Result;
 use tower_lsp_server::ls_types::*;
@@ -19,6 +22,7 @@ use tower_lsp_server::{Client, LanguageServer, LspService, Server};
 
 use positions::Encoding;
 use state::State;
+use trace::{TraceLevel, Traced};
 
 pub fn serve() -> std::process::ExitCode {
     let runtime = match tokio::runtime::Builder::new_current_thread()
@@ -32,10 +36,24 @@ pub fn serve() -> std::process::ExitCode {
         }
     };
     runtime.block_on(async {
-        let (service, socket) = LspService::new(|client| Backend {
+        let level = TraceLevel::default();
+        let backend_level = level.clone();
+        let (service, socket) = LspService::build(|client| Backend {
             client,
             state: Mutex::new(State::default()),
-        });
+            capabilities: OnceLock::new(),
+            trace: backend_level,
+            progress_tokens: AtomicU32::new(0),
+            watcher_registrations: AtomicU32::new(0),
+        })
+        .custom_method("$/setTrace", Backend::set_trace)
+        .finish();
+        let client = service.inner().client.clone();
+        let service = Traced {
+            inner: service,
+            client,
+            level,
+        };
         Server::new(tokio::io::stdin(), tokio::io::stdout(), socket)
             .concurrency_level(1)
             .serve(service)
@@ -48,9 +66,19 @@ pub fn serve() -> std::process::ExitCode {
 /// document's URI and the material's name (`docs/server.md`).
 pub const PREVIEW_COMMAND: &str = "mdl.previewMaterial";
 
+/// The id under which the file watchers are registered.
+const WATCHERS_REGISTRATION: &str = "mdl-lsp/watched-files";
+
 struct Backend {
     client: Client,
     state: Mutex<State>,
+    /// What the client said it can do, in `initialize`.
+    capabilities: OnceLock<ClientCapabilities>,
+    trace: TraceLevel,
+    progress_tokens: AtomicU32,
+    /// How many times the watchers were registered (each new registration
+    /// replaces the one before).
+    watcher_registrations: AtomicU32,
 }
 
 impl Backend {
@@ -73,7 +101,10 @@ impl Backend {
                     .cloned()
                     .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
                     .unwrap_or_default();
-                eprintln!("mdl-lsp: a request failed and was answered as an error: {why}");
+                let message = format!("a request failed and was answered as an error: {why}");
+                eprintln!("mdl-lsp: {message}");
+                let client = self.client.clone();
+                tokio::spawn(async move { client.log_message(MessageType::ERROR, message).await });
                 tower_lsp_server::jsonrpc::Error::internal_error()
             },
         )
@@ -82,6 +113,10 @@ impl Backend {
     /// A notification's work, guarded like a request's.
     fn apply(&self, work: impl FnOnce(&mut State)) {
         let _ = self.answer(work);
+    }
+
+    fn capabilities(&self) -> ClientCapabilities {
+        self.capabilities.get().cloned().unwrap_or_default()
     }
 
     /// Publishes the diagnostics of every open document: an edit of one
@@ -95,6 +130,176 @@ impl Backend {
                 .publish_diagnostics(uri, diagnostics, version)
                 .await;
         }
+    }
+
+    /// Asks the client for the `mdl` section of its settings, when it
+    /// offers `workspace/configuration`. Returns whether that set search
+    /// paths.
+    async fn pull_configuration(&self) -> bool {
+        let offered = self
+            .capabilities()
+            .workspace
+            .and_then(|workspace| workspace.configuration)
+            .unwrap_or(false);
+        if !offered {
+            return false;
+        }
+        let item = ConfigurationItem {
+            scope_uri: None,
+            section: Some("mdl".to_string()),
+        };
+        match self.client.configuration(vec![item]).await {
+            Ok(values) => values.first().is_some_and(|section| {
+                self.answer(|state| state.configure(section))
+                    .unwrap_or(false)
+            }),
+            Err(error) => {
+                self.client
+                    .log_message(
+                        MessageType::WARNING,
+                        format!("workspace/configuration failed: {}", error.message),
+                    )
+                    .await;
+                false
+            }
+        }
+    }
+
+    /// Lists the search roots again, with progress reports where the
+    /// client takes them, and logs what was found.
+    async fn index(&self, reason: &str) {
+        let started = Instant::now();
+        let roots = self
+            .answer(|state| state.begin_indexing())
+            .unwrap_or_default();
+        let offers_progress = self
+            .capabilities()
+            .window
+            .and_then(|window| window.work_done_progress)
+            .unwrap_or(false);
+        let mut progress = None;
+        if offers_progress {
+            let number = self.progress_tokens.fetch_add(1, Ordering::Relaxed);
+            let token = NumberOrString::String(format!("mdl-lsp/indexing/{number}"));
+            if self
+                .client
+                .create_work_done_progress(token.clone())
+                .await
+                .is_ok()
+            {
+                progress = Some(
+                    self.client
+                        .progress(token, "Indexing MDL search paths")
+                        .with_percentage(0)
+                        .with_message(format!("{} search roots", roots.len()))
+                        .begin()
+                        .await,
+                );
+            }
+        }
+        for (index, root) in roots.iter().enumerate() {
+            if let Some(progress) = &progress {
+                let percentage = (index * 100 / roots.len().max(1)) as u32;
+                progress
+                    .report_with_message(root.display().to_string(), percentage)
+                    .await;
+            }
+            self.apply(|state| state.index_root(index));
+        }
+        let summary = self
+            .answer(|state| state.finish_indexing())
+            .unwrap_or_default();
+        let message = format!(
+            "indexed {} search roots ({reason}): {} modules, {} archives, {} resource files in {:.0} ms",
+            summary.roots,
+            summary.modules,
+            summary.archives,
+            summary.resources,
+            started.elapsed().as_secs_f64() * 1000.0
+        );
+        if let Some(progress) = progress {
+            progress
+                .finish_with_message(format!("{} modules", summary.modules))
+                .await;
+        }
+        self.client.log_message(MessageType::INFO, message).await;
+        self.log_problems(summary.problems).await;
+    }
+
+    async fn log_problems(&self, mut problems: Vec<String>) {
+        problems.extend(
+            self.answer(|state| state.take_problems())
+                .unwrap_or_default(),
+        );
+        for problem in problems {
+            self.client.log_message(MessageType::WARNING, problem).await;
+        }
+    }
+
+    /// Registers watchers for modules, archives and resource files below
+    /// every search root, when the client can register them (relative
+    /// patterns where it takes them, for roots outside the workspace).
+    async fn register_watchers(&self) {
+        let Some(watching) = self
+            .capabilities()
+            .workspace
+            .and_then(|workspace| workspace.did_change_watched_files)
+            .filter(|watching| watching.dynamic_registration == Some(true))
+        else {
+            return;
+        };
+        let mut extensions = vec!["mdl", "mdr", "pkg"];
+        extensions.extend(crate::files::RESOURCE_EXTENSIONS);
+        let pattern = format!("**/*.{{{}}}", extensions.join(","));
+        let watchers: Vec<FileSystemWatcher> = if watching.relative_pattern_support == Some(true) {
+            let roots = self.answer(|state| state.roots()).unwrap_or_default();
+            roots
+                .iter()
+                .filter_map(Uri::from_file_path)
+                .map(|base| FileSystemWatcher {
+                    glob_pattern: GlobPattern::Relative(RelativePattern {
+                        base_uri: OneOf::Right(base),
+                        pattern: pattern.clone(),
+                    }),
+                    kind: None,
+                })
+                .collect()
+        } else {
+            vec![FileSystemWatcher {
+                glob_pattern: GlobPattern::String(pattern),
+                kind: None,
+            }]
+        };
+        let options = DidChangeWatchedFilesRegistrationOptions { watchers };
+        if self.watcher_registrations.fetch_add(1, Ordering::Relaxed) > 0 {
+            let _ = self
+                .client
+                .unregister_capability(vec![Unregistration {
+                    id: WATCHERS_REGISTRATION.to_string(),
+                    method: "workspace/didChangeWatchedFiles".to_string(),
+                }])
+                .await;
+        }
+        let registration = Registration {
+            id: WATCHERS_REGISTRATION.to_string(),
+            method: "workspace/didChangeWatchedFiles".to_string(),
+            register_options: serde_json::to_value(options).ok(),
+        };
+        if let Err(error) = self.client.register_capability(vec![registration]).await {
+            self.client
+                .log_message(
+                    MessageType::WARNING,
+                    format!(
+                        "the file watchers could not be registered: {}",
+                        error.message
+                    ),
+                )
+                .await;
+        }
+    }
+
+    async fn set_trace(&self, params: SetTraceParams) {
+        self.trace.set(params.value);
     }
 }
 
@@ -111,6 +316,10 @@ impl LanguageServer for Backend {
         } else {
             Encoding::Utf16
         };
+        let _ = self.capabilities.set(params.capabilities.clone());
+        if let Some(trace) = params.trace {
+            self.trace.set(trace);
+        }
         self.apply(|state| state.initialize(&params, encoding));
         Ok(InitializeResult {
             capabilities: ServerCapabilities {
@@ -129,6 +338,7 @@ impl LanguageServer for Backend {
                 )),
                 hover_provider: Some(HoverProviderCapability::Simple(true)),
                 definition_provider: Some(OneOf::Left(true)),
+                declaration_provider: Some(DeclarationCapability::Simple(true)),
                 completion_provider: Some(CompletionOptions {
                     trigger_characters: Some(vec![":".to_string(), ".".to_string()]),
                     ..Default::default()
@@ -166,7 +376,7 @@ impl LanguageServer for Backend {
                     SemanticTokensServerCapabilities::SemanticTokensOptions(
                         SemanticTokensOptions {
                             legend: state::semantic_legend(),
-                            full: Some(SemanticTokensFullOptions::Bool(true)),
+                            full: Some(SemanticTokensFullOptions::Delta { delta: Some(true) }),
                             range: Some(true),
                             work_done_progress_options: Default::default(),
                         },
@@ -189,6 +399,13 @@ impl LanguageServer for Backend {
                         work_done_progress_options: Default::default(),
                     },
                 )),
+                workspace: Some(WorkspaceServerCapabilities {
+                    workspace_folders: Some(WorkspaceFoldersServerCapabilities {
+                        supported: Some(true),
+                        change_notifications: Some(OneOf::Left(true)),
+                    }),
+                    file_operations: None,
+                }),
                 ..Default::default()
             },
             server_info: Some(ServerInfo {
@@ -199,6 +416,13 @@ impl LanguageServer for Backend {
         })
     }
 
+    async fn initialized(&self, _: InitializedParams) {
+        self.pull_configuration().await;
+        self.index("start").await;
+        self.register_watchers().await;
+        self.publish().await;
+    }
+
     async fn shutdown(&self) -> Result<()> {
         Ok(())
     }
@@ -206,6 +430,7 @@ impl LanguageServer for Backend {
     async fn did_open(&self, params: DidOpenTextDocumentParams) {
         let document = params.text_document;
         self.apply(|state| state.open(&document.uri, document.text, document.version));
+        self.log_problems(Vec::new()).await;
         self.publish().await;
     }
 
@@ -215,8 +440,44 @@ impl LanguageServer for Backend {
         self.publish().await;
     }
 
+    /// Settings in the notification are taken as they are; a client that
+    /// sends none (as VS Code does) is asked for them.
     async fn did_change_configuration(&self, params: DidChangeConfigurationParams) {
-        self.apply(|state| state.configure(&params.settings));
+        let given = self
+            .answer(|state| state.configure(&params.settings))
+            .unwrap_or(false);
+        if !given {
+            self.pull_configuration().await;
+        }
+        self.index("configuration changed").await;
+        self.register_watchers().await;
+        self.publish().await;
+    }
+
+    async fn did_change_workspace_folders(&self, params: DidChangeWorkspaceFoldersParams) {
+        self.apply(|state| state.change_folders(&params.event));
+        self.index("workspace folders changed").await;
+        self.register_watchers().await;
+        self.publish().await;
+    }
+
+    async fn did_change_watched_files(&self, params: DidChangeWatchedFilesParams) {
+        let summary = self
+            .answer(|state| state.files_changed(&params.changes))
+            .ok()
+            .flatten();
+        if let Some(summary) = summary {
+            self.client
+                .log_message(
+                    MessageType::INFO,
+                    format!(
+                        "files changed on disk: {} modules, {} archives, {} resource files listed again",
+                        summary.modules, summary.archives, summary.resources
+                    ),
+                )
+                .await;
+            self.log_problems(summary.problems).await;
+        }
         self.publish().await;
     }
 
@@ -240,6 +501,18 @@ impl LanguageServer for Backend {
         self.answer(|state| {
             state
                 .definition(&at.text_document.uri, at.position)
+                .map(GotoDefinitionResponse::Scalar)
+        })
+    }
+
+    async fn goto_declaration(
+        &self,
+        params: request::GotoDeclarationParams,
+    ) -> Result<Option<request::GotoDeclarationResponse>> {
+        let at = params.text_document_position_params;
+        self.answer(|state| {
+            state
+                .declaration(&at.text_document.uri, at.position)
                 .map(GotoDefinitionResponse::Scalar)
         })
     }
@@ -307,29 +580,33 @@ impl LanguageServer for Backend {
         ))
     }
 
+    /// Module by module, yielding between them, so that a
+    /// `$/cancelRequest` that arrives meanwhile ends the request.
     async fn workspace_diagnostic(
         &self,
         _: WorkspaceDiagnosticParams,
     ) -> Result<WorkspaceDiagnosticReportResult> {
-        let items = self.answer(|state| state.workspace_diagnostics())?;
+        let modules = self.answer(|state| state.workspace_modules())?;
+        let mut items = Vec::new();
+        for path in modules {
+            if let Some((uri, version, diagnostics)) =
+                self.answer(|state| state.module_diagnostics(&path))?
+            {
+                items.push(WorkspaceDocumentDiagnosticReport::Full(
+                    WorkspaceFullDocumentDiagnosticReport {
+                        uri,
+                        version: version.map(i64::from),
+                        full_document_diagnostic_report: FullDocumentDiagnosticReport {
+                            result_id: None,
+                            items: diagnostics,
+                        },
+                    },
+                ));
+            }
+            tokio::task::yield_now().await;
+        }
         Ok(WorkspaceDiagnosticReportResult::Report(
-            WorkspaceDiagnosticReport {
-                items: items
-                    .into_iter()
-                    .map(|(uri, version, items)| {
-                        WorkspaceDocumentDiagnosticReport::Full(
-                            WorkspaceFullDocumentDiagnosticReport {
-                                uri,
-                                version: version.map(i64::from),
-                                full_document_diagnostic_report: FullDocumentDiagnosticReport {
-                                    result_id: None,
-                                    items,
-                                },
-                            },
-                        )
-                    })
-                    .collect(),
-            },
+            WorkspaceDiagnosticReport { items },
         ))
     }
 
@@ -344,8 +621,17 @@ impl LanguageServer for Backend {
     ) -> Result<Option<SemanticTokensResult>> {
         self.answer(|state| {
             state
-                .semantic_tokens(&params.text_document.uri, None)
+                .full_semantic_tokens(&params.text_document.uri)
                 .map(SemanticTokensResult::Tokens)
+        })
+    }
+
+    async fn semantic_tokens_full_delta(
+        &self,
+        params: SemanticTokensDeltaParams,
+    ) -> Result<Option<SemanticTokensFullDeltaResult>> {
+        self.answer(|state| {
+            state.semantic_tokens_delta(&params.text_document.uri, &params.previous_result_id)
         })
     }
 

@@ -6,13 +6,16 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
 
 use mdl_analysis::ide::SymbolKind as AnalysisSymbolKind;
+use mdl_analysis::input::ResourceFile;
 use mdl_analysis::{AnalysisHost, FileId, Severity};
 use tower_lsp_server::ls_types::*;
 
 use super::positions::{self, Encoding};
-use crate::files;
 
-#[derive(Default)]
+mod documents;
+mod roots;
+mod token_delta;
+
 pub struct State {
     host: AnalysisHost,
     encoding: Option<Encoding>,
@@ -30,6 +33,68 @@ pub struct State {
     paths: HashMap<FileId, PathBuf>,
     /// The open documents and their versions.
     open: BTreeMap<PathBuf, i32>,
+    /// The documents written out for modules without a file (standard
+    /// modules, archives' modules), with what they are.
+    read_only: HashMap<FileId, String>,
+    /// Where those are written.
+    cache: PathBuf,
+    /// The roots' listings as the disk has them, in root order.
+    listings: Vec<(String, BTreeMap<String, FileId>)>,
+    archives: HashMap<PathBuf, roots::LoadedArchive>,
+    resources: HashMap<PathBuf, (roots::Stamp, ResourceFile)>,
+    indexing: Option<roots::Indexing>,
+    /// Problems to tell the client's log about, taken by the server.
+    problems: Vec<String>,
+    /// Where a diagnostic's code links to: a URI to which `#code` is
+    /// appended (`docs/diagnostics.md`).
+    diagnostics_documentation: Option<String>,
+    /// The last semantic tokens sent for each document, by result id.
+    semantic_results: HashMap<FileId, (String, Vec<SemanticToken>)>,
+    semantic_results_made: u64,
+}
+
+impl Default for State {
+    fn default() -> Self {
+        State {
+            host: AnalysisHost::default(),
+            encoding: None,
+            roots: Vec::new(),
+            configured: Vec::new(),
+            folders: Vec::new(),
+            own_directories: Vec::new(),
+            by_path: HashMap::new(),
+            paths: HashMap::new(),
+            open: BTreeMap::new(),
+            read_only: HashMap::new(),
+            cache: documents::cache_directory(),
+            listings: Vec::new(),
+            archives: HashMap::new(),
+            resources: HashMap::new(),
+            indexing: None,
+            problems: Vec::new(),
+            diagnostics_documentation: installed_diagnostics_documentation(),
+            semantic_results: HashMap::new(),
+            semantic_results_made: 0,
+        }
+    }
+}
+
+/// The `docs/diagnostics.md` that came with the binary: installed beside
+/// it (`../share/doc/mdl-lsp/`), or the source tree it was built from.
+fn installed_diagnostics_documentation() -> Option<String> {
+    let exe = std::env::current_exe().ok()?;
+    let exe_dir = exe.parent()?;
+    let candidates = [
+        exe_dir.join("../share/doc/mdl-lsp/diagnostics.md"),
+        exe_dir.join("../../docs/diagnostics.md"),
+        PathBuf::from(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../docs/diagnostics.md"
+        )),
+    ];
+    let found = candidates.iter().find(|path| path.is_file())?;
+    let found = std::fs::canonicalize(found).ok()?;
+    Some(Uri::from_file_path(found)?.to_string())
 }
 
 impl State {
@@ -37,21 +102,19 @@ impl State {
         self.encoding.unwrap_or(Encoding::Utf16)
     }
 
-    /// Search roots: `initializationOptions.searchPaths` in order, then
-    /// `MDL_SYSTEM_PATH` and `MDL_USER_PATH`, then the workspace folders.
+    /// Takes the settings of `initialize`: `initializationOptions`
+    /// (`searchPaths`, `diagnosticsDocumentation`) and the workspace
+    /// folders. The roots are listed on `initialized`.
     pub fn initialize(&mut self, params: &InitializeParams, encoding: Encoding) {
         self.encoding = Some(encoding);
-        if let Some(paths) = params
-            .initialization_options
-            .as_ref()
-            .and_then(|options| options.get("searchPaths"))
-            .and_then(|paths| paths.as_array())
-        {
-            self.configured = paths
-                .iter()
-                .filter_map(|p| p.as_str())
-                .map(PathBuf::from)
-                .collect();
+        if let Some(options) = &params.initialization_options {
+            self.take_settings(options);
+            if let Some(base) = options
+                .get("diagnosticsDocumentation")
+                .and_then(|base| base.as_str())
+            {
+                self.diagnostics_documentation = Some(base.to_string()).filter(|b| !b.is_empty());
+            }
         }
         for folder in params.workspace_folders.iter().flatten() {
             if let Some(path) = folder.uri.to_file_path() {
@@ -62,88 +125,57 @@ impl State {
         if let Some(path) = params.root_uri.as_ref().and_then(|uri| uri.to_file_path()) {
             self.folders.push(path.into_owned());
         }
-        self.compute_roots();
     }
 
-    /// `workspace/didChangeConfiguration` with `{"mdl": {"searchPaths":
-    /// [...]}}`: the search paths change and every module is resolved
-    /// again.
-    pub fn configure(&mut self, settings: &serde_json::Value) {
+    /// `searchPaths` of a settings object (`initializationOptions`, or the
+    /// `mdl` section of the configuration). Returns whether it had them.
+    fn take_settings(&mut self, settings: &serde_json::Value) -> bool {
         let Some(paths) = settings
-            .get("mdl")
-            .and_then(|mdl| mdl.get("searchPaths"))
+            .get("searchPaths")
             .and_then(|paths| paths.as_array())
         else {
-            return;
+            return false;
         };
         self.configured = paths
             .iter()
             .filter_map(|p| p.as_str())
             .map(PathBuf::from)
             .collect();
-        self.compute_roots();
+        true
     }
 
-    /// The configured search paths, the environment's, the workspace
-    /// folders, and the directories of opened files under none of them.
-    fn compute_roots(&mut self) {
-        let mut roots = self.configured.clone();
-        for variable in ["MDL_SYSTEM_PATH", "MDL_USER_PATH"] {
-            if let Some(value) = std::env::var_os(variable) {
-                roots.extend(std::env::split_paths(&value).filter(|p| !p.as_os_str().is_empty()));
-            }
-        }
-        roots.extend(self.folders.iter().cloned());
-        roots.extend(self.own_directories.iter().cloned());
-        self.roots.clear();
-        for root in roots {
-            if let Ok(root) = std::fs::canonicalize(&root)
-                && !self.roots.contains(&root)
-            {
-                self.roots.push(root);
-            }
-        }
-        self.reload_roots();
+    /// `workspace/didChangeConfiguration` with `{"mdl": {"searchPaths":
+    /// [...]}}`, or the `mdl` section that `workspace/configuration`
+    /// answered: the search paths change and every module is resolved
+    /// again. Returns whether the settings held search paths.
+    pub fn configure(&mut self, settings: &serde_json::Value) -> bool {
+        let section = settings.get("mdl").unwrap_or(settings);
+        self.take_settings(section)
     }
 
-    /// Lists the roots' files again and hands them to the analysis; the
-    /// open documents keep their text.
-    fn reload_roots(&mut self) {
-        let mut listings = Vec::new();
-        let mut resources = Vec::new();
-        for root in self.roots.clone() {
-            let mut listing = BTreeMap::new();
-            for path in files::mdl_files_under(&root).unwrap_or_default() {
-                let Some(canonical) = crate::check_command::canonical_path(&root, &path) else {
-                    continue;
-                };
-                let path = std::fs::canonicalize(&path).unwrap_or(path);
-                let id = match self.by_path.get(&path) {
-                    Some(id) => *id,
-                    None => {
-                        let text = std::fs::read_to_string(&path).unwrap_or_default();
-                        let id = self.host.add_file(text);
-                        self.by_path.insert(path.clone(), id);
-                        self.paths.insert(id, path.clone());
-                        id
-                    }
-                };
-                listing.insert(canonical, id);
+    /// The search roots in priority order.
+    pub fn roots(&self) -> Vec<PathBuf> {
+        self.roots.clone()
+    }
+
+    /// `workspace/didChangeWorkspaceFolders`; the roots are listed again
+    /// by the caller.
+    pub fn change_folders(&mut self, event: &WorkspaceFoldersChangeEvent) {
+        for removed in &event.removed {
+            if let Some(path) = removed.uri.to_file_path() {
+                self.folders.retain(|folder| folder != path.as_ref());
             }
-            let mut resource_listing = BTreeMap::new();
-            for path in files::resource_files_under(&root).unwrap_or_default() {
-                if let (Some(canonical), Ok(resource)) = (
-                    crate::check_command::canonical_path(&root, &path),
-                    files::read_resource(&path),
-                ) {
-                    resource_listing.insert(canonical, resource);
-                }
-            }
-            listings.push((root.display().to_string(), listing));
-            resources.push(resource_listing);
         }
-        self.host.set_search_roots(listings);
-        self.host.set_resource_files(resources);
+        for added in &event.added {
+            if let Some(path) = added.uri.to_file_path() {
+                self.folders.push(path.into_owned());
+            }
+        }
+    }
+
+    /// Problems met since the last call, for the client's log.
+    pub fn take_problems(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.problems)
     }
 
     fn path_of(uri: &Uri) -> Option<PathBuf> {
@@ -155,27 +187,43 @@ impl State {
         self.by_path.get(&Self::path_of(uri)?).copied()
     }
 
+    /// A read-only document keeps the analysis' text; any other takes the
+    /// client's text, and a new one joins the listing of its root (or has
+    /// its own directory as a root, as `mdl-lsp check` does).
     pub fn open(&mut self, uri: &Uri, text: String, version: i32) {
         let Some(path) = Self::path_of(uri) else {
             return;
         };
-        match self.by_path.get(&path) {
-            Some(&id) => self.host.set_file_text(id, text),
+        let known = self.by_path.get(&path).copied();
+        self.open.insert(path.clone(), version);
+        match known {
+            Some(id) if self.is_read_only(id) => {}
+            Some(id) => {
+                self.host.set_file_text(id, text);
+                if !self.listings_hold(id) {
+                    self.publish_listings();
+                }
+            }
             None => {
                 let id = self.host.add_file(text);
                 self.by_path.insert(path.clone(), id);
                 self.paths.insert(id, path.clone());
+                if !self.roots.iter().any(|root| path.starts_with(root))
+                    && let Some(directory) = path.parent()
+                {
+                    self.own_directories.push(directory.to_path_buf());
+                    self.reindex();
+                } else {
+                    self.publish_listings();
+                }
             }
         }
-        // A file under no search root is read with its own directory as
-        // one, as `mdl-lsp check` does.
-        if !self.roots.iter().any(|root| path.starts_with(root))
-            && let Some(directory) = path.parent()
-        {
-            self.own_directories.push(directory.to_path_buf());
-            self.compute_roots();
-        }
-        self.open.insert(path, version);
+    }
+
+    fn listings_hold(&self, id: FileId) -> bool {
+        self.listings
+            .iter()
+            .any(|(_, listing)| listing.values().any(|listed| *listed == id))
     }
 
     pub fn change(
@@ -190,6 +238,10 @@ impl State {
         let Some(&id) = self.by_path.get(&path) else {
             return;
         };
+        self.open.insert(path, version);
+        if self.is_read_only(id) {
+            return;
+        }
         let encoding = self.encoding();
         for change in changes {
             match change.range {
@@ -202,19 +254,26 @@ impl State {
                 None => self.host.set_file_text(id, change.text),
             }
         }
-        self.open.insert(path, version);
     }
 
-    /// The document goes back to what the disk holds.
+    /// The document goes back to what the disk holds; one that the disk
+    /// no longer has leaves the listings.
     pub fn close(&mut self, uri: &Uri) {
         let Some(path) = Self::path_of(uri) else {
             return;
         };
         self.open.remove(&path);
-        if let Some(&id) = self.by_path.get(&path)
-            && let Ok(text) = std::fs::read_to_string(&path)
-        {
-            self.host.set_file_text(id, text);
+        let Some(&id) = self.by_path.get(&path) else {
+            return;
+        };
+        if self.is_read_only(id) {
+            return;
+        }
+        match std::fs::read(&path) {
+            Ok(bytes) => self
+                .host
+                .set_file_text(id, String::from_utf8_lossy(&bytes).into_owned()),
+            Err(_) => self.publish_listings(),
         }
     }
 
@@ -224,6 +283,9 @@ impl State {
             .filter_map(|(path, version)| {
                 let id = *self.by_path.get(path)?;
                 let uri = Uri::from_file_path(path)?;
+                if self.is_read_only(id) {
+                    return Some((uri, Vec::new(), Some(*version)));
+                }
                 Some((uri, self.diagnostics(id), Some(*version)))
             })
             .collect()
@@ -244,6 +306,11 @@ impl State {
                     Severity::Hint => DiagnosticSeverity::HINT,
                 }),
                 code: Some(NumberOrString::String(diagnostic.code.to_string())),
+                code_description: self.diagnostics_documentation.as_ref().and_then(|base| {
+                    Some(CodeDescription {
+                        href: format!("{base}#{}", diagnostic.code).parse().ok()?,
+                    })
+                }),
                 source: Some("mdl".to_string()),
                 message: diagnostic.message.clone(),
                 related_information: Some(
@@ -307,16 +374,36 @@ impl State {
         })
     }
 
+    /// Where the name under the cursor is defined: for a function declared
+    /// by a prototype first (section 12), the declaration with the body.
     pub fn definition(&self, uri: &Uri, position: Position) -> Option<Location> {
+        let (declared_in, range) = self.declared_at(uri, position)?;
+        let range = match self.host.function_declarations(declared_in, range.clone()) {
+            Some((_, Some(with_body))) => with_body,
+            _ => range,
+        };
+        self.location(declared_in, &range)
+    }
+
+    /// Where the name under the cursor is first declared: for a function,
+    /// its first declaration (a prototype, if it has one).
+    pub fn declaration(&self, uri: &Uri, position: Position) -> Option<Location> {
+        let (declared_in, range) = self.declared_at(uri, position)?;
+        let range = match self.host.function_declarations(declared_in, range.clone()) {
+            Some((first, _)) => first,
+            None => range,
+        };
+        self.location(declared_in, &range)
+    }
+
+    fn declared_at(
+        &self,
+        uri: &Uri,
+        position: Position,
+    ) -> Option<(FileId, std::ops::Range<usize>)> {
         let file = self.file_of(uri)?;
         let offset = self.offset_of(file, position);
-        let symbol = self.host.symbol_at(file, offset)?;
-        let (declared_in, range) = symbol.declaration?;
-        let path = self.paths.get(&declared_in)?;
-        Some(Location::new(
-            Uri::from_file_path(path)?,
-            positions::range(self.host.file_text(declared_in), &range, self.encoding()),
-        ))
+        self.host.symbol_at(file, offset)?.declaration
     }
 
     pub fn completion(&self, uri: &Uri, position: Position) -> Option<Vec<CompletionItem>> {
@@ -419,6 +506,11 @@ impl State {
         let edits = self.host.rename(file, offset, new_name)?;
         let mut changes: HashMap<Uri, Vec<TextEdit>> = HashMap::new();
         for (in_file, range) in edits {
+            if let Some(what) = self.read_only.get(&in_file) {
+                return Err(format!(
+                    "the name is declared in {what}, which cannot be edited"
+                ));
+            }
             let location = self
                 .location(in_file, &range)
                 .ok_or("a declaration to rename lies in a file without a path")?;
@@ -858,18 +950,27 @@ impl State {
         links
     }
 
-    /// The diagnostics of every module on the search paths (open ones with
-    /// their versions), in path order.
-    pub fn workspace_diagnostics(&self) -> Vec<(Uri, Option<i32>, Vec<Diagnostic>)> {
-        let mut files: Vec<(&PathBuf, &FileId)> = self.by_path.iter().collect();
-        files.sort_by_key(|(path, _)| *path);
-        files
-            .into_iter()
-            .filter_map(|(path, id)| {
-                let uri = Uri::from_file_path(path)?;
-                Some((uri, self.open.get(path).copied(), self.diagnostics(*id)))
-            })
-            .collect()
+    /// The modules on the search paths, in path order, for the workspace
+    /// diagnostics (the read-only documents left out).
+    pub fn workspace_modules(&self) -> Vec<PathBuf> {
+        let mut modules: Vec<PathBuf> = self
+            .by_path
+            .iter()
+            .filter(|(_, id)| !self.is_read_only(**id))
+            .map(|(path, _)| path.clone())
+            .collect();
+        modules.sort();
+        modules
+    }
+
+    /// A module's diagnostics, with its version when it is open.
+    pub fn module_diagnostics(
+        &self,
+        path: &PathBuf,
+    ) -> Option<(Uri, Option<i32>, Vec<Diagnostic>)> {
+        let id = *self.by_path.get(path)?;
+        let uri = Uri::from_file_path(path)?;
+        Some((uri, self.open.get(path).copied(), self.diagnostics(id)))
     }
 
     pub fn document_diagnostics(&self, uri: &Uri) -> Vec<Diagnostic> {
