@@ -1,5 +1,7 @@
 //! `mdl-lsp check` run as a real process on files written to disk.
 
+mod fixtures;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -225,20 +227,6 @@ fn the_shared_corpus_checks_without_errors() {
     }
 }
 
-fn write_archive(path: &Path, entries: &[(&str, &str)]) {
-    use std::io::Write;
-    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    for (name, contents) in entries {
-        let options = zip::write::SimpleFileOptions::default()
-            .compression_method(zip::CompressionMethod::Stored);
-        zip.start_file(*name, options).unwrap();
-        zip.write_all(contents.as_bytes()).unwrap();
-    }
-    let mut bytes = vec![0x4D, 0x44, 0x52, 0x00, 0x00, 0x01, 0x00, 0x00];
-    bytes.extend(zip.finish().unwrap().into_inner());
-    std::fs::write(path, bytes).unwrap();
-}
-
 #[test]
 fn archives_at_the_top_of_a_search_root_provide_modules_and_are_checked() {
     let dir = tree(
@@ -250,7 +238,7 @@ fn archives_at_the_top_of_a_search_root_provide_modules_and_are_checked() {
     );
     let manifest =
         "mdl=\"1.4\"\nversion=\"1.0.0\"\nmodule=\"::pkg\"\nexports.function=\"::pkg::f\"\n";
-    write_archive(
+    fixtures::write_archive(
         &dir.join("pkg.mdr"),
         &[
             ("MANIFEST", manifest),
@@ -268,7 +256,7 @@ fn archives_at_the_top_of_a_search_root_provide_modules_and_are_checked() {
 
     // A manifest that forgets an export is reported in the MANIFEST.
     let incomplete = "mdl=\"1.4\"\nversion=\"1.0.0\"\nmodule=\"::pkg\"\n";
-    write_archive(
+    fixtures::write_archive(
         &dir.join("pkg.mdr"),
         &[
             ("MANIFEST", incomplete),

@@ -8,6 +8,7 @@
 //! concurrency of one, and one mutex owns the analysis, so every request
 //! sees the document changes before it in the order they came.
 
+mod cancellation;
 mod positions;
 mod state;
 mod trace;
@@ -50,7 +51,7 @@ pub fn serve() -> std::process::ExitCode {
         .finish();
         let client = service.inner().client.clone();
         let service = Traced {
-            inner: service,
+            inner: cancellation::Cancellable::new(service),
             client,
             level,
         };

@@ -21,13 +21,29 @@ pub struct Client {
     pub next_id: i64,
     /// Notifications read while waiting for responses.
     pub pending: Vec<Value>,
+    /// The requests the server sent (configuration, registrations,
+    /// progress tokens), in order.
+    pub server_requests: Vec<Value>,
+    /// The result to answer a server request of each method with (null
+    /// for the others).
+    pub replies: std::collections::HashMap<String, Value>,
 }
 
 impl Client {
     pub fn start() -> Client {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_mdl-lsp"))
+        Self::start_with_env(&[])
+    }
+
+    /// A server with these environment variables set.
+    pub fn start_with_env(variables: &[(&str, &Path)]) -> Client {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_mdl-lsp"));
+        command
             .env_remove("MDL_SYSTEM_PATH")
-            .env_remove("MDL_USER_PATH")
+            .env_remove("MDL_USER_PATH");
+        for (name, value) in variables {
+            command.env(name, value);
+        }
+        let mut child = command
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
@@ -47,6 +63,8 @@ impl Client {
             stdout,
             next_id: 1,
             pending: Vec::new(),
+            server_requests: Vec::new(),
+            replies: std::collections::HashMap::new(),
         }
     }
 
@@ -82,36 +100,88 @@ impl Client {
     }
 
     pub fn request(&mut self, method: &str, params: Value) -> Value {
+        let id = self.send_request(method, params);
+        let message = self.response_to(id);
+        assert!(message.get("error").is_none(), "{message}");
+        message["result"].clone()
+    }
+
+    /// Sends a request and, in the same write, its `$/cancelRequest`, so
+    /// that the server reads the cancellation before it can answer;
+    /// returns the request's id.
+    pub fn send_cancelled_request(&mut self, method: &str, params: Value) -> i64 {
+        let id = self.next_id;
+        self.next_id += 1;
+        let mut bytes = String::new();
+        for message in [
+            json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}),
+            json!({"jsonrpc": "2.0", "method": "$/cancelRequest", "params": {"id": id}}),
+        ] {
+            let body = message.to_string();
+            bytes.push_str(&format!("Content-Length: {}\r\n\r\n{body}", body.len()));
+        }
+        self.stdin.write_all(bytes.as_bytes()).unwrap();
+        self.stdin.flush().unwrap();
+        id
+    }
+
+    /// Sends a request without waiting; returns its id.
+    pub fn send_request(&mut self, method: &str, params: Value) -> i64 {
         let id = self.next_id;
         self.next_id += 1;
         self.send(&json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
+        id
+    }
+
+    /// The whole response to request `id` (result or error), answering the
+    /// server's own requests meanwhile.
+    pub fn response_to(&mut self, id: i64) -> Value {
+        loop {
+            let message = self.next_message();
+            if message.get("id") == Some(&json!(id)) && message.get("method").is_none() {
+                return message;
+            }
+            self.pending.push(message);
+        }
+    }
+
+    /// The next message that is not a request from the server; those are
+    /// answered from `replies` and recorded.
+    fn next_message(&mut self) -> Value {
         loop {
             let message = self.read();
-            if message.get("id") == Some(&json!(id)) && message.get("method").is_none() {
-                assert!(message.get("error").is_none(), "{message}");
-                return message["result"].clone();
-            }
             if message.get("id").is_some() && message.get("method").is_some() {
-                // A request from the server (configuration, registration).
-                let reply = json!({"jsonrpc": "2.0", "id": message["id"], "result": null});
+                let method = message["method"].as_str().unwrap_or_default().to_string();
+                let result = self.replies.get(&method).cloned().unwrap_or(Value::Null);
+                let reply = json!({"jsonrpc": "2.0", "id": message["id"], "result": result});
                 self.send(&reply);
+                self.server_requests.push(message);
                 continue;
             }
+            return message;
+        }
+    }
+
+    /// The first notification of `method` read so far or next, removed.
+    pub fn notification(&mut self, method: &str, accept: impl Fn(&Value) -> bool) -> Value {
+        loop {
+            if let Some(at) = self
+                .pending
+                .iter()
+                .position(|m| m["method"] == method && accept(&m["params"]))
+            {
+                return self.pending.remove(at)["params"].clone();
+            }
+            let message = self.next_message();
             self.pending.push(message);
         }
     }
 
     /// The next diagnostics published for `uri`.
     pub fn diagnostics_for(&mut self, uri: &str) -> Value {
-        loop {
-            if let Some(at) = self.pending.iter().position(|m| {
-                m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uri
-            }) {
-                return self.pending.remove(at)["params"].clone();
-            }
-            let message = self.read();
-            self.pending.push(message);
-        }
+        self.notification("textDocument/publishDiagnostics", |params| {
+            params["uri"] == uri
+        })
     }
 
     pub fn stop(mut self) {
@@ -151,4 +221,60 @@ impl Client {
             .find_map(|line| line.strip_prefix("VmRSS:"))
             .and_then(|value| value.trim().trim_end_matches("kB").trim().parse().ok())
     }
+}
+
+/// The client capabilities VS Code (1.9x) sends, in the parts the server
+/// reads: UTF-16 only, snippets, pulled configuration, watchers with
+/// relative patterns, progress.
+pub fn vscode_capabilities() -> Value {
+    json!({
+        "general": {"positionEncodings": ["utf-16"]},
+        "workspace": {
+            "configuration": true,
+            "workspaceFolders": true,
+            "didChangeConfiguration": {"dynamicRegistration": true},
+            "didChangeWatchedFiles": {"dynamicRegistration": true, "relativePatternSupport": true},
+            "semanticTokens": {"refreshSupport": true},
+            "diagnostics": {"refreshSupport": true}
+        },
+        "textDocument": {
+            "synchronization": {"dynamicRegistration": true, "didSave": true},
+            "completion": {
+                "completionItem": {"snippetSupport": true, "documentationFormat": ["markdown", "plaintext"],
+                    "resolveSupport": {"properties": ["documentation", "detail"]}},
+                "contextSupport": true
+            },
+            "hover": {"contentFormat": ["markdown", "plaintext"]},
+            "publishDiagnostics": {"relatedInformation": true, "versionSupport": true,
+                "codeDescriptionSupport": true, "tagSupport": {"valueSet": [1, 2]}},
+            "semanticTokens": {"requests": {"range": true, "full": {"delta": true}},
+                "tokenTypes": [], "tokenModifiers": [], "formats": ["relative"]},
+            "diagnostic": {"dynamicRegistration": true, "relatedDocumentSupport": false}
+        },
+        "window": {"workDoneProgress": true, "showMessage": {}, "showDocument": {"support": true}}
+    })
+}
+
+/// The client capabilities Neovim (0.10) sends, in the parts the server
+/// reads: UTF-8 offered first, pulled configuration, watchers without
+/// relative patterns, progress, no snippets by default.
+pub fn neovim_capabilities() -> Value {
+    json!({
+        "general": {"positionEncodings": ["utf-8", "utf-16", "utf-32"]},
+        "workspace": {
+            "configuration": true,
+            "workspaceFolders": true,
+            "didChangeWatchedFiles": {"dynamicRegistration": true, "relativePatternSupport": false},
+            "semanticTokens": {"refreshSupport": true}
+        },
+        "textDocument": {
+            "synchronization": {"didSave": true, "willSave": true},
+            "completion": {"completionItem": {"snippetSupport": false}},
+            "hover": {"contentFormat": ["markdown", "plaintext"]},
+            "publishDiagnostics": {"relatedInformation": true, "tagSupport": {"valueSet": [1, 2]}},
+            "semanticTokens": {"requests": {"range": false, "full": {"delta": true}},
+                "tokenTypes": [], "tokenModifiers": [], "formats": ["relative"]}
+        },
+        "window": {"workDoneProgress": true, "showMessage": {}}
+    })
 }
