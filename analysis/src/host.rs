@@ -443,6 +443,12 @@ impl AnalysisHost {
         found
     }
 
+    /// The MDL 1.4 section that specifies the declaration at `range` of a
+    /// standard module (`None` for other files).
+    pub fn spec_section(&self, file: FileId, range: Range<usize>) -> Option<String> {
+        crate::ide::spec_sections::declaration_section(&self.db, self.workspace, file, range)
+    }
+
     /// For the function whose name is at `name_range`: the name ranges of
     /// its first declaration and of the declaration with its body
     /// (section 12: a prototype may come first).

@@ -101,7 +101,7 @@ fn a_session_over_stdio() {
     );
     let shown = hover["contents"]["value"].as_str().unwrap();
     assert!(
-        shown.contains("scale(float x, float factor = ...)"),
+        shown.contains("float scale(float x, float factor = 2.0)"),
         "{shown}"
     );
 

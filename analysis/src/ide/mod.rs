@@ -9,6 +9,7 @@ pub mod inspect;
 pub mod references;
 pub mod semantic;
 pub mod signature_help;
+pub mod spec_sections;
 
 use std::ops::Range;
 
@@ -42,6 +43,10 @@ pub struct SymbolInfo {
     pub detail: Option<String>,
     /// A constant's or enum value's value, as MDL writes it (section 6.5).
     pub value: Option<String>,
+    /// A function's or material's declaration as its source writes it,
+    /// without the body and the annotations: return type, name and the
+    /// parameters with their defaults.
+    pub declaration_text: Option<String>,
 }
 
 /// The symbol at `offset`: a use of a name, or a declaration's name.
@@ -127,6 +132,7 @@ fn describe(
                 declaration: Some((file, name_range.clone())),
                 detail,
                 value: None,
+                declaration_text: None,
             }
         }
         Definition::Item {
@@ -170,6 +176,12 @@ fn describe(
                     .then(|| crate::hir::const_eval::item_value(db, workspace, *origin, *index))
                     .flatten()
                     .map(|value| value.to_string()),
+                declaration_text: matches!(
+                    item.kind,
+                    ItemKind::Function | ItemKind::Variant | ItemKind::Struct | ItemKind::Enum
+                )
+                .then(|| declaration_text(db, *origin, *index))
+                .flatten(),
             }
         }
         Definition::External => SymbolInfo {
@@ -179,8 +191,101 @@ fn describe(
             declaration: None,
             detail: None,
             value: None,
+            declaration_text: None,
         },
     }
+}
+
+/// The declaration of item `index` of `file` as written, with the
+/// annotation blocks and comments left out and the common indentation
+/// removed: of a function or variant its header (from the return type to
+/// the parameter list and `uniform`/`varying`), of a struct or enum the
+/// whole declaration.
+fn declaration_text(db: &dyn Db, file: SourceFile, index: usize) -> Option<String> {
+    let text = file.text(db);
+    let range = crate::hir::item_range(db, file, index);
+    let root = crate::syntax::parse_file(db, file).tree.root_node();
+    let mut node = root.descendant_for_byte_range(range.start, range.end);
+    while let Some(found) = node
+        && !matches!(
+            found.kind(),
+            "function_declaration" | "function_variant" | "struct_declaration" | "enum_declaration"
+        )
+    {
+        node = found.parent();
+    }
+    let node = node?;
+    let (start, end) = match node.kind() {
+        "function_declaration" => (
+            node.child_by_field_name("return_type")?.start_byte(),
+            node.child_by_field_name("frequency")
+                .or_else(|| node.child_by_field_name("parameters"))?
+                .end_byte(),
+        ),
+        "function_variant" => (
+            node.child_by_field_name("return_type")?.start_byte(),
+            node.child_by_field_name("name")?.end_byte(),
+        ),
+        _ => {
+            let mut start = node.start_byte();
+            let mut cursor = node.walk();
+            if let Some(export) = node
+                .children(&mut cursor)
+                .find(|child| child.kind() == "export_keyword")
+            {
+                start = export.end_byte();
+            }
+            (start, node.end_byte())
+        }
+    };
+    let start = text.get(start..end)?.len() - text.get(start..end)?.trim_start().len() + start;
+    let mut cuts = Vec::new();
+    crate::syntax::preorder_from(node, |inner| {
+        if inner.end_byte() <= start || inner.start_byte() >= end {
+            return inner.start_byte() < end;
+        }
+        if inner.kind() == "annotation_block" || inner.kind() == "comment" {
+            cuts.push(inner.byte_range());
+            return false;
+        }
+        true
+    });
+    let mut header = String::new();
+    let mut at = start;
+    for cut in cuts {
+        header.push_str(text.get(at..cut.start)?);
+        at = cut.end;
+    }
+    header.push_str(text.get(at..end)?);
+    if node.kind() == "function_variant" {
+        header.push_str("(*)");
+    }
+    let lines: Vec<&str> = header
+        .lines()
+        .map(str::trim_end)
+        .filter(|line| !line.trim().is_empty())
+        .collect();
+    let closes = |line: &str| line.trim_start().starts_with([')', '}']);
+    let indent = lines
+        .iter()
+        .skip(1)
+        .filter(|line| !closes(line))
+        .map(|line| line.len() - line.trim_start().len())
+        .min()
+        .unwrap_or(0);
+    let mut out = lines.first()?.to_string();
+    for line in &lines[1..] {
+        out.push('\n');
+        let trimmed = line.trim_start();
+        // Lines keep their indentation relative to the least indented
+        // one; the parameters and fields stand one level in.
+        if !closes(line) {
+            let relative = (line.len() - trimmed.len()).saturating_sub(indent);
+            out.push_str(&" ".repeat(4 + relative));
+        }
+        out.push_str(trimmed);
+    }
+    Some(out)
 }
 
 /// The type of the innermost expression at `offset`, or of the parameter

@@ -344,24 +344,51 @@ impl State {
         let offset = self.offset_of(file, position);
         let text = self.host.file_text(file);
         if let Some(symbol) = self.host.symbol_at(file, offset) {
-            let mut lines = vec![format!(
-                "```mdl\n{}\n```",
-                symbol.detail.as_deref().map_or_else(
-                    || symbol.name.clone(),
-                    |detail| format!("{}: {detail}", symbol.name)
-                )
-            )];
+            let shown = match (&symbol.declaration_text, &symbol.detail) {
+                (Some(declaration), _) => declaration.clone(),
+                (None, Some(detail)) => format!("{}: {detail}", symbol.name),
+                (None, None) => symbol.name.clone(),
+            };
+            let mut lines = vec![format!("```mdl\n{shown}\n```")];
             if let Some(value) = &symbol.value {
                 lines.push(format!("value: `{value}`"));
             }
             lines.extend(self.host.hover_notes(file, offset));
-            lines.push(describe_kind(&symbol.kind).to_string());
+            let section = symbol
+                .declaration
+                .as_ref()
+                .and_then(|(declared_in, range)| {
+                    self.host.spec_section(*declared_in, range.clone())
+                });
+            lines.push(match section {
+                Some(section) => format!(
+                    "{} (MDL 1.4 section {section})",
+                    describe_kind(&symbol.kind)
+                ),
+                None => describe_kind(&symbol.kind).to_string(),
+            });
             return Some(Hover {
                 contents: HoverContents::Markup(MarkupContent {
                     kind: MarkupKind::Markdown,
                     value: lines.join("\n\n"),
                 }),
                 range: Some(positions::range(text, &symbol.range, self.encoding())),
+            });
+        }
+        if let Some(hover) = self.field_hover(file, offset) {
+            return Some(hover);
+        }
+        if let Some((word, range)) = self.word_at(file, offset)
+            && let Some(section) = mdl_analysis::ide::spec_sections::builtin_type_section(&word)
+        {
+            return Some(Hover {
+                contents: HoverContents::Markup(MarkupContent {
+                    kind: MarkupKind::Markdown,
+                    value: format!(
+                        "```mdl\n{word}\n```\n\nbuilt-in type (MDL 1.4 section {section})"
+                    ),
+                }),
+                range: Some(positions::range(text, &range, self.encoding())),
             });
         }
         let ty = self.host.type_at(file, offset)?;
@@ -372,6 +399,70 @@ impl State {
             }),
             range: None,
         })
+    }
+
+    /// A struct field where it is declared or selected (`value.field`),
+    /// or a vector component.
+    fn field_hover(&self, file: FileId, offset: usize) -> Option<Hover> {
+        let text = self.host.file_text(file);
+        let node = self
+            .host
+            .syntax_tree(file)
+            .root_node()
+            .descendant_for_byte_range(offset, offset)?;
+        let parent = node.parent()?;
+        let name = text.get(node.byte_range())?;
+        let (shown, note) = match parent.kind() {
+            "field_declaration" if parent.child_by_field_name("name") == Some(node) => {
+                let ty = text.get(parent.child_by_field_name("type")?.byte_range())?;
+                let mut owner = parent.parent();
+                while let Some(found) = owner
+                    && found.kind() != "struct_declaration"
+                {
+                    owner = found.parent();
+                }
+                let owner = owner
+                    .and_then(|owner| owner.child_by_field_name("name"))
+                    .and_then(|owner| text.get(owner.byte_range()))?;
+                (format!("{ty} {name}"), format!("field of struct `{owner}`"))
+            }
+            "member_expression" if parent.child_by_field_name("member") == Some(node) => {
+                let object = parent.child_by_field_name("object")?;
+                let owner = self
+                    .host
+                    .type_at(file, object.end_byte().saturating_sub(1))?;
+                let ty = self.host.type_at(file, node.start_byte())?;
+                let what = if owner.starts_with(|c: char| c.is_ascii_lowercase())
+                    && mdl_analysis::ide::spec_sections::builtin_type_section(&owner) == Some("6.8")
+                {
+                    format!("component of `{owner}` (MDL 1.4 section 6.8.3)")
+                } else {
+                    format!("field of `{owner}`")
+                };
+                (format!("{ty} {name}"), what)
+            }
+            _ => return None,
+        };
+        Some(Hover {
+            contents: HoverContents::Markup(MarkupContent {
+                kind: MarkupKind::Markdown,
+                value: format!("```mdl\n{shown}\n```\n\n{note}"),
+            }),
+            range: Some(positions::range(text, &node.byte_range(), self.encoding())),
+        })
+    }
+
+    /// The keyword or name of the smallest syntax node at `offset`.
+    fn word_at(&self, file: FileId, offset: usize) -> Option<(String, std::ops::Range<usize>)> {
+        let text = self.host.file_text(file);
+        let node = self
+            .host
+            .syntax_tree(file)
+            .root_node()
+            .descendant_for_byte_range(offset, offset)?;
+        let word = text.get(node.byte_range())?;
+        (!word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'))
+            .then(|| (word.to_string(), node.byte_range()))
     }
 
     /// Where the name under the cursor is defined: for a function declared
@@ -1086,7 +1177,19 @@ fn symbol_kind(kind: mdl_analysis::hir::ItemKind) -> SymbolKind {
 
 fn describe_kind(kind: &AnalysisSymbolKind) -> &'static str {
     match kind {
-        AnalysisSymbolKind::Local(_) => "local",
+        AnalysisSymbolKind::Local(local) => {
+            use mdl_analysis::hir::resolve::LocalKind;
+            match local {
+                LocalKind::Variable => "local variable",
+                LocalKind::Constant => "local constant",
+                LocalKind::Parameter => "parameter",
+                LocalKind::SizeIdentifier => {
+                    "array size of a size-deferred parameter (section 12.5)"
+                }
+                LocalKind::Type => "local type",
+                LocalKind::EnumValue => "enum value of a local enum",
+            }
+        }
         AnalysisSymbolKind::Item(item) => item.describe(),
         AnalysisSymbolKind::External => "declaration of a standard module",
     }
