@@ -285,3 +285,40 @@ fn semantic_tokens() {
     "#]],
     );
 }
+
+#[test]
+fn document_symbols() {
+    let (mut client, main, _, _, _) = session("symbols");
+    let symbols = client.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": uri(&main)}}),
+    );
+    fn render(symbols: &Value, depth: usize, out: &mut String) {
+        for symbol in symbols.as_array().into_iter().flatten() {
+            out.push_str(&format!(
+                "{}{} ({}, kind {}) line {}\n",
+                "  ".repeat(depth),
+                symbol["name"].as_str().unwrap(),
+                symbol["detail"].as_str().unwrap_or(""),
+                symbol["kind"],
+                symbol["selectionRange"]["start"]["line"].as_u64().unwrap() + 1
+            ));
+            render(&symbol["children"], depth + 1, out);
+        }
+    }
+    let mut rendered = String::new();
+    render(&symbols, 0, &mut rendered);
+    client.stop();
+    check(rendered, expect![[r#"
+        layer (struct type, kind 23) line 6
+          weight (float, kind 8) line 6
+          tint (color, kind 8) line 6
+        finish (enum type, kind 10) line 7
+          matte (enum value, kind 22) line 7
+          glossy (enum value, kind 22) line 7
+        UP (constant, kind 14) line 8
+        scaled (function, kind 12) line 10
+        plastic (material, kind 19) line 16
+        shade (function, kind 12) line 26
+    "#]]);
+}

@@ -1080,15 +1080,30 @@ impl State {
         // Index of each item's symbol among the top-level ones.
         let mut top_level: HashMap<usize, usize> = HashMap::new();
         for (index, (item, range, name_range)) in outline.iter().enumerate() {
+            let is_material = matches!(
+                item.kind,
+                mdl_analysis::hir::ItemKind::Function | mdl_analysis::hir::ItemKind::Variant
+            ) && text.get(range.clone()).is_some_and(is_material_declaration);
+            let fields = (item.kind == mdl_analysis::hir::ItemKind::Struct)
+                .then(|| self.struct_fields(file, range))
+                .filter(|fields| !fields.is_empty());
             let symbol = DocumentSymbol {
                 name: item.name.clone(),
-                detail: Some(item.kind.describe().to_string()),
-                kind: symbol_kind(item.kind),
+                detail: Some(if is_material {
+                    "material".to_string()
+                } else {
+                    item.kind.describe().to_string()
+                }),
+                kind: if is_material {
+                    SymbolKind::OBJECT
+                } else {
+                    symbol_kind(item.kind)
+                },
                 tags: None,
                 deprecated: None,
                 range: positions::range(text, range, encoding),
                 selection_range: positions::range(text, name_range, encoding),
-                children: None,
+                children: fields,
             };
             match item.parent.and_then(|parent| top_level.get(&parent)) {
                 Some(&parent) => symbols[parent]
@@ -1102,6 +1117,51 @@ impl State {
             }
         }
         Some(symbols)
+    }
+}
+
+impl State {
+    /// The fields of the struct declared at `range`, as symbols with their
+    /// types.
+    #[allow(deprecated)]
+    fn struct_fields(&self, file: FileId, range: &std::ops::Range<usize>) -> Vec<DocumentSymbol> {
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let Some(mut node) = self
+            .host
+            .syntax_tree(file)
+            .root_node()
+            .descendant_for_byte_range(range.start, range.end)
+        else {
+            return Vec::new();
+        };
+        while node.kind() != "struct_declaration" {
+            match node.parent() {
+                Some(parent) => node = parent,
+                None => return Vec::new(),
+            }
+        }
+        let Some(body) = node.child_by_field_name("body") else {
+            return Vec::new();
+        };
+        let mut cursor = body.walk();
+        body.named_children(&mut cursor)
+            .filter(|field| field.kind() == "field_declaration")
+            .filter_map(|field| {
+                let name = field.child_by_field_name("name")?;
+                let ty = field.child_by_field_name("type")?;
+                Some(DocumentSymbol {
+                    name: text.get(name.byte_range())?.to_string(),
+                    detail: Some(text.get(ty.byte_range())?.to_string()),
+                    kind: SymbolKind::FIELD,
+                    tags: None,
+                    deprecated: None,
+                    range: positions::range(text, &field.byte_range(), encoding),
+                    selection_range: positions::range(text, &name.byte_range(), encoding),
+                    children: None,
+                })
+            })
+            .collect()
     }
 }
 
