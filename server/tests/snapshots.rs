@@ -36,6 +36,11 @@ export material plastic(
 );
 
 export col$0or shade(layer l) { return l.t$0int * l.weight; }
+
+// Section 12.4: the hover names the overload the call resolved to.
+float pick(float a) { return a; }
+float pick(int a) { return float(a); }
+export float picked() { return pi$0ck(2); }
 "#;
 
 /// The fixture without its markers, and the markers' (line, UTF-16 column)
@@ -179,6 +184,13 @@ fn hovers() {
 
             field of `layer`
 
+            ## 31:33 `pick`
+            ```mdl
+            float pick(int a)
+            ```
+
+            function
+
         "###]],
     );
 }
@@ -246,43 +258,51 @@ fn semantic_tokens() {
     check(
         rendered,
         expect![[r#"
-        6:14 layer struct [declaration]
-        6:28 weight property [declaration]
-        6:42 tint property [declaration]
-        7:12 finish enum [declaration]
-        7:21 matte enumMember [declaration, readonly]
-        7:28 glossy enumMember [declaration, readonly]
-        8:13 UP variable [declaration, readonly]
-        10:14 scaled function [declaration]
-        10:28 v parameter [declaration]
-        10:45 factor parameter [declaration]
-        11:3 anno namespace
-        11:9 description decorator [defaultLibrary]
-        13:11 v parameter
-        13:15 factor parameter
-        13:24 UP variable [readonly]
-        16:16 plastic material [declaration]
-        17:10 tint parameter [declaration]
-        18:11 anno namespace
-        18:17 display_name decorator [defaultLibrary]
-        18:39 anno namespace
-        18:45 hard_range decorator [defaultLibrary]
-        19:4 finish enum
-        19:11 f parameter [declaration]
-        19:15 glossy enumMember [readonly]
-        22:20 df namespace
-        22:24 diffuse_reflection_bsdf function [defaultLibrary]
-        22:54 tint parameter
-        22:71 f parameter
-        22:76 matte enumMember [readonly]
-        26:13 shade function [declaration]
-        26:19 layer struct
-        26:25 l parameter [declaration]
-        26:37 l parameter
-        26:39 tint property
-        26:46 l parameter
-        26:48 weight property
-    "#]],
+            6:14 layer struct [declaration]
+            6:28 weight property [declaration]
+            6:42 tint property [declaration]
+            7:12 finish enum [declaration]
+            7:21 matte enumMember [declaration, readonly]
+            7:28 glossy enumMember [declaration, readonly]
+            8:13 UP variable [declaration, readonly]
+            10:14 scaled function [declaration]
+            10:28 v parameter [declaration]
+            10:45 factor parameter [declaration]
+            11:3 anno namespace
+            11:9 description decorator [defaultLibrary]
+            13:11 v parameter
+            13:15 factor parameter
+            13:24 UP variable [readonly]
+            16:16 plastic material [declaration]
+            17:10 tint parameter [declaration]
+            18:11 anno namespace
+            18:17 display_name decorator [defaultLibrary]
+            18:39 anno namespace
+            18:45 hard_range decorator [defaultLibrary]
+            19:4 finish enum
+            19:11 f parameter [declaration]
+            19:15 glossy enumMember [readonly]
+            22:20 df namespace
+            22:24 diffuse_reflection_bsdf function [defaultLibrary]
+            22:54 tint parameter
+            22:71 f parameter
+            22:76 matte enumMember [readonly]
+            26:13 shade function [declaration]
+            26:19 layer struct
+            26:25 l parameter [declaration]
+            26:37 l parameter
+            26:39 tint property
+            26:46 l parameter
+            26:48 weight property
+            29:6 pick function [declaration]
+            29:17 a parameter [declaration]
+            29:29 a parameter
+            30:6 pick function [declaration]
+            30:15 a parameter [declaration]
+            30:33 a parameter
+            31:13 picked function [declaration]
+            31:31 pick function
+        "#]],
     );
 }
 
@@ -320,5 +340,8 @@ fn document_symbols() {
         scaled (function, kind 12) line 10
         plastic (material, kind 19) line 16
         shade (function, kind 12) line 26
+        pick (function, kind 12) line 29
+        pick (function, kind 12) line 30
+        picked (function, kind 12) line 31
     "#]]);
 }

@@ -65,6 +65,17 @@ pub fn symbol_at(
         .min_by_key(|r| r.range.len())
     {
         let resolution = reference.resolution.as_ref().ok()?;
+        // A call names the overload that section 12.4 chose, which need
+        // not be the first declaration the name resolves to.
+        let called = file_types(db, workspace, file)
+            .calls
+            .iter()
+            .find(|call| call.range == reference.range)
+            .map(|call| Definition::Item {
+                file: call.callee.file,
+                index: call.callee.index,
+            });
+        let resolution = called.as_ref().unwrap_or(resolution);
         return Some(describe(
             db,
             workspace,
