@@ -47,6 +47,22 @@ impl Diagnostic {
         Self::new(Severity::Warning, code, range, message)
     }
 
+    /// A hint: editors show it faintly, and `mdl-lsp check` does not
+    /// print it.
+    pub fn hint(code: &'static str, range: Range<usize>, message: impl Into<String>) -> Self {
+        Self::new(Severity::Hint, code, range, message)
+    }
+
+    /// Whether the diagnostic marks code that can go without changing the
+    /// module (an unused import, variable or parameter): the server tags it
+    /// `DiagnosticTag::UNNECESSARY`, which editors show faded.
+    pub fn is_unnecessary(&self) -> bool {
+        matches!(
+            self.code,
+            "unused-import" | "unused-variable" | "unused-parameter"
+        )
+    }
+
     fn new(
         severity: Severity,
         code: &'static str,

@@ -290,6 +290,21 @@ impl AnalysisHost {
             .collect()
     }
 
+    /// The file's unused imports (the `unused-import` hints, section 15.1)
+    /// for a "remove unused import" fix: (the diagnostic's range, the range
+    /// to delete). The deletion takes the whole line of a declaration alone
+    /// on its line, or one name of a list with its comma.
+    pub fn unused_import_removals(&self, file: FileId) -> Vec<(Range<usize>, Range<usize>)> {
+        let version = *crate::syntax::file_version(&self.db, file);
+        if version.is_some_and(|version| version > crate::check::CHECKED_VERSION) {
+            return Vec::new();
+        }
+        crate::check::unused_imports(&self.db, self.workspace, file)
+            .iter()
+            .map(|unused| (unused.range.clone(), unused.removal.clone()))
+            .collect()
+    }
+
     /// The resource paths of the file that resolve (section 2.2): the
     /// string literal's range, the search root's index (0 is the standard
     /// modules') and the canonical path.

@@ -74,7 +74,7 @@ fn a_valid_archive_is_clean_and_its_modules_import_section_24() {
     ]);
     let (host, listing, user) = install(
         &bytes,
-        "mdl 1.4;\nimport ::pkg::red;\nimport ::pkg::impl::K;\nexport material m() = pkg::red();\n",
+        "mdl 1.4;\nimport ::pkg::red;\nimport ::pkg::impl::K;\nexport material m() = pkg::red();\nexport int k() { return pkg::impl::K; }\n",
     );
     assert_eq!(
         codes(&host, &listing),

@@ -177,7 +177,12 @@ fn import_cycles_are_errors_in_every_module_of_the_cycle_section_15_1() {
         );
     }
     let a = fixture.file(0, "/a.mdl");
-    let diagnostic = &fixture.host.diagnostics(a)[0];
+    let diagnostic = fixture
+        .host
+        .diagnostics(a)
+        .iter()
+        .find(|d| d.code == "import-cycle")
+        .unwrap();
     assert!(
         diagnostic.message.contains("`::b` imports `::c`"),
         "{}",
@@ -384,7 +389,13 @@ fn a_name_is_imported_unqualified_from_one_module_only_section_15_2() {
         found,
         vec![("conflicting-unqualified-import", "a".to_string())]
     );
-    assert_eq!(fixture.host.diagnostics(file)[0].related[0].file, file);
+    let conflict = fixture
+        .host
+        .diagnostics(file)
+        .iter()
+        .find(|d| d.code == "conflicting-unqualified-import")
+        .unwrap();
+    assert_eq!(conflict.related[0].file, file);
 }
 
 #[test]

@@ -18,7 +18,7 @@ fn emitted_codes() -> BTreeSet<String> {
             // Every constructor and helper names the code first:
             // `Diagnostic::error("code", ...)`, `self.error("code", ...)`,
             // `error("code", ...)`.
-            for constructor in ["error(", "warning("] {
+            for constructor in ["error(", "warning(", "hint("] {
                 for (at, _) in source.match_indices(constructor) {
                     let rest = source[at + constructor.len()..].trim_start();
                     if let Some(quoted) = rest.strip_prefix('"') {

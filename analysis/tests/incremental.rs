@@ -34,6 +34,15 @@ fn host_with(text: &str) -> (AnalysisHost, ExecutionLog, FileId) {
     (host, log, file)
 }
 
+/// The diagnostics, the `unused-import` hint of the unused `::df::*` aside.
+fn problems(host: &AnalysisHost, file: FileId) -> Vec<mdl_analysis::Diagnostic> {
+    host.diagnostics(file)
+        .iter()
+        .filter(|d| d.severity != mdl_analysis::Severity::Hint)
+        .cloned()
+        .collect()
+}
+
 fn executions(log: &ExecutionLog) -> Vec<String> {
     log.take()
 }
@@ -50,9 +59,9 @@ fn count(entries: &[String], query: &str) -> usize {
 fn a_first_check_types_every_declaration_once() {
     let (host, log, file) = host_with(MODULE);
     assert!(
-        host.diagnostics(file).is_empty(),
+        problems(&host, file).is_empty(),
         "{:?}",
-        host.diagnostics(file)
+        problems(&host, file)
     );
     let entries = executions(&log);
     // Six units: the version line, the import, the struct, two functions
@@ -65,7 +74,7 @@ fn a_first_check_types_every_declaration_once() {
 #[test]
 fn an_edit_inside_a_function_body_recomputes_that_function_alone() {
     let (mut host, log, file) = host_with(MODULE);
-    assert!(host.diagnostics(file).is_empty());
+    assert!(problems(&host, file).is_empty());
     log.take();
 
     // Inside `first`'s body: `x * 2.0` becomes `x * 20.0`, which moves
@@ -73,9 +82,9 @@ fn an_edit_inside_a_function_body_recomputes_that_function_alone() {
     let at = MODULE.find("2.0;").unwrap();
     host.edit_file(file, at..at, "2");
     assert!(
-        host.diagnostics(file).is_empty(),
+        problems(&host, file).is_empty(),
         "{:?}",
-        host.diagnostics(file)
+        problems(&host, file)
     );
     let entries = executions(&log);
     assert_eq!(count(&entries, "unit_names"), 1, "{entries:#?}");
@@ -94,7 +103,7 @@ fn an_edit_inside_a_function_body_recomputes_that_function_alone() {
 #[test]
 fn results_after_an_edit_are_those_of_a_fresh_analysis() {
     let (mut host, _log, file) = host_with(MODULE);
-    assert!(host.diagnostics(file).is_empty());
+    assert!(problems(&host, file).is_empty());
     // A mistake in `second`, after the edited `first`: its offsets must
     // come out in the edited text's terms.
     let at = MODULE.find("2.0;").unwrap();
@@ -105,7 +114,7 @@ fn results_after_an_edit_are_those_of_a_fresh_analysis() {
 
     let (fresh, _, fresh_file) = host_with(&edited);
     let describe = |host: &AnalysisHost, file| {
-        host.diagnostics(file)
+        problems(host, file)
             .iter()
             .map(|d| (d.code, d.range.clone(), d.message.clone()))
             .collect::<Vec<_>>()
@@ -126,13 +135,13 @@ fn results_after_an_edit_are_those_of_a_fresh_analysis() {
 #[test]
 fn an_edit_to_a_signature_retypes_its_callers() {
     let (mut host, log, file) = host_with(MODULE);
-    assert!(host.diagnostics(file).is_empty());
+    assert!(problems(&host, file).is_empty());
     log.take();
     // `first` now takes an int: `second`'s call `first(p.b)` passes a
     // float, which has no implicit conversion to int (6.5).
     let at = MODULE.find("first(float x)").unwrap() + "first(".len();
     host.edit_file(file, at..at + "float".len(), "int");
-    let codes: Vec<&str> = host.diagnostics(file).iter().map(|d| d.code).collect();
+    let codes: Vec<&str> = problems(&host, file).iter().map(|d| d.code).collect();
     assert!(
         !codes.is_empty(),
         "the call in `second` must no longer match"
@@ -144,13 +153,13 @@ fn an_edit_to_a_signature_retypes_its_callers() {
 #[test]
 fn a_broken_statement_leaves_the_other_declarations_alone() {
     let (mut host, log, file) = host_with(MODULE);
-    assert!(host.diagnostics(file).is_empty());
+    assert!(problems(&host, file).is_empty());
     log.take();
     // Half-typed: `float y = x * ;` is a syntax error inside `first`.
     let at = MODULE.find("2.0;").unwrap();
     host.edit_file(file, at..at + "2.0".len(), "");
-    let codes: Vec<&str> = host.diagnostics(file).iter().map(|d| d.code).collect();
-    assert_eq!(codes, ["syntax-error"], "{:?}", host.diagnostics(file));
+    let codes: Vec<&str> = problems(&host, file).iter().map(|d| d.code).collect();
+    assert_eq!(codes, ["syntax-error"], "{:?}", problems(&host, file));
     let entries = executions(&log);
     assert_eq!(count(&entries, "unit_types"), 1, "{entries:#?}");
     // `second` still knows `first` and `pair`.

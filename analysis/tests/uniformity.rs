@@ -45,7 +45,11 @@ fn the_became_varying_place_is_a_related_location_section_6_3() {
         "/root".to_string(),
         BTreeMap::from([("/m.mdl".to_string(), file)]),
     )]);
-    let diagnostic = &host.diagnostics(file)[0];
+    let diagnostic = host
+        .diagnostics(file)
+        .iter()
+        .find(|d| d.code == "varying-to-uniform")
+        .unwrap();
     assert_eq!(diagnostic.related.len(), 1);
     assert_eq!(
         &text[diagnostic.related[0].range.clone()],

@@ -20,6 +20,8 @@ use crate::line_index::LineIndex;
 pub struct CheckOptions {
     pub include: Vec<PathBuf>,
     pub format: OutputFormat,
+    /// Report hints too; by default only errors, warnings and information.
+    pub hints: bool,
     pub paths: Vec<PathBuf>,
 }
 
@@ -51,7 +53,9 @@ pub fn run(options: CheckOptions) -> ExitCode {
     for path in &workspace.reported {
         let file = &workspace.files[path];
         for diagnostic in workspace.host.diagnostics(file.id) {
-            findings.push((file, diagnostic));
+            if options.hints || diagnostic.severity != Severity::Hint {
+                findings.push((file, diagnostic));
+            }
         }
     }
     for (file, diagnostic) in &workspace.archive_findings {

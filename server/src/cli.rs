@@ -38,6 +38,10 @@ enum Command {
         /// How to print the diagnostics.
         #[arg(long, value_enum, default_value = "human")]
         format: OutputFormat,
+        /// Print hints too (`unused-import`); by default only errors and
+        /// warnings are printed.
+        #[arg(long)]
+        hints: bool,
         /// The files to check; a directory stands for its `.mdl` files.
         #[arg(required = true)]
         paths: Vec<PathBuf>,
@@ -94,10 +98,12 @@ pub fn run() -> ExitCode {
         Command::Check {
             include,
             format,
+            hints,
             paths,
         } => crate::check_command::run(crate::check_command::CheckOptions {
             include,
             format,
+            hints,
             paths,
         }),
         Command::Inspect {

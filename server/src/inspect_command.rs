@@ -29,6 +29,7 @@ pub fn run(options: InspectOptions) -> ExitCode {
     let workspace = match load(&CheckOptions {
         include: options.include,
         format: options.format,
+        hints: false,
         paths,
     }) {
         Ok(workspace) => workspace,

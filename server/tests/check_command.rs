@@ -62,6 +62,43 @@ fn a_clean_module_exits_zero() {
 }
 
 #[test]
+fn hints_are_printed_only_with_the_hints_flag() {
+    // `::df::*` is unused: an `unused-import` hint (section 15.1).
+    let dir = tree(
+        "hints",
+        &[(
+            "m.mdl",
+            "mdl 1.4;\nimport ::df::*;\nexport float f() { return 1.0; }\n",
+        )],
+    );
+    let quiet = mdl_lsp(&["check", "--format", "json", arg(&dir.join("m.mdl"))], &[]);
+    assert_eq!(json(&quiet), serde_json::json!([]));
+    let human = mdl_lsp(&["check", arg(&dir.join("m.mdl"))], &[]);
+    assert!(!String::from_utf8_lossy(&human.stderr).contains("unused-import"));
+    let hinted = mdl_lsp(
+        &[
+            "check",
+            "--hints",
+            "--format",
+            "json",
+            arg(&dir.join("m.mdl")),
+        ],
+        &[],
+    );
+    assert_eq!(hinted.status.code(), Some(0));
+    let report = json(&hinted);
+    assert_eq!(report[0]["code"], "unused-import", "{report:#}");
+    assert_eq!(report[0]["severity"], "hint");
+    let human = mdl_lsp(&["check", "--hints", arg(&dir.join("m.mdl"))], &[]);
+    let stderr = String::from_utf8_lossy(&human.stderr);
+    assert!(stderr.contains("unused-import"), "{stderr}");
+    assert!(
+        stderr.contains("checked 1 file: 0 errors, 0 warnings"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn json_output_has_the_documented_shape() {
     let dir = tree(
         "json",

@@ -302,14 +302,15 @@ fn colour_swatches_and_document_links() {
     let main_uri = uri(&main);
     let mut client = Client::start();
     initialize(&mut client, &root);
-    // The texture resolves: no error, only the unused-parameter warnings.
+    // The texture resolves: no error, only the unused-parameter warnings
+    // and the hint for the unused import (kept for its document link).
     let published = client.open(&main, text);
     assert!(
         published["diagnostics"]
             .as_array()
             .unwrap()
             .iter()
-            .all(|d| d["severity"] == 2),
+            .all(|d| d["severity"] == 2 || d["code"] == "unused-import"),
         "{published}"
     );
     let colours = client.request(

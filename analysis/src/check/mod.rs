@@ -16,6 +16,9 @@ mod names;
 mod resources;
 mod structure;
 mod unresolved;
+mod unused_import;
+
+pub use unused_import::{UnusedImport, unused_imports};
 
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
@@ -51,6 +54,7 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
         diagnostics.extend(structure::check(file, tree, text, version, package_file));
         diagnostics.extend(node_checks(db, workspace, file));
         diagnostics.extend(imports::check(db, workspace, file));
+        diagnostics.extend(unused_import::check(db, workspace, file));
         diagnostics.extend(names::check(db, workspace, file));
         diagnostics.extend(functions::check(db, workspace, file));
         diagnostics.extend(unresolved::check(db, workspace, file));
