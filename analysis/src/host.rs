@@ -425,6 +425,44 @@ impl AnalysisHost {
         hints
     }
 
+    /// The inlay hints of the calls and declarations in `range`, sorted by
+    /// offset: parameter names before positional arguments (`name:`, as
+    /// [`Self::parameter_hints`]), sizes bound to size-deferred array
+    /// parameters after their arguments (`n = 3`, section 12.5), and the
+    /// inferred type of `auto` variables after their names, with the
+    /// uniform or varying property when it is known (`: varying float3`,
+    /// section 6.3).
+    pub fn inlay_hints(
+        &self,
+        file: FileId,
+        range: Range<usize>,
+    ) -> Vec<crate::ide::inlay_hints::InlayHintData> {
+        use crate::ide::inlay_hints::{InlayHintData, InlayHintKind};
+        let mut hints: Vec<InlayHintData> = self
+            .parameter_hints(file, range.clone())
+            .into_iter()
+            .map(|(offset, name)| InlayHintData {
+                offset,
+                label: format!("{name}:"),
+                kind: InlayHintKind::Parameter,
+            })
+            .collect();
+        hints.extend(crate::ide::inlay_hints::deferred_size_hints(
+            &self.db,
+            self.workspace,
+            file,
+            range.clone(),
+        ));
+        hints.extend(crate::ide::inlay_hints::auto_type_hints(
+            &self.db,
+            self.workspace,
+            file,
+            range,
+        ));
+        hints.sort();
+        hints
+    }
+
     /// Module-level declarations of the search roots' files whose names
     /// contain the query's characters in order: (file, item, name range).
     pub fn workspace_symbols(&self, query: &str) -> Vec<(FileId, crate::hir::Item, Range<usize>)> {

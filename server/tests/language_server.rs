@@ -512,6 +512,55 @@ fn inlay_hints_and_workspace_symbols() {
 }
 
 #[test]
+fn inlay_hints_for_deferred_sizes_and_auto_types() {
+    let root = workspace("size-hints");
+    let main = root.join("sizes.mdl");
+    // Section 12.5: the call binds `count` to 3; section 6.3: `n` is varying.
+    let text = "mdl 1.9;\nimport ::state::*;\nfloat sum(float[<count>] values) { return count; }\nfloat3 f() {\n  auto n = state::normal();\n  return n * sum(float[](1.0, 2.0, 3.0));\n}\n";
+    std::fs::write(&main, text).unwrap();
+    let main_uri = uri(&main);
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    client.open(&main, text);
+    let hints = client.request(
+        "textDocument/inlayHint",
+        json!({"textDocument": {"uri": main_uri},
+               "range": {"start": {"line": 0, "character": 0}, "end": {"line": 7, "character": 0}}}),
+    );
+    let found: Vec<(Value, &str, u64)> = hints
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|hint| {
+            (
+                hint["position"].clone(),
+                hint["label"].as_str().unwrap(),
+                hint["kind"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    let line = text.lines().nth(5).unwrap();
+    let argument = line.find("float[]").unwrap();
+    // The argument ends where the call's `)` begins.
+    let argument_end = line.rfind(");").unwrap();
+    assert_eq!(
+        found,
+        [
+            // LSP kinds: 1 is a type, 2 a parameter.
+            (json!({"line": 4, "character": 8}), ": varying float3", 1),
+            (json!({"line": 5, "character": argument}), "values:", 2),
+            (
+                json!({"line": 5, "character": argument_end}),
+                "count = 3",
+                2
+            ),
+        ],
+        "{hints}"
+    );
+    client.stop();
+}
+
+#[test]
 fn type_definition_and_selection_ranges() {
     let root = workspace("typedef");
     let main = root.join("types.mdl");

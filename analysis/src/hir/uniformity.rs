@@ -40,7 +40,7 @@ impl Frequency {
         }
     }
 
-    fn keyword(self) -> &'static str {
+    pub fn keyword(self) -> &'static str {
         match self {
             Frequency::Uniform => "uniform",
             Frequency::Varying => "varying",
@@ -155,16 +155,54 @@ pub fn file_uniformity_diagnostics(
     workspace: Workspace,
     file: SourceFile,
 ) -> Vec<Diagnostic> {
-    super::located_unit_diagnostics(db, file, |unit| unit_uniformity(db, workspace, unit))
+    super::located_unit_diagnostics(db, file, |unit| {
+        &unit_uniformity(db, workspace, unit).diagnostics
+    })
 }
 
-/// The uniform/varying diagnostics of one unit, in its own offsets.
+/// What one unit's analysis finds, in the unit's offsets.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct UnitUniformity {
+    pub diagnostics: Vec<Diagnostic>,
+    /// The property of each parameter and local of the unit's functions
+    /// whose property is known, by the range of its name: the declared
+    /// modifier, else what section 6.3 infers from its values (uniform
+    /// unless a varying value is assigned); not listed when it depends on
+    /// what is not known here (an unmodified parameter takes the call's
+    /// argument's property, 12.2).
+    pub locals: Vec<(Range<usize>, Frequency)>,
+}
+
+/// The known uniform or varying property of the parameters and locals of
+/// a file (see [`UnitUniformity::locals`]), in file offsets, sorted.
+pub fn file_local_frequencies(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+) -> Vec<(Range<usize>, Frequency)> {
+    let mut locals: Vec<(Range<usize>, Frequency)> =
+        crate::syntax::units::units_with_starts(db, file)
+            .flat_map(|(unit, start)| {
+                unit_uniformity(db, workspace, unit)
+                    .locals
+                    .iter()
+                    .map(move |(range, frequency)| {
+                        (range.start + start..range.end + start, *frequency)
+                    })
+            })
+            .collect();
+    locals.sort_by_key(|(range, _)| (range.start, range.end));
+    locals
+}
+
+/// The uniform/varying diagnostics of one unit, in its own offsets, and
+/// the properties of its locals.
 #[salsa::tracked(returns(ref))]
 pub fn unit_uniformity<'db>(
     db: &'db dyn Db,
     workspace: Workspace,
     unit: Unit<'db>,
-) -> Vec<Diagnostic> {
+) -> UnitUniformity {
     let context = SyntaxContext::of_unit(db, workspace, unit);
     let types = unit_types(db, workspace, unit);
     let mut checker = Checker {
@@ -185,13 +223,20 @@ pub fn unit_uniformity<'db>(
         function: None,
         report: false,
         diagnostics: Vec::new(),
+        known: Vec::new(),
     };
     let root = unit_tree(db, unit).tree.root_node();
     let mut cursor = root.walk();
     for node in root.named_children(&mut cursor) {
         checker.declaration(node);
     }
-    checker.diagnostics
+    checker
+        .known
+        .sort_by_key(|(range, _)| (range.start, range.end));
+    UnitUniformity {
+        diagnostics: checker.diagnostics,
+        locals: checker.known,
+    }
 }
 
 /// What is known of a local: its modifier, and for an auto-typed one
@@ -222,6 +267,8 @@ struct Checker<'db> {
     /// the pass that reports.
     report: bool,
     diagnostics: Vec<Diagnostic>,
+    /// The known properties of the locals of the functions checked so far.
+    known: Vec<(Range<usize>, Frequency)>,
 }
 
 const MAX_DEPTH: usize = 500;
@@ -295,6 +342,16 @@ impl Checker<'_> {
             }
         });
         self.function = None;
+        for ((start, end), local) in &self.locals {
+            let known = local.declared.or(match local.variance {
+                Variance::Uniform => Some(Frequency::Uniform),
+                Variance::Varying => Some(Frequency::Varying),
+                Variance::Auto => None,
+            });
+            if let Some(frequency) = known {
+                self.known.push((*start..*end, frequency));
+            }
+        }
     }
 
     /// Runs `walk` until the auto-typed locals' properties stop changing

@@ -5,6 +5,7 @@
 pub mod colors;
 pub mod completion;
 pub mod hover_notes;
+pub mod inlay_hints;
 pub mod inspect;
 pub mod references;
 pub mod semantic;

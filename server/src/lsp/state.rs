@@ -754,8 +754,10 @@ impl State {
             .collect()
     }
 
-    /// The parameter names of positional arguments.
+    /// The parameter names of positional arguments, the sizes calls bind
+    /// to size-deferred arrays, and the types of `auto` variables.
     pub fn inlay_hints(&self, uri: &Uri, range: Range) -> Option<Vec<InlayHint>> {
+        use mdl_analysis::ide::inlay_hints::InlayHintKind as Kind;
         let file = self.file_of(uri)?;
         let text = self.host.file_text(file);
         let encoding = self.encoding();
@@ -763,17 +765,25 @@ impl State {
             ..positions::offset(text, range.end, encoding);
         Some(
             self.host
-                .parameter_hints(file, bytes)
+                .inlay_hints(file, bytes)
                 .into_iter()
-                .map(|(at, name)| InlayHint {
-                    position: positions::position(text, at, encoding),
-                    label: InlayHintLabel::String(format!("{name}:")),
-                    kind: Some(InlayHintKind::PARAMETER),
-                    text_edits: None,
-                    tooltip: None,
-                    padding_left: None,
-                    padding_right: Some(true),
-                    data: None,
+                .map(|hint| {
+                    // A name goes before its argument; a bound size after
+                    // its argument, a type after its variable's name.
+                    let before = hint.label.ends_with(':');
+                    InlayHint {
+                        position: positions::position(text, hint.offset, encoding),
+                        label: InlayHintLabel::String(hint.label),
+                        kind: Some(match hint.kind {
+                            Kind::Parameter => InlayHintKind::PARAMETER,
+                            Kind::Type => InlayHintKind::TYPE,
+                        }),
+                        text_edits: None,
+                        tooltip: None,
+                        padding_left: (!before && hint.kind == Kind::Parameter).then_some(true),
+                        padding_right: before.then_some(true),
+                        data: None,
+                    }
                 })
                 .collect(),
         )
