@@ -3,7 +3,9 @@
 use std::collections::BTreeMap;
 
 use mdl_analysis::AnalysisHost;
-use mdl_analysis::ide::semantic::{DECLARATION, DEFAULT_LIBRARY, DEPRECATED, READONLY, TokenKind};
+use mdl_analysis::ide::semantic::{
+    DECLARATION, DEFAULT_LIBRARY, DEPRECATED, READONLY, TokenKind, UNIFORM, VARYING,
+};
 
 #[test]
 fn names_are_classified_with_their_modifiers() {
@@ -58,4 +60,76 @@ fn names_are_classified_with_their_modifiers() {
         .map(|t| t.range)
         .collect();
     assert!(ranges.windows(2).all(|pair| pair[0].end <= pair[1].start));
+}
+
+/// The tokens of a module `/m.mdl`: (text, kind, modifiers).
+fn tokens_of(text: &str) -> Vec<(String, TokenKind, u32)> {
+    let mut host = AnalysisHost::new();
+    let file = host.add_file(text.to_string());
+    host.set_search_roots(vec![(
+        "/root".to_string(),
+        BTreeMap::from([("/m.mdl".to_string(), file)]),
+    )]);
+    host.semantic_tokens(file)
+        .into_iter()
+        .map(|token| (text[token.range].to_string(), token.kind, token.modifiers))
+        .collect()
+}
+
+fn frequency_of(tokens: &[(String, TokenKind, u32)], name: &str, nth: usize) -> u32 {
+    tokens
+        .iter()
+        .filter(|(n, _, _)| n == name)
+        .nth(nth)
+        .map(|(_, _, modifiers)| modifiers & (UNIFORM | VARYING))
+        .unwrap_or_else(|| panic!("no token {name} #{nth} in {tokens:?}"))
+}
+
+#[test]
+fn declared_uniform_and_varying_are_modifiers_sections_6_3_and_12_2() {
+    let text = "mdl 1.4;\nimport ::state::*;\n\
+        uniform float u_of(uniform float a, varying float b, float c) {\n  uniform float l = a;\n  varying float3 n = state::normal();\n  return l + b + c + n.x;\n}\n\
+        varying float v_of() { return 1.0; }\n\
+        float plain(float c) { return c; }\n";
+    let tokens = tokens_of(text);
+    assert_eq!(frequency_of(&tokens, "u_of", 0), UNIFORM);
+    assert_eq!(frequency_of(&tokens, "v_of", 0), VARYING);
+    assert_eq!(frequency_of(&tokens, "a", 0), UNIFORM);
+    assert_eq!(frequency_of(&tokens, "a", 1), UNIFORM);
+    assert_eq!(frequency_of(&tokens, "b", 0), VARYING);
+    assert_eq!(frequency_of(&tokens, "b", 1), VARYING);
+    assert_eq!(frequency_of(&tokens, "l", 0), UNIFORM);
+    assert_eq!(frequency_of(&tokens, "l", 1), UNIFORM);
+    assert_eq!(frequency_of(&tokens, "n", 0), VARYING);
+    // `state::normal` is a varying function (section 19.2): it returns a
+    // varying value.
+    assert_eq!(frequency_of(&tokens, "normal", 0), VARYING);
+    // An unmodified parameter takes each call's property: not known.
+    assert_eq!(frequency_of(&tokens, "c", 0), 0);
+    assert_eq!(frequency_of(&tokens, "c", 2), 0);
+    // An unmodified function of unmodified parameters that calls nothing
+    // varying returns what its arguments are: not known either.
+    assert_eq!(frequency_of(&tokens, "plain", 0), 0);
+}
+
+#[test]
+fn inferred_properties_are_modifiers_where_known_section_6_3() {
+    let text = "mdl 1.9;\nimport ::state::*;\n\
+        float3 f(float3 p, float s) {\n  auto k = 2.0;\n  auto n = state::normal();\n  float3 q = p;\n  float t = s;\n  p = n;\n  return k * n * q * t + p;\n}\n\
+        float3 g() { return state::normal(); }\n";
+    let tokens = tokens_of(text);
+    // Only uniform values reach `k`, and a varying one `n` (6.3).
+    assert_eq!(frequency_of(&tokens, "k", 0), UNIFORM);
+    assert_eq!(frequency_of(&tokens, "k", 1), UNIFORM);
+    assert_eq!(frequency_of(&tokens, "n", 0), VARYING);
+    assert_eq!(frequency_of(&tokens, "n", 2), VARYING);
+    // `q` takes `p`'s value, and `p` becomes varying by `p = n`.
+    assert_eq!(frequency_of(&tokens, "p", 0), VARYING);
+    assert_eq!(frequency_of(&tokens, "q", 0), VARYING);
+    // `t` takes the unmodified parameter `s`: the call decides.
+    assert_eq!(frequency_of(&tokens, "s", 0), 0);
+    assert_eq!(frequency_of(&tokens, "t", 0), 0);
+    // `g` calls a varying function, so it is varying (12.2).
+    assert_eq!(frequency_of(&tokens, "g", 0), VARYING);
+    assert_eq!(frequency_of(&tokens, "f", 0), VARYING);
 }

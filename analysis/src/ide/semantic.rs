@@ -1,14 +1,25 @@
 //! Semantic tokens: what every name of a file is, for highlighting beyond
 //! the grammar: types, materials versus functions, parameters, fields,
 //! enum values, annotations, module qualifiers; with modifiers for
-//! declarations, constants, deprecated and standard-module symbols.
+//! declarations, constants, deprecated and standard-module symbols, and
+//! `uniform` and `varying` (sections 6.3 and 12.2) where the property is
+//! known: parameters and locals declared so, or whose values make them so
+//! (an unmodified local is uniform until a varying value is assigned; an
+//! unmodified parameter takes the call's property, so it is marked only
+//! when the body assigns it a varying value), and functions whose return
+//! type is declared so, or that are varying (declared `varying` or calling
+//! something varying, 12.2).
 
+use std::collections::HashMap;
 use std::ops::Range;
 
 use crate::db::Db;
 use crate::hir::annotations::item_deprecation;
 use crate::hir::resolve::{Definition, LocalKind, file_names};
 use crate::hir::signatures::function_signature;
+use crate::hir::uniformity::{
+    Frequency, file_local_frequencies, function_frequencies, function_is_varying,
+};
 use crate::hir::{ItemKind, item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::standard_module;
@@ -70,7 +81,18 @@ pub const DECLARATION: u32 = 1;
 pub const READONLY: u32 = 1 << 1;
 pub const DEPRECATED: u32 = 1 << 2;
 pub const DEFAULT_LIBRARY: u32 = 1 << 3;
-pub const MODIFIER_NAMES: [&str; 4] = ["declaration", "readonly", "deprecated", "defaultLibrary"];
+/// A uniform value (6.3), or a function returning one (12.2).
+pub const UNIFORM: u32 = 1 << 4;
+/// A varying value (6.3), or a function returning one (12.2).
+pub const VARYING: u32 = 1 << 5;
+pub const MODIFIER_NAMES: [&str; 6] = [
+    "declaration",
+    "readonly",
+    "deprecated",
+    "defaultLibrary",
+    "uniform",
+    "varying",
+];
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Token {
@@ -81,6 +103,16 @@ pub struct Token {
 
 pub fn semantic_tokens(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Token> {
     let names = file_names(db, workspace, file);
+    let frequencies: HashMap<(usize, usize), Frequency> =
+        file_local_frequencies(db, workspace, file)
+            .into_iter()
+            .map(|(range, frequency)| ((range.start, range.end), frequency))
+            .collect();
+    let local_frequency = |name_range: &Range<usize>| {
+        frequencies
+            .get(&(name_range.start, name_range.end))
+            .map_or(0, |frequency| frequency_bit(*frequency))
+    };
     let mut tokens = Vec::new();
     for reference in &names.references {
         let Ok(resolution) = &reference.resolution else {
@@ -110,7 +142,9 @@ pub fn semantic_tokens(db: &dyn Db, workspace: Workspace, file: SourceFile) -> V
         }
         let range = name_start..reference.range.end;
         let token = match resolution {
-            Definition::Local { kind, .. } => local_token(*kind, range, 0),
+            Definition::Local { kind, name_range } => {
+                local_token(*kind, range, local_frequency(name_range))
+            }
             Definition::Item {
                 file: origin,
                 index,
@@ -123,7 +157,7 @@ pub fn semantic_tokens(db: &dyn Db, workspace: Workspace, file: SourceFile) -> V
         tokens.extend(local_token(
             local.kind,
             local.name_range.clone(),
-            DECLARATION,
+            DECLARATION | local_frequency(&local.name_range),
         ));
     }
     for index in 0..module_items(db, file).items.len() {
@@ -160,6 +194,27 @@ pub fn semantic_tokens(db: &dyn Db, workspace: Workspace, file: SourceFile) -> V
     tokens.sort_by_key(|token| (token.range.start, token.range.end));
     tokens.dedup_by(|later, earlier| later.range.start < earlier.range.end);
     tokens
+}
+
+fn frequency_bit(frequency: Frequency) -> u32 {
+    match frequency {
+        Frequency::Uniform => UNIFORM,
+        Frequency::Varying => VARYING,
+    }
+}
+
+/// The property of what the function returns, where it is known: the
+/// return type's modifier, else varying for a varying function (12.2: its
+/// auto-typed return type is varying). A uniform function's auto-typed
+/// result depends on the arguments.
+fn function_frequency(db: &dyn Db, workspace: Workspace, function: ItemRef) -> u32 {
+    if let Some(result) = function_frequencies(db, workspace, function).result {
+        return frequency_bit(result);
+    }
+    if function_is_varying(db, workspace, function) == Some(true) {
+        return VARYING;
+    }
+    0
 }
 
 fn local_token(kind: LocalKind, range: Range<usize>, modifiers: u32) -> Option<Token> {
@@ -208,6 +263,10 @@ fn item_token(
         ItemKind::Annotation => (TokenKind::Annotation, 0),
         ItemKind::StructCategory => (TokenKind::Type, 0),
     };
+    // Materials are not values with the property (section 13).
+    if item.kind == ItemKind::Function && kind == TokenKind::Function {
+        extra |= function_frequency(db, workspace, reference);
+    }
     if standard_module(db, workspace, file).is_some() {
         extra |= DEFAULT_LIBRARY;
     }
