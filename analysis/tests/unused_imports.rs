@@ -135,6 +135,10 @@ fn names_used_anywhere_in_the_module_use_their_import() {
         "enum e { e_one = int(a::K) };",
         "float h() { return let { float y = 1.0; } in y * a::K; }",
         "material h() = let { float y = a::g(); } in material();",
+        // Section 15.6: annotations on the module.
+        "module [[ a::note() ]];",
+        "typedef a::s t;",
+        "float h() { a::mode m = a::m_one; switch (m) { case a::m_two: return 1.0; } return 0.0; }",
     ];
     for body in uses {
         let text = format!("mdl 1.4;\nimport ::a::*;\n{body}\n");
@@ -194,4 +198,17 @@ fn standard_module_imports_are_checked_too() {
         unused(text),
         pairs(&[("import ::state::normal;", "import ::state::normal;\n")])
     );
+}
+
+#[test]
+fn removals_keep_the_lines_around_and_handle_crlf_and_wrapped_lists() {
+    let text = "mdl 1.4;\r\nimport ::a::g;\r\nusing ::a import f,\r\n    K;\r\nfloat h() { return f(); }\r\n";
+    assert_eq!(
+        unused(text),
+        pairs(&[
+            ("import ::a::g;", "import ::a::g;\r\n"),
+            ("K", ",\r\n    K"),
+        ])
+    );
+    assert_eq!(problems_after_removing(text), Vec::<&str>::new());
 }
