@@ -290,6 +290,21 @@ impl AnalysisHost {
             .collect()
     }
 
+    /// The file's unused imports (the `unused-import` hints, section 15.1)
+    /// for a "remove unused import" fix: (the diagnostic's range, the range
+    /// to delete). The deletion takes the whole line of a declaration alone
+    /// on its line, or one name of a list with its comma.
+    pub fn unused_import_removals(&self, file: FileId) -> Vec<(Range<usize>, Range<usize>)> {
+        let version = *crate::syntax::file_version(&self.db, file);
+        if version.is_some_and(|version| version > crate::check::CHECKED_VERSION) {
+            return Vec::new();
+        }
+        crate::check::unused_imports(&self.db, self.workspace, file)
+            .iter()
+            .map(|unused| (unused.range.clone(), unused.removal.clone()))
+            .collect()
+    }
+
     /// The resource paths of the file that resolve (section 2.2): the
     /// string literal's range, the search root's index (0 is the standard
     /// modules') and the canonical path.
@@ -406,6 +421,44 @@ impl AnalysisHost {
                 }
             }
         }
+        hints.sort();
+        hints
+    }
+
+    /// The inlay hints of the calls and declarations in `range`, sorted by
+    /// offset: parameter names before positional arguments (`name:`, as
+    /// [`Self::parameter_hints`]), sizes bound to size-deferred array
+    /// parameters after their arguments (`n = 3`, section 12.5), and the
+    /// inferred type of `auto` variables after their names, with the
+    /// uniform or varying property when it is known (`: varying float3`,
+    /// section 6.3).
+    pub fn inlay_hints(
+        &self,
+        file: FileId,
+        range: Range<usize>,
+    ) -> Vec<crate::ide::inlay_hints::InlayHintData> {
+        use crate::ide::inlay_hints::{InlayHintData, InlayHintKind};
+        let mut hints: Vec<InlayHintData> = self
+            .parameter_hints(file, range.clone())
+            .into_iter()
+            .map(|(offset, name)| InlayHintData {
+                offset,
+                label: format!("{name}:"),
+                kind: InlayHintKind::Parameter,
+            })
+            .collect();
+        hints.extend(crate::ide::inlay_hints::deferred_size_hints(
+            &self.db,
+            self.workspace,
+            file,
+            range.clone(),
+        ));
+        hints.extend(crate::ide::inlay_hints::auto_type_hints(
+            &self.db,
+            self.workspace,
+            file,
+            range,
+        ));
         hints.sort();
         hints
     }
