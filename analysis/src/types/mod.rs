@@ -104,7 +104,7 @@ impl Type {
         if let Some(s) = scalar(keyword) {
             return Some(Type::Scalar(s));
         }
-        let digit = |c: u8| (b'2'..=b'4').contains(&c).then_some(c - b'0');
+        let digit = |c: u8| (b'2'..=b'4').contains(&c).then(|| c - b'0');
         let bytes = keyword.as_bytes();
         if let Some(n) = bytes.last().copied().and_then(digit) {
             let head = &keyword[..keyword.len() - 1];
@@ -195,6 +195,10 @@ mod tests {
             None,
             "there are no int matrices (6.9)"
         );
+        // A word ending in a character below `0` is no type (and no
+        // overflow).
+        assert_eq!(Type::builtin("f("), None);
+        assert_eq!(Type::builtin("float3)"), None);
         assert_eq!(
             Type::builtin("texture_cube"),
             Some(Type::Texture(TextureShape::Cube))
