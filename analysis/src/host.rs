@@ -329,14 +329,25 @@ impl AnalysisHost {
             .map(|(file, _)| *file)
     }
 
-    /// What to offer at a byte offset: module members after `m::`, members
-    /// after `value.`, else the names in scope.
+    /// What to offer at a byte offset, by context (`ide::completion`):
+    /// import paths, module members after `m::`, members after `value.`,
+    /// annotations, named arguments, the names in scope and the keywords
+    /// of the position, those of the expected type first.
     pub fn completions(
         &self,
         file: FileId,
         offset: usize,
     ) -> Vec<crate::ide::completion::Completion> {
         crate::ide::completion::completions(&self.db, self.workspace, file, offset)
+    }
+
+    /// The signature and the annotations' documentation of the declaration
+    /// a completion item names (`completionItem/resolve`).
+    pub fn resolve_completion(
+        &self,
+        declaration: &crate::ide::completion::CompletionDeclaration,
+    ) -> Option<crate::ide::completion::CompletionDetails> {
+        crate::ide::completion::resolve(&self.db, self.workspace, declaration)
     }
 
     /// What every name of the file is, for semantic highlighting.

@@ -1,38 +1,229 @@
-//! Completion by context, on fixtures with a `$0` cursor marker.
+//! Completion by context, on fixtures with a `$0` cursor marker: each test
+//! is a snapshot of the ordered candidates (label and kind; a trailing `!`
+//! marks a candidate of the expected type, `~` one whose type converts to
+//! it).
+//! `UPDATE_EXPECT=1 cargo test -p mdl-analysis --test completion` updates
+//! the snapshots.
 
-use std::collections::BTreeMap;
+mod common;
 
-use mdl_analysis::AnalysisHost;
+use expect_test::{Expect, expect};
+use mdl_analysis::ide::SymbolKind;
+use mdl_analysis::ide::completion::{Completion, CompletionKind, plain_text};
 
-/// The labels offered at `$0` in `/m.mdl`, beside a library `/lib.mdl`.
-fn labels(fixture: &str) -> Vec<String> {
+/// The library beside the fixture, `/lib.mdl`.
+const LIBRARY: &str = "mdl 1.4;
+import ::anno::*;
+export struct pair { float a; int b = 2; };
+export enum mode { fast, exact = 3 };
+export float helper() [[ anno::display_name(\"Helper\"), anno::description(\"Gives one.\") ]] { return 1.0; }
+export int helper(int x) { return x; }
+export const float SCALE = 2.0;
+export annotation note(string text);
+float hidden() { return 0.0; }
+";
+
+/// The candidates at `$0` in `/m.mdl`, beside `/lib.mdl` and a package
+/// `pkg` (`/pkg/tool.mdl`, `/pkg/sub/deep.mdl`).
+fn completions(fixture: &str) -> Vec<Completion> {
     let at = fixture.find("$0").expect("a $0 marker");
     let text = fixture.replace("$0", "");
-    let mut host = AnalysisHost::new();
-    let library = host.add_file(
-        "mdl 1.4;\nexport struct pair { float a; int b = 2; };\nexport float helper() { return 1.0; }\nfloat hidden() { return 0.0; }\n"
-            .to_string(),
+    let (host, files) = common::host_with(&[
+        ("/m.mdl", &text),
+        ("/lib.mdl", LIBRARY),
+        (
+            "/pkg/tool.mdl",
+            "mdl 1.4;\nexport float tool() { return 0.0; }\n",
+        ),
+        ("/pkg/sub/deep.mdl", "mdl 1.4;\nexport int deep = 1;\n"),
+    ]);
+    host.completions(files[0], at)
+}
+
+fn describe(completion: &Completion) -> String {
+    let kind = match &completion.kind {
+        CompletionKind::Symbol(SymbolKind::Item(kind)) => kind.describe(),
+        CompletionKind::Symbol(SymbolKind::Local(_)) => "local",
+        CompletionKind::Symbol(SymbolKind::External) => "qualifier",
+        CompletionKind::Member => "member",
+        CompletionKind::Keyword => "keyword",
+        CompletionKind::NamedArgument => "named argument",
+        CompletionKind::Package => "package",
+        CompletionKind::Module => "module",
+        CompletionKind::Snippet => "snippet",
+    };
+    let mark = match completion.relevance {
+        0 => "",
+        1 => " ~",
+        _ => " !",
+    };
+    format!("{} ({kind}){mark}", completion.label)
+}
+
+/// The candidates one a line; a run of more than three built-in type
+/// names of no particular relevance is one line.
+fn render(found: &[Completion]) -> String {
+    let mut lines: Vec<String> = Vec::new();
+    let mut run: Vec<String> = Vec::new();
+    let flush = |run: &mut Vec<String>, lines: &mut Vec<String>| {
+        if run.len() > 3 {
+            lines.push(format!("<{} built-in types>", run.len()));
+        } else {
+            lines.append(run);
+        }
+        run.clear();
+    };
+    for completion in found {
+        let is_type = completion.kind == CompletionKind::Keyword
+            && completion.relevance == 0
+            && is_type_name(&completion.label);
+        if is_type {
+            run.push(describe(completion));
+            continue;
+        }
+        flush(&mut run, &mut lines);
+        lines.push(describe(completion));
+    }
+    flush(&mut run, &mut lines);
+    lines.join("\n") + "\n"
+}
+
+fn is_type_name(word: &str) -> bool {
+    [
+        "bool",
+        "int",
+        "float",
+        "double",
+        "color",
+        "string",
+        "texture_",
+        "light_profile",
+        "bsdf",
+        "edf",
+        "vdf",
+        "material",
+    ]
+    .iter()
+    .any(|prefix| word.starts_with(prefix))
+}
+
+fn check(fixture: &str, expected: Expect) {
+    expected.assert_eq(&render(&completions(fixture)));
+}
+
+fn labels(fixture: &str) -> Vec<String> {
+    completions(fixture).into_iter().map(|c| c.label).collect()
+}
+
+// Section 15.1: import paths.
+
+#[test]
+fn import_at_the_root_packages_and_modules_standard_included() {
+    check(
+        "mdl 1.4;\nimport ::$0\n",
+        expect![[r#"
+             pkg (package)
+             anno (module)
+             debug (module)
+             df (module)
+             lib (module)
+             limits (module)
+             math (module)
+             state (module)
+             std (module)
+             tex (module)
+        "#]],
     );
-    let file = host.add_file(text);
-    host.set_search_roots(vec![(
-        "/root".to_string(),
-        BTreeMap::from([
-            ("/lib.mdl".to_string(), library),
-            ("/m.mdl".to_string(), file),
-        ]),
-    )]);
-    host.completions(file, at)
-        .into_iter()
-        .map(|completion| completion.label)
-        .collect()
 }
 
 #[test]
+fn import_in_a_package() {
+    check(
+        "mdl 1.4;\nimport ::pkg::$0\n",
+        expect![[r#"
+             sub (package)
+             tool (module)
+        "#]],
+    );
+    // A weak relative path and a partly typed name.
+    check(
+        "mdl 1.4;\nimport pkg::su$0\n",
+        expect![[r#"
+             sub (package)
+             tool (module)
+        "#]],
+    );
+}
+
+#[test]
+fn import_after_a_module_its_exports_and_the_wildcard() {
+    check(
+        "mdl 1.4;\nimport ::lib::$0\n",
+        expect![[r#"
+             SCALE (constant)
+             exact (enum value)
+             fast (enum value)
+             helper (function)
+             mode (enum type)
+             note (annotation)
+             pair (struct type)
+             * (keyword)
+        "#]],
+    );
+    // The second of several imports, of a standard module.
+    let found = labels("mdl 1.4;\nimport ::lib::*, ::df::$0\n");
+    assert!(
+        found.contains(&"diffuse_reflection_bsdf".to_string()),
+        "{found:?}"
+    );
+    assert!(found.contains(&"*".to_string()), "{found:?}");
+}
+
+#[test]
+fn using_paths_then_import_then_names() {
+    check(
+        "mdl 1.4;\nusing ::pkg::$0\n",
+        expect![[r#"
+             sub (package)
+             tool (module)
+        "#]],
+    );
+    check(
+        "mdl 1.4;\nusing ::lib $0\n",
+        expect![[r#"
+             import (keyword)
+        "#]],
+    );
+    check(
+        "mdl 1.4;\nusing ::lib import $0\n",
+        expect![[r#"
+             SCALE (constant)
+             exact (enum value)
+             fast (enum value)
+             helper (function)
+             mode (enum type)
+             note (annotation)
+             pair (struct type)
+             * (keyword)
+        "#]],
+    );
+}
+
+// Members and module members.
+
+#[test]
 fn after_a_module_qualifier_its_exports() {
-    let found = labels("mdl 1.4;\nimport ::lib::*;\nfloat f() { return lib::$0; }\n");
-    assert!(found.contains(&"helper".to_string()), "{found:?}");
-    assert!(found.contains(&"pair".to_string()), "{found:?}");
-    assert!(!found.contains(&"hidden".to_string()), "{found:?}");
+    check(
+        "mdl 1.4;\nimport ::lib::*;\nfloat f() { return lib::$0; }\n",
+        expect![[r#"
+            SCALE (constant) !
+            helper (function) !
+            exact (enum value) ~
+            fast (enum value) ~
+            mode (enum type)
+            pair (struct type)
+        "#]],
+    );
     // The standard modules too, and a partly typed name.
     let found = labels(
         "mdl 1.4;\nimport ::df::*;\nexport material m() = material(surface: material_surface(scattering: df::diff$0));\n",
@@ -45,10 +236,21 @@ fn after_a_module_qualifier_its_exports() {
 
 #[test]
 fn after_a_dot_the_members_of_the_type() {
-    let found = labels("mdl 1.4;\nimport ::lib::*;\nfloat f(lib::pair p) { return p.$0a; }\n");
-    assert_eq!(found, ["a", "b"]);
-    let found = labels("mdl 1.4;\nfloat f(float3 v) { return v.$0x; }\n");
-    assert_eq!(found, ["x", "y", "z"]);
+    check(
+        "mdl 1.4;\nimport ::lib::*;\nfloat f(lib::pair p) { return p.$0a; }\n",
+        expect![[r#"
+             a (member)
+             b (member)
+        "#]],
+    );
+    check(
+        "mdl 1.4;\nfloat f(float3 v) { return v.$0x; }\n",
+        expect![[r#"
+             x (member)
+             y (member)
+             z (member)
+        "#]],
+    );
     let found =
         labels("mdl 1.4;\nexport material m(material base) = material(surface: base.$0surface);\n");
     assert!(
@@ -58,11 +260,75 @@ fn after_a_dot_the_members_of_the_type() {
 }
 
 #[test]
-fn elsewhere_the_names_in_scope() {
-    let found = labels("mdl 1.4;\nimport ::lib::*;\nfloat f(float width) { return $0; }\n");
-    assert!(found.contains(&"width".to_string()), "{found:?}");
-    assert!(found.contains(&"f".to_string()), "{found:?}");
+fn enum_values_qualified_and_unqualified_section_9() {
+    let found = labels("mdl 1.4;\nimport ::lib::*;\nint f() { return lib::$0; }\n");
+    assert!(
+        found.contains(&"fast".to_string()) && found.contains(&"exact".to_string()),
+        "{found:?}"
+    );
+    let found = labels("mdl 1.4;\nusing ::lib import *;\nint f() { return $0; }\n");
+    assert!(
+        found.contains(&"fast".to_string()) && found.contains(&"exact".to_string()),
+        "{found:?}"
+    );
+    let found = labels("mdl 1.4;\nenum e { one, two };\nint f() { return $0; }\n");
+    assert!(
+        found.contains(&"one".to_string()) && found.contains(&"two".to_string()),
+        "{found:?}"
+    );
 }
+
+// Section 14: annotations.
+
+#[test]
+fn inside_an_annotation_block_the_annotations_in_scope() {
+    check(
+        "mdl 1.4;\nimport ::anno::*;\nannotation mine();\nexport float f() [[ $0 ]] { return 1.0; }\n",
+        expect![[r#"
+             mine (annotation)
+             anno::author (annotation)
+             anno::contributor (annotation)
+             anno::copyright_notice (annotation)
+             anno::created (annotation)
+             anno::dependency (annotation)
+             anno::deprecated (annotation)
+             anno::description (annotation)
+             anno::display_name (annotation)
+             anno::enable_if (annotation)
+             anno::hard_range (annotation)
+             anno::hidden (annotation)
+             anno::in_group (annotation)
+             anno::key_words (annotation)
+             anno::modified (annotation)
+             anno::noinline (annotation)
+             anno::soft_range (annotation)
+             anno::thumbnail (annotation)
+             anno::ui_order (annotation)
+             anno::unused (annotation)
+             anno::usage (annotation)
+             anno::version (annotation)
+             anno::version_number (annotation)
+        "#]],
+    );
+    let found =
+        labels("mdl 1.4;\nimport ::anno::*;\nexport float f() [[ anno::$0 ]] { return 1.0; }\n");
+    assert!(found.contains(&"display_name".to_string()), "{found:?}");
+    assert!(!found.contains(&"soft_range_helper".to_string()));
+    // Only annotations: no functions of the module.
+    let found =
+        labels("mdl 1.4;\nimport ::lib::*;\nexport float f() [[ lib::$0 ]] { return 1.0; }\n");
+    assert_eq!(found, ["note"]);
+    // Inside an annotation's arguments: an expression.
+    let found = labels(
+        "mdl 1.4;\nimport ::anno::*;\nexport float f(float x [[ anno::hard_range($0) ]]) { return x; }\n",
+    );
+    assert!(
+        found.contains(&"min:".to_string()) && found.contains(&"true".to_string()),
+        "{found:?}"
+    );
+}
+
+// Section 12.4: named arguments of the overloads that still match.
 
 #[test]
 fn inside_a_call_the_parameters_not_set_yet_as_named_arguments() {
@@ -71,4 +337,303 @@ fn inside_a_call_the_parameters_not_set_yet_as_named_arguments() {
     );
     assert_eq!(&found[..2], ["b:", "t:"], "{found:?}");
     assert!(!found.contains(&"a:".to_string()));
+}
+
+#[test]
+fn named_arguments_of_the_overloads_that_still_match_section_12_4() {
+    let overloads = "mdl 1.4;\nfloat g(float x, float scale = 1.0) { return x * scale; }\nfloat g(string s, int count = 1) { return 0.0; }\n";
+    check(
+        &format!("{overloads}float f() {{ return g(1.0, $0); }}\n"),
+        expect![[r#"
+            scale: (named argument)
+            g (function) !
+            f (function) !
+            float (keyword) !
+            true (keyword) ~
+            false (keyword) ~
+            bool (keyword) ~
+            int (keyword) ~
+            <31 built-in types>
+        "#]],
+    );
+    check(
+        &format!("{overloads}float f() {{ return g(\"a\", $0); }}\n"),
+        expect![[r#"
+            count: (named argument)
+            int (keyword) !
+            true (keyword) ~
+            false (keyword) ~
+            bool (keyword) ~
+            g (function)
+            f (function)
+            <32 built-in types>
+        "#]],
+    );
+    // A named argument narrows the overloads too.
+    let found = labels(&format!(
+        "{overloads}float f() {{ return g(count: 2, $0); }}\n"
+    ));
+    assert_eq!(found[0], "s:", "{found:?}");
+    assert!(!found.contains(&"scale:".to_string()) && !found.contains(&"count:".to_string()));
+}
+
+// Section 5.6 and 11: keywords by context.
+
+#[test]
+fn keywords_at_module_level_with_the_snippets() {
+    check(
+        "mdl 1.4;\nimport ::lib::*;\n$0\n",
+        expect![[r#"
+             export material (snippet)
+             export function (snippet)
+             export (keyword)
+             import (keyword)
+             using (keyword)
+             material (keyword)
+             struct (keyword)
+             enum (keyword)
+             typedef (keyword)
+             annotation (keyword)
+             const (keyword)
+             lib (qualifier)
+             <34 built-in types>
+        "#]],
+    );
+    check(
+        "mdl 1.4;\nexport $0\n",
+        expect![[r#"
+             import (keyword)
+             using (keyword)
+             material (keyword)
+             struct (keyword)
+             enum (keyword)
+             typedef (keyword)
+             annotation (keyword)
+             const (keyword)
+             <34 built-in types>
+        "#]],
+    );
+}
+
+#[test]
+fn keywords_of_statements_in_a_body() {
+    check(
+        "mdl 1.4;\nfloat f(float width) {\n    float y = 1.0;\n    $0\n}\n",
+        expect![[r#"
+             if (keyword)
+             for (keyword)
+             while (keyword)
+             do (keyword)
+             switch (keyword)
+             return (keyword)
+             break (keyword)
+             continue (keyword)
+             y (local)
+             width (local)
+             f (function)
+             <34 built-in types>
+        "#]],
+    );
+}
+
+#[test]
+fn in_an_expression_no_statement_keywords() {
+    check(
+        "mdl 1.4;\nfloat f(float width) {\n    int n = 2;\n    return $0;\n}\n",
+        expect![[r#"
+            width (local) !
+            f (function) !
+            float (keyword) !
+            n (local) ~
+            true (keyword) ~
+            false (keyword) ~
+            bool (keyword) ~
+            int (keyword) ~
+            <31 built-in types>
+        "#]],
+    );
+    // `let` in a material's body.
+    let found = labels("mdl 1.4;\nexport material m() = $0;\n");
+    assert!(found.contains(&"let".to_string()), "{found:?}");
+    assert!(!found.contains(&"return".to_string()), "{found:?}");
+    let found = labels("mdl 1.4;\nfloat f() { return $0; }\n");
+    assert!(!found.contains(&"let".to_string()), "{found:?}");
+}
+
+#[test]
+fn in_a_parameter_list_the_qualifiers_and_types() {
+    check(
+        "mdl 1.4;\nstruct s { int i; };\nexport material m($0) = material();\n",
+        expect![[r#"
+             uniform (keyword)
+             varying (keyword)
+             s (struct type)
+             <34 built-in types>
+        "#]],
+    );
+    // A parameter's default is an expression.
+    let found = labels("mdl 1.4;\nexport material m(float a = $0) = material();\n");
+    assert!(
+        found.contains(&"true".to_string()) && !found.contains(&"uniform".to_string()),
+        "{found:?}"
+    );
+}
+
+// Expected types first (6.7.2, 12.4).
+
+#[test]
+fn candidates_of_the_expected_type_first() {
+    // A typed variable's initializer.
+    check(
+        "mdl 1.4;\nimport ::lib::*;\nfloat f(int count, string s, float w) {\n    float y = $0;\n    return y;\n}\n",
+        expect![[r#"
+            y (local) !
+            w (local) !
+            f (function) !
+            float (keyword) !
+            count (local) ~
+            true (keyword) ~
+            false (keyword) ~
+            bool (keyword) ~
+            int (keyword) ~
+            s (local)
+            lib (qualifier)
+            <31 built-in types>
+        "#]],
+    );
+}
+
+#[test]
+fn enum_values_of_the_expected_enum_first_section_9() {
+    check(
+        "mdl 1.4;\nimport ::lib::*;\nint f() {\n    lib::mode m = lib::$0;\n    return 0;\n}\n",
+        expect![[r#"
+            exact (enum value) !
+            fast (enum value) !
+            SCALE (constant)
+            helper (function)
+            mode (enum type)
+            pair (struct type)
+        "#]],
+    );
+}
+
+#[test]
+fn expected_type_of_a_return_an_assignment_and_an_argument() {
+    // The first values (named arguments come before them).
+    let first = |fixture: &str| {
+        labels(fixture)
+            .into_iter()
+            .filter(|label| !label.ends_with(':'))
+            .take(3)
+            .collect::<Vec<_>>()
+    };
+    // `return` in a function returning string.
+    assert_eq!(
+        first("mdl 1.4;\nstring f(int n, string s) {\n    return $0;\n}\n")[0],
+        "s"
+    );
+    // The right side of an assignment to a bool.
+    assert_eq!(
+        first(
+            "mdl 1.4;\nint f(int n, bool b) {\n    bool c = false;\n    c = $0;\n    return n;\n}\n"
+        )[..2],
+        ["c", "b"]
+    );
+    // A named argument of a constructor: `scattering:` is a bsdf.
+    let found = completions(
+        "mdl 1.4;\nimport ::df::*;\nexport material m() = material(surface: material_surface(scattering: df::$0));\n",
+    );
+    assert!(found[0].relevance == 2, "{:?}", &found[..3]);
+    assert!(
+        found
+            .iter()
+            .take_while(|c| c.relevance == 2)
+            .any(|c| c.label == "diffuse_reflection_bsdf")
+    );
+    // A positional argument of a unique callee.
+    assert_eq!(
+        first(
+            "mdl 1.4;\nfloat g(int k) { return 1.0; }\nfloat f(float x, int n) { return g($0); }\n"
+        )[0],
+        "n"
+    );
+}
+
+// Snippets (LSP syntax) and their plain text.
+
+#[test]
+fn snippets_and_their_plain_text() {
+    let found = completions("mdl 1.4;\n$0\n");
+    let material = found
+        .iter()
+        .find(|c| c.kind == CompletionKind::Snippet && c.label == "export material")
+        .expect("a material snippet");
+    let body = material.insert_text.as_deref().expect("a snippet body");
+    expect![[r#"
+        export material name() = material(
+            surface: material_surface(
+                scattering: df::diffuse_reflection_bsdf()
+            )
+        );"#]]
+    .assert_eq(&plain_text(body));
+    let function = found
+        .iter()
+        .find(|c| c.kind == CompletionKind::Snippet && c.label == "export function")
+        .expect("a function snippet");
+    expect![[r#"
+        export float name() {
+            return 0.0;
+        }"#]]
+    .assert_eq(&plain_text(function.insert_text.as_deref().unwrap()));
+}
+
+#[test]
+fn the_snippets_plain_text_is_valid_mdl() {
+    for snippet in mdl_analysis::ide::completion::SNIPPETS {
+        let module = format!("mdl 1.4;\nimport ::df::*;\n{}\n", plain_text(snippet.2));
+        let found = common::check(&module);
+        assert!(found.is_empty(), "{module}\n{found:?}");
+    }
+}
+
+// completionItem/resolve.
+
+#[test]
+fn resolve_gives_the_signature_and_the_annotations() {
+    let (host, files) = common::host_with(&[
+        (
+            "/m.mdl",
+            "mdl 1.4;\nimport ::lib::*;\nfloat f() { return lib::; }\n",
+        ),
+        ("/lib.mdl", LIBRARY),
+    ]);
+    let at = host.file_text(files[0]).find("lib::;").unwrap() + 5;
+    let helper = host
+        .completions(files[0], at)
+        .into_iter()
+        .find(|c| c.label == "helper")
+        .expect("helper");
+    let declaration = helper.declaration.expect("helper carries its declaration");
+    assert_eq!(
+        (
+            declaration.module.as_str(),
+            declaration.name.as_str(),
+            declaration.overload
+        ),
+        ("::lib", "helper", 0)
+    );
+    let details = host.resolve_completion(&declaration).expect("details");
+    expect![[r#"
+        float helper() (+1 overloads)
+        ---
+        **Helper**
+
+        Gives one.
+    "#]]
+    .assert_eq(&format!(
+        "{}\n---\n{}\n",
+        details.detail.unwrap_or_default(),
+        details.documentation.unwrap_or_default()
+    ));
 }

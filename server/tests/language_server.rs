@@ -758,3 +758,129 @@ fn positional_arguments_can_become_named() {
     assert_eq!(inserted, ["x: ", "factor: "]);
     client.stop();
 }
+
+/// Starts a server on a workspace whose library documents its function
+/// with annotations, declaring `snippetSupport` or not.
+fn completion_client(name: &str, snippets: bool) -> (Client, PathBuf) {
+    let root = workspace(name);
+    std::fs::write(
+        root.join("lib/docs.mdl"),
+        "mdl 1.4;\nimport ::anno::*;\nexport float gain(float x) [[ anno::display_name(\"Gain\"), anno::description(\"Scales by two.\") ]] { return 2.0 * x; }\n",
+    )
+    .unwrap();
+    let mut client = Client::start();
+    client.request(
+        "initialize",
+        json!({
+            "processId": null,
+            "rootUri": uri(&root),
+            "workspaceFolders": [{"uri": uri(&root), "name": "test"}],
+            "capabilities": {
+                "general": {"positionEncodings": ["utf-16"]},
+                "textDocument": {"completion": {"completionItem": {"snippetSupport": snippets}}}
+            }
+        }),
+    );
+    client.notify("initialized", json!({}));
+    (client, root)
+}
+
+fn completion_at(client: &mut Client, path: &Path, line: u32, character: u32) -> Vec<Value> {
+    client
+        .request(
+            "textDocument/completion",
+            json!({"textDocument": {"uri": uri(path)}, "position": {"line": line, "character": character}}),
+        )
+        .as_array()
+        .expect("a list of items")
+        .clone()
+}
+
+#[test]
+fn completion_resolve_fills_the_signature_and_the_documentation() {
+    let (mut client, root) = completion_client("completion-resolve", true);
+    let path = root.join("main.mdl");
+    let text = "mdl 1.4;\nimport ::lib::docs::*;\nfloat f() { return lib::docs::; }\n";
+    client.open(&path, text);
+    let character = "float f() { return lib::docs::".len() as u32;
+    let items = completion_at(&mut client, &path, 2, character);
+    let gain = items
+        .iter()
+        .find(|item| item["label"] == "gain")
+        .expect("gain is offered")
+        .clone();
+    assert_eq!(
+        gain["data"],
+        json!({"module": "::lib::docs", "name": "gain", "overload": 0})
+    );
+    let resolved = client.request("completionItem/resolve", gain);
+    assert_eq!(resolved["detail"], "float gain(float x)", "{resolved}");
+    assert_eq!(resolved["documentation"]["kind"], "markdown");
+    assert_eq!(
+        resolved["documentation"]["value"],
+        "**Gain**\n\nScales by two."
+    );
+    client.stop();
+}
+
+#[test]
+fn completion_capabilities_advertise_resolve() {
+    let root = workspace("completion-capabilities");
+    let mut client = Client::start();
+    let result = initialize(&mut client, &root);
+    assert_eq!(
+        result["capabilities"]["completionProvider"]["resolveProvider"],
+        true
+    );
+    client.stop();
+}
+
+#[test]
+fn completion_snippets_only_for_clients_that_take_them() {
+    let text = "mdl 1.4;\nimport ::df::*;\n\n";
+    for snippets in [true, false] {
+        let (mut client, root) =
+            completion_client(&format!("completion-snippets-{snippets}"), snippets);
+        let path = root.join("main.mdl");
+        client.open(&path, text);
+        let items = completion_at(&mut client, &path, 2, 0);
+        let material = items
+            .iter()
+            .find(|item| item["label"] == "export material")
+            .expect("a material snippet");
+        assert_eq!(material["kind"], 15, "a snippet item: {material}");
+        let insert = material["insertText"].as_str().unwrap();
+        if snippets {
+            assert_eq!(material["insertTextFormat"], 2);
+            assert!(insert.contains("${1:name}"), "{insert}");
+        } else {
+            assert_eq!(material["insertTextFormat"], 1);
+            assert!(!insert.contains('$'), "{insert}");
+            assert!(
+                insert.starts_with("export material name() = material("),
+                "{insert}"
+            );
+        }
+        client.stop();
+    }
+}
+
+#[test]
+fn completion_sorts_the_expected_type_first() {
+    let (mut client, root) = completion_client("completion-sort", true);
+    let path = root.join("main.mdl");
+    let text = "mdl 1.4;\nstring f(int n, string s) {\n    return ;\n}\n";
+    client.open(&path, text);
+    let mut items = completion_at(&mut client, &path, 2, "    return ".len() as u32);
+    // As the client orders them: by sortText.
+    items.sort_by(|a, b| a["sortText"].as_str().cmp(&b["sortText"].as_str()));
+    let labels: Vec<&str> = items
+        .iter()
+        .filter_map(|item| item["label"].as_str())
+        .collect();
+    // The string parameter, the function returning string (the one being
+    // written), the constructor `string`, then the rest.
+    assert_eq!(labels[..3], ["s", "f", "string"], "{items:?}");
+    assert!(labels.iter().position(|l| *l == "n").unwrap() > 2);
+    client.stop();
+}

@@ -28,36 +28,20 @@ pub fn hover_notes(
         return Vec::new();
     };
     match symbol.kind {
-        SymbolKind::Item(kind) => {
+        SymbolKind::Item(_) => {
             let items = module_items(db, declared_in);
             let Some(index) = (0..items.items.len())
                 .find(|&index| item_name_range(db, declared_in, index) == name_range)
             else {
                 return Vec::new();
             };
-            let node_kind = match kind {
-                ItemKind::Function => "function_declaration",
-                ItemKind::Variant => "function_variant",
-                ItemKind::Struct => "struct_declaration",
-                ItemKind::Enum => "enum_declaration",
-                _ => return Vec::new(),
-            };
-            let Some((context, node)) = item_syntax(
+            item_notes(
                 db,
                 workspace,
                 ItemRef {
                     file: declared_in,
                     index,
                 },
-                node_kind,
-            ) else {
-                return Vec::new();
-            };
-            notes(
-                db,
-                workspace,
-                context,
-                node.child_by_field_name("annotations"),
             )
         }
         SymbolKind::Local(crate::hir::resolve::LocalKind::Parameter) => {
@@ -65,6 +49,30 @@ pub fn hover_notes(
         }
         _ => Vec::new(),
     }
+}
+
+/// What the standard annotations of a module-level function, variant,
+/// struct or enum declaration say (hover and completion details).
+pub fn item_notes(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<String> {
+    let Some(declaration) = module_items(db, item.file).items.get(item.index) else {
+        return Vec::new();
+    };
+    let node_kind = match declaration.kind {
+        ItemKind::Function => "function_declaration",
+        ItemKind::Variant => "function_variant",
+        ItemKind::Struct => "struct_declaration",
+        ItemKind::Enum => "enum_declaration",
+        _ => return Vec::new(),
+    };
+    let Some((context, node)) = item_syntax(db, workspace, item, node_kind) else {
+        return Vec::new();
+    };
+    notes(
+        db,
+        workspace,
+        context,
+        node.child_by_field_name("annotations"),
+    )
 }
 
 fn parameter_notes(

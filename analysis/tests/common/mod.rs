@@ -37,3 +37,18 @@ pub fn check(text: &str) -> Vec<(&'static str, String)> {
         .map(|(_, code, text)| (code, text))
         .collect()
 }
+
+/// A host with the fixtures (path, text) as the files of one search root,
+/// and their ids in the same order.
+pub fn host_with(files: &[(&str, &str)]) -> (AnalysisHost, Vec<mdl_analysis::FileId>) {
+    let mut host = AnalysisHost::new();
+    let mut listing = BTreeMap::new();
+    let mut ids = Vec::new();
+    for (path, text) in files {
+        let id = host.add_file(text.to_string());
+        listing.insert(path.to_string(), id);
+        ids.push(id);
+    }
+    host.set_search_roots(vec![("/root".to_string(), listing)]);
+    (host, ids)
+}

@@ -112,6 +112,7 @@ impl LanguageServer for Backend {
             Encoding::Utf16
         };
         self.apply(|state| state.initialize(&params, encoding));
+        self.apply(|state| state.set_completion_capabilities(&params.capabilities));
         Ok(InitializeResult {
             capabilities: ServerCapabilities {
                 position_encoding: Some(if offers_utf8 {
@@ -131,6 +132,7 @@ impl LanguageServer for Backend {
                 definition_provider: Some(OneOf::Left(true)),
                 completion_provider: Some(CompletionOptions {
                     trigger_characters: Some(vec![":".to_string(), ".".to_string()]),
+                    resolve_provider: Some(true),
                     ..Default::default()
                 }),
                 document_symbol_provider: Some(OneOf::Left(true)),
@@ -251,6 +253,10 @@ impl LanguageServer for Backend {
                 .completion(&at.text_document.uri, at.position)
                 .map(CompletionResponse::Array)
         })
+    }
+
+    async fn completion_resolve(&self, item: CompletionItem) -> Result<CompletionItem> {
+        self.answer(|state| state.resolve_completion(item))
     }
 
     async fn references(&self, params: ReferenceParams) -> Result<Option<Vec<Location>>> {

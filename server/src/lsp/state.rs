@@ -30,6 +30,8 @@ pub struct State {
     paths: HashMap<FileId, PathBuf>,
     /// The open documents and their versions.
     open: BTreeMap<PathBuf, i32>,
+    /// The client takes completion snippets (`snippetSupport`).
+    completion_snippets: bool,
 }
 
 impl State {
@@ -319,6 +321,21 @@ impl State {
         ))
     }
 
+    /// Whether the client declared `snippetSupport` for completion items.
+    pub fn set_completion_capabilities(&mut self, capabilities: &ClientCapabilities) {
+        self.completion_snippets = capabilities
+            .text_document
+            .as_ref()
+            .and_then(|document| document.completion.as_ref())
+            .and_then(|completion| completion.completion_item.as_ref())
+            .and_then(|item| item.snippet_support)
+            .unwrap_or(false);
+    }
+
+    /// The analysis' candidates in its order (those of the expected type
+    /// first), kept by `sortText`: named arguments, then by relevance.
+    /// Snippets are plain text for clients without snippet support;
+    /// declarations carry `data` for `completionItem/resolve`.
     pub fn completion(&self, uri: &Uri, position: Position) -> Option<Vec<CompletionItem>> {
         let file = self.file_of(uri)?;
         let offset = self.offset_of(file, position);
@@ -327,22 +344,77 @@ impl State {
             self.host
                 .completions(file, offset)
                 .into_iter()
-                .map(|entry| CompletionItem {
-                    label: entry.label.clone(),
-                    kind: Some(match &entry.kind {
-                        Kind::Symbol(kind) => completion_kind(kind),
-                        Kind::Member => CompletionItemKind::FIELD,
-                        Kind::Keyword => CompletionItemKind::KEYWORD,
-                        Kind::NamedArgument => CompletionItemKind::FIELD,
-                    }),
-                    detail: entry.detail.clone().or_else(|| match &entry.kind {
-                        Kind::Symbol(kind) => Some(describe_kind(kind).to_string()),
-                        Kind::Member | Kind::Keyword | Kind::NamedArgument => None,
-                    }),
-                    ..Default::default()
+                .enumerate()
+                .map(|(index, entry)| {
+                    let tier = match entry.kind {
+                        Kind::NamedArgument => 0,
+                        _ => 3 - entry.relevance.min(2),
+                    };
+                    let (insert_text, insert_text_format) = match &entry.insert_text {
+                        Some(snippet) if self.completion_snippets => {
+                            (Some(snippet.clone()), Some(InsertTextFormat::SNIPPET))
+                        }
+                        Some(snippet) => (
+                            Some(mdl_analysis::ide::completion::plain_text(snippet)),
+                            Some(InsertTextFormat::PLAIN_TEXT),
+                        ),
+                        None => (None, None),
+                    };
+                    CompletionItem {
+                        label: entry.label.clone(),
+                        kind: Some(match &entry.kind {
+                            Kind::Symbol(kind) => completion_kind(kind),
+                            Kind::Member => CompletionItemKind::FIELD,
+                            Kind::Keyword => CompletionItemKind::KEYWORD,
+                            Kind::NamedArgument => CompletionItemKind::FIELD,
+                            Kind::Package => CompletionItemKind::FOLDER,
+                            Kind::Module => CompletionItemKind::MODULE,
+                            Kind::Snippet => CompletionItemKind::SNIPPET,
+                        }),
+                        detail: entry.detail.clone().or_else(|| match &entry.kind {
+                            Kind::Symbol(kind) => Some(describe_kind(kind).to_string()),
+                            _ => None,
+                        }),
+                        sort_text: Some(format!("{tier}{index:05}")),
+                        insert_text,
+                        insert_text_format,
+                        data: entry.declaration.as_ref().map(|declaration| {
+                            serde_json::json!({
+                                "module": declaration.module,
+                                "name": declaration.name,
+                                "overload": declaration.overload,
+                            })
+                        }),
+                        ..Default::default()
+                    }
                 })
                 .collect(),
         )
+    }
+
+    /// `completionItem/resolve`: the signature or type as `detail`, and
+    /// what the declaration's display name and description annotations say
+    /// as markdown `documentation`.
+    pub fn resolve_completion(&self, mut item: CompletionItem) -> CompletionItem {
+        let declaration = item.data.as_ref().and_then(|data| {
+            Some(mdl_analysis::ide::completion::CompletionDeclaration {
+                module: data.get("module")?.as_str()?.to_string(),
+                name: data.get("name")?.as_str()?.to_string(),
+                overload: usize::try_from(data.get("overload")?.as_u64()?).ok()?,
+            })
+        });
+        if let Some(details) = declaration.and_then(|d| self.host.resolve_completion(&d)) {
+            if details.detail.is_some() {
+                item.detail = details.detail;
+            }
+            if let Some(documentation) = details.documentation {
+                item.documentation = Some(Documentation::MarkupContent(MarkupContent {
+                    kind: MarkupKind::Markdown,
+                    value: documentation,
+                }));
+            }
+        }
+        item
     }
 
     fn location(&self, file: FileId, range: &std::ops::Range<usize>) -> Option<Location> {
