@@ -318,6 +318,11 @@ fn inside_an_annotation_block_the_annotations_in_scope() {
     let found =
         labels("mdl 1.4;\nimport ::lib::*;\nexport float f() [[ lib::$0 ]] { return 1.0; }\n");
     assert_eq!(found, ["note"]);
+    // The arguments of a half-typed annotation: its parameters' names.
+    let found = labels(
+        "mdl 1.4;\nimport ::anno::*;\nexport float f() [[ anno::display_name($0 ]] { return 1.0; }\n",
+    );
+    assert_eq!(found[..2], ["name:", "string"], "{found:?}");
     // Inside an annotation's arguments: an expression.
     let found = labels(
         "mdl 1.4;\nimport ::anno::*;\nexport float f(float x [[ anno::hard_range($0) ]]) { return x; }\n",
@@ -413,6 +418,14 @@ fn keywords_at_module_level_with_the_snippets() {
              <34 built-in types>
         "#]],
     );
+}
+
+#[test]
+fn comments_before_the_cursor_leave_the_context() {
+    let found = labels("mdl 1.4;\n// a comment\n/* another */ $0\n");
+    assert!(found.contains(&"export".to_string()), "{found:?}");
+    let found = labels("mdl 1.4;\nfloat f() {\n    // why\n    $0\n}\n");
+    assert!(found.contains(&"return".to_string()), "{found:?}");
 }
 
 #[test]
@@ -636,4 +649,70 @@ fn resolve_gives_the_signature_and_the_annotations() {
         details.detail.unwrap_or_default(),
         details.documentation.unwrap_or_default()
     ));
+}
+
+// Robustness: any offset of any module is answered, without a panic.
+
+const EVERY_CONTEXT: &str = "mdl 1.4;
+import ::anno::*, ::df::*;
+using ::lib import pair, helper;
+import .::pkg::tool::*;
+/* a comment with \"quotes\" and ( [[ { */
+export annotation marker(string why = \"a ]] b\");
+export struct s { float a = 1.0; int b; } [[ anno::description(\"s\") ]];
+export enum e { one = 1, two };
+export typedef float[3] triple;
+export const float K = 2.0 * 3.0;
+export float f(uniform float x = 1.0, s v = s(), float[<n>] list = float[](1.0)) [[ anno::hidden() ]] {
+    float y = x + v.a;
+    for (int i = 0; i < 3; ++i) { y += list[i]; }
+    switch (v.b) { case 1: y = -y; break; default: break; }
+    do { y *= 0.5; } while (y > 1.0);
+    return y > 0.0 ? y : helper(); // done
+}
+export material m(color tint = color(0.5)) = let {
+    bsdf b = df::diffuse_reflection_bsdf(tint: tint);
+} in material(surface: material_surface(scattering: b), geometry: material_geometry());
+";
+
+#[test]
+fn every_offset_of_every_context_is_answered() {
+    let (host, files) = common::host_with(&[
+        ("/m.mdl", EVERY_CONTEXT),
+        ("/lib.mdl", LIBRARY),
+        (
+            "/pkg/tool.mdl",
+            "mdl 1.4;\nexport float tool() { return 0.0; }\n",
+        ),
+    ]);
+    for offset in 0..=EVERY_CONTEXT.len() {
+        if EVERY_CONTEXT.is_char_boundary(offset) {
+            host.completions(files[0], offset);
+        }
+    }
+    // A half-typed text, cut at every offset.
+    for end in (0..=EVERY_CONTEXT.len()).step_by(7) {
+        let (host, files) = common::host_with(&[("/m.mdl", &EVERY_CONTEXT[..end])]);
+        host.completions(files[0], end);
+    }
+}
+
+#[test]
+fn every_offset_of_the_corpus_examples_is_answered() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/corpus/mdl-sdk-2019/nvidia/sdk_examples");
+    let Ok(entries) = std::fs::read_dir(&root) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let Ok(text) = std::fs::read_to_string(entry.path()) else {
+            continue;
+        };
+        let (host, files) = common::host_with(&[("/nvidia/sdk_examples/m.mdl", &text)]);
+        for offset in (0..=text.len()).step_by(5) {
+            if text.is_char_boundary(offset) {
+                host.completions(files[0], offset);
+            }
+        }
+    }
 }

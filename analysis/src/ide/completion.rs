@@ -429,14 +429,21 @@ impl Scan {
             let c = bytes[i];
             let next = bytes.get(i + 1).copied();
             match c {
-                b'/' if next == Some(b'/') => {
-                    i = text[i..].find('\n').map_or(bytes.len(), |n| i + n);
-                    continue;
-                }
-                b'/' if next == Some(b'*') => {
-                    i = text[i + 2..]
-                        .find("*/")
-                        .map_or(bytes.len(), |n| i + 2 + n + 2);
+                b'/' if next == Some(b'/') || next == Some(b'*') => {
+                    let end = if next == Some(b'/') {
+                        text[i..].find('\n').map_or(bytes.len(), |n| i + n)
+                    } else {
+                        text[i + 2..]
+                            .find("*/")
+                            .map_or(bytes.len(), |n| i + 2 + n + 2)
+                    };
+                    // A comment before a segment's first word is not part
+                    // of it.
+                    let start = scan.starts.last_mut().expect("a level");
+                    if text[*start..i].trim().is_empty() {
+                        *start = end;
+                    }
+                    i = end;
                     continue;
                 }
                 b'"' => {
@@ -929,11 +936,18 @@ fn callee_overloads(
         })
         .or_else(|| {
             // The half-typed call may not have parsed: the name among the
-            // module's declarations and the unqualified imports.
-            scope_items(db, workspace, file, range.start)
-                .into_iter()
-                .find(|(entry, _)| entry == simple)
-                .map(|(_, item)| item)
+            // module's declarations and the unqualified imports, or what
+            // the module of its qualifier exports.
+            match name.trim_start_matches("::").rsplit_once("::") {
+                Some((qualifier, _)) => module_members(db, workspace, file, qualifier)
+                    .into_iter()
+                    .find(|candidate| candidate.label == simple)
+                    .and_then(|candidate| candidate.item),
+                None => scope_items(db, workspace, file, range.start)
+                    .into_iter()
+                    .find(|(entry, _)| entry == simple)
+                    .map(|(_, item)| item),
+            }
         });
     let Some(item) = resolved else {
         return Vec::new();
