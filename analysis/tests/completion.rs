@@ -450,6 +450,25 @@ fn keywords_of_statements_in_a_body() {
 }
 
 #[test]
+fn in_a_switch_body_case_and_default_section_11_6() {
+    let switch =
+        "mdl 1.4;\nint f(int n) {\n    switch (n) {\n        $0\n    }\n    return n;\n}\n";
+    let found = labels(switch);
+    assert_eq!(found[..3], ["case", "default", "if"], "{found:?}");
+    // After a label, a statement; after `case`, an expression.
+    let found = labels(&switch.replace("$0", "case 1: $0"));
+    assert_eq!(found[..3], ["case", "default", "if"], "{found:?}");
+    let found = labels(&switch.replace("$0", "case $0"));
+    assert!(
+        !found.contains(&"if".to_string()) && found.contains(&"n".to_string()),
+        "{found:?}"
+    );
+    // Not in a block inside a case.
+    let found = labels(&switch.replace("$0", "case 1: { $0 }"));
+    assert_eq!(found[0], "if", "{found:?}");
+}
+
+#[test]
 fn in_an_expression_no_statement_keywords() {
     check(
         "mdl 1.4;\nfloat f(float width) {\n    int n = 2;\n    return $0;\n}\n",
@@ -715,4 +734,66 @@ fn every_offset_of_the_corpus_examples_is_answered() {
             }
         }
     }
+}
+
+/// An archive (Appendix C) of those entries, built in memory.
+fn archive(entries: &[(&str, &str)]) -> Vec<u8> {
+    use std::io::Write;
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    for (name, contents) in entries {
+        zip.start_file(*name, zip::write::SimpleFileOptions::default())
+            .unwrap();
+        zip.write_all(contents.as_bytes()).unwrap();
+    }
+    let mut bytes = mdl_analysis::archive::MARKER.to_vec();
+    bytes.extend(zip.finish().unwrap().into_inner());
+    bytes
+}
+
+#[test]
+fn import_paths_into_an_archive_on_the_search_paths_appendix_c() {
+    let bytes = archive(&[
+        (
+            "MANIFEST",
+            "mdl=\"1.4\"\nversion=\"1.0.0\"\nmodule=\"::arch\"\nmodule=\"::arch::inner\"\n",
+        ),
+        (
+            "arch.mdl",
+            "mdl 1.4;\nexport float lead() { return 1.0; }\n",
+        ),
+        (
+            "arch/inner.mdl",
+            "mdl 1.4;\nexport float deep() { return 2.0; }\n",
+        ),
+    ]);
+    let mut host = mdl_analysis::AnalysisHost::new();
+    let listing = host
+        .open_archive(0, "arch.mdr", &bytes)
+        .expect("the archive opens");
+    let mut files: std::collections::BTreeMap<String, mdl_analysis::FileId> =
+        listing.modules.iter().cloned().collect();
+    let text = "mdl 1.4;\nimport ::arch::\n";
+    let user = host.add_file(text.to_string());
+    files.insert("/user.mdl".to_string(), user);
+    host.set_search_roots(vec![("/root".to_string(), files)]);
+    expect![[r#"
+        lead (function)
+        * (keyword)
+        inner (module)
+    "#]]
+    .assert_eq(&render(&host.completions(user, text.len() - 1)));
+    let at_root = host.completions(user, text.len() - 2);
+    assert!(at_root.is_empty(), "`::arch:` is no path yet: {at_root:?}");
+    let text = "mdl 1.4;\nimport ::\n";
+    host.set_file_text(user, text.to_string());
+    let found: Vec<String> = host
+        .completions(user, text.len() - 1)
+        .into_iter()
+        .filter(|c| matches!(c.kind, CompletionKind::Package | CompletionKind::Module))
+        .map(|c| format!("{} {:?}", c.label, c.kind))
+        .collect();
+    assert!(
+        found.contains(&"arch Package".to_string()) && found.contains(&"arch Module".to_string()),
+        "{found:?}"
+    );
 }

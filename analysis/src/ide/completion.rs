@@ -256,8 +256,13 @@ pub fn completions(
             found.extend(keywords(&TYPES));
             found
         }
-        Context::Statement => {
-            let mut found = keywords(&STATEMENT_KEYWORDS);
+        Context::Statement { in_switch } => {
+            let mut found = if in_switch {
+                keywords(&["case", "default"])
+            } else {
+                Vec::new()
+            };
+            found.extend(keywords(&STATEMENT_KEYWORDS));
             found.extend(values(db, workspace, file, offset));
             found.extend(keywords(&TYPES));
             found
@@ -407,7 +412,11 @@ enum Context {
     TopLevel {
         after_export: bool,
     },
-    Statement,
+    /// `in_switch`: directly in a switch body (11.6), where `case` and
+    /// `default` may stand.
+    Statement {
+        in_switch: bool,
+    },
     Parameter,
     Types,
     Expression {
@@ -643,7 +652,19 @@ impl Scan {
                         Context::Nothing
                     };
                 }
+                let (_, brace) = *self.open.last().expect("an open group");
+                let in_switch = text[self.starts[self.starts.len() - 2]..brace]
+                    .trim_start()
+                    .starts_with("switch");
                 let segment_words: Vec<&str> = segment.split_whitespace().collect();
+                // `case 1:` and `default:` end where a statement starts.
+                if in_switch
+                    && (segment_words.first() == Some(&"case") || segment == "default:")
+                    && segment.ends_with(':')
+                    && !segment.ends_with("::")
+                {
+                    return Context::Statement { in_switch };
+                }
                 let opens_with_type = segment_words.first().is_some_and(|word| {
                     Type::builtin(word).is_some()
                         || *word == "uniform"
@@ -667,7 +688,7 @@ impl Scan {
                             .iter()
                             .any(|keyword| segment.starts_with(keyword))
                 {
-                    return Context::Statement;
+                    return Context::Statement { in_switch };
                 }
                 if opens_with_type {
                     return Context::Nothing;
