@@ -260,6 +260,24 @@ fn after_a_dot_the_members_of_the_type() {
 }
 
 #[test]
+fn members_of_a_name_ending_in_a_digit_but_not_of_a_number() {
+    let found = labels("mdl 1.4;\nfloat f(float2 v2) { return v2.$0x; }\n");
+    assert_eq!(found, ["x", "y"]);
+    let found = labels("mdl 1.4;\nfloat f(float2 v2) { return 1.$0; }\n");
+    assert!(!found.contains(&"x".to_string()), "{found:?}");
+}
+
+#[test]
+fn a_function_is_not_offered_in_its_own_body_section_12() {
+    let found = labels("mdl 1.4;\nfloat f(float x) { return $0; }\n");
+    assert!(!found.contains(&"f".to_string()), "{found:?}");
+    // Another overload of the name may be called.
+    let found =
+        labels("mdl 1.4;\nfloat f(int n) { return 1.0; }\nfloat f(float x) { return $0; }\n");
+    assert!(found.contains(&"f".to_string()), "{found:?}");
+}
+
+#[test]
 fn enum_values_qualified_and_unqualified_section_9() {
     let found = labels("mdl 1.4;\nimport ::lib::*;\nint f() { return lib::$0; }\n");
     assert!(
@@ -352,7 +370,6 @@ fn named_arguments_of_the_overloads_that_still_match_section_12_4() {
         expect![[r#"
             scale: (named argument)
             g (function) !
-            f (function) !
             float (keyword) !
             true (keyword) ~
             false (keyword) ~
@@ -370,7 +387,6 @@ fn named_arguments_of_the_overloads_that_still_match_section_12_4() {
             false (keyword) ~
             bool (keyword) ~
             g (function)
-            f (function)
             <32 built-in types>
         "#]],
     );
@@ -433,18 +449,17 @@ fn keywords_of_statements_in_a_body() {
     check(
         "mdl 1.4;\nfloat f(float width) {\n    float y = 1.0;\n    $0\n}\n",
         expect![[r#"
-             if (keyword)
-             for (keyword)
-             while (keyword)
-             do (keyword)
-             switch (keyword)
-             return (keyword)
-             break (keyword)
-             continue (keyword)
-             y (local)
-             width (local)
-             f (function)
-             <34 built-in types>
+            if (keyword)
+            for (keyword)
+            while (keyword)
+            do (keyword)
+            switch (keyword)
+            return (keyword)
+            break (keyword)
+            continue (keyword)
+            y (local)
+            width (local)
+            <34 built-in types>
         "#]],
     );
 }
@@ -474,7 +489,6 @@ fn in_an_expression_no_statement_keywords() {
         "mdl 1.4;\nfloat f(float width) {\n    int n = 2;\n    return $0;\n}\n",
         expect![[r#"
             width (local) !
-            f (function) !
             float (keyword) !
             n (local) ~
             true (keyword) ~
@@ -503,6 +517,9 @@ fn in_a_parameter_list_the_qualifiers_and_types() {
              <34 built-in types>
         "#]],
     );
+    // A qualified type.
+    let found = labels("mdl 1.4;\nimport ::lib::*;\nexport material m(lib::$0) = material();\n");
+    assert_eq!(found, ["mode", "pair"]);
     // A parameter's default is an expression.
     let found = labels("mdl 1.4;\nexport material m(float a = $0) = material();\n");
     assert!(
@@ -521,7 +538,6 @@ fn candidates_of_the_expected_type_first() {
         expect![[r#"
             y (local) !
             w (local) !
-            f (function) !
             float (keyword) !
             count (local) ~
             true (keyword) ~

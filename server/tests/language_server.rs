@@ -113,8 +113,9 @@ fn a_session_over_stdio() {
     assert_eq!(definition["uri"], uri(&root.join("lib/shapes.mdl")));
     assert_eq!(definition["range"]["start"]["line"], 1);
 
-    // Completion inside the body offers the parameter and the module's
-    // declarations.
+    // Completion inside the body offers the parameter and the import
+    // qualifiers, but not the function itself: calls must not be
+    // recursive (section 12).
     let body = line.find("return").unwrap();
     let completion = client.request(
         "textDocument/completion",
@@ -127,7 +128,8 @@ fn a_session_over_stdio() {
         .filter_map(|item| item["label"].as_str())
         .collect();
     assert!(labels.contains(&"v"), "{labels:?}");
-    assert!(labels.contains(&"f"), "{labels:?}");
+    assert!(labels.contains(&"lib::shapes"), "{labels:?}");
+    assert!(!labels.contains(&"f"), "{labels:?}");
 
     // The outline: the function, the enum with its values as children.
     let symbols = client.request(
@@ -878,9 +880,8 @@ fn completion_sorts_the_expected_type_first() {
         .iter()
         .filter_map(|item| item["label"].as_str())
         .collect();
-    // The string parameter, the function returning string (the one being
-    // written), the constructor `string`, then the rest.
-    assert_eq!(labels[..3], ["s", "f", "string"], "{items:?}");
-    assert!(labels.iter().position(|l| *l == "n").unwrap() > 2);
+    // The string parameter, the constructor `string`, then the rest.
+    assert_eq!(labels[..2], ["s", "string"], "{items:?}");
+    assert!(labels.iter().position(|l| *l == "n").unwrap() > 1);
     client.stop();
 }

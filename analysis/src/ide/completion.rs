@@ -188,7 +188,22 @@ pub fn completions(
         .len();
     let head = &before[..partial];
     let scan = Scan::of(head);
-    let context = scan.context(head);
+    let context = match scan.context(head) {
+        // After `m::`, the context of the qualified name's start.
+        context
+            if head.ends_with("::")
+                && !matches!(
+                    context,
+                    Context::Import { .. } | Context::UsingNames { .. } | Context::UsingImport
+                ) =>
+        {
+            let start = head
+                .trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_' || c == ':')
+                .len();
+            Scan::of(&head[..start]).context(&head[..start])
+        }
+        context => context,
+    };
     let mut found = match context {
         Context::Import { path, using } => import_candidates(db, workspace, file, &path, using),
         Context::UsingNames { path } => module_at_path(db, workspace, file, &path)
@@ -201,7 +216,21 @@ pub fn completions(
                 .len();
             let qualifier = qualifier[start..].trim_start_matches("::");
             let mut found = module_members(db, workspace, file, qualifier);
-            if context == Context::Annotation {
+            let type_kinds = |c: &Completion| {
+                matches!(
+                    c.kind,
+                    CompletionKind::Symbol(SymbolKind::Item(
+                        ItemKind::Struct | ItemKind::Enum | ItemKind::Typedef
+                    ))
+                )
+            };
+            if matches!(
+                context,
+                Context::Parameter | Context::Types | Context::TopLevel { .. }
+            ) {
+                // Where a type stands: `m::T`.
+                found.retain(type_kinds);
+            } else if context == Context::Annotation {
                 found.retain(|c| {
                     c.kind == CompletionKind::Symbol(SymbolKind::Item(ItemKind::Annotation))
                 });
@@ -215,7 +244,7 @@ pub fn completions(
         _ if head.ends_with('.')
             && !head.ends_with("..")
             && head.len() > 1
-            && !head[..head.len() - 1].ends_with(|c: char| c.is_ascii_digit()) =>
+            && !is_number_end(&head[..head.len() - 1]) =>
         {
             match type_at(db, workspace, file, head.len() - 2) {
                 Some(ty) => members(db, workspace, &ty),
@@ -310,6 +339,15 @@ pub fn completions(
         });
     }
     found
+}
+
+/// Whether the text ends with a number literal (`1.` starts a float, not
+/// a member selection), rather than a name such as `v2`.
+fn is_number_end(text: &str) -> bool {
+    let token = &text[text
+        .trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_')
+        .len()..];
+    token.starts_with(|c: char| c.is_ascii_digit())
 }
 
 /// The module-level keywords (5.6) that start a declaration, `export`
@@ -1329,10 +1367,29 @@ fn item_candidate(
 /// The names in scope at `offset` that a value may be: locals (innermost
 /// first), the module's declarations so far, the names imported
 /// unqualified, and the import qualifiers; annotations aside.
+///
+/// A function without other overloads is left out of its own body and
+/// defaults: function calls must not be recursive (section 12).
 fn values(db: &dyn Db, workspace: Workspace, file: SourceFile, offset: usize) -> Vec<Completion> {
+    let items = module_items(db, file);
+    let enclosing = (0..items.items.len()).find(|&index| {
+        matches!(
+            items.items[index].kind,
+            ItemKind::Function | ItemKind::Variant
+        ) && crate::hir::item_range(db, file, index).contains(&offset)
+    });
     scope_candidates(db, workspace, file, offset)
         .into_iter()
         .filter(|c| c.kind != CompletionKind::Symbol(SymbolKind::Item(ItemKind::Annotation)))
+        .filter(|c| {
+            let Some(enclosing) = enclosing else {
+                return true;
+            };
+            let name = &items.items[enclosing].name;
+            c.item
+                .is_none_or(|item| item.file != file || item.index != enclosing)
+                || items.indexed_named(name).count() > 1
+        })
         .collect()
 }
 
