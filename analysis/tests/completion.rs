@@ -156,6 +156,29 @@ fn import_in_a_package() {
 }
 
 #[test]
+fn import_relative_to_the_current_package_section_15_1() {
+    let text = "mdl 1.4;\nimport .::\nimport ..::\n";
+    let (host, files) = common::host_with(&[
+        ("/a/b/m.mdl", text),
+        ("/a/b/near.mdl", "mdl 1.4;\n"),
+        ("/a/b/c/far.mdl", "mdl 1.4;\n"),
+        ("/a/up.mdl", "mdl 1.4;\n"),
+    ]);
+    let current = text.find(".::\n").unwrap() + 3;
+    expect![[r#"
+        c (package)
+        near (module)
+    "#]]
+    .assert_eq(&render(&host.completions(files[0], current)));
+    let parent = text.find("..::\n").unwrap() + 4;
+    expect![[r#"
+        b (package)
+        up (module)
+    "#]]
+    .assert_eq(&render(&host.completions(files[0], parent)));
+}
+
+#[test]
 fn import_after_a_module_its_exports_and_the_wildcard() {
     check(
         "mdl 1.4;\nimport ::lib::$0\n",
