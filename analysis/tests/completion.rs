@@ -262,16 +262,16 @@ fn after_a_dot_the_members_of_the_type() {
     check(
         "mdl 1.4;\nimport ::lib::*;\nfloat f(lib::pair p) { return p.$0a; }\n",
         expect![[r#"
-             a (member)
-             b (member)
+            a (member) !
+            b (member) ~
         "#]],
     );
     check(
         "mdl 1.4;\nfloat f(float3 v) { return v.$0x; }\n",
         expect![[r#"
-             x (member)
-             y (member)
-             z (member)
+            x (member) !
+            y (member) !
+            z (member) !
         "#]],
     );
     let found =
@@ -483,6 +483,34 @@ fn keywords_of_statements_in_a_body() {
             y (local)
             width (local)
             <34 built-in types>
+        "#]],
+    );
+}
+
+#[test]
+fn else_after_an_if_without_one_section_11_3() {
+    let found =
+        labels("mdl 1.4;\nint f(bool b) {\n    if (b) { return 1; }\n    $0\n    return 0;\n}\n");
+    assert_eq!(found[..2], ["else", "if"], "{found:?}");
+    let found =
+        labels("mdl 1.4;\nint f(bool b) {\n    if (b) return 1;\n    $0\n    return 0;\n}\n");
+    assert_eq!(found[0], "else", "{found:?}");
+    // Not after an if that has its else, nor after another statement.
+    let found = labels(
+        "mdl 1.4;\nint f(bool b) {\n    if (b) { return 1; } else { return 2; }\n    $0\n}\n",
+    );
+    assert!(!found.contains(&"else".to_string()), "{found:?}");
+    let found = labels("mdl 1.4;\nint f(bool b) {\n    int n = 1;\n    $0\n    return n;\n}\n");
+    assert!(!found.contains(&"else".to_string()), "{found:?}");
+}
+
+#[test]
+fn members_of_the_expected_type_first() {
+    check(
+        "mdl 1.4;\nimport ::lib::*;\nint f(lib::pair p) {\n    int n = p.$0;\n    return n;\n}\n",
+        expect![[r#"
+            b (member) !
+            a (member)
         "#]],
     );
 }

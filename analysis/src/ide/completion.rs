@@ -54,7 +54,7 @@ pub struct Completion {
     pub declaration: Option<CompletionDeclaration>,
     /// The declaration, for ranking by type.
     item: Option<ItemRef>,
-    /// A local's declared type, for ranking.
+    /// A local's declared type or a member's type, for ranking.
     local_type: Option<Type>,
 }
 
@@ -292,6 +292,9 @@ pub fn completions(
                 Vec::new()
             };
             found.extend(keywords(&STATEMENT_KEYWORDS));
+            if after_if_without_else(db, file, head, scan.segment_start()) {
+                found.insert(0, Completion::new("else", CompletionKind::Keyword));
+            }
             found.extend(values(db, workspace, file, offset));
             found.extend(keywords(&TYPES));
             found
@@ -339,6 +342,22 @@ pub fn completions(
         });
     }
     found
+}
+
+/// Whether the statement before `start` is an `if` statement without an
+/// `else` (11.3), so that `else` may come next.
+fn after_if_without_else(db: &dyn Db, file: SourceFile, head: &str, start: usize) -> bool {
+    let end = head[..start].trim_end().len();
+    if end == 0 {
+        return false;
+    }
+    let root = crate::syntax::parse_file(db, file).tree.root_node();
+    let Some(node) = root.descendant_for_byte_range(end - 1, end) else {
+        return false;
+    };
+    std::iter::successors(Some(node), |n| n.parent())
+        .take_while(|n| n.end_byte() == end)
+        .any(|n| n.kind() == "if_statement" && n.child_by_field_name("alternative").is_none())
 }
 
 /// Whether the text ends with a number literal (`1.` starts a float, not
@@ -552,6 +571,10 @@ impl Scan {
 
     fn innermost(&self) -> Option<Open> {
         self.open.last().map(|(open, _)| *open)
+    }
+
+    fn segment_start(&self) -> usize {
+        *self.starts.last().expect("a level")
     }
 
     /// The current segment of the innermost level, trimmed.
@@ -1049,10 +1072,13 @@ fn expected_type(
     scan: &Scan,
 ) -> Option<Type> {
     let offset = head.len();
-    // What stands before a qualified name typed so far (`return m::`).
+    // What stands before a qualified name or a member selection typed so
+    // far (`return m::`, `x = p.`).
     let segment = match scan.segment(head) {
-        segment if segment.ends_with("::") => segment
-            .trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_' || c == ':')
+        segment if segment.ends_with("::") || segment.ends_with('.') => segment
+            .trim_end_matches(|c: char| {
+                c.is_ascii_alphanumeric() || c == '_' || c == ':' || c == '.'
+            })
             .trim_end(),
         segment => segment,
     };
@@ -1222,6 +1248,7 @@ fn candidate_types(db: &dyn Db, workspace: Workspace, candidate: &Completion) ->
             "true" | "false" => vec![Type::BOOL],
             word => Type::builtin(word).into_iter().collect(),
         },
+        CompletionKind::Member => candidate.local_type.clone().into_iter().collect(),
         CompletionKind::Symbol(_) => {
             let Some(item) = candidate.item else {
                 return candidate.local_type.clone().into_iter().collect();
@@ -1737,8 +1764,11 @@ fn members(db: &dyn Db, workspace: Workspace, ty: &Type) -> Vec<Completion> {
     names
         .into_iter()
         .map(|name| {
-            let detail = member_type(db, workspace, ty, &name).map(|t| describe_type(db, &t));
-            Completion::new(name, CompletionKind::Member).with_detail(detail)
+            let member = member_type(db, workspace, ty, &name);
+            let detail = member.as_ref().map(|t| describe_type(db, t));
+            let mut candidate = Completion::new(name, CompletionKind::Member).with_detail(detail);
+            candidate.local_type = member;
+            candidate
         })
         .collect()
 }
