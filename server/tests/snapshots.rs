@@ -267,11 +267,11 @@ fn semantic_tokens() {
             8:13 UP variable [declaration, readonly]
             10:14 scaled function [declaration]
             10:28 v parameter [declaration]
-            10:45 factor parameter [declaration]
+            10:45 factor parameter [declaration, uniform]
             11:3 anno namespace
             11:9 description decorator [defaultLibrary]
             13:11 v parameter
-            13:15 factor parameter
+            13:15 factor parameter [uniform]
             13:24 UP variable [readonly]
             16:16 plastic material [declaration]
             17:10 tint parameter [declaration]
