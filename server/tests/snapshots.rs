@@ -329,7 +329,9 @@ fn document_symbols() {
     let mut rendered = String::new();
     render(&symbols, 0, &mut rendered);
     client.stop();
-    check(rendered, expect![[r#"
+    check(
+        rendered,
+        expect![[r#"
         layer (struct type, kind 23) line 6
           weight (float, kind 8) line 6
           tint (color, kind 8) line 6
@@ -343,5 +345,6 @@ fn document_symbols() {
         pick (function, kind 12) line 29
         pick (function, kind 12) line 30
         picked (function, kind 12) line 31
-    "#]]);
+    "#]],
+    );
 }

@@ -536,3 +536,56 @@ fn both_client_profiles_get_their_position_encoding_and_answers() {
         client.stop();
     }
 }
+
+#[test]
+fn unused_imports_are_faded_and_removed_by_quick_fixes() {
+    let dir = scratch("unused");
+    let main = dir.join("main.mdl");
+    // Section 15.1: nothing that these imports bring in is used.
+    let text = "mdl 1.4;\nimport ::df::*;\nimport ::anno::*;\nexport float f() { return 1.0; }\n";
+    write(&main, text);
+    let mut client = Client::start();
+    initialize(&mut client, &[&dir], vscode_capabilities(), Value::Null);
+    let published = client.open(&main, text);
+    let unused: Vec<&Value> = published["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["code"] == "unused-import")
+        .collect();
+    assert_eq!(unused.len(), 2, "{published}");
+    assert_eq!(unused[0]["tags"], json!([1]));
+    assert_eq!(unused[0]["severity"], 4);
+    let actions = client.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri(&main)}, "range": unused[0]["range"],
+               "context": {"diagnostics": [unused[0]]}}),
+    );
+    let titles: Vec<&str> = actions
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a["title"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        titles,
+        [
+            "Remove the unused import `import ::df::*;`",
+            "Remove all 2 unused imports"
+        ]
+    );
+    let edit = &actions[0]["edit"]["changes"][uri(&main)][0];
+    assert_eq!(
+        edit["range"],
+        json!({"start": {"line": 1, "character": 0}, "end": {"line": 2, "character": 0}})
+    );
+    assert_eq!(edit["newText"], "");
+    assert_eq!(
+        actions[1]["edit"]["changes"][uri(&main)]
+            .as_array()
+            .unwrap()
+            .len(),
+        2
+    );
+    client.stop();
+}

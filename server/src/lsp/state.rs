@@ -315,6 +315,9 @@ impl State {
                     })
                 }),
                 source: Some("mdl".to_string()),
+                tags: diagnostic
+                    .is_unnecessary()
+                    .then(|| vec![DiagnosticTag::UNNECESSARY]),
                 message: diagnostic.message.clone(),
                 related_information: Some(
                     diagnostic
@@ -890,8 +893,55 @@ impl State {
                         );
                     }
                 }
+                "unused-import" => {
+                    if let Some((_, removal)) = self
+                        .host
+                        .unused_import_removals(file)
+                        .into_iter()
+                        .find(|(reported, _)| *reported == (start..end))
+                    {
+                        offer(
+                            format!("Remove the unused import `{}`", written.trim()),
+                            TextEdit::new(
+                                positions::range(text, &removal, encoding),
+                                String::new(),
+                            ),
+                            diagnostic,
+                        );
+                    }
+                }
                 _ => {}
             }
+        }
+        // All unused imports at once, when there are several.
+        let removals = self.host.unused_import_removals(file);
+        let asked = context.diagnostics.iter().any(|diagnostic| {
+            diagnostic.code == Some(NumberOrString::String("unused-import".to_string()))
+        });
+        let disjoint = removals
+            .windows(2)
+            .all(|pair| pair[0].1.end <= pair[1].1.start);
+        if asked && removals.len() > 1 && disjoint {
+            actions.push(CodeActionOrCommand::CodeAction(CodeAction {
+                title: format!("Remove all {} unused imports", removals.len()),
+                kind: Some(CodeActionKind::QUICKFIX),
+                edit: Some(WorkspaceEdit {
+                    changes: Some(HashMap::from([(
+                        uri.clone(),
+                        removals
+                            .iter()
+                            .map(|(_, removal)| {
+                                TextEdit::new(
+                                    positions::range(text, removal, encoding),
+                                    String::new(),
+                                )
+                            })
+                            .collect(),
+                    )])),
+                    ..Default::default()
+                }),
+                ..Default::default()
+            }));
         }
         // A refactoring at the cursor: the positional arguments of the call
         // there become named ones (section 12).
