@@ -1,7 +1,7 @@
-//! `mdl-lsp` as a language server over stdio (tower-lsp-server): text
-//! synchronization, diagnostics, hover, go to definition, completion of the
-//! names in scope and document symbols. `docs/server.md` lists what it
-//! offers and its settings.
+//! `mdl-lsp` as a language server over stdio (tower-lsp-server): the
+//! protocol's handlers, the indexing of the search roots with progress, the
+//! file watchers and the settings; the answers come from `state`.
+//! `docs/server.md` lists what it offers and its settings.
 //!
 //! tower-lsp-server runs several handlers at once, so `didChange`
 //! notifications could be applied out of order; the server runs with a
