@@ -81,9 +81,8 @@ mod tests {
         }
     }
 
-    /// Applies edits as a client does, on the flat `u32` array.
-    fn apply(old: &[SemanticToken], edits: &[SemanticTokensEdit]) -> Vec<u32> {
-        let mut flat: Vec<u32> = old
+    fn flat(tokens: &[SemanticToken]) -> Vec<u32> {
+        tokens
             .iter()
             .flat_map(|t| {
                 [
@@ -94,26 +93,18 @@ mod tests {
                     t.token_modifiers_bitset,
                 ]
             })
-            .collect();
+            .collect()
+    }
+
+    /// Applies edits as a client does, on the flat `u32` array.
+    fn apply(old: &[SemanticToken], edits: &[SemanticTokensEdit]) -> Vec<u32> {
+        let mut data = flat(old);
         for edit in edits {
             let start = edit.start as usize;
-            let inserted: Vec<u32> = edit
-                .data
-                .iter()
-                .flatten()
-                .flat_map(|t| {
-                    [
-                        t.delta_line,
-                        t.delta_start,
-                        t.length,
-                        t.token_type,
-                        t.token_modifiers_bitset,
-                    ]
-                })
-                .collect();
-            flat.splice(start..start + edit.delete_count as usize, inserted);
+            let inserted = flat(edit.data.as_deref().unwrap_or_default());
+            data.splice(start..start + edit.delete_count as usize, inserted);
         }
-        flat
+        data
     }
 
     #[test]
@@ -141,8 +132,7 @@ mod tests {
         for (old, new) in cases {
             let edits = token_edits(&old, &new);
             assert!(edits.len() <= 1);
-            let expected = apply(&new, &[]);
-            assert_eq!(apply(&old, &edits), expected, "{old:?} -> {new:?}");
+            assert_eq!(apply(&old, &edits), flat(&new), "{old:?} -> {new:?}");
         }
         assert!(token_edits(&[token(0, 1)], &[token(0, 1)]).is_empty());
     }
