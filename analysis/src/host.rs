@@ -456,6 +456,7 @@ impl AnalysisHost {
                 offset,
                 label: format!("{name}:"),
                 kind: InlayHintKind::Parameter,
+                before: true,
             })
             .collect();
         hints.extend(crate::ide::inlay_hints::deferred_size_hints(

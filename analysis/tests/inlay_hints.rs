@@ -1,7 +1,8 @@
 //! Inlay hints (`AnalysisHost::inlay_hints`): parameter names of
 //! positional arguments, sizes bound to size-deferred array parameters
-//! (MDL 1.4 sections 7 and 12.5), and the inferred type and uniform or
-//! varying property of `auto` variables (section 6.3).
+//! (MDL 1.4 sections 7 and 12.5), the inferred type and uniform or
+//! varying property of `auto` variables, and the property of variables
+//! declared without a modifier (section 6.3).
 
 use std::collections::BTreeMap;
 
@@ -61,7 +62,7 @@ fn a_call_shows_the_size_it_binds_after_the_argument_section_12_5() {
     );
     let found: Vec<_> = hints(&text)
         .into_iter()
-        .filter(|(_, label, _)| !label.ends_with(':'))
+        .filter(|(_, label, kind)| !label.ends_with(':') && *kind == InlayHintKind::Parameter)
         .collect();
     assert_eq!(
         found,
@@ -135,4 +136,25 @@ fn only_the_hints_in_the_range_are_given() {
         .map(|hint| hint.label)
         .collect();
     assert_eq!(labels, ["values:", "count = 2"]);
+}
+
+#[test]
+fn variables_without_a_modifier_show_the_property_their_uses_give_section_6_3() {
+    // The example of section 6.3, without its error: `x` becomes varying
+    // by the assignment of `state::normal()`, `k` stays uniform, and `y`
+    // has its modifier written.
+    let text = "mdl 1.4;\nimport ::state::*;\n\
+        float3 f() {\n  float3 x = 0.0;\n  float k = 2.0;\n  varying float3 y = x;\n  x = state::normal();\n  return x * k + y;\n}\n";
+    let found: Vec<_> = hints(text)
+        .into_iter()
+        .filter(|(_, _, kind)| *kind == InlayHintKind::Type)
+        .map(|(before, label, _)| (before.trim().to_string(), label))
+        .collect();
+    assert_eq!(
+        found,
+        [
+            (String::new(), "varying".to_string()),
+            (String::new(), "uniform".to_string()),
+        ]
+    );
 }

@@ -2,7 +2,8 @@
 //! positional arguments (`AnalysisHost::parameter_hints`), the sizes that a
 //! call binds to size-deferred array parameters (sections 7 and 12.5), and
 //! the inferred type of `auto` variables with their uniform or varying
-//! property (6.3).
+//! property, and the property that section 6.3 infers for variables
+//! declared without `uniform` or `varying` (MDL 1.4's auto-typed ones).
 
 use std::ops::Range;
 
@@ -33,6 +34,10 @@ pub struct InlayHintData {
     pub offset: usize,
     pub label: String,
     pub kind: InlayHintKind,
+    /// Whether the hint stands before the text at `offset` (a parameter
+    /// name, an inferred `varying`) rather than after the text that ends
+    /// there.
+    pub before: bool,
 }
 
 /// At each resolved call in `range`, for each size identifier of the
@@ -113,6 +118,7 @@ pub fn deferred_size_hints(
                 offset: argument.end_byte(),
                 label: format!("{size} = {value}"),
                 kind: InlayHintKind::Parameter,
+                before: false,
             });
         }
     }
@@ -148,7 +154,40 @@ pub fn auto_type_hints(
             "frequency_qualified_type" => (true, ty.child_by_field_name("type")),
             _ => (false, Some(ty)),
         };
-        if simple.is_none_or(|simple| simple.kind() != "auto_type") {
+        let Some(simple) = simple else {
+            return true;
+        };
+        if simple.kind() != "auto_type" {
+            // Section 6.3: without `uniform` or `varying` the variable is
+            // auto-typed; its uses decide its property.
+            if !written {
+                let known: &Vec<_> =
+                    frequencies.get_or_insert_with(|| file_local_frequencies(db, workspace, file));
+                let mut cursor = node.walk();
+                let names = node
+                    .children_by_field_name("declarator", &mut cursor)
+                    .filter_map(|declarator| declarator.child_by_field_name("name"));
+                let properties: Vec<&str> = names
+                    .filter(|name| range.start <= name.end_byte() && name.end_byte() <= range.end)
+                    .filter_map(|name| {
+                        known
+                            .iter()
+                            .find(|(known, _)| *known == name.byte_range())
+                            .map(|(_, frequency)| frequency.keyword())
+                    })
+                    .collect();
+                // One declaration, one type: its declarators share it.
+                if let Some(first) = properties.first()
+                    && properties.iter().all(|property| property == first)
+                {
+                    hints.push(InlayHintData {
+                        offset: ty.start_byte(),
+                        label: first.to_string(),
+                        kind: InlayHintKind::Type,
+                        before: true,
+                    });
+                }
+            }
             return true;
         }
         let mut cursor = node.walk();
@@ -186,6 +225,7 @@ pub fn auto_type_hints(
                     None => format!(": {described}"),
                 },
                 kind: InlayHintKind::Type,
+                before: false,
             });
         }
         true

@@ -1074,9 +1074,7 @@ impl State {
                 .inlay_hints(file, bytes)
                 .into_iter()
                 .map(|hint| {
-                    // A name goes before its argument; a bound size after
-                    // its argument, a type after its variable's name.
-                    let before = hint.label.ends_with(':');
+                    let before = hint.before;
                     InlayHint {
                         position: positions::position(text, hint.offset, encoding),
                         label: InlayHintLabel::String(hint.label),
