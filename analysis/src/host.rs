@@ -313,6 +313,18 @@ impl AnalysisHost {
         &file.syntax(&self.db).tree
     }
 
+    /// The edits that format the file (`docs/formatting.md`), or only
+    /// those that touch `range`: byte ranges of its text with their
+    /// replacements, sorted and non-overlapping. A file with syntax errors
+    /// gets the first error instead.
+    pub fn format_edits(
+        &self,
+        file: FileId,
+        range: Option<Range<usize>>,
+    ) -> Result<Vec<(Range<usize>, String)>, crate::format::FormatError> {
+        crate::format::format_edits(self.file_text(file), range)
+    }
+
     /// What the module offers importers, for `mdl-lsp inspect`.
     pub fn module_summary(&self, file: FileId) -> crate::ide::inspect::ModuleSummary {
         crate::ide::inspect::module_summary(&self.db, self.workspace, file)

@@ -10,6 +10,7 @@ pub mod check;
 pub mod db;
 pub mod diagnostic;
 mod diagnostic_hint;
+pub mod format;
 pub mod hir;
 mod host;
 pub mod ide;
