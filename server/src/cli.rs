@@ -57,6 +57,18 @@ enum Command {
         /// found on the search paths.
         module: String,
     },
+    /// Format MDL files in place (docs/formatting.md); with --check, print
+    /// the diff of what would change instead (exit 1 if anything would).
+    Fmt {
+        /// Write nothing: print a unified diff of each file that would
+        /// change, and exit 1 if any would.
+        #[arg(long)]
+        check: bool,
+        /// The files to format; a directory stands for its `.mdl` files,
+        /// `-` for standard input (formatted to standard output).
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+    },
     /// Parse MDL files and report their syntax errors (exit 1 if any).
     Parse {
         /// Also print each file's syntax tree.
@@ -109,6 +121,9 @@ pub fn run() -> ExitCode {
             format,
             module,
         }),
+        Command::Fmt { check, paths } => {
+            crate::fmt_command::run(crate::fmt_command::FmtOptions { check, paths })
+        }
         Command::Parse { tree, files } => crate::parse_command::run(&files, tree),
     }
 }

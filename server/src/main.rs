@@ -4,6 +4,7 @@
 mod check_command;
 mod cli;
 mod files;
+mod fmt_command;
 mod inspect_command;
 mod line_index;
 mod lsp;
