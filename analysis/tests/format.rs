@@ -110,6 +110,14 @@ fn blank_lines_collapse_and_never_follow_an_opening_brace() {
 }
 
 #[test]
+fn no_blank_line_separates_a_statement_from_its_brace_or_else() {
+    formats(
+        "float f(bool b) {\nif (b)\n\n{\nreturn 1;\n}\n\nelse\n\n{\nreturn 2;\n}\ndo {\n}\n\nwhile (b);\n}\n",
+        "float f(bool b) {\n    if (b)\n    {\n        return 1;\n    }\n    else\n    {\n        return 2;\n    }\n    do {\n    }\n    while (b);\n}\n",
+    );
+}
+
+#[test]
 fn trailing_whitespace_goes_and_one_newline_ends_the_file() {
     formats(
         "mdl 1.4;   \t\nimport ::df::*;  ",
@@ -471,4 +479,29 @@ fn document_edits_give_the_formatted_text() {
         assert_sorted_and_disjoint(&edits);
         assert_eq!(apply(&text, &edits), formatted, "{}", path.display());
     }
+}
+
+#[test]
+fn cut_modules_are_formatted_or_refused_never_mangled() {
+    // Every prefix of a module at a line end either has syntax errors
+    // (refused) or formats idempotently with its tokens kept.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = std::fs::read_to_string(repo.join("examples/coated_plastic.mdl")).unwrap();
+    let mut formatted_prefixes = 0;
+    for (cut, _) in text.match_indices('\n') {
+        let prefix = &text[..cut];
+        match format(prefix) {
+            Ok(formatted) => {
+                formatted_prefixes += 1;
+                assert_eq!(fmt(&formatted), formatted, "cut at {cut}");
+                assert_eq!(leaves(prefix).0, leaves(&formatted).0, "cut at {cut}");
+            }
+            Err(error) => {
+                assert!(leaves(prefix).2, "cut at {cut}: {error}");
+                assert!(error.offset <= prefix.len());
+                assert!(error.message.starts_with("syntax error"), "{error}");
+            }
+        }
+    }
+    assert!(formatted_prefixes > 3);
 }

@@ -92,6 +92,19 @@ fn closes(token: &Token) -> bool {
     !token.node.is_named() && is_closer(kind(token))
 }
 
+/// Whether a line-starting token continues the statement above it, so
+/// that no blank line may separate them: a `{` (an Allman-style body),
+/// `else`, the `while` of a do-loop.
+fn continues_statement(token: &Token) -> bool {
+    !token.node.is_named()
+        && match kind(token) {
+            "{" => true,
+            "else" => true,
+            "while" => parent_kind(token.node) == "do_statement",
+            _ => false,
+        }
+}
+
 /// The kind of a token's node, for anonymous tokens their text.
 fn kind<'t>(token: &Token<'t>) -> &'t str {
     token.node.kind()
@@ -258,7 +271,12 @@ impl<'t> Layout<'t> {
     fn indent_of(&self, rule: &IndentRule) -> usize {
         match rule.base {
             None => 0,
-            Some(base) => self.line_indent[self.tokens[base].line] + usize::from(rule.deeper),
+            // The base is on an earlier line, always recorded; the fallback
+            // only guards against a tree shape never seen.
+            Some(base) => {
+                let line = self.tokens[base].line;
+                self.line_indent.get(line).copied().unwrap_or(0) + usize::from(rule.deeper)
+            }
         }
     }
 
@@ -380,7 +398,10 @@ pub(super) fn layout(tree: &Tree, text: &str) -> String {
             layout.line_indent.push(indent);
             if index > 0 {
                 let previous = &layout.tokens[index - 1];
-                let blank = token.newlines_before > 1 && !opens(previous) && !closes(token);
+                let blank = token.newlines_before > 1
+                    && !opens(previous)
+                    && !closes(token)
+                    && !continues_statement(token);
                 out.push('\n');
                 if blank {
                     out.push('\n');
