@@ -253,7 +253,12 @@ fn apply(text: &str, edits: &[(Range<usize>, String)]) -> String {
 #[track_caller]
 fn assert_sorted_and_disjoint(edits: &[(Range<usize>, String)]) {
     for pair in edits.windows(2) {
-        assert!(pair[0].0.end < pair[1].0.start, "{edits:?}");
+        assert!(
+            pair[0].0.end < pair[1].0.start,
+            "{:?} then {:?}",
+            pair[0],
+            pair[1]
+        );
     }
 }
 
@@ -297,9 +302,7 @@ fn range_formatting_only_touches_the_range() {
     );
     assert_eq!(format_edits(text, Some(inside..inside)).unwrap().len(), 1);
     // Lines already formatted give nothing.
-    assert!(
-        format_edits(text, Some(0..2)).unwrap().is_empty() || text.starts_with("float f() {\n    ")
-    );
+    assert!(format_edits(text, Some(0..2)).unwrap().is_empty());
 }
 
 #[test]
@@ -311,6 +314,17 @@ fn the_host_formats_its_files() {
     assert!(host.format_edits(file, Some(0..5)).unwrap().is_empty());
     host.set_file_text(file, "float f( {".to_string());
     assert!(host.format_edits(file, None).is_err());
+}
+
+#[test]
+fn edits_of_a_text_of_repeated_lines_are_right() {
+    // Few unique lines: the diff's worst case, bounded by its timeout.
+    let text = "float f() {\nreturn  1;\n}\n\n\n".repeat(4000);
+    let started = std::time::Instant::now();
+    let edits = format_edits(&text, None).unwrap();
+    assert_sorted_and_disjoint(&edits);
+    assert_eq!(apply(&text, &edits), fmt(&text));
+    assert!(started.elapsed() < std::time::Duration::from_secs(30));
 }
 
 #[test]

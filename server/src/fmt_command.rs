@@ -134,7 +134,10 @@ fn format_text(display: &str, text: &str, outcome: &mut Outcome) -> Option<Strin
 }
 
 fn print_diff(out: &mut impl Write, display: &str, old: &str, new: &str, outcome: &mut Outcome) {
-    let diff = similar::TextDiff::from_lines(old, new);
+    let diff = similar::TextDiff::configure()
+        .algorithm(similar::Algorithm::Myers)
+        .timeout(std::time::Duration::from_secs(1))
+        .diff_lines(old, new);
     let mut unified = diff.unified_diff();
     unified.context_radius(3).header(display, display);
     if let Err(error) = write!(out, "{unified}") {

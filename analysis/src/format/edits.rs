@@ -2,8 +2,13 @@
 //! formatted form, each changed run of lines one edit.
 
 use std::ops::Range;
+use std::time::{Duration, Instant};
 
-use similar::{Algorithm, DiffOp, capture_diff_slices};
+use similar::{Algorithm, DiffOp, capture_diff_slices_deadline};
+
+/// How long the diff may search for the smallest edits; past it, the
+/// edits are still right but coarser (texts whose lines mostly repeat).
+const DIFF_TIMEOUT: Duration = Duration::from_millis(500);
 
 /// The edits that turn `old` into `new`, as byte ranges of `old` (whole
 /// lines) and their replacements, sorted and non-overlapping.
@@ -12,25 +17,58 @@ pub(super) fn line_edits(old: &str, new: &str) -> Vec<(Range<usize>, String)> {
     let new_lines: Vec<&str> = new.split_inclusive('\n').collect();
     let old_starts = line_starts(&old_lines);
     let new_starts = line_starts(&new_lines);
+    let deadline = Instant::now() + DIFF_TIMEOUT;
+    let ops =
+        capture_diff_slices_deadline(Algorithm::Myers, &old_lines, &new_lines, Some(deadline));
     let mut edits: Vec<(Range<usize>, String)> = Vec::new();
-    for op in capture_diff_slices(Algorithm::Myers, &old_lines, &new_lines) {
+    for op in ops {
         if let DiffOp::Equal { .. } = op {
             continue;
         }
         let (old_range, new_range) = (op.old_range(), op.new_range());
         let bytes = old_starts[old_range.start]..old_starts[old_range.end];
         let replacement = &new[new_starts[new_range.start]..new_starts[new_range.end]];
-        // Adjacent operations (a deletion then an insertion) join into one
-        // edit, so that no two edits share a position.
         match edits.last_mut() {
+            // Adjacent operations (a deletion then an insertion) join into
+            // one edit, so that no two edits meet.
             Some((last, text)) if last.end == bytes.start => {
                 last.end = bytes.end;
                 text.push_str(replacement);
             }
+            // Never seen from Myers' diff; one edit for the whole changed
+            // span is right whatever the diff did.
+            Some((last, _)) if bytes.start < last.end => return one_edit(old, new),
             _ => edits.push((bytes, replacement.to_string())),
         }
     }
     edits
+}
+
+/// The changed span as one edit: everything between the common leading
+/// and trailing lines.
+fn one_edit(old: &str, new: &str) -> Vec<(Range<usize>, String)> {
+    let old_lines: Vec<&str> = old.split_inclusive('\n').collect();
+    let new_lines: Vec<&str> = new.split_inclusive('\n').collect();
+    let prefix = old_lines
+        .iter()
+        .zip(&new_lines)
+        .take_while(|(a, b)| a == b)
+        .count();
+    let suffix = old_lines[prefix..]
+        .iter()
+        .rev()
+        .zip(new_lines[prefix..].iter().rev())
+        .take_while(|(a, b)| a == b)
+        .count();
+    let old_starts = line_starts(&old_lines);
+    let new_starts = line_starts(&new_lines);
+    let bytes = old_starts[prefix]..old_starts[old_lines.len() - suffix];
+    let replacement = &new[new_starts[prefix]..new_starts[new_lines.len() - suffix]];
+    if bytes.is_empty() && replacement.is_empty() {
+        Vec::new()
+    } else {
+        vec![(bytes, replacement.to_string())]
+    }
 }
 
 /// The byte offset of each line's start, and the text's length last.
@@ -43,4 +81,38 @@ fn line_starts(lines: &[&str]) -> Vec<usize> {
         starts.push(offset);
     }
     starts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn apply(text: &str, edits: &[(Range<usize>, String)]) -> String {
+        let mut result = text.to_string();
+        for (range, replacement) in edits.iter().rev() {
+            result.replace_range(range.clone(), replacement);
+        }
+        result
+    }
+
+    #[test]
+    fn one_edit_covers_the_changed_span() {
+        let (old, new) = ("a\nb\nc\nd\n", "a\nB\nc\nD\n");
+        assert_eq!(one_edit(old, new), vec![(2..8, "B\nc\nD\n".to_string())]);
+        assert_eq!(apply(old, &one_edit(old, new)), new);
+        assert!(one_edit(old, old).is_empty());
+        assert_eq!(apply("a\n", &one_edit("a\n", "a\nb\n")), "a\nb\n");
+        assert_eq!(apply("a\nb", &one_edit("a\nb", "a\n")), "a\n");
+    }
+
+    #[test]
+    fn line_edits_are_minimal_and_ordered() {
+        let (old, new) = ("a\nb\nc\nd\ne\n", "a\nB\nc\nd\nE\nf\n");
+        let edits = line_edits(old, new);
+        assert_eq!(
+            edits,
+            vec![(2..4, "B\n".to_string()), (8..10, "E\nf\n".to_string())]
+        );
+        assert_eq!(apply(old, &edits), new);
+    }
 }

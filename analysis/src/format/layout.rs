@@ -8,9 +8,16 @@ use tree_sitter::{Node, Tree};
 const INDENT: usize = 4;
 
 /// One leaf of the tree as the layout sees it: a token, a whole string
-/// literal, or a comment.
+/// literal, or a comment, with what the layout needs of its place in the
+/// tree (gathered in one walk: tree-sitter finds a node's parent and
+/// siblings by searching from the root).
 struct Token<'t> {
-    node: Node<'t>,
+    /// The node's kind; an anonymous token's kind is its text.
+    kind: &'t str,
+    named: bool,
+    parent_kind: &'t str,
+    /// Whether the token is its parent's first child.
+    first_child: bool,
     text: &'t str,
     comment: Option<CommentKind>,
     /// Line breaks in the whitespace before the token.
@@ -19,6 +26,8 @@ struct Token<'t> {
     spaced_before: bool,
     /// The output line the token is on.
     line: usize,
+    /// How the token is indented if it starts a line.
+    rule: IndentRule,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -27,51 +36,135 @@ enum CommentKind {
     Block,
 }
 
+/// A node on the path from the root to the token being collected.
+struct Frame<'t> {
+    node: Node<'t>,
+    /// Whether the node is a continuation context.
+    context: bool,
+    /// The first token inside the node, once collected.
+    first_token: Option<usize>,
+    /// The opening brackets among the node's children so far that are not
+    /// closed yet (token indices).
+    open: Vec<usize>,
+    /// The children of the node visited so far.
+    children_seen: usize,
+}
+
 /// The tokens of `tree` in source order: leaves, with string literals and
 /// comments whole.
 fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
-    let mut leaves = Vec::new();
-    crate::syntax::preorder(tree, |node| {
-        let atomic = node.kind() == "string_literal" || node.kind() == "comment";
-        if atomic || node.child_count() == 0 {
-            if node.start_byte() < node.end_byte() {
-                leaves.push(node);
-            }
-            return false;
-        }
-        true
-    });
-    let mut tokens = Vec::with_capacity(leaves.len());
+    let mut tokens: Vec<Token<'t>> = Vec::new();
+    let mut frames: Vec<Frame<'t>> = Vec::new();
     let mut previous_end = 0;
     let mut line = 0;
-    for node in leaves {
-        let gap = &text[previous_end..node.start_byte()];
-        let newlines_before = gap.matches('\n').count();
-        if newlines_before > 0 && !tokens.is_empty() {
-            line += 1;
+    let mut cursor = tree.walk();
+    'nodes: loop {
+        let node = cursor.node();
+        let atomic = matches!(node.kind(), "string_literal" | "comment");
+        let parent_kind = frames.last().map_or("", |frame| frame.node.kind());
+        let first_child = frames.last().is_none_or(|frame| frame.children_seen == 0);
+        if let Some(frame) = frames.last_mut() {
+            frame.children_seen += 1;
         }
-        let mut token_text = &text[node.byte_range()];
-        let comment = if node.kind() == "comment" {
-            if token_text.starts_with("//") {
+        let leaf = atomic || node.child_count() == 0;
+        if leaf && node.start_byte() < node.end_byte() {
+            let index = tokens.len();
+            for frame in frames.iter_mut().rev() {
+                if frame.first_token.is_some() {
+                    break;
+                }
+                frame.first_token = Some(index);
+            }
+            let gap = &text[previous_end..node.start_byte()];
+            let newlines_before = gap.matches('\n').count();
+            if newlines_before > 0 && index > 0 {
+                line += 1;
+            }
+            let mut token_text = &text[node.byte_range()];
+            let comment = if node.kind() != "comment" {
+                None
+            } else if token_text.starts_with("//") {
                 token_text = token_text.trim_end();
                 Some(CommentKind::Line)
             } else {
                 Some(CommentKind::Block)
+            };
+            let rule = indent_rule(&frames, node);
+            if !node.is_named()
+                && let Some(frame) = frames.last_mut()
+            {
+                if is_opener(node.kind()) {
+                    frame.open.push(index);
+                } else if is_closer(node.kind()) {
+                    frame.open.pop();
+                }
             }
-        } else {
-            None
-        };
-        tokens.push(Token {
-            node,
-            text: token_text,
-            comment,
-            newlines_before,
-            spaced_before: !gap.is_empty(),
-            line,
-        });
-        previous_end = node.end_byte();
+            tokens.push(Token {
+                kind: node.kind(),
+                named: node.is_named(),
+                parent_kind,
+                first_child,
+                text: token_text,
+                comment,
+                newlines_before,
+                spaced_before: !gap.is_empty(),
+                line,
+                rule,
+            });
+            previous_end = node.end_byte();
+        }
+        if !leaf && cursor.goto_first_child() {
+            frames.push(Frame {
+                node,
+                context: is_continuation_context(node, parent_kind),
+                first_token: None,
+                open: Vec::new(),
+                children_seen: 0,
+            });
+            continue;
+        }
+        loop {
+            if cursor.goto_next_sibling() {
+                continue 'nodes;
+            }
+            if !cursor.goto_parent() {
+                break 'nodes;
+            }
+            frames.pop();
+        }
     }
     tokens
+}
+
+/// How `token` is indented if it starts a line, from the innermost of its
+/// ancestors (`frames`, root first) that decides: a bracket of that
+/// ancestor's children that is open, or a continuation context that began
+/// before the token.
+fn indent_rule(frames: &[Frame], token: Node) -> IndentRule {
+    for (depth, frame) in frames.iter().enumerate().rev() {
+        let child = frames.get(depth + 1).map_or(token, |inner| inner.node);
+        if let Some(&opener) = frame.open.last() {
+            let closes = child == token && !token.is_named() && is_closer(token.kind());
+            return IndentRule {
+                base: Some(opener),
+                deeper: !closes,
+                closes,
+            };
+        }
+        if frame.context && frame.node.start_byte() < token.start_byte() {
+            let own_token = depth + 1 == frames.len();
+            return IndentRule {
+                base: frame.first_token,
+                deeper: !keeps_context_indent(frame.node, child, token, own_token),
+                closes: false,
+            };
+        }
+    }
+    IndentRule {
+        base: None,
+        deeper: false,
+        closes: false,
+    }
 }
 
 fn is_opener(kind: &str) -> bool {
@@ -84,40 +177,31 @@ fn is_closer(kind: &str) -> bool {
 
 /// Whether the token is an opening bracket (`(`, `[`, `[[`, `{`).
 fn opens(token: &Token) -> bool {
-    !token.node.is_named() && is_opener(kind(token))
+    !token.named && is_opener(token.kind)
 }
 
 /// Whether the token is a closing bracket.
 fn closes(token: &Token) -> bool {
-    !token.node.is_named() && is_closer(kind(token))
+    !token.named && is_closer(token.kind)
 }
 
 /// Whether a line-starting token continues the statement above it, so
 /// that no blank line may separate them: a `{` (an Allman-style body),
 /// `else`, the `while` of a do-loop.
 fn continues_statement(token: &Token) -> bool {
-    !token.node.is_named()
-        && match kind(token) {
+    !token.named
+        && match token.kind {
             "{" => true,
             "else" => true,
-            "while" => parent_kind(token.node) == "do_statement",
+            "while" => token.parent_kind == "do_statement",
             _ => false,
         }
-}
-
-/// The kind of a token's node, for anonymous tokens their text.
-fn kind<'t>(token: &Token<'t>) -> &'t str {
-    token.node.kind()
-}
-
-fn parent_kind<'t>(node: Node<'t>) -> &'t str {
-    node.parent().map_or("", |parent| parent.kind())
 }
 
 /// Nodes whose lines after the first are continuation lines, one level
 /// deeper than the node's first line: declarations, statements, list
 /// elements and let-expressions.
-fn is_continuation_context(node: Node) -> bool {
+fn is_continuation_context(node: Node, parent_kind: &str) -> bool {
     if node.is_extra() {
         return false;
     }
@@ -156,11 +240,7 @@ fn is_continuation_context(node: Node) -> bool {
             | "annotation"
             | "let_expression"
     );
-    listed
-        || (node.is_named()
-            && node
-                .parent()
-                .is_some_and(|parent| parent.kind() == "argument_list"))
+    listed || (node.is_named() && parent_kind == "argument_list")
 }
 
 /// Whether `child`, a child of the context `context` that holds the
@@ -168,11 +248,11 @@ fn is_continuation_context(node: Node) -> bool {
 /// than a continuation's: `else`, the `while` of a do-loop, the `=` of a
 /// function's expression body, the `in` of a let, bodies that start a line
 /// (`{` on its own line) and the annotation blocks of declarations and
-/// parameters that start a line.
-fn keeps_context_indent(context: Node, child: Node, token: Node) -> bool {
+/// parameters that start a line. `own_token`: the token is a child of the
+/// context itself.
+fn keeps_context_indent(context: Node, child: Node, token: Node, own_token: bool) -> bool {
     let kind = token.kind();
-    let own_token = token.parent() == Some(context) && !token.is_named();
-    if own_token {
+    if own_token && !token.is_named() {
         match (context.kind(), kind) {
             ("if_statement", "else") | ("do_statement", "while") | ("let_expression", "in") => {
                 return true;
@@ -210,64 +290,7 @@ struct Layout<'t> {
     line_indent: Vec<usize>,
 }
 
-impl<'t> Layout<'t> {
-    /// The index of the token that starts at `byte` (or the last one before).
-    fn token_at(&self, byte: usize) -> usize {
-        self.tokens
-            .partition_point(|token| token.node.start_byte() <= byte)
-            .saturating_sub(1)
-    }
-
-    fn rule(&self, index: usize) -> IndentRule {
-        let token = self.tokens[index].node;
-        let mut child = token;
-        while let Some(ancestor) = child.parent() {
-            if let Some(rule) = self.bracket_rule(ancestor, child, token) {
-                return rule;
-            }
-            if ancestor.start_byte() < token.start_byte() && is_continuation_context(ancestor) {
-                return IndentRule {
-                    base: Some(self.token_at(ancestor.start_byte())),
-                    deeper: !keeps_context_indent(ancestor, child, token),
-                    closes: false,
-                };
-            }
-            child = ancestor;
-        }
-        IndentRule {
-            base: None,
-            deeper: false,
-            closes: false,
-        }
-    }
-
-    /// The rule when `token` (inside `child`, a child of `node`) lies within
-    /// or closes a bracket pair of `node`'s own children.
-    fn bracket_rule(&self, node: Node, child: Node, token: Node) -> Option<IndentRule> {
-        let mut open: Vec<Node> = Vec::new();
-        let mut cursor = node.walk();
-        for sibling in node.children(&mut cursor) {
-            if sibling.start_byte() >= child.start_byte() {
-                break;
-            }
-            if sibling.is_named() {
-                continue;
-            }
-            if is_opener(sibling.kind()) {
-                open.push(sibling);
-            } else if is_closer(sibling.kind()) {
-                open.pop();
-            }
-        }
-        let opener = *open.last()?;
-        let closes = child == token && !token.is_named() && is_closer(token.kind());
-        Some(IndentRule {
-            base: Some(self.token_at(opener.start_byte())),
-            deeper: !closes,
-            closes,
-        })
-    }
-
+impl Layout<'_> {
     fn indent_of(&self, rule: &IndentRule) -> usize {
         match rule.base {
             None => 0,
@@ -288,10 +311,10 @@ impl<'t> Layout<'t> {
             && let Some(next) =
                 (index + 1..self.tokens.len()).find(|&next| self.tokens[next].comment.is_none())
         {
-            let rule = self.rule(next);
-            return self.indent_of(&rule) + usize::from(rule.closes);
+            let rule = &self.tokens[next].rule;
+            return self.indent_of(rule) + usize::from(rule.closes);
         }
-        self.indent_of(&self.rule(index))
+        self.indent_of(&self.tokens[index].rule)
     }
 }
 
@@ -303,8 +326,8 @@ fn spaced(previous: &Token, next: &Token) -> bool {
     if previous.comment.is_some() {
         return next.spaced_before;
     }
-    let (p, n) = (kind(previous), kind(next));
-    let (p_named, n_named) = (previous.node.is_named(), next.node.is_named());
+    let (p, n) = (previous.kind, next.kind);
+    let (p_named, n_named) = (previous.named, next.named);
     let p_op = |text: &str| !p_named && p == text;
     let n_op = |text: &str| !n_named && n == text;
     if n_op(",") || n_op(";") || n_op(")") || n_op("]") {
@@ -325,7 +348,7 @@ fn spaced(previous: &Token, next: &Token) -> bool {
     if p_op("::") || p_op(".::") || p_op("..::") {
         return false;
     }
-    if n_op("::") && next.node.prev_sibling().is_some() {
+    if n_op("::") && !next.first_child {
         return false;
     }
     if p_op(".") || n_op(".") {
@@ -339,8 +362,7 @@ fn spaced(previous: &Token, next: &Token) -> bool {
     if is_postfix_operator(next) {
         return false;
     }
-    let n_parent = parent_kind(next.node);
-    let p_parent = parent_kind(previous.node);
+    let (n_parent, p_parent) = (next.parent_kind, previous.parent_kind);
     if n_op("(") {
         return !matches!(
             n_parent,
@@ -367,18 +389,13 @@ fn spaced(previous: &Token, next: &Token) -> bool {
 }
 
 fn is_prefix_operator(token: &Token) -> bool {
-    !token.node.is_named()
-        && matches!(
-            parent_kind(token.node),
-            "unary_expression" | "update_expression"
-        )
-        && token.node.prev_sibling().is_none()
+    !token.named
+        && matches!(token.parent_kind, "unary_expression" | "update_expression")
+        && token.first_child
 }
 
 fn is_postfix_operator(token: &Token) -> bool {
-    !token.node.is_named()
-        && parent_kind(token.node) == "update_expression"
-        && token.node.prev_sibling().is_some()
+    !token.named && token.parent_kind == "update_expression" && !token.first_child
 }
 
 /// Lays out the tokens of `tree` (which has no syntax errors) again.
