@@ -21,6 +21,18 @@ struct Outcome {
     unformatted: bool,
     /// A syntax error, or a file that could not be read or written.
     failed: bool,
+    /// Standard output failed (a closed pipe): said once, then not used.
+    stdout_failed: bool,
+}
+
+impl Outcome {
+    fn stdout_error(&mut self, error: &std::io::Error) {
+        if !self.stdout_failed {
+            eprintln!("error: cannot write to standard output: {error}");
+        }
+        self.stdout_failed = true;
+        self.failed = true;
+    }
 }
 
 pub fn run(options: FmtOptions) -> ExitCode {
@@ -45,8 +57,7 @@ pub fn run(options: FmtOptions) -> ExitCode {
         }
     }
     if let Err(error) = out.flush() {
-        eprintln!("error: cannot write to standard output: {error}");
-        outcome.failed = true;
+        outcome.stdout_error(&error);
     }
     if outcome.failed {
         ExitCode::from(EXIT_FAILURE)
@@ -109,8 +120,7 @@ fn format_stdin(check: bool, out: &mut impl Write, outcome: &mut Outcome) {
     };
     if !check {
         if let Err(error) = out.write_all(formatted.as_bytes()) {
-            eprintln!("error: cannot write to standard output: {error}");
-            outcome.failed = true;
+            outcome.stdout_error(&error);
         }
     } else if formatted != text {
         outcome.unformatted = true;
@@ -134,6 +144,9 @@ fn format_text(display: &str, text: &str, outcome: &mut Outcome) -> Option<Strin
 }
 
 fn print_diff(out: &mut impl Write, display: &str, old: &str, new: &str, outcome: &mut Outcome) {
+    if outcome.stdout_failed {
+        return;
+    }
     let diff = similar::TextDiff::configure()
         .algorithm(similar::Algorithm::Myers)
         .timeout(std::time::Duration::from_secs(1))
@@ -141,8 +154,7 @@ fn print_diff(out: &mut impl Write, display: &str, old: &str, new: &str, outcome
     let mut unified = diff.unified_diff();
     unified.context_radius(3).header(display, display);
     if let Err(error) = write!(out, "{unified}") {
-        eprintln!("error: cannot write to standard output: {error}");
-        outcome.failed = true;
+        outcome.stdout_error(&error);
     }
 }
 
