@@ -253,11 +253,12 @@ fn apply(text: &str, edits: &[(Range<usize>, String)]) -> String {
 #[track_caller]
 fn assert_sorted_and_disjoint(edits: &[(Range<usize>, String)]) {
     for pair in edits.windows(2) {
+        // Edits may meet, but an insertion never sits at another edit's
+        // end (their order would be ambiguous).
+        assert!(pair[0].0.end <= pair[1].0.start, "{pair:?}");
         assert!(
-            pair[0].0.end < pair[1].0.start,
-            "{:?} then {:?}",
-            pair[0],
-            pair[1]
+            pair[0].0.end < pair[1].0.start || !pair[0].0.is_empty() && !pair[1].0.is_empty(),
+            "{pair:?}"
         );
     }
 }
@@ -314,6 +315,30 @@ fn the_host_formats_its_files() {
     assert!(host.format_edits(file, Some(0..5)).unwrap().is_empty());
     host.set_file_text(file, "float f( {".to_string());
     assert!(host.format_edits(file, None).is_err());
+}
+
+#[test]
+fn range_formatting_takes_exactly_the_lines_of_the_range() {
+    let text = "float f() {\nfloat a=1;\n\n\nfloat b=2;\nfloat c=3;\nreturn a+b+c;\n}\n";
+    let b = text.find("float b").unwrap();
+    let c = text.find("float c").unwrap();
+    // A selection of the line of `b` (up to the next line's start).
+    let edits = format_edits(text, Some(b..c)).unwrap();
+    assert_eq!(edits, vec![(b..c, "    float b = 2;\n".to_string())]);
+    // The selection of `b` and `c` from the middle of one to the middle of
+    // the other.
+    let edits = format_edits(text, Some(b + 3..c + 3)).unwrap();
+    assert_eq!(
+        apply(text, &edits),
+        "float f() {\nfloat a=1;\n\n\n    float b = 2;\n    float c = 3;\nreturn a+b+c;\n}\n"
+    );
+    // The blank lines between `a` and `b` are edits of their own.
+    let a_end = text.find("\n\n").unwrap() + 1;
+    let edits = format_edits(text, Some(a_end..a_end + 2)).unwrap();
+    assert_eq!(
+        apply(text, &edits),
+        "float f() {\nfloat a=1;\n\nfloat b=2;\nfloat c=3;\nreturn a+b+c;\n}\n"
+    );
 }
 
 #[test]

@@ -11,7 +11,10 @@ use similar::{Algorithm, DiffOp, capture_diff_slices_deadline};
 const DIFF_TIMEOUT: Duration = Duration::from_millis(500);
 
 /// The edits that turn `old` into `new`, as byte ranges of `old` (whole
-/// lines) and their replacements, sorted and non-overlapping.
+/// lines) and their replacements, sorted and non-overlapping (two may
+/// meet, but an insertion never meets another edit). Within a run of changed lines, lines that differ only in
+/// whitespace are paired and each pair is an edit of its own, so that range
+/// formatting can take exactly the lines of its range.
 pub(super) fn line_edits(old: &str, new: &str) -> Vec<(Range<usize>, String)> {
     let old_lines: Vec<&str> = old.split_inclusive('\n').collect();
     let new_lines: Vec<&str> = new.split_inclusive('\n').collect();
@@ -21,27 +24,73 @@ pub(super) fn line_edits(old: &str, new: &str) -> Vec<(Range<usize>, String)> {
     let ops =
         capture_diff_slices_deadline(Algorithm::Myers, &old_lines, &new_lines, Some(deadline));
     let mut edits: Vec<(Range<usize>, String)> = Vec::new();
-    for op in ops {
-        if let DiffOp::Equal { .. } = op {
-            continue;
-        }
-        let (old_range, new_range) = (op.old_range(), op.new_range());
+    let mut push = |old_range: Range<usize>, new_range: Range<usize>| {
         let bytes = old_starts[old_range.start]..old_starts[old_range.end];
         let replacement = &new[new_starts[new_range.start]..new_starts[new_range.end]];
+        if old[bytes.clone()] == *replacement {
+            return;
+        }
         match edits.last_mut() {
-            // Adjacent operations (a deletion then an insertion) join into
-            // one edit, so that no two edits meet.
-            Some((last, text)) if last.end == bytes.start => {
+            // An insertion joins the edit it meets, so that no insertion
+            // sits at another edit's end (their order would be ambiguous).
+            Some((last, text))
+                if last.end == bytes.start && (last.start == last.end || bytes.is_empty()) =>
+            {
                 last.end = bytes.end;
                 text.push_str(replacement);
             }
+            _ => edits.push((bytes, replacement.to_string())),
+        }
+    };
+    let mut previous_end = 0;
+    for op in ops {
+        let (old_range, new_range) = (op.old_range(), op.new_range());
+        if old_range.start < previous_end {
             // Never seen from Myers' diff; one edit for the whole changed
             // span is right whatever the diff did.
-            Some((last, _)) if bytes.start < last.end => return one_edit(old, new),
-            _ => edits.push((bytes, replacement.to_string())),
+            return one_edit(old, new);
+        }
+        previous_end = old_range.end;
+        if let DiffOp::Equal { .. } = op {
+            continue;
+        }
+        // Pair the lines that read the same without whitespace.
+        let old_keys: Vec<String> = old_lines[old_range.clone()]
+            .iter()
+            .map(|l| key(l))
+            .collect();
+        let new_keys: Vec<String> = new_lines[new_range.clone()]
+            .iter()
+            .map(|l| key(l))
+            .collect();
+        for pairing in
+            capture_diff_slices_deadline(Algorithm::Myers, &old_keys, &new_keys, Some(deadline))
+        {
+            let (old_part, new_part) = (pairing.old_range(), pairing.new_range());
+            let shift = |part: Range<usize>, by: usize| part.start + by..part.end + by;
+            let (old_part, new_part) = (
+                shift(old_part, old_range.start),
+                shift(new_part, new_range.start),
+            );
+            if let DiffOp::Equal { len, .. } = pairing {
+                for line in 0..len {
+                    push(
+                        old_part.start + line..old_part.start + line + 1,
+                        new_part.start + line..new_part.start + line + 1,
+                    );
+                }
+            } else {
+                push(old_part, new_part);
+            }
         }
     }
     edits
+}
+
+/// A line without its whitespace, to pair lines that only the formatting
+/// changed.
+fn key(line: &str) -> String {
+    line.split_whitespace().collect()
 }
 
 /// The changed span as one edit: everything between the common leading
@@ -112,6 +161,23 @@ mod tests {
         assert_eq!(
             edits,
             vec![(2..4, "B\n".to_string()), (8..10, "E\nf\n".to_string())]
+        );
+        assert_eq!(apply(old, &edits), new);
+    }
+
+    #[test]
+    fn lines_changed_only_in_whitespace_are_edits_of_their_own() {
+        let old = "f() {\nx=1;\n\n\ny = 2;\n  z;\n}\n";
+        let new = "f() {\n    x = 1;\n\n    y = 2;\n    z;\n}\n";
+        let edits = line_edits(old, new);
+        assert_eq!(
+            edits,
+            vec![
+                (6..11, "    x = 1;\n".to_string()),
+                (12..13, "".to_string()),
+                (13..20, "    y = 2;\n".to_string()),
+                (20..25, "    z;\n".to_string()),
+            ]
         );
         assert_eq!(apply(old, &edits), new);
     }
