@@ -286,6 +286,8 @@ struct IndentRule {
 
 struct Layout<'t> {
     tokens: Vec<Token<'t>>,
+    /// For each token, the first token from it on that is not a comment.
+    next_code: Vec<Option<usize>>,
     /// The indentation (in levels) of each output line, filled in order.
     line_indent: Vec<usize>,
 }
@@ -308,8 +310,7 @@ impl Layout<'_> {
     /// that code closes.
     fn line_start_indent(&self, index: usize) -> usize {
         if self.tokens[index].comment.is_some()
-            && let Some(next) =
-                (index + 1..self.tokens.len()).find(|&next| self.tokens[next].comment.is_none())
+            && let Some(next) = self.next_code[index]
         {
             let rule = &self.tokens[next].rule;
             return self.indent_of(rule) + usize::from(rule.closes);
@@ -402,8 +403,17 @@ fn is_postfix_operator(token: &Token) -> bool {
 pub(super) fn layout(tree: &Tree, text: &str) -> String {
     let tokens = tokens(tree, text);
     let line_count = tokens.last().map_or(0, |token| token.line + 1);
+    let mut next_code = vec![None; tokens.len()];
+    let mut next = None;
+    for (index, token) in tokens.iter().enumerate().rev() {
+        if token.comment.is_none() {
+            next = Some(index);
+        }
+        next_code[index] = next;
+    }
     let mut layout = Layout {
         tokens,
+        next_code,
         line_indent: Vec::with_capacity(line_count),
     };
     let mut out = String::with_capacity(text.len() + text.len() / 8);
