@@ -544,3 +544,54 @@ fn cut_modules_are_formatted_or_refused_never_mangled() {
     }
     assert!(formatted_prefixes > 3);
 }
+
+#[test]
+fn mutated_modules_are_formatted_or_refused_never_mangled() {
+    // Characters inserted at pseudo-random places (a fixed seed): the
+    // formatter must refuse the result or format it idempotently with its
+    // tokens kept, and never panic.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = std::fs::read_to_string(repo.join("examples/coated_plastic.mdl")).unwrap();
+    let pieces = [
+        "(", ")", "{", "}", "[", "]", "[[", "]]", ";", ",", "=", "-", "+", "*", "/", " ", "\n",
+        "\t", "\"", "'", "x", "1", ".", ":", "::", "<", ">", "//", "/*", "*/", "\r\n", "é",
+    ];
+    let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = |bound: usize| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % bound as u64) as usize
+    };
+    let (mut formatted_count, mut refused) = (0, 0);
+    for _ in 0..1500 {
+        let mut mutated = text.clone();
+        for _ in 0..1 + next(3) {
+            let mut at = next(mutated.len() + 1);
+            while !mutated.is_char_boundary(at) {
+                at -= 1;
+            }
+            mutated.insert_str(at, pieces[next(pieces.len())]);
+        }
+        match format(&mutated) {
+            Ok(formatted) => {
+                formatted_count += 1;
+                assert_eq!(fmt(&formatted), formatted, "{mutated}");
+                let (code, comments, _) = leaves(&mutated);
+                let (new_code, new_comments, errors) = leaves(&formatted);
+                assert!(!errors);
+                assert_eq!(code, new_code, "{mutated}");
+                assert_eq!(comments, new_comments, "{mutated}");
+            }
+            Err(error) => {
+                refused += 1;
+                assert!(error.offset <= mutated.len());
+                assert!(error.line >= 1 && error.column >= 1);
+            }
+        }
+    }
+    assert!(
+        formatted_count > 20 && refused > 20,
+        "{formatted_count} {refused}"
+    );
+}

@@ -75,7 +75,9 @@ fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
                 }
                 frame.first_token = Some(index);
             }
-            let gap = &text[previous_end..node.start_byte()];
+            // Leaves never overlap in a tree; were one to, the formatter's
+            // own check would find the text changed.
+            let gap = text.get(previous_end..node.start_byte()).unwrap_or("");
             let newlines_before = gap.matches('\n').count();
             if newlines_before > 0 && index > 0 {
                 line += 1;

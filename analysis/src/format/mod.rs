@@ -113,6 +113,10 @@ fn original_offset(original: &str, offset: usize) -> usize {
 }
 
 fn error_at(lf_text: &str, lf_offset: usize, offset: usize, message: String) -> FormatError {
+    let mut lf_offset = lf_offset.min(lf_text.len());
+    while !lf_text.is_char_boundary(lf_offset) {
+        lf_offset -= 1;
+    }
     let before = &lf_text[..lf_offset];
     let line = before.matches('\n').count() + 1;
     let line_start = before.rfind('\n').map_or(0, |newline| newline + 1);
