@@ -118,6 +118,22 @@ fn no_blank_line_separates_a_statement_from_its_brace_or_else() {
 }
 
 #[test]
+fn no_blank_line_separates_a_material_from_its_body_or_a_parameter_from_its_annotations() {
+    formats(
+        "export material m(\nfloat a\n\n[[ anno::unused() ]]\n)\n\n= let {\nfloat b = a;\n}\n\nin material();\n",
+        "export material m(\n    float a\n    [[ anno::unused() ]]\n)\n= let {\n    float b = a;\n}\nin material();\n",
+    );
+}
+
+#[test]
+fn a_block_statement_keeps_the_blank_line_before_it() {
+    formats(
+        "float f() {\nfloat a = 1;\n\n{\nfloat b = a;\n}\nreturn a;\n}\n",
+        "float f() {\n    float a = 1;\n\n    {\n        float b = a;\n    }\n    return a;\n}\n",
+    );
+}
+
+#[test]
 fn trailing_whitespace_goes_and_one_newline_ends_the_file() {
     formats(
         "mdl 1.4;   \t\nimport ::df::*;  ",

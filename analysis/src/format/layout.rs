@@ -187,17 +187,12 @@ fn closes(token: &Token) -> bool {
     !token.named && is_closer(token.kind)
 }
 
-/// Whether a line-starting token continues the statement above it, so
-/// that no blank line may separate them: a `{` (an Allman-style body),
-/// `else`, the `while` of a do-loop.
-fn continues_statement(token: &Token) -> bool {
-    !token.named
-        && match token.kind {
-            "{" => true,
-            "else" => true,
-            "while" => token.parent_kind == "do_statement",
-            _ => false,
-        }
+/// Whether a line-starting token continues the construct above it at that
+/// construct's own level (see [`keeps_context_indent`]: a body's `{`,
+/// `else`, the `while` of a do-loop, a material's `=`, a let's `in`, an
+/// annotation block), so that no blank line may separate them.
+fn continues_construct(token: &Token) -> bool {
+    token.rule.base.is_some() && !token.rule.deeper && !token.rule.closes
 }
 
 /// Nodes whose lines after the first are continuation lines, one level
@@ -430,7 +425,7 @@ pub(super) fn layout(tree: &Tree, text: &str) -> String {
                 let blank = token.newlines_before > 1
                     && !opens(previous)
                     && !closes(token)
-                    && !continues_statement(token);
+                    && !continues_construct(token);
                 out.push('\n');
                 if blank {
                     out.push('\n');
