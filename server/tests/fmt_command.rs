@@ -188,3 +188,70 @@ fn missing_files_and_usage_errors_exit_2() {
     let output = mdl_lsp(&["fmt"], None);
     assert_eq!(output.status.code(), Some(2));
 }
+
+/// Copies a directory tree.
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_tree(&path, &target);
+        } else {
+            std::fs::copy(&path, &target).unwrap();
+        }
+    }
+}
+
+/// What `mdl-lsp check` says of the modules under `root`: code, message
+/// and file of each diagnostic (positions move when formatting).
+fn findings(root: &Path) -> Vec<(String, String, String)> {
+    let output = mdl_lsp(
+        &["check", "--format", "json", "-I", arg(root), arg(root)],
+        None,
+    );
+    assert_ne!(output.status.code(), Some(2), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    let mut found: Vec<(String, String, String)> = json
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| {
+            let file = d["file"].as_str().unwrap();
+            let file = Path::new(file)
+                .strip_prefix(root)
+                .map_or(file.to_string(), |p| p.display().to_string());
+            (
+                file,
+                d["code"].as_str().unwrap().to_string(),
+                d["message"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    found.sort();
+    found
+}
+
+#[test]
+fn the_formatted_corpus_checks_as_before() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/corpus");
+    if !corpus.is_dir() {
+        assert!(
+            std::env::var_os("MDL_REQUIRE_CORPUS").is_none(),
+            "no corpus at {}",
+            corpus.display()
+        );
+        return;
+    }
+    for sdk in ["mdl-sdk-2019", "mdl-sdk-2025"] {
+        let copy = tree(&format!("corpus-{sdk}"), &[]);
+        copy_tree(&corpus.join(sdk), &copy);
+        let before = findings(&copy);
+        let output = mdl_lsp(&["fmt", arg(&copy)], None);
+        assert_eq!(output.status.code(), Some(0), "{sdk}: {}", stderr(&output));
+        let output = mdl_lsp(&["fmt", "--check", arg(&copy)], None);
+        assert_eq!(output.status.code(), Some(0), "{sdk}: not idempotent");
+        assert_eq!(findings(&copy), before, "{sdk}");
+        let _ = std::fs::remove_dir_all(&copy);
+    }
+}
