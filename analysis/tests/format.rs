@@ -215,6 +215,102 @@ fn named_arguments_casts_and_deferred_sizes() {
     );
 }
 
+#[test]
+fn newer_syntax_and_nested_statements() {
+    formats(
+        r#"mdl 1.8;
+import ::df::*, ..::..::up::x , .::here::* ;
+using ::'uni mod' import  a,b;
+export annotation my_anno( int a , string b = "x" )[[anno::unused()]];
+export struct s in ::cat [[ anno::unused() ]] { int a = 1; float b [[anno::unused()]]; };
+declarative struct d { int x; };
+export material mv(*) [[anno::unused()]] = m ( a : 1 );
+int f(int x, int[<n>] arr) {
+    int y = x++ + ++x - -x + - -x - (-x) + !-x;
+    y = cast<int>(1.0) + int[2](1,2)[0] + arr[ n-1 ];
+    auto z = x>0 ? 1 : y=2;
+    if (x) // trailing
+    {
+        y = 1;
+    }
+    else // c
+        if (y) y = 2;
+    else
+    {
+    }
+    switch (x)
+    {
+    // comment before case
+    case 1: y = 1; break;
+    case 2:
+    {
+        y = 2;
+    }
+    // before default
+    default:
+    }
+    while (true) { break; }
+    do y--; while (y > 0);
+    for (int i=0,j=1; i<j; i++, j--) continue;
+    return let float q = 1.0; in int(q);
+}
+float g() = let { float a = 1; float b = 2; } in a + b;
+string s2 = "a" "b"
+    "c";
+float h(
+    // leading comment
+    float a,  /* inline */  float b
+    // last comment
+) { return a /* mid */ + b; }
+"#,
+        r#"mdl 1.8;
+import ::df::*, ..::..::up::x, .::here::*;
+using ::'uni mod' import a, b;
+export annotation my_anno(int a, string b = "x") [[ anno::unused() ]];
+export struct s in ::cat [[ anno::unused() ]] { int a = 1; float b [[ anno::unused() ]]; };
+declarative struct d { int x; };
+export material mv(*) [[ anno::unused() ]] = m(a: 1);
+int f(int x, int[<n>] arr) {
+    int y = x++ + ++x - -x + - -x - (-x) + !-x;
+    y = cast<int>(1.0) + int[2](1, 2)[0] + arr[n - 1];
+    auto z = x > 0 ? 1 : y = 2;
+    if (x) // trailing
+    {
+        y = 1;
+    }
+    else // c
+        if (y) y = 2;
+        else
+        {
+        }
+    switch (x)
+    {
+        // comment before case
+        case 1: y = 1; break;
+        case 2:
+        {
+            y = 2;
+        }
+        // before default
+        default:
+    }
+    while (true) { break; }
+    do y--; while (y > 0);
+    for (int i = 0, j = 1; i < j; i++, j--) continue;
+    return let float q = 1.0; in int(q);
+}
+float g() = let { float a = 1; float b = 2; } in a + b;
+string s2 = "a" "b"
+    "c";
+float h(
+    // leading comment
+    float a, /* inline */ float b
+    // last comment
+) { return a /* mid */ + b; }
+"#,
+    );
+}
+
 // Comments, strings and numbers.
 
 #[test]
