@@ -589,3 +589,72 @@ fn unused_imports_are_faded_and_removed_by_quick_fixes() {
     );
     client.stop();
 }
+
+/// Applies LSP edits (ASCII text, so columns are bytes) from last to first.
+fn apply_edits(text: &str, edits: &Value) -> String {
+    let line_starts: Vec<usize> = std::iter::once(0)
+        .chain(text.match_indices('\n').map(|(at, _)| at + 1))
+        .collect();
+    let offset = |position: &Value| {
+        line_starts[position["line"].as_u64().unwrap() as usize]
+            + position["character"].as_u64().unwrap() as usize
+    };
+    let mut edits: Vec<&Value> = edits.as_array().unwrap().iter().collect();
+    edits.sort_by_key(|edit| std::cmp::Reverse(offset(&edit["range"]["start"])));
+    let mut text = text.to_string();
+    for edit in edits {
+        let (start, end) = (
+            offset(&edit["range"]["start"]),
+            offset(&edit["range"]["end"]),
+        );
+        text.replace_range(start..end, edit["newText"].as_str().unwrap());
+    }
+    text
+}
+
+#[test]
+fn formatting_the_document_and_a_range() {
+    let dir = scratch("format");
+    let main = dir.join("main.mdl");
+    let text = "mdl 1.4;\nexport float f(float x){\nreturn x*2.0;   // twice\n}\nexport float g(float y)\n{\n  return y+1.0;\n}\n";
+    write(&main, text);
+    let mut client = Client::start();
+    initialize(&mut client, &[&dir], vscode_capabilities(), Value::Null);
+    client.open(&main, text);
+    let options = json!({"tabSize": 4, "insertSpaces": true});
+    let edits = client.request(
+        "textDocument/formatting",
+        json!({"textDocument": {"uri": uri(&main)}, "options": options}),
+    );
+    let formatted = apply_edits(text, &edits);
+    assert_eq!(
+        formatted,
+        "mdl 1.4;\nexport float f(float x) {\n    return x * 2.0; // twice\n}\nexport float g(float y)\n{\n    return y + 1.0;\n}\n"
+    );
+    // Only the lines of the range change.
+    let edits = client.request(
+        "textDocument/rangeFormatting",
+        json!({"textDocument": {"uri": uri(&main)}, "options": options,
+               "range": {"start": {"line": 6, "character": 0}, "end": {"line": 6, "character": 5}}}),
+    );
+    assert_eq!(
+        apply_edits(text, &edits),
+        "mdl 1.4;\nexport float f(float x){\nreturn x*2.0;   // twice\n}\nexport float g(float y)\n{\n    return y + 1.0;\n}\n"
+    );
+    // Text with a syntax error is refused with the error's place.
+    client.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri(&main), "version": 2}, "contentChanges": [{"text": "mdl 1.4;\nfloat f( { }\n"}]}),
+    );
+    let id = client.send_request(
+        "textDocument/formatting",
+        json!({"textDocument": {"uri": uri(&main)}, "options": options}),
+    );
+    let refused = client.response_to(id);
+    let message = refused["error"]["message"].as_str().unwrap();
+    assert!(
+        message.starts_with("the document cannot be formatted: 2:"),
+        "{message}"
+    );
+    client.stop();
+}

@@ -341,6 +341,8 @@ impl LanguageServer for Backend {
                 hover_provider: Some(HoverProviderCapability::Simple(true)),
                 definition_provider: Some(OneOf::Left(true)),
                 declaration_provider: Some(DeclarationCapability::Simple(true)),
+                document_formatting_provider: Some(OneOf::Left(true)),
+                document_range_formatting_provider: Some(OneOf::Left(true)),
                 completion_provider: Some(CompletionOptions {
                     trigger_characters: Some(vec![":".to_string(), ".".to_string()]),
                     resolve_provider: Some(true),
@@ -651,6 +653,19 @@ impl LanguageServer for Backend {
                 .semantic_tokens(&params.text_document.uri, Some(params.range))
                 .map(SemanticTokensRangeResult::Tokens)
         })
+    }
+
+    async fn formatting(&self, params: DocumentFormattingParams) -> Result<Option<Vec<TextEdit>>> {
+        self.answer(|state| state.formatting(&params.text_document.uri, None))?
+            .map_err(tower_lsp_server::jsonrpc::Error::invalid_params)
+    }
+
+    async fn range_formatting(
+        &self,
+        params: DocumentRangeFormattingParams,
+    ) -> Result<Option<Vec<TextEdit>>> {
+        self.answer(|state| state.formatting(&params.text_document.uri, Some(params.range)))?
+            .map_err(tower_lsp_server::jsonrpc::Error::invalid_params)
     }
 
     async fn code_action(&self, params: CodeActionParams) -> Result<Option<CodeActionResponse>> {

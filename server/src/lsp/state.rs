@@ -458,6 +458,41 @@ impl State {
         })
     }
 
+    /// `textDocument/formatting` and `rangeFormatting`: the formatter's
+    /// edits (every changed line its own), or why the document cannot be
+    /// formatted (a syntax error, with its line and column). Read-only
+    /// documents are not formatted.
+    pub fn formatting(
+        &self,
+        uri: &Uri,
+        range: Option<Range>,
+    ) -> Result<Option<Vec<TextEdit>>, String> {
+        let Some(file) = self.file_of(uri) else {
+            return Ok(None);
+        };
+        if self.is_read_only(file) {
+            return Ok(None);
+        }
+        let text = self.host.file_text(file);
+        let encoding = self.encoding();
+        let bytes = range.map(|range| {
+            positions::offset(text, range.start, encoding)
+                ..positions::offset(text, range.end, encoding)
+        });
+        let edits = self
+            .host
+            .format_edits(file, bytes)
+            .map_err(|error| format!("the document cannot be formatted: {error}"))?;
+        Ok(Some(
+            edits
+                .into_iter()
+                .map(|(range, replacement)| {
+                    TextEdit::new(positions::range(text, &range, encoding), replacement)
+                })
+                .collect(),
+        ))
+    }
+
     /// The keyword or name of the smallest syntax node at `offset`.
     fn word_at(&self, file: FileId, offset: usize) -> Option<(String, std::ops::Range<usize>)> {
         let text = self.host.file_text(file);
