@@ -98,6 +98,9 @@ fn an_edit_inside_a_function_body_recomputes_that_function_alone() {
     assert_eq!(count(&entries, "function_signature"), 1, "{entries:#?}");
     assert_eq!(count(&entries, "struct_fields"), 0, "{entries:#?}");
     assert_eq!(count(&entries, "unit_items"), 1, "{entries:#?}");
+    // The names a declaration uses are gathered for that declaration
+    // alone; the unused imports are found from them again.
+    assert_eq!(count(&entries, "unit_name_uses"), 1, "{entries:#?}");
 }
 
 #[test]

@@ -21,7 +21,10 @@ use std::ops::Range;
 
 use crate::db::Db;
 use crate::diagnostic::Diagnostic;
-use crate::hir::resolve::{Definition, Unresolved, file_names};
+use std::collections::BTreeSet;
+
+use crate::hir::resolve::{Definition, Unresolved, unit_names};
+use crate::syntax::units::{Unit, file_units, unit_tree};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{Import, ImportedNames, ModuleRef, module_exports, module_imports};
 use crate::syntax::parse_file;
@@ -87,19 +90,12 @@ pub fn unused_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
             }
         }
     };
-    for reference in &file_names(db, workspace, file).references {
-        let how = match &reference.resolution {
-            Ok(Definition::Local { .. }) => continue,
-            Ok(Definition::Item { file: origin, .. }) if *origin == file => continue,
-            Ok(_) => Use::Resolved,
-            Err(Unresolved::NotInModule { .. } | Unresolved::Unknown) => Use::Unresolved,
-            Err(_) => continue,
-        };
-        let (qualifier, simple) = split_name(&reference.name);
-        mark(&qualifier, &simple, how);
-    }
-    for (qualifier, simple) in enable_if_names(tree, text) {
-        mark(&qualifier, &simple, Use::Resolved);
+    // Per declaration, so that an edit inside one body (which keeps the
+    // names it uses) leaves this result as it was.
+    for unit in file_units(db, file) {
+        for (qualifier, simple, how) in unit_name_uses(db, workspace, *unit) {
+            mark(qualifier, simple, *how);
+        }
     }
 
     let mut found = Vec::new();
@@ -175,7 +171,35 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
         .collect()
 }
 
-#[derive(Clone, Copy)]
+/// The names that one declaration uses that an import could bring:
+/// (qualifier, simple name, how), each once.
+#[salsa::tracked(returns(ref))]
+fn unit_name_uses<'db>(
+    db: &'db dyn Db,
+    workspace: Workspace,
+    unit: Unit<'db>,
+) -> BTreeSet<(String, String, Use)> {
+    let file = *unit.file(db);
+    let mut uses = BTreeSet::new();
+    for reference in &unit_names(db, workspace, unit).references {
+        let how = match &reference.resolution {
+            Ok(Definition::Local { .. }) => continue,
+            Ok(Definition::Item { file: origin, .. }) if *origin == file => continue,
+            Ok(_) => Use::Resolved,
+            Err(Unresolved::NotInModule { .. } | Unresolved::Unknown) => Use::Unresolved,
+            Err(_) => continue,
+        };
+        let (qualifier, simple) = split_name(&reference.name);
+        uses.insert((qualifier, simple, how));
+    }
+    let parsed = unit_tree(db, unit);
+    for (qualifier, simple) in enable_if_names(&parsed.tree, unit.text(db)) {
+        uses.insert((qualifier, simple, Use::Resolved));
+    }
+    uses
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 enum Use {
     /// The name resolved to an imported declaration.
     Resolved,
