@@ -198,7 +198,7 @@ fn check_self_reference(
                 .reference_at(&node.byte_range())
                 .map(|reference| &reference.resolution)
             && *file == context.file
-            && crate::hir::item_name_range(context.db, *file, *index) == name.byte_range()
+            && context.item_named_at(&name.byte_range()) == Some(*index)
         {
             found = Some(node);
         }
@@ -354,7 +354,7 @@ fn check_enum_coverage(
     else {
         return;
     };
-    let types = crate::hir::infer::file_types(context.db, context.workspace, context.file);
+    let types = context.types;
     let inner = |node: Node| -> std::ops::Range<usize> {
         if node.kind() == "parenthesized_expression" {
             node.named_child(0)

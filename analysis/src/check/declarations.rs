@@ -9,7 +9,7 @@ use tree_sitter::Node;
 use crate::diagnostic::Diagnostic;
 use crate::hir::constant::ConstantContext;
 use crate::hir::resolve::Definition;
-use crate::hir::{item_name_range, module_items};
+use crate::hir::module_items;
 
 pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     match node.kind() {
@@ -119,7 +119,7 @@ fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut
                         "`{function_name}` is exported, but `{}`, named in {role}, is not; modules importing `{function_name}` could not reach it (MDL 1.4 section 15.2)",
                         item.name
                     ),
-                ).with_related(context.file, item_name_range(context.db, context.file, index), "declared here without `export`"));
+                ).with_related_item(context.file, index, "declared here without `export`"));
             }
         }
     }
@@ -169,10 +169,7 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
     ) else {
         return;
     };
-    let items = &module_items(context.db, context.file).items;
-    let Some(own_index) = (0..items.len())
-        .position(|index| item_name_range(context.db, context.file, index) == name.byte_range())
-    else {
+    let Some(own_index) = context.item_named_at(&name.byte_range()) else {
         return;
     };
     let mut cursor = body.walk();
@@ -296,10 +293,7 @@ fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut 
     let Some(name) = node.child_by_field_name("name") else {
         return;
     };
-    let items = &module_items(context.db, context.file).items;
-    let Some(index) = (0..items.len())
-        .find(|&index| item_name_range(context.db, context.file, index) == name.byte_range())
-    else {
+    let Some(index) = context.item_named_at(&name.byte_range()) else {
         return;
     };
     let variant = crate::types::ItemRef {

@@ -13,7 +13,6 @@ use tree_sitter::Node;
 use crate::diagnostic::Diagnostic;
 use crate::hir::const_eval::{ConstValue, item_value};
 use crate::hir::constant::ConstantContext;
-use crate::hir::infer::file_types;
 use crate::hir::{ItemKind, module_items};
 use crate::types::Type;
 
@@ -199,7 +198,7 @@ impl Flow<'_, '_> {
         let Some(condition) = switch.child_by_field_name("condition") else {
             return false;
         };
-        let types = file_types(context.db, context.workspace, context.file);
+        let types = context.types;
         let inner = condition.named_child(0).unwrap_or(condition);
         let Some(Type::Enum(enumeration)) = types
             .expression_types

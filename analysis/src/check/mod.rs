@@ -157,22 +157,35 @@ fn interesting_kinds() -> &'static [bool] {
     })
 }
 
-/// The checks that look at single nodes, in one walk of the tree (each walk
-/// of a large module costs milliseconds), calling them only for the kinds
-/// they look at. ERROR subtrees are skipped; their syntax error is reported
-/// already.
+/// The checks that look at single nodes, per top-level declaration: an
+/// edit inside one body walks that declaration again, not the file.
 fn node_checks(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
-    let text = file.text(db);
+    crate::hir::located_unit_diagnostics(db, file, |unit| unit_node_checks(db, workspace, unit))
+}
+
+/// The node checks of one unit, in one walk of its tree (each walk of a
+/// large module costs milliseconds), calling them only for the kinds they
+/// look at. ERROR subtrees are skipped; their syntax error is reported
+/// already.
+#[salsa::tracked(returns(ref))]
+fn unit_node_checks<'db>(
+    db: &'db dyn Db,
+    workspace: Workspace,
+    unit: crate::syntax::units::Unit<'db>,
+) -> Vec<Diagnostic> {
+    let text = unit.text(db);
     let context = crate::hir::constant::ConstantContext {
         db,
         workspace,
-        file,
+        file: *unit.file(db),
         text,
-        names: crate::hir::resolve::file_names(db, workspace, file),
+        names: crate::hir::resolve::unit_names(db, workspace, unit),
+        unit: *unit.ordinal(db),
+        types: crate::hir::infer::unit_types(db, workspace, unit),
     };
     let interesting = interesting_kinds();
     let mut diagnostics = Vec::new();
-    crate::syntax::preorder(&parse_file(db, file).tree, |node| {
+    crate::syntax::preorder(&crate::syntax::units::unit_tree(db, unit).tree, |node| {
         if node.is_error() {
             return false;
         }

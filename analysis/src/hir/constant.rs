@@ -20,12 +20,29 @@ pub struct NotConstant {
     pub reason: &'static str,
 }
 
+/// One top-level declaration (unit) of a file, for the checks that read
+/// its nodes: offsets are relative to the unit's start.
 pub struct ConstantContext<'a> {
     pub db: &'a dyn Db,
     pub workspace: Workspace,
     pub file: SourceFile,
+    /// The unit's text.
     pub text: &'a str,
     pub names: &'a FileNames,
+    /// The unit's ordinal in its file.
+    pub unit: usize,
+    /// The unit's types.
+    pub types: &'a super::infer::FileTypes,
+}
+
+impl ConstantContext<'_> {
+    /// The index of the file's item whose name is at `range` of the unit.
+    pub fn item_named_at(&self, range: &Range<usize>) -> Option<usize> {
+        module_items(self.db, self.file)
+            .items
+            .iter()
+            .position(|item| item.unit == self.unit && item.name_in_unit == *range)
+    }
 }
 
 impl ConstantContext<'_> {
