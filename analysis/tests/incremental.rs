@@ -101,6 +101,8 @@ fn an_edit_inside_a_function_body_recomputes_that_function_alone() {
     // The names a declaration uses are gathered for that declaration
     // alone; the unused imports are found from them again.
     assert_eq!(count(&entries, "unit_name_uses"), 1, "{entries:#?}");
+    // So are the checks that read single nodes.
+    assert_eq!(count(&entries, "unit_node_checks"), 1, "{entries:#?}");
 }
 
 #[test]
