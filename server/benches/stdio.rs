@@ -47,8 +47,16 @@ fn main() {
                "capabilities": {}}),
     );
     client.notify("initialized", json!({}));
-    client.open(&importer, importer_text);
+    let published = client.open(&importer, importer_text);
     let cold = started.elapsed();
+    // The import resolved: the search path was indexed before the answer.
+    let errors: Vec<&serde_json::Value> = published["diagnostics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|diagnostic| diagnostic["severity"] == 1)
+        .collect();
+    assert!(errors.is_empty(), "{errors:?}");
     client.stop();
     println!(
         "cold start to the first diagnostics of a file importing ::base: {:.1} ms",
