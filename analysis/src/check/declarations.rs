@@ -8,8 +8,8 @@ use tree_sitter::Node;
 
 use crate::diagnostic::Diagnostic;
 use crate::hir::constant::ConstantContext;
-use crate::hir::resolve::Definition;
 use crate::hir::module_items;
+use crate::hir::resolve::Definition;
 
 pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     match node.kind() {

@@ -24,10 +24,10 @@ use crate::diagnostic::Diagnostic;
 use std::collections::BTreeSet;
 
 use crate::hir::resolve::{Definition, Unresolved, unit_names};
-use crate::syntax::units::{Unit, file_units, unit_tree};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{Import, ImportedNames, ModuleRef, module_exports, module_imports};
 use crate::syntax::parse_file;
+use crate::syntax::units::{Unit, file_units, unit_tree};
 
 /// An unused import or imported name.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
