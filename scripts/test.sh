@@ -1,14 +1,24 @@
 #!/usr/bin/env bash
 # Runs every test of the project: the grammar's generated sources are
 # current, tree-sitter's corpus and highlight tests, formatting, clippy and
-# the workspace's Rust tests. Checks against ../shared/corpus run when it
-# exists.
+# the workspace's Rust tests (the preview's on lavapipe). Checks against
+# ../shared/corpus run when it exists.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 export PATH="$HOME/.cargo/bin:$PATH"
 
 bash scripts/install-tools.sh
+
+# The preview's renders and tests run on Mesa 25's lavapipe where there is
+# no GPU (scripts/install-lavapipe.sh); a GPU driver the system has is used
+# when VK_ICD_FILENAMES is set already.
+if [ -z "${VK_ICD_FILENAMES:-}" ]; then
+    lavapipe=$(bash scripts/install-lavapipe.sh)
+    export VK_ICD_FILENAMES="$lavapipe/lvp_icd.json"
+    export LD_LIBRARY_PATH="$lavapipe/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+fi
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 
 js_runtime=native
 if command -v node >/dev/null 2>&1; then js_runtime=node; fi

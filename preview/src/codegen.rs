@@ -1,0 +1,328 @@
+//! WGSL for a material: its BSDF tree flattened into elemental lobes, each
+//! with a weight that the modifiers and combiners above it give (constant,
+//! a parameter from the buffer, or the Fresnel term of a `fresnel_layer`
+//! at the outgoing direction).
+//!
+//! Layering (21.5.2) is modelled as a mixture: `weighted_layer(w, layer,
+//! base)` scatters `w * layer + (1 - w) * base`, and `fresnel_layer`
+//! replaces `w` by `w * F(cos_o)`. Every weight lies in [0, 1] and the
+//! weights below a node add up to at most its own, so a material whose
+//! elemental functions conserve energy does too. (The spec leaves the
+//! attenuation of the base open; this choice ignores the layer's
+//! directional albedo, which a later step can refine.)
+
+use std::fmt::Write;
+
+use crate::material::{Bsdf, Input, Material, ScatterMode, Value};
+
+/// One elemental distribution function of the flattened tree.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lobe {
+    /// A WGSL expression of type `vec3<f32>` (it may read `cos_o` and the
+    /// parameter buffer `params`).
+    pub weight: String,
+    pub kind: LobeKind,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum LobeKind {
+    DiffuseReflection {
+        tint: String,
+        roughness: String,
+    },
+    DiffuseTransmission {
+        tint: String,
+    },
+    Specular {
+        tint: String,
+        mode: u32,
+    },
+    Ggx {
+        tint: String,
+        roughness_u: String,
+        roughness_v: String,
+    },
+}
+
+impl LobeKind {
+    fn is_delta(&self) -> bool {
+        matches!(self, LobeKind::Specular { .. })
+    }
+}
+
+/// The WGSL that the integrator includes for `material`.
+pub fn material_wgsl(material: &Material) -> Result<String, String> {
+    material.check_parameters()?;
+    let lobes = flatten(
+        material,
+        &material.surface.scattering,
+        "vec3<f32>(1.0)".to_string(),
+    )?;
+    let mut out = String::new();
+    let ior = scalar(material, &material.ior)?;
+    let emission = match &material.surface.emission {
+        Some(emission) => color(material, &emission.intensity)?,
+        None => "vec3<f32>(0.0)".to_string(),
+    };
+    let cutout = scalar(material, &material.geometry.cutout_opacity)?;
+    writeln!(
+        out,
+        "// Generated for one material by mdl-preview's codegen."
+    )
+    .unwrap();
+    writeln!(out, "const LOBE_COUNT: u32 = {}u;", lobes.len()).unwrap();
+    writeln!(out, "const THIN_WALLED: bool = {};", material.thin_walled).unwrap();
+    writeln!(out, "fn material_ior() -> f32 {{ return {ior}; }}").unwrap();
+    writeln!(
+        out,
+        "fn material_emission() -> vec3<f32> {{ return {emission}; }}"
+    )
+    .unwrap();
+    writeln!(out, "fn material_cutout() -> f32 {{ return {cutout}; }}").unwrap();
+
+    let cases = |body: &dyn Fn(&Lobe) -> String, default: &str| {
+        let mut text = String::from("    switch lobe {\n");
+        for (index, lobe) in lobes.iter().enumerate() {
+            writeln!(text, "        case {index}u: {{ {} }}", body(lobe)).unwrap();
+        }
+        writeln!(text, "        default: {{ {default} }}\n    }}").unwrap();
+        text
+    };
+    writeln!(
+        out,
+        "fn lobe_weight(lobe: u32, cos_o: f32) -> vec3<f32> {{\n{}}}",
+        cases(
+            &|lobe| format!("return {};", lobe.weight),
+            "return vec3<f32>(0.0);"
+        )
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "fn lobe_is_delta(lobe: u32) -> bool {{\n{}}}",
+        cases(
+            &|lobe| format!("return {};", lobe.kind.is_delta()),
+            "return false;"
+        )
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "fn lobe_eval(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {{\n{}}}",
+        cases(
+            &|lobe| match &lobe.kind {
+                LobeKind::DiffuseReflection { tint, roughness } => {
+                    format!("return diffuse_reflection_eval({tint}, {roughness}, wo, wi);")
+                }
+                LobeKind::DiffuseTransmission { tint } => {
+                    format!("return diffuse_transmission_eval({tint}, wo, wi);")
+                }
+                LobeKind::Specular { .. } => "return vec3<f32>(0.0);".to_string(),
+                LobeKind::Ggx {
+                    tint,
+                    roughness_u,
+                    roughness_v,
+                } => format!("return ggx_eval({tint}, {roughness_u}, {roughness_v}, wo, wi);"),
+            },
+            "return vec3<f32>(0.0);"
+        )
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "fn lobe_pdf(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> f32 {{\n{}}}",
+        cases(
+            &|lobe| match &lobe.kind {
+                LobeKind::DiffuseReflection { .. } => {
+                    "return diffuse_reflection_pdf(wo, wi);".to_string()
+                }
+                LobeKind::DiffuseTransmission { .. } => {
+                    "return diffuse_transmission_pdf(wo, wi);".to_string()
+                }
+                LobeKind::Specular { .. } => "return 0.0;".to_string(),
+                LobeKind::Ggx {
+                    roughness_u,
+                    roughness_v,
+                    ..
+                } => format!("return ggx_pdf({roughness_u}, {roughness_v}, wo, wi);"),
+            },
+            "return 0.0;"
+        )
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "fn lobe_sample(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{\n{}}}",
+        cases(
+            &|lobe| match &lobe.kind {
+                LobeKind::DiffuseReflection { tint, roughness } => {
+                    format!("return diffuse_reflection_sample({tint}, {roughness}, wo, u);")
+                }
+                LobeKind::DiffuseTransmission { tint } => {
+                    format!("return diffuse_transmission_sample({tint}, wo, u);")
+                }
+                LobeKind::Specular { tint, mode } => {
+                    format!("return specular_sample({tint}, {mode}u, eta, THIN_WALLED, wo, u);")
+                }
+                LobeKind::Ggx {
+                    tint,
+                    roughness_u,
+                    roughness_v,
+                } => format!("return ggx_sample({tint}, {roughness_u}, {roughness_v}, wo, u);"),
+            },
+            "return no_sample();"
+        )
+    )
+    .unwrap();
+    Ok(out)
+}
+
+/// The lobes of `bsdf`, each weighted by `weight` and what lies between.
+fn flatten(material: &Material, bsdf: &Bsdf, weight: String) -> Result<Vec<Lobe>, String> {
+    let lobe = |kind| {
+        vec![Lobe {
+            weight: weight.clone(),
+            kind,
+        }]
+    };
+    Ok(match bsdf {
+        Bsdf::Black => Vec::new(),
+        Bsdf::DiffuseReflection { tint, roughness } => lobe(LobeKind::DiffuseReflection {
+            tint: color(material, tint)?,
+            roughness: scalar(material, roughness)?,
+        }),
+        Bsdf::DiffuseTransmission { tint } => lobe(LobeKind::DiffuseTransmission {
+            tint: color(material, tint)?,
+        }),
+        Bsdf::Specular { tint, mode } => lobe(LobeKind::Specular {
+            tint: color(material, tint)?,
+            mode: match mode {
+                ScatterMode::ScatterReflect => 0,
+                ScatterMode::ScatterTransmit => 1,
+                ScatterMode::ScatterReflectTransmit => 2,
+            },
+        }),
+        Bsdf::MicrofacetGgxSmith {
+            tint,
+            roughness_u,
+            roughness_v,
+        } => {
+            let u = scalar(material, roughness_u)?;
+            let v = match roughness_v {
+                Some(v) => scalar(material, v)?,
+                None => u.clone(),
+            };
+            lobe(LobeKind::Ggx {
+                tint: color(material, tint)?,
+                roughness_u: u,
+                roughness_v: v,
+            })
+        }
+        Bsdf::Tint { tint, base } => {
+            let tint = format!(
+                "clamp({}, vec3<f32>(0.0), vec3<f32>(1.0))",
+                color(material, tint)?
+            );
+            flatten(material, base, format!("({weight} * {tint})"))?
+        }
+        Bsdf::NormalizedMix { components } => {
+            let weights: Vec<String> = components
+                .iter()
+                .map(|c| scalar(material, &c.weight).map(|w| format!("max({w}, 0.0)")))
+                .collect::<Result<_, _>>()?;
+            let total = if weights.is_empty() {
+                "1.0".to_string()
+            } else {
+                format!("max(1.0, {})", weights.join(" + "))
+            };
+            let mut lobes = Vec::new();
+            for (component, w) in components.iter().zip(&weights) {
+                lobes.extend(flatten(
+                    material,
+                    &component.component,
+                    format!("({weight} * ({w} / {total}))"),
+                )?);
+            }
+            lobes
+        }
+        Bsdf::WeightedLayer {
+            weight: layer_weight,
+            layer,
+            base,
+        } => {
+            let w = format!("clamp({}, 0.0, 1.0)", scalar(material, layer_weight)?);
+            let mut lobes = flatten(material, layer, format!("({weight} * {w})"))?;
+            lobes.extend(flatten(
+                material,
+                base,
+                format!("({weight} * (1.0 - {w}))"),
+            )?);
+            lobes
+        }
+        Bsdf::FresnelLayer {
+            ior,
+            weight: layer_weight,
+            layer,
+            base,
+        } => {
+            let w = format!(
+                "(clamp({}, 0.0, 1.0) * fresnel_dielectric(cos_o, {}))",
+                scalar(material, layer_weight)?,
+                scalar(material, ior)?
+            );
+            let mut lobes = flatten(material, layer, format!("({weight} * {w})"))?;
+            lobes.extend(flatten(
+                material,
+                base,
+                format!("({weight} * (1.0 - {w}))"),
+            )?);
+            lobes
+        }
+    })
+}
+
+fn float(v: f32) -> String {
+    if v.is_finite() {
+        format!("{v:?}")
+    } else {
+        "0.0".to_string()
+    }
+}
+
+/// An input as a `vec3<f32>` expression.
+fn color(material: &Material, input: &Input) -> Result<String, String> {
+    Ok(match input {
+        Input::Constant(value) => {
+            let [r, g, b] = value.rgb();
+            format!("vec3<f32>({}, {}, {})", float(r), float(g), float(b))
+        }
+        Input::Parameter { parameter } => {
+            let index = material
+                .parameter_index(parameter)
+                .ok_or_else(|| format!("unknown parameter `{parameter}`"))?;
+            match material.parameters[index].value {
+                Value::Float(_) => format!("vec3<f32>(params[{index}].x)"),
+                Value::Color(_) => format!("params[{index}].xyz"),
+            }
+        }
+    })
+}
+
+/// An input as an `f32` expression (a colour's luminance).
+fn scalar(material: &Material, input: &Input) -> Result<String, String> {
+    Ok(match input {
+        Input::Constant(Value::Float(v)) => float(*v),
+        Input::Constant(Value::Color([r, g, b])) => float(0.2126 * r + 0.7152 * g + 0.0722 * b),
+        Input::Parameter { parameter } => {
+            let index = material
+                .parameter_index(parameter)
+                .ok_or_else(|| format!("unknown parameter `{parameter}`"))?;
+            match material.parameters[index].value {
+                Value::Float(_) => format!("params[{index}].x"),
+                Value::Color(_) => {
+                    format!("dot(params[{index}].xyz, vec3<f32>(0.2126, 0.7152, 0.0722))")
+                }
+            }
+        }
+    })
+}

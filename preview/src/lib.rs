@@ -1,0 +1,14 @@
+//! `mdl-preview`: a physically based path tracer for MDL materials on wgpu.
+//! A material is built directly in the model of `material` (in Rust, from
+//! `builtins`, or from JSON); `codegen` turns its distribution functions
+//! (MDL 1.4 section 21) into WGSL, `shader` validates the integrator with
+//! naga, `render` traces it on the GPU (lavapipe on machines without one),
+//! and `output` writes PNG or EXR. `docs/preview.md` describes the models
+//! and what is still to come.
+
+pub mod builtins;
+pub mod codegen;
+pub mod material;
+pub mod output;
+pub mod render;
+pub mod shader;

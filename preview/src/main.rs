@@ -1,0 +1,168 @@
+//! `mdl-preview render`: a headless render to PNG or EXR, with a progress
+//! bar on the terminal; no window and no display needed.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use mdl_preview::material::Material;
+use mdl_preview::output::ToneMap;
+use mdl_preview::render::{Environment, Gpu, RenderSettings};
+
+#[derive(Parser)]
+#[command(
+    name = "mdl-preview",
+    version,
+    about = "A path tracer for MDL materials"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ToneMapArg {
+    Filmic,
+    None,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a material on the sphere to a file.
+    Render {
+        /// A built-in material (see `mdl-preview list`).
+        #[arg(
+            long,
+            conflicts_with = "material",
+            required_unless_present = "material"
+        )]
+        builtin: Option<String>,
+        /// A material in the JSON form of the material model.
+        #[arg(long)]
+        material: Option<PathBuf>,
+        /// Samples per pixel.
+        #[arg(long, default_value_t = 64)]
+        spp: u32,
+        /// The image size, WIDTHxHEIGHT.
+        #[arg(long, default_value = "512x512", value_parser = parse_size)]
+        size: (u32, u32),
+        #[arg(long, value_enum, default_value = "filmic")]
+        tonemap: ToneMapArg,
+        /// Exposure in stops.
+        #[arg(long, default_value_t = 0.0)]
+        exposure: f32,
+        /// A uniform white environment and no ground (the white furnace).
+        #[arg(long)]
+        furnace: bool,
+        /// The longest path, in bounces.
+        #[arg(long, default_value_t = 32)]
+        max_depth: u32,
+        /// The output file: `.png` (tone mapped, sRGB) or `.exr` (linear).
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
+    },
+    /// List the built-in materials.
+    List,
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{text}` is not WIDTHxHEIGHT"))?;
+    let parse = |v: &str| {
+        v.parse::<u32>()
+            .ok()
+            .filter(|v| (1..=16384).contains(v))
+            .ok_or_else(|| format!("`{v}` is not a size from 1 to 16384"))
+    };
+    Ok((parse(w)?, parse(h)?))
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::List => {
+            for name in mdl_preview::builtins::NAMES {
+                println!("{name}");
+            }
+            Ok(())
+        }
+        Command::Render {
+            builtin,
+            material,
+            spp,
+            size,
+            tonemap,
+            exposure,
+            furnace,
+            max_depth,
+            output,
+        } => {
+            let material = match (builtin, material) {
+                (Some(name), _) => mdl_preview::builtins::builtin(&name).ok_or_else(|| {
+                    format!(
+                        "no built-in material `{name}`; there are {}",
+                        mdl_preview::builtins::NAMES.join(", ")
+                    )
+                })?,
+                (None, Some(path)) => {
+                    let text = std::fs::read_to_string(&path)
+                        .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+                    Material::from_json(&text)
+                        .map_err(|error| format!("{}: {error}", path.display()))?
+                }
+                (None, None) => return Err("name a --builtin or a --material".to_string()),
+            };
+            let settings = RenderSettings {
+                width: size.0,
+                height: size.1,
+                samples_per_pixel: spp,
+                max_depth,
+                environment: if furnace {
+                    Environment::Uniform([1.0; 3])
+                } else {
+                    Environment::Sky { intensity: 1.0 }
+                },
+                ground: !furnace,
+                seed: 0,
+            };
+            let gpu = Gpu::new()?;
+            let bar = indicatif::ProgressBar::new(spp as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} samples per pixel, {elapsed}",
+                )
+                .map_err(|error| error.to_string())?,
+            );
+            let rendered = mdl_preview::render::render(&gpu, &material, &settings, |done| {
+                bar.set_position(done as u64)
+            })?;
+            bar.finish_and_clear();
+            let tone_map = match tonemap {
+                ToneMapArg::Filmic => ToneMap::Filmic,
+                ToneMapArg::None => ToneMap::None,
+            };
+            mdl_preview::output::write(&rendered, &output, exposure, tone_map)?;
+            let samples = rendered.counts.started as f64;
+            eprintln!(
+                "{}: {}x{} at {spp} spp on {} in {:.2} s ({:.2} Msamples/s)",
+                output.display(),
+                rendered.width,
+                rendered.height,
+                gpu.adapter.name,
+                rendered.seconds,
+                samples / rendered.seconds / 1e6
+            );
+            Ok(())
+        }
+    }
+}

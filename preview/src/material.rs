@@ -1,0 +1,316 @@
+//! The data model of a compiled material instance: the fields of the
+//! `material` struct of MDL 1.4 section 13.1 that the renderer reads, with
+//! distribution functions as trees of the elemental functions, modifiers
+//! and combiners of section 21. Every input is a constant or a parameter;
+//! parameters live in a buffer, so changing one never recompiles a shader.
+//!
+//! Materials come from Rust (`builtins`) or from JSON files with the same
+//! shape (serde).
+
+use serde::{Deserialize, Serialize};
+
+/// A compiled material instance (section 13.1). Displacement is not
+/// rendered (the preview has no geometry tessellation), and the volume's
+/// scattering is not yet: Beer-Lambert absorption comes with the volume
+/// step of the renderer.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    /// Both sides of a thin-walled surface scatter like a sheet; otherwise
+    /// the surface bounds a volume and transmission refracts (13.1).
+    #[serde(default)]
+    pub thin_walled: bool,
+    pub surface: Surface,
+    /// The back side of a thin-walled surface; `None` uses `surface`
+    /// (13.1).
+    #[serde(default)]
+    pub backface: Option<Surface>,
+    /// The index of refraction inside the object (13.1), per colour
+    /// channel; the preview uses its luminance-weighted mean.
+    #[serde(default = "default_ior")]
+    pub ior: Input,
+    #[serde(default)]
+    pub geometry: Geometry,
+    /// The editable parameters, in the order of the parameter buffer.
+    #[serde(default)]
+    pub parameters: Vec<Parameter>,
+}
+
+fn default_ior() -> Input {
+    Input::Constant(Value::Float(1.0))
+}
+
+/// `material_surface` (13.1): how the surface scatters and emits.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Surface {
+    pub scattering: Bsdf,
+    #[serde(default)]
+    pub emission: Option<Emission>,
+}
+
+/// `material_emission` (13.1) with a `diffuse_edf` (21.2): the surface
+/// emits `intensity`, as radiance or, with `power`, as radiant exitance
+/// spread over the hemisphere.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Emission {
+    pub intensity: Input,
+    #[serde(default)]
+    pub mode: IntensityMode,
+}
+
+/// `intensity_mode` (13.1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum IntensityMode {
+    #[default]
+    IntensityRadiantExitance,
+    IntensityPower,
+}
+
+/// `material_geometry` (13.1): cut-out opacity (the normal and the
+/// displacement are not rendered yet).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Geometry {
+    pub cutout_opacity: Input,
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        Geometry {
+            cutout_opacity: Input::Constant(Value::Float(1.0)),
+        }
+    }
+}
+
+/// `scatter_mode` of section 21.1.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScatterMode {
+    #[default]
+    ScatterReflect,
+    ScatterTransmit,
+    ScatterReflectTransmit,
+}
+
+/// A BSDF (section 21.1) as a tree: elemental functions at the leaves,
+/// modifiers (21.4) and combiners (21.5) above them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Bsdf {
+    /// `bsdf()`: scatters nothing.
+    Black,
+    /// `diffuse_reflection_bsdf` (21.1.1): Lambert, Oren-Nayar for a
+    /// roughness above zero.
+    DiffuseReflection {
+        tint: Input,
+        #[serde(default = "zero")]
+        roughness: Input,
+    },
+    /// `diffuse_transmission_bsdf` (21.1.1).
+    DiffuseTransmission { tint: Input },
+    /// `specular_bsdf` (21.1.2): ideal reflection, refraction, or both by
+    /// the Fresnel equations of the material's `ior`.
+    Specular {
+        tint: Input,
+        #[serde(default)]
+        mode: ScatterMode,
+    },
+    /// `microfacet_ggx_smith_bsdf` (21.1.3) in reflection: the GGX
+    /// distribution with Smith shadowing, anisotropic along the tangent.
+    MicrofacetGgxSmith {
+        tint: Input,
+        roughness_u: Input,
+        #[serde(default)]
+        roughness_v: Option<Input>,
+    },
+    /// `tint` (21.4): scales what `base` scatters.
+    Tint { tint: Input, base: Box<Bsdf> },
+    /// `normalized_mix` (21.5.1): the weighted sum of the components, the
+    /// weights scaled down when they add up to more than one.
+    NormalizedMix { components: Vec<Component> },
+    /// `weighted_layer` (21.5.2): `layer` on top of `base` with weight
+    /// `weight`.
+    WeightedLayer {
+        weight: Input,
+        layer: Box<Bsdf>,
+        base: Box<Bsdf>,
+    },
+    /// `fresnel_layer` (21.5.2): `layer` on top of `base`, weighted by the
+    /// dielectric Fresnel reflectance of `ior` and by `weight`.
+    FresnelLayer {
+        ior: Input,
+        #[serde(default = "one")]
+        weight: Input,
+        layer: Box<Bsdf>,
+        base: Box<Bsdf>,
+    },
+}
+
+fn zero() -> Input {
+    Input::Constant(Value::Float(0.0))
+}
+
+fn one() -> Input {
+    Input::Constant(Value::Float(1.0))
+}
+
+/// One component of a mix (21.5.1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Component {
+    pub weight: Input,
+    pub component: Bsdf,
+}
+
+/// An input of a distribution function or a material field.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Input {
+    /// A value fixed when the shader is generated.
+    Constant(Value),
+    /// The value of the material parameter of that name, read from the
+    /// parameter buffer.
+    Parameter { parameter: String },
+}
+
+/// A scalar or a colour.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Value {
+    Float(f32),
+    Color([f32; 3]),
+}
+
+impl Value {
+    /// The value as a colour (a scalar stands for a grey).
+    pub fn rgb(self) -> [f32; 3] {
+        match self {
+            Value::Float(v) => [v, v, v],
+            Value::Color(c) => c,
+        }
+    }
+}
+
+/// An editable parameter, with the metadata the window's panel shows
+/// (display name and range from `anno::display_name` and
+/// `anno::hard_range`, section 18, once the compiler supplies them).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Parameter {
+    pub name: String,
+    pub value: Value,
+    #[serde(default)]
+    pub display_name: Option<String>,
+    #[serde(default)]
+    pub range: Option<[f32; 2]>,
+}
+
+impl Material {
+    /// A material from its JSON form, with the parameters its inputs name
+    /// checked.
+    pub fn from_json(text: &str) -> Result<Material, String> {
+        let material: Material = serde_json::from_str(text)
+            .map_err(|error| format!("invalid material JSON: {error}"))?;
+        material.check_parameters()?;
+        Ok(material)
+    }
+
+    /// The parameter buffer: one `vec4` per parameter (a scalar in `x`, a
+    /// colour in `xyz`).
+    pub fn parameter_buffer(&self) -> Vec<[f32; 4]> {
+        self.parameters
+            .iter()
+            .map(|parameter| {
+                let [r, g, b] = parameter.value.rgb();
+                [r, g, b, 0.0]
+            })
+            .collect()
+    }
+
+    /// The index of a parameter in the buffer.
+    pub fn parameter_index(&self, name: &str) -> Option<usize> {
+        self.parameters.iter().position(|p| p.name == name)
+    }
+
+    /// Every input names a declared parameter.
+    pub fn check_parameters(&self) -> Result<(), String> {
+        let mut missing = Vec::new();
+        self.visit_inputs(&mut |input| {
+            if let Input::Parameter { parameter } = input
+                && self.parameter_index(parameter).is_none()
+            {
+                missing.push(parameter.clone());
+            }
+        });
+        if missing.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "the material uses parameters it does not declare: {}",
+                missing.join(", ")
+            ))
+        }
+    }
+
+    fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
+        visit(&self.ior);
+        visit(&self.geometry.cutout_opacity);
+        for surface in std::iter::once(&self.surface).chain(self.backface.as_ref()) {
+            surface.scattering.visit_inputs(visit);
+            if let Some(emission) = &surface.emission {
+                visit(&emission.intensity);
+            }
+        }
+    }
+}
+
+impl Bsdf {
+    fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
+        match self {
+            Bsdf::Black => {}
+            Bsdf::DiffuseReflection { tint, roughness } => {
+                visit(tint);
+                visit(roughness);
+            }
+            Bsdf::DiffuseTransmission { tint } | Bsdf::Specular { tint, .. } => visit(tint),
+            Bsdf::MicrofacetGgxSmith {
+                tint,
+                roughness_u,
+                roughness_v,
+            } => {
+                visit(tint);
+                visit(roughness_u);
+                if let Some(v) = roughness_v {
+                    visit(v);
+                }
+            }
+            Bsdf::Tint { tint, base } => {
+                visit(tint);
+                base.visit_inputs(visit);
+            }
+            Bsdf::NormalizedMix { components } => {
+                for component in components {
+                    visit(&component.weight);
+                    component.component.visit_inputs(visit);
+                }
+            }
+            Bsdf::WeightedLayer {
+                weight,
+                layer,
+                base,
+            } => {
+                visit(weight);
+                layer.visit_inputs(visit);
+                base.visit_inputs(visit);
+            }
+            Bsdf::FresnelLayer {
+                ior,
+                weight,
+                layer,
+                base,
+            } => {
+                visit(ior);
+                visit(weight);
+                layer.visit_inputs(visit);
+                base.visit_inputs(visit);
+            }
+        }
+    }
+}

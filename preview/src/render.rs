@@ -1,0 +1,379 @@
+//! The path tracer on the GPU: a compute pipeline made from the
+//! validated integrator, dispatched once per sample per pixel, with the
+//! samples accumulated on the GPU and read back at the end. Work is
+//! submitted a few samples at a time, so that no submission runs long
+//! enough to stall a window that shares the device.
+
+use std::time::Instant;
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use crate::material::Material;
+
+/// The device the renderer runs on, found without a window.
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter: wgpu::AdapterInfo,
+}
+
+impl Gpu {
+    /// The first adapter the environment offers (`WGPU_BACKEND`,
+    /// `WGPU_ADAPTER_NAME`; lavapipe through `VK_ICD_FILENAMES` on a
+    /// machine without a GPU).
+    pub fn new() -> Result<Gpu, String> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            compatible_surface: None,
+            ..Default::default()
+        }))
+        .map_err(|error| {
+            format!(
+                "no GPU adapter: {error} (on a machine without a GPU, install Mesa's lavapipe with scripts/install-tools.sh and run with the VK_ICD_FILENAMES and LD_LIBRARY_PATH that scripts/lavapipe-env prints)"
+            )
+        })?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("mdl-preview"),
+            required_features: wgpu::Features::empty(),
+            required_limits: wgpu::Limits::downlevel_defaults(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .map_err(|error| format!("the GPU device cannot be opened: {error}"))?;
+        Ok(Gpu {
+            device,
+            queue,
+            adapter: adapter.get_info(),
+        })
+    }
+}
+
+/// What lights the scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Environment {
+    /// The same radiance from every direction (the white furnace).
+    Uniform([f32; 3]),
+    /// The built-in studio sky, scaled.
+    Sky { intensity: f32 },
+}
+
+#[derive(Clone, Debug)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub samples_per_pixel: u32,
+    pub max_depth: u32,
+    pub environment: Environment,
+    /// A grey diffuse ground plane under the object.
+    pub ground: bool,
+    pub seed: u32,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            width: 256,
+            height: 256,
+            samples_per_pixel: 64,
+            max_depth: 32,
+            environment: Environment::Sky { intensity: 1.0 },
+            ground: true,
+            seed: 0,
+        }
+    }
+}
+
+/// How the paths ended: every one started is escaped, absorbed (by the
+/// material or by Russian roulette) or stopped at the depth limit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PathCounts {
+    pub started: u64,
+    pub escaped: u64,
+    pub absorbed: u64,
+    pub depth_limit: u64,
+}
+
+impl PathCounts {
+    pub fn accounted(&self) -> u64 {
+        self.escaped + self.absorbed + self.depth_limit
+    }
+}
+
+/// A finished render: linear radiance per pixel, row by row from the top.
+pub struct Rendered {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<[f32; 3]>,
+    pub counts: PathCounts,
+    pub seconds: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct FrameUniforms {
+    width: u32,
+    height: u32,
+    sample_index: u32,
+    max_depth: u32,
+    env_mode: u32,
+    ground: u32,
+    seed: u32,
+    pad: u32,
+    env_color: [f32; 4],
+    camera_position: [f32; 4],
+    camera_forward: [f32; 4],
+    camera_right: [f32; 4],
+    camera_up: [f32; 4],
+}
+
+/// Samples per submission.
+const SAMPLES_PER_SUBMISSION: u32 = 4;
+
+/// Renders `material` on the sphere, calling `progress` with the samples
+/// done after each submission.
+pub fn render(
+    gpu: &Gpu,
+    material: &Material,
+    settings: &RenderSettings,
+    mut progress: impl FnMut(u32),
+) -> Result<Rendered, String> {
+    if settings.width == 0 || settings.height == 0 || settings.samples_per_pixel == 0 {
+        return Err("the image size and the samples per pixel must be above zero".to_string());
+    }
+    let started = Instant::now();
+    let source = crate::shader::integrator(material)?;
+    let device = &gpu.device;
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("integrator"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    // An explicit layout: a material that reads no parameter still binds
+    // the parameter buffer.
+    let storage = |binding, read_only| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("trace"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+            storage(1, true),
+            storage(2, false),
+            storage(3, false),
+        ],
+    });
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("trace"),
+        bind_group_layouts: &[Some(&layout)],
+        ..Default::default()
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("trace"),
+        layout: Some(&pipeline_layout),
+        module: &module,
+        entry_point: Some("trace"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let pixel_count = settings.width as u64 * settings.height as u64;
+    let mut parameters = material.parameter_buffer();
+    if parameters.is_empty() {
+        parameters.push([0.0; 4]);
+    }
+    let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("parameters"),
+        contents: bytemuck::cast_slice(&parameters),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+    });
+    let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("accumulation"),
+        size: pixel_count * 16,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let counters = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("path counters"),
+        contents: bytemuck::cast_slice(&[0u32; 4]),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+    });
+    let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("frame"),
+        size: std::mem::size_of::<FrameUniforms>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("trace"),
+        layout: &layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: params.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: accumulation.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 3,
+                resource: counters.as_entire_binding(),
+            },
+        ],
+    });
+    if let Some(error) = pollster::block_on(scope.pop()) {
+        return Err(format!("the GPU rejected the integrator: {error}"));
+    }
+
+    let mut frame = frame_uniforms(settings);
+    let mut done = 0;
+    while done < settings.samples_per_pixel {
+        let batch = SAMPLES_PER_SUBMISSION.min(settings.samples_per_pixel - done);
+        for sample in done..done + batch {
+            frame.sample_index = sample;
+            // Each sample's uniforms go in their own submission, as a
+            // queue write lands before the commands submitted after it.
+            gpu.queue
+                .write_buffer(&uniforms, 0, bytemuck::bytes_of(&frame));
+            let mut encoder = device.create_command_encoder(&Default::default());
+            {
+                let mut pass = encoder.begin_compute_pass(&Default::default());
+                pass.set_pipeline(&pipeline);
+                pass.set_bind_group(0, &bind_group, &[]);
+                pass.dispatch_workgroups(
+                    settings.width.div_ceil(8),
+                    settings.height.div_ceil(8),
+                    1,
+                );
+            }
+            gpu.queue.submit([encoder.finish()]);
+        }
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|error| format!("the GPU stopped: {error}"))?;
+        done += batch;
+        progress(done);
+    }
+
+    let sums: Vec<[f32; 4]> = read_back(gpu, &accumulation)?;
+    let counts: Vec<u32> = read_back(gpu, &counters)?;
+    let pixels = sums
+        .iter()
+        .map(|sum| {
+            let n = sum[3].max(1.0);
+            [sum[0] / n, sum[1] / n, sum[2] / n]
+        })
+        .collect();
+    Ok(Rendered {
+        width: settings.width,
+        height: settings.height,
+        pixels,
+        counts: PathCounts {
+            started: counts[0] as u64,
+            escaped: counts[1] as u64,
+            absorbed: counts[2] as u64,
+            depth_limit: counts[3] as u64,
+        },
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
+    let (env_mode, env_color) = match settings.environment {
+        Environment::Uniform([r, g, b]) => (0, [r, g, b, 0.0]),
+        Environment::Sky { intensity } => (1, [intensity, intensity, intensity, 0.0]),
+    };
+    // A camera on +z, a little above, looking at the sphere.
+    let position = [0.0f32, 0.35, 3.4];
+    let target = [0.0f32, 0.0, 0.0];
+    let forward = normalize(sub(target, position));
+    let right = normalize(cross(forward, [0.0, 1.0, 0.0]));
+    let up = cross(right, forward);
+    let tan_half_fov = (20.0f32).to_radians().tan();
+    FrameUniforms {
+        width: settings.width,
+        height: settings.height,
+        sample_index: 0,
+        max_depth: settings.max_depth,
+        env_mode,
+        ground: settings.ground as u32,
+        seed: settings.seed,
+        pad: 0,
+        env_color,
+        camera_position: [position[0], position[1], position[2], 0.0],
+        camera_forward: [forward[0], forward[1], forward[2], tan_half_fov],
+        camera_right: [right[0], right[1], right[2], 0.0],
+        camera_up: [up[0], up[1], up[2], 0.0],
+    }
+}
+
+fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn normalize(a: [f32; 3]) -> [f32; 3] {
+    let length = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    [a[0] / length, a[1] / length, a[2] / length]
+}
+
+/// Copies a storage buffer to the CPU.
+fn read_back<T: Pod>(gpu: &Gpu, buffer: &wgpu::Buffer) -> Result<Vec<T>, String> {
+    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("read back"),
+        size: buffer.size(),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, buffer.size());
+    gpu.queue.submit([encoder.finish()]);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    staging.map_async(wgpu::MapMode::Read, .., move |result| {
+        let _ = sender.send(result);
+    });
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|error| format!("the GPU stopped: {error}"))?;
+    receiver
+        .recv()
+        .map_err(|_| "the read-back was dropped".to_string())?
+        .map_err(|error| format!("the read-back failed: {error}"))?;
+    let view = staging
+        .get_mapped_range(..)
+        .map_err(|error| format!("the read-back failed: {error:?}"))?;
+    let values = bytemuck::cast_slice(&view).to_vec();
+    drop(view);
+    staging.unmap();
+    Ok(values)
+}

@@ -1,0 +1,336 @@
+// The path tracer: one sample per pixel per dispatch, accumulated. Next-
+// event estimation of the environment (cosine-weighted about the normal)
+// combined with BSDF sampling by multiple importance sampling (power
+// heuristic), Russian roulette after three bounces. Every path ends in one
+// of three counters (escaped, absorbed, depth limit) beside the count of
+// paths started, so that a test can tell that none was lost.
+//
+// The scene: the material on a unit sphere at the origin, optionally above
+// a grey diffuse ground plane at y = -1.
+
+struct Frame {
+    width: u32,
+    height: u32,
+    sample_index: u32,
+    max_depth: u32,
+    env_mode: u32,
+    ground: u32,
+    seed: u32,
+    pad: u32,
+    env_color: vec4<f32>,
+    camera_position: vec4<f32>,
+    // xyz: forward; w: tan(vertical fov / 2).
+    camera_forward: vec4<f32>,
+    camera_right: vec4<f32>,
+    camera_up: vec4<f32>,
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<storage, read> params: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read_write> accumulation: array<vec4<f32>>;
+// started, escaped, absorbed, depth limit.
+@group(0) @binding(3) var<storage, read_write> counters: array<atomic<u32>, 4>;
+
+const COUNT_STARTED: u32 = 0u;
+const COUNT_ESCAPED: u32 = 1u;
+const COUNT_ABSORBED: u32 = 2u;
+const COUNT_DEPTH_LIMIT: u32 = 3u;
+
+const HIT_NONE: u32 = 0u;
+const HIT_SPHERE: u32 = 1u;
+const HIT_GROUND: u32 = 2u;
+
+var<private> rng_state: u32;
+
+fn pcg(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+fn random() -> f32 {
+    rng_state = pcg(rng_state);
+    return f32(rng_state >> 8u) * (1.0 / 16777216.0);
+}
+
+fn random3() -> vec3<f32> {
+    return vec3<f32>(random(), random(), random());
+}
+
+fn luminance(c: vec3<f32>) -> f32 {
+    return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
+}
+
+// A studio-like sky: a dim floor, a brighter zenith, and a bright key
+// region up and to the right.
+fn sky(dir: vec3<f32>) -> vec3<f32> {
+    let up = clamp(dir.y * 0.5 + 0.5, 0.0, 1.0);
+    let base = mix(vec3<f32>(0.08, 0.08, 0.09), vec3<f32>(0.75, 0.8, 0.9), up);
+    let key = normalize(vec3<f32>(0.6, 0.7, 0.4));
+    let k = max(0.0, dot(dir, key));
+    return base + vec3<f32>(6.0, 5.6, 5.0) * pow(k, 64.0);
+}
+
+fn environment(dir: vec3<f32>) -> vec3<f32> {
+    if frame.env_mode == 0u {
+        return frame.env_color.xyz;
+    }
+    return sky(dir) * frame.env_color.xyz;
+}
+
+struct Hit {
+    kind: u32,
+    t: f32,
+    position: vec3<f32>,
+    normal: vec3<f32>,
+}
+
+fn intersect(origin: vec3<f32>, dir: vec3<f32>) -> Hit {
+    var hit = Hit(HIT_NONE, 1e30, vec3<f32>(0.0), vec3<f32>(0.0, 1.0, 0.0));
+    // The unit sphere.
+    let b = dot(origin, dir);
+    let c = dot(origin, origin) - 1.0;
+    let disc = b * b - c;
+    if disc > 0.0 {
+        let root = sqrt(disc);
+        var t = -b - root;
+        if t <= 1e-4 {
+            t = -b + root;
+        }
+        if t > 1e-4 && t < hit.t {
+            let p = origin + t * dir;
+            hit = Hit(HIT_SPHERE, t, p, normalize(p));
+        }
+    }
+    if frame.ground != 0u && dir.y < 0.0 {
+        let t = (-1.0 - origin.y) / dir.y;
+        if t > 1e-4 && t < hit.t {
+            hit = Hit(HIT_GROUND, t, origin + t * dir, vec3<f32>(0.0, 1.0, 0.0));
+        }
+    }
+    return hit;
+}
+
+fn frame_of(n: vec3<f32>) -> mat3x3<f32> {
+    var a = vec3<f32>(1.0, 0.0, 0.0);
+    if abs(n.x) > 0.9 {
+        a = vec3<f32>(0.0, 1.0, 0.0);
+    }
+    let t = normalize(cross(a, n));
+    let b = cross(n, t);
+    return mat3x3<f32>(t, b, n);
+}
+
+fn to_local(m: mat3x3<f32>, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot(v, m[0]), dot(v, m[1]), dot(v, m[2]));
+}
+
+fn power_heuristic(a: f32, b: f32) -> f32 {
+    let a2 = a * a;
+    let b2 = b * b;
+    if a2 + b2 <= 0.0 {
+        return 0.0;
+    }
+    return a2 / (a2 + b2);
+}
+
+// What the material scatters from wo to wi over its non-delta lobes, and
+// the density with which the lobe choice and lobe sampling produce wi.
+struct Scattering {
+    value: vec3<f32>,
+    pdf: f32,
+}
+
+fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32) -> Scattering {
+    var value = vec3<f32>(0.0);
+    var pdf = 0.0;
+    for (var lobe = 0u; lobe < LOBE_COUNT; lobe++) {
+        if lobe_is_delta(lobe) {
+            continue;
+        }
+        let weight = lobe_weight(lobe, wo.z);
+        value += weight * lobe_eval(lobe, wo, wi);
+        pdf += luminance(weight) / selection_total * lobe_pdf(lobe, wo, wi);
+    }
+    return Scattering(value, pdf);
+}
+
+fn end_path(counter: u32) {
+    atomicAdd(&counters[counter], 1u);
+}
+
+@compute @workgroup_size(8, 8)
+fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= frame.width || id.y >= frame.height {
+        return;
+    }
+    let pixel = id.y * frame.width + id.x;
+    rng_state = pcg(pixel ^ pcg(frame.sample_index * 9781u + frame.seed));
+    atomicAdd(&counters[COUNT_STARTED], 1u);
+
+    let aspect = f32(frame.width) / f32(frame.height);
+    let ndc = vec2<f32>(
+        (f32(id.x) + random()) / f32(frame.width) * 2.0 - 1.0,
+        1.0 - (f32(id.y) + random()) / f32(frame.height) * 2.0,
+    );
+    let tan_half = frame.camera_forward.w;
+    var dir = normalize(
+        frame.camera_forward.xyz
+            + ndc.x * tan_half * aspect * frame.camera_right.xyz
+            + ndc.y * tan_half * frame.camera_up.xyz,
+    );
+    var origin = frame.camera_position.xyz;
+    var throughput = vec3<f32>(1.0);
+    var radiance = vec3<f32>(0.0);
+    // The density with which NEE would have found the direction of the
+    // last bounce; 0 after the camera and after delta lobes.
+    var light_pdf = 0.0;
+    var bsdf_pdf = 0.0;
+    var ended = false;
+
+    for (var depth = 0u; depth < frame.max_depth; depth++) {
+        let hit = intersect(origin, dir);
+        if hit.kind == HIT_NONE {
+            var weight = 1.0;
+            if light_pdf > 0.0 {
+                weight = power_heuristic(bsdf_pdf, light_pdf);
+            }
+            radiance += throughput * environment(dir) * weight;
+            end_path(COUNT_ESCAPED);
+            ended = true;
+            break;
+        }
+        let outside = dot(dir, hit.normal) < 0.0;
+        var n = hit.normal;
+        if !outside {
+            n = -n;
+        }
+        let basis = frame_of(n);
+        let wo = to_local(basis, -dir);
+        let position = hit.position + n * 1e-4;
+
+        if hit.kind == HIT_GROUND {
+            // The ground: a grey Lambertian, with the same estimators.
+            let albedo = vec3<f32>(0.5);
+            let wl = cosine_hemisphere(vec2<f32>(random(), random()));
+            let light_dir = basis * wl;
+            if intersect(position, light_dir).kind == HIT_NONE {
+                // Cosine-sampled light and BSDF coincide: weight 1/2 each.
+                radiance += throughput * albedo * environment(light_dir) * 0.5;
+            }
+            let wi = cosine_hemisphere(vec2<f32>(random(), random()));
+            throughput *= albedo;
+            light_pdf = wi.z / PI;
+            bsdf_pdf = wi.z / PI;
+            dir = basis * wi;
+            origin = position;
+        } else {
+            // Cut-out opacity: the path passes through the rest.
+            if random() >= material_cutout() {
+                origin = hit.position + dir * 1e-4;
+                light_pdf = 0.0;
+                continue;
+            }
+            if outside {
+                radiance += throughput * material_emission();
+            }
+            var eta = material_ior();
+            if !outside {
+                eta = 1.0 / eta;
+            }
+            if THIN_WALLED {
+                eta = material_ior();
+            }
+            var selection_total = 0.0;
+            var has_smooth = false;
+            for (var lobe = 0u; lobe < LOBE_COUNT; lobe++) {
+                selection_total += luminance(lobe_weight(lobe, wo.z));
+                if !lobe_is_delta(lobe) {
+                    has_smooth = true;
+                }
+            }
+            if selection_total <= 0.0 {
+                end_path(COUNT_ABSORBED);
+                ended = true;
+                break;
+            }
+            // Next-event estimation of the environment.
+            if has_smooth {
+                let wl = cosine_hemisphere(vec2<f32>(random(), random()));
+                let pdf_l = wl.z / PI;
+                let s = scattering(wo, wl, selection_total);
+                if pdf_l > 0.0 && luminance(s.value) > 0.0 {
+                    let light_dir = basis * wl;
+                    if intersect(position, light_dir).kind == HIT_NONE {
+                        radiance += throughput * s.value * environment(light_dir)
+                            * (power_heuristic(pdf_l, s.pdf) / pdf_l);
+                    }
+                }
+            }
+            // Choose a lobe by its weight's luminance, then sample it.
+            // Rounding may leave `pick` past the last lobe: the last lobe
+            // with a weight takes it then.
+            var pick = random() * selection_total;
+            var chosen = LOBE_COUNT;
+            var last_weighted = LOBE_COUNT;
+            for (var lobe = 0u; lobe < LOBE_COUNT; lobe++) {
+                let w = luminance(lobe_weight(lobe, wo.z));
+                if w > 0.0 {
+                    last_weighted = lobe;
+                    if chosen == LOBE_COUNT && pick < w {
+                        chosen = lobe;
+                    }
+                }
+                pick -= w;
+            }
+            if chosen == LOBE_COUNT {
+                chosen = last_weighted;
+            }
+            let sample = lobe_sample(chosen, wo, random3(), eta);
+            if !sample.valid {
+                end_path(COUNT_ABSORBED);
+                ended = true;
+                break;
+            }
+            if sample.delta {
+                let weight = lobe_weight(chosen, wo.z);
+                throughput *= weight * sample.weight * (selection_total / luminance(weight));
+                light_pdf = 0.0;
+            } else {
+                let s = scattering(wo, sample.wi, selection_total);
+                if s.pdf <= 0.0 {
+                    end_path(COUNT_ABSORBED);
+                    ended = true;
+                    break;
+                }
+                throughput *= s.value / s.pdf;
+                bsdf_pdf = s.pdf;
+                light_pdf = max(sample.wi.z, 0.0) / PI;
+            }
+            dir = basis * sample.wi;
+            if sample.wi.z < 0.0 {
+                origin = hit.position - n * 1e-4;
+            } else {
+                origin = position;
+            }
+        }
+        if luminance(throughput) <= 0.0 {
+            end_path(COUNT_ABSORBED);
+            ended = true;
+            break;
+        }
+        if depth >= 3u {
+            let q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
+            if random() >= q {
+                end_path(COUNT_ABSORBED);
+                ended = true;
+                break;
+            }
+            throughput /= q;
+        }
+    }
+    if !ended {
+        end_path(COUNT_DEPTH_LIMIT);
+    }
+    accumulation[pixel] += vec4<f32>(radiance, 1.0);
+}

@@ -1,0 +1,70 @@
+//! The white furnace (on the GPU; lavapipe on machines without one, see
+//! scripts/install-lavapipe.sh): lossless materials on the sphere under a
+//! uniform white environment render 1.0 in every region, and every path
+//! that starts ends escaped, absorbed or at the depth limit. The path
+//! count is what catches a driver that silently loses samples (Debian's
+//! lavapipe 22.3 does).
+
+use mdl_preview::builtins::builtin;
+use mdl_preview::render::{Environment, Gpu, RenderSettings, render};
+
+const SIZE: u32 = 64;
+const SPP: u32 = 256;
+
+fn furnace(name: &str) {
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let material = builtin(name).unwrap();
+    let settings = RenderSettings {
+        width: SIZE,
+        height: SIZE,
+        samples_per_pixel: SPP,
+        max_depth: 64,
+        environment: Environment::Uniform([1.0; 3]),
+        ground: false,
+        seed: 7,
+    };
+    let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
+    let counts = rendered.counts;
+    assert_eq!(
+        counts.started,
+        (SIZE * SIZE * SPP) as u64,
+        "{name}: {counts:?}"
+    );
+    assert_eq!(counts.accounted(), counts.started, "{name}: {counts:?}");
+    // 4x4 regions of 16x16 pixels; the sphere covers the middle ones.
+    for region_y in 0..4 {
+        for region_x in 0..4 {
+            let mut sum = [0.0f64; 3];
+            for y in region_y * 16..(region_y + 1) * 16 {
+                for x in region_x * 16..(region_x + 1) * 16 {
+                    let pixel = rendered.pixels[(y * SIZE + x) as usize];
+                    for channel in 0..3 {
+                        sum[channel] += pixel[channel] as f64;
+                    }
+                }
+            }
+            for (channel, total) in sum.iter().enumerate() {
+                let mean = total / 256.0;
+                assert!(
+                    (mean - 1.0).abs() < 0.01,
+                    "{name}: region ({region_x}, {region_y}) channel {channel} has mean {mean}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_white_diffuse_sphere_vanishes_in_the_furnace() {
+    furnace("furnace-diffuse");
+}
+
+#[test]
+fn a_perfect_mirror_vanishes_in_the_furnace() {
+    furnace("furnace-specular");
+}
+
+#[test]
+fn clear_glass_vanishes_in_the_furnace() {
+    furnace("furnace-glass");
+}

@@ -1,0 +1,95 @@
+//! `mdl-preview render` as a process: a PNG and a linear EXR of the asked
+//! size, and clear errors.
+
+use std::process::Command;
+
+fn preview(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_mdl-preview"))
+        .args(args)
+        .output()
+        .expect("mdl-preview runs")
+}
+
+#[test]
+fn renders_png_and_exr_of_the_asked_size() {
+    let dir = std::env::temp_dir().join(format!("mdl-preview-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("ball.png");
+    let output = preview(&[
+        "render",
+        "--builtin",
+        "plastic",
+        "--spp",
+        "4",
+        "--size",
+        "40x24",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (40, 24));
+
+    // In the furnace, a linear EXR holds 1.0 for the white diffuse sphere.
+    let exr = dir.join("furnace.exr");
+    let output = preview(&[
+        "render",
+        "--builtin",
+        "furnace-diffuse",
+        "--furnace",
+        "--spp",
+        "64",
+        "--size",
+        "16x16",
+        "--tonemap",
+        "none",
+        "-o",
+        exr.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let linear = image::open(&exr).unwrap().into_rgb32f();
+    let mean: f32 = linear.pixels().map(|p| p.0[1]).sum::<f32>() / 256.0;
+    assert!((mean - 1.0).abs() < 0.02, "{mean}");
+}
+
+#[test]
+fn unknown_materials_and_bad_sizes_are_errors() {
+    let output = preview(&["render", "--builtin", "unobtainium", "-o", "/tmp/x.png"]);
+    assert_eq!(output.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("no built-in material `unobtainium`") && message.contains("furnace-glass"),
+        "{message}"
+    );
+    let output = preview(&[
+        "render",
+        "--builtin",
+        "plastic",
+        "--size",
+        "0x10",
+        "-o",
+        "/tmp/x.png",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let output = preview(&[
+        "render",
+        "--builtin",
+        "plastic",
+        "--spp",
+        "1",
+        "--size",
+        "4x4",
+        "-o",
+        "/tmp/x.bmp",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("write .png or .exr"));
+}
