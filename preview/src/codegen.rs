@@ -99,6 +99,20 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     .unwrap();
     writeln!(
         out,
+        "fn lobe_tint(lobe: u32) -> vec3<f32> {{\n{}}}",
+        cases(
+            &|lobe| match &lobe.kind {
+                LobeKind::DiffuseReflection { tint, .. }
+                | LobeKind::DiffuseTransmission { tint }
+                | LobeKind::Specular { tint, .. }
+                | LobeKind::Ggx { tint, .. } => format!("return {tint};"),
+            },
+            "return vec3<f32>(0.0);"
+        )
+    )
+    .unwrap();
+    writeln!(
+        out,
         "fn lobe_is_delta(lobe: u32) -> bool {{\n{}}}",
         cases(
             &|lobe| format!("return {};", lobe.kind.is_delta()),

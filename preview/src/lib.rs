@@ -11,4 +11,5 @@ pub mod codegen;
 pub mod material;
 pub mod output;
 pub mod render;
+pub mod scene;
 pub mod shader;

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use mdl_preview::material::Material;
 use mdl_preview::output::ToneMap;
-use mdl_preview::render::{Environment, Gpu, RenderSettings};
+use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, View};
 
 #[derive(Parser)]
 #[command(
@@ -18,6 +18,13 @@ use mdl_preview::render::{Environment, Gpu, RenderSettings};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum AovArg {
+    Beauty,
+    Albedo,
+    Normal,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -54,6 +61,14 @@ enum Command {
         /// A uniform white environment and no ground (the white furnace).
         #[arg(long)]
         furnace: bool,
+        /// Show the material on the analytic sphere instead of the shader
+        /// ball.
+        #[arg(long)]
+        sphere: bool,
+        /// What to show: the rendered image, or the albedo or shading
+        /// normal of the first surface.
+        #[arg(long, value_enum, default_value = "beauty")]
+        aov: AovArg,
         /// The longest path, in bounces.
         #[arg(long, default_value_t = 32)]
         max_depth: u32,
@@ -104,6 +119,8 @@ fn run(cli: Cli) -> Result<(), String> {
             tonemap,
             exposure,
             furnace,
+            sphere,
+            aov,
             max_depth,
             output,
         } => {
@@ -123,6 +140,16 @@ fn run(cli: Cli) -> Result<(), String> {
                 (None, None) => return Err("name a --builtin or a --material".to_string()),
             };
             let settings = RenderSettings {
+                shape: if sphere {
+                    Shape::Sphere
+                } else {
+                    Shape::ShaderBall
+                },
+                view: match aov {
+                    AovArg::Beauty => View::Beauty,
+                    AovArg::Albedo => View::Albedo,
+                    AovArg::Normal => View::Normal,
+                },
                 width: size.0,
                 height: size.1,
                 samples_per_pixel: spp,
@@ -154,13 +181,14 @@ fn run(cli: Cli) -> Result<(), String> {
             mdl_preview::output::write(&rendered, &output, exposure, tone_map)?;
             let samples = rendered.counts.started as f64;
             eprintln!(
-                "{}: {}x{} at {spp} spp on {} in {:.2} s ({:.2} Msamples/s)",
+                "{}: {}x{} at {spp} spp on {} in {:.2} s ({:.2} Msamples/s, {:.2} Mrays/s)",
                 output.display(),
                 rendered.width,
                 rendered.height,
                 gpu.adapter.name,
                 rendered.seconds,
-                samples / rendered.seconds / 1e6
+                samples / rendered.seconds / 1e6,
+                rendered.counts.rays as f64 / rendered.seconds / 1e6
             );
             Ok(())
         }

@@ -10,6 +10,7 @@ use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use crate::material::Material;
+use crate::scene::{Bvh, Mesh};
 
 /// The device the renderer runs on, found without a window.
 pub struct Gpu {
@@ -38,7 +39,9 @@ impl Gpu {
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("mdl-preview"),
             required_features: wgpu::Features::empty(),
-            required_limits: wgpu::Limits::downlevel_defaults(),
+            // The integrator binds seven buffers, more than the downlevel
+            // defaults allow; lavapipe and desktop GPUs offer them.
+            required_limits: adapter.limits(),
             experimental_features: wgpu::ExperimentalFeatures::disabled(),
             memory_hints: wgpu::MemoryHints::Performance,
             trace: wgpu::Trace::Off,
@@ -61,8 +64,33 @@ pub enum Environment {
     Sky { intensity: f32 },
 }
 
+/// What the material is shown on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// The analytic unit sphere.
+    Sphere,
+    /// The shader ball (`scene::Mesh::shader_ball`), traced through its
+    /// hierarchy.
+    ShaderBall,
+}
+
+/// What the image shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum View {
+    /// The path-traced image.
+    #[default]
+    Beauty,
+    /// The albedo of the first surface (the sum of its lobes' weighted
+    /// tints).
+    Albedo,
+    /// The first surface's shading normal, mapped from [-1, 1] to [0, 1].
+    Normal,
+}
+
 #[derive(Clone, Debug)]
 pub struct RenderSettings {
+    pub shape: Shape,
+    pub view: View,
     pub width: u32,
     pub height: u32,
     pub samples_per_pixel: u32,
@@ -76,6 +104,8 @@ pub struct RenderSettings {
 impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
+            shape: Shape::ShaderBall,
+            view: View::Beauty,
             width: 256,
             height: 256,
             samples_per_pixel: 64,
@@ -91,6 +121,8 @@ impl Default for RenderSettings {
 /// material or by Russian roulette) or stopped at the depth limit.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct PathCounts {
+    /// Rays traced (camera, bounce and shadow rays) by all the paths.
+    pub rays: u64,
     pub started: u64,
     pub escaped: u64,
     pub absorbed: u64,
@@ -122,8 +154,10 @@ struct FrameUniforms {
     env_mode: u32,
     ground: u32,
     seed: u32,
-    pad: u32,
+    scene: u32,
     env_color: [f32; 4],
+    scene_params: [f32; 4],
+    view: [u32; 4],
     camera_position: [f32; 4],
     camera_forward: [f32; 4],
     camera_right: [f32; 4],
@@ -180,6 +214,9 @@ pub fn render(
             storage(1, true),
             storage(2, false),
             storage(3, false),
+            storage(4, true),
+            storage(5, true),
+            storage(6, true),
         ],
     });
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -213,9 +250,28 @@ pub fn render(
     });
     let counters = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("path counters"),
-        contents: bytemuck::cast_slice(&[0u32; 4]),
+        contents: bytemuck::cast_slice(&[0u32; 5]),
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
     });
+    // The mesh, or one placeholder element of each for the sphere.
+    let bvh = match settings.shape {
+        Shape::ShaderBall => Bvh::build(&Mesh::shader_ball()),
+        Shape::Sphere => Bvh {
+            nodes: vec![Default::default()],
+            triangles: vec![[0; 4]],
+            vertices: vec![Default::default()],
+        },
+    };
+    let storage_buffer = |label, contents: &[u8]| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage: wgpu::BufferUsages::STORAGE,
+        })
+    };
+    let vertices = storage_buffer("vertices", bytemuck::cast_slice(&bvh.vertices));
+    let triangles = storage_buffer("triangles", bytemuck::cast_slice(&bvh.triangles));
+    let nodes = storage_buffer("hierarchy", bytemuck::cast_slice(&bvh.nodes));
     let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("frame"),
         size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -241,6 +297,18 @@ pub fn render(
             wgpu::BindGroupEntry {
                 binding: 3,
                 resource: counters.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 4,
+                resource: vertices.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 5,
+                resource: triangles.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 6,
+                resource: nodes.as_entire_binding(),
             },
         ],
     });
@@ -292,6 +360,7 @@ pub fn render(
         height: settings.height,
         pixels,
         counts: PathCounts {
+            rays: counts[4] as u64,
             started: counts[0] as u64,
             escaped: counts[1] as u64,
             absorbed: counts[2] as u64,
@@ -306,13 +375,10 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
         Environment::Uniform([r, g, b]) => (0, [r, g, b, 0.0]),
         Environment::Sky { intensity } => (1, [intensity, intensity, intensity, 0.0]),
     };
-    // A camera on +z, a little above, looking at the sphere.
-    let position = [0.0f32, 0.35, 3.4];
-    let target = [0.0f32, 0.0, 0.0];
-    let forward = normalize(sub(target, position));
-    let right = normalize(cross(forward, [0.0, 1.0, 0.0]));
-    let up = cross(right, forward);
-    let tan_half_fov = (20.0f32).to_radians().tan();
+    let camera = Camera::of(settings.shape);
+    let (position, forward, right, up) = (camera.position, camera.forward, camera.right, camera.up);
+    let tan_half_fov = camera.tan_half_fov;
+    let ground_height = ground_height(settings.shape);
     FrameUniforms {
         width: settings.width,
         height: settings.height,
@@ -321,12 +387,74 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
         env_mode,
         ground: settings.ground as u32,
         seed: settings.seed,
-        pad: 0,
+        scene: (settings.shape == Shape::ShaderBall) as u32,
         env_color,
+        scene_params: [ground_height, 0.0, 0.0, 0.0],
+        view: [
+            match settings.view {
+                View::Beauty => 0,
+                View::Albedo => 1,
+                View::Normal => 2,
+            },
+            0,
+            0,
+            0,
+        ],
         camera_position: [position[0], position[1], position[2], 0.0],
         camera_forward: [forward[0], forward[1], forward[2], tan_half_fov],
         camera_right: [right[0], right[1], right[2], 0.0],
         camera_up: [up[0], up[1], up[2], 0.0],
+    }
+}
+
+/// The ground plane's height under each shape.
+pub fn ground_height(shape: Shape) -> f32 {
+    match shape {
+        Shape::Sphere => -1.0,
+        Shape::ShaderBall => -1.35,
+    }
+}
+
+/// The camera: on +z, a little above, looking at the object.
+#[derive(Clone, Copy, Debug)]
+pub struct Camera {
+    pub position: [f32; 3],
+    pub forward: [f32; 3],
+    pub right: [f32; 3],
+    pub up: [f32; 3],
+    pub tan_half_fov: f32,
+}
+
+impl Camera {
+    pub fn of(shape: Shape) -> Camera {
+        let (position, target) = match shape {
+            Shape::Sphere => ([0.0f32, 0.35, 3.4], [0.0f32, 0.0, 0.0]),
+            Shape::ShaderBall => ([0.0, 0.45, 4.3], [0.0, -0.18, 0.0]),
+        };
+        let forward = normalize(sub(target, position));
+        let right = normalize(cross(forward, [0.0, 1.0, 0.0]));
+        let up = cross(right, forward);
+        Camera {
+            position,
+            forward,
+            right,
+            up,
+            tan_half_fov: 20.0f32.to_radians().tan(),
+        }
+    }
+
+    /// The ray through the centre of pixel (x, y) of a width x height
+    /// image, as the integrator's AOVs take it.
+    pub fn pixel_ray(&self, x: u32, y: u32, width: u32, height: u32) -> ([f32; 3], [f32; 3]) {
+        let aspect = width as f32 / height as f32;
+        let ndc_x = (x as f32 + 0.5) / width as f32 * 2.0 - 1.0;
+        let ndc_y = 1.0 - (y as f32 + 0.5) / height as f32 * 2.0;
+        let direction = [0, 1, 2].map(|axis| {
+            self.forward[axis]
+                + ndc_x * self.tan_half_fov * aspect * self.right[axis]
+                + ndc_y * self.tan_half_fov * self.up[axis]
+        });
+        (self.position, normalize(direction))
     }
 }
 

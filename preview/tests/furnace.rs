@@ -6,18 +6,24 @@
 //! lavapipe 22.3 does).
 
 use mdl_preview::builtins::builtin;
-use mdl_preview::render::{Environment, Gpu, RenderSettings, render};
+use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, render};
 
 const SIZE: u32 = 64;
-const SPP: u32 = 256;
 
-fn furnace(name: &str) {
+fn furnace(name: &str, shape: Shape) {
+    // The mesh costs lavapipe thirty times the sphere's time per ray.
+    let spp = match shape {
+        Shape::Sphere => 256,
+        Shape::ShaderBall => 128,
+    };
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     let material = builtin(name).unwrap();
     let settings = RenderSettings {
+        shape,
+        view: Default::default(),
         width: SIZE,
         height: SIZE,
-        samples_per_pixel: SPP,
+        samples_per_pixel: spp,
         max_depth: 64,
         environment: Environment::Uniform([1.0; 3]),
         ground: false,
@@ -27,7 +33,7 @@ fn furnace(name: &str) {
     let counts = rendered.counts;
     assert_eq!(
         counts.started,
-        (SIZE * SIZE * SPP) as u64,
+        (SIZE * SIZE * spp) as u64,
         "{name}: {counts:?}"
     );
     assert_eq!(counts.accounted(), counts.started, "{name}: {counts:?}");
@@ -56,15 +62,22 @@ fn furnace(name: &str) {
 
 #[test]
 fn a_white_diffuse_sphere_vanishes_in_the_furnace() {
-    furnace("furnace-diffuse");
+    furnace("furnace-diffuse", Shape::Sphere);
+}
+
+/// Any shape vanishes when its material is white and diffuse, the inset
+/// band and the pedestal's corners included.
+#[test]
+fn a_white_diffuse_shader_ball_vanishes_in_the_furnace() {
+    furnace("furnace-diffuse", Shape::ShaderBall);
 }
 
 #[test]
 fn a_perfect_mirror_vanishes_in_the_furnace() {
-    furnace("furnace-specular");
+    furnace("furnace-specular", Shape::Sphere);
 }
 
 #[test]
 fn clear_glass_vanishes_in_the_furnace() {
-    furnace("furnace-glass");
+    furnace("furnace-glass", Shape::Sphere);
 }

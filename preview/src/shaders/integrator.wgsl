@@ -5,8 +5,9 @@
 // of three counters (escaped, absorbed, depth limit) beside the count of
 // paths started, so that a test can tell that none was lost.
 //
-// The scene: the material on a unit sphere at the origin, optionally above
-// a grey diffuse ground plane at y = -1.
+// The scene: the material on the unit sphere at the origin or on a mesh
+// (the shader ball) through its hierarchy, optionally above a grey
+// diffuse ground plane.
 
 struct Frame {
     width: u32,
@@ -16,8 +17,14 @@ struct Frame {
     env_mode: u32,
     ground: u32,
     seed: u32,
-    pad: u32,
+    // 0: the analytic unit sphere; 1: the mesh in the buffers below.
+    scene: u32,
     env_color: vec4<f32>,
+    // x: the ground plane's height.
+    scene_params: vec4<f32>,
+    // x: 0 the rendered image, 1 the albedo, 2 the shading normal (AOVs,
+    // taken at the pixel centre).
+    view: vec4<u32>,
     camera_position: vec4<f32>,
     // xyz: forward; w: tan(vertical fov / 2).
     camera_forward: vec4<f32>,
@@ -28,13 +35,37 @@ struct Frame {
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var<storage, read> params: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> accumulation: array<vec4<f32>>;
-// started, escaped, absorbed, depth limit.
-@group(0) @binding(3) var<storage, read_write> counters: array<atomic<u32>, 4>;
+// started, escaped, absorbed, depth limit; and the rays traced.
+@group(0) @binding(3) var<storage, read_write> counters: array<atomic<u32>, 5>;
+
+struct Vertex {
+    // xyz: position; w: u.
+    position: vec4<f32>,
+    // xyz: normal; w: v.
+    normal: vec4<f32>,
+    tangent: vec4<f32>,
+}
+
+// An inner node's left child follows it, `first` is its right child; a
+// leaf holds `count` triangles from `first`.
+struct Node {
+    min: vec3<f32>,
+    first: u32,
+    max: vec3<f32>,
+    count: u32,
+}
+
+@group(0) @binding(4) var<storage, read> vertices: array<Vertex>;
+@group(0) @binding(5) var<storage, read> triangles: array<vec4<u32>>;
+@group(0) @binding(6) var<storage, read> nodes: array<Node>;
 
 const COUNT_STARTED: u32 = 0u;
 const COUNT_ESCAPED: u32 = 1u;
 const COUNT_ABSORBED: u32 = 2u;
 const COUNT_DEPTH_LIMIT: u32 = 3u;
+const COUNT_RAYS: u32 = 4u;
+
+var<private> rays_traced: u32;
 
 const HIT_NONE: u32 = 0u;
 const HIT_SPHERE: u32 = 1u;
@@ -85,13 +116,120 @@ struct Hit {
     normal: vec3<f32>,
 }
 
+// Where the ray enters the node's box, or 1e30 when it misses it before
+// `limit`.
+fn slab(node: Node, origin: vec3<f32>, inv_dir: vec3<f32>, limit: f32) -> f32 {
+    let t0 = (node.min - origin) * inv_dir;
+    let t1 = (node.max - origin) * inv_dir;
+    let near = max(max(min(t0.x, t1.x), min(t0.y, t1.y)), max(min(t0.z, t1.z), 0.0));
+    let far = min(min(max(t0.x, t1.x), max(t0.y, t1.y)), min(max(t0.z, t1.z), limit));
+    if near <= far {
+        return near;
+    }
+    return 1e30;
+}
+
+// The nearest triangle of the mesh (or, with `any`, the first found), by
+// the hierarchy, nearer child first (Moller-Trumbore per triangle), with
+// the shading normal interpolated.
+fn intersect_mesh(origin: vec3<f32>, dir: vec3<f32>, limit: f32, any: bool) -> Hit {
+    var hit = Hit(HIT_NONE, limit, vec3<f32>(0.0), vec3<f32>(0.0, 1.0, 0.0));
+    var best_triangle = 0u;
+    var best_uv = vec2<f32>(0.0);
+    let inv_dir = 1.0 / dir;
+    var stack: array<u32, 64>;
+    var top = 1u;
+    stack[0] = 0u;
+    while top > 0u {
+        top -= 1u;
+        let index = stack[top];
+        let node = nodes[index];
+        if slab(node, origin, inv_dir, hit.t) >= 1e30 {
+            continue;
+        }
+        if node.count > 0u {
+            for (var i = node.first; i < node.first + node.count; i++) {
+                let tri = triangles[i];
+                let p0 = vertices[tri.x].position.xyz;
+                let e1 = vertices[tri.y].position.xyz - p0;
+                let e2 = vertices[tri.z].position.xyz - p0;
+                let q = cross(dir, e2);
+                let det = dot(e1, q);
+                if abs(det) < 1e-12 {
+                    continue;
+                }
+                let inv = 1.0 / det;
+                let s = origin - p0;
+                let u = dot(s, q) * inv;
+                let r = cross(s, e1);
+                let v = dot(dir, r) * inv;
+                let t = dot(e2, r) * inv;
+                if u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 1e-4 && t < hit.t {
+                    hit.kind = HIT_SPHERE;
+                    hit.t = t;
+                    best_triangle = i;
+                    best_uv = vec2<f32>(u, v);
+                }
+            }
+            if any && hit.kind != HIT_NONE {
+                break;
+            }
+        } else if top + 2u <= 64u {
+            // The farther child goes on the stack first.
+            let left = index + 1u;
+            let right = node.first;
+            let near_left = slab(nodes[left], origin, inv_dir, hit.t);
+            let near_right = slab(nodes[right], origin, inv_dir, hit.t);
+            if near_left <= near_right {
+                if near_right < 1e30 {
+                    stack[top] = right;
+                    top += 1u;
+                }
+                if near_left < 1e30 {
+                    stack[top] = left;
+                    top += 1u;
+                }
+            } else {
+                if near_left < 1e30 {
+                    stack[top] = left;
+                    top += 1u;
+                }
+                stack[top] = right;
+                top += 1u;
+            }
+        }
+    }
+    if hit.kind != HIT_NONE {
+        let tri = triangles[best_triangle];
+        let w = 1.0 - best_uv.x - best_uv.y;
+        let n = w * vertices[tri.x].normal.xyz + best_uv.x * vertices[tri.y].normal.xyz
+            + best_uv.y * vertices[tri.z].normal.xyz;
+        hit.position = origin + hit.t * dir;
+        hit.normal = normalize(n);
+    }
+    return hit;
+}
+
 fn intersect(origin: vec3<f32>, dir: vec3<f32>) -> Hit {
+    return trace_ray(origin, dir, false);
+}
+
+// Whether anything blocks the ray (a shadow ray: any hit will do).
+fn occluded(origin: vec3<f32>, dir: vec3<f32>) -> bool {
+    return trace_ray(origin, dir, true).kind != HIT_NONE;
+}
+
+fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, any: bool) -> Hit {
+    rays_traced += 1u;
     var hit = Hit(HIT_NONE, 1e30, vec3<f32>(0.0), vec3<f32>(0.0, 1.0, 0.0));
+    if frame.scene == 1u {
+        hit = intersect_mesh(origin, dir, 1e30, any);
+    }
     // The unit sphere.
     let b = dot(origin, dir);
     let c = dot(origin, origin) - 1.0;
     let disc = b * b - c;
-    if disc > 0.0 {
+    if frame.scene == 0u && disc > 0.0 {
         let root = sqrt(disc);
         var t = -b - root;
         if t <= 1e-4 {
@@ -103,7 +241,7 @@ fn intersect(origin: vec3<f32>, dir: vec3<f32>) -> Hit {
         }
     }
     if frame.ground != 0u && dir.y < 0.0 {
-        let t = (-1.0 - origin.y) / dir.y;
+        let t = (frame.scene_params.x - origin.y) / dir.y;
         if t > 1e-4 && t < hit.t {
             hit = Hit(HIT_GROUND, t, origin + t * dir, vec3<f32>(0.0, 1.0, 0.0));
         }
@@ -166,12 +304,17 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let pixel = id.y * frame.width + id.x;
     rng_state = pcg(pixel ^ pcg(frame.sample_index * 9781u + frame.seed));
+    rays_traced = 0u;
     atomicAdd(&counters[COUNT_STARTED], 1u);
 
     let aspect = f32(frame.width) / f32(frame.height);
+    var jitter = vec2<f32>(random(), random());
+    if frame.view.x != 0u {
+        jitter = vec2<f32>(0.5);
+    }
     let ndc = vec2<f32>(
-        (f32(id.x) + random()) / f32(frame.width) * 2.0 - 1.0,
-        1.0 - (f32(id.y) + random()) / f32(frame.height) * 2.0,
+        (f32(id.x) + jitter.x) / f32(frame.width) * 2.0 - 1.0,
+        1.0 - (f32(id.y) + jitter.y) / f32(frame.height) * 2.0,
     );
     let tan_half = frame.camera_forward.w;
     var dir = normalize(
@@ -188,6 +331,30 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
     var bsdf_pdf = 0.0;
     var ended = false;
 
+    if frame.view.x != 0u {
+        // An AOV: what the camera ray meets, without transport.
+        let hit = intersect(origin, dir);
+        var value = vec3<f32>(0.0);
+        if hit.kind == HIT_SPHERE {
+            if frame.view.x == 2u {
+                value = hit.normal * 0.5 + vec3<f32>(0.5);
+            } else {
+                let cos_o = abs(dot(dir, hit.normal));
+                for (var lobe = 0u; lobe < LOBE_COUNT; lobe++) {
+                    value += lobe_weight(lobe, cos_o) * lobe_tint(lobe);
+                }
+            }
+        } else if hit.kind == HIT_GROUND {
+            if frame.view.x == 2u {
+                value = hit.normal * 0.5 + vec3<f32>(0.5);
+            } else {
+                value = vec3<f32>(0.5);
+            }
+        }
+        end_path(COUNT_ESCAPED);
+        accumulation[pixel] += vec4<f32>(value, 1.0);
+        return;
+    }
     for (var depth = 0u; depth < frame.max_depth; depth++) {
         let hit = intersect(origin, dir);
         if hit.kind == HIT_NONE {
@@ -214,7 +381,7 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
             let albedo = vec3<f32>(0.5);
             let wl = cosine_hemisphere(vec2<f32>(random(), random()));
             let light_dir = basis * wl;
-            if intersect(position, light_dir).kind == HIT_NONE {
+            if !occluded(position, light_dir) {
                 // Cosine-sampled light and BSDF coincide: weight 1/2 each.
                 radiance += throughput * albedo * environment(light_dir) * 0.5;
             }
@@ -261,7 +428,7 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
                 let s = scattering(wo, wl, selection_total);
                 if pdf_l > 0.0 && luminance(s.value) > 0.0 {
                     let light_dir = basis * wl;
-                    if intersect(position, light_dir).kind == HIT_NONE {
+                    if !occluded(position, light_dir) {
                         radiance += throughput * s.value * environment(light_dir)
                             * (power_heuristic(pdf_l, s.pdf) / pdf_l);
                     }
@@ -332,5 +499,6 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
     if !ended {
         end_path(COUNT_DEPTH_LIMIT);
     }
+    atomicAdd(&counters[COUNT_RAYS], rays_traced);
     accumulation[pixel] += vec4<f32>(radiance, 1.0);
 }

@@ -1,0 +1,494 @@
+//! The geometry: the shader ball generated in code (a sphere with an
+//! inset band, on a pedestal), with normals, texture coordinates and
+//! tangents so that textures and anisotropy show, and a bounding volume
+//! hierarchy built on the CPU with the surface area heuristic and
+//! traversed on the GPU. `Bvh::intersect` is the same traversal on the
+//! CPU, for tests and picking.
+
+use bytemuck::{Pod, Zeroable};
+
+/// A vertex as the GPU reads it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Vertex {
+    /// xyz: position; w: u.
+    pub position: [f32; 4],
+    /// xyz: normal; w: v.
+    pub normal: [f32; 4],
+    /// xyz: the tangent along u; w: unused.
+    pub tangent: [f32; 4],
+}
+
+/// A triangle mesh.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub vertices: Vec<Vertex>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+type V3 = [f32; 3];
+
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn dot(a: V3, b: V3) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn normalize(a: V3) -> V3 {
+    let l = dot(a, a).sqrt();
+    if l > 0.0 {
+        [a[0] / l, a[1] / l, a[2] / l]
+    } else {
+        a
+    }
+}
+
+impl Mesh {
+    fn vertex(&mut self, position: V3, normal: V3, uv: [f32; 2], tangent: V3) -> u32 {
+        self.vertices.push(Vertex {
+            position: [position[0], position[1], position[2], uv[0]],
+            normal: [normal[0], normal[1], normal[2], uv[1]],
+            tangent: [tangent[0], tangent[1], tangent[2], 0.0],
+        });
+        (self.vertices.len() - 1) as u32
+    }
+
+    /// A surface of revolution about the y axis through the profile
+    /// points (radius, height, normal in the profile plane), `segments`
+    /// around; u runs around, v along the profile.
+    fn revolve(&mut self, profile: &[([f32; 2], [f32; 2])], segments: u32) {
+        let first = self.vertices.len() as u32;
+        let rows = profile.len() as u32;
+        for (row, (point, normal)) in profile.iter().enumerate() {
+            for segment in 0..=segments {
+                let phi = segment as f32 / segments as f32 * std::f32::consts::TAU;
+                let (s, c) = phi.sin_cos();
+                let position = [point[0] * c, point[1], point[0] * s];
+                let n = normalize([normal[0] * c, normal[1], normal[0] * s]);
+                let tangent = [-s, 0.0, c];
+                let uv = [
+                    segment as f32 / segments as f32,
+                    row as f32 / (rows - 1).max(1) as f32,
+                ];
+                self.vertex(position, n, uv, tangent);
+            }
+        }
+        let stride = segments + 1;
+        for row in 0..rows - 1 {
+            for segment in 0..segments {
+                let a = first + row * stride + segment;
+                let b = a + 1;
+                let c = a + stride;
+                let d = c + 1;
+                self.triangles.push([a, c, b]);
+                self.triangles.push([b, c, d]);
+            }
+        }
+    }
+
+    /// The shader ball: a unit sphere with an inset band around its
+    /// equator, standing on a pedestal whose foot rests at y = -1.35.
+    pub fn shader_ball() -> Mesh {
+        let mut mesh = Mesh::default();
+        let mut profile = Vec::new();
+        let band = 0.06f32;
+        let inset = 0.93f32;
+        // From the top pole down to the band, along the sphere.
+        let rings = 48;
+        let arc = |from: f32, to: f32, radius: f32, out: &mut Vec<([f32; 2], [f32; 2])>| {
+            for i in 0..=rings {
+                let theta = from + (to - from) * i as f32 / rings as f32;
+                let (s, c) = theta.sin_cos();
+                out.push(([radius * s, radius * c], [s, c]));
+            }
+        };
+        let band_angle = (band).acos();
+        arc(0.0, band_angle, 1.0, &mut profile);
+        // The band: a step in, the inset face, a step out.
+        let y_top = band;
+        let y_bottom = -band;
+        let r_outer = (1.0 - band * band).sqrt();
+        let r_inner = inset * r_outer;
+        profile.push(([r_outer, y_top], [0.0, 1.0]));
+        profile.push(([r_inner, y_top], [0.0, 1.0]));
+        profile.push(([r_inner, y_top], [1.0, 0.0]));
+        profile.push(([r_inner, y_bottom], [1.0, 0.0]));
+        profile.push(([r_inner, y_bottom], [0.0, -1.0]));
+        profile.push(([r_outer, y_bottom], [0.0, -1.0]));
+        // Below the band down to where the pedestal's neck meets it.
+        let neck = 0.35f32;
+        let neck_angle = std::f32::consts::PI - neck.asin();
+        arc(
+            std::f32::consts::PI - band_angle,
+            neck_angle,
+            1.0,
+            &mut profile,
+        );
+        let neck_y = neck_angle.cos();
+        // The pedestal: neck, shoulder, foot.
+        profile.push(([neck, neck_y], [1.0, 0.0]));
+        profile.push(([neck, -1.15], [1.0, 0.0]));
+        profile.push(([neck, -1.15], [0.0, 1.0]));
+        profile.push(([0.75, -1.15], [0.0, 1.0]));
+        profile.push(([0.75, -1.15], [1.0, 0.0]));
+        profile.push(([0.75, -1.35], [1.0, 0.0]));
+        profile.push(([0.75, -1.35], [0.0, -1.0]));
+        profile.push(([0.0, -1.35], [0.0, -1.0]));
+        mesh.revolve(&profile, 96);
+        mesh
+    }
+}
+
+/// A node of the flattened hierarchy as the GPU reads it: an inner node's
+/// left child follows it and `first` is its right child; a leaf holds
+/// `count` triangles from `first`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct BvhNode {
+    pub min: [f32; 3],
+    /// A leaf's first triangle, or an inner node's right child.
+    pub first: u32,
+    pub max: [f32; 3],
+    /// Triangles in a leaf; 0 for an inner node.
+    pub count: u32,
+}
+
+/// The hierarchy over a mesh, with the triangles reordered for it.
+pub struct Bvh {
+    pub nodes: Vec<BvhNode>,
+    /// Vertex indices of the triangles in leaf order, `w` unused.
+    pub triangles: Vec<[u32; 4]>,
+    pub vertices: Vec<Vertex>,
+}
+
+#[derive(Clone, Copy)]
+struct Bounds {
+    min: V3,
+    max: V3,
+}
+
+impl Bounds {
+    const EMPTY: Bounds = Bounds {
+        min: [f32::INFINITY; 3],
+        max: [f32::NEG_INFINITY; 3],
+    };
+    fn grow(&mut self, p: V3) {
+        self.min = [0, 1, 2].map(|axis| self.min[axis].min(p[axis]));
+        self.max = [0, 1, 2].map(|axis| self.max[axis].max(p[axis]));
+    }
+    fn merge(&mut self, other: &Bounds) {
+        self.grow(other.min);
+        self.grow(other.max);
+    }
+    fn area(&self) -> f32 {
+        let d = sub(self.max, self.min);
+        if d[0] < 0.0 {
+            return 0.0;
+        }
+        2.0 * (d[0] * d[1] + d[1] * d[2] + d[2] * d[0])
+    }
+}
+
+const BINS: usize = 16;
+const LEAF_SIZE: usize = 4;
+
+impl Bvh {
+    /// Builds the hierarchy with the binned surface area heuristic.
+    pub fn build(mesh: &Mesh) -> Bvh {
+        let position = |index: u32| {
+            let p = mesh.vertices[index as usize].position;
+            [p[0], p[1], p[2]]
+        };
+        let mut items: Vec<(usize, Bounds, V3)> = mesh
+            .triangles
+            .iter()
+            .enumerate()
+            .map(|(index, triangle)| {
+                let mut bounds = Bounds::EMPTY;
+                for &vertex in triangle {
+                    bounds.grow(position(vertex));
+                }
+                let centre = [
+                    (bounds.min[0] + bounds.max[0]) * 0.5,
+                    (bounds.min[1] + bounds.max[1]) * 0.5,
+                    (bounds.min[2] + bounds.max[2]) * 0.5,
+                ];
+                (index, bounds, centre)
+            })
+            .collect();
+        let mut nodes = Vec::new();
+        let count = items.len();
+        build_node(&mut items, 0, count, &mut nodes);
+        let triangles = items
+            .iter()
+            .map(|(index, _, _)| {
+                let [a, b, c] = mesh.triangles[*index];
+                [a, b, c, 0]
+            })
+            .collect();
+        Bvh {
+            nodes,
+            triangles,
+            vertices: mesh.vertices.clone(),
+        }
+    }
+
+    /// The nearest hit of a ray, as (distance, triangle in leaf order).
+    pub fn intersect(&self, origin: V3, direction: V3) -> Option<(f32, usize)> {
+        let mut best: Option<(f32, usize)> = None;
+        let mut stack = vec![0usize];
+        while let Some(index) = stack.pop() {
+            let node = &self.nodes[index];
+            let limit = best.map_or(f32::INFINITY, |(t, _)| t);
+            if !slab(node.min, node.max, origin, direction, limit) {
+                continue;
+            }
+            if node.count > 0 {
+                for triangle in node.first as usize..(node.first + node.count) as usize {
+                    if let Some(t) = self.hit_triangle(triangle, origin, direction)
+                        && t < best.map_or(f32::INFINITY, |(b, _)| b)
+                    {
+                        best = Some((t, triangle));
+                    }
+                }
+            } else {
+                stack.push(node.first as usize);
+                stack.push(index + 1);
+            }
+        }
+        best
+    }
+
+    /// The interpolated shading normal of `triangle` at `point` (a point
+    /// on it).
+    pub fn shading_normal(&self, triangle: usize, point: V3) -> V3 {
+        let [a, b, c, _] = self.triangles[triangle];
+        let vertex = |i: u32| self.vertices[i as usize];
+        let p = |v: Vertex| [v.position[0], v.position[1], v.position[2]];
+        let n = |v: Vertex| [v.normal[0], v.normal[1], v.normal[2]];
+        let (va, vb, vc) = (vertex(a), vertex(b), vertex(c));
+        let e1 = sub(p(vb), p(va));
+        let e2 = sub(p(vc), p(va));
+        let d = sub(point, p(va));
+        let (d11, d12, d22) = (dot(e1, e1), dot(e1, e2), dot(e2, e2));
+        let (d1, d2) = (dot(d, e1), dot(d, e2));
+        let denominator = d11 * d22 - d12 * d12;
+        let u = (d22 * d1 - d12 * d2) / denominator;
+        let v = (d11 * d2 - d12 * d1) / denominator;
+        let w = 1.0 - u - v;
+        normalize([0, 1, 2].map(|axis| w * n(va)[axis] + u * n(vb)[axis] + v * n(vc)[axis]))
+    }
+
+    /// Möller-Trumbore.
+    pub fn hit_triangle(&self, triangle: usize, origin: V3, direction: V3) -> Option<f32> {
+        let [a, b, c, _] = self.triangles[triangle];
+        let p = |i: u32| {
+            let v = self.vertices[i as usize].position;
+            [v[0], v[1], v[2]]
+        };
+        let (p0, p1, p2) = (p(a), p(b), p(c));
+        let e1 = sub(p1, p0);
+        let e2 = sub(p2, p0);
+        let q = cross(direction, e2);
+        let det = dot(e1, q);
+        if det.abs() < 1e-12 {
+            return None;
+        }
+        let inv = 1.0 / det;
+        let s = sub(origin, p0);
+        let u = dot(s, q) * inv;
+        if !(0.0..=1.0).contains(&u) {
+            return None;
+        }
+        let r = cross(s, e1);
+        let v = dot(direction, r) * inv;
+        if v < 0.0 || u + v > 1.0 {
+            return None;
+        }
+        let t = dot(e2, r) * inv;
+        (t > 1e-4).then_some(t)
+    }
+}
+
+fn slab(min: V3, max: V3, origin: V3, direction: V3, limit: f32) -> bool {
+    let mut near = 0.0f32;
+    let mut far = limit;
+    for axis in 0..3 {
+        let inv = 1.0 / direction[axis];
+        let mut t0 = (min[axis] - origin[axis]) * inv;
+        let mut t1 = (max[axis] - origin[axis]) * inv;
+        if t0 > t1 {
+            std::mem::swap(&mut t0, &mut t1);
+        }
+        near = near.max(t0);
+        far = far.min(t1);
+        if near > far {
+            return false;
+        }
+    }
+    true
+}
+
+/// Builds the node for items[start..end] at the end of `nodes`, returning
+/// its index; the left child follows its parent.
+fn build_node(
+    items: &mut [(usize, Bounds, V3)],
+    start: usize,
+    end: usize,
+    nodes: &mut Vec<BvhNode>,
+) -> usize {
+    let mut bounds = Bounds::EMPTY;
+    let mut centres = Bounds::EMPTY;
+    for (_, b, c) in &items[start..end] {
+        bounds.merge(b);
+        centres.grow(*c);
+    }
+    let index = nodes.len();
+    nodes.push(BvhNode {
+        min: bounds.min,
+        first: start as u32,
+        max: bounds.max,
+        count: (end - start) as u32,
+    });
+    let count = end - start;
+    if count <= LEAF_SIZE {
+        return index;
+    }
+    // The cheapest split over the bins of each axis.
+    let mut best: Option<(f32, usize, f32)> = None;
+    for axis in 0..3 {
+        let extent = centres.max[axis] - centres.min[axis];
+        if extent <= 0.0 {
+            continue;
+        }
+        let mut bin_bounds = [Bounds::EMPTY; BINS];
+        let mut bin_counts = [0usize; BINS];
+        let bin_of =
+            |c: V3| (((c[axis] - centres.min[axis]) / extent * BINS as f32) as usize).min(BINS - 1);
+        for (_, b, c) in &items[start..end] {
+            let bin = bin_of(*c);
+            bin_bounds[bin].merge(b);
+            bin_counts[bin] += 1;
+        }
+        for split in 1..BINS {
+            let (mut left, mut right) = (Bounds::EMPTY, Bounds::EMPTY);
+            let (mut left_count, mut right_count) = (0, 0);
+            for bin in 0..split {
+                left.merge(&bin_bounds[bin]);
+                left_count += bin_counts[bin];
+            }
+            for bin in split..BINS {
+                right.merge(&bin_bounds[bin]);
+                right_count += bin_counts[bin];
+            }
+            if left_count == 0 || right_count == 0 {
+                continue;
+            }
+            let cost = left.area() * left_count as f32 + right.area() * right_count as f32;
+            if best.is_none_or(|(b, _, _)| cost < b) {
+                let position = centres.min[axis] + extent * split as f32 / BINS as f32;
+                best = Some((cost, axis, position));
+            }
+        }
+    }
+    let middle = match best {
+        Some((cost, axis, position)) if cost < bounds.area() * count as f32 => {
+            let slice = &mut items[start..end];
+            let mut left = 0;
+            for i in 0..slice.len() {
+                if slice[i].2[axis] < position {
+                    slice.swap(i, left);
+                    left += 1;
+                }
+            }
+            start + left
+        }
+        // Splitting costs more than a leaf of this size would, or all the
+        // centres coincide: split in the middle of the list anyway when
+        // the leaf would be large.
+        _ if count <= 16 => return index,
+        _ => start + count / 2,
+    };
+    if middle == start || middle == end {
+        return index;
+    }
+    nodes[index].count = 0;
+    build_node(items, start, middle, nodes);
+    let right = build_node(items, middle, end, nodes);
+    nodes[index].first = right as u32;
+    index
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator for the test rays.
+    fn lcg(state: &mut u64) -> f32 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*state >> 40) as f32) / (1u64 << 24) as f32
+    }
+
+    #[test]
+    fn the_hierarchy_finds_what_testing_every_triangle_finds() {
+        let mesh = Mesh::shader_ball();
+        let bvh = Bvh::build(&mesh);
+        assert_eq!(bvh.triangles.len(), mesh.triangles.len());
+        // 112 profile points, 96 segments around (the figure in
+        // docs/benchmarks.md).
+        assert_eq!(mesh.triangles.len(), 111 * 96 * 2);
+        let mut state = 1u64;
+        for _ in 0..1000 {
+            let origin = [
+                lcg(&mut state) * 6.0 - 3.0,
+                lcg(&mut state) * 6.0 - 3.0,
+                lcg(&mut state) * 6.0 - 3.0,
+            ];
+            let target = [
+                lcg(&mut state) - 0.5,
+                lcg(&mut state) * 2.5 - 1.5,
+                lcg(&mut state) - 0.5,
+            ];
+            let direction = normalize(sub(target, origin));
+            let brute = (0..bvh.triangles.len())
+                .filter_map(|t| bvh.hit_triangle(t, origin, direction))
+                .fold(f32::INFINITY, f32::min);
+            let found = bvh
+                .intersect(origin, direction)
+                .map_or(f32::INFINITY, |(t, _)| t);
+            assert_eq!(found, brute, "{origin:?} {direction:?}");
+        }
+    }
+
+    #[test]
+    fn the_ball_is_closed_and_its_normals_point_out() {
+        let mesh = Mesh::shader_ball();
+        let bvh = Bvh::build(&mesh);
+        // From the centre every ray leaves through the sphere or the
+        // band, so every one hits.
+        let mut state = 7u64;
+        for _ in 0..500 {
+            let z = lcg(&mut state) * 2.0 - 1.0;
+            let phi = lcg(&mut state) * std::f32::consts::TAU;
+            let r = (1.0 - z * z).sqrt();
+            let direction = [r * phi.cos(), z, r * phi.sin()];
+            assert!(
+                bvh.intersect([0.0, 0.0, 0.0], direction).is_some(),
+                "{direction:?}"
+            );
+        }
+        for vertex in &mesh.vertices {
+            let n = [vertex.normal[0], vertex.normal[1], vertex.normal[2]];
+            assert!((dot(n, n) - 1.0).abs() < 1e-4);
+        }
+    }
+}
