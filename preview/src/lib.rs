@@ -8,6 +8,7 @@
 
 pub mod builtins;
 pub mod codegen;
+pub mod environment;
 pub mod material;
 pub mod output;
 pub mod render;

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use mdl_preview::environment::EnvironmentMap;
 use mdl_preview::material::Material;
 use mdl_preview::output::ToneMap;
 use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, View};
@@ -59,8 +60,18 @@ enum Command {
         #[arg(long, default_value_t = 0.0)]
         exposure: f32,
         /// A uniform white environment and no ground (the white furnace).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "env")]
         furnace: bool,
+        /// An equirectangular environment, `.hdr` or `.exr` (the studio sky
+        /// generated in code by default).
+        #[arg(long, value_name = "FILE")]
+        env: Option<PathBuf>,
+        /// The environment's brightness, a factor.
+        #[arg(long, default_value_t = 1.0)]
+        env_intensity: f32,
+        /// The environment's rotation about the vertical, in degrees.
+        #[arg(long, default_value_t = 0.0)]
+        env_rotation: f32,
         /// Show the material on the analytic sphere instead of the shader
         /// ball.
         #[arg(long)]
@@ -121,6 +132,9 @@ fn run(cli: Cli) -> Result<(), String> {
             furnace,
             sphere,
             aov,
+            env,
+            env_intensity,
+            env_rotation,
             max_depth,
             output,
         } => {
@@ -157,9 +171,17 @@ fn run(cli: Cli) -> Result<(), String> {
                 environment: if furnace {
                     Environment::Uniform([1.0; 3])
                 } else {
-                    Environment::Sky { intensity: 1.0 }
+                    Environment::Map {
+                        map: match &env {
+                            Some(path) => EnvironmentMap::load(path)?,
+                            None => EnvironmentMap::studio(512, 256),
+                        },
+                        intensity: env_intensity,
+                        rotation: env_rotation.to_radians(),
+                    }
                 },
                 ground: !furnace,
+                next_event_estimation: true,
                 seed: 0,
             };
             let gpu = Gpu::new()?;

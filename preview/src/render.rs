@@ -9,6 +9,9 @@ use std::time::Instant;
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
+use std::ops::Not;
+
+use crate::environment::EnvironmentMap;
 use crate::material::Material;
 use crate::scene::{Bvh, Mesh};
 
@@ -56,12 +59,28 @@ impl Gpu {
 }
 
 /// What lights the scene.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum Environment {
     /// The same radiance from every direction (the white furnace).
     Uniform([f32; 3]),
-    /// The built-in studio sky, scaled.
-    Sky { intensity: f32 },
+    /// An equirectangular map, importance-sampled, scaled by `intensity`
+    /// and turned by `rotation` radians about +y.
+    Map {
+        map: EnvironmentMap,
+        intensity: f32,
+        rotation: f32,
+    },
+}
+
+impl Environment {
+    /// The studio sky generated in code.
+    pub fn studio() -> Environment {
+        Environment::Map {
+            map: EnvironmentMap::studio(512, 256),
+            intensity: 1.0,
+            rotation: 0.0,
+        }
+    }
 }
 
 /// What the material is shown on.
@@ -98,6 +117,9 @@ pub struct RenderSettings {
     pub environment: Environment,
     /// A grey diffuse ground plane under the object.
     pub ground: bool,
+    /// Sample the environment towards each surface (with MIS); without,
+    /// only the BSDF's own sampling finds the light (for tests).
+    pub next_event_estimation: bool,
     pub seed: u32,
 }
 
@@ -110,8 +132,9 @@ impl Default for RenderSettings {
             height: 256,
             samples_per_pixel: 64,
             max_depth: 32,
-            environment: Environment::Sky { intensity: 1.0 },
+            environment: Environment::studio(),
             ground: true,
+            next_event_estimation: true,
             seed: 0,
         }
     }
@@ -158,6 +181,8 @@ struct FrameUniforms {
     env_color: [f32; 4],
     scene_params: [f32; 4],
     view: [u32; 4],
+    environment_map: [u32; 4],
+    environment_params: [f32; 4],
     camera_position: [f32; 4],
     camera_forward: [f32; 4],
     camera_right: [f32; 4],
@@ -217,6 +242,7 @@ pub fn render(
             storage(4, true),
             storage(5, true),
             storage(6, true),
+            storage(7, true),
         ],
     });
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -272,6 +298,11 @@ pub fn render(
     let vertices = storage_buffer("vertices", bytemuck::cast_slice(&bvh.vertices));
     let triangles = storage_buffer("triangles", bytemuck::cast_slice(&bvh.triangles));
     let nodes = storage_buffer("hierarchy", bytemuck::cast_slice(&bvh.nodes));
+    let packed = match &settings.environment {
+        Environment::Uniform(colour) => EnvironmentMap::uniform(*colour).pack(),
+        Environment::Map { map, .. } => map.pack(),
+    };
+    let environment = storage_buffer("environment", bytemuck::cast_slice(&packed.data));
     let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("frame"),
         size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -310,6 +341,10 @@ pub fn render(
                 binding: 6,
                 resource: nodes.as_entire_binding(),
             },
+            wgpu::BindGroupEntry {
+                binding: 7,
+                resource: environment.as_entire_binding(),
+            },
         ],
     });
     if let Some(error) = pollster::block_on(scope.pop()) {
@@ -317,6 +352,8 @@ pub fn render(
     }
 
     let mut frame = frame_uniforms(settings);
+    frame.environment_map[2] = packed.marginal_offset;
+    frame.environment_map[3] = packed.conditional_offset;
     let mut done = 0;
     while done < settings.samples_per_pixel {
         let batch = SAMPLES_PER_SUBMISSION.min(settings.samples_per_pixel - done);
@@ -371,9 +408,18 @@ pub fn render(
 }
 
 fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
-    let (env_mode, env_color) = match settings.environment {
-        Environment::Uniform([r, g, b]) => (0, [r, g, b, 0.0]),
-        Environment::Sky { intensity } => (1, [intensity, intensity, intensity, 0.0]),
+    let (env_mode, env_color, size, rotation) = match &settings.environment {
+        Environment::Uniform([r, g, b]) => (0, [*r, *g, *b, 0.0], [1, 1], 0.0),
+        Environment::Map {
+            map,
+            intensity,
+            rotation,
+        } => (
+            1,
+            [*intensity, *intensity, *intensity, 0.0],
+            [map.width, map.height],
+            *rotation,
+        ),
     };
     let camera = Camera::of(settings.shape);
     let (position, forward, right, up) = (camera.position, camera.forward, camera.right, camera.up);
@@ -396,10 +442,12 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
                 View::Albedo => 1,
                 View::Normal => 2,
             },
-            0,
+            settings.next_event_estimation.not() as u32,
             0,
             0,
         ],
+        environment_map: [size[0], size[1], 0, 0],
+        environment_params: [rotation, 0.0, 0.0, 0.0],
         camera_position: [position[0], position[1], position[2], 0.0],
         camera_forward: [forward[0], forward[1], forward[2], tan_half_fov],
         camera_right: [right[0], right[1], right[2], 0.0],

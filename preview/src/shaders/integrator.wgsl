@@ -23,8 +23,13 @@ struct Frame {
     // x: the ground plane's height.
     scene_params: vec4<f32>,
     // x: 0 the rendered image, 1 the albedo, 2 the shading normal (AOVs,
-    // taken at the pixel centre).
+    // taken at the pixel centre); y: 1 to leave out next-event estimation.
     view: vec4<u32>,
+    // The environment map: width, height, and the offsets of its marginal
+    // and conditional distributions in `environment_data`.
+    environment_map: vec4<u32>,
+    // x: the environment's rotation about +y, in radians.
+    environment_params: vec4<f32>,
     camera_position: vec4<f32>,
     // xyz: forward; w: tan(vertical fov / 2).
     camera_forward: vec4<f32>,
@@ -58,6 +63,9 @@ struct Node {
 @group(0) @binding(4) var<storage, read> vertices: array<Vertex>;
 @group(0) @binding(5) var<storage, read> triangles: array<vec4<u32>>;
 @group(0) @binding(6) var<storage, read> nodes: array<Node>;
+// The texels (three floats each), then the marginal and the conditional
+// distributions (environment.rs).
+@group(0) @binding(7) var<storage, read> environment_data: array<f32>;
 
 const COUNT_STARTED: u32 = 0u;
 const COUNT_ESCAPED: u32 = 1u;
@@ -92,21 +100,120 @@ fn luminance(c: vec3<f32>) -> f32 {
     return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
 }
 
-// A studio-like sky: a dim floor, a brighter zenith, and a bright key
-// region up and to the right.
-fn sky(dir: vec3<f32>) -> vec3<f32> {
-    let up = clamp(dir.y * 0.5 + 0.5, 0.0, 1.0);
-    let base = mix(vec3<f32>(0.08, 0.08, 0.09), vec3<f32>(0.75, 0.8, 0.9), up);
-    let key = normalize(vec3<f32>(0.6, 0.7, 0.4));
-    let k = max(0.0, dot(dir, key));
-    return base + vec3<f32>(6.0, 5.6, 5.0) * pow(k, 64.0);
+// The map's texture coordinates of a direction (environment.rs's
+// `direction` inverted), after the rotation.
+fn environment_uv(dir: vec3<f32>) -> vec2<f32> {
+    let angle = frame.environment_params.x;
+    let c = cos(angle);
+    let s = sin(angle);
+    let d = vec3<f32>(c * dir.x + s * dir.z, dir.y, -s * dir.x + c * dir.z);
+    var phi = atan2(d.x, -d.z);
+    if phi < 0.0 {
+        phi += 2.0 * PI;
+    }
+    return vec2<f32>(phi / (2.0 * PI), acos(clamp(d.y, -1.0, 1.0)) / PI);
+}
+
+fn environment_direction(uv: vec2<f32>) -> vec3<f32> {
+    let theta = uv.y * PI;
+    let phi = uv.x * 2.0 * PI;
+    let d = vec3<f32>(sin(theta) * sin(phi), cos(theta), -sin(theta) * cos(phi));
+    let angle = frame.environment_params.x;
+    let c = cos(angle);
+    let s = sin(angle);
+    return vec3<f32>(c * d.x - s * d.z, d.y, s * d.x + c * d.z);
+}
+
+fn texel_of(uv: vec2<f32>) -> vec2<u32> {
+    let size = frame.environment_map.xy;
+    return vec2<u32>(
+        min(u32(uv.x * f32(size.x)), size.x - 1u),
+        min(u32(uv.y * f32(size.y)), size.y - 1u),
+    );
 }
 
 fn environment(dir: vec3<f32>) -> vec3<f32> {
     if frame.env_mode == 0u {
         return frame.env_color.xyz;
     }
-    return sky(dir) * frame.env_color.xyz;
+    let texel = texel_of(environment_uv(dir));
+    let i = 3u * (texel.y * frame.environment_map.x + texel.x);
+    return vec3<f32>(environment_data[i], environment_data[i + 1u], environment_data[i + 2u])
+        * frame.env_color.xyz;
+}
+
+// The last index i in [0, count) with cdf[start + i] <= value.
+fn find_interval(start: u32, count: u32, value: f32) -> u32 {
+    var low = 0u;
+    var high = count;
+    while high - low > 1u {
+        let middle = (low + high) / 2u;
+        if environment_data[start + middle] <= value {
+            low = middle;
+        } else {
+            high = middle;
+        }
+    }
+    return low;
+}
+
+// The density, per solid angle, with which `sample_environment` picks a
+// direction.
+fn environment_pdf(dir: vec3<f32>) -> f32 {
+    let uv = environment_uv(dir);
+    let texel = texel_of(uv);
+    let size = frame.environment_map.xy;
+    let marginal = frame.environment_map.z;
+    let row = frame.environment_map.w + texel.y * (size.x + 1u);
+    let p_row = (environment_data[marginal + texel.y + 1u] - environment_data[marginal + texel.y]) * f32(size.y);
+    let p_column = (environment_data[row + texel.x + 1u] - environment_data[row + texel.x]) * f32(size.x);
+    let sin_theta = sin(uv.y * PI);
+    if sin_theta <= 0.0 {
+        return 0.0;
+    }
+    return p_row * p_column / (2.0 * PI * PI * sin_theta);
+}
+
+struct LightSample {
+    dir: vec3<f32>,
+    pdf: f32,
+}
+
+// A direction towards the environment: by the map's distributions, or
+// cosine-weighted about `n` for a uniform environment.
+fn sample_environment(basis: mat3x3<f32>) -> LightSample {
+    if frame.env_mode == 0u {
+        let local = cosine_hemisphere(vec2<f32>(random(), random()));
+        return LightSample(basis * local, local.z / PI);
+    }
+    let size = frame.environment_map.xy;
+    let marginal = frame.environment_map.z;
+    let u = random();
+    let y = find_interval(marginal, size.y + 1u, u);
+    let row = frame.environment_map.w + y * (size.x + 1u);
+    let v = random();
+    let x = find_interval(row, size.x + 1u, v);
+    let r0 = environment_data[marginal + y];
+    let r1 = environment_data[marginal + y + 1u];
+    let c0 = environment_data[row + x];
+    let c1 = environment_data[row + x + 1u];
+    let fy = select(0.5, (u - r0) / (r1 - r0), r1 > r0);
+    let fx = select(0.5, (v - c0) / (c1 - c0), c1 > c0);
+    let uv = vec2<f32>((f32(x) + clamp(fx, 0.0, 1.0)) / f32(size.x), (f32(y) + clamp(fy, 0.0, 1.0)) / f32(size.y));
+    let dir = environment_direction(uv);
+    return LightSample(dir, environment_pdf(dir));
+}
+
+// The density with which `sample_environment` would have found `dir`
+// from a surface with normal `n`.
+fn light_pdf_of(dir: vec3<f32>, n: vec3<f32>) -> f32 {
+    if frame.view.y != 0u {
+        return 0.0;
+    }
+    if frame.env_mode == 0u {
+        return max(dot(dir, n), 0.0) / PI;
+    }
+    return environment_pdf(dir);
 }
 
 struct Hit {
@@ -379,17 +486,20 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
         if hit.kind == HIT_GROUND {
             // The ground: a grey Lambertian, with the same estimators.
             let albedo = vec3<f32>(0.5);
-            let wl = cosine_hemisphere(vec2<f32>(random(), random()));
-            let light_dir = basis * wl;
-            if !occluded(position, light_dir) {
-                // Cosine-sampled light and BSDF coincide: weight 1/2 each.
-                radiance += throughput * albedo * environment(light_dir) * 0.5;
+            if frame.view.y == 0u {
+                let light = sample_environment(basis);
+                let cos_l = dot(light.dir, n);
+                if light.pdf > 0.0 && cos_l > 0.0 && !occluded(position, light.dir) {
+                    let value = albedo * (cos_l / PI);
+                    radiance += throughput * value * environment(light.dir)
+                        * (power_heuristic(light.pdf, cos_l / PI) / light.pdf);
+                }
             }
             let wi = cosine_hemisphere(vec2<f32>(random(), random()));
             throughput *= albedo;
-            light_pdf = wi.z / PI;
-            bsdf_pdf = wi.z / PI;
             dir = basis * wi;
+            light_pdf = light_pdf_of(dir, n);
+            bsdf_pdf = wi.z / PI;
             origin = position;
         } else {
             // Cut-out opacity: the path passes through the rest.
@@ -422,15 +532,18 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
                 break;
             }
             // Next-event estimation of the environment.
-            if has_smooth {
-                let wl = cosine_hemisphere(vec2<f32>(random(), random()));
-                let pdf_l = wl.z / PI;
+            if has_smooth && frame.view.y == 0u {
+                let light = sample_environment(basis);
+                let wl = to_local(basis, light.dir);
                 let s = scattering(wo, wl, selection_total);
-                if pdf_l > 0.0 && luminance(s.value) > 0.0 {
-                    let light_dir = basis * wl;
-                    if !occluded(position, light_dir) {
-                        radiance += throughput * s.value * environment(light_dir)
-                            * (power_heuristic(pdf_l, s.pdf) / pdf_l);
+                if light.pdf > 0.0 && luminance(s.value) > 0.0 {
+                    var shadow_origin = position;
+                    if wl.z < 0.0 {
+                        shadow_origin = hit.position - n * 1e-4;
+                    }
+                    if !occluded(shadow_origin, light.dir) {
+                        radiance += throughput * s.value * environment(light.dir)
+                            * (power_heuristic(light.pdf, s.pdf) / light.pdf);
                     }
                 }
             }
@@ -472,9 +585,11 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
                 }
                 throughput *= s.value / s.pdf;
                 bsdf_pdf = s.pdf;
-                light_pdf = max(sample.wi.z, 0.0) / PI;
             }
             dir = basis * sample.wi;
+            if !sample.delta {
+                light_pdf = light_pdf_of(dir, n);
+            }
             if sample.wi.z < 0.0 {
                 origin = hit.position - n * 1e-4;
             } else {
