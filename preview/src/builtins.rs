@@ -27,6 +27,7 @@ fn material(scattering: Bsdf) -> Material {
         },
         backface: None,
         ior: constant(1.5),
+        volume: Default::default(),
         geometry: Default::default(),
         parameters: Vec::new(),
     }

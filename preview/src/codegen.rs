@@ -53,32 +53,59 @@ impl LobeKind {
 /// The WGSL that the integrator includes for `material`.
 pub fn material_wgsl(material: &Material) -> Result<String, String> {
     material.check_parameters()?;
-    let lobes = flatten(
-        material,
-        &material.surface.scattering,
-        "vec3<f32>(1.0)".to_string(),
-    )?;
-    let mut out = String::new();
-    let ior = scalar(material, &material.ior)?;
-    let emission = match &material.surface.emission {
-        Some(emission) => color(material, &emission.intensity)?,
-        None => "vec3<f32>(0.0)".to_string(),
+    // The lobes of the front, then those of the back of a thin-walled
+    // material with a backface of its own (13.1); otherwise both sides
+    // scatter by the surface.
+    let one = || "vec3<f32>(1.0)".to_string();
+    let mut lobes = flatten(material, &material.surface.scattering, one())?;
+    let front_count = lobes.len();
+    let back = material.backface.as_ref().filter(|_| material.thin_walled);
+    let (back_first, back_count) = match back {
+        Some(backface) => {
+            let back_lobes = flatten(material, &backface.scattering, one())?;
+            let count = back_lobes.len();
+            lobes.extend(back_lobes);
+            (front_count, count)
+        }
+        None => (0, front_count),
     };
+    let emission_of = |surface: &crate::material::Surface| match &surface.emission {
+        Some(emission) => color(material, &emission.intensity),
+        None => Ok("vec3<f32>(0.0)".to_string()),
+    };
+    let emission = emission_of(&material.surface)?;
+    let back_emission = match back {
+        Some(backface) => emission_of(backface)?,
+        None => emission.clone(),
+    };
+    let emission_power =
+        material.surface.emission.as_ref().is_some_and(|emission| {
+            emission.mode == crate::material::IntensityMode::IntensityPower
+        });
+    let absorption = color(material, &material.volume.absorption_coefficient)?;
+    let ior = scalar(material, &material.ior)?;
     let cutout = scalar(material, &material.geometry.cutout_opacity)?;
-    writeln!(
-        out,
-        "// Generated for one material by mdl-preview's codegen."
-    )
-    .unwrap();
-    writeln!(out, "const LOBE_COUNT: u32 = {}u;", lobes.len()).unwrap();
-    writeln!(out, "const THIN_WALLED: bool = {};", material.thin_walled).unwrap();
-    writeln!(out, "fn material_ior() -> f32 {{ return {ior}; }}").unwrap();
-    writeln!(
-        out,
-        "fn material_emission() -> vec3<f32> {{ return {emission}; }}"
-    )
-    .unwrap();
-    writeln!(out, "fn material_cutout() -> f32 {{ return {cutout}; }}").unwrap();
+    let mut out = String::new();
+    let lines = [
+        "// Generated for one material by mdl-preview's codegen.".to_string(),
+        format!("const LOBE_COUNT: u32 = {}u;", lobes.len()),
+        format!("const FRONT_COUNT: u32 = {front_count}u;"),
+        format!("const BACK_FIRST: u32 = {back_first}u;"),
+        format!("const BACK_COUNT: u32 = {back_count}u;"),
+        format!("const THIN_WALLED: bool = {};", material.thin_walled),
+        format!("const EMISSION_POWER: bool = {emission_power};"),
+        format!("fn material_ior() -> f32 {{ return {ior}; }}"),
+        format!(
+            "fn material_emission(back: bool) -> vec3<f32> {{ if back {{ return {back_emission}; }} return {emission}; }}"
+        ),
+        format!(
+            "fn material_absorption() -> vec3<f32> {{ return max({absorption}, vec3<f32>(0.0)); }}"
+        ),
+        format!("fn material_cutout() -> f32 {{ return {cutout}; }}"),
+    ];
+    for line in lines {
+        writeln!(out, "{line}").unwrap();
+    }
 
     let cases = |body: &dyn Fn(&Lobe) -> String, default: &str| {
         let mut text = String::from("    switch lobe {\n");

@@ -80,6 +80,10 @@ enum Command {
         /// normal of the first surface.
         #[arg(long, value_enum, default_value = "beauty")]
         aov: AovArg,
+        /// Scale each sample down to this luminance when it is brighter
+        /// (a firefly clamp; off by default, as it darkens highlights).
+        #[arg(long, value_name = "LUMINANCE")]
+        clamp: Option<f32>,
         /// The longest path, in bounces.
         #[arg(long, default_value_t = 32)]
         max_depth: u32,
@@ -135,6 +139,7 @@ fn run(cli: Cli) -> Result<(), String> {
             env,
             env_intensity,
             env_rotation,
+            clamp,
             max_depth,
             output,
         } => {
@@ -181,6 +186,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     }
                 },
                 ground: !furnace,
+                firefly_clamp: clamp,
                 next_event_estimation: true,
                 seed: 0,
             };

@@ -29,6 +29,8 @@ pub struct Material {
     #[serde(default = "default_ior")]
     pub ior: Input,
     #[serde(default)]
+    pub volume: Volume,
+    #[serde(default)]
     pub geometry: Geometry,
     /// The editable parameters, in the order of the parameter buffer.
     #[serde(default)]
@@ -64,6 +66,23 @@ pub enum IntensityMode {
     #[default]
     IntensityRadiantExitance,
     IntensityPower,
+}
+
+/// `material_volume` (13.1): light travelling inside a closed object that
+/// is not thin-walled loses `exp(-absorption_coefficient * distance)` per
+/// channel (Beer-Lambert), distances in scene units. Scattering inside
+/// the volume (`scattering_coefficient`, the `vdf`) is not rendered yet.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Volume {
+    pub absorption_coefficient: Input,
+}
+
+impl Default for Volume {
+    fn default() -> Self {
+        Volume {
+            absorption_coefficient: Input::Constant(Value::Float(0.0)),
+        }
+    }
 }
 
 /// `material_geometry` (13.1): cut-out opacity (the normal and the
@@ -251,6 +270,7 @@ impl Material {
 
     fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
         visit(&self.ior);
+        visit(&self.volume.absorption_coefficient);
         visit(&self.geometry.cutout_opacity);
         for surface in std::iter::once(&self.surface).chain(self.backface.as_ref()) {
             surface.scattering.visit_inputs(visit);

@@ -117,6 +117,9 @@ pub struct RenderSettings {
     pub environment: Environment,
     /// A grey diffuse ground plane under the object.
     pub ground: bool,
+    /// Each sample's radiance is scaled down to this luminance when it is
+    /// brighter (a firefly clamp; biased, so `None` by default).
+    pub firefly_clamp: Option<f32>,
     /// Sample the environment towards each surface (with MIS); without,
     /// only the BSDF's own sampling finds the light (for tests).
     pub next_event_estimation: bool,
@@ -134,6 +137,7 @@ impl Default for RenderSettings {
             max_depth: 32,
             environment: Environment::studio(),
             ground: true,
+            firefly_clamp: None,
             next_event_estimation: true,
             seed: 0,
         }
@@ -354,6 +358,12 @@ pub fn render(
     let mut frame = frame_uniforms(settings);
     frame.environment_map[2] = packed.marginal_offset;
     frame.environment_map[3] = packed.conditional_offset;
+    // The object's area, for emission given as power (13.1).
+    frame.environment_params[1] = match settings.shape {
+        Shape::Sphere => 4.0 * std::f32::consts::PI,
+        Shape::ShaderBall => bvh.area(),
+    };
+    frame.environment_params[2] = settings.firefly_clamp.unwrap_or(0.0).max(0.0);
     let mut done = 0;
     while done < settings.samples_per_pixel {
         let batch = SAMPLES_PER_SUBMISSION.min(settings.samples_per_pixel - done);

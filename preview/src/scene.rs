@@ -266,6 +266,21 @@ impl Bvh {
         best
     }
 
+    /// The total area of the triangles.
+    pub fn area(&self) -> f32 {
+        let p = |i: u32| {
+            let v = self.vertices[i as usize].position;
+            [v[0], v[1], v[2]]
+        };
+        self.triangles
+            .iter()
+            .map(|[a, b, c, _]| {
+                let n = cross(sub(p(*b), p(*a)), sub(p(*c), p(*a)));
+                0.5 * dot(n, n).sqrt()
+            })
+            .sum()
+    }
+
     /// The interpolated shading normal of `triangle` at `point` (a point
     /// on it).
     pub fn shading_normal(&self, triangle: usize, point: V3) -> V3 {

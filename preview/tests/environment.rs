@@ -22,6 +22,7 @@ fn region_means(name: &str, next_event_estimation: bool, rotation: f32, spp: u32
             rotation,
         },
         ground: false,
+        firefly_clamp: None,
         next_event_estimation,
         seed: 3,
     };

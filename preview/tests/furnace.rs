@@ -27,6 +27,7 @@ fn furnace(name: &str, shape: Shape) {
         max_depth: 64,
         environment: Environment::Uniform([1.0; 3]),
         ground: false,
+        firefly_clamp: None,
         next_event_estimation: true,
         seed: 7,
     };

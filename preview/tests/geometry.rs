@@ -22,6 +22,7 @@ fn the_gpu_sees_the_shader_ball_where_the_cpu_does() {
         max_depth: 1,
         environment: Environment::Uniform([1.0; 3]),
         ground: true,
+        firefly_clamp: None,
         next_event_estimation: true,
         seed: 0,
     };

@@ -28,7 +28,8 @@ struct Frame {
     // The environment map: width, height, and the offsets of its marginal
     // and conditional distributions in `environment_data`.
     environment_map: vec4<u32>,
-    // x: the environment's rotation about +y, in radians.
+    // x: the environment's rotation about +y, in radians; y: the object's
+    // area; z: the firefly clamp (0: none).
     environment_params: vec4<f32>,
     camera_position: vec4<f32>,
     // xyz: forward; w: tan(vertical fov / 2).
@@ -386,10 +387,10 @@ struct Scattering {
     pdf: f32,
 }
 
-fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32) -> Scattering {
+fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32, first: u32, end: u32) -> Scattering {
     var value = vec3<f32>(0.0);
     var pdf = 0.0;
-    for (var lobe = 0u; lobe < LOBE_COUNT; lobe++) {
+    for (var lobe = first; lobe < end; lobe++) {
         if lobe_is_delta(lobe) {
             continue;
         }
@@ -447,7 +448,7 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
                 value = hit.normal * 0.5 + vec3<f32>(0.5);
             } else {
                 let cos_o = abs(dot(dir, hit.normal));
-                for (var lobe = 0u; lobe < LOBE_COUNT; lobe++) {
+                for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
                     value += lobe_weight(lobe, cos_o) * lobe_tint(lobe);
                 }
             }
@@ -475,6 +476,10 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
             break;
         }
         let outside = dot(dir, hit.normal) < 0.0;
+        // Beer-Lambert: the segment just travelled lay inside the object.
+        if hit.kind == HIT_SPHERE && !outside && !THIN_WALLED {
+            throughput *= exp(-material_absorption() * hit.t);
+        }
         var n = hit.normal;
         if !outside {
             n = -n;
@@ -508,8 +513,22 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
                 light_pdf = 0.0;
                 continue;
             }
-            if outside {
-                radiance += throughput * material_emission();
+            // The back of a thin-walled surface scatters and emits by its
+            // backface (13.1); inside a closed object the same surface
+            // scatters, and nothing emits into the volume.
+            let back = !outside;
+            var first = 0u;
+            var end = FRONT_COUNT;
+            if back && THIN_WALLED {
+                first = BACK_FIRST;
+                end = BACK_FIRST + BACK_COUNT;
+            }
+            if outside || THIN_WALLED {
+                var scale = 1.0 / PI;
+                if EMISSION_POWER {
+                    scale = 1.0 / (PI * frame.environment_params.y);
+                }
+                radiance += throughput * material_emission(back && THIN_WALLED) * scale;
             }
             var eta = material_ior();
             if !outside {
@@ -520,7 +539,7 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
             }
             var selection_total = 0.0;
             var has_smooth = false;
-            for (var lobe = 0u; lobe < LOBE_COUNT; lobe++) {
+            for (var lobe = first; lobe < end; lobe++) {
                 selection_total += luminance(lobe_weight(lobe, wo.z));
                 if !lobe_is_delta(lobe) {
                     has_smooth = true;
@@ -535,7 +554,7 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
             if has_smooth && frame.view.y == 0u {
                 let light = sample_environment(basis);
                 let wl = to_local(basis, light.dir);
-                let s = scattering(wo, wl, selection_total);
+                let s = scattering(wo, wl, selection_total, first, end);
                 if light.pdf > 0.0 && luminance(s.value) > 0.0 {
                     var shadow_origin = position;
                     if wl.z < 0.0 {
@@ -553,7 +572,7 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
             var pick = random() * selection_total;
             var chosen = LOBE_COUNT;
             var last_weighted = LOBE_COUNT;
-            for (var lobe = 0u; lobe < LOBE_COUNT; lobe++) {
+            for (var lobe = first; lobe < end; lobe++) {
                 let w = luminance(lobe_weight(lobe, wo.z));
                 if w > 0.0 {
                     last_weighted = lobe;
@@ -577,7 +596,7 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
                 throughput *= weight * sample.weight * (selection_total / luminance(weight));
                 light_pdf = 0.0;
             } else {
-                let s = scattering(wo, sample.wi, selection_total);
+                let s = scattering(wo, sample.wi, selection_total, first, end);
                 if s.pdf <= 0.0 {
                     end_path(COUNT_ABSORBED);
                     ended = true;
@@ -615,5 +634,12 @@ fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
         end_path(COUNT_DEPTH_LIMIT);
     }
     atomicAdd(&counters[COUNT_RAYS], rays_traced);
+    // The firefly clamp: a sample brighter than the limit is scaled down
+    // to it (biased, so off unless asked for).
+    let limit = frame.environment_params.z;
+    let brightness = luminance(radiance);
+    if limit > 0.0 && brightness > limit {
+        radiance *= limit / brightness;
+    }
     accumulation[pixel] += vec4<f32>(radiance, 1.0);
 }
