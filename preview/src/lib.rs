@@ -9,6 +9,7 @@
 pub mod builtins;
 pub mod codegen;
 pub mod environment;
+pub mod gltf_mesh;
 pub mod material;
 pub mod output;
 pub mod render;

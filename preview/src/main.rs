@@ -74,8 +74,12 @@ enum Command {
         env_rotation: f32,
         /// Show the material on the analytic sphere instead of the shader
         /// ball.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "mesh")]
         sphere: bool,
+        /// Show the material on the mesh of a glTF file (`.glb`, `.gltf`)
+        /// instead of the shader ball.
+        #[arg(long, value_name = "FILE")]
+        mesh: Option<PathBuf>,
         /// What to show: the rendered image, or the albedo or shading
         /// normal of the first surface.
         #[arg(long, value_enum, default_value = "beauty")]
@@ -135,6 +139,7 @@ fn run(cli: Cli) -> Result<(), String> {
             exposure,
             furnace,
             sphere,
+            mesh,
             aov,
             env,
             env_intensity,
@@ -159,10 +164,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 (None, None) => return Err("name a --builtin or a --material".to_string()),
             };
             let settings = RenderSettings {
-                shape: if sphere {
-                    Shape::Sphere
-                } else {
-                    Shape::ShaderBall
+                shape: match (&mesh, sphere) {
+                    (Some(path), _) => {
+                        Shape::Mesh(std::sync::Arc::new(mdl_preview::gltf_mesh::load(path)?))
+                    }
+                    (None, true) => Shape::Sphere,
+                    (None, false) => Shape::ShaderBall,
                 },
                 view: match aov {
                     AovArg::Beauty => View::Beauty,

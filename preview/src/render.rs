@@ -84,13 +84,15 @@ impl Environment {
 }
 
 /// What the material is shown on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// The analytic unit sphere.
     Sphere,
     /// The shader ball (`scene::Mesh::shader_ball`), traced through its
     /// hierarchy.
     ShaderBall,
+    /// A mesh standing where the ball stands (a glTF file's, `gltf_mesh`).
+    Mesh(std::sync::Arc<Mesh>),
 }
 
 /// What the image shows.
@@ -284,8 +286,9 @@ pub fn render(
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
     });
     // The mesh, or one placeholder element of each for the sphere.
-    let bvh = match settings.shape {
+    let bvh = match &settings.shape {
         Shape::ShaderBall => Bvh::build(&Mesh::shader_ball()),
+        Shape::Mesh(mesh) => Bvh::build(mesh),
         Shape::Sphere => Bvh {
             nodes: vec![Default::default()],
             triangles: vec![[0; 4]],
@@ -361,7 +364,7 @@ pub fn render(
     // The object's area, for emission given as power (13.1).
     frame.environment_params[1] = match settings.shape {
         Shape::Sphere => 4.0 * std::f32::consts::PI,
-        Shape::ShaderBall => bvh.area(),
+        Shape::ShaderBall | Shape::Mesh(_) => bvh.area(),
     };
     frame.environment_params[2] = settings.firefly_clamp.unwrap_or(0.0).max(0.0);
     let mut done = 0;
@@ -431,10 +434,10 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
             *rotation,
         ),
     };
-    let camera = Camera::of(settings.shape);
+    let camera = Camera::of(&settings.shape);
     let (position, forward, right, up) = (camera.position, camera.forward, camera.right, camera.up);
     let tan_half_fov = camera.tan_half_fov;
-    let ground_height = ground_height(settings.shape);
+    let ground_height = ground_height(&settings.shape);
     FrameUniforms {
         width: settings.width,
         height: settings.height,
@@ -443,7 +446,7 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
         env_mode,
         ground: settings.ground as u32,
         seed: settings.seed,
-        scene: (settings.shape == Shape::ShaderBall) as u32,
+        scene: (settings.shape != Shape::Sphere) as u32,
         env_color,
         scene_params: [ground_height, 0.0, 0.0, 0.0],
         view: [
@@ -466,10 +469,10 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
 }
 
 /// The ground plane's height under each shape.
-pub fn ground_height(shape: Shape) -> f32 {
+pub fn ground_height(shape: &Shape) -> f32 {
     match shape {
         Shape::Sphere => -1.0,
-        Shape::ShaderBall => -1.35,
+        Shape::ShaderBall | Shape::Mesh(_) => -1.35,
     }
 }
 
@@ -484,10 +487,10 @@ pub struct Camera {
 }
 
 impl Camera {
-    pub fn of(shape: Shape) -> Camera {
+    pub fn of(shape: &Shape) -> Camera {
         let (position, target) = match shape {
             Shape::Sphere => ([0.0f32, 0.35, 3.4], [0.0f32, 0.0, 0.0]),
-            Shape::ShaderBall => ([0.0, 0.45, 4.3], [0.0, -0.18, 0.0]),
+            Shape::ShaderBall | Shape::Mesh(_) => ([0.0, 0.45, 4.3], [0.0, -0.18, 0.0]),
         };
         let forward = normalize(sub(target, position));
         let right = normalize(cross(forward, [0.0, 1.0, 0.0]));

@@ -12,9 +12,9 @@ const SIZE: u32 = 64;
 
 fn furnace(name: &str, shape: Shape) {
     // The mesh costs lavapipe thirty times the sphere's time per ray.
-    let spp = match shape {
+    let spp = match &shape {
         Shape::Sphere => 256,
-        Shape::ShaderBall => 128,
+        Shape::ShaderBall | Shape::Mesh(_) => 128,
     };
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     let material = builtin(name).unwrap();

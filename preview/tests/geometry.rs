@@ -28,8 +28,8 @@ fn the_gpu_sees_the_shader_ball_where_the_cpu_does() {
     };
     let rendered = render(&gpu, &builtin("plastic").unwrap(), &settings, |_| {}).unwrap();
     let bvh = Bvh::build(&Mesh::shader_ball());
-    let camera = Camera::of(Shape::ShaderBall);
-    let ground = ground_height(Shape::ShaderBall);
+    let camera = Camera::of(&Shape::ShaderBall);
+    let ground = ground_height(&Shape::ShaderBall);
     let (mut mesh_pixels, mut ground_pixels, mut disagreements) = (0, 0, Vec::new());
     for y in 0..height {
         for x in 0..width {

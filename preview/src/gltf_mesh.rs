@@ -1,0 +1,237 @@
+//! Meshes from glTF files (`.glb` or `.gltf`, through the gltf crate): the
+//! triangles of every mesh of the default scene with their node
+//! transforms applied, normals (computed from the faces where the file has
+//! none), texture coordinates and tangents (generated from the texture
+//! coordinates where the file has none), scaled and moved to stand where
+//! the shader ball stands.
+
+use std::path::Path;
+
+use crate::scene::{Mesh, Vertex};
+
+type V3 = [f32; 3];
+
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn dot(a: V3, b: V3) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn normalize(a: V3) -> V3 {
+    let l = dot(a, a).sqrt();
+    if l > 0.0 {
+        a.map(|v| v / l)
+    } else {
+        [0.0, 1.0, 0.0]
+    }
+}
+
+type Matrix = [[f32; 4]; 4];
+
+fn multiply(a: &Matrix, b: &Matrix) -> Matrix {
+    let mut out = [[0.0; 4]; 4];
+    for (column, out_column) in out.iter_mut().enumerate() {
+        for (row, value) in out_column.iter_mut().enumerate() {
+            *value = (0..4).map(|k| a[k][row] * b[column][k]).sum();
+        }
+    }
+    out
+}
+
+fn transform_point(m: &Matrix, p: V3) -> V3 {
+    [0, 1, 2].map(|row| m[0][row] * p[0] + m[1][row] * p[1] + m[2][row] * p[2] + m[3][row])
+}
+
+fn transform_direction(m: &Matrix, d: V3) -> V3 {
+    [0, 1, 2].map(|row| m[0][row] * d[0] + m[1][row] * d[1] + m[2][row] * d[2])
+}
+
+/// The mesh of a glTF file, fitted to the shader ball's place: its largest
+/// extent 2.35 units, centred over the origin, its lowest point on the
+/// ground at y = -1.35.
+pub fn load(path: &Path) -> Result<Mesh, String> {
+    let (document, buffers, _) =
+        gltf::import(path).map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+    let mut mesh = Mesh::default();
+    let scene = document
+        .default_scene()
+        .or_else(|| document.scenes().next())
+        .ok_or_else(|| format!("{}: the file has no scene", path.display()))?;
+    let identity = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    let mut pending: Vec<(gltf::Node, Matrix)> =
+        scene.nodes().map(|node| (node, identity)).collect();
+    while let Some((node, parent)) = pending.pop() {
+        let world = multiply(&parent, &node.transform().matrix());
+        if let Some(node_mesh) = node.mesh() {
+            for primitive in node_mesh.primitives() {
+                if primitive.mode() != gltf::mesh::Mode::Triangles {
+                    continue;
+                }
+                add_primitive(&mut mesh, &primitive, &buffers, &world)?;
+            }
+        }
+        pending.extend(node.children().map(|child| (child, world)));
+    }
+    if mesh.triangles.is_empty() {
+        return Err(format!("{}: the scene has no triangles", path.display()));
+    }
+    fit(&mut mesh);
+    Ok(mesh)
+}
+
+fn add_primitive(
+    mesh: &mut Mesh,
+    primitive: &gltf::Primitive,
+    buffers: &[gltf::buffer::Data],
+    world: &Matrix,
+) -> Result<(), String> {
+    let reader = primitive.reader(|buffer| Some(&buffers[buffer.index()]));
+    let positions: Vec<V3> = reader
+        .read_positions()
+        .ok_or("a primitive has no positions")?
+        .map(|p| transform_point(world, p))
+        .collect();
+    let count = positions.len() as u32;
+    let indices: Vec<u32> = match reader.read_indices() {
+        Some(indices) => indices.into_u32().collect(),
+        None => (0..count).collect(),
+    };
+    if indices.iter().any(|&i| i >= count) {
+        return Err("a primitive's indices point past its vertices".to_string());
+    }
+    let uvs: Option<Vec<[f32; 2]>> = reader.read_tex_coords(0).map(|t| t.into_f32().collect());
+    let normals: Vec<V3> = match reader.read_normals() {
+        Some(normals) => normals
+            .map(|n| normalize(transform_direction(world, n)))
+            .collect(),
+        None => face_normals(&positions, &indices),
+    };
+    let tangents: Vec<V3> = match reader.read_tangents() {
+        Some(tangents) => tangents
+            .map(|t| normalize(transform_direction(world, [t[0], t[1], t[2]])))
+            .collect(),
+        None => generated_tangents(&positions, &normals, uvs.as_deref(), &indices),
+    };
+    let first = mesh.vertices.len() as u32;
+    for (index, position) in positions.iter().enumerate() {
+        let uv = uvs.as_ref().map_or([0.0, 0.0], |uvs| uvs[index]);
+        let n = normals[index];
+        let t = tangents[index];
+        mesh.vertices.push(Vertex {
+            position: [position[0], position[1], position[2], uv[0]],
+            normal: [n[0], n[1], n[2], uv[1]],
+            tangent: [t[0], t[1], t[2], 0.0],
+        });
+    }
+    for triangle in indices.chunks_exact(3) {
+        mesh.triangles.push([
+            first + triangle[0],
+            first + triangle[1],
+            first + triangle[2],
+        ]);
+    }
+    Ok(())
+}
+
+/// Vertex normals as the area-weighted sum of the faces around them.
+fn face_normals(positions: &[V3], indices: &[u32]) -> Vec<V3> {
+    let mut normals = vec![[0.0; 3]; positions.len()];
+    for triangle in indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| triangle[k] as usize);
+        let face = cross(
+            sub(positions[b], positions[a]),
+            sub(positions[c], positions[a]),
+        );
+        for vertex in [a, b, c] {
+            normals[vertex] = [0, 1, 2].map(|k| normals[vertex][k] + face[k]);
+        }
+    }
+    normals.into_iter().map(normalize).collect()
+}
+
+/// Tangents along the direction in which u grows (from each face's
+/// texture-coordinate derivatives, summed per vertex and made
+/// perpendicular to the normal); without texture coordinates, any
+/// direction perpendicular to the normal.
+fn generated_tangents(
+    positions: &[V3],
+    normals: &[V3],
+    uvs: Option<&[[f32; 2]]>,
+    indices: &[u32],
+) -> Vec<V3> {
+    let mut sums = vec![[0.0f32; 3]; positions.len()];
+    if let Some(uvs) = uvs {
+        for triangle in indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| triangle[k] as usize);
+            let e1 = sub(positions[b], positions[a]);
+            let e2 = sub(positions[c], positions[a]);
+            let (du1, dv1) = (uvs[b][0] - uvs[a][0], uvs[b][1] - uvs[a][1]);
+            let (du2, dv2) = (uvs[c][0] - uvs[a][0], uvs[c][1] - uvs[a][1]);
+            let det = du1 * dv2 - du2 * dv1;
+            if det.abs() < 1e-12 {
+                continue;
+            }
+            let tangent = [0, 1, 2].map(|k| (e1[k] * dv2 - e2[k] * dv1) / det);
+            for vertex in [a, b, c] {
+                sums[vertex] = [0, 1, 2].map(|k| sums[vertex][k] + tangent[k]);
+            }
+        }
+    }
+    sums.iter()
+        .zip(normals)
+        .map(|(sum, n)| {
+            // Gram-Schmidt against the normal; a fallback where the sum
+            // vanishes.
+            let along = dot(*sum, *n);
+            let t = [0, 1, 2].map(|k| sum[k] - along * n[k]);
+            if dot(t, t) > 1e-12 {
+                return normalize(t);
+            }
+            let axis = if n[0].abs() < 0.9 {
+                [1.0, 0.0, 0.0]
+            } else {
+                [0.0, 1.0, 0.0]
+            };
+            normalize(cross(*n, axis))
+        })
+        .collect()
+}
+
+/// Scales and moves the mesh to the shader ball's place.
+fn fit(mesh: &mut Mesh) {
+    let mut min = [f32::INFINITY; 3];
+    let mut max = [f32::NEG_INFINITY; 3];
+    for vertex in &mesh.vertices {
+        for k in 0..3 {
+            min[k] = min[k].min(vertex.position[k]);
+            max[k] = max[k].max(vertex.position[k]);
+        }
+    }
+    let extent = (0..3)
+        .map(|k| max[k] - min[k])
+        .fold(0.0f32, f32::max)
+        .max(1e-12);
+    let scale = 2.35 / extent;
+    let offset = [
+        -(min[0] + max[0]) * 0.5 * scale,
+        -1.35 - min[1] * scale,
+        -(min[2] + max[2]) * 0.5 * scale,
+    ];
+    for vertex in &mut mesh.vertices {
+        for (coordinate, shift) in vertex.position.iter_mut().zip(offset) {
+            *coordinate = *coordinate * scale + shift;
+        }
+    }
+}
