@@ -1,0 +1,453 @@
+//! Distribution function modifiers (MDL 1.4 section 21.4) and combiners
+//! (section 21.5): `tint`, `fresnel_factor`, `directional_factor`,
+//! `normalized_mix`, `clamped_mix`, `weighted_layer`, `fresnel_layer`,
+//! `custom_curve_layer` (scalar weights).
+//!
+//! # Modifier angle
+//!
+//! The directional modifiers (`fresnel_factor`, `directional_factor`)
+//! evaluate their curve at `cos θ = |wo·h|` with `h = normalize(wo + wi)` for
+//! reflection (the microfacet half vector; the normal for a mirror
+//! reflection, so a delta base gets the factor of its own angle) and at
+//! `|cos θo|` for transmission. Reciprocal for reflection.
+//!
+//! # Mixing and sampling
+//!
+//! A mix `Σ w_k f_k` samples component `k` with probability `w_k / W`
+//! (`W = Σ w_k`, the rest `1 − W` is absorption folded into the weight).
+//! A non-delta sample gets the weight `Σ w_k eval_k / Σ (w_k/W) pdf_k` of the
+//! whole mixture (one-sample MIS over the components, as in pbrt's
+//! `BSDF::Sample_f`), so `weight = eval / pdf` holds for the combined BSDF;
+//! a delta sample gets `W · weight_k`.
+//!
+//! # Layering: the energy-conserving choice
+//!
+//! The layerers are modelled as *directional mixes*: `f = t(wo) f_layer +
+//! (1 − t(wo)) f_base` with `t = weight` (`weighted_layer`),
+//! `t = weight · F_dielectric(|cos θo|, ior)` (`fresnel_layer`), or
+//! `t = weight · curve(|cos θo|)` (`custom_curve_layer`), which is the
+//! spec's literal "the base is weighted with 1 − (weight·fresnel(ior))".
+//! The albedo is a convex combination of the two albedos, so it is ≤ 1
+//! whenever both are (a white layer over a white base is a white furnace).
+//! `t` depends on `wo` only, so `fresnel_layer` and `custom_curve_layer` are
+//! **not reciprocal**; a reciprocal layering (Weidlich & Wilkie 2007: base
+//! times `(1 − F(θo))(1 − F(θi))`, which loses energy, or albedo-scaled
+//! forms after Kelemen & Szirmay-Kalos 2001 / d'Eon) is left open. The
+//! `normal` parameter of the layerers (a separate normal for the top layer)
+//! is not modelled: all components share the local frame.
+
+use super::fresnel::{conductor, dielectric, schlick_curve};
+use super::{Bsdf, Rgb, Sample, Vec3};
+
+/// Cosine used by the directional modifiers (see the module docs).
+fn modifier_cos(wo: Vec3, wi: Vec3) -> f32 {
+    if wo.z * wi.z > 0.0 {
+        let h = wo + wi;
+        let l = h.length();
+        if l > 0.0 {
+            return (wo.dot(h) / l).abs();
+        }
+    }
+    wo.z.abs()
+}
+
+/// A modifier: the base times a color factor of `(wo, wi)`.
+struct Scaled<B, F> {
+    base: B,
+    factor: F,
+}
+
+impl<B: Bsdf, F: Fn(Vec3, Vec3) -> Rgb> Bsdf for Scaled<B, F> {
+    fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        self.base.eval(wo, wi) * (self.factor)(wo, wi)
+    }
+    fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        self.base.pdf(wo, wi)
+    }
+    fn sample(&self, wo: Vec3, u: [f32; 3]) -> Option<Sample> {
+        let mut s = self.base.sample(wo, u)?;
+        s.weight = s.weight * (self.factor)(wo, s.wi);
+        Some(s)
+    }
+}
+
+/// `df::tint(tint, base)` (21.4): the base times `tint` (clamped to [0, 1]).
+pub fn tint<B: Bsdf + 'static>(tint: Rgb, base: B) -> Box<dyn Bsdf> {
+    let t = tint.clamp01();
+    Box::new(Scaled {
+        base,
+        factor: move |_: Vec3, _: Vec3| t,
+    })
+}
+
+/// `df::fresnel_factor(ior, extinction_coefficient, base)` (21.4): the base
+/// times the conductor Fresnel reflectance for `ior + i·extinction`.
+pub fn fresnel_factor<B: Bsdf + 'static>(ior: Rgb, extinction: Rgb, base: B) -> Box<dyn Bsdf> {
+    Box::new(Scaled {
+        base,
+        factor: move |wo: Vec3, wi: Vec3| conductor(modifier_cos(wo, wi), ior, extinction),
+    })
+}
+
+/// `df::directional_factor(normal_tint, grazing_tint, exponent, base)`
+/// (21.4): the base times `normal + (grazing − normal)(1 − cos θ)^exponent`
+/// (Schlick's curve for the default exponent 5).
+pub fn directional_factor<B: Bsdf + 'static>(
+    normal_tint: Rgb,
+    grazing_tint: Rgb,
+    exponent: f32,
+    base: B,
+) -> Box<dyn Bsdf> {
+    let (n, g) = (normal_tint.clamp01(), grazing_tint.clamp01());
+    Box::new(Scaled {
+        base,
+        factor: move |wo: Vec3, wi: Vec3| schlick_curve(modifier_cos(wo, wi), n, g, exponent),
+    })
+}
+
+fn mix_eval(weights: &[f32], comps: &[Box<dyn Bsdf>], wo: Vec3, wi: Vec3) -> Rgb {
+    let mut f = Rgb::BLACK;
+    for (w, c) in weights.iter().zip(comps) {
+        if *w > 0.0 {
+            f += c.eval(wo, wi) * *w;
+        }
+    }
+    f
+}
+
+fn mix_pdf(weights: &[f32], comps: &[Box<dyn Bsdf>], wo: Vec3, wi: Vec3) -> f32 {
+    let total: f32 = weights.iter().sum();
+    if total <= 0.0 {
+        return 0.0;
+    }
+    let mut p = 0.0;
+    for (w, c) in weights.iter().zip(comps) {
+        if *w > 0.0 {
+            p += c.pdf(wo, wi) * (*w / total);
+        }
+    }
+    p
+}
+
+fn mix_sample(weights: &[f32], comps: &[Box<dyn Bsdf>], wo: Vec3, u: [f32; 3]) -> Option<Sample> {
+    let total: f32 = weights.iter().sum();
+    if total <= 0.0 {
+        return None;
+    }
+    // Pick a component with u[2] and rescale u[2] for reuse.
+    let mut acc = 0.0;
+    let mut chosen = None;
+    for (k, w) in weights.iter().enumerate() {
+        let p = *w / total;
+        if p > 0.0 && (u[2] < acc + p || k == weights.len() - 1) {
+            chosen = Some((k, p, ((u[2] - acc) / p).clamp(0.0, 0.999_999)));
+            break;
+        }
+        acc += p;
+    }
+    let (k, p, u2) = chosen?;
+    let s = comps[k].sample(wo, [u[0], u[1], u2])?;
+    if s.is_delta {
+        return Some(Sample {
+            weight: s.weight * total,
+            pdf: s.pdf * p,
+            ..s
+        });
+    }
+    let pdf = mix_pdf(weights, comps, wo, s.wi);
+    if pdf <= 0.0 {
+        return None;
+    }
+    Some(Sample {
+        weight: mix_eval(weights, comps, wo, s.wi) / pdf,
+        pdf,
+        ..s
+    })
+}
+
+/// A scalar-weighted sum of BSDFs (21.5.1) with weights already made
+/// valid (each in [0, 1], sum ≤ 1).
+pub struct Mix {
+    pub weights: Vec<f32>,
+    pub components: Vec<Box<dyn Bsdf>>,
+}
+
+impl Mix {
+    /// `df::normalized_mix`: weights clamped to [0, 1]; if their sum exceeds
+    /// 1 they are divided by it.
+    pub fn normalized(components: Vec<(f32, Box<dyn Bsdf>)>) -> Mix {
+        let (mut weights, components): (Vec<f32>, Vec<_>) = components
+            .into_iter()
+            .map(|(w, c)| (w.clamp(0.0, 1.0), c))
+            .unzip();
+        let sum: f32 = weights.iter().sum();
+        if sum > 1.0 {
+            weights.iter_mut().for_each(|w| *w /= sum);
+        }
+        Mix {
+            weights,
+            components,
+        }
+    }
+
+    /// `df::clamped_mix`: weights summed in order; the one that would make
+    /// the sum exceed 1 is replaced by `1 − sum`, later ones by 0.
+    pub fn clamped(components: Vec<(f32, Box<dyn Bsdf>)>) -> Mix {
+        let mut sum = 0.0;
+        let (weights, components) = components
+            .into_iter()
+            .map(|(w, c)| {
+                let w = w.clamp(0.0, 1.0).min(1.0 - sum);
+                sum += w;
+                (w, c)
+            })
+            .unzip();
+        Mix {
+            weights,
+            components,
+        }
+    }
+}
+
+impl Bsdf for Mix {
+    fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        mix_eval(&self.weights, &self.components, wo, wi)
+    }
+    fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        mix_pdf(&self.weights, &self.components, wo, wi)
+    }
+    fn sample(&self, wo: Vec3, u: [f32; 3]) -> Option<Sample> {
+        mix_sample(&self.weights, &self.components, wo, u)
+    }
+}
+
+/// How a layerer weights its top layer (21.5.2).
+#[derive(Clone, Copy, Debug)]
+pub enum LayerWeight {
+    /// `weighted_layer(weight, ..)`.
+    Constant(f32),
+    /// `fresnel_layer(ior, weight, ..)`: `weight · F_dielectric(cos θo, ior)`.
+    Fresnel { ior: f32, weight: f32 },
+    /// `custom_curve_layer(normal_reflectivity, grazing_reflectivity,
+    /// exponent, weight, ..)`.
+    Curve {
+        normal: f32,
+        grazing: f32,
+        exponent: f32,
+        weight: f32,
+    },
+}
+
+/// A layerer as a directional mix (see the module docs).
+pub struct Layer {
+    pub weight: LayerWeight,
+    /// `[layer, base]`.
+    pub components: [Box<dyn Bsdf>; 2],
+}
+
+impl Layer {
+    /// `df::weighted_layer(weight, layer, base)`.
+    pub fn weighted(weight: f32, layer: Box<dyn Bsdf>, base: Box<dyn Bsdf>) -> Layer {
+        Layer {
+            weight: LayerWeight::Constant(weight),
+            components: [layer, base],
+        }
+    }
+    /// `df::fresnel_layer(ior, weight, layer, base)`.
+    pub fn fresnel(ior: f32, weight: f32, layer: Box<dyn Bsdf>, base: Box<dyn Bsdf>) -> Layer {
+        Layer {
+            weight: LayerWeight::Fresnel { ior, weight },
+            components: [layer, base],
+        }
+    }
+
+    fn top(&self, wo: Vec3) -> f32 {
+        let c = wo.z.abs();
+        match self.weight {
+            LayerWeight::Constant(w) => w.clamp(0.0, 1.0),
+            LayerWeight::Fresnel { ior, weight } => weight.clamp(0.0, 1.0) * dielectric(c, ior),
+            LayerWeight::Curve {
+                normal,
+                grazing,
+                exponent,
+                weight,
+            } => {
+                let k = schlick_curve(c, Rgb::splat(normal), Rgb::splat(grazing), exponent).r;
+                weight.clamp(0.0, 1.0) * k.clamp(0.0, 1.0)
+            }
+        }
+    }
+
+    fn weights(&self, wo: Vec3) -> [f32; 2] {
+        let t = self.top(wo);
+        [t, 1.0 - t]
+    }
+}
+
+impl Bsdf for Layer {
+    fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        mix_eval(&self.weights(wo), &self.components, wo, wi)
+    }
+    fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        mix_pdf(&self.weights(wo), &self.components, wo, wi)
+    }
+    fn sample(&self, wo: Vec3, u: [f32; 3]) -> Option<Sample> {
+        mix_sample(&self.weights(wo), &self.components, wo, u)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::ScatterMode;
+    use super::super::check::{self, Reciprocity};
+    use super::super::diffuse::{DiffuseReflection, DiffuseTransmission};
+    use super::super::microfacet::Microfacet;
+    use super::super::specular::Specular;
+    use super::*;
+
+    fn ggx(r: f32) -> Microfacet {
+        Microfacet::ggx_smith(r, r, Rgb::WHITE, ScatterMode::Reflect, 1.5)
+    }
+    fn lambert(c: Rgb) -> Box<dyn Bsdf> {
+        Box::new(DiffuseReflection::new(c, 0.0))
+    }
+
+    #[test]
+    fn sec_21_4_tint_battery_and_scaling() {
+        let t = Rgb::new(0.8, 0.4, 0.1);
+        check::all(&*tint(t, ggx(0.4)), Reciprocity::Symmetric, 700);
+        let (a, _) = check::albedo(
+            &*tint(t, DiffuseReflection::new(Rgb::WHITE, 0.0)),
+            Vec3::new(0.3, 0.0, 0.95).normalize(),
+            1000,
+            1,
+        );
+        assert!((a.r - 0.8).abs() < 1e-5 && (a.g - 0.4).abs() < 1e-5 && (a.b - 0.1).abs() < 1e-5);
+    }
+
+    #[test]
+    fn sec_21_4_fresnel_factor_battery_and_conductor_reflectance() {
+        let (n, k) = (Rgb::new(0.18, 0.42, 1.37), Rgb::new(3.42, 2.35, 1.77)); // gold-ish
+        check::all(
+            &*fresnel_factor(n, k, ggx(0.35)),
+            Reciprocity::Symmetric,
+            710,
+        );
+        // On a mirror the albedo is the conductor reflectance of wo.
+        let b = fresnel_factor(n, k, Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5));
+        for c in [1.0f32, 0.5, 0.1] {
+            let wo = Vec3::from_spherical(c, 0.7);
+            let s = b.sample(wo, [0.5; 3]).unwrap();
+            let want = conductor(c, n, k);
+            assert!(
+                (s.weight - want).max_component().abs() < 1e-5,
+                "{:?} vs {want:?}",
+                s.weight
+            );
+        }
+    }
+
+    #[test]
+    fn sec_21_4_directional_factor_battery_and_curve_ends() {
+        let (nt, gt) = (Rgb::new(0.2, 0.5, 0.9), Rgb::new(1.0, 0.9, 0.3));
+        check::all(
+            &*directional_factor(nt, gt, 5.0, ggx(0.3)),
+            Reciprocity::Symmetric,
+            720,
+        );
+        let b = directional_factor(
+            nt,
+            gt,
+            5.0,
+            Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5),
+        );
+        let s = b.sample(Vec3::new(0.0, 0.0, 1.0), [0.5; 3]).unwrap();
+        assert!((s.weight - nt).max_component().abs() < 1e-6);
+        let s = b.sample(Vec3::from_spherical(1e-6, 0.0), [0.5; 3]).unwrap();
+        assert!((s.weight - gt).max_component().abs() < 1e-4);
+    }
+
+    #[test]
+    fn sec_21_5_1_normalized_mix_battery_and_furnace() {
+        let m = Mix::normalized(vec![
+            (0.5, Box::new(ggx(0.3)) as Box<dyn Bsdf>),
+            (0.3, lambert(Rgb::new(0.9, 0.6, 0.2))),
+            (
+                0.2,
+                Box::new(Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5)),
+            ),
+        ]);
+        check::all(&m, Reciprocity::Symmetric, 730);
+        // Weights 0.8 + 0.8 are normalized: two white diffuse lobes → 1.
+        let m = Mix::normalized(vec![
+            (0.8, lambert(Rgb::WHITE)),
+            (0.8, Box::new(DiffuseTransmission::new(Rgb::WHITE))),
+        ]);
+        assert!((m.weights[0] - 0.5).abs() < 1e-6);
+        let (a, se) = check::albedo(&m, Vec3::from_spherical(0.7, 0.0), 20_000, 3);
+        assert!((a.r - 1.0).abs() < 1e-4 + 4.0 * se, "{a:?}");
+    }
+
+    #[test]
+    fn sec_21_5_1_clamped_mix_clamps_in_order() {
+        let m = Mix::clamped(vec![
+            (0.7, lambert(Rgb::new(1.0, 0.0, 0.0))),
+            (0.7, lambert(Rgb::new(0.0, 1.0, 0.0))),
+            (0.5, lambert(Rgb::new(0.0, 0.0, 1.0))),
+        ]);
+        assert_eq!(m.weights.len(), 3);
+        assert!(
+            (m.weights[0] - 0.7).abs() < 1e-6
+                && (m.weights[1] - 0.3).abs() < 1e-6
+                && m.weights[2] == 0.0
+        );
+        let (a, _) = check::albedo(&m, Vec3::from_spherical(0.6, 0.0), 20_000, 4);
+        assert!(
+            (a.r - 0.7).abs() < 1e-4 && (a.g - 0.3).abs() < 1e-4 && a.b == 0.0,
+            "{a:?}"
+        );
+        check::all(&m, Reciprocity::Symmetric, 740);
+    }
+
+    #[test]
+    fn sec_21_5_2_weighted_layer_battery_and_furnace() {
+        let l = Layer::weighted(0.4, Box::new(ggx(0.2)), lambert(Rgb::new(0.5, 0.7, 0.9)));
+        check::all(&l, Reciprocity::Symmetric, 750);
+        let l = Layer::weighted(0.3, lambert(Rgb::WHITE), lambert(Rgb::WHITE));
+        let (a, _) = check::albedo(&l, Vec3::from_spherical(0.4, 0.0), 5_000, 5);
+        assert!((a.r - 1.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn sec_21_5_2_fresnel_layer_battery_and_furnace() {
+        // Glossy coat over diffuse (a plastic).
+        let l = Layer::fresnel(
+            1.5,
+            1.0,
+            Box::new(ggx(0.25)),
+            lambert(Rgb::new(0.8, 0.2, 0.1)),
+        );
+        check::all(&l, Reciprocity::None, 760);
+        // White furnace: white mirror over white diffuse reflects everything,
+        // the mirror with probability F(θo).
+        let l = Layer::fresnel(
+            1.5,
+            1.0,
+            Box::new(Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5)),
+            lambert(Rgb::WHITE),
+        );
+        for c in [1.0f32, 0.5, 0.05] {
+            let wo = Vec3::from_spherical(c, 0.0);
+            let (a, _) = check::albedo(&l, wo, 20_000, 6);
+            assert!((a.r - 1.0).abs() < 1e-4, "{a:?}");
+            let mut rng = super::super::Pcg32::new(1, 1);
+            let n = 20_000;
+            let delta = (0..n)
+                .filter(|_| l.sample(wo, rng.next3()).unwrap().is_delta)
+                .count();
+            let f = dielectric(c, 1.5);
+            let se = (f * (1.0 - f) / n as f32).sqrt();
+            assert!((delta as f32 / n as f32 - f).abs() < 4.0 * se + 1e-3);
+        }
+    }
+}
