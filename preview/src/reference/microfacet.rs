@@ -559,6 +559,26 @@ mod tests {
             got.push((r, ggx_normal_albedo(r)));
         }
         eprintln!("GGX albedo at normal incidence (alpha = roughness): {got:?}");
+        // Cross-check without the sampling code: quadrature of `eval` over
+        // θi (at normal incidence the isotropic value does not depend on φi).
+        for &(r, (a, se)) in &got {
+            let b = Microfacet::ggx_smith(r, r, Rgb::WHITE, ScatterMode::Reflect, 1.5);
+            let wo = Vec3::new(0.0, 0.0, 1.0);
+            let n = 20_000;
+            let dt = std::f64::consts::FRAC_PI_2 / n as f64;
+            let q: f64 = (0..n)
+                .map(|i| {
+                    let t = (i as f64 + 0.5) * dt;
+                    let wi = Vec3::from_spherical(t.cos() as f32, 0.4);
+                    b.eval(wo, wi).r as f64 * t.sin() * dt * 2.0 * std::f64::consts::PI
+                })
+                .sum();
+            eprintln!("roughness {r}: quadrature {q:.4}, Monte Carlo {a:.4} ± {se:.4}");
+            assert!(
+                (q as f32 - a).abs() < 4.0 * se + 1e-3,
+                "roughness {r}: quadrature {q} vs {a}"
+            );
+        }
         // The table: 0.99, 0.88, 0.69, 0.43.
         for ((r, (a, se)), want) in got.into_iter().zip([0.99, 0.88, 0.69, 0.43]) {
             assert!(
