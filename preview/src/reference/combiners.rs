@@ -261,6 +261,27 @@ impl Layer {
         }
     }
 
+    /// `df::custom_curve_layer(normal_reflectivity, grazing_reflectivity,
+    /// exponent, weight, layer, base)`.
+    pub fn custom_curve(
+        normal_reflectivity: f32,
+        grazing_reflectivity: f32,
+        exponent: f32,
+        weight: f32,
+        layer: Box<dyn Bsdf>,
+        base: Box<dyn Bsdf>,
+    ) -> Layer {
+        Layer {
+            weight: LayerWeight::Curve {
+                normal: normal_reflectivity,
+                grazing: grazing_reflectivity,
+                exponent,
+                weight,
+            },
+            components: [layer, base],
+        }
+    }
+
     fn top(&self, wo: Vec3) -> f32 {
         let c = wo.z.abs();
         match self.weight {
@@ -416,6 +437,22 @@ mod tests {
         let l = Layer::weighted(0.3, lambert(Rgb::WHITE), lambert(Rgb::WHITE));
         let (a, _) = check::albedo(&l, Vec3::from_spherical(0.4, 0.0), 5_000, 5);
         assert!((a.r - 1.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn sec_21_5_2_custom_curve_layer_battery_and_curve() {
+        let l = Layer::custom_curve(
+            0.1,
+            0.9,
+            5.0,
+            0.8,
+            Box::new(ggx(0.3)),
+            lambert(Rgb::new(0.3, 0.6, 0.9)),
+        );
+        check::all(&l, Reciprocity::None, 770);
+        // Top weight = weight · curve(cos θo): 0.08 at the normal, → 0.72 at grazing.
+        assert!((l.top(Vec3::new(0.0, 0.0, 1.0)) - 0.08).abs() < 1e-6);
+        assert!((l.top(Vec3::from_spherical(1e-6, 0.0)) - 0.72).abs() < 1e-4);
     }
 
     #[test]
