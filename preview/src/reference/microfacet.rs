@@ -19,17 +19,19 @@
 //! Fresnel `F(wo·h)` and `1 − F`.
 //!
 //! * GGX: `D = 1 / (π αu αv (hx²/αu² + hy²/αv² + hz²)²)` (Walter 2007 eq. 33,
-//!   anisotropic form of Heitz 2014 eq. 85); Beckmann: Walter eq. 25,
-//!   anisotropic (Heitz 2014 eq. 83); Phong: Ashikhmin & Shirley 2000 with
+//!   in the anisotropic form of Heitz 2014); Beckmann: Walter eq. 25,
+//!   anisotropic (Heitz 2014); Phong: Ashikhmin & Shirley 2000 with
 //!   exponents `2/roughness²` (21.1.3).
 //! * Smith shadowing: the separable form `G = G1(wo) G1(wi)` (Walter 2007
 //!   eq. 23) with the exact anisotropic `Λ` of each distribution (Heitz
-//!   2014, "Understanding the masking-shadowing function", eqs. 72, 86).
+//!   2014, "Understanding the masking-shadowing function in
+//!   microfacet-based BRDFs"). The MDL SDK's libbsdf uses the same product.
 //!   At normal incidence it equals the height-correlated form.
 //! * V-cavities (Torrance-Sparrow / Cook-Torrance, reference [7]):
 //!   `G1(w, h) = min(1, 2 |hz wz| / |w·h|)`; reflection
 //!   `G = min(G1(wo), G1(wi))`, transmission `G = max(0, G1(wo) + G1(wi) − 1)`
-//!   (Heitz 2014, section 6.?; the standard v-cavity refraction form).
+//!   (the v-cavity refraction form discussed by Heitz 2014; a brute-force
+//!   simulation of the v-groove checks both in the tests).
 //!
 //! # Sampling
 //!
@@ -586,6 +588,81 @@ mod tests {
                 "roughness {r}: albedo {a} ± {se}, table {want}"
             );
         }
+    }
+
+    /// The v-cavity terms against a brute-force 2D simulation of the
+    /// v-groove surface (period `2 cos a`, walls of length 1 at slope `a`):
+    /// the fraction of the left wall of a groove (normal `h`) seen from
+    /// `wo` through the air and, for reflection, from `wi` through the air,
+    /// or, for transmission, from `wi` through the material.
+    #[test]
+    fn sec_21_1_5_vcavities_match_a_simulated_v_groove() {
+        let b = Microfacet::ggx_vcavities(0.3, 0.3, Rgb::WHITE, ScatterMode::ReflectTransmit, 1.5);
+        let zig = |a: f64, x: f64| {
+            let p = 2.0 * a.cos();
+            let xr = (x + a.cos()).rem_euclid(p) - a.cos();
+            -a.sin() + xr.abs() * a.tan()
+        };
+        // March along the ray; `above`: must stay in the air.
+        let clear = |a: f64, x0: f64, z0: f64, d: (f64, f64), above: bool| {
+            let mut t = 1e-6;
+            while t < 10.0 {
+                let (x, z) = (x0 + t * d.0, z0 + t * d.1);
+                if above && z > 1e-9 || !above && z < -a.sin() - 1e-9 {
+                    return true;
+                }
+                let inside_air = z > zig(a, x);
+                if inside_air != above {
+                    return false;
+                }
+                t += 1e-3;
+            }
+            true
+        };
+        let dir = |t: f64| (t.sin(), t.cos());
+        let mut checked = [0; 2];
+        for a in [0.35f64, 0.7] {
+            let h = Vec3::new(a.sin() as f32, 0.0, a.cos() as f32);
+            // (θo, θi) signed angles in the x-z plane from +z (θi > π/2: below).
+            for (to, ti) in [
+                (0.9, -0.8),
+                (1.2, 0.3),
+                (1.3, 1.1),
+                (-0.3, 1.3),
+                (0.9, 2.6),
+                (1.3, 3.0),
+                (-0.2, 2.3),
+                (1.1, 2.0),
+                (1.3, -1.84),
+                (1.0, -2.0),
+                (1.25, -1.75),
+            ] {
+                let (o, i) = (dir(to), dir(ti));
+                let wo = Vec3::new(o.0 as f32, 0.0, o.1 as f32);
+                let wi = Vec3::new(i.0 as f32, 0.0, i.1 as f32);
+                let transmit = wi.z < 0.0;
+                if wo.dot(h) <= 0.0 || (wi.dot(h) > 0.0) == transmit {
+                    continue;
+                }
+                checked[transmit as usize] += 1;
+                let n = 1000;
+                let mut seen = 0;
+                for k in 0..n {
+                    let s = (k as f64 + 0.5) / n as f64;
+                    let (x, z) = (-a.cos() + s * a.cos(), -s * a.sin());
+                    if clear(a, x, z, o, true) && clear(a, x, z, i, !transmit) {
+                        seen += 1;
+                    }
+                }
+                let sim = seen as f32 / n as f32;
+                let g = b.g2(wo, wi, h, transmit);
+                assert!(
+                    (sim - g).abs() < 5e-3,
+                    "a = {a}, θo = {to}, θi = {ti}: simulated {sim}, model {g}"
+                );
+            }
+        }
+        assert!(checked[0] >= 4 && checked[1] >= 4, "{checked:?}");
     }
 
     #[test]
