@@ -105,42 +105,52 @@ pub fn directional_factor<B: Bsdf + 'static>(
     })
 }
 
-fn mix_eval(weights: &[f32], comps: &[Box<dyn Bsdf>], wo: Vec3, wi: Vec3) -> Rgb {
+fn mix_eval(weights: &[Rgb], comps: &[Box<dyn Bsdf>], wo: Vec3, wi: Vec3) -> Rgb {
     let mut f = Rgb::BLACK;
     for (w, c) in weights.iter().zip(comps) {
-        if *w > 0.0 {
+        if w.max_component() > 0.0 {
             f += c.eval(wo, wi) * *w;
         }
     }
     f
 }
 
-fn mix_pdf(weights: &[f32], comps: &[Box<dyn Bsdf>], wo: Vec3, wi: Vec3) -> f32 {
-    let total: f32 = weights.iter().sum();
-    if total <= 0.0 {
-        return 0.0;
-    }
-    let mut p = 0.0;
-    for (w, c) in weights.iter().zip(comps) {
-        if *w > 0.0 {
-            p += c.pdf(wo, wi) * (*w / total);
-        }
-    }
-    p
+/// Selection probabilities: proportional to the mean of each weight's
+/// channels; returns them and their sum `W`.
+fn selection(weights: &[Rgb]) -> (Vec<f32>, f32) {
+    let m: Vec<f32> = weights.iter().map(|w| (w.r + w.g + w.b) / 3.0).collect();
+    let total: f32 = m.iter().sum();
+    (
+        m.into_iter()
+            .map(|x| if total > 0.0 { x / total } else { 0.0 })
+            .collect(),
+        total,
+    )
 }
 
-fn mix_sample(weights: &[f32], comps: &[Box<dyn Bsdf>], wo: Vec3, u: [f32; 3]) -> Option<Sample> {
-    let total: f32 = weights.iter().sum();
+fn mix_pdf(weights: &[Rgb], comps: &[Box<dyn Bsdf>], wo: Vec3, wi: Vec3) -> f32 {
+    let (p, _) = selection(weights);
+    let mut pdf = 0.0;
+    for (p, c) in p.iter().zip(comps) {
+        if *p > 0.0 {
+            pdf += c.pdf(wo, wi) * *p;
+        }
+    }
+    pdf
+}
+
+fn mix_sample(weights: &[Rgb], comps: &[Box<dyn Bsdf>], wo: Vec3, u: [f32; 3]) -> Option<Sample> {
+    let (probs, total) = selection(weights);
     if total <= 0.0 {
         return None;
     }
     // Pick a component with u[2] and rescale u[2] for reuse.
     let mut acc = 0.0;
     let mut chosen = None;
-    for (k, w) in weights.iter().enumerate() {
-        let p = *w / total;
-        if p > 0.0 && (u[2] < acc + p || k == weights.len() - 1) {
-            chosen = Some((k, p, ((u[2] - acc) / p).clamp(0.0, 0.999_999)));
+    let last = probs.iter().rposition(|p| *p > 0.0)?;
+    for (k, p) in probs.iter().enumerate() {
+        if *p > 0.0 && (u[2] < acc + p || k == last) {
+            chosen = Some((k, *p, ((u[2] - acc) / p).clamp(0.0, 0.999_999)));
             break;
         }
         acc += p;
@@ -149,7 +159,7 @@ fn mix_sample(weights: &[f32], comps: &[Box<dyn Bsdf>], wo: Vec3, u: [f32; 3]) -
     let s = comps[k].sample(wo, [u[0], u[1], u2])?;
     if s.is_delta {
         return Some(Sample {
-            weight: s.weight * total,
+            weight: s.weight * weights[k] / p,
             pdf: s.pdf * p,
             ..s
         });
@@ -165,10 +175,11 @@ fn mix_sample(weights: &[f32], comps: &[Box<dyn Bsdf>], wo: Vec3, u: [f32; 3]) -
     })
 }
 
-/// A scalar-weighted sum of BSDFs (21.5.1) with weights already made
-/// valid (each in [0, 1], sum ≤ 1).
+/// A weighted sum of BSDFs (21.5.1) with weights already made valid (each
+/// channel in [0, 1], sum ≤ 1 per channel). Scalar mixers store grey
+/// weights.
 pub struct Mix {
-    pub weights: Vec<f32>,
+    pub weights: Vec<Rgb>,
     pub components: Vec<Box<dyn Bsdf>>,
 }
 
@@ -176,13 +187,28 @@ impl Mix {
     /// `df::normalized_mix`: weights clamped to [0, 1]; if their sum exceeds
     /// 1 they are divided by it.
     pub fn normalized(components: Vec<(f32, Box<dyn Bsdf>)>) -> Mix {
-        let (mut weights, components): (Vec<f32>, Vec<_>) = components
+        Self::color_normalized(
+            components
+                .into_iter()
+                .map(|(w, c)| (Rgb::splat(w), c))
+                .collect(),
+        )
+    }
+
+    /// `df::color_normalized_mix`: "if the sum of the weights exceeds
+    /// `color(1)` anywhere, the weights are normalized by dividing them
+    /// equally by the maximum of this sum" (no color shift).
+    pub fn color_normalized(components: Vec<(Rgb, Box<dyn Bsdf>)>) -> Mix {
+        let (mut weights, components): (Vec<Rgb>, Vec<_>) = components
             .into_iter()
-            .map(|(w, c)| (w.clamp(0.0, 1.0), c))
+            .map(|(w, c)| (w.clamp01(), c))
             .unzip();
-        let sum: f32 = weights.iter().sum();
+        let sum = weights
+            .iter()
+            .fold(Rgb::BLACK, |a, w| a + *w)
+            .max_component();
         if sum > 1.0 {
-            weights.iter_mut().for_each(|w| *w /= sum);
+            weights.iter_mut().for_each(|w| *w = *w / sum);
         }
         Mix {
             weights,
@@ -193,11 +219,21 @@ impl Mix {
     /// `df::clamped_mix`: weights summed in order; the one that would make
     /// the sum exceed 1 is replaced by `1 − sum`, later ones by 0.
     pub fn clamped(components: Vec<(f32, Box<dyn Bsdf>)>) -> Mix {
-        let mut sum = 0.0;
+        Self::color_clamped(
+            components
+                .into_iter()
+                .map(|(w, c)| (Rgb::splat(w), c))
+                .collect(),
+        )
+    }
+
+    /// `df::color_clamped_mix`: as [`Mix::clamped`] per channel.
+    pub fn color_clamped(components: Vec<(Rgb, Box<dyn Bsdf>)>) -> Mix {
+        let mut sum = Rgb::BLACK;
         let (weights, components) = components
             .into_iter()
             .map(|(w, c)| {
-                let w = w.clamp(0.0, 1.0).min(1.0 - sum);
+                let w = w.clamp01().zip(sum, |w, s| w.min(1.0 - s).max(0.0));
                 sum += w;
                 (w, c)
             })
@@ -221,20 +257,22 @@ impl Bsdf for Mix {
     }
 }
 
-/// How a layerer weights its top layer (21.5.2).
+/// How a layerer weights its top layer (21.5.2); scalar layerers store grey
+/// colors.
 #[derive(Clone, Copy, Debug)]
 pub enum LayerWeight {
-    /// `weighted_layer(weight, ..)`.
-    Constant(f32),
-    /// `fresnel_layer(ior, weight, ..)`: `weight · F_dielectric(cos θo, ior)`.
-    Fresnel { ior: f32, weight: f32 },
+    /// `weighted_layer(weight, ..)`, `color_weighted_layer`.
+    Constant(Rgb),
+    /// `fresnel_layer(ior, weight, ..)`, `color_fresnel_layer`:
+    /// `weight · F_dielectric(cos θo, ior)` per channel.
+    Fresnel { ior: Rgb, weight: Rgb },
     /// `custom_curve_layer(normal_reflectivity, grazing_reflectivity,
-    /// exponent, weight, ..)`.
+    /// exponent, weight, ..)`, `color_custom_curve_layer`.
     Curve {
-        normal: f32,
-        grazing: f32,
+        normal: Rgb,
+        grazing: Rgb,
         exponent: f32,
-        weight: f32,
+        weight: Rgb,
     },
 }
 
@@ -248,6 +286,10 @@ pub struct Layer {
 impl Layer {
     /// `df::weighted_layer(weight, layer, base)`.
     pub fn weighted(weight: f32, layer: Box<dyn Bsdf>, base: Box<dyn Bsdf>) -> Layer {
+        Self::color_weighted(Rgb::splat(weight), layer, base)
+    }
+    /// `df::color_weighted_layer(weight, layer, base)`.
+    pub fn color_weighted(weight: Rgb, layer: Box<dyn Bsdf>, base: Box<dyn Bsdf>) -> Layer {
         Layer {
             weight: LayerWeight::Constant(weight),
             components: [layer, base],
@@ -255,12 +297,20 @@ impl Layer {
     }
     /// `df::fresnel_layer(ior, weight, layer, base)`.
     pub fn fresnel(ior: f32, weight: f32, layer: Box<dyn Bsdf>, base: Box<dyn Bsdf>) -> Layer {
+        Self::color_fresnel(Rgb::splat(ior), Rgb::splat(weight), layer, base)
+    }
+    /// `df::color_fresnel_layer(ior, weight, layer, base)`.
+    pub fn color_fresnel(
+        ior: Rgb,
+        weight: Rgb,
+        layer: Box<dyn Bsdf>,
+        base: Box<dyn Bsdf>,
+    ) -> Layer {
         Layer {
             weight: LayerWeight::Fresnel { ior, weight },
             components: [layer, base],
         }
     }
-
     /// `df::custom_curve_layer(normal_reflectivity, grazing_reflectivity,
     /// exponent, weight, layer, base)`.
     pub fn custom_curve(
@@ -268,6 +318,24 @@ impl Layer {
         grazing_reflectivity: f32,
         exponent: f32,
         weight: f32,
+        layer: Box<dyn Bsdf>,
+        base: Box<dyn Bsdf>,
+    ) -> Layer {
+        Self::color_custom_curve(
+            Rgb::splat(normal_reflectivity),
+            Rgb::splat(grazing_reflectivity),
+            exponent,
+            Rgb::splat(weight),
+            layer,
+            base,
+        )
+    }
+    /// `df::color_custom_curve_layer(..)`.
+    pub fn color_custom_curve(
+        normal_reflectivity: Rgb,
+        grazing_reflectivity: Rgb,
+        exponent: f32,
+        weight: Rgb,
         layer: Box<dyn Bsdf>,
         base: Box<dyn Bsdf>,
     ) -> Layer {
@@ -282,26 +350,26 @@ impl Layer {
         }
     }
 
-    fn top(&self, wo: Vec3) -> f32 {
+    /// The top layer's weight `t(wo)`, each channel in [0, 1].
+    pub fn top(&self, wo: Vec3) -> Rgb {
         let c = wo.z.abs();
         match self.weight {
-            LayerWeight::Constant(w) => w.clamp(0.0, 1.0),
-            LayerWeight::Fresnel { ior, weight } => weight.clamp(0.0, 1.0) * dielectric(c, ior),
+            LayerWeight::Constant(w) => w.clamp01(),
+            LayerWeight::Fresnel { ior, weight } => {
+                weight.clamp01() * ior.map(|i| dielectric(c, i))
+            }
             LayerWeight::Curve {
                 normal,
                 grazing,
                 exponent,
                 weight,
-            } => {
-                let k = schlick_curve(c, Rgb::splat(normal), Rgb::splat(grazing), exponent).r;
-                weight.clamp(0.0, 1.0) * k.clamp(0.0, 1.0)
-            }
+            } => weight.clamp01() * schlick_curve(c, normal, grazing, exponent).clamp01(),
         }
     }
 
-    fn weights(&self, wo: Vec3) -> [f32; 2] {
+    fn weights(&self, wo: Vec3) -> [Rgb; 2] {
         let t = self.top(wo);
-        [t, 1.0 - t]
+        [t, Rgb::WHITE - t]
     }
 }
 
@@ -404,7 +472,7 @@ mod tests {
             (0.8, lambert(Rgb::WHITE)),
             (0.8, Box::new(DiffuseTransmission::new(Rgb::WHITE))),
         ]);
-        assert!((m.weights[0] - 0.5).abs() < 1e-6);
+        assert!((m.weights[0].r - 0.5).abs() < 1e-6);
         let (a, se) = check::albedo(&m, Vec3::from_spherical(0.7, 0.0), 20_000, 3);
         assert!((a.r - 1.0).abs() < 1e-4 + 4.0 * se, "{a:?}");
     }
@@ -418,9 +486,9 @@ mod tests {
         ]);
         assert_eq!(m.weights.len(), 3);
         assert!(
-            (m.weights[0] - 0.7).abs() < 1e-6
-                && (m.weights[1] - 0.3).abs() < 1e-6
-                && m.weights[2] == 0.0
+            (m.weights[0].r - 0.7).abs() < 1e-6
+                && (m.weights[1].r - 0.3).abs() < 1e-6
+                && m.weights[2].r == 0.0
         );
         let (a, _) = check::albedo(&m, Vec3::from_spherical(0.6, 0.0), 20_000, 4);
         assert!(
@@ -451,8 +519,8 @@ mod tests {
         );
         check::all(&l, Reciprocity::None, 770);
         // Top weight = weight · curve(cos θo): 0.08 at the normal, → 0.72 at grazing.
-        assert!((l.top(Vec3::new(0.0, 0.0, 1.0)) - 0.08).abs() < 1e-6);
-        assert!((l.top(Vec3::from_spherical(1e-6, 0.0)) - 0.72).abs() < 1e-4);
+        assert!((l.top(Vec3::new(0.0, 0.0, 1.0)).r - 0.08).abs() < 1e-6);
+        assert!((l.top(Vec3::from_spherical(1e-6, 0.0)).r - 0.72).abs() < 1e-4);
     }
 
     #[test]
@@ -486,5 +554,95 @@ mod tests {
             let se = (f * (1.0 - f) / n as f32).sqrt();
             assert!((delta as f32 / n as f32 - f).abs() < 4.0 * se + 1e-3);
         }
+    }
+
+    #[test]
+    fn sec_21_5_1_color_normalized_mix_divides_by_the_maximum_sum() {
+        let m = Mix::color_normalized(vec![
+            (Rgb::new(1.0, 0.2, 0.5), lambert(Rgb::WHITE)),
+            (
+                Rgb::new(0.6, 0.2, 0.9),
+                Box::new(DiffuseTransmission::new(Rgb::WHITE)),
+            ),
+        ]);
+        // Reflection and transmission do not overlap, so the per-channel
+        // weights are noisy (probabilities follow the channel means).
+        let (a, _) = check::albedo(&m, Vec3::from_spherical(0.5, 1.0), 20_000, 7);
+        let want = Rgb::new(1.0, 0.25, 0.875);
+        assert!(
+            (a - want).max_component().abs() < 0.01 && (a - want).min_component().abs() < 0.01,
+            "{a:?}"
+        );
+        let m = Mix::color_normalized(vec![
+            (Rgb::new(1.0, 0.2, 0.5), lambert(Rgb::WHITE)),
+            (Rgb::new(0.6, 0.2, 0.9), lambert(Rgb::WHITE)),
+        ]);
+        let (a, _) = check::albedo(&m, Vec3::from_spherical(0.5, 1.0), 2_000, 7);
+        assert!(
+            (a - want).max_component().abs() < 1e-4 && (a - want).min_component().abs() < 1e-4,
+            "{a:?}"
+        );
+        let m = Mix::color_normalized(vec![
+            (Rgb::new(0.9, 0.1, 0.4), Box::new(ggx(0.3)) as Box<dyn Bsdf>),
+            (Rgb::new(0.1, 0.8, 0.3), lambert(Rgb::WHITE)),
+            (
+                Rgb::new(0.0, 0.1, 0.3),
+                Box::new(Specular::new(Rgb::WHITE, ScatterMode::ReflectTransmit, 1.5)),
+            ),
+        ]);
+        check::all(&m, Reciprocity::Symmetric, 780);
+    }
+
+    #[test]
+    fn sec_21_5_1_color_clamped_mix_clamps_per_channel() {
+        let m = Mix::color_clamped(vec![
+            (Rgb::new(0.7, 0.2, 1.0), lambert(Rgb::WHITE)),
+            (Rgb::new(0.7, 0.5, 0.5), lambert(Rgb::WHITE)),
+        ]);
+        let w = m.weights[1];
+        assert!(
+            (w.r - 0.3).abs() < 1e-6 && (w.g - 0.5).abs() < 1e-6 && w.b == 0.0,
+            "{w:?}"
+        );
+        let (a, _) = check::albedo(&m, Vec3::from_spherical(0.5, 1.0), 20_000, 8);
+        let want = Rgb::new(1.0, 0.7, 1.0);
+        assert!(
+            (a - want).max_component().abs() < 1e-4 && (a - want).min_component().abs() < 1e-4,
+            "{a:?}"
+        );
+    }
+
+    #[test]
+    fn sec_21_5_2_color_layers_battery_and_furnace() {
+        let ior = Rgb::new(1.3, 1.5, 2.0);
+        let l = Layer::color_fresnel(
+            ior,
+            Rgb::new(1.0, 0.8, 0.5),
+            Box::new(ggx(0.3)),
+            lambert(Rgb::new(0.8, 0.5, 0.2)),
+        );
+        check::all(&l, Reciprocity::None, 790);
+        let l = Layer::color_weighted(
+            Rgb::new(0.2, 0.5, 0.9),
+            Box::new(ggx(0.2)),
+            lambert(Rgb::WHITE),
+        );
+        check::all(&l, Reciprocity::Symmetric, 791);
+        // White furnace per channel: the mirror takes F(θo, ior) per channel.
+        let l = Layer::color_fresnel(
+            ior,
+            Rgb::WHITE,
+            Box::new(Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5)),
+            lambert(Rgb::WHITE),
+        );
+        let wo = Vec3::from_spherical(0.3, 0.0);
+        let (a, _) = check::albedo(&l, wo, 20_000, 9);
+        assert!(
+            (a - Rgb::WHITE).max_component().abs() < 1e-4
+                && (a - Rgb::WHITE).min_component().abs() < 1e-4,
+            "{a:?}"
+        );
+        let t = l.top(wo);
+        assert!((t.b - dielectric(0.3, 2.0)).abs() < 1e-6 && t.b > t.g && t.g > t.r);
     }
 }
