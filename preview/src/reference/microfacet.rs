@@ -88,6 +88,10 @@ pub struct Microfacet {
 /// `specular_bsdf` (the spec: "0 specifying pure specular reflection").
 pub const MIN_ROUGHNESS: f32 = 1e-3;
 
+/// `|ior − 1|` below which transmission is the straight-through delta
+/// (the rough BTDF collapses onto `wi = −wo` as the indices match).
+pub const INDEX_MATCHED: f32 = 1e-4;
+
 impl Microfacet {
     pub fn new(
         distribution: Distribution,
@@ -397,6 +401,18 @@ impl Bsdf for Microfacet {
             ScatterMode::Transmit => false,
             ScatterMode::ReflectTransmit => u[2] < dielectric(co, eta),
         };
+        if !reflect_lobe && (eta - 1.0).abs() < INDEX_MATCHED {
+            // Index-matched boundary: refraction through any microfacet is
+            // the straight continuation, a delta (F = 0, so the
+            // ReflectTransmit mode always gets here too).
+            let wi = -wo;
+            return Some(Sample {
+                wi: if flipped { wi.flip_z() } else { wi },
+                weight: self.tint,
+                pdf: 1.0,
+                is_delta: true,
+            });
+        }
         let (wi, g, pdf) = if reflect_lobe {
             let (_, pr) = self.reflect_terms(co, eta);
             let wi = reflect(wo, h);
@@ -663,6 +679,21 @@ mod tests {
             }
         }
         assert!(checked[0] >= 4 && checked[1] >= 4, "{checked:?}");
+    }
+
+    #[test]
+    fn sec_21_1_5_index_matched_transmission_is_straight_through() {
+        for mode in [ScatterMode::Transmit, ScatterMode::ReflectTransmit] {
+            let b = Microfacet::ggx_smith(0.5, 0.5, Rgb::new(0.5, 1.0, 0.2), mode, 1.0);
+            for wo in check::wo_grid() {
+                for wo in [wo, wo.flip_z()] {
+                    let s = b.sample(wo, [0.3, 0.8, 0.6]).unwrap();
+                    assert!(s.is_delta && (s.wi + wo).length() < 1e-6, "{s:?}");
+                    assert_eq!(s.weight, Rgb::new(0.5, 1.0, 0.2));
+                    assert_eq!(b.pdf(wo, -wo), 0.0);
+                }
+            }
+        }
     }
 
     #[test]
