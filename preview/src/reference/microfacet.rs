@@ -301,6 +301,22 @@ impl Microfacet {
         }
     }
 
+    /// The Fresnel reflectance of a refraction pair (`co = wo·h > 0`,
+    /// `ci = wi·h < 0`): as [`Self::reflect_terms`], but evaluated from the
+    /// side of the lower index of refraction. Both sides give the same value
+    /// in exact arithmetic; from the denser side it is ill-conditioned near
+    /// the critical angle, which broke reciprocity in f32.
+    fn transmit_fresnel(&self, co: f32, ci: f32, eta: f32) -> f32 {
+        if self.mode != ScatterMode::ReflectTransmit {
+            return self.reflect_terms(co, eta).0;
+        }
+        if eta >= 1.0 {
+            dielectric(co, eta)
+        } else {
+            dielectric(-ci, 1.0 / eta)
+        }
+    }
+
     /// Transmission half vector for canonical `wo` (`wo.z > 0`), `wi.z < 0`,
     /// with `wo·h > 0 > wi·h`; `None` if the pair is not a refraction.
     fn transmit_h(wo: Vec3, wi: Vec3, eta: f32) -> Option<Vec3> {
@@ -347,7 +363,7 @@ impl Bsdf for Microfacet {
                 return Rgb::BLACK;
             };
             let (co, ci) = (wo.dot(h), wi.dot(h));
-            let ft = 1.0 - self.reflect_terms(co, eta).0;
+            let ft = 1.0 - self.transmit_fresnel(co, ci, eta);
             let denom = co + eta * ci;
             self.tint
                 * (eta * eta * ci.abs() * co * ft * self.d(h) * self.g2(wo, wi, h, true)
@@ -376,7 +392,7 @@ impl Bsdf for Microfacet {
                 return 0.0;
             };
             let (co, ci) = (wo.dot(h), wi.dot(h));
-            let pt = 1.0 - self.reflect_terms(co, eta).1;
+            let pt = 1.0 - self.transmit_fresnel(co, ci, eta);
             let denom = co + eta * ci;
             self.pdf_h(wo, h) * pt * eta * eta * ci.abs() / (denom * denom)
         }
@@ -425,8 +441,8 @@ impl Bsdf for Microfacet {
             if wi.z >= 0.0 {
                 return None;
             }
-            let pt = 1.0 - self.reflect_terms(co, eta).1;
             let ci = wi.dot(h);
+            let pt = 1.0 - self.transmit_fresnel(co, ci, eta);
             let denom = co + eta * ci;
             (
                 wi,

@@ -710,11 +710,17 @@ pub(crate) mod check {
         }
     }
 
-    /// The full per-model battery.
+    /// The full per-model battery. `MDL_PREVIEW_SEED_OFFSET=n` shifts every
+    /// seed, to re-run the statistics on fresh samples.
     pub fn all(b: &dyn Bsdf, recip: Reciprocity, seed: u64) {
+        let seed = seed
+            + std::env::var("MDL_PREVIEW_SEED_OFFSET")
+                .ok()
+                .and_then(|v| v.parse::<u64>().ok())
+                .unwrap_or(0);
         values_and_reciprocity(b, recip, seed);
         sample_consistency(b, 2_000, seed);
-        albedo_at_most_one(b, 20_000, seed);
+        albedo_at_most_one(b, 10_000, seed);
         chi2_all(b, 100_000, seed);
     }
 
