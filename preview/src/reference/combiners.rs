@@ -1,5 +1,6 @@
 //! Distribution function modifiers (MDL 1.4 section 21.4) and combiners
 //! (section 21.5): `tint`, `fresnel_factor`, `directional_factor`,
+//! `measured_curve_factor`,
 //! `normalized_mix`, `clamped_mix`, `weighted_layer`, `fresnel_layer`,
 //! `custom_curve_layer` (scalar weights).
 //!
@@ -102,6 +103,31 @@ pub fn directional_factor<B: Bsdf + 'static>(
     Box::new(Scaled {
         base,
         factor: move |wo: Vec3, wi: Vec3| schlick_curve(modifier_cos(wo, wi), n, g, exponent),
+    })
+}
+
+/// `df::measured_curve_factor(curve_values, base)` (21.4): the base times a
+/// reflectance curve measured at equally spaced angles from 0 to π/2,
+/// interpolated linearly in the angle (values clamped to [0, 1]). An empty
+/// curve is black.
+pub fn measured_curve_factor<B: Bsdf + 'static>(curve_values: Vec<Rgb>, base: B) -> Box<dyn Bsdf> {
+    let curve: Vec<Rgb> = curve_values.into_iter().map(Rgb::clamp01).collect();
+    Box::new(Scaled {
+        base,
+        factor: move |wo: Vec3, wi: Vec3| {
+            let n = curve.len();
+            if n == 0 {
+                return Rgb::BLACK;
+            }
+            if n == 1 {
+                return curve[0];
+            }
+            let theta = modifier_cos(wo, wi).clamp(0.0, 1.0).acos();
+            let x = theta / std::f32::consts::FRAC_PI_2 * (n - 1) as f32;
+            let i = (x.floor() as usize).min(n - 2);
+            let t = x - i as f32;
+            curve[i] * (1.0 - t) + curve[i + 1] * t
+        },
     })
 }
 
@@ -454,6 +480,47 @@ mod tests {
         assert!((s.weight - nt).max_component().abs() < 1e-6);
         let s = b.sample(Vec3::from_spherical(1e-6, 0.0), [0.5; 3]).unwrap();
         assert!((s.weight - gt).max_component().abs() < 1e-4);
+    }
+
+    #[test]
+    fn sec_21_4_measured_curve_factor_battery_and_interpolation() {
+        let curve = vec![
+            Rgb::new(0.9, 0.5, 0.1),
+            Rgb::new(0.5, 0.5, 0.5),
+            Rgb::new(0.1, 1.0, 0.9),
+        ];
+        check::all(
+            &*measured_curve_factor(curve.clone(), ggx(0.3)),
+            Reciprocity::Symmetric,
+            725,
+        );
+        let b = measured_curve_factor(
+            curve.clone(),
+            Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5),
+        );
+        let at = |theta: f32| {
+            b.sample(Vec3::from_spherical(theta.cos(), 0.3), [0.5; 3])
+                .unwrap()
+                .weight
+        };
+        assert!((at(0.0) - curve[0]).max_component().abs() < 1e-5);
+        assert!(
+            (at(std::f32::consts::FRAC_PI_4) - curve[1])
+                .max_component()
+                .abs()
+                < 1e-4
+        );
+        assert!(
+            (at(std::f32::consts::FRAC_PI_2 - 1e-4) - curve[2])
+                .max_component()
+                .abs()
+                < 1e-3
+        );
+        let mid = at(std::f32::consts::FRAC_PI_8);
+        assert!(
+            (mid - (curve[0] + curve[1]) * 0.5).max_component().abs() < 1e-4,
+            "{mid:?}"
+        );
     }
 
     #[test]
