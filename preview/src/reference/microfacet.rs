@@ -11,21 +11,21 @@
 //!
 //! Transmission (`h ∝ −(wo + η wi)`, `η` = index of refraction on the side
 //! of `wi` relative to the side of `wo`), in the importance form (see the
-//! module [`super`] documentation), Walter's eq. 21 times `η²`:
+//! module [`super`] documentation), Walter's BTDF times `η²`:
 //! `f_t = tint · η² · |wi·h| |wo·h| F_t D(h) G / (|cos θi| |cos θo| (wo·h + η wi·h)²)`.
 //!
 //! `F_r`, `F_t` by mode: `Reflect` 1, 0; `Transmit` 0, 1 (black on total
 //! internal reflection, as the spec says); `ReflectTransmit`: the dielectric
 //! Fresnel `F(wo·h)` and `1 − F`.
 //!
-//! * GGX: `D = 1 / (π αu αv (hx²/αu² + hy²/αv² + hz²)²)` (Walter 2007 eq. 33,
-//!   in the anisotropic form of Heitz 2014); Beckmann: Walter eq. 25,
+//! * GGX: `D = 1 / (π αu αv (hx²/αu² + hy²/αv² + hz²)²)` (Walter 2007,
+//!   in the anisotropic form of Heitz 2014); Beckmann: Walter 2007,
 //!   anisotropic (Heitz 2014); Phong: Ashikhmin & Shirley 2000 with
 //!   exponents `2/roughness²` (21.1.3).
-//! * Smith shadowing: the separable form `G = G1(wo) G1(wi)` (Walter 2007
-//!   eq. 23) with the exact anisotropic `Λ` of each distribution (Heitz
-//!   2014, "Understanding the masking-shadowing function in
-//!   microfacet-based BRDFs"). The MDL SDK's libbsdf uses the same product.
+//! * Smith shadowing: the separable form `G = G1(wo) G1(wi)` (Walter
+//!   2007) with the exact anisotropic `Λ` of each distribution (Heitz 2014,
+//!   "Understanding the masking-shadowing function in microfacet-based
+//!   BRDFs"). The MDL SDK's libbsdf uses the same product.
 //!   At normal incidence it equals the height-correlated form.
 //! * V-cavities (Torrance-Sparrow / Cook-Torrance, reference [7]):
 //!   `G1(w, h) = min(1, 2 |hz wz| / |w·h|)`; reflection
@@ -39,7 +39,7 @@
 //!   distribution of visible normals"), `pdf(h) = G1(wo) max(0, wo·h) D(h) / cos θo`.
 //!   The Smith GGX VNDF is used for the v-cavity GGX variant too (it is only
 //!   the importance function; `eval` uses the v-cavity `G`).
-//! * Beckmann: `D(h) cos θh` (Walter 2007 eqs. 28-29, anisotropic by slope
+//! * Beckmann: `D(h) cos θh` (Walter 2007, anisotropic by slope
 //!   scaling: Beckmann slopes are Gaussian).
 //! * Phong: Ashikhmin & Shirley 2000, `pdf(h) = √((nu+1)(nv+1))/(2π) cos^e θh`.
 //!
@@ -463,7 +463,7 @@ impl Bsdf for Microfacet {
 }
 
 /// Visible-normal sampling of the anisotropic GGX distribution for
-/// `wo.z > 0` (Heitz 2018, JCGT 7(4), listing 1).
+/// `wo.z > 0` (Heitz 2018, JCGT 7(4)).
 pub fn sample_ggx_vndf(wo: Vec3, ax: f32, ay: f32, u0: f32, u1: f32) -> Vec3 {
     let vh = Vec3::new(ax * wo.x, ay * wo.y, wo.z).normalize();
     let lensq = vh.x * vh.x + vh.y * vh.y;
@@ -545,7 +545,7 @@ mod tests {
 
     #[test]
     fn sec_21_1_5_smith_masking_is_normalized() {
-        // ∫ G1(wo, h) max(0, wo·h) D(h) dh = cos θo (Heitz 2014 eq. 2), by
+        // ∫ G1(wo, h) max(0, wo·h) D(h) dh = cos θo (Heitz 2014), by
         // midpoint quadrature over the hemisphere of h.
         for dist in [Distribution::Ggx, Distribution::Beckmann] {
             let b = Microfacet::new(

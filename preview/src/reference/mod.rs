@@ -34,7 +34,7 @@
 //! Beckmann width, Ward slope deviation). The spec implies this convention
 //! for the Phong-based `simple_glossy_bsdf` (21.1.3): "exponent =
 //! 2/roughness²" is the Beckmann/Phong correspondence `n = 2/α² − 2`
-//! (Walter et al. 2007, eq. 32) up to the constant, i.e. roughness = α.
+//! (Walter et al. 2007, Phong section) up to the constant, i.e. roughness = α.
 
 use std::f32::consts::PI;
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
