@@ -1,6 +1,6 @@
 //! Physically based preview rendering of MDL materials.
 //!
-//! [`reference`] holds CPU reference models of the elemental distribution
+//! [`reference`](mod@reference) holds CPU reference models of the elemental distribution
 //! functions, modifiers and combiners of MDL 1.4 section 21, with statistical
 //! tests. They are the ground truth the GPU (WGSL) versions are compared against.
 

@@ -6,7 +6,7 @@ use std::f32::consts::FRAC_1_PI;
 /// `df::diffuse_reflection_bsdf(tint, roughness)`: Lambertian reflection,
 /// extended for `roughness > 0` by the *qualitative* Oren-Nayar model
 /// (Oren & Nayar 1994, "Generalization of Lambert's reflectance model",
-/// the spec's reference [4]) with the
+/// the spec's reference \[4\]) with the
 /// roughness as the slope deviation σ (radians):
 ///
 /// `f = tint/π · (A + B · max(0, cos(φi − φo)) · sin α · tan β)`,

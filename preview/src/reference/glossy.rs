@@ -1,7 +1,7 @@
 //! Glossy interaction, MDL 1.4 section 21.1.3: `simple_glossy_bsdf`.
 //!
-//! `simple_glossy_bsdf` is "a microfacet model [6] using a Phong
-//! distribution [5] and a v-cavities shadowing term [7]" with
+//! `simple_glossy_bsdf` is "a microfacet model \[6\] using a Phong
+//! distribution \[5\] and a v-cavities shadowing term \[7\]" with
 //! "exponent = 2/roughness²": the [`Microfacet`] model with the anisotropic
 //! Phong (Ashikhmin-Shirley 2000) distribution, exponents
 //! `nu = 2/roughness_u²`, `nv = 2/roughness_v²`, v-cavity shadowing and
@@ -38,7 +38,7 @@ pub fn simple_glossy(
 /// `df::backscattering_glossy_reflection_bsdf(roughness_u, roughness_v,
 /// tint, tangent_u)` (21.1.3): the retro-reflective part of the
 /// halfway-vector disk model (Edwards et al. 2006, "The halfway vector disk
-/// for BRDF modeling", the spec's reference [8]) with the scaling
+/// for BRDF modeling", the spec's reference \[8\]) with the scaling
 /// projection, made symmetric as the spec prescribes.
 ///
 /// * Disk distribution: an anisotropic "Phong disk" on the unit disk,

@@ -4,7 +4,7 @@
 //! and (through [`Distribution::Phong`]) `simple_glossy_bsdf`.
 //!
 //! # Model (Walter et al. 2007, "Microfacet models for refraction through
-//! rough surfaces", the spec's reference [6])
+//! rough surfaces", the spec's reference \[6\])
 //!
 //! Reflection (`h = normalize(wo + wi)`):
 //! `f_r = tint · F_r · D(h) · G(wo, wi, h) / (4 |cos θo| |cos θi|)`.
@@ -27,7 +27,7 @@
 //!   "Understanding the masking-shadowing function in microfacet-based
 //!   BRDFs"). The MDL SDK's libbsdf uses the same product.
 //!   At normal incidence it equals the height-correlated form.
-//! * V-cavities (Torrance-Sparrow / Cook-Torrance, reference [7]):
+//! * V-cavities (Torrance-Sparrow / Cook-Torrance, reference \[7\]):
 //!   `G1(w, h) = min(1, 2 |hz wz| / |w·h|)`; reflection
 //!   `G = min(G1(wo), G1(wi))`, transmission `G = max(0, G1(wo) + G1(wi) − 1)`
 //!   (the v-cavity refraction form discussed by Heitz 2014; a brute-force
