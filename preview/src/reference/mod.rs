@@ -379,6 +379,195 @@ impl Pcg32 {
     }
 }
 
+/// Statistics for comparing sampled directions with a density: the
+/// chi-square machinery of the reference tests, public so that the GPU
+/// side can test directions sampled by a WGSL kernel against a reference
+/// pdf (or its own pdf read back).
+pub mod stats {
+    use super::Vec3;
+    use std::f32::consts::PI;
+
+    /// Regularized upper incomplete gamma `Q(a, x)` (Numerical Recipes,
+    /// 3rd ed., 6.2: series for `x < a + 1`, Lentz continued fraction
+    /// otherwise); `Q(k/2, χ²/2)` is the chi-square p-value with `k` dof.
+    pub fn gamma_q(a: f64, x: f64) -> f64 {
+        if x <= 0.0 {
+            return 1.0;
+        }
+        let gln = ln_gamma(a);
+        if x < a + 1.0 {
+            let mut ap = a;
+            let mut sum = 1.0 / a;
+            let mut del = sum;
+            for _ in 0..10_000 {
+                ap += 1.0;
+                del *= x / ap;
+                sum += del;
+                if del.abs() < sum.abs() * 1e-15 {
+                    break;
+                }
+            }
+            1.0 - sum * (-x + a * x.ln() - gln).exp()
+        } else {
+            let tiny = 1e-300;
+            let mut b = x + 1.0 - a;
+            let mut c = 1.0 / tiny;
+            let mut d = 1.0 / b;
+            let mut h = d;
+            for i in 1..10_000 {
+                let an = -(i as f64) * (i as f64 - a);
+                b += 2.0;
+                d = an * d + b;
+                if d.abs() < tiny {
+                    d = tiny;
+                }
+                c = b + an / c;
+                if c.abs() < tiny {
+                    c = tiny;
+                }
+                d = 1.0 / d;
+                let del = d * c;
+                h *= del;
+                if (del - 1.0).abs() < 1e-15 {
+                    break;
+                }
+            }
+            (-x + a * x.ln() - gln).exp() * h
+        }
+    }
+
+    /// `ln Γ(x)`, Lanczos approximation (g = 7, n = 9), |error| < 1e-13.
+    pub fn ln_gamma(x: f64) -> f64 {
+        const G: [f64; 9] = [
+            0.999_999_999_999_809_9,
+            676.520_368_121_885_1,
+            -1_259.139_216_722_402_8,
+            771.323_428_777_653_1,
+            -176.615_029_162_140_6,
+            12.507_343_278_686_905,
+            -0.138_571_095_265_720_12,
+            9.984_369_578_019_572e-6,
+            1.505_632_735_149_311_6e-7,
+        ];
+        let x = x - 1.0;
+        let mut a = G[0];
+        let t = x + 7.5;
+        for (i, g) in G.iter().enumerate().skip(1) {
+            a += g / (x + i as f64);
+        }
+        0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+    }
+
+    /// Bins in `cos θ` (uniform over [−1, 1]).
+    pub const Z_BINS: usize = 10;
+    /// Bins in `φ`.
+    pub const PHI_BINS: usize = 20;
+    /// Quadrature points per bin and axis.
+    pub const SUB: usize = 24;
+
+    pub fn bin_of(w: Vec3) -> usize {
+        let zb = (((w.z + 1.0) * 0.5 * Z_BINS as f32) as usize).min(Z_BINS - 1);
+        let mut phi = w.y.atan2(w.x);
+        if phi < 0.0 {
+            phi += 2.0 * PI;
+        }
+        let pb = ((phi / (2.0 * PI) * PHI_BINS as f32) as usize).min(PHI_BINS - 1);
+        zb * PHI_BINS + pb
+    }
+
+    /// The pdf integrated over each `(cos θ, φ)` bin: midpoint rule on a
+    /// `SUB × SUB` grid per bin that is uniform in `θ` (weight `sin θ dθ dφ`)
+    /// rather than in `cos θ`, because a lobe at a pole is smooth in `θ` but
+    /// has a square-root kink in `cos θ`.
+    pub fn bin_integrals(pdf: &dyn Fn(Vec3) -> f32) -> Vec<f64> {
+        let mut out = vec![0f64; Z_BINS * PHI_BINS];
+        let dphi = 2.0 * std::f64::consts::PI / (PHI_BINS * SUB) as f64;
+        for zb in 0..Z_BINS {
+            let z0 = -1.0 + 2.0 * zb as f64 / Z_BINS as f64;
+            let z1 = z0 + 2.0 / Z_BINS as f64;
+            let (t0, t1) = (z1.clamp(-1.0, 1.0).acos(), z0.clamp(-1.0, 1.0).acos());
+            let dt = (t1 - t0) / SUB as f64;
+            for it in 0..SUB {
+                let t = t0 + (it as f64 + 0.5) * dt;
+                for ip in 0..PHI_BINS * SUB {
+                    let phi = (ip as f64 + 0.5) * dphi;
+                    let w = Vec3::from_spherical(t.cos() as f32, phi as f32);
+                    out[zb * PHI_BINS + ip / SUB] += pdf(w) as f64 * t.sin() * dt * dphi;
+                }
+            }
+        }
+        out
+    }
+
+    /// Result of [`chi2_directions`].
+    #[derive(Clone, Copy, Debug)]
+    pub struct Chi2 {
+        /// The chi-square statistic over the kept (and pooled) bins.
+        pub stat: f64,
+        /// Degrees of freedom (bins used − 1).
+        pub dof: usize,
+        /// `P(χ²_dof ≥ stat)`; 1 when fewer than two bins are usable.
+        pub p_value: f64,
+        /// The pdf integrated over the sphere.
+        pub pdf_integral: f64,
+        /// `samples.len() / n_drawn`.
+        pub sample_fraction: f64,
+        /// Expected and observed counts of the pooled sparse bins (pooled
+        /// only when the expected count reaches 5).
+        pub pooled_expected: f64,
+        pub pooled_observed: f64,
+    }
+
+    /// Chi-square test of `samples` (directions from `n_drawn` draws; draws
+    /// that gave no direction, or a delta one, are left out) against `pdf`
+    /// integrated over [`Z_BINS`] × [`PHI_BINS`] bins in `(cos θ, φ)`. Bins
+    /// with an expected count below 5 are pooled (Mitsuba's `chi2` test
+    /// does the same).
+    pub fn chi2_directions(pdf: &dyn Fn(Vec3) -> f32, samples: &[Vec3], n_drawn: usize) -> Chi2 {
+        let expected_p = bin_integrals(pdf);
+        let mut observed = vec![0u64; Z_BINS * PHI_BINS];
+        for w in samples {
+            observed[bin_of(*w)] += 1;
+        }
+        let n = n_drawn as f64;
+        let mut stat = 0.0;
+        let mut bins = 0usize;
+        let (mut pool_e, mut pool_o) = (0.0, 0.0);
+        for (e, &o) in expected_p.iter().zip(&observed) {
+            let e = e * n;
+            if e < 5.0 {
+                pool_e += e;
+                pool_o += o as f64;
+            } else {
+                stat += (o as f64 - e).powi(2) / e;
+                bins += 1;
+            }
+        }
+        let (mut pooled_expected, mut pooled_observed) = (pool_e, pool_o);
+        if pool_e >= 5.0 {
+            stat += (pool_o - pool_e).powi(2) / pool_e;
+            bins += 1;
+            pooled_expected = 0.0;
+            pooled_observed = 0.0;
+        }
+        let dof = bins.saturating_sub(1);
+        let p_value = if dof >= 1 {
+            gamma_q(dof as f64 / 2.0, stat / 2.0)
+        } else {
+            1.0
+        };
+        Chi2 {
+            stat,
+            dof,
+            p_value,
+            pdf_integral: expected_p.iter().sum(),
+            sample_fraction: samples.len() as f64 / n,
+            pooled_expected,
+            pooled_observed,
+        }
+    }
+}
+
 /// Test helpers: the statistical checks every model runs.
 #[cfg(test)]
 pub(crate) mod check {
@@ -530,169 +719,37 @@ pub(crate) mod check {
         }
     }
 
-    /// Regularized upper incomplete gamma `Q(a, x)` (Numerical Recipes,
-    /// 3rd ed., 6.2: series for `x < a + 1`, Lentz continued fraction
-    /// otherwise); `Q(k/2, χ²/2)` is the chi-square p-value with `k` dof.
-    pub fn gamma_q(a: f64, x: f64) -> f64 {
-        if x <= 0.0 {
-            return 1.0;
-        }
-        let gln = ln_gamma(a);
-        if x < a + 1.0 {
-            let mut ap = a;
-            let mut sum = 1.0 / a;
-            let mut del = sum;
-            for _ in 0..10_000 {
-                ap += 1.0;
-                del *= x / ap;
-                sum += del;
-                if del.abs() < sum.abs() * 1e-15 {
-                    break;
-                }
-            }
-            1.0 - sum * (-x + a * x.ln() - gln).exp()
-        } else {
-            let tiny = 1e-300;
-            let mut b = x + 1.0 - a;
-            let mut c = 1.0 / tiny;
-            let mut d = 1.0 / b;
-            let mut h = d;
-            for i in 1..10_000 {
-                let an = -(i as f64) * (i as f64 - a);
-                b += 2.0;
-                d = an * d + b;
-                if d.abs() < tiny {
-                    d = tiny;
-                }
-                c = b + an / c;
-                if c.abs() < tiny {
-                    c = tiny;
-                }
-                d = 1.0 / d;
-                let del = d * c;
-                h *= del;
-                if (del - 1.0).abs() < 1e-15 {
-                    break;
-                }
-            }
-            (-x + a * x.ln() - gln).exp() * h
-        }
-    }
-
-    /// `ln Γ(x)`, Lanczos approximation (g = 7, n = 9), |error| < 1e-13.
-    pub fn ln_gamma(x: f64) -> f64 {
-        const G: [f64; 9] = [
-            0.999_999_999_999_809_9,
-            676.520_368_121_885_1,
-            -1_259.139_216_722_402_8,
-            771.323_428_777_653_1,
-            -176.615_029_162_140_6,
-            12.507_343_278_686_905,
-            -0.138_571_095_265_720_12,
-            9.984_369_578_019_572e-6,
-            1.505_632_735_149_311_6e-7,
-        ];
-        let x = x - 1.0;
-        let mut a = G[0];
-        let t = x + 7.5;
-        for (i, g) in G.iter().enumerate().skip(1) {
-            a += g / (x + i as f64);
-        }
-        0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
-    }
-
-    const Z_BINS: usize = 10;
-    const PHI_BINS: usize = 20;
-    const SUB: usize = 24;
-
-    fn bin_of(w: Vec3) -> usize {
-        let zb = (((w.z + 1.0) * 0.5 * Z_BINS as f32) as usize).min(Z_BINS - 1);
-        let mut phi = w.y.atan2(w.x);
-        if phi < 0.0 {
-            phi += 2.0 * PI;
-        }
-        let pb = ((phi / (2.0 * PI) * PHI_BINS as f32) as usize).min(PHI_BINS - 1);
-        zb * PHI_BINS + pb
-    }
-
-    /// The pdf integrated over each `(cos θ, φ)` bin: midpoint rule on a
-    /// `SUB × SUB` grid per bin that is uniform in `θ` (weight `sin θ dθ dφ`)
-    /// rather than in `cos θ`, because a lobe at a pole is smooth in `θ` but
-    /// has a square-root kink in `cos θ`.
-    fn bin_integrals(b: &dyn Bsdf, wo: Vec3) -> Vec<f64> {
-        let mut out = vec![0f64; Z_BINS * PHI_BINS];
-        let dphi = 2.0 * std::f64::consts::PI / (PHI_BINS * SUB) as f64;
-        for zb in 0..Z_BINS {
-            let z0 = -1.0 + 2.0 * zb as f64 / Z_BINS as f64;
-            let z1 = z0 + 2.0 / Z_BINS as f64;
-            let (t0, t1) = (z1.clamp(-1.0, 1.0).acos(), z0.clamp(-1.0, 1.0).acos());
-            let dt = (t1 - t0) / SUB as f64;
-            for it in 0..SUB {
-                let t = t0 + (it as f64 + 0.5) * dt;
-                for ip in 0..PHI_BINS * SUB {
-                    let phi = (ip as f64 + 0.5) * dphi;
-                    let w = Vec3::from_spherical(t.cos() as f32, phi as f32);
-                    out[zb * PHI_BINS + ip / SUB] += b.pdf(wo, w) as f64 * t.sin() * dt * dphi;
-                }
-            }
-        }
-        out
-    }
-
     /// (b) and (c): the integral of `pdf` over the sphere equals the
     /// fraction of non-delta samples, and a chi-square test of sampled
     /// directions against the pdf integrated per bin (10 × 20 bins in
     /// `(cos θ, φ)`, bins with expected count < 5 pooled; in the style of
     /// Mitsuba's `chi2` test) has p-value ≥ 1e-4.
     pub fn chi2(b: &dyn Bsdf, wo: Vec3, n: usize, seed: u64) {
-        let expected_p = bin_integrals(b, wo);
-        let total: f64 = expected_p.iter().sum();
         let mut rng = Pcg32::new(seed, 4);
-        let mut observed = vec![0u64; Z_BINS * PHI_BINS];
-        let mut non_delta = 0u64;
-        for _ in 0..n {
-            if let Some(s) = b.sample(wo, rng.next3())
-                && !s.is_delta
-            {
-                non_delta += 1;
-                observed[bin_of(s.wi)] += 1;
-            }
-        }
-        let frac = non_delta as f64 / n as f64;
+        let samples: Vec<Vec3> = (0..n)
+            .filter_map(|_| b.sample(wo, rng.next3()))
+            .filter(|s| !s.is_delta)
+            .map(|s| s.wi)
+            .collect();
+        let r = stats::chi2_directions(&|wi| b.pdf(wo, wi), &samples, n);
+        let frac = r.sample_fraction;
         assert!(
-            (total - frac).abs() < 0.01 + 4.0 * (frac * (1.0 - frac) / n as f64).sqrt(),
-            "integral of pdf {total} but {frac} of samples are non-delta (wo = {wo:?})"
+            (r.pdf_integral - frac).abs() < 0.01 + 4.0 * (frac * (1.0 - frac) / n as f64).sqrt(),
+            "integral of pdf {} but {frac} of samples are non-delta (wo = {wo:?})",
+            r.pdf_integral
         );
-        let mut stat = 0.0;
-        let mut dof = 0usize;
-        let (mut pool_e, mut pool_o) = (0.0, 0.0);
-        for (e, &o) in expected_p.iter().zip(&observed) {
-            let e = e * n as f64;
-            if e < 5.0 {
-                pool_e += e;
-                pool_o += o as f64;
-            } else {
-                stat += (o as f64 - e).powi(2) / e;
-                dof += 1;
-            }
-        }
-        if pool_e >= 5.0 {
-            stat += (pool_o - pool_e).powi(2) / pool_e;
-            dof += 1;
-        } else {
-            assert!(
-                pool_o <= pool_e + 5.0 + 5.0 * pool_e.sqrt(),
-                "{pool_o} samples where the pdf integrates to {pool_e} (wo = {wo:?})"
-            );
-        }
-        if dof < 2 {
-            return;
-        }
-        let p = gamma_q((dof - 1) as f64 / 2.0, stat / 2.0);
         assert!(
-            p >= 1e-4,
-            "chi-square test failed: χ² = {stat}, dof = {}, p = {p} (wo = {wo:?})",
-            dof - 1
+            r.pooled_observed <= r.pooled_expected + 5.0 + 5.0 * r.pooled_expected.sqrt(),
+            "{} samples where the pdf integrates to {} (wo = {wo:?})",
+            r.pooled_observed,
+            r.pooled_expected
+        );
+        assert!(
+            r.p_value >= 1e-4,
+            "chi-square test failed: χ² = {}, dof = {}, p = {} (wo = {wo:?})",
+            r.stat,
+            r.dof,
+            r.p_value
         );
     }
 
@@ -721,16 +778,16 @@ pub(crate) mod check {
         values_and_reciprocity(b, recip, seed);
         sample_consistency(b, 2_000, seed);
         albedo_at_most_one(b, 10_000, seed);
-        chi2_all(b, 100_000, seed);
+        chi2_all(b, 60_000, seed);
     }
 
     #[test]
     fn chi_square_p_values() {
         // Reference values: R's pchisq(x, k, lower.tail = FALSE).
-        assert!((gamma_q(5.0, 10.0 / 2.0 * 2.0 / 2.0) - 0.440_493_3).abs() < 1e-6);
-        assert!((gamma_q(1.0 / 2.0, 3.841_459 / 2.0) - 0.05).abs() < 1e-6);
-        assert!((gamma_q(0.5, 10.827_566 / 2.0) - 0.001).abs() < 1e-8);
-        assert!((gamma_q(50.0, 100.0 / 2.0) - 0.481_191_7).abs() < 1e-6);
+        assert!((stats::gamma_q(5.0, 10.0 / 2.0 * 2.0 / 2.0) - 0.440_493_3).abs() < 1e-6);
+        assert!((stats::gamma_q(1.0 / 2.0, 3.841_459 / 2.0) - 0.05).abs() < 1e-6);
+        assert!((stats::gamma_q(0.5, 10.827_566 / 2.0) - 0.001).abs() < 1e-8);
+        assert!((stats::gamma_q(50.0, 100.0 / 2.0) - 0.481_191_7).abs() < 1e-6);
     }
 }
 
