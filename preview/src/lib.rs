@@ -3,8 +3,10 @@
 //! `builtins`, or from JSON); `codegen` turns its distribution functions
 //! (MDL 1.4 section 21) into WGSL, `shader` validates the integrator with
 //! naga, `render` traces it on the GPU (lavapipe on machines without one),
-//! and `output` writes PNG or EXR. `docs/preview.md` describes the models
-//! and what is still to come.
+//! and `output` writes PNG or EXR. `reference` holds CPU reference models
+//! of the distribution functions, modifiers and combiners of section 21,
+//! with statistical tests: the ground truth the WGSL versions are held to.
+//! `docs/preview.md` describes the models and what is still to come.
 
 pub mod builtins;
 pub mod codegen;
@@ -12,6 +14,7 @@ pub mod environment;
 pub mod gltf_mesh;
 pub mod material;
 pub mod output;
+pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod shader;
