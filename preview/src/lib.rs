@@ -14,6 +14,7 @@ pub mod environment;
 pub mod gltf_mesh;
 pub mod material;
 pub mod output;
+pub mod probe;
 pub mod reference;
 pub mod render;
 pub mod scene;

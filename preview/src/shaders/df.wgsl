@@ -139,9 +139,10 @@ fn specular_sample(tint: vec3<f32>, mode: u32, eta: f32, thin: bool, wo: vec3<f3
 }
 
 // 21.1.3 microfacet_ggx_smith_bsdf in reflection: the GGX distribution
-// (Walter et al. 2007) with the height-correlated Smith masking-shadowing
-// term (Heitz 2014), alpha = roughness along the tangent (u) and the
-// bitangent (v), sampled by its visible normals (Heitz 2018).
+// (Walter et al. 2007) with the separable Smith masking-shadowing term
+// G1(wo) G1(wi) (as the CPU reference `reference::microfacet` and the MDL
+// SDK), alpha = roughness along the tangent (u) and the bitangent (v),
+// sampled by its visible normals (Heitz 2018).
 fn ggx_d(h: vec3<f32>, ax: f32, ay: f32) -> f32 {
     let x = h.x / ax;
     let y = h.y / ay;
@@ -159,7 +160,7 @@ fn ggx_lambda(w: vec3<f32>, ax: f32, ay: f32) -> f32 {
 }
 
 fn ggx_alphas(roughness_u: f32, roughness_v: f32) -> vec2<f32> {
-    return vec2<f32>(max(roughness_u, 1e-4), max(roughness_v, 1e-4));
+    return vec2<f32>(max(roughness_u, 1e-3), max(roughness_v, 1e-3));
 }
 
 fn ggx_eval(tint: vec3<f32>, roughness_u: f32, roughness_v: f32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
@@ -168,7 +169,7 @@ fn ggx_eval(tint: vec3<f32>, roughness_u: f32, roughness_v: f32, wo: vec3<f32>, 
     }
     let a = ggx_alphas(roughness_u, roughness_v);
     let h = normalize(wo + wi);
-    let g2 = 1.0 / (1.0 + ggx_lambda(wo, a.x, a.y) + ggx_lambda(wi, a.x, a.y));
+    let g2 = 1.0 / ((1.0 + ggx_lambda(wo, a.x, a.y)) * (1.0 + ggx_lambda(wi, a.x, a.y)));
     return tint * (ggx_d(h, a.x, a.y) * g2 / (4.0 * wo.z));
 }
 
@@ -212,7 +213,6 @@ fn ggx_sample(tint: vec3<f32>, roughness_u: f32, roughness_v: f32, wo: vec3<f32>
     if pdf <= 0.0 {
         return no_sample();
     }
-    let g1 = 1.0 / (1.0 + ggx_lambda(wo, a.x, a.y));
-    let g2 = 1.0 / (1.0 + ggx_lambda(wo, a.x, a.y) + ggx_lambda(wi, a.x, a.y));
-    return LobeSample(wi, tint * (g2 / g1), pdf, false, true);
+    // eval / pdf = G1(wi).
+    return LobeSample(wi, tint / (1.0 + ggx_lambda(wi, a.x, a.y)), pdf, false, true);
 }

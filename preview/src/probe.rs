@@ -1,0 +1,185 @@
+//! Runs the WGSL distribution functions of `shaders/df.wgsl` on arrays of
+//! directions in a compute pass, so that tests can hold them to the CPU
+//! reference models (`reference`): the values, the densities and the
+//! directions their sampling draws.
+
+use wgpu::util::DeviceExt;
+
+use crate::render::Gpu;
+
+/// One evaluation: the value (the BSDF times |cos θi|) and the density.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluated {
+    pub value: [f32; 3],
+    pub pdf: f32,
+}
+
+/// One sample: the direction, the weight (value / density) and the
+/// density; `valid` false where the sampler gave none.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampled {
+    pub wi: [f32; 3],
+    pub weight: [f32; 3],
+    pub pdf: f32,
+    pub valid: bool,
+}
+
+/// `eval` and `pdf` are WGSL expressions of `wo` and `wi` (local
+/// directions, z the normal), e.g. `ggx_eval(vec3<f32>(1.0), 0.3, 0.3, wo,
+/// wi)`.
+pub fn evaluate(
+    gpu: &Gpu,
+    eval: &str,
+    pdf: &str,
+    pairs: &[([f32; 3], [f32; 3])],
+) -> Result<Vec<Evaluated>, String> {
+    let kernel = format!(
+        "@group(0) @binding(0) var<storage, read> inputs: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> outputs: array<vec4<f32>>;
+@compute @workgroup_size(64)
+fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let i = id.x;
+    if i >= arrayLength(&outputs) {{ return; }}
+    let wo = inputs[2u * i].xyz;
+    let wi = inputs[2u * i + 1u].xyz;
+    outputs[i] = vec4<f32>({eval}, {pdf});
+}}"
+    );
+    let inputs: Vec<[f32; 4]> = pairs
+        .iter()
+        .flat_map(|(wo, wi)| [[wo[0], wo[1], wo[2], 0.0], [wi[0], wi[1], wi[2], 0.0]])
+        .collect();
+    let out = run(gpu, &kernel, &inputs, pairs.len(), 1)?;
+    Ok(out
+        .iter()
+        .map(|v| Evaluated {
+            value: [v[0], v[1], v[2]],
+            pdf: v[3],
+        })
+        .collect())
+}
+
+/// `sample` is a WGSL expression of `wo` and `u` (three uniform numbers)
+/// giving a `LobeSample`, e.g. `ggx_sample(vec3<f32>(1.0), 0.3, 0.3, wo,
+/// u)`.
+pub fn sample(
+    gpu: &Gpu,
+    sample: &str,
+    inputs: &[([f32; 3], [f32; 3])],
+) -> Result<Vec<Sampled>, String> {
+    let kernel = format!(
+        "@group(0) @binding(0) var<storage, read> inputs: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> outputs: array<vec4<f32>>;
+@compute @workgroup_size(64)
+fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let i = id.x;
+    if 2u * i >= arrayLength(&outputs) {{ return; }}
+    let wo = inputs[2u * i].xyz;
+    let u = inputs[2u * i + 1u].xyz;
+    let s: LobeSample = {sample};
+    var valid = 0.0;
+    if s.valid {{ valid = 1.0; }}
+    outputs[2u * i] = vec4<f32>(s.wi, s.pdf);
+    outputs[2u * i + 1u] = vec4<f32>(s.weight, valid);
+}}"
+    );
+    let flat: Vec<[f32; 4]> = inputs
+        .iter()
+        .flat_map(|(wo, u)| [[wo[0], wo[1], wo[2], 0.0], [u[0], u[1], u[2], 0.0]])
+        .collect();
+    let out = run(gpu, &kernel, &flat, inputs.len(), 2)?;
+    Ok(out
+        .chunks(2)
+        .map(|pair| Sampled {
+            wi: [pair[0][0], pair[0][1], pair[0][2]],
+            pdf: pair[0][3],
+            weight: [pair[1][0], pair[1][1], pair[1][2]],
+            valid: pair[1][3] > 0.5,
+        })
+        .collect())
+}
+
+/// Runs `kernel` (with df.wgsl before it) over `count` items writing
+/// `per_item` vec4s each.
+fn run(
+    gpu: &Gpu,
+    kernel: &str,
+    inputs: &[[f32; 4]],
+    count: usize,
+    per_item: usize,
+) -> Result<Vec<[f32; 4]>, String> {
+    let source = format!("{}\n{kernel}", include_str!("shaders/df.wgsl"));
+    crate::shader::validate(&source)?;
+    let device = &gpu.device;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("probe"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("probe"),
+        layout: None,
+        module: &module,
+        entry_point: Some("probe"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("probe inputs"),
+        contents: bytemuck::cast_slice(inputs),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let size = (count * per_item * 16) as u64;
+    let output = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("probe outputs"),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("probe read back"),
+        size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("probe"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: input.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: output.as_entire_binding(),
+            },
+        ],
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.dispatch_workgroups((count as u32).div_ceil(64), 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
+    gpu.queue.submit([encoder.finish()]);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    staging.map_async(wgpu::MapMode::Read, .., move |result| {
+        let _ = sender.send(result);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|error| format!("the GPU stopped: {error}"))?;
+    receiver
+        .recv()
+        .map_err(|_| "the read-back was dropped".to_string())?
+        .map_err(|error| format!("the read-back failed: {error}"))?;
+    let view = staging
+        .get_mapped_range(..)
+        .map_err(|error| format!("the read-back failed: {error:?}"))?;
+    let values = bytemuck::cast_slice(&view).to_vec();
+    drop(view);
+    staging.unmap();
+    Ok(values)
+}
