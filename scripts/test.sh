@@ -19,6 +19,10 @@ if [ -z "${VK_ICD_FILENAMES:-}" ]; then
     export LD_LIBRARY_PATH="$lavapipe/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 fi
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+# The preview window's test runs under a virtual X display.
+if ! command -v xvfb-run >/dev/null 2>&1; then
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xauth
+fi
 
 js_runtime=native
 if command -v node >/dev/null 2>&1; then js_runtime=node; fi

@@ -1,10 +1,11 @@
-//! `mdl-preview render`: a headless render to PNG or EXR, with a progress
-//! bar on the terminal; no window and no display needed.
+//! `mdl-preview`: `render` writes a headless render to PNG or EXR with a
+//! progress bar on the terminal (no window, no display needed); `window`
+//! opens the interactive preview; `list` names the built-in materials.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use mdl_preview::environment::EnvironmentMap;
 use mdl_preview::material::Material;
 use mdl_preview::output::ToneMap;
@@ -34,20 +35,55 @@ enum ToneMapArg {
     None,
 }
 
+/// What is shown, and how it is lit.
+#[derive(Args)]
+struct SceneArgs {
+    /// A built-in material (see `mdl-preview list`).
+    #[arg(
+        long,
+        conflicts_with = "material",
+        required_unless_present = "material"
+    )]
+    builtin: Option<String>,
+    /// A material in the JSON form of the material model.
+    #[arg(long)]
+    material: Option<PathBuf>,
+    /// Show the material on the analytic sphere instead of the shader
+    /// ball.
+    #[arg(long, conflicts_with = "mesh")]
+    sphere: bool,
+    /// Show the material on the mesh of a glTF file (`.glb`, `.gltf`)
+    /// instead of the shader ball.
+    #[arg(long, value_name = "FILE")]
+    mesh: Option<PathBuf>,
+    /// A uniform white environment and no ground (the white furnace).
+    #[arg(long, conflicts_with = "env")]
+    furnace: bool,
+    /// An equirectangular environment, `.hdr` or `.exr` (the studio sky
+    /// generated in code by default).
+    #[arg(long, value_name = "FILE")]
+    env: Option<PathBuf>,
+    /// The environment's brightness, a factor.
+    #[arg(long, default_value_t = 1.0)]
+    env_intensity: f32,
+    /// The environment's rotation about the vertical, in degrees.
+    #[arg(long, default_value_t = 0.0)]
+    env_rotation: f32,
+    /// Scale each sample down to this luminance when it is brighter (a
+    /// firefly clamp; off by default, as it darkens highlights).
+    #[arg(long, value_name = "LUMINANCE")]
+    clamp: Option<f32>,
+    /// The longest path, in bounces.
+    #[arg(long, default_value_t = 32)]
+    max_depth: u32,
+}
+
 #[derive(Subcommand)]
 enum Command {
-    /// Render a material on the sphere to a file.
+    /// Render a material to a file, without a window.
     Render {
-        /// A built-in material (see `mdl-preview list`).
-        #[arg(
-            long,
-            conflicts_with = "material",
-            required_unless_present = "material"
-        )]
-        builtin: Option<String>,
-        /// A material in the JSON form of the material model.
-        #[arg(long)]
-        material: Option<PathBuf>,
+        #[command(flatten)]
+        scene: SceneArgs,
         /// Samples per pixel.
         #[arg(long, default_value_t = 64)]
         spp: u32,
@@ -59,41 +95,25 @@ enum Command {
         /// Exposure in stops.
         #[arg(long, default_value_t = 0.0)]
         exposure: f32,
-        /// A uniform white environment and no ground (the white furnace).
-        #[arg(long, conflicts_with = "env")]
-        furnace: bool,
-        /// An equirectangular environment, `.hdr` or `.exr` (the studio sky
-        /// generated in code by default).
-        #[arg(long, value_name = "FILE")]
-        env: Option<PathBuf>,
-        /// The environment's brightness, a factor.
-        #[arg(long, default_value_t = 1.0)]
-        env_intensity: f32,
-        /// The environment's rotation about the vertical, in degrees.
-        #[arg(long, default_value_t = 0.0)]
-        env_rotation: f32,
-        /// Show the material on the analytic sphere instead of the shader
-        /// ball.
-        #[arg(long, conflicts_with = "mesh")]
-        sphere: bool,
-        /// Show the material on the mesh of a glTF file (`.glb`, `.gltf`)
-        /// instead of the shader ball.
-        #[arg(long, value_name = "FILE")]
-        mesh: Option<PathBuf>,
         /// What to show: the rendered image, or the albedo or shading
         /// normal of the first surface.
         #[arg(long, value_enum, default_value = "beauty")]
         aov: AovArg,
-        /// Scale each sample down to this luminance when it is brighter
-        /// (a firefly clamp; off by default, as it darkens highlights).
-        #[arg(long, value_name = "LUMINANCE")]
-        clamp: Option<f32>,
-        /// The longest path, in bounces.
-        #[arg(long, default_value_t = 32)]
-        max_depth: u32,
         /// The output file: `.png` (tone mapped, sRGB) or `.exr` (linear).
         #[arg(short = 'o', long = "output")]
         output: PathBuf,
+    },
+    /// Open the interactive preview: orbit, zoom and pan in the viewport,
+    /// the material's parameters and the view's controls beside it.
+    Window {
+        #[command(flatten)]
+        scene: SceneArgs,
+        /// Close after this many frames (for scripts and tests).
+        #[arg(long)]
+        frames: Option<u32>,
+        /// With --frames, save the last view to this PNG or EXR.
+        #[arg(long, requires = "frames")]
+        screenshot: Option<PathBuf>,
     },
     /// List the built-in materials.
     List,
@@ -122,6 +142,53 @@ fn main() -> ExitCode {
     }
 }
 
+impl SceneArgs {
+    fn material(&self) -> Result<Material, String> {
+        match (&self.builtin, &self.material) {
+            (Some(name), _) => mdl_preview::builtins::builtin(name).ok_or_else(|| {
+                format!(
+                    "no built-in material `{name}`; there are {}",
+                    mdl_preview::builtins::NAMES.join(", ")
+                )
+            }),
+            (None, Some(path)) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+                Material::from_json(&text).map_err(|error| format!("{}: {error}", path.display()))
+            }
+            (None, None) => Err("name a --builtin or a --material".to_string()),
+        }
+    }
+
+    fn settings(&self) -> Result<RenderSettings, String> {
+        Ok(RenderSettings {
+            shape: match (&self.mesh, self.sphere) {
+                (Some(path), _) => {
+                    Shape::Mesh(std::sync::Arc::new(mdl_preview::gltf_mesh::load(path)?))
+                }
+                (None, true) => Shape::Sphere,
+                (None, false) => Shape::ShaderBall,
+            },
+            environment: if self.furnace {
+                Environment::Uniform([1.0; 3])
+            } else {
+                Environment::Map {
+                    map: match &self.env {
+                        Some(path) => EnvironmentMap::load(path)?,
+                        None => EnvironmentMap::studio(512, 256),
+                    },
+                    intensity: self.env_intensity,
+                    rotation: self.env_rotation.to_radians(),
+                }
+            },
+            ground: !self.furnace,
+            firefly_clamp: self.clamp,
+            max_depth: self.max_depth,
+            ..Default::default()
+        })
+    }
+}
+
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::List => {
@@ -130,72 +197,42 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             Ok(())
         }
+        Command::Window {
+            scene,
+            frames,
+            screenshot,
+        } => {
+            let material = scene.material()?;
+            let mut settings = scene.settings()?;
+            settings.width = 640;
+            settings.height = 560;
+            mdl_preview::window::run(mdl_preview::window::WindowOptions {
+                material,
+                settings,
+                frames,
+                screenshot,
+            })
+        }
         Command::Render {
-            builtin,
-            material,
+            scene,
             spp,
             size,
             tonemap,
             exposure,
-            furnace,
-            sphere,
-            mesh,
             aov,
-            env,
-            env_intensity,
-            env_rotation,
-            clamp,
-            max_depth,
             output,
         } => {
-            let material = match (builtin, material) {
-                (Some(name), _) => mdl_preview::builtins::builtin(&name).ok_or_else(|| {
-                    format!(
-                        "no built-in material `{name}`; there are {}",
-                        mdl_preview::builtins::NAMES.join(", ")
-                    )
-                })?,
-                (None, Some(path)) => {
-                    let text = std::fs::read_to_string(&path)
-                        .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
-                    Material::from_json(&text)
-                        .map_err(|error| format!("{}: {error}", path.display()))?
-                }
-                (None, None) => return Err("name a --builtin or a --material".to_string()),
-            };
+            let material = scene.material()?;
             let settings = RenderSettings {
-                shape: match (&mesh, sphere) {
-                    (Some(path), _) => {
-                        Shape::Mesh(std::sync::Arc::new(mdl_preview::gltf_mesh::load(path)?))
-                    }
-                    (None, true) => Shape::Sphere,
-                    (None, false) => Shape::ShaderBall,
-                },
+                width: size.0,
+                height: size.1,
+                samples_per_pixel: spp,
                 view: match aov {
                     AovArg::Beauty => View::Beauty,
                     AovArg::Albedo => View::Albedo,
                     AovArg::Normal => View::Normal,
                 },
-                width: size.0,
-                height: size.1,
-                samples_per_pixel: spp,
-                max_depth,
-                environment: if furnace {
-                    Environment::Uniform([1.0; 3])
-                } else {
-                    Environment::Map {
-                        map: match &env {
-                            Some(path) => EnvironmentMap::load(path)?,
-                            None => EnvironmentMap::studio(512, 256),
-                        },
-                        intensity: env_intensity,
-                        rotation: env_rotation.to_radians(),
-                    }
-                },
-                ground: !furnace,
-                firefly_clamp: clamp,
-                next_event_estimation: true,
-                seed: 0,
+                ..scene.settings()?
             };
             let gpu = Gpu::new()?;
             let bar = indicatif::ProgressBar::new(spp as u64);

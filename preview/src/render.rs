@@ -111,6 +111,8 @@ pub enum View {
 #[derive(Clone, Debug)]
 pub struct RenderSettings {
     pub shape: Shape,
+    /// The camera; `None` for the shape's default (`Camera::of`).
+    pub camera: Option<Camera>,
     pub view: View,
     pub width: u32,
     pub height: u32,
@@ -132,6 +134,7 @@ impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
             shape: Shape::ShaderBall,
+            camera: None,
             view: View::Beauty,
             width: 256,
             height: 256,
@@ -198,226 +201,348 @@ struct FrameUniforms {
 /// Samples per submission.
 const SAMPLES_PER_SUBMISSION: u32 = 4;
 
-/// Renders `material` on the sphere, calling `progress` with the samples
-/// done after each submission.
+/// Renders `material` with `settings.samples_per_pixel` samples, calling
+/// `progress` with the samples done after each submission.
 pub fn render(
     gpu: &Gpu,
     material: &Material,
     settings: &RenderSettings,
     mut progress: impl FnMut(u32),
 ) -> Result<Rendered, String> {
-    if settings.width == 0 || settings.height == 0 || settings.samples_per_pixel == 0 {
-        return Err("the image size and the samples per pixel must be above zero".to_string());
-    }
     let started = Instant::now();
-    let source = crate::shader::integrator(material)?;
-    let device = &gpu.device;
-    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("integrator"),
-        source: wgpu::ShaderSource::Wgsl(source.into()),
-    });
-    // An explicit layout: a material that reads no parameter still binds
-    // the parameter buffer.
-    let storage = |binding, read_only| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    };
-    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("trace"),
-        entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            },
-            storage(1, true),
-            storage(2, false),
-            storage(3, false),
-            storage(4, true),
-            storage(5, true),
-            storage(6, true),
-            storage(7, true),
-        ],
-    });
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("trace"),
-        bind_group_layouts: &[Some(&layout)],
-        ..Default::default()
-    });
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("trace"),
-        layout: Some(&pipeline_layout),
-        module: &module,
-        entry_point: Some("trace"),
-        compilation_options: Default::default(),
-        cache: None,
-    });
-    let pixel_count = settings.width as u64 * settings.height as u64;
-    let mut parameters = material.parameter_buffer();
-    if parameters.is_empty() {
-        parameters.push([0.0; 4]);
+    let mut renderer = Renderer::new(gpu, material, settings)?;
+    while renderer.samples() < settings.samples_per_pixel {
+        let batch = SAMPLES_PER_SUBMISSION.min(settings.samples_per_pixel - renderer.samples());
+        renderer.step(gpu, batch);
+        renderer.wait(gpu)?;
+        progress(renderer.samples());
     }
-    let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("parameters"),
-        contents: bytemuck::cast_slice(&parameters),
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-    });
-    let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("accumulation"),
-        size: pixel_count * 16,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        mapped_at_creation: false,
-    });
-    let counters = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("path counters"),
-        contents: bytemuck::cast_slice(&[0u32; 5]),
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-    });
-    // The mesh, or one placeholder element of each for the sphere.
-    let bvh = match &settings.shape {
-        Shape::ShaderBall => Bvh::build(&Mesh::shader_ball()),
-        Shape::Mesh(mesh) => Bvh::build(mesh),
-        Shape::Sphere => Bvh {
-            nodes: vec![Default::default()],
-            triangles: vec![[0; 4]],
-            vertices: vec![Default::default()],
-        },
-    };
-    let storage_buffer = |label, contents: &[u8]| {
-        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some(label),
-            contents,
-            usage: wgpu::BufferUsages::STORAGE,
+    let mut rendered = renderer.image(gpu)?;
+    rendered.seconds = started.elapsed().as_secs_f64();
+    Ok(rendered)
+}
+
+/// A progressive render: the pipeline and buffers of one material and
+/// scene, samples added a few at a time, restarted on every change. The
+/// window keeps one; `render` makes one for a headless image.
+pub struct Renderer {
+    pipeline: wgpu::ComputePipeline,
+    bind_group: wgpu::BindGroup,
+    uniforms: wgpu::Buffer,
+    params: wgpu::Buffer,
+    accumulation: wgpu::Buffer,
+    counters: wgpu::Buffer,
+    frame: FrameUniforms,
+    samples: u32,
+    width: u32,
+    height: u32,
+}
+
+impl Renderer {
+    /// Generates, validates and compiles the integrator for `material`
+    /// and uploads the scene and the environment.
+    pub fn new(
+        gpu: &Gpu,
+        material: &Material,
+        settings: &RenderSettings,
+    ) -> Result<Renderer, String> {
+        if settings.width == 0 || settings.height == 0 || settings.samples_per_pixel == 0 {
+            return Err("the image size and the samples per pixel must be above zero".to_string());
+        }
+        let source = crate::shader::integrator(material)?;
+        let device = &gpu.device;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("integrator"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        // An explicit layout: a material that reads no parameter still binds
+        // the parameter buffer.
+        let storage = |binding, read_only| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("trace"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                storage(1, true),
+                storage(2, false),
+                storage(3, false),
+                storage(4, true),
+                storage(5, true),
+                storage(6, true),
+                storage(7, true),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("trace"),
+            bind_group_layouts: &[Some(&layout)],
+            ..Default::default()
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("trace"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("trace"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        let pixel_count = settings.width as u64 * settings.height as u64;
+        let mut parameters = material.parameter_buffer();
+        if parameters.is_empty() {
+            parameters.push([0.0; 4]);
+        }
+        let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("parameters"),
+            contents: bytemuck::cast_slice(&parameters),
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        });
+        let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("accumulation"),
+            size: pixel_count * 16,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_SRC
+                | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let counters = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("path counters"),
+            contents: bytemuck::cast_slice(&[0u32; 5]),
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_SRC
+                | wgpu::BufferUsages::COPY_DST,
+        });
+        // The mesh, or one placeholder element of each for the sphere.
+        let bvh = match &settings.shape {
+            Shape::ShaderBall => Bvh::build(&Mesh::shader_ball()),
+            Shape::Mesh(mesh) => Bvh::build(mesh),
+            Shape::Sphere => Bvh {
+                nodes: vec![Default::default()],
+                triangles: vec![[0; 4]],
+                vertices: vec![Default::default()],
+            },
+        };
+        let storage_buffer = |label, contents: &[u8]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        };
+        let vertices = storage_buffer("vertices", bytemuck::cast_slice(&bvh.vertices));
+        let triangles = storage_buffer("triangles", bytemuck::cast_slice(&bvh.triangles));
+        let nodes = storage_buffer("hierarchy", bytemuck::cast_slice(&bvh.nodes));
+        let packed = match &settings.environment {
+            Environment::Uniform(colour) => EnvironmentMap::uniform(*colour).pack(),
+            Environment::Map { map, .. } => map.pack(),
+        };
+        let environment = storage_buffer("environment", bytemuck::cast_slice(&packed.data));
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("trace"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: accumulation.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: counters.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: vertices.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: triangles.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: nodes.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 7,
+                    resource: environment.as_entire_binding(),
+                },
+            ],
+        });
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(format!("the GPU rejected the integrator: {error}"));
+        }
+
+        let mut frame = frame_uniforms(settings);
+        frame.environment_map[2] = packed.marginal_offset;
+        frame.environment_map[3] = packed.conditional_offset;
+        // The object's area, for emission given as power (13.1).
+        frame.environment_params[1] = match settings.shape {
+            Shape::Sphere => 4.0 * std::f32::consts::PI,
+            Shape::ShaderBall | Shape::Mesh(_) => bvh.area(),
+        };
+        frame.environment_params[2] = settings.firefly_clamp.unwrap_or(0.0).max(0.0);
+        Ok(Renderer {
+            pipeline,
+            bind_group,
+            uniforms,
+            params,
+            accumulation,
+            counters,
+            frame,
+            samples: 0,
+            width: settings.width,
+            height: settings.height,
         })
-    };
-    let vertices = storage_buffer("vertices", bytemuck::cast_slice(&bvh.vertices));
-    let triangles = storage_buffer("triangles", bytemuck::cast_slice(&bvh.triangles));
-    let nodes = storage_buffer("hierarchy", bytemuck::cast_slice(&bvh.nodes));
-    let packed = match &settings.environment {
-        Environment::Uniform(colour) => EnvironmentMap::uniform(*colour).pack(),
-        Environment::Map { map, .. } => map.pack(),
-    };
-    let environment = storage_buffer("environment", bytemuck::cast_slice(&packed.data));
-    let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("frame"),
-        size: std::mem::size_of::<FrameUniforms>() as u64,
-        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("trace"),
-        layout: &layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: params.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 2,
-                resource: accumulation.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 3,
-                resource: counters.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 4,
-                resource: vertices.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 5,
-                resource: triangles.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 6,
-                resource: nodes.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 7,
-                resource: environment.as_entire_binding(),
-            },
-        ],
-    });
-    if let Some(error) = pollster::block_on(scope.pop()) {
-        return Err(format!("the GPU rejected the integrator: {error}"));
     }
 
-    let mut frame = frame_uniforms(settings);
-    frame.environment_map[2] = packed.marginal_offset;
-    frame.environment_map[3] = packed.conditional_offset;
-    // The object's area, for emission given as power (13.1).
-    frame.environment_params[1] = match settings.shape {
-        Shape::Sphere => 4.0 * std::f32::consts::PI,
-        Shape::ShaderBall | Shape::Mesh(_) => bvh.area(),
-    };
-    frame.environment_params[2] = settings.firefly_clamp.unwrap_or(0.0).max(0.0);
-    let mut done = 0;
-    while done < settings.samples_per_pixel {
-        let batch = SAMPLES_PER_SUBMISSION.min(settings.samples_per_pixel - done);
-        for sample in done..done + batch {
-            frame.sample_index = sample;
+    /// Samples per pixel so far.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// Submits `count` more samples per pixel (without waiting).
+    pub fn step(&mut self, gpu: &Gpu, count: u32) {
+        for _ in 0..count {
+            self.frame.sample_index = self.samples;
             // Each sample's uniforms go in their own submission, as a
             // queue write lands before the commands submitted after it.
             gpu.queue
-                .write_buffer(&uniforms, 0, bytemuck::bytes_of(&frame));
-            let mut encoder = device.create_command_encoder(&Default::default());
+                .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&self.frame));
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
             {
                 let mut pass = encoder.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &bind_group, &[]);
-                pass.dispatch_workgroups(
-                    settings.width.div_ceil(8),
-                    settings.height.div_ceil(8),
-                    1,
-                );
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.dispatch_workgroups(self.width.div_ceil(8), self.height.div_ceil(8), 1);
             }
             gpu.queue.submit([encoder.finish()]);
+            self.samples += 1;
         }
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|error| format!("the GPU stopped: {error}"))?;
-        done += batch;
-        progress(done);
     }
 
-    let sums: Vec<[f32; 4]> = read_back(gpu, &accumulation)?;
-    let counts: Vec<u32> = read_back(gpu, &counters)?;
-    let pixels = sums
-        .iter()
-        .map(|sum| {
-            let n = sum[3].max(1.0);
-            [sum[0] / n, sum[1] / n, sum[2] / n]
+    /// Waits for the submitted samples.
+    pub fn wait(&self, gpu: &Gpu) -> Result<(), String> {
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|error| format!("the GPU stopped: {error}"))
+    }
+
+    /// Starts over: no samples, no paths counted.
+    pub fn reset(&mut self, gpu: &Gpu) {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        encoder.clear_buffer(&self.accumulation, 0, None);
+        encoder.clear_buffer(&self.counters, 0, None);
+        gpu.queue.submit([encoder.finish()]);
+        self.samples = 0;
+    }
+
+    /// New values for the material's parameters (in the order of
+    /// `Material::parameters`): written to the buffer, no shader rebuilt;
+    /// the render starts over.
+    pub fn set_parameters(&mut self, gpu: &Gpu, values: &[[f32; 4]]) {
+        if !values.is_empty() {
+            gpu.queue
+                .write_buffer(&self.params, 0, bytemuck::cast_slice(values));
+        }
+        self.reset(gpu);
+    }
+
+    /// A new camera, environment rotation, intensity or view: the render
+    /// starts over.
+    pub fn set_view(
+        &mut self,
+        gpu: &Gpu,
+        camera: &Camera,
+        rotation: f32,
+        intensity: f32,
+        view: View,
+    ) {
+        self.frame.camera_position = [
+            camera.position[0],
+            camera.position[1],
+            camera.position[2],
+            0.0,
+        ];
+        self.frame.camera_forward = [
+            camera.forward[0],
+            camera.forward[1],
+            camera.forward[2],
+            camera.tan_half_fov,
+        ];
+        self.frame.camera_right = [camera.right[0], camera.right[1], camera.right[2], 0.0];
+        self.frame.camera_up = [camera.up[0], camera.up[1], camera.up[2], 0.0];
+        self.frame.environment_params[0] = rotation;
+        if self.frame.env_mode == 1 {
+            self.frame.env_color = [intensity, intensity, intensity, 0.0];
+        }
+        self.frame.view[0] = view_code(view);
+        self.reset(gpu);
+    }
+
+    /// The mean of the samples so far, and the path counts.
+    pub fn image(&self, gpu: &Gpu) -> Result<Rendered, String> {
+        self.wait(gpu)?;
+        let sums: Vec<[f32; 4]> = read_back(gpu, &self.accumulation)?;
+        let counts: Vec<u32> = read_back(gpu, &self.counters)?;
+        let pixels = sums
+            .iter()
+            .map(|sum| {
+                let n = sum[3].max(1.0);
+                [sum[0] / n, sum[1] / n, sum[2] / n]
+            })
+            .collect();
+        Ok(Rendered {
+            width: self.width,
+            height: self.height,
+            pixels,
+            counts: PathCounts {
+                rays: counts[4] as u64,
+                started: counts[0] as u64,
+                escaped: counts[1] as u64,
+                absorbed: counts[2] as u64,
+                depth_limit: counts[3] as u64,
+            },
+            seconds: 0.0,
         })
-        .collect();
-    Ok(Rendered {
-        width: settings.width,
-        height: settings.height,
-        pixels,
-        counts: PathCounts {
-            rays: counts[4] as u64,
-            started: counts[0] as u64,
-            escaped: counts[1] as u64,
-            absorbed: counts[2] as u64,
-            depth_limit: counts[3] as u64,
-        },
-        seconds: started.elapsed().as_secs_f64(),
-    })
+    }
+}
+
+fn view_code(view: View) -> u32 {
+    match view {
+        View::Beauty => 0,
+        View::Albedo => 1,
+        View::Normal => 2,
+    }
 }
 
 fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
@@ -434,7 +559,9 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
             *rotation,
         ),
     };
-    let camera = Camera::of(&settings.shape);
+    let camera = settings
+        .camera
+        .unwrap_or_else(|| Camera::of(&settings.shape));
     let (position, forward, right, up) = (camera.position, camera.forward, camera.right, camera.up);
     let tan_half_fov = camera.tan_half_fov;
     let ground_height = ground_height(&settings.shape);
@@ -450,11 +577,7 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
         env_color,
         scene_params: [ground_height, 0.0, 0.0, 0.0],
         view: [
-            match settings.view {
-                View::Beauty => 0,
-                View::Albedo => 1,
-                View::Normal => 2,
-            },
+            view_code(settings.view),
             settings.next_event_estimation.not() as u32,
             0,
             0,
@@ -492,6 +615,28 @@ impl Camera {
             Shape::Sphere => ([0.0f32, 0.35, 3.4], [0.0f32, 0.0, 0.0]),
             Shape::ShaderBall | Shape::Mesh(_) => ([0.0, 0.45, 4.3], [0.0, -0.18, 0.0]),
         };
+        let forward = normalize(sub(target, position));
+        let right = normalize(cross(forward, [0.0, 1.0, 0.0]));
+        let up = cross(right, forward);
+        Camera {
+            position,
+            forward,
+            right,
+            up,
+            tan_half_fov: 20.0f32.to_radians().tan(),
+        }
+    }
+
+    /// A camera at `distance` from `target`, turned `yaw` radians about
+    /// the vertical and raised `pitch` radians, looking at the target.
+    pub fn orbit(target: [f32; 3], yaw: f32, pitch: f32, distance: f32) -> Camera {
+        let (sy, cy) = yaw.sin_cos();
+        let (sp, cp) = pitch.clamp(-1.5, 1.5).sin_cos();
+        let position = [
+            target[0] + distance * cp * sy,
+            target[1] + distance * sp,
+            target[2] + distance * cp * cy,
+        ];
         let forward = normalize(sub(target, position));
         let right = normalize(cross(forward, [0.0, 1.0, 0.0]));
         let up = cross(right, forward);

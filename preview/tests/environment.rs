@@ -11,6 +11,7 @@ fn region_means(name: &str, next_event_estimation: bool, rotation: f32, spp: u32
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     let settings = RenderSettings {
         shape: Shape::Sphere,
+        camera: None,
         view: View::Beauty,
         width: 32,
         height: 32,

@@ -20,6 +20,7 @@ fn furnace(name: &str, shape: Shape) {
     let material = builtin(name).unwrap();
     let settings = RenderSettings {
         shape,
+        camera: None,
         view: Default::default(),
         width: SIZE,
         height: SIZE,

@@ -15,6 +15,7 @@ fn the_gpu_sees_the_shader_ball_where_the_cpu_does() {
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     let settings = RenderSettings {
         shape: Shape::ShaderBall,
+        camera: None,
         view: View::Normal,
         width,
         height,

@@ -101,6 +101,7 @@ fn a_gltf_mesh_is_read_completed_and_placed() {
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     let settings = RenderSettings {
         shape: Shape::Mesh(Arc::new(mesh)),
+        camera: None,
         view: View::Beauty,
         width: 32,
         height: 32,

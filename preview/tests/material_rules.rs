@@ -16,6 +16,7 @@ fn centre_clamped(material: &str, environment: [f32; 3], spp: u32, clamp: Option
     let material = Material::from_json(material).unwrap();
     let settings = RenderSettings {
         shape: Shape::Sphere,
+        camera: None,
         view: View::Beauty,
         width: 32,
         height: 32,

@@ -1,0 +1,379 @@
+//! The preview window (eframe/egui on wgpu): the progressive render in the
+//! viewport (drag to orbit, scroll to zoom, right-drag to pan), a panel of
+//! the material's parameters (sliders, colour pickers) that rewrite the
+//! parameter buffer without recompiling, and the view's controls:
+//! tone mapping, exposure, AOV, environment rotation and intensity, with
+//! the samples per pixel and per second so far. The renderer shares the
+//! window's device.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use eframe::egui;
+
+use crate::material::{Material, Value};
+use crate::output::{ToneMap, display};
+use crate::render::{Camera, Environment, Gpu, RenderSettings, Renderer, Shape, View};
+
+/// What the window starts with.
+pub struct WindowOptions {
+    pub material: Material,
+    pub settings: RenderSettings,
+    /// Close after this many frames, saving the view to `screenshot` (for
+    /// tests and scripts).
+    pub frames: Option<u32>,
+    pub screenshot: Option<PathBuf>,
+}
+
+/// Opens the window and runs until it is closed.
+pub fn run(options: WindowOptions) -> Result<(), String> {
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("mdl-preview")
+            .with_inner_size([980.0, 640.0]),
+        renderer: eframe::Renderer::Wgpu,
+        wgpu_options: wgpu_options(),
+        ..Default::default()
+    };
+    let mut failure = None;
+    let result = eframe::run_native(
+        "mdl-preview",
+        native,
+        Box::new(|cc| {
+            let state = cc
+                .wgpu_render_state
+                .as_ref()
+                .ok_or("the window has no wgpu device")?;
+            // An error the renderer did not capture is reported, not
+            // allowed to end the window.
+            state
+                .device
+                .on_uncaptured_error(std::sync::Arc::new(|error: wgpu::Error| {
+                    eprintln!("mdl-preview: the GPU reported an error: {error}");
+                }));
+            let gpu = Gpu {
+                device: state.device.clone(),
+                queue: state.queue.clone(),
+                adapter: state.adapter.get_info(),
+            };
+            match PreviewApp::new(gpu, options) {
+                Ok(app) => Ok(Box::new(app) as Box<dyn eframe::App>),
+                Err(error) => {
+                    failure = Some(error.clone());
+                    Err(error.into())
+                }
+            }
+        }),
+    );
+    if let Some(error) = failure {
+        return Err(error);
+    }
+    result.map_err(|error| format!("the window failed: {error}"))
+}
+
+/// The device the window creates, with the adapter's limits: the
+/// integrator binds more storage buffers than the defaults allow.
+fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
+    let mut setup = eframe::egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.device_descriptor = std::sync::Arc::new(|adapter| wgpu::DeviceDescriptor {
+        label: Some("mdl-preview window"),
+        required_features: wgpu::Features::empty(),
+        required_limits: adapter.limits(),
+        experimental_features: wgpu::ExperimentalFeatures::disabled(),
+        memory_hints: wgpu::MemoryHints::Performance,
+        trace: wgpu::Trace::Off,
+    });
+    eframe::egui_wgpu::WgpuConfiguration {
+        wgpu_setup: eframe::egui_wgpu::WgpuSetup::CreateNew(setup),
+        ..Default::default()
+    }
+}
+
+struct PreviewApp {
+    gpu: Gpu,
+    renderer: Renderer,
+    material: Material,
+    texture: Option<egui::TextureHandle>,
+    target: [f32; 3],
+    yaw: f32,
+    pitch: f32,
+    distance: f32,
+    exposure: f32,
+    tone_map: ToneMap,
+    view: View,
+    rotation_degrees: f32,
+    intensity: f32,
+    /// When the current render started, for samples per second.
+    started: Instant,
+    frames: u32,
+    close_after: Option<u32>,
+    opened: Instant,
+    screenshot: Option<PathBuf>,
+    last_pixels: Vec<[f32; 3]>,
+    size: [u32; 2],
+}
+
+impl PreviewApp {
+    fn new(gpu: Gpu, options: WindowOptions) -> Result<PreviewApp, String> {
+        let settings = options.settings;
+        let renderer = Renderer::new(&gpu, &options.material, &settings)?;
+        let (rotation, intensity) = match &settings.environment {
+            Environment::Map {
+                rotation,
+                intensity,
+                ..
+            } => (*rotation, *intensity),
+            Environment::Uniform(_) => (0.0, 1.0),
+        };
+        let target = match settings.shape {
+            Shape::Sphere => [0.0, 0.0, 0.0],
+            _ => [0.0, -0.18, 0.0],
+        };
+        let mut app = PreviewApp {
+            gpu,
+            renderer,
+            material: options.material,
+            texture: None,
+            target,
+            yaw: 0.0,
+            pitch: 0.15,
+            distance: if settings.shape == Shape::Sphere {
+                3.4
+            } else {
+                4.3
+            },
+            exposure: 0.0,
+            tone_map: ToneMap::Filmic,
+            view: settings.view,
+            rotation_degrees: rotation.to_degrees(),
+            intensity,
+            started: Instant::now(),
+            frames: 0,
+            close_after: options.frames,
+            opened: Instant::now(),
+            screenshot: options.screenshot,
+            last_pixels: Vec::new(),
+            size: [settings.width, settings.height],
+        };
+        app.restart_view();
+        Ok(app)
+    }
+
+    fn camera(&self) -> Camera {
+        Camera::orbit(self.target, self.yaw, self.pitch, self.distance)
+    }
+
+    fn restart_view(&mut self) {
+        let camera = self.camera();
+        self.renderer.set_view(
+            &self.gpu,
+            &camera,
+            self.rotation_degrees.to_radians(),
+            self.intensity,
+            self.view,
+        );
+        self.started = Instant::now();
+    }
+
+    fn restart_parameters(&mut self) {
+        self.renderer
+            .set_parameters(&self.gpu, &self.material.parameter_buffer());
+        self.started = Instant::now();
+    }
+
+    /// The parameter panel: a slider for a scalar, a picker for a colour.
+    fn parameters_ui(&mut self, ui: &mut egui::Ui) -> bool {
+        let mut changed = false;
+        if self.material.parameters.is_empty() {
+            ui.label("The material has no parameters.");
+        }
+        for parameter in &mut self.material.parameters {
+            let label = parameter
+                .display_name
+                .clone()
+                .unwrap_or_else(|| parameter.name.clone());
+            ui.horizontal(|ui| {
+                ui.label(label);
+                match &mut parameter.value {
+                    Value::Float(value) => {
+                        let [low, high] = parameter.range.unwrap_or([0.0, 1.0]);
+                        changed |= ui.add(egui::Slider::new(value, low..=high)).changed();
+                    }
+                    Value::Color(colour) => {
+                        changed |= ui.color_edit_button_rgb(colour).changed();
+                    }
+                }
+            });
+        }
+        changed
+    }
+
+    fn controls_ui(&mut self, ui: &mut egui::Ui) -> bool {
+        let mut view_changed = false;
+        ui.add(egui::Slider::new(&mut self.exposure, -6.0..=6.0).text("exposure"));
+        egui::ComboBox::from_label("tone mapping")
+            .selected_text(match self.tone_map {
+                ToneMap::Filmic => "filmic",
+                ToneMap::None => "none",
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut self.tone_map, ToneMap::Filmic, "filmic");
+                ui.selectable_value(&mut self.tone_map, ToneMap::None, "none");
+            });
+        let before = self.view;
+        egui::ComboBox::from_label("view")
+            .selected_text(match self.view {
+                View::Beauty => "rendered",
+                View::Albedo => "albedo",
+                View::Normal => "shading normal",
+            })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut self.view, View::Beauty, "rendered");
+                ui.selectable_value(&mut self.view, View::Albedo, "albedo");
+                ui.selectable_value(&mut self.view, View::Normal, "shading normal");
+            });
+        view_changed |= before != self.view;
+        view_changed |= ui
+            .add(
+                egui::Slider::new(&mut self.rotation_degrees, -180.0..=180.0)
+                    .text("environment rotation"),
+            )
+            .changed();
+        view_changed |= ui
+            .add(egui::Slider::new(&mut self.intensity, 0.0..=8.0).text("environment intensity"))
+            .changed();
+        view_changed
+    }
+}
+
+impl eframe::App for PreviewApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        let mut parameters_changed = false;
+        let mut view_changed = false;
+        egui::Panel::right("controls")
+            .min_size(260.0)
+            .show(ui, |ui| {
+                ui.heading("Material");
+                parameters_changed = self.parameters_ui(ui);
+                ui.separator();
+                ui.heading("View");
+                view_changed = self.controls_ui(ui);
+                ui.separator();
+                let seconds = self.started.elapsed().as_secs_f64().max(1e-6);
+                ui.label(format!("{} samples per pixel", self.renderer.samples()));
+                ui.label(format!(
+                    "{:.2} Msamples/s",
+                    self.renderer.samples() as f64 * self.size[0] as f64 * self.size[1] as f64
+                        / seconds
+                        / 1e6
+                ));
+                ui.label(format!("on {}", self.gpu.adapter.name));
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            if let Some(texture) = &self.texture {
+                let available = ui.available_size();
+                let scale =
+                    (available.x / self.size[0] as f32).min(available.y / self.size[1] as f32);
+                let size = egui::vec2(self.size[0] as f32 * scale, self.size[1] as f32 * scale);
+                let response = ui.add(
+                    egui::Image::new((texture.id(), size)).sense(egui::Sense::click_and_drag()),
+                );
+                if response.dragged_by(egui::PointerButton::Primary) {
+                    let delta = response.drag_delta();
+                    self.yaw -= delta.x * 0.01;
+                    self.pitch = (self.pitch + delta.y * 0.01).clamp(-1.4, 1.4);
+                    view_changed = true;
+                }
+                if response.dragged_by(egui::PointerButton::Secondary) {
+                    let delta = response.drag_delta();
+                    let camera = self.camera();
+                    let step = self.distance * 0.002;
+                    for axis in 0..3 {
+                        self.target[axis] +=
+                            (-delta.x * camera.right[axis] + delta.y * camera.up[axis]) * step;
+                    }
+                    view_changed = true;
+                }
+                if response.hovered() {
+                    let scroll = ui.input(|input| input.smooth_scroll_delta.y);
+                    if scroll != 0.0 {
+                        self.distance = (self.distance * (1.0 - scroll * 0.002)).clamp(1.2, 20.0);
+                        view_changed = true;
+                    }
+                }
+            }
+        });
+        if parameters_changed {
+            self.restart_parameters();
+        }
+        if view_changed {
+            self.restart_view();
+        }
+        // Two samples a frame keep the interface responsive on lavapipe.
+        self.renderer.step(&self.gpu, 2);
+        match self.renderer.image(&self.gpu) {
+            Ok(rendered) => {
+                let bytes: Vec<u8> = rendered
+                    .pixels
+                    .iter()
+                    .flat_map(|pixel| {
+                        let [r, g, b] = display(*pixel, self.exposure, self.tone_map);
+                        [r, g, b, 255]
+                    })
+                    .collect();
+                let image = egui::ColorImage::from_rgba_unmultiplied(
+                    [rendered.width as usize, rendered.height as usize],
+                    &bytes,
+                );
+                match &mut self.texture {
+                    Some(texture) => texture.set(image, egui::TextureOptions::LINEAR),
+                    None => {
+                        self.texture =
+                            Some(ctx.load_texture("render", image, egui::TextureOptions::LINEAR))
+                    }
+                }
+                self.last_pixels = rendered.pixels;
+            }
+            Err(error) => eprintln!("mdl-preview: {error}"),
+        }
+        self.frames += 1;
+        if self.close_after.is_some_and(|frames| self.frames >= frames) {
+            if let Some(path) = &self.screenshot {
+                let rendered = crate::render::Rendered {
+                    width: self.size[0],
+                    height: self.size[1],
+                    pixels: self.last_pixels.clone(),
+                    counts: Default::default(),
+                    seconds: 0.0,
+                };
+                if let Err(error) =
+                    crate::output::write(&rendered, path, self.exposure, self.tone_map)
+                {
+                    eprintln!("mdl-preview: {error}");
+                }
+            }
+            let seconds = self.opened.elapsed().as_secs_f64();
+            eprintln!(
+                "mdl-preview: {} frames in {seconds:.2} s ({:.1} frames per second), {} samples per pixel, on {}",
+                self.frames,
+                self.frames as f64 / seconds,
+                self.renderer.samples(),
+                self.gpu.adapter.name
+            );
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        ctx.request_repaint();
+    }
+}
+
+/// The settings a window starts with, at its viewport's resolution.
+pub fn default_settings(shape: Shape, environment: Environment) -> RenderSettings {
+    RenderSettings {
+        shape,
+        width: 640,
+        height: 560,
+        environment,
+        ..Default::default()
+    }
+}
