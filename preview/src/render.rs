@@ -192,6 +192,7 @@ struct FrameUniforms {
     view: [u32; 4],
     environment_map: [u32; 4],
     environment_params: [f32; 4],
+    band: [u32; 4],
     camera_position: [f32; 4],
     camera_forward: [f32; 4],
     camera_right: [f32; 4],
@@ -234,6 +235,8 @@ pub struct Renderer {
     counters: wgpu::Buffer,
     frame: FrameUniforms,
     samples: u32,
+    /// The next band's first row, within the sample being traced.
+    next_row: u32,
     width: u32,
     height: u32,
 }
@@ -419,6 +422,7 @@ impl Renderer {
             counters,
             frame,
             samples: 0,
+            next_row: 0,
             width: settings.width,
             height: settings.height,
         })
@@ -432,20 +436,35 @@ impl Renderer {
     /// Submits `count` more samples per pixel (without waiting).
     pub fn step(&mut self, gpu: &Gpu, count: u32) {
         for _ in 0..count {
-            self.frame.sample_index = self.samples;
-            // Each sample's uniforms go in their own submission, as a
-            // queue write lands before the commands submitted after it.
-            gpu.queue
-                .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&self.frame));
-            let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = encoder.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &self.bind_group, &[]);
-                pass.dispatch_workgroups(self.width.div_ceil(8), self.height.div_ceil(8), 1);
-            }
-            gpu.queue.submit([encoder.finish()]);
+            while !self.step_band(gpu, self.height) {}
+        }
+    }
+
+    /// Submits the next band of up to `rows` rows of the sample being
+    /// traced (without waiting); returns whether that finished the sample.
+    pub fn step_band(&mut self, gpu: &Gpu, rows: u32) -> bool {
+        let rows = rows.clamp(1, self.height - self.next_row);
+        self.frame.sample_index = self.samples;
+        self.frame.band = [self.next_row, rows, 0, 0];
+        // Each dispatch's uniforms go in their own submission, as a queue
+        // write lands before the commands submitted after it.
+        gpu.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&self.frame));
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        self.next_row += rows;
+        if self.next_row >= self.height {
+            self.next_row = 0;
             self.samples += 1;
+            true
+        } else {
+            false
         }
     }
 
@@ -464,6 +483,7 @@ impl Renderer {
         encoder.clear_buffer(&self.counters, 0, None);
         gpu.queue.submit([encoder.finish()]);
         self.samples = 0;
+        self.next_row = 0;
     }
 
     /// New values for the material's parameters (in the order of
@@ -584,6 +604,7 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
         ],
         environment_map: [size[0], size[1], 0, 0],
         environment_params: [rotation, 0.0, 0.0, 0.0],
+        band: [0, settings.height, 0, 0],
         camera_position: [position[0], position[1], position[2], 0.0],
         camera_forward: [forward[0], forward[1], forward[2], tan_half_fov],
         camera_right: [right[0], right[1], right[2], 0.0],

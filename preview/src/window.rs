@@ -89,6 +89,11 @@ fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
     }
 }
 
+/// Rows per dispatch in the window.
+const BAND_ROWS: u32 = 16;
+/// How long one frame may trace before it is shown.
+const FRAME_BUDGET_SECONDS: f64 = 0.03;
+
 struct PreviewApp {
     gpu: Gpu,
     renderer: Renderer,
@@ -310,8 +315,20 @@ impl eframe::App for PreviewApp {
         if view_changed {
             self.restart_view();
         }
-        // Two samples a frame keep the interface responsive on lavapipe.
-        self.renderer.step(&self.gpu, 2);
+        // Bands of rows until a frame's budget is spent, so that the
+        // interface stays responsive however slow a sample is (lavapipe
+        // takes seconds for one of the shader ball).
+        let frame_started = Instant::now();
+        loop {
+            self.renderer.step_band(&self.gpu, BAND_ROWS);
+            if let Err(error) = self.renderer.wait(&self.gpu) {
+                eprintln!("mdl-preview: {error}");
+                break;
+            }
+            if frame_started.elapsed().as_secs_f64() > FRAME_BUDGET_SECONDS {
+                break;
+            }
+        }
         match self.renderer.image(&self.gpu) {
             Ok(rendered) => {
                 let bytes: Vec<u8> = rendered

@@ -31,6 +31,9 @@ struct Frame {
     // x: the environment's rotation about +y, in radians; y: the object's
     // area; z: the firefly clamp (0: none).
     environment_params: vec4<f32>,
+    // The rows this dispatch traces: the first and how many (a sample may
+    // be split into bands so that no submission stalls a window).
+    band: vec4<u32>,
     camera_position: vec4<f32>,
     // xyz: forward; w: tan(vertical fov / 2).
     camera_forward: vec4<f32>,
@@ -406,8 +409,9 @@ fn end_path(counter: u32) {
 }
 
 @compute @workgroup_size(8, 8)
-fn trace(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= frame.width || id.y >= frame.height {
+fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
+    let id = vec3<u32>(invocation.x, invocation.y + frame.band.x, 0u);
+    if id.x >= frame.width || id.y >= frame.height || invocation.y >= frame.band.y {
         return;
     }
     let pixel = id.y * frame.width + id.x;
