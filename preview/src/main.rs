@@ -253,14 +253,15 @@ fn run(cli: Cli) -> Result<(), String> {
             mdl_preview::output::write(&rendered, &output, exposure, tone_map)?;
             let samples = rendered.counts.started as f64;
             eprintln!(
-                "{}: {}x{} at {spp} spp on {} in {:.2} s ({:.2} Msamples/s, {:.2} Mrays/s)",
+                "{}: {}x{} at {spp} spp on {} in {:.2} s ({:.2} Msamples/s, {:.2} Mrays/s; integrator compiled in {:.0} ms)",
                 output.display(),
                 rendered.width,
                 rendered.height,
                 gpu.adapter.name,
                 rendered.seconds,
                 samples / rendered.seconds / 1e6,
-                rendered.counts.rays as f64 / rendered.seconds / 1e6
+                rendered.counts.rays as f64 / rendered.seconds / 1e6,
+                rendered.compile_seconds * 1e3
             );
             Ok(())
         }

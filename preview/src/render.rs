@@ -174,6 +174,8 @@ pub struct Rendered {
     pub pixels: Vec<[f32; 3]>,
     pub counts: PathCounts,
     pub seconds: f64,
+    /// Of `seconds`, the integrator's generation, validation and compile.
+    pub compile_seconds: f64,
 }
 
 #[repr(C)]
@@ -220,6 +222,7 @@ pub fn render(
     }
     let mut rendered = renderer.image(gpu)?;
     rendered.seconds = started.elapsed().as_secs_f64();
+    rendered.compile_seconds = renderer.compile_seconds();
     Ok(rendered)
 }
 
@@ -234,6 +237,9 @@ pub struct Renderer {
     accumulation: wgpu::Buffer,
     counters: wgpu::Buffer,
     frame: FrameUniforms,
+    /// How long generating, validating and compiling the integrator and
+    /// making the scene's buffers took.
+    compile_seconds: f64,
     samples: u32,
     /// The next band's first row, within the sample being traced.
     next_row: u32,
@@ -252,6 +258,7 @@ impl Renderer {
         if settings.width == 0 || settings.height == 0 || settings.samples_per_pixel == 0 {
             return Err("the image size and the samples per pixel must be above zero".to_string());
         }
+        let compile_started = Instant::now();
         let source = crate::shader::integrator(material)?;
         let device = &gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -403,6 +410,7 @@ impl Renderer {
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(format!("the GPU rejected the integrator: {error}"));
         }
+        let compile_seconds = compile_started.elapsed().as_secs_f64();
 
         let mut frame = frame_uniforms(settings);
         frame.environment_map[2] = packed.marginal_offset;
@@ -421,11 +429,18 @@ impl Renderer {
             accumulation,
             counters,
             frame,
+            compile_seconds,
             samples: 0,
             next_row: 0,
             width: settings.width,
             height: settings.height,
         })
+    }
+
+    /// How long the integrator took to generate, validate and compile
+    /// (a structural change of the material costs this).
+    pub fn compile_seconds(&self) -> f64 {
+        self.compile_seconds
     }
 
     /// Samples per pixel so far.
@@ -545,6 +560,7 @@ impl Renderer {
             width: self.width,
             height: self.height,
             pixels,
+            compile_seconds: 0.0,
             counts: PathCounts {
                 rays: counts[4] as u64,
                 started: counts[0] as u64,

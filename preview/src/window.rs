@@ -363,6 +363,7 @@ impl eframe::App for PreviewApp {
                     pixels: self.last_pixels.clone(),
                     counts: Default::default(),
                     seconds: 0.0,
+                    compile_seconds: 0.0,
                 };
                 if let Err(error) =
                     crate::output::write(&rendered, path, self.exposure, self.tone_map)
