@@ -15,13 +15,15 @@ pub struct Evaluated {
 }
 
 /// One sample: the direction, the weight (value / density) and the
-/// density; `valid` false where the sampler gave none.
+/// density; `valid` false where the sampler gave none, `delta` true for a
+/// sample of a delta lobe (its `pdf` the discrete probability).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sampled {
     pub wi: [f32; 3],
     pub weight: [f32; 3],
     pub pdf: f32,
     pub valid: bool,
+    pub delta: bool,
 }
 
 /// `eval` and `pdf` are WGSL expressions of `wo` and `wi` (local
@@ -79,6 +81,7 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
     let s: LobeSample = {sample};
     var valid = 0.0;
     if s.valid {{ valid = 1.0; }}
+    if s.delta {{ valid += 2.0; }}
     outputs[2u * i] = vec4<f32>(s.wi, s.pdf);
     outputs[2u * i + 1u] = vec4<f32>(s.weight, valid);
 }}"
@@ -94,7 +97,8 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
             wi: [pair[0][0], pair[0][1], pair[0][2]],
             pdf: pair[0][3],
             weight: [pair[1][0], pair[1][1], pair[1][2]],
-            valid: pair[1][3] > 0.5,
+            valid: pair[1][3] % 2.0 > 0.5,
+            delta: pair[1][3] > 1.5,
         })
         .collect())
 }

@@ -31,11 +31,33 @@ fn close(a: f32, b: f32) -> bool {
     (a - b).abs() <= 1e-3 * b.abs().max(1e-3)
 }
 
+/// A direction on either hemisphere, away from grazing.
+fn sphere_direction(rng: &mut Pcg32) -> Vec3 {
+    let w = direction(rng);
+    if rng.next_f32() < 0.5 { w.flip_z() } else { w }
+}
+
 /// Values and densities of the GPU's `eval`/`pdf` against `reference`.
 fn agrees(gpu: &Gpu, name: &str, reference: &dyn Bsdf, eval: &str, pdf: &str) {
+    agrees_on(gpu, name, reference, eval, pdf, direction);
+}
+
+/// As `agrees`, with `wo` and `wi` on both hemispheres (transmission).
+fn agrees_both_sides(gpu: &Gpu, name: &str, reference: &dyn Bsdf, eval: &str, pdf: &str) {
+    agrees_on(gpu, name, reference, eval, pdf, sphere_direction);
+}
+
+fn agrees_on(
+    gpu: &Gpu,
+    name: &str,
+    reference: &dyn Bsdf,
+    eval: &str,
+    pdf: &str,
+    draw: fn(&mut Pcg32) -> Vec3,
+) {
     let mut rng = Pcg32::new(17, 3);
     let pairs: Vec<(Vec3, Vec3)> = (0..2000)
-        .map(|_| (direction(&mut rng), direction(&mut rng)))
+        .map(|_| (draw(&mut rng), draw(&mut rng)))
         .collect();
     let flat: Vec<([f32; 3], [f32; 3])> =
         pairs.iter().map(|(o, i)| (array(*o), array(*i))).collect();
@@ -55,15 +77,29 @@ fn agrees(gpu: &Gpu, name: &str, reference: &dyn Bsdf, eval: &str, pdf: &str) {
 /// The GPU's samples for one outgoing direction, against the reference
 /// density; and each sample's weight is the reference's value / density.
 fn samples_follow(gpu: &Gpu, name: &str, reference: &dyn Bsdf, sampler: &str, wo: Vec3) {
+    samples_follow_n(gpu, name, reference, sampler, wo, 200_000);
+}
+
+/// As `samples_follow` with `n` samples. Sharp transmission lobes at normal
+/// incidence need fewer: there the midpoint quadrature of the chi-square
+/// bins at the pole is off by 0.7 % (the reference's own sampler fails at
+/// 200,000 samples and passes at 60,000, the reference battery's figure).
+fn samples_follow_n(
+    gpu: &Gpu,
+    name: &str,
+    reference: &dyn Bsdf,
+    sampler: &str,
+    wo: Vec3,
+    n: usize,
+) {
     let mut rng = Pcg32::new(29, 5);
-    let n = 200_000;
     let inputs: Vec<([f32; 3], [f32; 3])> = (0..n)
         .map(|_| (array(wo), [rng.next_f32(), rng.next_f32(), rng.next_f32()]))
         .collect();
     let drawn = sample(gpu, sampler, &inputs).unwrap();
     let directions: Vec<Vec3> = drawn
         .iter()
-        .filter(|s| s.valid)
+        .filter(|s| s.valid && !s.delta)
         .map(|s| Vec3::new(s.wi[0], s.wi[1], s.wi[2]))
         .collect();
     let test = chi2_directions(&|w| reference.pdf(wo, w), &directions, n);
@@ -72,7 +108,7 @@ fn samples_follow(gpu: &Gpu, name: &str, reference: &dyn Bsdf, sampler: &str, wo
         "{name}: chi-square p = {} ({test:?})",
         test.p_value
     );
-    for s in drawn.iter().filter(|s| s.valid).take(2000) {
+    for s in drawn.iter().filter(|s| s.valid && !s.delta).take(2000) {
         let wi = Vec3::new(s.wi[0], s.wi[1], s.wi[2]);
         let value = reference.eval(wo, wi);
         let density = reference.pdf(wo, wi);
@@ -137,4 +173,75 @@ fn ggx_reflection_agrees_with_its_reference_section_21_1_3() {
             );
         }
     }
+}
+
+/// The microfacet family of `df.wgsl` (`microfacet_*`) against
+/// `reference::microfacet`: distribution `dist` (0 GGX, 1 Beckmann, 2
+/// Phong), shadowing `shadow` (0 Smith, 1 v-cavities), every scatter mode,
+/// isotropic and anisotropic, from both sides with ior 1.5.
+fn microfacet_family(
+    dist: u32,
+    shadow: u32,
+    make: fn(f32, f32, Rgb, ScatterMode, f32) -> Microfacet,
+) {
+    let gpu = gpu();
+    let modes = [
+        (0u32, ScatterMode::Reflect),
+        (1, ScatterMode::Transmit),
+        (2, ScatterMode::ReflectTransmit),
+    ];
+    for (mode, reference_mode) in modes {
+        for (u, v) in [(0.3f32, 0.3f32), (0.15, 0.5)] {
+            let reference = make(u, v, Rgb::new(1.0, 0.8, 0.5), reference_mode, 1.5);
+            let name = format!("microfacet {dist}/{shadow} mode {mode} {u}/{v}");
+            let f = format!("facets({dist}u, {shadow}u, {mode}u, {u:?}, {v:?})");
+            let tint = "vec3<f32>(1.0, 0.8, 0.5)";
+            agrees_both_sides(
+                &gpu,
+                &name,
+                &reference,
+                &format!("microfacet_eval({tint}, {f}, 1.5, false, wo, wi)"),
+                &format!("microfacet_pdf({f}, 1.5, false, wo, wi)"),
+            );
+            for wo in [
+                Vec3::new(0.0, 0.0, 1.0),
+                Vec3::new(0.5, 0.3, 0.81).normalize(),
+                Vec3::new(-0.4, 0.2, -0.89).normalize(),
+            ] {
+                samples_follow_n(
+                    &gpu,
+                    &name,
+                    &reference,
+                    &format!("microfacet_sample({tint}, {f}, 1.5, false, wo, u)"),
+                    wo,
+                    60_000,
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn ggx_smith_family_agrees_with_its_reference_section_21_1_5() {
+    microfacet_family(0, 0, Microfacet::ggx_smith);
+}
+
+#[test]
+fn beckmann_smith_agrees_with_its_reference_section_21_1_5() {
+    microfacet_family(1, 0, Microfacet::beckmann_smith);
+}
+
+#[test]
+fn ggx_vcavities_agrees_with_its_reference_section_21_1_5() {
+    microfacet_family(0, 1, Microfacet::ggx_vcavities);
+}
+
+#[test]
+fn beckmann_vcavities_agrees_with_its_reference_section_21_1_5() {
+    microfacet_family(1, 1, Microfacet::beckmann_vcavities);
+}
+
+#[test]
+fn simple_glossy_agrees_with_its_reference_section_21_1_3() {
+    microfacet_family(2, 1, mdl_preview::reference::glossy::simple_glossy);
 }

@@ -216,3 +216,350 @@ fn ggx_sample(tint: vec3<f32>, roughness_u: f32, roughness_v: f32, wo: vec3<f32>
     // eval / pdf = G1(wi).
     return LobeSample(wi, tint / (1.0 + ggx_lambda(wi, a.x, a.y)), pdf, false, true);
 }
+
+// 21.1.3 and 21.1.5, the microfacet family, ported from the CPU reference
+// `reference::microfacet` (Walter et al. 2007): distribution `dist` 0 GGX,
+// 1 Beckmann, 2 anisotropic Phong (Ashikhmin-Shirley, exponents
+// 2/roughness^2: simple_glossy_bsdf); shadowing `shadow` 0 separable Smith
+// G1(wo) G1(wi), 1 v-cavities (min(G1o, G1i) in reflection,
+// max(0, G1o + G1i - 1) in transmission); `mode` 0 reflect, 1 transmit
+// (black on total internal reflection), 2 both by the dielectric Fresnel
+// term at wo.h. `eta` is the index of refraction of the -z side relative
+// to the +z side; wo may lie on either side (the functions flip to
+// wo.z > 0 and invert eta, as the reference does). Transmission is in the
+// reference's importance form (Walter's BTDF times eta^2). GGX is sampled
+// by its visible normals, Beckmann by D cos(theta_h), Phong by
+// Ashikhmin-Shirley. A thin-walled surface (`thin`) reflects as above and
+// passes the transmitted part straight through (a delta, wi = -wo, as
+// specular_bsdf does); an index-matched boundary (|eta - 1| < 1e-4) does
+// the same, as in the reference.
+struct Facets {
+    dist: u32,
+    shadow: u32,
+    mode: u32,
+    ax: f32,
+    ay: f32,
+}
+
+fn facets(dist: u32, shadow: u32, mode: u32, roughness_u: f32, roughness_v: f32) -> Facets {
+    return Facets(dist, shadow, mode, max(roughness_u, 1e-3), max(roughness_v, 1e-3));
+}
+
+// Error function, Abramowitz and Stegun 7.1.26, as the reference.
+fn erf_approx(x: f32) -> f32 {
+    let s = sign(x);
+    let a = abs(x);
+    let t = 1.0 / (1.0 + 0.3275911 * a);
+    let y = 1.0 - (((((1.0614054 * t - 1.4531521) * t) + 1.4213737) * t - 0.28449672) * t + 0.2548296) * t * exp(-a * a);
+    return s * y;
+}
+
+fn phong_exponent(f: Facets, h: vec3<f32>) -> f32 {
+    let nu = 2.0 / (f.ax * f.ax);
+    let nv = 2.0 / (f.ay * f.ay);
+    let s = h.x * h.x + h.y * h.y;
+    if s > 0.0 {
+        return (nu * h.x * h.x + nv * h.y * h.y) / s;
+    }
+    return nu;
+}
+
+fn mf_d(f: Facets, h: vec3<f32>) -> f32 {
+    if h.z <= 0.0 {
+        return 0.0;
+    }
+    if f.dist == 0u {
+        return ggx_d(h, f.ax, f.ay);
+    }
+    if f.dist == 1u {
+        let z2 = h.z * h.z;
+        let x = h.x / f.ax;
+        let y = h.y / f.ay;
+        let tan2 = (x * x + y * y) / z2;
+        return exp(-tan2) / (PI * f.ax * f.ay * z2 * z2);
+    }
+    let nu = 2.0 / (f.ax * f.ax);
+    let nv = 2.0 / (f.ay * f.ay);
+    return sqrt((nu + 2.0) * (nv + 2.0)) / (2.0 * PI) * pow(h.z, phong_exponent(f, h));
+}
+
+// Smith's Lambda; Phong uses Beckmann's (Walter 2007, 5.2).
+fn mf_lambda(f: Facets, w: vec3<f32>) -> f32 {
+    let r2 = f.ax * f.ax * w.x * w.x + f.ay * f.ay * w.y * w.y;
+    let z2 = w.z * w.z;
+    if r2 <= 0.0 {
+        return 0.0;
+    }
+    if f.dist == 0u {
+        return 0.5 * (sqrt(1.0 + r2 / z2) - 1.0);
+    }
+    let a = abs(w.z) / sqrt(r2);
+    if a > 8.0 {
+        return 0.0;
+    }
+    return 0.5 * (erf_approx(a) - 1.0) + exp(-a * a) / (2.0 * a * sqrt(PI));
+}
+
+fn mf_g1(f: Facets, w: vec3<f32>, h: vec3<f32>) -> f32 {
+    let wh = dot(w, h);
+    if wh * w.z <= 0.0 {
+        return 0.0;
+    }
+    if f.shadow == 0u {
+        return 1.0 / (1.0 + mf_lambda(f, w));
+    }
+    return min(2.0 * abs(h.z * w.z) / abs(wh), 1.0);
+}
+
+fn mf_g2(f: Facets, wo: vec3<f32>, wi: vec3<f32>, h: vec3<f32>, transmit: bool) -> f32 {
+    let go = mf_g1(f, wo, h);
+    let gi = mf_g1(f, wi, h);
+    if f.shadow == 0u {
+        return go * gi;
+    }
+    if transmit {
+        return max(go + gi - 1.0, 0.0);
+    }
+    return min(go, gi);
+}
+
+fn mf_sample_h(f: Facets, wo: vec3<f32>, u0: f32, u1: f32) -> vec3<f32> {
+    if f.dist == 0u {
+        let v = normalize(vec3<f32>(f.ax * wo.x, f.ay * wo.y, wo.z));
+        let len2 = v.x * v.x + v.y * v.y;
+        var t1 = vec3<f32>(1.0, 0.0, 0.0);
+        if len2 > 0.0 {
+            t1 = vec3<f32>(-v.y, v.x, 0.0) / sqrt(len2);
+        }
+        let t2 = cross(v, t1);
+        let r = sqrt(u0);
+        let phi = 2.0 * PI * u1;
+        let p1 = r * cos(phi);
+        var p2 = r * sin(phi);
+        let s = 0.5 * (1.0 + v.z);
+        p2 = (1.0 - s) * sqrt(max(0.0, 1.0 - p1 * p1)) + s * p2;
+        let nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * v;
+        return normalize(vec3<f32>(f.ax * nh.x, f.ay * nh.y, max(0.0, nh.z)));
+    }
+    if f.dist == 1u {
+        let r = sqrt(-log(1.0 - u0));
+        let phi = 2.0 * PI * u1;
+        return normalize(vec3<f32>(-f.ax * r * cos(phi), -f.ay * r * sin(phi), 1.0));
+    }
+    let nu = 2.0 / (f.ax * f.ax);
+    let nv = 2.0 / (f.ay * f.ay);
+    let q = min(u1 * 4.0, 3.999999);
+    let quadrant = floor(q);
+    let fr = q - quadrant;
+    let p = atan(sqrt((nu + 1.0) / (nv + 1.0)) * tan(0.5 * PI * fr));
+    var phi = p;
+    if quadrant == 1.0 {
+        phi = PI - p;
+    } else if quadrant == 2.0 {
+        phi = PI + p;
+    } else if quadrant == 3.0 {
+        phi = 2.0 * PI - p;
+    }
+    let s = sin(phi);
+    let c = cos(phi);
+    let e = nu * c * c + nv * s * s;
+    let cos_t = pow(1.0 - u0, 1.0 / (e + 1.0));
+    let sin_t = sqrt(max(0.0, 1.0 - cos_t * cos_t));
+    return vec3<f32>(sin_t * c, sin_t * s, cos_t);
+}
+
+fn mf_pdf_h(f: Facets, wo: vec3<f32>, h: vec3<f32>) -> f32 {
+    if h.z <= 0.0 {
+        return 0.0;
+    }
+    if f.dist == 0u {
+        let woh = dot(wo, h);
+        if woh <= 0.0 {
+            return 0.0;
+        }
+        return woh * mf_d(f, h) / ((1.0 + ggx_lambda(wo, f.ax, f.ay)) * wo.z);
+    }
+    if f.dist == 1u {
+        return mf_d(f, h) * h.z;
+    }
+    let nu = 2.0 / (f.ax * f.ax);
+    let nv = 2.0 / (f.ay * f.ay);
+    return sqrt((nu + 1.0) * (nv + 1.0)) / (2.0 * PI) * pow(h.z, phong_exponent(f, h));
+}
+
+// The Fresnel factor of reflection at wo.h (also its probability).
+fn mf_reflectance(f: Facets, cos_oh: f32, eta: f32) -> f32 {
+    if f.mode == 0u {
+        return 1.0;
+    }
+    if f.mode == 1u {
+        return 0.0;
+    }
+    return fresnel_dielectric(cos_oh, eta);
+}
+
+// The reflectance of a refraction pair, from the side of the lower index
+// (as the reference: from the denser side it is ill-conditioned).
+fn mf_pair_reflectance(f: Facets, co: f32, ci: f32, eta: f32) -> f32 {
+    if f.mode != 2u {
+        return mf_reflectance(f, co, eta);
+    }
+    if eta >= 1.0 {
+        return fresnel_dielectric(co, eta);
+    }
+    return fresnel_dielectric(-ci, 1.0 / eta);
+}
+
+// The transmission half vector (wo.z > 0 > wi.z), or zero when the pair
+// is no refraction.
+fn mf_transmit_h(wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32> {
+    var h = -(wo + wi * eta);
+    let l = length(h);
+    if l < 1e-6 {
+        return vec3<f32>(0.0);
+    }
+    h = h / l;
+    if h.z < 0.0 {
+        h = -h;
+    }
+    if dot(wo, h) > 0.0 && dot(wi, h) < 0.0 {
+        return h;
+    }
+    return vec3<f32>(0.0);
+}
+
+fn microfacet_eval(tint: vec3<f32>, f: Facets, eta_in: f32, thin: bool, wo_in: vec3<f32>, wi_in: vec3<f32>) -> vec3<f32> {
+    var wo = wo_in;
+    var wi = wi_in;
+    var eta = eta_in;
+    if wo.z < 0.0 {
+        wo.z = -wo.z;
+        wi.z = -wi.z;
+        eta = 1.0 / eta;
+    }
+    if wo.z <= 0.0 || wi.z == 0.0 {
+        return vec3<f32>(0.0);
+    }
+    if wi.z > 0.0 {
+        let h = normalize(wo + wi);
+        let fr = mf_reflectance(f, dot(wo, h), eta);
+        if fr == 0.0 {
+            return vec3<f32>(0.0);
+        }
+        return tint * (fr * mf_d(f, h) * mf_g2(f, wo, wi, h, false) / (4.0 * wo.z));
+    }
+    if f.mode == 0u || thin {
+        return vec3<f32>(0.0);
+    }
+    let h = mf_transmit_h(wo, wi, eta);
+    if h.z <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let co = dot(wo, h);
+    let ci = dot(wi, h);
+    let ft = 1.0 - mf_pair_reflectance(f, co, ci, eta);
+    let denom = co + eta * ci;
+    return tint * (eta * eta * abs(ci) * co * ft * mf_d(f, h) * mf_g2(f, wo, wi, h, true) / (wo.z * denom * denom));
+}
+
+fn microfacet_pdf(f: Facets, eta_in: f32, thin: bool, wo_in: vec3<f32>, wi_in: vec3<f32>) -> f32 {
+    var wo = wo_in;
+    var wi = wi_in;
+    var eta = eta_in;
+    if wo.z < 0.0 {
+        wo.z = -wo.z;
+        wi.z = -wi.z;
+        eta = 1.0 / eta;
+    }
+    if wo.z <= 0.0 || wi.z == 0.0 {
+        return 0.0;
+    }
+    if wi.z > 0.0 {
+        let h = normalize(wo + wi);
+        let co = dot(wo, h);
+        let pr = mf_reflectance(f, co, eta);
+        if pr == 0.0 || co <= 0.0 {
+            return 0.0;
+        }
+        return mf_pdf_h(f, wo, h) * pr / (4.0 * co);
+    }
+    if f.mode == 0u || thin {
+        return 0.0;
+    }
+    let h = mf_transmit_h(wo, wi, eta);
+    if h.z <= 0.0 {
+        return 0.0;
+    }
+    let co = dot(wo, h);
+    let ci = dot(wi, h);
+    let pt = 1.0 - mf_pair_reflectance(f, co, ci, eta);
+    let denom = co + eta * ci;
+    return mf_pdf_h(f, wo, h) * pt * eta * eta * abs(ci) / (denom * denom);
+}
+
+fn microfacet_sample(tint: vec3<f32>, f: Facets, eta_in: f32, thin: bool, wo_in: vec3<f32>, u: vec3<f32>) -> LobeSample {
+    var wo = wo_in;
+    var eta = eta_in;
+    let flipped = wo.z < 0.0;
+    if flipped {
+        wo.z = -wo.z;
+        eta = 1.0 / eta;
+    }
+    if wo.z <= 0.0 {
+        return no_sample();
+    }
+    let h = mf_sample_h(f, wo, u.x, u.y);
+    let co = dot(wo, h);
+    if co <= 0.0 || h.z <= 0.0 {
+        return no_sample();
+    }
+    let pdf_h = mf_pdf_h(f, wo, h);
+    if pdf_h <= 0.0 {
+        return no_sample();
+    }
+    var reflect_lobe = f.mode == 0u;
+    if f.mode == 2u {
+        reflect_lobe = u.z < fresnel_dielectric(co, eta);
+    }
+    var wi = vec3<f32>(0.0);
+    var g = 0.0;
+    var pdf = 0.0;
+    if !reflect_lobe && (thin || abs(eta - 1.0) < 1e-4) {
+        // Straight through: a thin-walled sheet or an index-matched
+        // boundary.
+        wi = -wo;
+        if flipped {
+            wi.z = -wi.z;
+        }
+        return LobeSample(wi, tint, 1.0 - mf_reflectance(f, co, eta), true, true);
+    }
+    if reflect_lobe {
+        wi = 2.0 * co * h - wo;
+        if wi.z <= 0.0 {
+            return no_sample();
+        }
+        g = mf_g2(f, wo, wi, h, false);
+        pdf = pdf_h * mf_reflectance(f, co, eta) / (4.0 * co);
+    } else {
+        let sin2_t = max(0.0, 1.0 - co * co) / (eta * eta);
+        if sin2_t >= 1.0 {
+            return no_sample();
+        }
+        let cos_t = sqrt(1.0 - sin2_t);
+        wi = -wo / eta + h * (co / eta - cos_t);
+        if wi.z >= 0.0 {
+            return no_sample();
+        }
+        let ci = dot(wi, h);
+        let pt = 1.0 - mf_pair_reflectance(f, co, ci, eta);
+        let denom = co + eta * ci;
+        g = mf_g2(f, wo, wi, h, true);
+        pdf = pdf_h * pt * eta * eta * abs(ci) / (denom * denom);
+    }
+    // F / P = 1 in every mode, as in the reference.
+    let weight = tint * (mf_d(f, h) * g * co / (wo.z * pdf_h));
+    if flipped {
+        wi.z = -wi.z;
+    }
+    return LobeSample(wi, weight, pdf, false, true);
+}
