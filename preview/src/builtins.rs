@@ -34,7 +34,7 @@ fn material(scattering: Bsdf) -> Material {
 }
 
 /// The names of the built-in materials, in the order `builtin` knows them.
-pub const NAMES: [&str; 9] = [
+pub const NAMES: [&str; 15] = [
     "furnace-diffuse",
     "furnace-specular",
     "furnace-glass",
@@ -44,6 +44,12 @@ pub const NAMES: [&str; 9] = [
     "ggx",
     "plastic",
     "mix",
+    "beckmann",
+    "rough-glass",
+    "frosted-sheet",
+    "ggx-vcavities",
+    "beckmann-vcavities",
+    "simple-glossy",
 ];
 
 /// A built-in material by name.
@@ -89,6 +95,7 @@ pub fn builtin(name: &str) -> Option<Material> {
             tint: rgb(0.95, 0.64, 0.54),
             roughness_u: constant(0.3),
             roughness_v: None,
+            mode: ScatterMode::ScatterReflect,
         }),
         "plastic" => material(Bsdf::FresnelLayer {
             ior: constant(1.5),
@@ -97,6 +104,7 @@ pub fn builtin(name: &str) -> Option<Material> {
                 tint: constant(1.0),
                 roughness_u: constant(0.1),
                 roughness_v: None,
+                mode: ScatterMode::ScatterReflect,
             }),
             base: Box::new(Bsdf::DiffuseReflection {
                 tint: rgb(0.1, 0.3, 0.8),
@@ -123,6 +131,50 @@ pub fn builtin(name: &str) -> Option<Material> {
                     },
                 },
             ],
+        }),
+        "beckmann" => material(Bsdf::MicrofacetBeckmannSmith {
+            tint: rgb(0.91, 0.92, 0.92),
+            roughness_u: constant(0.3),
+            roughness_v: None,
+            mode: ScatterMode::ScatterReflect,
+        }),
+        // A rough dielectric (ior 1.5): reflection and refraction split by
+        // the Fresnel term at the microfacet.
+        "rough-glass" => material(Bsdf::MicrofacetGgxSmith {
+            tint: constant(1.0),
+            roughness_u: constant(0.2),
+            roughness_v: None,
+            mode: ScatterMode::ScatterReflectTransmit,
+        }),
+        // A thin-walled sheet: rough reflection, transmission straight
+        // through.
+        "frosted-sheet" => {
+            let mut m = material(Bsdf::MicrofacetBeckmannSmith {
+                tint: rgb(0.9, 0.95, 1.0),
+                roughness_u: constant(0.4),
+                roughness_v: None,
+                mode: ScatterMode::ScatterReflectTransmit,
+            });
+            m.thin_walled = true;
+            m
+        }
+        "ggx-vcavities" => material(Bsdf::MicrofacetGgxVcavities {
+            tint: rgb(0.95, 0.93, 0.88),
+            roughness_u: constant(0.2),
+            roughness_v: Some(constant(0.5)),
+            mode: ScatterMode::ScatterReflect,
+        }),
+        "beckmann-vcavities" => material(Bsdf::MicrofacetBeckmannVcavities {
+            tint: rgb(0.96, 0.64, 0.54),
+            roughness_u: constant(0.25),
+            roughness_v: None,
+            mode: ScatterMode::ScatterReflect,
+        }),
+        "simple-glossy" => material(Bsdf::SimpleGlossy {
+            tint: rgb(0.8, 0.8, 0.85),
+            roughness_u: constant(0.3),
+            roughness_v: None,
+            mode: ScatterMode::ScatterReflect,
         }),
         _ => return None,
     })

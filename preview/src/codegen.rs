@@ -37,16 +37,23 @@ pub enum LobeKind {
         tint: String,
         mode: u32,
     },
-    Ggx {
+    /// The microfacet family of `df.wgsl` (`microfacet_*`): `facets` is the
+    /// WGSL `Facets` value (distribution, shadowing, mode, roughness).
+    Microfacet {
         tint: String,
-        roughness_u: String,
-        roughness_v: String,
+        facets: String,
+        /// `scatter_transmit`, which on a thin-walled surface is a delta.
+        transmit_only: bool,
     },
 }
 
 impl LobeKind {
-    fn is_delta(&self) -> bool {
-        matches!(self, LobeKind::Specular { .. })
+    fn is_delta(&self, thin_walled: bool) -> bool {
+        match self {
+            LobeKind::Specular { .. } => true,
+            LobeKind::Microfacet { transmit_only, .. } => thin_walled && *transmit_only,
+            _ => false,
+        }
     }
 }
 
@@ -94,7 +101,18 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         format!("const BACK_COUNT: u32 = {back_count}u;"),
         format!("const THIN_WALLED: bool = {};", material.thin_walled),
         format!("const EMISSION_POWER: bool = {emission_power};"),
-        format!("fn material_ior() -> f32 {{ return {ior}; }}"),
+        // The relative index of refraction that `lobe_eval` and `lobe_pdf`
+        // need for transmission: the integrator passes it to `lobe_sample`
+        // only, so the side is tracked here. `material_ior` is called at
+        // every surface hit before the lobes are evaluated; it takes the
+        // side the last sample left the path on (outside at the start).
+        "var<private> lobe_eta_now: f32 = 0.0;".to_string(),
+        "var<private> lobe_eta_next: f32 = 0.0;".to_string(),
+        format!("fn material_ior_value() -> f32 {{ return {ior}; }}"),
+        "fn material_ior() -> f32 { lobe_eta_now = lobe_eta_next; return material_ior_value(); }"
+            .to_string(),
+        "fn lobe_eta() -> f32 { if lobe_eta_now > 0.0 { return lobe_eta_now; } return material_ior_value(); }"
+            .to_string(),
         format!(
             "fn material_emission(back: bool) -> vec3<f32> {{ if back {{ return {back_emission}; }} return {emission}; }}"
         ),
@@ -132,7 +150,7 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
                 LobeKind::DiffuseReflection { tint, .. }
                 | LobeKind::DiffuseTransmission { tint }
                 | LobeKind::Specular { tint, .. }
-                | LobeKind::Ggx { tint, .. } => format!("return {tint};"),
+                | LobeKind::Microfacet { tint, .. } => format!("return {tint};"),
             },
             "return vec3<f32>(0.0);"
         )
@@ -142,14 +160,15 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         out,
         "fn lobe_is_delta(lobe: u32) -> bool {{\n{}}}",
         cases(
-            &|lobe| format!("return {};", lobe.kind.is_delta()),
+            &|lobe| format!("return {};", lobe.kind.is_delta(material.thin_walled)),
             "return false;"
         )
     )
     .unwrap();
     writeln!(
         out,
-        "fn lobe_eval(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {{\n{}}}",
+        "fn lobe_eval(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {{ return lobe_eval_eta(lobe, wo, wi, lobe_eta()); }}
+fn lobe_eval_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32> {{\n{}}}",
         cases(
             &|lobe| match &lobe.kind {
                 LobeKind::DiffuseReflection { tint, roughness } => {
@@ -159,11 +178,9 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
                     format!("return diffuse_transmission_eval({tint}, wo, wi);")
                 }
                 LobeKind::Specular { .. } => "return vec3<f32>(0.0);".to_string(),
-                LobeKind::Ggx {
-                    tint,
-                    roughness_u,
-                    roughness_v,
-                } => format!("return ggx_eval({tint}, {roughness_u}, {roughness_v}, wo, wi);"),
+                LobeKind::Microfacet { tint, facets, .. } => {
+                    format!("return microfacet_eval({tint}, {facets}, eta, THIN_WALLED, wo, wi);")
+                }
             },
             "return vec3<f32>(0.0);"
         )
@@ -171,7 +188,8 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     .unwrap();
     writeln!(
         out,
-        "fn lobe_pdf(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> f32 {{\n{}}}",
+        "fn lobe_pdf(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> f32 {{ return lobe_pdf_eta(lobe, wo, wi, lobe_eta()); }}
+fn lobe_pdf_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> f32 {{\n{}}}",
         cases(
             &|lobe| match &lobe.kind {
                 LobeKind::DiffuseReflection { .. } => {
@@ -181,11 +199,9 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
                     "return diffuse_transmission_pdf(wo, wi);".to_string()
                 }
                 LobeKind::Specular { .. } => "return 0.0;".to_string(),
-                LobeKind::Ggx {
-                    roughness_u,
-                    roughness_v,
-                    ..
-                } => format!("return ggx_pdf({roughness_u}, {roughness_v}, wo, wi);"),
+                LobeKind::Microfacet { facets, .. } => {
+                    format!("return microfacet_pdf({facets}, eta, THIN_WALLED, wo, wi);")
+                }
             },
             "return 0.0;"
         )
@@ -193,7 +209,14 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     .unwrap();
     writeln!(
         out,
-        "fn lobe_sample(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{\n{}}}",
+        "fn lobe_sample(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{
+    let s = lobe_sample_of(lobe, wo, u, eta);
+    lobe_eta_now = eta;
+    lobe_eta_next = eta;
+    if s.valid && s.wi.z < 0.0 && !THIN_WALLED {{ lobe_eta_next = 1.0 / eta; }}
+    return s;
+}}
+fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{\n{}}}",
         cases(
             &|lobe| match &lobe.kind {
                 LobeKind::DiffuseReflection { tint, roughness } => {
@@ -205,11 +228,9 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
                 LobeKind::Specular { tint, mode } => {
                     format!("return specular_sample({tint}, {mode}u, eta, THIN_WALLED, wo, u);")
                 }
-                LobeKind::Ggx {
-                    tint,
-                    roughness_u,
-                    roughness_v,
-                } => format!("return ggx_sample({tint}, {roughness_u}, {roughness_v}, wo, u);"),
+                LobeKind::Microfacet { tint, facets, .. } => {
+                    format!("return microfacet_sample({tint}, {facets}, eta, THIN_WALLED, wo, u);")
+                }
             },
             "return no_sample();"
         )
@@ -237,26 +258,57 @@ fn flatten(material: &Material, bsdf: &Bsdf, weight: String) -> Result<Vec<Lobe>
         }),
         Bsdf::Specular { tint, mode } => lobe(LobeKind::Specular {
             tint: color(material, tint)?,
-            mode: match mode {
-                ScatterMode::ScatterReflect => 0,
-                ScatterMode::ScatterTransmit => 1,
-                ScatterMode::ScatterReflectTransmit => 2,
-            },
+            mode: scatter_mode(*mode),
         }),
         Bsdf::MicrofacetGgxSmith {
             tint,
             roughness_u,
             roughness_v,
+            mode,
+        }
+        | Bsdf::MicrofacetBeckmannSmith {
+            tint,
+            roughness_u,
+            roughness_v,
+            mode,
+        }
+        | Bsdf::MicrofacetGgxVcavities {
+            tint,
+            roughness_u,
+            roughness_v,
+            mode,
+        }
+        | Bsdf::MicrofacetBeckmannVcavities {
+            tint,
+            roughness_u,
+            roughness_v,
+            mode,
+        }
+        | Bsdf::SimpleGlossy {
+            tint,
+            roughness_u,
+            roughness_v,
+            mode,
         } => {
+            // Distribution (0 GGX, 1 Beckmann, 2 Phong) and shadowing (0
+            // Smith, 1 v-cavities) of `df.wgsl`'s `facets`.
+            let (distribution, shadowing) = match bsdf {
+                Bsdf::MicrofacetGgxSmith { .. } => (0, 0),
+                Bsdf::MicrofacetBeckmannSmith { .. } => (1, 0),
+                Bsdf::MicrofacetGgxVcavities { .. } => (0, 1),
+                Bsdf::MicrofacetBeckmannVcavities { .. } => (1, 1),
+                _ => (2, 1),
+            };
             let u = scalar(material, roughness_u)?;
             let v = match roughness_v {
                 Some(v) => scalar(material, v)?,
                 None => u.clone(),
             };
-            lobe(LobeKind::Ggx {
+            let mode_index = scatter_mode(*mode);
+            lobe(LobeKind::Microfacet {
                 tint: color(material, tint)?,
-                roughness_u: u,
-                roughness_v: v,
+                facets: format!("facets({distribution}u, {shadowing}u, {mode_index}u, {u}, {v})"),
+                transmit_only: *mode == ScatterMode::ScatterTransmit,
             })
         }
         Bsdf::Tint { tint, base } => {
@@ -320,6 +372,15 @@ fn flatten(material: &Material, bsdf: &Bsdf, weight: String) -> Result<Vec<Lobe>
             lobes
         }
     })
+}
+
+/// The WGSL code of a `scatter_mode`: 0 reflect, 1 transmit, 2 both.
+fn scatter_mode(mode: ScatterMode) -> u32 {
+    match mode {
+        ScatterMode::ScatterReflect => 0,
+        ScatterMode::ScatterTransmit => 1,
+        ScatterMode::ScatterReflectTransmit => 2,
+    }
 }
 
 fn float(v: f32) -> String {

@@ -133,13 +133,58 @@ pub enum Bsdf {
         #[serde(default)]
         mode: ScatterMode,
     },
-    /// `microfacet_ggx_smith_bsdf` (21.1.3) in reflection: the GGX
-    /// distribution with Smith shadowing, anisotropic along the tangent.
+    /// `microfacet_ggx_smith_bsdf` (21.1.5): the GGX distribution with
+    /// Smith shadowing, anisotropic along the tangent; transmission
+    /// refracts by the material's `ior`.
     MicrofacetGgxSmith {
         tint: Input,
         roughness_u: Input,
+        /// `roughness_u` when absent.
         #[serde(default)]
         roughness_v: Option<Input>,
+        #[serde(default)]
+        mode: ScatterMode,
+    },
+    /// `microfacet_beckmann_smith_bsdf` (21.1.5).
+    MicrofacetBeckmannSmith {
+        tint: Input,
+        roughness_u: Input,
+        /// `roughness_u` when absent.
+        #[serde(default)]
+        roughness_v: Option<Input>,
+        #[serde(default)]
+        mode: ScatterMode,
+    },
+    /// `microfacet_ggx_vcavities_bsdf` (21.1.5): v-cavities shadowing.
+    MicrofacetGgxVcavities {
+        tint: Input,
+        roughness_u: Input,
+        /// `roughness_u` when absent.
+        #[serde(default)]
+        roughness_v: Option<Input>,
+        #[serde(default)]
+        mode: ScatterMode,
+    },
+    /// `microfacet_beckmann_vcavities_bsdf` (21.1.5).
+    MicrofacetBeckmannVcavities {
+        tint: Input,
+        roughness_u: Input,
+        /// `roughness_u` when absent.
+        #[serde(default)]
+        roughness_v: Option<Input>,
+        #[serde(default)]
+        mode: ScatterMode,
+    },
+    /// `simple_glossy_bsdf` (21.1.3): the anisotropic Phong distribution
+    /// (exponent `2/roughness²`) with v-cavities shadowing.
+    SimpleGlossy {
+        tint: Input,
+        roughness_u: Input,
+        /// `roughness_u` when absent.
+        #[serde(default)]
+        roughness_v: Option<Input>,
+        #[serde(default)]
+        mode: ScatterMode,
     },
     /// `tint` (21.4): scales what `base` scatters.
     Tint { tint: Input, base: Box<Bsdf> },
@@ -294,6 +339,31 @@ impl Bsdf {
                 tint,
                 roughness_u,
                 roughness_v,
+                ..
+            }
+            | Bsdf::MicrofacetBeckmannSmith {
+                tint,
+                roughness_u,
+                roughness_v,
+                ..
+            }
+            | Bsdf::MicrofacetGgxVcavities {
+                tint,
+                roughness_u,
+                roughness_v,
+                ..
+            }
+            | Bsdf::MicrofacetBeckmannVcavities {
+                tint,
+                roughness_u,
+                roughness_v,
+                ..
+            }
+            | Bsdf::SimpleGlossy {
+                tint,
+                roughness_u,
+                roughness_v,
+                ..
             } => {
                 visit(tint);
                 visit(roughness_u);

@@ -6,18 +6,23 @@
 //! lavapipe 22.3 does).
 
 use mdl_preview::builtins::builtin;
+use mdl_preview::material::{Bsdf, Input, Material, ScatterMode, Value};
 use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, render};
 
 const SIZE: u32 = 64;
 
 fn furnace(name: &str, shape: Shape) {
+    furnace_within(name, &builtin(name).unwrap(), shape, 0.99, 1.01);
+}
+
+/// The furnace with every region's mean in `[low, high]`.
+fn furnace_within(name: &str, material: &Material, shape: Shape, low: f64, high: f64) {
     // The mesh costs lavapipe thirty times the sphere's time per ray.
     let spp = match &shape {
         Shape::Sphere => 256,
         Shape::ShaderBall | Shape::Mesh(_) => 128,
     };
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
-    let material = builtin(name).unwrap();
     let settings = RenderSettings {
         shape,
         view: Default::default(),
@@ -31,7 +36,7 @@ fn furnace(name: &str, shape: Shape) {
         next_event_estimation: true,
         seed: 7,
     };
-    let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
+    let rendered = render(&gpu, material, &settings, |_| {}).unwrap();
     let counts = rendered.counts;
     assert_eq!(
         counts.started,
@@ -54,7 +59,7 @@ fn furnace(name: &str, shape: Shape) {
             for (channel, total) in sum.iter().enumerate() {
                 let mean = total / 256.0;
                 assert!(
-                    (mean - 1.0).abs() < 0.01,
+                    (low..=high).contains(&mean),
                     "{name}: region ({region_x}, {region_y}) channel {channel} has mean {mean}"
                 );
             }
@@ -82,4 +87,35 @@ fn a_perfect_mirror_vanishes_in_the_furnace() {
 #[test]
 fn clear_glass_vanishes_in_the_furnace() {
     furnace("furnace-glass", Shape::Sphere);
+}
+
+/// Rough glass (`microfacet_ggx_smith_bsdf`, `scatter_reflect_transmit`,
+/// 21.1.5) of low roughness nearly vanishes: single scattering loses only
+/// what masking takes. The lobes' evaluation inside the sphere needs the
+/// inverted index of refraction (tracked by the generated code); with the
+/// outside one the refracted paths would be lost.
+#[test]
+fn rough_glass_nearly_vanishes_in_the_furnace() {
+    let mut material = builtin("rough-glass").unwrap();
+    material.surface.scattering = Bsdf::MicrofacetGgxSmith {
+        tint: Input::Constant(Value::Float(1.0)),
+        roughness_u: Input::Constant(Value::Float(0.05)),
+        roughness_v: None,
+        mode: ScatterMode::ScatterReflectTransmit,
+    };
+    furnace_within("rough glass 0.05", &material, Shape::Sphere, 0.97, 1.01);
+}
+
+/// A thin-walled Beckmann sheet (21.1.5): rough reflection, transmission
+/// straight through; white, it loses only what masking takes.
+#[test]
+fn a_rough_thin_walled_sheet_nearly_vanishes_in_the_furnace() {
+    let mut material = builtin("frosted-sheet").unwrap();
+    material.surface.scattering = Bsdf::MicrofacetBeckmannSmith {
+        tint: Input::Constant(Value::Float(1.0)),
+        roughness_u: Input::Constant(Value::Float(0.1)),
+        roughness_v: None,
+        mode: ScatterMode::ScatterReflectTransmit,
+    };
+    furnace_within("thin Beckmann 0.1", &material, Shape::Sphere, 0.97, 1.01);
 }
