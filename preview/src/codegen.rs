@@ -21,6 +21,11 @@ pub struct Lobe {
     /// A WGSL expression of type `vec3<f32>` (it may read `cos_o` and the
     /// parameter buffer `params`).
     pub weight: String,
+    /// A factor of both directions (a `vec3<f32>` expression of `wo` and
+    /// `wi`) that the modifiers `fresnel_factor` and `directional_factor`
+    /// above the lobe give (21.4): it scales the value and each sample's
+    /// weight, not the density.
+    pub factor: Option<String>,
     pub kind: LobeKind,
 }
 
@@ -73,12 +78,12 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     // material with a backface of its own (13.1); otherwise both sides
     // scatter by the surface.
     let one = || "vec3<f32>(1.0)".to_string();
-    let mut lobes = flatten(material, &material.surface.scattering, one())?;
+    let mut lobes = flatten(material, &material.surface.scattering, one(), None)?;
     let front_count = lobes.len();
     let back = material.backface.as_ref().filter(|_| material.thin_walled);
     let (back_first, back_count) = match back {
         Some(backface) => {
-            let back_lobes = flatten(material, &backface.scattering, one())?;
+            let back_lobes = flatten(material, &backface.scattering, one(), None)?;
             let count = back_lobes.len();
             lobes.extend(back_lobes);
             (front_count, count)
@@ -134,6 +139,27 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         writeln!(out, "{line}").unwrap();
     }
 
+    // A lobe's body with its directional factor (21.4) applied to what
+    // `body` returns: the value in `lobe_eval`, the sample's weight in
+    // `lobe_sample`, the tint (at normal incidence) in `lobe_tint`.
+    let with_factor = |lobe: &Lobe, body: String, of: &str| match &lobe.factor {
+        None => body,
+        Some(factor) => {
+            let value = body
+                .trim_start_matches("return ")
+                .trim_end_matches(';')
+                .to_string();
+            match of {
+                "eval" => format!("return ({factor}) * {value};"),
+                "sample" => {
+                    format!("var s = {value}; let wi = s.wi; s.weight *= {factor}; return s;")
+                }
+                _ => format!(
+                    "let wo = vec3<f32>(0.0, 0.0, 1.0); let wi = wo; return ({factor}) * {value};"
+                ),
+            }
+        }
+    };
     let cases = |body: &dyn Fn(&Lobe) -> String, default: &str| {
         let mut text = String::from("    switch lobe {\n");
         for (index, lobe) in lobes.iter().enumerate() {
@@ -155,13 +181,17 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         out,
         "fn lobe_tint(lobe: u32) -> vec3<f32> {{\n{}}}",
         cases(
-            &|lobe| match &lobe.kind {
-                LobeKind::DiffuseReflection { tint, .. }
-                | LobeKind::DiffuseTransmission { tint }
-                | LobeKind::Specular { tint, .. }
-                | LobeKind::Microfacet { tint, .. }
-                | LobeKind::Glossy { tint, .. } => format!("return {tint};"),
-            },
+            &|lobe| with_factor(
+                lobe,
+                match &lobe.kind {
+                    LobeKind::DiffuseReflection { tint, .. }
+                    | LobeKind::DiffuseTransmission { tint }
+                    | LobeKind::Specular { tint, .. }
+                    | LobeKind::Microfacet { tint, .. }
+                    | LobeKind::Glossy { tint, .. } => format!("return {tint};"),
+                },
+                "tint"
+            ),
             "return vec3<f32>(0.0);"
         )
     )
@@ -180,7 +210,7 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         "fn lobe_eval(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {{ return lobe_eval_eta(lobe, wo, wi, lobe_eta()); }}
 fn lobe_eval_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32> {{\n{}}}",
         cases(
-            &|lobe| match &lobe.kind {
+            &|lobe| with_factor(lobe, match &lobe.kind {
                 LobeKind::DiffuseReflection { tint, roughness } => {
                     format!("return diffuse_reflection_eval({tint}, {roughness}, wo, wi);")
                 }
@@ -197,7 +227,7 @@ fn lobe_eval_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32>
                     roughness_u,
                     roughness_v,
                 } => format!("return {function}_eval({tint}, {roughness_u}, {roughness_v}, wo, wi);"),
-            },
+            }, "eval"),
             "return vec3<f32>(0.0);"
         )
     )
@@ -240,28 +270,34 @@ fn lobe_pdf_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> f32 {{\n{}
 }}
 fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{\n{}}}",
         cases(
-            &|lobe| match &lobe.kind {
-                LobeKind::DiffuseReflection { tint, roughness } => {
-                    format!("return diffuse_reflection_sample({tint}, {roughness}, wo, u);")
-                }
-                LobeKind::DiffuseTransmission { tint } => {
-                    format!("return diffuse_transmission_sample({tint}, wo, u);")
-                }
-                LobeKind::Specular { tint, mode } => {
-                    format!("return specular_sample({tint}, {mode}u, eta, THIN_WALLED, wo, u);")
-                }
-                LobeKind::Microfacet { tint, facets, .. } => {
-                    format!("return microfacet_sample({tint}, {facets}, eta, THIN_WALLED, wo, u);")
-                }
-                LobeKind::Glossy {
-                    function,
-                    tint,
-                    roughness_u,
-                    roughness_v,
-                } => format!(
-                    "return {function}_sample({tint}, {roughness_u}, {roughness_v}, wo, u);"
-                ),
-            },
+            &|lobe| with_factor(
+                lobe,
+                match &lobe.kind {
+                    LobeKind::DiffuseReflection { tint, roughness } => {
+                        format!("return diffuse_reflection_sample({tint}, {roughness}, wo, u);")
+                    }
+                    LobeKind::DiffuseTransmission { tint } => {
+                        format!("return diffuse_transmission_sample({tint}, wo, u);")
+                    }
+                    LobeKind::Specular { tint, mode } => {
+                        format!("return specular_sample({tint}, {mode}u, eta, THIN_WALLED, wo, u);")
+                    }
+                    LobeKind::Microfacet { tint, facets, .. } => {
+                        format!(
+                            "return microfacet_sample({tint}, {facets}, eta, THIN_WALLED, wo, u);"
+                        )
+                    }
+                    LobeKind::Glossy {
+                        function,
+                        tint,
+                        roughness_u,
+                        roughness_v,
+                    } => format!(
+                        "return {function}_sample({tint}, {roughness_u}, {roughness_v}, wo, u);"
+                    ),
+                },
+                "sample"
+            ),
             "return no_sample();"
         )
     )
@@ -270,10 +306,16 @@ fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSampl
 }
 
 /// The lobes of `bsdf`, each weighted by `weight` and what lies between.
-fn flatten(material: &Material, bsdf: &Bsdf, weight: String) -> Result<Vec<Lobe>, String> {
+fn flatten(
+    material: &Material,
+    bsdf: &Bsdf,
+    weight: String,
+    factor: Option<String>,
+) -> Result<Vec<Lobe>, String> {
     let lobe = |kind| {
         vec![Lobe {
             weight: weight.clone(),
+            factor: factor.clone(),
             kind,
         }]
     };
@@ -371,12 +413,17 @@ fn flatten(material: &Material, bsdf: &Bsdf, weight: String) -> Result<Vec<Lobe>
                 "clamp({}, vec3<f32>(0.0), vec3<f32>(1.0))",
                 color(material, tint)?
             );
-            flatten(material, base, format!("({weight} * {tint})"))?
+            flatten(
+                material,
+                base,
+                format!("({weight} * {tint})"),
+                factor.clone(),
+            )?
         }
         Bsdf::NormalizedMix { components } => {
             let weights: Vec<String> = components
                 .iter()
-                .map(|c| scalar(material, &c.weight).map(|w| format!("max({w}, 0.0)")))
+                .map(|c| scalar(material, &c.weight).map(|w| format!("clamp({w}, 0.0, 1.0)")))
                 .collect::<Result<_, _>>()?;
             let total = if weights.is_empty() {
                 "1.0".to_string()
@@ -389,6 +436,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, weight: String) -> Result<Vec<Lobe>
                     material,
                     &component.component,
                     format!("({weight} * ({w} / {total}))"),
+                    factor.clone(),
                 )?);
             }
             lobes
@@ -399,11 +447,12 @@ fn flatten(material: &Material, bsdf: &Bsdf, weight: String) -> Result<Vec<Lobe>
             base,
         } => {
             let w = format!("clamp({}, 0.0, 1.0)", scalar(material, layer_weight)?);
-            let mut lobes = flatten(material, layer, format!("({weight} * {w})"))?;
+            let mut lobes = flatten(material, layer, format!("({weight} * {w})"), factor.clone())?;
             lobes.extend(flatten(
                 material,
                 base,
                 format!("({weight} * (1.0 - {w}))"),
+                factor.clone(),
             )?);
             lobes
         }
@@ -418,15 +467,181 @@ fn flatten(material: &Material, bsdf: &Bsdf, weight: String) -> Result<Vec<Lobe>
                 scalar(material, layer_weight)?,
                 scalar(material, ior)?
             );
-            let mut lobes = flatten(material, layer, format!("({weight} * {w})"))?;
+            let mut lobes = flatten(material, layer, format!("({weight} * {w})"), factor.clone())?;
             lobes.extend(flatten(
                 material,
                 base,
                 format!("({weight} * (1.0 - {w}))"),
+                factor.clone(),
             )?);
             lobes
         }
+        Bsdf::FresnelFactor {
+            ior,
+            extinction_coefficient,
+            base,
+        } => {
+            let f = format!(
+                "fresnel_conductor(modifier_cos(wo, wi), {}, {})",
+                color(material, ior)?,
+                color(material, extinction_coefficient)?
+            );
+            flatten(material, base, weight, Some(times(factor, f)))?
+        }
+        Bsdf::DirectionalFactor {
+            normal_tint,
+            grazing_tint,
+            exponent,
+            base,
+        } => {
+            let f = format!(
+                "schlick_curve(modifier_cos(wo, wi), {}, {}, {})",
+                clamp01(color(material, normal_tint)?),
+                clamp01(color(material, grazing_tint)?),
+                scalar(material, exponent)?
+            );
+            flatten(material, base, weight, Some(times(factor, f)))?
+        }
+        Bsdf::ClampedMix { components } | Bsdf::ColorClampedMix { components } => {
+            // The clamped weight of component k is min(1, S_k) − min(1,
+            // S_{k−1}), S_k the sum of the first k + 1 weights clamped to
+            // [0, 1] (per channel for the colour form).
+            let colored = matches!(bsdf, Bsdf::ColorClampedMix { .. });
+            let mut lobes = Vec::new();
+            let mut before = "vec3<f32>(0.0)".to_string();
+            for component in components {
+                let w = if colored {
+                    clamp01(color(material, &component.weight)?)
+                } else {
+                    format!(
+                        "vec3<f32>(clamp({}, 0.0, 1.0))",
+                        scalar(material, &component.weight)?
+                    )
+                };
+                let sum = format!("({before} + {w})");
+                let share = format!("(min(vec3<f32>(1.0), {sum}) - min(vec3<f32>(1.0), {before}))");
+                lobes.extend(flatten(
+                    material,
+                    &component.component,
+                    format!("({weight} * {share})"),
+                    factor.clone(),
+                )?);
+                before = sum;
+            }
+            lobes
+        }
+        Bsdf::ColorNormalizedMix { components } => {
+            let weights: Vec<String> = components
+                .iter()
+                .map(|c| color(material, &c.weight).map(clamp01))
+                .collect::<Result<_, _>>()?;
+            let total = if weights.is_empty() {
+                "1.0".to_string()
+            } else {
+                format!("max(1.0, max_channel({}))", weights.join(" + "))
+            };
+            let mut lobes = Vec::new();
+            for (component, w) in components.iter().zip(&weights) {
+                lobes.extend(flatten(
+                    material,
+                    &component.component,
+                    format!("({weight} * ({w} / {total}))"),
+                    factor.clone(),
+                )?);
+            }
+            lobes
+        }
+        Bsdf::ColorWeightedLayer {
+            weight: layer_weight,
+            layer,
+            base,
+        } => {
+            let w = clamp01(color(material, layer_weight)?);
+            layered(material, layer, base, &weight, &w, &factor)?
+        }
+        Bsdf::ColorFresnelLayer {
+            ior,
+            weight: layer_weight,
+            layer,
+            base,
+        } => {
+            let w = format!(
+                "({} * fresnel_dielectric3(cos_o, {}))",
+                clamp01(color(material, layer_weight)?),
+                color(material, ior)?
+            );
+            layered(material, layer, base, &weight, &w, &factor)?
+        }
+        Bsdf::CustomCurveLayer {
+            normal_reflectivity,
+            grazing_reflectivity,
+            exponent,
+            weight: layer_weight,
+            layer,
+            base,
+        }
+        | Bsdf::ColorCustomCurveLayer {
+            normal_reflectivity,
+            grazing_reflectivity,
+            exponent,
+            weight: layer_weight,
+            layer,
+            base,
+        } => {
+            // The scalar form reads its inputs as scalars (a colour's
+            // luminance), the colour form as colours.
+            let input = |input: &Input| {
+                if matches!(bsdf, Bsdf::CustomCurveLayer { .. }) {
+                    scalar(material, input).map(|v| format!("vec3<f32>({v})"))
+                } else {
+                    color(material, input)
+                }
+            };
+            let w = format!(
+                "({} * {})",
+                clamp01(input(layer_weight)?),
+                clamp01(format!(
+                    "schlick_curve(cos_o, {}, {}, {})",
+                    input(normal_reflectivity)?,
+                    input(grazing_reflectivity)?,
+                    scalar(material, exponent)?
+                ))
+            );
+            layered(material, layer, base, &weight, &w, &factor)?
+        }
     })
+}
+
+/// `layer` weighted by `weight * w` and `base` by `weight * (1 - w)`, `w` a
+/// `vec3<f32>` expression in [0, 1] (21.5.2 as a mixture).
+fn layered(
+    material: &Material,
+    layer: &Bsdf,
+    base: &Bsdf,
+    weight: &str,
+    w: &str,
+    factor: &Option<String>,
+) -> Result<Vec<Lobe>, String> {
+    let mut lobes = flatten(material, layer, format!("({weight} * {w})"), factor.clone())?;
+    lobes.extend(flatten(
+        material,
+        base,
+        format!("({weight} * (vec3<f32>(1.0) - {w}))"),
+        factor.clone(),
+    )?);
+    Ok(lobes)
+}
+
+/// The product of a lobe's factor and another.
+fn times(factor: Option<String>, f: String) -> String {
+    match factor {
+        Some(factor) => format!("({factor} * {f})"),
+        None => f,
+    }
+}
+
+fn clamp01(v: String) -> String {
+    format!("clamp({v}, vec3<f32>(0.0), vec3<f32>(1.0))")
 }
 
 /// The WGSL code of a `scatter_mode`: 0 reflect, 1 transmit, 2 both.

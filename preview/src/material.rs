@@ -204,12 +204,47 @@ pub enum Bsdf {
     },
     /// `tint` (21.4): scales what `base` scatters.
     Tint { tint: Input, base: Box<Bsdf> },
+    /// `fresnel_factor` (21.4): `base` times the Fresnel reflectance of a
+    /// conductor of complex index `ior + i extinction_coefficient`, at
+    /// `|wo·h|` (reflection) or `|cos θo|` (transmission).
+    FresnelFactor {
+        ior: Input,
+        extinction_coefficient: Input,
+        base: Box<Bsdf>,
+    },
+    /// `directional_factor` (21.4): `base` times `normal_tint +
+    /// (grazing_tint − normal_tint)(1 − cos θ)^exponent`, the angle as for
+    /// `fresnel_factor`.
+    DirectionalFactor {
+        #[serde(default = "one")]
+        normal_tint: Input,
+        #[serde(default = "one")]
+        grazing_tint: Input,
+        #[serde(default = "five")]
+        exponent: Input,
+        base: Box<Bsdf>,
+    },
     /// `normalized_mix` (21.5.1): the weighted sum of the components, the
     /// weights scaled down when they add up to more than one.
     NormalizedMix { components: Vec<Component> },
+    /// `clamped_mix` (21.5.1): the weights summed in order; the one that
+    /// would make the sum exceed one is cut to what remains, later ones
+    /// are zero.
+    ClampedMix { components: Vec<Component> },
+    /// `color_normalized_mix` (21.5.1): colour weights, divided by the
+    /// largest channel of their sum where it exceeds one.
+    ColorNormalizedMix { components: Vec<Component> },
+    /// `color_clamped_mix` (21.5.1): `clamped_mix` per channel.
+    ColorClampedMix { components: Vec<Component> },
     /// `weighted_layer` (21.5.2): `layer` on top of `base` with weight
     /// `weight`.
     WeightedLayer {
+        weight: Input,
+        layer: Box<Bsdf>,
+        base: Box<Bsdf>,
+    },
+    /// `color_weighted_layer` (21.5.2): a colour weight.
+    ColorWeightedLayer {
         weight: Input,
         layer: Box<Bsdf>,
         base: Box<Bsdf>,
@@ -223,6 +258,42 @@ pub enum Bsdf {
         layer: Box<Bsdf>,
         base: Box<Bsdf>,
     },
+    /// `color_fresnel_layer` (21.5.2): an index of refraction and a weight
+    /// per channel.
+    ColorFresnelLayer {
+        ior: Input,
+        #[serde(default = "one")]
+        weight: Input,
+        layer: Box<Bsdf>,
+        base: Box<Bsdf>,
+    },
+    /// `custom_curve_layer` (21.5.2): `layer` weighted by `weight ·
+    /// (normal_reflectivity + (grazing_reflectivity −
+    /// normal_reflectivity)(1 − cos θo)^exponent)`.
+    CustomCurveLayer {
+        normal_reflectivity: Input,
+        #[serde(default = "one")]
+        grazing_reflectivity: Input,
+        #[serde(default = "five")]
+        exponent: Input,
+        #[serde(default = "one")]
+        weight: Input,
+        layer: Box<Bsdf>,
+        base: Box<Bsdf>,
+    },
+    /// `color_custom_curve_layer` (21.5.2): colour reflectivities and
+    /// weight.
+    ColorCustomCurveLayer {
+        normal_reflectivity: Input,
+        #[serde(default = "one")]
+        grazing_reflectivity: Input,
+        #[serde(default = "five")]
+        exponent: Input,
+        #[serde(default = "one")]
+        weight: Input,
+        layer: Box<Bsdf>,
+        base: Box<Bsdf>,
+    },
 }
 
 fn zero() -> Input {
@@ -231,6 +302,10 @@ fn zero() -> Input {
 
 fn one() -> Input {
     Input::Constant(Value::Float(1.0))
+}
+
+fn five() -> Input {
+    Input::Constant(Value::Float(5.0))
 }
 
 /// One component of a mix (21.5.1).
@@ -401,13 +476,41 @@ impl Bsdf {
                 visit(tint);
                 base.visit_inputs(visit);
             }
-            Bsdf::NormalizedMix { components } => {
+            Bsdf::FresnelFactor {
+                ior,
+                extinction_coefficient,
+                base,
+            } => {
+                visit(ior);
+                visit(extinction_coefficient);
+                base.visit_inputs(visit);
+            }
+            Bsdf::DirectionalFactor {
+                normal_tint,
+                grazing_tint,
+                exponent,
+                base,
+            } => {
+                visit(normal_tint);
+                visit(grazing_tint);
+                visit(exponent);
+                base.visit_inputs(visit);
+            }
+            Bsdf::NormalizedMix { components }
+            | Bsdf::ClampedMix { components }
+            | Bsdf::ColorNormalizedMix { components }
+            | Bsdf::ColorClampedMix { components } => {
                 for component in components {
                     visit(&component.weight);
                     component.component.visit_inputs(visit);
                 }
             }
             Bsdf::WeightedLayer {
+                weight,
+                layer,
+                base,
+            }
+            | Bsdf::ColorWeightedLayer {
                 weight,
                 layer,
                 base,
@@ -421,8 +524,37 @@ impl Bsdf {
                 weight,
                 layer,
                 base,
+            }
+            | Bsdf::ColorFresnelLayer {
+                ior,
+                weight,
+                layer,
+                base,
             } => {
                 visit(ior);
+                visit(weight);
+                layer.visit_inputs(visit);
+                base.visit_inputs(visit);
+            }
+            Bsdf::CustomCurveLayer {
+                normal_reflectivity,
+                grazing_reflectivity,
+                exponent,
+                weight,
+                layer,
+                base,
+            }
+            | Bsdf::ColorCustomCurveLayer {
+                normal_reflectivity,
+                grazing_reflectivity,
+                exponent,
+                weight,
+                layer,
+                base,
+            } => {
+                visit(normal_reflectivity);
+                visit(grazing_reflectivity);
+                visit(exponent);
                 visit(weight);
                 layer.visit_inputs(visit);
                 base.visit_inputs(visit);

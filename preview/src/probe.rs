@@ -69,6 +69,15 @@ pub fn sample(
     sample: &str,
     inputs: &[([f32; 3], [f32; 3])],
 ) -> Result<Vec<Sampled>, String> {
+    sample_with(gpu, "", sample, inputs)
+}
+
+fn sample_with(
+    gpu: &Gpu,
+    prefix: &str,
+    sample: &str,
+    inputs: &[([f32; 3], [f32; 3])],
+) -> Result<Vec<Sampled>, String> {
     let kernel = format!(
         "@group(0) @binding(0) var<storage, read> inputs: array<vec4<f32>>;
 @group(0) @binding(1) var<storage, read_write> outputs: array<vec4<f32>>;
@@ -90,7 +99,7 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
         .iter()
         .flat_map(|(wo, u)| [[wo[0], wo[1], wo[2], 0.0], [u[0], u[1], u[2], 0.0]])
         .collect();
-    let out = run(gpu, &kernel, &flat, inputs.len(), 2)?;
+    let out = run_with(gpu, prefix, &kernel, &flat, inputs.len(), 2)?;
     Ok(out
         .chunks(2)
         .map(|pair| Sampled {
@@ -103,6 +112,87 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
         .collect())
 }
 
+/// The generated code of `material` (`codegen`, constant inputs only: the
+/// probe binds no parameter buffer) on direction pairs: the value is what
+/// the integrator sums, `Σ lobe_weight · lobe_eval` over the front's
+/// lobes, and the density is the integrator's mixture, each lobe's
+/// `lobe_pdf` weighted by the luminance of its weight.
+pub fn evaluate_material(
+    gpu: &Gpu,
+    material: &crate::material::Material,
+    pairs: &[([f32; 3], [f32; 3])],
+) -> Result<Vec<Evaluated>, String> {
+    let generated = crate::codegen::material_wgsl(material)?;
+    let eval = "material_value(wo, wi)";
+    let pdf = "material_density(wo, wi)";
+    let helpers = "fn probe_luminance(c: vec3<f32>) -> f32 { return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722)); }
+fn material_value(wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
+    var value = vec3<f32>(0.0);
+    for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
+        value += lobe_weight(lobe, wo.z) * lobe_eval(lobe, wo, wi);
+    }
+    return value;
+}
+fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
+    var total = 0.0;
+    var pdf = 0.0;
+    for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
+        let w = probe_luminance(lobe_weight(lobe, wo.z));
+        total += w;
+        if !lobe_is_delta(lobe) {
+            pdf += w * lobe_pdf(lobe, wo, wi);
+        }
+    }
+    if total <= 0.0 {
+        return 0.0;
+    }
+    return pdf / total;
+}";
+    let prefix = format!("{generated}\n{helpers}");
+    let kernel = format!(
+        "@group(0) @binding(0) var<storage, read> inputs: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> outputs: array<vec4<f32>>;
+@compute @workgroup_size(64)
+fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let i = id.x;
+    if i >= arrayLength(&outputs) {{ return; }}
+    let wo = inputs[2u * i].xyz;
+    let wi = inputs[2u * i + 1u].xyz;
+    outputs[i] = vec4<f32>({eval}, {pdf});
+}}"
+    );
+    let inputs: Vec<[f32; 4]> = pairs
+        .iter()
+        .flat_map(|(wo, wi)| [[wo[0], wo[1], wo[2], 0.0], [wi[0], wi[1], wi[2], 0.0]])
+        .collect();
+    let out = run_with(gpu, &prefix, &kernel, &inputs, pairs.len(), 1)?;
+    Ok(out
+        .iter()
+        .map(|v| Evaluated {
+            value: [v[0], v[1], v[2]],
+            pdf: v[3],
+        })
+        .collect())
+}
+
+/// Samples of lobe `lobe` of `material`'s generated code
+/// (`lobe_sample(lobe, wo, u, material_ior())`), its modifiers' factors
+/// included; constant inputs only.
+pub fn sample_material(
+    gpu: &Gpu,
+    material: &crate::material::Material,
+    lobe: u32,
+    inputs: &[([f32; 3], [f32; 3])],
+) -> Result<Vec<Sampled>, String> {
+    let generated = crate::codegen::material_wgsl(material)?;
+    sample_with(
+        gpu,
+        &generated,
+        &format!("lobe_sample({lobe}u, wo, u, material_ior())"),
+        inputs,
+    )
+}
+
 /// Runs `kernel` (with df.wgsl before it) over `count` items writing
 /// `per_item` vec4s each.
 fn run(
@@ -112,7 +202,20 @@ fn run(
     count: usize,
     per_item: usize,
 ) -> Result<Vec<[f32; 4]>, String> {
-    let source = format!("{}\n{kernel}", include_str!("shaders/df.wgsl"));
+    run_with(gpu, "", kernel, inputs, count, per_item)
+}
+
+/// As `run`, with `prefix` (e.g. a material's generated code) between
+/// df.wgsl and the kernel.
+fn run_with(
+    gpu: &Gpu,
+    prefix: &str,
+    kernel: &str,
+    inputs: &[[f32; 4]],
+    count: usize,
+    per_item: usize,
+) -> Result<Vec<[f32; 4]>, String> {
+    let source = format!("{}\n{prefix}\n{kernel}", include_str!("shaders/df.wgsl"));
     crate::shader::validate(&source)?;
     let device = &gpu.device;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {

@@ -756,3 +756,73 @@ fn ward_sample(tint: vec3<f32>, roughness_u: f32, roughness_v: f32, wo_in: vec3<
     }
     return LobeSample(wi, weight, pdf, false, true);
 }
+
+// 21.4 and 21.5 helpers, ported from `reference::combiners` and
+// `reference::fresnel`.
+
+// The cosine of the directional modifiers: |wo.h| for reflection (the
+// normal for a mirror pair), |cos_o| for transmission.
+fn modifier_cos(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
+    if wo.z * wi.z > 0.0 {
+        let h = wo + wi;
+        let l = length(h);
+        if l > 0.0 {
+            return abs(dot(wo, h) / l);
+        }
+    }
+    return abs(wo.z);
+}
+
+// Unpolarized Fresnel reflectance of a conductor of complex index
+// eta + i k (pbrt-v3's FrConductor, after Born and Wolf), one channel.
+fn fresnel_conductor1(cos_i: f32, eta: f32, k: f32) -> f32 {
+    let c = clamp(cos_i, 0.0, 1.0);
+    let cos2 = c * c;
+    let sin2 = 1.0 - cos2;
+    let eta2 = eta * eta;
+    let k2 = k * k;
+    let t0 = eta2 - k2 - sin2;
+    let a2plusb2 = sqrt(max(t0 * t0 + 4.0 * eta2 * k2, 0.0));
+    let t1 = a2plusb2 + cos2;
+    let a = sqrt(max(0.5 * (a2plusb2 + t0), 0.0));
+    let t2 = 2.0 * c * a;
+    let rs = (t1 - t2) / (t1 + t2);
+    let t3 = cos2 * a2plusb2 + sin2 * sin2;
+    let t4 = t2 * sin2;
+    let rp = rs * (t3 - t4) / (t3 + t4);
+    return clamp(0.5 * (rp + rs), 0.0, 1.0);
+}
+
+fn fresnel_conductor(cos_i: f32, eta: vec3<f32>, k: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(
+        fresnel_conductor1(cos_i, eta.x, k.x),
+        fresnel_conductor1(cos_i, eta.y, k.y),
+        fresnel_conductor1(cos_i, eta.z, k.z),
+    );
+}
+
+fn fresnel_dielectric3(cos_i: f32, eta: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(
+        fresnel_dielectric(cos_i, eta.x),
+        fresnel_dielectric(cos_i, eta.y),
+        fresnel_dielectric(cos_i, eta.z),
+    );
+}
+
+// normal + (grazing - normal) (1 - cos)^exponent: directional_factor and
+// custom_curve_layer.
+fn schlick_curve(cos_i: f32, normal: vec3<f32>, grazing: vec3<f32>, exponent: f32) -> vec3<f32> {
+    // pow(0, y) is undefined in WGSL: 0 for y > 0, 1 for y = 0 (as Rust).
+    let x = 1.0 - clamp(cos_i, 0.0, 1.0);
+    var t = 0.0;
+    if x > 0.0 {
+        t = pow(x, exponent);
+    } else if exponent == 0.0 {
+        t = 1.0;
+    }
+    return normal + (grazing - normal) * t;
+}
+
+fn max_channel(v: vec3<f32>) -> f32 {
+    return max(v.x, max(v.y, v.z));
+}
