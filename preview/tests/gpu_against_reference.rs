@@ -634,3 +634,85 @@ fn layers_agree_with_their_references_section_21_5_2() {
         false,
     );
 }
+
+/// A thin-walled microfacet surface (21.1.5 with 13.1's thin_walled) in
+/// `scatter_reflect_transmit`: its reflection is the reference's
+/// (values, densities, and the directions of the non-delta samples with
+/// their share of all draws), and the rest passes straight through as a
+/// delta of weight `tint`.
+#[test]
+fn thin_walled_microfacet_transmission_passes_straight_through_section_21_1_5() {
+    let gpu = gpu();
+    let reference = Microfacet::beckmann_smith(
+        0.3,
+        0.3,
+        Rgb::new(1.0, 0.8, 0.5),
+        ScatterMode::ReflectTransmit,
+        1.5,
+    );
+    let f = "facets(1u, 0u, 2u, 0.3, 0.3)";
+    let tint = "vec3<f32>(1.0, 0.8, 0.5)";
+    let mut rng = Pcg32::new(41, 7);
+    let pairs: Vec<([f32; 3], [f32; 3])> = (0..2000)
+        .map(|_| {
+            (
+                array(direction(&mut rng)),
+                array(sphere_direction(&mut rng)),
+            )
+        })
+        .collect();
+    let found = evaluate(
+        &gpu,
+        &format!("microfacet_eval({tint}, {f}, 1.5, true, wo, wi)"),
+        &format!("microfacet_pdf({f}, 1.5, true, wo, wi)"),
+        &pairs,
+    )
+    .unwrap();
+    for ((wo, wi), value) in pairs.iter().zip(&found) {
+        let (wo, wi) = (
+            Vec3::new(wo[0], wo[1], wo[2]),
+            Vec3::new(wi[0], wi[1], wi[2]),
+        );
+        if wi.z < 0.0 {
+            assert!(value.value == [0.0; 3] && value.pdf == 0.0, "{value:?}");
+        } else {
+            let expected = reference.eval(wo, wi);
+            assert!(
+                close(value.value[1], expected.g) && close(value.pdf, reference.pdf(wo, wi)),
+                "{value:?} vs {expected:?}"
+            );
+        }
+    }
+    for wo in [
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(0.6, 0.2, 0.77).normalize(),
+    ] {
+        let n = 100_000;
+        let inputs: Vec<([f32; 3], [f32; 3])> = (0..n)
+            .map(|_| (array(wo), [rng.next_f32(), rng.next_f32(), rng.next_f32()]))
+            .collect();
+        let drawn = sample(
+            &gpu,
+            &format!("microfacet_sample({tint}, {f}, 1.5, true, wo, u)"),
+            &inputs,
+        )
+        .unwrap();
+        let reflected: Vec<Vec3> = drawn
+            .iter()
+            .filter(|s| s.valid && !s.delta)
+            .map(|s| Vec3::new(s.wi[0], s.wi[1], s.wi[2]))
+            .collect();
+        let upper = |w: Vec3| if w.z > 0.0 { reference.pdf(wo, w) } else { 0.0 };
+        let test = chi2_directions(&upper, &reflected, n);
+        assert!(test.p_value >= 1e-4, "thin reflection: {test:?}");
+        let straight = drawn.iter().filter(|s| s.valid && s.delta);
+        for s in straight {
+            assert!(
+                (s.wi[0] + wo.x).abs() < 1e-6
+                    && (s.wi[2] + wo.z).abs() < 1e-6
+                    && s.weight == [1.0, 0.8, 0.5],
+                "{s:?}"
+            );
+        }
+    }
+}
