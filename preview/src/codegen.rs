@@ -502,6 +502,25 @@ fn flatten(
             );
             flatten(material, base, weight, Some(times(factor, f)))?
         }
+        Bsdf::MeasuredCurveFactor { curve_values, base } => {
+            if curve_values.len() > 16 {
+                return Err(format!(
+                    "measured_curve_factor takes at most 16 values, not {}",
+                    curve_values.len()
+                ));
+            }
+            let mut values = curve_values
+                .iter()
+                .map(|v| color(material, v).map(clamp01))
+                .collect::<Result<Vec<_>, _>>()?;
+            let n = values.len();
+            values.resize(16, "vec3<f32>(0.0)".to_string());
+            let f = format!(
+                "measured_curve(modifier_cos(wo, wi), array<vec3<f32>, 16>({}), {n}u)",
+                values.join(", ")
+            );
+            flatten(material, base, weight, Some(times(factor, f)))?
+        }
         Bsdf::ClampedMix { components } | Bsdf::ColorClampedMix { components } => {
             // The clamped weight of component k is min(1, S_k) − min(1,
             // S_{k−1}), S_k the sum of the first k + 1 weights clamped to

@@ -224,6 +224,13 @@ pub enum Bsdf {
         exponent: Input,
         base: Box<Bsdf>,
     },
+    /// `measured_curve_factor` (21.4): `base` times a reflectance curve
+    /// measured at equally spaced angles from 0 to π/2 (at most 16
+    /// values), the angle as for `fresnel_factor`.
+    MeasuredCurveFactor {
+        curve_values: Vec<Input>,
+        base: Box<Bsdf>,
+    },
     /// `normalized_mix` (21.5.1): the weighted sum of the components, the
     /// weights scaled down when they add up to more than one.
     NormalizedMix { components: Vec<Component> },
@@ -494,6 +501,12 @@ impl Bsdf {
                 visit(normal_tint);
                 visit(grazing_tint);
                 visit(exponent);
+                base.visit_inputs(visit);
+            }
+            Bsdf::MeasuredCurveFactor { curve_values, base } => {
+                for value in curve_values {
+                    visit(value);
+                }
                 base.visit_inputs(visit);
             }
             Bsdf::NormalizedMix { components }

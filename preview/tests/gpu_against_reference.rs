@@ -9,7 +9,9 @@ use mdl_preview::material::{
     Bsdf as MBsdf, Component, Input as MInput, Material, ScatterMode as MScatterMode, Value,
 };
 use mdl_preview::probe::{evaluate, evaluate_material, sample, sample_material};
-use mdl_preview::reference::combiners::{Layer, Mix, directional_factor, fresnel_factor};
+use mdl_preview::reference::combiners::{
+    Layer, Mix, directional_factor, fresnel_factor, measured_curve_factor,
+};
 use mdl_preview::reference::diffuse::DiffuseReflection;
 use mdl_preview::reference::fresnel::conductor;
 use mdl_preview::reference::glossy::BackscatteringGlossy;
@@ -715,4 +717,28 @@ fn thin_walled_microfacet_transmission_passes_straight_through_section_21_1_5() 
             );
         }
     }
+}
+
+#[test]
+fn measured_curve_factor_agrees_with_its_reference_section_21_4() {
+    let gpu = gpu();
+    let curve = [
+        Rgb::new(0.2, 0.5, 0.9),
+        Rgb::new(0.3, 0.4, 0.8),
+        Rgb::new(0.7, 0.2, 0.4),
+        Rgb::new(1.0, 1.0, 1.0),
+    ];
+    let material = material_of(MBsdf::MeasuredCurveFactor {
+        curve_values: curve.iter().map(|v| c3(v.r, v.g, v.b)).collect(),
+        base: Box::new(ggx_material(0.3)),
+    });
+    let reference = measured_curve_factor(curve.to_vec(), ggx_reference(0.3));
+    material_agrees(&gpu, "measured_curve_factor", &*reference, &material, true);
+    material_samples_follow(
+        &gpu,
+        "measured_curve_factor",
+        &*reference,
+        &material,
+        Vec3::new(0.5, 0.3, 0.81).normalize(),
+    );
 }
