@@ -390,7 +390,8 @@ struct Scattering {
     pdf: f32,
 }
 
-fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32, first: u32, end: u32) -> Scattering {
+// `eta`: n_transmitted / n_incident for the side the path arrives from.
+fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32, first: u32, end: u32, eta: f32) -> Scattering {
     var value = vec3<f32>(0.0);
     var pdf = 0.0;
     for (var lobe = first; lobe < end; lobe++) {
@@ -398,8 +399,8 @@ fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32, first: u32, en
             continue;
         }
         let weight = lobe_weight(lobe, wo.z);
-        value += weight * lobe_eval(lobe, wo, wi);
-        pdf += luminance(weight) / selection_total * lobe_pdf(lobe, wo, wi);
+        value += weight * lobe_eval_eta(lobe, wo, wi, eta);
+        pdf += luminance(weight) / selection_total * lobe_pdf_eta(lobe, wo, wi, eta);
     }
     return Scattering(value, pdf);
 }
@@ -558,7 +559,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
             if has_smooth && frame.view.y == 0u {
                 let light = sample_environment(basis);
                 let wl = to_local(basis, light.dir);
-                let s = scattering(wo, wl, selection_total, first, end);
+                let s = scattering(wo, wl, selection_total, first, end, eta);
                 if light.pdf > 0.0 && luminance(s.value) > 0.0 {
                     var shadow_origin = position;
                     if wl.z < 0.0 {
@@ -600,7 +601,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 throughput *= weight * sample.weight * (selection_total / luminance(weight));
                 light_pdf = 0.0;
             } else {
-                let s = scattering(wo, sample.wi, selection_total, first, end);
+                let s = scattering(wo, sample.wi, selection_total, first, end, eta);
                 if s.pdf <= 0.0 {
                     end_path(COUNT_ABSORBED);
                     ended = true;
