@@ -1,0 +1,197 @@
+//! Against Mitsuba 3 (PyPI's `mitsuba==3.9.1`, variant `scalar_rgb`, in the
+//! virtual environment that scripts/test.sh makes; `MDL_MITSUBA_PYTHON`
+//! names its python): the sphere on the grey ground under a uniform
+//! environment of radiance 1, rendered by the preview (on the GPU;
+//! lavapipe without one) and by scripts/mitsuba_reference.py, agree on
+//! the means of 4x4 image regions and on the image's RMSE. The materials
+//! are the ones that map exactly (docs/preview.md): Lambert, a GGX
+//! conductor with no Fresnel loss, and a smooth dielectric. Without the
+//! ground the lossless ones would vanish (the furnace); with it the sphere
+//! shows the plane's reflection and refraction, and the plane the
+//! sphere's shadow.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use mdl_preview::material::Material;
+use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, render};
+
+const SIZE: u32 = 64;
+const MAX_DEPTH: u32 = 64;
+/// The preview's samples per pixel (lavapipe's time bounds it).
+const OURS_SPP: u32 = 512;
+/// Mitsuba's (scalar_rgb renders 64x64 at 1,024 in about 1 s).
+const MITSUBA_SPP: u32 = 2048;
+/// The largest relative difference of a region's mean, per channel
+/// (measured: 0.35 % at most, see docs/preview.md).
+const REGION_TOLERANCE: f64 = 0.01;
+/// The largest RMSE over pixels and channels (measured: 0.0093 at most,
+/// which is the noise of 512 samples per pixel: Mitsuba against itself at
+/// 512 and 2,048 gives the same figures).
+const RMSE_BOUND: f64 = 0.015;
+
+/// What a comparison measured.
+#[derive(Debug)]
+struct Figures {
+    /// The largest relative difference of a region's channel mean.
+    worst_region: f64,
+    /// The root mean square of the per-pixel, per-channel differences.
+    rmse: f64,
+}
+
+fn python() -> String {
+    std::env::var("MDL_MITSUBA_PYTHON").unwrap_or_else(|_| {
+        panic!(
+            "MDL_MITSUBA_PYTHON is not set: it names the python of a virtual environment with \
+             mitsuba==3.9.1 installed (scripts/test.sh makes one in \
+             $HOME/.cache/mdl-lsp-tools/mitsuba-venv and sets it)"
+        )
+    })
+}
+
+/// Mitsuba's render of the scene with `material` (a name that
+/// scripts/mitsuba_reference.py knows).
+fn mitsuba(material: &str, ground: bool) -> Vec<[f32; 3]> {
+    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scripts/mitsuba_reference.py");
+    let out = std::env::temp_dir().join(format!(
+        "mdl-preview-mitsuba-{}-{material}-{ground}-{:?}.bin",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    let python = python();
+    let status = Command::new(&python)
+        .arg(&script)
+        .arg(material)
+        .arg(&out)
+        .args(["--size", &SIZE.to_string()])
+        .args(["--spp", &MITSUBA_SPP.to_string()])
+        .args(["--max-depth", &MAX_DEPTH.to_string()])
+        .arg(if ground { "--ground" } else { "--no-ground" })
+        .status()
+        .unwrap_or_else(|error| panic!("cannot run {python}: {error}"));
+    assert!(
+        status.success(),
+        "{} {material} failed: {status}",
+        script.display()
+    );
+    let bytes = std::fs::read(&out).unwrap();
+    let _ = std::fs::remove_file(&out);
+    let word = |i: usize| u32::from_le_bytes(bytes[4 * i..4 * i + 4].try_into().unwrap());
+    assert_eq!((word(0), word(1)), (SIZE, SIZE), "Mitsuba's image size");
+    let floats: Vec<f32> = bytes[8..]
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect();
+    assert_eq!(floats.len(), (SIZE * SIZE * 3) as usize);
+    floats.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+}
+
+/// The preview's render of the same scene.
+fn ours(material: &str, ground: bool) -> Vec<[f32; 3]> {
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let material = Material::from_json(material).unwrap();
+    let settings = RenderSettings {
+        shape: Shape::Sphere,
+        camera: None,
+        view: Default::default(),
+        width: SIZE,
+        height: SIZE,
+        samples_per_pixel: OURS_SPP,
+        max_depth: MAX_DEPTH,
+        environment: Environment::Uniform([1.0; 3]),
+        ground,
+        firefly_clamp: None,
+        next_event_estimation: true,
+        seed: 11,
+    };
+    let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
+    assert_eq!(rendered.counts.accounted(), rendered.counts.started);
+    rendered.pixels
+}
+
+fn compare(ours: &[[f32; 3]], reference: &[[f32; 3]]) -> Figures {
+    let mut worst_region = 0.0f64;
+    for region_y in 0..4 {
+        for region_x in 0..4 {
+            let mut ours_sum = [0.0f64; 3];
+            let mut reference_sum = [0.0f64; 3];
+            for y in region_y * 16..(region_y + 1) * 16 {
+                for x in region_x * 16..(region_x + 1) * 16 {
+                    let i = (y * SIZE + x) as usize;
+                    for channel in 0..3 {
+                        ours_sum[channel] += ours[i][channel] as f64;
+                        reference_sum[channel] += reference[i][channel] as f64;
+                    }
+                }
+            }
+            for (a, b) in ours_sum.iter().zip(&reference_sum) {
+                worst_region = worst_region.max((a - b).abs() / b);
+            }
+        }
+    }
+    let squares: f64 = ours
+        .iter()
+        .zip(reference)
+        .flat_map(|(a, b)| (0..3).map(move |c| (a[c] as f64 - b[c] as f64).powi(2)))
+        .sum();
+    let rmse = (squares / (ours.len() * 3) as f64).sqrt();
+    Figures { worst_region, rmse }
+}
+
+/// Renders both, prints the figures and checks them against the
+/// tolerances: the region means within `REGION_TOLERANCE` and the RMSE
+/// under `RMSE_BOUND`.
+fn agrees(name: &str, ours_json: &str, mitsuba_name: &str, ground: bool) -> Result<(), String> {
+    let figures = compare(&ours(ours_json, ground), &mitsuba(mitsuba_name, ground));
+    let scene = if ground { "on the ground" } else { "alone" };
+    eprintln!("{name} against Mitsuba's {mitsuba_name}, {scene}: {figures:?}");
+    if figures.worst_region > REGION_TOLERANCE || figures.rmse > RMSE_BOUND {
+        return Err(format!(
+            "{name} against Mitsuba's {mitsuba_name}, {scene}: {figures:?}, tolerances: \
+             regions {REGION_TOLERANCE}, RMSE {RMSE_BOUND}"
+        ));
+    }
+    Ok(())
+}
+
+const DIFFUSE: &str = r#"{"surface": {"scattering":
+    {"kind": "diffuse_reflection", "tint": [0.8, 0.4, 0.2]}}}"#;
+const GGX: &str = r#"{"surface": {"scattering":
+    {"kind": "microfacet_ggx_smith", "tint": [0.95, 0.64, 0.54], "roughness_u": 0.3}}}"#;
+const GLASS: &str = r#"{"ior": 1.5, "surface": {"scattering":
+    {"kind": "specular", "tint": 1.0, "mode": "scatter_reflect_transmit"}}}"#;
+
+#[test]
+fn a_diffuse_sphere_matches_mitsuba() {
+    agrees("diffuse", DIFFUSE, "diffuse", true).unwrap();
+}
+
+#[test]
+fn a_rough_ggx_conductor_matches_mitsuba() {
+    agrees("ggx", GGX, "ggx", true).unwrap();
+}
+
+/// Alone in the uniform environment the conductor shows its directional
+/// albedo (the energy single scattering loses grows towards the rim).
+#[test]
+fn a_rough_ggx_conductor_alone_matches_mitsuba() {
+    agrees("ggx", GGX, "ggx", false).unwrap();
+}
+
+#[test]
+fn a_smooth_dielectric_matches_mitsuba() {
+    agrees("glass", GLASS, "glass", true).unwrap();
+}
+
+/// The comparison can fail: glass that lets 80 % through is not Mitsuba's
+/// clear glass, a conductor of roughness 0.2 is not one of 0.3, and a
+/// diffuse red of 0.78 is not one of 0.8.
+#[test]
+fn wrong_materials_fail_the_comparison() {
+    let tinted = GLASS.replace(r#""tint": 1.0"#, r#""tint": 0.8"#);
+    assert!(agrees("glass tinted 0.8", &tinted, "glass", true).is_err());
+    let smoother = GGX.replace(r#""roughness_u": 0.3"#, r#""roughness_u": 0.2"#);
+    assert!(agrees("ggx of roughness 0.2", &smoother, "ggx", true).is_err());
+    let darker = DIFFUSE.replace("[0.8, 0.4, 0.2]", "[0.78, 0.4, 0.2]");
+    assert!(agrees("diffuse of red 0.78", &darker, "diffuse", true).is_err());
+}
