@@ -27,6 +27,8 @@ Materials (each mapped exactly onto a preview material, see docs/preview.md):
                 (0.95, 0.64, 0.54): the preview's microfacet_ggx_smith with that
                 tint (no Fresnel loss, separable Smith G, VNDF sampling)
   glass         smooth dielectric, int_ior 1.5, ext_ior 1
+  rough-glass   roughdielectric, GGX, alpha 0.2, int_ior 1.5: the preview's
+                microfacet_ggx_smith in scatter_reflect_transmit with ior 1.5
 """
 
 import argparse
@@ -48,6 +50,13 @@ MATERIALS = {
         "specular_reflectance": {"type": "rgb", "value": [0.95, 0.64, 0.54]},
     },
     "glass": {"type": "dielectric", "int_ior": 1.5, "ext_ior": 1.0},
+    "rough-glass": {
+        "type": "roughdielectric",
+        "distribution": "ggx",
+        "alpha": 0.2,
+        "int_ior": 1.5,
+        "ext_ior": 1.0,
+    },
 }
 
 

@@ -160,6 +160,9 @@ const GGX: &str = r#"{"surface": {"scattering":
     {"kind": "microfacet_ggx_smith", "tint": [0.95, 0.64, 0.54], "roughness_u": 0.3}}}"#;
 const GLASS: &str = r#"{"ior": 1.5, "surface": {"scattering":
     {"kind": "specular", "tint": 1.0, "mode": "scatter_reflect_transmit"}}}"#;
+const ROUGH_GLASS: &str = r#"{"ior": 1.5, "surface": {"scattering":
+    {"kind": "microfacet_ggx_smith", "tint": 1.0, "roughness_u": 0.2,
+     "mode": "scatter_reflect_transmit"}}}"#;
 
 #[test]
 fn a_diffuse_sphere_matches_mitsuba() {
@@ -181,6 +184,14 @@ fn a_rough_ggx_conductor_alone_matches_mitsuba() {
 #[test]
 fn a_smooth_dielectric_matches_mitsuba() {
     agrees("glass", GLASS, "glass", true).unwrap();
+}
+
+/// Microfacet transmission (21.1.3, `scatter_reflect_transmit`): the
+/// radiance factor (eta_o/eta_i)^2 that Mitsuba applies at each
+/// refraction cancels between entering and leaving the closed sphere.
+#[test]
+fn a_rough_dielectric_matches_mitsuba() {
+    agrees("rough glass", ROUGH_GLASS, "rough-glass", true).unwrap();
 }
 
 /// The comparison can fail: glass that lets 80 % through is not Mitsuba's
