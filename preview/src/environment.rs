@@ -7,6 +7,8 @@
 use std::f32::consts::PI;
 use std::path::Path;
 
+use crate::vector::{dot, normalize};
+
 /// An equirectangular environment: row 0 is the zenith (+y), u runs
 /// around from -z... towards +x (see `direction`).
 #[derive(Clone, Debug)]
@@ -36,15 +38,6 @@ pub fn studio_sky(direction: [f32; 3]) -> [f32; 3] {
     let k = dot(direction, key).max(0.0).powf(64.0);
     let key_colour = [6.0, 5.6, 5.0];
     [0, 1, 2].map(|c| floor[c] + (zenith[c] - floor[c]) * up + key_colour[c] * k)
-}
-
-fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn normalize(a: [f32; 3]) -> [f32; 3] {
-    let l = dot(a, a).sqrt();
-    [a[0] / l, a[1] / l, a[2] / l]
 }
 
 /// The direction of texture coordinates (u, v): v = 0 is the zenith.

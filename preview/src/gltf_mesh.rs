@@ -9,25 +9,13 @@ use std::path::Path;
 
 use crate::scene::{Mesh, Vertex};
 
-type V3 = [f32; 3];
+use crate::vector::{V3, cross, dot, sub};
 
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn dot(a: V3, b: V3) -> f32 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
+/// `a` at unit length; the zero vector (a degenerate face's normal) as up.
 fn normalize(a: V3) -> V3 {
-    let l = dot(a, a).sqrt();
-    if l > 0.0 {
-        a.map(|v| v / l)
+    let unit = crate::vector::normalize(a);
+    if dot(unit, unit) > 0.0 {
+        unit
     } else {
         [0.0, 1.0, 0.0]
     }

@@ -19,4 +19,5 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod shader;
+mod vector;
 pub mod window;

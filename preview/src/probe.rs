@@ -242,12 +242,6 @@ fn run_with(
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     });
-    let staging = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("probe read back"),
-        size,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("probe"),
         layout: &pipeline.get_bind_group_layout(0),
@@ -269,24 +263,6 @@ fn run_with(
         pass.set_bind_group(0, &bind_group, &[]);
         pass.dispatch_workgroups((count as u32).div_ceil(64), 1, 1);
     }
-    encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
     gpu.queue.submit([encoder.finish()]);
-    let (sender, receiver) = std::sync::mpsc::channel();
-    staging.map_async(wgpu::MapMode::Read, .., move |result| {
-        let _ = sender.send(result);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|error| format!("the GPU stopped: {error}"))?;
-    receiver
-        .recv()
-        .map_err(|_| "the read-back was dropped".to_string())?
-        .map_err(|error| format!("the read-back failed: {error}"))?;
-    let view = staging
-        .get_mapped_range(..)
-        .map_err(|error| format!("the read-back failed: {error:?}"))?;
-    let values = bytemuck::cast_slice(&view).to_vec();
-    drop(view);
-    staging.unmap();
-    Ok(values)
+    crate::render::read_back(gpu, &output)
 }

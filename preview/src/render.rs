@@ -14,6 +14,7 @@ use std::ops::Not;
 use crate::environment::EnvironmentMap;
 use crate::material::Material;
 use crate::scene::{Bvh, Mesh};
+use crate::vector::{cross, normalize, sub};
 
 /// The device the renderer runs on, found without a window.
 pub struct Gpu {
@@ -701,25 +702,8 @@ impl Camera {
     }
 }
 
-fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn normalize(a: [f32; 3]) -> [f32; 3] {
-    let length = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    [a[0] / length, a[1] / length, a[2] / length]
-}
-
 /// Copies a storage buffer to the CPU.
-fn read_back<T: Pod>(gpu: &Gpu, buffer: &wgpu::Buffer) -> Result<Vec<T>, String> {
+pub(crate) fn read_back<T: Pod>(gpu: &Gpu, buffer: &wgpu::Buffer) -> Result<Vec<T>, String> {
     let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("read back"),
         size: buffer.size(),
