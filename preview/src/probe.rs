@@ -35,6 +35,16 @@ pub fn evaluate(
     pdf: &str,
     pairs: &[([f32; 3], [f32; 3])],
 ) -> Result<Vec<Evaluated>, String> {
+    evaluate_with(gpu, "", eval, pdf, pairs)
+}
+
+fn evaluate_with(
+    gpu: &Gpu,
+    prefix: &str,
+    eval: &str,
+    pdf: &str,
+    pairs: &[([f32; 3], [f32; 3])],
+) -> Result<Vec<Evaluated>, String> {
     let kernel = format!(
         "@group(0) @binding(0) var<storage, read> inputs: array<vec4<f32>>;
 @group(0) @binding(1) var<storage, read_write> outputs: array<vec4<f32>>;
@@ -51,7 +61,7 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
         .iter()
         .flat_map(|(wo, wi)| [[wo[0], wo[1], wo[2], 0.0], [wi[0], wi[1], wi[2], 0.0]])
         .collect();
-    let out = run(gpu, &kernel, &inputs, pairs.len(), 1)?;
+    let out = run(gpu, prefix, &kernel, &inputs, pairs.len(), 1)?;
     Ok(out
         .iter()
         .map(|v| Evaluated {
@@ -99,7 +109,7 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
         .iter()
         .flat_map(|(wo, u)| [[wo[0], wo[1], wo[2], 0.0], [u[0], u[1], u[2], 0.0]])
         .collect();
-    let out = run_with(gpu, prefix, &kernel, &flat, inputs.len(), 2)?;
+    let out = run(gpu, prefix, &kernel, &flat, inputs.len(), 2)?;
     Ok(out
         .chunks(2)
         .map(|pair| Sampled {
@@ -149,30 +159,7 @@ fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
     return pdf / total;
 }";
     let prefix = format!("{generated}\n{helpers}");
-    let kernel = format!(
-        "@group(0) @binding(0) var<storage, read> inputs: array<vec4<f32>>;
-@group(0) @binding(1) var<storage, read_write> outputs: array<vec4<f32>>;
-@compute @workgroup_size(64)
-fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
-    let i = id.x;
-    if i >= arrayLength(&outputs) {{ return; }}
-    let wo = inputs[2u * i].xyz;
-    let wi = inputs[2u * i + 1u].xyz;
-    outputs[i] = vec4<f32>({eval}, {pdf});
-}}"
-    );
-    let inputs: Vec<[f32; 4]> = pairs
-        .iter()
-        .flat_map(|(wo, wi)| [[wo[0], wo[1], wo[2], 0.0], [wi[0], wi[1], wi[2], 0.0]])
-        .collect();
-    let out = run_with(gpu, &prefix, &kernel, &inputs, pairs.len(), 1)?;
-    Ok(out
-        .iter()
-        .map(|v| Evaluated {
-            value: [v[0], v[1], v[2]],
-            pdf: v[3],
-        })
-        .collect())
+    evaluate_with(gpu, &prefix, eval, pdf, pairs)
 }
 
 /// Samples of lobe `lobe` of `material`'s generated code
@@ -193,21 +180,10 @@ pub fn sample_material(
     )
 }
 
-/// Runs `kernel` (with df.wgsl before it) over `count` items writing
-/// `per_item` vec4s each.
+/// Runs `kernel`, with df.wgsl and then `prefix` (e.g. a material's
+/// generated code) before it, over `count` items writing `per_item` vec4s
+/// each.
 fn run(
-    gpu: &Gpu,
-    kernel: &str,
-    inputs: &[[f32; 4]],
-    count: usize,
-    per_item: usize,
-) -> Result<Vec<[f32; 4]>, String> {
-    run_with(gpu, "", kernel, inputs, count, per_item)
-}
-
-/// As `run`, with `prefix` (e.g. a material's generated code) between
-/// df.wgsl and the kernel.
-fn run_with(
     gpu: &Gpu,
     prefix: &str,
     kernel: &str,
