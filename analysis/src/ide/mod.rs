@@ -192,7 +192,7 @@ fn describe(
                     item.kind,
                     ItemKind::Function | ItemKind::Variant | ItemKind::Struct | ItemKind::Enum
                 )
-                .then(|| declaration_text(db, *origin, *index))
+                .then(|| declaration_text(db, workspace, *origin, *index))
                 .flatten(),
             }
         }
@@ -213,20 +213,22 @@ fn describe(
 /// removed: of a function or variant its header (from the return type to
 /// the parameter list and `uniform`/`varying`), of a struct or enum the
 /// whole declaration.
-fn declaration_text(db: &dyn Db, file: SourceFile, index: usize) -> Option<String> {
-    let text = file.text(db);
-    let range = crate::hir::item_range(db, file, index);
-    let root = crate::syntax::parse_file(db, file).tree.root_node();
-    let mut node = root.descendant_for_byte_range(range.start, range.end);
-    while let Some(found) = node
-        && !matches!(
-            found.kind(),
-            "function_declaration" | "function_variant" | "struct_declaration" | "enum_declaration"
-        )
-    {
-        node = found.parent();
-    }
-    let node = node?;
+fn declaration_text(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    index: usize,
+) -> Option<String> {
+    let item = ItemRef { file, index };
+    let (context, node) = [
+        "function_declaration",
+        "function_variant",
+        "struct_declaration",
+        "enum_declaration",
+    ]
+    .into_iter()
+    .find_map(|kind| crate::hir::item_syntax(db, workspace, item, kind))?;
+    let text = context.text;
     let (start, end) = match node.kind() {
         "function_declaration" => (
             node.child_by_field_name("return_type")?.start_byte(),
@@ -400,17 +402,14 @@ pub fn function_declarations(
         items[index].kind == ItemKind::Function && item_name_range(db, file, index) == name_range
     })?;
     let signature = function_signature(db, workspace, ItemRef { file, index })?;
-    let root = crate::syntax::parse_file(db, file).tree.root_node();
     let has_body = |index: usize| {
-        let range = crate::hir::item_range(db, file, index);
-        let mut node = root.descendant_for_byte_range(range.start, range.end);
-        while let Some(found) = node
-            && found.kind() != "function_declaration"
-        {
-            node = found.parent();
-        }
-        node.and_then(|node| node.child_by_field_name("body"))
-            .is_some()
+        crate::hir::item_syntax(
+            db,
+            workspace,
+            ItemRef { file, index },
+            "function_declaration",
+        )
+        .is_some_and(|(_, node)| node.child_by_field_name("body").is_some())
     };
     let same: Vec<usize> = (0..items.len())
         .filter(|&other| {
