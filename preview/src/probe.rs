@@ -35,10 +35,12 @@ pub fn evaluate(
     pdf: &str,
     pairs: &[([f32; 3], [f32; 3])],
 ) -> Result<Vec<Evaluated>, String> {
-    evaluate_with(gpu, "", eval, pdf, pairs)
+    evaluate_with_prefix(gpu, "", eval, pdf, pairs)
 }
 
-fn evaluate_with(
+/// As [`evaluate`], with `prefix` (generated code, helpers) before the
+/// kernel.
+pub fn evaluate_with_prefix(
     gpu: &Gpu,
     prefix: &str,
     eval: &str,
@@ -159,7 +161,7 @@ fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
     return pdf / total;
 }";
     let prefix = format!("{generated}\n{helpers}");
-    evaluate_with(gpu, &prefix, eval, pdf, pairs)
+    evaluate_with_prefix(gpu, &prefix, eval, pdf, pairs)
 }
 
 /// Samples of lobe `lobe` of `material`'s generated code

@@ -99,6 +99,7 @@ fn clear_glass_vanishes_in_the_furnace() {
 fn rough_glass_nearly_vanishes_in_the_furnace() {
     let mut material = builtin("rough-glass").unwrap();
     material.surface.scattering = Bsdf::MicrofacetGgxSmith {
+        tangent_u: None,
         tint: Input::Constant(Value::Float(1.0)),
         roughness_u: Input::Constant(Value::Float(0.05)),
         roughness_v: None,
@@ -113,6 +114,7 @@ fn rough_glass_nearly_vanishes_in_the_furnace() {
 fn a_rough_thin_walled_sheet_nearly_vanishes_in_the_furnace() {
     let mut material = builtin("frosted-sheet").unwrap();
     material.surface.scattering = Bsdf::MicrofacetBeckmannSmith {
+        tangent_u: None,
         tint: Input::Constant(Value::Float(1.0)),
         roughness_u: Input::Constant(Value::Float(0.1)),
         roughness_v: None,

@@ -37,7 +37,7 @@
 //! `normal` parameter of the layerers (a separate normal for the top layer)
 //! is not modelled: all components share the local frame.
 
-use super::fresnel::{conductor, dielectric, schlick_curve};
+use super::fresnel::{conductor, dielectric, schlick_curve, thin_film_rgb};
 use super::{Bsdf, Rgb, Sample, Vec3};
 
 /// Cosine used by the directional modifiers (see the module docs).
@@ -114,19 +114,42 @@ pub fn measured_curve_factor<B: Bsdf + 'static>(curve_values: Vec<Rgb>, base: B)
     let curve: Vec<Rgb> = curve_values.into_iter().map(Rgb::clamp01).collect();
     Box::new(Scaled {
         base,
+        factor: move |wo: Vec3, wi: Vec3| measured_curve(&curve, modifier_cos(wo, wi)),
+    })
+}
+
+/// A curve measured at equally spaced angles from 0 to π/2 at the angle of
+/// cosine `cos`, interpolated linearly in the angle; an empty curve is
+/// black.
+pub fn measured_curve(curve: &[Rgb], cos: f32) -> Rgb {
+    let n = curve.len();
+    if n == 0 {
+        return Rgb::BLACK;
+    }
+    if n == 1 {
+        return curve[0];
+    }
+    let theta = cos.clamp(0.0, 1.0).acos();
+    let x = theta / std::f32::consts::FRAC_PI_2 * (n - 1) as f32;
+    let i = (x.floor() as usize).min(n - 2);
+    let t = x - i as f32;
+    curve[i] * (1.0 - t) + curve[i + 1] * t
+}
+
+/// `df::thin_film(thickness, film_ior, df::fresnel_factor(ior,
+/// extinction_coefficient, base))` (21.4): the conductor's reflectance
+/// through a film of `thickness` nm.
+pub fn thin_film_fresnel_factor<B: Bsdf + 'static>(
+    thickness: f32,
+    film_ior: Rgb,
+    ior: Rgb,
+    extinction: Rgb,
+    base: B,
+) -> Box<dyn Bsdf> {
+    Box::new(Scaled {
+        base,
         factor: move |wo: Vec3, wi: Vec3| {
-            let n = curve.len();
-            if n == 0 {
-                return Rgb::BLACK;
-            }
-            if n == 1 {
-                return curve[0];
-            }
-            let theta = modifier_cos(wo, wi).clamp(0.0, 1.0).acos();
-            let x = theta / std::f32::consts::FRAC_PI_2 * (n - 1) as f32;
-            let i = (x.floor() as usize).min(n - 2);
-            let t = x - i as f32;
-            curve[i] * (1.0 - t) + curve[i + 1] * t
+            thin_film_rgb(modifier_cos(wo, wi), thickness, film_ior, ior, extinction)
         },
     })
 }
@@ -285,13 +308,24 @@ impl Bsdf for Mix {
 
 /// How a layerer weights its top layer (21.5.2); scalar layerers store grey
 /// colors.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub enum LayerWeight {
     /// `weighted_layer(weight, ..)`, `color_weighted_layer`.
     Constant(Rgb),
     /// `fresnel_layer(ior, weight, ..)`, `color_fresnel_layer`:
     /// `weight · F_dielectric(cos θo, ior)` per channel.
     Fresnel { ior: Rgb, weight: Rgb },
+    /// `thin_film(thickness, film_ior, fresnel_layer(ior, weight, ..))`
+    /// and the colour form: the film's reflectance instead of `F`.
+    FilmFresnel {
+        thickness: f32,
+        film_ior: Rgb,
+        ior: Rgb,
+        weight: Rgb,
+    },
+    /// `measured_curve_layer(curve_values, weight, ..)` (the values'
+    /// luminance as grey) and `color_measured_curve_layer`.
+    MeasuredCurve { values: Vec<Rgb>, weight: Rgb },
     /// `custom_curve_layer(normal_reflectivity, grazing_reflectivity,
     /// exponent, weight, ..)`, `color_custom_curve_layer`.
     Curve {
@@ -376,20 +410,66 @@ impl Layer {
         }
     }
 
+    /// `df::thin_film(thickness, film_ior, df::color_fresnel_layer(ior,
+    /// weight, layer, base))` (21.4 over 21.5.2).
+    pub fn film_fresnel(
+        thickness: f32,
+        film_ior: Rgb,
+        ior: Rgb,
+        weight: Rgb,
+        layer: Box<dyn Bsdf>,
+        base: Box<dyn Bsdf>,
+    ) -> Layer {
+        Layer {
+            weight: LayerWeight::FilmFresnel {
+                thickness,
+                film_ior,
+                ior,
+                weight,
+            },
+            components: [layer, base],
+        }
+    }
+
+    /// `df::color_measured_curve_layer(curve_values, weight, layer, base)`.
+    pub fn color_measured_curve(
+        curve_values: Vec<Rgb>,
+        weight: Rgb,
+        layer: Box<dyn Bsdf>,
+        base: Box<dyn Bsdf>,
+    ) -> Layer {
+        Layer {
+            weight: LayerWeight::MeasuredCurve {
+                values: curve_values.into_iter().map(Rgb::clamp01).collect(),
+                weight,
+            },
+            components: [layer, base],
+        }
+    }
+
     /// The top layer's weight `t(wo)`, each channel in [0, 1].
     pub fn top(&self, wo: Vec3) -> Rgb {
         let c = wo.z.abs();
-        match self.weight {
+        match &self.weight {
             LayerWeight::Constant(w) => w.clamp01(),
             LayerWeight::Fresnel { ior, weight } => {
                 weight.clamp01() * ior.map(|i| dielectric(c, i))
+            }
+            LayerWeight::FilmFresnel {
+                thickness,
+                film_ior,
+                ior,
+                weight,
+            } => weight.clamp01() * thin_film_rgb(c, *thickness, *film_ior, *ior, Rgb::BLACK),
+            LayerWeight::MeasuredCurve { values, weight } => {
+                weight.clamp01() * measured_curve(values, c)
             }
             LayerWeight::Curve {
                 normal,
                 grazing,
                 exponent,
                 weight,
-            } => weight.clamp01() * schlick_curve(c, normal, grazing, exponent).clamp01(),
+            } => weight.clamp01() * schlick_curve(c, *normal, *grazing, *exponent).clamp01(),
         }
     }
 
@@ -588,6 +668,64 @@ mod tests {
         // Top weight = weight · curve(cos θo): 0.08 at the normal, → 0.72 at grazing.
         assert!((l.top(Vec3::new(0.0, 0.0, 1.0)).r - 0.08).abs() < 1e-6);
         assert!((l.top(Vec3::from_spherical(1e-6, 0.0)).r - 0.72).abs() < 1e-4);
+    }
+
+    #[test]
+    fn sec_21_4_thin_film_over_a_fresnel_layer_battery_and_colour() {
+        let l = Layer::film_fresnel(
+            400.0,
+            Rgb::splat(1.33),
+            Rgb::splat(1.5),
+            Rgb::WHITE,
+            Box::new(ggx(0.25)),
+            lambert(Rgb::splat(0.5)),
+        );
+        check::all(&l, Reciprocity::None, 780);
+        // Interference colours the coat: its weight differs per channel,
+        // where the bare Fresnel layer's is grey.
+        let t = l.top(Vec3::new(0.0, 0.0, 1.0));
+        assert!(t.max_component() - t.min_component() > 0.01, "{t:?}");
+        // With no thickness it is the bare layer.
+        let bare = Layer::film_fresnel(
+            0.0,
+            Rgb::splat(1.33),
+            Rgb::splat(1.5),
+            Rgb::WHITE,
+            Box::new(ggx(0.25)),
+            lambert(Rgb::splat(0.5)),
+        );
+        let plain = Layer::fresnel(1.5, 1.0, Box::new(ggx(0.25)), lambert(Rgb::splat(0.5)));
+        for c in [0.1f32, 0.5, 1.0] {
+            let w = Vec3::from_spherical(c, 0.3);
+            assert!((bare.top(w).g - plain.top(w).g).abs() < 1e-5);
+        }
+        check::all(
+            &*thin_film_fresnel_factor(
+                300.0,
+                Rgb::splat(1.8),
+                Rgb::new(0.2, 0.9, 1.1),
+                Rgb::new(3.9, 2.4, 1.9),
+                ggx(0.3),
+            ),
+            Reciprocity::Symmetric,
+            785,
+        );
+    }
+
+    #[test]
+    fn sec_21_5_2_measured_curve_layer_battery_and_curve() {
+        let curve = vec![Rgb::new(0.05, 0.1, 0.2), Rgb::splat(0.3), Rgb::WHITE];
+        let l = Layer::color_measured_curve(
+            curve,
+            Rgb::splat(0.9),
+            Box::new(ggx(0.3)),
+            lambert(Rgb::new(0.3, 0.6, 0.9)),
+        );
+        check::all(&l, Reciprocity::None, 790);
+        assert!((l.top(Vec3::new(0.0, 0.0, 1.0)).b - 0.18).abs() < 1e-6);
+        // Half way to grazing: the middle value.
+        let w = Vec3::from_spherical(std::f32::consts::FRAC_PI_4.cos(), 0.0);
+        assert!((l.top(w).r - 0.27).abs() < 1e-4);
     }
 
     #[test]

@@ -846,3 +846,79 @@ fn measured_curve(cos_theta: f32, values: array<vec3<f32>, 16>, n: u32) -> vec3<
     let t = x - f32(i);
     return v[i] * (1.0 - t) + v[i + 1u] * t;
 }
+
+// Thin-film interference (21.4 `thin_film`): the reflectance of a film of
+// index `n1` and `thickness` nanometres between the outside (index 1) and
+// a base of complex index `n2`, by the Airy sum of the two interfaces'
+// amplitudes per polarisation, averaged over s and p. Complex numbers are
+// `vec2<f32>` (real, imaginary); the time convention is exp(-iωt), so an
+// absorbing base has a positive imaginary part. As `reference::fresnel`.
+fn complex_mul(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x);
+}
+
+fn complex_div(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
+    let d = max(dot(b, b), 1e-30);
+    return vec2<f32>(a.x * b.x + a.y * b.y, a.y * b.x - a.x * b.y) / d;
+}
+
+// The principal square root (a non-negative imaginary part for a negative
+// real number: an evanescent wave decays).
+fn complex_sqrt(a: vec2<f32>) -> vec2<f32> {
+    let r = length(a);
+    let re = sqrt(max(0.5 * (r + a.x), 0.0));
+    var im = sqrt(max(0.5 * (r - a.x), 0.0));
+    if a.y < 0.0 {
+        im = -im;
+    }
+    return vec2<f32>(re, im);
+}
+
+// exp(i a).
+fn complex_exp_i(a: vec2<f32>) -> vec2<f32> {
+    return exp(-a.y) * vec2<f32>(cos(a.x), sin(a.x));
+}
+
+fn thin_film_channel(cos0: f32, thickness: f32, film_ior: f32, n2: vec2<f32>, wavelength: f32) -> f32 {
+    let c0 = clamp(cos0, 0.0, 1.0);
+    let sin2 = 1.0 - c0 * c0;
+    let n1 = max(film_ior, 1e-3);
+    let one = vec2<f32>(1.0, 0.0);
+    let cos1 = complex_sqrt(vec2<f32>(1.0 - sin2 / (n1 * n1), 0.0));
+    let cos2 = complex_sqrt(one - complex_div(vec2<f32>(sin2, 0.0), complex_mul(n2, n2)));
+    let a0 = vec2<f32>(c0, 0.0);
+    let n1_cos1 = n1 * cos1;
+    let n2_cos2 = complex_mul(n2, cos2);
+    let r01_s = complex_div(a0 - n1_cos1, a0 + n1_cos1);
+    let r12_s = complex_div(n1_cos1 - n2_cos2, n1_cos1 + n2_cos2);
+    let n1_cos0 = vec2<f32>(n1 * c0, 0.0);
+    let r01_p = complex_div(n1_cos0 - cos1, n1_cos0 + cos1);
+    let n2_cos1 = complex_mul(n2, cos1);
+    let n1_cos2 = n1 * cos2;
+    let r12_p = complex_div(n2_cos1 - n1_cos2, n2_cos1 + n1_cos2);
+    // exp(2iβ), β = 2π n1 d cos θ1 / λ: the round trip through the film.
+    let phase = complex_exp_i((4.0 * PI * thickness / wavelength) * n1_cos1);
+    let rs = complex_div(r01_s + complex_mul(r12_s, phase), one + complex_mul(complex_mul(r01_s, r12_s), phase));
+    let rp = complex_div(r01_p + complex_mul(r12_p, phase), one + complex_mul(complex_mul(r01_p, r12_p), phase));
+    return clamp(0.5 * (dot(rs, rs) + dot(rp, rp)), 0.0, 1.0);
+}
+
+// The wavelengths (nm) that stand for the red, green and blue channels:
+// the dominant wavelengths of the sRGB primaries.
+const FILM_WAVELENGTHS: vec3<f32> = vec3<f32>(612.0, 549.0, 465.0);
+
+fn thin_film_dielectric(cos0: f32, thickness: f32, film_ior: vec3<f32>, base_ior: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(
+        thin_film_channel(cos0, thickness, film_ior.x, vec2<f32>(base_ior.x, 0.0), FILM_WAVELENGTHS.x),
+        thin_film_channel(cos0, thickness, film_ior.y, vec2<f32>(base_ior.y, 0.0), FILM_WAVELENGTHS.y),
+        thin_film_channel(cos0, thickness, film_ior.z, vec2<f32>(base_ior.z, 0.0), FILM_WAVELENGTHS.z),
+    );
+}
+
+fn thin_film_conductor(cos0: f32, thickness: f32, film_ior: vec3<f32>, eta: vec3<f32>, k: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(
+        thin_film_channel(cos0, thickness, film_ior.x, vec2<f32>(eta.x, k.x), FILM_WAVELENGTHS.x),
+        thin_film_channel(cos0, thickness, film_ior.y, vec2<f32>(eta.y, k.y), FILM_WAVELENGTHS.y),
+        thin_film_channel(cos0, thickness, film_ior.z, vec2<f32>(eta.z, k.z), FILM_WAVELENGTHS.z),
+    );
+}

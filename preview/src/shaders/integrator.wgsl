@@ -220,11 +220,19 @@ fn light_pdf_of(dir: vec3<f32>, n: vec3<f32>) -> f32 {
     return environment_pdf(dir);
 }
 
+// `normal` is the interpolated normal, pointing out of the object; `uv`
+// and `tangent` the texture coordinates and the tangent along u there.
 struct Hit {
     kind: u32,
     t: f32,
     position: vec3<f32>,
     normal: vec3<f32>,
+    uv: vec2<f32>,
+    tangent: vec3<f32>,
+}
+
+fn no_hit(limit: f32) -> Hit {
+    return Hit(HIT_NONE, limit, vec3<f32>(0.0), vec3<f32>(0.0, 1.0, 0.0), vec2<f32>(0.0), vec3<f32>(1.0, 0.0, 0.0));
 }
 
 // Where the ray enters the node's box, or 1e30 when it misses it before
@@ -244,7 +252,7 @@ fn slab(node: Node, origin: vec3<f32>, inv_dir: vec3<f32>, limit: f32) -> f32 {
 // the hierarchy, nearer child first (Moller-Trumbore per triangle), with
 // the shading normal interpolated.
 fn intersect_mesh(origin: vec3<f32>, dir: vec3<f32>, limit: f32, any: bool) -> Hit {
-    var hit = Hit(HIT_NONE, limit, vec3<f32>(0.0), vec3<f32>(0.0, 1.0, 0.0));
+    var hit = no_hit(limit);
     var best_triangle = 0u;
     var best_uv = vec2<f32>(0.0);
     let inv_dir = 1.0 / dir;
@@ -313,10 +321,15 @@ fn intersect_mesh(origin: vec3<f32>, dir: vec3<f32>, limit: f32, any: bool) -> H
     if hit.kind != HIT_NONE {
         let tri = triangles[best_triangle];
         let w = 1.0 - best_uv.x - best_uv.y;
-        let n = w * vertices[tri.x].normal.xyz + best_uv.x * vertices[tri.y].normal.xyz
-            + best_uv.y * vertices[tri.z].normal.xyz;
+        let a = vertices[tri.x];
+        let b = vertices[tri.y];
+        let c = vertices[tri.z];
+        let n = w * a.normal.xyz + best_uv.x * b.normal.xyz + best_uv.y * c.normal.xyz;
         hit.position = origin + hit.t * dir;
         hit.normal = normalize(n);
+        hit.uv = w * vec2<f32>(a.position.w, a.normal.w) + best_uv.x * vec2<f32>(b.position.w, b.normal.w)
+            + best_uv.y * vec2<f32>(c.position.w, c.normal.w);
+        hit.tangent = w * a.tangent.xyz + best_uv.x * b.tangent.xyz + best_uv.y * c.tangent.xyz;
     }
     return hit;
 }
@@ -332,7 +345,7 @@ fn occluded(origin: vec3<f32>, dir: vec3<f32>) -> bool {
 
 fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, any: bool) -> Hit {
     rays_traced += 1u;
-    var hit = Hit(HIT_NONE, 1e30, vec3<f32>(0.0), vec3<f32>(0.0, 1.0, 0.0));
+    var hit = no_hit(1e30);
     if frame.scene == 1u {
         hit = intersect_mesh(origin, dir, 1e30, any);
     }
@@ -348,16 +361,60 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, any: bool) -> Hit {
         }
         if t > 1e-4 && t < hit.t {
             let p = origin + t * dir;
-            hit = Hit(HIT_SPHERE, t, p, normalize(p));
+            // u around the vertical axis from +x towards +z, v from the
+            // bottom to the top, the tangent along u: as the shader ball.
+            let n = normalize(p);
+            let phi = atan2(n.z, n.x);
+            let uv = vec2<f32>(fract(phi / (2.0 * PI) + 1.0), acos(clamp(-n.y, -1.0, 1.0)) / PI);
+            var tangent = vec3<f32>(1.0, 0.0, 0.0);
+            if n.x * n.x + n.z * n.z > 1e-12 {
+                tangent = normalize(vec3<f32>(-n.z, 0.0, n.x));
+            }
+            hit = Hit(HIT_SPHERE, t, p, n, uv, tangent);
         }
     }
     if frame.ground != 0u && dir.y < 0.0 {
         let t = (frame.scene_params.x - origin.y) / dir.y;
         if t > 1e-4 && t < hit.t {
-            hit = Hit(HIT_GROUND, t, origin + t * dir, vec3<f32>(0.0, 1.0, 0.0));
+            let p = origin + t * dir;
+            hit = Hit(HIT_GROUND, t, p, vec3<f32>(0.0, 1.0, 0.0), p.xz, vec3<f32>(1.0, 0.0, 0.0));
         }
     }
     return hit;
+}
+
+// The shading state of the material at a hit (section 19): the shading
+// normal is `geometry.normal`'s value, or the interpolated normal.
+fn enter_shading_state(hit: Hit) {
+    let tangent_v = cross(hit.normal, hit.tangent);
+    shading_state = ShadingState(hit.position, hit.normal, hit.normal, vec3<f32>(hit.uv, 0.0), hit.tangent, tangent_v);
+    var normal = material_normal();
+    if !(dot(normal, normal) > 1e-12) {
+        normal = hit.normal;
+    }
+    shading_state.normal = normalize(normal);
+}
+
+// The shading frame about `n` with its x axis along the tangent projected
+// into the tangent plane, where that is defined.
+fn shading_frame(n: vec3<f32>, tangent: vec3<f32>) -> mat3x3<f32> {
+    let t = tangent - n * dot(n, tangent);
+    if dot(t, t) < 1e-8 {
+        return frame_of(n);
+    }
+    let x = normalize(t);
+    return mat3x3<f32>(x, cross(n, x), n);
+}
+
+// A shading normal that faces away from the viewer makes the lobes
+// scatter from the wrong side: it is bent towards the viewer until the
+// viewer is just above its horizon.
+fn facing_normal(n: vec3<f32>, to_viewer: vec3<f32>) -> vec3<f32> {
+    let c = dot(n, to_viewer);
+    if c >= 0.01 {
+        return n;
+    }
+    return normalize(n + (0.01 - c) * to_viewer);
 }
 
 fn frame_of(n: vec3<f32>) -> mat3x3<f32> {
@@ -449,10 +506,16 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
         let hit = intersect(origin, dir);
         var value = vec3<f32>(0.0);
         if hit.kind == HIT_SPHERE {
+            enter_shading_state(hit);
+            var n = shading_state.normal;
+            if dot(dir, hit.normal) > 0.0 {
+                n = -n;
+            }
+            shading_basis = shading_frame(facing_normal(n, -dir), hit.tangent);
             if frame.view.x == 2u {
-                value = hit.normal * 0.5 + vec3<f32>(0.5);
+                value = shading_state.normal * 0.5 + vec3<f32>(0.5);
             } else {
-                let cos_o = abs(dot(dir, hit.normal));
+                let cos_o = abs(dot(dir, shading_basis[2]));
                 for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
                     value += lobe_weight(lobe, cos_o) * lobe_tint(lobe);
                 }
@@ -481,17 +544,29 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
             break;
         }
         let outside = dot(dir, hit.normal) < 0.0;
+        if hit.kind == HIT_SPHERE {
+            enter_shading_state(hit);
+        }
         // Beer-Lambert: the segment just travelled lay inside the object.
         if hit.kind == HIT_SPHERE && !outside && !THIN_WALLED {
             throughput *= exp(-material_absorption() * hit.t);
         }
+        // `side`: the interpolated normal on the viewer's side, which
+        // says where a ray leaves; `n`: the shading normal there.
+        var side = hit.normal;
         var n = hit.normal;
+        if hit.kind == HIT_SPHERE {
+            n = shading_state.normal;
+        }
         if !outside {
+            side = -side;
             n = -n;
         }
-        let basis = frame_of(n);
+        n = facing_normal(n, -dir);
+        let basis = shading_frame(n, hit.tangent);
+        shading_basis = basis;
         let wo = to_local(basis, -dir);
-        let position = hit.position + n * 1e-4;
+        let position = hit.position + side * 1e-4;
 
         if hit.kind == HIT_GROUND {
             // The ground: a grey Lambertian, with the same estimators.
@@ -562,8 +637,8 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 let s = scattering(wo, wl, selection_total, first, end, eta);
                 if light.pdf > 0.0 && luminance(s.value) > 0.0 {
                     var shadow_origin = position;
-                    if wl.z < 0.0 {
-                        shadow_origin = hit.position - n * 1e-4;
+                    if dot(light.dir, side) < 0.0 {
+                        shadow_origin = hit.position - side * 1e-4;
                     }
                     if !occluded(shadow_origin, light.dir) {
                         radiance += throughput * s.value * environment(light.dir)
@@ -614,8 +689,8 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
             if !sample.delta {
                 light_pdf = light_pdf_of(dir, n);
             }
-            if sample.wi.z < 0.0 {
-                origin = hit.position - n * 1e-4;
+            if dot(dir, side) < 0.0 {
+                origin = hit.position - side * 1e-4;
             } else {
                 origin = position;
             }
