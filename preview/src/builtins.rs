@@ -81,10 +81,9 @@ pub fn builtin(name: &str) -> Option<Material> {
                 roughness: constant(0.0),
             });
             m.parameters.push(Parameter {
-                name: "tint".to_string(),
-                value: Value::Color([0.8, 0.2, 0.1]),
                 display_name: Some("Tint".to_string()),
                 range: Some([0.0, 1.0]),
+                ..Parameter::new("tint", Value::Color([0.8, 0.2, 0.1]))
             });
             m
         }

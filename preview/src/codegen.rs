@@ -691,9 +691,16 @@ fn color(material: &Material, input: &Input) -> Result<String, String> {
             let index = material
                 .parameter_index(parameter)
                 .ok_or_else(|| format!("unknown parameter `{parameter}`"))?;
+            // A float, bool, int or enum is a number in `x` (see
+            // `ParameterValue`), a grey where a colour is wanted.
             match material.parameters[index].value {
-                Value::Float(_) => format!("vec3<f32>(params[{index}].x)"),
-                Value::Color(_) => format!("params[{index}].xyz"),
+                crate::material::ParameterValue::Color(_) => format!("params[{index}].xyz"),
+                crate::material::ParameterValue::Float(_)
+                | crate::material::ParameterValue::Bool(_)
+                | crate::material::ParameterValue::Int { .. }
+                | crate::material::ParameterValue::Enum { .. } => {
+                    format!("vec3<f32>(params[{index}].x)")
+                }
             }
         }
     })
@@ -709,10 +716,13 @@ fn scalar(material: &Material, input: &Input) -> Result<String, String> {
                 .parameter_index(parameter)
                 .ok_or_else(|| format!("unknown parameter `{parameter}`"))?;
             match material.parameters[index].value {
-                Value::Float(_) => format!("params[{index}].x"),
-                Value::Color(_) => {
+                crate::material::ParameterValue::Color(_) => {
                     format!("dot(params[{index}].xyz, vec3<f32>(0.2126, 0.7152, 0.0722))")
                 }
+                crate::material::ParameterValue::Float(_)
+                | crate::material::ParameterValue::Bool(_)
+                | crate::material::ParameterValue::Int { .. }
+                | crate::material::ParameterValue::Enum { .. } => format!("params[{index}].x"),
             }
         }
     })

@@ -351,17 +351,154 @@ impl Value {
     }
 }
 
-/// An editable parameter, with the metadata the window's panel shows
-/// (display name and range from `anno::display_name` and
-/// `anno::hard_range`, section 18, once the compiler supplies them).
+/// The value of an editable parameter: the kinds the window's panel has a
+/// widget for. A bare number is a float and `[r, g, b]` a colour, as
+/// material files have always written them; `true`/`false` is a bool;
+/// an integer needs its tag, `{"int": 3}`, because a bare `3` has always
+/// meant the float 3.0; an enum is the name of its selected value with
+/// the enum's values, `{"enum": "clear", "choices": [{"name": "clear",
+/// "value": 0}, ...]}`.
+///
+/// In the parameter buffer every kind is one `vec4`: a colour in `xyz`,
+/// anything else as a number in `x` (copied to `y` and `z`, as a float
+/// always was): a bool 0 or 1, an int or an enum its value as `f32`
+/// (exact up to 2^24). The generated code reads the numbers as scalars,
+/// broadcast to a grey where a colour is wanted; checking that an enum
+/// fits where it is used is the compiler's part, not the preview's.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a parameter value: a number, [r, g, b], true or false, {\"int\": N} or {\"enum\": NAME, \"choices\": [{\"name\": NAME, \"value\": N}, ...]}"
+)]
+pub enum ParameterValue {
+    Float(f32),
+    Color([f32; 3]),
+    Bool(bool),
+    Int {
+        int: i32,
+    },
+    Enum {
+        /// The name of the selected choice.
+        #[serde(rename = "enum")]
+        selected: String,
+        choices: Vec<EnumChoice>,
+    },
+}
+
+/// One value of an enum type (section 9 of MDL 1.4): its name, its
+/// integer value and, from the value's `anno::display_name`, what the
+/// panel shows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnumChoice {
+    pub name: String,
+    pub value: i32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub display_name: Option<String>,
+}
+
+impl ParameterValue {
+    /// The parameter's entry in the parameter buffer. An enum whose
+    /// selection names none of its choices (which `check_parameters`
+    /// reports) reads as its first choice, a value the enum has, or 0
+    /// without choices; nothing panics on a material built in Rust.
+    pub fn buffer_entry(&self) -> [f32; 4] {
+        let number = match self {
+            ParameterValue::Color([r, g, b]) => return [*r, *g, *b, 0.0],
+            ParameterValue::Float(v) => *v,
+            ParameterValue::Bool(b) => f32::from(u8::from(*b)),
+            ParameterValue::Int { int } => *int as f32,
+            ParameterValue::Enum { selected, choices } => choices
+                .iter()
+                .find(|choice| &choice.name == selected)
+                .or(choices.first())
+                .map_or(0.0, |choice| choice.value as f32),
+        };
+        [number, number, number, 0.0]
+    }
+}
+
+impl From<Value> for ParameterValue {
+    fn from(value: Value) -> Self {
+        match value {
+            Value::Float(v) => ParameterValue::Float(v),
+            Value::Color(c) => ParameterValue::Color(c),
+        }
+    }
+}
+
+/// An editable parameter with the metadata the window's panel shows, from
+/// the standard annotations of section 18 once the compiler supplies
+/// them. Every field but the name and the value may be left out of the
+/// JSON form.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Parameter {
     pub name: String,
-    pub value: Value,
-    #[serde(default)]
+    pub value: ParameterValue,
+    /// `anno::display_name`: the label; the name when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub display_name: Option<String>,
-    #[serde(default)]
+    /// `anno::description`: the label's and the widget's hover text.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// `anno::hard_range`: bounds the value never leaves (for a colour,
+    /// each channel's). `hard_range` in JSON too.
+    #[serde(default, alias = "hard_range", skip_serializing_if = "Option::is_none")]
     pub range: Option<[f32; 2]>,
+    /// `anno::soft_range`: the useful values, the slider's span; typed
+    /// values may leave it, within the hard range.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub soft_range: Option<[f32; 2]>,
+    /// `anno::in_group(group, subgroup, subsubgroup)`: the nested groups
+    /// the parameter is shown in, outermost first; empty names (the
+    /// annotation's defaults) are no group.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub group: Vec<String>,
+    /// `anno::ui_order`: lower first; absent is 0, the spec's default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub order: Option<i32>,
+    /// `anno::hidden`: in the buffer, not in the panel.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub hidden: bool,
+    /// Whether the parameter's `anno::enable_if` condition holds (or the
+    /// parameter has none, or the condition is not-a-value): the
+    /// compiler evaluates it; the panel greys out a disabled parameter.
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub enabled: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+
+impl Parameter {
+    /// A parameter with its name and value and no metadata.
+    pub fn new(name: &str, value: impl Into<ParameterValue>) -> Parameter {
+        Parameter {
+            name: name.to_string(),
+            value: value.into(),
+            display_name: None,
+            description: None,
+            range: None,
+            soft_range: None,
+            group: Vec::new(),
+            order: None,
+            hidden: false,
+            enabled: true,
+        }
+    }
+
+    /// The label the panel shows: the display name, else the name.
+    pub fn label(&self) -> &str {
+        self.display_name.as_deref().unwrap_or(&self.name)
+    }
 }
 
 impl Material {
@@ -374,15 +511,13 @@ impl Material {
         Ok(material)
     }
 
-    /// The parameter buffer: one `vec4` per parameter (a scalar in `x`, a
-    /// colour in `xyz`).
+    /// The parameter buffer: one `vec4` per parameter (a colour in `xyz`,
+    /// a float, bool, int or enum as a number in `x`; see
+    /// `ParameterValue`).
     pub fn parameter_buffer(&self) -> Vec<[f32; 4]> {
         self.parameters
             .iter()
-            .map(|parameter| {
-                let [r, g, b] = parameter.value.rgb();
-                [r, g, b, 0.0]
-            })
+            .map(|parameter| parameter.value.buffer_entry())
             .collect()
     }
 
@@ -391,7 +526,8 @@ impl Material {
         self.parameters.iter().position(|p| p.name == name)
     }
 
-    /// Every input names a declared parameter.
+    /// Every input names a declared parameter, and every enum parameter
+    /// selects one of its choices.
     pub fn check_parameters(&self) -> Result<(), String> {
         let mut missing = Vec::new();
         self.visit_inputs(&mut |input| {
@@ -401,14 +537,29 @@ impl Material {
                 missing.push(parameter.clone());
             }
         });
-        if missing.is_empty() {
-            Ok(())
-        } else {
-            Err(format!(
+        if !missing.is_empty() {
+            return Err(format!(
                 "the material uses parameters it does not declare: {}",
                 missing.join(", ")
-            ))
+            ));
         }
+        for parameter in &self.parameters {
+            if let ParameterValue::Enum { selected, choices } = &parameter.value
+                && !choices.iter().any(|choice| &choice.name == selected)
+            {
+                let names: Vec<&str> = choices.iter().map(|choice| choice.name.as_str()).collect();
+                return Err(format!(
+                    "the enum parameter `{}` selects `{selected}`, which is not one of its choices ({})",
+                    parameter.name,
+                    if names.is_empty() {
+                        "it has none".to_string()
+                    } else {
+                        names.join(", ")
+                    }
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use eframe::egui;
 
-use crate::material::{Material, Value};
+use crate::material::{Material, ParameterValue};
 use crate::output::{ToneMap, display};
 use crate::render::{Camera, Environment, Gpu, RenderSettings, Renderer, Shape, View};
 
@@ -200,12 +200,16 @@ impl PreviewApp {
             ui.horizontal(|ui| {
                 ui.label(label);
                 match &mut parameter.value {
-                    Value::Float(value) => {
+                    ParameterValue::Float(value) => {
                         let [low, high] = parameter.range.unwrap_or([0.0, 1.0]);
                         changed |= ui.add(egui::Slider::new(value, low..=high)).changed();
                     }
-                    Value::Color(colour) => {
+                    ParameterValue::Color(colour) => {
                         changed |= ui.color_edit_button_rgb(colour).changed();
+                    }
+                    // Their widgets come with the panel's layout.
+                    _ => {
+                        ui.label("(not editable yet)");
                     }
                 }
             });

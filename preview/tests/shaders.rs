@@ -50,3 +50,141 @@ fn mistakes_are_reported_with_their_place() {
     let unparsable = validate("fn f( {").unwrap_err();
     assert!(unparsable.contains("does not parse"), "{unparsable}");
 }
+
+/// A parameter of each kind the panel edits, with every annotation's
+/// field; `"value": 0.5` and `[r, g, b]` read as they always did.
+const EVERY_KIND: &str = r#"{
+  "surface": {"scattering": {"kind": "fresnel_layer", "ior": {"parameter": "ior"},
+    "weight": {"parameter": "coat"},
+    "layer": {"kind": "microfacet_ggx_smith", "tint": {"parameter": "coat"},
+              "roughness_u": {"parameter": "level"}},
+    "base": {"kind": "diffuse_reflection", "tint": {"parameter": "base"},
+             "roughness": {"parameter": "finish"}}}},
+  "parameters": [
+    {"name": "base", "value": [0.5, 0.4, 0.3], "group": ["Base"], "order": 1},
+    {"name": "ior", "value": 1.5, "hard_range": [1.0, 3.0], "soft_range": [1.3, 1.8],
+     "description": "The coat's index of refraction", "group": ["Coat", "Advanced"]},
+    {"name": "coat", "value": true, "display_name": "Clear coat", "enabled": false},
+    {"name": "level", "value": {"int": 3}, "range": [0, 8], "hidden": true},
+    {"name": "finish", "value": {"enum": "rough", "choices": [
+       {"name": "smooth", "value": 0}, {"name": "rough", "value": 1, "display_name": "Rough"}]}}
+  ]}"#;
+
+#[test]
+fn parameters_of_every_kind_read_from_json_into_the_buffer() {
+    use mdl_preview::material::{EnumChoice, ParameterValue};
+    let material = Material::from_json(EVERY_KIND).unwrap();
+    let [base, ior, coat, level, finish] = &material.parameters[..] else {
+        panic!("{:?}", material.parameters);
+    };
+    assert_eq!(base.value, ParameterValue::Color([0.5, 0.4, 0.3]));
+    assert_eq!(
+        (base.group.clone(), base.order),
+        (vec!["Base".to_string()], Some(1))
+    );
+    assert!(base.enabled && !base.hidden && base.description.is_none());
+    assert_eq!(ior.value, ParameterValue::Float(1.5));
+    assert_eq!(
+        (ior.range, ior.soft_range),
+        (Some([1.0, 3.0]), Some([1.3, 1.8]))
+    );
+    assert_eq!(
+        ior.description.as_deref(),
+        Some("The coat's index of refraction")
+    );
+    assert_eq!(ior.group, ["Coat", "Advanced"]);
+    assert_eq!(coat.value, ParameterValue::Bool(true));
+    assert!(!coat.enabled);
+    assert_eq!(coat.label(), "Clear coat");
+    assert_eq!(level.value, ParameterValue::Int { int: 3 });
+    assert!(level.hidden);
+    assert_eq!(
+        finish.value,
+        ParameterValue::Enum {
+            selected: "rough".to_string(),
+            choices: vec![
+                EnumChoice {
+                    name: "smooth".to_string(),
+                    value: 0,
+                    display_name: None
+                },
+                EnumChoice {
+                    name: "rough".to_string(),
+                    value: 1,
+                    display_name: Some("Rough".to_string())
+                },
+            ],
+        }
+    );
+    assert_eq!(finish.label(), "finish");
+    // One vec4 each: a colour in xyz, every other kind a number.
+    assert_eq!(
+        material.parameter_buffer(),
+        vec![
+            [0.5, 0.4, 0.3, 0.0],
+            [1.5, 1.5, 1.5, 0.0],
+            [1.0, 1.0, 1.0, 0.0],
+            [3.0, 3.0, 3.0, 0.0],
+            [1.0, 1.0, 1.0, 0.0],
+        ]
+    );
+    // Written back, the JSON reads as the same material, and the fields
+    // left at their defaults are left out.
+    let json = serde_json::to_string(&material).unwrap();
+    assert_eq!(Material::from_json(&json).unwrap(), material);
+    assert!(
+        !json.contains("\"enabled\":true") && !json.contains("\"hidden\":false"),
+        "{json}"
+    );
+}
+
+#[test]
+fn bools_ints_and_enums_are_scalars_in_the_generated_code() {
+    use mdl_preview::codegen::material_wgsl;
+    let material = Material::from_json(EVERY_KIND).unwrap();
+    let code = material_wgsl(&material).unwrap();
+    // `coat` (a bool, index 2) as a weight and as a tint: a number, and
+    // that number as a grey; the colour `base` stays a colour.
+    assert!(code.contains("params[2].x"), "{code}");
+    assert!(code.contains("vec3<f32>(params[2].x)"), "{code}");
+    assert!(!code.contains("params[2].xyz"), "{code}");
+    assert!(code.contains("params[0].xyz"), "{code}");
+    assert!(
+        code.contains("params[3].x") && code.contains("params[4].x"),
+        "{code}"
+    );
+    assert!(integrator(&material).is_ok());
+}
+
+#[test]
+fn bad_parameter_values_are_clear_errors() {
+    let with = |value: &str| {
+        Material::from_json(&format!(
+            r#"{{"surface": {{"scattering": {{"kind": "diffuse_reflection", "tint": {{"parameter": "p"}}}}}},
+                "parameters": [{{"name": "p", "value": {value}}}]}}"#
+        ))
+    };
+    let unknown_choice =
+        with(r#"{"enum": "shiny", "choices": [{"name": "matte", "value": 0}]}"#).unwrap_err();
+    assert!(
+        unknown_choice.contains("`p`")
+            && unknown_choice.contains("shiny")
+            && unknown_choice.contains("matte"),
+        "{unknown_choice}"
+    );
+    let no_choices = with(r#"{"enum": "shiny", "choices": []}"#).unwrap_err();
+    assert!(no_choices.contains("it has none"), "{no_choices}");
+    for bad in [r#""red""#, r#"{"int": 1.5}"#, "[1, 2]", r#"{"integer": 2}"#] {
+        let error = with(bad).unwrap_err();
+        assert!(
+            error.contains("a parameter value") && error.contains("line 2"),
+            "{bad}: {error}"
+        );
+    }
+    // A bare whole number is the float it always was.
+    let float = with("2").unwrap();
+    assert_eq!(
+        float.parameters[0].value,
+        mdl_preview::material::ParameterValue::Float(2.0)
+    );
+}
