@@ -2,7 +2,10 @@
 //! a uniform white environment they must render 1.0 everywhere) and one
 //! example of each distribution function the renderer has.
 
-use crate::material::{Bsdf, Component, Input, Material, Parameter, ScatterMode, Surface, Value};
+use crate::material::{
+    Bsdf, Component, EnumChoice, Input, Material, Parameter, ParameterValue, ScatterMode, Surface,
+    Value,
+};
 
 fn constant(v: f32) -> Input {
     Input::Constant(Value::Float(v))
@@ -34,7 +37,7 @@ fn material(scattering: Bsdf) -> Material {
 }
 
 /// The names of the built-in materials, in the order `builtin` knows them.
-pub const NAMES: [&str; 23] = [
+pub const NAMES: [&str; 24] = [
     "furnace-diffuse",
     "furnace-specular",
     "furnace-glass",
@@ -58,6 +61,7 @@ pub const NAMES: [&str; 23] = [
     "color-mix",
     "lacquer",
     "measured-curve",
+    "coated",
 ];
 
 /// A built-in material by name.
@@ -331,6 +335,106 @@ pub fn builtin(name: &str) -> Option<Material> {
                 roughness_v: None,
             }),
         }),
+        "coated" => coated(),
         _ => return None,
     })
+}
+
+/// A diffuse or metallic base under a clear coat that can be switched
+/// off: the example of a panel with the annotations' metadata, a group
+/// and a nested one, an order that differs from the declaration, hard
+/// and soft ranges, descriptions, a bool (the coat's weight, 0 or 1) and
+/// an enum (the weight of the metallic layer over the diffuse one).
+fn coated() -> Material {
+    let mut m = material(Bsdf::FresnelLayer {
+        ior: parameter("coat_ior"),
+        weight: parameter("coat"),
+        layer: Box::new(Bsdf::MicrofacetGgxSmith {
+            tint: constant(1.0),
+            roughness_u: parameter("coat_roughness"),
+            roughness_v: None,
+            mode: ScatterMode::ScatterReflect,
+        }),
+        base: Box::new(Bsdf::WeightedLayer {
+            weight: parameter("finish"),
+            layer: Box::new(Bsdf::MicrofacetGgxSmith {
+                tint: parameter("base_color"),
+                roughness_u: parameter("base_roughness"),
+                roughness_v: None,
+                mode: ScatterMode::ScatterReflect,
+            }),
+            base: Box::new(Bsdf::DiffuseReflection {
+                tint: parameter("base_color"),
+                roughness: parameter("base_roughness"),
+            }),
+        }),
+    });
+    let group = |names: &[&str]| names.iter().map(|name| name.to_string()).collect();
+    let text = |text: &str| Some(text.to_string());
+    // Declared coat first, shown base first: the order is ui_order's.
+    m.parameters = vec![
+        Parameter {
+            display_name: text("Clear coat"),
+            description: text("A dielectric coat over the base, weighted by its Fresnel term"),
+            group: group(&["Coat"]),
+            order: Some(10),
+            ..Parameter::new("coat", ParameterValue::Bool(true))
+        },
+        Parameter {
+            display_name: text("Roughness"),
+            range: Some([0.0, 1.0]),
+            soft_range: Some([0.0, 0.3]),
+            group: group(&["Coat"]),
+            order: Some(11),
+            ..Parameter::new("coat_roughness", Value::Float(0.05))
+        },
+        Parameter {
+            display_name: text("IOR"),
+            description: text("The coat's index of refraction"),
+            range: Some([1.0, 3.0]),
+            soft_range: Some([1.3, 1.8]),
+            group: group(&["Coat", "Advanced"]),
+            order: Some(12),
+            ..Parameter::new("coat_ior", Value::Float(1.5))
+        },
+        Parameter {
+            display_name: text("Finish"),
+            description: text("Whether the base scatters diffusely or reflects like a metal"),
+            group: group(&["Base"]),
+            order: Some(0),
+            ..Parameter::new(
+                "finish",
+                ParameterValue::Enum {
+                    selected: "diffuse".to_string(),
+                    choices: vec![
+                        EnumChoice {
+                            name: "diffuse".to_string(),
+                            value: 0,
+                            display_name: text("Diffuse"),
+                        },
+                        EnumChoice {
+                            name: "metallic".to_string(),
+                            value: 1,
+                            display_name: text("Metallic"),
+                        },
+                    ],
+                },
+            )
+        },
+        Parameter {
+            display_name: text("Colour"),
+            group: group(&["Base"]),
+            order: Some(1),
+            ..Parameter::new("base_color", Value::Color([0.7, 0.15, 0.1]))
+        },
+        Parameter {
+            display_name: text("Roughness"),
+            description: text("Oren-Nayar's sigma for the diffuse finish, GGX's for the metallic"),
+            range: Some([0.0, 1.0]),
+            group: group(&["Base"]),
+            order: Some(2),
+            ..Parameter::new("base_roughness", Value::Float(0.3))
+        },
+    ];
+    m
 }
