@@ -3,7 +3,8 @@
 //! `builtins`, or from JSON); `codegen` turns its distribution functions
 //! (MDL 1.4 section 21) into WGSL, `shader` validates the integrator with
 //! naga, `render` traces it on the GPU (lavapipe on machines without one),
-//! and `output` writes PNG or EXR. `reference` holds CPU reference models
+//! and `output` writes PNG or EXR; `window` shows it with a panel of the
+//! parameters that `panel` lays out. `reference` holds CPU reference models
 //! of the distribution functions, modifiers and combiners of section 21,
 //! with statistical tests: the ground truth the WGSL versions are held to.
 //! `docs/preview.md` describes the models and what is still to come.
@@ -14,6 +15,7 @@ pub mod environment;
 pub mod gltf_mesh;
 pub mod material;
 pub mod output;
+pub mod panel;
 pub mod probe;
 pub mod reference;
 pub mod render;
