@@ -1,6 +1,8 @@
 //! The preview window (eframe/egui on wgpu): the progressive render in the
 //! viewport (drag to orbit, scroll to zoom, right-drag to pan), a panel of
-//! the material's parameters (sliders, colour pickers) that rewrite the
+//! the material's parameters (laid out by `panel`: collapsible groups of
+//! sliders, colour pickers, checkboxes and enum choices, with the
+//! annotations' labels, hover texts and enabled state) that rewrite the
 //! parameter buffer without recompiling, and the view's controls:
 //! tone mapping, exposure, AOV, environment rotation and intensity, with
 //! the samples per pixel and per second so far. The renderer shares the
@@ -11,8 +13,9 @@ use std::time::Instant;
 
 use eframe::egui;
 
-use crate::material::{Material, ParameterValue};
+use crate::material::{Material, Parameter, ParameterValue};
 use crate::output::{ToneMap, display};
+use crate::panel::{NumberRange, PanelItem, panel_layout};
 use crate::render::{Camera, Environment, Gpu, RenderSettings, Renderer, Shape, View};
 
 /// What the window starts with.
@@ -98,6 +101,9 @@ struct PreviewApp {
     gpu: Gpu,
     renderer: Renderer,
     material: Material,
+    /// The panel's layout: the parameters' metadata does not change while
+    /// the window is open, only their values.
+    panel: Vec<PanelItem>,
     texture: Option<egui::TextureHandle>,
     target: [f32; 3],
     yaw: f32,
@@ -137,6 +143,7 @@ impl PreviewApp {
         let mut app = PreviewApp {
             gpu,
             renderer,
+            panel: panel_layout(&options.material.parameters),
             material: options.material,
             texture: None,
             target,
@@ -186,35 +193,13 @@ impl PreviewApp {
         self.started = Instant::now();
     }
 
-    /// The parameter panel: a slider for a scalar, a picker for a colour.
+    /// The parameter panel; whether a value changed.
     fn parameters_ui(&mut self, ui: &mut egui::Ui) -> bool {
-        let mut changed = false;
-        if self.material.parameters.is_empty() {
-            ui.label("The material has no parameters.");
+        if self.panel.is_empty() {
+            ui.label("The material has no parameters to show.");
+            return false;
         }
-        for parameter in &mut self.material.parameters {
-            let label = parameter
-                .display_name
-                .clone()
-                .unwrap_or_else(|| parameter.name.clone());
-            ui.horizontal(|ui| {
-                ui.label(label);
-                match &mut parameter.value {
-                    ParameterValue::Float(value) => {
-                        let [low, high] = parameter.range.unwrap_or([0.0, 1.0]);
-                        changed |= ui.add(egui::Slider::new(value, low..=high)).changed();
-                    }
-                    ParameterValue::Color(colour) => {
-                        changed |= ui.color_edit_button_rgb(colour).changed();
-                    }
-                    // Their widgets come with the panel's layout.
-                    _ => {
-                        ui.label("(not editable yet)");
-                    }
-                }
-            });
-        }
-        changed
+        items_ui(ui, &self.panel, &mut self.material.parameters, "")
     }
 
     fn controls_ui(&mut self, ui: &mut egui::Ui) -> bool {
@@ -387,6 +372,118 @@ impl eframe::App for PreviewApp {
         }
         ctx.request_repaint();
     }
+}
+
+/// The rows of one level of the panel: a collapsing header per group
+/// (open at first), a row per parameter; `path` names the groups above,
+/// so that equal names at different levels keep their own state.
+fn items_ui(
+    ui: &mut egui::Ui,
+    items: &[PanelItem],
+    parameters: &mut [Parameter],
+    path: &str,
+) -> bool {
+    let mut changed = false;
+    for item in items {
+        match item {
+            PanelItem::Parameter(index) => {
+                if let Some(parameter) = parameters.get_mut(*index) {
+                    changed |= parameter_ui(ui, *index, parameter);
+                }
+            }
+            PanelItem::Group(group) => {
+                let path = format!("{path}/{}", group.name);
+                changed |= egui::CollapsingHeader::new(&group.name)
+                    .id_salt(&path)
+                    .default_open(true)
+                    .show(ui, |ui| items_ui(ui, &group.items, parameters, &path))
+                    .body_returned
+                    .unwrap_or(false);
+            }
+        }
+    }
+    changed
+}
+
+/// One parameter's row: its label and the widget of its kind, greyed out
+/// when its `enable_if` condition is false, the description as hover
+/// text. Numbers are clamped to the hard range when edited (a value a file
+/// gives outside it is shown as it is, not changed behind the user's
+/// back); the slider spans the soft range, and a typed value may leave it.
+fn parameter_ui(ui: &mut egui::Ui, index: usize, parameter: &mut Parameter) -> bool {
+    let range = NumberRange::of(parameter);
+    let label = parameter.label().to_string();
+    let description = parameter.description.clone();
+    let hover = |response: egui::Response| match &description {
+        Some(text) => response
+            .on_hover_text(text.as_str())
+            .on_disabled_hover_text(text.as_str()),
+        None => response,
+    };
+    ui.add_enabled_ui(parameter.enabled, |ui| {
+        ui.horizontal(|ui| {
+            hover(ui.label(label));
+            match &mut parameter.value {
+                ParameterValue::Float(value) => {
+                    let [low, high] = range.slider;
+                    let response = hover(ui.add(
+                        egui::Slider::new(value, low..=high).clamping(egui::SliderClamping::Never),
+                    ));
+                    if response.changed() {
+                        *value = range.clamp(*value);
+                    }
+                    response.changed()
+                }
+                ParameterValue::Color(colour) => hover(ui.color_edit_button_rgb(colour)).changed(),
+                ParameterValue::Bool(checked) => {
+                    hover(ui.add(egui::Checkbox::without_text(checked))).changed()
+                }
+                ParameterValue::Int { int } => {
+                    let integer = range.integer();
+                    let [low, high] = integer.slider;
+                    // A slider only where a range says what is useful;
+                    // an unbounded integer is dragged.
+                    let response = hover(
+                        if parameter.range.is_some() || parameter.soft_range.is_some() {
+                            ui.add(
+                                egui::Slider::new(int, low..=high)
+                                    .clamping(egui::SliderClamping::Never),
+                            )
+                        } else {
+                            ui.add(egui::DragValue::new(int))
+                        },
+                    );
+                    if response.changed() {
+                        *int = integer.clamp(*int);
+                    }
+                    response.changed()
+                }
+                ParameterValue::Enum { selected, choices } => {
+                    let before = selected.clone();
+                    let shown = |name: &str| {
+                        choices
+                            .iter()
+                            .find(|choice| choice.name == name)
+                            .and_then(|choice| choice.display_name.clone())
+                            .unwrap_or_else(|| name.to_string())
+                    };
+                    let response = egui::ComboBox::from_id_salt(("enum parameter", index))
+                        .selected_text(shown(selected))
+                        .show_ui(ui, |ui| {
+                            for choice in choices.iter() {
+                                let text = choice.display_name.as_deref().unwrap_or(&choice.name);
+                                ui.selectable_value(selected, choice.name.clone(), text);
+                            }
+                        })
+                        .response;
+                    hover(response);
+                    *selected != before
+                }
+            }
+        })
+        .inner
+    })
+    .inner
 }
 
 /// The settings a window starts with, at its viewport's resolution.
