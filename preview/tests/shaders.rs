@@ -188,3 +188,22 @@ fn bad_parameter_values_are_clear_errors() {
         mdl_preview::material::ParameterValue::Float(2.0)
     );
 }
+
+/// The JSON form of `coated` in docs/preview.md is that builtin.
+#[test]
+fn the_documented_coated_material_is_the_builtin() {
+    let docs = include_str!("../../docs/preview.md");
+    let after = docs
+        .split_once("The `coated` builtin has")
+        .expect("the docs show the coated builtin")
+        .1;
+    let json = after
+        .split_once("```json\n")
+        .and_then(|(_, rest)| rest.split_once("```"))
+        .expect("a JSON block after it")
+        .0;
+    assert_eq!(
+        Material::from_json(json).unwrap(),
+        builtin("coated").unwrap()
+    );
+}
