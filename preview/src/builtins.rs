@@ -3,8 +3,8 @@
 //! example of each distribution function the renderer has.
 
 use crate::material::{
-    Bsdf, Component, EnumChoice, Input, Material, Parameter, ParameterValue, ScatterMode, Surface,
-    Value,
+    Bsdf, Component, EnumChoice, Function, FunctionType, Input, Material, Parameter,
+    ParameterValue, ScatterMode, Surface, Value,
 };
 
 fn constant(v: f32) -> Input {
@@ -38,7 +38,7 @@ fn material(scattering: Bsdf) -> Material {
 }
 
 /// The names of the built-in materials, in the order `builtin` knows them.
-pub const NAMES: [&str; 24] = [
+pub const NAMES: [&str; 28] = [
     "furnace-diffuse",
     "furnace-specular",
     "furnace-glass",
@@ -63,6 +63,10 @@ pub const NAMES: [&str; 24] = [
     "lacquer",
     "measured-curve",
     "coated",
+    "thin-film",
+    "brushed",
+    "measured-curve-layer",
+    "textured",
 ];
 
 /// A built-in material by name.
@@ -360,6 +364,82 @@ pub fn builtin(name: &str) -> Option<Material> {
             }),
         }),
         "coated" => coated(),
+        // thin_film (21.4): a soap-like film of 380 nm over a Fresnel-
+        // layered coat on a dark base: the coat's reflection shows
+        // interference colours that change towards grazing angles.
+        "thin-film" => {
+            let mut m = material(Bsdf::ThinFilm {
+                thickness: parameter("thickness"),
+                ior: constant(1.33),
+                base: Box::new(Bsdf::FresnelLayer {
+                    normal: None,
+                    ior: constant(1.5),
+                    weight: constant(1.0),
+                    layer: Box::new(Bsdf::Specular {
+                        tint: constant(1.0),
+                        mode: ScatterMode::ScatterReflect,
+                    }),
+                    base: Box::new(Bsdf::DiffuseReflection {
+                        tint: rgb(0.02, 0.02, 0.03),
+                        roughness: constant(0.0),
+                    }),
+                }),
+            });
+            m.parameters = vec![Parameter {
+                display_name: Some("Film thickness (nm)".to_string()),
+                range: Some([0.0, 1200.0]),
+                ..Parameter::new("thickness", Value::Float(380.0))
+            }];
+            m
+        }
+        // tangent_u (21.1.5): brushed copper, anisotropic GGX rough along
+        // the texture's u direction (around the ball) and smooth along v.
+        "brushed" => material(Bsdf::FresnelFactor {
+            ior: rgb(0.2, 0.92, 1.1),
+            extinction_coefficient: rgb(3.9, 2.45, 2.14),
+            base: Box::new(Bsdf::MicrofacetGgxSmith {
+                tangent_u: Some(Input::Function {
+                    function: "along_u".to_string(),
+                }),
+                tint: constant(1.0),
+                roughness_u: constant(0.4),
+                roughness_v: Some(constant(0.05)),
+                mode: ScatterMode::ScatterReflect,
+            }),
+        })
+        .with_functions(vec![Function {
+            name: "along_u".to_string(),
+            returns: FunctionType::Float3,
+            body: "return state.texture_tangent_u;".to_string(),
+        }]),
+        // measured_curve_layer (21.5.2): a glossy coat whose weight rises
+        // along a measured curve, over a blue diffuse base.
+        "measured-curve-layer" => material(Bsdf::ColorMeasuredCurveLayer {
+            normal: None,
+            curve_values: vec![
+                rgb(0.04, 0.05, 0.06),
+                rgb(0.05, 0.06, 0.08),
+                rgb(0.1, 0.12, 0.15),
+                rgb(0.35, 0.4, 0.45),
+                rgb(1.0, 1.0, 1.0),
+            ],
+            weight: constant(1.0),
+            layer: Box::new(Bsdf::MicrofacetGgxSmith {
+                tangent_u: None,
+                tint: constant(1.0),
+                roughness_u: constant(0.1),
+                roughness_v: None,
+                mode: ScatterMode::ScatterReflect,
+            }),
+            base: Box::new(Bsdf::DiffuseReflection {
+                tint: rgb(0.1, 0.25, 0.7),
+                roughness: constant(0.0),
+            }),
+        }),
+        // Inputs as functions of the shading state and geometry.normal
+        // (13.1): a checker in texture space under a rippled clear coat
+        // whose own normal (21.5.2) stays smooth.
+        "textured" => textured(),
         _ => return None,
     })
 }
@@ -465,4 +545,73 @@ fn coated() -> Material {
         },
     ];
     m
+}
+
+/// A checker in texture space (a function of `state.texture_coordinate`)
+/// under a clear coat; the shading normal ripples along v, the coat's
+/// layer normal is the smooth geometric one.
+fn textured() -> Material {
+    let mut m = material(Bsdf::FresnelLayer {
+        normal: Some(Input::Function {
+            function: "smooth".to_string(),
+        }),
+        ior: constant(1.5),
+        weight: constant(1.0),
+        layer: Box::new(Bsdf::MicrofacetGgxSmith {
+            tangent_u: None,
+            tint: constant(1.0),
+            roughness_u: constant(0.05),
+            roughness_v: None,
+            mode: ScatterMode::ScatterReflect,
+        }),
+        base: Box::new(Bsdf::DiffuseReflection {
+            tint: Input::Function {
+                function: "checker".to_string(),
+            },
+            roughness: constant(0.0),
+        }),
+    });
+    m.geometry.normal = Some(Input::Function {
+        function: "ripple".to_string(),
+    });
+    m.functions = vec![
+        Function {
+            name: "checker".to_string(),
+            returns: FunctionType::Color,
+            body: "let cell = floor(state.texture_coordinate.xy * vec2<f32>(16.0, 8.0));
+    if (i32(cell.x + cell.y) & 1) == 0 { return params[0].xyz; }
+    return params[1].xyz;"
+                .to_string(),
+        },
+        Function {
+            name: "ripple".to_string(),
+            returns: FunctionType::Float3,
+            body: "return state.geometry_normal
+        + 0.2 * sin(60.0 * state.texture_coordinate.y) * state.texture_tangent_v;"
+                .to_string(),
+        },
+        Function {
+            name: "smooth".to_string(),
+            returns: FunctionType::Float3,
+            body: "return state.geometry_normal;".to_string(),
+        },
+    ];
+    m.parameters = vec![
+        Parameter {
+            display_name: Some("Checker A".to_string()),
+            ..Parameter::new("checker_a", Value::Color([0.8, 0.75, 0.6]))
+        },
+        Parameter {
+            display_name: Some("Checker B".to_string()),
+            ..Parameter::new("checker_b", Value::Color([0.05, 0.15, 0.4]))
+        },
+    ];
+    m
+}
+
+impl Material {
+    fn with_functions(mut self, functions: Vec<Function>) -> Material {
+        self.functions = functions;
+        self
+    }
 }
