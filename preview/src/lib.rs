@@ -13,6 +13,7 @@ pub mod codegen;
 pub mod environment;
 pub mod gltf_mesh;
 pub mod material;
+pub mod measured;
 pub mod output;
 pub mod probe;
 pub mod reference;
