@@ -499,8 +499,8 @@ pub(crate) mod tests {
                     let ph = ang(p, np, PI);
                     // Mirror direction of `out` against `in`: cos of the angle.
                     let c = ti.cos() * to.cos() - ti.sin() * to.sin() * ph.cos();
-                    let lobe = 0.8 * ((c - 1.0) * 6.0).exp();
-                    let base = 0.12;
+                    let lobe = 0.5 * ((c - 1.0) * 6.0).exp();
+                    let base = 0.1;
                     if rgb {
                         v.extend([base + lobe, 0.5 * base + lobe, 0.25 * base + 0.5 * lobe]);
                     } else {

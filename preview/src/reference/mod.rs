@@ -43,6 +43,7 @@ pub mod combiners;
 pub mod diffuse;
 pub mod fresnel;
 pub mod glossy;
+pub mod measured;
 pub mod microfacet;
 pub mod specular;
 pub mod ward;
