@@ -35,12 +35,13 @@ pub fn evaluate(
     pdf: &str,
     pairs: &[([f32; 3], [f32; 3])],
 ) -> Result<Vec<Evaluated>, String> {
-    evaluate_with(gpu, "", eval, pdf, pairs)
+    evaluate_with(gpu, "", None, eval, pdf, pairs)
 }
 
 fn evaluate_with(
     gpu: &Gpu,
     prefix: &str,
+    data: Option<&[f32]>,
     eval: &str,
     pdf: &str,
     pairs: &[([f32; 3], [f32; 3])],
@@ -61,7 +62,7 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
         .iter()
         .flat_map(|(wo, wi)| [[wo[0], wo[1], wo[2], 0.0], [wi[0], wi[1], wi[2], 0.0]])
         .collect();
-    let out = run(gpu, prefix, &kernel, &inputs, pairs.len(), 1)?;
+    let out = run(gpu, prefix, data, &kernel, &inputs, pairs.len(), 1)?;
     Ok(out
         .iter()
         .map(|v| Evaluated {
@@ -79,12 +80,13 @@ pub fn sample(
     sample: &str,
     inputs: &[([f32; 3], [f32; 3])],
 ) -> Result<Vec<Sampled>, String> {
-    sample_with(gpu, "", sample, inputs)
+    sample_with(gpu, "", None, sample, inputs)
 }
 
 fn sample_with(
     gpu: &Gpu,
     prefix: &str,
+    data: Option<&[f32]>,
     sample: &str,
     inputs: &[([f32; 3], [f32; 3])],
 ) -> Result<Vec<Sampled>, String> {
@@ -109,7 +111,7 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
         .iter()
         .flat_map(|(wo, u)| [[wo[0], wo[1], wo[2], 0.0], [u[0], u[1], u[2], 0.0]])
         .collect();
-    let out = run(gpu, prefix, &kernel, &flat, inputs.len(), 2)?;
+    let out = run(gpu, prefix, data, &kernel, &flat, inputs.len(), 2)?;
     Ok(out
         .chunks(2)
         .map(|pair| Sampled {
@@ -159,7 +161,7 @@ fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
     return pdf / total;
 }";
     let prefix = format!("{generated}\n{helpers}");
-    evaluate_with(gpu, &prefix, eval, pdf, pairs)
+    evaluate_with(gpu, &prefix, None, eval, pdf, pairs)
 }
 
 /// Samples of lobe `lobe` of `material`'s generated code
@@ -175,23 +177,63 @@ pub fn sample_material(
     sample_with(
         gpu,
         &generated,
+        None,
         &format!("lobe_sample({lobe}u, wo, u, material_ior())"),
         inputs,
     )
 }
 
+/// As [`evaluate`], with `shaders/measured.wgsl` and `data` bound as its
+/// `measured_data` buffer; `prefix` is WGSL put before the kernel (e.g. a
+/// function returning the `MeasuredTable` that `eval` and `pdf` pass).
+pub fn evaluate_measured(
+    gpu: &Gpu,
+    data: &[f32],
+    prefix: &str,
+    eval: &str,
+    pdf: &str,
+    pairs: &[([f32; 3], [f32; 3])],
+) -> Result<Vec<Evaluated>, String> {
+    evaluate_with(gpu, prefix, Some(data), eval, pdf, pairs)
+}
+
+/// As [`sample`], with `shaders/measured.wgsl` and `data` as for
+/// [`evaluate_measured`].
+pub fn sample_measured(
+    gpu: &Gpu,
+    data: &[f32],
+    prefix: &str,
+    sample: &str,
+    inputs: &[([f32; 3], [f32; 3])],
+) -> Result<Vec<Sampled>, String> {
+    sample_with(gpu, prefix, Some(data), sample, inputs)
+}
+
 /// Runs `kernel`, with df.wgsl and then `prefix` (e.g. a material's
 /// generated code) before it, over `count` items writing `per_item` vec4s
-/// each.
+/// each. With `data`, measured.wgsl comes after df.wgsl and `data` is its
+/// `measured_data` (binding 2).
 fn run(
     gpu: &Gpu,
     prefix: &str,
+    data: Option<&[f32]>,
     kernel: &str,
     inputs: &[[f32; 4]],
     count: usize,
     per_item: usize,
 ) -> Result<Vec<[f32; 4]>, String> {
-    let source = format!("{}\n{prefix}\n{kernel}", include_str!("shaders/df.wgsl"));
+    let measured = if data.is_some() {
+        concat!(
+            "@group(0) @binding(2) var<storage, read> measured_data: array<f32>;\n",
+            include_str!("shaders/measured.wgsl")
+        )
+    } else {
+        ""
+    };
+    let source = format!(
+        "{}\n{measured}\n{prefix}\n{kernel}",
+        include_str!("shaders/df.wgsl")
+    );
     crate::shader::validate(&source)?;
     let device = &gpu.device;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -218,19 +260,35 @@ fn run(
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     });
+    // A storage buffer may not be empty: one float stands in for no data.
+    let table = data.map(|d| {
+        let contents: &[f32] = if d.is_empty() { &[0.0] } else { d };
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("probe measured data"),
+            contents: bytemuck::cast_slice(contents),
+            usage: wgpu::BufferUsages::STORAGE,
+        })
+    });
+    let mut entries = vec![
+        wgpu::BindGroupEntry {
+            binding: 0,
+            resource: input.as_entire_binding(),
+        },
+        wgpu::BindGroupEntry {
+            binding: 1,
+            resource: output.as_entire_binding(),
+        },
+    ];
+    if let Some(table) = &table {
+        entries.push(wgpu::BindGroupEntry {
+            binding: 2,
+            resource: table.as_entire_binding(),
+        });
+    }
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("probe"),
         layout: &pipeline.get_bind_group_layout(0),
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: input.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: output.as_entire_binding(),
-            },
-        ],
+        entries: &entries,
     });
     let mut encoder = device.create_command_encoder(&Default::default());
     {
