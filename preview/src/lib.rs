@@ -14,6 +14,7 @@ pub mod codegen;
 pub mod environment;
 pub mod gltf_mesh;
 pub mod material;
+pub mod measured;
 pub mod output;
 pub mod panel;
 pub mod probe;

@@ -903,6 +903,7 @@ fn evaluate_weights(gpu: &Gpu, material: &Material, wo: Vec3) -> Vec<[f32; 3]> {
             let found = mdl_preview::probe::evaluate_with_prefix(
                 gpu,
                 &generated,
+                None,
                 &format!("lobe_weight({lobe}u, wo.z)"),
                 "0.0",
                 &[(array(wo), array(wo))],
