@@ -3,8 +3,8 @@
 //! example of each distribution function the renderer has.
 
 use crate::material::{
-    Bsdf, Component, EnumChoice, Function, FunctionType, Input, Material, Parameter,
-    ParameterValue, ScatterMode, Surface, Value,
+    Bsdf, Component, Edf, Emission, EnumChoice, Function, FunctionType, Input, IntensityMode,
+    Material, Parameter, ParameterValue, ScatterMode, Surface, Value,
 };
 
 fn constant(v: f32) -> Input {
@@ -38,7 +38,7 @@ fn material(scattering: Bsdf) -> Material {
 }
 
 /// The names of the built-in materials, in the order `builtin` knows them.
-pub const NAMES: [&str; 28] = [
+pub const NAMES: [&str; 31] = [
     "furnace-diffuse",
     "furnace-specular",
     "furnace-glass",
@@ -67,6 +67,9 @@ pub const NAMES: [&str; 28] = [
     "brushed",
     "measured-curve-layer",
     "textured",
+    "measured",
+    "spot-light",
+    "ies-light",
 ];
 
 /// A built-in material by name.
@@ -440,6 +443,38 @@ pub fn builtin(name: &str) -> Option<Material> {
         // (13.1): a checker in texture space under a rippled clear coat
         // whose own normal (21.5.2) stays smooth.
         "textured" => textured(),
+        // measured_bsdf (21.1.4): a measurement made in code from the
+        // reference GGX (roughness 0.3, copper), so that it needs no file.
+        "measured" => material(Bsdf::MeasuredBsdf {
+            measurement: "builtin:tabulated-ggx".to_string(),
+            multiplier: constant(1.0),
+            mode: ScatterMode::ScatterReflect,
+        }),
+        // spot_edf (21.2) oriented along the shading normal: a sphere
+        // glowing brightest where it faces the viewer, over a grey diffuse
+        // surface.
+        "spot-light" => emitting(
+            Edf::Spot {
+                exponent: 4.0,
+                spread: std::f32::consts::FRAC_PI_2,
+                global_distribution: false,
+                global_frame: None,
+            },
+            rgb(4.0, 3.2, 2.4),
+        ),
+        // measured_edf (21.2): the built-in downlight profile (cos⁴ from
+        // its axis), its axis turned to point down (-y) by the global
+        // frame.
+        "ies-light" => emitting(
+            Edf::Measured {
+                profile: "builtin:downlight".to_string(),
+                multiplier: 0.003,
+                global_distribution: true,
+                global_frame: Some([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]]),
+                tangent_u: None,
+            },
+            constant(1.0),
+        ),
         _ => return None,
     })
 }
@@ -614,4 +649,18 @@ impl Material {
         self.functions = functions;
         self
     }
+}
+
+/// A grey diffuse material that emits `intensity` by `edf`.
+fn emitting(edf: Edf, intensity: Input) -> Material {
+    let mut m = material(Bsdf::DiffuseReflection {
+        tint: constant(0.5),
+        roughness: constant(0.0),
+    });
+    m.surface.emission = Some(Emission {
+        emission: edf,
+        intensity,
+        mode: IntensityMode::IntensityRadiantExitance,
+    });
+    m
 }

@@ -13,7 +13,9 @@
 
 use std::fmt::Write;
 
-use crate::material::{Bsdf, Function, FunctionType, Input, Material, ScatterMode, Value};
+use crate::material::{
+    Bsdf, Edf, Function, FunctionType, Input, Material, Resource, ScatterMode, Value,
+};
 
 /// One elemental distribution function of the flattened tree.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,6 +66,10 @@ pub enum LobeKind {
         roughness_u: String,
         roughness_v: String,
     },
+    /// `measured_bsdf` (21.1.4): `table` is the WGSL `MeasuredTable` value.
+    Measured {
+        table: String,
+    },
 }
 
 impl LobeKind {
@@ -82,6 +88,7 @@ impl LobeKind {
             | LobeKind::Specular { tint, .. }
             | LobeKind::Microfacet { tint, .. }
             | LobeKind::Glossy { tint, .. } => tint,
+            LobeKind::Measured { .. } => "vec3<f32>(1.0)",
         }
     }
 
@@ -104,6 +111,7 @@ impl LobeKind {
                 roughness_u,
                 roughness_v,
             } => format!("{function}_eval({tint}, {roughness_u}, {roughness_v}, wo, wi)"),
+            LobeKind::Measured { table } => format!("measured_bsdf_eval({table}, wo, wi)"),
         }
     }
 
@@ -121,6 +129,7 @@ impl LobeKind {
                 roughness_v,
                 ..
             } => format!("{function}_pdf({roughness_u}, {roughness_v}, wo, wi)"),
+            LobeKind::Measured { table } => format!("measured_bsdf_pdf({table}, wo, wi)"),
         }
     }
 
@@ -144,6 +153,7 @@ impl LobeKind {
                 roughness_u,
                 roughness_v,
             } => format!("{function}_sample({tint}, {roughness_u}, {roughness_v}, wo, u)"),
+            LobeKind::Measured { table } => format!("measured_bsdf_sample({table}, wo, u)"),
         }
     }
 }
@@ -194,6 +204,30 @@ fn shading_local(m: mat3x3<f32>, v: vec3<f32>) -> vec3<f32> {
     return frame_to_local(shading_basis, m * v);
 }";
 
+/// The headers of the measured data (`resources.rs`): a measurement's
+/// table with the material's multiplier, a profile's lookup.
+const MEASURED_HEADERS: &str = "fn measured_word(index: u32, slot: u32) -> u32 {
+    return bitcast<u32>(measured_data[8u * index + slot]);
+}
+fn measured_table(index: u32, multiplier: f32) -> MeasuredTable {
+    return MeasuredTable(measured_word(index, 0u), multiplier, measured_word(index, 2u), measured_word(index, 3u),
+        measured_word(index, 4u), measured_word(index, 5u), measured_word(index, 6u), measured_word(index, 7u));
+}
+fn measured_profile(index: u32, dir: vec3<f32>) -> f32 {
+    return light_profile_eval(measured_word(index, 0u), measured_word(index, 1u), measured_word(index, 2u), dir);
+}
+// Albedo at normal incidence, scaled as the lobe is: the albedo AOV.
+fn measured_bsdf_albedo(table: MeasuredTable) -> vec3<f32> {
+    var a = vec3<f32>(0.0);
+    if table.reflection_n_theta > 0u {
+        a += measured_part_albedo(measured_reflection(table), 0.0);
+    }
+    if table.transmission_n_theta > 0u {
+        a += measured_part_albedo(measured_transmission(table), 0.0);
+    }
+    return measured_scale(table, 0.0) * a;
+}";
+
 /// The WGSL that the integrator includes for `material`.
 pub fn material_wgsl(material: &Material) -> Result<String, String> {
     material.check_parameters()?;
@@ -213,9 +247,15 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         }
         None => (0, front_count),
     };
-    let emission_of = |surface: &crate::material::Surface| match &surface.emission {
-        Some(emission) => color(material, &emission.intensity),
-        None => Ok("vec3<f32>(0.0)".to_string()),
+    let emission_of = |surface: &crate::material::Surface| -> Result<String, String> {
+        match &surface.emission {
+            Some(emission) => Ok(format!(
+                "({} * {})",
+                color(material, &emission.intensity)?,
+                edf_value(material, &emission.emission)?
+            )),
+            None => Ok("vec3<f32>(0.0)".to_string()),
+        }
     };
     let emission = emission_of(&material.surface)?;
     let back_emission = match back {
@@ -240,6 +280,9 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     )
     .unwrap();
     writeln!(out, "{SHADING_STATE}").unwrap();
+    if !material.resources().is_empty() {
+        writeln!(out, "{MEASURED_HEADERS}").unwrap();
+    }
     for function in &material.functions {
         let returns = match function.returns {
             FunctionType::Float => "f32",
@@ -271,8 +314,10 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
             .to_string(),
         "fn lobe_eta() -> f32 { if lobe_eta_now > 0.0 { return lobe_eta_now; } return material_ior_value(); }"
             .to_string(),
+        // The radiance towards `to_viewer` (world space) per unit area of
+        // power (the integrator divides by the area in power mode).
         format!(
-            "fn material_emission(back: bool) -> vec3<f32> {{ if back {{ return {back_emission}; }} return {emission}; }}"
+            "fn material_emission(back: bool, to_viewer: vec3<f32>) -> vec3<f32> {{ if back {{ return {back_emission}; }} return {emission}; }}"
         ),
         format!(
             "fn material_absorption() -> vec3<f32> {{ return max({absorption}, vec3<f32>(0.0)); }}"
@@ -295,12 +340,15 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
             Some(factor) => format!(" let wi = s.wi; s.weight *= {factor};"),
             None => String::new(),
         };
+        let kind_tint = match &lobe.kind {
+            LobeKind::Measured { table } => format!("measured_bsdf_albedo({table})"),
+            kind => kind.tint().to_string(),
+        };
         let tint = match &lobe.factor {
             Some(factor) => format!(
-                "let wo = vec3<f32>(0.0, 0.0, 1.0); let wi = wo; return ({factor}) * {};",
-                lobe.kind.tint()
+                "let wo = vec3<f32>(0.0, 0.0, 1.0); let wi = wo; return ({factor}) * {kind_tint};"
             ),
-            None => format!("return {};", lobe.kind.tint()),
+            None => format!("return {kind_tint};"),
         };
         let frame = if lobe.normal.is_some() || lobe.tangent.is_some() {
             format!(
@@ -644,6 +692,25 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
         Bsdf::Tint { tint, base } => {
             let tint = clamp01(color(material, tint)?);
             flatten(material, base, &context.weighted(&tint))?
+        }
+        Bsdf::MeasuredBsdf {
+            measurement,
+            multiplier,
+            mode,
+        } => {
+            let index = resource_index(
+                material,
+                &Resource::Measurement {
+                    path: measurement.clone(),
+                    mode: *mode,
+                },
+            )?;
+            lobe(LobeKind::Measured {
+                table: format!(
+                    "measured_table({index}u, max({}, 0.0))",
+                    scalar(material, multiplier)?
+                ),
+            })
         }
         Bsdf::ThinFilm {
             thickness,
@@ -1027,6 +1094,94 @@ fn scalar(material: &Material, input: &Input) -> Result<String, String> {
                 | crate::material::ParameterValue::Enum { .. } => format!("params[{index}].x"),
             }
         }
+    })
+}
+
+/// The index of `resource` in the material's measured data.
+fn resource_index(material: &Material, resource: &Resource) -> Result<usize, String> {
+    material
+        .resources()
+        .iter()
+        .position(|r| r == resource)
+        .ok_or_else(|| format!("no measured data for {resource:?}"))
+}
+
+/// `e(ω)` of an EDF (21.2) towards `to_viewer`, an `f32` or `vec3<f32>`
+/// WGSL expression (radiance per unit intensity).
+fn edf_value(material: &Material, edf: &Edf) -> Result<String, String> {
+    // The direction in the distribution's frame: the global one (columns
+    // x, y, z in world space; its transpose takes world to local) or the
+    // shading frame.
+    let in_frame = |global: bool, frame: &Option<[[f32; 3]; 3]>, local: String| {
+        if global {
+            let [x, y, z] = frame.unwrap_or([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+            let v = |c: [f32; 3]| {
+                format!(
+                    "vec3<f32>({}, {}, {})",
+                    float(c[0]),
+                    float(c[1]),
+                    float(c[2])
+                )
+            };
+            format!(
+                "frame_to_local(mat3x3<f32>({}, {}, {}), to_viewer)",
+                v(x),
+                v(y),
+                v(z)
+            )
+        } else {
+            local
+        }
+    };
+    Ok(match edf {
+        Edf::Black => "0.0".to_string(),
+        Edf::Diffuse => "(1.0 / PI)".to_string(),
+        Edf::Spot {
+            exponent,
+            spread,
+            global_distribution,
+            global_frame,
+        } => format!(
+            "spot_edf({}, {}, {})",
+            in_frame(
+                *global_distribution,
+                global_frame,
+                "frame_to_local(shading_basis, to_viewer)".to_string()
+            ),
+            float(*exponent),
+            float(*spread)
+        ),
+        Edf::Measured {
+            profile,
+            multiplier,
+            global_distribution,
+            global_frame,
+            tangent_u,
+        } => {
+            let index = resource_index(
+                material,
+                &Resource::Profile {
+                    path: profile.clone(),
+                },
+            )?;
+            let local = match tangent_u {
+                Some(tangent) => format!(
+                    "frame_to_local(lobe_frame(shading_basis[2], {}), to_viewer)",
+                    color(material, tangent)?
+                ),
+                None => "frame_to_local(shading_basis, to_viewer)".to_string(),
+            };
+            format!(
+                "({} * measured_profile({index}u, {}))",
+                float(*multiplier),
+                in_frame(*global_distribution, global_frame, local)
+            )
+        }
+        Edf::Tint { tint, base } => format!(
+            "({} * {})",
+            clamp01(color(material, tint)?),
+            edf_value(material, base)?
+        ),
     })
 }
 

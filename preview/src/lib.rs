@@ -20,6 +20,7 @@ pub mod panel;
 pub mod probe;
 pub mod reference;
 pub mod render;
+pub mod resources;
 pub mod scene;
 pub mod shader;
 mod vector;

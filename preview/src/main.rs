@@ -154,7 +154,13 @@ impl SceneArgs {
             (None, Some(path)) => {
                 let text = std::fs::read_to_string(path)
                     .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
-                Material::from_json(&text).map_err(|error| format!("{}: {error}", path.display()))
+                let mut material = Material::from_json(&text)
+                    .map_err(|error| format!("{}: {error}", path.display()))?;
+                // Measured data is found beside the material's file.
+                if let Some(directory) = path.parent() {
+                    material.resolve_resource_paths(directory);
+                }
+                Ok(material)
             }
             (None, None) => Err("name a --builtin or a --material".to_string()),
         }

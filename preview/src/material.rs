@@ -51,14 +51,70 @@ pub struct Surface {
     pub emission: Option<Emission>,
 }
 
-/// `material_emission` (13.1) with a `diffuse_edf` (21.2): the surface
-/// emits `intensity`, as radiance or, with `power`, as radiant exitance
-/// spread over the hemisphere.
+/// `material_emission` (13.1): the surface emits the radiance `intensity
+/// · e(ω)` towards `ω`, `e` the EDF's distribution (21.2), divided by the
+/// object's area in `intensity_power` mode.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Emission {
+    #[serde(default)]
+    pub emission: Edf,
     pub intensity: Input,
     #[serde(default)]
     pub mode: IntensityMode,
+}
+
+/// An emission distribution function (21.2) and its `tint` (21.4). `e(ω)`
+/// is radiance per unit intensity: `1/π` for `diffuse_edf`, so that its
+/// radiant exitance is the intensity.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Edf {
+    /// `edf()`: emits nothing.
+    Black,
+    /// `diffuse_edf()`: the same radiance in every direction.
+    #[default]
+    Diffuse,
+    /// `spot_edf(exponent, spread, global_distribution, global_frame)`:
+    /// `e = (n + 1) / (2π (1 − cos spread)) · s^n` within the cone of
+    /// half-angle `spread` about the distribution's +z, `s` the cosine to
+    /// the axis rescaled from [cos spread, 1] to [0, 1]: the distribution
+    /// integrates to 1 over the cone.
+    Spot {
+        exponent: f32,
+        #[serde(default = "pi")]
+        spread: f32,
+        #[serde(default = "yes")]
+        global_distribution: bool,
+        /// The distribution's frame in world space, as columns (x, y, z);
+        /// the identity when absent.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        global_frame: Option<[[f32; 3]; 3]>,
+    },
+    /// `measured_edf(profile, multiplier, global_distribution,
+    /// global_frame, tangent_u)`: `e = multiplier · I(θ, φ)`, the light
+    /// profile's intensity (an IES file; `builtin:NAME` for one made in
+    /// code), its axis the distribution's +z.
+    Measured {
+        profile: String,
+        #[serde(default = "unit")]
+        multiplier: f32,
+        #[serde(default = "yes")]
+        global_distribution: bool,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        global_frame: Option<[[f32; 3]; 3]>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        tangent_u: Option<Input>,
+    },
+    /// `tint(color, edf)` (21.4).
+    Tint { tint: Input, base: Box<Edf> },
+}
+
+fn pi() -> f32 {
+    std::f32::consts::PI
+}
+
+fn unit() -> f32 {
+    1.0
 }
 
 /// `intensity_mode` (13.1).
@@ -70,19 +126,43 @@ pub enum IntensityMode {
     IntensityPower,
 }
 
-/// `material_volume` (13.1): light travelling inside a closed object that
-/// is not thin-walled loses `exp(-absorption_coefficient * distance)` per
-/// channel (Beer-Lambert), distances in scene units. Scattering inside
-/// the volume (`scattering_coefficient`, the `vdf`) is not rendered yet.
+/// `material_volume` (13.1) inside a closed object that is not
+/// thin-walled: light is absorbed with `absorption_coefficient` and
+/// scattered with `scattering_coefficient` per unit distance (per
+/// channel; distances in scene units), the directions of the scattered
+/// light by the VDF.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Volume {
+    #[serde(default = "zero")]
     pub absorption_coefficient: Input,
+    #[serde(default = "zero")]
+    pub scattering_coefficient: Input,
+    #[serde(default)]
+    pub scattering: Vdf,
+}
+
+/// `anisotropic_vdf(directional_bias)` (21.3); `vdf()` is isotropic.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Vdf {
+    /// The Henyey-Greenstein asymmetry in [-1, 1]: 0 isotropic, 1 forward.
+    #[serde(default = "zero")]
+    pub directional_bias: Input,
+}
+
+impl Default for Vdf {
+    fn default() -> Self {
+        Vdf {
+            directional_bias: Input::Constant(Value::Float(0.0)),
+        }
+    }
 }
 
 impl Default for Volume {
     fn default() -> Self {
         Volume {
             absorption_coefficient: Input::Constant(Value::Float(0.0)),
+            scattering_coefficient: Input::Constant(Value::Float(0.0)),
+            scattering: Vdf::default(),
         }
     }
 }
@@ -265,6 +345,16 @@ pub enum Bsdf {
         thickness: Input,
         ior: Input,
         base: Box<Bsdf>,
+    },
+    /// `measured_bsdf` (21.1.4): the BSDF measured in an MBSDF file
+    /// (Appendix B; `builtin:NAME` for one made in code), scaled by
+    /// `multiplier` up to an albedo of one.
+    MeasuredBsdf {
+        measurement: String,
+        #[serde(default = "one")]
+        multiplier: Input,
+        #[serde(default)]
+        mode: ScatterMode,
     },
     /// `measured_curve_factor` (21.4): `base` times a reflectance curve
     /// measured at equally spaced angles from 0 to π/2 (at most 16
@@ -707,6 +797,8 @@ impl Material {
     fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
         visit(&self.ior);
         visit(&self.volume.absorption_coefficient);
+        visit(&self.volume.scattering_coefficient);
+        visit(&self.volume.scattering.directional_bias);
         visit(&self.geometry.cutout_opacity);
         if let Some(normal) = &self.geometry.normal {
             visit(normal);
@@ -715,12 +807,172 @@ impl Material {
             surface.scattering.visit_inputs(visit);
             if let Some(emission) = &surface.emission {
                 visit(&emission.intensity);
+                emission.emission.visit_inputs(visit);
+            }
+        }
+    }
+
+    /// The measured data the material reads, each once, in the order the
+    /// shader's table of measured data holds them.
+    pub fn resources(&self) -> Vec<Resource> {
+        let mut found = Vec::new();
+        for surface in std::iter::once(&self.surface).chain(self.backface.as_ref()) {
+            surface.scattering.visit(&mut |bsdf| {
+                if let Bsdf::MeasuredBsdf {
+                    measurement, mode, ..
+                } = bsdf
+                {
+                    found.push(Resource::Measurement {
+                        path: measurement.clone(),
+                        mode: *mode,
+                    });
+                }
+            });
+            let mut edf = surface.emission.as_ref().map(|e| &e.emission);
+            while let Some(current) = edf {
+                edf = match current {
+                    Edf::Measured { profile, .. } => {
+                        found.push(Resource::Profile {
+                            path: profile.clone(),
+                        });
+                        None
+                    }
+                    Edf::Tint { base, .. } => Some(base),
+                    _ => None,
+                };
+            }
+        }
+        let mut unique = Vec::new();
+        for resource in found {
+            if !unique.contains(&resource) {
+                unique.push(resource);
+            }
+        }
+        unique
+    }
+
+    /// Relative paths of measured data made relative to `directory` (the
+    /// JSON file's), as the compiler will resolve them (24.1.3 resolves a
+    /// relative resource path against the module's directory).
+    pub fn resolve_resource_paths(&mut self, directory: &std::path::Path) {
+        let resolve = |path: &mut String| {
+            if !path.starts_with("builtin:") && std::path::Path::new(path.as_str()).is_relative() {
+                *path = directory.join(path.as_str()).to_string_lossy().into_owned();
+            }
+        };
+        for surface in std::iter::once(&mut self.surface).chain(self.backface.as_mut()) {
+            surface.scattering.visit_mut(&mut |bsdf| {
+                if let Bsdf::MeasuredBsdf { measurement, .. } = bsdf {
+                    resolve(measurement);
+                }
+            });
+            let mut edf = surface.emission.as_mut().map(|e| &mut e.emission);
+            while let Some(current) = edf {
+                edf = match current {
+                    Edf::Measured { profile, .. } => {
+                        resolve(profile);
+                        None
+                    }
+                    Edf::Tint { base, .. } => Some(base),
+                    _ => None,
+                };
             }
         }
     }
 }
 
+/// A file of measured data that a material reads (or `builtin:NAME`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Resource {
+    /// An MBSDF file (Appendix B), read for a scatter mode.
+    Measurement { path: String, mode: ScatterMode },
+    /// An IES light profile.
+    Profile { path: String },
+}
+
+impl Edf {
+    fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
+        match self {
+            Edf::Measured {
+                tangent_u: Some(tangent),
+                ..
+            } => visit(tangent),
+            Edf::Tint { tint, base } => {
+                visit(tint);
+                base.visit_inputs(visit);
+            }
+            _ => {}
+        }
+    }
+}
+
 impl Bsdf {
+    /// The nodes below this one's children.
+    fn children(&self) -> Vec<&Bsdf> {
+        match self {
+            Bsdf::Tint { base, .. }
+            | Bsdf::ThinFilm { base, .. }
+            | Bsdf::FresnelFactor { base, .. }
+            | Bsdf::DirectionalFactor { base, .. }
+            | Bsdf::MeasuredCurveFactor { base, .. } => vec![base],
+            Bsdf::NormalizedMix { components }
+            | Bsdf::ClampedMix { components }
+            | Bsdf::ColorNormalizedMix { components }
+            | Bsdf::ColorClampedMix { components } => {
+                components.iter().map(|c| &c.component).collect()
+            }
+            Bsdf::WeightedLayer { layer, base, .. }
+            | Bsdf::ColorWeightedLayer { layer, base, .. }
+            | Bsdf::FresnelLayer { layer, base, .. }
+            | Bsdf::ColorFresnelLayer { layer, base, .. }
+            | Bsdf::CustomCurveLayer { layer, base, .. }
+            | Bsdf::ColorCustomCurveLayer { layer, base, .. }
+            | Bsdf::MeasuredCurveLayer { layer, base, .. }
+            | Bsdf::ColorMeasuredCurveLayer { layer, base, .. } => vec![layer, base],
+            _ => Vec::new(),
+        }
+    }
+
+    fn children_mut(&mut self) -> Vec<&mut Bsdf> {
+        match self {
+            Bsdf::Tint { base, .. }
+            | Bsdf::ThinFilm { base, .. }
+            | Bsdf::FresnelFactor { base, .. }
+            | Bsdf::DirectionalFactor { base, .. }
+            | Bsdf::MeasuredCurveFactor { base, .. } => vec![base],
+            Bsdf::NormalizedMix { components }
+            | Bsdf::ClampedMix { components }
+            | Bsdf::ColorNormalizedMix { components }
+            | Bsdf::ColorClampedMix { components } => {
+                components.iter_mut().map(|c| &mut c.component).collect()
+            }
+            Bsdf::WeightedLayer { layer, base, .. }
+            | Bsdf::ColorWeightedLayer { layer, base, .. }
+            | Bsdf::FresnelLayer { layer, base, .. }
+            | Bsdf::ColorFresnelLayer { layer, base, .. }
+            | Bsdf::CustomCurveLayer { layer, base, .. }
+            | Bsdf::ColorCustomCurveLayer { layer, base, .. }
+            | Bsdf::MeasuredCurveLayer { layer, base, .. }
+            | Bsdf::ColorMeasuredCurveLayer { layer, base, .. } => vec![layer, base],
+            _ => Vec::new(),
+        }
+    }
+
+    /// Every node of the tree, parents before children.
+    fn visit(&self, visit: &mut impl FnMut(&Bsdf)) {
+        visit(self);
+        for child in self.children() {
+            child.visit(visit);
+        }
+    }
+
+    fn visit_mut(&mut self, visit: &mut impl FnMut(&mut Bsdf)) {
+        visit(self);
+        for child in self.children_mut() {
+            child.visit_mut(visit);
+        }
+    }
+
     fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
         fn optional(input: &Option<Input>, visit: &mut dyn FnMut(&Input)) {
             if let Some(input) = input {
@@ -790,6 +1042,7 @@ impl Bsdf {
                 visit(tint);
                 base.visit_inputs(visit);
             }
+            Bsdf::MeasuredBsdf { multiplier, .. } => visit(multiplier),
             Bsdf::ThinFilm {
                 thickness,
                 ior,

@@ -299,6 +299,7 @@ impl Renderer {
                 storage(5, true),
                 storage(6, true),
                 storage(7, true),
+                storage(8, true),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -364,6 +365,10 @@ impl Renderer {
             Environment::Map { map, .. } => map.pack(),
         };
         let environment = storage_buffer("environment", bytemuck::cast_slice(&packed.data));
+        let measured = storage_buffer(
+            "measured data",
+            bytemuck::cast_slice(&crate::resources::measured_data(material)?),
+        );
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame"),
             size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -405,6 +410,10 @@ impl Renderer {
                 wgpu::BindGroupEntry {
                     binding: 7,
                     resource: environment.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 8,
+                    resource: measured.as_entire_binding(),
                 },
             ],
         });

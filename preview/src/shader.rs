@@ -8,12 +8,13 @@ use crate::codegen::material_wgsl;
 use crate::material::Material;
 
 const DISTRIBUTION_FUNCTIONS: &str = include_str!("shaders/df.wgsl");
+const MEASURED: &str = include_str!("shaders/measured.wgsl");
 const INTEGRATOR: &str = include_str!("shaders/integrator.wgsl");
 
 /// The whole compute shader for `material`.
 pub fn integrator_source(material: &Material) -> Result<String, String> {
     Ok(format!(
-        "{DISTRIBUTION_FUNCTIONS}\n{}\n{INTEGRATOR}",
+        "{DISTRIBUTION_FUNCTIONS}\n{MEASURED}\n{}\n{INTEGRATOR}",
         material_wgsl(material)?
     ))
 }

@@ -41,6 +41,7 @@ use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
 pub mod combiners;
 pub mod diffuse;
+pub mod emission;
 pub mod fresnel;
 pub mod glossy;
 pub mod measured;

@@ -922,3 +922,18 @@ fn thin_film_conductor(cos0: f32, thickness: f32, film_ior: vec3<f32>, eta: vec3
         thin_film_channel(cos0, thickness, film_ior.z, vec2<f32>(eta.z, k.z), FILM_WAVELENGTHS.z),
     );
 }
+
+// `spot_edf` (21.2) in its distribution frame (+z the axis): radiance per
+// unit intensity `(n + 1) / (2π (1 − cos spread)) · s^n` inside the cone of
+// half-angle `spread`, `s` the cosine to the axis rescaled from
+// [cos spread, 1] to [0, 1], so that it integrates to 1 over the cone. As
+// `reference::emission::spot_edf`.
+fn spot_edf(dir: vec3<f32>, exponent: f32, spread: f32) -> f32 {
+    let cos_spread = cos(clamp(spread, 1e-3, PI));
+    if dir.z <= cos_spread {
+        return 0.0;
+    }
+    let s = (dir.z - cos_spread) / (1.0 - cos_spread);
+    let n = max(exponent, 0.0);
+    return (n + 1.0) / (2.0 * PI * (1.0 - cos_spread)) * pow(s, n);
+}

@@ -70,6 +70,9 @@ struct Node {
 // The texels (three floats each), then the marginal and the conditional
 // distributions (environment.rs).
 @group(0) @binding(7) var<storage, read> environment_data: array<f32>;
+// The material's measured data (MBSDF tables and light profiles,
+// resources.rs), or one unused float.
+@group(0) @binding(8) var<storage, read> measured_data: array<f32>;
 
 const COUNT_STARTED: u32 = 0u;
 const COUNT_ESCAPED: u32 = 1u;
@@ -604,11 +607,11 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 end = BACK_FIRST + BACK_COUNT;
             }
             if outside || THIN_WALLED {
-                var scale = 1.0 / PI;
+                var scale = 1.0;
                 if EMISSION_POWER {
-                    scale = 1.0 / (PI * frame.environment_params.y);
+                    scale = 1.0 / frame.environment_params.y;
                 }
-                radiance += throughput * material_emission(back && THIN_WALLED) * scale;
+                radiance += throughput * material_emission(back && THIN_WALLED, -dir) * scale;
             }
             var eta = material_ior();
             if !outside {
