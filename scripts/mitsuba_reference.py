@@ -29,6 +29,12 @@ Materials (each mapped exactly onto a preview material, see docs/preview.md):
   glass         smooth dielectric, int_ior 1.5, ext_ior 1
   rough-glass   roughdielectric, GGX, alpha 0.2, int_ior 1.5: the preview's
                 microfacet_ggx_smith in scatter_reflect_transmit with ior 1.5
+  medium        smooth dielectric (int_ior 1.5) around a homogeneous medium of
+                absorption (0.05, 0.1, 0.2) and scattering (0.4, 0.8, 1.6) per
+                unit length with a Henyey-Greenstein phase function of g 0.4,
+                rendered by the volpath integrator: the preview's specular
+                scatter_reflect_transmit with that material_volume and an
+                anisotropic_vdf of directional_bias 0.4
 """
 
 import argparse
@@ -57,13 +63,33 @@ MATERIALS = {
         "int_ior": 1.5,
         "ext_ior": 1.0,
     },
+    "medium": {"type": "dielectric", "int_ior": 1.5, "ext_ior": 1.0},
+}
+
+ABSORPTION = np.array([0.05, 0.1, 0.2])
+SCATTERING = np.array([0.4, 0.8, 1.6])
+# The media inside the sphere, by material.
+MEDIA = {
+    "medium": {
+        "type": "homogeneous",
+        # Mitsuba reads an RGB within [0, 1]: the extinction is that times
+        # `scale`.
+        "sigma_t": {"type": "rgb", "value": list((ABSORPTION + SCATTERING) / (ABSORPTION + SCATTERING).max())},
+        "scale": float((ABSORPTION + SCATTERING).max()),
+        "albedo": {"type": "rgb", "value": list(SCATTERING / (ABSORPTION + SCATTERING))},
+        "phase": {"type": "hg", "g": 0.4},
+    }
 }
 
 
 def scene(material, size, spp, max_depth, ground, seed):
     description = {
         "type": "scene",
-        "integrator": {"type": "path", "max_depth": max_depth + 1, "hide_emitters": False},
+        "integrator": {
+            "type": "volpath" if material in MEDIA else "path",
+            "max_depth": max_depth + 1,
+            "hide_emitters": False,
+        },
         "sensor": {
             "type": "perspective",
             "fov_axis": "y",
@@ -86,6 +112,8 @@ def scene(material, size, spp, max_depth, ground, seed):
         "environment": {"type": "constant", "radiance": {"type": "rgb", "value": [1.0, 1.0, 1.0]}},
         "sphere": {"type": "sphere", "center": [0.0, 0.0, 0.0], "radius": 1.0, "bsdf": MATERIALS[material]},
     }
+    if material in MEDIA:
+        description["sphere"]["interior"] = MEDIA[material]
     if ground:
         # A rectangle spans [-1, 1]^2 in its xy plane with normal +z; turned
         # so that the normal is +y, scaled and lowered to y = -1.

@@ -267,6 +267,14 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
             emission.mode == crate::material::IntensityMode::IntensityPower
         });
     let absorption = color(material, &material.volume.absorption_coefficient)?;
+    let scattering = color(material, &material.volume.scattering_coefficient)?;
+    let bias = scalar(material, &material.volume.scattering.directional_bias)?;
+    // A medium that cannot scatter keeps the integrator's Beer-Lambert
+    // path.
+    let scatters = !matches!(
+        &material.volume.scattering_coefficient,
+        Input::Constant(value) if value.rgb() == [0.0; 3]
+    );
     let ior = scalar(material, &material.ior)?;
     let cutout = scalar(material, &material.geometry.cutout_opacity)?;
     let normal = match &material.geometry.normal {
@@ -323,6 +331,13 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
             "fn material_absorption() -> vec3<f32> {{ return max({absorption}, vec3<f32>(0.0)); }}"
         ),
         format!("fn material_cutout() -> f32 {{ return {cutout}; }}"),
+        format!("const MEDIUM_SCATTERS: bool = {scatters};"),
+        format!(
+            "fn material_scattering() -> vec3<f32> {{ return max({scattering}, vec3<f32>(0.0)); }}"
+        ),
+        format!(
+            "fn material_directional_bias() -> f32 {{ return clamp({bias}, -0.999, 0.999); }}"
+        ),
         format!("fn material_normal() -> vec3<f32> {{ return {normal}; }}"),
     ];
     for line in lines {
@@ -498,15 +513,21 @@ impl Context {
         }
     }
 
-    /// The reflectance of a dielectric interface of index `ior` (a
-    /// `vec3<f32>` expression) at `cos_o`, through the film if there is
-    /// one.
-    fn dielectric_reflectance(&self, ior: &str) -> String {
-        match &self.film {
-            Some((thickness, film_ior)) => {
+    /// The reflectance (a `vec3<f32>` expression) at `cos_o` of a
+    /// dielectric interface of index `ior`, an `f32` or, with `colored`, a
+    /// `vec3<f32>` expression, through the film if there is one. (A grey
+    /// index computes one Fresnel term, not three: `lobe_weight` is
+    /// inlined at every call, and the driver compiles each copy.)
+    fn dielectric_reflectance(&self, ior: &str, colored: bool) -> String {
+        match (&self.film, colored) {
+            (Some((thickness, film_ior)), true) => {
                 format!("thin_film_dielectric(cos_o, {thickness}, {film_ior}, {ior})")
             }
-            None => format!("fresnel_dielectric3(cos_o, {ior})"),
+            (Some((thickness, film_ior)), false) => {
+                format!("thin_film_dielectric(cos_o, {thickness}, {film_ior}, vec3<f32>({ior}))")
+            }
+            (None, true) => format!("fresnel_dielectric3(cos_o, {ior})"),
+            (None, false) => format!("vec3<f32>(fresnel_dielectric(cos_o, {ior}))"),
         }
     }
 }
@@ -541,7 +562,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 // Under a film the Fresnel split of reflection and
                 // transmission is the film's (per channel): two lobes.
                 (Some(_), ScatterMode::ScatterReflectTransmit) => {
-                    let r = context.dielectric_reflectance("vec3<f32>(lobe_eta())");
+                    let r = context.dielectric_reflectance("lobe_eta()", false);
                     let mut lobes = flatten_kind(
                         context.weighted(&r),
                         LobeKind::Specular {
@@ -628,7 +649,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 // angle splits reflection from transmission (the facets'
                 // own angles would need the film inside `df.wgsl`).
                 (Some(_), ScatterMode::ScatterReflectTransmit) => {
-                    let r = context.dielectric_reflectance("vec3<f32>(lobe_eta())");
+                    let r = context.dielectric_reflectance("lobe_eta()", false);
                     let mut lobes = flatten_kind(
                         context.weighted(&r),
                         LobeKind::Microfacet {
@@ -856,7 +877,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             let w = format!(
                 "(clamp({}, 0.0, 1.0) * {})",
                 scalar(material, weight)?,
-                context.dielectric_reflectance(&format!("vec3<f32>({})", scalar(material, ior)?))
+                context.dielectric_reflectance(&scalar(material, ior)?, false)
             );
             layered(material, layer, base, normal, context, &w)?
         }
@@ -870,7 +891,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             let w = format!(
                 "({} * {})",
                 clamp01(color(material, weight)?),
-                context.dielectric_reflectance(&color(material, ior)?)
+                context.dielectric_reflectance(&color(material, ior)?, true)
             );
             layered(material, layer, base, normal, context, &w)?
         }

@@ -260,12 +260,12 @@ impl Renderer {
             return Err("the image size and the samples per pixel must be above zero".to_string());
         }
         let compile_started = Instant::now();
-        let source = crate::shader::integrator(material)?;
+        let integrator = crate::shader::integrator_module(material)?;
         let device = &gpu.device;
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("integrator"),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
+            source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(integrator)),
         });
         // An explicit layout: a material that reads no parameter still binds
         // the parameter buffer.

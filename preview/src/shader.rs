@@ -39,3 +39,20 @@ pub fn integrator(material: &Material) -> Result<String, String> {
     validate(&source)?;
     Ok(source)
 }
+
+/// The validated integrator for `material` as naga IR, without the
+/// distribution functions the material does not use: the driver compiles
+/// only what the entry point reaches (on lavapipe most of a structural
+/// change's time is that compile).
+pub fn integrator_module(material: &Material) -> Result<naga::Module, String> {
+    let source = integrator_source(material)?;
+    let mut module = validate(&source)?;
+    naga::compact::compact(&mut module, naga::compact::KeepUnused::No);
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .map_err(|error| format!("the compacted integrator does not validate: {error}"))?;
+    Ok(module)
+}

@@ -119,3 +119,85 @@ fn the_firefly_clamp_limits_each_sample() {
     let clamped = centre_clamped(&bright, [0.0; 3], 4, Some(0.5));
     assert!((clamped[1] - 0.5).abs() < 1e-3, "{clamped:?}");
 }
+
+/// The white furnace with a scattering medium (13.1 `material_volume`,
+/// 21.3 `anisotropic_vdf`): clear glass filled with a medium that scatters
+/// and does not absorb loses nothing, whatever the colour of its
+/// coefficients and the bias of its phase function; every path is
+/// accounted for. With absorption it darkens, more where the coefficient
+/// is larger.
+#[test]
+fn a_scattering_medium_conserves_what_it_does_not_absorb_section_13_1() {
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let medium = |absorption: [f32; 3], bias: f32, ior: f32| {
+        Material::from_json(&format!(
+            r#"{{"surface": {{"scattering": {{"kind": "specular", "tint": 1.0, "mode": "scatter_reflect_transmit"}}}},
+                "ior": {ior}, "volume": {{"absorption_coefficient": {absorption:?},
+                "scattering_coefficient": [1.0, 2.0, 4.0],
+                "scattering": {{"directional_bias": {bias}}}}}}}"#
+        ))
+        .unwrap()
+    };
+    let settings = RenderSettings {
+        shape: Shape::Sphere,
+        camera: None,
+        view: View::Beauty,
+        width: 32,
+        height: 32,
+        // Coloured media are noisy (spectral MIS over the three channels):
+        // 1,024 samples leave about 0.5 % over the centre and 1.5 % over
+        // a quarter of it.
+        samples_per_pixel: 1024,
+        // Paths in an optically thick medium scatter many times before they
+        // leave; a low depth limit would end them dark.
+        max_depth: 1024,
+        environment: Environment::Uniform([1.0; 3]),
+        ground: false,
+        firefly_clamp: None,
+        next_event_estimation: true,
+        seed: 5,
+    };
+    for (bias, ior) in [(0.0, 1.5), (0.7, 1.5), (-0.5, 1.0)] {
+        let rendered = render(&gpu, &medium([0.0; 3], bias, ior), &settings, |_| {}).unwrap();
+        assert_eq!(rendered.counts.accounted(), rendered.counts.started);
+        assert_eq!(rendered.counts.depth_limit, 0);
+        let quarters = quarter_means(&rendered.pixels);
+        for (region, mean) in quarters.iter().enumerate() {
+            for channel in mean {
+                assert!(
+                    (channel - 1.0).abs() < 0.025,
+                    "bias {bias}, ior {ior}: quarter {region} {mean:?}"
+                );
+            }
+        }
+        for c in 0..3 {
+            let centre = quarters.iter().map(|q| q[c]).sum::<f64>() / 4.0;
+            assert!(
+                (centre - 1.0).abs() < 0.01,
+                "bias {bias}, ior {ior}: channel {c} {centre}"
+            );
+        }
+    }
+    let rendered = render(&gpu, &medium([0.1, 0.2, 0.4], 0.3, 1.5), &settings, |_| {}).unwrap();
+    assert_eq!(rendered.counts.accounted(), rendered.counts.started);
+    let centre = rendered.pixels[16 * 32 + 16];
+    assert!(
+        centre[0] < 0.99 && centre[2] < centre[1] && centre[1] < centre[0],
+        "{centre:?}"
+    );
+}
+
+/// The means of the four quarters of a 32 × 32 image's central 16 × 16
+/// pixels (all of them on the sphere).
+fn quarter_means(pixels: &[[f32; 3]]) -> [[f64; 3]; 4] {
+    let mut means = [[0.0f64; 3]; 4];
+    for y in 8..24 {
+        for x in 8..24 {
+            let quarter = (y / 16) * 2 + x / 16;
+            for c in 0..3 {
+                means[quarter][c] += f64::from(pixels[y * 32 + x][c]) / 64.0;
+            }
+        }
+    }
+    means
+}

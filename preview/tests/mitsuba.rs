@@ -142,13 +142,31 @@ fn compare(ours: &[[f32; 3]], reference: &[[f32; 3]]) -> Figures {
 /// tolerances: the region means within `REGION_TOLERANCE` and the RMSE
 /// under `RMSE_BOUND`.
 fn agrees(name: &str, ours_json: &str, mitsuba_name: &str, ground: bool) -> Result<(), String> {
+    agrees_within(
+        name,
+        ours_json,
+        mitsuba_name,
+        ground,
+        REGION_TOLERANCE,
+        RMSE_BOUND,
+    )
+}
+
+fn agrees_within(
+    name: &str,
+    ours_json: &str,
+    mitsuba_name: &str,
+    ground: bool,
+    region_tolerance: f64,
+    rmse_bound: f64,
+) -> Result<(), String> {
     let figures = compare(&ours(ours_json, ground), &mitsuba(mitsuba_name, ground));
     let scene = if ground { "on the ground" } else { "alone" };
     eprintln!("{name} against Mitsuba's {mitsuba_name}, {scene}: {figures:?}");
-    if figures.worst_region > REGION_TOLERANCE || figures.rmse > RMSE_BOUND {
+    if figures.worst_region > region_tolerance || figures.rmse > rmse_bound {
         return Err(format!(
             "{name} against Mitsuba's {mitsuba_name}, {scene}: {figures:?}, tolerances: \
-             regions {REGION_TOLERANCE}, RMSE {RMSE_BOUND}"
+             regions {region_tolerance}, RMSE {rmse_bound}"
         ));
     }
     Ok(())
@@ -163,6 +181,14 @@ const GLASS: &str = r#"{"ior": 1.5, "surface": {"scattering":
 const ROUGH_GLASS: &str = r#"{"ior": 1.5, "surface": {"scattering":
     {"kind": "microfacet_ggx_smith", "tint": 1.0, "roughness_u": 0.2,
      "mode": "scatter_reflect_transmit"}}}"#;
+
+/// A scattering medium inside the glass (13.1 `material_volume`, 21.3
+/// `anisotropic_vdf`): coloured coefficients, forward scattering.
+const MEDIUM: &str = r#"{"ior": 1.5, "surface": {"scattering":
+    {"kind": "specular", "tint": 1.0, "mode": "scatter_reflect_transmit"}},
+    "volume": {"absorption_coefficient": [0.05, 0.1, 0.2],
+               "scattering_coefficient": [0.4, 0.8, 1.6],
+               "scattering": {"directional_bias": 0.4}}}"#;
 
 #[test]
 fn a_diffuse_sphere_matches_mitsuba() {
@@ -192,6 +218,20 @@ fn a_smooth_dielectric_matches_mitsuba() {
 #[test]
 fn a_rough_dielectric_matches_mitsuba() {
     agrees("rough glass", ROUGH_GLASS, "rough-glass", true).unwrap();
+}
+
+/// Alone in the uniform environment: the medium's absorption shows, and
+/// its scattering (light leaving the glass in other directions than it
+/// entered) shapes it. Paths through a scattering medium inside glass are
+/// the noisiest of all (no next-event estimation through the refracting
+/// surface), hence wider bounds: see docs/preview.md.
+#[test]
+fn a_scattering_medium_matches_mitsuba() {
+    agrees_within("medium", MEDIUM, "medium", false, 0.03, 0.1).unwrap();
+    // Without its scattering (the same absorption alone) it is not
+    // Mitsuba's medium.
+    let absorbing = MEDIUM.replace("[0.4, 0.8, 1.6]", "[0.0, 0.0, 0.0]");
+    assert!(agrees_within("absorbing only", &absorbing, "medium", false, 0.03, 0.1).is_err());
 }
 
 /// The comparison can fail: glass that lets 80 % through is not Mitsuba's

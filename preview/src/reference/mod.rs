@@ -47,6 +47,7 @@ pub mod glossy;
 pub mod measured;
 pub mod microfacet;
 pub mod specular;
+pub mod volume;
 pub mod ward;
 
 /// A 3-vector (directions, normals).

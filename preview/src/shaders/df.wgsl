@@ -937,3 +937,30 @@ fn spot_edf(dir: vec3<f32>, exponent: f32, spread: f32) -> f32 {
     let n = max(exponent, 0.0);
     return (n + 1.0) / (2.0 * PI * (1.0 - cos_spread)) * pow(s, n);
 }
+
+// `anisotropic_vdf` (21.3): the Henyey-Greenstein phase function of
+// asymmetry `g` (`directional_bias`) at the cosine between the direction
+// of travel before and after scattering, and its sampling. As
+// `reference::volume`.
+fn hg_phase(cos_theta: f32, g: f32) -> f32 {
+    let d = 1.0 + g * g - 2.0 * g * cos_theta;
+    return (1.0 - g * g) / (4.0 * PI * d * sqrt(max(d, 1e-12)));
+}
+
+fn hg_sample(travel: vec3<f32>, g: f32, u: vec2<f32>) -> vec3<f32> {
+    var cos_theta = 1.0 - 2.0 * u.x;
+    if abs(g) >= 1e-3 {
+        let s = (1.0 - g * g) / (1.0 - g + 2.0 * g * u.x);
+        cos_theta = (1.0 + g * g - s * s) / (2.0 * g);
+    }
+    cos_theta = clamp(cos_theta, -1.0, 1.0);
+    let sin_theta = sqrt(max(0.0, 1.0 - cos_theta * cos_theta));
+    let phi = 2.0 * PI * u.y;
+    var a = vec3<f32>(1.0, 0.0, 0.0);
+    if abs(travel.x) > 0.9 {
+        a = vec3<f32>(0.0, 1.0, 0.0);
+    }
+    let t = normalize(cross(a, travel));
+    let b = cross(travel, t);
+    return normalize(sin_theta * cos(phi) * t + sin_theta * sin(phi) * b + cos_theta * travel);
+}

@@ -465,6 +465,29 @@ fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32, first: u32, en
     return Scattering(value, pdf);
 }
 
+fn mean3(v: vec3<f32>) -> f32 {
+    return (v.x + v.y + v.z) / 3.0;
+}
+
+// Whether a path goes on after `depth` bounces: not without throughput,
+// and after three by Russian roulette on what it carries (`throughput /
+// spectral_mean`), the survivors reweighted.
+fn survives(depth: u32, throughput: ptr<function, vec3<f32>>, spectral_mean: f32) -> bool {
+    let value = *throughput;
+    if luminance(value) <= 0.0 {
+        return false;
+    }
+    if depth >= 3u {
+        let carried = value / spectral_mean;
+        let q = min(max(carried.x, max(carried.y, carried.z)), 0.95);
+        if random() >= q {
+            return false;
+        }
+        *throughput = value / q;
+    }
+    return true;
+}
+
 fn end_path(counter: u32) {
     atomicAdd(&counters[counter], 1u);
 }
@@ -497,6 +520,13 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
     );
     var origin = frame.camera_position.xyz;
     var throughput = vec3<f32>(1.0);
+    // Spectral MIS in coloured media (pbrt-v4's `r_u`): one hero channel
+    // per path samples the free-flight distances, `spectral` holds each
+    // channel's path density relative to the hero's, and a contribution is
+    // `throughput / mean(spectral)`: the balance heuristic over the three
+    // channels' strategies for the whole path.
+    let hero = min(u32(random() * 3.0), 2u);
+    var spectral = vec3<f32>(1.0);
     var radiance = vec3<f32>(0.0);
     // The density with which NEE would have found the direction of the
     // last bounce; 0 after the camera and after delta lobes.
@@ -541,7 +571,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
             if light_pdf > 0.0 {
                 weight = power_heuristic(bsdf_pdf, light_pdf);
             }
-            radiance += throughput * environment(dir) * weight;
+            radiance += throughput / mean3(spectral) * environment(dir) * weight;
             end_path(COUNT_ESCAPED);
             ended = true;
             break;
@@ -550,9 +580,41 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
         if hit.kind == HIT_SPHERE {
             enter_shading_state(hit);
         }
-        // Beer-Lambert: the segment just travelled lay inside the object.
+        // The segment just travelled lay inside the object: Beer-Lambert
+        // absorption, or a scattering medium (13.1 `material_volume`).
         if hit.kind == HIT_SPHERE && !outside && !THIN_WALLED {
-            throughput *= exp(-material_absorption() * hit.t);
+            if MEDIUM_SCATTERS {
+                // Free flight by the hero channel's extinction.
+                let sigma_s = material_scattering();
+                let sigma_t = material_absorption() + sigma_s;
+                var t = 1e30;
+                if sigma_t[hero] > 0.0 {
+                    t = -log(max(1.0 - random(), 1e-30)) / sigma_t[hero];
+                }
+                if t < hit.t {
+                    let transmittance = exp(-sigma_t * t);
+                    let density = sigma_t * transmittance;
+                    throughput *= sigma_s * transmittance / density[hero];
+                    spectral *= density / density[hero];
+                    origin = origin + t * dir;
+                    dir = hg_sample(dir, material_directional_bias(), vec2<f32>(random(), random()));
+                    // The environment is behind the object's surface: no
+                    // next-event estimation from inside, and the surface
+                    // is reached by this sampled direction.
+                    light_pdf = 0.0;
+                    if !survives(depth, &throughput, mean3(spectral)) {
+                        end_path(COUNT_ABSORBED);
+                        ended = true;
+                        break;
+                    }
+                    continue;
+                }
+                let transmittance = exp(-sigma_t * hit.t);
+                throughput *= transmittance / transmittance[hero];
+                spectral *= transmittance / transmittance[hero];
+            } else {
+                throughput *= exp(-material_absorption() * hit.t);
+            }
         }
         // `side`: the interpolated normal on the viewer's side, which
         // says where a ray leaves; `n`: the shading normal there.
@@ -579,7 +641,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 let cos_l = dot(light.dir, n);
                 if light.pdf > 0.0 && cos_l > 0.0 && !occluded(position, light.dir) {
                     let value = albedo * (cos_l / PI);
-                    radiance += throughput * value * environment(light.dir)
+                    radiance += throughput / mean3(spectral) * value * environment(light.dir)
                         * (power_heuristic(light.pdf, cos_l / PI) / light.pdf);
                 }
             }
@@ -611,7 +673,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 if EMISSION_POWER {
                     scale = 1.0 / frame.environment_params.y;
                 }
-                radiance += throughput * material_emission(back && THIN_WALLED, -dir) * scale;
+                radiance += throughput / mean3(spectral) * material_emission(back && THIN_WALLED, -dir) * scale;
             }
             var eta = material_ior();
             if !outside {
@@ -644,7 +706,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                         shadow_origin = hit.position - side * 1e-4;
                     }
                     if !occluded(shadow_origin, light.dir) {
-                        radiance += throughput * s.value * environment(light.dir)
+                        radiance += throughput / mean3(spectral) * s.value * environment(light.dir)
                             * (power_heuristic(light.pdf, s.pdf) / light.pdf);
                     }
                 }
@@ -698,19 +760,10 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 origin = position;
             }
         }
-        if luminance(throughput) <= 0.0 {
+        if !survives(depth, &throughput, mean3(spectral)) {
             end_path(COUNT_ABSORBED);
             ended = true;
             break;
-        }
-        if depth >= 3u {
-            let q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
-            if random() >= q {
-                end_path(COUNT_ABSORBED);
-                ended = true;
-                break;
-            }
-            throughput /= q;
         }
     }
     if !ended {
