@@ -4,7 +4,7 @@
 
 use crate::material::{
     Bsdf, Component, Edf, Emission, EnumChoice, Function, FunctionType, Input, IntensityMode,
-    Material, Parameter, ParameterValue, ScatterMode, Surface, Value,
+    Material, Parameter, ParameterValue, ScatterMode, Surface, Value, Vdf, Volume,
 };
 
 fn constant(v: f32) -> Input {
@@ -38,7 +38,7 @@ fn material(scattering: Bsdf) -> Material {
 }
 
 /// The names of the built-in materials, in the order `builtin` knows them.
-pub const NAMES: [&str; 31] = [
+pub const NAMES: [&str; 33] = [
     "furnace-diffuse",
     "furnace-specular",
     "furnace-glass",
@@ -70,6 +70,8 @@ pub const NAMES: [&str; 31] = [
     "measured",
     "spot-light",
     "ies-light",
+    "lamp",
+    "scattering-medium",
 ];
 
 /// A built-in material by name.
@@ -417,28 +419,49 @@ pub fn builtin(name: &str) -> Option<Material> {
         }]),
         // measured_curve_layer (21.5.2): a glossy coat whose weight rises
         // along a measured curve, over a blue diffuse base.
-        "measured-curve-layer" => material(Bsdf::ColorMeasuredCurveLayer {
+        "measured-curve-layer" => material(Bsdf::MeasuredCurveLayer {
             normal: None,
-            curve_values: vec![
-                rgb(0.04, 0.05, 0.06),
-                rgb(0.05, 0.06, 0.08),
-                rgb(0.1, 0.12, 0.15),
-                rgb(0.35, 0.4, 0.45),
-                rgb(1.0, 1.0, 1.0),
-            ],
+            // A clear coat rising along a measured curve over a glossy blue
+            // base whose colour coat has a curve of its own.
+            curve_values: vec![constant(0.04), constant(0.06), constant(0.2), constant(1.0)],
             weight: constant(1.0),
-            layer: Box::new(Bsdf::MicrofacetGgxSmith {
-                tangent_u: None,
+            layer: Box::new(Bsdf::Specular {
                 tint: constant(1.0),
-                roughness_u: constant(0.1),
-                roughness_v: None,
                 mode: ScatterMode::ScatterReflect,
             }),
-            base: Box::new(Bsdf::DiffuseReflection {
-                tint: rgb(0.1, 0.25, 0.7),
-                roughness: constant(0.0),
-            }),
+            base: Box::new(measured_curve_base()),
         }),
+        // diffuse_edf (21.2) given as power (13.1), tinted warm: a lamp
+        // whose brightness does not depend on its size.
+        "lamp" => {
+            let mut m = emitting(
+                Edf::Tint {
+                    tint: rgb(1.0, 0.8, 0.55),
+                    base: Box::new(Edf::Diffuse),
+                },
+                constant(40.0),
+            );
+            if let Some(emission) = &mut m.surface.emission {
+                emission.mode = IntensityMode::IntensityPower;
+            }
+            m
+        }
+        // material_volume (13.1) with anisotropic_vdf (21.3): a jade-like
+        // glass, scattering forward and absorbing red and blue.
+        "scattering-medium" => {
+            let mut m = material(Bsdf::Specular {
+                tint: constant(1.0),
+                mode: ScatterMode::ScatterReflectTransmit,
+            });
+            m.volume = Volume {
+                absorption_coefficient: rgb(0.6, 0.08, 0.4),
+                scattering_coefficient: rgb(3.0, 4.0, 3.5),
+                scattering: Vdf {
+                    directional_bias: constant(0.3),
+                },
+            };
+            m
+        }
         // Inputs as functions of the shading state and geometry.normal
         // (13.1): a checker in texture space under a rippled clear coat
         // whose own normal (21.5.2) stays smooth.
@@ -663,4 +686,31 @@ fn emitting(edf: Edf, intensity: Input) -> Material {
         mode: IntensityMode::IntensityRadiantExitance,
     });
     m
+}
+
+/// The base of `measured-curve-layer`: a glossy coat whose weight rises
+/// along a measured colour curve, over a blue diffuse base.
+fn measured_curve_base() -> Bsdf {
+    Bsdf::ColorMeasuredCurveLayer {
+        normal: None,
+        curve_values: vec![
+            rgb(0.04, 0.05, 0.06),
+            rgb(0.05, 0.06, 0.08),
+            rgb(0.1, 0.12, 0.15),
+            rgb(0.35, 0.4, 0.45),
+            rgb(1.0, 1.0, 1.0),
+        ],
+        weight: constant(1.0),
+        layer: Box::new(Bsdf::MicrofacetGgxSmith {
+            tangent_u: None,
+            tint: constant(1.0),
+            roughness_u: constant(0.1),
+            roughness_v: None,
+            mode: ScatterMode::ScatterReflect,
+        }),
+        base: Box::new(Bsdf::DiffuseReflection {
+            tint: rgb(0.1, 0.25, 0.7),
+            roughness: constant(0.0),
+        }),
+    }
 }

@@ -288,6 +288,9 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     )
     .unwrap();
     writeln!(out, "{SHADING_STATE}").unwrap();
+    for function in top.functions.borrow().iter() {
+        writeln!(out, "{function}").unwrap();
+    }
     if !material.resources().is_empty() {
         writeln!(out, "{MEASURED_HEADERS}").unwrap();
     }
@@ -487,6 +490,9 @@ struct Context {
     /// The innermost `thin_film` above: its thickness (nm, `f32`) and
     /// index of refraction (`vec3<f32>`).
     film: Option<(String, String)>,
+    /// Functions the tree's nodes need (measured curves), shared by every
+    /// context of one material.
+    functions: std::rc::Rc<std::cell::RefCell<Vec<String>>>,
 }
 
 impl Context {
@@ -496,6 +502,7 @@ impl Context {
             factor: None,
             normal: None,
             film: None,
+            functions: Default::default(),
         }
     }
 
@@ -846,7 +853,13 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             flatten(material, base, &context.with_factor(f))?
         }
         Bsdf::MeasuredCurveFactor { curve_values, base } => {
-            let f = measured_curve(material, curve_values, "modifier_cos(wo, wi)", true)?;
+            let f = measured_curve(
+                material,
+                context,
+                curve_values,
+                "modifier_cos(wo, wi)",
+                true,
+            )?;
             flatten(material, base, &context.with_factor(f))?
         }
         Bsdf::WeightedLayer {
@@ -954,7 +967,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             } else {
                 format!("vec3<f32>(clamp({}, 0.0, 1.0))", scalar(material, weight)?)
             };
-            let curve = measured_curve(material, curve_values, "cos_o", colored)?;
+            let curve = measured_curve(material, context, curve_values, "cos_o", colored)?;
             let w = format!("({weight} * {curve})");
             layered(material, layer, base, normal, context, &w)?
         }
@@ -977,6 +990,7 @@ fn flatten_kind(context: Context, kind: LobeKind, tangent: Option<String>) -> Ve
 /// luminance for the scalar forms.
 fn measured_curve(
     material: &Material,
+    context: &Context,
     values: &[Input],
     cos: &str,
     colored: bool,
@@ -987,7 +1001,7 @@ fn measured_curve(
             values.len()
         ));
     }
-    let mut values = values
+    let values = values
         .iter()
         .map(|v| {
             if colored {
@@ -997,12 +1011,32 @@ fn measured_curve(
             }
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let n = values.len();
-    values.resize(16, "vec3<f32>(0.0)".to_string());
-    Ok(format!(
-        "measured_curve({cos}, array<vec3<f32>, 16>({}), {n}u)",
-        values.join(", ")
-    ))
+    // A function of its own with the interpolation unrolled into tent
+    // weights: indexing an array by a computed index is slow on the GPU
+    // (lavapipe puts the array in memory), and the curve is evaluated
+    // wherever the lobe weights are.
+    let mut functions = context.functions.borrow_mut();
+    let name = format!("measured_curve_{}", functions.len());
+    let body = match values.len() {
+        0 => "return vec3<f32>(0.0);".to_string(),
+        1 => format!("return {};", values[0]),
+        n => {
+            let terms: Vec<String> = values
+                .iter()
+                .enumerate()
+                .map(|(k, v)| format!("{v} * max(0.0, 1.0 - abs(x - {k}.0))"))
+                .collect();
+            format!(
+                "let x = acos(clamp(cos_theta, 0.0, 1.0)) / (0.5 * PI) * {}.0;\n    return {};",
+                n - 1,
+                terms.join("\n        + ")
+            )
+        }
+    };
+    functions.push(format!(
+        "fn {name}(cos_theta: f32) -> vec3<f32> {{\n    {body}\n}}"
+    ));
+    Ok(format!("{name}({cos})"))
 }
 
 /// `layer` weighted by `w` and `base` by `1 - w` under `context`, `w` a

@@ -827,25 +827,8 @@ fn max_channel(v: vec3<f32>) -> f32 {
     return max(v.x, max(v.y, v.z));
 }
 
-// 21.4 measured_curve_factor, as `reference::combiners`: reflectances at
-// equally spaced angles from 0 to pi/2 (the first `n` of `values`, each
-// in [0, 1]), interpolated linearly in the angle; black for none.
-const CURVE_MAX: u32 = 16u;
-
-fn measured_curve(cos_theta: f32, values: array<vec3<f32>, 16>, n: u32) -> vec3<f32> {
-    var v = values;
-    if n == 0u {
-        return vec3<f32>(0.0);
-    }
-    if n == 1u {
-        return v[0];
-    }
-    let theta = acos(clamp(cos_theta, 0.0, 1.0));
-    let x = theta / (0.5 * PI) * f32(n - 1u);
-    let i = min(u32(floor(x)), n - 2u);
-    let t = x - f32(i);
-    return v[i] * (1.0 - t) + v[i + 1u] * t;
-}
+// (The measured curves of 21.4 and 21.5.2 are functions that codegen
+// writes for each curve, with their values unrolled.)
 
 // Thin-film interference (21.4 `thin_film`): the reflectance of a film of
 // index `n1` and `thickness` nanometres between the outside (index 1) and
