@@ -682,25 +682,60 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
             if THIN_WALLED {
                 eta = material_ior();
             }
+            // Choose a lobe by its weight's luminance in one pass (weighted
+            // reservoir sampling: lobe k takes the choice with probability
+            // w_k / (w_0 + ... + w_k)), noting whether any lobe is smooth.
+            // Each function of the lobes is called from as few places as
+            // possible: the driver inlines every call, and a structural
+            // change compiles each copy.
             var selection_total = 0.0;
             var has_smooth = false;
+            var chosen = LOBE_COUNT;
+            var chosen_weight = vec3<f32>(0.0);
             for (var lobe = first; lobe < end; lobe++) {
-                selection_total += luminance(lobe_weight(lobe, wo.z));
+                let weight = lobe_weight(lobe, wo.z);
+                let w = luminance(weight);
+                if w > 0.0 {
+                    selection_total += w;
+                    if random() * selection_total < w {
+                        chosen = lobe;
+                        chosen_weight = weight;
+                    }
+                }
                 if !lobe_is_delta(lobe) {
                     has_smooth = true;
                 }
             }
-            if selection_total <= 0.0 {
+            if selection_total <= 0.0 || chosen == LOBE_COUNT {
                 end_path(COUNT_ABSORBED);
                 ended = true;
                 break;
             }
-            // Next-event estimation of the environment.
-            if has_smooth && frame.view.y == 0u {
-                let light = sample_environment(basis);
-                let wl = to_local(basis, light.dir);
-                let s = scattering(wo, wl, selection_total, first, end, eta);
-                if light.pdf > 0.0 && luminance(s.value) > 0.0 {
+            // Next-event estimation of the environment, and the lobe's
+            // sample; one evaluation of the material serves both
+            // directions (j = 0 the light's, j = 1 the sample's).
+            let nee = has_smooth && frame.view.y == 0u;
+            var light = LightSample(n, 0.0);
+            if nee {
+                light = sample_environment(basis);
+            }
+            let sample = lobe_sample(chosen, wo, random3(), eta);
+            var sampled = Scattering(vec3<f32>(0.0), 0.0);
+            for (var j = 0u; j < 2u; j++) {
+                if j == 0u && !(nee && light.pdf > 0.0) {
+                    continue;
+                }
+                if j == 1u && (!sample.valid || sample.delta) {
+                    continue;
+                }
+                var w = sample.wi;
+                if j == 0u {
+                    w = to_local(basis, light.dir);
+                }
+                let s = scattering(wo, w, selection_total, first, end, eta);
+                if j == 1u {
+                    sampled = s;
+                } else if luminance(s.value) > 0.0 {
                     var shadow_origin = position;
                     if dot(light.dir, side) < 0.0 {
                         shadow_origin = hit.position - side * 1e-4;
@@ -711,44 +746,22 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                     }
                 }
             }
-            // Choose a lobe by its weight's luminance, then sample it.
-            // Rounding may leave `pick` past the last lobe: the last lobe
-            // with a weight takes it then.
-            var pick = random() * selection_total;
-            var chosen = LOBE_COUNT;
-            var last_weighted = LOBE_COUNT;
-            for (var lobe = first; lobe < end; lobe++) {
-                let w = luminance(lobe_weight(lobe, wo.z));
-                if w > 0.0 {
-                    last_weighted = lobe;
-                    if chosen == LOBE_COUNT && pick < w {
-                        chosen = lobe;
-                    }
-                }
-                pick -= w;
-            }
-            if chosen == LOBE_COUNT {
-                chosen = last_weighted;
-            }
-            let sample = lobe_sample(chosen, wo, random3(), eta);
             if !sample.valid {
                 end_path(COUNT_ABSORBED);
                 ended = true;
                 break;
             }
             if sample.delta {
-                let weight = lobe_weight(chosen, wo.z);
-                throughput *= weight * sample.weight * (selection_total / luminance(weight));
+                throughput *= chosen_weight * sample.weight * (selection_total / luminance(chosen_weight));
                 light_pdf = 0.0;
             } else {
-                let s = scattering(wo, sample.wi, selection_total, first, end, eta);
-                if s.pdf <= 0.0 {
+                if sampled.pdf <= 0.0 {
                     end_path(COUNT_ABSORBED);
                     ended = true;
                     break;
                 }
-                throughput *= s.value / s.pdf;
-                bsdf_pdf = s.pdf;
+                throughput *= sampled.value / sampled.pdf;
+                bsdf_pdf = sampled.pdf;
             }
             dir = basis * sample.wi;
             if !sample.delta {
