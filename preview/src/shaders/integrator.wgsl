@@ -534,38 +534,38 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
     var bsdf_pdf = 0.0;
     var ended = false;
 
-    if frame.view.x != 0u {
-        // An AOV: what the camera ray meets, without transport.
-        let hit = intersect(origin, dir);
-        var value = vec3<f32>(0.0);
-        if hit.kind == HIT_SPHERE {
-            enter_shading_state(hit);
-            var n = shading_state.normal;
-            if dot(dir, hit.normal) > 0.0 {
-                n = -n;
-            }
-            shading_basis = shading_frame(facing_normal(n, -dir), hit.tangent);
-            if frame.view.x == 2u {
-                value = shading_state.normal * 0.5 + vec3<f32>(0.5);
-            } else {
-                let cos_o = abs(dot(dir, shading_basis[2]));
-                for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
-                    value += lobe_weight(lobe, cos_o) * lobe_tint(lobe);
-                }
-            }
-        } else if hit.kind == HIT_GROUND {
-            if frame.view.x == 2u {
-                value = hit.normal * 0.5 + vec3<f32>(0.5);
-            } else {
-                value = vec3<f32>(0.5);
-            }
-        }
-        end_path(COUNT_ESCAPED);
-        accumulation[pixel] += vec4<f32>(value, 1.0);
-        return;
-    }
     for (var depth = 0u; depth < frame.max_depth; depth++) {
         let hit = intersect(origin, dir);
+        if frame.view.x != 0u {
+            // An AOV: what the camera ray meets, without transport (the
+            // loop's ray, so that the traversal is compiled once less).
+            var value = vec3<f32>(0.0);
+            if hit.kind == HIT_SPHERE {
+                enter_shading_state(hit);
+                var n = shading_state.normal;
+                if dot(dir, hit.normal) > 0.0 {
+                    n = -n;
+                }
+                shading_basis = shading_frame(facing_normal(n, -dir), hit.tangent);
+                if frame.view.x == 2u {
+                    value = shading_state.normal * 0.5 + vec3<f32>(0.5);
+                } else {
+                    let cos_o = abs(dot(dir, shading_basis[2]));
+                    for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
+                        value += lobe_weight(lobe, cos_o) * lobe_tint(lobe);
+                    }
+                }
+            } else if hit.kind == HIT_GROUND {
+                if frame.view.x == 2u {
+                    value = hit.normal * 0.5 + vec3<f32>(0.5);
+                } else {
+                    value = vec3<f32>(0.5);
+                }
+            }
+            end_path(COUNT_ESCAPED);
+            accumulation[pixel] += vec4<f32>(value, 1.0);
+            return;
+        }
         if hit.kind == HIT_NONE {
             var weight = 1.0;
             if light_pdf > 0.0 {
@@ -633,15 +633,23 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
         let wo = to_local(basis, -dir);
         let position = hit.position + side * 1e-4;
 
+        // The next-event estimate of this bounce, added once its shadow ray
+        // (traced at one place for both branches) finds the way clear; and
+        // whether the path ends here.
+        var shadow_value = vec3<f32>(0.0);
+        var shadow_origin = position;
+        var shadow_dir = n;
+        var absorbed = false;
         if hit.kind == HIT_GROUND {
             // The ground: a grey Lambertian, with the same estimators.
             let albedo = vec3<f32>(0.5);
             if frame.view.y == 0u {
                 let light = sample_environment(basis);
                 let cos_l = dot(light.dir, n);
-                if light.pdf > 0.0 && cos_l > 0.0 && !occluded(position, light.dir) {
+                if light.pdf > 0.0 && cos_l > 0.0 {
                     let value = albedo * (cos_l / PI);
-                    radiance += throughput / mean3(spectral) * value * environment(light.dir)
+                    shadow_dir = light.dir;
+                    shadow_value = throughput / mean3(spectral) * value * environment(light.dir)
                         * (power_heuristic(light.pdf, cos_l / PI) / light.pdf);
                 }
             }
@@ -736,42 +744,44 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 if j == 1u {
                     sampled = s;
                 } else if luminance(s.value) > 0.0 {
-                    var shadow_origin = position;
                     if dot(light.dir, side) < 0.0 {
                         shadow_origin = hit.position - side * 1e-4;
                     }
-                    if !occluded(shadow_origin, light.dir) {
-                        radiance += throughput / mean3(spectral) * s.value * environment(light.dir)
-                            * (power_heuristic(light.pdf, s.pdf) / light.pdf);
-                    }
+                    shadow_dir = light.dir;
+                    shadow_value = throughput / mean3(spectral) * s.value * environment(light.dir)
+                        * (power_heuristic(light.pdf, s.pdf) / light.pdf);
                 }
             }
             if !sample.valid {
-                end_path(COUNT_ABSORBED);
-                ended = true;
-                break;
-            }
-            if sample.delta {
+                absorbed = true;
+            } else if sample.delta {
                 throughput *= chosen_weight * sample.weight * (selection_total / luminance(chosen_weight));
                 light_pdf = 0.0;
+            } else if sampled.pdf <= 0.0 {
+                absorbed = true;
             } else {
-                if sampled.pdf <= 0.0 {
-                    end_path(COUNT_ABSORBED);
-                    ended = true;
-                    break;
-                }
                 throughput *= sampled.value / sampled.pdf;
                 bsdf_pdf = sampled.pdf;
             }
-            dir = basis * sample.wi;
-            if !sample.delta {
-                light_pdf = light_pdf_of(dir, n);
+            if !absorbed {
+                dir = basis * sample.wi;
+                if !sample.delta {
+                    light_pdf = light_pdf_of(dir, n);
+                }
+                if dot(dir, side) < 0.0 {
+                    origin = hit.position - side * 1e-4;
+                } else {
+                    origin = position;
+                }
             }
-            if dot(dir, side) < 0.0 {
-                origin = hit.position - side * 1e-4;
-            } else {
-                origin = position;
-            }
+        }
+        if max_channel(shadow_value) > 0.0 && !occluded(shadow_origin, shadow_dir) {
+            radiance += shadow_value;
+        }
+        if absorbed {
+            end_path(COUNT_ABSORBED);
+            ended = true;
+            break;
         }
         if !survives(depth, &throughput, mean3(spectral)) {
             end_path(COUNT_ABSORBED);
