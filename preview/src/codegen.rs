@@ -195,6 +195,13 @@ fn lobe_frame(normal: vec3<f32>, tangent: vec3<f32>) -> mat3x3<f32> {
     t = normalize(t);
     return mat3x3<f32>(t, cross(n, t), n);
 }
+// |cos θo| about a layer's normal (turned to the shading normal's side).
+fn layer_cos(wo: vec3<f32>, normal: vec3<f32>) -> f32 {
+    if !(dot(normal, normal) > 1e-12) {
+        return abs(wo.z);
+    }
+    return abs(dot(shading_basis * wo, normalize(normal)));
+}
 // A direction local to the shading frame, local to the lobe frame `m`,
 // and back.
 fn lobe_local(m: mat3x3<f32>, v: vec3<f32>) -> vec3<f32> {
@@ -400,7 +407,7 @@ fn lobe{index}_frame() -> mat3x3<f32> {{ {frame} }}",
     };
     writeln!(
         out,
-        "fn lobe_weight(lobe: u32, cos_o: f32) -> vec3<f32> {{\n{}}}",
+        "fn lobe_weight(lobe: u32, wo: vec3<f32>) -> vec3<f32> {{\n    let cos_o = wo.z;\n{}}}",
         cases(
             &|_, lobe| format!("return {};", lobe.weight),
             "return vec3<f32>(0.0);"
@@ -525,16 +532,16 @@ impl Context {
     /// `vec3<f32>` expression, through the film if there is one. (A grey
     /// index computes one Fresnel term, not three: `lobe_weight` is
     /// inlined at every call, and the driver compiles each copy.)
-    fn dielectric_reflectance(&self, ior: &str, colored: bool) -> String {
+    fn dielectric_reflectance(&self, cos: &str, ior: &str, colored: bool) -> String {
         match (&self.film, colored) {
             (Some((thickness, film_ior)), true) => {
-                format!("thin_film_dielectric(cos_o, {thickness}, {film_ior}, {ior})")
+                format!("thin_film_dielectric({cos}, {thickness}, {film_ior}, {ior})")
             }
             (Some((thickness, film_ior)), false) => {
-                format!("thin_film_dielectric(cos_o, {thickness}, {film_ior}, vec3<f32>({ior}))")
+                format!("thin_film_dielectric({cos}, {thickness}, {film_ior}, vec3<f32>({ior}))")
             }
-            (None, true) => format!("fresnel_dielectric3(cos_o, {ior})"),
-            (None, false) => format!("vec3<f32>(fresnel_dielectric(cos_o, {ior}))"),
+            (None, true) => format!("fresnel_dielectric3({cos}, {ior})"),
+            (None, false) => format!("vec3<f32>(fresnel_dielectric({cos}, {ior}))"),
         }
     }
 }
@@ -569,7 +576,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 // Under a film the Fresnel split of reflection and
                 // transmission is the film's (per channel): two lobes.
                 (Some(_), ScatterMode::ScatterReflectTransmit) => {
-                    let r = context.dielectric_reflectance("lobe_eta()", false);
+                    let r = context.dielectric_reflectance("cos_o", "lobe_eta()", false);
                     let mut lobes = flatten_kind(
                         context.weighted(&r),
                         LobeKind::Specular {
@@ -656,7 +663,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 // angle splits reflection from transmission (the facets'
                 // own angles would need the film inside `df.wgsl`).
                 (Some(_), ScatterMode::ScatterReflectTransmit) => {
-                    let r = context.dielectric_reflectance("lobe_eta()", false);
+                    let r = context.dielectric_reflectance("cos_o", "lobe_eta()", false);
                     let mut lobes = flatten_kind(
                         context.weighted(&r),
                         LobeKind::Microfacet {
@@ -890,7 +897,11 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             let w = format!(
                 "(clamp({}, 0.0, 1.0) * {})",
                 scalar(material, weight)?,
-                context.dielectric_reflectance(&scalar(material, ior)?, false)
+                context.dielectric_reflectance(
+                    &layer_cos(material, normal)?,
+                    &scalar(material, ior)?,
+                    false
+                )
             );
             layered(material, layer, base, normal, context, &w)?
         }
@@ -904,7 +915,11 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             let w = format!(
                 "({} * {})",
                 clamp01(color(material, weight)?),
-                context.dielectric_reflectance(&color(material, ior)?, true)
+                context.dielectric_reflectance(
+                    &layer_cos(material, normal)?,
+                    &color(material, ior)?,
+                    true
+                )
             );
             layered(material, layer, base, normal, context, &w)?
         }
@@ -939,7 +954,8 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 "({} * {})",
                 clamp01(input(weight)?),
                 clamp01(format!(
-                    "schlick_curve(cos_o, {}, {}, {})",
+                    "schlick_curve({}, {}, {}, {})",
+                    layer_cos(material, normal)?,
                     input(normal_reflectivity)?,
                     input(grazing_reflectivity)?,
                     scalar(material, exponent)?
@@ -967,7 +983,8 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             } else {
                 format!("vec3<f32>(clamp({}, 0.0, 1.0))", scalar(material, weight)?)
             };
-            let curve = measured_curve(material, context, curve_values, "cos_o", colored)?;
+            let cos = layer_cos(material, normal)?;
+            let curve = measured_curve(material, context, curve_values, &cos, colored)?;
             let w = format!("({weight} * {curve})");
             layered(material, layer, base, normal, context, &w)?
         }
@@ -1061,6 +1078,16 @@ fn layered(
         &context.weighted(&format!("(vec3<f32>(1.0) - {w})")),
     )?);
     Ok(lobes)
+}
+
+/// The cosine of the outgoing direction that a layerer's weight reads
+/// (21.5.2): about the layer's `normal` where it has one (`wo` is local to
+/// the shading frame), else about the shading normal.
+fn layer_cos(material: &Material, normal: &Option<Input>) -> Result<String, String> {
+    Ok(match normal {
+        Some(normal) => format!("layer_cos(wo, {})", color(material, normal)?),
+        None => "cos_o".to_string(),
+    })
 }
 
 /// The product of a lobe's factor and another.

@@ -143,7 +143,7 @@ pub fn evaluate_material(
 fn material_value(wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
     var value = vec3<f32>(0.0);
     for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
-        value += lobe_weight(lobe, wo.z) * lobe_eval(lobe, wo, wi);
+        value += lobe_weight(lobe, wo) * lobe_eval(lobe, wo, wi);
     }
     return value;
 }
@@ -151,7 +151,7 @@ fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
     var total = 0.0;
     var pdf = 0.0;
     for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
-        let w = probe_luminance(lobe_weight(lobe, wo.z));
+        let w = probe_luminance(lobe_weight(lobe, wo));
         total += w;
         if !lobe_is_delta(lobe) {
             pdf += w * lobe_pdf(lobe, wo, wi);

@@ -904,7 +904,7 @@ fn evaluate_weights(gpu: &Gpu, material: &Material, wo: Vec3) -> Vec<[f32; 3]> {
                 gpu,
                 &generated,
                 None,
-                &format!("lobe_weight({lobe}u, wo.z)"),
+                &format!("lobe_weight({lobe}u, wo)"),
                 "0.0",
                 &[(array(wo), array(wo))],
             )
@@ -1064,5 +1064,30 @@ fn tangents_and_layer_normals_give_the_lobe_its_frame_section_21() {
         &reference,
         &tilted,
         Vec3::new(-0.2, 0.4, 0.89).normalize(),
+    );
+    // The layer's Fresnel weight reads the angle to the layer's normal
+    // (21.5.2), not to the shading normal.
+    let fresnel_tilted = material_of(MBsdf::FresnelLayer {
+        normal: Some(c3(normal.x, normal.y, normal.z)),
+        ior: c(1.5),
+        weight: c(1.0),
+        layer: Box::new(ggx_material(0.3)),
+        base: Box::new(MBsdf::Black),
+    });
+    let reference = InFrame {
+        frame: Frame::new(normal, Vec3::new(1.0, 0.0, 0.0)),
+        base: Layer::fresnel(
+            1.5,
+            1.0,
+            Box::new(ggx_reference(0.3)),
+            Box::new(DiffuseReflection::new(Rgb::new(0.0, 0.0, 0.0), 0.0)),
+        ),
+    };
+    material_agrees(
+        &gpu,
+        "fresnel_layer with a tilted normal",
+        &reference,
+        &fresnel_tilted,
+        false,
     );
 }

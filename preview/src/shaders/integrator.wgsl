@@ -458,7 +458,7 @@ fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32, first: u32, en
         if lobe_is_delta(lobe) {
             continue;
         }
-        let weight = lobe_weight(lobe, wo.z);
+        let weight = lobe_weight(lobe, wo);
         value += weight * lobe_eval_eta(lobe, wo, wi, eta);
         pdf += luminance(weight) / selection_total * lobe_pdf_eta(lobe, wo, wi, eta);
     }
@@ -550,9 +550,9 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 if frame.view.x == 2u {
                     value = shading_state.normal * 0.5 + vec3<f32>(0.5);
                 } else {
-                    let cos_o = abs(dot(dir, shading_basis[2]));
+                    let wo = to_local(shading_basis, -dir);
                     for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
-                        value += lobe_weight(lobe, cos_o) * lobe_tint(lobe);
+                        value += lobe_weight(lobe, wo) * lobe_tint(lobe);
                     }
                 }
             } else if hit.kind == HIT_GROUND {
@@ -701,7 +701,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
             var chosen = LOBE_COUNT;
             var chosen_weight = vec3<f32>(0.0);
             for (var lobe = first; lobe < end; lobe++) {
-                let weight = lobe_weight(lobe, wo.z);
+                let weight = lobe_weight(lobe, wo);
                 let w = luminance(weight);
                 if w > 0.0 {
                     selection_total += w;
