@@ -1264,6 +1264,57 @@ fn edf_value(material: &Material, edf: &Edf) -> Result<String, String> {
             clamp01(color(material, tint)?),
             edf_value(material, base)?
         ),
+        Edf::NormalizedMix { components } | Edf::ColorNormalizedMix { components } => {
+            // The weights clamped to [0, 1], divided by their sum (its
+            // largest channel for the colour form) where it exceeds one.
+            let colored = matches!(edf, Edf::ColorNormalizedMix { .. });
+            if components.is_empty() {
+                return Ok("0.0".to_string());
+            }
+            let mut weights = Vec::new();
+            let mut terms = Vec::new();
+            for c in components {
+                let w = if colored {
+                    clamp01(color(material, &c.weight)?)
+                } else {
+                    format!(
+                        "vec3<f32>(clamp({}, 0.0, 1.0))",
+                        scalar(material, &c.weight)?
+                    )
+                };
+                terms.push(format!("{w} * {}", edf_value(material, &c.component)?));
+                weights.push(w);
+            }
+            format!(
+                "(({}) / max(1.0, max_channel({})))",
+                terms.join(" + "),
+                weights.join(" + ")
+            )
+        }
+        Edf::ClampedMix { components } | Edf::ColorClampedMix { components } => {
+            // Component k weighs min(1, S_k) − min(1, S_{k−1}), as the
+            // BSDF form.
+            let colored = matches!(edf, Edf::ColorClampedMix { .. });
+            let mut before = "vec3<f32>(0.0)".to_string();
+            let mut terms = vec!["vec3<f32>(0.0)".to_string()];
+            for c in components {
+                let w = if colored {
+                    clamp01(color(material, &c.weight)?)
+                } else {
+                    format!(
+                        "vec3<f32>(clamp({}, 0.0, 1.0))",
+                        scalar(material, &c.weight)?
+                    )
+                };
+                let sum = format!("({before} + {w})");
+                terms.push(format!(
+                    "(min(vec3<f32>(1.0), {sum}) - min(vec3<f32>(1.0), {before})) * {}",
+                    edf_value(material, &c.component)?
+                ));
+                before = sum;
+            }
+            format!("({})", terms.join(" + "))
+        }
     })
 }
 

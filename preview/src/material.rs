@@ -106,7 +106,31 @@ pub enum Edf {
         tangent_u: Option<Input>,
     },
     /// `tint(color, edf)` (21.4).
-    Tint { tint: Input, base: Box<Edf> },
+    Tint {
+        tint: Input,
+        base: Box<Edf>,
+    },
+    /// The EDF forms of the mixers of 21.5.1, with the BSDF forms' rules
+    /// for the weights.
+    NormalizedMix {
+        components: Vec<EdfComponent>,
+    },
+    ClampedMix {
+        components: Vec<EdfComponent>,
+    },
+    ColorNormalizedMix {
+        components: Vec<EdfComponent>,
+    },
+    ColorClampedMix {
+        components: Vec<EdfComponent>,
+    },
+}
+
+/// One component of an EDF mix (21.5.1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EdfComponent {
+    pub weight: Input,
+    pub component: Edf,
 }
 
 fn pi() -> f32 {
@@ -828,18 +852,14 @@ impl Material {
                     });
                 }
             });
-            let mut edf = surface.emission.as_ref().map(|e| &e.emission);
-            while let Some(current) = edf {
-                edf = match current {
-                    Edf::Measured { profile, .. } => {
+            if let Some(emission) = &surface.emission {
+                emission.emission.visit(&mut |edf| {
+                    if let Edf::Measured { profile, .. } = edf {
                         found.push(Resource::Profile {
                             path: profile.clone(),
                         });
-                        None
                     }
-                    Edf::Tint { base, .. } => Some(base),
-                    _ => None,
-                };
+                });
             }
         }
         let mut unique = Vec::new();
@@ -866,16 +886,12 @@ impl Material {
                     resolve(measurement);
                 }
             });
-            let mut edf = surface.emission.as_mut().map(|e| &mut e.emission);
-            while let Some(current) = edf {
-                edf = match current {
-                    Edf::Measured { profile, .. } => {
+            if let Some(emission) = &mut surface.emission {
+                emission.emission.visit_mut(&mut |edf| {
+                    if let Edf::Measured { profile, .. } = edf {
                         resolve(profile);
-                        None
                     }
-                    Edf::Tint { base, .. } => Some(base),
-                    _ => None,
-                };
+                });
             }
         }
     }
@@ -891,18 +907,56 @@ pub enum Resource {
 }
 
 impl Edf {
-    fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
+    /// Every node of the tree, parents before children.
+    fn visit(&self, visit: &mut impl FnMut(&Edf)) {
+        visit(self);
         match self {
+            Edf::Tint { base, .. } => base.visit(visit),
+            Edf::NormalizedMix { components }
+            | Edf::ClampedMix { components }
+            | Edf::ColorNormalizedMix { components }
+            | Edf::ColorClampedMix { components } => {
+                for c in components {
+                    c.component.visit(visit);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn visit_mut(&mut self, visit: &mut impl FnMut(&mut Edf)) {
+        visit(self);
+        match self {
+            Edf::Tint { base, .. } => base.visit_mut(visit),
+            Edf::NormalizedMix { components }
+            | Edf::ClampedMix { components }
+            | Edf::ColorNormalizedMix { components }
+            | Edf::ColorClampedMix { components } => {
+                for c in components {
+                    c.component.visit_mut(visit);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
+        self.visit(&mut |edf| match edf {
             Edf::Measured {
                 tangent_u: Some(tangent),
                 ..
             } => visit(tangent),
-            Edf::Tint { tint, base } => {
-                visit(tint);
-                base.visit_inputs(visit);
+            Edf::Tint { tint, .. } => visit(tint),
+            Edf::NormalizedMix { components }
+            | Edf::ClampedMix { components }
+            | Edf::ColorNormalizedMix { components }
+            | Edf::ColorClampedMix { components } => {
+                for c in components {
+                    visit(&c.weight);
+                }
             }
             _ => {}
-        }
+        });
     }
 }
 

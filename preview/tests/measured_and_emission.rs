@@ -9,7 +9,7 @@ use std::f32::consts::PI;
 
 use mdl_preview::builtins::builtin;
 use mdl_preview::material::{
-    Bsdf, Edf, Emission, Input, IntensityMode, Material, ScatterMode, Value,
+    Bsdf, Edf, EdfComponent, Emission, Input, IntensityMode, Material, ScatterMode, Value,
 };
 use mdl_preview::reference::Vec3;
 use mdl_preview::reference::emission::spot_edf;
@@ -237,6 +237,61 @@ fn edfs_give_the_radiance_their_distribution_says_section_21_2() {
         ),
         &|_, _| [1.0 / PI, 1.0 / PI, 0.125 / PI],
     );
+    // The mixers over EDFs (21.5.1): a diffuse and a local spot.
+    let component = |weight: Value, edf: Edf| EdfComponent {
+        weight: Input::Constant(weight),
+        component: edf,
+    };
+    let spot = || Edf::Spot {
+        exponent: 4.0,
+        spread: PI / 2.0,
+        global_distribution: false,
+        global_frame: None,
+    };
+    let spot_at = |n: Vec3, v: Vec3| spot_edf(local(n, v), 4.0, PI / 2.0);
+    let mix = |components| {
+        emitter(
+            Edf::NormalizedMix { components },
+            [1.0; 3],
+            IntensityMode::IntensityRadiantExitance,
+        )
+    };
+    shows(
+        &gpu,
+        "normalized_mix",
+        &mix(vec![
+            component(Value::Float(0.7), Edf::Diffuse),
+            component(Value::Float(0.6), spot()),
+        ]),
+        &|n, v| [(0.7 / PI + 0.6 * spot_at(n, v)) / 1.3; 3],
+    );
+    let clamped = emitter(
+        Edf::ClampedMix {
+            components: vec![
+                component(Value::Float(0.7), Edf::Diffuse),
+                component(Value::Float(0.6), spot()),
+            ],
+        },
+        [1.0; 3],
+        IntensityMode::IntensityRadiantExitance,
+    );
+    shows(&gpu, "clamped_mix", &clamped, &|n, v| {
+        [0.7 / PI + 0.3 * spot_at(n, v); 3]
+    });
+    let coloured = emitter(
+        Edf::ColorNormalizedMix {
+            components: vec![
+                component(Value::Color([1.0, 0.5, 0.0]), Edf::Diffuse),
+                component(Value::Color([0.5, 0.5, 1.0]), spot()),
+            ],
+        },
+        [1.0; 3],
+        IntensityMode::IntensityRadiantExitance,
+    );
+    shows(&gpu, "color_normalized_mix", &coloured, &|n, v| {
+        let (d, s) = (1.0 / PI, spot_at(n, v));
+        [(d + 0.5 * s) / 1.5, (0.5 * d + 0.5 * s) / 1.5, s / 1.5]
+    });
 }
 
 /// The mean of each of 4 × 4 regions of an image.
