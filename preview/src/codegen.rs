@@ -81,14 +81,16 @@ impl LobeKind {
         }
     }
 
-    fn tint(&self) -> &str {
+    /// What the albedo AOV shows of the lobe: its tint, or a measured
+    /// BSDF's albedo at normal incidence.
+    fn tint(&self) -> String {
         match self {
             LobeKind::DiffuseReflection { tint, .. }
             | LobeKind::DiffuseTransmission { tint }
             | LobeKind::Specular { tint, .. }
             | LobeKind::Microfacet { tint, .. }
-            | LobeKind::Glossy { tint, .. } => tint,
-            LobeKind::Measured { .. } => "vec3<f32>(1.0)",
+            | LobeKind::Glossy { tint, .. } => tint.clone(),
+            LobeKind::Measured { table } => format!("measured_bsdf_albedo({table})"),
         }
     }
 
@@ -365,10 +367,7 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
             Some(factor) => format!(" let wi = s.wi; s.weight *= {factor};"),
             None => String::new(),
         };
-        let kind_tint = match &lobe.kind {
-            LobeKind::Measured { table } => format!("measured_bsdf_albedo({table})"),
-            kind => kind.tint().to_string(),
-        };
+        let kind_tint = lobe.kind.tint();
         let tint = match &lobe.factor {
             Some(factor) => format!(
                 "let wo = vec3<f32>(0.0, 0.0, 1.0); let wi = wo; return ({factor}) * {kind_tint};"
@@ -527,6 +526,34 @@ impl Context {
         }
     }
 
+    /// One lobe of `kind` under this context.
+    fn lobe(&self, kind: LobeKind, tangent: Option<String>) -> Lobe {
+        Lobe {
+            weight: self.weight.clone(),
+            factor: self.factor.clone(),
+            normal: self.normal.clone(),
+            tangent,
+            kind,
+        }
+    }
+
+    /// A `scatter_reflect_transmit` elemental under a film: its reflection
+    /// weighted by the film's reflectance `R` (per channel) and its
+    /// transmission by `1 − R`.
+    fn film_split(
+        &self,
+        reflect: LobeKind,
+        transmit: LobeKind,
+        tangent: Option<String>,
+    ) -> Vec<Lobe> {
+        let r = self.dielectric_reflectance("cos_o", "lobe_eta()", false);
+        vec![
+            self.weighted(&r).lobe(reflect, tangent.clone()),
+            self.weighted(&format!("(vec3<f32>(1.0) - {r})"))
+                .lobe(transmit, tangent),
+        ]
+    }
+
     /// The reflectance (a `vec3<f32>` expression) at `cos_o` of a
     /// dielectric interface of index `ior`, an `f32` or, with `colored`, a
     /// `vec3<f32>` expression, through the film if there is one. (A grey
@@ -548,15 +575,7 @@ impl Context {
 
 /// The lobes of `bsdf`, each weighted by what lies above it.
 fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lobe>, String> {
-    let lobe_with = |kind, tangent: Option<String>| {
-        vec![Lobe {
-            weight: context.weight.clone(),
-            factor: context.factor.clone(),
-            normal: context.normal.clone(),
-            tangent,
-            kind,
-        }]
-    };
+    let lobe_with = |kind, tangent| vec![context.lobe(kind, tangent)];
     let lobe = |kind| lobe_with(kind, None);
     let tangent_of = |tangent: &Option<Input>| -> Result<Option<String>, String> {
         tangent.as_ref().map(|t| color(material, t)).transpose()
@@ -575,26 +594,17 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             match (&context.film, mode) {
                 // Under a film the Fresnel split of reflection and
                 // transmission is the film's (per channel): two lobes.
-                (Some(_), ScatterMode::ScatterReflectTransmit) => {
-                    let r = context.dielectric_reflectance("cos_o", "lobe_eta()", false);
-                    let mut lobes = flatten_kind(
-                        context.weighted(&r),
-                        LobeKind::Specular {
-                            tint: tint.clone(),
-                            mode: scatter_mode(ScatterMode::ScatterReflect),
-                        },
-                        None,
-                    );
-                    lobes.extend(flatten_kind(
-                        context.weighted(&format!("(vec3<f32>(1.0) - {r})")),
-                        LobeKind::Specular {
-                            tint,
-                            mode: scatter_mode(ScatterMode::ScatterTransmit),
-                        },
-                        None,
-                    ));
-                    lobes
-                }
+                (Some(_), ScatterMode::ScatterReflectTransmit) => context.film_split(
+                    LobeKind::Specular {
+                        tint: tint.clone(),
+                        mode: scatter_mode(ScatterMode::ScatterReflect),
+                    },
+                    LobeKind::Specular {
+                        tint,
+                        mode: scatter_mode(ScatterMode::ScatterTransmit),
+                    },
+                    None,
+                ),
                 _ => lobe(LobeKind::Specular {
                     tint,
                     mode: scatter_mode(*mode),
@@ -662,28 +672,19 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 // Under a film: the film's reflectance at the macroscopic
                 // angle splits reflection from transmission (the facets'
                 // own angles would need the film inside `df.wgsl`).
-                (Some(_), ScatterMode::ScatterReflectTransmit) => {
-                    let r = context.dielectric_reflectance("cos_o", "lobe_eta()", false);
-                    let mut lobes = flatten_kind(
-                        context.weighted(&r),
-                        LobeKind::Microfacet {
-                            tint: tint.clone(),
-                            facets: facets(ScatterMode::ScatterReflect),
-                            transmit_only: false,
-                        },
-                        tangent.clone(),
-                    );
-                    lobes.extend(flatten_kind(
-                        context.weighted(&format!("(vec3<f32>(1.0) - {r})")),
-                        LobeKind::Microfacet {
-                            tint,
-                            facets: facets(ScatterMode::ScatterTransmit),
-                            transmit_only: true,
-                        },
-                        tangent,
-                    ));
-                    lobes
-                }
+                (Some(_), ScatterMode::ScatterReflectTransmit) => context.film_split(
+                    LobeKind::Microfacet {
+                        tint: tint.clone(),
+                        facets: facets(ScatterMode::ScatterReflect),
+                        transmit_only: false,
+                    },
+                    LobeKind::Microfacet {
+                        tint,
+                        facets: facets(ScatterMode::ScatterTransmit),
+                        transmit_only: true,
+                    },
+                    tangent,
+                ),
                 _ => lobe_with(
                     LobeKind::Microfacet {
                         tint,
@@ -989,17 +990,6 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             layered(material, layer, base, normal, context, &w)?
         }
     })
-}
-
-/// One lobe of `kind` under `context`.
-fn flatten_kind(context: Context, kind: LobeKind, tangent: Option<String>) -> Vec<Lobe> {
-    vec![Lobe {
-        weight: context.weight,
-        factor: context.factor,
-        normal: context.normal,
-        tangent,
-        kind,
-    }]
 }
 
 /// A measured reflectance curve (21.4, 21.5.2) at the angle whose cosine

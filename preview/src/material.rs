@@ -1027,7 +1027,13 @@ impl Bsdf {
         }
     }
 
+    /// Every input of the tree, parents' before children's.
     fn visit_inputs(&self, visit: &mut impl FnMut(&Input)) {
+        self.visit(&mut |node| node.visit_own_inputs(visit));
+    }
+
+    /// The inputs of this node, not of the nodes below it.
+    fn visit_own_inputs(&self, visit: &mut impl FnMut(&Input)) {
         fn optional(input: &Option<Input>, visit: &mut dyn FnMut(&Input)) {
             if let Some(input) = input {
                 visit(input);
@@ -1092,45 +1098,36 @@ impl Bsdf {
                 optional(roughness_v, visit);
                 optional(tangent_u, visit);
             }
-            Bsdf::Tint { tint, base } => {
+            Bsdf::Tint { tint, .. } => {
                 visit(tint);
-                base.visit_inputs(visit);
             }
             Bsdf::MeasuredBsdf { multiplier, .. } => visit(multiplier),
-            Bsdf::ThinFilm {
-                thickness,
-                ior,
-                base,
-            } => {
+            Bsdf::ThinFilm { thickness, ior, .. } => {
                 visit(thickness);
                 visit(ior);
-                base.visit_inputs(visit);
             }
             Bsdf::FresnelFactor {
                 ior,
                 extinction_coefficient,
-                base,
+                ..
             } => {
                 visit(ior);
                 visit(extinction_coefficient);
-                base.visit_inputs(visit);
             }
             Bsdf::DirectionalFactor {
                 normal_tint,
                 grazing_tint,
                 exponent,
-                base,
+                ..
             } => {
                 visit(normal_tint);
                 visit(grazing_tint);
                 visit(exponent);
-                base.visit_inputs(visit);
             }
-            Bsdf::MeasuredCurveFactor { curve_values, base } => {
+            Bsdf::MeasuredCurveFactor { curve_values, .. } => {
                 for value in curve_values {
                     visit(value);
                 }
-                base.visit_inputs(visit);
             }
             Bsdf::NormalizedMix { components }
             | Bsdf::ClampedMix { components }
@@ -1138,93 +1135,68 @@ impl Bsdf {
             | Bsdf::ColorClampedMix { components } => {
                 for component in components {
                     visit(&component.weight);
-                    component.component.visit_inputs(visit);
                 }
             }
-            Bsdf::WeightedLayer {
-                weight,
-                layer,
-                base,
-                normal,
-            }
-            | Bsdf::ColorWeightedLayer {
-                weight,
-                layer,
-                base,
-                normal,
-            } => {
+            Bsdf::WeightedLayer { weight, normal, .. }
+            | Bsdf::ColorWeightedLayer { weight, normal, .. } => {
                 visit(weight);
                 optional(normal, visit);
-                layer.visit_inputs(visit);
-                base.visit_inputs(visit);
             }
             Bsdf::FresnelLayer {
                 ior,
                 weight,
-                layer,
-                base,
                 normal,
+                ..
             }
             | Bsdf::ColorFresnelLayer {
                 ior,
                 weight,
-                layer,
-                base,
                 normal,
+                ..
             } => {
                 visit(ior);
                 visit(weight);
                 optional(normal, visit);
-                layer.visit_inputs(visit);
-                base.visit_inputs(visit);
             }
             Bsdf::CustomCurveLayer {
                 normal_reflectivity,
                 grazing_reflectivity,
                 exponent,
                 weight,
-                layer,
-                base,
                 normal,
+                ..
             }
             | Bsdf::ColorCustomCurveLayer {
                 normal_reflectivity,
                 grazing_reflectivity,
                 exponent,
                 weight,
-                layer,
-                base,
                 normal,
+                ..
             } => {
                 visit(normal_reflectivity);
                 visit(grazing_reflectivity);
                 visit(exponent);
                 visit(weight);
                 optional(normal, visit);
-                layer.visit_inputs(visit);
-                base.visit_inputs(visit);
             }
             Bsdf::MeasuredCurveLayer {
                 curve_values,
                 weight,
-                layer,
-                base,
                 normal,
+                ..
             }
             | Bsdf::ColorMeasuredCurveLayer {
                 curve_values,
                 weight,
-                layer,
-                base,
                 normal,
+                ..
             } => {
                 for value in curve_values {
                     visit(value);
                 }
                 visit(weight);
                 optional(normal, visit);
-                layer.visit_inputs(visit);
-                base.visit_inputs(visit);
             }
         }
     }

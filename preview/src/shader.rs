@@ -47,12 +47,8 @@ pub fn integrator(material: &Material) -> Result<String, String> {
 pub fn integrator_module(material: &Material) -> Result<naga::Module, String> {
     let source = integrator_source(material)?;
     let mut module = validate(&source)?;
+    // Compaction keeps a valid module valid; wgpu validates it again when
+    // it makes the shader module.
     naga::compact::compact(&mut module, naga::compact::KeepUnused::No);
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .map_err(|error| format!("the compacted integrator does not validate: {error}"))?;
     Ok(module)
 }

@@ -149,15 +149,7 @@ fn the_shading_normal_is_the_materials_geometry_normal_section_13_1() {
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     // A normal bent towards +y by a function of the state, normalised by
     // the renderer.
-    let mut material = tinted_by("return vec3<f32>(1.0);");
-    material.functions.push(Function {
-        name: "bent".to_string(),
-        returns: FunctionType::Float3,
-        body: "return state.normal + vec3<f32>(0.0, 0.8, 0.0);".to_string(),
-    });
-    material.geometry.normal = Some(Input::Function {
-        function: "bent".to_string(),
-    });
+    let material = bent_normal(tinted_by("return vec3<f32>(1.0);"));
     let bent = |p: [f32; 3]| {
         let n = [p[0], p[1] + 0.8, p[2]];
         let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
@@ -169,15 +161,7 @@ fn the_shading_normal_is_the_materials_geometry_normal_section_13_1() {
         bent(p).map(|v| v * 0.5 + 0.5)
     });
     // The state's functions see the shading normal too.
-    let mut material = tinted_by("return state.normal * 0.5 + vec3<f32>(0.5);");
-    material.functions.push(Function {
-        name: "bent".to_string(),
-        returns: FunctionType::Float3,
-        body: "return state.normal + vec3<f32>(0.0, 0.8, 0.0);".to_string(),
-    });
-    material.geometry.normal = Some(Input::Function {
-        function: "bent".to_string(),
-    });
+    let material = bent_normal(tinted_by("return state.normal * 0.5 + vec3<f32>(0.5);"));
     shows(&gpu, &material, View::Albedo, &|p| {
         bent(p).map(|v| v * 0.5 + 0.5)
     });
@@ -200,6 +184,20 @@ fn the_shading_normal_is_the_materials_geometry_normal_section_13_1() {
         rendered.pixels.iter().map(|p| p[1]).sum::<f32>() / rendered.pixels.len() as f32;
     assert!((mean - 1.0).abs() < 0.01, "furnace mean {mean}");
     assert_eq!(rendered.counts.accounted(), rendered.counts.started);
+}
+
+/// `material` with its shading normal bent towards +y by a function of the
+/// state.
+fn bent_normal(mut material: Material) -> Material {
+    material.functions.push(Function {
+        name: "bent".to_string(),
+        returns: FunctionType::Float3,
+        body: "return state.normal + vec3<f32>(0.0, 0.8, 0.0);".to_string(),
+    });
+    material.geometry.normal = Some(Input::Function {
+        function: "bent".to_string(),
+    });
+    material
 }
 
 fn material_with_white_tint(mut material: Material) -> Material {
