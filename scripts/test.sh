@@ -44,6 +44,10 @@ export MDL_MITSUBA_PYTHON="$mitsuba_venv/bin/python"
 js_runtime=native
 if command -v node >/dev/null 2>&1; then js_runtime=node; fi
 
+# A clean checkout gains nothing from incremental compilation, whose caches
+# would take another gigabyte and a half of the disk.
+export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
+
 echo "== tree-sitter generate: the committed parser matches grammar.js"
 (cd tree-sitter-mdl && tree-sitter generate --js-runtime "$js_runtime")
 if ! git diff --quiet -- tree-sitter-mdl/src; then
