@@ -762,15 +762,24 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             };
             flatten(material, base, &film)?
         }
-        Bsdf::NormalizedMix { components } => {
+        Bsdf::NormalizedMix { components } | Bsdf::ColorNormalizedMix { components } => {
+            // Weights whose sum exceeds one are divided by that sum; for
+            // the colour form by the sum's largest channel (21.5.1).
+            let colored = matches!(bsdf, Bsdf::ColorNormalizedMix { .. });
             let weights: Vec<String> = components
                 .iter()
-                .map(|c| scalar(material, &c.weight).map(|w| format!("clamp({w}, 0.0, 1.0)")))
+                .map(|c| {
+                    if colored {
+                        color(material, &c.weight).map(clamp01)
+                    } else {
+                        scalar(material, &c.weight).map(|w| format!("clamp({w}, 0.0, 1.0)"))
+                    }
+                })
                 .collect::<Result<_, _>>()?;
-            let total = if weights.is_empty() {
-                "1.0".to_string()
-            } else {
-                format!("max(1.0, {})", weights.join(" + "))
+            let total = match (weights.is_empty(), colored) {
+                (true, _) => "1.0".to_string(),
+                (false, false) => format!("max(1.0, {})", weights.join(" + ")),
+                (false, true) => format!("max(1.0, max_channel({}))", weights.join(" + ")),
             };
             let mut lobes = Vec::new();
             for (component, w) in components.iter().zip(&weights) {
@@ -806,26 +815,6 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                     &context.weighted(&share),
                 )?);
                 before = sum;
-            }
-            lobes
-        }
-        Bsdf::ColorNormalizedMix { components } => {
-            let weights: Vec<String> = components
-                .iter()
-                .map(|c| color(material, &c.weight).map(clamp01))
-                .collect::<Result<_, _>>()?;
-            let total = if weights.is_empty() {
-                "1.0".to_string()
-            } else {
-                format!("max(1.0, max_channel({}))", weights.join(" + "))
-            };
-            let mut lobes = Vec::new();
-            for (component, w) in components.iter().zip(&weights) {
-                lobes.extend(flatten(
-                    material,
-                    &component.component,
-                    &context.weighted(&format!("({w} / {total})")),
-                )?);
             }
             lobes
         }
