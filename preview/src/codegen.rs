@@ -238,6 +238,25 @@ fn measured_bsdf_albedo(table: MeasuredTable) -> vec3<f32> {
 }";
 
 /// The WGSL that the integrator includes for `material`.
+/// The WGSL that precedes a material function's body, up to and
+/// including the line break after its opening brace: the body follows it
+/// as written, so errors can be placed in it (`shader::validate_for`).
+pub(crate) fn function_header(function: &Function) -> String {
+    format!(
+        "fn material_fn_{}(state: ShadingState) -> {} {{\n",
+        function.name,
+        return_type(function)
+    )
+}
+
+/// The WGSL type a material function returns.
+pub(crate) fn return_type(function: &Function) -> &'static str {
+    match function.returns {
+        FunctionType::Float => "f32",
+        FunctionType::Color | FunctionType::Float3 => "vec3<f32>",
+    }
+}
+
 pub fn material_wgsl(material: &Material) -> Result<String, String> {
     material.check_parameters()?;
     // The lobes of the front, then those of the back of a thin-walled
@@ -304,16 +323,7 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         writeln!(out, "{MEASURED_HEADERS}").unwrap();
     }
     for function in &material.functions {
-        let returns = match function.returns {
-            FunctionType::Float => "f32",
-            FunctionType::Color | FunctionType::Float3 => "vec3<f32>",
-        };
-        writeln!(
-            out,
-            "fn material_fn_{}(state: ShadingState) -> {returns} {{\n{}\n}}",
-            function.name, function.body
-        )
-        .unwrap();
+        writeln!(out, "{}{}\n}}", function_header(function), function.body).unwrap();
     }
     let lines = [
         format!("const LOBE_COUNT: u32 = {}u;", lobes.len()),

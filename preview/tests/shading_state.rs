@@ -213,6 +213,32 @@ fn a_broken_function_is_an_error_quoting_its_line() {
     let mut material = tinted_by("return state.no_such_field;");
     let error = mdl_preview::shader::integrator(&material).unwrap_err();
     assert!(error.contains("no_such_field"), "{error}");
+    // Placed in the body as its author wrote it, not in the module
+    // generated around it.
+    let error = mdl_preview::shader::integrator(&tinted_by(
+        "let s = state.position;\nreturn s.no_such_field;",
+    ))
+    .unwrap_err();
+    assert!(
+        error.starts_with("function `pattern` does not parse"),
+        "{error}"
+    );
+    assert!(error.contains("function `pattern`:2:10"), "{error}");
+    assert!(error.contains("2 │ return s.no_such_field;"), "{error}");
+    let error = mdl_preview::shader::integrator(&tinted_by("return vec3<f32>(1.0)")).unwrap_err();
+    assert!(error.contains("function `pattern`:1:22"), "{error}");
+    assert!(error.contains("expected `;`"), "{error}");
+    let error =
+        mdl_preview::shader::integrator(&tinted_by("return state.position.x;")).unwrap_err();
+    assert!(
+        error.contains("not of the type the function returns"),
+        "{error}"
+    );
+    assert!(
+        error.contains("fn pattern(state: ShadingState) -> vec3<f32>"),
+        "{error}"
+    );
+    assert!(error.contains("1 │ return state.position.x;"), "{error}");
     material.functions[0].name = "not an identifier".to_string();
     let error = mdl_preview::shader::integrator(&material).unwrap_err();
     assert!(error.contains("not an identifier"), "{error}");
