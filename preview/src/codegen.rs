@@ -261,11 +261,11 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     material.check_parameters()?;
     // The lobes of the front, then those of the back of a thin-walled
     // material with a backface of its own (13.1); otherwise both sides
-    // scatter by the surface.
+    // scatter by the surface, and only the front emits.
     let top = Context::top();
     let mut lobes = flatten(material, &material.surface.scattering, &top)?;
     let front_count = lobes.len();
-    let back = material.backface.as_ref().filter(|_| material.thin_walled);
+    let back = material.back_surface();
     let (back_first, back_count) = match back {
         Some(backface) => {
             let back_lobes = flatten(material, &backface.scattering, &top)?;
@@ -288,12 +288,15 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     let emission = emission_of(&material.surface)?;
     let back_emission = match back {
         Some(backface) => emission_of(backface)?,
-        None => emission.clone(),
+        None => "vec3<f32>(0.0)".to_string(),
     };
-    let emission_power =
-        material.surface.emission.as_ref().is_some_and(|emission| {
-            emission.mode == crate::material::IntensityMode::IntensityPower
-        });
+    let power = |surface: Option<&crate::material::Surface>| {
+        surface
+            .and_then(|surface| surface.emission.as_ref())
+            .is_some_and(|emission| emission.mode == crate::material::IntensityMode::IntensityPower)
+    };
+    let front_power = power(Some(&material.surface));
+    let back_power = power(back);
     let absorption = color(material, &material.volume.absorption_coefficient)?;
     let scattering = color(material, &material.volume.scattering_coefficient)?;
     let bias = scalar(material, &material.volume.scattering.directional_bias)?;
@@ -331,7 +334,9 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         format!("const BACK_FIRST: u32 = {back_first}u;"),
         format!("const BACK_COUNT: u32 = {back_count}u;"),
         format!("const THIN_WALLED: bool = {};", material.thin_walled),
-        format!("const EMISSION_POWER: bool = {emission_power};"),
+        // `intensity_power` divides by the object's area, per side.
+        format!("const FRONT_EMISSION_POWER: bool = {front_power};"),
+        format!("const BACK_EMISSION_POWER: bool = {back_power};"),
         // The relative index of refraction that `lobe_eval` and `lobe_pdf`
         // need for transmission: the integrator passes it to `lobe_sample`
         // only, so the side is tracked here. `material_ior` is called at
@@ -860,13 +865,7 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             flatten(material, base, &context.with_factor(f))?
         }
         Bsdf::MeasuredCurveFactor { curve_values, base } => {
-            let f = measured_curve(
-                material,
-                context,
-                curve_values,
-                "modifier_cos(wo, wi)",
-                true,
-            )?;
+            let f = measured_curve(material, context, curve_values, "modifier_cos(wo, wi)")?;
             flatten(material, base, &context.with_factor(f))?
         }
         Bsdf::WeightedLayer {
@@ -984,22 +983,22 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 format!("vec3<f32>(clamp({}, 0.0, 1.0))", scalar(material, weight)?)
             };
             let cos = layer_cos(material, normal)?;
-            let curve = measured_curve(material, context, curve_values, &cos, colored)?;
+            // Both forms' curves are colours (21.5.2); the scalar form
+            // differs in its weight only.
+            let curve = measured_curve(material, context, curve_values, &cos)?;
             let w = format!("({weight} * {curve})");
             layered(material, layer, base, normal, context, &w)?
         }
     })
 }
 
-/// A measured reflectance curve (21.4, 21.5.2) at the angle whose cosine
-/// `cos` gives, as a `vec3<f32>` expression: colour values, or their
-/// luminance for the scalar forms.
+/// A measured reflectance curve of colours (21.4, 21.5.2) at the angle
+/// whose cosine `cos` gives, as a `vec3<f32>` expression.
 fn measured_curve(
     material: &Material,
     context: &Context,
     values: &[Input],
     cos: &str,
-    colored: bool,
 ) -> Result<String, String> {
     if values.len() > 16 {
         return Err(format!(
@@ -1009,13 +1008,7 @@ fn measured_curve(
     }
     let values = values
         .iter()
-        .map(|v| {
-            if colored {
-                color(material, v).map(clamp01)
-            } else {
-                scalar(material, v).map(|v| format!("vec3<f32>(clamp({v}, 0.0, 1.0))"))
-            }
-        })
+        .map(|v| color(material, v).map(clamp01))
         .collect::<Result<Vec<_>, _>>()?;
     // A function of its own with the interpolation unrolled into tent
     // weights: indexing an array by a computed index is slow on the GPU

@@ -19,8 +19,9 @@ pub struct Material {
     #[serde(default)]
     pub thin_walled: bool,
     pub surface: Surface,
-    /// The back side of a thin-walled surface; `None` uses `surface`
-    /// (13.1).
+    /// The back side of a thin-walled surface; `None`, or a surface left
+    /// at the defaults (a black BSDF and no EDF), uses `surface`'s
+    /// scattering and emits nothing (13.1).
     #[serde(default)]
     pub backface: Option<Surface>,
     /// The index of refraction inside the object (13.1), per colour
@@ -750,6 +751,20 @@ impl Material {
             .iter()
             .map(|parameter| parameter.value.buffer_entry())
             .collect()
+    }
+
+    /// The surface of the back side where it has one of its own (13.1): a
+    /// thin-walled material's `backface` unless its BSDF and EDF are both
+    /// left at their defaults (`bsdf()` and `edf()`), when the spec
+    /// ignores it.
+    pub fn back_surface(&self) -> Option<&Surface> {
+        self.backface.as_ref().filter(|backface| {
+            let default_edf = backface
+                .emission
+                .as_ref()
+                .is_none_or(|emission| emission.emission == Edf::Black);
+            self.thin_walled && !(backface.scattering == Bsdf::Black && default_edf)
+        })
     }
 
     /// The index of a parameter in the buffer.

@@ -914,10 +914,6 @@ fn measured_curve_layers_agree_with_their_references_section_21_5_2() {
         Rgb::new(0.2, 0.3, 0.3),
         Rgb::new(0.9, 0.8, 1.0),
     ];
-    let grey: Vec<Rgb> = curve
-        .iter()
-        .map(|v| Rgb::splat(0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b))
-        .collect();
     let layer = || Box::new(ggx_material(0.2));
     let base = || Box::new(lambert_material(0.2, 0.4, 0.8));
     material_agrees(
@@ -941,8 +937,10 @@ fn measured_curve_layers_agree_with_their_references_section_21_5_2() {
     material_agrees(
         &gpu,
         "measured_curve_layer",
+        // The scalar form's curve is of colours too (21.5.2), as in the
+        // MDL SDK: only its weight is a float.
         &Layer::color_measured_curve(
-            grey,
+            curve.to_vec(),
             Rgb::splat(0.7),
             Box::new(ggx_reference(0.2)),
             lambert_reference(0.2, 0.4, 0.8),
@@ -954,7 +952,7 @@ fn measured_curve_layers_agree_with_their_references_section_21_5_2() {
             layer: layer(),
             base: base(),
         }),
-        true,
+        false,
     );
 }
 

@@ -83,10 +83,53 @@ fn the_back_of_a_thin_walled_surface_scatters_by_its_backface() {
     assert!((through[1] - 1.0).abs() < 0.005, "{through:?}");
     let with_black_back = format!(
         r#"{{"thin_walled": true, "surface": {{"scattering": {front}}},
-            "backface": {{"scattering": {{"kind": "black"}}}}}}"#
+            "backface": {{"scattering": {{"kind": "diffuse_reflection", "tint": 0.0}}}}}}"#
     );
     let blocked = centre(&with_black_back, [1.0; 3], 8);
     assert!(blocked[1] < 0.005, "{blocked:?}");
+    // A backface left at its defaults (`bsdf()`, `edf()`) is ignored.
+    let with_default_back = format!(
+        r#"{{"thin_walled": true, "surface": {{"scattering": {front}}},
+            "backface": {{"scattering": {{"kind": "black"}}}}}}"#
+    );
+    let through = centre(&with_default_back, [1.0; 3], 8);
+    assert!((through[1] - 1.0).abs() < 0.005, "{through:?}");
+}
+
+/// 13.1's note: the surface's EDF is for the front side only; the back of
+/// a thin-walled surface emits only by an EDF of its `backface`.
+#[test]
+fn only_the_front_emits_unless_the_backface_does_section_13_1() {
+    // A clear emitting sheet: the camera's ray passes the front, then the
+    // far side's back, into a black environment.
+    let pi = std::f64::consts::PI;
+    let clear = r#"{"kind": "specular", "tint": 1.0, "mode": "scatter_transmit"}"#;
+    let emitting = format!(r#"{{"intensity": {pi}}}"#);
+    let front_only = format!(
+        r#"{{"thin_walled": true, "surface": {{"scattering": {clear}, "emission": {emitting}}}}}"#
+    );
+    let lit = centre(&front_only, [0.0; 3], 4);
+    assert!((lit[1] - 1.0).abs() < 1e-3, "{lit:?}");
+    let both = format!(
+        r#"{{"thin_walled": true, "surface": {{"scattering": {clear}, "emission": {emitting}}},
+            "backface": {{"scattering": {clear}, "emission": {emitting}}}}}"#
+    );
+    let lit = centre(&both, [0.0; 3], 4);
+    assert!((lit[1] - 2.0).abs() < 2e-3, "{lit:?}");
+    // In power mode each side divides by the area: the back's own mode.
+    let power_back = format!(
+        r#"{{"thin_walled": true, "surface": {{"scattering": {clear}, "emission": {emitting}}},
+            "backface": {{"scattering": {clear},
+                "emission": {{"intensity": {}, "mode": "intensity_power"}}}}}}"#,
+        4.0 * pi * pi
+    );
+    let lit = centre(&power_back, [0.0; 3], 4);
+    assert!((lit[1] - 2.0).abs() < 2e-3, "{lit:?}");
+    // Not thin-walled: nothing emits into the volume.
+    let closed =
+        format!(r#"{{"surface": {{"scattering": {clear}, "emission": {emitting}}}, "ior": 1.0}}"#);
+    let lit = centre(&closed, [0.0; 3], 4);
+    assert!((lit[1] - 1.0).abs() < 1e-3, "{lit:?}");
 }
 
 #[test]

@@ -323,8 +323,8 @@ pub enum LayerWeight {
         ior: Rgb,
         weight: Rgb,
     },
-    /// `measured_curve_layer(curve_values, weight, ..)` (the values'
-    /// luminance as grey) and `color_measured_curve_layer`.
+    /// `measured_curve_layer(curve_values, weight, ..)` and
+    /// `color_measured_curve_layer`: colour curves in both forms.
     MeasuredCurve { values: Vec<Rgb>, weight: Rgb },
     /// `custom_curve_layer(normal_reflectivity, grazing_reflectivity,
     /// exponent, weight, ..)`, `color_custom_curve_layer`.

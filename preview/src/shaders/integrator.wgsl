@@ -677,11 +677,12 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 end = BACK_FIRST + BACK_COUNT;
             }
             if outside || THIN_WALLED {
+                let back_side = back && THIN_WALLED;
                 var scale = 1.0;
-                if EMISSION_POWER {
+                if select(FRONT_EMISSION_POWER, BACK_EMISSION_POWER, back_side) {
                     scale = 1.0 / frame.environment_params.y;
                 }
-                radiance += throughput / mean3(spectral) * material_emission(back && THIN_WALLED, -dir) * scale;
+                radiance += throughput / mean3(spectral) * material_emission(back_side, -dir) * scale;
             }
             var eta = material_ior();
             if !outside {
