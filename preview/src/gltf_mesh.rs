@@ -41,6 +41,21 @@ fn transform_direction(m: &Matrix, d: V3) -> V3 {
     [0, 1, 2].map(|row| m[0][row] * d[0] + m[1][row] * d[1] + m[2][row] * d[2])
 }
 
+/// A normal through `m`: by the cofactor matrix of its upper 3x3 (the
+/// inverse transpose up to scale), so that it stays perpendicular to the
+/// surface under non-uniform scale, and turned round where `m` mirrors.
+fn transform_normal(m: &Matrix, n: V3) -> V3 {
+    let column = |k: usize| [m[k][0], m[k][1], m[k][2]];
+    let [c0, c1, c2] = [column(0), column(1), column(2)];
+    let cofactors = [cross(c1, c2), cross(c2, c0), cross(c0, c1)];
+    let sign = if dot(c0, cofactors[0]) < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    [0, 1, 2].map(|row| sign * (0..3).map(|k| cofactors[k][row] * n[k]).sum::<f32>())
+}
+
 /// The mesh of a glTF file, fitted to the shader ball's place: its largest
 /// extent 2.35 units, centred over the origin, its lowest point on the
 /// ground at y = -1.35.
@@ -67,7 +82,16 @@ pub fn load(path: &Path) -> Result<Mesh, String> {
                 if primitive.mode() != gltf::mesh::Mode::Triangles {
                     continue;
                 }
-                add_primitive(&mut mesh, &primitive, &buffers, &world)?;
+                add_primitive(&mut mesh, &primitive, &buffers, &world).map_err(|error| {
+                    format!(
+                        "{}: mesh {} primitive {}: {error}",
+                        path.display(),
+                        node_mesh
+                            .name()
+                            .map_or(node_mesh.index().to_string(), str::to_string),
+                        primitive.index()
+                    )
+                })?;
             }
         }
         pending.extend(node.children().map(|child| (child, world)));
@@ -99,28 +123,70 @@ fn add_primitive(
     if indices.iter().any(|&i| i >= count) {
         return Err("a primitive's indices point past its vertices".to_string());
     }
+    // Every attribute has one value per position (glTF 2.0, 3.7.2.1); the
+    // gltf crate does not check it.
+    let per_vertex = |name: &str, length: usize| {
+        if length == positions.len() {
+            Ok(())
+        } else {
+            Err(format!(
+                "a primitive has {length} {name} for {} positions",
+                positions.len()
+            ))
+        }
+    };
     let uvs: Option<Vec<[f32; 2]>> = reader.read_tex_coords(0).map(|t| t.into_f32().collect());
-    let normals: Vec<V3> = match reader.read_normals() {
-        Some(normals) => normals
-            .map(|n| normalize(transform_direction(world, n)))
-            .collect(),
+    if let Some(uvs) = &uvs {
+        per_vertex("texture coordinates", uvs.len())?;
+    }
+    let file_normals: Option<Vec<V3>> = reader.read_normals().map(Iterator::collect);
+    let normals: Vec<V3> = match &file_normals {
+        Some(normals) => {
+            per_vertex("normals", normals.len())?;
+            normals
+                .iter()
+                .map(|&n| normalize(transform_normal(world, n)))
+                .collect()
+        }
         None => face_normals(&positions, &indices),
     };
-    let tangents: Vec<V3> = match reader.read_tangents() {
-        Some(tangents) => tangents
-            .map(|t| normalize(transform_direction(world, [t[0], t[1], t[2]])))
-            .collect(),
+    let tangents: Vec<[f32; 4]> = match reader.read_tangents() {
+        Some(tangents) => {
+            let tangents: Vec<[f32; 4]> = tangents.collect();
+            per_vertex("tangents", tangents.len())?;
+            let object_normals = file_normals.as_deref().unwrap_or(&normals);
+            tangents
+                .iter()
+                .zip(object_normals)
+                .zip(&normals)
+                .map(|((t, object_normal), normal)| {
+                    let along = [t[0], t[1], t[2]];
+                    let tangent = normalize(transform_direction(world, along));
+                    // The bitangent goes through the transform as a
+                    // direction; the handedness is its side of the
+                    // transformed normal and tangent.
+                    let handedness = if t[3] < 0.0 { -1.0 } else { 1.0 };
+                    let bitangent = cross(*object_normal, along).map(|v| v * handedness);
+                    let moved = transform_direction(world, bitangent);
+                    let sign = if dot(moved, cross(*normal, tangent)) < 0.0 {
+                        -1.0
+                    } else {
+                        1.0
+                    };
+                    [tangent[0], tangent[1], tangent[2], sign]
+                })
+                .collect()
+        }
         None => generated_tangents(&positions, &normals, uvs.as_deref(), &indices),
     };
     let first = mesh.vertices.len() as u32;
     for (index, position) in positions.iter().enumerate() {
         let uv = uvs.as_ref().map_or([0.0, 0.0], |uvs| uvs[index]);
         let n = normals[index];
-        let t = tangents[index];
         mesh.vertices.push(Vertex {
             position: [position[0], position[1], position[2], uv[0]],
             normal: [n[0], n[1], n[2], uv[1]],
-            tangent: [t[0], t[1], t[2], 0.0],
+            tangent: tangents[index],
         });
     }
     for triangle in indices.chunks_exact(3) {
@@ -151,15 +217,17 @@ fn face_normals(positions: &[V3], indices: &[u32]) -> Vec<V3> {
 
 /// Tangents along the direction in which u grows (from each face's
 /// texture-coordinate derivatives, summed per vertex and made
-/// perpendicular to the normal); without texture coordinates, any
-/// direction perpendicular to the normal.
+/// perpendicular to the normal), with the handedness that makes `w ·
+/// (normal × tangent)` the direction v grows in; without texture
+/// coordinates, any direction perpendicular to the normal.
 fn generated_tangents(
     positions: &[V3],
     normals: &[V3],
     uvs: Option<&[[f32; 2]]>,
     indices: &[u32],
-) -> Vec<V3> {
+) -> Vec<[f32; 4]> {
     let mut sums = vec![[0.0f32; 3]; positions.len()];
+    let mut bitangent_sums = vec![[0.0f32; 3]; positions.len()];
     if let Some(uvs) = uvs {
         for triangle in indices.chunks_exact(3) {
             let [a, b, c] = [0, 1, 2].map(|k| triangle[k] as usize);
@@ -172,27 +240,38 @@ fn generated_tangents(
                 continue;
             }
             let tangent = [0, 1, 2].map(|k| (e1[k] * dv2 - e2[k] * dv1) / det);
+            let bitangent = [0, 1, 2].map(|k| (e2[k] * du1 - e1[k] * du2) / det);
             for vertex in [a, b, c] {
                 sums[vertex] = [0, 1, 2].map(|k| sums[vertex][k] + tangent[k]);
+                bitangent_sums[vertex] =
+                    [0, 1, 2].map(|k| bitangent_sums[vertex][k] + bitangent[k]);
             }
         }
     }
     sums.iter()
+        .zip(&bitangent_sums)
         .zip(normals)
-        .map(|(sum, n)| {
+        .map(|((sum, bitangent), n)| {
             // Gram-Schmidt against the normal; a fallback where the sum
             // vanishes.
             let along = dot(*sum, *n);
             let t = [0, 1, 2].map(|k| sum[k] - along * n[k]);
-            if dot(t, t) > 1e-12 {
-                return normalize(t);
-            }
-            let axis = if n[0].abs() < 0.9 {
-                [1.0, 0.0, 0.0]
+            let t = if dot(t, t) > 1e-12 {
+                normalize(t)
             } else {
-                [0.0, 1.0, 0.0]
+                let axis = if n[0].abs() < 0.9 {
+                    [1.0, 0.0, 0.0]
+                } else {
+                    [0.0, 1.0, 0.0]
+                };
+                normalize(cross(*n, axis))
             };
-            normalize(cross(*n, axis))
+            let handedness = if dot(cross(*n, t), *bitangent) < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            [t[0], t[1], t[2], handedness]
         })
         .collect()
 }

@@ -15,7 +15,8 @@ pub struct Vertex {
     pub position: [f32; 4],
     /// xyz: normal; w: v.
     pub normal: [f32; 4],
-    /// xyz: the tangent along u; w: unused.
+    /// xyz: the tangent along u; w: the handedness (±1), so that
+    /// `w · (normal × tangent)` points where v grows (glTF's convention).
     pub tangent: [f32; 4],
 }
 
@@ -33,14 +34,16 @@ impl Mesh {
         self.vertices.push(Vertex {
             position: [position[0], position[1], position[2], uv[0]],
             normal: [normal[0], normal[1], normal[2], uv[1]],
-            tangent: [tangent[0], tangent[1], tangent[2], 0.0],
+            tangent: [tangent[0], tangent[1], tangent[2], 1.0],
         });
         (self.vertices.len() - 1) as u32
     }
 
     /// A surface of revolution about the y axis through the profile
     /// points (radius, height, normal in the profile plane), `segments`
-    /// around; u runs around, v along the profile.
+    /// around; u runs around from +x towards -z (to the right, seen from
+    /// outside), v along the profile upwards, so that a texture is not
+    /// mirrored and `normal × tangent_u` is the direction v grows in.
     fn revolve(&mut self, profile: &[([f32; 2], [f32; 2])], segments: u32) {
         let first = self.vertices.len() as u32;
         let rows = profile.len() as u32;
@@ -48,9 +51,9 @@ impl Mesh {
             for segment in 0..=segments {
                 let phi = segment as f32 / segments as f32 * std::f32::consts::TAU;
                 let (s, c) = phi.sin_cos();
-                let position = [point[0] * c, point[1], point[0] * s];
-                let n = normalize([normal[0] * c, normal[1], normal[0] * s]);
-                let tangent = [-s, 0.0, c];
+                let position = [point[0] * c, point[1], -point[0] * s];
+                let n = normalize([normal[0] * c, normal[1], -normal[0] * s]);
+                let tangent = [-s, 0.0, -c];
                 let uv = [
                     segment as f32 / segments as f32,
                     row as f32 / (rows - 1).max(1) as f32,
@@ -65,8 +68,8 @@ impl Mesh {
                 let b = a + 1;
                 let c = a + stride;
                 let d = c + 1;
-                self.triangles.push([a, c, b]);
-                self.triangles.push([b, c, d]);
+                self.triangles.push([a, b, c]);
+                self.triangles.push([b, d, c]);
             }
         }
     }

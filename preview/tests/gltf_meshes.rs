@@ -137,3 +137,253 @@ fn a_gltf_mesh_is_read_completed_and_placed() {
     .unwrap();
     assert!(albedo.pixels.iter().filter(|p| p[0] > 0.5).count() > 50);
 }
+
+/// A `.gltf` of one triangle with the attributes `(name, type, values)`
+/// (floats, `VEC2`/`VEC3`/`VEC4`) and the node's `extra` JSON members.
+fn triangle(
+    dir: &std::path::Path,
+    name: &str,
+    attributes: &[(&str, &str, Vec<f32>)],
+    node: &str,
+) -> std::path::PathBuf {
+    let mut bytes = Vec::new();
+    let mut views = Vec::new();
+    let mut accessors = Vec::new();
+    let mut members = Vec::new();
+    for (index, (attribute, kind, values)) in attributes.iter().enumerate() {
+        let width = match *kind {
+            "VEC2" => 2,
+            "VEC3" => 3,
+            _ => 4,
+        };
+        let offset = bytes.len();
+        bytes.extend(values.iter().flat_map(|v| v.to_le_bytes()));
+        views.push(format!(
+            r#"{{"buffer": 0, "byteOffset": {offset}, "byteLength": {}}}"#,
+            values.len() * 4
+        ));
+        let bounds = if *attribute == "POSITION" {
+            let (mut min, mut max) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+            for p in values.chunks(3) {
+                for k in 0..3 {
+                    min[k] = min[k].min(p[k]);
+                    max[k] = max[k].max(p[k]);
+                }
+            }
+            format!(r#", "min": {min:?}, "max": {max:?}"#)
+        } else {
+            String::new()
+        };
+        accessors.push(format!(
+            r#"{{"bufferView": {index}, "componentType": 5126, "count": {}, "type": "{kind}"{bounds}}}"#,
+            values.len() / width
+        ));
+        members.push(format!(r#""{attribute}": {index}"#));
+    }
+    let gltf = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}],
+  "nodes": [{{"mesh": 0{node}}}],
+  "meshes": [{{"primitives": [{{"attributes": {{{}}}}}]}}],
+  "buffers": [{{"byteLength": {}, "uri": "data:application/octet-stream;base64,{}"}}],
+  "bufferViews": [{}], "accessors": [{}]}}"#,
+        members.join(", "),
+        bytes.len(),
+        base64(&bytes),
+        views.join(", "),
+        accessors.join(", ")
+    );
+    let path = dir.join(name);
+    std::fs::write(&path, gltf).unwrap();
+    path
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("mdl-preview-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn unit(v: [f32; 3]) -> [f32; 3] {
+    let length = v.iter().map(|x| x * x).sum::<f32>().sqrt();
+    v.map(|x| x / length)
+}
+
+fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+    (0..3).map(|k| a[k] * b[k]).sum()
+}
+
+/// Normals go through a node's transform by its inverse transpose: under
+/// a non-uniform scale they stay perpendicular to the surface.
+#[test]
+fn normals_stay_perpendicular_under_a_non_uniform_scale() {
+    let dir = scratch("normals");
+    let slanted = vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+    let normal = unit([1.0, 1.0, 1.0]);
+    let normals: Vec<f32> = (0..3).flat_map(|_| normal).collect();
+    let path = triangle(
+        &dir,
+        "scaled.gltf",
+        &[("POSITION", "VEC3", slanted), ("NORMAL", "VEC3", normals)],
+        r#", "scale": [2.0, 1.0, 1.0]"#,
+    );
+    let mesh = load(&path).unwrap();
+    // The scaled triangle (2,0,0), (0,1,0), (0,0,1) faces (1, 2, 2) / 3.
+    let expected = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
+    for vertex in &mesh.vertices {
+        let n = [vertex.normal[0], vertex.normal[1], vertex.normal[2]];
+        assert!(dot(n, expected) > 0.9999, "{n:?}");
+    }
+    // Mirrored, the normal still points out of the same side.
+    let normals: Vec<f32> = (0..3).flat_map(|_| normal).collect();
+    let path = triangle(
+        &dir,
+        "mirrored.gltf",
+        &[
+            (
+                "POSITION",
+                "VEC3",
+                vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            ),
+            ("NORMAL", "VEC3", normals),
+        ],
+        r#", "scale": [-1.0, 1.0, 1.0]"#,
+    );
+    let mesh = load(&path).unwrap();
+    for vertex in &mesh.vertices {
+        let n = [vertex.normal[0], vertex.normal[1], vertex.normal[2]];
+        assert!(dot(n, unit([-1.0, 1.0, 1.0])) > 0.9999, "{n:?}");
+    }
+}
+
+/// The triangle (0,0,0), (1,0,0), (0,1,0) facing +z, with `v` growing
+/// along +y, or along -y when `mirrored`.
+fn flat_triangle(mirrored: bool) -> Vec<(&'static str, &'static str, Vec<f32>)> {
+    let v = if mirrored { -1.0 } else { 1.0 };
+    vec![
+        (
+            "POSITION",
+            "VEC3",
+            vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+        ),
+        (
+            "NORMAL",
+            "VEC3",
+            vec![0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0],
+        ),
+        ("TEXCOORD_0", "VEC2", vec![0.0, 0.0, 1.0, 0.0, 0.0, v]),
+    ]
+}
+
+/// `w · (normal × tangent)` of every vertex is the direction in which `v`
+/// grows: from the file's tangents (their `w`, and flipped by a mirroring
+/// node) and from generated ones.
+#[test]
+fn the_tangent_handedness_points_tangent_v_where_v_grows() {
+    let dir = scratch("handedness");
+    let tangent_v = |vertex: &mdl_preview::scene::Vertex| {
+        let n = [vertex.normal[0], vertex.normal[1], vertex.normal[2]];
+        let t = [vertex.tangent[0], vertex.tangent[1], vertex.tangent[2]];
+        cross(n, t).map(|x| x * vertex.tangent[3])
+    };
+    for mirrored in [false, true] {
+        let grows = [0.0, if mirrored { -1.0 } else { 1.0 }, 0.0];
+        let path = triangle(&dir, "generated.gltf", &flat_triangle(mirrored), "");
+        for vertex in &load(&path).unwrap().vertices {
+            assert!(dot(tangent_v(vertex), grows) > 0.999, "{vertex:?}");
+        }
+        let mut attributes = flat_triangle(mirrored);
+        let w = if mirrored { -1.0 } else { 1.0 };
+        attributes.push(("TANGENT", "VEC4", [1.0, 0.0, 0.0, w].repeat(3)));
+        let path = triangle(&dir, "tangents.gltf", &attributes, "");
+        for vertex in &load(&path).unwrap().vertices {
+            assert!(dot(tangent_v(vertex), grows) > 0.999, "{vertex:?}");
+        }
+        // Mirrored in x by the node: u now grows along -x, v as before.
+        let path = triangle(
+            &dir,
+            "flipped.gltf",
+            &attributes,
+            r#", "scale": [-1.0, 1.0, 1.0]"#,
+        );
+        for vertex in &load(&path).unwrap().vertices {
+            assert!(vertex.tangent[0] < -0.999, "{vertex:?}");
+            assert!(dot(tangent_v(vertex), grows) > 0.999, "{vertex:?}");
+        }
+    }
+}
+
+/// The GPU's `state.texture_tangent_v` on a mesh follows the handedness.
+#[test]
+fn the_shading_state_of_a_mesh_has_its_tangent_v_where_v_grows_section_19() {
+    let dir = scratch("tangent-v");
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    for mirrored in [false, true] {
+        let path = triangle(&dir, "flat.gltf", &flat_triangle(mirrored), "");
+        let mut material = builtin("furnace-diffuse").unwrap();
+        material.functions.push(mdl_preview::material::Function {
+            name: "tangent_v".to_string(),
+            returns: mdl_preview::material::FunctionType::Color,
+            body: "return state.texture_tangent_v * 0.5 + vec3<f32>(0.5);".to_string(),
+        });
+        material.surface.scattering = mdl_preview::material::Bsdf::DiffuseReflection {
+            tint: mdl_preview::material::Input::Function {
+                function: "tangent_v".to_string(),
+            },
+            roughness: mdl_preview::material::Input::Constant(mdl_preview::material::Value::Float(
+                0.0,
+            )),
+        };
+        let settings = RenderSettings {
+            shape: Shape::Mesh(Arc::new(load(&path).unwrap())),
+            camera: None,
+            view: View::Albedo,
+            width: 32,
+            height: 32,
+            samples_per_pixel: 1,
+            max_depth: 1,
+            environment: Environment::Uniform([1.0; 3]),
+            ground: false,
+            firefly_clamp: None,
+            next_event_estimation: true,
+            seed: 0,
+        };
+        let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
+        let want = [0.5, if mirrored { 0.0 } else { 1.0 }, 0.5];
+        let matching = rendered
+            .pixels
+            .iter()
+            .filter(|p| (0..3).all(|k| (p[k] - want[k]).abs() < 0.01))
+            .count();
+        assert!(
+            matching > 50,
+            "mirrored {mirrored}: {matching} pixels show {want:?}"
+        );
+    }
+}
+
+/// An attribute with fewer values than there are positions is an error,
+/// not an index out of bounds.
+#[test]
+fn attributes_of_the_wrong_length_are_an_error() {
+    let dir = scratch("lengths");
+    let mut attributes = flat_triangle(false);
+    attributes[2].2.truncate(4);
+    let path = triangle(&dir, "short.gltf", &attributes, "");
+    let error = load(&path).unwrap_err();
+    assert!(
+        error.contains("2 texture coordinates for 3 positions"),
+        "{error}"
+    );
+    let mut attributes = flat_triangle(false);
+    attributes[1].2.truncate(3);
+    let path = triangle(&dir, "short-normals.gltf", &attributes, "");
+    assert!(load(&path).unwrap_err().contains("1 normals"));
+}

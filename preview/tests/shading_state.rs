@@ -105,26 +105,28 @@ fn inputs_read_the_shading_state_section_19() {
         View::Albedo,
         &|p| p.map(|v| v * 0.5 + 0.5),
     );
-    // Texture coordinates: u around the vertical from +x towards +z, v up
-    // from the bottom, as on the shader ball.
+    // Texture coordinates: u around the vertical from +x towards -z (to
+    // the right, seen from outside: a texture is not mirrored), v up from
+    // the bottom, as on the shader ball.
     shows(
         &gpu,
         &tinted_by("return vec3<f32>(state.texture_coordinate.xy, 0.0);"),
         View::Albedo,
         &|p| {
-            let u = (p[2].atan2(p[0]) / std::f32::consts::TAU + 1.0).fract();
+            let u = ((-p[2]).atan2(p[0]) / std::f32::consts::TAU + 1.0).fract();
             let v = (-p[1]).clamp(-1.0, 1.0).acos() / std::f32::consts::PI;
             [u, v, 0.0]
         },
     );
-    // The tangent along u, and tangent_v = normal × tangent_u.
+    // The tangent along u, and tangent_v = normal × tangent_u, which is
+    // where v grows (up).
     shows(
         &gpu,
         &tinted_by("return state.texture_tangent_u * 0.5 + vec3<f32>(0.5);"),
         View::Albedo,
         &|p| {
             let r = (p[0] * p[0] + p[2] * p[2]).sqrt();
-            [-p[2] / r, 0.0, p[0] / r].map(|v| v * 0.5 + 0.5)
+            [p[2] / r, 0.0, -p[0] / r].map(|v| v * 0.5 + 0.5)
         },
     );
     shows(
@@ -133,12 +135,13 @@ fn inputs_read_the_shading_state_section_19() {
         View::Albedo,
         &|p| {
             let r = (p[0] * p[0] + p[2] * p[2]).sqrt();
-            let t = [-p[2] / r, 0.0, p[0] / r];
+            let t = [p[2] / r, 0.0, -p[0] / r];
             let b = [
                 p[1] * t[2] - p[2] * t[1],
                 p[2] * t[0] - p[0] * t[2],
                 p[0] * t[1] - p[1] * t[0],
             ];
+            assert!(b[1] >= 0.0, "tangent_v points where v shrinks: {b:?}");
             b.map(|v| v * 0.5 + 0.5)
         },
     );

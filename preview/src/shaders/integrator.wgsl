@@ -224,7 +224,9 @@ fn light_pdf_of(dir: vec3<f32>, n: vec3<f32>) -> f32 {
 }
 
 // `normal` is the interpolated normal, pointing out of the object; `uv`
-// and `tangent` the texture coordinates and the tangent along u there.
+// and `tangent` the texture coordinates and the tangent along u there,
+// `handedness` the sign that makes `handedness · (normal × tangent)` the
+// direction v grows in.
 struct Hit {
     kind: u32,
     t: f32,
@@ -232,10 +234,11 @@ struct Hit {
     normal: vec3<f32>,
     uv: vec2<f32>,
     tangent: vec3<f32>,
+    handedness: f32,
 }
 
 fn no_hit(limit: f32) -> Hit {
-    return Hit(HIT_NONE, limit, vec3<f32>(0.0), vec3<f32>(0.0, 1.0, 0.0), vec2<f32>(0.0), vec3<f32>(1.0, 0.0, 0.0));
+    return Hit(HIT_NONE, limit, vec3<f32>(0.0), vec3<f32>(0.0, 1.0, 0.0), vec2<f32>(0.0), vec3<f32>(1.0, 0.0, 0.0), 1.0);
 }
 
 // Where the ray enters the node's box, or 1e30 when it misses it before
@@ -333,6 +336,7 @@ fn intersect_mesh(origin: vec3<f32>, dir: vec3<f32>, limit: f32, any: bool) -> H
         hit.uv = w * vec2<f32>(a.position.w, a.normal.w) + best_uv.x * vec2<f32>(b.position.w, b.normal.w)
             + best_uv.y * vec2<f32>(c.position.w, c.normal.w);
         hit.tangent = w * a.tangent.xyz + best_uv.x * b.tangent.xyz + best_uv.y * c.tangent.xyz;
+        hit.handedness = select(1.0, -1.0, a.tangent.w < 0.0);
     }
     return hit;
 }
@@ -364,23 +368,24 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, any: bool) -> Hit {
         }
         if t > 1e-4 && t < hit.t {
             let p = origin + t * dir;
-            // u around the vertical axis from +x towards +z, v from the
+            // u around the vertical axis from +x towards -z, v from the
             // bottom to the top, the tangent along u: as the shader ball.
             let n = normalize(p);
-            let phi = atan2(n.z, n.x);
+            let phi = atan2(-n.z, n.x);
             let uv = vec2<f32>(fract(phi / (2.0 * PI) + 1.0), acos(clamp(-n.y, -1.0, 1.0)) / PI);
             var tangent = vec3<f32>(1.0, 0.0, 0.0);
             if n.x * n.x + n.z * n.z > 1e-12 {
-                tangent = normalize(vec3<f32>(-n.z, 0.0, n.x));
+                tangent = normalize(vec3<f32>(n.z, 0.0, -n.x));
             }
-            hit = Hit(HIT_SPHERE, t, p, n, uv, tangent);
+            hit = Hit(HIT_SPHERE, t, p, n, uv, tangent, 1.0);
         }
     }
     if frame.ground != 0u && dir.y < 0.0 {
         let t = (frame.scene_params.x - origin.y) / dir.y;
         if t > 1e-4 && t < hit.t {
             let p = origin + t * dir;
-            hit = Hit(HIT_GROUND, t, p, vec3<f32>(0.0, 1.0, 0.0), p.xz, vec3<f32>(1.0, 0.0, 0.0));
+            // u along +x and v along -z: unmirrored seen from above.
+            hit = Hit(HIT_GROUND, t, p, vec3<f32>(0.0, 1.0, 0.0), vec2<f32>(p.x, -p.z), vec3<f32>(1.0, 0.0, 0.0), 1.0);
         }
     }
     return hit;
@@ -389,7 +394,7 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, any: bool) -> Hit {
 // The shading state of the material at a hit (section 19): the shading
 // normal is `geometry.normal`'s value, or the interpolated normal.
 fn enter_shading_state(hit: Hit) {
-    let tangent_v = cross(hit.normal, hit.tangent);
+    let tangent_v = hit.handedness * cross(hit.normal, hit.tangent);
     shading_state = ShadingState(hit.position, hit.normal, hit.normal, vec3<f32>(hit.uv, 0.0), hit.tangent, tangent_v);
     var normal = material_normal();
     if !(dot(normal, normal) > 1e-12) {
