@@ -90,6 +90,20 @@ fn clear_glass_vanishes_in_the_furnace() {
     furnace("furnace-glass", Shape::Sphere);
 }
 
+/// On the triangles of the shader ball the interpolated normals differ
+/// from the faces': a mirror's reflection and glass's refraction about
+/// them must still lose nothing (no path may leave through a face it
+/// should not cross, nor be dropped there).
+#[test]
+fn a_perfect_mirror_shader_ball_vanishes_in_the_furnace() {
+    furnace("furnace-specular", Shape::ShaderBall);
+}
+
+#[test]
+fn a_clear_glass_shader_ball_vanishes_in_the_furnace() {
+    furnace("furnace-glass", Shape::ShaderBall);
+}
+
 /// Rough glass (`microfacet_ggx_smith_bsdf`, `scatter_reflect_transmit`,
 /// 21.1.5) of low roughness nearly vanishes: single scattering loses only
 /// what masking takes. The lobes' evaluation inside the sphere needs the
