@@ -64,10 +64,10 @@ struct SceneArgs {
     #[arg(long, value_name = "FILE")]
     env: Option<PathBuf>,
     /// The environment's brightness, a factor.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, conflicts_with = "furnace")]
     env_intensity: f32,
     /// The environment's rotation about the vertical, in degrees.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, conflicts_with = "furnace")]
     env_rotation: f32,
     /// Scale each sample down to this luminance when it is brighter (a
     /// firefly clamp; off by default, as it darkens highlights).
@@ -228,6 +228,7 @@ fn run(cli: Cli) -> Result<(), String> {
             aov,
             output,
         } => {
+            mdl_preview::output::destination(&output)?;
             let material = scene.material()?;
             let settings = RenderSettings {
                 width: size.0,
@@ -257,6 +258,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 ToneMapArg::None => ToneMap::None,
             };
             mdl_preview::output::write(&rendered, &output, exposure, tone_map)?;
+            if rendered.counts.non_finite > 0 {
+                eprintln!(
+                    "warning: {} of {} samples were not finite (NaN or infinite) and were left out; a material function may divide by zero or take a root of a negative number",
+                    rendered.counts.non_finite, rendered.counts.started
+                );
+            }
             let samples = rendered.counts.started as f64;
             eprintln!(
                 "{}: {}x{} at {spp} spp on {} in {:.2} s ({:.2} Msamples/s, {:.2} Mrays/s; integrator compiled in {:.0} ms)",

@@ -41,19 +41,48 @@ pub fn display(rgb: [f32; 3], exposure: f32, tone_map: ToneMap) -> [u8; 3] {
     })
 }
 
-/// Writes the render: `.png` tone mapped and sRGB encoded, `.exr` linear.
+/// The kinds of image a render is written as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Tone mapped and sRGB encoded, 8 bits a channel.
+    Png,
+    /// Linear radiance, 32-bit floats.
+    Exr,
+}
+
+/// The format `path` names by its extension, where its directory exists:
+/// checked before a render, so that a long one is not thrown away at the
+/// end.
+pub fn destination(path: &Path) -> Result<Format, String> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let format = match extension.as_deref() {
+        Some("png") => Format::Png,
+        Some("exr") => Format::Exr,
+        _ => return Err(format!("{}: write .png or .exr", path.display())),
+    };
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => Err(format!(
+            "cannot write {}: there is no directory {}",
+            path.display(),
+            dir.display()
+        )),
+        _ => Ok(format),
+    }
+}
+
+/// Writes the render: `.png` tone mapped and sRGB encoded, `.exr` linear
+/// (where exposure and tone mapping do not apply).
 pub fn write(
     rendered: &Rendered,
     path: &Path,
     exposure: f32,
     tone_map: ToneMap,
 ) -> Result<(), String> {
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let result = match extension.as_deref() {
-        Some("png") => {
+    let result = match destination(path)? {
+        Format::Png => {
             let bytes: Vec<u8> = rendered
                 .pixels
                 .iter()
@@ -63,13 +92,12 @@ pub fn write(
                 .ok_or("the image has the wrong size")?
                 .save(path)
         }
-        Some("exr") => {
+        Format::Exr => {
             let values: Vec<f32> = rendered.pixels.iter().flatten().copied().collect();
             image::Rgb32FImage::from_raw(rendered.width, rendered.height, values)
                 .ok_or("the image has the wrong size")?
                 .save(path)
         }
-        _ => return Err(format!("{}: write .png or .exr", path.display())),
     };
     result.map_err(|error| format!("cannot write {}: {error}", path.display()))
 }
@@ -88,5 +116,15 @@ mod tests {
         assert_eq!(display([0.09; 3], 1.0, ToneMap::None), [118, 118, 118]);
         // The filmic curve compresses highlights below white.
         assert!(display([4.0; 3], 0.0, ToneMap::Filmic)[0] < 255);
+    }
+
+    #[test]
+    fn a_destination_is_checked_before_rendering() {
+        assert_eq!(destination(Path::new("ball.PNG")), Ok(Format::Png));
+        assert_eq!(destination(Path::new("ball.exr")), Ok(Format::Exr));
+        let error = destination(Path::new("ball.bmp")).unwrap_err();
+        assert!(error.contains("write .png or .exr"), "{error}");
+        let error = destination(Path::new("/no/such/directory/ball.png")).unwrap_err();
+        assert!(error.contains("no directory /no/such/directory"), "{error}");
     }
 }

@@ -160,6 +160,9 @@ pub struct PathCounts {
     pub escaped: u64,
     pub absorbed: u64,
     pub depth_limit: u64,
+    /// Samples whose radiance was NaN or infinite, left out of the image
+    /// (their paths are counted above as they ended).
+    pub non_finite: u64,
 }
 
 impl PathCounts {
@@ -335,7 +338,8 @@ impl Renderer {
         });
         let counters = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("path counters"),
-            contents: bytemuck::cast_slice(&[0u32; 5]),
+            // Six counters of two words each (integrator.wgsl).
+            contents: bytemuck::cast_slice(&[0u32; 12]),
             usage: wgpu::BufferUsages::STORAGE
                 | wgpu::BufferUsages::COPY_SRC
                 | wgpu::BufferUsages::COPY_DST,
@@ -558,7 +562,11 @@ impl Renderer {
     pub fn image(&self, gpu: &Gpu) -> Result<Rendered, String> {
         self.wait(gpu)?;
         let sums: Vec<[f32; 4]> = read_back(gpu, &self.accumulation)?;
-        let counts: Vec<u32> = read_back(gpu, &self.counters)?;
+        let words: Vec<u32> = read_back(gpu, &self.counters)?;
+        let counts: Vec<u64> = words
+            .chunks_exact(2)
+            .map(|pair| pair[0] as u64 | (pair[1] as u64) << 32)
+            .collect();
         let pixels = sums
             .iter()
             .map(|sum| {
@@ -572,11 +580,12 @@ impl Renderer {
             pixels,
             compile_seconds: 0.0,
             counts: PathCounts {
-                rays: counts[4] as u64,
-                started: counts[0] as u64,
-                escaped: counts[1] as u64,
-                absorbed: counts[2] as u64,
-                depth_limit: counts[3] as u64,
+                rays: counts[4],
+                started: counts[0],
+                escaped: counts[1],
+                absorbed: counts[2],
+                depth_limit: counts[3],
+                non_finite: counts[5],
             },
             seconds: 0.0,
         })

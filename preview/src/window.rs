@@ -114,6 +114,9 @@ struct PreviewApp {
     view: View,
     rotation_degrees: f32,
     intensity: f32,
+    /// Whether the environment is a map, which turns and brightens; the
+    /// furnace's uniform white does neither.
+    environment_map: bool,
     /// When the current render started, for samples per second.
     started: Instant,
     frames: u32,
@@ -158,6 +161,7 @@ impl PreviewApp {
             tone_map: ToneMap::Filmic,
             view: settings.view,
             rotation_degrees: rotation.to_degrees(),
+            environment_map: matches!(settings.environment, Environment::Map { .. }),
             intensity,
             started: Instant::now(),
             frames: 0,
@@ -227,6 +231,10 @@ impl PreviewApp {
                 ui.selectable_value(&mut self.view, View::Normal, "shading normal");
             });
         view_changed |= before != self.view;
+        if !self.environment_map {
+            ui.label("uniform white environment (the furnace)");
+            return view_changed;
+        }
         view_changed |= ui
             .add(
                 egui::Slider::new(&mut self.rotation_degrees, -180.0..=180.0)
@@ -434,7 +442,15 @@ fn parameter_ui(ui: &mut egui::Ui, index: usize, parameter: &mut Parameter) -> b
                     }
                     response.changed()
                 }
-                ParameterValue::Color(colour) => hover(ui.color_edit_button_rgb(colour)).changed(),
+                ParameterValue::Color(colour) => {
+                    let response = hover(ui.color_edit_button_rgb(colour));
+                    if response.changed() {
+                        for channel in colour.iter_mut() {
+                            *channel = range.clamp(*channel);
+                        }
+                    }
+                    response.changed()
+                }
                 ParameterValue::Bool(checked) => {
                     hover(ui.add(egui::Checkbox::without_text(checked))).changed()
                 }

@@ -151,6 +151,46 @@ fn emission_in_both_intensity_modes() {
     assert!((lit[1] - 1.0).abs() < 1e-3, "{lit:?}");
 }
 
+/// A sample whose radiance is NaN (here a material function's square
+/// root of a negative number) is left out and counted, not accumulated
+/// into a pixel that would stay NaN until the render restarts.
+#[test]
+fn samples_that_are_not_finite_are_dropped_and_counted() {
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let material = Material::from_json(
+        r#"{"surface": {"scattering": {"kind": "black"},
+              "emission": {"intensity": {"function": "broken"}}},
+            "functions": [{"name": "broken", "returns": "float",
+              "body": "return sqrt(state.position.x - 10.0);"}]}"#,
+    )
+    .unwrap();
+    let settings = RenderSettings {
+        shape: Shape::Sphere,
+        camera: None,
+        view: View::Beauty,
+        width: 16,
+        height: 16,
+        samples_per_pixel: 2,
+        max_depth: 4,
+        environment: Environment::Uniform([1.0; 3]),
+        ground: false,
+        firefly_clamp: None,
+        next_event_estimation: true,
+        seed: 3,
+    };
+    let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
+    assert!(rendered.pixels.iter().flatten().all(|v| v.is_finite()));
+    let counts = rendered.counts;
+    assert_eq!(counts.accounted(), counts.started);
+    // The paths that meet the sphere; the others see the environment.
+    assert!(
+        counts.non_finite > 0 && counts.non_finite < counts.started,
+        "{counts:?}"
+    );
+    let background = rendered.pixels[0];
+    assert!((background[1] - 1.0).abs() < 1e-6, "{background:?}");
+}
+
 #[test]
 fn the_firefly_clamp_limits_each_sample() {
     let pi = std::f64::consts::PI;

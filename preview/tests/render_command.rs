@@ -91,5 +91,37 @@ fn unknown_materials_and_bad_sizes_are_errors() {
         "/tmp/x.bmp",
     ]);
     assert_eq!(output.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&output.stderr).contains("write .png or .exr"));
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("write .png or .exr"), "{message}");
+    // Checked before rendering: a million samples per pixel would take
+    // hours before the error.
+    let output = preview(&[
+        "render",
+        "--builtin",
+        "plastic",
+        "--spp",
+        "1000000",
+        "-o",
+        "/no/such/directory/x.png",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("no directory /no/such/directory"),
+        "{message}"
+    );
+    // The furnace's uniform white neither turns nor brightens.
+    let output = preview(&[
+        "render",
+        "--builtin",
+        "plastic",
+        "--furnace",
+        "--env-intensity",
+        "2",
+        "-o",
+        "/tmp/x.png",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(message.contains("cannot be used with"), "{message}");
 }

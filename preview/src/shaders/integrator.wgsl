@@ -44,8 +44,10 @@ struct Frame {
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var<storage, read> params: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> accumulation: array<vec4<f32>>;
-// started, escaped, absorbed, depth limit; and the rays traced.
-@group(0) @binding(3) var<storage, read_write> counters: array<atomic<u32>, 5>;
+// started, escaped, absorbed, depth limit; the rays traced; the samples
+// dropped as not finite. Each counter is 64 bits, as a (low, high) pair of words: a long render
+// traces more than 2^32 rays.
+@group(0) @binding(3) var<storage, read_write> counters: array<atomic<u32>, 12>;
 
 struct Vertex {
     // xyz: position; w: u.
@@ -79,6 +81,10 @@ const COUNT_ESCAPED: u32 = 1u;
 const COUNT_ABSORBED: u32 = 2u;
 const COUNT_DEPTH_LIMIT: u32 = 3u;
 const COUNT_RAYS: u32 = 4u;
+// Samples whose radiance was not finite (a NaN or an infinity from a
+// material function, say), dropped: left in, one would keep its pixel
+// NaN until the render restarts.
+const COUNT_NON_FINITE: u32 = 5u;
 
 var<private> rays_traced: u32;
 
@@ -494,7 +500,20 @@ fn survives(depth: u32, throughput: ptr<function, vec3<f32>>, spectral_mean: f32
 }
 
 fn end_path(counter: u32) {
-    atomicAdd(&counters[counter], 1u);
+    count(counter, 1u);
+}
+
+fn count(counter: u32, amount: u32) {
+    let before = atomicAdd(&counters[2u * counter], amount);
+    if before > 0xffffffffu - amount {
+        atomicAdd(&counters[2u * counter + 1u], 1u);
+    }
+}
+
+// Neither NaN nor infinite: the exponent bits are not all set.
+fn finite3(v: vec3<f32>) -> bool {
+    let exponent = vec3<u32>(0x7f800000u);
+    return all((bitcast<vec3<u32>>(v) & exponent) != exponent);
 }
 
 @compute @workgroup_size(8, 8)
@@ -506,7 +525,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
     let pixel = id.y * frame.width + id.x;
     rng_state = pcg(pixel ^ pcg(frame.sample_index * 9781u + frame.seed));
     rays_traced = 0u;
-    atomicAdd(&counters[COUNT_STARTED], 1u);
+    count(COUNT_STARTED, 1u);
 
     let aspect = f32(frame.width) / f32(frame.height);
     var jitter = vec2<f32>(random(), random());
@@ -798,7 +817,11 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
     if !ended {
         end_path(COUNT_DEPTH_LIMIT);
     }
-    atomicAdd(&counters[COUNT_RAYS], rays_traced);
+    count(COUNT_RAYS, rays_traced);
+    if !finite3(radiance) {
+        radiance = vec3<f32>(0.0);
+        count(COUNT_NON_FINITE, 1u);
+    }
     // The firefly clamp: a sample brighter than the limit is scaled down
     // to it (biased, so off unless asked for).
     let limit = frame.environment_params.z;
