@@ -37,7 +37,7 @@ impl Gpu {
         }))
         .map_err(|error| {
             format!(
-                "no GPU adapter: {error} (on a machine without a GPU, install Mesa's lavapipe with scripts/install-tools.sh and run with the VK_ICD_FILENAMES and LD_LIBRARY_PATH that scripts/lavapipe-env prints)"
+                "no GPU adapter: {error} (on a machine without a GPU, install Mesa 25's lavapipe with scripts/install-lavapipe.sh, which prints its folder FOLDER, and run with VK_ICD_FILENAMES=FOLDER/lvp_icd.json and LD_LIBRARY_PATH=FOLDER/usr/lib/x86_64-linux-gnu)"
             )
         })?;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {

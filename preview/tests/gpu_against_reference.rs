@@ -78,6 +78,7 @@ fn agrees_on(
         assert!(
             close(gpu_value.value[0], value.r)
                 && close(gpu_value.value[1], value.g)
+                && close(gpu_value.value[2], value.b)
                 && close(gpu_value.pdf, density),
             "{name}: wo {wo:?} wi {wi:?}: GPU {gpu_value:?}, reference {value:?} pdf {density}"
         );
