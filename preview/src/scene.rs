@@ -179,10 +179,19 @@ impl Bounds {
 
 const BINS: usize = 16;
 const LEAF_SIZE: usize = 4;
+/// The deepest a node may lie: the GPU's traversal stack (64 entries in
+/// integrator.wgsl) holds one entry more than the depth of the tree, and
+/// a node this deep becomes a leaf however many triangles it has.
+pub const MAX_DEPTH: usize = 48;
 
 impl Bvh {
     /// Builds the hierarchy with the binned surface area heuristic.
     pub fn build(mesh: &Mesh) -> Bvh {
+        Self::build_to_depth(mesh, MAX_DEPTH)
+    }
+
+    /// As `build`, no node deeper than `max_depth` (the root at 0).
+    fn build_to_depth(mesh: &Mesh, max_depth: usize) -> Bvh {
         let position = |index: u32| {
             let p = mesh.vertices[index as usize].position;
             [p[0], p[1], p[2]]
@@ -206,7 +215,7 @@ impl Bvh {
             .collect();
         let mut nodes = Vec::new();
         let count = items.len();
-        build_node(&mut items, 0, count, &mut nodes);
+        build_node(&mut items, 0, count, max_depth, &mut nodes);
         let triangles = items
             .iter()
             .map(|(index, _, _)| {
@@ -338,6 +347,7 @@ fn build_node(
     items: &mut [(usize, Bounds, V3)],
     start: usize,
     end: usize,
+    depth_left: usize,
     nodes: &mut Vec<BvhNode>,
 ) -> usize {
     let mut bounds = Bounds::EMPTY;
@@ -354,7 +364,7 @@ fn build_node(
         count: (end - start) as u32,
     });
     let count = end - start;
-    if count <= LEAF_SIZE {
+    if count <= LEAF_SIZE || depth_left == 0 {
         return index;
     }
     // The cheapest split over the bins of each axis.
@@ -412,12 +422,16 @@ fn build_node(
         _ if count <= 16 => return index,
         _ => start + count / 2,
     };
-    if middle == start || middle == end {
-        return index;
-    }
+    // A split that leaves one side empty (centres all on one side of the
+    // plane, within rounding) halves the list instead.
+    let middle = if middle == start || middle == end {
+        start + count / 2
+    } else {
+        middle
+    };
     nodes[index].count = 0;
-    build_node(items, start, middle, nodes);
-    let right = build_node(items, middle, end, nodes);
+    build_node(items, start, middle, depth_left - 1, nodes);
+    let right = build_node(items, middle, end, depth_left - 1, nodes);
     nodes[index].first = right as u32;
     index
 }
@@ -462,6 +476,37 @@ mod tests {
                 .intersect(origin, direction)
                 .map_or(f32::INFINITY, |(t, _)| t);
             assert_eq!(found, brute, "{origin:?} {direction:?}");
+        }
+    }
+
+    fn depth(bvh: &Bvh, node: usize) -> usize {
+        let n = &bvh.nodes[node];
+        if n.count > 0 {
+            return 1;
+        }
+        1 + depth(bvh, node + 1).max(depth(bvh, n.first as usize))
+    }
+
+    /// A tree cut off at a depth still finds every hit (its deepest nodes
+    /// become large leaves), and the full tree of the ball is well within
+    /// `MAX_DEPTH`, which keeps the GPU's traversal stack from filling.
+    #[test]
+    fn a_tree_cut_off_at_a_depth_finds_every_hit() {
+        let mesh = Mesh::shader_ball();
+        let full = Bvh::build(&mesh);
+        assert!(depth(&full, 0) < MAX_DEPTH / 2, "{}", depth(&full, 0));
+        let cut = Bvh::build_to_depth(&mesh, 3);
+        assert_eq!(depth(&cut, 0), 4);
+        let mut state = 3u64;
+        for _ in 0..300 {
+            let origin = [
+                lcg(&mut state) * 6.0 - 3.0,
+                lcg(&mut state) * 6.0 - 3.0,
+                lcg(&mut state) * 6.0 - 3.0,
+            ];
+            let direction = normalize(sub([0.0, -0.2, 0.0], origin));
+            let t = |bvh: &Bvh| bvh.intersect(origin, direction).map(|(t, _)| t);
+            assert_eq!(t(&cut), t(&full), "{origin:?}");
         }
     }
 
