@@ -265,6 +265,7 @@ impl Renderer {
         let compile_started = Instant::now();
         let integrator = crate::shader::integrator_module(material)?;
         let device = &gpu.device;
+        let memory_scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("integrator"),
@@ -328,6 +329,26 @@ impl Renderer {
             contents: bytemuck::cast_slice(&parameters),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         });
+        // A buffer larger than the device binds would be an error of the
+        // GPU's own, reported only after the memory is asked for.
+        let limits = device.limits();
+        let largest = (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
+        let fits = |what: &str, bytes: u64| {
+            if bytes <= largest {
+                Ok(())
+            } else {
+                Err(format!(
+                    "{what} needs {:.1} MiB, more than the {:.1} MiB this GPU ({}) binds",
+                    bytes as f64 / 1048576.0,
+                    largest as f64 / 1048576.0,
+                    gpu.adapter.name
+                ))
+            }
+        };
+        fits(
+            &format!("an image of {}x{} pixels", settings.width, settings.height),
+            pixel_count * 16,
+        )?;
         let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("accumulation"),
             size: pixel_count * 16,
@@ -354,25 +375,28 @@ impl Renderer {
                 vertices: vec![Default::default()],
             },
         };
-        let storage_buffer = |label, contents: &[u8]| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage: wgpu::BufferUsages::STORAGE,
-            })
+        let storage_buffer = |label: &str, contents: &[u8]| {
+            fits(&format!("the {label}"), contents.len() as u64)?;
+            Ok::<_, String>(
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(label),
+                    contents,
+                    usage: wgpu::BufferUsages::STORAGE,
+                }),
+            )
         };
-        let vertices = storage_buffer("vertices", bytemuck::cast_slice(&bvh.vertices));
-        let triangles = storage_buffer("triangles", bytemuck::cast_slice(&bvh.triangles));
-        let nodes = storage_buffer("hierarchy", bytemuck::cast_slice(&bvh.nodes));
+        let vertices = storage_buffer("mesh's vertices", bytemuck::cast_slice(&bvh.vertices))?;
+        let triangles = storage_buffer("mesh's triangles", bytemuck::cast_slice(&bvh.triangles))?;
+        let nodes = storage_buffer("mesh's hierarchy", bytemuck::cast_slice(&bvh.nodes))?;
         let packed = match &settings.environment {
             Environment::Uniform(colour) => EnvironmentMap::uniform(*colour).pack(),
             Environment::Map { map, .. } => map.pack(),
         };
-        let environment = storage_buffer("environment", bytemuck::cast_slice(&packed.data));
+        let environment = storage_buffer("environment map", bytemuck::cast_slice(&packed.data))?;
         let measured = storage_buffer(
             "measured data",
             bytemuck::cast_slice(&crate::resources::measured_data(material)?),
-        );
+        )?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame"),
             size: std::mem::size_of::<FrameUniforms>() as u64,
@@ -421,7 +445,11 @@ impl Renderer {
                 },
             ],
         });
-        if let Some(error) = pollster::block_on(scope.pop()) {
+        let rejected = pollster::block_on(scope.pop());
+        if let Some(error) = pollster::block_on(memory_scope.pop()) {
+            return Err(format!("the GPU is out of memory for this render: {error}"));
+        }
+        if let Some(error) = rejected {
             return Err(format!("the GPU rejected the integrator: {error}"));
         }
         let compile_seconds = compile_started.elapsed().as_secs_f64();

@@ -110,6 +110,26 @@ fn unknown_materials_and_bad_sizes_are_errors() {
         message.contains("no directory /no/such/directory"),
         "{message}"
     );
+    // An image larger than any GPU binds (4 GiB of accumulation, one byte
+    // over what a binding's 32-bit size can say) is an error before any
+    // memory is asked for.
+    let output = preview(&[
+        "render",
+        "--builtin",
+        "plastic",
+        "--spp",
+        "1",
+        "--size",
+        "16384x16384",
+        "-o",
+        "/tmp/x.png",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("an image of 16384x16384 pixels needs 4096.0 MiB"),
+        "{message}"
+    );
     // The furnace's uniform white neither turns nor brightens.
     let output = preview(&[
         "render",
