@@ -332,7 +332,9 @@ impl Renderer {
         // A buffer larger than the device binds would be an error of the
         // GPU's own, reported only after the memory is asked for.
         let limits = device.limits();
-        let largest = (limits.max_storage_buffer_binding_size as u64).min(limits.max_buffer_size);
+        let largest = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
         let fits = |what: &str, bytes: u64| {
             if bytes <= largest {
                 Ok(())

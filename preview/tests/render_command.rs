@@ -111,7 +111,7 @@ fn unknown_materials_and_bad_sizes_are_errors() {
         "{message}"
     );
     // An image larger than any GPU binds (4 GiB of accumulation, one byte
-    // over what a binding's 32-bit size can say) is an error before any
+    // over what Vulkan's 32-bit binding range can say) is an error before any
     // memory is asked for.
     let output = preview(&[
         "render",
