@@ -11,6 +11,7 @@
 
 pub mod builtins;
 pub mod codegen;
+pub mod display;
 pub mod environment;
 pub mod gltf_mesh;
 pub mod material;

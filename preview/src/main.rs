@@ -114,6 +114,10 @@ enum Command {
         /// With --frames, save the last view to this PNG or EXR.
         #[arg(long, requires = "frames")]
         screenshot: Option<PathBuf>,
+        /// Render at this size, scaled to the viewport (for measurements);
+        /// by default the render follows the viewport's size in pixels.
+        #[arg(long, value_parser = parse_size)]
+        size: Option<(u32, u32)>,
     },
     /// List the built-in materials.
     List,
@@ -207,16 +211,21 @@ fn run(cli: Cli) -> Result<(), String> {
             scene,
             frames,
             screenshot,
+            size,
         } => {
+            if let Some(path) = &screenshot {
+                mdl_preview::output::destination(path)?;
+            }
             let material = scene.material()?;
             let mut settings = scene.settings()?;
-            settings.width = 640;
-            settings.height = 560;
+            // Until the viewport's size is known.
+            (settings.width, settings.height) = size.unwrap_or((640, 560));
             mdl_preview::window::run(mdl_preview::window::WindowOptions {
                 material,
                 settings,
                 frames,
                 screenshot,
+                fixed_size: size.is_some(),
             })
         }
         Command::Render {

@@ -235,11 +235,11 @@ pub fn render(
 /// window keeps one; `render` makes one for a headless image.
 pub struct Renderer {
     pipeline: wgpu::ComputePipeline,
+    layout: wgpu::BindGroupLayout,
     bind_group: wgpu::BindGroup,
-    uniforms: wgpu::Buffer,
-    params: wgpu::Buffer,
+    buffers: SceneBuffers,
+    /// Per pixel the sum of its samples' radiance, and their number.
     accumulation: wgpu::Buffer,
-    counters: wgpu::Buffer,
     frame: FrameUniforms,
     /// How long generating, validating and compiling the integrator and
     /// making the scene's buffers took.
@@ -329,36 +329,12 @@ impl Renderer {
             contents: bytemuck::cast_slice(&parameters),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         });
-        // A buffer larger than the device binds would be an error of the
-        // GPU's own, reported only after the memory is asked for.
-        let limits = device.limits();
-        let largest = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size);
-        let fits = |what: &str, bytes: u64| {
-            if bytes <= largest {
-                Ok(())
-            } else {
-                Err(format!(
-                    "{what} needs {:.1} MiB, more than the {:.1} MiB this GPU ({}) binds",
-                    bytes as f64 / 1048576.0,
-                    largest as f64 / 1048576.0,
-                    gpu.adapter.name
-                ))
-            }
-        };
+        let fits = |what: &str, bytes: u64| fits_binding(gpu, what, bytes);
         fits(
             &format!("an image of {}x{} pixels", settings.width, settings.height),
             pixel_count * 16,
         )?;
-        let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("accumulation"),
-            size: pixel_count * 16,
-            usage: wgpu::BufferUsages::STORAGE
-                | wgpu::BufferUsages::COPY_SRC
-                | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let accumulation = accumulation_buffer(device, pixel_count * 16);
         let counters = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("path counters"),
             // Six counters of two words each (integrator.wgsl).
@@ -405,48 +381,17 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("trace"),
-            layout: &layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniforms.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: params.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: accumulation.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: counters.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: vertices.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 5,
-                    resource: triangles.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 6,
-                    resource: nodes.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 7,
-                    resource: environment.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 8,
-                    resource: measured.as_entire_binding(),
-                },
-            ],
-        });
+        let buffers = SceneBuffers {
+            uniforms,
+            params,
+            counters,
+            vertices,
+            triangles,
+            nodes,
+            environment,
+            measured,
+        };
+        let bind_group = buffers.bind_group(device, &layout, &accumulation);
         let rejected = pollster::block_on(scope.pop());
         if let Some(error) = pollster::block_on(memory_scope.pop()) {
             return Err(format!("the GPU is out of memory for this render: {error}"));
@@ -467,11 +412,10 @@ impl Renderer {
         frame.environment_params[2] = settings.firefly_clamp.unwrap_or(0.0).max(0.0);
         Ok(Renderer {
             pipeline,
+            layout,
             bind_group,
-            uniforms,
-            params,
+            buffers,
             accumulation,
-            counters,
             frame,
             compile_seconds,
             samples: 0,
@@ -479,6 +423,46 @@ impl Renderer {
             width: settings.width,
             height: settings.height,
         })
+    }
+
+    /// A new image size: a new accumulation, and the render starts over
+    /// (the integrator is not compiled again).
+    pub fn resize(&mut self, gpu: &Gpu, width: u32, height: u32) -> Result<(), String> {
+        if (width, height) == (self.width, self.height) {
+            return Ok(());
+        }
+        if width == 0 || height == 0 {
+            return Err("the image size must be above zero".to_string());
+        }
+        let bytes = width as u64 * height as u64 * 16;
+        fits_binding(gpu, &format!("an image of {width}x{height} pixels"), bytes)?;
+        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let accumulation = accumulation_buffer(&gpu.device, bytes);
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(format!("the GPU is out of memory for this render: {error}"));
+        }
+        self.bind_group = self
+            .buffers
+            .bind_group(&gpu.device, &self.layout, &accumulation);
+        self.accumulation = accumulation;
+        self.width = width;
+        self.height = height;
+        self.frame.width = width;
+        self.frame.height = height;
+        self.reset(gpu);
+        Ok(())
+    }
+
+    /// The image's size.
+    pub fn size(&self) -> [u32; 2] {
+        [self.width, self.height]
+    }
+
+    /// Per pixel, row by row from the top, the sum of the samples'
+    /// radiance and their number (`Display` shows it without reading it
+    /// back).
+    pub fn accumulation(&self) -> &wgpu::Buffer {
+        &self.accumulation
     }
 
     /// How long the integrator took to generate, validate and compile
@@ -508,7 +492,7 @@ impl Renderer {
         // Each dispatch's uniforms go in their own submission, as a queue
         // write lands before the commands submitted after it.
         gpu.queue
-            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&self.frame));
+            .write_buffer(&self.buffers.uniforms, 0, bytemuck::bytes_of(&self.frame));
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
@@ -539,7 +523,7 @@ impl Renderer {
     pub fn reset(&mut self, gpu: &Gpu) {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         encoder.clear_buffer(&self.accumulation, 0, None);
-        encoder.clear_buffer(&self.counters, 0, None);
+        encoder.clear_buffer(&self.buffers.counters, 0, None);
         gpu.queue.submit([encoder.finish()]);
         self.samples = 0;
         self.next_row = 0;
@@ -551,7 +535,7 @@ impl Renderer {
     pub fn set_parameters(&mut self, gpu: &Gpu, values: &[[f32; 4]]) {
         if !values.is_empty() {
             gpu.queue
-                .write_buffer(&self.params, 0, bytemuck::cast_slice(values));
+                .write_buffer(&self.buffers.params, 0, bytemuck::cast_slice(values));
         }
         self.reset(gpu);
     }
@@ -592,7 +576,7 @@ impl Renderer {
     pub fn image(&self, gpu: &Gpu) -> Result<Rendered, String> {
         self.wait(gpu)?;
         let sums: Vec<[f32; 4]> = read_back(gpu, &self.accumulation)?;
-        let words: Vec<u32> = read_back(gpu, &self.counters)?;
+        let words: Vec<u32> = read_back(gpu, &self.buffers.counters)?;
         let counts: Vec<u64> = words
             .chunks_exact(2)
             .map(|pair| pair[0] as u64 | (pair[1] as u64) << 32)
@@ -747,6 +731,83 @@ impl Camera {
                 + ndc_y * self.tan_half_fov * self.up[axis]
         });
         (self.position, normalize(direction))
+    }
+}
+
+/// The buffers of a render that a new image size keeps.
+struct SceneBuffers {
+    uniforms: wgpu::Buffer,
+    params: wgpu::Buffer,
+    counters: wgpu::Buffer,
+    vertices: wgpu::Buffer,
+    triangles: wgpu::Buffer,
+    nodes: wgpu::Buffer,
+    environment: wgpu::Buffer,
+    measured: wgpu::Buffer,
+}
+
+impl SceneBuffers {
+    /// The integrator's bindings (integrator.wgsl's `@binding`s).
+    fn bind_group(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        accumulation: &wgpu::Buffer,
+    ) -> wgpu::BindGroup {
+        let buffers = [
+            &self.uniforms,
+            &self.params,
+            accumulation,
+            &self.counters,
+            &self.vertices,
+            &self.triangles,
+            &self.nodes,
+            &self.environment,
+            &self.measured,
+        ];
+        let entries: Vec<wgpu::BindGroupEntry> = buffers
+            .iter()
+            .enumerate()
+            .map(|(binding, buffer)| wgpu::BindGroupEntry {
+                binding: binding as u32,
+                resource: buffer.as_entire_binding(),
+            })
+            .collect();
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("trace"),
+            layout,
+            entries: &entries,
+        })
+    }
+}
+
+fn accumulation_buffer(device: &wgpu::Device, bytes: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("accumulation"),
+        size: bytes,
+        usage: wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+/// Whether a buffer of `bytes` binds on this GPU: a larger one would be an
+/// error of the GPU's own, reported only after the memory is asked for.
+fn fits_binding(gpu: &Gpu, what: &str, bytes: u64) -> Result<(), String> {
+    let limits = gpu.device.limits();
+    let largest = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    if bytes <= largest {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what} needs {:.1} MiB, more than the {:.1} MiB this GPU ({}) binds",
+            bytes as f64 / 1048576.0,
+            largest as f64 / 1048576.0,
+            gpu.adapter.name
+        ))
     }
 }
 

@@ -6,15 +6,17 @@
 //! parameter buffer without recompiling, and the view's controls:
 //! tone mapping, exposure, AOV, environment rotation and intensity, with
 //! the samples per pixel and per second so far. The renderer shares the
-//! window's device.
+//! window's device; the render follows the viewport's size in pixels and
+//! is shown by a pass on the GPU (`display`), never read back.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use eframe::egui;
 
+use crate::display::Display;
 use crate::material::{Material, Parameter, ParameterValue};
-use crate::output::{ToneMap, display};
+use crate::output::ToneMap;
 use crate::panel::{NumberRange, PanelItem, panel_layout};
 use crate::render::{Camera, Environment, Gpu, RenderSettings, Renderer, Shape, View};
 
@@ -26,6 +28,8 @@ pub struct WindowOptions {
     /// tests and scripts).
     pub frames: Option<u32>,
     pub screenshot: Option<PathBuf>,
+    /// Keep the settings' size instead of following the viewport.
+    pub fixed_size: bool,
 }
 
 /// Opens the window and runs until it is closed.
@@ -59,7 +63,7 @@ pub fn run(options: WindowOptions) -> Result<(), String> {
                 queue: state.queue.clone(),
                 adapter: state.adapter.get_info(),
             };
-            match PreviewApp::new(gpu, options) {
+            match PreviewApp::new(gpu, state.clone(), options) {
                 Ok(app) => Ok(Box::new(app) as Box<dyn eframe::App>),
                 Err(error) => {
                     failure = Some(error.clone());
@@ -92,10 +96,14 @@ fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
     }
 }
 
-/// Rows per dispatch in the window.
-const BAND_ROWS: u32 = 16;
-/// How long one frame may trace before it is shown.
-const FRAME_BUDGET_SECONDS: f64 = 0.03;
+/// How long one frame may trace before it is shown: a frame at 60 Hz
+/// where the GPU is fast, and at least one band where it is not.
+const FRAME_BUDGET_SECONDS: f64 = 0.014;
+/// How long one dispatch should take: short enough that the interface
+/// stays responsive on a slow device (lavapipe takes seconds for a sample
+/// of the shader ball), long enough that a fast one is not kept waiting
+/// on many small submissions. The band's rows follow it.
+const BAND_SECONDS: f64 = 0.004;
 
 struct PreviewApp {
     gpu: Gpu,
@@ -104,7 +112,13 @@ struct PreviewApp {
     /// The panel's layout: the parameters' metadata does not change while
     /// the window is open, only their values.
     panel: Vec<PanelItem>,
-    texture: Option<egui::TextureHandle>,
+    /// The GPU's view of the render and its texture in egui.
+    display: Display,
+    texture: egui::TextureId,
+    render_state: eframe::egui_wgpu::RenderState,
+    fixed_size: bool,
+    /// Rows per dispatch, adapted to `BAND_SECONDS`.
+    band_rows: u32,
     target: [f32; 3],
     yaw: f32,
     pitch: f32,
@@ -123,14 +137,22 @@ struct PreviewApp {
     close_after: Option<u32>,
     opened: Instant,
     screenshot: Option<PathBuf>,
-    last_pixels: Vec<[f32; 3]>,
-    size: [u32; 2],
 }
 
 impl PreviewApp {
-    fn new(gpu: Gpu, options: WindowOptions) -> Result<PreviewApp, String> {
+    fn new(
+        gpu: Gpu,
+        render_state: eframe::egui_wgpu::RenderState,
+        options: WindowOptions,
+    ) -> Result<PreviewApp, String> {
         let settings = options.settings;
         let renderer = Renderer::new(&gpu, &options.material, &settings)?;
+        let display = Display::new(&gpu, &renderer)?;
+        let texture = render_state.renderer.write().register_native_texture(
+            &gpu.device,
+            display.view(),
+            wgpu::FilterMode::Linear,
+        );
         let (rotation, intensity) = match &settings.environment {
             Environment::Map {
                 rotation,
@@ -148,7 +170,11 @@ impl PreviewApp {
             renderer,
             panel: panel_layout(&options.material.parameters),
             material: options.material,
-            texture: None,
+            display,
+            texture,
+            render_state,
+            fixed_size: options.fixed_size,
+            band_rows: 16,
             target,
             yaw: 0.0,
             pitch: 0.15,
@@ -168,8 +194,6 @@ impl PreviewApp {
             close_after: options.frames,
             opened: Instant::now(),
             screenshot: options.screenshot,
-            last_pixels: Vec::new(),
-            size: [settings.width, settings.height],
         };
         app.restart_view();
         Ok(app)
@@ -188,6 +212,28 @@ impl PreviewApp {
             self.intensity,
             self.view,
         );
+        self.started = Instant::now();
+    }
+
+    /// A new render size: the render starts over at it, shown in a new
+    /// texture.
+    fn resize(&mut self, size: [u32; 2]) {
+        if let Err(error) = self.renderer.resize(&self.gpu, size[0], size[1]) {
+            eprintln!("mdl-preview: {error}");
+            return;
+        }
+        if self.display.fit(&self.gpu, &self.renderer) {
+            self.render_state
+                .renderer
+                .write()
+                .update_egui_texture_from_wgpu_texture(
+                    &self.gpu.device,
+                    self.display.view(),
+                    wgpu::FilterMode::Linear,
+                    self.texture,
+                );
+        }
+        self.band_rows = self.band_rows.min(size[1]);
         self.started = Instant::now();
     }
 
@@ -263,46 +309,53 @@ impl eframe::App for PreviewApp {
                 view_changed = self.controls_ui(ui);
                 ui.separator();
                 let seconds = self.started.elapsed().as_secs_f64().max(1e-6);
-                ui.label(format!("{} samples per pixel", self.renderer.samples()));
+                let [width, height] = self.renderer.size();
+                ui.label(format!(
+                    "{} samples per pixel at {width}x{height}",
+                    self.renderer.samples()
+                ));
                 ui.label(format!(
                     "{:.2} Msamples/s",
-                    self.renderer.samples() as f64 * self.size[0] as f64 * self.size[1] as f64
-                        / seconds
-                        / 1e6
+                    self.renderer.samples() as f64 * width as f64 * height as f64 / seconds / 1e6
                 ));
                 ui.label(format!("on {}", self.gpu.adapter.name));
             });
         egui::CentralPanel::default().show(ui, |ui| {
-            if let Some(texture) = &self.texture {
-                let available = ui.available_size();
-                let scale =
-                    (available.x / self.size[0] as f32).min(available.y / self.size[1] as f32);
-                let size = egui::vec2(self.size[0] as f32 * scale, self.size[1] as f32 * scale);
-                let response = ui.add(
-                    egui::Image::new((texture.id(), size)).sense(egui::Sense::click_and_drag()),
-                );
-                if response.dragged_by(egui::PointerButton::Primary) {
-                    let delta = response.drag_delta();
-                    self.yaw -= delta.x * 0.01;
-                    self.pitch = (self.pitch + delta.y * 0.01).clamp(-1.4, 1.4);
-                    view_changed = true;
+            let available = ui.available_size();
+            if !self.fixed_size {
+                // The render follows the viewport, pixel for pixel.
+                let pixels = available * ui.ctx().pixels_per_point();
+                let wanted = [pixels.x.round() as u32, pixels.y.round() as u32].map(|v| v.max(8));
+                if wanted != self.renderer.size() {
+                    self.resize(wanted);
                 }
-                if response.dragged_by(egui::PointerButton::Secondary) {
-                    let delta = response.drag_delta();
-                    let camera = self.camera();
-                    let step = self.distance * 0.002;
-                    for axis in 0..3 {
-                        self.target[axis] +=
-                            (-delta.x * camera.right[axis] + delta.y * camera.up[axis]) * step;
-                    }
-                    view_changed = true;
+            }
+            let [width, height] = self.renderer.size();
+            let scale = (available.x / width as f32).min(available.y / height as f32);
+            let size = egui::vec2(width as f32 * scale, height as f32 * scale);
+            let response =
+                ui.add(egui::Image::new((self.texture, size)).sense(egui::Sense::click_and_drag()));
+            if response.dragged_by(egui::PointerButton::Primary) {
+                let delta = response.drag_delta();
+                self.yaw -= delta.x * 0.01;
+                self.pitch = (self.pitch + delta.y * 0.01).clamp(-1.4, 1.4);
+                view_changed = true;
+            }
+            if response.dragged_by(egui::PointerButton::Secondary) {
+                let delta = response.drag_delta();
+                let camera = self.camera();
+                let step = self.distance * 0.002;
+                for axis in 0..3 {
+                    self.target[axis] +=
+                        (-delta.x * camera.right[axis] + delta.y * camera.up[axis]) * step;
                 }
-                if response.hovered() {
-                    let scroll = ui.input(|input| input.smooth_scroll_delta.y);
-                    if scroll != 0.0 {
-                        self.distance = (self.distance * (1.0 - scroll * 0.002)).clamp(1.2, 20.0);
-                        view_changed = true;
-                    }
+                view_changed = true;
+            }
+            if response.hovered() {
+                let scroll = ui.input(|input| input.smooth_scroll_delta.y);
+                if scroll != 0.0 {
+                    self.distance = (self.distance * (1.0 - scroll * 0.002)).clamp(1.2, 20.0);
+                    view_changed = true;
                 }
             }
         });
@@ -312,65 +365,43 @@ impl eframe::App for PreviewApp {
         if view_changed {
             self.restart_view();
         }
-        // Bands of rows until a frame's budget is spent, so that the
-        // interface stays responsive however slow a sample is (lavapipe
-        // takes seconds for one of the shader ball).
+        // Bands of rows until a frame's budget is spent, each band's size
+        // following how long the last one took.
         let frame_started = Instant::now();
         loop {
-            self.renderer.step_band(&self.gpu, BAND_ROWS);
+            let band_started = Instant::now();
+            self.renderer.step_band(&self.gpu, self.band_rows);
             if let Err(error) = self.renderer.wait(&self.gpu) {
                 eprintln!("mdl-preview: {error}");
                 break;
+            }
+            let band_seconds = band_started.elapsed().as_secs_f64();
+            let height = self.renderer.size()[1];
+            if band_seconds < BAND_SECONDS / 2.0 {
+                self.band_rows = (self.band_rows * 2).min(height);
+            } else if band_seconds > BAND_SECONDS * 2.0 {
+                self.band_rows = (self.band_rows / 2).max(1);
             }
             if frame_started.elapsed().as_secs_f64() > FRAME_BUDGET_SECONDS {
                 break;
             }
         }
-        match self.renderer.image(&self.gpu) {
-            Ok(rendered) => {
-                let bytes: Vec<u8> = rendered
-                    .pixels
-                    .iter()
-                    .flat_map(|pixel| {
-                        let [r, g, b] = display(*pixel, self.exposure, self.tone_map);
-                        [r, g, b, 255]
-                    })
-                    .collect();
-                let image = egui::ColorImage::from_rgba_unmultiplied(
-                    [rendered.width as usize, rendered.height as usize],
-                    &bytes,
-                );
-                match &mut self.texture {
-                    Some(texture) => texture.set(image, egui::TextureOptions::LINEAR),
-                    None => {
-                        self.texture =
-                            Some(ctx.load_texture("render", image, egui::TextureOptions::LINEAR))
-                    }
-                }
-                self.last_pixels = rendered.pixels;
-            }
-            Err(error) => eprintln!("mdl-preview: {error}"),
-        }
+        // egui's own pass, submitted after this, draws the texture.
+        self.display.show(&self.gpu, self.exposure, self.tone_map);
         self.frames += 1;
         if self.close_after.is_some_and(|frames| self.frames >= frames) {
             if let Some(path) = &self.screenshot {
-                let rendered = crate::render::Rendered {
-                    width: self.size[0],
-                    height: self.size[1],
-                    pixels: self.last_pixels.clone(),
-                    counts: Default::default(),
-                    seconds: 0.0,
-                    compile_seconds: 0.0,
-                };
-                if let Err(error) =
+                let saved = self.renderer.image(&self.gpu).and_then(|rendered| {
                     crate::output::write(&rendered, path, self.exposure, self.tone_map)
-                {
+                });
+                if let Err(error) = saved {
                     eprintln!("mdl-preview: {error}");
                 }
             }
             let seconds = self.opened.elapsed().as_secs_f64();
+            let [width, height] = self.renderer.size();
             eprintln!(
-                "mdl-preview: {} frames in {seconds:.2} s ({:.1} frames per second), {} samples per pixel, on {}",
+                "mdl-preview: {} frames in {seconds:.2} s ({:.1} frames per second), {} samples per pixel at {width}x{height}, on {}",
                 self.frames,
                 self.frames as f64 / seconds,
                 self.renderer.samples(),
