@@ -96,14 +96,20 @@ fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
     }
 }
 
-/// How long one frame may trace before it is shown: a frame at 60 Hz
-/// where the GPU is fast, and at least one band where it is not.
+/// How long one frame traces at the least before it is shown: a frame at
+/// 60 Hz where the GPU is fast.
 const FRAME_BUDGET_SECONDS: f64 = 0.014;
-/// How long one dispatch should take: short enough that the interface
-/// stays responsive on a slow device (lavapipe takes seconds for a sample
-/// of the shader ball), long enough that a fast one is not kept waiting
-/// on many small submissions. The band's rows follow it.
-const BAND_SECONDS: f64 = 0.004;
+/// At the most, so that the interface answers within a tenth of a second.
+const MAX_FRAME_BUDGET_SECONDS: f64 = 0.1;
+/// How much longer a frame traces than it spends on the interface: where
+/// drawing the interface is slow (lavapipe draws it on the same CPU cores
+/// that trace), the render still gets most of the time.
+const TRACE_SHARE: f64 = 3.0;
+/// How many bands a frame's budget is cut into: short enough that the
+/// interface stays responsive on a slow device (lavapipe takes seconds for
+/// a sample of the shader ball), long enough that a fast one is not kept
+/// waiting on many small submissions. The band's rows follow it.
+const BANDS_PER_FRAME: f64 = 3.0;
 
 struct PreviewApp {
     gpu: Gpu,
@@ -117,8 +123,11 @@ struct PreviewApp {
     texture: egui::TextureId,
     render_state: eframe::egui_wgpu::RenderState,
     fixed_size: bool,
-    /// Rows per dispatch, adapted to `BAND_SECONDS`.
+    /// Rows per dispatch, adapted to the frame's budget.
     band_rows: u32,
+    /// When the last frame's tracing ended: the time since is the
+    /// interface's.
+    traced_until: Instant,
     target: [f32; 3],
     yaw: f32,
     pitch: f32,
@@ -175,6 +184,7 @@ impl PreviewApp {
             render_state,
             fixed_size: options.fixed_size,
             band_rows: 16,
+            traced_until: Instant::now(),
             target,
             yaw: 0.0,
             pitch: 0.15,
@@ -368,6 +378,10 @@ impl eframe::App for PreviewApp {
         // Bands of rows until a frame's budget is spent, each band's size
         // following how long the last one took.
         let frame_started = Instant::now();
+        let interface_seconds = self.traced_until.elapsed().as_secs_f64();
+        let budget =
+            (interface_seconds * TRACE_SHARE).clamp(FRAME_BUDGET_SECONDS, MAX_FRAME_BUDGET_SECONDS);
+        let band_budget = budget / BANDS_PER_FRAME;
         loop {
             let band_started = Instant::now();
             self.renderer.step_band(&self.gpu, self.band_rows);
@@ -377,15 +391,16 @@ impl eframe::App for PreviewApp {
             }
             let band_seconds = band_started.elapsed().as_secs_f64();
             let height = self.renderer.size()[1];
-            if band_seconds < BAND_SECONDS / 2.0 {
+            if band_seconds < band_budget / 2.0 {
                 self.band_rows = (self.band_rows * 2).min(height);
-            } else if band_seconds > BAND_SECONDS * 2.0 {
+            } else if band_seconds > band_budget * 2.0 {
                 self.band_rows = (self.band_rows / 2).max(1);
             }
-            if frame_started.elapsed().as_secs_f64() > FRAME_BUDGET_SECONDS {
+            if frame_started.elapsed().as_secs_f64() > budget {
                 break;
             }
         }
+        self.traced_until = Instant::now();
         // egui's own pass, submitted after this, draws the texture.
         self.display.show(&self.gpu, self.exposure, self.tone_map);
         self.frames += 1;
