@@ -387,3 +387,43 @@ fn attributes_of_the_wrong_length_are_an_error() {
     let path = triangle(&dir, "short-normals.gltf", &attributes, "");
     assert!(load(&path).unwrap_err().contains("1 normals"));
 }
+
+/// The albedo AOV of a thin-walled surface seen from behind shows its
+/// backface's lobes (13.1): a triangle whose normal faces away from the
+/// camera, red in front and green behind.
+#[test]
+fn the_albedo_of_a_surface_seen_from_behind_is_its_backface_section_13_1() {
+    let dir = scratch("backface");
+    let mut attributes = flat_triangle(false);
+    attributes[1].2 = [0.0, 0.0, -1.0].repeat(3);
+    let path = triangle(&dir, "away.gltf", &attributes, "");
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let material = mdl_preview::material::Material::from_json(
+        r#"{"thin_walled": true,
+            "surface": {"scattering": {"kind": "diffuse_reflection", "tint": [1.0, 0.0, 0.0]}},
+            "backface": {"scattering": {"kind": "diffuse_reflection", "tint": [0.0, 1.0, 0.0]}}}"#,
+    )
+    .unwrap();
+    let settings = RenderSettings {
+        shape: Shape::Mesh(Arc::new(load(&path).unwrap())),
+        camera: None,
+        view: View::Albedo,
+        width: 32,
+        height: 32,
+        samples_per_pixel: 1,
+        max_depth: 1,
+        environment: Environment::Uniform([1.0; 3]),
+        ground: false,
+        firefly_clamp: None,
+        next_event_estimation: true,
+        seed: 0,
+    };
+    let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
+    let green = rendered
+        .pixels
+        .iter()
+        .filter(|p| p[1] > 0.99 && p[0] < 0.01)
+        .count();
+    let red = rendered.pixels.iter().filter(|p| p[0] > 0.5).count();
+    assert!(green > 50 && red == 0, "{green} green, {red} red pixels");
+}

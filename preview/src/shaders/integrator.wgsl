@@ -567,15 +567,24 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
             if hit.kind == HIT_SPHERE {
                 enter_shading_state(hit);
                 var n = shading_state.normal;
-                if dot(dir, hit.normal) > 0.0 {
+                let back = dot(dir, hit.normal) > 0.0;
+                if back {
                     n = -n;
                 }
                 shading_basis = shading_frame(facing_normal(n, -dir), hit.tangent);
                 if frame.view.x == 2u {
                     value = shading_state.normal * 0.5 + vec3<f32>(0.5);
                 } else {
+                    // The lobes of the side seen: a thin-walled backface's
+                    // own (13.1).
+                    var first = 0u;
+                    var end = FRONT_COUNT;
+                    if back && THIN_WALLED {
+                        first = BACK_FIRST;
+                        end = BACK_FIRST + BACK_COUNT;
+                    }
                     let wo = to_local(shading_basis, -dir);
-                    for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
+                    for (var lobe = first; lobe < end; lobe++) {
                         value += lobe_weight(lobe, wo) * lobe_tint(lobe);
                     }
                 }
