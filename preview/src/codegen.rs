@@ -237,7 +237,6 @@ fn measured_bsdf_albedo(table: MeasuredTable) -> vec3<f32> {
     return measured_scale(table, 0.0) * a;
 }";
 
-/// The WGSL that the integrator includes for `material`.
 /// The WGSL that precedes a material function's body, up to and
 /// including the line break after its opening brace: the body follows it
 /// as written, so errors can be placed in it (`shader::validate_for`).
@@ -257,6 +256,7 @@ pub(crate) fn return_type(function: &Function) -> &'static str {
     }
 }
 
+/// The WGSL that the integrator includes for `material`.
 pub fn material_wgsl(material: &Material) -> Result<String, String> {
     material.check_parameters()?;
     // The lobes of the front, then those of the back of a thin-walled

@@ -95,7 +95,7 @@ impl Display {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let (texture, view, bind_group) = targets(gpu, &layout, &settings, renderer);
+        let (texture, view, bind_group) = targets(gpu, &layout, &settings, renderer)?;
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(format!("the GPU rejected the display pass: {error}"));
         }
@@ -112,18 +112,18 @@ impl Display {
 
     /// Follows the renderer after `Renderer::resize`: a new texture where
     /// the size changed; whether it did (the old view is then gone).
-    pub fn fit(&mut self, gpu: &Gpu, renderer: &Renderer) -> bool {
+    pub fn fit(&mut self, gpu: &Gpu, renderer: &Renderer) -> Result<bool, String> {
         if self.size == renderer.size() {
             // The accumulation may still be new: bind it again.
             self.bind_group = bind_group(gpu, &self.layout, &self.settings, renderer, &self.view);
-            return false;
+            return Ok(false);
         }
-        let (texture, view, bind_group) = targets(gpu, &self.layout, &self.settings, renderer);
+        let (texture, view, bind_group) = targets(gpu, &self.layout, &self.settings, renderer)?;
         self.texture = texture;
         self.view = view;
         self.bind_group = bind_group;
         self.size = renderer.size();
-        true
+        Ok(true)
     }
 
     /// Submits the pass that shows the samples so far.
@@ -191,13 +191,24 @@ impl Display {
     }
 }
 
+/// The largest side of a texture on `gpu`.
+pub fn largest_side(gpu: &Gpu) -> u32 {
+    gpu.device.limits().max_texture_dimension_2d
+}
+
 fn targets(
     gpu: &Gpu,
     layout: &wgpu::BindGroupLayout,
     settings: &wgpu::Buffer,
     renderer: &Renderer,
-) -> (wgpu::Texture, wgpu::TextureView, wgpu::BindGroup) {
+) -> Result<(wgpu::Texture, wgpu::TextureView, wgpu::BindGroup), String> {
     let [width, height] = renderer.size();
+    let largest = largest_side(gpu);
+    if width > largest || height > largest {
+        return Err(format!(
+            "a view of {width}x{height} pixels is larger than this GPU's textures ({largest} a side)"
+        ));
+    }
     let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("display"),
         size: wgpu::Extent3d {
@@ -216,7 +227,7 @@ fn targets(
     });
     let view = texture.create_view(&Default::default());
     let bind_group = bind_group(gpu, layout, settings, renderer, &view);
-    (texture, view, bind_group)
+    Ok((texture, view, bind_group))
 }
 
 fn bind_group(

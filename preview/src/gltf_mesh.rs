@@ -41,6 +41,11 @@ fn transform_direction(m: &Matrix, d: V3) -> V3 {
     [0, 1, 2].map(|row| m[0][row] * d[0] + m[1][row] * d[1] + m[2][row] * d[2])
 }
 
+fn determinant(m: &Matrix) -> f32 {
+    let column = |k: usize| [m[k][0], m[k][1], m[k][2]];
+    dot(column(0), cross(column(1), column(2)))
+}
+
 /// A normal through `m`: by the cofactor matrix of its upper 3x3 (the
 /// inverse transpose up to scale), so that it stays perpendicular to the
 /// surface under non-uniform scale, and turned round where `m` mirrors.
@@ -116,12 +121,20 @@ fn add_primitive(
         .map(|p| transform_point(world, p))
         .collect();
     let count = positions.len() as u32;
-    let indices: Vec<u32> = match reader.read_indices() {
+    let mut indices: Vec<u32> = match reader.read_indices() {
         Some(indices) => indices.into_u32().collect(),
         None => (0..count).collect(),
     };
     if indices.iter().any(|&i| i >= count) {
         return Err("a primitive's indices point past its vertices".to_string());
+    }
+    // A mirroring transform turns the winding round (glTF 2.0, 3.7.4):
+    // turned back, faces wind counter-clockwise seen from outside, which
+    // the generated normals rely on.
+    if determinant(world) < 0.0 {
+        for triangle in indices.chunks_exact_mut(3) {
+            triangle.swap(1, 2);
+        }
     }
     // Every attribute has one value per position (glTF 2.0, 3.7.2.1); the
     // gltf crate does not check it.
@@ -135,7 +148,11 @@ fn add_primitive(
             ))
         }
     };
-    let uvs: Option<Vec<[f32; 2]>> = reader.read_tex_coords(0).map(|t| t.into_f32().collect());
+    // glTF's texture coordinates start at the image's top left, MDL's
+    // texture space at its bottom left (as OpenGL's): v turns over.
+    let uvs: Option<Vec<[f32; 2]>> = reader
+        .read_tex_coords(0)
+        .map(|t| t.into_f32().map(|[u, v]| [u, 1.0 - v]).collect());
     if let Some(uvs) = &uvs {
         per_vertex("texture coordinates", uvs.len())?;
     }
@@ -150,11 +167,11 @@ fn add_primitive(
         }
         None => face_normals(&positions, &indices),
     };
-    let tangents: Vec<[f32; 4]> = match reader.read_tangents() {
-        Some(tangents) => {
+    // Tangents without normals are to be ignored (glTF 2.0, 3.7.2.1).
+    let tangents: Vec<[f32; 4]> = match (reader.read_tangents(), &file_normals) {
+        (Some(tangents), Some(object_normals)) => {
             let tangents: Vec<[f32; 4]> = tangents.collect();
             per_vertex("tangents", tangents.len())?;
-            let object_normals = file_normals.as_deref().unwrap_or(&normals);
             tangents
                 .iter()
                 .zip(object_normals)
@@ -165,7 +182,9 @@ fn add_primitive(
                     // The bitangent goes through the transform as a
                     // direction; the handedness is its side of the
                     // transformed normal and tangent.
-                    let handedness = if t[3] < 0.0 { -1.0 } else { 1.0 };
+                    // The file's bitangent points where glTF's v grows,
+                    // where MDL's v shrinks.
+                    let handedness = if t[3] < 0.0 { 1.0 } else { -1.0 };
                     let bitangent = cross(*object_normal, along).map(|v| v * handedness);
                     let moved = transform_direction(world, bitangent);
                     let sign = if dot(moved, cross(*normal, tangent)) < 0.0 {
@@ -177,7 +196,7 @@ fn add_primitive(
                 })
                 .collect()
         }
-        None => generated_tangents(&positions, &normals, uvs.as_deref(), &indices),
+        _ => generated_tangents(&positions, &normals, uvs.as_deref(), &indices),
     };
     let first = mesh.vertices.len() as u32;
     for (index, position) in positions.iter().enumerate() {

@@ -484,7 +484,7 @@ pub enum Bsdf {
     },
     /// `measured_curve_layer` (21.5.2): `layer` weighted by `weight` times
     /// a reflectance curve measured at equally spaced angles from 0 to π/2
-    /// (at most 16 values, their luminance), at `cos θo`.
+    /// (at most 16 colours), at `cos θo`.
     MeasuredCurveLayer {
         curve_values: Vec<Input>,
         #[serde(default = "one")]

@@ -40,10 +40,12 @@ impl Mesh {
     }
 
     /// A surface of revolution about the y axis through the profile
-    /// points (radius, height, normal in the profile plane), `segments`
-    /// around; u runs around from +x towards -z (to the right, seen from
-    /// outside), v along the profile upwards, so that a texture is not
-    /// mirrored and `normal × tangent_u` is the direction v grows in.
+    /// points (radius, height, normal in the profile plane; from the top
+    /// down), `segments` around; u runs around from +x towards -z (to the
+    /// right, seen from outside), v from the profile's end up to its start,
+    /// so that a texture is not mirrored and `normal × tangent_u` is the
+    /// direction v grows in. The triangles wind counter-clockwise seen
+    /// from outside.
     fn revolve(&mut self, profile: &[([f32; 2], [f32; 2])], segments: u32) {
         let first = self.vertices.len() as u32;
         let rows = profile.len() as u32;
@@ -56,7 +58,7 @@ impl Mesh {
                 let tangent = [-s, 0.0, -c];
                 let uv = [
                     segment as f32 / segments as f32,
-                    row as f32 / (rows - 1).max(1) as f32,
+                    1.0 - row as f32 / (rows - 1).max(1) as f32,
                 ];
                 self.vertex(position, n, uv, tangent);
             }
@@ -68,8 +70,8 @@ impl Mesh {
                 let b = a + 1;
                 let c = a + stride;
                 let d = c + 1;
-                self.triangles.push([a, b, c]);
-                self.triangles.push([b, d, c]);
+                self.triangles.push([a, c, b]);
+                self.triangles.push([b, c, d]);
             }
         }
     }
@@ -92,17 +94,18 @@ impl Mesh {
         };
         let band_angle = (band).acos();
         arc(0.0, band_angle, 1.0, &mut profile);
-        // The band: a step in, the inset face, a step out.
+        // The band: a step in, the inset face, a step out. The steps face
+        // into the groove: the upper one down, the lower one up.
         let y_top = band;
         let y_bottom = -band;
         let r_outer = (1.0 - band * band).sqrt();
         let r_inner = inset * r_outer;
-        profile.push(([r_outer, y_top], [0.0, 1.0]));
-        profile.push(([r_inner, y_top], [0.0, 1.0]));
+        profile.push(([r_outer, y_top], [0.0, -1.0]));
+        profile.push(([r_inner, y_top], [0.0, -1.0]));
         profile.push(([r_inner, y_top], [1.0, 0.0]));
         profile.push(([r_inner, y_bottom], [1.0, 0.0]));
-        profile.push(([r_inner, y_bottom], [0.0, -1.0]));
-        profile.push(([r_outer, y_bottom], [0.0, -1.0]));
+        profile.push(([r_inner, y_bottom], [0.0, 1.0]));
+        profile.push(([r_outer, y_bottom], [0.0, 1.0]));
         // Below the band down to where the pedestal's neck meets it.
         let neck = 0.35f32;
         let neck_angle = std::f32::consts::PI - neck.asin();
@@ -508,6 +511,46 @@ mod tests {
             let t = |bvh: &Bvh| bvh.intersect(origin, direction).map(|(t, _)| t);
             assert_eq!(t(&cut), t(&full), "{origin:?}");
         }
+    }
+
+    /// On every triangle of the ball, u grows to the right seen from
+    /// outside and v upwards (`tangent × bitangent` along the normal: not
+    /// mirrored), `normal × tangent_u` points where v grows, and the
+    /// winding faces out.
+    #[test]
+    fn the_balls_texture_space_is_not_mirrored_and_its_faces_point_out() {
+        let mesh = Mesh::shader_ball();
+        let mut checked = 0;
+        for triangle in &mesh.triangles {
+            let [a, b, c] = triangle.map(|v| mesh.vertices[v as usize]);
+            let p = |v: &Vertex| [v.position[0], v.position[1], v.position[2]];
+            let uv = |v: &Vertex| [v.position[3], v.normal[3]];
+            let (e1, e2) = (sub(p(&b), p(&a)), sub(p(&c), p(&a)));
+            let (d1, d2) = (
+                [uv(&b)[0] - uv(&a)[0], uv(&b)[1] - uv(&a)[1]],
+                [uv(&c)[0] - uv(&a)[0], uv(&c)[1] - uv(&a)[1]],
+            );
+            let det = d1[0] * d2[1] - d2[0] * d1[1];
+            let face = cross(e1, e2);
+            if det.abs() < 1e-9 || dot(face, face) < 1e-12 {
+                continue;
+            }
+            // Where u and v grow on the face.
+            let along_u = [0, 1, 2].map(|k| (e1[k] * d2[1] - e2[k] * d1[1]) / det);
+            let along_v = [0, 1, 2].map(|k| (e2[k] * d1[0] - e1[k] * d2[0]) / det);
+            let n = [a.normal[0], a.normal[1], a.normal[2]];
+            let t = [a.tangent[0], a.tangent[1], a.tangent[2]];
+            assert!(dot(face, n) > 0.0, "a face winds inwards: {triangle:?}");
+            assert!(
+                dot(cross(along_u, along_v), n) > 0.0,
+                "mirrored: {triangle:?}"
+            );
+            assert!(dot(t, along_u) > 0.0, "tangent_u: {triangle:?}");
+            let tangent_v = cross(n, t).map(|x| x * a.tangent[3]);
+            assert!(dot(tangent_v, along_v) > 0.0, "tangent_v: {triangle:?}");
+            checked += 1;
+        }
+        assert!(checked > mesh.triangles.len() / 2, "{checked}");
     }
 
     #[test]

@@ -125,6 +125,8 @@ struct PreviewApp {
     fixed_size: bool,
     /// Rows per dispatch, adapted to the frame's budget.
     band_rows: u32,
+    /// A size the renderer could not take, not asked for again.
+    refused_size: Option<[u32; 2]>,
     /// When the last frame's tracing ended: the time since is the
     /// interface's.
     traced_until: Instant,
@@ -184,6 +186,7 @@ impl PreviewApp {
             render_state,
             fixed_size: options.fixed_size,
             band_rows: 16,
+            refused_size: None,
             traced_until: Instant::now(),
             target,
             yaw: 0.0,
@@ -228,11 +231,20 @@ impl PreviewApp {
     /// A new render size: the render starts over at it, shown in a new
     /// texture.
     fn resize(&mut self, size: [u32; 2]) {
-        if let Err(error) = self.renderer.resize(&self.gpu, size[0], size[1]) {
-            eprintln!("mdl-preview: {error}");
-            return;
-        }
-        if self.display.fit(&self.gpu, &self.renderer) {
+        let fitted = self
+            .renderer
+            .resize(&self.gpu, size[0], size[1])
+            .and_then(|()| self.display.fit(&self.gpu, &self.renderer));
+        let resized = match fitted {
+            Ok(resized) => resized,
+            Err(error) => {
+                // Said once; the render stays at its size.
+                eprintln!("mdl-preview: {error}");
+                self.refused_size = Some(size);
+                return;
+            }
+        };
+        if resized {
             self.render_state
                 .renderer
                 .write()
@@ -335,8 +347,10 @@ impl eframe::App for PreviewApp {
             if !self.fixed_size {
                 // The render follows the viewport, pixel for pixel.
                 let pixels = available * ui.ctx().pixels_per_point();
-                let wanted = [pixels.x.round() as u32, pixels.y.round() as u32].map(|v| v.max(8));
-                if wanted != self.renderer.size() {
+                let largest = crate::display::largest_side(&self.gpu);
+                let wanted =
+                    [pixels.x.round() as u32, pixels.y.round() as u32].map(|v| v.clamp(8, largest));
+                if wanted != self.renderer.size() && self.refused_size != Some(wanted) {
                     self.resize(wanted);
                 }
             }

@@ -47,7 +47,7 @@ fn the_gpu_shows_what_the_cpu_would() {
     }
     // A new size: a new texture of it, black until samples come.
     renderer.resize(&gpu, 24, 52).unwrap();
-    assert!(shown.fit(&gpu, &renderer));
+    assert!(shown.fit(&gpu, &renderer).unwrap());
     shown.show(&gpu, 0.0, ToneMap::Filmic);
     let texture = shown.read(&gpu).unwrap();
     assert_eq!(texture.len(), 24 * 52);
@@ -56,5 +56,5 @@ fn the_gpu_shows_what_the_cpu_would() {
     agrees(&gpu, &renderer, &shown, 0.0, ToneMap::Filmic);
     // The same size again keeps the texture.
     renderer.resize(&gpu, 24, 52).unwrap();
-    assert!(!shown.fit(&gpu, &renderer));
+    assert!(!shown.fit(&gpu, &renderer).unwrap());
 }

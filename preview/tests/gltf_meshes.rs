@@ -261,10 +261,28 @@ fn normals_stay_perpendicular_under_a_non_uniform_scale() {
         let n = [vertex.normal[0], vertex.normal[1], vertex.normal[2]];
         assert!(dot(n, unit([-1.0, 1.0, 1.0])) > 0.9999, "{n:?}");
     }
+    // Without normals in the file, the faces' own: the mirror turns the
+    // winding round, and the loader turns it back.
+    let path = triangle(
+        &dir,
+        "mirrored-faces.gltf",
+        &[(
+            "POSITION",
+            "VEC3",
+            vec![1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        )],
+        r#", "scale": [-1.0, 1.0, 1.0]"#,
+    );
+    let mesh = load(&path).unwrap();
+    for vertex in &mesh.vertices {
+        let n = [vertex.normal[0], vertex.normal[1], vertex.normal[2]];
+        assert!(dot(n, unit([-1.0, 1.0, 1.0])) > 0.9999, "{n:?}");
+    }
 }
 
-/// The triangle (0,0,0), (1,0,0), (0,1,0) facing +z, with `v` growing
-/// along +y, or along -y when `mirrored`.
+/// The triangle (0,0,0), (1,0,0), (0,1,0) facing +z, with the file's `v`
+/// growing along +y, or along -y when `mirrored`: glTF's v runs down the
+/// image, so MDL's grows the other way.
 fn flat_triangle(mirrored: bool) -> Vec<(&'static str, &'static str, Vec<f32>)> {
     let v = if mirrored { -1.0 } else { 1.0 };
     vec![
@@ -282,9 +300,10 @@ fn flat_triangle(mirrored: bool) -> Vec<(&'static str, &'static str, Vec<f32>)> 
     ]
 }
 
-/// `w · (normal × tangent)` of every vertex is the direction in which `v`
-/// grows: from the file's tangents (their `w`, and flipped by a mirroring
-/// node) and from generated ones.
+/// `w · (normal × tangent)` of every vertex is the direction in which
+/// MDL's `v` grows: from the file's tangents (their `w`, and flipped by a
+/// mirroring node) and from generated ones. Tangents without normals are
+/// ignored, as glTF says.
 #[test]
 fn the_tangent_handedness_points_tangent_v_where_v_grows() {
     let dir = scratch("handedness");
@@ -294,7 +313,7 @@ fn the_tangent_handedness_points_tangent_v_where_v_grows() {
         cross(n, t).map(|x| x * vertex.tangent[3])
     };
     for mirrored in [false, true] {
-        let grows = [0.0, if mirrored { -1.0 } else { 1.0 }, 0.0];
+        let grows = [0.0, if mirrored { 1.0 } else { -1.0 }, 0.0];
         let path = triangle(&dir, "generated.gltf", &flat_triangle(mirrored), "");
         for vertex in &load(&path).unwrap().vertices {
             assert!(dot(tangent_v(vertex), grows) > 0.999, "{vertex:?}");
@@ -315,6 +334,17 @@ fn the_tangent_handedness_points_tangent_v_where_v_grows() {
         );
         for vertex in &load(&path).unwrap().vertices {
             assert!(vertex.tangent[0] < -0.999, "{vertex:?}");
+            assert!(dot(tangent_v(vertex), grows) > 0.999, "{vertex:?}");
+        }
+        // A tangent along -x without normals is not the file's to give.
+        let attributes = vec![
+            flat_triangle(mirrored).remove(0),
+            flat_triangle(mirrored).remove(2),
+            ("TANGENT", "VEC4", [-1.0, 0.0, 0.0, w].repeat(3)),
+        ];
+        let path = triangle(&dir, "no-normals.gltf", &attributes, "");
+        for vertex in &load(&path).unwrap().vertices {
+            assert!(vertex.tangent[0] > 0.999, "{vertex:?}");
             assert!(dot(tangent_v(vertex), grows) > 0.999, "{vertex:?}");
         }
     }
@@ -356,7 +386,8 @@ fn the_shading_state_of_a_mesh_has_its_tangent_v_where_v_grows_section_19() {
             seed: 0,
         };
         let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
-        let want = [0.5, if mirrored { 0.0 } else { 1.0 }, 0.5];
+        // MDL's v grows along -y, or +y for the mirrored coordinates.
+        let want = [0.5, if mirrored { 1.0 } else { 0.0 }, 0.5];
         let matching = rendered
             .pixels
             .iter()

@@ -152,25 +152,28 @@ fn emission_in_both_intensity_modes() {
 }
 
 /// A sample whose radiance is NaN (here a material function's square
-/// root of a negative number) is left out and counted, not accumulated
-/// into a pixel that would stay NaN until the render restarts.
+/// root of a negative number) is left out of its pixel and counted, not
+/// accumulated into a pixel that would stay NaN until the render restarts,
+/// nor counted in as black: the sphere emits radiance 1 on one side of
+/// x = 0.1 and NaN on the other, in a white environment, so every pixel
+/// is 1 where any of its samples is finite and 0 where none is.
 #[test]
-fn samples_that_are_not_finite_are_dropped_and_counted() {
+fn samples_that_are_not_finite_are_left_out_and_counted() {
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     let material = Material::from_json(
         r#"{"surface": {"scattering": {"kind": "black"},
-              "emission": {"intensity": {"function": "broken"}}},
-            "functions": [{"name": "broken", "returns": "float",
-              "body": "return sqrt(state.position.x - 10.0);"}]}"#,
+              "emission": {"intensity": {"function": "half_broken"}}},
+            "functions": [{"name": "half_broken", "returns": "float",
+              "body": "if state.position.x < 0.1 { return 3.14159265; }\nreturn sqrt(state.position.x - 10.0);"}]}"#,
     )
     .unwrap();
     let settings = RenderSettings {
         shape: Shape::Sphere,
         camera: None,
         view: View::Beauty,
-        width: 16,
-        height: 16,
-        samples_per_pixel: 2,
+        width: 32,
+        height: 32,
+        samples_per_pixel: 32,
         max_depth: 4,
         environment: Environment::Uniform([1.0; 3]),
         ground: false,
@@ -179,16 +182,23 @@ fn samples_that_are_not_finite_are_dropped_and_counted() {
         seed: 3,
     };
     let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
-    assert!(rendered.pixels.iter().flatten().all(|v| v.is_finite()));
     let counts = rendered.counts;
     assert_eq!(counts.accounted(), counts.started);
-    // The paths that meet the sphere; the others see the environment.
     assert!(
-        counts.non_finite > 0 && counts.non_finite < counts.started,
+        counts.non_finite > 0 && counts.non_finite < counts.started / 2,
         "{counts:?}"
     );
-    let background = rendered.pixels[0];
-    assert!((background[1] - 1.0).abs() < 1e-6, "{background:?}");
+    let (mut lit, mut empty) = (0, 0);
+    for (index, pixel) in rendered.pixels.iter().enumerate() {
+        if (pixel[1] - 1.0).abs() < 1e-3 {
+            lit += 1;
+        } else if pixel[1] == 0.0 {
+            empty += 1;
+        } else {
+            panic!("pixel {index} is {pixel:?}: a sample that was not finite was counted");
+        }
+    }
+    assert!(lit > 512 && empty > 20, "{lit} lit, {empty} empty");
 }
 
 #[test]

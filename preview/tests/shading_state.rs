@@ -119,7 +119,8 @@ fn inputs_read_the_shading_state_section_19() {
         },
     );
     // The tangent along u, and tangent_v = normal × tangent_u, which is
-    // where v grows (up).
+    // where v grows (up; the ball's mesh is checked for the same in
+    // `scene`'s tests).
     shows(
         &gpu,
         &tinted_by("return state.texture_tangent_u * 0.5 + vec3<f32>(0.5);"),
@@ -141,7 +142,6 @@ fn inputs_read_the_shading_state_section_19() {
                 p[2] * t[0] - p[0] * t[2],
                 p[0] * t[1] - p[1] * t[0],
             ];
-            assert!(b[1] >= 0.0, "tangent_v points where v shrinks: {b:?}");
             b.map(|v| v * 0.5 + 0.5)
         },
     );

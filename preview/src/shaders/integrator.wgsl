@@ -596,7 +596,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 }
             }
             end_path(COUNT_ESCAPED);
-            accumulation[pixel] += vec4<f32>(value, 1.0);
+            accumulate(pixel, value);
             return;
         }
         if hit.kind == HIT_NONE {
@@ -826,11 +826,6 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
     if !ended {
         end_path(COUNT_DEPTH_LIMIT);
     }
-    count(COUNT_RAYS, rays_traced);
-    if !finite3(radiance) {
-        radiance = vec3<f32>(0.0);
-        count(COUNT_NON_FINITE, 1u);
-    }
     // The firefly clamp: a sample brighter than the limit is scaled down
     // to it (biased, so off unless asked for).
     let limit = frame.environment_params.z;
@@ -838,5 +833,16 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
     if limit > 0.0 && brightness > limit {
         radiance *= limit / brightness;
     }
-    accumulation[pixel] += vec4<f32>(radiance, 1.0);
+    accumulate(pixel, radiance);
+}
+
+// Adds a finished sample to its pixel (the radiance sum and the count of
+// samples). One that is not finite is left out, and counted.
+fn accumulate(pixel: u32, value: vec3<f32>) {
+    count(COUNT_RAYS, rays_traced);
+    if !finite3(value) {
+        count(COUNT_NON_FINITE, 1u);
+        return;
+    }
+    accumulation[pixel] += vec4<f32>(value, 1.0);
 }
