@@ -162,22 +162,26 @@ impl Error {
     }
 }
 
-/// The function of `functions` whose body one of `labels` starts in (or
-/// at whose closing brace it starts), with that body's byte range.
+/// The function of `functions` that the error's primary label (naga's
+/// first) points into, from its header to its closing brace, and one of
+/// its labels into its body (or at the closing brace); with that body's
+/// byte range. An error of the module around the functions is not theirs.
 fn function_at<'f>(
     source: &str,
     functions: &'f [Function],
     labels: &[(Range<usize>, String)],
 ) -> Option<(&'f Function, Range<usize>)> {
+    let (primary, _) = labels.first()?;
     functions.iter().find_map(|function| {
         let header = function_header(function);
-        let start = source.find(&header)? + header.len();
+        let header_start = source.find(&header)?;
+        let start = header_start + header.len();
         let body = start..start + function.body.len();
         let reach = body.start..body.end + 2;
-        labels
-            .iter()
-            .any(|(range, _)| reach.contains(&range.start))
-            .then_some((function, body))
+        let whole = header_start..body.end + 2;
+        (whole.contains(&primary.start)
+            && labels.iter().any(|(range, _)| reach.contains(&range.start)))
+        .then_some((function, body))
     })
 }
 
