@@ -99,6 +99,56 @@ impl EnvironmentMap {
         })
     }
 
+    /// The size of `pack`'s data in bytes.
+    pub fn packed_bytes(&self) -> u64 {
+        let (w, h) = (self.width as u64, self.height as u64);
+        (w * h * 3 + (h + 1) + h * (w + 1)) * 4
+    }
+
+    /// The map at half its resolution each way (at least one texel): each
+    /// texel the mean of those it covers (two or three a side), so that
+    /// the light it gives is kept.
+    pub fn halved(&self) -> EnvironmentMap {
+        let (w, h) = (self.width as usize, self.height as usize);
+        let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+        let span = |i: usize, n: usize, of: usize| (i * of / n)..((i + 1) * of / n);
+        let mut texels = Vec::with_capacity(nw * nh);
+        for y in 0..nh {
+            for x in 0..nw {
+                let mut sum = [0.0f32; 3];
+                let mut count = 0.0;
+                for sy in span(y, nh, h) {
+                    for sx in span(x, nw, w) {
+                        let texel = self.texels[sy * w + sx];
+                        for c in 0..3 {
+                            sum[c] += texel[c];
+                        }
+                        count += 1.0;
+                    }
+                }
+                texels.push(sum.map(|v| v / count));
+            }
+        }
+        EnvironmentMap {
+            width: nw as u32,
+            height: nh as u32,
+            texels,
+        }
+    }
+
+    /// The map halved until its packed form takes at most `bytes` (a GPU
+    /// binds no more); `None` where it fits as it is.
+    pub fn fitted(&self, bytes: u64) -> Option<EnvironmentMap> {
+        if self.packed_bytes() <= bytes {
+            return None;
+        }
+        let mut map = self.halved();
+        while map.packed_bytes() > bytes && (map.width > 1 || map.height > 1) {
+            map = map.halved();
+        }
+        Some(map)
+    }
+
     /// The map with its distributions for the GPU.
     pub fn pack(&self) -> PackedEnvironment {
         let (w, h) = (self.width as usize, self.height as usize);
@@ -139,6 +189,31 @@ impl EnvironmentMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Halving keeps the mean (odd sizes too), and fitting halves until
+    /// the packed map is small enough, its size what `pack` makes.
+    #[test]
+    fn a_map_too_large_for_the_gpu_is_halved_keeping_its_light() {
+        let mean = |m: &EnvironmentMap| {
+            m.texels.iter().map(|t| t[1] as f64).sum::<f64>() / m.texels.len() as f64
+        };
+        let even = EnvironmentMap::studio(64, 32);
+        let half = even.halved();
+        assert_eq!((half.width, half.height), (32, 16));
+        assert!((mean(&half) - mean(&even)).abs() < 1e-5 * mean(&even));
+        // At an odd size some texels cover three columns or rows.
+        let map = EnvironmentMap::studio(67, 33);
+        let half = map.halved();
+        assert_eq!((half.width, half.height), (33, 16));
+        assert!(half.texels.iter().flatten().all(|v| v.is_finite() && *v >= 0.0));
+        assert_eq!(map.packed_bytes(), map.pack().data.len() as u64 * 4);
+        assert!(map.fitted(map.packed_bytes()).is_none());
+        let fitted = map.fitted(map.packed_bytes() / 10).unwrap();
+        assert!(fitted.packed_bytes() <= map.packed_bytes() / 10);
+        assert_eq!((fitted.width, fitted.height), (16, 8));
+        let tiny = map.fitted(1).unwrap();
+        assert_eq!((tiny.width, tiny.height), (1, 1));
+    }
 
     #[test]
     fn the_distributions_are_cdfs_and_follow_the_bright_texels() {

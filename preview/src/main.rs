@@ -267,6 +267,9 @@ fn run(cli: Cli) -> Result<(), String> {
                 ToneMapArg::None => ToneMap::None,
             };
             mdl_preview::output::write(&rendered, &output, exposure, tone_map)?;
+            for note in &rendered.notes {
+                eprintln!("note: {note}");
+            }
             if rendered.counts.non_finite > 0 {
                 eprintln!(
                     "warning: {} of {} samples were not finite (NaN or infinite) and were left out; a material function may divide by zero or take a root of a negative number",

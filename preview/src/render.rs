@@ -180,6 +180,9 @@ pub struct Rendered {
     pub seconds: f64,
     /// Of `seconds`, the integrator's generation, validation and compile.
     pub compile_seconds: f64,
+    /// What the renderer changed to make the render possible (a map used
+    /// at a lower resolution), for the user to be told.
+    pub notes: Vec<String>,
 }
 
 #[repr(C)]
@@ -241,6 +244,7 @@ pub struct Renderer {
     /// Per pixel the sum of its samples' radiance, and their number.
     accumulation: wgpu::Buffer,
     frame: FrameUniforms,
+    notes: Vec<String>,
     /// How long generating, validating and compiling the integrator and
     /// making the scene's buffers took.
     compile_seconds: f64,
@@ -366,9 +370,23 @@ impl Renderer {
         let vertices = storage_buffer("mesh's vertices", bytemuck::cast_slice(&bvh.vertices))?;
         let triangles = storage_buffer("mesh's triangles", bytemuck::cast_slice(&bvh.triangles))?;
         let nodes = storage_buffer("mesh's hierarchy", bytemuck::cast_slice(&bvh.nodes))?;
-        let packed = match &settings.environment {
-            Environment::Uniform(colour) => EnvironmentMap::uniform(*colour).pack(),
-            Environment::Map { map, .. } => map.pack(),
+        // A map larger than the GPU binds (a 4K one on lavapipe) is shown
+        // at a lower resolution rather than refused.
+        let mut notes = Vec::new();
+        let fitted = match &settings.environment {
+            Environment::Map { map, .. } => map.fitted(largest_binding(gpu)),
+            Environment::Uniform(_) => None,
+        };
+        let packed = match (&settings.environment, &fitted) {
+            (Environment::Uniform(colour), _) => EnvironmentMap::uniform(*colour).pack(),
+            (Environment::Map { map, .. }, Some(smaller)) => {
+                notes.push(format!(
+                    "the environment map of {}x{} is more than this GPU ({}) binds: it is used at {}x{}",
+                    map.width, map.height, gpu.adapter.name, smaller.width, smaller.height
+                ));
+                smaller.pack()
+            }
+            (Environment::Map { map, .. }, None) => map.pack(),
         };
         let environment = storage_buffer("environment map", bytemuck::cast_slice(&packed.data))?;
         let measured = storage_buffer(
@@ -402,6 +420,10 @@ impl Renderer {
         let compile_seconds = compile_started.elapsed().as_secs_f64();
 
         let mut frame = frame_uniforms(settings);
+        if let Some(smaller) = &fitted {
+            frame.environment_map[0] = smaller.width;
+            frame.environment_map[1] = smaller.height;
+        }
         frame.environment_map[2] = packed.marginal_offset;
         frame.environment_map[3] = packed.conditional_offset;
         // The object's area, for emission given as power (13.1).
@@ -417,6 +439,7 @@ impl Renderer {
             buffers,
             accumulation,
             frame,
+            notes,
             compile_seconds,
             samples: 0,
             next_row: 0,
@@ -463,6 +486,12 @@ impl Renderer {
     /// back).
     pub fn accumulation(&self) -> &wgpu::Buffer {
         &self.accumulation
+    }
+
+    /// What the renderer changed to make the render possible (a map used
+    /// at a lower resolution).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
     }
 
     /// How long the integrator took to generate, validate and compile
@@ -602,6 +631,7 @@ impl Renderer {
                 non_finite: counts[5],
             },
             seconds: 0.0,
+            notes: self.notes.clone(),
         })
     }
 }
@@ -792,13 +822,18 @@ fn accumulation_buffer(device: &wgpu::Device, bytes: u64) -> wgpu::Buffer {
     })
 }
 
+/// The largest storage buffer `gpu` binds, in bytes.
+fn largest_binding(gpu: &Gpu) -> u64 {
+    let limits = gpu.device.limits();
+    limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+}
+
 /// Whether a buffer of `bytes` binds on this GPU: a larger one would be an
 /// error of the GPU's own, reported only after the memory is asked for.
 fn fits_binding(gpu: &Gpu, what: &str, bytes: u64) -> Result<(), String> {
-    let limits = gpu.device.limits();
-    let largest = limits
-        .max_storage_buffer_binding_size
-        .min(limits.max_buffer_size);
+    let largest = largest_binding(gpu);
     if bytes <= largest {
         Ok(())
     } else {

@@ -158,6 +158,9 @@ impl PreviewApp {
     ) -> Result<PreviewApp, String> {
         let settings = options.settings;
         let renderer = Renderer::new(&gpu, &options.material, &settings)?;
+        for note in renderer.notes() {
+            eprintln!("mdl-preview: note: {note}");
+        }
         let display = Display::new(&gpu, &renderer)?;
         let texture = render_state.renderer.write().register_native_texture(
             &gpu.device,

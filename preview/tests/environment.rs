@@ -68,3 +68,53 @@ fn a_diffuse_sphere_under_the_studio_sky_converges_with_and_without_light_sampli
 fn a_glossy_sphere_converges_with_and_without_light_sampling() {
     agree("ggx", 0.0);
 }
+
+/// A map larger than the GPU binds (4096x2048 is 128 MiB packed, over
+/// lavapipe's limit) is used at a lower resolution, with a note, and
+/// lights the sphere as a map of that resolution does; where the GPU binds
+/// it, it is used as it is.
+#[test]
+fn a_map_larger_than_the_gpu_binds_is_used_at_a_lower_resolution() {
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let large = EnvironmentMap::studio(4096, 2048);
+    let limits = gpu.device.limits();
+    let largest = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    let settings = |map: EnvironmentMap| RenderSettings {
+        shape: Shape::Sphere,
+        camera: None,
+        view: View::Beauty,
+        width: 16,
+        height: 16,
+        samples_per_pixel: 64,
+        max_depth: 8,
+        environment: Environment::Map {
+            map,
+            intensity: 1.0,
+            rotation: 0.0,
+        },
+        ground: false,
+        firefly_clamp: None,
+        next_event_estimation: true,
+        seed: 9,
+    };
+    let material = builtin("diffuse").unwrap();
+    let rendered = render(&gpu, &material, &settings(large.clone()), |_| {}).unwrap();
+    if large.packed_bytes() <= largest {
+        assert!(rendered.notes.is_empty(), "{:?}", rendered.notes);
+        return;
+    }
+    let smaller = large.fitted(largest).unwrap();
+    assert_eq!(rendered.notes.len(), 1);
+    assert!(
+        rendered.notes[0].contains(&format!(
+            "4096x2048 is more than this GPU ({}) binds: it is used at {}x{}",
+            gpu.adapter.name, smaller.width, smaller.height
+        )),
+        "{:?}",
+        rendered.notes
+    );
+    let direct = render(&gpu, &material, &settings(smaller), |_| {}).unwrap();
+    assert_eq!(rendered.pixels, direct.pixels);
+}
