@@ -205,7 +205,12 @@ mod tests {
         let map = EnvironmentMap::studio(67, 33);
         let half = map.halved();
         assert_eq!((half.width, half.height), (33, 16));
-        assert!(half.texels.iter().flatten().all(|v| v.is_finite() && *v >= 0.0));
+        assert!(
+            half.texels
+                .iter()
+                .flatten()
+                .all(|v| v.is_finite() && *v >= 0.0)
+        );
         assert_eq!(map.packed_bytes(), map.pack().data.len() as u64 * 4);
         assert!(map.fitted(map.packed_bytes()).is_none());
         let fitted = map.fitted(map.packed_bytes() / 10).unwrap();
