@@ -53,11 +53,7 @@ fn transform_normal(m: &Matrix, n: V3) -> V3 {
     let column = |k: usize| [m[k][0], m[k][1], m[k][2]];
     let [c0, c1, c2] = [column(0), column(1), column(2)];
     let cofactors = [cross(c1, c2), cross(c2, c0), cross(c0, c1)];
-    let sign = if dot(c0, cofactors[0]) < 0.0 {
-        -1.0
-    } else {
-        1.0
-    };
+    let sign = if determinant(m) < 0.0 { -1.0 } else { 1.0 };
     [0, 1, 2].map(|row| sign * (0..3).map(|k| cofactors[k][row] * n[k]).sum::<f32>())
 }
 

@@ -333,8 +333,8 @@ impl Renderer {
             contents: bytemuck::cast_slice(&parameters),
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
         });
-        let fits = |what: &str, bytes: u64| fits_binding(gpu, what, bytes);
-        fits(
+        fits_binding(
+            gpu,
             &format!("an image of {}x{} pixels", settings.width, settings.height),
             pixel_count * 16,
         )?;
@@ -358,7 +358,7 @@ impl Renderer {
             },
         };
         let storage_buffer = |label: &str, contents: &[u8]| {
-            fits(&format!("the {label}"), contents.len() as u64)?;
+            fits_binding(gpu, &format!("the {label}"), contents.len() as u64)?;
             Ok::<_, String>(
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some(label),

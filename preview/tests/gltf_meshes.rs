@@ -357,39 +357,17 @@ fn the_shading_state_of_a_mesh_has_its_tangent_v_where_v_grows_section_19() {
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     for mirrored in [false, true] {
         let path = triangle(&dir, "flat.gltf", &flat_triangle(mirrored), "");
-        let mut material = builtin("furnace-diffuse").unwrap();
-        material.functions.push(mdl_preview::material::Function {
-            name: "tangent_v".to_string(),
-            returns: mdl_preview::material::FunctionType::Color,
-            body: "return state.texture_tangent_v * 0.5 + vec3<f32>(0.5);".to_string(),
-        });
-        material.surface.scattering = mdl_preview::material::Bsdf::DiffuseReflection {
-            tint: mdl_preview::material::Input::Function {
-                function: "tangent_v".to_string(),
-            },
-            roughness: mdl_preview::material::Input::Constant(mdl_preview::material::Value::Float(
-                0.0,
-            )),
-        };
-        let settings = RenderSettings {
-            shape: Shape::Mesh(Arc::new(load(&path).unwrap())),
-            camera: None,
-            view: View::Albedo,
-            width: 32,
-            height: 32,
-            samples_per_pixel: 1,
-            max_depth: 1,
-            environment: Environment::Uniform([1.0; 3]),
-            ground: false,
-            firefly_clamp: None,
-            next_event_estimation: true,
-            seed: 0,
-        };
-        let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
+        let material = mdl_preview::material::Material::from_json(
+            r#"{"surface": {"scattering": {"kind": "diffuse_reflection",
+                  "tint": {"function": "tangent_v"}, "roughness": 0.0}},
+                "functions": [{"name": "tangent_v", "returns": "color",
+                  "body": "return state.texture_tangent_v * 0.5 + vec3<f32>(0.5);"}]}"#,
+        )
+        .unwrap();
+        let pixels = albedo(&gpu, &path, &material);
         // MDL's v grows along -y, or +y for the mirrored coordinates.
         let want = [0.5, if mirrored { 1.0 } else { 0.0 }, 0.5];
-        let matching = rendered
-            .pixels
+        let matching = pixels
             .iter()
             .filter(|p| (0..3).all(|k| (p[k] - want[k]).abs() < 0.01))
             .count();
@@ -435,8 +413,21 @@ fn the_albedo_of_a_surface_seen_from_behind_is_its_backface_section_13_1() {
             "backface": {"scattering": {"kind": "diffuse_reflection", "tint": [0.0, 1.0, 0.0]}}}"#,
     )
     .unwrap();
+    let pixels = albedo(&gpu, &path, &material);
+    let green = pixels.iter().filter(|p| p[1] > 0.99 && p[0] < 0.01).count();
+    let red = pixels.iter().filter(|p| p[0] > 0.5).count();
+    assert!(green > 50 && red == 0, "{green} green, {red} red pixels");
+}
+
+/// The albedo AOV of `material` on the mesh of the file at `path`, one
+/// sample per pixel at 32x32.
+fn albedo(
+    gpu: &Gpu,
+    path: &std::path::Path,
+    material: &mdl_preview::material::Material,
+) -> Vec<[f32; 3]> {
     let settings = RenderSettings {
-        shape: Shape::Mesh(Arc::new(load(&path).unwrap())),
+        shape: Shape::Mesh(Arc::new(load(path).unwrap())),
         camera: None,
         view: View::Albedo,
         width: 32,
@@ -449,12 +440,5 @@ fn the_albedo_of_a_surface_seen_from_behind_is_its_backface_section_13_1() {
         next_event_estimation: true,
         seed: 0,
     };
-    let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
-    let green = rendered
-        .pixels
-        .iter()
-        .filter(|p| p[1] > 0.99 && p[0] < 0.01)
-        .count();
-    let red = rendered.pixels.iter().filter(|p| p[0] > 0.5).count();
-    assert!(green > 50 && red == 0, "{green} green, {red} red pixels");
+    render(gpu, material, &settings, |_| {}).unwrap().pixels
 }

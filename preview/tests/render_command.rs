@@ -60,88 +60,92 @@ fn renders_png_and_exr_of_the_asked_size() {
     assert!((mean - 1.0).abs() < 0.02, "{mean}");
 }
 
+/// Runs `mdl-preview ARGS`, which must refuse with status 2 and say each
+/// of `expected`.
+fn refused(args: &[&str], expected: &[&str]) {
+    let output = preview(args);
+    assert_eq!(output.status.code(), Some(2), "{args:?}");
+    let message = String::from_utf8_lossy(&output.stderr);
+    for text in expected {
+        assert!(message.contains(text), "{message}");
+    }
+}
+
 #[test]
 fn unknown_materials_and_bad_sizes_are_errors() {
-    let output = preview(&["render", "--builtin", "unobtainium", "-o", "/tmp/x.png"]);
-    assert_eq!(output.status.code(), Some(2));
-    let message = String::from_utf8_lossy(&output.stderr);
-    assert!(
-        message.contains("no built-in material `unobtainium`") && message.contains("furnace-glass"),
-        "{message}"
+    refused(
+        &["render", "--builtin", "unobtainium", "-o", "/tmp/x.png"],
+        &["no built-in material `unobtainium`", "furnace-glass"],
     );
-    let output = preview(&[
-        "render",
-        "--builtin",
-        "plastic",
-        "--size",
-        "0x10",
-        "-o",
-        "/tmp/x.png",
-    ]);
-    assert_eq!(output.status.code(), Some(2));
-    let output = preview(&[
-        "render",
-        "--builtin",
-        "plastic",
-        "--spp",
-        "1",
-        "--size",
-        "4x4",
-        "-o",
-        "/tmp/x.bmp",
-    ]);
-    assert_eq!(output.status.code(), Some(2));
-    let message = String::from_utf8_lossy(&output.stderr);
-    assert!(message.contains("write .png or .exr"), "{message}");
+    refused(
+        &[
+            "render",
+            "--builtin",
+            "plastic",
+            "--size",
+            "0x10",
+            "-o",
+            "/tmp/x.png",
+        ],
+        &[],
+    );
+    refused(
+        &[
+            "render",
+            "--builtin",
+            "plastic",
+            "--spp",
+            "1",
+            "--size",
+            "4x4",
+            "-o",
+            "/tmp/x.bmp",
+        ],
+        &["write .png or .exr"],
+    );
     // Checked before rendering: a million samples per pixel would take
     // hours before the error.
-    let output = preview(&[
-        "render",
-        "--builtin",
-        "plastic",
-        "--spp",
-        "1000000",
-        "-o",
-        "/no/such/directory/x.png",
-    ]);
-    assert_eq!(output.status.code(), Some(2));
-    let message = String::from_utf8_lossy(&output.stderr);
-    assert!(
-        message.contains("no directory /no/such/directory"),
-        "{message}"
+    refused(
+        &[
+            "render",
+            "--builtin",
+            "plastic",
+            "--spp",
+            "1000000",
+            "-o",
+            "/no/such/directory/x.png",
+        ],
+        &["no directory /no/such/directory"],
     );
     // An image larger than any GPU binds (4 GiB of accumulation, one byte
     // over what Vulkan's 32-bit binding range can say) is an error before any
     // memory is asked for.
-    let output = preview(&[
-        "render",
-        "--builtin",
-        "plastic",
-        "--spp",
-        "1",
-        "--size",
-        "16384x16384",
-        "-o",
-        "/tmp/x.png",
-    ]);
-    assert_eq!(output.status.code(), Some(2));
-    let message = String::from_utf8_lossy(&output.stderr);
-    assert!(
-        message.contains("an image of 16384x16384 pixels needs 4096.0 MiB"),
-        "{message}"
+    refused(
+        &[
+            "render",
+            "--builtin",
+            "plastic",
+            "--spp",
+            "1",
+            "--size",
+            "16384x16384",
+            "-o",
+            "/tmp/x.png",
+        ],
+        &["an image of 16384x16384 pixels needs 4096.0 MiB"],
     );
     // The furnace's uniform white neither turns nor brightens.
-    let output = preview(&[
-        "render",
-        "--builtin",
-        "plastic",
-        "--furnace",
-        "--env-intensity",
-        "2",
-        "-o",
-        "/tmp/x.png",
-    ]);
-    assert_eq!(output.status.code(), Some(2));
-    let message = String::from_utf8_lossy(&output.stderr);
-    assert!(message.contains("cannot be used with"), "{message}");
+    refused(
+        &[
+            "render",
+            "--builtin",
+            "plastic",
+            "--furnace",
+            "--env-intensity",
+            "2",
+            "-o",
+            "/tmp/x.png",
+        ],
+        &["cannot be used with"],
+    );
 }
