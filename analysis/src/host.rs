@@ -617,7 +617,19 @@ impl AnalysisHost {
         file_name: &str,
         bytes: &[u8],
     ) -> Result<ArchiveListing, ArchiveProblem> {
-        let contents = crate::archive::open_archive(file_name, bytes)?;
+        self.open_archive_from(root, file_name, std::io::Cursor::new(bytes))
+    }
+
+    /// [`Self::open_archive`] over a reader of the archive, which is read
+    /// only as far as its directory, MANIFEST and modules need: textures
+    /// inside an archive are never read.
+    pub fn open_archive_from(
+        &mut self,
+        root: usize,
+        file_name: &str,
+        reader: impl std::io::Read + std::io::Seek,
+    ) -> Result<ArchiveListing, ArchiveProblem> {
+        let contents = crate::archive::open_archive_from(file_name, reader)?;
         let manifest = self.add_file(contents.manifest);
         let modules = contents
             .modules

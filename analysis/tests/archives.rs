@@ -10,6 +10,14 @@ use zip::write::SimpleFileOptions;
 
 /// An archive of `(name, contents, compressed)` entries, in order.
 fn archive(entries: &[(&str, &str, bool)]) -> Vec<u8> {
+    let entries: Vec<(&str, &[u8], bool)> = entries
+        .iter()
+        .map(|(name, contents, compressed)| (*name, contents.as_bytes(), *compressed))
+        .collect();
+    archive_of_bytes(&entries)
+}
+
+fn archive_of_bytes(entries: &[(&str, &[u8], bool)]) -> Vec<u8> {
     let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
     for (name, contents, compressed) in entries {
         let method = if *compressed {
@@ -19,10 +27,12 @@ fn archive(entries: &[(&str, &str, bool)]) -> Vec<u8> {
         };
         zip.start_file(
             *name,
-            SimpleFileOptions::default().compression_method(method),
+            SimpleFileOptions::default()
+                .compression_method(method)
+                .large_file(contents.len() >= u32::MAX as usize),
         )
         .unwrap();
-        zip.write_all(contents.as_bytes()).unwrap();
+        zip.write_all(contents).unwrap();
     }
     let mut bytes = MARKER.to_vec();
     bytes.extend(zip.finish().unwrap().into_inner());
@@ -319,4 +329,161 @@ fn imports_from_another_archive_need_a_dependency_section_24_2_2() {
         host.archive_dependency_diagnostics(&base, &[listing, base.clone()])
             .is_empty()
     );
+}
+
+#[test]
+fn entry_names_that_could_leave_the_archive_folder_are_left_out_section_24_1_1() {
+    let hostile = [
+        "../../../../tmp/x.mdl",
+        "pkg/../../x.mdl",
+        "/etc/x.mdl",
+        "pkg/./x.mdl",
+        "pkg//x.mdl",
+        "C:/x.mdl",
+        "pkg/x.mdl:stream",
+        "pkg\\..\\..\\x.mdl",
+        "pkg/x\0.mdl",
+        "../pkg/tex.png",
+    ];
+    let mut entries = vec![
+        ("MANIFEST", MANIFEST, false),
+        ("pkg.mdl", LEAD, true),
+        ("pkg/impl.mdl", IMPL, true),
+    ];
+    entries.extend(hostile.iter().map(|name| (*name, "mdl 1.4;\n", true)));
+    let contents = open_archive("pkg.mdr", &archive(&entries)).unwrap();
+    let modules: Vec<&str> = contents
+        .modules
+        .iter()
+        .map(|(name, _)| name.as_str())
+        .collect();
+    assert_eq!(modules, ["/pkg.mdl", "/pkg/impl.mdl"]);
+    assert!(contents.resources.is_empty(), "{:?}", contents.resources);
+    let refused: Vec<&str> = contents
+        .problems
+        .iter()
+        .filter(|problem| problem.code == "archive-entry-name")
+        .map(|problem| problem.message.as_str())
+        .collect();
+    assert_eq!(refused.len(), hostile.len(), "{:?}", contents.problems);
+    assert!(refused[0].contains("`../../../../tmp/x.mdl`") && refused[0].contains("24.1.1"));
+    // The NUL is shown escaped, not written into the message.
+    assert!(
+        refused[8].contains("x\\0.mdl") && !refused[8].contains('\0'),
+        "{}",
+        refused[8]
+    );
+    for name in hostile {
+        assert!(
+            mdl_analysis::archive::unsafe_entry_name(name).is_some(),
+            "{name}"
+        );
+    }
+    for name in ["pkg.mdl", "pkg/impl.mdl", "pkg/sub/tex.png", "MANIFEST"] {
+        assert_eq!(
+            mdl_analysis::archive::unsafe_entry_name(name),
+            None,
+            "{name}"
+        );
+    }
+}
+
+/// A reader that counts the bytes read through it.
+struct Counting<R> {
+    inner: R,
+    read: std::rc::Rc<std::cell::Cell<u64>>,
+}
+
+impl<R: std::io::Read> std::io::Read for Counting<R> {
+    fn read(&mut self, buffer: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buffer)?;
+        self.read.set(self.read.get() + n as u64);
+        Ok(n)
+    }
+}
+
+impl<R: std::io::Seek> std::io::Seek for Counting<R> {
+    fn seek(&mut self, position: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.inner.seek(position)
+    }
+}
+
+#[test]
+fn a_module_that_inflates_past_the_bound_is_left_out_and_resources_are_never_read() {
+    let huge = vec![b' '; (mdl_analysis::archive::MAX_MODULE_BYTES + 1) as usize];
+    let texture = vec![7u8; 8 << 20];
+    let bytes = archive_of_bytes(&[
+        ("MANIFEST", MANIFEST.as_bytes(), false),
+        ("pkg.mdl", LEAD.as_bytes(), true),
+        ("pkg/impl.mdl", IMPL.as_bytes(), true),
+        ("pkg/huge.mdl", &huge, true),
+        ("pkg/tex.png", &texture, false),
+    ]);
+    // The deflated module is a few kilobytes that would inflate to 16 MiB.
+    assert!(bytes.len() < texture.len() + (1 << 20), "{}", bytes.len());
+    let read = std::rc::Rc::new(std::cell::Cell::new(0));
+    let reader = Counting {
+        inner: Cursor::new(&bytes),
+        read: read.clone(),
+    };
+    let contents = mdl_analysis::archive::open_archive_from("pkg.mdr", reader).unwrap();
+    let modules: Vec<&str> = contents
+        .modules
+        .iter()
+        .map(|(name, _)| name.as_str())
+        .collect();
+    assert_eq!(modules, ["/pkg.mdl", "/pkg/impl.mdl"]);
+    assert_eq!(contents.resources, ["/pkg/tex.png"]);
+    let problems: Vec<(&str, &str)> = contents
+        .problems
+        .iter()
+        .map(|problem| (problem.code, problem.message.as_str()))
+        .collect();
+    assert_eq!(problems.len(), 1, "{problems:?}");
+    assert_eq!(problems[0].0, "archive-too-large");
+    assert!(
+        problems[0]
+            .1
+            .contains("`pkg/huge.mdl` inflates to more than 16 MiB")
+    );
+    // The 8 MiB texture was skipped, not read.
+    assert!(read.get() < 1 << 20, "{} bytes read", read.get());
+}
+
+#[test]
+fn the_modules_of_one_archive_are_bounded_together() {
+    let big = format!(
+        "mdl 1.4;\n{}",
+        " ".repeat((mdl_analysis::archive::MAX_MODULE_BYTES - 16) as usize)
+    );
+    let names: Vec<String> = (0..5).map(|i| format!("pkg/m{i}.mdl")).collect();
+    let mut entries = vec![("MANIFEST", MANIFEST, false), ("pkg.mdl", LEAD, true)];
+    entries.extend(names.iter().map(|name| (name.as_str(), big.as_str(), true)));
+    let contents = open_archive("pkg.mdr", &archive(&entries)).unwrap();
+    let total: usize = contents.modules.iter().map(|(_, text)| text.len()).sum();
+    assert!(
+        total as u64 <= mdl_analysis::archive::MAX_MODULES_BYTES,
+        "{total}"
+    );
+    // Three modules of almost 16 MiB and the lead fit in 64 MiB, the next two do not.
+    assert_eq!(contents.modules.len(), 4, "{:?}", contents.problems);
+    let too_large: Vec<&str> = contents
+        .problems
+        .iter()
+        .filter(|problem| problem.code == "archive-too-large")
+        .map(|problem| problem.message.as_str())
+        .collect();
+    assert_eq!(too_large.len(), 2, "{too_large:?}");
+    assert!(
+        too_large[0].contains("past 64 MiB together"),
+        "{}",
+        too_large[0]
+    );
+}
+
+#[test]
+fn a_manifest_that_inflates_past_the_bound_refuses_the_archive() {
+    let manifest = "#".repeat((mdl_analysis::archive::MAX_MANIFEST_BYTES + 1) as usize);
+    let problem = open_archive("pkg.mdr", &archive(&[("MANIFEST", &manifest, false)])).unwrap_err();
+    assert_eq!(problem.code, "archive-too-large");
 }

@@ -198,7 +198,7 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
                 .and_then(|name| name.to_str())
                 .unwrap_or_default()
                 .to_string();
-            let bytes = std::fs::read(&path)
+            let file = files::open_regular_file(&path)
                 .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
             let report = archive_scopes.iter().any(|scope| path.starts_with(scope));
             let display = displays
@@ -216,7 +216,7 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
                     ))
                 })
                 .unwrap_or_else(|| path.display().to_string());
-            match host.open_archive(root_index, &file_name, &bytes) {
+            match host.open_archive_from(root_index, &file_name, std::io::BufReader::new(file)) {
                 Ok(archive) => {
                     for (canonical, id) in &archive.modules {
                         listing.entry(canonical.clone()).or_insert(*id);

@@ -68,6 +68,27 @@ pub fn read_resource(path: &Path) -> std::io::Result<mdl_analysis::input::Resour
     Ok(mdl_analysis::input::ResourceFile { size, head })
 }
 
+/// Opens a file for reading only when it is a regular file: a FIFO, a
+/// device or a directory under a file's name would block the reader or
+/// feed it for ever.
+pub fn open_regular_file(path: &Path) -> std::io::Result<std::fs::File> {
+    if !std::fs::metadata(path)?.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ));
+    }
+    let file = std::fs::File::open(path)?;
+    // The name may have been replaced between the two looks.
+    if !file.metadata()?.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ));
+    }
+    Ok(file)
+}
+
 /// A file as named, or a directory's `.mdl` files.
 pub fn expand(path: &Path) -> std::io::Result<Vec<PathBuf>> {
     if path.is_dir() {

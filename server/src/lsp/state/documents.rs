@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use mdl_analysis::FileId;
 use mdl_analysis::modules::StdModule;
 
 use super::State;
@@ -25,23 +26,75 @@ pub(super) fn cache_directory() -> PathBuf {
     base.join("mdl-lsp").join(env!("CARGO_PKG_VERSION"))
 }
 
-/// Writes `text` to `path` unless it holds it already, and makes the file
-/// read-only.
-pub(super) fn write_read_only(path: &Path, text: &str) -> std::io::Result<()> {
-    if std::fs::read(path).is_ok_and(|held| held == text.as_bytes()) {
-        return Ok(());
+/// Writes `text` to the file at `relative` below `cache` unless it holds
+/// it already, and makes the file read-only; returns the file's path.
+///
+/// `relative` may come from an archive on a search path, which anybody
+/// can craft, so nothing is written anywhere but below the cache: the
+/// path must be `/`-separated names without `.`, `..`, colons or
+/// backslashes, no directory on the way may be a symbolic link (checked
+/// component by component, so that a link planted in the cache leads
+/// nowhere), and the only file ever replaced is a regular file at that
+/// place, which is the cache's own.
+pub(super) fn write_read_only(
+    cache: &Path,
+    relative: &str,
+    text: &str,
+) -> std::io::Result<PathBuf> {
+    use std::io::{Error, ErrorKind, Write};
+    if let Some(reason) = mdl_analysis::archive::unsafe_entry_name(relative) {
+        return Err(Error::new(
+            ErrorKind::InvalidInput,
+            format!("the name `{}` {reason}", relative.escape_debug()),
+        ));
     }
-    if let Some(folder) = path.parent() {
-        std::fs::create_dir_all(folder)?;
+    std::fs::create_dir_all(cache)?;
+    let names: Vec<&str> = relative.split('/').collect();
+    let (file_name, directories) = names.split_last().expect("split gives one name at least");
+    let mut path = cache.to_path_buf();
+    for directory in directories {
+        path.push(directory);
+        match std::fs::symlink_metadata(&path) {
+            Ok(metadata) if metadata.is_dir() => {}
+            Ok(_) => {
+                return Err(Error::new(
+                    ErrorKind::AlreadyExists,
+                    format!("{} is not a directory of the cache", path.display()),
+                ));
+            }
+            Err(error) if error.kind() == ErrorKind::NotFound => std::fs::create_dir(&path)?,
+            Err(error) => return Err(error),
+        }
     }
-    // An older read-only copy cannot be overwritten in place.
-    if path.exists() {
-        std::fs::remove_file(path)?;
+    path.push(file_name);
+    match std::fs::symlink_metadata(&path) {
+        Ok(metadata) if metadata.is_file() => {
+            if std::fs::read(&path).is_ok_and(|held| held == text.as_bytes()) {
+                return Ok(path);
+            }
+            // An older read-only copy cannot be overwritten in place.
+            std::fs::remove_file(&path)?;
+        }
+        Ok(_) => {
+            return Err(Error::new(
+                ErrorKind::AlreadyExists,
+                format!("{} is not a file of the cache", path.display()),
+            ));
+        }
+        Err(error) if error.kind() == ErrorKind::NotFound => {}
+        Err(error) => return Err(error),
     }
-    std::fs::write(path, text)?;
-    let mut permissions = std::fs::metadata(path)?.permissions();
+    // `create_new` neither follows a link nor replaces a file that
+    // appeared since.
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&path)?;
+    file.write_all(text.as_bytes())?;
+    let mut permissions = file.metadata()?.permissions();
     permissions.set_readonly(true);
-    std::fs::set_permissions(path, permissions)
+    file.set_permissions(permissions)?;
+    Ok(path)
 }
 
 impl State {
@@ -55,12 +108,26 @@ impl State {
             if self.read_only.contains_key(&id) {
                 continue;
             }
-            let path = self
-                .cache
-                .join("std")
-                .join(format!("{}.mdl", module.name()));
+            let relative = format!("std/{}.mdl", module.name());
             let text = self.host.file_text(id).to_string();
-            self.add_read_only(id, path, &text, format!("the standard module {name}"));
+            self.add_read_only(id, &relative, &text, format!("the standard module {name}"));
+        }
+    }
+
+    /// Writes a module that has no file of its own (a standard module, an
+    /// archive's module) out read-only at `relative` below the cache, so
+    /// that clients can open it.
+    pub(super) fn add_read_only(&mut self, id: FileId, relative: &str, text: &str, name: String) {
+        match write_read_only(&self.cache, relative, text) {
+            Ok(path) => {
+                self.by_path.insert(path.clone(), id);
+                self.paths.insert(id, path);
+                self.read_only.insert(id, name);
+            }
+            Err(error) => self.problems.push(format!(
+                "{name} cannot be offered as a document: {relative} cannot be written below {}: {error}",
+                self.cache.display()
+            )),
         }
     }
 

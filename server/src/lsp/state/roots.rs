@@ -12,7 +12,6 @@ use mdl_analysis::{ArchiveListing, FileId};
 use tower_lsp_server::ls_types::{FileChangeType, FileEvent};
 
 use super::State;
-use super::documents::write_read_only;
 use crate::files;
 
 /// What identifies a version of a file on disk without reading it.
@@ -200,28 +199,36 @@ impl State {
         {
             return Ok(loaded.listing.clone());
         }
-        let bytes = std::fs::read(path).map_err(|error| error.to_string())?;
+        let file = files::open_regular_file(path).map_err(|error| error.to_string())?;
         let name = path
             .file_name()
             .and_then(|name| name.to_str())
             .unwrap_or_default();
         let listing = self
             .host
-            .open_archive(index, name, &bytes)
+            .open_archive_from(index, name, std::io::BufReader::new(file))
             .map_err(|problem| problem.message)?;
-        let folder = self.cache.join("archives").join(format!(
-            "{}-{:016x}",
+        let folder = format!(
+            "archives/{}-{:016x}",
             name.trim_end_matches(".mdr"),
             path_hash(path)
-        ));
+        );
+        // Entries left out of the archive change what importers see, so
+        // the client's log says why.
+        for problem in &listing.problems {
+            if matches!(problem.code, "archive-entry-name" | "archive-too-large") {
+                self.problems
+                    .push(format!("{}: {}", path.display(), problem.message));
+            }
+        }
         for (canonical, id) in &listing.modules {
-            let module_path = folder.join(canonical.trim_start_matches('/'));
+            let relative = format!("{folder}/{}", canonical.trim_start_matches('/'));
             let text = self.host.file_text(*id).to_string();
             self.add_read_only(
                 *id,
-                module_path,
+                &relative,
                 &text,
-                format!("{} (archive {name})", canonical),
+                format!("{canonical} (archive {name})"),
             );
         }
         self.archives.insert(
@@ -294,22 +301,4 @@ fn path_hash(path: &Path) -> u64 {
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
     path.hash(&mut hasher);
     hasher.finish()
-}
-
-impl State {
-    /// Writes a module that has no file of its own (a standard module, an
-    /// archive's module) out read-only, so that clients can open it.
-    pub(super) fn add_read_only(&mut self, id: FileId, path: PathBuf, text: &str, name: String) {
-        match write_read_only(&path, text) {
-            Ok(()) => {
-                self.by_path.insert(path.clone(), id);
-                self.paths.insert(id, path);
-                self.read_only.insert(id, name);
-            }
-            Err(error) => self.problems.push(format!(
-                "{name} cannot be offered as a document: {} cannot be written: {error}",
-                path.display()
-            )),
-        }
-    }
 }
