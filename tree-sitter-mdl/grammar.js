@@ -100,11 +100,21 @@ const FUTURE_RESERVED = [
   'wchar_t',
 ];
 
+// Reserved by NVIDIA's MDL compiler (its scanner's keyword table) though
+// section 5.6 does not list them: matrices of bool and int, which MDL has
+// no types for.
+const SDK_RESERVED = ['bool', 'int'].flatMap((base) =>
+  ['2', '3', '4'].flatMap((c) => ['2', '3', '4'].map((r) => `${base}${c}x${r}`)),
+);
+
 // Words that the grammar uses nowhere else. Where a name or an expression
 // may stand they become `reserved_identifier`, never `identifier`, so the
 // analysis can say "reserved word" at the token (the MDL SDK accepts some of
 // them, `lambda` for one, in newer modules: the analysis decides by version).
-const UNUSED_RESERVED = FUTURE_RESERVED.filter((w) => w !== 'auto' && w !== 'operator');
+const UNUSED_RESERVED = [
+  ...FUTURE_RESERVED.filter((w) => w !== 'auto' && w !== 'operator'),
+  ...SDK_RESERVED,
+];
 
 // Section 5.4 assignment operators.
 const ASSIGNMENT_OPERATORS = ['=', '*=', '/=', '%=', '+=', '-=', '<<=', '>>=', '>>>=', '&=', '^=', '|='];
@@ -122,8 +132,14 @@ export default grammar({
 
   extras: ($) => [/\s/, $.comment],
 
+  // Scanned in `src/scanner.c`: comments, line and block alike (block
+  // comments nest, as in NVIDIA's compiler, and an unterminated one runs
+  // to the end), and the text of string literals, where `//` and `/*` are
+  // no comments. The sentinel is valid only during error recovery.
+  externals: ($) => [$.comment, $._string_content, $._error_sentinel],
+
   reserved: {
-    global: (_) => [...BUILTIN_TYPES, ...KEYWORDS_1_4, ...FUTURE_RESERVED],
+    global: (_) => [...BUILTIN_TYPES, ...KEYWORDS_1_4, ...FUTURE_RESERVED, ...SDK_RESERVED],
   },
 
   supertypes: ($) => [
@@ -717,8 +733,6 @@ export default grammar({
         token.immediate('"'),
       ),
 
-    _string_content: (_) => token.immediate(prec(1, /[^"\\\n]+/)),
-
     escape_sequence: (_) =>
       token.immediate(
         seq(
@@ -740,8 +754,6 @@ export default grammar({
     // MDL 1.8 and later: quoted module and package names.
     unicode_identifier: (_) => token(seq("'", repeat1(choice(/[^'\\\n]/, /\\./)), "'")),
 
-    comment: (_) =>
-      token(choice(seq('//', /[^\n]*/), seq('/*', /[^*]*\*+([^/*][^*]*\*+)*/, '/'))),
   },
 });
 

@@ -63,7 +63,7 @@ impl AnalysisHost {
         for module in StdModule::ALL {
             if let Some(source) = module.source() {
                 let file = SourceFile::new(&db, source.to_string(), ParsedFile::of(source));
-                files.insert(format!("/{}.mdl", module.name()), file);
+                files.insert(module.canonical_path(), file);
             }
         }
         let standard_root = SearchRoot {

@@ -122,6 +122,7 @@ fn import_at_the_root_packages_and_modules_standard_included() {
     check(
         "mdl 1.4;\nimport ::$0\n",
         expect![[r#"
+             nvidia (package)
              pkg (package)
              anno (module)
              debug (module)

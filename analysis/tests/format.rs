@@ -707,3 +707,22 @@ fn mutated_modules_are_formatted_or_refused_never_mangled() {
         "{formatted_count} {refused}"
     );
 }
+
+#[test]
+fn a_nested_comment_is_kept_whole_section_5_2() {
+    // NVIDIA's compiler reads block comments nested: what the inner `*/`
+    // closes is not code, and the formatter leaves it alone.
+    let text = "mdl 1.4;\n/* old:\nfloat   f() { /* note */ return 1.0 ; }\n*/\nfloat  g();\n";
+    formats(
+        text,
+        "mdl 1.4;\n/* old:\nfloat   f() { /* note */ return 1.0 ; }\n*/\nfloat g();\n",
+    );
+}
+
+#[test]
+fn a_file_with_an_unterminated_comment_is_not_formatted_section_5_2() {
+    let text = "mdl 1.4;\nfloat  g();\n/* not closed\nfloat  h();\n";
+    let error = format(text).unwrap_err();
+    assert_eq!((error.line, error.column), (3, 1));
+    assert!(error.message.contains("never closed"), "{}", error.message);
+}

@@ -333,7 +333,8 @@ fn material_mutations(text: &str, tree: &tree_sitter::Tree) -> Vec<Mutation> {
                     });
                 }
             }
-            // 6.12.1: a texture file that does not exist.
+            // 6.12.1: a texture file that does not exist, a warning as in
+            // NVIDIA's compiler.
             "call_expression" => {
                 let Some(function) = node.child_by_field_name("function") else {
                     continue;
@@ -356,7 +357,8 @@ fn material_mutations(text: &str, tree: &tree_sitter::Tree) -> Vec<Mutation> {
                     range: path.byte_range(),
                     replacement: "\"mutation_missing.png\"".into(),
                     lines: line_span(path),
-                    expected: Severity::Error,
+                    // NVIDIA's compiler warns (`MISSING_RESOURCE`).
+                    expected: Severity::Warning,
                 });
             }
             // 14: a wrongly typed annotation argument is a warning.

@@ -17,7 +17,7 @@ fn every_standard_module_checks_without_diagnostics() {
             continue;
         };
         let id = host.add_file(source.to_string());
-        listing.insert(format!("/copy/{}.mdl", module.name()), id);
+        listing.insert(format!("/copy{}", module.canonical_path()), id);
         files.push((module, id));
     }
     host.set_search_roots(vec![("/root".to_string(), listing)]);

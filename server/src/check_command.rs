@@ -255,6 +255,29 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
         }
         resources.push(resource_listing);
     }
+    // Materials import `::base` without shipping it: where no search path
+    // holds it, an installed copy is the last search root.
+    if !listings
+        .iter()
+        .any(|(_, listing)| listing.contains_key("/base.mdl"))
+        && let Some(base) = files::installed_base_module()
+    {
+        let text = read_text(&base, false)?;
+        let id = host.add_file(text);
+        let folder = base.parent().map(Path::to_path_buf).unwrap_or_default();
+        loaded.insert(
+            base.clone(),
+            LoadedFile {
+                id,
+                display: base.display().to_string(),
+            },
+        );
+        listings.push((
+            folder.display().to_string(),
+            BTreeMap::from([("/base.mdl".to_string(), id)]),
+        ));
+        resources.push(BTreeMap::new());
+    }
     host.set_search_roots(listings);
     host.set_resource_files(resources);
     let installed: Vec<_> = archives

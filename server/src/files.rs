@@ -108,3 +108,59 @@ pub fn top_level_archives(root: &Path) -> std::io::Result<Vec<PathBuf>> {
     found.sort();
     Ok(found)
 }
+
+/// The folders where NVIDIA's installers put `base.mdl`, searched in this
+/// order when no search path holds it (`docs/server.md`): the MDL SDK's
+/// default system and user paths, then the MDL folders of the Omniverse
+/// Kit applications that the Omniverse launcher installed, newest name
+/// first.
+pub fn base_module_install_places() -> Vec<PathBuf> {
+    let variable = |name: &str| std::env::var_os(name).map(PathBuf::from);
+    let mut places = Vec::new();
+    if cfg!(windows) {
+        places
+            .extend(variable("PROGRAMDATA").map(|dir| dir.join("NVIDIA Corporation").join("mdl")));
+        places.extend(variable("USERPROFILE").map(|dir| dir.join("Documents").join("mdl")));
+    } else if cfg!(target_os = "macos") {
+        places.push(PathBuf::from(
+            "/Library/Application Support/NVIDIA Corporation/mdl",
+        ));
+        places.extend(variable("HOME").map(|dir| dir.join("Documents").join("mdl")));
+    } else {
+        places.push(PathBuf::from("/opt/nvidia/mdl"));
+        places.extend(variable("HOME").map(|dir| dir.join("Documents").join("mdl")));
+    }
+    let launcher = if cfg!(windows) {
+        variable("LOCALAPPDATA").map(|dir| dir.join("ov").join("pkg"))
+    } else {
+        variable("HOME").map(|dir| dir.join(".local").join("share").join("ov").join("pkg"))
+    };
+    if let Some(Ok(entries)) = launcher.map(std::fs::read_dir) {
+        let mut applications: Vec<PathBuf> = entries
+            .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+            .collect();
+        applications.sort();
+        places.extend(
+            applications
+                .into_iter()
+                .rev()
+                .map(|application| application.join("kit").join("mdl").join("core").join("mdl")),
+        );
+    }
+    places
+}
+
+/// The first `base.mdl` of [`base_module_install_places`] that is the
+/// module itself. Some installations hold a stub of a few lines that
+/// forwards to a `::base` built into their compiler; a file that does not
+/// declare the module's `perlin_noise_texture` is such a stub, and skipped.
+pub fn installed_base_module() -> Option<PathBuf> {
+    use std::io::Read;
+    base_module_install_places().into_iter().find_map(|place| {
+        let path = place.join("base.mdl");
+        let file = open_regular_file(&path).ok()?;
+        let mut text = String::new();
+        file.take(8 << 20).read_to_string(&mut text).ok()?;
+        text.contains("perlin_noise_texture").then_some(path)
+    })
+}

@@ -318,3 +318,59 @@ fn archives_at_the_top_of_a_search_root_provide_modules_and_are_checked() {
     assert_eq!(output.status.code(), Some(1));
     assert_eq!(json(&output)[0]["code"], "archive-invalid");
 }
+
+#[test]
+fn base_is_found_in_the_install_places_when_no_search_path_holds_it() {
+    if std::path::Path::new("/opt/nvidia/mdl/base.mdl").exists() {
+        // The MDL SDK's system path of this machine comes first.
+        return;
+    }
+    let home = tree(
+        "base-home",
+        &[
+            // A stub that forwards to a compiler's built-in is skipped.
+            ("Documents/mdl/base.mdl", "mdl 1.4;\n"),
+            (
+                ".local/share/ov/pkg/create-2023.1/kit/mdl/core/mdl/base.mdl",
+                "mdl 1.4;\nexport float perlin_noise_texture() { return 0.5; }\n",
+            ),
+        ],
+    );
+    let dir = tree(
+        "base-user",
+        &[(
+            "m.mdl",
+            "mdl 1.4;\nimport ::base::*;\nexport float f() { return base::perlin_noise_texture(); }\n",
+        )],
+    );
+    let home_env = [("HOME", arg(&home))];
+    let output = mdl_lsp(
+        &["check", "--format", "json", arg(&dir.join("m.mdl"))],
+        &home_env,
+    );
+    assert_eq!(
+        json(&output),
+        serde_json::json!([]),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert_eq!(output.status.code(), Some(0));
+
+    // Without an installed copy: one error that says what to do.
+    std::fs::remove_dir_all(home.join(".local")).unwrap();
+    let output = mdl_lsp(
+        &["check", "--format", "json", arg(&dir.join("m.mdl"))],
+        &home_env,
+    );
+    assert_eq!(output.status.code(), Some(1));
+    let reported = json(&output);
+    let reported = reported.as_array().unwrap();
+    assert_eq!(reported.len(), 1, "{reported:?}");
+    assert_eq!(reported[0]["code"], "module-not-found");
+    assert!(
+        reported[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("MDL_SYSTEM_PATH")
+    );
+}

@@ -192,3 +192,31 @@ fn contextual_words_of_newer_versions_stay_names_elsewhere() {
         tree.root_node().to_sexp()
     );
 }
+
+#[test]
+fn the_matrices_of_bool_and_int_are_reserved_as_in_nvidias_compiler() {
+    // Not in section 5.6, but reserved by the MDL SDK's scanner.
+    let expected: Vec<String> = ["bool", "int"]
+        .iter()
+        .flat_map(|base| {
+            (2..=4)
+                .flat_map(move |columns| (2..=4).map(move |rows| format!("{base}{columns}x{rows}")))
+        })
+        .collect();
+    assert_eq!(tree_sitter_mdl::SDK_RESERVED_WORDS, expected);
+    for word in tree_sitter_mdl::SDK_RESERVED_WORDS {
+        let text =
+            format!("float {word}(float {word}) {{ float {word} = {word}; return {word}; }}\n");
+        let tree = parse(&text);
+        assert!(
+            identifiers_named(&tree, &text, word).is_empty(),
+            "`{word}` parsed as an identifier"
+        );
+        let reserved = all_nodes(&tree)
+            .into_iter()
+            .filter(|n| n.kind() == "reserved_identifier")
+            .count();
+        assert_eq!(reserved, 5, "`{word}` in {text}");
+        assert!(!tree.root_node().has_error(), "{text}");
+    }
+}

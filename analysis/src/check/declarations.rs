@@ -65,8 +65,31 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             if node.child(0).is_some_and(|c| c.kind() == "export_keyword") {
                 check_exported_signature(context, node, out);
             }
+            check_material_frequency(context, node, out);
         }
         _ => {}
+    }
+}
+
+/// Section 13: a material definition has no frequency qualifier (12.2
+/// gives one to functions only); NVIDIA's compiler rejects
+/// `material m() uniform = ...`.
+fn check_material_frequency(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+    let Some(frequency) = node.child_by_field_name("frequency") else {
+        return;
+    };
+    let is_material = node.child_by_field_name("return_type").is_some_and(|ty| {
+        ty.kind() == "builtin_type" && &context.text[ty.byte_range()] == "material"
+    });
+    if is_material {
+        out.push(Diagnostic::error(
+            "material-frequency",
+            frequency.byte_range(),
+            format!(
+                "a material cannot be declared `{}`: only functions take a frequency qualifier after their parameters (MDL 1.4 sections 12.2 and 13)",
+                &context.text[frequency.byte_range()]
+            ),
+        ));
     }
 }
 

@@ -14,7 +14,7 @@ use crate::hir::signatures::{Signature, describe_type, function_signature};
 use crate::hir::{ItemKind, item_name_range, item_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::syntax::parse_file;
-use crate::types::ItemRef;
+use crate::types::{ItemRef, Type};
 
 pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnostic> {
     let mut diagnostics = Vec::new();
@@ -119,6 +119,24 @@ fn check_repeated_declarations(
             .map(|(first, known)| (*first, known.clone()));
         match first {
             None => {
+                // Section 13: materials are not overloaded; NVIDIA's
+                // compiler rejects a second material of a name.
+                let material = group.iter().find(|(_, known)| {
+                    known.result == Type::Material || signature.result == Type::Material
+                });
+                if let Some((other, _)) = material {
+                    out.push(
+                        Diagnostic::error(
+                            "material-overload",
+                            item_name_range(db, file, index),
+                            format!(
+                                "`{}` is declared already with other parameters, and materials cannot be overloaded (MDL 1.4 section 13)",
+                                item.name
+                            ),
+                        )
+                        .with_related(file, item_name_range(db, file, *other), "first declared here"),
+                    );
+                }
                 canonical.insert(index, index);
                 group.push((index, signature));
             }
@@ -143,6 +161,24 @@ fn check_repeated_declarations(
                         .with_related(file, there.clone(), "first declared here"),
                     );
                     continue;
+                }
+                // The first declaration carries the annotations; NVIDIA's
+                // compiler rejects them on a later one.
+                if let Some(annotations) = node_of(index).and_then(|node| {
+                    node.child_by_field_name("annotations")
+                        .or_else(|| node.child_by_field_name("return_annotations"))
+                }) {
+                    out.push(
+                        Diagnostic::error(
+                            "redeclaration-annotation",
+                            annotations.byte_range(),
+                            format!(
+                                "`{}` is declared already: annotate its first declaration, not a later one (MDL 1.4 sections 12 and 14)",
+                                items[index].name
+                            ),
+                        )
+                        .with_related(file, there.clone(), "first declared here"),
+                    );
                 }
                 // Section 12: named arguments make the parameter names
                 // part of a declaration; a repeated declaration is the

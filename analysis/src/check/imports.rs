@@ -96,6 +96,20 @@ fn unresolved(
             import.declaration_range.clone(),
             "an import names a declaration of a module, `m::name`, or all of them, `m::*` (MDL 1.4 section 15.1)",
         ),
+        ImportError::Unresolved(NotFound { .. })
+            if matches!(module.prefix, PathPrefix::Weak | PathPrefix::Absolute)
+                && module.segments == ["base"] =>
+        {
+            Diagnostic::error(
+                "module-not-found",
+                range,
+                format!(
+                    "cannot find module `{module}`: no search path holds `base.mdl`, and none of the MDL SDK's or Omniverse's install places does either; \
+                     `base.mdl` ships with the MDL SDK (and is built into Omniverse's compiler): point `-I DIR`, `MDL_SYSTEM_PATH` or the server's \
+                     `mdl.searchPaths` at a folder that holds it (MDL 1.4 sections 2.2 and 15.1)"
+                ),
+            )
+        }
         ImportError::Unresolved(NotFound { canonical }) => Diagnostic::error(
             "module-not-found",
             range,

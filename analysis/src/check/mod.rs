@@ -38,16 +38,30 @@ pub fn file_diagnostics(db: &dyn Db, workspace: Workspace, file: SourceFile) -> 
     // Reserved words as names are reported with the other node checks for
     // the modules whose version reserves them.
     let mut diagnostics = syntax_error_diagnostics(tree, text);
+    diagnostics.extend(crate::syntax::nested_comments(tree, text));
     if let Some(version) = version.filter(|version| *version > CHECKED_VERSION) {
         let range = structure::version_declaration_range(tree).unwrap_or(0..0);
-        diagnostics.push(Diagnostic::warning(
-            "unsupported-version",
-            range,
-            format!(
-                "MDL {version} is newer than MDL {CHECKED_VERSION}, the version this checker knows: \
-                 only the syntax of this module is checked"
-            ),
-        ));
+        if !version.is_defined() {
+            // NVIDIA's compiler refuses a version that no specification
+            // defines, as it refuses the module.
+            diagnostics.push(Diagnostic::error(
+                "invalid-version",
+                structure::version_number_range(tree).unwrap_or(range),
+                format!(
+                    "there is no MDL {version}: the MDL specifications define versions 1.0 to {} (MDL 1.4 section 4.1)",
+                    MdlVersion::NEWEST_DEFINED
+                ),
+            ));
+        } else {
+            diagnostics.push(Diagnostic::warning(
+                "unsupported-version",
+                range,
+                format!(
+                    "MDL {version} is newer than MDL {CHECKED_VERSION}, the version this checker knows: \
+                     only the syntax of this module is checked"
+                ),
+            ));
+        }
     } else {
         let package_file = crate::modules::file_location(db, workspace, file)
             .is_some_and(|location| location.canonical.ends_with("/package.pkg"));
@@ -98,7 +112,7 @@ fn unit_diagnostics<'db>(
     let types = crate::hir::infer::unit_types(db, workspace, unit);
     let mut out = materials::check_unit(db, workspace, context, tree, types);
     out.extend(annotations::check_unit(db, workspace, context, tree));
-    out.extend(resources::check_unit(db, workspace, context, tree));
+    out.extend(resources::check_unit(db, workspace, context, tree, types));
     out
 }
 

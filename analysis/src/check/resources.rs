@@ -85,6 +85,7 @@ pub fn check_unit(
     workspace: Workspace,
     context: SyntaxContext<'_>,
     tree: &tree_sitter::Tree,
+    types: &crate::hir::infer::FileTypes,
 ) -> Vec<Diagnostic> {
     let file = context.file;
     let mut out = Vec::new();
@@ -97,6 +98,7 @@ pub fn check_unit(
                 | "parameter"
                 | "annotation_block"
                 | "variable_declaration"
+                | "constant_declaration"
                 | "field_declaration"
                 | "function_declaration"
                 | "array_type"
@@ -107,7 +109,10 @@ pub fn check_unit(
     });
     for node in nodes {
         match node.kind() {
-            "call_expression" => references.extend(constructor_path(db, workspace, context, node)),
+            "call_expression" => {
+                references.extend(constructor_path(db, workspace, context, node));
+                check_name_is_literal(context, types, node, &mut out);
+            }
             "parameter" => {
                 references.extend(parameter_default_path(db, workspace, context, node));
                 check_parameter_use(db, workspace, context, node, &mut out);
@@ -183,6 +188,60 @@ pub fn resolved_paths(
         .collect()
 }
 
+/// The name argument of a resource constructor, positional or named.
+fn name_argument<'tree>(call: Node<'tree>, text: &str) -> Option<Node<'tree>> {
+    let arguments = call.child_by_field_name("arguments")?;
+    let mut cursor = arguments.walk();
+    let first = arguments.named_children(&mut cursor).find(|argument| {
+        argument.kind() != "named_argument"
+            || argument
+                .child_by_field_name("name")
+                .is_some_and(|name| &text[name.byte_range()] == "name")
+    })?;
+    if first.kind() == "named_argument" {
+        first.child_by_field_name("value")
+    } else {
+        Some(first)
+    }
+}
+
+/// Section 6.12.1: a resource constructor's file name is a string literal,
+/// so that every resource a module uses is known without running it.
+/// NVIDIA's compiler rejects any other expression
+/// (`RESOURCE_NAME_NOT_LITERAL`).
+fn check_name_is_literal(
+    context: SyntaxContext<'_>,
+    types: &crate::hir::infer::FileTypes,
+    call: Node,
+    out: &mut Vec<Diagnostic>,
+) {
+    let Some(function) = call.child_by_field_name("function") else {
+        return;
+    };
+    let is_resource = function.kind() == "builtin_type"
+        && Type::builtin(&context.text[function.byte_range()])
+            .is_some_and(|ty| ResourceKind::of(&ty).is_some());
+    if !is_resource {
+        return;
+    }
+    // A name that is no string at all is the type check's to report.
+    if let Some(name) = name_argument(call, context.text)
+        && !matches!(name.kind(), "string_literal" | "concatenated_string")
+        && types
+            .type_of(&name.byte_range())
+            .is_none_or(|ty| *ty == Type::String)
+    {
+        out.push(Diagnostic::error(
+            "resource-path-not-literal",
+            name.byte_range(),
+            format!(
+                "the file name of `{}` must be a string literal: resources are found when the module is loaded, not computed (MDL 1.4 section 6.12.1)",
+                &context.text[function.byte_range()]
+            ),
+        ));
+    }
+}
+
 /// `texture_2d("a.png", ...)`: the name argument, where it is a literal.
 fn constructor_path(
     db: &dyn Db,
@@ -195,19 +254,7 @@ fn constructor_path(
         return None;
     }
     let kind = ResourceKind::of(&Type::builtin(&context.text[function.byte_range()])?)?;
-    let arguments = call.child_by_field_name("arguments")?;
-    let mut cursor = arguments.walk();
-    let first = arguments.named_children(&mut cursor).find(|argument| {
-        argument.kind() != "named_argument"
-            || argument
-                .child_by_field_name("name")
-                .is_some_and(|name| &context.text[name.byte_range()] == "name")
-    })?;
-    let value = if first.kind() == "named_argument" {
-        first.child_by_field_name("value")?
-    } else {
-        first
-    };
+    let value = name_argument(call, context.text)?;
     literal_path(db, workspace, context, value).map(|path| Reference {
         kind,
         path,
@@ -374,14 +421,14 @@ fn resolution_error(
 ) -> Diagnostic {
     use FileResolutionError::*;
     match problem {
-        NotFound { canonical } => error(
+        NotFound { canonical } => missing_resource(error(
             "resource-not-found",
             format!(
                 "cannot find the {} file `{path}`: no search path holds `{canonical}` (MDL 1.4 sections 2.2, {})",
                 kind.describe(),
                 kind.section()
             ),
-        ),
+        )),
         ShadowedStrictRelative { canonical, .. } | ShadowedInCurrentDirectory { canonical, .. } => {
             error(
                 "resource-shadowed",
@@ -509,10 +556,19 @@ fn check_tileset(
             return;
         }
     }
-    out.push(error(
+    out.push(missing_resource(error(
         "resource-not-found",
         format!("no file matches the uv-tileset `{path}` on the search paths (MDL 1.4 sections 2.2, 2.3)"),
-    ));
+    )));
+}
+
+/// A resource that no search path holds is a warning, as in NVIDIA's
+/// compiler (its `MISSING_RESOURCE`): materials are checked out and
+/// shipped without their textures, and the renderer then sees an invalid
+/// resource. Section 6.12.1 calls it an error (`docs/diagnostics.md`).
+fn missing_resource(mut diagnostic: Diagnostic) -> Diagnostic {
+    diagnostic.severity = crate::diagnostic::Severity::Warning;
+    diagnostic
 }
 
 /// The (u, v) index a file name stands for under a tileset pattern.
@@ -771,6 +827,7 @@ fn check_type_use(
             }
             (node.child_by_field_name("type"), "a variable")
         }
+        "constant_declaration" => (node.child_by_field_name("type"), "a constant"),
         "field_declaration" => (node.child_by_field_name("type"), "a struct field"),
         "function_declaration" => (node.child_by_field_name("return_type"), "a return type"),
         "array_type" => (node.child_by_field_name("element"), "an array element"),

@@ -160,6 +160,17 @@ fn check_module_order(
     }
 }
 
+/// The version number of the first version declaration, `1.4` in
+/// `mdl 1.4;`.
+pub fn version_number_range(tree: &Tree) -> Option<Range<usize>> {
+    let root = tree.root_node();
+    let mut cursor = root.walk();
+    let declaration = root
+        .named_children(&mut cursor)
+        .find(|item| item.kind() == "version_declaration")?;
+    Some(declaration.child_by_field_name("version")?.byte_range())
+}
+
 fn check_version_number(declaration: Node, text: &str, out: &mut Vec<Diagnostic>) {
     let Some(literal) = declaration.child_by_field_name("version") else {
         return;

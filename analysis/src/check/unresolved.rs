@@ -77,12 +77,14 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
                     && let Some(item) = module_items(db, *origin).items.get(*index)
                     && item.kind != ItemKind::Annotation
                 {
+                    // NVIDIA's compiler rejects such a call; an unknown
+                    // annotation name stays a warning, as it has it.
                     diagnostics.push(
-                        Diagnostic::warning(
+                        Diagnostic::error(
                             "not-an-annotation",
                             reference.range.clone(),
                             format!(
-                                "`{}` is {}, not an annotation; the annotation is ignored (MDL 1.4 section 14)",
+                                "`{}` is {}, not an annotation: an annotation block holds annotations only (MDL 1.4 section 14)",
                                 reference.name,
                                 item.kind.describe_with_article()
                             ),

@@ -116,6 +116,7 @@ pub fn unit_types<'db>(db: &'db dyn Db, workspace: Workspace, unit: Unit<'db>) -
         enclosing: Vec::new(),
         switch_conditions: Vec::new(),
         variant_call: None,
+        in_expression_body: false,
         diagnostics: Vec::new(),
         calls: Vec::new(),
         expression_types: Vec::new(),
@@ -188,6 +189,10 @@ struct Inferer<'db> {
     /// The call on the right of a function variant, which may leave
     /// parameters without defaults unset (section 12.6).
     variant_call: Option<Range<usize>>,
+    /// Whether the expression typed is a body that is an expression (a
+    /// material's, a variant's) or inside a let-expression, where
+    /// parameters are read-only (12.7, 13.8).
+    in_expression_body: bool,
     diagnostics: Vec<Diagnostic>,
     calls: Vec<ResolvedCall>,
     expression_types: Vec<(Range<usize>, Type)>,
@@ -235,7 +240,9 @@ impl<'db> Inferer<'db> {
                     if body.kind() == "compound_statement" {
                         self.statement(body, 0);
                     } else {
+                        self.in_expression_body = true;
                         let ty = self.expression(body, 0);
+                        self.in_expression_body = false;
                         self.check_return(body, &ty, &result);
                     }
                 }
@@ -252,7 +259,9 @@ impl<'db> Inferer<'db> {
                     self.variant_call = call
                         .filter(|call| call.kind() == "call_expression")
                         .map(|call| call.byte_range());
+                    self.in_expression_body = true;
                     let ty = self.expression(body, 0);
+                    self.in_expression_body = false;
                     self.variant_call = None;
                     let declared = self.lower(node.child_by_field_name("return_type"));
                     // A size-deferred return type is an error of its own.
@@ -573,6 +582,7 @@ impl<'db> Inferer<'db> {
             "assignment_expression" => self.assignment(node, depth),
             "conditional_expression" => self.conditional(node, depth),
             "let_expression" => {
+                let outer = std::mem::replace(&mut self.in_expression_body, true);
                 let mut cursor = node.walk();
                 let declarations: Vec<Node> = node
                     .children_by_field_name("declaration", &mut cursor)
@@ -580,8 +590,11 @@ impl<'db> Inferer<'db> {
                 for declaration in declarations {
                     self.declaration(declaration, depth + 1);
                 }
-                node.child_by_field_name("body")
-                    .map_or(Type::Unknown, |body| self.expression(body, depth + 1))
+                let ty = node
+                    .child_by_field_name("body")
+                    .map_or(Type::Unknown, |body| self.expression(body, depth + 1));
+                self.in_expression_body = outer;
+                ty
             }
             "cast_expression" => {
                 if let Some(value) = node.child_by_field_name("value") {
@@ -1159,7 +1172,9 @@ impl<'db> Inferer<'db> {
             }
         }
         if matching.len() == 1 {
-            return (matching[0].0.result.clone(), matching[0].0.item);
+            let (signature, binding) = &matching[0];
+            let result = bound_result(signature, binding, arguments);
+            return (result, signature.item);
         }
         let all_known = arguments.iter().all(|argument| argument.ty.is_known())
             && matching
@@ -1436,6 +1451,10 @@ impl<'db> Inferer<'db> {
         let Some(op) = BinaryOperator::from_token(token) else {
             return Type::Unknown;
         };
+        if let Some(diagnostic) = self.enum_comparison(node, op, &left, &right) {
+            self.diagnostics.push(diagnostic);
+            return Type::BOOL;
+        }
         match binary_result(op, &left, &right) {
             Some(ty) => ty,
             None => {
@@ -1445,6 +1464,42 @@ impl<'db> Inferer<'db> {
                 Type::Unknown
             }
         }
+    }
+
+    /// A comparison of values of two different enum types. Section 9
+    /// lets both convert to `int`, which would compare them; NVIDIA's
+    /// compiler rejects it, since two enums' values mean unrelated things.
+    fn enum_comparison(
+        &self,
+        node: Node,
+        op: BinaryOperator,
+        left: &Type,
+        right: &Type,
+    ) -> Option<Diagnostic> {
+        use BinaryOperator::*;
+        if !matches!(
+            op,
+            Less | LessEqual | Greater | GreaterEqual | Equal | NotEqual
+        ) {
+            return None;
+        }
+        let is_enum = |ty: &Type| matches!(ty, Type::Enum(_) | Type::IntensityMode);
+        if !is_enum(left) || !is_enum(right) || left == right {
+            return None;
+        }
+        let range = node
+            .child_by_field_name("operator")
+            .map_or(node.byte_range(), |op| op.byte_range());
+        Some(Diagnostic::error(
+            "enum-comparison",
+            range,
+            format!(
+                "`{}` compares values of two enum types, `{}` and `{}`: compare values of one enum type, or convert both to `int` explicitly (MDL 1.4 section 9)",
+                self.operator_text(node),
+                self.describe(left),
+                self.describe(right)
+            ),
+        ))
     }
 
     /// Section 6: no built-in overload of the operator takes the operands
@@ -1461,12 +1516,18 @@ impl<'db> Inferer<'db> {
     }
 
     fn unary(&mut self, node: Node, depth: usize) -> Type {
-        let operand = node
-            .child_by_field_name("argument")
-            .map_or(Type::Unknown, |argument| {
-                self.expression(argument, depth + 1)
-            });
+        let argument = node.child_by_field_name("argument");
+        let operand = argument.map_or(Type::Unknown, |argument| {
+            self.expression(argument, depth + 1)
+        });
         let token = self.operator_text(node);
+        if node.kind() == "update_expression"
+            && let Some(argument) = argument
+            && let Some(diagnostic) = self.not_an_lvalue(argument, token)
+        {
+            self.diagnostics.push(diagnostic);
+            return operand;
+        }
         let Some(op) = UnaryOperator::from_token(token) else {
             return Type::Unknown;
         };
@@ -1487,35 +1548,9 @@ impl<'db> Inferer<'db> {
         let right = right_node.map_or(Type::Unknown, |r| self.expression(r, depth + 1));
         let token = self.operator_text(node);
         if let Some(left_node) = left_node
-            && let Some(reference) = self.names.reference_at(&left_node.byte_range())
-            && let Ok(Definition::Local { kind, .. }) = &reference.resolution
-            && matches!(
-                kind,
-                super::resolve::LocalKind::SizeIdentifier | super::resolve::LocalKind::Constant
-            )
+            && let Some(diagnostic) = self.not_an_lvalue(left_node, token)
         {
-            self.diagnostics.push(Diagnostic::error(
-                "not-an-lvalue",
-                left_node.byte_range(),
-                "size identifiers and constants are read-only (MDL 1.4 sections 6.6 and 7)",
-            ));
-            return left;
-        }
-        if let Some(left_node) = left_node
-            && !matches!(
-                left_node.kind(),
-                "identifier"
-                    | "reserved_identifier"
-                    | "member_expression"
-                    | "subscript_expression"
-                    | "parenthesized_expression"
-            )
-        {
-            self.diagnostics.push(Diagnostic::error(
-                "not-an-lvalue",
-                left_node.byte_range(),
-                "only variables, their fields and their elements can be assigned to (MDL 1.4 section 6.4)",
-            ));
+            self.diagnostics.push(diagnostic);
             return left;
         }
         let value = if token == "=" {
@@ -1546,6 +1581,65 @@ impl<'db> Inferer<'db> {
             ));
         }
         left
+    }
+
+    /// Why `target` cannot be assigned to or incremented by `operator`
+    /// (sections 6.4 and 6.6, 7, 12.7, 13.8), or `None` when it is an
+    /// lvalue: a variable or parameter, or a field or element of one.
+    fn not_an_lvalue(&self, target: Node, operator: &str) -> Option<Diagnostic> {
+        let mut base = target;
+        loop {
+            base = match base.kind() {
+                "parenthesized_expression" => base.named_child(0)?,
+                "member_expression" | "subscript_expression" => {
+                    base.child_by_field_name("object")?
+                }
+                _ => break,
+            };
+        }
+        let error = |message: String| {
+            Some(Diagnostic::error(
+                "not-an-lvalue",
+                target.byte_range(),
+                format!("`{operator}` needs a variable: {message}"),
+            ))
+        };
+        if !matches!(
+            base.kind(),
+            "identifier" | "reserved_identifier" | "qualified_name"
+        ) {
+            return error(
+                "only variables, their fields and their elements can be assigned to (MDL 1.4 section 6.4)"
+                    .to_string(),
+            );
+        }
+        let reference = self.names.reference_at(&base.byte_range())?;
+        let name = &self.text[base.byte_range()];
+        match &reference.resolution {
+            Ok(Definition::Local { kind, .. }) => match kind {
+                LocalKind::SizeIdentifier | LocalKind::Constant => error(
+                    "size identifiers and constants are read-only (MDL 1.4 sections 6.6 and 7)"
+                        .to_string(),
+                ),
+                LocalKind::EnumValue => error(format!(
+                    "`{name}` is an enum value, which is read-only (MDL 1.4 section 9)"
+                )),
+                // A let variable has its own diagnostic
+                // (`let-variable-assignment`).
+                LocalKind::Parameter if self.in_expression_body => error(format!(
+                    "`{name}` is a parameter of a material, a variant or a let-expression, which are read-only (MDL 1.4 sections 12.7 and 13.8)"
+                )),
+                _ => None,
+            },
+            Ok(Definition::Item { file, index }) => {
+                let kind = module_items(self.db, *file).items.get(*index)?.kind;
+                error(format!(
+                    "`{name}` is {}, not a variable (MDL 1.4 section 6.4)",
+                    kind.describe_with_article()
+                ))
+            }
+            _ => None,
+        }
     }
 
     /// Section 6.4: the first operand "must be of type bool", and the
@@ -1655,6 +1749,30 @@ fn match_call(
         }
     }
     Ok(binding)
+}
+
+/// Section 12.5: a result `T[n]` whose size identifier a size-deferred
+/// parameter `T[<n>]` binds has the size of that parameter's argument, so
+/// `float[4] v = scale_all(w, 2.0)` takes `float[4]` from `w`.
+fn bound_result(signature: &Signature, binding: &[Option<usize>], arguments: &[Argument]) -> Type {
+    let Type::Array(element, ArraySize::Deferred(name)) = &signature.result else {
+        return signature.result.clone();
+    };
+    let bound = binding.iter().enumerate().find_map(|(index, parameter)| {
+        let parameter = &signature.parameters[(*parameter)?];
+        match (&parameter.ty, &arguments[index].ty) {
+            (Type::Array(_, ArraySize::Deferred(size)), Type::Array(_, argument_size))
+                if size == name && !name.is_empty() =>
+            {
+                Some(argument_size.clone())
+            }
+            _ => None,
+        }
+    });
+    match bound {
+        Some(size) => Type::Array(element.clone(), size),
+        None => signature.result.clone(),
+    }
 }
 
 /// Section 12.4: T is less specific than U if, for every argument of the

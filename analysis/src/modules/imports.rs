@@ -68,8 +68,7 @@ pub fn module_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
     });
     let resolve = |path: &ImportPath| -> Result<ModuleRef, ImportError> {
         if matches!(path.prefix, PathPrefix::Weak | PathPrefix::Absolute)
-            && let [name] = path.segments.as_slice()
-            && let Some(module) = StdModule::from_name(name)
+            && let Some(module) = StdModule::from_name(&path.segments.join("::"))
         {
             return Ok(standard_module_file(listing.roots, module)
                 .map_or(ModuleRef::Standard(module), ModuleRef::File));
@@ -169,7 +168,7 @@ fn standard_module_file(
     let root = roots
         .first()
         .filter(|root| root.name == super::STANDARD_ROOT_NAME)?;
-    root.files.get(&format!("/{}.mdl", module.name())).copied()
+    root.files.get(&module.canonical_path()).copied()
 }
 
 /// Whether the import makes `name` accessible: everything for `*`, else

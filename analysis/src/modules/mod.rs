@@ -35,10 +35,14 @@ pub enum StdModule {
     Df,
     /// Scene data lookup, added after MDL 1.4.
     Scene,
+    /// `::nvidia::baking`: not of the specification, but built into
+    /// NVIDIA's MDL SDK beside `::anno` and `::df`, and imported by the
+    /// materials it ships.
+    NvidiaBaking,
 }
 
 impl StdModule {
-    pub const ALL: [StdModule; 9] = [
+    pub const ALL: [StdModule; 10] = [
         StdModule::Std,
         StdModule::Limits,
         StdModule::Anno,
@@ -48,6 +52,7 @@ impl StdModule {
         StdModule::Debug,
         StdModule::Df,
         StdModule::Scene,
+        StdModule::NvidiaBaking,
     ];
 
     pub fn name(self) -> &'static str {
@@ -61,7 +66,14 @@ impl StdModule {
             StdModule::Debug => "debug",
             StdModule::Df => "df",
             StdModule::Scene => "scene",
+            StdModule::NvidiaBaking => "nvidia::baking",
         }
+    }
+
+    /// The module's canonical path in the standard root: `/df.mdl`,
+    /// `/nvidia/baking.mdl`.
+    pub fn canonical_path(self) -> String {
+        format!("/{}.mdl", self.name().replace("::", "/"))
     }
 
     pub fn from_name(name: &str) -> Option<StdModule> {
@@ -107,6 +119,7 @@ impl StdModule {
             StdModule::Tex => include_str!("../../std/tex.mdl"),
             StdModule::Debug => include_str!("../../std/debug.mdl"),
             StdModule::Df => include_str!("../../std/df.mdl"),
+            StdModule::NvidiaBaking => include_str!("../../std/nvidia/baking.mdl"),
             StdModule::Scene => return None,
         })
     }
@@ -163,8 +176,9 @@ pub fn standard_module(db: &dyn Db, workspace: Workspace, file: SourceFile) -> O
     if workspace.roots(db)[location.root].name != STANDARD_ROOT_NAME {
         return None;
     }
-    let name = location.canonical.strip_prefix('/')?.strip_suffix(".mdl")?;
-    StdModule::from_name(name)
+    StdModule::ALL
+        .into_iter()
+        .find(|module| module.canonical_path() == location.canonical)
 }
 
 /// The workspace's search roots seen as a [`FileListing`].

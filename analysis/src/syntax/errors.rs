@@ -17,14 +17,32 @@ pub fn syntax_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
         declared_version(tree, text).is_none_or(|version| version <= MdlVersion::V1_4);
     let mut diagnostics = Vec::new();
     walk_syntax(tree, text, reserves_future_words, &mut diagnostics);
-    diagnostics
+    with_unterminated_comments(tree, text, diagnostics)
 }
 
-/// The ERROR and MISSING nodes only. Subtrees without an error are not
-/// visited, which makes this cheap on a module without mistakes.
+/// The ERROR and MISSING nodes and the comments that are never closed.
+/// Subtrees without an error are not visited, which makes this cheap on a
+/// module without mistakes.
 pub fn syntax_error_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
     let mut diagnostics = Vec::new();
     walk_syntax(tree, text, false, &mut diagnostics);
+    with_unterminated_comments(tree, text, diagnostics)
+}
+
+/// An unterminated comment is the one mistake from its `/*` on: what the
+/// parser then misses at the end of the file (a `}`, a `;`) follows from
+/// it and is not reported again.
+fn with_unterminated_comments(
+    tree: &Tree,
+    text: &str,
+    mut diagnostics: Vec<Diagnostic>,
+) -> Vec<Diagnostic> {
+    let unterminated = super::comments::unterminated_comments(tree, text);
+    if let Some(first) = unterminated.first() {
+        let from = first.range.start;
+        diagnostics.retain(|diagnostic| diagnostic.range.start < from);
+        diagnostics.extend(unterminated.into_iter().take(1));
+    }
     diagnostics
 }
 
@@ -57,7 +75,8 @@ fn unexpected_input(error: Node, text: &str) -> Diagnostic {
     if error.named_child_count() == 0
         && first.child_count() == 0
         && error.byte_range() == first.byte_range()
-        && tree_sitter_mdl::FUTURE_RESERVED_WORDS.contains(&token)
+        && (tree_sitter_mdl::FUTURE_RESERVED_WORDS.contains(&token)
+            || tree_sitter_mdl::SDK_RESERVED_WORDS.contains(&token))
     {
         return reserved_word(first.byte_range(), token, "cannot be used here");
     }
@@ -84,16 +103,38 @@ fn missing_token(node: Node) -> Diagnostic {
     )
 }
 
+/// Words of section 5.6's list that NVIDIA's compiler does not reserve
+/// (its scanner's keyword table lacks them), and that shipped modules use
+/// as names: accepted with a warning.
+const ACCEPTED_RESERVED_WORDS: [&str; 2] = ["lambda", "external"];
+
 /// The diagnostic for a reserved word used as a name (section 5.6).
 pub fn reserved_word_as_name(node: Node, text: &str) -> Diagnostic {
-    reserved_word(
-        node.byte_range(),
-        &text[node.byte_range()],
-        "cannot be used as a name",
-    )
+    let word = &text[node.byte_range()];
+    if ACCEPTED_RESERVED_WORDS.contains(&word) {
+        return Diagnostic::warning(
+            "reserved-word-accepted",
+            node.byte_range(),
+            format!(
+                "`{word}` is reserved for future use (MDL 1.4 section 5.6), but NVIDIA's compiler \
+                 accepts it as a name; other tools may not"
+            ),
+        );
+    }
+    reserved_word(node.byte_range(), word, "cannot be used as a name")
 }
 
 fn reserved_word(range: std::ops::Range<usize>, word: &str, what: &str) -> Diagnostic {
+    if tree_sitter_mdl::SDK_RESERVED_WORDS.contains(&word) {
+        return Diagnostic::error(
+            "reserved-word",
+            range,
+            format!(
+                "`{word}` is reserved by NVIDIA's MDL compiler and {what}: it rejects the name \
+                 though MDL 1.4 section 5.6 does not list it"
+            ),
+        );
+    }
     Diagnostic::error(
         "reserved-word",
         range,
@@ -194,15 +235,75 @@ mod tests {
     #[test]
     fn reserved_words_as_names_are_errors_in_1_4_modules() {
         // Section 5.6: "Using them results in an error."
-        let found = diagnostics("mdl 1.4;\nfloat f(float lambda) = lambda;\n");
+        let found = diagnostics("mdl 1.4;\nfloat f(float catch) = catch;\n");
         assert_eq!(found.len(), 2);
         assert!(
             found
                 .iter()
-                .all(|d| d.0 == "lambda" && d.1 == "reserved-word")
+                .all(|d| d.0 == "catch" && d.1 == "reserved-word")
         );
         assert!(found[0].2.contains("section 5.6"));
         assert_eq!(diagnostics("float class();\n")[0].1, "reserved-word");
+    }
+
+    #[test]
+    fn lambda_and_external_are_accepted_with_a_warning_as_nvidias_compiler_does() {
+        // Section 5.6 reserves them; the MDL SDK's scanner does not, and a
+        // 1.4 revision of the SDK's base.mdl names a parameter `lambda`.
+        let found =
+            diagnostics("mdl 1.4;\nfloat f(float lambda, float external) = lambda + external;\n");
+        assert_eq!(found.len(), 4, "{found:?}");
+        for (word, code, message) in &found {
+            assert!(word == "lambda" || word == "external");
+            assert_eq!(*code, "reserved-word-accepted");
+            assert!(message.contains("section 5.6") && message.contains("NVIDIA"));
+        }
+    }
+
+    #[test]
+    fn matrices_of_bool_and_int_are_reserved_as_in_nvidias_compiler() {
+        for word in ["bool2x2", "int3x4", "int4x4"] {
+            let found = diagnostics(&format!("mdl 1.4;\nfloat f(float {word}) = {word};\n"));
+            assert_eq!(found.len(), 2, "{found:?}");
+            assert!(found.iter().all(|d| d.0 == word && d.1 == "reserved-word"));
+            assert!(
+                found[0].2.contains("NVIDIA's MDL compiler"),
+                "{}",
+                found[0].2
+            );
+        }
+    }
+
+    #[test]
+    fn an_unterminated_comment_is_one_error_at_its_opener_section_5_2() {
+        let text = "mdl 1.4;\nfloat f() {\n  /* not closed\n  return 1.0;\n}\nfloat g();\n";
+        let found = diagnostics(text);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found[0].0, "/*");
+        assert_eq!(found[0].1, "unterminated-comment");
+        assert!(found[0].2.contains("section 5.2"));
+        let nested = diagnostics("mdl 1.4;\n/* a /* b */\nfloat g();\n");
+        assert_eq!(nested.len(), 1, "{nested:?}");
+        assert!(nested[0].2.contains("nested") && nested[0].2.contains("1 `*/` is missing"));
+        // Markers inside strings and line comments open nothing.
+        assert!(diagnostics("mdl 1.4;\nstring s() = \"/*\"; // /*\n").is_empty());
+    }
+
+    #[test]
+    fn a_comment_inside_a_comment_is_a_warning_section_5_2() {
+        let text = "mdl 1.4;\n/* old code: /* a note */ float f(); */\nfloat g();\n";
+        let tree = parse(text);
+        assert!(syntax_diagnostics(&tree, text).is_empty());
+        let warnings = crate::syntax::nested_comments(&tree, text);
+        assert_eq!(warnings.len(), 1);
+        assert_eq!(warnings[0].code, "nested-comment");
+        assert_eq!(warnings[0].range.start, text.find("/* a note").unwrap());
+        assert!(warnings[0].message.contains("section 5.2"));
+        // A comment is closed by its own `*/` whatever follows.
+        assert!(
+            crate::syntax::nested_comments(&parse("/* a */ /* b */\n"), "/* a */ /* b */\n")
+                .is_empty()
+        );
     }
 
     #[test]

@@ -1,11 +1,13 @@
 //! The syntax layer: MDL source text to a concrete syntax tree and the
 //! diagnostics that the tree alone can give.
 
+mod comments;
 mod errors;
 pub mod units;
 mod version;
 mod walk;
 
+pub use comments::nested_comments;
 pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
 pub use version::{MdlVersion, declared_version};
 pub use walk::{children_with_fields, preorder, preorder_from};

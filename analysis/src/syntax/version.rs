@@ -13,6 +13,18 @@ impl MdlVersion {
     /// The version whose rules this project checks.
     pub const V1_4: MdlVersion = MdlVersion { major: 1, minor: 4 };
 
+    /// The newest version that an MDL specification defines (1.10.2 is
+    /// its latest revision).
+    pub const NEWEST_DEFINED: MdlVersion = MdlVersion {
+        major: 1,
+        minor: 10,
+    };
+
+    /// Whether an MDL specification defines this version: 1.0 to 1.10.
+    pub fn is_defined(self) -> bool {
+        self.major == 1 && self <= Self::NEWEST_DEFINED
+    }
+
     /// Reads `1.4` or `1.10` as written in a version declaration.
     pub fn parse(text: &str) -> Option<MdlVersion> {
         let (major, minor) = text.split_once('.')?;

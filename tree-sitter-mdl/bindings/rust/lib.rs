@@ -94,6 +94,15 @@ pub const FUTURE_RESERVED_WORDS: &[&str] = &[
     "wchar_t",
 ];
 
+/// The words that NVIDIA's MDL compiler reserves beyond section 5.6:
+/// `bool2x2` .. `bool4x4` and `int2x2` .. `int4x4`, as `grammar.js`
+/// lists them (`SDK_RESERVED`). They parse like [`FUTURE_RESERVED_WORDS`].
+pub const SDK_RESERVED_WORDS: &[&str] = &[
+    "bool2x2", "bool2x3", "bool2x4", "bool3x2", "bool3x3", "bool3x4", "bool4x2", "bool4x3",
+    "bool4x4", "int2x2", "int2x3", "int2x4", "int3x2", "int3x3", "int3x4", "int4x2", "int4x3",
+    "int4x4",
+];
+
 /// Syntax highlighting, nvim-treesitter capture names.
 pub const HIGHLIGHTS_QUERY: &str = include_str!("../../queries/highlights.scm");
 /// Scopes, definitions and references, nvim-treesitter capture names.

@@ -108,7 +108,7 @@ impl State {
             if self.read_only.contains_key(&id) {
                 continue;
             }
-            let relative = format!("std/{}.mdl", module.name());
+            let relative = format!("std{}", module.canonical_path());
             let text = self.host.file_text(id).to_string();
             self.add_read_only(id, &relative, &text, format!("the standard module {name}"));
         }

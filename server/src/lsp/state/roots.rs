@@ -149,7 +149,8 @@ impl State {
 
     /// Hands the listings to the analysis.
     pub fn finish_indexing(&mut self) -> IndexSummary {
-        let indexing = self.indexing.take().unwrap_or_default();
+        let mut indexing = self.indexing.take().unwrap_or_default();
+        self.add_installed_base_module(&mut indexing);
         let summary = IndexSummary {
             roots: indexing.listings.len(),
             modules: indexing.modules,
@@ -161,6 +162,36 @@ impl State {
         self.host.set_resource_files(indexing.resources);
         self.publish_listings();
         summary
+    }
+
+    /// Materials import `::base` without shipping it: where no search root
+    /// holds it, an installed copy (`files::installed_base_module`) is the
+    /// last root, listing that module alone.
+    fn add_installed_base_module(&mut self, indexing: &mut Indexing) {
+        if indexing
+            .listings
+            .iter()
+            .any(|(_, listing)| listing.contains_key("/base.mdl"))
+        {
+            return;
+        }
+        let Some(path) = files::installed_base_module() else {
+            return;
+        };
+        let id = match self.by_path.get(&path) {
+            Some(id) => *id,
+            None => {
+                let id = self.host.add_file(read_text_lossily(&path));
+                self.by_path.insert(path.clone(), id);
+                self.paths.insert(id, path.clone());
+                id
+            }
+        };
+        let folder = path.parent().unwrap_or(&path).display().to_string();
+        indexing
+            .listings
+            .push((folder, BTreeMap::from([("/base.mdl".to_string(), id)])));
+        indexing.resources.push(BTreeMap::new());
     }
 
     /// The roots' listings with the open documents that the disk does not
