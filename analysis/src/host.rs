@@ -607,6 +607,15 @@ impl AnalysisHost {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)
     }
 
+    /// The body IR of each top-level declaration of a file, with where
+    /// the declaration starts in the file (the body's offsets are its own,
+    /// relative to that start).
+    pub fn bodies(&self, file: FileId) -> Vec<(usize, &crate::hir::body::Body)> {
+        crate::syntax::units::units_with_starts(&self.db, file)
+            .map(|(unit, start)| (start, crate::hir::body::unit_body(&self.db, unit)))
+            .collect()
+    }
+
     /// Opens an archive's bytes (section 24) and adds its manifest and
     /// modules as files. The host then lists the modules in the archive's
     /// search root like any other file, and asks for

@@ -611,7 +611,7 @@ fn parse_float(text: &str) -> Option<ConstValue> {
 
 /// The text of a string literal, or of adjacent literals joined, with
 /// their escapes (section 5.7.6) applied.
-fn string_value(node: Node, text: &str) -> String {
+pub(crate) fn string_value(node: Node, text: &str) -> String {
     let mut value = String::new();
     let mut cursor = node.walk();
     for part in node.named_children(&mut cursor) {

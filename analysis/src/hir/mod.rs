@@ -1,6 +1,7 @@
 //! The semantic model's view of a module, lowered from the syntax tree.
 
 pub mod annotations;
+pub mod body;
 pub mod const_eval;
 pub mod constant;
 mod context;

@@ -1,0 +1,659 @@
+//! Syntax tree to body IR. Only this module (and the syntax-level checks)
+//! reads the bodies' trees; it reads each node once.
+
+use std::ops::Range;
+
+use tree_sitter::{Node, Tree};
+
+use super::{
+    AnnotationUse, Argument, ArraySizeRef, Body, BodyRoot, Callee, Declarator, Expr, ExprId,
+    Initializer, Literal, Parameter, Path, Stmt, StmtId, SwitchCase, TypeRef,
+};
+use crate::types::{BinaryOperator, UnaryOperator};
+
+/// The deepest nesting of expressions and statements lowered; what lies
+/// deeper is [`Expr::Missing`] (the syntax is then far beyond any real
+/// module, and recursion must stay within the stack).
+pub const MAX_DEPTH: usize = 500;
+
+/// Lowers the one declaration of a unit's tree.
+pub(super) fn lower_unit(tree: &Tree, text: &str) -> Body {
+    let mut lowerer = Lowerer {
+        text,
+        body: Body::default(),
+        by_range: Vec::new(),
+    };
+    let root = tree.root_node();
+    let mut cursor = root.walk();
+    let declaration = root
+        .named_children(&mut cursor)
+        .find(|node| node.kind() != "comment" && !node.is_error());
+    if let Some(declaration) = declaration {
+        lowerer.declaration(declaration);
+    }
+    let Lowerer {
+        mut body,
+        mut by_range,
+        ..
+    } = lowerer;
+    // A stable sort: of the empty ranges of missing operands at one
+    // offset, the first lowered stays first.
+    by_range.sort_by_key(|(range, _)| (range.start, range.end));
+    body.source_map.by_range = by_range;
+    body
+}
+
+struct Lowerer<'a> {
+    text: &'a str,
+    body: Body,
+    by_range: Vec<(Range<usize>, ExprId)>,
+}
+
+impl Lowerer<'_> {
+    fn source(&self, node: Node) -> &str {
+        &self.text[node.byte_range()]
+    }
+
+    fn alloc_expr(&mut self, expr: Expr, range: Range<usize>) -> ExprId {
+        let id = self.body.exprs.alloc(expr);
+        self.body.source_map.expr_ranges.push(range.clone());
+        self.by_range.push((range, id));
+        id
+    }
+
+    fn alloc_stmt(&mut self, stmt: Stmt, range: Range<usize>) -> StmtId {
+        let id = self.body.stmts.alloc(stmt);
+        self.body.source_map.stmt_ranges.push(range);
+        id
+    }
+
+    fn missing_expr(&mut self, at: usize) -> ExprId {
+        self.alloc_expr(Expr::Missing, at..at)
+    }
+
+    // Declarations.
+
+    fn declaration(&mut self, node: Node) {
+        match node.kind() {
+            "function_declaration" | "function_variant" => {
+                self.body.roots.return_type = node
+                    .child_by_field_name("return_type")
+                    .map(|ty| self.type_ref(ty, 0));
+                for field in ["return_annotations", "annotations"] {
+                    if let Some(block) = node.child_by_field_name(field) {
+                        let annotations = self.annotation_block(block);
+                        self.body.roots.annotations.extend(annotations);
+                    }
+                }
+                if let Some(parameters) = node.child_by_field_name("parameters") {
+                    self.body.roots.parameters = self.parameters(parameters);
+                }
+                self.body.roots.body = node.child_by_field_name("body").map(|body| {
+                    if body.kind() == "compound_statement" {
+                        BodyRoot::Block(self.statement(body, 0))
+                    } else {
+                        BodyRoot::Expr(self.expression(body, 0))
+                    }
+                });
+            }
+            "struct_declaration" => {
+                self.declaration_annotations(node);
+                if let Some(list) = node.child_by_field_name("body") {
+                    let mut cursor = list.walk();
+                    let fields: Vec<Node> = list
+                        .named_children(&mut cursor)
+                        .filter(|field| field.kind() == "field_declaration")
+                        .collect();
+                    self.body.roots.fields =
+                        fields.into_iter().map(|field| self.field(field)).collect();
+                }
+            }
+            "enum_declaration" => {
+                self.declaration_annotations(node);
+                if let Some(list) = node.child_by_field_name("body") {
+                    let mut cursor = list.walk();
+                    let enumerators: Vec<Node> = list
+                        .named_children(&mut cursor)
+                        .filter(|value| value.kind() == "enumerator")
+                        .collect();
+                    self.body.roots.enumerators = enumerators
+                        .into_iter()
+                        .map(|enumerator| self.declarator(enumerator, 0))
+                        .collect();
+                }
+            }
+            "constant_declaration" | "variable_declaration" => {
+                self.body.roots.declaration = Some(self.variables(node, 0));
+            }
+            "typedef_declaration" => {
+                self.body.roots.typedef = node
+                    .child_by_field_name("type")
+                    .map(|ty| self.type_ref(ty, 0));
+            }
+            "annotation_declaration" => {
+                self.declaration_annotations(node);
+                if let Some(parameters) = node.child_by_field_name("parameters") {
+                    self.body.roots.parameters = self.parameters(parameters);
+                }
+            }
+            "module_annotation" | "package_annotation" | "struct_category_declaration" => {
+                self.declaration_annotations(node);
+            }
+            _ => {}
+        }
+    }
+
+    fn declaration_annotations(&mut self, node: Node) {
+        if let Some(block) = node.child_by_field_name("annotations") {
+            let annotations = self.annotation_block(block);
+            self.body.roots.annotations.extend(annotations);
+        }
+    }
+
+    fn parameters(&mut self, list: Node) -> Vec<Parameter> {
+        let mut cursor = list.walk();
+        let parameters: Vec<Node> = list
+            .named_children(&mut cursor)
+            .filter(|parameter| parameter.kind() == "parameter")
+            .collect();
+        parameters
+            .into_iter()
+            .map(|parameter| {
+                let initializer = if let Some(default) = parameter.child_by_field_name("default") {
+                    Initializer::Value(self.expression(default, 0))
+                } else if let Some(arguments) = parameter.child_by_field_name("arguments") {
+                    Initializer::Arguments(self.arguments(arguments, 0))
+                } else {
+                    Initializer::None
+                };
+                self.parameter_like(parameter, initializer)
+            })
+            .collect()
+    }
+
+    fn field(&mut self, field: Node) -> Parameter {
+        let initializer = match field.child_by_field_name("value") {
+            Some(value) => Initializer::Value(self.expression(value, 0)),
+            None => Initializer::None,
+        };
+        self.parameter_like(field, initializer)
+    }
+
+    fn parameter_like(&mut self, node: Node, default: Initializer) -> Parameter {
+        let ty = node
+            .child_by_field_name("type")
+            .map_or(TypeRef::Missing, |ty| self.type_ref(ty, 0));
+        let name = node.child_by_field_name("name");
+        let annotations = node
+            .child_by_field_name("annotations")
+            .map(|block| self.annotation_block(block))
+            .unwrap_or_default();
+        Parameter {
+            ty,
+            name: name.map_or(String::new(), |name| self.source(name).to_string()),
+            name_range: name.map_or(node.start_byte()..node.start_byte(), |name| {
+                name.byte_range()
+            }),
+            default,
+            annotations,
+        }
+    }
+
+    fn annotation_block(&mut self, block: Node) -> Vec<AnnotationUse> {
+        let mut cursor = block.walk();
+        let annotations: Vec<Node> = block
+            .named_children(&mut cursor)
+            .filter(|annotation| annotation.kind() == "annotation")
+            .collect();
+        annotations
+            .into_iter()
+            .filter_map(|annotation| {
+                let name = annotation.child_by_field_name("name")?;
+                let arguments = annotation
+                    .child_by_field_name("arguments")
+                    .map(|arguments| self.arguments(arguments, 0))
+                    .unwrap_or_default();
+                Some(AnnotationUse {
+                    name: self.path(name),
+                    name_range: name.byte_range(),
+                    arguments,
+                })
+            })
+            .collect()
+    }
+
+    // Types.
+
+    fn type_ref(&mut self, node: Node, depth: usize) -> TypeRef {
+        if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
+            return TypeRef::Missing;
+        }
+        match node.kind() {
+            "builtin_type" => TypeRef::Builtin(self.source(node).to_string()),
+            "auto_type" => TypeRef::Auto,
+            "type_identifier" | "identifier" | "qualified_type" | "qualified_name" => {
+                TypeRef::Named(self.path(node))
+            }
+            "frequency_qualified_type" => {
+                let uniform = node
+                    .child_by_field_name("qualifier")
+                    .is_some_and(|qualifier| self.source(qualifier) == "uniform");
+                let ty = node
+                    .child_by_field_name("type")
+                    .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1));
+                TypeRef::Qualified {
+                    uniform,
+                    ty: Box::new(ty),
+                }
+            }
+            "array_type" => {
+                let element = node
+                    .child_by_field_name("element")
+                    .map_or(TypeRef::Missing, |element| {
+                        self.type_ref(element, depth + 1)
+                    });
+                let size = match node.child_by_field_name("size") {
+                    None => ArraySizeRef::Unsized,
+                    Some(size) if size.kind() == "deferred_size" => ArraySizeRef::Deferred(
+                        size.child_by_field_name("name")
+                            .map_or(String::new(), |name| self.source(name).to_string()),
+                    ),
+                    Some(size) => ArraySizeRef::Expr(self.expression(size, depth + 1)),
+                };
+                TypeRef::Array {
+                    element: Box::new(element),
+                    size,
+                }
+            }
+            _ => TypeRef::Missing,
+        }
+    }
+
+    /// `x`, `a::b::x`, `::a::x` as written.
+    fn path(&self, node: Node) -> Path {
+        if matches!(
+            node.kind(),
+            "identifier" | "reserved_identifier" | "type_identifier"
+        ) {
+            return Path {
+                absolute: false,
+                segments: vec![self.source(node).to_string()],
+            };
+        }
+        let mut cursor = node.walk();
+        let mut absolute = false;
+        let mut segments = Vec::new();
+        for (index, child) in node.children(&mut cursor).enumerate() {
+            match child.kind() {
+                "::" if index == 0 => absolute = true,
+                "::" => {}
+                _ if child.is_named() || matches!(child.kind(), "." | "..") => {
+                    segments.push(self.source(child).to_string());
+                }
+                _ => {}
+            }
+        }
+        Path { absolute, segments }
+    }
+
+    // Statements.
+
+    fn statement(&mut self, node: Node, depth: usize) -> StmtId {
+        let range = node.byte_range();
+        if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
+            return self.alloc_stmt(Stmt::Missing, range);
+        }
+        let condition = |this: &mut Self, node: Node| match node.child_by_field_name("condition") {
+            Some(condition) => this.expression(condition, depth + 1),
+            None => this.missing_expr(node.end_byte()),
+        };
+        let stmt = match node.kind() {
+            "compound_statement" => {
+                let mut cursor = node.walk();
+                let children: Vec<Node> = node
+                    .named_children(&mut cursor)
+                    .filter(|child| child.kind() != "comment")
+                    .collect();
+                Stmt::Block(
+                    children
+                        .into_iter()
+                        .map(|child| self.statement(child, depth + 1))
+                        .collect(),
+                )
+            }
+            "expression_statement" => {
+                let mut cursor = node.walk();
+                let expression = node
+                    .named_children(&mut cursor)
+                    .find(|child| child.kind() != "comment");
+                Stmt::Expr(expression.map(|expression| self.expression(expression, depth + 1)))
+            }
+            "variable_declaration" | "constant_declaration" => {
+                return self.variables(node, depth + 1);
+            }
+            "struct_declaration" | "enum_declaration" | "typedef_declaration" => Stmt::LocalType,
+            "if_statement" => {
+                let condition = condition(self, node);
+                let then = match node.child_by_field_name("consequence") {
+                    Some(then) => self.statement(then, depth + 1),
+                    None => self.alloc_stmt(Stmt::Missing, node.end_byte()..node.end_byte()),
+                };
+                let otherwise = node
+                    .child_by_field_name("alternative")
+                    .map(|otherwise| self.statement(otherwise, depth + 1));
+                Stmt::If {
+                    condition,
+                    then,
+                    otherwise,
+                }
+            }
+            "switch_statement" => {
+                let condition = condition(self, node);
+                let mut cases = Vec::new();
+                if let Some(body) = node.child_by_field_name("body") {
+                    let mut cursor = body.walk();
+                    let labels: Vec<Node> = body
+                        .named_children(&mut cursor)
+                        .filter(|label| matches!(label.kind(), "switch_case" | "default_case"))
+                        .collect();
+                    for label in labels {
+                        let value = label
+                            .child_by_field_name("value")
+                            .map(|value| self.expression(value, depth + 1));
+                        let mut cursor = label.walk();
+                        let statements: Vec<Node> = label
+                            .named_children(&mut cursor)
+                            .filter(|child| {
+                                Some(child.id())
+                                    != label.child_by_field_name("value").map(|v| v.id())
+                                    && child.kind() != "comment"
+                            })
+                            .collect();
+                        let body = statements
+                            .into_iter()
+                            .map(|statement| self.statement(statement, depth + 1))
+                            .collect();
+                        cases.push(SwitchCase { value, body });
+                    }
+                }
+                Stmt::Switch { condition, cases }
+            }
+            "while_statement" => {
+                let condition = condition(self, node);
+                let body = self.child_statement(node, "body", depth);
+                Stmt::While { condition, body }
+            }
+            "do_statement" => {
+                let body = self.child_statement(node, "body", depth);
+                let condition = condition(self, node);
+                Stmt::DoWhile { body, condition }
+            }
+            "for_statement" => {
+                let initializer = node
+                    .child_by_field_name("initializer")
+                    .map(|initializer| self.statement(initializer, depth + 1));
+                let condition = node
+                    .child_by_field_name("condition")
+                    .map(|condition| self.expression(condition, depth + 1));
+                let update = node
+                    .child_by_field_name("update")
+                    .map(|update| self.expression(update, depth + 1));
+                let body = self.child_statement(node, "body", depth);
+                Stmt::For {
+                    initializer,
+                    condition,
+                    update,
+                    body,
+                }
+            }
+            "break_statement" => Stmt::Break,
+            "continue_statement" => Stmt::Continue,
+            "return_statement" => Stmt::Return(
+                node.child_by_field_name("value")
+                    .map(|value| self.expression(value, depth + 1)),
+            ),
+            _ => Stmt::Missing,
+        };
+        self.alloc_stmt(stmt, range)
+    }
+
+    fn child_statement(&mut self, node: Node, field: &str, depth: usize) -> StmtId {
+        match node.child_by_field_name(field) {
+            Some(child) => self.statement(child, depth + 1),
+            None => self.alloc_stmt(Stmt::Missing, node.end_byte()..node.end_byte()),
+        }
+    }
+
+    /// A variable or constant declaration, as one statement.
+    fn variables(&mut self, node: Node, depth: usize) -> StmtId {
+        let constant = node.kind() == "constant_declaration";
+        let ty = node
+            .child_by_field_name("type")
+            .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1));
+        let mut cursor = node.walk();
+        let declarators: Vec<Node> = node
+            .children_by_field_name("declarator", &mut cursor)
+            .collect();
+        let declarators = declarators
+            .into_iter()
+            .map(|declarator| self.declarator(declarator, depth + 1))
+            .collect();
+        self.alloc_stmt(
+            Stmt::Variables {
+                constant,
+                ty,
+                declarators,
+            },
+            node.byte_range(),
+        )
+    }
+
+    /// A variable's, constant's or enum value's name and initializer.
+    fn declarator(&mut self, node: Node, depth: usize) -> Declarator {
+        let name = node.child_by_field_name("name");
+        let initializer = if let Some(value) = node.child_by_field_name("value") {
+            Initializer::Value(self.expression(value, depth + 1))
+        } else if let Some(arguments) = node.child_by_field_name("arguments") {
+            Initializer::Arguments(self.arguments(arguments, depth + 1))
+        } else {
+            Initializer::None
+        };
+        let annotations = node
+            .child_by_field_name("annotations")
+            .map(|block| self.annotation_block(block))
+            .unwrap_or_default();
+        Declarator {
+            name: name.map_or(String::new(), |name| self.source(name).to_string()),
+            name_range: name.map_or(node.start_byte()..node.start_byte(), |name| {
+                name.byte_range()
+            }),
+            initializer,
+            annotations,
+        }
+    }
+
+    // Expressions.
+
+    fn arguments(&mut self, list: Node, depth: usize) -> Vec<Argument> {
+        let mut cursor = list.walk();
+        let arguments: Vec<Node> = list
+            .named_children(&mut cursor)
+            .filter(|argument| argument.kind() != "comment")
+            .collect();
+        arguments
+            .into_iter()
+            .map(|argument| {
+                if argument.kind() == "named_argument" {
+                    let name = argument
+                        .child_by_field_name("name")
+                        .map(|name| self.source(name).to_string());
+                    let value = match argument.child_by_field_name("value") {
+                        Some(value) => self.expression(value, depth + 1),
+                        None => self.missing_expr(argument.end_byte()),
+                    };
+                    Argument { name, value }
+                } else {
+                    Argument {
+                        name: None,
+                        value: self.expression(argument, depth + 1),
+                    }
+                }
+            })
+            .collect()
+    }
+
+    fn operand(&mut self, node: Node, field: &str, depth: usize) -> ExprId {
+        match node.child_by_field_name(field) {
+            Some(child) => self.expression(child, depth + 1),
+            None => self.missing_expr(node.end_byte()),
+        }
+    }
+
+    fn operator(&self, node: Node) -> &str {
+        node.child_by_field_name("operator")
+            .map_or("", |operator| self.source(operator))
+    }
+
+    fn expression(&mut self, node: Node, depth: usize) -> ExprId {
+        let range = node.byte_range();
+        if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
+            return self.alloc_expr(Expr::Missing, range);
+        }
+        let expr = match node.kind() {
+            "parenthesized_expression" => {
+                let mut cursor = node.walk();
+                let inner = node
+                    .named_children(&mut cursor)
+                    .find(|child| child.kind() != "comment");
+                let id = match inner {
+                    Some(inner) => self.expression(inner, depth + 1),
+                    None => self.missing_expr(node.end_byte()),
+                };
+                // The parentheses' range leads to the expression inside.
+                self.by_range.push((range, id));
+                return id;
+            }
+            "identifier" | "reserved_identifier" | "qualified_name" => Expr::Name(self.path(node)),
+            "builtin_type" => Expr::Name(Path {
+                absolute: false,
+                segments: vec![self.source(node).to_string()],
+            }),
+            "boolean_literal" => Expr::Literal(Literal::Bool(self.source(node) == "true")),
+            "integer_literal" => Expr::Literal(Literal::Int(self.source(node).to_string())),
+            "float_literal" => Expr::Literal(Literal::Float(self.source(node).to_string())),
+            "enum_literal" => Expr::Literal(Literal::IntensityMode(self.source(node).to_string())),
+            "string_literal" | "concatenated_string" => Expr::Literal(Literal::String(
+                crate::hir::const_eval::string_value(node, self.text),
+            )),
+            "call_expression" => {
+                let callee = match node.child_by_field_name("function") {
+                    Some(function) => match function.kind() {
+                        "identifier" | "reserved_identifier" | "qualified_name" => {
+                            Callee::Name(self.path(function))
+                        }
+                        "builtin_type" | "array_type" => {
+                            Callee::Type(self.type_ref(function, depth + 1))
+                        }
+                        _ => Callee::Expr(self.expression(function, depth + 1)),
+                    },
+                    None => Callee::Expr(self.missing_expr(node.start_byte())),
+                };
+                let arguments = node
+                    .child_by_field_name("arguments")
+                    .map(|arguments| self.arguments(arguments, depth))
+                    .unwrap_or_default();
+                Expr::Call { callee, arguments }
+            }
+            "operator_call" => {
+                let arguments = node
+                    .child_by_field_name("arguments")
+                    .map(|arguments| self.arguments(arguments, depth))
+                    .unwrap_or_default();
+                Expr::Call {
+                    callee: Callee::Operator(self.operator(node).to_string()),
+                    arguments,
+                }
+            }
+            "member_expression" => Expr::Member {
+                object: self.operand(node, "object", depth),
+                member: node
+                    .child_by_field_name("member")
+                    .map_or(String::new(), |member| self.source(member).to_string()),
+            },
+            "subscript_expression" => Expr::Index {
+                object: self.operand(node, "object", depth),
+                index: self.operand(node, "index", depth),
+            },
+            "update_expression" => {
+                let increment = self.operator(node) == "++";
+                let prefix = node
+                    .child(0)
+                    .is_some_and(|first| matches!(first.kind(), "++" | "--"));
+                Expr::Update {
+                    increment,
+                    prefix,
+                    operand: self.operand(node, "argument", depth),
+                }
+            }
+            "unary_expression" => match UnaryOperator::from_token(self.operator(node)) {
+                Some(op) => Expr::Unary {
+                    op,
+                    operand: self.operand(node, "argument", depth),
+                },
+                None => Expr::Missing,
+            },
+            "binary_expression" => match BinaryOperator::from_token(self.operator(node)) {
+                Some(op) => Expr::Binary {
+                    op,
+                    left: self.operand(node, "left", depth),
+                    right: self.operand(node, "right", depth),
+                },
+                None => Expr::Missing,
+            },
+            "assignment_expression" => {
+                let token = self.operator(node);
+                let op = if token == "=" {
+                    None
+                } else {
+                    BinaryOperator::from_token(token)
+                };
+                Expr::Assign {
+                    op,
+                    target: self.operand(node, "left", depth),
+                    value: self.operand(node, "right", depth),
+                }
+            }
+            "conditional_expression" => Expr::Conditional {
+                condition: self.operand(node, "condition", depth),
+                then: self.operand(node, "consequence", depth),
+                otherwise: self.operand(node, "alternative", depth),
+            },
+            "comma_expression" => Expr::Sequence {
+                left: self.operand(node, "left", depth),
+                right: self.operand(node, "right", depth),
+            },
+            "let_expression" => {
+                let mut cursor = node.walk();
+                let declarations: Vec<Node> = node
+                    .children_by_field_name("declaration", &mut cursor)
+                    .collect();
+                let declarations = declarations
+                    .into_iter()
+                    .map(|declaration| self.variables(declaration, depth + 1))
+                    .collect();
+                Expr::Let {
+                    declarations,
+                    body: self.operand(node, "body", depth),
+                }
+            }
+            "cast_expression" => Expr::Cast {
+                to: node
+                    .child_by_field_name("type")
+                    .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1)),
+                value: self.operand(node, "value", depth),
+            },
+            _ => Expr::Missing,
+        };
+        self.alloc_expr(expr, range)
+    }
+}
