@@ -1,6 +1,8 @@
 //! Every diagnostic code that the analysis emits is documented in
 //! `docs/diagnostics.md`, and every documented code is emitted somewhere.
 
+mod common;
+
 use std::collections::BTreeSet;
 use std::path::Path;
 
@@ -87,4 +89,131 @@ fn every_documented_code_has_its_link_anchor() {
             "`{code}` lacks the line {anchor} above its heading"
         );
     }
+}
+
+/// One marked line of an example: `// error[code] at `text``, where the
+/// code defaults to the entry's and `at` is optional.
+#[derive(Debug)]
+struct Mark {
+    line: usize,
+    severity: mdl_analysis::Severity,
+    code: String,
+    at: Option<String>,
+}
+
+fn marks_of(example: &str, entry_code: &str) -> Vec<Mark> {
+    let mut marks = Vec::new();
+    for (line, text) in example.lines().enumerate() {
+        let Some(comment) = text.find("// ").map(|at| &text[at + 3..]) else {
+            continue;
+        };
+        let (severity, rest) = if let Some(rest) = comment.strip_prefix("error") {
+            (mdl_analysis::Severity::Error, rest)
+        } else if let Some(rest) = comment.strip_prefix("warning") {
+            (mdl_analysis::Severity::Warning, rest)
+        } else if let Some(rest) = comment.strip_prefix("hint") {
+            (mdl_analysis::Severity::Hint, rest)
+        } else {
+            continue;
+        };
+        let (code, rest) = match rest.strip_prefix('[') {
+            Some(rest) => {
+                let end = rest.find(']').unwrap();
+                (rest[..end].to_string(), &rest[end + 1..])
+            }
+            None => (entry_code.to_string(), rest),
+        };
+        // Words after the mark that only describe it, such as "twice".
+        if !rest.is_empty() && !rest.starts_with([' ', ':', ',', ';']) {
+            continue;
+        }
+        let at = rest
+            .trim_start_matches([',', ' '])
+            .strip_prefix("at `")
+            .and_then(|quoted| quoted.find('`').map(|end| quoted[..end].to_string()));
+        marks.push(Mark {
+            line,
+            severity,
+            code,
+            at,
+        });
+    }
+    marks
+}
+
+/// Every example of `docs/diagnostics.md` whose lines carry marks
+/// (`// error[code]`, `// warning at `x``) gives those diagnostics on
+/// those lines. An example is a fixture (`tests/common/fixture.rs`): one
+/// module, or several files after `//- PATH` headers.
+#[test]
+fn the_examples_of_the_catalogue_give_the_diagnostics_they_mark() {
+    let catalogue = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/diagnostics.md"),
+    )
+    .unwrap();
+    let mut entry = String::new();
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    let mut lines = catalogue.lines();
+    while let Some(line) = lines.next() {
+        if let Some(rest) = line.strip_prefix("### `") {
+            entry = rest[..rest.find('`').unwrap()].to_string();
+            continue;
+        }
+        if line != "```mdl" {
+            continue;
+        }
+        let example: Vec<&str> = lines.by_ref().take_while(|line| *line != "```").collect();
+        let example = example.join("\n") + "\n";
+        let fixture = common::fixture::Fixture::parse(&example);
+        let (host, ids) = fixture.host();
+        for (index, (_, path, text)) in fixture.files.iter().enumerate() {
+            let Some(id) = ids[index] else { continue };
+            let diagnostics = host.diagnostics(id);
+            let line_of = |offset: usize| text[..offset].matches('\n').count();
+            for mark in marks_of(text, &entry) {
+                let found = diagnostics.iter().any(|d| {
+                    d.code == mark.code
+                        && d.severity == mark.severity
+                        && line_of(d.range.start) == mark.line
+                        && mark
+                            .at
+                            .as_ref()
+                            .is_none_or(|at| text[d.range.clone()].contains(at.as_str()))
+                });
+                checked += 1;
+                if !found {
+                    let got: Vec<String> = diagnostics
+                        .iter()
+                        .map(|d| {
+                            format!(
+                                "{:?}[{}] line {} `{}`",
+                                d.severity,
+                                d.code,
+                                line_of(d.range.start) + 1,
+                                &text[d.range.clone()]
+                            )
+                        })
+                        .collect();
+                    failures.push(format!(
+                        "`{entry}`: {path} line {} expects {:?}[{}]{}; got {got:?}\n{example}",
+                        mark.line + 1,
+                        mark.severity,
+                        mark.code,
+                        mark.at
+                            .as_ref()
+                            .map(|at| format!(" at `{at}`"))
+                            .unwrap_or_default()
+                    ));
+                }
+            }
+        }
+    }
+    assert!(checked > 110, "only {checked} marks");
+    assert!(
+        failures.is_empty(),
+        "{} of {checked} marks fail:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

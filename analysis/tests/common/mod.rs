@@ -8,6 +8,8 @@ use std::collections::BTreeMap;
 
 use mdl_analysis::AnalysisHost;
 
+pub mod fixture;
+
 /// The findings of every fixture (path, text), with its path.
 pub fn check_files(files: &[(&str, &str)]) -> Vec<(String, &'static str, String)> {
     let mut host = AnalysisHost::new();
