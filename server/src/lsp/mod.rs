@@ -9,9 +9,11 @@
 //! sees the document changes before it in the order they came.
 
 mod cancellation;
+mod pending_changes;
 mod positions;
 mod state;
 mod trace;
+mod transport;
 
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Mutex, OnceLock};
@@ -19,7 +21,7 @@ use std::time::Instant;
 
 use tower_lsp_server::jsonrpc::Result;
 use tower_lsp_server::ls_types::*;
-use tower_lsp_server::{Client, LanguageServer, LspService, Server};
+use tower_lsp_server::{Client, LanguageServer, LspService};
 
 use positions::Encoding;
 use state::State;
@@ -51,16 +53,14 @@ pub fn serve() -> std::process::ExitCode {
         .finish();
         let client = service.inner().client.clone();
         let service = Traced {
-            inner: cancellation::Cancellable::new(service),
+            inner: pending_changes::CountChanges {
+                inner: cancellation::Cancellable::new(service),
+            },
             client,
             level,
         };
-        Server::new(tokio::io::stdin(), tokio::io::stdout(), socket)
-            .concurrency_level(1)
-            .serve(service)
-            .await;
-    });
-    std::process::ExitCode::SUCCESS
+        transport::serve(service, socket).await
+    })
 }
 
 /// The command of the "Preview material" code lens: arguments are the
@@ -442,7 +442,10 @@ impl LanguageServer for Backend {
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
         let document = params.text_document;
         self.apply(|state| state.change(&document.uri, document.version, params.content_changes));
-        self.publish().await;
+        // The last change of a burst publishes for all of them.
+        if pending_changes::last_of_burst().await {
+            self.publish().await;
+        }
     }
 
     /// Settings in the notification are taken as they are; a client that

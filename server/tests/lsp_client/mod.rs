@@ -68,6 +68,18 @@ impl Client {
         }
     }
 
+    /// Writes bytes as they are, framing or not.
+    pub fn send_raw(&mut self, bytes: &[u8]) {
+        self.stdin.write_all(bytes).unwrap();
+        self.stdin.flush().unwrap();
+    }
+
+    /// Closes the server's input and waits for it to end; its status.
+    pub fn close_and_wait(mut self) -> std::process::ExitStatus {
+        drop(self.stdin);
+        self.child.wait().unwrap()
+    }
+
     pub fn send(&mut self, message: &Value) {
         let body = message.to_string();
         write!(self.stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).unwrap();
@@ -131,6 +143,19 @@ impl Client {
         self.next_id += 1;
         self.send(&json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
         id
+    }
+
+    /// The next response whose id is `id` (any JSON value, `null` for the
+    /// answers to malformed messages), answering the server's own requests
+    /// and keeping its notifications meanwhile.
+    pub fn response_with_id(&mut self, id: &Value) -> Value {
+        loop {
+            let message = self.next_message();
+            if message.get("id") == Some(id) && message.get("method").is_none() {
+                return message;
+            }
+            self.pending.push(message);
+        }
     }
 
     /// The whole response to request `id` (result or error), answering the
