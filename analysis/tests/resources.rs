@@ -301,3 +301,29 @@ fn resource_types_are_for_uniform_parameters_and_let_variables_sections_6_12_to_
         vec![]
     );
 }
+
+#[test]
+fn an_ies_tilt_count_of_any_size_ends_the_check_section_2_4() {
+    // `TILT=INCLUDE`: geometry, the number of tilt angles, the angles and
+    // their factors. A count of 1e30 or inf once looped for ever.
+    for count in ["1e30", "inf", "-3", "2.5", "18446744073709551615", "3"] {
+        let text = IES.replace(
+            "TILT=NONE\n",
+            &format!("TILT=INCLUDE\n1\n{count}\n0 45 90\n1 1 1\n"),
+        );
+        let resources = [("/pkg/tilted.ies", file(text.as_bytes()))];
+        let found = check(
+            &material("uniform light_profile l = light_profile(\"tilted.ies\")"),
+            &resources,
+        );
+        if count == "3" {
+            assert_eq!(found, vec![], "{count}");
+        } else {
+            assert_eq!(
+                found,
+                vec![("resource-format", "\"tilted.ies\"".to_string())],
+                "{count}"
+            );
+        }
+    }
+}

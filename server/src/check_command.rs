@@ -316,8 +316,8 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
 /// Reads a file. A file that is not valid UTF-8 is an error when it is to
 /// be reported, and is read lossily when it is only on a search path.
 fn read_text(path: &Path, reported: bool) -> Result<String, String> {
-    let bytes =
-        std::fs::read(path).map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+    let bytes = files::read_module(path)
+        .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
     match String::from_utf8(bytes) {
         Ok(text) => Ok(text),
         Err(error) if reported => Err(format!(

@@ -5,27 +5,12 @@ use std::path::{Path, PathBuf};
 /// The `.mdl` and `package.pkg` files below `dir`, recursively, sorted by
 /// path so that every run sees them in the same order.
 pub fn mdl_files_under(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
-    let mut found = Vec::new();
-    collect(dir, &mut found)?;
+    let mut found = regular_files_under(dir, &|path| {
+        path.extension().is_some_and(|ext| ext == "mdl")
+            || path.file_name().is_some_and(|name| name == "package.pkg")
+    })?;
     found.sort();
     Ok(found)
-}
-
-fn collect(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)?
-        .map(|entry| entry.map(|entry| entry.path()))
-        .collect::<Result<_, _>>()?;
-    entries.sort();
-    for entry in entries {
-        if entry.is_dir() {
-            collect(&entry, found)?;
-        } else if entry.extension().is_some_and(|ext| ext == "mdl")
-            || entry.file_name().is_some_and(|name| name == "package.pkg")
-        {
-            found.push(entry);
-        }
-    }
-    Ok(())
 }
 
 /// The extensions of the files that MDL references as resources (sections
@@ -35,23 +20,60 @@ pub const RESOURCE_EXTENSIONS: [&str; 7] = ["png", "jpg", "jpeg", "exr", "ptx", 
 /// The resource files below `dir` (textures, light profiles, BSDF
 /// measurements), recursively, sorted.
 pub fn resource_files_under(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
-    let mut found = Vec::new();
-    collect_resources(dir, &mut found)?;
+    let mut found = regular_files_under(dir, &|path| {
+        path.extension()
+            .and_then(|ext| ext.to_str())
+            .is_some_and(|ext| RESOURCE_EXTENSIONS.contains(&ext.to_ascii_lowercase().as_str()))
+    })?;
     found.sort();
     Ok(found)
 }
 
-fn collect_resources(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()> {
-    for entry in std::fs::read_dir(dir)? {
-        let path = entry?.path();
-        if path.is_dir() {
-            collect_resources(&path, found)?;
-        } else if path
-            .extension()
-            .and_then(|ext| ext.to_str())
-            .is_some_and(|ext| RESOURCE_EXTENSIONS.contains(&ext.to_ascii_lowercase().as_str()))
-        {
-            found.push(path);
+/// How deep a search root's folders are walked.
+pub const MAX_FOLDER_DEPTH: usize = 64;
+
+/// The regular files below `dir` that `accept` takes, recursively. Links
+/// are followed, but each folder is walked once (by its canonical path),
+/// so links that form a loop end; FIFOs, sockets and devices are never
+/// listed, since reading one would block or never end.
+fn regular_files_under(
+    dir: &Path,
+    accept: &dyn Fn(&Path) -> bool,
+) -> std::io::Result<Vec<PathBuf>> {
+    let mut found = Vec::new();
+    let mut visited = std::collections::HashSet::new();
+    if let Ok(canonical) = std::fs::canonicalize(dir) {
+        visited.insert(canonical);
+    }
+    collect(dir, accept, 0, &mut visited, &mut found)?;
+    Ok(found)
+}
+
+fn collect(
+    dir: &Path,
+    accept: &dyn Fn(&Path) -> bool,
+    depth: usize,
+    visited: &mut std::collections::HashSet<PathBuf>,
+    found: &mut Vec<PathBuf>,
+) -> std::io::Result<()> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)?
+        .map(|entry| entry.map(|entry| entry.path()))
+        .collect::<Result<_, _>>()?;
+    entries.sort();
+    for entry in entries {
+        // A dangling link or an entry gone meanwhile is no file.
+        let Ok(metadata) = std::fs::metadata(&entry) else {
+            continue;
+        };
+        if metadata.is_dir() {
+            let fresh =
+                std::fs::canonicalize(&entry).is_ok_and(|canonical| visited.insert(canonical));
+            // An unreadable folder below the root is left out.
+            if fresh && depth < MAX_FOLDER_DEPTH {
+                let _ = collect(&entry, accept, depth + 1, visited, found);
+            }
+        } else if metadata.is_file() && accept(&entry) {
+            found.push(entry);
         }
     }
     Ok(())
@@ -60,7 +82,7 @@ fn collect_resources(dir: &Path, found: &mut Vec<PathBuf>) -> std::io::Result<()
 /// A resource file's size and first bytes, as the analysis takes them.
 pub fn read_resource(path: &Path) -> std::io::Result<mdl_analysis::input::ResourceFile> {
     use std::io::Read;
-    let file = std::fs::File::open(path)?;
+    let file = open_regular_file(path)?;
     let size = file.metadata()?.len();
     let mut head = Vec::new();
     file.take(mdl_analysis::input::RESOURCE_HEAD_BYTES as u64)
@@ -89,13 +111,39 @@ pub fn open_regular_file(path: &Path) -> std::io::Result<std::fs::File> {
     Ok(file)
 }
 
+/// The largest module read from disk. The largest shipped modules are a
+/// few hundred kilobytes; past this a file is an error, not gigabytes held.
+pub const MAX_MODULE_BYTES: u64 = 64 << 20;
+
+/// A module's bytes: a regular file of at most [`MAX_MODULE_BYTES`].
+pub fn read_module(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let file = open_regular_file(path)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_MODULE_BYTES + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_MODULE_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "the file is larger than {} MiB, more than any module",
+                MAX_MODULE_BYTES >> 20
+            ),
+        ));
+    }
+    Ok(bytes)
+}
+
 /// A file as named, or a directory's `.mdl` files.
 pub fn expand(path: &Path) -> std::io::Result<Vec<PathBuf>> {
     if path.is_dir() {
         mdl_files_under(path)
-    } else {
-        std::fs::metadata(path)?;
+    } else if std::fs::metadata(path)?.is_file() {
         Ok(vec![path.to_path_buf()])
+    } else {
+        Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ))
     }
 }
 

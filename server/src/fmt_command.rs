@@ -79,7 +79,7 @@ fn expand(path: &Path) -> std::io::Result<Vec<PathBuf>> {
 }
 
 fn format_file(path: &Path, check: bool, out: &mut impl Write, outcome: &mut Outcome) {
-    let text = match std::fs::read(path).map(String::from_utf8) {
+    let text = match crate::files::read_module(path).map(String::from_utf8) {
         Ok(Ok(text)) => text,
         Ok(Err(_)) => {
             eprintln!("error: {}: not UTF-8", path.display());

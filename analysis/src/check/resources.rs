@@ -734,10 +734,16 @@ fn ies_problem(file: &ResourceFile) -> Option<String> {
     if tilt.trim() == "INCLUDE" {
         // Lamp-to-luminaire geometry, angle count, angles and factors.
         let _geometry = numbers.next();
-        let count = numbers.next().and_then(|n| n.ok()).unwrap_or(0.0) as usize;
-        for _ in 0..2 * count {
-            numbers.next();
+        let count = numbers.next().and_then(|n| n.ok()).unwrap_or(0.0);
+        if !(count >= 0.0 && count.fract() == 0.0 && count.is_finite()) {
+            return Some(format!(
+                "the IES tilt angle count is {count}, but it must be a whole number of angles"
+            ));
         }
+        // The count is the file's to claim: the loop ends with the numbers
+        // at hand, however large it is.
+        let skipped = (count as usize).saturating_mul(2);
+        for _ in numbers.by_ref().take(skipped) {}
     }
     let values: Vec<f64> = numbers.by_ref().take(13).filter_map(Result::ok).collect();
     if values.len() < 13 {

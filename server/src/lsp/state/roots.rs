@@ -302,12 +302,14 @@ impl State {
                     continue;
                 }
                 match self.by_path.get(&path) {
-                    Some(&id) if !self.read_only.contains_key(&id) => match std::fs::read(&path) {
-                        Ok(bytes) => self
-                            .host
-                            .set_file_text(id, String::from_utf8_lossy(&bytes).into_owned()),
-                        Err(_) => relist = true,
-                    },
+                    Some(&id) if !self.read_only.contains_key(&id) => {
+                        match files::read_module(&path) {
+                            Ok(bytes) => self
+                                .host
+                                .set_file_text(id, String::from_utf8_lossy(&bytes).into_owned()),
+                            Err(_) => relist = true,
+                        }
+                    }
                     Some(_) => {}
                     None => relist = true,
                 }
@@ -322,7 +324,7 @@ impl State {
 /// A file's text; one that is not UTF-8 is read lossily (the analysis then
 /// reports what it makes of it), and one that cannot be read is empty.
 fn read_text_lossily(path: &Path) -> String {
-    std::fs::read(path)
+    files::read_module(path)
         .map(|bytes| String::from_utf8_lossy(&bytes).into_owned())
         .unwrap_or_default()
 }
