@@ -39,6 +39,26 @@ pub(crate) struct Workspace {
     /// The diagnostics of the archives under the named paths, each with
     /// the file (a MANIFEST) it is located in.
     archive_findings: Vec<(LoadedFile, Diagnostic)>,
+    /// Modules listed but not read yet: no import has reached them.
+    unread: HashMap<FileId, PathBuf>,
+    /// The resources by root, as the analysis has them (heads read only
+    /// for those referenced), and where each lies.
+    resources: Vec<BTreeMap<String, mdl_analysis::input::ResourceFile>>,
+    resource_paths: HashMap<(usize, String), PathBuf>,
+}
+
+impl Workspace {
+    /// Reads `files`, what they import (transitively) and the resources
+    /// those modules reference, where not read already.
+    pub(crate) fn reach(&mut self, files: Vec<FileId>) -> Result<(), String> {
+        let reached = read_imported_modules(&mut self.host, files, &mut self.unread)?;
+        read_referenced_resources(
+            &mut self.host,
+            &reached,
+            &mut self.resources,
+            &self.resource_paths,
+        )
+    }
 }
 
 pub fn run(options: CheckOptions) -> ExitCode {
@@ -164,6 +184,14 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
     let mut archives = Vec::new();
     let mut other_archives = Vec::new();
     let mut archive_findings = Vec::new();
+    // Only the named files and what they import are read: the other
+    // modules of the roots are listed with no text until an import
+    // reaches them (`read_imported_modules`).
+    let mut unread: HashMap<FileId, PathBuf> = HashMap::new();
+    let mut package_files = Vec::new();
+    // Resources are listed with their sizes; the heads of those that the
+    // reached modules reference are read afterwards (`read_referenced_resources`).
+    let mut resource_paths: HashMap<(usize, String), PathBuf> = HashMap::new();
     for (root_index, root) in roots.iter().enumerate() {
         let mut listing = BTreeMap::new();
         let paths = files::mdl_files_under(root)
@@ -176,8 +204,19 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
             let file = match loaded.get(&absolute) {
                 Some(file) => file.id,
                 None => {
-                    let text = read_text(&path, reported.contains(&absolute))?;
+                    let named = reported.contains(&absolute);
+                    let text = if named {
+                        read_text(&path, true)?
+                    } else {
+                        String::new()
+                    };
                     let id = host.add_file(text);
+                    if !named {
+                        unread.insert(id, path.clone());
+                    }
+                    if path.file_name().is_some_and(|name| name == "package.pkg") {
+                        package_files.push(id);
+                    }
                     let display = displays
                         .get(&absolute)
                         .cloned()
@@ -249,9 +288,17 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
             let Some(canonical) = canonical_path(root, &path) else {
                 continue;
             };
-            let resource = files::read_resource(&path)
-                .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
-            resource_listing.insert(canonical, resource);
+            let size = std::fs::metadata(&path)
+                .map_err(|error| format!("cannot read {}: {error}", path.display()))?
+                .len();
+            resource_paths.insert((root_index, canonical.clone()), path);
+            resource_listing.insert(
+                canonical,
+                mdl_analysis::input::ResourceFile {
+                    size,
+                    head: Vec::new(),
+                },
+            );
         }
         resources.push(resource_listing);
     }
@@ -279,7 +326,13 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
         resources.push(BTreeMap::new());
     }
     host.set_search_roots(listings);
-    host.set_resource_files(resources);
+    host.set_resource_files(resources.clone());
+    let named: Vec<FileId> = reported
+        .iter()
+        .filter_map(|path| loaded.get(path).map(|file| file.id))
+        .chain(package_files)
+        .collect();
+
     let installed: Vec<_> = archives
         .iter()
         .map(|(_, archive)| archive.clone())
@@ -305,12 +358,75 @@ pub(crate) fn load(options: &CheckOptions) -> Result<Workspace, String> {
             ));
         }
     }
-    Ok(Workspace {
+    let mut workspace = Workspace {
         host,
         files: loaded,
         reported,
         archive_findings,
-    })
+        unread,
+        resources,
+        resource_paths,
+    };
+    workspace.reach(named)?;
+    Ok(workspace)
+}
+
+/// Reads the modules that `named` import, transitively, into the files
+/// listed without text; returns every module reached, `named` included.
+fn read_imported_modules(
+    host: &mut AnalysisHost,
+    named: Vec<FileId>,
+    unread: &mut HashMap<FileId, PathBuf>,
+) -> Result<Vec<FileId>, String> {
+    let mut reached: std::collections::HashSet<FileId> = named.iter().copied().collect();
+    let mut pending = named;
+    while let Some(file) = pending.pop() {
+        if let Some(path) = unread.remove(&file) {
+            host.set_file_text(file, read_text(&path, false)?);
+        }
+        for (_, target) in host.import_targets(file) {
+            if reached.insert(target) {
+                pending.push(target);
+            }
+        }
+    }
+    Ok(reached.into_iter().collect())
+}
+
+/// Reads the heads of the resources that the reached modules reference,
+/// the only resources whose contents the checks read.
+fn read_referenced_resources(
+    host: &mut AnalysisHost,
+    reached: &[FileId],
+    resources: &mut [BTreeMap<String, mdl_analysis::input::ResourceFile>],
+    paths: &HashMap<(usize, String), PathBuf>,
+) -> Result<(), String> {
+    let mut changed = false;
+    for file in reached {
+        for (_, root, canonical) in host.resource_targets(*file) {
+            // Root 0 of the analysis is its standard modules'.
+            let Some(index) = root.checked_sub(1) else {
+                continue;
+            };
+            let (Some(path), Some(listed)) = (
+                paths.get(&(index, canonical.clone())),
+                resources
+                    .get_mut(index)
+                    .and_then(|listing| listing.get_mut(&canonical)),
+            ) else {
+                continue;
+            };
+            if listed.head.is_empty() && listed.size > 0 {
+                *listed = files::read_resource(path)
+                    .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+                changed = true;
+            }
+        }
+    }
+    if changed {
+        host.set_resource_files(resources.to_vec());
+    }
+    Ok(())
 }
 
 /// Reads a file. A file that is not valid UTF-8 is an error when it is to
@@ -370,7 +486,23 @@ fn print_human(
         .map(|loaded| (loaded.id, loaded.display.as_str()))
         .collect();
     let mut reports = Vec::new();
+    // A mistake repeated a thousand times reads no better in full: the
+    // first few of each code per file are shown, the rest counted.
+    let mut shown: HashMap<(FileId, &str), usize> = HashMap::new();
+    let mut omitted: Vec<(&str, &str, usize)> = Vec::new();
     for (file, diagnostic) in findings {
+        let count = shown.entry((file.id, diagnostic.code)).or_default();
+        *count += 1;
+        if *count > MAX_SHOWN_PER_CODE {
+            match omitted
+                .iter_mut()
+                .find(|(display, code, _)| *display == file.display && *code == diagnostic.code)
+            {
+                Some((_, _, more)) => *more += 1,
+                None => omitted.push((&file.display, diagnostic.code, 1)),
+            }
+            continue;
+        }
         let id = source_of(file.id, &file.display);
         let mut labels = vec![Label::primary(id, diagnostic.range.clone())];
         for related in &diagnostic.related {
@@ -405,12 +537,24 @@ fn print_human(
     } else {
         termcolor::ColorChoice::Never
     };
-    let stream = termcolor::StandardStream::stderr(colour);
-    let mut writer = stream.lock();
+    // One write per 64 KiB, not per styled piece of text.
+    let stream = termcolor::BufferWriter::stderr(colour);
+    let mut writer = stream.buffer();
     let config = term::Config::default();
     for report in &reports {
         term::emit_to_write_style(&mut writer, &config, &sources, report)
             .map_err(|error| std::io::Error::other(error.to_string()))?;
+        if writer.as_slice().len() > 64 << 10 {
+            stream.print(&writer)?;
+            writer.clear();
+        }
+    }
+    for (display, code, more) in omitted {
+        writeln!(
+            writer,
+            "note: {more} more `{code}` diagnostic{} in {display} not shown (`--format json` lists every one)",
+            plural(more)
+        )?;
     }
     let warnings = findings
         .iter()
@@ -423,8 +567,12 @@ fn print_human(
         plural(files),
         plural(errors),
         plural(warnings)
-    )
+    )?;
+    stream.print(&writer)
 }
+
+/// How many diagnostics of one code in one file the human output shows.
+const MAX_SHOWN_PER_CODE: usize = 20;
 
 fn plural(count: usize) -> &'static str {
     if count == 1 { "" } else { "s" }

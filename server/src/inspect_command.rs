@@ -26,7 +26,7 @@ pub fn run(options: InspectOptions) -> ExitCode {
     } else {
         vec![PathBuf::from(&options.module)]
     };
-    let workspace = match load(&CheckOptions {
+    let mut workspace = match load(&CheckOptions {
         include: options.include,
         format: options.format,
         hints: false,
@@ -54,6 +54,10 @@ pub fn run(options: InspectOptions) -> ExitCode {
         );
         return ExitCode::from(EXIT_FAILURE);
     };
+    if let Err(message) = workspace.reach(vec![file]) {
+        eprintln!("error: {message}");
+        return ExitCode::from(EXIT_FAILURE);
+    }
     let summary = workspace.host.module_summary(file);
     let printed = match options.format {
         OutputFormat::Json => print_json(&summary),

@@ -374,3 +374,78 @@ fn base_is_found_in_the_install_places_when_no_search_path_holds_it() {
             .contains("MDL_SYSTEM_PATH")
     );
 }
+
+#[test]
+fn only_the_named_files_and_what_they_import_are_read() {
+    let dir = tree(
+        "lazy",
+        &[
+            (
+                "m.mdl",
+                "mdl 1.4;\nimport ::lib::f;\nexport material m(uniform texture_2d t = texture_2d(\"fake.png\")) = material(ior: color(lib::f(1.0)));\n",
+            ),
+            ("lib.mdl", "mdl 1.4;\nexport float f() { return 1.0; }\n"),
+            ("fake.png", "GIF89a, no PNG"),
+        ],
+    );
+    // A module nothing imports that could not be read: a file over the
+    // size a module may have (sparse, so it costs no disk).
+    std::fs::File::create(dir.join("huge.mdl"))
+        .unwrap()
+        .set_len(80 << 20)
+        .unwrap();
+    let output = mdl_lsp(&["check", "--format", "json", arg(&dir.join("m.mdl"))], &[]);
+    assert_eq!(
+        output.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let codes: Vec<String> = json(&output)
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["code"].as_str().unwrap().to_string())
+        .collect();
+    // The import was read (its signature makes the call wrong), and so was
+    // the referenced texture's head.
+    assert_eq!(
+        codes,
+        ["unused-parameter", "resource-format", "too-many-arguments"],
+        "{codes:?}"
+    );
+    // Named, the huge module is refused with a clear error.
+    let output = mdl_lsp(&["check", arg(&dir.join("huge.mdl"))], &[]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("larger than 64 MiB"));
+}
+
+#[test]
+fn repeated_diagnostics_are_capped_in_the_human_output() {
+    let calls: String = (0..100)
+        .map(|i| format!("    float v{i} = missing_{i}();\n"))
+        .collect();
+    let text = format!("mdl 1.4;\nexport float f() {{\n{calls}    return 1.0;\n}}\n");
+    let dir = tree("capped", &[("m.mdl", &text)]);
+    let human = mdl_lsp(&["check", arg(&dir.join("m.mdl"))], &[]);
+    let stderr = String::from_utf8_lossy(&human.stderr);
+    assert_eq!(
+        stderr.matches("error[unknown-name]").count(),
+        20,
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("note: 80 more `unknown-name` diagnostics in"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("checked 1 file: 100 errors"), "{stderr}");
+    // JSON lists every one.
+    let output = mdl_lsp(&["check", "--format", "json", arg(&dir.join("m.mdl"))], &[]);
+    let unknown = json(&output)
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["code"] == "unknown-name")
+        .count();
+    assert_eq!(unknown, 100);
+}

@@ -118,19 +118,7 @@ pub fn check_unit(
                 check_parameter_use(db, workspace, context, node, &mut out);
             }
             "annotation_block" => {
-                for annotation in annotation_uses(db, workspace, context, node) {
-                    if annotation.is_standard("thumbnail")
-                        && let Some(argument) = annotation.argument("name")
-                        && let (Some(ConstValue::String(path)), Some(range)) =
-                            (&argument.value, &argument.range)
-                    {
-                        references.push(Reference {
-                            kind: ResourceKind::Thumbnail,
-                            path: path.clone(),
-                            range: range.clone(),
-                        });
-                    }
-                }
+                references.extend(thumbnail_references(db, workspace, context, node));
             }
             _ => check_type_use(db, workspace, context, node, &mut out),
         }
@@ -147,8 +135,35 @@ pub fn check_unit(
     out
 }
 
+/// `anno::thumbnail("m.png")` in an annotation block.
+fn thumbnail_references(
+    db: &dyn Db,
+    workspace: Workspace,
+    context: SyntaxContext<'_>,
+    block: Node,
+) -> Vec<Reference> {
+    annotation_uses(db, workspace, context, block)
+        .into_iter()
+        .filter(|annotation| annotation.is_standard("thumbnail"))
+        .filter_map(|annotation| {
+            let argument = annotation.argument("name")?;
+            let (Some(ConstValue::String(path)), Some(range)) = (&argument.value, &argument.range)
+            else {
+                return None;
+            };
+            Some(Reference {
+                kind: ResourceKind::Thumbnail,
+                path: path.clone(),
+                range: range.clone(),
+            })
+        })
+        .collect()
+}
+
 /// The resource paths of a file that resolve to a file (not tilesets):
-/// the literal's range, the search root and the canonical path.
+/// the literal's range, the search root and the canonical path. These are
+/// every file whose contents the resource checks read, so a host that
+/// lists resources by name hands over the heads of these alone.
 pub fn resolved_paths(
     db: &dyn Db,
     workspace: Workspace,
@@ -157,16 +172,24 @@ pub fn resolved_paths(
 ) -> Vec<(Range<usize>, usize, String)> {
     let mut nodes = Vec::new();
     crate::syntax::preorder(tree, |node| {
-        if matches!(node.kind(), "call_expression" | "parameter") {
+        if matches!(
+            node.kind(),
+            "call_expression" | "parameter" | "annotation_block"
+        ) {
             nodes.push(node);
         }
         !node.is_error()
     });
     let references: Vec<Reference> = nodes
         .into_iter()
-        .filter_map(|node| match node.kind() {
-            "call_expression" => constructor_path(db, workspace, context, node),
-            _ => parameter_default_path(db, workspace, context, node),
+        .flat_map(|node| match node.kind() {
+            "call_expression" => constructor_path(db, workspace, context, node)
+                .into_iter()
+                .collect(),
+            "parameter" => parameter_default_path(db, workspace, context, node)
+                .into_iter()
+                .collect(),
+            _ => thumbnail_references(db, workspace, context, node),
         })
         .collect();
     let listing = ResourceListing {
