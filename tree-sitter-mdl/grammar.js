@@ -134,9 +134,9 @@ export default grammar({
 
   // Scanned in `src/scanner.c`: comments, line and block alike (block
   // comments nest, as in NVIDIA's compiler, and an unterminated one runs
-  // to the end), and the text of string literals, where `//` and `/*` are
-  // no comments. The sentinel is valid only during error recovery.
-  externals: ($) => [$.comment, $._string_content, $._error_sentinel],
+  // to the end), and the text and end of string literals, where `//` and
+  // `/*` are no comments. The sentinel is valid only during error recovery.
+  externals: ($) => [$.comment, $._string_content, $._string_end, $._error_sentinel],
 
   reserved: {
     global: (_) => [...BUILTIN_TYPES, ...KEYWORDS_1_4, ...FUTURE_RESERVED, ...SDK_RESERVED],
@@ -730,7 +730,10 @@ export default grammar({
       seq(
         '"',
         repeat(choice(alias($._string_content, $.string_content), $.escape_sequence)),
-        token.immediate('"'),
+        // The closing quote, or nothing at the end of the line: a string
+        // never closed is one string to its line's end, which the
+        // analysis reports at its opening quote.
+        $._string_end,
       ),
 
     escape_sequence: (_) =>

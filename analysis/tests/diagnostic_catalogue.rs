@@ -142,8 +142,8 @@ fn marks_of(example: &str, entry_code: &str) -> Vec<Mark> {
 }
 
 /// Every example of `docs/diagnostics.md` whose lines carry marks
-/// (`// error[code]`, `// warning at `x``) gives those diagnostics on
-/// those lines. An example is a fixture (`tests/common/fixture.rs`): one
+/// (`// error[code]`, `// warning at `x``, or `^ error[code]` under the
+/// line) gives those diagnostics there. An example is a fixture (`tests/common/fixture.rs`): one
 /// module, or several files after `//- PATH` headers.
 #[test]
 fn the_examples_of_the_catalogue_give_the_diagnostics_they_mark() {
@@ -171,6 +171,21 @@ fn the_examples_of_the_catalogue_give_the_diagnostics_they_mark() {
             let Some(id) = ids[index] else { continue };
             let diagnostics = host.diagnostics(id);
             let line_of = |offset: usize| text[..offset].matches('\n').count();
+            // Marks under the line, as in the fixtures of the tests.
+            for mark in fixture.marks.iter().filter(|mark| mark.file == index) {
+                checked += 1;
+                let found = diagnostics.iter().any(|d| {
+                    d.code == mark.code
+                        && common::fixture::SeverityName::of(d.severity) == mark.severity
+                        && d.range.start == mark.range.start
+                });
+                if !found {
+                    failures.push(format!(
+                        "`{entry}`: {path} expects {:?}[{}] at byte {}\n{example}",
+                        mark.severity, mark.code, mark.range.start
+                    ));
+                }
+            }
             for mark in marks_of(text, &entry) {
                 let found = diagnostics.iter().any(|d| {
                     d.code == mark.code

@@ -726,3 +726,14 @@ fn a_file_with_an_unterminated_comment_is_not_formatted_section_5_2() {
     assert_eq!((error.line, error.column), (3, 1));
     assert!(error.message.contains("never closed"), "{}", error.message);
 }
+
+#[test]
+fn a_chain_of_a_hundred_thousand_terms_formats_in_one_pass() {
+    // The indentation of each token once walked every enclosing node: a
+    // left-deep chain made that quadratic (28 s). The result is checked;
+    // the time is the benchmarks' to measure.
+    let terms: Vec<String> = (0..100_000).map(|i| format!("{i}.0")).collect();
+    let text = format!("mdl 1.4;\nexport float f() {{\n    return {};\n}}\n", terms.join(" +\n        "));
+    let formatted = fmt(&text);
+    assert_eq!(formatted, text);
+}

@@ -12,7 +12,7 @@
 #define SYMBOL_COUNT 328
 #define ALIAS_COUNT 1
 #define TOKEN_COUNT 228
-#define EXTERNAL_TOKEN_COUNT 3
+#define EXTERNAL_TOKEN_COUNT 4
 #define FIELD_COUNT 34
 #define MAX_ALIAS_SEQUENCE_LENGTH 12
 #define MAX_RESERVED_WORD_SET_SIZE 161
@@ -241,11 +241,11 @@ enum ts_symbol_identifiers {
   sym_integer_literal = 219,
   sym_float_literal = 220,
   anon_sym_DQUOTE = 221,
-  anon_sym_DQUOTE2 = 222,
-  sym_escape_sequence = 223,
-  sym_unicode_identifier = 224,
-  sym_comment = 225,
-  sym__string_content = 226,
+  sym_escape_sequence = 222,
+  sym_unicode_identifier = 223,
+  sym_comment = 224,
+  sym__string_content = 225,
+  sym__string_end = 226,
   sym__error_sentinel = 227,
   sym_source_file = 228,
   sym__top_level_item = 229,
@@ -573,11 +573,11 @@ static const char * const ts_symbol_names[] = {
   [sym_integer_literal] = "integer_literal",
   [sym_float_literal] = "float_literal",
   [anon_sym_DQUOTE] = "\"",
-  [anon_sym_DQUOTE2] = "\"",
   [sym_escape_sequence] = "escape_sequence",
   [sym_unicode_identifier] = "unicode_identifier",
   [sym_comment] = "comment",
   [sym__string_content] = "string_content",
+  [sym__string_end] = "_string_end",
   [sym__error_sentinel] = "_error_sentinel",
   [sym_source_file] = "source_file",
   [sym__top_level_item] = "_top_level_item",
@@ -905,11 +905,11 @@ static const TSSymbol ts_symbol_map[] = {
   [sym_integer_literal] = sym_integer_literal,
   [sym_float_literal] = sym_float_literal,
   [anon_sym_DQUOTE] = anon_sym_DQUOTE,
-  [anon_sym_DQUOTE2] = anon_sym_DQUOTE,
   [sym_escape_sequence] = sym_escape_sequence,
   [sym_unicode_identifier] = sym_unicode_identifier,
   [sym_comment] = sym_comment,
   [sym__string_content] = sym__string_content,
+  [sym__string_end] = sym__string_end,
   [sym__error_sentinel] = sym__error_sentinel,
   [sym_source_file] = sym_source_file,
   [sym__top_level_item] = sym__top_level_item,
@@ -1903,10 +1903,6 @@ static const TSSymbolMetadata ts_symbol_metadata[] = {
     .visible = true,
     .named = false,
   },
-  [anon_sym_DQUOTE2] = {
-    .visible = true,
-    .named = false,
-  },
   [sym_escape_sequence] = {
     .visible = true,
     .named = true,
@@ -1921,6 +1917,10 @@ static const TSSymbolMetadata ts_symbol_metadata[] = {
   },
   [sym__string_content] = {
     .visible = true,
+    .named = true,
+  },
+  [sym__string_end] = {
+    .visible = false,
     .named = true,
   },
   [sym__error_sentinel] = {
@@ -4434,234 +4434,204 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
   eof = lexer->eof(lexer);
   switch (state) {
     case 0:
-      if (eof) ADVANCE(33);
+      if (eof) ADVANCE(32);
       ADVANCE_MAP(
-        '!', 62,
-        '"', 112,
-        '%', 91,
-        '&', 77,
-        '\'', 16,
-        '(', 44,
-        ')', 45,
-        '*', 40,
-        '+', 69,
-        ',', 35,
-        '-', 66,
-        '.', 58,
-        '/', 89,
-        '0', 105,
-        ':', 56,
-        ';', 34,
-        '<', 51,
-        '=', 41,
-        '>', 53,
-        '?', 92,
-        '[', 48,
-        '\\', 15,
-        ']', 49,
-        '^', 75,
-        '{', 42,
-        '|', 72,
-        '}', 43,
-        '~', 63,
+        '!', 61,
+        '"', 110,
+        '%', 90,
+        '&', 76,
+        '\'', 15,
+        '(', 43,
+        ')', 44,
+        '*', 39,
+        '+', 68,
+        ',', 34,
+        '-', 65,
+        '.', 57,
+        '/', 88,
+        '0', 104,
+        ':', 55,
+        ';', 33,
+        '<', 50,
+        '=', 40,
+        '>', 52,
+        '?', 91,
+        '[', 47,
+        '\\', 14,
+        ']', 48,
+        '^', 74,
+        '{', 41,
+        '|', 71,
+        '}', 42,
+        '~', 62,
       );
       if (('\t' <= lookahead && lookahead <= '\r') ||
-          lookahead == ' ') SKIP(32);
-      if (('1' <= lookahead && lookahead <= '9')) ADVANCE(106);
+          lookahead == ' ') SKIP(31);
+      if (('1' <= lookahead && lookahead <= '9')) ADVANCE(105);
       if (('A' <= lookahead && lookahead <= '_') ||
-          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(117);
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(115);
       END_STATE();
     case 1:
       ADVANCE_MAP(
-        '!', 62,
-        '%', 90,
-        '&', 76,
-        '\'', 16,
-        '*', 39,
-        '+', 67,
-        ',', 35,
-        '-', 64,
-        '/', 88,
-        ':', 9,
-        '<', 52,
-        '=', 14,
-        '>', 54,
-        '?', 92,
-        '[', 18,
-        ']', 17,
-        '^', 74,
-        '|', 73,
-        '~', 63,
+        '!', 61,
+        '%', 89,
+        '&', 75,
+        '\'', 15,
+        '*', 38,
+        '+', 66,
+        ',', 34,
+        '-', 63,
+        '/', 87,
+        ':', 8,
+        '<', 51,
+        '=', 13,
+        '>', 53,
+        '?', 91,
+        '[', 17,
+        ']', 16,
+        '^', 73,
+        '|', 72,
+        '~', 62,
       );
       if (('\t' <= lookahead && lookahead <= '\r') ||
           lookahead == ' ') SKIP(1);
       if (('A' <= lookahead && lookahead <= 'Z') ||
           lookahead == '_' ||
-          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(117);
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(115);
       END_STATE();
     case 2:
       ADVANCE_MAP(
-        '!', 61,
-        '"', 111,
-        '\'', 16,
-        '(', 44,
-        ')', 45,
-        '+', 68,
-        ',', 35,
-        '-', 65,
-        '.', 8,
-        '0', 105,
-        ':', 9,
-        ';', 34,
-        '<', 50,
-        ']', 49,
-        '{', 42,
-        '}', 43,
-        '~', 63,
+        '!', 60,
+        '"', 110,
+        '\'', 15,
+        '(', 43,
+        ')', 44,
+        '+', 67,
+        ',', 34,
+        '-', 64,
+        '.', 7,
+        '0', 104,
+        ':', 8,
+        ';', 33,
+        '<', 49,
+        ']', 48,
+        '{', 41,
+        '}', 42,
+        '~', 62,
       );
       if (('\t' <= lookahead && lookahead <= '\r') ||
           lookahead == ' ') SKIP(2);
-      if (('1' <= lookahead && lookahead <= '9')) ADVANCE(106);
+      if (('1' <= lookahead && lookahead <= '9')) ADVANCE(105);
       if (('A' <= lookahead && lookahead <= 'Z') ||
           lookahead == '_' ||
-          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(117);
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(115);
       END_STATE();
     case 3:
       ADVANCE_MAP(
-        '!', 13,
-        '"', 112,
-        '%', 91,
-        '&', 77,
-        '(', 44,
-        ')', 45,
-        '*', 40,
-        '+', 69,
-        ',', 35,
-        '-', 66,
-        '.', 57,
-        '/', 89,
-        ':', 56,
-        ';', 34,
-        '<', 51,
-        '=', 41,
-        '>', 53,
-        '?', 92,
-        '[', 48,
-        '\\', 15,
-        ']', 49,
-        '^', 75,
-        '{', 42,
-        '|', 72,
-        '}', 43,
+        '!', 12,
+        '"', 110,
+        '%', 90,
+        '&', 76,
+        '(', 43,
+        ')', 44,
+        '*', 39,
+        '+', 68,
+        ',', 34,
+        '-', 65,
+        '.', 56,
+        '/', 88,
+        ':', 54,
+        ';', 33,
+        '<', 50,
+        '=', 40,
+        '>', 52,
+        '?', 91,
+        '[', 47,
+        ']', 48,
+        '^', 74,
+        '{', 41,
+        '|', 71,
+        '}', 42,
       );
       if (('\t' <= lookahead && lookahead <= '\r') ||
-          lookahead == ' ') SKIP(5);
-      if (('A' <= lookahead && lookahead <= '_') ||
-          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(117);
+          lookahead == ' ') SKIP(3);
+      if (('A' <= lookahead && lookahead <= 'Z') ||
+          lookahead == '_' ||
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(115);
       END_STATE();
     case 4:
       ADVANCE_MAP(
-        '!', 13,
-        '"', 111,
-        '%', 91,
-        '&', 77,
-        '(', 44,
-        ')', 45,
-        '*', 40,
-        '+', 69,
-        ',', 35,
-        '-', 66,
-        '.', 57,
-        '/', 89,
+        '!', 12,
+        '%', 90,
+        '&', 76,
+        '(', 43,
+        ')', 44,
+        '*', 39,
+        '+', 68,
+        ',', 34,
+        '-', 65,
+        '.', 56,
+        '/', 88,
         ':', 55,
-        ';', 34,
-        '<', 51,
-        '=', 41,
-        '>', 53,
-        '?', 92,
-        '[', 48,
-        ']', 49,
-        '^', 75,
-        '{', 42,
-        '|', 72,
-        '}', 43,
+        ';', 33,
+        '<', 50,
+        '=', 40,
+        '>', 52,
+        '?', 91,
+        '[', 47,
+        ']', 48,
+        '^', 74,
+        '{', 41,
+        '|', 71,
+        '}', 42,
       );
       if (('\t' <= lookahead && lookahead <= '\r') ||
           lookahead == ' ') SKIP(4);
       if (('A' <= lookahead && lookahead <= 'Z') ||
           lookahead == '_' ||
-          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(117);
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(115);
       END_STATE();
     case 5:
       ADVANCE_MAP(
-        '!', 13,
-        '%', 91,
-        '&', 77,
-        '(', 44,
-        ')', 45,
-        '*', 40,
-        '+', 69,
-        ',', 35,
-        '-', 66,
-        '.', 57,
-        '/', 89,
-        ':', 56,
-        ';', 34,
-        '<', 51,
-        '=', 41,
-        '>', 53,
-        '?', 92,
-        '[', 48,
-        ']', 49,
-        '^', 75,
-        '{', 42,
-        '|', 72,
-        '}', 43,
+        '!', 12,
+        '%', 90,
+        '&', 76,
+        '(', 43,
+        ')', 44,
+        '*', 39,
+        '+', 68,
+        ',', 34,
+        '-', 65,
+        '.', 56,
+        '/', 88,
+        ':', 54,
+        ';', 33,
+        '<', 50,
+        '=', 40,
+        '>', 52,
+        '?', 91,
+        '[', 47,
+        ']', 16,
+        '^', 74,
+        '|', 71,
+        '}', 42,
       );
       if (('\t' <= lookahead && lookahead <= '\r') ||
           lookahead == ' ') SKIP(5);
-      if (('A' <= lookahead && lookahead <= 'Z') ||
-          lookahead == '_' ||
-          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(117);
       END_STATE();
     case 6:
-      ADVANCE_MAP(
-        '!', 13,
-        '%', 91,
-        '&', 77,
-        '(', 44,
-        ')', 45,
-        '*', 40,
-        '+', 69,
-        ',', 35,
-        '-', 66,
-        '.', 57,
-        '/', 89,
-        ':', 55,
-        ';', 34,
-        '<', 51,
-        '=', 41,
-        '>', 53,
-        '?', 92,
-        '[', 48,
-        ']', 17,
-        '^', 75,
-        '|', 72,
-        '}', 43,
-      );
-      if (('\t' <= lookahead && lookahead <= '\r') ||
-          lookahead == ' ') SKIP(6);
+      if (lookahead == '\'') ADVANCE(116);
+      if (lookahead == '\\') ADVANCE(30);
+      if (lookahead != 0 &&
+          lookahead != '\n') ADVANCE(6);
       END_STATE();
     case 7:
-      if (lookahead == '\'') ADVANCE(118);
-      if (lookahead == '\\') ADVANCE(31);
-      if (lookahead != 0 &&
-          lookahead != '\n') ADVANCE(7);
+      if (lookahead == '.') ADVANCE(11);
+      if (lookahead == ':') ADVANCE(9);
+      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(108);
       END_STATE();
     case 8:
-      if (lookahead == '.') ADVANCE(12);
-      if (lookahead == ':') ADVANCE(10);
-      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(109);
+      if (lookahead == ':') ADVANCE(35);
       END_STATE();
     case 9:
       if (lookahead == ':') ADVANCE(36);
@@ -4670,64 +4640,66 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
       if (lookahead == ':') ADVANCE(37);
       END_STATE();
     case 11:
-      if (lookahead == ':') ADVANCE(38);
+      if (lookahead == ':') ADVANCE(10);
       END_STATE();
     case 12:
-      if (lookahead == ':') ADVANCE(11);
-      END_STATE();
-    case 13:
-      if (lookahead == '=') ADVANCE(79);
-      END_STATE();
-    case 14:
       if (lookahead == '=') ADVANCE(78);
       END_STATE();
-    case 15:
-      if (lookahead == 'U') ADVANCE(30);
-      if (lookahead == 'u') ADVANCE(26);
-      if (lookahead == 'x') ADVANCE(23);
-      if (('0' <= lookahead && lookahead <= '7')) ADVANCE(115);
-      if (lookahead != 0 &&
-          lookahead != '\n') ADVANCE(113);
+    case 13:
+      if (lookahead == '=') ADVANCE(77);
       END_STATE();
-    case 16:
-      if (lookahead == '\\') ADVANCE(31);
+    case 14:
+      if (lookahead == 'U') ADVANCE(29);
+      if (lookahead == 'u') ADVANCE(25);
+      if (lookahead == 'x') ADVANCE(22);
+      if (('0' <= lookahead && lookahead <= '7')) ADVANCE(113);
+      if (lookahead != 0 &&
+          lookahead != '\n') ADVANCE(111);
+      END_STATE();
+    case 15:
+      if (lookahead == '\\') ADVANCE(30);
       if (lookahead != 0 &&
           lookahead != '\n' &&
-          lookahead != '\'') ADVANCE(7);
+          lookahead != '\'') ADVANCE(6);
+      END_STATE();
+    case 16:
+      if (lookahead == ']') ADVANCE(46);
       END_STATE();
     case 17:
-      if (lookahead == ']') ADVANCE(47);
+      if (lookahead == ']') ADVANCE(103);
       END_STATE();
     case 18:
-      if (lookahead == ']') ADVANCE(104);
+      if (lookahead == '+' ||
+          lookahead == '-') ADVANCE(19);
+      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(109);
       END_STATE();
     case 19:
-      if (lookahead == '+' ||
-          lookahead == '-') ADVANCE(20);
-      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(110);
+      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(109);
       END_STATE();
     case 20:
-      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(110);
+      if (('0' <= lookahead && lookahead <= '9') ||
+          ('A' <= lookahead && lookahead <= 'F') ||
+          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(111);
       END_STATE();
     case 21:
       if (('0' <= lookahead && lookahead <= '9') ||
           ('A' <= lookahead && lookahead <= 'F') ||
-          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(113);
+          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(106);
       END_STATE();
     case 22:
       if (('0' <= lookahead && lookahead <= '9') ||
           ('A' <= lookahead && lookahead <= 'F') ||
-          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(107);
+          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(114);
       END_STATE();
     case 23:
       if (('0' <= lookahead && lookahead <= '9') ||
           ('A' <= lookahead && lookahead <= 'F') ||
-          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(116);
+          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(20);
       END_STATE();
     case 24:
       if (('0' <= lookahead && lookahead <= '9') ||
           ('A' <= lookahead && lookahead <= 'F') ||
-          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(21);
+          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(23);
       END_STATE();
     case 25:
       if (('0' <= lookahead && lookahead <= '9') ||
@@ -4755,376 +4727,368 @@ static bool ts_lex(TSLexer *lexer, TSStateId state) {
           ('a' <= lookahead && lookahead <= 'f')) ADVANCE(28);
       END_STATE();
     case 30:
-      if (('0' <= lookahead && lookahead <= '9') ||
-          ('A' <= lookahead && lookahead <= 'F') ||
-          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(29);
+      if (lookahead != 0 &&
+          lookahead != '\n') ADVANCE(6);
       END_STATE();
     case 31:
-      if (lookahead != 0 &&
-          lookahead != '\n') ADVANCE(7);
-      END_STATE();
-    case 32:
-      if (eof) ADVANCE(33);
+      if (eof) ADVANCE(32);
       ADVANCE_MAP(
-        '!', 62,
-        '"', 111,
-        '%', 91,
-        '&', 77,
-        '\'', 16,
-        '(', 44,
-        ')', 45,
-        '*', 40,
-        '+', 69,
-        ',', 35,
-        '-', 66,
-        '.', 58,
-        '/', 89,
-        '0', 105,
-        ':', 56,
-        ';', 34,
-        '<', 51,
-        '=', 41,
-        '>', 53,
-        '?', 92,
-        '[', 48,
-        ']', 49,
-        '^', 75,
-        '{', 42,
-        '|', 72,
-        '}', 43,
-        '~', 63,
+        '!', 61,
+        '"', 110,
+        '%', 90,
+        '&', 76,
+        '\'', 15,
+        '(', 43,
+        ')', 44,
+        '*', 39,
+        '+', 68,
+        ',', 34,
+        '-', 65,
+        '.', 57,
+        '/', 88,
+        '0', 104,
+        ':', 55,
+        ';', 33,
+        '<', 50,
+        '=', 40,
+        '>', 52,
+        '?', 91,
+        '[', 47,
+        ']', 48,
+        '^', 74,
+        '{', 41,
+        '|', 71,
+        '}', 42,
+        '~', 62,
       );
       if (('\t' <= lookahead && lookahead <= '\r') ||
-          lookahead == ' ') SKIP(32);
-      if (('1' <= lookahead && lookahead <= '9')) ADVANCE(106);
+          lookahead == ' ') SKIP(31);
+      if (('1' <= lookahead && lookahead <= '9')) ADVANCE(105);
       if (('A' <= lookahead && lookahead <= 'Z') ||
           lookahead == '_' ||
-          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(117);
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(115);
       END_STATE();
-    case 33:
+    case 32:
       ACCEPT_TOKEN(ts_builtin_sym_end);
       END_STATE();
-    case 34:
+    case 33:
       ACCEPT_TOKEN(anon_sym_SEMI);
       END_STATE();
-    case 35:
+    case 34:
       ACCEPT_TOKEN(anon_sym_COMMA);
       END_STATE();
-    case 36:
+    case 35:
       ACCEPT_TOKEN(anon_sym_COLON_COLON);
       END_STATE();
-    case 37:
+    case 36:
       ACCEPT_TOKEN(anon_sym_DOT_COLON_COLON);
       END_STATE();
-    case 38:
+    case 37:
       ACCEPT_TOKEN(anon_sym_DOT_DOT_COLON_COLON);
+      END_STATE();
+    case 38:
+      ACCEPT_TOKEN(anon_sym_STAR);
       END_STATE();
     case 39:
       ACCEPT_TOKEN(anon_sym_STAR);
+      if (lookahead == '=') ADVANCE(92);
       END_STATE();
     case 40:
-      ACCEPT_TOKEN(anon_sym_STAR);
-      if (lookahead == '=') ADVANCE(93);
+      ACCEPT_TOKEN(anon_sym_EQ);
+      if (lookahead == '=') ADVANCE(77);
       END_STATE();
     case 41:
-      ACCEPT_TOKEN(anon_sym_EQ);
-      if (lookahead == '=') ADVANCE(78);
-      END_STATE();
-    case 42:
       ACCEPT_TOKEN(anon_sym_LBRACE);
       END_STATE();
-    case 43:
+    case 42:
       ACCEPT_TOKEN(anon_sym_RBRACE);
       END_STATE();
-    case 44:
+    case 43:
       ACCEPT_TOKEN(anon_sym_LPAREN);
       END_STATE();
-    case 45:
+    case 44:
       ACCEPT_TOKEN(anon_sym_RPAREN);
       END_STATE();
-    case 46:
+    case 45:
       ACCEPT_TOKEN(anon_sym_LBRACK_LBRACK);
       END_STATE();
-    case 47:
+    case 46:
       ACCEPT_TOKEN(anon_sym_RBRACK_RBRACK);
       END_STATE();
-    case 48:
+    case 47:
       ACCEPT_TOKEN(anon_sym_LBRACK);
-      if (lookahead == '[') ADVANCE(46);
+      if (lookahead == '[') ADVANCE(45);
+      END_STATE();
+    case 48:
+      ACCEPT_TOKEN(anon_sym_RBRACK);
       END_STATE();
     case 49:
-      ACCEPT_TOKEN(anon_sym_RBRACK);
+      ACCEPT_TOKEN(anon_sym_LT);
       END_STATE();
     case 50:
       ACCEPT_TOKEN(anon_sym_LT);
+      if (lookahead == '<') ADVANCE(82);
+      if (lookahead == '=') ADVANCE(79);
       END_STATE();
     case 51:
       ACCEPT_TOKEN(anon_sym_LT);
-      if (lookahead == '<') ADVANCE(83);
-      if (lookahead == '=') ADVANCE(80);
+      if (lookahead == '<') ADVANCE(81);
+      if (lookahead == '=') ADVANCE(79);
       END_STATE();
     case 52:
-      ACCEPT_TOKEN(anon_sym_LT);
-      if (lookahead == '<') ADVANCE(82);
+      ACCEPT_TOKEN(anon_sym_GT);
       if (lookahead == '=') ADVANCE(80);
+      if (lookahead == '>') ADVANCE(83);
       END_STATE();
     case 53:
       ACCEPT_TOKEN(anon_sym_GT);
-      if (lookahead == '=') ADVANCE(81);
+      if (lookahead == '=') ADVANCE(80);
       if (lookahead == '>') ADVANCE(84);
       END_STATE();
     case 54:
-      ACCEPT_TOKEN(anon_sym_GT);
-      if (lookahead == '=') ADVANCE(81);
-      if (lookahead == '>') ADVANCE(85);
+      ACCEPT_TOKEN(anon_sym_COLON);
       END_STATE();
     case 55:
       ACCEPT_TOKEN(anon_sym_COLON);
+      if (lookahead == ':') ADVANCE(35);
       END_STATE();
     case 56:
-      ACCEPT_TOKEN(anon_sym_COLON);
-      if (lookahead == ':') ADVANCE(36);
+      ACCEPT_TOKEN(anon_sym_DOT);
       END_STATE();
     case 57:
       ACCEPT_TOKEN(anon_sym_DOT);
+      if (lookahead == '.') ADVANCE(11);
+      if (lookahead == ':') ADVANCE(9);
+      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(108);
       END_STATE();
     case 58:
-      ACCEPT_TOKEN(anon_sym_DOT);
-      if (lookahead == '.') ADVANCE(12);
-      if (lookahead == ':') ADVANCE(10);
-      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(109);
-      END_STATE();
-    case 59:
       ACCEPT_TOKEN(anon_sym_PLUS_PLUS);
       END_STATE();
-    case 60:
+    case 59:
       ACCEPT_TOKEN(anon_sym_DASH_DASH);
+      END_STATE();
+    case 60:
+      ACCEPT_TOKEN(anon_sym_BANG);
       END_STATE();
     case 61:
       ACCEPT_TOKEN(anon_sym_BANG);
+      if (lookahead == '=') ADVANCE(78);
       END_STATE();
     case 62:
-      ACCEPT_TOKEN(anon_sym_BANG);
-      if (lookahead == '=') ADVANCE(79);
+      ACCEPT_TOKEN(anon_sym_TILDE);
       END_STATE();
     case 63:
-      ACCEPT_TOKEN(anon_sym_TILDE);
+      ACCEPT_TOKEN(anon_sym_DASH);
       END_STATE();
     case 64:
       ACCEPT_TOKEN(anon_sym_DASH);
+      if (lookahead == '-') ADVANCE(59);
       END_STATE();
     case 65:
       ACCEPT_TOKEN(anon_sym_DASH);
-      if (lookahead == '-') ADVANCE(60);
+      if (lookahead == '-') ADVANCE(59);
+      if (lookahead == '=') ADVANCE(96);
       END_STATE();
     case 66:
-      ACCEPT_TOKEN(anon_sym_DASH);
-      if (lookahead == '-') ADVANCE(60);
-      if (lookahead == '=') ADVANCE(97);
+      ACCEPT_TOKEN(anon_sym_PLUS);
       END_STATE();
     case 67:
       ACCEPT_TOKEN(anon_sym_PLUS);
+      if (lookahead == '+') ADVANCE(58);
       END_STATE();
     case 68:
       ACCEPT_TOKEN(anon_sym_PLUS);
-      if (lookahead == '+') ADVANCE(59);
+      if (lookahead == '+') ADVANCE(58);
+      if (lookahead == '=') ADVANCE(95);
       END_STATE();
     case 69:
-      ACCEPT_TOKEN(anon_sym_PLUS);
-      if (lookahead == '+') ADVANCE(59);
-      if (lookahead == '=') ADVANCE(96);
-      END_STATE();
-    case 70:
       ACCEPT_TOKEN(anon_sym_PIPE_PIPE);
       END_STATE();
-    case 71:
+    case 70:
       ACCEPT_TOKEN(anon_sym_AMP_AMP);
+      END_STATE();
+    case 71:
+      ACCEPT_TOKEN(anon_sym_PIPE);
+      if (lookahead == '=') ADVANCE(102);
+      if (lookahead == '|') ADVANCE(69);
       END_STATE();
     case 72:
       ACCEPT_TOKEN(anon_sym_PIPE);
-      if (lookahead == '=') ADVANCE(103);
-      if (lookahead == '|') ADVANCE(70);
+      if (lookahead == '|') ADVANCE(69);
       END_STATE();
     case 73:
-      ACCEPT_TOKEN(anon_sym_PIPE);
-      if (lookahead == '|') ADVANCE(70);
+      ACCEPT_TOKEN(anon_sym_CARET);
       END_STATE();
     case 74:
       ACCEPT_TOKEN(anon_sym_CARET);
+      if (lookahead == '=') ADVANCE(101);
       END_STATE();
     case 75:
-      ACCEPT_TOKEN(anon_sym_CARET);
-      if (lookahead == '=') ADVANCE(102);
+      ACCEPT_TOKEN(anon_sym_AMP);
+      if (lookahead == '&') ADVANCE(70);
       END_STATE();
     case 76:
       ACCEPT_TOKEN(anon_sym_AMP);
-      if (lookahead == '&') ADVANCE(71);
+      if (lookahead == '&') ADVANCE(70);
+      if (lookahead == '=') ADVANCE(100);
       END_STATE();
     case 77:
-      ACCEPT_TOKEN(anon_sym_AMP);
-      if (lookahead == '&') ADVANCE(71);
-      if (lookahead == '=') ADVANCE(101);
-      END_STATE();
-    case 78:
       ACCEPT_TOKEN(anon_sym_EQ_EQ);
       END_STATE();
-    case 79:
+    case 78:
       ACCEPT_TOKEN(anon_sym_BANG_EQ);
       END_STATE();
-    case 80:
+    case 79:
       ACCEPT_TOKEN(anon_sym_LT_EQ);
       END_STATE();
-    case 81:
+    case 80:
       ACCEPT_TOKEN(anon_sym_GT_EQ);
+      END_STATE();
+    case 81:
+      ACCEPT_TOKEN(anon_sym_LT_LT);
       END_STATE();
     case 82:
       ACCEPT_TOKEN(anon_sym_LT_LT);
+      if (lookahead == '=') ADVANCE(97);
       END_STATE();
     case 83:
-      ACCEPT_TOKEN(anon_sym_LT_LT);
+      ACCEPT_TOKEN(anon_sym_GT_GT);
       if (lookahead == '=') ADVANCE(98);
+      if (lookahead == '>') ADVANCE(86);
       END_STATE();
     case 84:
       ACCEPT_TOKEN(anon_sym_GT_GT);
-      if (lookahead == '=') ADVANCE(99);
-      if (lookahead == '>') ADVANCE(87);
+      if (lookahead == '>') ADVANCE(85);
       END_STATE();
     case 85:
-      ACCEPT_TOKEN(anon_sym_GT_GT);
-      if (lookahead == '>') ADVANCE(86);
+      ACCEPT_TOKEN(anon_sym_GT_GT_GT);
       END_STATE();
     case 86:
       ACCEPT_TOKEN(anon_sym_GT_GT_GT);
+      if (lookahead == '=') ADVANCE(99);
       END_STATE();
     case 87:
-      ACCEPT_TOKEN(anon_sym_GT_GT_GT);
-      if (lookahead == '=') ADVANCE(100);
+      ACCEPT_TOKEN(anon_sym_SLASH);
       END_STATE();
     case 88:
       ACCEPT_TOKEN(anon_sym_SLASH);
+      if (lookahead == '=') ADVANCE(93);
       END_STATE();
     case 89:
-      ACCEPT_TOKEN(anon_sym_SLASH);
-      if (lookahead == '=') ADVANCE(94);
+      ACCEPT_TOKEN(anon_sym_PERCENT);
       END_STATE();
     case 90:
       ACCEPT_TOKEN(anon_sym_PERCENT);
+      if (lookahead == '=') ADVANCE(94);
       END_STATE();
     case 91:
-      ACCEPT_TOKEN(anon_sym_PERCENT);
-      if (lookahead == '=') ADVANCE(95);
-      END_STATE();
-    case 92:
       ACCEPT_TOKEN(anon_sym_QMARK);
       END_STATE();
-    case 93:
+    case 92:
       ACCEPT_TOKEN(anon_sym_STAR_EQ);
       END_STATE();
-    case 94:
+    case 93:
       ACCEPT_TOKEN(anon_sym_SLASH_EQ);
       END_STATE();
-    case 95:
+    case 94:
       ACCEPT_TOKEN(anon_sym_PERCENT_EQ);
       END_STATE();
-    case 96:
+    case 95:
       ACCEPT_TOKEN(anon_sym_PLUS_EQ);
       END_STATE();
-    case 97:
+    case 96:
       ACCEPT_TOKEN(anon_sym_DASH_EQ);
       END_STATE();
-    case 98:
+    case 97:
       ACCEPT_TOKEN(anon_sym_LT_LT_EQ);
       END_STATE();
-    case 99:
+    case 98:
       ACCEPT_TOKEN(anon_sym_GT_GT_EQ);
       END_STATE();
-    case 100:
+    case 99:
       ACCEPT_TOKEN(anon_sym_GT_GT_GT_EQ);
       END_STATE();
-    case 101:
+    case 100:
       ACCEPT_TOKEN(anon_sym_AMP_EQ);
       END_STATE();
-    case 102:
+    case 101:
       ACCEPT_TOKEN(anon_sym_CARET_EQ);
       END_STATE();
-    case 103:
+    case 102:
       ACCEPT_TOKEN(anon_sym_PIPE_EQ);
       END_STATE();
-    case 104:
+    case 103:
       ACCEPT_TOKEN(anon_sym_LBRACK_RBRACK);
+      END_STATE();
+    case 104:
+      ACCEPT_TOKEN(sym_integer_literal);
+      if (lookahead == '.') ADVANCE(108);
+      if (lookahead == 'E' ||
+          lookahead == 'e') ADVANCE(18);
+      if (lookahead == 'X' ||
+          lookahead == 'x') ADVANCE(21);
+      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(105);
       END_STATE();
     case 105:
       ACCEPT_TOKEN(sym_integer_literal);
-      if (lookahead == '.') ADVANCE(109);
+      if (lookahead == '.') ADVANCE(108);
       if (lookahead == 'E' ||
-          lookahead == 'e') ADVANCE(19);
-      if (lookahead == 'X' ||
-          lookahead == 'x') ADVANCE(22);
-      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(106);
+          lookahead == 'e') ADVANCE(18);
+      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(105);
       END_STATE();
     case 106:
       ACCEPT_TOKEN(sym_integer_literal);
-      if (lookahead == '.') ADVANCE(109);
-      if (lookahead == 'E' ||
-          lookahead == 'e') ADVANCE(19);
-      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(106);
-      END_STATE();
-    case 107:
-      ACCEPT_TOKEN(sym_integer_literal);
       if (('0' <= lookahead && lookahead <= '9') ||
           ('A' <= lookahead && lookahead <= 'F') ||
-          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(107);
+          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(106);
+      END_STATE();
+    case 107:
+      ACCEPT_TOKEN(sym_float_literal);
       END_STATE();
     case 108:
       ACCEPT_TOKEN(sym_float_literal);
+      if (lookahead == 'E' ||
+          lookahead == 'e') ADVANCE(18);
+      if (('D' <= lookahead && lookahead <= 'F') ||
+          ('d' <= lookahead && lookahead <= 'f')) ADVANCE(107);
+      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(108);
       END_STATE();
     case 109:
-      ACCEPT_TOKEN(sym_float_literal);
-      if (lookahead == 'E' ||
-          lookahead == 'e') ADVANCE(19);
-      if (('D' <= lookahead && lookahead <= 'F') ||
-          ('d' <= lookahead && lookahead <= 'f')) ADVANCE(108);
-      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(109);
-      END_STATE();
-    case 110:
       ACCEPT_TOKEN(sym_float_literal);
       if (lookahead == 'D' ||
           lookahead == 'F' ||
           lookahead == 'd' ||
-          lookahead == 'f') ADVANCE(108);
-      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(110);
+          lookahead == 'f') ADVANCE(107);
+      if (('0' <= lookahead && lookahead <= '9')) ADVANCE(109);
       END_STATE();
-    case 111:
+    case 110:
       ACCEPT_TOKEN(anon_sym_DQUOTE);
       END_STATE();
+    case 111:
+      ACCEPT_TOKEN(sym_escape_sequence);
+      END_STATE();
     case 112:
-      ACCEPT_TOKEN(anon_sym_DQUOTE2);
+      ACCEPT_TOKEN(sym_escape_sequence);
+      if (('0' <= lookahead && lookahead <= '7')) ADVANCE(111);
       END_STATE();
     case 113:
       ACCEPT_TOKEN(sym_escape_sequence);
+      if (('0' <= lookahead && lookahead <= '7')) ADVANCE(112);
       END_STATE();
     case 114:
       ACCEPT_TOKEN(sym_escape_sequence);
-      if (('0' <= lookahead && lookahead <= '7')) ADVANCE(113);
-      END_STATE();
-    case 115:
-      ACCEPT_TOKEN(sym_escape_sequence);
-      if (('0' <= lookahead && lookahead <= '7')) ADVANCE(114);
-      END_STATE();
-    case 116:
-      ACCEPT_TOKEN(sym_escape_sequence);
       if (('0' <= lookahead && lookahead <= '9') ||
           ('A' <= lookahead && lookahead <= 'F') ||
-          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(116);
+          ('a' <= lookahead && lookahead <= 'f')) ADVANCE(114);
       END_STATE();
-    case 117:
+    case 115:
       ACCEPT_TOKEN(sym_identifier);
       if (('0' <= lookahead && lookahead <= '9') ||
           ('A' <= lookahead && lookahead <= 'Z') ||
           lookahead == '_' ||
-          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(117);
+          ('a' <= lookahead && lookahead <= 'z')) ADVANCE(115);
       END_STATE();
-    case 118:
+    case 116:
       ACCEPT_TOKEN(sym_unicode_identifier);
       END_STATE();
     default:
@@ -7316,13 +7280,13 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [176] = {.lex_state = 2, .external_lex_state = 2, .reserved_word_set_id = 6},
   [177] = {.lex_state = 2, .external_lex_state = 2, .reserved_word_set_id = 6},
   [178] = {.lex_state = 2, .external_lex_state = 2, .reserved_word_set_id = 1},
-  [179] = {.lex_state = 3, .external_lex_state = 2, .reserved_word_set_id = 7},
-  [180] = {.lex_state = 3, .external_lex_state = 2, .reserved_word_set_id = 7},
-  [181] = {.lex_state = 3, .external_lex_state = 2, .reserved_word_set_id = 7},
-  [182] = {.lex_state = 4, .external_lex_state = 2, .reserved_word_set_id = 7},
-  [183] = {.lex_state = 4, .external_lex_state = 2, .reserved_word_set_id = 7},
-  [184] = {.lex_state = 3, .external_lex_state = 2, .reserved_word_set_id = 1},
-  [185] = {.lex_state = 3, .external_lex_state = 2, .reserved_word_set_id = 1},
+  [179] = {.lex_state = 4, .external_lex_state = 2, .reserved_word_set_id = 7},
+  [180] = {.lex_state = 4, .external_lex_state = 2, .reserved_word_set_id = 7},
+  [181] = {.lex_state = 4, .external_lex_state = 2, .reserved_word_set_id = 7},
+  [182] = {.lex_state = 3, .external_lex_state = 2, .reserved_word_set_id = 7},
+  [183] = {.lex_state = 3, .external_lex_state = 2, .reserved_word_set_id = 7},
+  [184] = {.lex_state = 4, .external_lex_state = 2, .reserved_word_set_id = 1},
+  [185] = {.lex_state = 4, .external_lex_state = 2, .reserved_word_set_id = 1},
   [186] = {.lex_state = 0, .external_lex_state = 2, .reserved_word_set_id = 1},
   [187] = {.lex_state = 0, .external_lex_state = 2, .reserved_word_set_id = 1},
   [188] = {.lex_state = 0, .external_lex_state = 2, .reserved_word_set_id = 7},
@@ -7563,86 +7527,86 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [423] = {.lex_state = 0, .external_lex_state = 2, .reserved_word_set_id = 1},
   [424] = {.lex_state = 0, .external_lex_state = 2, .reserved_word_set_id = 1},
   [425] = {.lex_state = 0, .external_lex_state = 2, .reserved_word_set_id = 1},
-  [426] = {.lex_state = 4, .external_lex_state = 2},
-  [427] = {.lex_state = 4, .external_lex_state = 2},
-  [428] = {.lex_state = 4, .external_lex_state = 2},
-  [429] = {.lex_state = 4, .external_lex_state = 2},
-  [430] = {.lex_state = 3, .external_lex_state = 2},
-  [431] = {.lex_state = 4, .external_lex_state = 2},
-  [432] = {.lex_state = 4, .external_lex_state = 2},
-  [433] = {.lex_state = 4, .external_lex_state = 2},
-  [434] = {.lex_state = 6, .external_lex_state = 2},
-  [435] = {.lex_state = 6, .external_lex_state = 2},
-  [436] = {.lex_state = 4, .external_lex_state = 2},
-  [437] = {.lex_state = 4, .external_lex_state = 2},
-  [438] = {.lex_state = 4, .external_lex_state = 2},
-  [439] = {.lex_state = 4, .external_lex_state = 2},
-  [440] = {.lex_state = 6, .external_lex_state = 2},
-  [441] = {.lex_state = 6, .external_lex_state = 2},
-  [442] = {.lex_state = 4, .external_lex_state = 2},
-  [443] = {.lex_state = 4, .external_lex_state = 2},
-  [444] = {.lex_state = 4, .external_lex_state = 2},
-  [445] = {.lex_state = 4, .external_lex_state = 2},
-  [446] = {.lex_state = 4, .external_lex_state = 2},
-  [447] = {.lex_state = 4, .external_lex_state = 2},
-  [448] = {.lex_state = 4, .external_lex_state = 2},
-  [449] = {.lex_state = 4, .external_lex_state = 2},
-  [450] = {.lex_state = 4, .external_lex_state = 2},
-  [451] = {.lex_state = 4, .external_lex_state = 2},
-  [452] = {.lex_state = 4, .external_lex_state = 2},
-  [453] = {.lex_state = 4, .external_lex_state = 2},
-  [454] = {.lex_state = 4, .external_lex_state = 2},
-  [455] = {.lex_state = 4, .external_lex_state = 2},
-  [456] = {.lex_state = 4, .external_lex_state = 2},
-  [457] = {.lex_state = 4, .external_lex_state = 2},
-  [458] = {.lex_state = 4, .external_lex_state = 2},
-  [459] = {.lex_state = 4, .external_lex_state = 2},
-  [460] = {.lex_state = 4, .external_lex_state = 2},
-  [461] = {.lex_state = 4, .external_lex_state = 2},
-  [462] = {.lex_state = 4, .external_lex_state = 2},
-  [463] = {.lex_state = 4, .external_lex_state = 2},
-  [464] = {.lex_state = 4, .external_lex_state = 2},
-  [465] = {.lex_state = 4, .external_lex_state = 2},
-  [466] = {.lex_state = 4, .external_lex_state = 2},
-  [467] = {.lex_state = 4, .external_lex_state = 2},
-  [468] = {.lex_state = 4, .external_lex_state = 2},
-  [469] = {.lex_state = 3, .external_lex_state = 2},
-  [470] = {.lex_state = 3, .external_lex_state = 2},
-  [471] = {.lex_state = 3, .external_lex_state = 2},
-  [472] = {.lex_state = 3, .external_lex_state = 2},
-  [473] = {.lex_state = 3, .external_lex_state = 2},
-  [474] = {.lex_state = 3, .external_lex_state = 2},
-  [475] = {.lex_state = 3, .external_lex_state = 2},
-  [476] = {.lex_state = 3, .external_lex_state = 2},
-  [477] = {.lex_state = 3, .external_lex_state = 2},
-  [478] = {.lex_state = 3, .external_lex_state = 2},
-  [479] = {.lex_state = 3, .external_lex_state = 2},
-  [480] = {.lex_state = 3, .external_lex_state = 2},
-  [481] = {.lex_state = 3, .external_lex_state = 2},
-  [482] = {.lex_state = 3, .external_lex_state = 2},
-  [483] = {.lex_state = 3, .external_lex_state = 2},
-  [484] = {.lex_state = 3, .external_lex_state = 2},
-  [485] = {.lex_state = 3, .external_lex_state = 2},
-  [486] = {.lex_state = 3, .external_lex_state = 2},
-  [487] = {.lex_state = 3, .external_lex_state = 2},
-  [488] = {.lex_state = 3, .external_lex_state = 2},
-  [489] = {.lex_state = 3, .external_lex_state = 2},
-  [490] = {.lex_state = 3, .external_lex_state = 2},
-  [491] = {.lex_state = 3, .external_lex_state = 2},
-  [492] = {.lex_state = 3, .external_lex_state = 2},
-  [493] = {.lex_state = 3, .external_lex_state = 2},
-  [494] = {.lex_state = 3, .external_lex_state = 2},
-  [495] = {.lex_state = 3, .external_lex_state = 2},
-  [496] = {.lex_state = 3, .external_lex_state = 2},
-  [497] = {.lex_state = 3, .external_lex_state = 2},
-  [498] = {.lex_state = 3, .external_lex_state = 2},
-  [499] = {.lex_state = 3, .external_lex_state = 2},
-  [500] = {.lex_state = 3, .external_lex_state = 2},
-  [501] = {.lex_state = 3, .external_lex_state = 2},
-  [502] = {.lex_state = 3, .external_lex_state = 2},
-  [503] = {.lex_state = 3, .external_lex_state = 2},
-  [504] = {.lex_state = 3, .external_lex_state = 2},
-  [505] = {.lex_state = 3, .external_lex_state = 2},
+  [426] = {.lex_state = 3, .external_lex_state = 2},
+  [427] = {.lex_state = 3, .external_lex_state = 2},
+  [428] = {.lex_state = 3, .external_lex_state = 2},
+  [429] = {.lex_state = 3, .external_lex_state = 2},
+  [430] = {.lex_state = 4, .external_lex_state = 2},
+  [431] = {.lex_state = 3, .external_lex_state = 2},
+  [432] = {.lex_state = 3, .external_lex_state = 2},
+  [433] = {.lex_state = 3, .external_lex_state = 2},
+  [434] = {.lex_state = 5, .external_lex_state = 2},
+  [435] = {.lex_state = 5, .external_lex_state = 2},
+  [436] = {.lex_state = 3, .external_lex_state = 2},
+  [437] = {.lex_state = 3, .external_lex_state = 2},
+  [438] = {.lex_state = 3, .external_lex_state = 2},
+  [439] = {.lex_state = 3, .external_lex_state = 2},
+  [440] = {.lex_state = 5, .external_lex_state = 2},
+  [441] = {.lex_state = 5, .external_lex_state = 2},
+  [442] = {.lex_state = 3, .external_lex_state = 2},
+  [443] = {.lex_state = 3, .external_lex_state = 2},
+  [444] = {.lex_state = 3, .external_lex_state = 2},
+  [445] = {.lex_state = 3, .external_lex_state = 2},
+  [446] = {.lex_state = 3, .external_lex_state = 2},
+  [447] = {.lex_state = 3, .external_lex_state = 2},
+  [448] = {.lex_state = 3, .external_lex_state = 2},
+  [449] = {.lex_state = 3, .external_lex_state = 2},
+  [450] = {.lex_state = 3, .external_lex_state = 2},
+  [451] = {.lex_state = 3, .external_lex_state = 2},
+  [452] = {.lex_state = 3, .external_lex_state = 2},
+  [453] = {.lex_state = 3, .external_lex_state = 2},
+  [454] = {.lex_state = 3, .external_lex_state = 2},
+  [455] = {.lex_state = 3, .external_lex_state = 2},
+  [456] = {.lex_state = 3, .external_lex_state = 2},
+  [457] = {.lex_state = 3, .external_lex_state = 2},
+  [458] = {.lex_state = 3, .external_lex_state = 2},
+  [459] = {.lex_state = 3, .external_lex_state = 2},
+  [460] = {.lex_state = 3, .external_lex_state = 2},
+  [461] = {.lex_state = 3, .external_lex_state = 2},
+  [462] = {.lex_state = 3, .external_lex_state = 2},
+  [463] = {.lex_state = 3, .external_lex_state = 2},
+  [464] = {.lex_state = 3, .external_lex_state = 2},
+  [465] = {.lex_state = 3, .external_lex_state = 2},
+  [466] = {.lex_state = 3, .external_lex_state = 2},
+  [467] = {.lex_state = 3, .external_lex_state = 2},
+  [468] = {.lex_state = 3, .external_lex_state = 2},
+  [469] = {.lex_state = 4, .external_lex_state = 2},
+  [470] = {.lex_state = 4, .external_lex_state = 2},
+  [471] = {.lex_state = 4, .external_lex_state = 2},
+  [472] = {.lex_state = 4, .external_lex_state = 2},
+  [473] = {.lex_state = 4, .external_lex_state = 2},
+  [474] = {.lex_state = 4, .external_lex_state = 2},
+  [475] = {.lex_state = 4, .external_lex_state = 2},
+  [476] = {.lex_state = 4, .external_lex_state = 2},
+  [477] = {.lex_state = 4, .external_lex_state = 2},
+  [478] = {.lex_state = 4, .external_lex_state = 2},
+  [479] = {.lex_state = 4, .external_lex_state = 2},
+  [480] = {.lex_state = 4, .external_lex_state = 2},
+  [481] = {.lex_state = 4, .external_lex_state = 2},
+  [482] = {.lex_state = 4, .external_lex_state = 2},
+  [483] = {.lex_state = 4, .external_lex_state = 2},
+  [484] = {.lex_state = 4, .external_lex_state = 2},
+  [485] = {.lex_state = 4, .external_lex_state = 2},
+  [486] = {.lex_state = 4, .external_lex_state = 2},
+  [487] = {.lex_state = 4, .external_lex_state = 2},
+  [488] = {.lex_state = 4, .external_lex_state = 2},
+  [489] = {.lex_state = 4, .external_lex_state = 2},
+  [490] = {.lex_state = 4, .external_lex_state = 2},
+  [491] = {.lex_state = 4, .external_lex_state = 2},
+  [492] = {.lex_state = 4, .external_lex_state = 2},
+  [493] = {.lex_state = 4, .external_lex_state = 2},
+  [494] = {.lex_state = 4, .external_lex_state = 2},
+  [495] = {.lex_state = 4, .external_lex_state = 2},
+  [496] = {.lex_state = 4, .external_lex_state = 2},
+  [497] = {.lex_state = 4, .external_lex_state = 2},
+  [498] = {.lex_state = 4, .external_lex_state = 2},
+  [499] = {.lex_state = 4, .external_lex_state = 2},
+  [500] = {.lex_state = 4, .external_lex_state = 2},
+  [501] = {.lex_state = 4, .external_lex_state = 2},
+  [502] = {.lex_state = 4, .external_lex_state = 2},
+  [503] = {.lex_state = 4, .external_lex_state = 2},
+  [504] = {.lex_state = 4, .external_lex_state = 2},
+  [505] = {.lex_state = 4, .external_lex_state = 2},
   [506] = {.lex_state = 1, .external_lex_state = 2},
   [507] = {.lex_state = 1, .external_lex_state = 2},
   [508] = {.lex_state = 1, .external_lex_state = 2, .reserved_word_set_id = 1},
@@ -7696,13 +7660,13 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [556] = {.lex_state = 0, .external_lex_state = 2, .reserved_word_set_id = 1},
   [557] = {.lex_state = 0, .external_lex_state = 2},
   [558] = {.lex_state = 0, .external_lex_state = 2},
-  [559] = {.lex_state = 3, .external_lex_state = 3},
+  [559] = {.lex_state = 0, .external_lex_state = 3},
   [560] = {.lex_state = 0, .external_lex_state = 2},
   [561] = {.lex_state = 0, .external_lex_state = 2},
   [562] = {.lex_state = 0, .external_lex_state = 2},
   [563] = {.lex_state = 0, .external_lex_state = 2},
   [564] = {.lex_state = 0, .external_lex_state = 2},
-  [565] = {.lex_state = 3, .external_lex_state = 3},
+  [565] = {.lex_state = 0, .external_lex_state = 3},
   [566] = {.lex_state = 2, .external_lex_state = 2, .reserved_word_set_id = 1},
   [567] = {.lex_state = 2, .external_lex_state = 2, .reserved_word_set_id = 1},
   [568] = {.lex_state = 0, .external_lex_state = 2},
@@ -7727,7 +7691,7 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [587] = {.lex_state = 0, .external_lex_state = 2},
   [588] = {.lex_state = 0, .external_lex_state = 2},
   [589] = {.lex_state = 0, .external_lex_state = 2},
-  [590] = {.lex_state = 3, .external_lex_state = 3},
+  [590] = {.lex_state = 0, .external_lex_state = 3},
   [591] = {.lex_state = 0, .external_lex_state = 2},
   [592] = {.lex_state = 0, .external_lex_state = 2},
   [593] = {.lex_state = 0, .external_lex_state = 2},
@@ -7748,7 +7712,7 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [608] = {.lex_state = 0, .external_lex_state = 2},
   [609] = {.lex_state = 0, .external_lex_state = 2},
   [610] = {.lex_state = 0, .external_lex_state = 2},
-  [611] = {.lex_state = 6, .external_lex_state = 2},
+  [611] = {.lex_state = 5, .external_lex_state = 2},
   [612] = {.lex_state = 0, .external_lex_state = 2},
   [613] = {.lex_state = 0, .external_lex_state = 2},
   [614] = {.lex_state = 0, .external_lex_state = 2},
@@ -7764,7 +7728,7 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [624] = {.lex_state = 0, .external_lex_state = 2},
   [625] = {.lex_state = 0, .external_lex_state = 2},
   [626] = {.lex_state = 0, .external_lex_state = 2},
-  [627] = {.lex_state = 6, .external_lex_state = 2},
+  [627] = {.lex_state = 5, .external_lex_state = 2},
   [628] = {.lex_state = 0, .external_lex_state = 2},
   [629] = {.lex_state = 0, .external_lex_state = 2},
   [630] = {.lex_state = 0, .external_lex_state = 2},
@@ -7791,7 +7755,7 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [651] = {.lex_state = 0, .external_lex_state = 2},
   [652] = {.lex_state = 0, .external_lex_state = 2},
   [653] = {.lex_state = 0, .external_lex_state = 2},
-  [654] = {.lex_state = 6, .external_lex_state = 2},
+  [654] = {.lex_state = 5, .external_lex_state = 2},
   [655] = {.lex_state = 0, .external_lex_state = 2},
   [656] = {.lex_state = 0, .external_lex_state = 2},
   [657] = {.lex_state = 0, .external_lex_state = 2},
@@ -7807,7 +7771,7 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [667] = {.lex_state = 0, .external_lex_state = 2},
   [668] = {.lex_state = 0, .external_lex_state = 2},
   [669] = {.lex_state = 0, .external_lex_state = 2},
-  [670] = {.lex_state = 4, .external_lex_state = 2},
+  [670] = {.lex_state = 3, .external_lex_state = 2},
   [671] = {.lex_state = 0, .external_lex_state = 2},
   [672] = {.lex_state = 0, .external_lex_state = 2},
   [673] = {.lex_state = 0, .external_lex_state = 2},
@@ -7839,13 +7803,13 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [699] = {.lex_state = 0, .external_lex_state = 2, .reserved_word_set_id = 1},
   [700] = {.lex_state = 0, .external_lex_state = 2},
   [701] = {.lex_state = 0, .external_lex_state = 2},
-  [702] = {.lex_state = 4, .external_lex_state = 2},
+  [702] = {.lex_state = 3, .external_lex_state = 2},
   [703] = {.lex_state = 0, .external_lex_state = 2},
   [704] = {.lex_state = 0, .external_lex_state = 2},
   [705] = {.lex_state = 0, .external_lex_state = 2},
   [706] = {.lex_state = 0, .external_lex_state = 2},
   [707] = {.lex_state = 0, .external_lex_state = 2},
-  [708] = {.lex_state = 6, .external_lex_state = 2},
+  [708] = {.lex_state = 5, .external_lex_state = 2},
   [709] = {.lex_state = 0, .external_lex_state = 2},
   [710] = {.lex_state = 0, .external_lex_state = 2},
   [711] = {.lex_state = 0, .external_lex_state = 2},
@@ -7883,7 +7847,7 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [743] = {.lex_state = 0, .external_lex_state = 2},
   [744] = {.lex_state = 0, .external_lex_state = 2},
   [745] = {.lex_state = 0, .external_lex_state = 2},
-  [746] = {.lex_state = 6, .external_lex_state = 2},
+  [746] = {.lex_state = 5, .external_lex_state = 2},
   [747] = {.lex_state = 0, .external_lex_state = 2},
   [748] = {.lex_state = 0, .external_lex_state = 2},
   [749] = {.lex_state = 0, .external_lex_state = 2},
@@ -7918,7 +7882,7 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [778] = {.lex_state = 0, .external_lex_state = 2},
   [779] = {.lex_state = 0, .external_lex_state = 2},
   [780] = {.lex_state = 0, .external_lex_state = 2},
-  [781] = {.lex_state = 4, .external_lex_state = 2},
+  [781] = {.lex_state = 3, .external_lex_state = 2},
   [782] = {.lex_state = 0, .external_lex_state = 2},
   [783] = {.lex_state = 0, .external_lex_state = 2},
   [784] = {.lex_state = 0, .external_lex_state = 2},
@@ -7951,10 +7915,10 @@ static const TSLexerMode ts_lex_modes[STATE_COUNT] = {
   [811] = {.lex_state = 0, .external_lex_state = 2},
   [812] = {.lex_state = 0, .external_lex_state = 2},
   [813] = {.lex_state = 0, .external_lex_state = 2},
-  [814] = {.lex_state = 6, .external_lex_state = 2},
+  [814] = {.lex_state = 5, .external_lex_state = 2},
   [815] = {.lex_state = 0, .external_lex_state = 2},
   [816] = {.lex_state = 0, .external_lex_state = 2},
-  [817] = {.lex_state = 4, .external_lex_state = 2},
+  [817] = {.lex_state = 3, .external_lex_state = 2},
   [818] = {.lex_state = 2, .external_lex_state = 2},
   [819] = {.lex_state = 0, .external_lex_state = 2},
   [820] = {.lex_state = 0, .external_lex_state = 2},
@@ -9112,11 +9076,11 @@ static const uint16_t ts_parse_table[LARGE_STATE_COUNT][SYMBOL_COUNT] = {
     [sym_integer_literal] = ACTIONS(1),
     [sym_float_literal] = ACTIONS(1),
     [anon_sym_DQUOTE] = ACTIONS(1),
-    [anon_sym_DQUOTE2] = ACTIONS(1),
     [sym_escape_sequence] = ACTIONS(1),
     [sym_unicode_identifier] = ACTIONS(1),
     [sym_comment] = ACTIONS(3),
     [sym__string_content] = ACTIONS(1),
+    [sym__string_end] = ACTIONS(1),
     [sym__error_sentinel] = ACTIONS(1),
   },
   [STATE(1)] = {
@@ -66665,11 +66629,11 @@ static const uint16_t ts_small_parse_table[] = {
   [7284] = 4,
     ACTIONS(3), 1,
       sym_comment,
-    ACTIONS(1668), 1,
-      anon_sym_DQUOTE2,
+    ACTIONS(1670), 1,
+      sym__string_end,
     STATE(590), 1,
       aux_sym_string_literal_repeat1,
-    ACTIONS(1670), 2,
+    ACTIONS(1668), 2,
       sym__string_content,
       sym_escape_sequence,
   [7298] = 5,
@@ -66728,11 +66692,11 @@ static const uint16_t ts_small_parse_table[] = {
   [7374] = 4,
     ACTIONS(3), 1,
       sym_comment,
-    ACTIONS(1690), 1,
-      anon_sym_DQUOTE2,
+    ACTIONS(1692), 1,
+      sym__string_end,
     STATE(559), 1,
       aux_sym_string_literal_repeat1,
-    ACTIONS(1692), 2,
+    ACTIONS(1690), 2,
       sym__string_content,
       sym_escape_sequence,
   [7388] = 4,
@@ -66994,11 +66958,11 @@ static const uint16_t ts_small_parse_table[] = {
   [7756] = 4,
     ACTIONS(3), 1,
       sym_comment,
-    ACTIONS(1748), 1,
-      anon_sym_DQUOTE2,
+    ACTIONS(1751), 1,
+      sym__string_end,
     STATE(590), 1,
       aux_sym_string_literal_repeat1,
-    ACTIONS(1750), 2,
+    ACTIONS(1748), 2,
       sym__string_content,
       sym_escape_sequence,
   [7770] = 5,
@@ -70271,8 +70235,8 @@ static const TSParseActionEntry ts_parse_actions[] = {
   [1662] = {.entry = {.count = 1, .reusable = true}}, SHIFT(180),
   [1664] = {.entry = {.count = 1, .reusable = true}}, SHIFT(285),
   [1666] = {.entry = {.count = 1, .reusable = true}}, SHIFT(48),
-  [1668] = {.entry = {.count = 1, .reusable = true}}, SHIFT(431),
-  [1670] = {.entry = {.count = 1, .reusable = true}}, SHIFT(590),
+  [1668] = {.entry = {.count = 1, .reusable = true}}, SHIFT(590),
+  [1670] = {.entry = {.count = 1, .reusable = true}}, SHIFT(431),
   [1672] = {.entry = {.count = 1, .reusable = true}}, SHIFT(424),
   [1674] = {.entry = {.count = 1, .reusable = true}}, SHIFT(100),
   [1676] = {.entry = {.count = 1, .reusable = true}}, REDUCE(sym_constant_declarator, 2, 0, 21),
@@ -70282,8 +70246,8 @@ static const TSParseActionEntry ts_parse_actions[] = {
   [1684] = {.entry = {.count = 1, .reusable = true}}, SHIFT(57),
   [1686] = {.entry = {.count = 1, .reusable = true}}, SHIFT(344),
   [1688] = {.entry = {.count = 1, .reusable = true}}, SHIFT(64),
-  [1690] = {.entry = {.count = 1, .reusable = true}}, SHIFT(433),
-  [1692] = {.entry = {.count = 1, .reusable = true}}, SHIFT(559),
+  [1690] = {.entry = {.count = 1, .reusable = true}}, SHIFT(559),
+  [1692] = {.entry = {.count = 1, .reusable = true}}, SHIFT(433),
   [1694] = {.entry = {.count = 1, .reusable = true}}, REDUCE(sym__path_prefix, 1, 0, 4),
   [1696] = {.entry = {.count = 1, .reusable = true}}, SHIFT(567),
   [1698] = {.entry = {.count = 1, .reusable = true}}, REDUCE(aux_sym__path_prefix_repeat1, 2, 0, 0),
@@ -70310,8 +70274,8 @@ static const TSParseActionEntry ts_parse_actions[] = {
   [1742] = {.entry = {.count = 1, .reusable = true}}, SHIFT(76),
   [1744] = {.entry = {.count = 1, .reusable = true}}, SHIFT(338),
   [1746] = {.entry = {.count = 1, .reusable = true}}, SHIFT(82),
-  [1748] = {.entry = {.count = 1, .reusable = true}}, REDUCE(aux_sym_string_literal_repeat1, 2, 0, 0),
-  [1750] = {.entry = {.count = 2, .reusable = true}}, REDUCE(aux_sym_string_literal_repeat1, 2, 0, 0), SHIFT_REPEAT(590),
+  [1748] = {.entry = {.count = 2, .reusable = true}}, REDUCE(aux_sym_string_literal_repeat1, 2, 0, 0), SHIFT_REPEAT(590),
+  [1751] = {.entry = {.count = 1, .reusable = true}}, REDUCE(aux_sym_string_literal_repeat1, 2, 0, 0),
   [1753] = {.entry = {.count = 1, .reusable = true}}, SHIFT(372),
   [1755] = {.entry = {.count = 1, .reusable = true}}, SHIFT(41),
   [1757] = {.entry = {.count = 1, .reusable = true}}, REDUCE(sym_qualified_import, 2, 0, 13),
@@ -70584,12 +70548,14 @@ static const TSParseActionEntry ts_parse_actions[] = {
 enum ts_external_scanner_symbol_identifiers {
   ts_external_token_comment = 0,
   ts_external_token__string_content = 1,
-  ts_external_token__error_sentinel = 2,
+  ts_external_token__string_end = 2,
+  ts_external_token__error_sentinel = 3,
 };
 
 static const TSSymbol ts_external_scanner_symbol_map[EXTERNAL_TOKEN_COUNT] = {
   [ts_external_token_comment] = sym_comment,
   [ts_external_token__string_content] = sym__string_content,
+  [ts_external_token__string_end] = sym__string_end,
   [ts_external_token__error_sentinel] = sym__error_sentinel,
 };
 
@@ -70597,6 +70563,7 @@ static const bool ts_external_scanner_states[4][EXTERNAL_TOKEN_COUNT] = {
   [1] = {
     [ts_external_token_comment] = true,
     [ts_external_token__string_content] = true,
+    [ts_external_token__string_end] = true,
     [ts_external_token__error_sentinel] = true,
   },
   [2] = {
@@ -70605,6 +70572,7 @@ static const bool ts_external_scanner_states[4][EXTERNAL_TOKEN_COUNT] = {
   [3] = {
     [ts_external_token_comment] = true,
     [ts_external_token__string_content] = true,
+    [ts_external_token__string_end] = true,
   },
 };
 

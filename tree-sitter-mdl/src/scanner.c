@@ -9,8 +9,10 @@
 // instead of hundreds; the analysis reports it at its `/*`.
 //
 // The text of a string literal is scanned here too: comments are extras,
-// valid between any two tokens, and only the scanner's own string token
-// tells it that a `/*` after a `"` is text.
+// valid between any two tokens, and only the scanner's own string tokens
+// tell it that a `/*` after a `"` is text. So is its end: the closing
+// quote, or nothing where the line ends first, so that a string never
+// closed is one located mistake and not a line of errors.
 
 #include "tree_sitter/parser.h"
 
@@ -20,6 +22,7 @@
 enum TokenType {
   COMMENT,
   STRING_CONTENT,
+  STRING_END,
   ERROR_SENTINEL,
 };
 
@@ -99,8 +102,25 @@ bool tree_sitter_mdl_external_scanner_scan(void *payload, TSLexer *lexer,
                                            const bool *valid_symbols) {
   (void)payload;
   // During error recovery every symbol is valid: read comments only.
-  if (valid_symbols[STRING_CONTENT] && !valid_symbols[ERROR_SENTINEL]) {
-    return scan_string_content(lexer);
+  if (valid_symbols[STRING_END] && !valid_symbols[ERROR_SENTINEL]) {
+    if (lexer->lookahead == '"') {
+      advance(lexer);
+      lexer->mark_end(lexer);
+      lexer->result_symbol = STRING_END;
+      return true;
+    }
+    // A string literal ends on its line (5.7.5): one that reaches the end
+    // of its line or of the file ends there, with no quote.
+    if (lexer->eof(lexer) || lexer->lookahead == '\n' || lexer->lookahead == '\r') {
+      lexer->mark_end(lexer);
+      lexer->result_symbol = STRING_END;
+      return true;
+    }
+    if (lexer->lookahead == '\\') {
+      // An escape sequence: the generated lexer reads it.
+      return false;
+    }
+    return valid_symbols[STRING_CONTENT] && scan_string_content(lexer);
   }
   if (!valid_symbols[COMMENT]) {
     return false;

@@ -48,6 +48,12 @@ struct Frame<'t> {
     open: Vec<usize>,
     /// The children of the node visited so far.
     children_seen: usize,
+    /// The innermost frame below this one that can decide an indentation
+    /// (a continuation context, or one with a bracket open), fixed when
+    /// this one is pushed: a frame's brackets change only between its
+    /// children. [`indent_rule`] skips the others, which keeps a deep tree
+    /// (a chain of 100,000 `+`) linear.
+    decider_below: Option<usize>,
 }
 
 /// The tokens of `tree` in source order: leaves, with string literals and
@@ -116,12 +122,21 @@ fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
             previous_end = node.end_byte();
         }
         if !leaf && cursor.goto_first_child() {
+            let decider_below = frames.len().checked_sub(1).and_then(|parent| {
+                let frame = &frames[parent];
+                if frame.context || !frame.open.is_empty() {
+                    Some(parent)
+                } else {
+                    frame.decider_below
+                }
+            });
             frames.push(Frame {
                 node,
                 context: is_continuation_context(node, parent_kind),
                 first_token: None,
                 open: Vec::new(),
                 children_seen: 0,
+                decider_below,
             });
             continue;
         }
@@ -143,7 +158,10 @@ fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
 /// ancestor's children that is open, or a continuation context that began
 /// before the token.
 fn indent_rule(frames: &[Frame], token: Node) -> IndentRule {
-    for (depth, frame) in frames.iter().enumerate().rev() {
+    let mut next = frames.len().checked_sub(1);
+    while let Some(depth) = next {
+        let frame = &frames[depth];
+        next = frame.decider_below;
         let child = frames.get(depth + 1).map_or(token, |inner| inner.node);
         if let Some(&opener) = frame.open.last() {
             let closes = child == token && !token.is_named() && is_closer(token.kind());

@@ -43,6 +43,19 @@ fn with_unterminated_comments(
         diagnostics.retain(|diagnostic| diagnostic.range.start < from);
         diagnostics.extend(unterminated.into_iter().take(1));
     }
+    // A string never closed ends at its line's end; the `;` or `)` the
+    // parser then misses right there follows from it.
+    for string in super::comments::unterminated_strings(tree, text) {
+        diagnostics.retain(|diagnostic| {
+            !(diagnostic.code == "missing-token" && diagnostic.range.start == string.end)
+        });
+        diagnostics.push(Diagnostic::error(
+            "unterminated-string",
+            string.start..string.start + 1,
+            "this string is never closed: a string literal ends on its line, with a `\"` (MDL 1.4 section 5.7.5)",
+        ));
+    }
+    diagnostics.sort_by_key(|diagnostic| diagnostic.range.start);
     diagnostics
 }
 
@@ -287,6 +300,23 @@ mod tests {
         assert!(nested[0].2.contains("nested") && nested[0].2.contains("1 `*/` is missing"));
         // Markers inside strings and line comments open nothing.
         assert!(diagnostics("mdl 1.4;\nstring s() = \"/*\"; // /*\n").is_empty());
+    }
+
+    #[test]
+    fn an_unterminated_string_is_one_error_at_its_quote_section_5_7_5() {
+        let text = "mdl 1.4;\nexport string f() = \"abc;\nexport float g();\n";
+        let found = diagnostics(text);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found[0].0, "\"");
+        assert_eq!(found[0].1, "unterminated-string");
+        assert!(found[0].2.contains("5.7.5"));
+        // Closed strings, quotes in comments and escaped quotes are fine.
+        assert!(diagnostics("mdl 1.4;\n// \"\nexport string f() = \"a\\\"b\" \"\";\n").is_empty());
+        // A quote alone at the end of the file.
+        assert_eq!(
+            diagnostics("mdl 1.4;\nexport string f() = \"")[0].1,
+            "unterminated-string"
+        );
     }
 
     #[test]
