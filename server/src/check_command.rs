@@ -617,8 +617,13 @@ fn print_json(
         .chain(workspace.archive_findings.iter().map(|(file, _)| file))
         .map(|loaded| (loaded.id, loaded.display.as_str()))
         .collect();
+    // One index per file, not one per position.
+    let indexes: std::cell::RefCell<HashMap<FileId, LineIndex>> = Default::default();
     let range_in = |file: FileId, range: &std::ops::Range<usize>| {
-        let index = LineIndex::new(workspace.host.file_text(file));
+        let mut indexes = indexes.borrow_mut();
+        let index = indexes
+            .entry(file)
+            .or_insert_with(|| LineIndex::new(workspace.host.file_text(file)));
         let (start_line, start_column) = index.line_column(range.start);
         let (end_line, end_column) = index.line_column(range.end);
         JsonRange {
@@ -659,8 +664,8 @@ fn print_json(
                 .collect(),
         })
         .collect();
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = std::io::BufWriter::with_capacity(64 << 10, std::io::stdout().lock());
     serde_json::to_writer_pretty(&mut out, &diagnostics).map_err(std::io::Error::other)?;
-    writeln!(out)
+    writeln!(out)?;
+    out.flush()
 }
