@@ -91,9 +91,19 @@ impl Backend {
             .unwrap_or_else(|poison| poison.into_inner())
     }
 
-    /// Runs a request's work on the state. A panic in it is logged and
-    /// answered as an internal error, and the server keeps serving.
+    /// Runs a request's work on the state, with every document change
+    /// before it applied. A panic in it is logged and answered as an
+    /// internal error, and the server keeps serving.
     fn answer<T>(&self, work: impl FnOnce(&mut State) -> T) -> Result<T> {
+        self.answer_unflushed(|state| {
+            state.apply_pending_texts();
+            work(state)
+        })
+    }
+
+    /// [`Self::answer`] without handing pending texts to the analysis
+    /// first: for a document change, which may leave its text pending.
+    fn answer_unflushed<T>(&self, work: impl FnOnce(&mut State) -> T) -> Result<T> {
         let mut state = self.state();
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&mut state))).map_err(
             |panic| {
@@ -441,7 +451,9 @@ impl LanguageServer for Backend {
 
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
         let document = params.text_document;
-        self.apply(|state| state.change(&document.uri, document.version, params.content_changes));
+        let _ = self.answer_unflushed(|state| {
+            state.change(&document.uri, document.version, params.content_changes)
+        });
         // The last change of a burst publishes for all of them.
         if pending_changes::last_of_burst().await {
             self.publish().await;

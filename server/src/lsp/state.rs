@@ -53,6 +53,10 @@ pub struct State {
     semantic_results_made: u64,
     /// The client takes completion snippets (`snippetSupport`).
     completion_snippets: bool,
+    /// Whole texts that changes set and the analysis does not have yet:
+    /// in a burst of changes that each send the whole document, only the
+    /// last is parsed (`apply_pending_texts` hands them over).
+    pending_texts: HashMap<FileId, String>,
 }
 
 impl Default for State {
@@ -78,6 +82,7 @@ impl Default for State {
             semantic_results: HashMap::new(),
             semantic_results_made: 0,
             completion_snippets: false,
+            pending_texts: HashMap::new(),
         }
     }
 }
@@ -247,15 +252,31 @@ impl State {
         }
         let encoding = self.encoding();
         for change in changes {
-            match change.range {
-                Some(range) => {
+            match (change.range, self.pending_texts.get_mut(&id)) {
+                (Some(range), Some(pending)) => {
+                    let start = positions::offset(pending, range.start, encoding);
+                    let end = positions::offset(pending, range.end, encoding).max(start);
+                    pending.replace_range(start..end, &change.text);
+                }
+                (Some(range), None) => {
                     let text = self.host.file_text(id);
                     let start = positions::offset(text, range.start, encoding);
                     let end = positions::offset(text, range.end, encoding).max(start);
                     self.host.edit_file(id, start..end, &change.text);
                 }
-                None => self.host.set_file_text(id, change.text),
+                (None, _) => {
+                    self.pending_texts.insert(id, change.text);
+                }
             }
+        }
+    }
+
+    /// Hands the whole texts that changes left pending to the analysis.
+    /// Everything but a change calls this first, so no answer sees an
+    /// older text than the client's.
+    pub fn apply_pending_texts(&mut self) {
+        for (id, text) in std::mem::take(&mut self.pending_texts) {
+            self.host.set_file_text(id, text);
         }
     }
 

@@ -38,8 +38,11 @@ pub const MAX_BODY: usize = 256 << 20;
 
 /// What reading the input gave next.
 enum Incoming {
-    /// A well-formed message.
-    Message(Value),
+    /// A well-formed message: its method, if any, and its body as read.
+    Message {
+        method: Option<String>,
+        body: Vec<u8>,
+    },
     /// A malformed one, to be answered with this error.
     Malformed {
         id: Value,
@@ -47,6 +50,9 @@ enum Incoming {
         message: String,
     },
 }
+
+/// How long the server may take to finish after `exit`.
+const EXIT_GRACE: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// The JSON-RPC error codes of the specification.
 const PARSE_ERROR: i64 = -32700;
@@ -134,7 +140,7 @@ impl<R: AsyncRead + Unpin> Reader<R> {
                 }
                 let mut body = vec![0; length];
                 self.input.read_exact(&mut body).await.ok()?;
-                Some(classify(&body))
+                Some(classify(body))
             }
             (None, problem) => {
                 let why = problem.unwrap_or_else(|| "a message has no Content-Length".to_string());
@@ -224,13 +230,13 @@ impl<R: AsyncRead + Unpin> Reader<R> {
 
 /// The shape of a body: JSON, one object, JSON-RPC 2.0, a request, a
 /// notification or a response.
-fn classify(body: &[u8]) -> Incoming {
+fn classify(body: Vec<u8>) -> Incoming {
     let malformed = |id: Value, code, message: &str| Incoming::Malformed {
         id,
         code,
         message: message.to_string(),
     };
-    let value: Value = match serde_json::from_slice(body) {
+    let value: Value = match serde_json::from_slice(&body) {
         Ok(value) => value,
         Err(error) => {
             return malformed(
@@ -272,12 +278,15 @@ fn classify(body: &[u8]) -> Incoming {
                     &format!("the server has no method `{method}`"),
                 );
             }
-            Incoming::Message(value)
+            Incoming::Message {
+                method: Some(method.clone()),
+                body,
+            }
         }
         Some(_) => malformed(reply_id, INVALID_REQUEST, "`method` is a string"),
         // A response to a request of the server's.
         None if id.is_some() && (object.contains_key("result") || object.contains_key("error")) => {
-            Incoming::Message(value)
+            Incoming::Message { method: None, body }
         }
         None => malformed(
             reply_id,
@@ -304,21 +313,28 @@ where
     let (server_output, from_server) = tokio::io::duplex(64 << 10);
     let shutdown = Arc::new(AtomicBool::new(false));
     let exited = Arc::new(AtomicBool::new(false));
-    let reader = tokio::spawn(read_input(
-        tokio::io::stdin(),
-        to_server,
-        stdout.clone(),
-        shutdown.clone(),
-        exited.clone(),
-    ));
+    let (sender, receiver) = tokio::sync::mpsc::unbounded_channel();
+    let exit_read = Arc::new(tokio::sync::Notify::new());
+    read_input_on_a_thread(sender, shutdown.clone(), exited.clone(), exit_read.clone());
+    let forwarder = tokio::spawn(forward(receiver, to_server, stdout.clone()));
     let writer = tokio::spawn(copy_output(from_server, stdout.clone()));
-    tower_lsp_server::Server::new(server_input, server_output, socket)
+    let serving = tower_lsp_server::Server::new(server_input, server_output, socket)
         .concurrency_level(1)
-        .serve(service)
-        .await;
+        .serve(service);
+    // tower-lsp-server waits for its running handlers before it returns,
+    // and one may wait on the client for ever (a configuration request it
+    // will not answer after `exit`): the process ends a moment after
+    // `exit` whatever runs.
+    tokio::select! {
+        () = serving => {}
+        () = async {
+            exit_read.notified().await;
+            tokio::time::sleep(EXIT_GRACE).await;
+        } => {}
+    }
     // The server's output ends with it: everything it wrote is out.
-    let _ = writer.await;
-    reader.abort();
+    let _ = tokio::time::timeout(EXIT_GRACE, writer).await;
+    forwarder.abort();
     if exited.load(Ordering::SeqCst) && !shutdown.load(Ordering::SeqCst) {
         std::process::ExitCode::from(1)
     } else {
@@ -337,39 +353,75 @@ async fn write_message(stdout: &Mutex<impl AsyncWrite + Unpin>, framed: &[u8]) -
     stdout.write_all(framed).await.is_ok() && stdout.flush().await.is_ok()
 }
 
-/// Reads the client's messages, answers the malformed ones and hands the
-/// others to the server. Ends at the end of input, which closes the
-/// server's input.
+/// What the input thread hands on: a message for the server, or an
+/// answer of this layer for the client.
+enum Forward {
+    ToServer(Vec<u8>),
+    ToClient(Vec<u8>),
+}
+
+/// Reads the client's messages on a thread of its own, so that reading
+/// (and counting document changes, `pending_changes`) goes on while the
+/// server's one thread analyses: a burst of edits is read, and
+/// coalesced, while the first of them is handled. Ends at the end of
+/// input or after `exit`, which closes the server's input.
+fn read_input_on_a_thread(
+    sender: tokio::sync::mpsc::UnboundedSender<Forward>,
+    shutdown: Arc<AtomicBool>,
+    exited: Arc<AtomicBool>,
+    exit_read: Arc<tokio::sync::Notify>,
+) {
+    std::thread::spawn(move || {
+        let Ok(runtime) = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+        else {
+            return;
+        };
+        runtime.block_on(read_input(
+            tokio::io::stdin(),
+            sender,
+            shutdown,
+            exited.clone(),
+        ));
+        if exited.load(Ordering::SeqCst) {
+            exit_read.notify_one();
+        }
+        // A read of stdin still waiting must not hold the thread.
+        runtime.shutdown_background();
+    });
+}
+
 async fn read_input(
     input: impl AsyncRead + Unpin,
-    mut to_server: impl AsyncWrite + Unpin,
-    stdout: Arc<Mutex<impl AsyncWrite + Unpin>>,
+    sender: tokio::sync::mpsc::UnboundedSender<Forward>,
     shutdown: Arc<AtomicBool>,
     exited: Arc<AtomicBool>,
 ) {
+    // Each read of tokio's stdin is a trip to a blocking thread: reads of a
+    // megabyte, not of 8 KiB, keep a large document's changes from
+    // waiting on those trips.
     let mut reader = Reader {
-        input: BufReader::new(input),
+        input: BufReader::with_capacity(1 << 20, input),
         pending_marker: false,
     };
     while let Some(incoming) = reader.next().await {
         match incoming {
-            Incoming::Message(message) => {
-                let method = message.get("method").and_then(Value::as_str);
-                let exit = method == Some("exit");
-                if method == Some("shutdown") {
-                    shutdown.store(true, Ordering::SeqCst);
+            Incoming::Message { method, body } => {
+                let exit = method.as_deref() == Some("exit");
+                match method.as_deref() {
+                    Some("shutdown") => shutdown.store(true, Ordering::SeqCst),
+                    Some("textDocument/didChange") => super::pending_changes::change_read(),
+                    _ => {}
                 }
-                if method == Some("textDocument/didChange") {
-                    super::pending_changes::change_read();
-                }
-                let body = message.to_string();
-                if to_server.write_all(&frame(body.as_bytes())).await.is_err() {
-                    return;
-                }
-                // Nothing is read after `exit`: a read left waiting on
-                // stdin would keep the process from ending.
                 if exit {
                     exited.store(true, Ordering::SeqCst);
+                }
+                if sender.send(Forward::ToServer(frame(&body))).is_err() {
+                    return;
+                }
+                // Nothing is read after `exit`.
+                if exit {
                     return;
                 }
             }
@@ -380,10 +432,31 @@ async fn read_input(
                     "id": id,
                     "error": {"code": code, "message": message},
                 });
-                if !write_message(&stdout, &frame(answer.to_string().as_bytes())).await {
+                if sender
+                    .send(Forward::ToClient(frame(answer.to_string().as_bytes())))
+                    .is_err()
+                {
                     return;
                 }
             }
+        }
+    }
+}
+
+/// Hands the input thread's messages to the server and its answers to
+/// the client, in the order read.
+async fn forward(
+    mut receiver: tokio::sync::mpsc::UnboundedReceiver<Forward>,
+    mut to_server: impl AsyncWrite + Unpin,
+    stdout: Arc<Mutex<impl AsyncWrite + Unpin>>,
+) {
+    while let Some(item) = receiver.recv().await {
+        let delivered = match item {
+            Forward::ToServer(framed) => to_server.write_all(&framed).await.is_ok(),
+            Forward::ToClient(framed) => write_message(&stdout, &framed).await,
+        };
+        if !delivered {
+            return;
         }
     }
 }
