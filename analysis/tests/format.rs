@@ -733,7 +733,10 @@ fn a_chain_of_a_hundred_thousand_terms_formats_in_one_pass() {
     // left-deep chain made that quadratic (28 s). The result is checked;
     // the time is the benchmarks' to measure.
     let terms: Vec<String> = (0..100_000).map(|i| format!("{i}.0")).collect();
-    let text = format!("mdl 1.4;\nexport float f() {{\n    return {};\n}}\n", terms.join(" +\n        "));
+    let text = format!(
+        "mdl 1.4;\nexport float f() {{\n    return {};\n}}\n",
+        terms.join(" +\n        ")
+    );
     let formatted = fmt(&text);
     assert_eq!(formatted, text);
 }
