@@ -97,6 +97,14 @@ fn malformed_messages_are_answered_and_the_server_reads_on() {
     assert_eq!(answer_to(&mut client, Value::Null)["error"]["code"], -32700);
     assert_eq!(answer_to(&mut client, json!(76))["error"]["code"], -32601);
 
+    // A Content-Length shorter than its body: the rest of the body runs
+    // into the next header, whose message is still read.
+    let mut bytes = b"Content-Length: 5\r\n\r\n{\"jsonrpc\":\"2.0\"}".to_vec();
+    bytes.extend(framed(r#"{"jsonrpc":"2.0","id":77,"method":"$/again"}"#));
+    client.send_raw(&bytes);
+    assert_eq!(answer_to(&mut client, Value::Null)["error"]["code"], -32700);
+    assert_eq!(answer_to(&mut client, json!(77))["error"]["code"], -32601);
+
     still_serves(&mut client);
     client.notify("exit", Value::Null);
     let status = client.close_and_wait();

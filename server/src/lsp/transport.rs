@@ -102,7 +102,9 @@ impl<R: AsyncRead + Unpin> Reader<R> {
                     }
                     break;
                 }
-                Line::Text(line) => match line.split_once(':') {
+                // A body longer than its Content-Length leaves its rest in
+                // front of the next header: the field starts where it is.
+                Line::Text(line) => match content_length_field(&line).split_once(':') {
                     Some((name, value)) if name.trim().eq_ignore_ascii_case("content-length") => {
                         match value.trim().parse::<usize>() {
                             Ok(size) if size <= MAX_BODY => length = Some(size),
@@ -226,6 +228,15 @@ impl<R: AsyncRead + Unpin> Reader<R> {
             }
         }
     }
+}
+
+/// The line from its `Content-Length` field on, where one follows other
+/// bytes; the line itself otherwise.
+fn content_length_field(line: &str) -> &str {
+    line.to_ascii_lowercase()
+        .find("content-length:")
+        .filter(|at| *at > 0 && line.is_char_boundary(*at))
+        .map_or(line, |at| &line[at..])
 }
 
 /// The shape of a body: JSON, one object, JSON-RPC 2.0, a request, a
