@@ -11,7 +11,13 @@ use crate::hir::constant::ConstantContext;
 use crate::hir::module_items;
 use crate::hir::resolve::Definition;
 
-pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
+/// `ancestors`: the node's, root first.
+pub fn check_node(
+    context: &ConstantContext,
+    node: Node,
+    ancestors: &[Node],
+    out: &mut Vec<Diagnostic>,
+) {
     match node.kind() {
         "constant_declaration" => {
             if let Some(qualifier) = node
@@ -40,7 +46,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
         }
         "array_type" => {
             if node.child_by_field_name("size").is_none() {
-                check_unsized_array(node, out);
+                check_unsized_array(node, ancestors, out);
             }
             check_nested_array(context, node, out);
         }
@@ -440,14 +446,15 @@ fn check_default_labels(context: &ConstantContext, body: Node, out: &mut Vec<Dia
 /// Section 7: an array type has a size, a constant or a size identifier
 /// `<n>`; `T[]` takes its size from an initializer, so it stands only in
 /// array constructors and in variables and constants that have one.
-fn check_unsized_array(array_type: Node, out: &mut Vec<Diagnostic>) {
-    let mut holder = array_type.parent();
-    while let Some(node) = holder.filter(|n| n.kind() == "frequency_qualified_type") {
-        holder = node.parent();
-    }
-    let Some(holder) = holder else {
+fn check_unsized_array(array_type: Node, ancestors: &[Node], out: &mut Vec<Diagnostic>) {
+    let Some(at) = ancestors
+        .iter()
+        .rposition(|node| node.kind() != "frequency_qualified_type")
+    else {
         return;
     };
+    let holder = ancestors[at];
+    let grandparent = at.checked_sub(2).map(|index| ancestors[index]);
     let role = match holder.kind() {
         "call_expression" => return,
         "variable_declaration" | "constant_declaration" => {
@@ -465,9 +472,7 @@ fn check_unsized_array(array_type: Node, out: &mut Vec<Diagnostic>) {
         }
         // Section 18 declares `anno::key_words(string[] words)` so.
         "parameter"
-            if holder
-                .parent()
-                .and_then(|list| list.parent())
+            if grandparent
                 .is_some_and(|declaration| declaration.kind() == "annotation_declaration") =>
         {
             return;

@@ -6,15 +6,16 @@ use tree_sitter::Node;
 
 use crate::diagnostic::Diagnostic;
 
-pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
+/// `ancestors`: the node's, root first.
+pub fn check_node(node: Node, ancestors: &[Node], text: &str, out: &mut Vec<Diagnostic>) {
     match node.kind() {
-        "integer_literal" => check_integer(node, text, out),
+        "integer_literal" => check_integer(node, ancestors.last().copied(), text, out),
         "escape_sequence" => check_escape(node, text, out),
         _ => {}
     }
 }
 
-fn check_integer(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
+fn check_integer(node: Node, parent: Option<Node>, text: &str, out: &mut Vec<Diagnostic>) {
     let literal = &text[node.byte_range()];
     let (digits, radix) = if let Some(hex) = literal
         .strip_prefix("0x")
@@ -35,7 +36,7 @@ fn check_integer(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
         (literal, 10)
     };
     // `-2147483648` is the negation of a literal one above the largest int.
-    let negated = node.parent().is_some_and(|parent| {
+    let negated = parent.is_some_and(|parent| {
         parent.kind() == "unary_expression" && parent.child(0).is_some_and(|op| op.kind() == "-")
     });
     let limit: u64 = if negated { 1 << 31 } else { (1 << 31) - 1 };

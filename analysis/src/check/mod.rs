@@ -199,7 +199,8 @@ fn unit_node_checks<'db>(
     };
     let interesting = interesting_kinds();
     let mut diagnostics = Vec::new();
-    crate::syntax::preorder(&crate::syntax::units::unit_tree(db, unit).tree, |node| {
+    let tree = &crate::syntax::units::unit_tree(db, unit).tree;
+    crate::syntax::preorder_with_ancestors(tree, |node, ancestors| {
         if node.is_error() {
             return false;
         }
@@ -212,10 +213,10 @@ fn unit_node_checks<'db>(
                 diagnostics.push(reserved_word_as_name(node, text));
             }
             structure::check_node(node, text, &mut diagnostics);
-            literals::check_node(node, text, &mut diagnostics);
+            literals::check_node(node, ancestors, text, &mut diagnostics);
             constants::check_node(&context, node, &mut diagnostics);
             flow::check_node(&context, node, &mut diagnostics);
-            declarations::check_node(&context, node, &mut diagnostics);
+            declarations::check_node(&context, node, ancestors, &mut diagnostics);
             lints::check_node(node, text, &mut diagnostics);
         }
         true

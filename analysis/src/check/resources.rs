@@ -91,7 +91,10 @@ pub fn check_unit(
     let mut out = Vec::new();
     let mut references = Vec::new();
     let mut nodes = Vec::new();
-    crate::syntax::preorder(tree, |node| {
+    // A let-expression's variables may have resource types (6.12-6.14);
+    // its parent is known here, where `Node::parent` would search the tree.
+    let mut let_variables = std::collections::HashSet::new();
+    crate::syntax::preorder_with_ancestors(tree, |node, ancestors| {
         if matches!(
             node.kind(),
             "call_expression"
@@ -104,6 +107,13 @@ pub fn check_unit(
                 | "array_type"
         ) {
             nodes.push(node);
+            if node.kind() == "variable_declaration"
+                && ancestors
+                    .last()
+                    .is_some_and(|parent| parent.kind() == "let_expression")
+            {
+                let_variables.insert(node.id());
+            }
         }
         !node.is_error()
     });
@@ -120,6 +130,7 @@ pub fn check_unit(
             "annotation_block" => {
                 references.extend(thumbnail_references(db, workspace, context, node));
             }
+            "variable_declaration" if let_variables.contains(&node.id()) => {}
             _ => check_type_use(db, workspace, context, node, &mut out),
         }
     }
@@ -850,12 +861,8 @@ fn check_type_use(
     out: &mut Vec<Diagnostic>,
 ) {
     let (ty_node, role) = match node.kind() {
-        "variable_declaration" => {
-            if node.parent().is_some_and(|p| p.kind() == "let_expression") {
-                return;
-            }
-            (node.child_by_field_name("type"), "a variable")
-        }
+        // A let-expression's are left out by the caller.
+        "variable_declaration" => (node.child_by_field_name("type"), "a variable"),
         "constant_declaration" => (node.child_by_field_name("type"), "a constant"),
         "field_declaration" => (node.child_by_field_name("type"), "a struct field"),
         "function_declaration" => (node.child_by_field_name("return_type"), "a return type"),

@@ -10,7 +10,7 @@ mod walk;
 pub use comments::nested_comments;
 pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
 pub use version::{MdlVersion, declared_version};
-pub use walk::{children_with_fields, preorder, preorder_from};
+pub use walk::{children_with_fields, preorder, preorder_from, preorder_with_ancestors};
 
 use tree_sitter::{Parser, Tree};
 

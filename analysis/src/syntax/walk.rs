@@ -27,6 +27,34 @@ pub fn preorder_from<'tree>(node: Node<'tree>, mut visit: impl FnMut(Node<'tree>
     }
 }
 
+/// [`preorder`] that also hands each node its ancestors, root first.
+/// `Node::parent` searches down from the root each time, so a check that
+/// asks each node of a deep tree for its parent is quadratic; the cursor
+/// knows them for free.
+pub fn preorder_with_ancestors<'tree>(
+    tree: &'tree Tree,
+    mut visit: impl FnMut(Node<'tree>, &[Node<'tree>]) -> bool,
+) {
+    let mut cursor = tree.walk();
+    let mut ancestors: Vec<Node<'tree>> = Vec::new();
+    'nodes: loop {
+        let node = cursor.node();
+        if visit(node, &ancestors) && cursor.goto_first_child() {
+            ancestors.push(node);
+            continue;
+        }
+        loop {
+            if cursor.goto_next_sibling() {
+                continue 'nodes;
+            }
+            if !cursor.goto_parent() {
+                break 'nodes;
+            }
+            ancestors.pop();
+        }
+    }
+}
+
 /// The children of a node, anonymous ones included, with their field names.
 pub fn children_with_fields<'tree>(node: Node<'tree>) -> Vec<(Option<&'tree str>, Node<'tree>)> {
     let mut cursor = node.walk();
