@@ -45,6 +45,21 @@ fn climbing_to(target: &Path) -> String {
     )
 }
 
+/// A server with its cache in `cache` and `root` as its workspace folder.
+fn started(cache: &Path, root: &Path) -> Client {
+    let mut client = Client::start_with_env(&[("XDG_CACHE_HOME", cache)]);
+    client.request(
+        "initialize",
+        json!({
+            "processId": null,
+            "workspaceFolders": [{"uri": uri(root), "name": "ws"}],
+            "capabilities": vscode_capabilities(),
+        }),
+    );
+    client.notify("initialized", json!({}));
+    client
+}
+
 const MANIFEST: &str =
     "mdl=\"1.4\"\nversion=\"1.0.0\"\nmodule=\"::pkg\"\nexports.function=\"::pkg::f\"\n";
 const LEAD: &str = "mdl 1.4;\nexport float f() { return 1.0; }\n";
@@ -85,16 +100,7 @@ fn the_server_writes_nothing_outside_its_cache_from_a_crafted_archive() {
     std::fs::write(&main, text).unwrap();
     let before = files_below(&dir);
 
-    let mut client = Client::start_with_env(&[("XDG_CACHE_HOME", &cache)]);
-    client.request(
-        "initialize",
-        json!({
-            "processId": null,
-            "workspaceFolders": [{"uri": uri(&root), "name": "ws"}],
-            "capabilities": vscode_capabilities(),
-        }),
-    );
-    client.notify("initialized", json!({}));
+    let mut client = started(&cache, &root);
     // The archive's sound module is still imported.
     let published = client.open(&main, text);
     assert_eq!(published["diagnostics"], json!([]), "{published}");
@@ -167,16 +173,7 @@ fn a_file_planted_in_the_cache_as_a_link_is_not_written_through() {
     let text = "mdl 1.4;\nimport ::df::*;\n";
     std::fs::write(&main, text).unwrap();
 
-    let mut client = Client::start_with_env(&[("XDG_CACHE_HOME", &cache)]);
-    client.request(
-        "initialize",
-        json!({
-            "processId": null,
-            "workspaceFolders": [{"uri": uri(&root), "name": "ws"}],
-            "capabilities": vscode_capabilities(),
-        }),
-    );
-    client.notify("initialized", json!({}));
+    let mut client = started(&cache, &root);
     client.open(&main, text);
     let logged = client.notification("window/logMessage", |params: &Value| {
         params["message"]

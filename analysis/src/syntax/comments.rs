@@ -111,31 +111,3 @@ pub fn nested_comments(tree: &Tree, text: &str) -> Vec<Diagnostic> {
         })
         .collect()
 }
-
-/// The string literals that their line ends before a closing quote (the
-/// grammar's scanner ends them there, 5.7.5): the range of each, from its
-/// opening quote to its line's end.
-pub fn unterminated_strings(tree: &Tree, text: &str) -> Vec<Range<usize>> {
-    let root = tree.root_node();
-    let mut found = Vec::new();
-    let mut from = 0;
-    while let Some(at) = text[from..].find('"').map(|at| at + from) {
-        let literal = root
-            .descendant_for_byte_range(at, at + 1)
-            .filter(|quote| quote.kind() == "\"")
-            .and_then(|quote| quote.parent())
-            .filter(|literal| literal.kind() == "string_literal" && literal.start_byte() == at);
-        match literal {
-            Some(literal) => {
-                let range = literal.byte_range();
-                if range.len() < 2 || !text[range.clone()].ends_with('"') {
-                    found.push(range.clone());
-                }
-                from = range.end.max(at + 1);
-            }
-            // A quote in a comment, or the closing one of a string.
-            None => from = at + 1,
-        }
-    }
-    found
-}

@@ -1,5 +1,7 @@
-//! Diagnostics from the syntax tree alone: ERROR and MISSING nodes, and
-//! reserved words used as names.
+//! Diagnostics from the syntax tree alone: ERROR and MISSING nodes,
+//! comments and strings never closed, and reserved words used as names.
+
+use std::ops::Range;
 
 use tree_sitter::{Node, Tree};
 
@@ -17,7 +19,7 @@ pub fn syntax_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
         declared_version(tree, text).is_none_or(|version| version <= MdlVersion::V1_4);
     let mut diagnostics = Vec::new();
     walk_syntax(tree, text, reserves_future_words, &mut diagnostics);
-    with_unterminated_comments(tree, text, diagnostics)
+    with_unclosed_comments_and_strings(tree, text, diagnostics)
 }
 
 /// The ERROR and MISSING nodes and the comments that are never closed.
@@ -26,13 +28,13 @@ pub fn syntax_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
 pub fn syntax_error_diagnostics(tree: &Tree, text: &str) -> Vec<Diagnostic> {
     let mut diagnostics = Vec::new();
     walk_syntax(tree, text, false, &mut diagnostics);
-    with_unterminated_comments(tree, text, diagnostics)
+    with_unclosed_comments_and_strings(tree, text, diagnostics)
 }
 
 /// An unterminated comment is the one mistake from its `/*` on: what the
 /// parser then misses at the end of the file (a `}`, a `;`) follows from
-/// it and is not reported again.
-fn with_unterminated_comments(
+/// it and is not reported again. So is an unterminated string on its line.
+fn with_unclosed_comments_and_strings(
     tree: &Tree,
     text: &str,
     mut diagnostics: Vec<Diagnostic>,
@@ -45,7 +47,7 @@ fn with_unterminated_comments(
     }
     // A string never closed ends at its line's end; the `;` or `)` the
     // parser then misses right there follows from it.
-    for string in super::comments::unterminated_strings(tree, text) {
+    for string in unterminated_strings(tree, text) {
         diagnostics.retain(|diagnostic| {
             !(diagnostic.code == "missing-token" && diagnostic.range.start == string.end)
         });
@@ -74,6 +76,34 @@ fn walk_syntax(tree: &Tree, text: &str, reserved_words: bool, diagnostics: &mut 
         }
         reserved_words || node.has_error()
     });
+}
+
+/// The string literals that their line ends before a closing quote (the
+/// grammar's scanner ends them there, 5.7.5): the range of each, from its
+/// opening quote to its line's end.
+fn unterminated_strings(tree: &Tree, text: &str) -> Vec<Range<usize>> {
+    let root = tree.root_node();
+    let mut found = Vec::new();
+    let mut from = 0;
+    while let Some(at) = text[from..].find('"').map(|at| at + from) {
+        let literal = root
+            .descendant_for_byte_range(at, at + 1)
+            .filter(|quote| quote.kind() == "\"")
+            .and_then(|quote| quote.parent())
+            .filter(|literal| literal.kind() == "string_literal" && literal.start_byte() == at);
+        match literal {
+            Some(literal) => {
+                let range = literal.byte_range();
+                if range.len() < 2 || !text[range.clone()].ends_with('"') {
+                    found.push(range.clone());
+                }
+                from = range.end.max(at + 1);
+            }
+            // A quote in a comment, or the closing one of a string.
+            None => from = at + 1,
+        }
+    }
+    found
 }
 
 fn unexpected_input(error: Node, text: &str) -> Diagnostic {
@@ -137,7 +167,7 @@ pub fn reserved_word_as_name(node: Node, text: &str) -> Diagnostic {
     reserved_word(node.byte_range(), word, "cannot be used as a name")
 }
 
-fn reserved_word(range: std::ops::Range<usize>, word: &str, what: &str) -> Diagnostic {
+fn reserved_word(range: Range<usize>, word: &str, what: &str) -> Diagnostic {
     if tree_sitter_mdl::SDK_RESERVED_WORDS.contains(&word) {
         return Diagnostic::error(
             "reserved-word",

@@ -11,20 +11,7 @@ pub fn preorder<'tree>(tree: &'tree Tree, visit: impl FnMut(Node<'tree>) -> bool
 
 /// [`preorder`] of the subtree of `node`.
 pub fn preorder_from<'tree>(node: Node<'tree>, mut visit: impl FnMut(Node<'tree>) -> bool) {
-    let mut cursor = node.walk();
-    'nodes: loop {
-        if visit(cursor.node()) && cursor.goto_first_child() {
-            continue;
-        }
-        loop {
-            if cursor.goto_next_sibling() {
-                continue 'nodes;
-            }
-            if !cursor.goto_parent() {
-                break 'nodes;
-            }
-        }
-    }
+    preorder_with_ancestors_from(node, |node, _| visit(node));
 }
 
 /// [`preorder`] that also hands each node its ancestors, root first.
@@ -33,9 +20,18 @@ pub fn preorder_from<'tree>(node: Node<'tree>, mut visit: impl FnMut(Node<'tree>
 /// knows them for free.
 pub fn preorder_with_ancestors<'tree>(
     tree: &'tree Tree,
+    visit: impl FnMut(Node<'tree>, &[Node<'tree>]) -> bool,
+) {
+    preorder_with_ancestors_from(tree.root_node(), visit);
+}
+
+/// [`preorder_with_ancestors`] of the subtree of `node`; the ancestors
+/// are those inside it.
+fn preorder_with_ancestors_from<'tree>(
+    node: Node<'tree>,
     mut visit: impl FnMut(Node<'tree>, &[Node<'tree>]) -> bool,
 ) {
-    let mut cursor = tree.walk();
+    let mut cursor = node.walk();
     let mut ancestors: Vec<Node<'tree>> = Vec::new();
     'nodes: loop {
         let node = cursor.node();
