@@ -116,6 +116,14 @@ impl AnalysisHost {
         file.set_syntax(&mut self.db).to(ParsedFile { tree });
     }
 
+    /// The semantic model as a compiler reads it.
+    pub fn program(&self) -> crate::program::Program<'_> {
+        crate::program::Program {
+            db: &self.db,
+            workspace: self.workspace,
+        }
+    }
+
     pub fn file_text(&self, file: FileId) -> &str {
         file.text(&self.db)
     }

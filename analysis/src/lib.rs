@@ -16,6 +16,7 @@ mod host;
 pub mod ide;
 pub mod input;
 pub mod modules;
+pub mod program;
 pub mod syntax;
 pub mod types;
 

@@ -71,7 +71,7 @@ pub fn run(options: FmtOptions) -> ExitCode {
 /// A named file as it is, a directory as its `.mdl` files (recursively,
 /// in path order).
 fn expand(path: &Path) -> std::io::Result<Vec<PathBuf>> {
-    let mut files = crate::files::expand(path)?;
+    let mut files = mdl_loader::files::expand(path)?;
     if path.is_dir() {
         files.retain(|file| file.extension().is_some_and(|ext| ext == "mdl"));
     }
@@ -79,7 +79,7 @@ fn expand(path: &Path) -> std::io::Result<Vec<PathBuf>> {
 }
 
 fn format_file(path: &Path, check: bool, out: &mut impl Write, outcome: &mut Outcome) {
-    let text = match crate::files::read_module(path).map(String::from_utf8) {
+    let text = match mdl_loader::files::read_module(path).map(String::from_utf8) {
         Ok(Ok(text)) => text,
         Ok(Err(_)) => {
             eprintln!("error: {}: not UTF-8", path.display());

@@ -9,8 +9,8 @@ use std::process::ExitCode;
 
 use mdl_analysis::ide::inspect::{AnnotationSummary, FunctionSummary, ModuleSummary};
 
-use crate::check_command::{CheckOptions, load};
 use crate::cli::{EXIT_FAILURE, OutputFormat};
+use mdl_loader::LoadOptions;
 
 pub struct InspectOptions {
     pub include: Vec<PathBuf>,
@@ -20,44 +20,26 @@ pub struct InspectOptions {
 }
 
 pub fn run(options: InspectOptions) -> ExitCode {
-    let by_name = options.module.starts_with("::") && !PathBuf::from(&options.module).exists();
-    let paths = if by_name {
+    let paths = if mdl_loader::is_module_name(&options.module) {
         Vec::new()
     } else {
         vec![PathBuf::from(&options.module)]
     };
-    let mut workspace = match load(&CheckOptions {
+    let loaded = mdl_loader::load(&LoadOptions {
         include: options.include,
-        format: options.format,
-        hints: false,
         paths,
-    }) {
-        Ok(workspace) => workspace,
+    });
+    let file = loaded.and_then(|mut workspace| {
+        let file = workspace.module(&options.module)?;
+        Ok((workspace, file))
+    });
+    let (workspace, file) = match file {
+        Ok(found) => found,
         Err(message) => {
             eprintln!("error: {message}");
             return ExitCode::from(EXIT_FAILURE);
         }
     };
-    let file = if by_name {
-        workspace.host.module_file(&options.module)
-    } else {
-        workspace
-            .reported
-            .first()
-            .and_then(|path| workspace.files.get(path))
-            .map(|file| file.id)
-    };
-    let Some(file) = file else {
-        eprintln!(
-            "error: no search path holds the module `{}` (give search paths with -I)",
-            options.module
-        );
-        return ExitCode::from(EXIT_FAILURE);
-    };
-    if let Err(message) = workspace.reach(vec![file]) {
-        eprintln!("error: {message}");
-        return ExitCode::from(EXIT_FAILURE);
-    }
     let summary = workspace.host.module_summary(file);
     let printed = match options.format {
         OutputFormat::Json => print_json(&summary),

@@ -3,7 +3,6 @@
 
 mod check_command;
 mod cli;
-mod files;
 mod fmt_command;
 mod inspect_command;
 mod line_index;

@@ -19,7 +19,7 @@ pub fn run(files: &[PathBuf], print_tree: bool) -> ExitCode {
     let mut out = stdout.lock();
     let mut paths = Vec::new();
     for path in files {
-        match crate::files::expand(path) {
+        match mdl_loader::files::expand(path) {
             Ok(found) => paths.extend(found),
             Err(error) => {
                 eprintln!("error: cannot read {}: {error}", path.display());

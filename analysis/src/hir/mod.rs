@@ -10,6 +10,7 @@ pub mod infer;
 mod items;
 pub mod resolve;
 pub mod signatures;
+pub mod typed;
 pub mod uniformity;
 
 pub use context::{SyntaxContext, item_name_syntax, item_syntax, located_unit_diagnostics};

@@ -260,7 +260,7 @@ impl Backend {
             return;
         };
         let mut extensions = vec!["mdl", "mdr", "pkg"];
-        extensions.extend(crate::files::RESOURCE_EXTENSIONS);
+        extensions.extend(mdl_loader::files::RESOURCE_EXTENSIONS);
         let pattern = format!("**/*.{{{}}}", extensions.join(","));
         let watchers: Vec<FileSystemWatcher> = if watching.relative_pattern_support == Some(true) {
             let roots = self.answer(|state| state.roots()).unwrap_or_default();

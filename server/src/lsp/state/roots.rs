@@ -12,7 +12,7 @@ use mdl_analysis::{ArchiveListing, FileId};
 use tower_lsp_server::ls_types::{FileChangeType, FileEvent};
 
 use super::State;
-use crate::files;
+use mdl_loader::files;
 
 /// What identifies a version of a file on disk without reading it.
 pub(super) type Stamp = (Option<SystemTime>, u64);
@@ -99,7 +99,7 @@ impl State {
         let mut indexing = self.indexing.take().unwrap_or_default();
         let mut listing = BTreeMap::new();
         for path in files::mdl_files_under(&root).unwrap_or_default() {
-            let Some(canonical) = crate::check_command::canonical_path(&root, &path) else {
+            let Some(canonical) = mdl_loader::workspace::canonical_path(&root, &path) else {
                 continue;
             };
             let path = std::fs::canonicalize(&path).unwrap_or(path);
@@ -133,7 +133,7 @@ impl State {
         }
         let mut resources = BTreeMap::new();
         for path in files::resource_files_under(&root).unwrap_or_default() {
-            let Some(canonical) = crate::check_command::canonical_path(&root, &path) else {
+            let Some(canonical) = mdl_loader::workspace::canonical_path(&root, &path) else {
                 continue;
             };
             if let Some(resource) = self.resource(&path) {
@@ -210,7 +210,7 @@ impl State {
                 .iter()
                 .enumerate()
                 .find(|(_, root)| path.starts_with(root))
-                && let Some(canonical) = crate::check_command::canonical_path(root, path)
+                && let Some(canonical) = mdl_loader::workspace::canonical_path(root, path)
                 && let Some((_, listing)) = listings.get_mut(index)
             {
                 listing.entry(canonical).or_insert(id);
