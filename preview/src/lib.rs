@@ -11,10 +11,12 @@
 
 pub mod builtins;
 pub mod codegen;
+pub mod compile;
 pub mod display;
 pub mod environment;
 pub mod gltf_mesh;
 pub mod material;
+pub mod mdl_source;
 pub mod measured;
 pub mod output;
 pub mod panel;

@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use mdl_preview::environment::EnvironmentMap;
 use mdl_preview::material::Material;
+use mdl_preview::mdl_source::MdlSource;
 use mdl_preview::output::ToneMap;
 use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, View};
 
@@ -41,13 +42,15 @@ struct SceneArgs {
     /// A built-in material (see `mdl-preview list`).
     #[arg(
         long,
-        conflicts_with = "material",
-        required_unless_present = "material"
+        conflicts_with_all = ["material", "mdl"],
+        required_unless_present_any = ["material", "mdl"]
     )]
     builtin: Option<String>,
     /// A material in the JSON form of the material model.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "mdl")]
     material: Option<PathBuf>,
+    #[command(flatten)]
+    mdl: MdlArgs,
     /// Show the material on the analytic sphere instead of the shader
     /// ball.
     #[arg(long, conflicts_with = "mesh")]
@@ -78,8 +81,46 @@ struct SceneArgs {
     max_depth: u32,
 }
 
+/// A material of an MDL module, compiled.
+#[derive(Args)]
+struct MdlArgs {
+    /// An MDL module, a file or a qualified name (`::nvidia::core_definitions`).
+    #[arg(long, value_name = "FILE.mdl|::MODULE")]
+    mdl: Option<String>,
+    /// The material of the module (where it exports more than one).
+    #[arg(long, requires = "mdl")]
+    name: Option<String>,
+    /// A search path, before `MDL_SYSTEM_PATH` and `MDL_USER_PATH`.
+    #[arg(short = 'I', value_name = "DIR")]
+    include: Vec<PathBuf>,
+}
+
+impl MdlArgs {
+    fn source(&self) -> Option<MdlSource> {
+        Some(MdlSource {
+            include: self.include.clone(),
+            module: self.mdl.clone()?,
+            name: self.name.clone(),
+        })
+    }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum FormatArg {
+    Human,
+    Json,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Compile a material of an MDL module and print the compiled
+    /// material (the JSON model with its functions' WGSL).
+    Compile {
+        #[command(flatten)]
+        mdl: MdlArgs,
+        #[arg(long, value_enum, default_value = "human")]
+        format: FormatArg,
+    },
     /// Render a material to a file, without a window.
     Render {
         #[command(flatten)]
@@ -136,24 +177,62 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
     Ok((parse(w)?, parse(h)?))
 }
 
+/// Why a command failed: a message, or the compiler's located messages,
+/// rendered already.
+enum Failure {
+    Message(String),
+    Reported(String),
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure::Message(message)
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(message: &str) -> Self {
+        Failure::Message(message.to_string())
+    }
+}
+
+impl From<mdl_preview::mdl_source::LoadError> for Failure {
+    fn from(error: mdl_preview::mdl_source::LoadError) -> Self {
+        match error {
+            mdl_preview::mdl_source::LoadError::Workspace(message) => Failure::Message(message),
+            mdl_preview::mdl_source::LoadError::Compile(rendered) => Failure::Reported(rendered),
+        }
+    }
+}
+
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err(Failure::Message(message)) => {
             eprintln!("error: {message}");
             ExitCode::from(2)
+        }
+        // The material's MDL does not compile: its own errors.
+        Err(Failure::Reported(rendered)) => {
+            eprint!("{rendered}");
+            ExitCode::from(1)
         }
     }
 }
 
 impl SceneArgs {
-    fn material(&self) -> Result<Material, String> {
+    fn material(&self) -> Result<Material, Failure> {
+        if let Some(source) = self.mdl.source() {
+            let loaded = mdl_preview::mdl_source::load(&source)?;
+            eprint!("{}", loaded.warnings);
+            return Ok(loaded.compiled.material);
+        }
         match (&self.builtin, &self.material) {
             (Some(name), _) => mdl_preview::builtins::builtin(name).ok_or_else(|| {
-                format!(
+                Failure::Message(format!(
                     "no built-in material `{name}`; there are {}",
                     mdl_preview::builtins::NAMES.join(", ")
-                )
+                ))
             }),
             (None, Some(path)) => {
                 let text = std::fs::read_to_string(path)
@@ -166,7 +245,7 @@ impl SceneArgs {
                 }
                 Ok(material)
             }
-            (None, None) => Err("name a --builtin or a --material".to_string()),
+            (None, None) => Err("name a --builtin, a --material or an --mdl module".into()),
         }
     }
 
@@ -199,8 +278,28 @@ impl SceneArgs {
     }
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
+        Command::Compile { mdl, format } => {
+            let source = mdl.source().ok_or("name the module with --mdl")?;
+            let loaded = mdl_preview::mdl_source::load(&source)?;
+            eprint!("{}", loaded.warnings);
+            let material = &loaded.compiled.material;
+            match format {
+                FormatArg::Json => {
+                    let json = serde_json::to_string_pretty(material)
+                        .map_err(|error| error.to_string())?;
+                    println!("{json}");
+                }
+                FormatArg::Human => {
+                    println!("material {}", loaded.compiled.name);
+                    let json = serde_json::to_string_pretty(material)
+                        .map_err(|error| error.to_string())?;
+                    println!("{json}");
+                }
+            }
+            Ok(())
+        }
         Command::List => {
             for name in mdl_preview::builtins::NAMES {
                 println!("{name}");
@@ -226,7 +325,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 frames,
                 screenshot,
                 fixed_size: size.is_some(),
-            })
+            })?;
+            Ok(())
         }
         Command::Render {
             scene,

@@ -890,21 +890,25 @@ impl Material {
     /// JSON file's), as the compiler will resolve them (24.1.3 resolves a
     /// relative resource path against the module's directory).
     pub fn resolve_resource_paths(&mut self, directory: &std::path::Path) {
-        let resolve = |path: &mut String| {
+        self.visit_resource_paths(&mut |path| {
             if !path.starts_with("builtin:") && std::path::Path::new(path.as_str()).is_relative() {
                 *path = directory.join(path.as_str()).to_string_lossy().into_owned();
             }
-        };
+        });
+    }
+
+    /// Visits the path of every measured resource the material names.
+    pub fn visit_resource_paths(&mut self, visit: &mut impl FnMut(&mut String)) {
         for surface in std::iter::once(&mut self.surface).chain(self.backface.as_mut()) {
             surface.scattering.visit_mut(&mut |bsdf| {
                 if let Bsdf::MeasuredBsdf { measurement, .. } = bsdf {
-                    resolve(measurement);
+                    visit(measurement);
                 }
             });
             if let Some(emission) = &mut surface.emission {
                 emission.emission.visit_mut(&mut |edf| {
                     if let Edf::Measured { profile, .. } = edf {
-                        resolve(profile);
+                        visit(profile);
                     }
                 });
             }

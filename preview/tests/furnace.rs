@@ -136,3 +136,49 @@ fn a_rough_thin_walled_sheet_nearly_vanishes_in_the_furnace() {
     };
     furnace_within("thin Beckmann 0.1", &material, Shape::Sphere, 0.97, 1.01);
 }
+
+/// A material written in MDL and compiled (`compile`), in the furnace.
+fn mdl_furnace(name: &str, text: &str) {
+    let mut host = mdl_analysis::AnalysisHost::new();
+    let file = host.add_file(text.to_string());
+    host.set_search_roots(vec![(
+        "/fixture".to_string(),
+        std::collections::BTreeMap::from([("/m.mdl".to_string(), file)]),
+    )]);
+    let compiled = mdl_preview::compile::compile(&host, file, Some(name))
+        .unwrap_or_else(|errors| panic!("{name} does not compile: {errors:?}"));
+    // A `?:` between BSDFs on a parameter is taken at its default, with a
+    // warning; nothing else is left out.
+    assert!(
+        compiled
+            .warnings
+            .iter()
+            .all(|warning| warning.message.contains("`?:`")),
+        "{:?}",
+        compiled.warnings
+    );
+    furnace_within(name, &compiled.material, Shape::Sphere, 0.99, 1.01);
+}
+
+#[test]
+fn lossless_materials_written_in_mdl_vanish_in_the_furnace() {
+    // Sections 13 (materials), 21.1 (diffuse, specular), 21.5 (mixes,
+    // layers), a `?:` between BSDFs on a uniform parameter, and a
+    // material that instantiates another.
+    mdl_furnace(
+        "white",
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material white(color tint = color(1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n",
+    );
+    mdl_furnace(
+        "layered",
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material base(color tint = color(1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n\
+         export material layered(uniform bool mirror = true, float w = 0.4) = let {\n\
+             material inner = base(tint: color(1.0));\n\
+             bsdf top = mirror ? df::specular_bsdf() : df::diffuse_reflection_bsdf();\n\
+         } in material(surface: material_surface(scattering: df::normalized_mix(df::bsdf_component[2](\n\
+             df::bsdf_component(w, df::fresnel_layer(ior: 1.5, layer: top, base: inner.surface.scattering)),\n\
+             df::bsdf_component(1.0 - w, inner.surface.scattering)))));\n",
+    );
+}

@@ -1,0 +1,1954 @@
+//! The evaluator: runs MDL expressions and function bodies of the typed
+//! IR over [`Value`]s. What is known when the material compiles is folded
+//! (calls with constant arguments run their bodies here, statements and
+//! all); what depends on the shading state or on a material parameter
+//! becomes code of the intermediate form. Standard module functions are
+//! in `standard.rs`.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use mdl_analysis::FileId;
+use mdl_analysis::hir::ItemKind;
+use mdl_analysis::hir::body::{
+    Argument, BodyRoot, Callee, Expr, ExprId, Initializer, Literal, Stmt, StmtId,
+};
+use mdl_analysis::hir::const_eval::ConstValue;
+use mdl_analysis::hir::typed::NameMeaning;
+use mdl_analysis::program::{ItemBody, Program};
+use mdl_analysis::types::{BinaryOperator, ItemRef, Scalar, Type, UnaryOperator};
+
+use super::code::{Code, NumType, Typed};
+use super::value::{Dynamic, Kind, Numbers, Shape, StructType, Value};
+use super::{CompileMessage, standard};
+
+/// Why an expression could not be evaluated: at an MDL location.
+#[derive(Clone, Debug)]
+pub struct Failure {
+    pub file: FileId,
+    pub range: Range<usize>,
+    pub message: String,
+}
+
+pub type Evaluated = Result<Value, Failure>;
+
+/// A call's arguments with their names; `None` for one left out because
+/// it could not be compiled (its parameter's default applies, or the
+/// zero value of its type where it has none).
+pub type Arguments = Vec<(Option<String>, Option<Value>)>;
+
+/// The arguments of a call that leaves none out.
+pub fn strict(arguments: Arguments) -> Vec<(Option<String>, Value)> {
+    arguments
+        .into_iter()
+        .filter_map(|(name, value)| Some((name, value?)))
+        .collect()
+}
+
+/// Calls deeper than this are a recursion the compiler refuses (MDL
+/// forbids recursion, 12.3; this bounds what slips through).
+const MAX_CALL_DEPTH: usize = 64;
+/// Loop iterations and statements one compile may run.
+const MAX_STEPS: usize = 2_000_000;
+
+/// One body being evaluated: the declaration and its locals by the range
+/// of their declared names.
+pub struct Frame<'a> {
+    pub item: ItemBody<'a>,
+    pub start: usize,
+    pub locals: HashMap<(usize, usize), Value>,
+    /// The declarations of `let` blocks not evaluated yet: a `let`'s
+    /// values are pure, so each is evaluated where it is first used, and
+    /// one that fails fails only the inputs that use it.
+    pub pending: HashMap<(usize, usize), StmtId>,
+}
+
+/// How a statement ended.
+enum Flow {
+    Normal,
+    Break,
+    Continue,
+    Return(Value),
+}
+
+pub struct Evaluator<'a> {
+    pub program: Program<'a>,
+    pub warnings: Vec<CompileMessage>,
+    /// While set, a value of the parameters reads as its default: the
+    /// fallback for what cannot follow a parameter in the shader yet.
+    pub fold_parameters: bool,
+    /// The names of the buffer's parameters, by index.
+    pub parameter_names: Vec<String>,
+    /// The WGSL functions of the shading state made for inputs.
+    pub functions: Vec<crate::material::Function>,
+    depth: usize,
+    steps: usize,
+}
+
+impl<'a> Evaluator<'a> {
+    pub fn new(program: Program<'a>) -> Self {
+        Evaluator {
+            program,
+            warnings: Vec::new(),
+            fold_parameters: false,
+            parameter_names: Vec::new(),
+            functions: Vec::new(),
+            depth: 0,
+            steps: 0,
+        }
+    }
+
+    pub fn frame(&self, item: ItemRef) -> Option<Frame<'a>> {
+        Some(Frame {
+            item: self.program.item_body(item)?,
+            start: self.program.unit_start(item)?,
+            locals: HashMap::new(),
+            pending: HashMap::new(),
+        })
+    }
+
+    pub fn fail(
+        &self,
+        frame: &Frame<'_>,
+        range: Range<usize>,
+        message: impl Into<String>,
+    ) -> Failure {
+        Failure {
+            file: frame.item.item.file,
+            range: frame.start + range.start..frame.start + range.end,
+            message: message.into(),
+        }
+    }
+
+    pub fn fail_at(&self, frame: &Frame<'_>, id: ExprId, message: impl Into<String>) -> Failure {
+        self.fail(frame, frame.item.body.source_map.expr_range(id), message)
+    }
+
+    pub fn warn(&mut self, failure: Failure) {
+        let message = CompileMessage::warning(failure);
+        if !self.warnings.contains(&message) {
+            self.warnings.push(message);
+        }
+    }
+
+    fn step(&mut self, frame: &Frame<'_>, id: ExprId) -> Result<(), Failure> {
+        self.steps += 1;
+        if self.steps > MAX_STEPS {
+            return Err(self.fail_at(
+                frame,
+                id,
+                format!("the material runs more than {MAX_STEPS} steps while it compiles"),
+            ));
+        }
+        Ok(())
+    }
+
+    // ---- expressions -------------------------------------------------
+
+    pub fn expression(&mut self, frame: &mut Frame<'a>, id: ExprId) -> Evaluated {
+        self.step(frame, id)?;
+        let body = frame.item.body;
+        match &body[id] {
+            Expr::Missing => Err(self.fail_at(frame, id, "the expression is missing")),
+            Expr::Literal(literal) => self.literal(frame, id, literal),
+            Expr::Name(_) => self.name(frame, id),
+            Expr::Call { callee, arguments } => self.call(frame, id, callee, arguments),
+            Expr::Member { object, member } => {
+                let object = self.expression(frame, *object)?;
+                self.member(frame, id, object, member)
+            }
+            Expr::Index { object, index } => {
+                let object = self.expression(frame, *object)?;
+                let index = self.expression(frame, *index)?;
+                self.index(frame, id, object, index)
+            }
+            Expr::Unary { op, operand } => {
+                let operand = self.expression(frame, *operand)?;
+                self.unary(frame, id, *op, operand)
+            }
+            Expr::Update {
+                increment,
+                prefix,
+                operand,
+            } => {
+                let old = self.expression(frame, *operand)?;
+                let one = Value::Number(Numbers::int(1));
+                let op = if *increment {
+                    BinaryOperator::Add
+                } else {
+                    BinaryOperator::Subtract
+                };
+                let ty = self.num_type_of(frame, *operand);
+                let new = self.binary(frame, id, op, old.clone(), one, ty)?;
+                self.assign(frame, *operand, new.clone())?;
+                Ok(if *prefix { new } else { old })
+            }
+            Expr::Binary { op, left, right } => {
+                let (op, left, right) = (*op, *left, *right);
+                let left_value = self.expression(frame, left)?;
+                // `&&` and `||` do not evaluate their right operand when the
+                // left one decides (6.6).
+                if let (BinaryOperator::LogicalAnd | BinaryOperator::LogicalOr, Some(known)) =
+                    (op, left_value.number().and_then(Numbers::as_bool))
+                    && known == (op == BinaryOperator::LogicalOr)
+                {
+                    return Ok(Value::Number(Numbers::bool(known)));
+                }
+                let right_value = self.expression(frame, right)?;
+                let ty = self.num_type_of(frame, id);
+                self.binary(frame, id, op, left_value, right_value, ty)
+            }
+            Expr::Assign { op, target, value } => {
+                let (op, target, value) = (*op, *target, *value);
+                let mut new = self.expression(frame, value)?;
+                if let Some(op) = op {
+                    let old = self.expression(frame, target)?;
+                    let ty = self.num_type_of(frame, target);
+                    new = self.binary(frame, id, op, old, new, ty)?;
+                }
+                let new =
+                    self.convert(frame, id, new, frame.item.typed.type_of(target).cloned())?;
+                self.assign(frame, target, new.clone())?;
+                Ok(new)
+            }
+            Expr::Conditional {
+                condition,
+                then,
+                otherwise,
+            } => {
+                let (condition, then, otherwise) = (*condition, *then, *otherwise);
+                let decided = self.expression(frame, condition)?;
+                match decided {
+                    Value::Number(numbers) => {
+                        let chosen = if numbers.as_bool().unwrap_or(false) {
+                            then
+                        } else {
+                            otherwise
+                        };
+                        let value = self.expression(frame, chosen)?;
+                        let ty = frame.item.typed.type_of(id).cloned();
+                        self.convert(frame, id, value, ty)
+                    }
+                    Value::Dynamic(dynamic) => {
+                        let then_value = self.expression(frame, then)?;
+                        let otherwise_value = self.expression(frame, otherwise)?;
+                        let ty = self.num_type_of(frame, id);
+                        self.select(frame, id, *dynamic, then_value, otherwise_value, ty)
+                    }
+                    other => Err(self.fail_at(
+                        frame,
+                        condition,
+                        format!("a condition is {}, not a bool", other.describe()),
+                    )),
+                }
+            }
+            Expr::Sequence { left, right } => {
+                let right = *right;
+                self.expression(frame, *left)?;
+                self.expression(frame, right)
+            }
+            Expr::Let { declarations, body } => {
+                let body_expr = *body;
+                for declaration in declarations.clone() {
+                    if let Stmt::Variables { declarators, .. } = &frame.item.body[declaration] {
+                        for declarator in declarators {
+                            let key = (declarator.name_range.start, declarator.name_range.end);
+                            frame.pending.insert(key, declaration);
+                        }
+                    }
+                }
+                self.expression(frame, body_expr)
+            }
+            Expr::Cast { .. } => Err(self.fail_at(
+                frame,
+                id,
+                "`cast` (MDL 1.6) is not compiled for the preview",
+            )),
+        }
+    }
+
+    fn literal(&mut self, frame: &Frame<'_>, id: ExprId, literal: &Literal) -> Evaluated {
+        Ok(match literal {
+            Literal::Bool(value) => Value::Number(Numbers::bool(*value)),
+            Literal::Int(text) => {
+                let value = parse_int(text)
+                    .ok_or_else(|| self.fail_at(frame, id, format!("`{text}` is no int")))?;
+                Value::Number(Numbers::int(value))
+            }
+            Literal::Float(text) => {
+                let digits = text.trim_end_matches(['f', 'F', 'd', 'D']);
+                let value: f64 = digits
+                    .parse()
+                    .map_err(|_| self.fail_at(frame, id, format!("`{text}` is no float")))?;
+                Value::Number(Numbers::float(value as f32 as f64))
+            }
+            Literal::String(text) => Value::String(text.clone()),
+            Literal::IntensityMode(name) => Value::Enum {
+                ty: None,
+                value: i32::from(name == "intensity_power"),
+            },
+        })
+    }
+
+    fn name(&mut self, frame: &mut Frame<'a>, id: ExprId) -> Evaluated {
+        match frame.item.typed.name(id) {
+            Some(NameMeaning::Local { declaration, .. }) => {
+                let key = (declaration.start, declaration.end);
+                if let Some(statement) = frame.pending.get(&key).copied() {
+                    // A failure leaves the declaration pending, for the
+                    // next use to fail the same way (or to fall back).
+                    self.declare(frame, statement, Some(key))?;
+                    // A value taken at the parameters' defaults serves only
+                    // the input that fell back.
+                    if self.fold_parameters {
+                        return frame.locals.remove(&key).ok_or_else(|| {
+                            self.fail_at(frame, id, "the value is used before it is set")
+                        });
+                    }
+                    frame.pending.remove(&key);
+                }
+                let value =
+                    frame.locals.get(&key).cloned().ok_or_else(|| {
+                        self.fail_at(frame, id, "the value is used before it is set")
+                    })?;
+                match value {
+                    Value::Dynamic(dynamic) if self.fold_parameters => match dynamic.at_defaults {
+                        Some(numbers) => Ok(Value::Number(numbers)),
+                        None => Ok(Value::Dynamic(dynamic)),
+                    },
+                    value => Ok(value),
+                }
+            }
+            Some(NameMeaning::Item(item)) => {
+                let item = *item;
+                let kind = self
+                    .program
+                    .items(item.file)
+                    .get(item.index)
+                    .map(|d| d.kind);
+                let ty = frame.item.typed.type_of(id).cloned();
+                match kind {
+                    Some(ItemKind::EnumValue | ItemKind::Constant) => {
+                        let value = self.program.item_value(item).ok_or_else(|| {
+                            self.fail_at(frame, id, "the constant's value is not known")
+                        })?;
+                        self.constant(frame, id, &value, ty.as_ref())
+                    }
+                    _ => Err(self.fail_at(frame, id, "only values are compiled here")),
+                }
+            }
+            _ => Err(self.fail_at(frame, id, "the name does not resolve")),
+        }
+    }
+
+    /// A value of the constant evaluator, as the compiler's.
+    fn constant(
+        &self,
+        frame: &Frame<'_>,
+        id: ExprId,
+        value: &ConstValue,
+        ty: Option<&Type>,
+    ) -> Evaluated {
+        let scalar = |value: &ConstValue| -> Option<(Kind, f64)> {
+            Some(match value {
+                ConstValue::Bool(b) => (Kind::Bool, f64::from(u8::from(*b))),
+                ConstValue::Int(i) => (Kind::Int, f64::from(*i)),
+                ConstValue::Float(f) => (Kind::Float, f64::from(*f)),
+                ConstValue::Double(d) => (Kind::Float, *d as f32 as f64),
+                _ => return None,
+            })
+        };
+        if let Some(Type::Enum(item)) = ty
+            && let ConstValue::Int(value) = value
+        {
+            return Ok(Value::Enum {
+                ty: Some(*item),
+                value: *value,
+            });
+        }
+        Ok(match value {
+            ConstValue::String(text) => Value::String(text.clone()),
+            ConstValue::Color(rgb) => Value::Number(Numbers::color(rgb.map(f64::from))),
+            ConstValue::Vector(elements) => {
+                let parts: Option<Vec<(Kind, f64)>> = elements.iter().map(scalar).collect();
+                let parts =
+                    parts.ok_or_else(|| self.fail_at(frame, id, "a vector of non-numbers"))?;
+                Value::Number(Numbers {
+                    ty: NumType {
+                        kind: parts.first().map_or(Kind::Float, |(kind, _)| *kind),
+                        shape: Shape::Vector(parts.len() as u8),
+                    },
+                    values: parts.into_iter().map(|(_, v)| v).collect(),
+                })
+            }
+            ConstValue::Array { values, .. } => {
+                let element = match ty {
+                    Some(Type::Array(element, _)) => Some(element.as_ref()),
+                    _ => None,
+                };
+                Value::Array(
+                    values
+                        .iter()
+                        .map(|value| self.constant(frame, id, value, element))
+                        .collect::<Result<_, _>>()?,
+                )
+            }
+            ConstValue::Struct { fields, .. } => {
+                let struct_type = match ty {
+                    Some(Type::Struct(item)) => StructType::User(*item),
+                    _ => return Err(self.fail_at(frame, id, "a struct constant of unknown type")),
+                };
+                Value::Struct {
+                    ty: struct_type,
+                    fields: fields
+                        .iter()
+                        .map(|(name, value)| {
+                            Ok((name.clone(), self.constant(frame, id, value, None)?))
+                        })
+                        .collect::<Result<_, Failure>>()?,
+                }
+            }
+            ConstValue::Matrix(_) => {
+                return Err(self.fail_at(frame, id, "matrix constants are not compiled yet"));
+            }
+            other => {
+                let (kind, v) = scalar(other).unwrap_or((Kind::Float, 0.0));
+                Value::Number(Numbers {
+                    ty: NumType::scalar(kind),
+                    values: vec![v],
+                })
+            }
+        })
+    }
+
+    // ---- calls -------------------------------------------------------
+
+    fn call(
+        &mut self,
+        frame: &mut Frame<'a>,
+        id: ExprId,
+        callee: &Callee,
+        arguments: &[Argument],
+    ) -> Evaluated {
+        let result_type = frame.item.typed.type_of(id).cloned();
+        if let Some(item) = frame.item.typed.callee(id) {
+            let file = item.file;
+            if let Some(module) = self.program.standard_module(file) {
+                let name = self
+                    .program
+                    .items(file)
+                    .get(item.index)
+                    .map(|d| d.name.clone())
+                    .unwrap_or_default();
+                let values = self.arguments(
+                    frame,
+                    arguments,
+                    module == mdl_analysis::program::StandardModule::Df,
+                )?;
+                return standard::call(self, frame, id, item, module, &name, values, result_type);
+            }
+            let values = self.arguments(frame, arguments, false)?;
+            let value = self.call_item(frame, id, item, values)?;
+            return self.convert(frame, id, value, result_type);
+        }
+        if let Callee::Expr(_) | Callee::Operator(_) = callee {
+            return Err(self.fail_at(frame, id, "only calls by name are compiled"));
+        }
+        let material_struct = matches!(
+            result_type,
+            Some(
+                Type::Material
+                    | Type::MaterialSurface
+                    | Type::MaterialEmission
+                    | Type::MaterialVolume
+                    | Type::MaterialGeometry
+            )
+        );
+        let values = self.arguments(frame, arguments, material_struct)?;
+        let Some(ty) = result_type else {
+            return Err(self.fail_at(frame, id, "the call's type is not known"));
+        };
+        self.construct(frame, id, &ty, values)
+    }
+
+    /// The arguments' values with their names. For the distribution
+    /// functions an argument that cannot follow the parameters in the
+    /// shader yet is taken at the parameters' defaults, and one that
+    /// cannot be compiled at all is left out (its parameter's default
+    /// applies), each with a warning: the rest of the material renders.
+    fn arguments(
+        &mut self,
+        frame: &mut Frame<'a>,
+        arguments: &[Argument],
+        fall_back: bool,
+    ) -> Result<Arguments, Failure> {
+        let mut values = Vec::new();
+        for argument in arguments {
+            let value = match self.expression(frame, argument.value) {
+                Ok(value) => value,
+                Err(failure) if fall_back && !self.fold_parameters => {
+                    self.fold_parameters = true;
+                    let folded = self.expression(frame, argument.value);
+                    self.fold_parameters = false;
+                    match folded {
+                        Ok(value) if !matches!(value, Value::Dynamic(_)) => {
+                            self.warn(Failure {
+                                message: format!(
+                                    "{}; the input is compiled at the parameters' defaults, so editing them does not change it",
+                                    failure.message
+                                ),
+                                ..failure
+                            });
+                            value
+                        }
+                        _ => {
+                            self.warn(Failure {
+                                message: format!(
+                                    "{}; the input is left at its default",
+                                    failure.message
+                                ),
+                                ..failure
+                            });
+                            values.push((argument.name.clone(), None));
+                            continue;
+                        }
+                    }
+                }
+                Err(failure) => return Err(failure),
+            };
+            values.push((argument.name.clone(), Some(value)));
+        }
+        Ok(values)
+    }
+
+    /// The arguments of a constructor form (`T x(a, b)`).
+    pub fn arguments_of(
+        &mut self,
+        frame: &mut Frame<'a>,
+        arguments: &[Argument],
+    ) -> Result<Arguments, Failure> {
+        self.arguments(frame, arguments, false)
+    }
+
+    /// A value of `ty` from its constructor's arguments.
+    pub fn construct_named(
+        &mut self,
+        frame: &mut Frame<'a>,
+        range: Range<usize>,
+        ty: &Type,
+        arguments: Arguments,
+    ) -> Evaluated {
+        self.construct_at(frame, range, ty, arguments)
+    }
+
+    /// Binds arguments to a declaration's parameters (positional, then
+    /// named; defaults for the rest, evaluated in the callee, 12.5).
+    pub fn bind(
+        &mut self,
+        frame: &mut Frame<'a>,
+        id: ExprId,
+        callee: &mut Frame<'a>,
+        arguments: Arguments,
+    ) -> Result<(), Failure> {
+        let parameters = &callee.item.body.roots.parameters;
+        let mut given: Vec<Option<Option<Value>>> = vec![None; parameters.len()];
+        for (position, (name, value)) in arguments.into_iter().enumerate() {
+            let index = match name {
+                Some(name) => parameters.iter().position(|p| p.name == name),
+                None => (position < parameters.len()).then_some(position),
+            };
+            let Some(index) = index else {
+                return Err(self.fail_at(frame, id, "an argument matches no parameter"));
+            };
+            given[index] = Some(value);
+        }
+        for (index, parameter) in parameters.iter().enumerate() {
+            let key = (parameter.name_range.start, parameter.name_range.end);
+            let ty = callee
+                .item
+                .typed
+                .declared_type(&parameter.name_range)
+                .cloned();
+            let given = given[index].take();
+            let value = match (given, &parameter.default) {
+                (Some(Some(value)), _) => value,
+                (_, Initializer::Value(default)) => self.expression(callee, *default)?,
+                (_, Initializer::Arguments(arguments)) => {
+                    let values = self.arguments(callee, arguments, false)?;
+                    let ty = ty.clone().ok_or_else(|| {
+                        self.fail(
+                            callee,
+                            parameter.name_range.clone(),
+                            "the parameter's type is not known",
+                        )
+                    })?;
+                    self.construct(callee, id, &ty, values)?
+                }
+                // An argument left out where the parameter has no default:
+                // the zero value of its type.
+                (Some(None), Initializer::None) => {
+                    let ty = ty.clone().ok_or_else(|| {
+                        self.fail(
+                            callee,
+                            parameter.name_range.clone(),
+                            "the parameter's type is not known",
+                        )
+                    })?;
+                    let range = parameter.name_range.clone();
+                    self.construct_at(callee, range, &ty, Vec::new())?
+                }
+                (None, Initializer::None) => {
+                    return Err(self.fail_at(
+                        frame,
+                        id,
+                        format!("no argument for the parameter `{}`", parameter.name),
+                    ));
+                }
+            };
+            let value = self.convert(frame, id, value, ty)?;
+            callee.locals.insert(key, share(value));
+        }
+        Ok(())
+    }
+
+    /// Calls a function or material of a module (not a standard one).
+    pub fn call_item(
+        &mut self,
+        frame: &mut Frame<'a>,
+        id: ExprId,
+        item: ItemRef,
+        arguments: Arguments,
+    ) -> Evaluated {
+        if self.depth >= MAX_CALL_DEPTH {
+            return Err(self.fail_at(frame, id, "calls nest deeper than the compiler follows"));
+        }
+        let mut callee = self
+            .frame(item)
+            .ok_or_else(|| self.fail_at(frame, id, "the called declaration is not known"))?;
+        if callee.item.declaration.kind == ItemKind::Variant && !arguments.is_empty() {
+            return Err(self.fail_at(
+                frame,
+                id,
+                "calls of variants with arguments are not compiled yet",
+            ));
+        }
+        self.bind(frame, id, &mut callee, arguments)?;
+        self.depth += 1;
+        let result = self.run_body(&mut callee);
+        self.depth -= 1;
+        result
+    }
+
+    /// Runs a bound frame's body to its value.
+    pub fn run_body(&mut self, frame: &mut Frame<'a>) -> Evaluated {
+        match frame.item.body.roots.body.clone() {
+            Some(BodyRoot::Expr(expr)) => self.expression(frame, expr),
+            Some(BodyRoot::Block(block)) => match self.statement(frame, block)? {
+                Flow::Return(value) => Ok(value),
+                _ => Err(self.fail(
+                    frame,
+                    frame.item.body.source_map.stmt_range(block),
+                    "the function ends without returning a value",
+                )),
+            },
+            None => Err(self.fail(
+                frame,
+                frame.item.declaration.name_in_unit.clone(),
+                format!("`{}` has no body to compile", frame.item.declaration.name),
+            )),
+        }
+    }
+
+    // ---- statements --------------------------------------------------
+
+    fn statement(&mut self, frame: &mut Frame<'a>, id: StmtId) -> Result<Flow, Failure> {
+        let body = frame.item.body;
+        match &body[id] {
+            Stmt::Missing => Err(self.fail(
+                frame,
+                body.source_map.stmt_range(id),
+                "the statement is missing",
+            )),
+            Stmt::Expr(expr) => {
+                if let Some(expr) = expr {
+                    self.expression(frame, *expr)?;
+                }
+                Ok(Flow::Normal)
+            }
+            Stmt::Variables { .. } => {
+                self.declare(frame, id, None)?;
+                Ok(Flow::Normal)
+            }
+            Stmt::LocalType => Ok(Flow::Normal),
+            Stmt::Block(statements) => {
+                for statement in statements.clone() {
+                    match self.statement(frame, statement)? {
+                        Flow::Normal => {}
+                        other => return Ok(other),
+                    }
+                }
+                Ok(Flow::Normal)
+            }
+            Stmt::If {
+                condition,
+                then,
+                otherwise,
+            } => {
+                let (then, otherwise) = (*then, *otherwise);
+                if self.condition(frame, *condition)? {
+                    self.statement(frame, then)
+                } else if let Some(otherwise) = otherwise {
+                    self.statement(frame, otherwise)
+                } else {
+                    Ok(Flow::Normal)
+                }
+            }
+            Stmt::Switch { condition, cases } => {
+                let cases = cases.clone();
+                let value = self.expression(frame, *condition)?;
+                let value = self.known_int(frame, *condition, &value)?;
+                let mut matched = None;
+                for (index, case) in cases.iter().enumerate() {
+                    if let Some(label) = case.value {
+                        let label_value = self.expression(frame, label)?;
+                        if self.known_int(frame, label, &label_value)? == value {
+                            matched = Some(index);
+                            break;
+                        }
+                    }
+                }
+                let matched =
+                    matched.or_else(|| cases.iter().position(|case| case.value.is_none()));
+                let Some(first) = matched else {
+                    return Ok(Flow::Normal);
+                };
+                // Control falls through to the next case (12.9).
+                for case in &cases[first..] {
+                    for statement in case.body.clone() {
+                        match self.statement(frame, statement)? {
+                            Flow::Normal => {}
+                            Flow::Break => return Ok(Flow::Normal),
+                            other => return Ok(other),
+                        }
+                    }
+                }
+                Ok(Flow::Normal)
+            }
+            Stmt::While { condition, body } => {
+                let (condition, body) = (*condition, *body);
+                while self.condition(frame, condition)? {
+                    match self.statement(frame, body)? {
+                        Flow::Break => break,
+                        Flow::Return(value) => return Ok(Flow::Return(value)),
+                        Flow::Normal | Flow::Continue => {}
+                    }
+                }
+                Ok(Flow::Normal)
+            }
+            Stmt::DoWhile { body, condition } => {
+                let (condition, body) = (*condition, *body);
+                loop {
+                    match self.statement(frame, body)? {
+                        Flow::Break => break,
+                        Flow::Return(value) => return Ok(Flow::Return(value)),
+                        Flow::Normal | Flow::Continue => {}
+                    }
+                    if !self.condition(frame, condition)? {
+                        break;
+                    }
+                }
+                Ok(Flow::Normal)
+            }
+            Stmt::For {
+                initializer,
+                condition,
+                update,
+                body,
+            } => {
+                let (condition, update, body) = (*condition, *update, *body);
+                if let Some(initializer) = initializer {
+                    self.statement(frame, *initializer)?;
+                }
+                loop {
+                    if let Some(condition) = condition
+                        && !self.condition(frame, condition)?
+                    {
+                        break;
+                    }
+                    match self.statement(frame, body)? {
+                        Flow::Break => break,
+                        Flow::Return(value) => return Ok(Flow::Return(value)),
+                        Flow::Normal | Flow::Continue => {}
+                    }
+                    if let Some(update) = update {
+                        self.expression(frame, update)?;
+                    }
+                }
+                Ok(Flow::Normal)
+            }
+            Stmt::Break => Ok(Flow::Break),
+            Stmt::Continue => Ok(Flow::Continue),
+            Stmt::Return(value) => {
+                let value = match value {
+                    Some(value) => self.expression(frame, *value)?,
+                    None => Value::Number(Numbers::bool(false)),
+                };
+                Ok(Flow::Return(value))
+            }
+        }
+    }
+
+    /// Evaluates the declarators of a declaration into locals: all of
+    /// them, or the one whose name spans `only`.
+    fn declare(
+        &mut self,
+        frame: &mut Frame<'a>,
+        id: StmtId,
+        only: Option<(usize, usize)>,
+    ) -> Result<(), Failure> {
+        let Stmt::Variables { declarators, .. } = &frame.item.body[id] else {
+            return Ok(());
+        };
+        for declarator in declarators {
+            let key = (declarator.name_range.start, declarator.name_range.end);
+            if only.is_some_and(|only| only != key) {
+                continue;
+            }
+            let ty = frame
+                .item
+                .typed
+                .declared_type(&declarator.name_range)
+                .cloned();
+            let value = match &declarator.initializer {
+                Initializer::Value(value) => self.expression(frame, *value)?,
+                Initializer::Arguments(arguments) => {
+                    let values = self.arguments(frame, arguments, false)?;
+                    let ty = ty.clone().ok_or_else(|| {
+                        self.fail(
+                            frame,
+                            declarator.name_range.clone(),
+                            "the type is not known",
+                        )
+                    })?;
+                    self.construct_at(frame, declarator.name_range.clone(), &ty, values)?
+                }
+                Initializer::None => {
+                    let ty = ty.clone().ok_or_else(|| {
+                        self.fail(
+                            frame,
+                            declarator.name_range.clone(),
+                            "the type is not known",
+                        )
+                    })?;
+                    self.construct_at(frame, declarator.name_range.clone(), &ty, Vec::new())?
+                }
+            };
+            let value = match ty {
+                Some(ty) => self
+                    .convert_value(&ty, value)
+                    .map_err(|message| self.fail(frame, declarator.name_range.clone(), message))?,
+                None => value,
+            };
+            frame.locals.insert(key, share(value));
+        }
+        Ok(())
+    }
+
+    /// A condition of a statement: known when the material compiles.
+    fn condition(&mut self, frame: &mut Frame<'a>, id: ExprId) -> Result<bool, Failure> {
+        let value = self.expression(frame, id)?;
+        match value {
+            Value::Number(numbers) => numbers
+                .as_bool()
+                .ok_or_else(|| self.fail_at(frame, id, "a condition is not a scalar")),
+            Value::Dynamic(_) => Err(self.fail_at(
+                frame,
+                id,
+                "a statement whose condition depends on the shading state or a parameter is not compiled for the shader yet",
+            )),
+            other => Err(self.fail_at(frame, id, format!("a condition is {}", other.describe()))),
+        }
+    }
+
+    fn known_int(&self, frame: &Frame<'_>, id: ExprId, value: &Value) -> Result<i64, Failure> {
+        match value {
+            Value::Number(numbers) if numbers.values.len() == 1 => Ok(numbers.values[0] as i64),
+            Value::Enum { value, .. } => Ok(i64::from(*value)),
+            _ => Err(self.fail_at(
+                frame,
+                id,
+                "a value that selects a case must be known when the material compiles",
+            )),
+        }
+    }
+
+    /// Stores into a local, a field of one or an element of one.
+    fn assign(
+        &mut self,
+        frame: &mut Frame<'a>,
+        target: ExprId,
+        value: Value,
+    ) -> Result<(), Failure> {
+        let body = frame.item.body;
+        match &body[target] {
+            Expr::Name(_) => match frame.item.typed.name(target) {
+                Some(NameMeaning::Local { declaration, .. }) => {
+                    frame
+                        .locals
+                        .insert((declaration.start, declaration.end), share(value));
+                    Ok(())
+                }
+                _ => Err(self.fail_at(frame, target, "only locals can be assigned")),
+            },
+            Expr::Member { object, member } => {
+                let (object, member) = (*object, member.clone());
+                let mut whole = self.expression(frame, object)?;
+                match &mut whole {
+                    Value::Struct { fields, .. } => {
+                        let Some(slot) = fields.iter_mut().find(|(name, _)| *name == member) else {
+                            return Err(self.fail_at(frame, target, "no such field"));
+                        };
+                        slot.1 = value;
+                    }
+                    Value::Number(_) | Value::Dynamic(_) => {
+                        let index = component_index(&member)
+                            .ok_or_else(|| self.fail_at(frame, target, "no such component"))?;
+                        whole = self.with_component(frame, target, whole, index, value)?;
+                    }
+                    _ => return Err(self.fail_at(frame, target, "the value has no members")),
+                }
+                self.assign(frame, object, whole)
+            }
+            Expr::Index { object, index } => {
+                let (object, index) = (*object, *index);
+                let mut whole = self.expression(frame, object)?;
+                let position = self.expression(frame, index)?;
+                let position = self.known_int(frame, index, &position)?;
+                match &mut whole {
+                    Value::Array(values) => {
+                        let slot = usize::try_from(position)
+                            .ok()
+                            .and_then(|i| values.get_mut(i))
+                            .ok_or_else(|| {
+                                self.fail_at(frame, index, "the index is out of bounds")
+                            })?;
+                        *slot = value;
+                    }
+                    Value::Number(_) | Value::Dynamic(_) => {
+                        whole =
+                            self.with_component(frame, target, whole, position as usize, value)?;
+                    }
+                    _ => return Err(self.fail_at(frame, target, "the value cannot be indexed")),
+                }
+                self.assign(frame, object, whole)
+            }
+            _ => Err(self.fail_at(frame, target, "the target cannot be assigned")),
+        }
+    }
+
+    // ---- members, indexing, operators --------------------------------
+
+    fn member(&mut self, frame: &Frame<'_>, id: ExprId, object: Value, member: &str) -> Evaluated {
+        match &object {
+            Value::Struct { .. } => object
+                .field(member)
+                .cloned()
+                .ok_or_else(|| self.fail_at(frame, id, format!("no field `{member}`"))),
+            Value::Number(_) | Value::Dynamic(_) => {
+                let index = component_index(member)
+                    .ok_or_else(|| self.fail_at(frame, id, format!("no component `{member}`")))?;
+                self.component(frame, id, object, index)
+            }
+            _ => Err(self.fail_at(frame, id, format!("{} has no members", object.describe()))),
+        }
+    }
+
+    fn index(&mut self, frame: &Frame<'_>, id: ExprId, object: Value, index: Value) -> Evaluated {
+        let position = match &index {
+            Value::Number(numbers) if numbers.values.len() == 1 => numbers.values[0] as i64,
+            _ => {
+                return Err(self.fail_at(
+                    frame,
+                    id,
+                    "an index that depends on the shading state or a parameter is not compiled yet",
+                ));
+            }
+        };
+        match object {
+            Value::Array(values) => usize::try_from(position)
+                .ok()
+                .and_then(|i| values.get(i).cloned())
+                .ok_or_else(|| {
+                    self.fail_at(frame, id, format!("the index {position} is out of bounds"))
+                }),
+            Value::Number(numbers) if matches!(numbers.ty.shape, Shape::Matrix(..)) => {
+                let Shape::Matrix(columns, rows) = numbers.ty.shape else {
+                    unreachable!("matched a matrix");
+                };
+                let column = usize::try_from(position)
+                    .ok()
+                    .filter(|column| *column < columns as usize)
+                    .ok_or_else(|| {
+                        self.fail_at(frame, id, format!("the index {position} is out of bounds"))
+                    })?;
+                let rows = rows as usize;
+                Ok(Value::Number(Numbers {
+                    ty: NumType {
+                        kind: numbers.ty.kind,
+                        shape: Shape::Vector(rows as u8),
+                    },
+                    values: numbers.values[column * rows..(column + 1) * rows].to_vec(),
+                }))
+            }
+            object @ (Value::Number(_) | Value::Dynamic(_)) => {
+                self.component(frame, id, object, position.max(0) as usize)
+            }
+            other => {
+                Err(self.fail_at(frame, id, format!("{} cannot be indexed", other.describe())))
+            }
+        }
+    }
+
+    fn component(&self, frame: &Frame<'_>, id: ExprId, object: Value, index: usize) -> Evaluated {
+        match object {
+            Value::Number(numbers) => {
+                let value = *numbers
+                    .values
+                    .get(index)
+                    .ok_or_else(|| self.fail_at(frame, id, "no such component"))?;
+                Ok(Value::Number(Numbers {
+                    ty: NumType::scalar(numbers.ty.kind),
+                    values: vec![value],
+                }))
+            }
+            Value::Dynamic(dynamic) => {
+                if index >= dynamic.ty.shape.len() {
+                    return Err(self.fail_at(frame, id, "no such component"));
+                }
+                let ty = NumType::scalar(dynamic.ty.kind);
+                Ok(Value::Dynamic(Box::new(Dynamic {
+                    at_defaults: dynamic.at_defaults.as_ref().map(|numbers| Numbers {
+                        ty,
+                        values: vec![numbers.values[index]],
+                    }),
+                    code: Code::Component {
+                        object: Box::new(Typed {
+                            code: dynamic.code,
+                            ty: dynamic.ty,
+                        }),
+                        index: index as u8,
+                    },
+                    ty,
+                })))
+            }
+            _ => Err(self.fail_at(frame, id, "no components")),
+        }
+    }
+
+    fn with_component(
+        &mut self,
+        frame: &Frame<'_>,
+        id: ExprId,
+        whole: Value,
+        index: usize,
+        value: Value,
+    ) -> Evaluated {
+        let ty = match &whole {
+            Value::Number(numbers) => numbers.ty,
+            Value::Dynamic(dynamic) => dynamic.ty,
+            _ => return Err(self.fail_at(frame, id, "no components")),
+        };
+        let count = ty.shape.len();
+        if index >= count {
+            return Err(self.fail_at(frame, id, "no such component"));
+        }
+        let parts: Vec<Value> = (0..count)
+            .map(|i| {
+                if i == index {
+                    Ok(value.clone())
+                } else {
+                    self.component(frame, id, whole.clone(), i)
+                }
+            })
+            .collect::<Result<_, _>>()?;
+        self.combine(
+            frame,
+            frame.item.body.source_map.expr_range(id),
+            ty,
+            parts,
+            Code::Construct,
+            |values| Some(values.iter().map(|n| n.values[0]).collect()),
+        )
+    }
+
+    fn unary(
+        &mut self,
+        frame: &Frame<'_>,
+        id: ExprId,
+        op: UnaryOperator,
+        operand: Value,
+    ) -> Evaluated {
+        let ty = match &operand {
+            Value::Number(numbers) => numbers.ty,
+            Value::Dynamic(dynamic) => dynamic.ty,
+            other => {
+                return Err(self.fail_at(
+                    frame,
+                    id,
+                    format!("an operator on {}", other.describe()),
+                ));
+            }
+        };
+        let (symbol, fold): (&'static str, fn(f64) -> f64) = match op {
+            UnaryOperator::Negate => ("-", |v| -v),
+            UnaryOperator::Plus => ("", |v| v),
+            UnaryOperator::Not => ("!", |v| f64::from(u8::from(v == 0.0))),
+            UnaryOperator::Complement => ("~", |v| !(v as i64 as i32) as f64),
+            UnaryOperator::Step => {
+                return Err(self.fail_at(frame, id, "`++` and `--` apply to names"));
+            }
+        };
+        self.combine(
+            frame,
+            frame.item.body.source_map.expr_range(id),
+            ty,
+            vec![operand],
+            |mut arguments| Code::Unary {
+                op: symbol,
+                operand: Box::new(arguments.remove(0)),
+            },
+            |values| Some(values[0].values.iter().map(|v| fold(*v)).collect()),
+        )
+    }
+
+    pub fn binary(
+        &mut self,
+        frame: &Frame<'_>,
+        id: ExprId,
+        op: BinaryOperator,
+        left: Value,
+        right: Value,
+        result: Option<NumType>,
+    ) -> Evaluated {
+        if let (Value::String(a), Value::String(b)) = (&left, &right) {
+            let value = match op {
+                BinaryOperator::Equal => a == b,
+                BinaryOperator::NotEqual => a != b,
+                _ => return Err(self.fail_at(frame, id, "strings only compare")),
+            };
+            return Ok(Value::Number(Numbers::bool(value)));
+        }
+        if let (Value::Enum { value: a, .. }, Value::Enum { value: b, .. }) = (&left, &right) {
+            let value = match op {
+                BinaryOperator::Equal => a == b,
+                BinaryOperator::NotEqual => a != b,
+                _ => return Err(self.fail_at(frame, id, "enums only compare")),
+            };
+            return Ok(Value::Number(Numbers::bool(value)));
+        }
+        let left = enum_as_int(left);
+        let right = enum_as_int(right);
+        let operand_type = |value: &Value| match value {
+            Value::Number(numbers) => Some(numbers.ty),
+            Value::Dynamic(dynamic) => Some(dynamic.ty),
+            _ => None,
+        };
+        let (Some(left_type), Some(right_type)) = (operand_type(&left), operand_type(&right))
+        else {
+            return Err(self.fail_at(
+                frame,
+                id,
+                format!(
+                    "an operator on {} and {}",
+                    left.describe(),
+                    right.describe()
+                ),
+            ));
+        };
+        use BinaryOperator as B;
+        let comparison = matches!(
+            op,
+            B::Equal | B::NotEqual | B::Less | B::LessEqual | B::Greater | B::GreaterEqual
+        );
+        let logical = matches!(op, B::LogicalAnd | B::LogicalOr);
+        if matches!(left_type.shape, Shape::Matrix(..))
+            || matches!(right_type.shape, Shape::Matrix(..))
+        {
+            return self.matrix_binary(frame, id, op, left, right, left_type, right_type);
+        }
+        // Operands meet in one element kind: int and bool widen to float.
+        let kind = if logical {
+            Kind::Bool
+        } else if left_type.kind == Kind::Float || right_type.kind == Kind::Float {
+            Kind::Float
+        } else if left_type.kind == Kind::Int || right_type.kind == Kind::Int {
+            Kind::Int
+        } else {
+            Kind::Bool
+        };
+        let shape_of = |ty: NumType| ty.shape;
+        let wide = if left_type.shape != Shape::Scalar {
+            shape_of(left_type)
+        } else {
+            shape_of(right_type)
+        };
+        let result = if comparison || logical {
+            NumType::BOOL
+        } else {
+            result.unwrap_or(NumType { kind, shape: wide })
+        };
+        let left = self.coerce(frame, id, left, left_type.with_kind(kind))?;
+        let right = self.coerce(frame, id, right, right_type.with_kind(kind))?;
+        let (symbol, fold): (&'static str, fn(f64, f64) -> f64) = match op {
+            B::Add => ("+", |a, b| a + b),
+            B::Subtract => ("-", |a, b| a - b),
+            B::Multiply => ("*", |a, b| a * b),
+            B::Divide if kind == Kind::Int => {
+                ("/", |a, b| if b == 0.0 { 0.0 } else { (a / b).trunc() })
+            }
+            B::Divide => ("/", |a, b| a / b),
+            B::Modulo if kind == Kind::Int => ("%", |a, b| if b == 0.0 { 0.0 } else { a % b }),
+            B::Modulo => ("%", |a, b| a % b),
+            B::Equal => ("==", |a, b| f64::from(u8::from(a == b))),
+            B::NotEqual => ("!=", |a, b| f64::from(u8::from(a != b))),
+            B::Less => ("<", |a, b| f64::from(u8::from(a < b))),
+            B::LessEqual => ("<=", |a, b| f64::from(u8::from(a <= b))),
+            B::Greater => (">", |a, b| f64::from(u8::from(a > b))),
+            B::GreaterEqual => (">=", |a, b| f64::from(u8::from(a >= b))),
+            B::LogicalAnd => ("&&", |a, b| f64::from(u8::from(a != 0.0 && b != 0.0))),
+            B::LogicalOr => ("||", |a, b| f64::from(u8::from(a != 0.0 || b != 0.0))),
+            B::BitAnd => ("&", |a, b| ((a as i64 as i32) & (b as i64 as i32)) as f64),
+            B::BitOr => ("|", |a, b| ((a as i64 as i32) | (b as i64 as i32)) as f64),
+            B::BitXor => ("^", |a, b| ((a as i64 as i32) ^ (b as i64 as i32)) as f64),
+            B::ShiftLeft => ("<<", |a, b| {
+                ((a as i64 as i32).wrapping_shl(b as u32)) as f64
+            }),
+            B::ShiftRight => (">>", |a, b| {
+                ((a as i64 as i32).wrapping_shr(b as u32)) as f64
+            }),
+            B::ShiftRightUnsigned => (">>", |a, b| {
+                ((a as i64 as u32).wrapping_shr(b as u32)) as f64
+            }),
+        };
+        let int_result = result.kind == Kind::Int;
+        let vector_compare = comparison && wide != Shape::Scalar;
+        self.combine(
+            frame,
+            frame.item.body.source_map.expr_range(id),
+            result,
+            vec![left, right],
+            |mut arguments| {
+                let right = arguments.pop().expect("two operands");
+                let left = arguments.pop().expect("two operands");
+                // WGSL shifts by a `u32`.
+                let right = if matches!(symbol, "<<" | ">>") {
+                    Typed {
+                        code: Code::Construct(vec![right]),
+                        ty: NumType::scalar(Kind::Int),
+                    }
+                    .shift_amount()
+                } else {
+                    right
+                };
+                Code::Binary {
+                    op: symbol,
+                    left: Box::new(left),
+                    right: Box::new(right),
+                }
+            },
+            move |values| {
+                let (a, b) = (&values[0].values, &values[1].values);
+                let count = a.len().max(b.len());
+                let at = |v: &Vec<f64>, i: usize| if v.len() == 1 { v[0] } else { v[i] };
+                let mut out: Vec<f64> = (0..count)
+                    .map(|i| {
+                        let v = fold(at(a, i), at(b, i));
+                        if int_result {
+                            (v as i64 as i32) as f64
+                        } else {
+                            v
+                        }
+                    })
+                    .collect();
+                if vector_compare {
+                    let all = out.iter().all(|v| *v != 0.0);
+                    let any = out.iter().any(|v| *v != 0.0);
+                    out = vec![f64::from(u8::from(if symbol == "!=" { any } else { all }))];
+                }
+                Some(out)
+            },
+        )
+    }
+
+    /// Matrix arithmetic (6.9): products of matrices and vectors as
+    /// linear algebra has them, sums component by component, scaling.
+    #[allow(clippy::too_many_arguments)]
+    fn matrix_binary(
+        &mut self,
+        frame: &Frame<'_>,
+        id: ExprId,
+        op: BinaryOperator,
+        left: Value,
+        right: Value,
+        left_type: NumType,
+        right_type: NumType,
+    ) -> Evaluated {
+        let range = frame.item.body.source_map.expr_range(id);
+        let float = |shape| NumType {
+            kind: Kind::Float,
+            shape,
+        };
+        let elementwise = |symbol: &'static str| {
+            move |arguments: Vec<Typed>| {
+                let mut arguments = arguments.into_iter();
+                Code::Binary {
+                    op: symbol,
+                    left: Box::new(arguments.next().expect("two operands")),
+                    right: Box::new(arguments.next().expect("two operands")),
+                }
+            }
+        };
+        let left = self.coerce(frame, id, left, left_type.with_kind(Kind::Float))?;
+        let right = self.coerce(frame, id, right, right_type.with_kind(Kind::Float))?;
+        match (op, left_type.shape, right_type.shape) {
+            (BinaryOperator::Multiply, Shape::Matrix(columns, rows), Shape::Vector(n))
+                if n == columns =>
+            {
+                let (columns, rows) = (columns as usize, rows as usize);
+                self.combine(
+                    frame,
+                    range,
+                    float(Shape::Vector(rows as u8)),
+                    vec![left, right],
+                    elementwise("*"),
+                    move |n| {
+                        let (m, v) = (&n[0].values, &n[1].values);
+                        Some(
+                            (0..rows)
+                                .map(|r| (0..columns).map(|c| m[c * rows + r] * v[c]).sum())
+                                .collect(),
+                        )
+                    },
+                )
+            }
+            (BinaryOperator::Multiply, Shape::Vector(n), Shape::Matrix(columns, rows))
+                if n == rows =>
+            {
+                let (columns, rows) = (columns as usize, rows as usize);
+                self.combine(
+                    frame,
+                    range,
+                    float(Shape::Vector(columns as u8)),
+                    vec![left, right],
+                    elementwise("*"),
+                    move |n| {
+                        let (v, m) = (&n[0].values, &n[1].values);
+                        Some(
+                            (0..columns)
+                                .map(|c| (0..rows).map(|r| v[r] * m[c * rows + r]).sum())
+                                .collect(),
+                        )
+                    },
+                )
+            }
+            (BinaryOperator::Multiply, Shape::Matrix(k1, rows), Shape::Matrix(columns, k2))
+                if k1 == k2 =>
+            {
+                let (k, rows, columns) = (k1 as usize, rows as usize, columns as usize);
+                self.combine(
+                    frame,
+                    range,
+                    float(Shape::Matrix(columns as u8, rows as u8)),
+                    vec![left, right],
+                    elementwise("*"),
+                    move |n| {
+                        let (a, b) = (&n[0].values, &n[1].values);
+                        Some(
+                            (0..columns)
+                                .flat_map(|c| {
+                                    (0..rows).map(move |r| {
+                                        (0..k).map(|i| a[i * rows + r] * b[c * k + i]).sum()
+                                    })
+                                })
+                                .collect(),
+                        )
+                    },
+                )
+            }
+            (BinaryOperator::Add | BinaryOperator::Subtract, a, b) if a == b => {
+                let subtract = op == BinaryOperator::Subtract;
+                self.combine(
+                    frame,
+                    range,
+                    float(a),
+                    vec![left, right],
+                    elementwise(if subtract { "-" } else { "+" }),
+                    move |n| {
+                        Some(
+                            n[0].values
+                                .iter()
+                                .zip(&n[1].values)
+                                .map(|(x, y)| if subtract { x - y } else { x + y })
+                                .collect(),
+                        )
+                    },
+                )
+            }
+            (
+                BinaryOperator::Multiply | BinaryOperator::Divide,
+                shape @ Shape::Matrix(..),
+                Shape::Scalar,
+            )
+            | (BinaryOperator::Multiply, Shape::Scalar, shape @ Shape::Matrix(..)) => {
+                let divide = op == BinaryOperator::Divide;
+                self.combine(
+                    frame,
+                    range,
+                    float(shape),
+                    vec![left, right],
+                    elementwise(if divide { "/" } else { "*" }),
+                    move |n| {
+                        let (a, b) = (&n[0].values, &n[1].values);
+                        let count = a.len().max(b.len());
+                        let at = |v: &Vec<f64>, i: usize| if v.len() == 1 { v[0] } else { v[i] };
+                        Some(
+                            (0..count)
+                                .map(|i| {
+                                    if divide {
+                                        at(a, i) / at(b, i)
+                                    } else {
+                                        at(a, i) * at(b, i)
+                                    }
+                                })
+                                .collect(),
+                        )
+                    },
+                )
+            }
+            _ => Err(self.fail_at(frame, id, "this matrix operation is not compiled")),
+        }
+    }
+
+    fn select(
+        &mut self,
+        frame: &Frame<'_>,
+        id: ExprId,
+        condition: Dynamic,
+        then: Value,
+        otherwise: Value,
+        ty: Option<NumType>,
+    ) -> Evaluated {
+        let numeric = |value: &Value| matches!(value, Value::Number(_) | Value::Dynamic(_));
+        if numeric(&then) && numeric(&otherwise) {
+            let ty =
+                ty.ok_or_else(|| self.fail_at(frame, id, "the selection's type is not known"))?;
+            let condition = Value::Dynamic(Box::new(condition));
+            return self.combine(
+                frame,
+                frame.item.body.source_map.expr_range(id),
+                ty,
+                vec![condition, then, otherwise],
+                |mut arguments| {
+                    let otherwise = arguments.pop().expect("three operands");
+                    let then = arguments.pop().expect("three operands");
+                    let condition = arguments.pop().expect("three operands");
+                    Code::Select {
+                        condition: Box::new(condition),
+                        then: Box::new(then.converted(ty)),
+                        otherwise: Box::new(otherwise.converted(ty)),
+                    }
+                },
+                |values| {
+                    let chosen = if values[0].values[0] != 0.0 {
+                        &values[1]
+                    } else {
+                        &values[2]
+                    };
+                    Some(chosen.convert(ty)?.values)
+                },
+            );
+        }
+        // Between distribution functions or structs the condition must be
+        // known: it is taken at the parameters' defaults.
+        match condition.at_defaults.as_ref().and_then(Numbers::as_bool) {
+            Some(decided) => {
+                self.warn(self.fail_at(
+                    frame,
+                    id,
+                    "a `?:` between distribution functions or structs whose condition is a parameter is compiled at the parameter's default; the window does not switch it yet",
+                ));
+                Ok(if decided { then } else { otherwise })
+            }
+            None => Err(self.fail_at(
+                frame,
+                id,
+                "a `?:` between distribution functions or structs whose condition varies over the surface is not compiled",
+            )),
+        }
+    }
+
+    /// Applies an operation to numbers: folded when every operand is
+    /// known, code of the intermediate form otherwise (with its value at
+    /// the parameters' defaults where every operand has one).
+    pub fn combine(
+        &mut self,
+        frame: &Frame<'_>,
+        at: Range<usize>,
+        ty: NumType,
+        operands: Vec<Value>,
+        code: impl FnOnce(Vec<Typed>) -> Code,
+        fold: impl Fn(&[Numbers]) -> Option<Vec<f64>>,
+    ) -> Evaluated {
+        let mut known = Vec::new();
+        let mut defaults = Vec::new();
+        let mut typed = Vec::new();
+        for operand in &operands {
+            match operand {
+                Value::Number(numbers) => {
+                    known.push(numbers.clone());
+                    defaults.push(numbers.clone());
+                    typed.push(Typed::constant(numbers.clone()));
+                }
+                Value::Dynamic(dynamic) => {
+                    if let Some(at) = &dynamic.at_defaults {
+                        defaults.push(at.clone());
+                    }
+                    typed.push(Typed {
+                        code: dynamic.code.clone(),
+                        ty: dynamic.ty,
+                    });
+                }
+                other => {
+                    return Err(self.fail(
+                        frame,
+                        at.clone(),
+                        format!("a number was expected, not {}", other.describe()),
+                    ));
+                }
+            }
+        }
+        let folded = |numbers: &[Numbers]| -> Option<Numbers> {
+            let values = fold(numbers)?;
+            Numbers { ty, values }.convert(ty)
+        };
+        if known.len() == operands.len() {
+            return folded(&known)
+                .map(Value::Number)
+                .ok_or_else(|| self.fail(frame, at.clone(), "the operation does not fold"));
+        }
+        let at_defaults = if defaults.len() == operands.len() {
+            folded(&defaults)
+        } else {
+            None
+        };
+        Ok(Value::Dynamic(Box::new(Dynamic {
+            code: code(typed),
+            ty,
+            at_defaults,
+        })))
+    }
+
+    /// A number converted to `ty` (implicit conversions, 6.2).
+    fn coerce(&mut self, frame: &Frame<'_>, id: ExprId, value: Value, ty: NumType) -> Evaluated {
+        match value {
+            Value::Number(numbers) => numbers
+                .convert(ty)
+                .map(Value::Number)
+                .ok_or_else(|| self.fail_at(frame, id, "the value does not convert")),
+            Value::Dynamic(dynamic) if dynamic.ty == ty => Ok(Value::Dynamic(dynamic)),
+            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(Dynamic {
+                at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(ty)),
+                code: Typed {
+                    code: dynamic.code,
+                    ty: dynamic.ty,
+                }
+                .converted(ty)
+                .code,
+                ty,
+            }))),
+            other => Ok(other),
+        }
+    }
+
+    /// A value converted to the analysis' type, where it is a number.
+    pub fn convert(
+        &mut self,
+        frame: &Frame<'_>,
+        id: ExprId,
+        value: Value,
+        ty: Option<Type>,
+    ) -> Evaluated {
+        let Some(ty) = ty else {
+            return Ok(value);
+        };
+        self.convert_value(&ty, value)
+            .map_err(|message| self.fail_at(frame, id, message))
+    }
+
+    pub fn convert_value(&mut self, ty: &Type, value: Value) -> Result<Value, String> {
+        let Some(target) = num_type(ty) else {
+            return Ok(value);
+        };
+        match value {
+            Value::Number(numbers) => numbers
+                .convert(target)
+                .map(Value::Number)
+                .ok_or_else(|| "the value does not convert to its type".to_string()),
+            Value::Dynamic(dynamic) if dynamic.ty == target => Ok(Value::Dynamic(dynamic)),
+            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(Dynamic {
+                at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(target)),
+                code: Typed {
+                    code: dynamic.code,
+                    ty: dynamic.ty,
+                }
+                .converted(target)
+                .code,
+                ty: target,
+            }))),
+            Value::Enum { value, .. } if target.kind == Kind::Int => {
+                Ok(Value::Number(Numbers::int(i64::from(value))))
+            }
+            other => Ok(other),
+        }
+    }
+
+    pub fn num_type_of(&self, frame: &Frame<'_>, id: ExprId) -> Option<NumType> {
+        frame.item.typed.type_of(id).and_then(num_type)
+    }
+
+    // ---- constructors ------------------------------------------------
+
+    pub fn construct(
+        &mut self,
+        frame: &mut Frame<'a>,
+        id: ExprId,
+        ty: &Type,
+        arguments: Arguments,
+    ) -> Evaluated {
+        let range = frame.item.body.source_map.expr_range(id);
+        self.construct_at(frame, range, ty, arguments)
+    }
+
+    fn construct_at(
+        &mut self,
+        frame: &mut Frame<'a>,
+        range: Range<usize>,
+        ty: &Type,
+        arguments: Arguments,
+    ) -> Evaluated {
+        if let Type::Material
+        | Type::MaterialSurface
+        | Type::MaterialEmission
+        | Type::MaterialVolume
+        | Type::MaterialGeometry = ty
+        {
+            return super::material_struct::construct(self, frame, range, ty, arguments);
+        }
+        let arguments = strict(arguments);
+        if let Some(target) = num_type(ty) {
+            return self.numeric_constructor(frame, range, target, arguments);
+        }
+        match ty {
+            Type::Struct(item) => self.struct_constructor(frame, range, *item, arguments),
+            Type::Bsdf | Type::Edf | Type::Vdf | Type::HairBsdf if arguments.is_empty() => {
+                Ok(Value::Distribution(serde_json::json!({"kind": "black"})))
+            }
+            Type::Array(_, _) => Ok(Value::Array(
+                arguments.into_iter().map(|(_, v)| v).collect(),
+            )),
+            Type::Texture(_) | Type::LightProfile | Type::BsdfMeasurement => {
+                let path = match arguments.first() {
+                    Some((_, Value::String(path))) => Some(path.clone()),
+                    _ => None,
+                };
+                Ok(Value::Resource(path))
+            }
+            Type::Enum(item) => match arguments.into_iter().next() {
+                Some((_, Value::Number(numbers))) => Ok(Value::Enum {
+                    ty: Some(*item),
+                    value: numbers.as_f64().unwrap_or(0.0) as i32,
+                }),
+                Some((_, value @ Value::Enum { .. })) => Ok(value),
+                None => {
+                    let first = self.program.items(item.file).iter().position(|d| {
+                        d.kind == ItemKind::EnumValue && d.parent == Some(item.index)
+                    });
+                    let value = first
+                        .and_then(|index| {
+                            self.program.item_value(ItemRef {
+                                file: item.file,
+                                index,
+                            })
+                        })
+                        .and_then(|value| match value {
+                            ConstValue::Int(v) => Some(v),
+                            _ => None,
+                        })
+                        .unwrap_or(0);
+                    Ok(Value::Enum {
+                        ty: Some(*item),
+                        value,
+                    })
+                }
+                Some(_) => Err(self.fail(frame, range, "the enum conversion is not compiled")),
+            },
+            Type::String if arguments.is_empty() => Ok(Value::String(String::new())),
+            other => Err(self.fail(
+                frame,
+                range,
+                format!(
+                    "values of type `{}` are not compiled yet",
+                    self.program.describe_type(other)
+                ),
+            )),
+        }
+    }
+
+    fn numeric_constructor(
+        &mut self,
+        frame: &Frame<'_>,
+        range: Range<usize>,
+        target: NumType,
+        arguments: Vec<(Option<String>, Value)>,
+    ) -> Evaluated {
+        let values: Vec<Value> = arguments.into_iter().map(|(_, v)| enum_as_int(v)).collect();
+        let fail = |this: &Self, message: &str| this.fail(frame, range.clone(), message);
+        if values.is_empty() {
+            return Ok(Value::Number(Numbers {
+                ty: target,
+                values: vec![0.0; target.shape.len()],
+            }));
+        }
+        // One scalar sets a matrix's diagonal (6.9).
+        if let (Shape::Matrix(columns, rows), [Value::Number(scalar)]) =
+            (target.shape, values.as_slice())
+            && scalar.values.len() == 1
+        {
+            let values = (0..columns as usize)
+                .flat_map(|column| {
+                    (0..rows as usize)
+                        .map(move |row| if row == column { scalar.values[0] } else { 0.0 })
+                })
+                .collect();
+            return Ok(Value::Number(Numbers { ty: target, values }));
+        }
+        // One value: a conversion, or a scalar filling every component.
+        let component_count: usize = values
+            .iter()
+            .map(|value| match value {
+                Value::Number(numbers) => numbers.values.len(),
+                Value::Dynamic(dynamic) => dynamic.ty.shape.len(),
+                _ => 0,
+            })
+            .sum();
+        if values.len() == 1 {
+            let element = target.with_kind(target.kind);
+            let value = values.into_iter().next().expect("one value");
+            return match value {
+                Value::Number(numbers) => numbers
+                    .convert(element)
+                    .map(Value::Number)
+                    .ok_or_else(|| fail(self, "the value does not convert")),
+                Value::Dynamic(dynamic) => {
+                    let source = Typed {
+                        code: dynamic.code,
+                        ty: dynamic.ty,
+                    };
+                    // A scalar of another kind converts before it fills.
+                    let source = if source.ty.shape == Shape::Scalar {
+                        source.converted(NumType::scalar(target.kind))
+                    } else {
+                        source
+                    };
+                    Ok(Value::Dynamic(Box::new(Dynamic {
+                        at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(target)),
+                        code: source.converted(target).code,
+                        ty: target,
+                    })))
+                }
+                _ => Err(fail(self, "a number was expected")),
+            };
+        }
+        if component_count != target.shape.len() {
+            return Err(fail(self, "the components do not fill the type"));
+        }
+        let parts: Vec<Value> = values
+            .into_iter()
+            .map(|value| match value {
+                Value::Number(numbers) => Value::Number(Numbers {
+                    ty: numbers.ty.with_kind(target.kind),
+                    values: numbers
+                        .convert(numbers.ty.with_kind(target.kind))
+                        .map_or(numbers.values, |n| n.values),
+                }),
+                Value::Dynamic(dynamic) => {
+                    let ty = dynamic.ty.with_kind(target.kind);
+                    Value::Dynamic(Box::new(Dynamic {
+                        at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(ty)),
+                        code: Typed {
+                            code: dynamic.code,
+                            ty: dynamic.ty,
+                        }
+                        .converted(ty)
+                        .code,
+                        ty,
+                    }))
+                }
+                other => other,
+            })
+            .collect();
+        self.combine(frame, range, target, parts, Code::Construct, |numbers| {
+            Some(numbers.iter().flat_map(|n| n.values.clone()).collect())
+        })
+    }
+
+    fn struct_constructor(
+        &mut self,
+        frame: &mut Frame<'a>,
+        range: Range<usize>,
+        item: ItemRef,
+        arguments: Vec<(Option<String>, Value)>,
+    ) -> Evaluated {
+        let mut declaration = self
+            .frame(item)
+            .ok_or_else(|| self.fail(frame, range.clone(), "the struct is not known"))?;
+        let fields = declaration.item.body.roots.fields.clone();
+        let mut given: Vec<Option<Value>> = vec![None; fields.len()];
+        for (position, (name, value)) in arguments.into_iter().enumerate() {
+            let index = match name {
+                Some(name) => fields.iter().position(|f| f.name == name),
+                None => (position < fields.len()).then_some(position),
+            };
+            let Some(index) = index else {
+                return Err(self.fail(frame, range, "an argument matches no field"));
+            };
+            given[index] = Some(value);
+        }
+        let mut values = Vec::new();
+        for (index, field) in fields.iter().enumerate() {
+            let ty = declaration
+                .item
+                .typed
+                .declared_type(&field.name_range)
+                .cloned();
+            let value = match given[index].take() {
+                Some(value) => value,
+                None => match &field.default {
+                    Initializer::Value(default) => self.expression(&mut declaration, *default)?,
+                    _ => match &ty {
+                        Some(ty) => self.construct_at(
+                            &mut declaration,
+                            field.name_range.clone(),
+                            ty,
+                            Vec::new(),
+                        )?,
+                        None => return Err(self.fail(frame, range, "a field's type is not known")),
+                    },
+                },
+            };
+            let value = match &ty {
+                Some(ty) => self
+                    .convert_value(ty, value)
+                    .map_err(|message| self.fail(frame, range.clone(), message))?,
+                None => value,
+            };
+            values.push((field.name.clone(), value));
+        }
+        Ok(Value::Struct {
+            ty: StructType::User(item),
+            fields: values,
+        })
+    }
+}
+
+impl Typed {
+    /// A shift amount as WGSL wants it, `u32`.
+    fn shift_amount(self) -> Typed {
+        match self.code {
+            Code::Construct(mut inner) if inner.len() == 1 => {
+                let inner = inner.remove(0);
+                Typed {
+                    code: Code::Call {
+                        function: "u32",
+                        arguments: vec![inner],
+                    },
+                    ty: NumType::INT,
+                }
+            }
+            code => Typed { code, ty: self.ty },
+        }
+    }
+}
+
+/// The compiler's number type of an analysis type, for numbers.
+pub fn num_type(ty: &Type) -> Option<NumType> {
+    let kind = |scalar: &Scalar| match scalar {
+        Scalar::Bool => Kind::Bool,
+        Scalar::Int => Kind::Int,
+        Scalar::Float | Scalar::Double => Kind::Float,
+    };
+    Some(match ty {
+        Type::Scalar(scalar) => NumType::scalar(kind(scalar)),
+        Type::Vector(scalar, n) => NumType {
+            kind: kind(scalar),
+            shape: Shape::Vector(*n),
+        },
+        Type::Matrix(scalar, columns, rows) => NumType {
+            kind: kind(scalar),
+            shape: Shape::Matrix(*columns, *rows),
+        },
+        Type::Color => NumType::COLOR,
+        _ => return None,
+    })
+}
+
+/// A value as a local holds it: its code shared by every use, so that
+/// code that uses a local many times (a loop) grows linearly.
+fn share(value: Value) -> Value {
+    match value {
+        Value::Dynamic(mut dynamic) => {
+            if !matches!(
+                dynamic.code,
+                Code::Shared(_) | Code::Constant(_) | Code::Parameter(_) | Code::State(_)
+            ) {
+                let code = std::mem::replace(&mut dynamic.code, Code::Parameter(0));
+                dynamic.code = Code::Shared(std::rc::Rc::new(Typed {
+                    code,
+                    ty: dynamic.ty,
+                }));
+            }
+            Value::Dynamic(dynamic)
+        }
+        Value::Struct { ty, fields } => Value::Struct {
+            ty,
+            fields: fields
+                .into_iter()
+                .map(|(name, value)| (name, share(value)))
+                .collect(),
+        },
+        Value::Array(values) => Value::Array(values.into_iter().map(share).collect()),
+        other => other,
+    }
+}
+
+fn enum_as_int(value: Value) -> Value {
+    match value {
+        Value::Enum { value, .. } => Value::Number(Numbers::int(i64::from(value))),
+        other => other,
+    }
+}
+
+fn component_index(name: &str) -> Option<usize> {
+    ["x", "y", "z", "w"].iter().position(|c| *c == name)
+}
+
+fn parse_int(text: &str) -> Option<i64> {
+    let text = text.trim_end_matches(['u', 'U']);
+    if let Some(hex) = text.strip_prefix("0x").or_else(|| text.strip_prefix("0X")) {
+        return i64::from_str_radix(hex, 16).ok();
+    }
+    if text.len() > 1 && text.starts_with('0') {
+        return i64::from_str_radix(&text[1..], 8).ok();
+    }
+    text.parse().ok()
+}

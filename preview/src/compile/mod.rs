@@ -1,0 +1,522 @@
+//! The MDL compiler: a material of a module, read from the analysis'
+//! typed body IR (`mdl_analysis::program`), compiled to the renderer's
+//! material model (`docs/preview.md`, "Compiling MDL").
+//!
+//! As in the MDL SDK's class compilation, the material's parameters of
+//! the kinds the panel edits (float, color, bool, int, enum) stay
+//! parameters in the buffer, so editing one never rewrites the shader;
+//! everything else is folded: calls of the module's functions, of
+//! `base.mdl` and of any other module run in the evaluator when their
+//! arguments are known, materials that instantiate other materials are
+//! inlined, `let` blocks are bound. What depends on the shading state or
+//! on a parameter becomes code of the intermediate form (`code.rs`) and a
+//! WGSL function of the shading state. What the compiler cannot follow
+//! yet is compiled at the parameters' defaults or left at its default,
+//! with one located warning per cause; the rest renders.
+
+mod code;
+mod distribution;
+mod evaluate;
+mod material_struct;
+mod model;
+mod standard;
+mod value;
+
+use std::ops::Range;
+
+use mdl_analysis::hir::ItemKind;
+use mdl_analysis::hir::body::{Initializer, TypeRef};
+use mdl_analysis::hir::const_eval::ConstValue;
+use mdl_analysis::types::{ItemRef, Type};
+use mdl_analysis::{AnalysisHost, FileId, Severity};
+
+use crate::material::{EnumChoice, Material, Parameter, ParameterValue};
+use code::{Code, NumType};
+use evaluate::{Evaluator, Failure, Frame, num_type};
+use value::{Dynamic, Kind, Shape, Value};
+
+/// A located message of the compiler, in the file's byte offsets.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CompileMessage {
+    pub severity: Severity,
+    pub file: FileId,
+    pub range: Range<usize>,
+    pub message: String,
+}
+
+impl CompileMessage {
+    fn warning(failure: Failure) -> Self {
+        CompileMessage {
+            severity: Severity::Warning,
+            file: failure.file,
+            range: failure.range,
+            message: failure.message,
+        }
+    }
+
+    fn error(failure: Failure) -> Self {
+        CompileMessage {
+            severity: Severity::Error,
+            ..CompileMessage::warning(failure)
+        }
+    }
+}
+
+/// A compiled material with what the compiler warns of.
+#[derive(Debug)]
+pub struct Compiled {
+    pub name: String,
+    pub material: Material,
+    pub warnings: Vec<CompileMessage>,
+}
+
+/// The names of the materials a module exports, in order.
+pub fn exported_materials(host: &AnalysisHost, file: FileId) -> Vec<String> {
+    let items = host.program().items(file);
+    (0..items.len())
+        .filter(|index| {
+            items[*index].exported
+                && is_material(
+                    host,
+                    ItemRef {
+                        file,
+                        index: *index,
+                    },
+                )
+        })
+        .map(|index| items[index].name.clone())
+        .collect()
+}
+
+fn is_material(host: &AnalysisHost, item: ItemRef) -> bool {
+    let program = host.program();
+    let Some(body) = program.item_body(item) else {
+        return false;
+    };
+    matches!(
+        body.declaration.kind,
+        ItemKind::Function | ItemKind::Variant
+    ) && matches!(&body.body.roots.return_type, Some(TypeRef::Builtin(name)) if name == "material")
+}
+
+/// Compiles the material `name` of the module `file` (the module's only
+/// exported material when `name` is `None`). Errors are the analysis'
+/// own where the module has MDL errors, else the compiler's.
+pub fn compile(
+    host: &AnalysisHost,
+    file: FileId,
+    name: Option<&str>,
+) -> Result<Compiled, Vec<CompileMessage>> {
+    let errors: Vec<CompileMessage> = host
+        .diagnostics(file)
+        .iter()
+        .filter(|diagnostic| diagnostic.severity == Severity::Error)
+        .map(|diagnostic| CompileMessage {
+            severity: Severity::Error,
+            file,
+            range: diagnostic.range.clone(),
+            message: format!("{} [{}]", diagnostic.message, diagnostic.code),
+        })
+        .collect();
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let item = find_material(host, file, name)?;
+    let program = host.program();
+    let mut evaluator = Evaluator::new(program);
+    let mut frame = evaluator.frame(item).ok_or_else(|| {
+        vec![whole_file_error(
+            file,
+            "the material's declaration is not known",
+        )]
+    })?;
+    let parameters = bind_parameters(&mut evaluator, &mut frame)
+        .map_err(|failure| vec![CompileMessage::error(failure)])?;
+    evaluator.parameter_names = parameters
+        .iter()
+        .map(|parameter| parameter.name.clone())
+        .collect();
+    let name_range = frame.item.declaration.name_in_unit.clone();
+    let value = match evaluator.run_body(&mut frame) {
+        Ok(value) => value,
+        Err(failure) => {
+            // What cannot follow the parameters yet is compiled at their
+            // defaults.
+            evaluator.fold_parameters = true;
+            let folded = evaluator.run_body(&mut frame);
+            evaluator.fold_parameters = false;
+            match folded {
+                Ok(value) => {
+                    evaluator.warn(Failure {
+                        message: format!(
+                            "{}; the material is compiled at its parameters' defaults, so editing them does not change it",
+                            failure.message
+                        ),
+                        ..failure
+                    });
+                    value
+                }
+                Err(_) => return Err(vec![CompileMessage::error(failure)]),
+            }
+        }
+    };
+    let root = frame
+        .item
+        .body
+        .roots
+        .body
+        .as_ref()
+        .and_then(|body| match body {
+            mdl_analysis::hir::body::BodyRoot::Expr(expr) => Some(*expr),
+            _ => None,
+        });
+    let Some(root) = root.or_else(|| frame.item.body.exprs.iter().next().map(|(id, _)| id)) else {
+        return Err(vec![CompileMessage::error(evaluator.fail(
+            &frame,
+            name_range,
+            "the material has no body",
+        ))]);
+    };
+    let json = model::material_json(&mut evaluator, &frame, root, &value)
+        .map_err(|failure| vec![CompileMessage::error(failure)])?;
+    let at_name = Failure {
+        file: frame.item.item.file,
+        range: frame.start + name_range.start..frame.start + name_range.end,
+        message: String::new(),
+    };
+    let bug = |message: String| {
+        vec![CompileMessage::error(Failure {
+            message: format!("compiler bug: {message}"),
+            ..at_name.clone()
+        })]
+    };
+    let mut material: Material =
+        serde_json::from_value(json).map_err(|error| bug(error.to_string()))?;
+    material.parameters = parameters;
+    material.functions = std::mem::take(&mut evaluator.functions);
+    crate::shader::integrator_module(&material)
+        .map_err(|error| bug(format!("the generated WGSL does not validate: {error}")))?;
+    Ok(Compiled {
+        name: frame.item.declaration.name.clone(),
+        material,
+        warnings: evaluator.warnings,
+    })
+}
+
+fn whole_file_error(file: FileId, message: &str) -> CompileMessage {
+    CompileMessage {
+        severity: Severity::Error,
+        file,
+        range: 0..0,
+        message: message.to_string(),
+    }
+}
+
+fn find_material(
+    host: &AnalysisHost,
+    file: FileId,
+    name: Option<&str>,
+) -> Result<ItemRef, Vec<CompileMessage>> {
+    let program = host.program();
+    let materials: Vec<ItemRef> = (0..program.items(file).len())
+        .map(|index| ItemRef { file, index })
+        .filter(|item| is_material(host, *item))
+        .collect();
+    let declaration = |item: &ItemRef| &program.items(file)[item.index];
+    let exported: Vec<&ItemRef> = materials
+        .iter()
+        .filter(|item| declaration(item).exported)
+        .collect();
+    match name {
+        Some(name) => materials
+            .iter()
+            .find(|item| declaration(item).name == name)
+            .copied()
+            .ok_or_else(|| {
+                let names: Vec<&str> = exported
+                    .iter()
+                    .map(|item| declaration(item).name.as_str())
+                    .collect();
+                vec![whole_file_error(
+                    file,
+                    &format!(
+                        "the module has no material `{name}`; it exports {}",
+                        list(&names)
+                    ),
+                )]
+            }),
+        None => match exported.as_slice() {
+            [only] => Ok(**only),
+            [] => Err(vec![whole_file_error(
+                file,
+                "the module exports no material",
+            )]),
+            several => {
+                let names: Vec<&str> = several
+                    .iter()
+                    .map(|item| declaration(item).name.as_str())
+                    .collect();
+                Err(vec![whole_file_error(
+                    file,
+                    &format!(
+                        "the module exports {} materials; name one with --name: {}",
+                        several.len(),
+                        list(&names)
+                    ),
+                )])
+            }
+        },
+    }
+}
+
+fn list(names: &[&str]) -> String {
+    if names.is_empty() {
+        "none".to_string()
+    } else {
+        names.join(", ")
+    }
+}
+
+/// The material's parameters bound in its frame: those the panel edits as
+/// buffer entries read by the shader, the others at their defaults.
+fn bind_parameters<'a>(
+    evaluator: &mut Evaluator<'a>,
+    frame: &mut Frame<'a>,
+) -> Result<Vec<Parameter>, Failure> {
+    let mut parameters = Vec::new();
+    for parameter in frame.item.body.roots.parameters.clone() {
+        let key = (parameter.name_range.start, parameter.name_range.end);
+        let ty = frame
+            .item
+            .typed
+            .declared_type(&parameter.name_range)
+            .cloned();
+        let default = match &parameter.default {
+            Initializer::Value(value) => evaluator.expression(frame, *value)?,
+            Initializer::Arguments(arguments) => {
+                let values = evaluator.arguments_of(frame, arguments)?;
+                let ty = ty.clone().ok_or_else(|| {
+                    evaluator.fail(
+                        frame,
+                        parameter.name_range.clone(),
+                        "the parameter's type is not known",
+                    )
+                })?;
+                evaluator.construct_named(frame, parameter.name_range.clone(), &ty, values)?
+            }
+            // A parameter without a default is previewed with the zero
+            // value of its type (an invalid resource for a resource).
+            Initializer::None => {
+                let ty = ty.clone().ok_or_else(|| {
+                    evaluator.fail(
+                        frame,
+                        parameter.name_range.clone(),
+                        "the parameter's type is not known",
+                    )
+                })?;
+                evaluator.warn(evaluator.fail(
+                    frame,
+                    parameter.name_range.clone(),
+                    format!("the parameter `{}` has no default; the preview gives it the zero value of its type", parameter.name),
+                ));
+                evaluator.construct_named(frame, parameter.name_range.clone(), &ty, Vec::new())?
+            }
+        };
+        let default = match &ty {
+            Some(ty) => evaluator
+                .convert_value(ty, default)
+                .map_err(|message| evaluator.fail(frame, parameter.name_range.clone(), message))?,
+            None => default,
+        };
+        let Some(value) = ty
+            .as_ref()
+            .and_then(|ty| panel_value(evaluator, ty, &default))
+        else {
+            frame.locals.insert(key, default);
+            continue;
+        };
+        let index = parameters.len();
+        let mut model = Parameter::new(&parameter.name, value.clone());
+        annotate(evaluator, frame, &parameter.annotations, &mut model);
+        parameters.push(model);
+        let (ty, at_defaults) = match (&value, &default) {
+            (ParameterValue::Color(_), Value::Number(n)) => (NumType::COLOR, Some(n.clone())),
+            (ParameterValue::Float(_), Value::Number(n)) => (NumType::FLOAT, Some(n.clone())),
+            (ParameterValue::Bool(_), Value::Number(n)) => (NumType::BOOL, Some(n.clone())),
+            (ParameterValue::Int { .. }, Value::Number(n)) => (NumType::INT, Some(n.clone())),
+            (ParameterValue::Enum { .. }, Value::Enum { value, .. }) => {
+                (NumType::INT, Some(value::Numbers::int(i64::from(*value))))
+            }
+            _ => (NumType::FLOAT, None),
+        };
+        frame.locals.insert(
+            key,
+            Value::Dynamic(Box::new(Dynamic {
+                code: Code::Parameter(index),
+                ty,
+                at_defaults,
+            })),
+        );
+    }
+    Ok(parameters)
+}
+
+/// The panel's value of a parameter of a kind it edits, from its default.
+fn panel_value(evaluator: &Evaluator<'_>, ty: &Type, default: &Value) -> Option<ParameterValue> {
+    let numbers = match default {
+        Value::Number(numbers) => Some(numbers),
+        _ => None,
+    };
+    match (num_type(ty), default) {
+        (
+            Some(NumType {
+                kind: Kind::Float,
+                shape: Shape::Scalar,
+            }),
+            _,
+        ) => Some(ParameterValue::Float(numbers?.values[0] as f32)),
+        (
+            Some(NumType {
+                kind: Kind::Float,
+                shape: Shape::Color,
+            }),
+            _,
+        ) => {
+            let rgb = numbers?.rgb()?;
+            Some(ParameterValue::Color(rgb.map(|v| v as f32)))
+        }
+        (
+            Some(NumType {
+                kind: Kind::Bool,
+                shape: Shape::Scalar,
+            }),
+            _,
+        ) => Some(ParameterValue::Bool(numbers?.as_bool()?)),
+        (
+            Some(NumType {
+                kind: Kind::Int,
+                shape: Shape::Scalar,
+            }),
+            _,
+        ) => Some(ParameterValue::Int {
+            int: numbers?.values[0] as i32,
+        }),
+        (
+            None,
+            Value::Enum {
+                ty: Some(enum_item),
+                value,
+            },
+        ) if matches!(ty, Type::Enum(_)) => {
+            let program = evaluator.program;
+            let choices: Vec<EnumChoice> = program
+                .items(enum_item.file)
+                .iter()
+                .enumerate()
+                .filter(|(_, item)| {
+                    item.kind == ItemKind::EnumValue && item.parent == Some(enum_item.index)
+                })
+                .filter_map(|(index, item)| {
+                    let value = match program.item_value(ItemRef {
+                        file: enum_item.file,
+                        index,
+                    })? {
+                        ConstValue::Int(value) => value,
+                        _ => return None,
+                    };
+                    Some(EnumChoice {
+                        name: item.name.clone(),
+                        value,
+                        display_name: None,
+                    })
+                })
+                .collect();
+            let selected = choices
+                .iter()
+                .find(|choice| choice.value == *value)?
+                .name
+                .clone();
+            Some(ParameterValue::Enum { selected, choices })
+        }
+        _ => None,
+    }
+}
+
+/// The panel's metadata from the standard annotations (section 18).
+fn annotate<'a>(
+    evaluator: &mut Evaluator<'a>,
+    frame: &mut Frame<'a>,
+    annotations: &[mdl_analysis::hir::body::AnnotationUse],
+    parameter: &mut Parameter,
+) {
+    for annotation in annotations {
+        let standard = annotation.name.segments.len() == 1
+            || annotation
+                .name
+                .segments
+                .first()
+                .is_some_and(|first| first == "anno");
+        if !standard {
+            continue;
+        }
+        let mut values = Vec::new();
+        for argument in &annotation.arguments {
+            match evaluator.expression(frame, argument.value) {
+                Ok(value) => values.push(value),
+                Err(_) => break,
+            }
+        }
+        let string = |index: usize| match values.get(index) {
+            Some(Value::String(text)) => Some(text.clone()),
+            _ => None,
+        };
+        let number = |index: usize| {
+            values
+                .get(index)
+                .and_then(|v| v.number())
+                .and_then(|n| n.values.first().copied())
+        };
+        match annotation.name.name() {
+            "display_name" => parameter.display_name = string(0),
+            "description" => parameter.description = string(0),
+            "in_group" => {
+                parameter.group = (0..values.len())
+                    .filter_map(string)
+                    .filter(|g| !g.is_empty())
+                    .collect()
+            }
+            "ui_order" => parameter.order = number(0).map(|v| v as i32),
+            "hidden" => parameter.hidden = true,
+            "hard_range" => {
+                if let (Some(min), Some(max)) = (
+                    range_bound(values.first(), false),
+                    range_bound(values.get(1), true),
+                ) {
+                    parameter.range = Some([min, max]);
+                }
+            }
+            "soft_range" => {
+                if let (Some(min), Some(max)) = (
+                    range_bound(values.first(), false),
+                    range_bound(values.get(1), true),
+                ) {
+                    parameter.soft_range = Some([min, max]);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// A range bound of a number or colour: a colour's lowest channel for the
+/// minimum, its highest for the maximum.
+fn range_bound(value: Option<&Value>, maximum: bool) -> Option<f32> {
+    let numbers = value?.number()?;
+    let fold = if maximum { f64::max } else { f64::min };
+    numbers
+        .values
+        .iter()
+        .copied()
+        .reduce(fold)
+        .map(|v| v as f32)
+}
