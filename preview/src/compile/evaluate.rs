@@ -1556,16 +1556,7 @@ impl<'a> Evaluator<'a> {
                 .map(Value::Number)
                 .ok_or_else(|| self.fail_at(frame, id, "the value does not convert")),
             Value::Dynamic(dynamic) if dynamic.ty == ty => Ok(Value::Dynamic(dynamic)),
-            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(Dynamic {
-                at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(ty)),
-                code: Typed {
-                    code: dynamic.code,
-                    ty: dynamic.ty,
-                }
-                .converted(ty)
-                .code,
-                ty,
-            }))),
+            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(dynamic.converted(ty)))),
             other => Ok(other),
         }
     }
@@ -1595,16 +1586,7 @@ impl<'a> Evaluator<'a> {
                 .map(Value::Number)
                 .ok_or_else(|| "the value does not convert to its type".to_string()),
             Value::Dynamic(dynamic) if dynamic.ty == target => Ok(Value::Dynamic(dynamic)),
-            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(Dynamic {
-                at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(target)),
-                code: Typed {
-                    code: dynamic.code,
-                    ty: dynamic.ty,
-                }
-                .converted(target)
-                .code,
-                ty: target,
-            }))),
+            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(dynamic.converted(target)))),
             Value::Enum { value, .. } if target.kind == Kind::Int => {
                 Ok(Value::Number(Numbers::int(i64::from(value))))
             }
@@ -1783,16 +1765,7 @@ impl<'a> Evaluator<'a> {
                 }),
                 Value::Dynamic(dynamic) => {
                     let ty = dynamic.ty.with_kind(target.kind);
-                    Value::Dynamic(Box::new(Dynamic {
-                        at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(ty)),
-                        code: Typed {
-                            code: dynamic.code,
-                            ty: dynamic.ty,
-                        }
-                        .converted(ty)
-                        .code,
-                        ty,
-                    }))
+                    Value::Dynamic(Box::new(dynamic.converted(ty)))
                 }
                 other => other,
             })

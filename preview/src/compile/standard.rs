@@ -509,16 +509,7 @@ fn widen(value: Value, ty: NumType) -> Value {
             Some(converted) => Value::Number(converted),
             None => Value::Number(numbers),
         },
-        Value::Dynamic(dynamic) => Value::Dynamic(Box::new(Dynamic {
-            at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(ty)),
-            code: Typed {
-                code: dynamic.code,
-                ty: dynamic.ty,
-            }
-            .converted(ty)
-            .code,
-            ty,
-        })),
+        Value::Dynamic(dynamic) => Value::Dynamic(Box::new(dynamic.converted(ty))),
         other => other,
     }
 }

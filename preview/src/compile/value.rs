@@ -127,6 +127,26 @@ pub struct Dynamic {
     pub at_defaults: Option<Numbers>,
 }
 
+impl Dynamic {
+    /// The value converted to `ty` (6.2), in the code and at the
+    /// defaults.
+    pub fn converted(self, ty: NumType) -> Dynamic {
+        if self.ty == ty {
+            return self;
+        }
+        Dynamic {
+            at_defaults: self.at_defaults.as_ref().and_then(|n| n.convert(ty)),
+            code: super::code::Typed {
+                code: self.code,
+                ty: self.ty,
+            }
+            .converted(ty)
+            .code,
+            ty,
+        }
+    }
+}
+
 /// A value of the compiler.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
