@@ -56,6 +56,13 @@ impl<'a> Program<'a> {
         crate::hir::const_eval::item_value(self.db, self.workspace, item.file, item.index)
     }
 
+    /// What a function, material or variant returns (a material's is
+    /// `Type::Material`).
+    pub fn result_type(&self, item: ItemRef) -> Option<Type> {
+        crate::hir::signatures::function_signature(self.db, self.workspace, item)
+            .map(|signature| signature.result)
+    }
+
     /// The type a struct, enum or typedef declaration denotes.
     pub fn item_type(&self, item: ItemRef) -> Type {
         crate::hir::signatures::item_type(self.db, self.workspace, item)

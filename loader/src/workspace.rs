@@ -44,6 +44,14 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    /// Where a file of the workspace lies on disk, and how output names it.
+    pub fn loaded(&self, file: FileId) -> Option<(&Path, &LoadedFile)> {
+        self.files
+            .iter()
+            .find(|(_, loaded)| loaded.id == file)
+            .map(|(path, loaded)| (path.as_path(), loaded))
+    }
+
     /// The module a tool names: a file (loaded with the workspace), or a
     /// qualified name (`::nvidia::core_definitions`) on the search roots;
     /// read with what it imports.

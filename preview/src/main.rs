@@ -284,20 +284,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let source = mdl.source().ok_or("name the module with --mdl")?;
             let loaded = mdl_preview::mdl_source::load(&source)?;
             eprint!("{}", loaded.warnings);
-            let material = &loaded.compiled.material;
-            match format {
-                FormatArg::Json => {
-                    let json = serde_json::to_string_pretty(material)
-                        .map_err(|error| error.to_string())?;
-                    println!("{json}");
-                }
-                FormatArg::Human => {
-                    println!("material {}", loaded.compiled.name);
-                    let json = serde_json::to_string_pretty(material)
-                        .map_err(|error| error.to_string())?;
-                    println!("{json}");
-                }
+            let json = serde_json::to_string_pretty(&loaded.compiled.material)
+                .map_err(|error| error.to_string())?;
+            if let FormatArg::Human = format {
+                println!("material {}", loaded.compiled.name);
             }
+            println!("{json}");
             Ok(())
         }
         Command::List => {

@@ -5,7 +5,7 @@
 //! compiler's messages rendered like rustc's with their MDL lines.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use codespan_reporting::diagnostic::{Diagnostic, Label};
 use codespan_reporting::files::SimpleFiles;
@@ -23,8 +23,7 @@ pub struct MdlSource {
     pub name: Option<String>,
 }
 
-/// A compiled module: the material, its warnings as text, and the
-/// workspace it was compiled in.
+/// A compiled material with its warnings, rendered.
 pub struct LoadedMaterial {
     pub compiled: Compiled,
     pub warnings: String,
@@ -42,10 +41,9 @@ pub enum LoadError {
 /// Loads and compiles the material.
 pub fn load(source: &MdlSource) -> Result<LoadedMaterial, LoadError> {
     let (workspace, file) = open(source).map_err(LoadError::Workspace)?;
-    let compiled = crate::compile::compile(&workspace.host, file, source.name.as_deref())
+    let mut compiled = crate::compile::compile(&workspace.host, file, source.name.as_deref())
         .map_err(|errors| LoadError::Compile(render(&workspace, &errors)))?;
     let warnings = render(&workspace, &compiled.warnings);
-    let mut compiled = compiled;
     resolve_resources(&workspace, file, &mut compiled);
     Ok(LoadedMaterial { compiled, warnings })
 }
@@ -69,19 +67,16 @@ pub fn open(source: &MdlSource) -> Result<(Workspace, FileId), String> {
 /// a path from a search root's top (`/a/b.mbsdf`) in the first root that
 /// holds it.
 fn resolve_resources(workspace: &Workspace, file: FileId, compiled: &mut Compiled) {
-    let module_path = workspace
-        .files
-        .iter()
-        .find(|(_, loaded)| loaded.id == file)
-        .map(|(path, _)| path.clone());
-    if let Some(directory) = module_path.as_deref().and_then(Path::parent) {
+    if let Some(directory) = workspace.loaded(file).and_then(|(path, _)| path.parent()) {
         compiled.material.resolve_resource_paths(directory);
     }
-    let rooted: HashMap<&str, &PathBuf> = workspace
-        .resource_paths
-        .iter()
-        .map(|((_, canonical), path)| (canonical.as_str(), path))
-        .collect();
+    // The first search root that holds a path wins (2.2).
+    let mut by_root: Vec<_> = workspace.resource_paths.iter().collect();
+    by_root.sort_by_key(|((root, _), _)| *root);
+    let mut rooted: HashMap<&str, &PathBuf> = HashMap::new();
+    for ((_, canonical), path) in by_root {
+        rooted.entry(canonical.as_str()).or_insert(path);
+    }
     compiled.material.visit_resource_paths(&mut |path| {
         if let Some(found) = rooted.get(path.as_str()) {
             *path = found.to_string_lossy().into_owned();
@@ -97,10 +92,8 @@ pub fn render(workspace: &Workspace, messages: &[CompileMessage]) -> String {
     let mut source_of = |file: FileId| {
         *ids.entry(file).or_insert_with(|| {
             let name = workspace
-                .files
-                .values()
-                .find(|loaded| loaded.id == file)
-                .map(|loaded| loaded.display.clone())
+                .loaded(file)
+                .map(|(_, loaded)| loaded.display.clone())
                 .or_else(|| workspace.host.file_path(file))
                 .unwrap_or_else(|| "<module>".to_string());
             files.add(name, workspace.host.file_text(file).to_string())

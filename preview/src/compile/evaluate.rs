@@ -63,6 +63,13 @@ pub struct Frame<'a> {
     pub pending: HashMap<(usize, usize), StmtId>,
 }
 
+impl Frame<'_> {
+    /// The range of one of the body's expressions, in the unit.
+    pub fn range(&self, id: ExprId) -> Range<usize> {
+        self.item.body.source_map.expr_range(id)
+    }
+}
+
 /// How a statement ended.
 enum Flow {
     Normal,
@@ -98,6 +105,15 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// Runs `evaluate` with every value of the parameters read as its
+    /// default (`fold_parameters`).
+    pub fn at_parameter_defaults<T>(&mut self, evaluate: impl FnOnce(&mut Self) -> T) -> T {
+        self.fold_parameters = true;
+        let result = evaluate(self);
+        self.fold_parameters = false;
+        result
+    }
+
     pub fn frame(&self, item: ItemRef) -> Option<Frame<'a>> {
         Some(Frame {
             item: self.program.item_body(item)?,
@@ -121,7 +137,7 @@ impl<'a> Evaluator<'a> {
     }
 
     pub fn fail_at(&self, frame: &Frame<'_>, id: ExprId, message: impl Into<String>) -> Failure {
-        self.fail(frame, frame.item.body.source_map.expr_range(id), message)
+        self.fail(frame, frame.range(id), message)
     }
 
     pub fn warn(&mut self, failure: Failure) {
@@ -468,7 +484,8 @@ impl<'a> Evaluator<'a> {
         let Some(ty) = result_type else {
             return Err(self.fail_at(frame, id, "the call's type is not known"));
         };
-        self.construct(frame, id, &ty, values)
+        let range = frame.range(id);
+        self.construct_at(frame, range, &ty, values)
     }
 
     /// The arguments' values with their names. For the distribution
@@ -476,7 +493,7 @@ impl<'a> Evaluator<'a> {
     /// shader yet is taken at the parameters' defaults, and one that
     /// cannot be compiled at all is left out (its parameter's default
     /// applies), each with a warning: the rest of the material renders.
-    fn arguments(
+    pub fn arguments(
         &mut self,
         frame: &mut Frame<'a>,
         arguments: &[Argument],
@@ -487,9 +504,9 @@ impl<'a> Evaluator<'a> {
             let value = match self.expression(frame, argument.value) {
                 Ok(value) => value,
                 Err(failure) if fall_back && !self.fold_parameters => {
-                    self.fold_parameters = true;
-                    let folded = self.expression(frame, argument.value);
-                    self.fold_parameters = false;
+                    let folded = self.at_parameter_defaults(|evaluator| {
+                        evaluator.expression(frame, argument.value)
+                    });
                     match folded {
                         Ok(value) if !matches!(value, Value::Dynamic(_)) => {
                             self.warn(Failure {
@@ -519,26 +536,6 @@ impl<'a> Evaluator<'a> {
             values.push((argument.name.clone(), Some(value)));
         }
         Ok(values)
-    }
-
-    /// The arguments of a constructor form (`T x(a, b)`).
-    pub fn arguments_of(
-        &mut self,
-        frame: &mut Frame<'a>,
-        arguments: &[Argument],
-    ) -> Result<Arguments, Failure> {
-        self.arguments(frame, arguments, false)
-    }
-
-    /// A value of `ty` from its constructor's arguments.
-    pub fn construct_named(
-        &mut self,
-        frame: &mut Frame<'a>,
-        range: Range<usize>,
-        ty: &Type,
-        arguments: Arguments,
-    ) -> Evaluated {
-        self.construct_at(frame, range, ty, arguments)
     }
 
     /// Binds arguments to a declaration's parameters (positional, then
@@ -572,31 +569,6 @@ impl<'a> Evaluator<'a> {
             let given = given[index].take();
             let value = match (given, &parameter.default) {
                 (Some(Some(value)), _) => value,
-                (_, Initializer::Value(default)) => self.expression(callee, *default)?,
-                (_, Initializer::Arguments(arguments)) => {
-                    let values = self.arguments(callee, arguments, false)?;
-                    let ty = ty.clone().ok_or_else(|| {
-                        self.fail(
-                            callee,
-                            parameter.name_range.clone(),
-                            "the parameter's type is not known",
-                        )
-                    })?;
-                    self.construct(callee, id, &ty, values)?
-                }
-                // An argument left out where the parameter has no default:
-                // the zero value of its type.
-                (Some(None), Initializer::None) => {
-                    let ty = ty.clone().ok_or_else(|| {
-                        self.fail(
-                            callee,
-                            parameter.name_range.clone(),
-                            "the parameter's type is not known",
-                        )
-                    })?;
-                    let range = parameter.name_range.clone();
-                    self.construct_at(callee, range, &ty, Vec::new())?
-                }
                 (None, Initializer::None) => {
                     return Err(self.fail_at(
                         frame,
@@ -604,6 +576,14 @@ impl<'a> Evaluator<'a> {
                         format!("no argument for the parameter `{}`", parameter.name),
                     ));
                 }
+                // The default, or the zero value of the type for an
+                // argument left out where the parameter has no default.
+                (_, initializer) => self.initial_value(
+                    callee,
+                    initializer,
+                    parameter.name_range.clone(),
+                    ty.as_ref(),
+                )?,
             };
             let value = self.convert(frame, id, value, ty)?;
             callee.locals.insert(key, share(value));
@@ -819,30 +799,12 @@ impl<'a> Evaluator<'a> {
                 .typed
                 .declared_type(&declarator.name_range)
                 .cloned();
-            let value = match &declarator.initializer {
-                Initializer::Value(value) => self.expression(frame, *value)?,
-                Initializer::Arguments(arguments) => {
-                    let values = self.arguments(frame, arguments, false)?;
-                    let ty = ty.clone().ok_or_else(|| {
-                        self.fail(
-                            frame,
-                            declarator.name_range.clone(),
-                            "the type is not known",
-                        )
-                    })?;
-                    self.construct_at(frame, declarator.name_range.clone(), &ty, values)?
-                }
-                Initializer::None => {
-                    let ty = ty.clone().ok_or_else(|| {
-                        self.fail(
-                            frame,
-                            declarator.name_range.clone(),
-                            "the type is not known",
-                        )
-                    })?;
-                    self.construct_at(frame, declarator.name_range.clone(), &ty, Vec::new())?
-                }
-            };
+            let value = self.initial_value(
+                frame,
+                &declarator.initializer,
+                declarator.name_range.clone(),
+                ty.as_ref(),
+            )?;
             let value = match ty {
                 Some(ty) => self
                     .convert_value(&ty, value)
@@ -852,6 +814,27 @@ impl<'a> Evaluator<'a> {
             frame.locals.insert(key, share(value));
         }
         Ok(())
+    }
+
+    /// The value an initializer gives the local or parameter of type `ty`
+    /// whose name spans `name_range`: its expression's, its constructor's
+    /// (`T x(a, b)`), or without one the zero value of the type.
+    pub fn initial_value(
+        &mut self,
+        frame: &mut Frame<'a>,
+        initializer: &Initializer,
+        name_range: Range<usize>,
+        ty: Option<&Type>,
+    ) -> Evaluated {
+        let arguments = match initializer {
+            Initializer::Value(value) => return self.expression(frame, *value),
+            Initializer::Arguments(arguments) => self.arguments(frame, arguments, false)?,
+            Initializer::None => Vec::new(),
+        };
+        let ty = ty
+            .cloned()
+            .ok_or_else(|| self.fail(frame, name_range.clone(), "the type is not known"))?;
+        self.construct_at(frame, name_range, &ty, arguments)
     }
 
     /// A condition of a statement: known when the material compiles.
@@ -1053,10 +1036,8 @@ impl<'a> Evaluator<'a> {
         index: usize,
         value: Value,
     ) -> Evaluated {
-        let ty = match &whole {
-            Value::Number(numbers) => numbers.ty,
-            Value::Dynamic(dynamic) => dynamic.ty,
-            _ => return Err(self.fail_at(frame, id, "no components")),
+        let Some(ty) = whole.num_type() else {
+            return Err(self.fail_at(frame, id, "no components"));
         };
         let count = ty.shape.len();
         if index >= count {
@@ -1073,7 +1054,7 @@ impl<'a> Evaluator<'a> {
             .collect::<Result<_, _>>()?;
         self.combine(
             frame,
-            frame.item.body.source_map.expr_range(id),
+            frame.range(id),
             ty,
             parts,
             Code::Construct,
@@ -1088,16 +1069,8 @@ impl<'a> Evaluator<'a> {
         op: UnaryOperator,
         operand: Value,
     ) -> Evaluated {
-        let ty = match &operand {
-            Value::Number(numbers) => numbers.ty,
-            Value::Dynamic(dynamic) => dynamic.ty,
-            other => {
-                return Err(self.fail_at(
-                    frame,
-                    id,
-                    format!("an operator on {}", other.describe()),
-                ));
-            }
+        let Some(ty) = operand.num_type() else {
+            return Err(self.fail_at(frame, id, format!("an operator on {}", operand.describe())));
         };
         let (symbol, fold): (&'static str, fn(f64) -> f64) = match op {
             UnaryOperator::Negate => ("-", |v| -v),
@@ -1110,7 +1083,7 @@ impl<'a> Evaluator<'a> {
         };
         self.combine(
             frame,
-            frame.item.body.source_map.expr_range(id),
+            frame.range(id),
             ty,
             vec![operand],
             |mut arguments| Code::Unary {
@@ -1148,13 +1121,7 @@ impl<'a> Evaluator<'a> {
         }
         let left = enum_as_int(left);
         let right = enum_as_int(right);
-        let operand_type = |value: &Value| match value {
-            Value::Number(numbers) => Some(numbers.ty),
-            Value::Dynamic(dynamic) => Some(dynamic.ty),
-            _ => None,
-        };
-        let (Some(left_type), Some(right_type)) = (operand_type(&left), operand_type(&right))
-        else {
+        let (Some(left_type), Some(right_type)) = (left.num_type(), right.num_type()) else {
             return Err(self.fail_at(
                 frame,
                 id,
@@ -1234,7 +1201,7 @@ impl<'a> Evaluator<'a> {
         let vector_compare = comparison && wide != Shape::Scalar;
         self.combine(
             frame,
-            frame.item.body.source_map.expr_range(id),
+            frame.range(id),
             result,
             vec![left, right],
             |mut arguments| {
@@ -1243,10 +1210,12 @@ impl<'a> Evaluator<'a> {
                 // WGSL shifts by a `u32`.
                 let right = if matches!(symbol, "<<" | ">>") {
                     Typed {
-                        code: Code::Construct(vec![right]),
-                        ty: NumType::scalar(Kind::Int),
+                        code: Code::Call {
+                            function: "u32",
+                            arguments: vec![right],
+                        },
+                        ty: NumType::INT,
                     }
-                    .shift_amount()
                 } else {
                     right
                 };
@@ -1282,6 +1251,7 @@ impl<'a> Evaluator<'a> {
 
     /// Matrix arithmetic (6.9): products of matrices and vectors as
     /// linear algebra has them, sums component by component, scaling.
+    /// WGSL's operators mean the same, so only the fold differs by case.
     #[allow(clippy::too_many_arguments)]
     fn matrix_binary(
         &mut self,
@@ -1293,140 +1263,100 @@ impl<'a> Evaluator<'a> {
         left_type: NumType,
         right_type: NumType,
     ) -> Evaluated {
-        let range = frame.item.body.source_map.expr_range(id);
-        let float = |shape| NumType {
+        type Fold = Box<dyn Fn(&[f64], &[f64]) -> Vec<f64>>;
+        let at = |v: &[f64], i: usize| if v.len() == 1 { v[0] } else { v[i] };
+        let (shape, symbol, fold): (Shape, &'static str, Fold) =
+            match (op, left_type.shape, right_type.shape) {
+                (BinaryOperator::Multiply, Shape::Matrix(columns, rows), Shape::Vector(n))
+                    if n == columns =>
+                {
+                    let (columns, rows) = (columns as usize, rows as usize);
+                    let fold = move |m: &[f64], v: &[f64]| {
+                        (0..rows)
+                            .map(|r| (0..columns).map(|c| m[c * rows + r] * v[c]).sum())
+                            .collect()
+                    };
+                    (Shape::Vector(rows as u8), "*", Box::new(fold))
+                }
+                (BinaryOperator::Multiply, Shape::Vector(n), Shape::Matrix(columns, rows))
+                    if n == rows =>
+                {
+                    let (columns, rows) = (columns as usize, rows as usize);
+                    let fold = move |v: &[f64], m: &[f64]| {
+                        (0..columns)
+                            .map(|c| (0..rows).map(|r| v[r] * m[c * rows + r]).sum())
+                            .collect()
+                    };
+                    (Shape::Vector(columns as u8), "*", Box::new(fold))
+                }
+                (BinaryOperator::Multiply, Shape::Matrix(k1, rows), Shape::Matrix(columns, k2))
+                    if k1 == k2 =>
+                {
+                    let (k, rows_n, columns_n) = (k1 as usize, rows as usize, columns as usize);
+                    let fold = move |a: &[f64], b: &[f64]| {
+                        (0..columns_n)
+                            .flat_map(|c| {
+                                (0..rows_n).map(move |r| {
+                                    (0..k).map(|i| a[i * rows_n + r] * b[c * k + i]).sum()
+                                })
+                            })
+                            .collect()
+                    };
+                    (Shape::Matrix(columns, rows), "*", Box::new(fold))
+                }
+                (BinaryOperator::Add | BinaryOperator::Subtract, a, b) if a == b => {
+                    let subtract = op == BinaryOperator::Subtract;
+                    let fold = move |x: &[f64], y: &[f64]| {
+                        x.iter()
+                            .zip(y)
+                            .map(|(x, y)| if subtract { x - y } else { x + y })
+                            .collect()
+                    };
+                    (a, if subtract { "-" } else { "+" }, Box::new(fold))
+                }
+                (
+                    BinaryOperator::Multiply | BinaryOperator::Divide,
+                    shape @ Shape::Matrix(..),
+                    Shape::Scalar,
+                )
+                | (BinaryOperator::Multiply, Shape::Scalar, shape @ Shape::Matrix(..)) => {
+                    let divide = op == BinaryOperator::Divide;
+                    let fold = move |x: &[f64], y: &[f64]| {
+                        (0..x.len().max(y.len()))
+                            .map(|i| {
+                                if divide {
+                                    at(x, i) / at(y, i)
+                                } else {
+                                    at(x, i) * at(y, i)
+                                }
+                            })
+                            .collect()
+                    };
+                    (shape, if divide { "/" } else { "*" }, Box::new(fold))
+                }
+                _ => return Err(self.fail_at(frame, id, "this matrix operation is not compiled")),
+            };
+        let left = self.coerce(frame, id, left, left_type.with_kind(Kind::Float))?;
+        let right = self.coerce(frame, id, right, right_type.with_kind(Kind::Float))?;
+        let ty = NumType {
             kind: Kind::Float,
             shape,
         };
-        let elementwise = |symbol: &'static str| {
-            move |arguments: Vec<Typed>| {
+        self.combine(
+            frame,
+            frame.range(id),
+            ty,
+            vec![left, right],
+            |arguments| {
                 let mut arguments = arguments.into_iter();
                 Code::Binary {
                     op: symbol,
                     left: Box::new(arguments.next().expect("two operands")),
                     right: Box::new(arguments.next().expect("two operands")),
                 }
-            }
-        };
-        let left = self.coerce(frame, id, left, left_type.with_kind(Kind::Float))?;
-        let right = self.coerce(frame, id, right, right_type.with_kind(Kind::Float))?;
-        match (op, left_type.shape, right_type.shape) {
-            (BinaryOperator::Multiply, Shape::Matrix(columns, rows), Shape::Vector(n))
-                if n == columns =>
-            {
-                let (columns, rows) = (columns as usize, rows as usize);
-                self.combine(
-                    frame,
-                    range,
-                    float(Shape::Vector(rows as u8)),
-                    vec![left, right],
-                    elementwise("*"),
-                    move |n| {
-                        let (m, v) = (&n[0].values, &n[1].values);
-                        Some(
-                            (0..rows)
-                                .map(|r| (0..columns).map(|c| m[c * rows + r] * v[c]).sum())
-                                .collect(),
-                        )
-                    },
-                )
-            }
-            (BinaryOperator::Multiply, Shape::Vector(n), Shape::Matrix(columns, rows))
-                if n == rows =>
-            {
-                let (columns, rows) = (columns as usize, rows as usize);
-                self.combine(
-                    frame,
-                    range,
-                    float(Shape::Vector(columns as u8)),
-                    vec![left, right],
-                    elementwise("*"),
-                    move |n| {
-                        let (v, m) = (&n[0].values, &n[1].values);
-                        Some(
-                            (0..columns)
-                                .map(|c| (0..rows).map(|r| v[r] * m[c * rows + r]).sum())
-                                .collect(),
-                        )
-                    },
-                )
-            }
-            (BinaryOperator::Multiply, Shape::Matrix(k1, rows), Shape::Matrix(columns, k2))
-                if k1 == k2 =>
-            {
-                let (k, rows, columns) = (k1 as usize, rows as usize, columns as usize);
-                self.combine(
-                    frame,
-                    range,
-                    float(Shape::Matrix(columns as u8, rows as u8)),
-                    vec![left, right],
-                    elementwise("*"),
-                    move |n| {
-                        let (a, b) = (&n[0].values, &n[1].values);
-                        Some(
-                            (0..columns)
-                                .flat_map(|c| {
-                                    (0..rows).map(move |r| {
-                                        (0..k).map(|i| a[i * rows + r] * b[c * k + i]).sum()
-                                    })
-                                })
-                                .collect(),
-                        )
-                    },
-                )
-            }
-            (BinaryOperator::Add | BinaryOperator::Subtract, a, b) if a == b => {
-                let subtract = op == BinaryOperator::Subtract;
-                self.combine(
-                    frame,
-                    range,
-                    float(a),
-                    vec![left, right],
-                    elementwise(if subtract { "-" } else { "+" }),
-                    move |n| {
-                        Some(
-                            n[0].values
-                                .iter()
-                                .zip(&n[1].values)
-                                .map(|(x, y)| if subtract { x - y } else { x + y })
-                                .collect(),
-                        )
-                    },
-                )
-            }
-            (
-                BinaryOperator::Multiply | BinaryOperator::Divide,
-                shape @ Shape::Matrix(..),
-                Shape::Scalar,
-            )
-            | (BinaryOperator::Multiply, Shape::Scalar, shape @ Shape::Matrix(..)) => {
-                let divide = op == BinaryOperator::Divide;
-                self.combine(
-                    frame,
-                    range,
-                    float(shape),
-                    vec![left, right],
-                    elementwise(if divide { "/" } else { "*" }),
-                    move |n| {
-                        let (a, b) = (&n[0].values, &n[1].values);
-                        let count = a.len().max(b.len());
-                        let at = |v: &Vec<f64>, i: usize| if v.len() == 1 { v[0] } else { v[i] };
-                        Some(
-                            (0..count)
-                                .map(|i| {
-                                    if divide {
-                                        at(a, i) / at(b, i)
-                                    } else {
-                                        at(a, i) * at(b, i)
-                                    }
-                                })
-                                .collect(),
-                        )
-                    },
-                )
-            }
-            _ => Err(self.fail_at(frame, id, "this matrix operation is not compiled")),
-        }
+            },
+            move |numbers| Some(fold(&numbers[0].values, &numbers[1].values)),
+        )
     }
 
     fn select(
@@ -1445,7 +1375,7 @@ impl<'a> Evaluator<'a> {
             let condition = Value::Dynamic(Box::new(condition));
             return self.combine(
                 frame,
-                frame.item.body.source_map.expr_range(id),
+                frame.range(id),
                 ty,
                 vec![condition, then, otherwise],
                 |mut arguments| {
@@ -1550,15 +1480,9 @@ impl<'a> Evaluator<'a> {
 
     /// A number converted to `ty` (implicit conversions, 6.2).
     fn coerce(&mut self, frame: &Frame<'_>, id: ExprId, value: Value, ty: NumType) -> Evaluated {
-        match value {
-            Value::Number(numbers) => numbers
-                .convert(ty)
-                .map(Value::Number)
-                .ok_or_else(|| self.fail_at(frame, id, "the value does not convert")),
-            Value::Dynamic(dynamic) if dynamic.ty == ty => Ok(Value::Dynamic(dynamic)),
-            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(dynamic.converted(ty)))),
-            other => Ok(other),
-        }
+        value
+            .converted(ty)
+            .map_err(|_| self.fail_at(frame, id, "the value does not convert"))
     }
 
     /// A value converted to the analysis' type, where it is a number.
@@ -1577,20 +1501,11 @@ impl<'a> Evaluator<'a> {
     }
 
     pub fn convert_value(&mut self, ty: &Type, value: Value) -> Result<Value, String> {
-        let Some(target) = num_type(ty) else {
-            return Ok(value);
-        };
-        match value {
-            Value::Number(numbers) => numbers
-                .convert(target)
-                .map(Value::Number)
-                .ok_or_else(|| "the value does not convert to its type".to_string()),
-            Value::Dynamic(dynamic) if dynamic.ty == target => Ok(Value::Dynamic(dynamic)),
-            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(dynamic.converted(target)))),
-            Value::Enum { value, .. } if target.kind == Kind::Int => {
-                Ok(Value::Number(Numbers::int(i64::from(value))))
-            }
-            other => Ok(other),
+        match num_type(ty) {
+            Some(target) => value
+                .converted(target)
+                .map_err(|_| "the value does not convert to its type".to_string()),
+            None => Ok(value),
         }
     }
 
@@ -1600,18 +1515,7 @@ impl<'a> Evaluator<'a> {
 
     // ---- constructors ------------------------------------------------
 
-    pub fn construct(
-        &mut self,
-        frame: &mut Frame<'a>,
-        id: ExprId,
-        ty: &Type,
-        arguments: Arguments,
-    ) -> Evaluated {
-        let range = frame.item.body.source_map.expr_range(id);
-        self.construct_at(frame, range, ty, arguments)
-    }
-
-    fn construct_at(
+    pub fn construct_at(
         &mut self,
         frame: &mut Frame<'a>,
         range: Range<usize>,
@@ -1715,59 +1619,29 @@ impl<'a> Evaluator<'a> {
             return Ok(Value::Number(Numbers { ty: target, values }));
         }
         // One value: a conversion, or a scalar filling every component.
+        if let [value] = values.as_slice() {
+            if value.num_type().is_none() {
+                return Err(fail(self, "a number was expected"));
+            }
+            let value = values.into_iter().next().expect("one value");
+            return value
+                .converted(target)
+                .map_err(|_| fail(self, "the value does not convert"));
+        }
         let component_count: usize = values
             .iter()
-            .map(|value| match value {
-                Value::Number(numbers) => numbers.values.len(),
-                Value::Dynamic(dynamic) => dynamic.ty.shape.len(),
-                _ => 0,
-            })
+            .map(|value| value.num_type().map_or(0, |ty| ty.shape.len()))
             .sum();
-        if values.len() == 1 {
-            let element = target.with_kind(target.kind);
-            let value = values.into_iter().next().expect("one value");
-            return match value {
-                Value::Number(numbers) => numbers
-                    .convert(element)
-                    .map(Value::Number)
-                    .ok_or_else(|| fail(self, "the value does not convert")),
-                Value::Dynamic(dynamic) => {
-                    let source = Typed {
-                        code: dynamic.code,
-                        ty: dynamic.ty,
-                    };
-                    // A scalar of another kind converts before it fills.
-                    let source = if source.ty.shape == Shape::Scalar {
-                        source.converted(NumType::scalar(target.kind))
-                    } else {
-                        source
-                    };
-                    Ok(Value::Dynamic(Box::new(Dynamic {
-                        at_defaults: dynamic.at_defaults.as_ref().and_then(|n| n.convert(target)),
-                        code: source.converted(target).code,
-                        ty: target,
-                    })))
-                }
-                _ => Err(fail(self, "a number was expected")),
-            };
-        }
         if component_count != target.shape.len() {
             return Err(fail(self, "the components do not fill the type"));
         }
         let parts: Vec<Value> = values
             .into_iter()
-            .map(|value| match value {
-                Value::Number(numbers) => Value::Number(Numbers {
-                    ty: numbers.ty.with_kind(target.kind),
-                    values: numbers
-                        .convert(numbers.ty.with_kind(target.kind))
-                        .map_or(numbers.values, |n| n.values),
-                }),
-                Value::Dynamic(dynamic) => {
-                    let ty = dynamic.ty.with_kind(target.kind);
-                    Value::Dynamic(Box::new(dynamic.converted(ty)))
-                }
-                other => other,
+            .map(|value| match value.num_type() {
+                Some(ty) => value
+                    .converted(ty.with_kind(target.kind))
+                    .unwrap_or_else(|value| value),
+                None => value,
             })
             .collect();
         self.combine(frame, range, target, parts, Code::Construct, |numbers| {
@@ -1831,25 +1705,6 @@ impl<'a> Evaluator<'a> {
             ty: StructType::User(item),
             fields: values,
         })
-    }
-}
-
-impl Typed {
-    /// A shift amount as WGSL wants it, `u32`.
-    fn shift_amount(self) -> Typed {
-        match self.code {
-            Code::Construct(mut inner) if inner.len() == 1 => {
-                let inner = inner.remove(0);
-                Typed {
-                    code: Code::Call {
-                        function: "u32",
-                        arguments: vec![inner],
-                    },
-                    ty: NumType::INT,
-                }
-            }
-            code => Typed { code, ty: self.ty },
-        }
     }
 }
 

@@ -12,28 +12,10 @@ use super::evaluate::{Evaluated, Evaluator, Frame};
 use super::value::{Dynamic, Numbers, StructType, Value};
 
 /// The fields of a material struct with their defaults (13.1), in order.
-fn fields(ty: &Type) -> (&'static str, Vec<(&'static str, Value)>) {
+fn fields(ty: &Type) -> (&'static str, Vec<(String, Value)>) {
     let black = || Value::Distribution(json!({"kind": "black"}));
     let zero_color = || Value::Number(Numbers::color([0.0; 3]));
-    let surface = || Value::Struct {
-        ty: StructType::Builtin("material_surface"),
-        fields: fields(&Type::MaterialSurface)
-            .1
-            .into_iter()
-            .map(|(n, v)| (n.to_string(), v))
-            .collect(),
-    };
-    let named = |ty: &Type| {
-        let (name, fields) = fields(ty);
-        Value::Struct {
-            ty: StructType::Builtin(name),
-            fields: fields
-                .into_iter()
-                .map(|(n, v)| (n.to_string(), v))
-                .collect(),
-        }
-    };
-    match ty {
+    let (name, fields): (&'static str, Vec<(&str, Value)>) = match ty {
         Type::MaterialEmission => (
             "material_emission",
             vec![
@@ -46,7 +28,7 @@ fn fields(ty: &Type) -> (&'static str, Vec<(&'static str, Value)>) {
             "material_surface",
             vec![
                 ("scattering", black()),
-                ("emission", named(&Type::MaterialEmission)),
+                ("emission", default_value(&Type::MaterialEmission)),
             ],
         ),
         Type::MaterialVolume => (
@@ -82,14 +64,28 @@ fn fields(ty: &Type) -> (&'static str, Vec<(&'static str, Value)>) {
             "material",
             vec![
                 ("thin_walled", Value::Number(Numbers::bool(false))),
-                ("surface", surface()),
-                ("backface", surface()),
+                ("surface", default_value(&Type::MaterialSurface)),
+                ("backface", default_value(&Type::MaterialSurface)),
                 ("ior", Value::Number(Numbers::color([1.0; 3]))),
-                ("volume", named(&Type::MaterialVolume)),
-                ("geometry", named(&Type::MaterialGeometry)),
+                ("volume", default_value(&Type::MaterialVolume)),
+                ("geometry", default_value(&Type::MaterialGeometry)),
                 ("hair", black()),
             ],
         ),
+    };
+    let fields = fields
+        .into_iter()
+        .map(|(field, value)| (field.to_string(), value))
+        .collect();
+    (name, fields)
+}
+
+/// A material struct with every field at its default.
+fn default_value(ty: &Type) -> Value {
+    let (name, fields) = fields(ty);
+    Value::Struct {
+        ty: StructType::Builtin(name),
+        fields,
     }
 }
 
@@ -102,11 +98,7 @@ pub fn construct<'a>(
     ty: &Type,
     arguments: super::evaluate::Arguments,
 ) -> Evaluated {
-    let (name, defaults) = fields(ty);
-    let mut values: Vec<(String, Value)> = defaults
-        .into_iter()
-        .map(|(field, value)| (field.to_string(), value))
-        .collect();
+    let (name, mut values) = fields(ty);
     for (position, (field, value)) in arguments.into_iter().enumerate() {
         let index = match &field {
             Some(field) => values.iter().position(|(known, _)| known == field),

@@ -25,15 +25,16 @@ mod value;
 use std::ops::Range;
 
 use mdl_analysis::hir::ItemKind;
-use mdl_analysis::hir::body::{Initializer, TypeRef};
+use mdl_analysis::hir::body::{BodyRoot, Initializer};
 use mdl_analysis::hir::const_eval::ConstValue;
+use mdl_analysis::program::Program;
 use mdl_analysis::types::{ItemRef, Type};
 use mdl_analysis::{AnalysisHost, FileId, Severity};
 
 use crate::material::{EnumChoice, Material, Parameter, ParameterValue};
 use code::{Code, NumType};
-use evaluate::{Evaluator, Failure, Frame, num_type};
-use value::{Dynamic, Kind, Shape, Value};
+use evaluate::{Evaluator, Failure, Frame};
+use value::{Dynamic, Kind, Value};
 
 /// A located message of the compiler, in the file's byte offsets.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -72,31 +73,27 @@ pub struct Compiled {
 
 /// The names of the materials a module exports, in order.
 pub fn exported_materials(host: &AnalysisHost, file: FileId) -> Vec<String> {
-    let items = host.program().items(file);
-    (0..items.len())
-        .filter(|index| {
-            items[*index].exported
-                && is_material(
-                    host,
-                    ItemRef {
-                        file,
-                        index: *index,
-                    },
-                )
-        })
-        .map(|index| items[index].name.clone())
+    let program = host.program();
+    let items = program.items(file);
+    materials(program, file)
+        .into_iter()
+        .filter(|item| items[item.index].exported)
+        .map(|item| items[item.index].name.clone())
         .collect()
 }
 
-fn is_material(host: &AnalysisHost, item: ItemRef) -> bool {
-    let program = host.program();
-    let Some(body) = program.item_body(item) else {
-        return false;
-    };
-    matches!(
-        body.declaration.kind,
-        ItemKind::Function | ItemKind::Variant
-    ) && matches!(&body.body.roots.return_type, Some(TypeRef::Builtin(name)) if name == "material")
+/// The materials a module declares, exported or not (13).
+fn materials(program: Program<'_>, file: FileId) -> Vec<ItemRef> {
+    let items = program.items(file);
+    (0..items.len())
+        .map(|index| ItemRef { file, index })
+        .filter(|item| {
+            matches!(
+                items[item.index].kind,
+                ItemKind::Function | ItemKind::Variant
+            ) && program.result_type(*item) == Some(Type::Material)
+        })
+        .collect()
 }
 
 /// Compiles the material `name` of the module `file` (the module's only
@@ -142,10 +139,7 @@ pub fn compile(
         Err(failure) => {
             // What cannot follow the parameters yet is compiled at their
             // defaults.
-            evaluator.fold_parameters = true;
-            let folded = evaluator.run_body(&mut frame);
-            evaluator.fold_parameters = false;
-            match folded {
+            match evaluator.at_parameter_defaults(|evaluator| evaluator.run_body(&mut frame)) {
                 Ok(value) => {
                     evaluator.warn(Failure {
                         message: format!(
@@ -160,17 +154,8 @@ pub fn compile(
             }
         }
     };
-    let root = frame
-        .item
-        .body
-        .roots
-        .body
-        .as_ref()
-        .and_then(|body| match body {
-            mdl_analysis::hir::body::BodyRoot::Expr(expr) => Some(*expr),
-            _ => None,
-        });
-    let Some(root) = root.or_else(|| frame.item.body.exprs.iter().next().map(|(id, _)| id)) else {
+    // A material's body is an expression (13).
+    let Some(BodyRoot::Expr(root)) = frame.item.body.roots.body else {
         return Err(vec![CompileMessage::error(evaluator.fail(
             &frame,
             name_range,
@@ -218,10 +203,7 @@ fn find_material(
     name: Option<&str>,
 ) -> Result<ItemRef, Vec<CompileMessage>> {
     let program = host.program();
-    let materials: Vec<ItemRef> = (0..program.items(file).len())
-        .map(|index| ItemRef { file, index })
-        .filter(|item| is_material(host, *item))
-        .collect();
+    let materials = materials(program, file);
     let declaration = |item: &ItemRef| &program.items(file)[item.index];
     let exported: Vec<&ItemRef> = materials
         .iter()
@@ -291,44 +273,31 @@ fn bind_parameters<'a>(
             .typed
             .declared_type(&parameter.name_range)
             .cloned();
-        let default = match &parameter.default {
-            Initializer::Value(value) => evaluator.expression(frame, *value)?,
-            Initializer::Arguments(arguments) => {
-                let values = evaluator.arguments_of(frame, arguments)?;
-                let ty = ty.clone().ok_or_else(|| {
-                    evaluator.fail(
-                        frame,
-                        parameter.name_range.clone(),
-                        "the parameter's type is not known",
-                    )
-                })?;
-                evaluator.construct_named(frame, parameter.name_range.clone(), &ty, values)?
-            }
-            // A parameter without a default is previewed with the zero
-            // value of its type (an invalid resource for a resource).
-            Initializer::None => {
-                let ty = ty.clone().ok_or_else(|| {
-                    evaluator.fail(
-                        frame,
-                        parameter.name_range.clone(),
-                        "the parameter's type is not known",
-                    )
-                })?;
-                evaluator.warn(evaluator.fail(
-                    frame,
-                    parameter.name_range.clone(),
-                    format!("the parameter `{}` has no default; the preview gives it the zero value of its type", parameter.name),
-                ));
-                evaluator.construct_named(frame, parameter.name_range.clone(), &ty, Vec::new())?
-            }
-        };
+        // A parameter without a default is previewed with the zero value
+        // of its type (an invalid resource for a resource).
+        if let Initializer::None = parameter.default {
+            evaluator.warn(evaluator.fail(
+                frame,
+                parameter.name_range.clone(),
+                format!(
+                    "the parameter `{}` has no default; the preview gives it the zero value of its type",
+                    parameter.name
+                ),
+            ));
+        }
+        let default = evaluator.initial_value(
+            frame,
+            &parameter.default,
+            parameter.name_range.clone(),
+            ty.as_ref(),
+        )?;
         let default = match &ty {
             Some(ty) => evaluator
                 .convert_value(ty, default)
                 .map_err(|message| evaluator.fail(frame, parameter.name_range.clone(), message))?,
             None => default,
         };
-        let Some(value) = ty
+        let Some((value, at_defaults)) = ty
             .as_ref()
             .and_then(|ty| panel_value(evaluator, ty, &default))
         else {
@@ -336,110 +305,100 @@ fn bind_parameters<'a>(
             continue;
         };
         let index = parameters.len();
-        let mut model = Parameter::new(&parameter.name, value.clone());
+        let mut model = Parameter::new(&parameter.name, value);
         annotate(evaluator, frame, &parameter.annotations, &mut model);
         parameters.push(model);
-        let (ty, at_defaults) = match (&value, &default) {
-            (ParameterValue::Color(_), Value::Number(n)) => (NumType::COLOR, Some(n.clone())),
-            (ParameterValue::Float(_), Value::Number(n)) => (NumType::FLOAT, Some(n.clone())),
-            (ParameterValue::Bool(_), Value::Number(n)) => (NumType::BOOL, Some(n.clone())),
-            (ParameterValue::Int { .. }, Value::Number(n)) => (NumType::INT, Some(n.clone())),
-            (ParameterValue::Enum { .. }, Value::Enum { value, .. }) => {
-                (NumType::INT, Some(value::Numbers::int(i64::from(*value))))
-            }
-            _ => (NumType::FLOAT, None),
-        };
         frame.locals.insert(
             key,
             Value::Dynamic(Box::new(Dynamic {
                 code: Code::Parameter(index),
-                ty,
-                at_defaults,
+                ty: at_defaults.ty,
+                at_defaults: Some(at_defaults),
             })),
         );
     }
     Ok(parameters)
 }
 
-/// The panel's value of a parameter of a kind it edits, from its default.
-fn panel_value(evaluator: &Evaluator<'_>, ty: &Type, default: &Value) -> Option<ParameterValue> {
-    let numbers = match default {
-        Value::Number(numbers) => Some(numbers),
-        _ => None,
-    };
-    match (num_type(ty), default) {
-        (
-            Some(NumType {
-                kind: Kind::Float,
-                shape: Shape::Scalar,
-            }),
-            _,
-        ) => Some(ParameterValue::Float(numbers?.values[0] as f32)),
-        (
-            Some(NumType {
-                kind: Kind::Float,
-                shape: Shape::Color,
-            }),
-            _,
-        ) => {
-            let rgb = numbers?.rgb()?;
-            Some(ParameterValue::Color(rgb.map(|v| v as f32)))
-        }
-        (
-            Some(NumType {
-                kind: Kind::Bool,
-                shape: Shape::Scalar,
-            }),
-            _,
-        ) => Some(ParameterValue::Bool(numbers?.as_bool()?)),
-        (
-            Some(NumType {
-                kind: Kind::Int,
-                shape: Shape::Scalar,
-            }),
-            _,
-        ) => Some(ParameterValue::Int {
-            int: numbers?.values[0] as i32,
-        }),
-        (
-            None,
-            Value::Enum {
-                ty: Some(enum_item),
-                value,
-            },
-        ) if matches!(ty, Type::Enum(_)) => {
-            let program = evaluator.program;
-            let choices: Vec<EnumChoice> = program
-                .items(enum_item.file)
-                .iter()
-                .enumerate()
-                .filter(|(_, item)| {
-                    item.kind == ItemKind::EnumValue && item.parent == Some(enum_item.index)
-                })
-                .filter_map(|(index, item)| {
-                    let value = match program.item_value(ItemRef {
-                        file: enum_item.file,
-                        index,
-                    })? {
-                        ConstValue::Int(value) => value,
-                        _ => return None,
-                    };
-                    Some(EnumChoice {
-                        name: item.name.clone(),
-                        value,
-                        display_name: None,
-                    })
-                })
-                .collect();
-            let selected = choices
-                .iter()
-                .find(|choice| choice.value == *value)?
-                .name
-                .clone();
-            Some(ParameterValue::Enum { selected, choices })
-        }
-        _ => None,
+/// The panel's value of a parameter of a kind it edits, from its default,
+/// with the number the shader reads for it at the default.
+fn panel_value(
+    evaluator: &Evaluator<'_>,
+    ty: &Type,
+    default: &Value,
+) -> Option<(ParameterValue, value::Numbers)> {
+    if let (
+        Type::Enum(_),
+        Value::Enum {
+            ty: Some(item),
+            value,
+        },
+    ) = (ty, default)
+    {
+        let choices = enum_choices(evaluator, *item);
+        let selected = choices
+            .iter()
+            .find(|choice| choice.value == *value)?
+            .name
+            .clone();
+        let read = value::Numbers::int(i64::from(*value));
+        return Some((ParameterValue::Enum { selected, choices }, read));
     }
+    let Value::Number(numbers) = default else {
+        return None;
+    };
+    let value = match (ty, numbers.ty) {
+        (Type::Color, _) => ParameterValue::Color(numbers.rgb()?.map(|v| v as f32)),
+        (
+            Type::Scalar(_),
+            NumType {
+                kind: Kind::Float, ..
+            },
+        ) => ParameterValue::Float(numbers.values[0] as f32),
+        (
+            Type::Scalar(_),
+            NumType {
+                kind: Kind::Bool, ..
+            },
+        ) => ParameterValue::Bool(numbers.as_bool()?),
+        (
+            Type::Scalar(_),
+            NumType {
+                kind: Kind::Int, ..
+            },
+        ) => ParameterValue::Int {
+            int: numbers.values[0] as i32,
+        },
+        _ => return None,
+    };
+    Some((value, numbers.clone()))
+}
+
+/// The values of an enum type, in order (section 9).
+fn enum_choices(evaluator: &Evaluator<'_>, enum_item: ItemRef) -> Vec<EnumChoice> {
+    let program = evaluator.program;
+    program
+        .items(enum_item.file)
+        .iter()
+        .enumerate()
+        .filter(|(_, item)| {
+            item.kind == ItemKind::EnumValue && item.parent == Some(enum_item.index)
+        })
+        .filter_map(|(index, item)| {
+            let ConstValue::Int(value) = program.item_value(ItemRef {
+                file: enum_item.file,
+                index,
+            })?
+            else {
+                return None;
+            };
+            Some(EnumChoice {
+                name: item.name.clone(),
+                value,
+                display_name: None,
+            })
+        })
+        .collect()
 }
 
 /// The panel's metadata from the standard annotations (section 18).

@@ -30,7 +30,14 @@ pub fn call<'a>(
     }
     let arguments = strict(arguments);
     match module {
-        StandardModule::Math => math(evaluator, frame, id, name, arguments, result),
+        StandardModule::Math => math(
+            evaluator,
+            frame,
+            id,
+            name,
+            arguments,
+            result.as_ref().and_then(num_type),
+        ),
         StandardModule::State => state(evaluator, frame, id, name, arguments),
         StandardModule::Tex => texture(evaluator, frame, id, name, arguments),
         _ => Err(evaluator.fail_at(
@@ -120,12 +127,11 @@ fn math<'a>(
     id: ExprId,
     name: &str,
     arguments: Vec<(Option<String>, Value)>,
-    result: Option<Type>,
+    result: Option<NumType>,
 ) -> Evaluated {
     use Math::{Elementwise as E, Reduce as R};
-    let result = result.as_ref().and_then(num_type);
     let values: Vec<Value> = arguments.into_iter().map(|(_, value)| value).collect();
-    let range = frame.item.body.source_map.expr_range(id);
+    let range = frame.range(id);
     let unknown = || format!("`math::{name}` is not compiled for the preview");
     let operation = match name {
         "abs" => E("abs", |a| a[0].abs()),
@@ -179,7 +185,7 @@ fn math<'a>(
                 id,
                 "log",
                 vec![(None, values[0].clone())],
-                result.map(to_type),
+                result,
             )?;
             let factor = Value::Number(Numbers::float(std::f64::consts::LOG10_E));
             return evaluator.binary(
@@ -249,11 +255,7 @@ fn math<'a>(
                 .into_iter()
                 .next()
                 .ok_or_else(|| evaluator.fail_at(frame, id, "an argument is missing"))?;
-            let count = match &operand {
-                Value::Number(numbers) => numbers.values.len(),
-                Value::Dynamic(dynamic) => dynamic.ty.shape.len(),
-                _ => 1,
-            };
+            let count = operand.num_type().map_or(1, |ty| ty.shape.len());
             let reduce_name = name.to_string();
             evaluator.combine(
                 frame,
@@ -321,12 +323,10 @@ fn geometric<'a>(
     values: Vec<Value>,
     result: Option<NumType>,
 ) -> Evaluated {
-    let range = frame.item.body.source_map.expr_range(id);
+    let range = frame.range(id);
     let ty = result.ok_or_else(|| evaluator.fail_at(frame, id, "the call's type is not known"))?;
-    let operand_type = match values.first() {
-        Some(Value::Number(numbers)) => numbers.ty,
-        Some(Value::Dynamic(dynamic)) => dynamic.ty,
-        _ => return Err(evaluator.fail_at(frame, id, "a vector was expected")),
+    let Some(operand_type) = values.first().and_then(Value::num_type) else {
+        return Err(evaluator.fail_at(frame, id, "a vector was expected"));
     };
     let vector = NumType {
         kind: Kind::Float,
@@ -444,7 +444,7 @@ fn fmod<'a>(
     values: Vec<Value>,
     result: Option<NumType>,
 ) -> Evaluated {
-    let range = frame.item.body.source_map.expr_range(id);
+    let range = frame.range(id);
     let ty = result.ok_or_else(|| evaluator.fail_at(frame, id, "the call's type is not known"))?;
     let operands: Vec<Value> = values.into_iter().map(|value| widen(value, ty)).collect();
     evaluator.combine(
@@ -495,36 +495,11 @@ fn fmod<'a>(
 }
 
 fn is_scalar(value: &Value) -> bool {
-    match value {
-        Value::Number(numbers) => numbers.ty.shape == Shape::Scalar,
-        Value::Dynamic(dynamic) => dynamic.ty.shape == Shape::Scalar,
-        _ => false,
-    }
+    value.num_type().is_some_and(|ty| ty.shape == Shape::Scalar)
 }
 
-/// A number as `ty`, a scalar filling a vector.
+/// A number as `ty`, a scalar filling a vector; as it is where it does
+/// not convert.
 fn widen(value: Value, ty: NumType) -> Value {
-    match value {
-        Value::Number(numbers) => match numbers.convert(ty) {
-            Some(converted) => Value::Number(converted),
-            None => Value::Number(numbers),
-        },
-        Value::Dynamic(dynamic) => Value::Dynamic(Box::new(dynamic.converted(ty))),
-        other => other,
-    }
-}
-
-fn to_type(ty: NumType) -> Type {
-    use mdl_analysis::types::Scalar;
-    let scalar = match ty.kind {
-        Kind::Bool => Scalar::Bool,
-        Kind::Int => Scalar::Int,
-        Kind::Float => Scalar::Float,
-    };
-    match ty.shape {
-        Shape::Scalar => Type::Scalar(scalar),
-        Shape::Vector(n) => Type::Vector(scalar, n),
-        Shape::Color => Type::Color,
-        Shape::Matrix(c, r) => Type::Matrix(scalar, c, r),
-    }
+    value.converted(ty).unwrap_or_else(|value| value)
 }

@@ -188,6 +188,31 @@ impl Value {
         }
     }
 
+    /// The type of a number, known or dynamic.
+    pub fn num_type(&self) -> Option<NumType> {
+        match self {
+            Value::Number(numbers) => Some(numbers.ty),
+            Value::Dynamic(dynamic) => Some(dynamic.ty),
+            _ => None,
+        }
+    }
+
+    /// A number converted to `ty` (6.2), an enum value to `int`; other
+    /// values as they are. The value itself where it does not convert.
+    pub fn converted(self, ty: NumType) -> Result<Value, Value> {
+        match self {
+            Value::Number(numbers) => match numbers.convert(ty) {
+                Some(converted) => Ok(Value::Number(converted)),
+                None => Err(Value::Number(numbers)),
+            },
+            Value::Dynamic(dynamic) => Ok(Value::Dynamic(Box::new(dynamic.converted(ty)))),
+            Value::Enum { value, .. } if ty.kind == Kind::Int => {
+                Ok(Value::Number(Numbers::int(i64::from(value))))
+            }
+            other => Ok(other),
+        }
+    }
+
     pub fn field(&self, name: &str) -> Option<&Value> {
         match self {
             Value::Struct { fields, .. } => fields
