@@ -68,6 +68,14 @@ impl<'a> Program<'a> {
         crate::hir::signatures::item_type(self.db, self.workspace, item)
     }
 
+    /// A struct's fields in order, with their types (section 8).
+    pub fn struct_fields(&self, item: ItemRef) -> Vec<(String, Type)> {
+        crate::hir::signatures::struct_fields(self.db, self.workspace, item)
+            .iter()
+            .map(|field| (field.name.clone(), field.ty.clone()))
+            .collect()
+    }
+
     /// The standard module a file is (section 16), if it is one.
     pub fn standard_module(&self, file: SourceFile) -> Option<StdModule> {
         standard_module(self.db, self.workspace, file)

@@ -23,6 +23,7 @@ fn parameter(name: &str) -> Input {
 
 fn material(scattering: Bsdf) -> Material {
     Material {
+        declarations: Vec::new(),
         functions: Vec::new(),
         thin_walled: false,
         surface: Surface {

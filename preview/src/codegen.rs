@@ -325,6 +325,9 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     if !material.resources().is_empty() {
         writeln!(out, "{MEASURED_HEADERS}").unwrap();
     }
+    for declaration in &material.declarations {
+        writeln!(out, "{declaration}").unwrap();
+    }
     for function in &material.functions {
         writeln!(out, "{}{}\n}}", function_header(function), function.body).unwrap();
     }

@@ -35,6 +35,11 @@ pub struct Material {
     /// The editable parameters, in the order of the parameter buffer.
     #[serde(default)]
     pub parameters: Vec<Parameter>,
+    /// WGSL declarations at the module's scope that the functions use:
+    /// the structs, constants and functions the compiler generates from
+    /// MDL functions.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub declarations: Vec<String>,
     /// The functions of the shading state that inputs name.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub functions: Vec<Function>,

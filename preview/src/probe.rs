@@ -166,6 +166,43 @@ fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
     evaluate_with_prefix(gpu, &prefix, None, eval, pdf, pairs)
 }
 
+/// The value of `material`'s function `function` (one of its
+/// `functions`, as the compiler emits them for varying inputs) at shading
+/// states whose position and texture coordinate are each of `points`
+/// (the normal +z, the tangents x and y); a float is the first component.
+/// Constant inputs only, as for [`evaluate_material`].
+pub fn evaluate_function(
+    gpu: &Gpu,
+    material: &crate::material::Material,
+    function: &str,
+    points: &[[f32; 3]],
+) -> Result<Vec<[f32; 3]>, String> {
+    let declared = material
+        .function(function)
+        .ok_or_else(|| format!("the material has no function `{function}`"))?;
+    let generated = crate::codegen::material_wgsl(material)?;
+    let value = match declared.returns {
+        crate::material::FunctionType::Float => "vec3<f32>(value, 0.0, 0.0)",
+        _ => "value",
+    };
+    let kernel = format!(
+        "@group(0) @binding(0) var<storage, read> inputs: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> outputs: array<vec4<f32>>;
+@compute @workgroup_size(64)
+fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
+    let i = id.x;
+    if i >= arrayLength(&outputs) {{ return; }}
+    let p = inputs[i].xyz;
+    let state = ShadingState(p, vec3<f32>(0.0, 0.0, 1.0), vec3<f32>(0.0, 0.0, 1.0), p, vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0));
+    let value = material_fn_{function}(state);
+    outputs[i] = vec4<f32>({value}, 0.0);
+}}"
+    );
+    let inputs: Vec<[f32; 4]> = points.iter().map(|p| [p[0], p[1], p[2], 0.0]).collect();
+    let out = run(gpu, &generated, None, &kernel, &inputs, points.len(), 1)?;
+    Ok(out.iter().map(|v| [v[0], v[1], v[2]]).collect())
+}
+
 /// Samples of lobe `lobe` of `material`'s generated code
 /// (`lobe_sample(lobe, wo, u, material_ior())`), its modifiers' factors
 /// included; constant inputs only.

@@ -1,22 +1,13 @@
 //! Every exported material of NVIDIA's corpora (`../shared/corpus`, when
 //! present) compiles to the material model and validates; what the
-//! compiler cannot follow yet is a warning, not a failure. The materials
-//! that do not compile yet are listed by name with why, so the list stays
-//! current: one that starts to compile fails the test until it is taken
-//! off.
+//! compiler cannot follow yet is a warning, not a failure. Control flow
+//! that depends on the shading state or a parameter always compiles, as
+//! generated WGSL functions: no warning says it falls back.
 
 use std::path::Path;
 
 use mdl_loader::LoadOptions;
 use mdl_preview::compile::{compile, exported_materials};
-
-/// Materials whose uses the compiler does not follow yet (issue 14):
-/// a value computed in a loop whose condition depends on the shading
-/// state, outside any input that can fall back to its default.
-const NOT_YET: [&str; 2] = [
-    "::nvidia::sdk_examples::procedural_noise::noise_worley_glossy",
-    "::nvidia::sdk_examples::procedural_noise::noise_perlin_glossy",
-];
 
 #[test]
 fn every_exported_material_of_the_corpora_compiles() {
@@ -48,14 +39,15 @@ fn every_exported_material_of_the_corpora_compiles() {
             for name in exported_materials(&workspace.host, file) {
                 let qualified = format!("{module}::{name}");
                 match compile(&workspace.host, file, Some(&name)) {
-                    Ok(_) => {
+                    Ok(result) => {
                         compiled += 1;
-                        assert!(
-                            !NOT_YET.contains(&qualified.as_str()),
-                            "{qualified} compiles now: take it off NOT_YET"
-                        );
+                        for warning in &result.warnings {
+                            if warning.message.contains("only inside a function") {
+                                failures
+                                    .push(format!("{version} {qualified}: {}", warning.message));
+                            }
+                        }
                     }
-                    Err(errors) if NOT_YET.contains(&qualified.as_str()) => drop(errors),
                     Err(errors) => {
                         failures.push(format!("{version} {qualified}: {:?}", errors[0].message))
                     }

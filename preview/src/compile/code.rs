@@ -120,6 +120,135 @@ pub enum Code {
     /// A value that several expressions use (a local's): written once, as
     /// a `let` of the function.
     Shared(Rc<Typed>),
+    /// A number stored in a variable of a generated function, or in a
+    /// struct or array there.
+    Place(Place),
+    /// A component or column of a vector or matrix at an index known only
+    /// when the shader runs.
+    Element {
+        object: Box<Typed>,
+        index: Box<Typed>,
+    },
+}
+
+/// Where a value lives in generated code: a variable, a constant of the
+/// module or a call's result, and the fields and elements below it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Place {
+    pub root: Root,
+    pub steps: Vec<Step>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Root {
+    /// A variable, parameter or module constant, by its WGSL name.
+    Named(String),
+    /// The result of a call, written once as a `let`.
+    Invocation(Rc<Invocation>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Step {
+    /// A struct's field, by its MDL name.
+    Field(String),
+    /// A vector's component.
+    Component(u8),
+    Index(Box<Typed>),
+}
+
+impl Place {
+    pub fn named(name: impl Into<String>) -> Place {
+        Place {
+            root: Root::Named(name.into()),
+            steps: Vec::new(),
+        }
+    }
+
+    pub fn invocation(invocation: Invocation) -> Place {
+        Place {
+            root: Root::Invocation(Rc::new(invocation)),
+            steps: Vec::new(),
+        }
+    }
+
+    pub fn then(&self, step: Step) -> Place {
+        let mut place = self.clone();
+        place.steps.push(step);
+        place
+    }
+
+    /// The place this one is a field or element of, and the step to it.
+    pub fn split_last(&self) -> Option<(Place, &Step)> {
+        let (last, parent) = self.steps.split_last()?;
+        Some((
+            Place {
+                root: self.root.clone(),
+                steps: parent.to_vec(),
+            },
+            last,
+        ))
+    }
+
+    pub fn wgsl(&self, lets: &mut Lets) -> String {
+        let mut text = match &self.root {
+            Root::Named(name) => name.clone(),
+            Root::Invocation(invocation) => lets.invocation(invocation),
+        };
+        for step in &self.steps {
+            match step {
+                Step::Field(name) => text.push_str(&format!(".{}", field_name(name))),
+                Step::Component(index) => {
+                    text.push('.');
+                    text.push_str(["x", "y", "z", "w"][*index as usize]);
+                }
+                Step::Index(index) => text.push_str(&format!("[{}]", index.wgsl(lets))),
+            }
+        }
+        text
+    }
+}
+
+/// The WGSL name of an MDL struct field: prefixed, so that no field name
+/// is a WGSL keyword.
+pub fn field_name(name: &str) -> String {
+    format!("f_{name}")
+}
+
+/// A call of a generated function: the shading state is passed first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Invocation {
+    pub function: String,
+    pub arguments: Vec<Operand>,
+}
+
+impl Invocation {
+    fn wgsl(&self, lets: &mut Lets) -> String {
+        let mut arguments = vec!["state".to_string()];
+        arguments.extend(self.arguments.iter().map(|a| a.wgsl(lets)));
+        format!("{}({})", self.function, arguments.join(", "))
+    }
+}
+
+/// A value of generated code of any WGSL type: a number, or a struct or
+/// array stored somewhere or built from its parts.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Operand {
+    Number(Typed),
+    Place(Place),
+    Construct { ty: String, parts: Vec<Operand> },
+}
+
+impl Operand {
+    pub fn wgsl(&self, lets: &mut Lets) -> String {
+        match self {
+            Operand::Number(typed) => typed.wgsl(lets),
+            Operand::Place(place) => place.wgsl(lets),
+            Operand::Construct { ty, parts } => {
+                let parts: Vec<String> = parts.iter().map(|p| p.wgsl(lets)).collect();
+                format!("{ty}({})", parts.join(", "))
+            }
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -165,7 +294,8 @@ impl Typed {
     /// The WGSL body of a function returning this expression: its shared
     /// values as `let`s, then the `return`.
     pub fn function_body(&self) -> String {
-        let mut lets = Lets::default();
+        let mut next_name = 0;
+        let mut lets = Lets::new(&mut next_name);
         // A shared value at the top is used once, here.
         let root = match &self.code {
             Code::Shared(shared) => shared.as_ref(),
@@ -182,7 +312,7 @@ impl Typed {
     }
 
     /// The WGSL expression, its shared values named in `lets`.
-    fn wgsl(&self, lets: &mut Lets) -> String {
+    pub fn wgsl(&self, lets: &mut Lets) -> String {
         match &self.code {
             Code::Constant(numbers) => constant_wgsl(numbers, self.ty),
             Code::Parameter(index) => {
@@ -241,31 +371,66 @@ impl Typed {
             }
             Code::Shared(shared) => {
                 let key = Rc::as_ptr(shared);
-                if let Some(name) = lets.names.get(&key) {
+                if let Some(name) = lets.names.get(&key.cast()) {
                     return name.clone();
                 }
                 // Trivial values are cheaper written again than named.
                 if matches!(
                     shared.code,
-                    Code::Constant(_) | Code::Parameter(_) | Code::State(_)
+                    Code::Constant(_) | Code::Parameter(_) | Code::State(_) | Code::Place(_)
                 ) {
                     return shared.wgsl(lets);
                 }
                 let value = shared.wgsl(lets);
-                let name = format!("v{}", lets.names.len());
-                lets.lines.push(format!("let {name} = {value};"));
-                lets.names.insert(key, name.clone());
+                let name = lets.name(value);
+                lets.names.insert(key.cast(), name.clone());
                 name
+            }
+            Code::Place(place) => place.wgsl(lets),
+            Code::Element { object, index } => {
+                format!("{}[{}]", object.wgsl(lets), index.wgsl(lets))
             }
         }
     }
 }
 
-/// The `let`s of a function body, by the shared value they name.
-#[derive(Default)]
-struct Lets {
-    names: HashMap<*const Typed, String>,
-    lines: Vec<String>,
+/// The `let`s written before one statement (or a function's `return`),
+/// by the shared value or call they name; names are numbered through the
+/// whole function.
+pub struct Lets<'n> {
+    names: HashMap<*const (), String>,
+    pub lines: Vec<String>,
+    next_name: &'n mut usize,
+}
+
+impl<'n> Lets<'n> {
+    pub fn new(next_name: &'n mut usize) -> Self {
+        Lets {
+            names: HashMap::new(),
+            lines: Vec::new(),
+            next_name,
+        }
+    }
+
+    /// A new `let` of this value; its name.
+    fn name(&mut self, value: String) -> String {
+        let name = format!("v{}", *self.next_name);
+        *self.next_name += 1;
+        self.lines.push(format!("let {name} = {value};"));
+        name
+    }
+
+    /// The name of a call's result, the call written once.
+    fn invocation(&mut self, invocation: &Rc<Invocation>) -> String {
+        let key = Rc::as_ptr(invocation).cast::<()>();
+        if let Some(name) = self.names.get(&key) {
+            return name.clone();
+        }
+        let value = invocation.wgsl(self);
+        let name = self.name(value);
+        self.names.insert(key, name.clone());
+        name
+    }
 }
 
 fn constant_wgsl(numbers: &Numbers, ty: NumType) -> String {

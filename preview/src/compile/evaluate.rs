@@ -11,14 +11,17 @@ use std::ops::Range;
 use mdl_analysis::FileId;
 use mdl_analysis::hir::ItemKind;
 use mdl_analysis::hir::body::{
-    Argument, BodyRoot, Callee, Expr, ExprId, Initializer, Literal, Stmt, StmtId,
+    Argument, ArraySizeRef, BodyRoot, Callee, Expr, ExprId, Initializer, Literal, Stmt, StmtId,
+    TypeRef,
 };
 use mdl_analysis::hir::const_eval::ConstValue;
+use mdl_analysis::hir::resolve::LocalKind;
 use mdl_analysis::hir::typed::NameMeaning;
 use mdl_analysis::program::{ItemBody, Program};
-use mdl_analysis::types::{BinaryOperator, ItemRef, Scalar, Type, UnaryOperator};
+use mdl_analysis::types::{ArraySize, BinaryOperator, ItemRef, Scalar, Type, UnaryOperator};
 
 use super::code::{Code, NumType, Typed};
+use super::generate::{Declarations, Emitter};
 use super::value::{Dynamic, Kind, Numbers, Shape, StructType, Value};
 use super::{CompileMessage, standard};
 
@@ -28,6 +31,10 @@ pub struct Failure {
     pub file: FileId,
     pub range: Range<usize>,
     pub message: String,
+    /// Set where control flow or an index depends on a value known only
+    /// when the shader runs: the enclosing call can still compile, as a
+    /// generated function (`generate.rs`).
+    pub needs_code: bool,
 }
 
 pub type Evaluated = Result<Value, Failure>;
@@ -61,6 +68,11 @@ pub struct Frame<'a> {
     /// values are pure, so each is evaluated where it is first used, and
     /// one that fails fails only the inputs that use it.
     pub pending: HashMap<(usize, usize), StmtId>,
+    /// Set while the body is emitted as a generated WGSL function.
+    pub emit: Option<Emitter>,
+    /// The size identifiers of size-deferred array parameters (`T[<n>]`,
+    /// section 7), by name: the lengths of the arrays bound to them.
+    pub sizes: HashMap<String, usize>,
 }
 
 impl Frame<'_> {
@@ -88,6 +100,10 @@ pub struct Evaluator<'a> {
     pub parameter_names: Vec<String>,
     /// The WGSL functions of the shading state made for inputs.
     pub functions: Vec<crate::material::Function>,
+    /// The structs, constants and functions generated code declares.
+    pub declarations: Declarations,
+    /// The module constants evaluated so far.
+    constants: HashMap<ItemRef, Value>,
     depth: usize,
     steps: usize,
 }
@@ -100,6 +116,8 @@ impl<'a> Evaluator<'a> {
             fold_parameters: false,
             parameter_names: Vec::new(),
             functions: Vec::new(),
+            declarations: Declarations::default(),
+            constants: HashMap::new(),
             depth: 0,
             steps: 0,
         }
@@ -120,6 +138,8 @@ impl<'a> Evaluator<'a> {
             start: self.program.unit_start(item)?,
             locals: HashMap::new(),
             pending: HashMap::new(),
+            emit: None,
+            sizes: HashMap::new(),
         })
     }
 
@@ -133,6 +153,20 @@ impl<'a> Evaluator<'a> {
             file: frame.item.item.file,
             range: frame.start + range.start..frame.start + range.end,
             message: message.into(),
+            needs_code: false,
+        }
+    }
+
+    /// A failure that a generated function avoids (`Failure::needs_code`).
+    pub fn fail_needs_code(
+        &self,
+        frame: &Frame<'_>,
+        id: ExprId,
+        message: impl Into<String>,
+    ) -> Failure {
+        Failure {
+            needs_code: true,
+            ..self.fail_at(frame, id, message)
         }
     }
 
@@ -187,17 +221,8 @@ impl<'a> Evaluator<'a> {
                 prefix,
                 operand,
             } => {
-                let old = self.expression(frame, *operand)?;
-                let one = Value::Number(Numbers::int(1));
-                let op = if *increment {
-                    BinaryOperator::Add
-                } else {
-                    BinaryOperator::Subtract
-                };
-                let ty = self.num_type_of(frame, *operand);
-                let new = self.binary(frame, id, op, old.clone(), one, ty)?;
-                self.assign(frame, *operand, new.clone())?;
-                Ok(if *prefix { new } else { old })
+                let (increment, prefix, operand) = (*increment, *prefix, *operand);
+                self.update(frame, id, increment, prefix, operand)
             }
             Expr::Binary { op, left, right } => {
                 let (op, left, right) = (*op, *left, *right);
@@ -265,6 +290,12 @@ impl<'a> Evaluator<'a> {
             }
             Expr::Let { declarations, body } => {
                 let body_expr = *body;
+                if frame.emit.is_some() {
+                    for declaration in declarations.clone() {
+                        self.emit_statement(frame, declaration)?;
+                    }
+                    return self.expression(frame, body_expr);
+                }
                 for declaration in declarations.clone() {
                     if let Stmt::Variables { declarators, .. } = &frame.item.body[declaration] {
                         for declarator in declarators {
@@ -281,6 +312,43 @@ impl<'a> Evaluator<'a> {
                 "`cast` (MDL 1.6) is not compiled for the preview",
             )),
         }
+    }
+
+    /// `++` or `--` of `operand`: the new value where `prefix`, else the
+    /// old one.
+    pub fn update(
+        &mut self,
+        frame: &mut Frame<'a>,
+        id: ExprId,
+        increment: bool,
+        prefix: bool,
+        operand: ExprId,
+    ) -> Evaluated {
+        let old = self.expression(frame, operand)?;
+        let one = Value::Number(Numbers::int(1));
+        let op = if increment {
+            BinaryOperator::Add
+        } else {
+            BinaryOperator::Subtract
+        };
+        let ty = self.num_type_of(frame, operand);
+        let new = self.binary(frame, id, op, old.clone(), one, ty)?;
+        // Generated code reads the variable again: keep the old value
+        // where it is the result.
+        let old = if frame.emit.is_some() && !prefix {
+            let ty = frame
+                .item
+                .typed
+                .type_of(operand)
+                .cloned()
+                .unwrap_or(Type::Unknown);
+            self.emit_snapshot(frame, &ty, old)
+                .map_err(|message| self.fail_at(frame, id, message))?
+        } else {
+            old
+        };
+        self.assign(frame, operand, new.clone())?;
+        Ok(if prefix { new } else { old })
     }
 
     fn literal(&mut self, frame: &Frame<'_>, id: ExprId, literal: &Literal) -> Evaluated {
@@ -308,6 +376,17 @@ impl<'a> Evaluator<'a> {
 
     fn name(&mut self, frame: &mut Frame<'a>, id: ExprId) -> Evaluated {
         match frame.item.typed.name(id) {
+            Some(NameMeaning::Local {
+                kind: LocalKind::SizeIdentifier,
+                ..
+            }) => {
+                let size = match &frame.item.body[id] {
+                    Expr::Name(path) => path.segments.last().and_then(|name| frame.sizes.get(name)),
+                    _ => None,
+                };
+                size.map(|size| Value::Number(Numbers::int(*size as i64)))
+                    .ok_or_else(|| self.fail_at(frame, id, "the array's size is not known"))
+            }
             Some(NameMeaning::Local { declaration, .. }) => {
                 let key = (declaration.start, declaration.end);
                 if let Some(statement) = frame.pending.get(&key).copied() {
@@ -344,7 +423,8 @@ impl<'a> Evaluator<'a> {
                     .map(|d| d.kind);
                 let ty = frame.item.typed.type_of(id).cloned();
                 match kind {
-                    Some(ItemKind::EnumValue | ItemKind::Constant) => {
+                    Some(ItemKind::Constant) => self.module_constant(frame, id, item),
+                    Some(ItemKind::EnumValue) => {
                         let value = self.program.item_value(item).ok_or_else(|| {
                             self.fail_at(frame, id, "the constant's value is not known")
                         })?;
@@ -355,6 +435,47 @@ impl<'a> Evaluator<'a> {
             }
             _ => Err(self.fail_at(frame, id, "the name does not resolve")),
         }
+    }
+
+    /// The value of a module-level constant (6.5), evaluated from its
+    /// declaration once per compile.
+    fn module_constant(&mut self, frame: &Frame<'_>, id: ExprId, item: ItemRef) -> Evaluated {
+        if let Some(value) = self.constants.get(&item) {
+            return Ok(value.clone());
+        }
+        let mut declaration = self
+            .frame(item)
+            .ok_or_else(|| self.fail_at(frame, id, "the constant's declaration is not known"))?;
+        let name = declaration.item.declaration.name.clone();
+        let statement = declaration.item.body.roots.declaration;
+        let declarator = statement.and_then(|statement| match &declaration.item.body[statement] {
+            Stmt::Variables { declarators, .. } => {
+                declarators.iter().find(|d| d.name == name).cloned()
+            }
+            _ => None,
+        });
+        let Some(declarator) = declarator else {
+            return Err(self.fail_at(frame, id, "the constant's value is not known"));
+        };
+        let ty = declaration
+            .item
+            .typed
+            .declared_type(&declarator.name_range)
+            .cloned();
+        let value = self.initial_value(
+            &mut declaration,
+            &declarator.initializer,
+            declarator.name_range.clone(),
+            ty.as_ref(),
+        )?;
+        let value = match &ty {
+            Some(ty) => self.convert_value(ty, value).map_err(|message| {
+                self.fail(&declaration, declarator.name_range.clone(), message)
+            })?,
+            None => value,
+        };
+        self.constants.insert(item, value.clone());
+        Ok(value)
     }
 
     /// A value of the constant evaluator, as the compiler's.
@@ -464,7 +585,17 @@ impl<'a> Evaluator<'a> {
                 return standard::call(self, frame, id, item, module, &name, values, result_type);
             }
             let values = self.arguments(frame, arguments, false)?;
-            let value = self.call_item(frame, id, item, values)?;
+            let warnings = self.warnings.len();
+            let value = match self.call_item(frame, id, item, values.clone()) {
+                Err(failure) if failure.needs_code => {
+                    self.warnings.truncate(warnings);
+                    self.depth += 1;
+                    let value = self.generated_call(frame, id, item, values);
+                    self.depth -= 1;
+                    value?
+                }
+                other => other?,
+            };
             return self.convert(frame, id, value, result_type);
         }
         if let Callee::Expr(_) | Callee::Operator(_) = callee {
@@ -585,6 +716,9 @@ impl<'a> Evaluator<'a> {
                     ty.as_ref(),
                 )?,
             };
+            if let (Some(size), Value::Array(elements)) = (deferred_size(&parameter.ty), &value) {
+                callee.sizes.insert(size.to_string(), elements.len());
+            }
             let value = self.convert(frame, id, value, ty)?;
             callee.locals.insert(key, share(value));
         }
@@ -844,10 +978,10 @@ impl<'a> Evaluator<'a> {
             Value::Number(numbers) => numbers
                 .as_bool()
                 .ok_or_else(|| self.fail_at(frame, id, "a condition is not a scalar")),
-            Value::Dynamic(_) => Err(self.fail_at(
+            Value::Dynamic(_) => Err(self.fail_needs_code(
                 frame,
                 id,
-                "a statement whose condition depends on the shading state or a parameter is not compiled for the shader yet",
+                "a statement whose condition depends on the shading state or a parameter is compiled only inside a function",
             )),
             other => Err(self.fail_at(frame, id, format!("a condition is {}", other.describe()))),
         }
@@ -857,11 +991,12 @@ impl<'a> Evaluator<'a> {
         match value {
             Value::Number(numbers) if numbers.values.len() == 1 => Ok(numbers.values[0] as i64),
             Value::Enum { value, .. } => Ok(i64::from(*value)),
-            _ => Err(self.fail_at(
+            Value::Dynamic(_) => Err(self.fail_needs_code(
                 frame,
                 id,
-                "a value that selects a case must be known when the material compiles",
+                "a case or an element selected by a value known only when the shader runs is compiled only inside a function",
             )),
+            _ => Err(self.fail_at(frame, id, "a `switch` selects by an int or an enum")),
         }
     }
 
@@ -872,6 +1007,9 @@ impl<'a> Evaluator<'a> {
         target: ExprId,
         value: Value,
     ) -> Result<(), Failure> {
+        if frame.emit.is_some() {
+            return self.emit_assignment(frame, target, value);
+        }
         let body = frame.item.body;
         match &body[target] {
             Expr::Name(_) => match frame.item.typed.name(target) {
@@ -946,16 +1084,17 @@ impl<'a> Evaluator<'a> {
         }
     }
 
-    fn index(&mut self, frame: &Frame<'_>, id: ExprId, object: Value, index: Value) -> Evaluated {
+    fn index(
+        &mut self,
+        frame: &mut Frame<'a>,
+        id: ExprId,
+        object: Value,
+        index: Value,
+    ) -> Evaluated {
         let position = match &index {
             Value::Number(numbers) if numbers.values.len() == 1 => numbers.values[0] as i64,
-            _ => {
-                return Err(self.fail_at(
-                    frame,
-                    id,
-                    "an index that depends on the shading state or a parameter is not compiled yet",
-                ));
-            }
+            Value::Dynamic(_) => return self.dynamic_element(frame, id, object, index),
+            _ => return Err(self.fail_at(frame, id, "an index is an int")),
         };
         match object {
             Value::Array(values) => usize::try_from(position)
@@ -1143,9 +1282,13 @@ impl<'a> Evaluator<'a> {
         {
             return self.matrix_binary(frame, id, op, left, right, left_type, right_type);
         }
-        // Operands meet in one element kind: int and bool widen to float.
+        let bitwise = matches!(op, B::BitAnd | B::BitOr | B::BitXor);
+        // Operands meet in one element kind: int and bool widen to float;
+        // a bitwise operation typed `int` computes on ints.
         let kind = if logical {
             Kind::Bool
+        } else if bitwise && result.is_some_and(|ty| ty.kind == Kind::Int) {
+            Kind::Int
         } else if left_type.kind == Kind::Float || right_type.kind == Kind::Float {
             Kind::Float
         } else if left_type.kind == Kind::Int || right_type.kind == Kind::Int {
@@ -1161,6 +1304,8 @@ impl<'a> Evaluator<'a> {
         };
         let result = if comparison || logical {
             NumType::BOOL
+        } else if bitwise && kind == Kind::Bool {
+            NumType { kind, shape: wide }
         } else {
             result.unwrap_or(NumType { kind, shape: wide })
         };
@@ -1186,6 +1331,10 @@ impl<'a> Evaluator<'a> {
             B::LogicalOr => ("||", |a, b| f64::from(u8::from(a != 0.0 || b != 0.0))),
             B::BitAnd => ("&", |a, b| ((a as i64 as i32) & (b as i64 as i32)) as f64),
             B::BitOr => ("|", |a, b| ((a as i64 as i32) | (b as i64 as i32)) as f64),
+            // WGSL has no `^` of bools; for them it is `!=`.
+            B::BitXor if kind == Kind::Bool => {
+                ("!=", |a, b| f64::from(u8::from((a != 0.0) != (b != 0.0))))
+            }
             B::BitXor => ("^", |a, b| ((a as i64 as i32) ^ (b as i64 as i32)) as f64),
             B::ShiftLeft => ("<<", |a, b| {
                 ((a as i64 as i32).wrapping_shl(b as u32)) as f64
@@ -1539,6 +1688,12 @@ impl<'a> Evaluator<'a> {
             Type::Bsdf | Type::Edf | Type::Vdf | Type::HairBsdf if arguments.is_empty() => {
                 Ok(Value::Distribution(serde_json::json!({"kind": "black"})))
             }
+            // Without elements an array of known size holds default
+            // values (6.11).
+            Type::Array(element, ArraySize::Immediate(size)) if arguments.is_empty() => {
+                let element = self.construct_at(frame, range, element, Vec::new())?;
+                Ok(Value::Array(vec![element; *size as usize]))
+            }
             Type::Array(_, _) => Ok(Value::Array(
                 arguments.into_iter().map(|(_, v)| v).collect(),
             )),
@@ -1660,6 +1815,7 @@ impl<'a> Evaluator<'a> {
             .frame(item)
             .ok_or_else(|| self.fail(frame, range.clone(), "the struct is not known"))?;
         let fields = declaration.item.body.roots.fields.clone();
+        let field_types = self.program.struct_fields(item);
         let mut given: Vec<Option<Value>> = vec![None; fields.len()];
         for (position, (name, value)) in arguments.into_iter().enumerate() {
             let index = match name {
@@ -1673,11 +1829,10 @@ impl<'a> Evaluator<'a> {
         }
         let mut values = Vec::new();
         for (index, field) in fields.iter().enumerate() {
-            let ty = declaration
-                .item
-                .typed
-                .declared_type(&field.name_range)
-                .cloned();
+            let ty = field_types
+                .iter()
+                .find(|(name, _)| *name == field.name)
+                .map(|(_, ty)| ty.clone());
             let value = match given[index].take() {
                 Some(value) => value,
                 None => match &field.default {
@@ -1737,7 +1892,11 @@ fn share(value: Value) -> Value {
         Value::Dynamic(mut dynamic) => {
             if !matches!(
                 dynamic.code,
-                Code::Shared(_) | Code::Constant(_) | Code::Parameter(_) | Code::State(_)
+                Code::Shared(_)
+                    | Code::Constant(_)
+                    | Code::Parameter(_)
+                    | Code::State(_)
+                    | Code::Place(_)
             ) {
                 let code = std::mem::replace(&mut dynamic.code, Code::Parameter(0));
                 dynamic.code = Code::Shared(std::rc::Rc::new(Typed {
@@ -1756,6 +1915,18 @@ fn share(value: Value) -> Value {
         },
         Value::Array(values) => Value::Array(values.into_iter().map(share).collect()),
         other => other,
+    }
+}
+
+/// The size identifier of a size-deferred array type (`T[<n>]`).
+fn deferred_size(ty: &TypeRef) -> Option<&str> {
+    match ty {
+        TypeRef::Qualified { ty, .. } => deferred_size(ty),
+        TypeRef::Array {
+            size: ArraySizeRef::Deferred(name),
+            ..
+        } => Some(name),
+        _ => None,
     }
 }
 

@@ -17,9 +17,11 @@
 mod code;
 mod distribution;
 mod evaluate;
+mod generate;
 mod material_struct;
 mod model;
 mod standard;
+mod statement;
 mod value;
 
 use std::ops::Range;
@@ -168,6 +170,7 @@ pub fn compile(
         file: frame.item.item.file,
         range: frame.start + name_range.start..frame.start + name_range.end,
         message: String::new(),
+        needs_code: false,
     };
     let bug = |message: String| {
         vec![CompileMessage::error(Failure {
@@ -179,6 +182,7 @@ pub fn compile(
         serde_json::from_value(json).map_err(|error| bug(error.to_string()))?;
     material.parameters = parameters;
     material.functions = std::mem::take(&mut evaluator.functions);
+    material.declarations = std::mem::take(&mut evaluator.declarations.wgsl);
     crate::shader::integrator_module(&material)
         .map_err(|error| bug(format!("the generated WGSL does not validate: {error}")))?;
     Ok(Compiled {

@@ -20,9 +20,9 @@ pub fn input(
 ) -> Result<Json, Failure> {
     match value {
         Value::Number(numbers) => match (numbers.ty.shape, numbers.values.as_slice()) {
-            (Shape::Scalar, [v]) => Ok(json!(*v as f32)),
+            (Shape::Scalar, [v]) => Ok(json!(finite(*v))),
             (Shape::Color | Shape::Vector(3), [r, g, b]) => {
-                Ok(json!([*r as f32, *g as f32, *b as f32]))
+                Ok(json!([finite(*r), finite(*g), finite(*b)]))
             }
             _ => Err(evaluator.fail_at(frame, id, "an input is a float, a colour or a float3")),
         },
@@ -61,6 +61,17 @@ pub fn input(
             id,
             format!("an input is {}, not a number", other.describe()),
         )),
+    }
+}
+
+/// A number as the model holds it: an `f32`, NaN (a 0/0 at the defaults)
+/// as 0 and infinities as the largest finite values, as WGSL writes them.
+fn finite(v: f64) -> f32 {
+    let v = v as f32;
+    if v.is_nan() {
+        0.0
+    } else {
+        v.clamp(f32::MIN, f32::MAX)
     }
 }
 

@@ -178,6 +178,23 @@ fn math<'a>(
         "max_value" => R(|v| v.iter().copied().fold(f64::MIN, f64::max)),
         "min_value" => R(|v| v.iter().copied().fold(f64::MAX, f64::min)),
         "fmod" => return fmod(evaluator, frame, id, values, result),
+        // The sine and the cosine, as an array of two (20.2).
+        "sincos" => {
+            let argument = values
+                .into_iter()
+                .next()
+                .ok_or_else(|| evaluator.fail_at(frame, id, "an argument is missing"))?;
+            let ty = argument
+                .num_type()
+                .ok_or_else(|| evaluator.fail_at(frame, id, "`math::sincos` takes a number"))?
+                .with_kind(super::value::Kind::Float);
+            let mut parts = Vec::new();
+            for part in ["sin", "cos"] {
+                let arguments = vec![(None, argument.clone())];
+                parts.push(math(evaluator, frame, id, part, arguments, Some(ty))?);
+            }
+            return Ok(Value::Array(parts));
+        }
         "log10" => {
             let log = math(
                 evaluator,
