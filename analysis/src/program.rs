@@ -76,6 +76,12 @@ impl<'a> Program<'a> {
             .collect()
     }
 
+    /// Where a resource path written in `file` resolves (section 2.2):
+    /// the search root's index and the canonical path (`/a/b/t.png`).
+    pub fn resolve_resource(&self, file: SourceFile, path: &str) -> Option<(usize, String)> {
+        crate::check::resolve_resource(self.db, self.workspace, file, path)
+    }
+
     /// The standard module a file is (section 16), if it is one.
     pub fn standard_module(&self, file: SourceFile) -> Option<StdModule> {
         standard_module(self.db, self.workspace, file)

@@ -24,6 +24,7 @@ fn parameter(name: &str) -> Input {
 fn material(scattering: Bsdf) -> Material {
     Material {
         declarations: Vec::new(),
+        textures: Vec::new(),
         functions: Vec::new(),
         thin_walled: false,
         surface: Surface {

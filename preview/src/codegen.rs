@@ -325,6 +325,11 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     if !material.resources().is_empty() {
         writeln!(out, "{MEASURED_HEADERS}").unwrap();
     }
+    if !material.textures.is_empty() {
+        let base = material.resources().len() - material.textures.len();
+        writeln!(out, "const TEXTURE_BASE: u32 = {base}u;").unwrap();
+        writeln!(out, "{}", include_str!("shaders/texture.wgsl")).unwrap();
+    }
     for declaration in &material.declarations {
         writeln!(out, "{declaration}").unwrap();
     }

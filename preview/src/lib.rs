@@ -26,5 +26,6 @@ pub mod render;
 pub mod resources;
 pub mod scene;
 pub mod shader;
+pub mod texture;
 mod vector;
 pub mod window;

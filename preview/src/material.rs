@@ -40,6 +40,10 @@ pub struct Material {
     /// MDL functions.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub declarations: Vec<String>,
+    /// The textures the functions look up (`texture_lookup_*(k, ...)`
+    /// reads the `k`-th), each file once per gamma mode.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub textures: Vec<TextureFile>,
     /// The functions of the shading state that inputs name.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub functions: Vec<Function>,
@@ -882,12 +886,15 @@ impl Material {
                 });
             }
         }
-        let mut unique = Vec::new();
+        // Textures come last, in their own order: the generated code
+        // addresses texture `k` as resource `TEXTURE_BASE + k`.
+        let mut unique: Vec<Resource> = Vec::new();
         for resource in found {
             if !unique.contains(&resource) {
                 unique.push(resource);
             }
         }
+        unique.extend(self.textures.iter().cloned().map(Resource::Texture));
         unique
     }
 
@@ -904,6 +911,9 @@ impl Material {
 
     /// Visits the path of every measured resource the material names.
     pub fn visit_resource_paths(&mut self, visit: &mut impl FnMut(&mut String)) {
+        for texture in &mut self.textures {
+            visit(&mut texture.path);
+        }
         for surface in std::iter::once(&mut self.surface).chain(self.backface.as_mut()) {
             surface.scattering.visit_mut(&mut |bsdf| {
                 if let Bsdf::MeasuredBsdf { measurement, .. } = bsdf {
@@ -928,6 +938,28 @@ pub enum Resource {
     Measurement { path: String, mode: ScatterMode },
     /// An IES light profile.
     Profile { path: String },
+    /// An image (PNG, JPEG, EXR, HDR) of a `texture_2d` (20.3).
+    Texture(TextureFile),
+}
+
+/// An image file a material's functions look up, and how its values are
+/// decoded (20.3, `tex::gamma_mode`).
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct TextureFile {
+    pub path: String,
+    #[serde(default)]
+    pub gamma: Gamma,
+}
+
+/// `gamma_default` is sRGB for 8- and 16-bit images and linear for
+/// floating-point ones (EXR, HDR); the others force their decoding.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Gamma {
+    #[default]
+    Default,
+    Linear,
+    Srgb,
 }
 
 impl Edf {

@@ -170,7 +170,8 @@ fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
 /// `functions`, as the compiler emits them for varying inputs) at shading
 /// states whose position and texture coordinate are each of `points`
 /// (the normal +z, the tangents x and y); a float is the first component.
-/// Constant inputs only, as for [`evaluate_material`].
+/// Constant inputs only, as for [`evaluate_material`]; the material's
+/// textures are bound.
 pub fn evaluate_function(
     gpu: &Gpu,
     material: &crate::material::Material,
@@ -199,7 +200,21 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
 }}"
     );
     let inputs: Vec<[f32; 4]> = points.iter().map(|p| [p[0], p[1], p[2], 0.0]).collect();
-    let out = run(gpu, &generated, None, &kernel, &inputs, points.len(), 1)?;
+    // Textures and measured data are in the buffer the integrator has.
+    let data = if material.resources().is_empty() {
+        None
+    } else {
+        Some(crate::resources::measured_data(material)?)
+    };
+    let out = run(
+        gpu,
+        &generated,
+        data.as_deref(),
+        &kernel,
+        &inputs,
+        points.len(),
+        1,
+    )?;
     Ok(out.iter().map(|v| [v[0], v[1], v[2]]).collect())
 }
 

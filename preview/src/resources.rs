@@ -1,5 +1,6 @@
 //! The measured data a material reads (MBSDF measurements, 21.1.4 and
-//! Appendix B; IES light profiles, 21.2), read and packed into the one
+//! Appendix B; IES light profiles, 21.2) and its textures (20.3), read and
+//! packed into the one
 //! storage buffer `measured_data` of the integrator.
 //!
 //! Layout: a header of eight 32-bit words per resource, in the order of
@@ -7,8 +8,10 @@
 //! `8 k`), stored as the bits of `f32`s; then the tables. A measurement's
 //! header is `struct MeasuredTable` of `shaders/measured.wgsl` (its
 //! multiplier is the material's, set by the generated code); a profile's
-//! is its table's offset and resolution. Offsets count floats from the
-//! start of the buffer.
+//! is its table's offset and resolution; a texture's its texels' offset,
+//! width, height and 1 (0 for an invalid texture), the texels RGBA floats
+//! row by row from the image's top. Offsets count floats from the start of
+//! the buffer.
 //!
 //! `builtin:NAME` names data made in code, so that built-in materials need
 //! no files: `builtin:tabulated-ggx` (the reference GGX model of roughness
@@ -58,6 +61,17 @@ pub fn measured_data(material: &Material) -> Result<Vec<f32>, String> {
                     data[header + slot] = f32::from_bits(*word);
                 }
                 data.extend_from_slice(&table);
+            }
+            // A texture that cannot be read is invalid: its header says so
+            // and its lookups return 0 (20.3); the compiler warned of it.
+            Resource::Texture(texture) => {
+                if let Ok(texels) = crate::texture::load(texture) {
+                    let words = [base, texels.width, texels.height, 1];
+                    for (slot, word) in words.iter().enumerate() {
+                        data[header + slot] = f32::from_bits(*word);
+                    }
+                    data.extend(texels.rgba.iter().flatten());
+                }
             }
         }
         if data.len() > u32::MAX as usize / 2 {

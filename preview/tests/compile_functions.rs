@@ -308,6 +308,7 @@ float looped(float x) { float s = 0.0; for (int i = 0; i < 12; i++) { if (s > x 
 float switched(float x) { int k = int(x * 5.0); float r = 0.25; switch (k) { case 0: r = x; break; case 1: case 2: r = x * x; case 3: r += 1.0; break; default: r = math::sin(x * 7.0); } return r; }\n\
 acc accumulate(float x) { acc a; a.sum = 0.0; int i = 0; while (a.sum < x * 10.0) { a.sum += float(primes[i & 7]) * x; a.count++; i += 3; } return a; }\n\
 float structured(float x) { acc a = accumulate(x); return a.sum / float(a.count); }\n\
+float matrices(float x) { float3x3 t = float3x3(x, 1.0, 2.0, 3.0, x * x, 5.0, 6.0, 7.0, x); float s = 0.0; for (int i = 0; i < 3; ++i) { if (t[i].y > x) s += t[i].y; } return s + t[2].x * t[1][1]; }\n\
 float indexed(float x) { float[5] t; for (int i = 0; i < 5; ++i) t[i] = math::pow(x, float(i)); int j = int(x * 13.0) % 5; do { j -= 2; } while (j > 1); return t[j < 0 ? 0 : j] + t[(j + 3) % 5]; }\n";
 
 const CALLS: [&str; 5] = [

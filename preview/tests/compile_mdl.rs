@@ -256,9 +256,9 @@ fn mixes_take_component_arrays_of_literal_size() {
 
 #[test]
 fn what_is_not_compiled_yet_is_one_located_warning_and_the_rest_renders() {
-    let text = "mdl 1.4;\nimport ::df::*;\nimport ::tex::*;\n\
-        export material m(uniform texture_2d map = texture_2d(\"wood.png\")) = material(surface: material_surface(\n\
-            scattering: df::diffuse_reflection_bsdf(tint: tex::lookup_color(map, float2(0.5)), roughness: 0.25)));\n";
+    let text = "mdl 1.4;\nimport ::df::*;\nimport ::math::*;\n\
+        export material m(float kelvin = 5000.0) = material(surface: material_surface(\n\
+            scattering: df::diffuse_reflection_bsdf(tint: math::blackbody(kelvin), roughness: 0.25)));\n";
     let compiled = compiled(text, "m");
     let Bsdf::DiffuseReflection { tint, roughness } = &compiled.material.surface.scattering else {
         panic!("{:?}", compiled.material.surface.scattering);
@@ -268,12 +268,9 @@ fn what_is_not_compiled_yet_is_one_located_warning_and_the_rest_renders() {
     assert_eq!(compiled.warnings.len(), 1, "{:?}", compiled.warnings);
     let warning = &compiled.warnings[0];
     assert_eq!(warning.severity, Severity::Warning);
-    assert_eq!(
-        &text[warning.range.clone()],
-        "tex::lookup_color(map, float2(0.5))"
-    );
+    assert_eq!(&text[warning.range.clone()], "math::blackbody(kelvin)");
     assert!(
-        warning.message.contains("textures are not compiled"),
+        warning.message.contains("is not compiled for the preview"),
         "{}",
         warning.message
     );

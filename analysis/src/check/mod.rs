@@ -127,6 +127,17 @@ pub fn resource_targets(
     resources::resolved_paths(db, workspace, context, &parse_file(db, file).tree)
 }
 
+/// Where a resource path written in `file` resolves (section 2.2): the
+/// search root's index and the canonical path.
+pub fn resolve_resource(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    path: &str,
+) -> Option<(usize, String)> {
+    resources::resolve_path(db, workspace, file, path)
+}
+
 /// The node kinds that the node checks look at, by kind id.
 fn interesting_kinds() -> &'static [bool] {
     static KINDS: std::sync::OnceLock<Vec<bool>> = std::sync::OnceLock::new();

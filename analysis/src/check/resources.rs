@@ -222,6 +222,27 @@ pub fn resolved_paths(
         .collect()
 }
 
+/// Where a resource path written in `file` resolves (section 2.2): the
+/// search root's index and the canonical path.
+pub fn resolve_path(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: crate::input::SourceFile,
+    path: &str,
+) -> Option<(usize, String)> {
+    let listing = ResourceListing {
+        roots: workspace.resources(db),
+        count: workspace.roots(db).len(),
+    };
+    let current = file_location(db, workspace, file);
+    let current = current.map(|location| CurrentModule {
+        root: location.root,
+        directory: location.directory(),
+    });
+    let found = resolve_file_path(&listing, current, path).ok()?;
+    Some((found.root, found.canonical))
+}
+
 /// The name argument of a resource constructor, positional or named.
 fn name_argument<'tree>(call: Node<'tree>, text: &str) -> Option<Node<'tree>> {
     let arguments = call.child_by_field_name("arguments")?;

@@ -104,6 +104,8 @@ pub struct Evaluator<'a> {
     pub declarations: Declarations,
     /// The module constants evaluated so far.
     constants: HashMap<ItemRef, Value>,
+    /// The textures the generated code looks up, by index.
+    pub textures: Vec<crate::material::TextureFile>,
     depth: usize,
     steps: usize,
 }
@@ -118,6 +120,7 @@ impl<'a> Evaluator<'a> {
             functions: Vec::new(),
             declarations: Declarations::default(),
             constants: HashMap::new(),
+            textures: Vec::new(),
             depth: 0,
             steps: 0,
         }
@@ -1122,6 +1125,39 @@ impl<'a> Evaluator<'a> {
                     values: numbers.values[column * rows..(column + 1) * rows].to_vec(),
                 }))
             }
+            // A matrix's column (6.9), known only when the shader runs.
+            Value::Dynamic(dynamic) if matches!(dynamic.ty.shape, Shape::Matrix(..)) => {
+                let Shape::Matrix(columns, rows) = dynamic.ty.shape else {
+                    unreachable!("matched a matrix");
+                };
+                if !(0..i64::from(columns)).contains(&position) {
+                    return Err(self.fail_at(
+                        frame,
+                        id,
+                        format!("the index {position} is out of bounds"),
+                    ));
+                }
+                let column = NumType {
+                    kind: dynamic.ty.kind,
+                    shape: Shape::Vector(rows),
+                };
+                Ok(Value::Dynamic(Box::new(Dynamic {
+                    at_defaults: dynamic.at_defaults.as_ref().map(|numbers| Numbers {
+                        ty: column,
+                        values: numbers.values[position as usize * rows as usize
+                            ..(position as usize + 1) * rows as usize]
+                            .to_vec(),
+                    }),
+                    code: Code::Element {
+                        object: Box::new(Typed {
+                            code: dynamic.code,
+                            ty: dynamic.ty,
+                        }),
+                        index: Box::new(Typed::constant(Numbers::int(position))),
+                    },
+                    ty: column,
+                })))
+            }
             object @ (Value::Number(_) | Value::Dynamic(_)) => {
                 self.component(frame, id, object, position.max(0) as usize)
             }
@@ -1697,7 +1733,8 @@ impl<'a> Evaluator<'a> {
             Type::Array(_, _) => Ok(Value::Array(
                 arguments.into_iter().map(|(_, v)| v).collect(),
             )),
-            Type::Texture(_) | Type::LightProfile | Type::BsdfMeasurement => {
+            Type::Texture(shape) => self.texture_constructor(frame, range, shape, arguments),
+            Type::LightProfile | Type::BsdfMeasurement => {
                 let path = match arguments.first() {
                     Some((_, Value::String(path))) => Some(path.clone()),
                     _ => None,
@@ -1742,6 +1779,73 @@ impl<'a> Evaluator<'a> {
                     self.program.describe_type(other)
                 ),
             )),
+        }
+    }
+
+    /// `texture_2d(name, gamma)` (20.3): the file resolved as section 2.2
+    /// says from the module that writes it. A texture that is not found,
+    /// or of a shape the renderer does not have, is invalid, with a
+    /// warning.
+    fn texture_constructor(
+        &mut self,
+        frame: &Frame<'_>,
+        range: Range<usize>,
+        shape: &mdl_analysis::types::TextureShape,
+        arguments: Vec<(Option<String>, Value)>,
+    ) -> Evaluated {
+        use crate::material::{Gamma, TextureFile};
+        let argument = |name: &str, position: usize| {
+            arguments
+                .iter()
+                .enumerate()
+                .find(|(index, (given, _))| match given {
+                    Some(given) => given == name,
+                    None => *index == position,
+                })
+                .map(|(_, (_, value))| value.clone())
+        };
+        let path = match argument("name", 0) {
+            Some(Value::String(path)) if !path.is_empty() => path,
+            _ => return Ok(Value::Texture(None)),
+        };
+        if !matches!(shape, mdl_analysis::types::TextureShape::TwoD) {
+            self.warn(self.fail(
+                frame,
+                range,
+                "only `texture_2d` is rendered by the preview: this texture is invalid (lookups return 0)",
+            ));
+            return Ok(Value::Texture(None));
+        }
+        let gamma = match argument("gamma", 1) {
+            Some(Value::Enum { value: 1, .. }) => Gamma::Linear,
+            Some(Value::Enum { value: 2, .. }) => Gamma::Srgb,
+            _ => Gamma::Default,
+        };
+        match self.program.resolve_resource(frame.item.item.file, &path) {
+            Some((_, canonical)) => Ok(Value::Texture(Some(TextureFile {
+                path: canonical,
+                gamma,
+            }))),
+            None => {
+                self.warn(self.fail(
+                    frame,
+                    range,
+                    format!("the texture `{path}` is not found: it is invalid (lookups return 0)"),
+                ));
+                Ok(Value::Texture(None))
+            }
+        }
+    }
+
+    /// The index of a texture in the material's `textures`, added when
+    /// new.
+    pub fn texture_index(&mut self, texture: &crate::material::TextureFile) -> usize {
+        match self.textures.iter().position(|known| known == texture) {
+            Some(index) => index,
+            None => {
+                self.textures.push(texture.clone());
+                self.textures.len() - 1
+            }
         }
     }
 

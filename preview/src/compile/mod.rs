@@ -22,6 +22,7 @@ mod material_struct;
 mod model;
 mod standard;
 mod statement;
+mod texture;
 mod value;
 
 use std::ops::Range;
@@ -183,6 +184,7 @@ pub fn compile(
     material.parameters = parameters;
     material.functions = std::mem::take(&mut evaluator.functions);
     material.declarations = std::mem::take(&mut evaluator.declarations.wgsl);
+    material.textures = std::mem::take(&mut evaluator.textures);
     crate::shader::integrator_module(&material)
         .map_err(|error| bug(format!("the generated WGSL does not validate: {error}")))?;
     Ok(Compiled {

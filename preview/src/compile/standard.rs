@@ -1,9 +1,9 @@
 //! Calls of the standard modules (sections 19 to 21): `math::` folds or
 //! maps to WGSL built-ins, `state::` reads the shading state (`transform_*`
 //! are the identity, since the preview's objects are in world space;
-//! `animation_time` is 0, `meters_per_scene_unit` 1), `tex::` knows which
-//! textures are valid, and `df::` builds the material model's distribution
-//! functions.
+//! `animation_time` is 0, `meters_per_scene_unit` 1), `tex::` looks up
+//! textures (`texture.rs`), and `df::` builds the material model's
+//! distribution functions.
 
 use mdl_analysis::hir::body::ExprId;
 use mdl_analysis::program::StandardModule;
@@ -39,7 +39,15 @@ pub fn call<'a>(
             result.as_ref().and_then(num_type),
         ),
         StandardModule::State => state(evaluator, frame, id, name, arguments),
-        StandardModule::Tex => texture(evaluator, frame, id, name, arguments),
+        StandardModule::Tex => super::texture::call(
+            evaluator,
+            frame,
+            id,
+            item,
+            name,
+            arguments,
+            result.as_ref().and_then(num_type),
+        ),
         _ => Err(evaluator.fail_at(
             frame,
             id,
@@ -90,25 +98,6 @@ fn state<'a>(
             frame,
             id,
             format!("`state::{name}` is not compiled for the preview"),
-        )),
-    }
-}
-
-fn texture<'a>(
-    evaluator: &mut Evaluator<'a>,
-    frame: &mut Frame<'a>,
-    id: ExprId,
-    name: &str,
-    arguments: Vec<(Option<String>, Value)>,
-) -> Evaluated {
-    match (name, arguments.first()) {
-        ("texture_isvalid", Some((_, Value::Resource(path)))) => {
-            Ok(Value::Number(Numbers::bool(path.is_some())))
-        }
-        _ => Err(evaluator.fail_at(
-            frame,
-            id,
-            format!("`tex::{name}`: textures are not compiled for the preview yet"),
         )),
     }
 }

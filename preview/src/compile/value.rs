@@ -169,9 +169,12 @@ pub enum Value {
     /// A BSDF, EDF or VDF as the material model's JSON form (`kind` and
     /// its inputs).
     Distribution(serde_json::Value),
-    /// A texture, light profile or BSDF measurement: the resource's path
-    /// as written, or `None` for an invalid one.
+    /// A light profile or BSDF measurement: the resource's path as
+    /// written, or `None` for an invalid one.
     Resource(Option<String>),
+    /// A `texture_2d`: its file (the canonical path of a search root) and
+    /// gamma mode, or `None` for an invalid texture (20.3).
+    Texture(Option<crate::material::TextureFile>),
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -234,6 +237,7 @@ impl Value {
             Value::Array(_) => "an array",
             Value::Distribution(_) => "a distribution function",
             Value::Resource(_) => "a resource",
+            Value::Texture(_) => "a texture",
         }
     }
 }

@@ -1,0 +1,118 @@
+//! Images of `texture_2d` values (20.3): read through the `image` crate
+//! (PNG, JPEG, EXR, HDR; 8-bit, 16-bit and float), decoded to linear RGBA
+//! by their gamma mode, and scaled down to what the preview needs.
+
+use image::{DynamicImage, imageops::FilterType};
+
+use crate::material::{Gamma, TextureFile};
+
+/// The longest side a texture keeps: larger images are scaled down (a
+/// 1024² RGBA float image is 16 MiB of the measured data buffer).
+pub const MAX_SIDE: u32 = 1024;
+
+/// A decoded texture: linear RGBA rows from the top of the image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texels {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<[f32; 4]>,
+}
+
+/// Reads and decodes a texture's file.
+pub fn load(texture: &TextureFile) -> Result<Texels, String> {
+    let path = &texture.path;
+    let metadata = std::fs::metadata(path).map_err(|error| format!("{path}: {error}"))?;
+    // A FIFO or a device would block or never end.
+    if !metadata.is_file() {
+        return Err(format!("{path}: not a regular file"));
+    }
+    let image = image::ImageReader::open(path)
+        .and_then(|reader| reader.with_guessed_format())
+        .map_err(|error| format!("{path}: {error}"))?
+        .decode()
+        .map_err(|error| format!("{path}: {error}"))?;
+    Ok(decode(image, texture.gamma))
+}
+
+/// The image as linear RGBA: sRGB-decoded where the gamma mode says so,
+/// or by default for integer formats (20.3, `gamma_default`).
+pub fn decode(image: DynamicImage, gamma: Gamma) -> Texels {
+    let floating = matches!(
+        image,
+        DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_)
+    );
+    let srgb = match gamma {
+        Gamma::Srgb => true,
+        Gamma::Linear => false,
+        Gamma::Default => !floating,
+    };
+    let image = if image.width().max(image.height()) > MAX_SIDE {
+        image.resize(MAX_SIDE, MAX_SIDE, FilterType::Triangle)
+    } else {
+        image
+    };
+    let rgba = image.into_rgba32f();
+    let (width, height) = rgba.dimensions();
+    let texels = rgba
+        .pixels()
+        .map(|pixel| {
+            let [r, g, b, a] = pixel.0;
+            if srgb {
+                [srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b), a]
+            } else {
+                [r, g, b, a]
+            }
+        })
+        .collect();
+    Texels {
+        width,
+        height,
+        rgba: texels,
+    }
+}
+
+/// The inverse of the sRGB transfer function (IEC 61966-2-1).
+pub fn srgb_to_linear(encoded: f32) -> f32 {
+    if encoded <= 0.040_45 {
+        encoded / 12.92
+    } else {
+        ((encoded + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gamma_modes_decode_8_bit_and_float_images() {
+        // Section 20.3: gamma_default is sRGB for 8-bit images, linear
+        // for floating-point ones.
+        let grey = DynamicImage::ImageRgb8(image::RgbImage::from_pixel(2, 1, image::Rgb([128; 3])));
+        let srgb = decode(grey.clone(), Gamma::Default);
+        assert!(
+            (srgb.rgba[0][0] - 0.2158605).abs() < 1e-5,
+            "{:?}",
+            srgb.rgba[0]
+        );
+        assert_eq!(srgb.rgba[0][3], 1.0);
+        let linear = decode(grey, Gamma::Linear);
+        assert!((linear.rgba[0][0] - 128.0 / 255.0).abs() < 1e-6);
+        let float =
+            DynamicImage::ImageRgb32F(image::Rgb32FImage::from_pixel(1, 1, image::Rgb([0.5; 3])));
+        assert_eq!(decode(float.clone(), Gamma::Default).rgba[0][0], 0.5);
+        assert!((decode(float, Gamma::Srgb).rgba[0][0] - 0.2140411).abs() < 1e-5);
+    }
+
+    #[test]
+    fn large_images_are_scaled_down_and_missing_files_are_errors() {
+        let big = DynamicImage::ImageLuma8(image::GrayImage::new(4096, 512));
+        let texels = decode(big, Gamma::Default);
+        assert_eq!((texels.width, texels.height), (MAX_SIDE, MAX_SIDE / 8));
+        let missing = TextureFile {
+            path: "/no/such/texture.png".into(),
+            gamma: Gamma::Default,
+        };
+        assert!(load(&missing).unwrap_err().contains("/no/such/texture.png"));
+    }
+}

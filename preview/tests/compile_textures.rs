@@ -1,0 +1,174 @@
+//! Textures of MDL materials (section 20.3): a generated image with known
+//! halves, loaded from a module's folder as `--mdl` loads it, looked up by
+//! the compiled material on the GPU (lavapipe without one) at texture
+//! coordinates of each half, for each gamma mode, wrap mode and crop; and
+//! a texture that is not found is invalid, with a warning.
+
+use std::path::{Path, PathBuf};
+
+use mdl_preview::compile::Compiled;
+use mdl_preview::material::{Bsdf, Input};
+use mdl_preview::mdl_source::{LoadError, MdlSource, load};
+use mdl_preview::render::Gpu;
+
+/// The left half of the image (u < 0.5) is 8-bit (200, 40, 10), the right
+/// half (10, 90, 220); the top row of the right half is white, so that
+/// rows are told apart: MDL's v runs up from the image's bottom.
+const LEFT: [u8; 3] = [200, 40, 10];
+const RIGHT: [u8; 3] = [10, 90, 220];
+
+fn folder(test: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("mdl-preview-texture-{test}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let image = image::RgbImage::from_fn(8, 4, |x, y| {
+        if x < 4 {
+            image::Rgb(LEFT)
+        } else if y == 0 {
+            image::Rgb([255; 3])
+        } else {
+            image::Rgb(RIGHT)
+        }
+    });
+    image.save(dir.join("halves.png")).unwrap();
+    dir
+}
+
+/// Compiles the material `m` of a module in `dir` whose tint is `tint`.
+fn compile_in(dir: &Path, tint: &str) -> (Compiled, String) {
+    let module = dir.join("m.mdl");
+    std::fs::write(
+        &module,
+        format!(
+            "mdl 1.4;\nimport ::df::*;\nimport ::tex::*;\nimport ::state::*;\n\
+             export material m() = material(surface: material_surface(\
+                 scattering: df::diffuse_reflection_bsdf(tint: {tint})));\n"
+        ),
+    )
+    .unwrap();
+    let source = MdlSource {
+        include: Vec::new(),
+        module: module.display().to_string(),
+        name: Some("m".to_string()),
+    };
+    match load(&source) {
+        Ok(loaded) => (loaded.compiled, loaded.warnings),
+        Err(LoadError::Compile(errors) | LoadError::Workspace(errors)) => {
+            panic!("{tint} does not compile:\n{errors}")
+        }
+    }
+}
+
+fn tint_function(compiled: &Compiled) -> String {
+    let Bsdf::DiffuseReflection { tint, .. } = &compiled.material.surface.scattering else {
+        panic!("{:?}", compiled.material.surface.scattering);
+    };
+    match tint {
+        Input::Function { function } => function.clone(),
+        other => panic!("the tint is not a function: {other:?}"),
+    }
+}
+
+/// The tint at texture coordinates `(u, v)`.
+fn tint_at(gpu: &Gpu, compiled: &Compiled, points: &[[f32; 2]]) -> Vec<[f32; 3]> {
+    let points: Vec<[f32; 3]> = points.iter().map(|[u, v]| [*u, *v, 0.0]).collect();
+    mdl_preview::probe::evaluate_function(
+        gpu,
+        &compiled.material,
+        &tint_function(compiled),
+        &points,
+    )
+    .unwrap()
+}
+
+fn srgb(value: u8) -> f32 {
+    mdl_preview::texture::srgb_to_linear(f32::from(value) / 255.0)
+}
+
+fn close(actual: [f32; 3], expected: [f32; 3]) -> bool {
+    actual
+        .iter()
+        .zip(expected)
+        .all(|(a, e)| (a - e).abs() < 1e-4)
+}
+
+const LOOKUP: &str = "tex::lookup_color(texture_2d(\"halves.png\"GAMMA), float2(state::texture_coordinate(0).x, state::texture_coordinate(0).y)WRAP)";
+
+#[test]
+fn the_halves_show_on_their_sides_in_each_gamma_mode() {
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let dir = folder("gamma");
+    // Texel centres: the left half's and the right half's, below the top row.
+    let points = [[0.25, 0.5], [0.75, 0.5], [0.8125, 0.875]];
+    for (gamma, decode) in [
+        ("", srgb as fn(u8) -> f32),
+        (", tex::gamma_srgb", srgb),
+        (", tex::gamma_linear", |v| f32::from(v) / 255.0),
+    ] {
+        let tint = LOOKUP.replace("GAMMA", gamma).replace("WRAP", "");
+        let (compiled, warnings) = compile_in(&dir, &tint);
+        assert!(warnings.is_empty(), "{warnings}");
+        assert_eq!(compiled.material.textures.len(), 1);
+        let values = tint_at(&gpu, &compiled, &points);
+        let left = LEFT.map(decode);
+        let right = RIGHT.map(decode);
+        assert!(
+            close(values[0], left),
+            "{gamma}: left {:?}, expected {left:?}",
+            values[0]
+        );
+        assert!(
+            close(values[1], right),
+            "{gamma}: right {:?}, expected {right:?}",
+            values[1]
+        );
+        // The image's top row is at v = 1.
+        assert!(close(values[2], [1.0; 3]), "{gamma}: top {:?}", values[2]);
+    }
+}
+
+#[test]
+fn wrap_modes_and_crops_follow_section_20_3() {
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let dir = folder("wrap");
+    let left = LEFT.map(srgb);
+    let right = RIGHT.map(srgb);
+    let lookup = |wrap: &str| LOOKUP.replace("GAMMA", "").replace("WRAP", wrap);
+    // Repeat: u = 1.25 is u = 0.25; clamp: the edge texel; clip: 0
+    // outside the unit square; mirrored repeat: u = 1.25 is u = 0.75.
+    for (wrap, expected) in [
+        (", tex::wrap_repeat, tex::wrap_repeat", left),
+        (", tex::wrap_clamp, tex::wrap_clamp", right),
+        (", tex::wrap_clip, tex::wrap_clip", [0.0; 3]),
+        (", tex::wrap_mirrored_repeat, tex::wrap_repeat", right),
+    ] {
+        let (compiled, _) = compile_in(&dir, &lookup(wrap));
+        let value = tint_at(&gpu, &compiled, &[[1.25, 0.5]])[0];
+        assert!(
+            close(value, expected),
+            "{wrap}: {value:?}, expected {expected:?}"
+        );
+    }
+    // A crop to the right half maps all of u to it.
+    let (compiled, _) = compile_in(&dir, &lookup(", crop_u: float2(0.5, 1.0)"));
+    let value = tint_at(&gpu, &compiled, &[[0.25, 0.5]])[0];
+    assert!(close(value, right), "crop: {value:?}");
+}
+
+#[test]
+fn a_texture_that_is_not_found_is_invalid_with_a_warning() {
+    let dir = folder("missing");
+    let tint = "tex::texture_isvalid(texture_2d(\"gone.png\")) ? color(1.0) : \
+                tex::lookup_color(texture_2d(\"gone.png\"), float2(state::texture_coordinate(0).x, 0.5)) + color(0.25)";
+    let (compiled, warnings) = compile_in(&dir, tint);
+    assert!(warnings.contains("gone.png"), "{warnings}");
+    assert!(compiled.material.textures.is_empty());
+    // Invalid: the lookup is 0, so the tint is the constant 0.25.
+    let Bsdf::DiffuseReflection { tint, .. } = &compiled.material.surface.scattering else {
+        panic!("{:?}", compiled.material.surface.scattering);
+    };
+    assert_eq!(
+        tint,
+        &Input::Constant(mdl_preview::material::Value::Color([0.25; 3]))
+    );
+}
