@@ -10,7 +10,7 @@ use mdl_preview::environment::EnvironmentMap;
 use mdl_preview::material::Material;
 use mdl_preview::mdl_source::MdlSource;
 use mdl_preview::output::ToneMap;
-use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, View};
+use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, View};
 
 #[derive(Parser)]
 #[command(
@@ -79,6 +79,17 @@ struct SceneArgs {
     /// The longest path, in bounces.
     #[arg(long, default_value_t = 32)]
     max_depth: u32,
+    /// The ground under the object: a checker as in the SDK's thumbnails,
+    /// a plain grey, or none (`--furnace` has none).
+    #[arg(long, value_enum, default_value = "checker")]
+    ground: GroundArg,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum GroundArg {
+    Checker,
+    Plain,
+    None,
 }
 
 /// A material of an MDL module, compiled.
@@ -159,6 +170,22 @@ enum Command {
         /// by default the render follows the viewport's size in pixels.
         #[arg(long, value_parser = parse_size)]
         size: Option<(u32, u32)>,
+    },
+    /// Render every exported material of an MDL module to
+    /// `DIR/<module>.<material>.png` (the SDK's thumbnail names), in one
+    /// process, on the shader ball over the checkered ground.
+    Thumbnails {
+        #[command(flatten)]
+        mdl: MdlArgs,
+        /// The folder the thumbnails are written to (made if missing).
+        #[arg(short = 'o', long = "output", value_name = "DIR")]
+        output: PathBuf,
+        /// The thumbnails' width and height, in pixels.
+        #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=4096))]
+        size: u32,
+        /// Samples per pixel.
+        #[arg(long, default_value_t = 64)]
+        spp: u32,
     },
     /// List the built-in materials.
     List,
@@ -270,7 +297,11 @@ impl SceneArgs {
                     rotation: self.env_rotation.to_radians(),
                 }
             },
-            ground: !self.furnace,
+            ground: match (self.furnace, self.ground) {
+                (true, _) | (false, GroundArg::None) => Ground::None,
+                (false, GroundArg::Plain) => Ground::Plain,
+                (false, GroundArg::Checker) => Ground::Checker,
+            },
             firefly_clamp: self.clamp,
             max_depth: self.max_depth,
             ..Default::default()
@@ -292,6 +323,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
             println!("{json}");
             Ok(())
         }
+        Command::Thumbnails {
+            mdl,
+            output,
+            size,
+            spp,
+        } => thumbnails(&mdl, &output, size, spp),
         Command::List => {
             for name in mdl_preview::builtins::NAMES {
                 println!("{name}");
@@ -383,4 +420,72 @@ fn run(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
     }
+}
+
+/// `mdl-preview thumbnails`: each exported material compiled and rendered
+/// in turn; one that does not compile or render is reported and the rest
+/// go on; the exit status is 1 when any failed.
+fn thumbnails(mdl: &MdlArgs, output: &std::path::Path, size: u32, spp: u32) -> Result<(), Failure> {
+    let source = mdl.source().ok_or("name the module with --mdl")?;
+    let (workspace, file) = mdl_preview::mdl_source::open(&source)?;
+    let module = workspace
+        .host
+        .program()
+        .module_name(file)
+        .unwrap_or_default();
+    // The SDK names a thumbnail by the module's last name.
+    let module_name = module.rsplit("::").next().unwrap_or("module").to_string();
+    let materials = mdl_preview::compile::exported_materials(&workspace.host, file);
+    if materials.is_empty() {
+        return Err(format!("{module} exports no material").into());
+    }
+    std::fs::create_dir_all(output)
+        .map_err(|error| format!("cannot make {}: {error}", output.display()))?;
+    let gpu = Gpu::new()?;
+    let settings = RenderSettings {
+        width: size,
+        height: size,
+        samples_per_pixel: spp,
+        environment: Environment::Map {
+            map: EnvironmentMap::studio(512, 256),
+            intensity: 1.0,
+            rotation: 0.0,
+        },
+        ..Default::default()
+    };
+    let mut failed = 0;
+    for name in &materials {
+        let path = output.join(format!("{module_name}.{name}.png"));
+        let result = mdl_preview::mdl_source::compile_in(&workspace, file, Some(name))
+            .map_err(Failure::from)
+            .and_then(|loaded| {
+                eprint!("{}", loaded.warnings);
+                let rendered = mdl_preview::render::render(
+                    &gpu,
+                    &loaded.compiled.material,
+                    &settings,
+                    |_| {},
+                )?;
+                mdl_preview::output::write(&rendered, &path, 0.0, ToneMap::Filmic)?;
+                Ok(rendered.seconds)
+            });
+        match result {
+            Ok(seconds) => eprintln!("{}: {seconds:.2} s", path.display()),
+            Err(Failure::Message(message)) => {
+                failed += 1;
+                eprintln!("error: {module}::{name}: {message}");
+            }
+            Err(Failure::Reported(rendered)) => {
+                failed += 1;
+                eprint!("{rendered}");
+            }
+        }
+    }
+    if failed > 0 {
+        return Err(Failure::Reported(format!(
+            "{failed} of {} materials were not rendered\n",
+            materials.len()
+        )));
+    }
+    Ok(())
 }

@@ -41,10 +41,20 @@ pub enum LoadError {
 /// Loads and compiles the material.
 pub fn load(source: &MdlSource) -> Result<LoadedMaterial, LoadError> {
     let (workspace, file) = open(source).map_err(LoadError::Workspace)?;
-    let mut compiled = crate::compile::compile(&workspace.host, file, source.name.as_deref())
-        .map_err(|errors| LoadError::Compile(render(&workspace, &errors)))?;
-    let warnings = render(&workspace, &compiled.warnings);
-    resolve_resources(&workspace, file, &mut compiled);
+    compile_in(&workspace, file, source.name.as_deref())
+}
+
+/// Compiles a material of a module of a loaded workspace (the one module
+/// exports where `name` is `None`), its resources found on disk.
+pub fn compile_in(
+    workspace: &Workspace,
+    file: FileId,
+    name: Option<&str>,
+) -> Result<LoadedMaterial, LoadError> {
+    let mut compiled = crate::compile::compile(&workspace.host, file, name)
+        .map_err(|errors| LoadError::Compile(render(workspace, &errors)))?;
+    let warnings = render(workspace, &compiled.warnings);
+    resolve_resources(workspace, file, &mut compiled);
     Ok(LoadedMaterial { compiled, warnings })
 }
 

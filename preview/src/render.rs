@@ -120,8 +120,8 @@ pub struct RenderSettings {
     pub samples_per_pixel: u32,
     pub max_depth: u32,
     pub environment: Environment,
-    /// A grey diffuse ground plane under the object.
-    pub ground: bool,
+    /// The diffuse ground plane under the object.
+    pub ground: Ground,
     /// Each sample's radiance is scaled down to this luminance when it is
     /// brighter (a firefly clamp; biased, so `None` by default).
     pub firefly_clamp: Option<f32>,
@@ -129,6 +129,17 @@ pub struct RenderSettings {
     /// only the BSDF's own sampling finds the light (for tests).
     pub next_event_estimation: bool,
     pub seed: u32,
+}
+
+/// The ground plane under the object: none, a plain grey (albedo 0.5),
+/// or a checker of light (0.8) and dark (0.2) tiles as in the SDK's
+/// thumbnails, so that reflection and refraction read.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Ground {
+    None,
+    Plain,
+    #[default]
+    Checker,
 }
 
 impl Default for RenderSettings {
@@ -142,7 +153,7 @@ impl Default for RenderSettings {
             samples_per_pixel: 64,
             max_depth: 32,
             environment: Environment::studio(),
-            ground: true,
+            ground: Ground::Checker,
             firefly_clamp: None,
             next_event_estimation: true,
             seed: 0,
@@ -670,7 +681,11 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
         sample_index: 0,
         max_depth: settings.max_depth,
         env_mode,
-        ground: settings.ground as u32,
+        ground: match settings.ground {
+            Ground::None => 0,
+            Ground::Plain => 1,
+            Ground::Checker => 2,
+        },
         seed: settings.seed,
         scene: (settings.shape != Shape::Sphere) as u32,
         env_color,

@@ -5,7 +5,7 @@
 
 use mdl_preview::builtins::builtin;
 use mdl_preview::environment::EnvironmentMap;
-use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, View, render};
+use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, View, render};
 
 fn region_means(name: &str, next_event_estimation: bool, rotation: f32, spp: u32) -> Vec<[f64; 3]> {
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
@@ -22,7 +22,7 @@ fn region_means(name: &str, next_event_estimation: bool, rotation: f32, spp: u32
             intensity: 1.0,
             rotation,
         },
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation,
         seed: 3,
@@ -94,7 +94,7 @@ fn a_map_larger_than_the_gpu_binds_is_used_at_a_lower_resolution() {
             intensity: 1.0,
             rotation: 0.0,
         },
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 9,

@@ -7,7 +7,7 @@
 
 use mdl_preview::builtins::builtin;
 use mdl_preview::material::{Bsdf, Input, Material, ScatterMode, Value};
-use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, render};
+use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, render};
 
 const SIZE: u32 = 64;
 
@@ -32,7 +32,7 @@ fn furnace_within(name: &str, material: &Material, shape: Shape, low: f64, high:
         samples_per_pixel: spp,
         max_depth: 64,
         environment: Environment::Uniform([1.0; 3]),
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 7,

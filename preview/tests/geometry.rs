@@ -5,7 +5,7 @@
 
 use mdl_preview::builtins::builtin;
 use mdl_preview::render::{
-    Camera, Environment, Gpu, RenderSettings, Shape, View, ground_height, render,
+    Camera, Environment, Gpu, Ground, RenderSettings, Shape, View, ground_height, render,
 };
 use mdl_preview::scene::{Bvh, Mesh};
 
@@ -22,7 +22,7 @@ fn the_gpu_sees_the_shader_ball_where_the_cpu_does() {
         samples_per_pixel: 1,
         max_depth: 1,
         environment: Environment::Uniform([1.0; 3]),
-        ground: true,
+        ground: Ground::Plain,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 0,

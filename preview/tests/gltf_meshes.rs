@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use mdl_preview::builtins::builtin;
 use mdl_preview::gltf_mesh::load;
-use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, View, render};
+use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, View, render};
 
 /// Base64 of bytes, for the embedded buffer.
 fn base64(bytes: &[u8]) -> String {
@@ -108,7 +108,7 @@ fn a_gltf_mesh_is_read_completed_and_placed() {
         samples_per_pixel: 256,
         max_depth: 32,
         environment: Environment::Uniform([1.0; 3]),
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 5,
@@ -435,7 +435,7 @@ fn albedo(
         samples_per_pixel: 1,
         max_depth: 1,
         environment: Environment::Uniform([1.0; 3]),
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 0,

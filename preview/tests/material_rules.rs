@@ -4,7 +4,7 @@
 //! thin-walled surface, and emission in both intensity modes.
 
 use mdl_preview::material::Material;
-use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, View, render};
+use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, View, render};
 
 /// The mean of the centre 4x4 pixels of a 32x32 render of the sphere.
 fn centre(material: &str, environment: [f32; 3], spp: u32) -> [f64; 3] {
@@ -23,7 +23,7 @@ fn centre_clamped(material: &str, environment: [f32; 3], spp: u32, clamp: Option
         samples_per_pixel: spp,
         max_depth: 16,
         environment: Environment::Uniform(environment),
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: clamp,
         next_event_estimation: true,
         seed: 11,
@@ -176,7 +176,7 @@ fn samples_that_are_not_finite_are_left_out_and_counted() {
         samples_per_pixel: 32,
         max_depth: 4,
         environment: Environment::Uniform([1.0; 3]),
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 3,
@@ -245,7 +245,7 @@ fn a_scattering_medium_conserves_what_it_does_not_absorb_section_13_1() {
         // leave; a low depth limit would end them dark.
         max_depth: 1024,
         environment: Environment::Uniform([1.0; 3]),
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 5,

@@ -13,7 +13,7 @@ use mdl_preview::material::{
 };
 use mdl_preview::reference::Vec3;
 use mdl_preview::reference::emission::spot_edf;
-use mdl_preview::render::{Camera, Environment, Gpu, RenderSettings, Shape, View, render};
+use mdl_preview::render::{Camera, Environment, Gpu, Ground, RenderSettings, Shape, View, render};
 use mdl_preview::resources::load_profile;
 
 const SIZE: u32 = 48;
@@ -32,7 +32,7 @@ fn settings(environment: Environment, samples: u32) -> RenderSettings {
         samples_per_pixel: samples,
         max_depth: 8,
         environment,
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 3,

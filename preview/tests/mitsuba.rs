@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use mdl_preview::material::Material;
-use mdl_preview::render::{Environment, Gpu, RenderSettings, Shape, render};
+use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, render};
 
 const SIZE: u32 = 64;
 const MAX_DEPTH: u32 = 64;
@@ -99,7 +99,7 @@ fn ours(material: &str, ground: bool) -> Vec<[f32; 3]> {
         samples_per_pixel: OURS_SPP,
         max_depth: MAX_DEPTH,
         environment: Environment::Uniform([1.0; 3]),
-        ground,
+        ground: if ground { Ground::Plain } else { Ground::None },
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 11,

@@ -149,3 +149,91 @@ fn unknown_materials_and_bad_sizes_are_errors() {
         &["cannot be used with"],
     );
 }
+
+#[test]
+fn thumbnails_renders_every_exported_material_under_the_sdks_names() {
+    let dir = std::env::temp_dir().join(format!("mdl-preview-thumbnails-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("swatches.mdl"),
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material red() = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: color(0.8, 0.05, 0.05))));\n\
+         export material blue() = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: color(0.05, 0.05, 0.8))));\n",
+    )
+    .unwrap();
+    let out = dir.join("thumbnails");
+    let output = preview(&[
+        "thumbnails",
+        "-I",
+        dir.to_str().unwrap(),
+        "--mdl",
+        "::swatches",
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "32",
+        "--spp",
+        "4",
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    // The middle of the image is the ball: red in one, blue in the other.
+    let middle = |name: &str| {
+        let image = image::open(out.join(name)).unwrap().into_rgb8();
+        assert_eq!(image.dimensions(), (32, 32));
+        let mut sum = [0u32; 3];
+        for y in 12..20 {
+            for x in 12..20 {
+                for (c, v) in image.get_pixel(x, y).0.iter().enumerate() {
+                    sum[c] += u32::from(*v);
+                }
+            }
+        }
+        sum
+    };
+    let red = middle("swatches.red.png");
+    let blue = middle("swatches.blue.png");
+    assert!(red[0] > red[2] && blue[2] > blue[0], "{red:?} {blue:?}");
+}
+
+#[test]
+fn the_ground_is_a_checker_by_default_and_plain_on_request() {
+    let dir = std::env::temp_dir().join(format!("mdl-preview-ground-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The bottom rows of the image are ground: a checker has light and
+    // dark tiles there, the plain ground one grey.
+    let spread = |ground: &str| {
+        let png = dir.join(format!("{ground}.png"));
+        let output = preview(&[
+            "render",
+            "--builtin",
+            "diffuse",
+            "--spp",
+            "16",
+            "--size",
+            "48x48",
+            "--ground",
+            ground,
+            "-o",
+            png.to_str().unwrap(),
+        ]);
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let image = image::open(&png).unwrap().into_luma8();
+        let row: Vec<u8> = (0..48).map(|x| image.get_pixel(x, 46).0[0]).collect();
+        let (low, high) = (row.iter().min().unwrap(), row.iter().max().unwrap());
+        high - low
+    };
+    let checker = spread("checker");
+    let plain = spread("plain");
+    assert!(
+        checker > 2 * plain.max(10),
+        "checker {checker}, plain {plain}"
+    );
+}

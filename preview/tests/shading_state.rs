@@ -7,7 +7,7 @@
 
 use mdl_preview::builtins::builtin;
 use mdl_preview::material::{Bsdf, Function, FunctionType, Input, Material};
-use mdl_preview::render::{Camera, Environment, Gpu, RenderSettings, Shape, View, render};
+use mdl_preview::render::{Camera, Environment, Gpu, Ground, RenderSettings, Shape, View, render};
 
 const SIZE: u32 = 48;
 
@@ -21,7 +21,7 @@ fn settings(view: View) -> RenderSettings {
         samples_per_pixel: 1,
         max_depth: 1,
         environment: Environment::Uniform([1.0; 3]),
-        ground: false,
+        ground: Ground::None,
         firefly_clamp: None,
         next_event_estimation: true,
         seed: 0,

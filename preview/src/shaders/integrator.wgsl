@@ -7,7 +7,7 @@
 //
 // The scene: the material on the unit sphere at the origin or on a mesh
 // (the shader ball) through its hierarchy, optionally above a grey
-// diffuse ground plane.
+// diffuse ground plane (plain or checkered).
 
 struct Frame {
     width: u32,
@@ -91,6 +91,20 @@ var<private> rays_traced: u32;
 const HIT_NONE: u32 = 0u;
 const HIT_SPHERE: u32 = 1u;
 const HIT_GROUND: u32 = 2u;
+
+// The ground's albedo at `uv` (world x and -z): a plain grey (`ground` 1)
+// or the SDK thumbnails' checker of light and dark tiles half a unit wide
+// (`ground` 2).
+fn ground_albedo(uv: vec2<f32>) -> vec3<f32> {
+    if frame.ground == 2u {
+        let tile = vec2<i32>(floor(uv * 2.0));
+        if ((tile.x + tile.y) & 1) == 0 {
+            return vec3<f32>(0.8);
+        }
+        return vec3<f32>(0.2);
+    }
+    return vec3<f32>(0.5);
+}
 
 var<private> rng_state: u32;
 
@@ -592,7 +606,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                 if frame.view.x == 2u {
                     value = hit.normal * 0.5 + vec3<f32>(0.5);
                 } else {
-                    value = vec3<f32>(0.5);
+                    value = ground_albedo(hit.uv);
                 }
             }
             end_path(COUNT_ESCAPED);
@@ -674,8 +688,9 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
         var shadow_dir = n;
         var absorbed = false;
         if hit.kind == HIT_GROUND {
-            // The ground: a grey Lambertian, with the same estimators.
-            let albedo = vec3<f32>(0.5);
+            // The ground: a grey or checkered Lambertian, with the same
+            // estimators.
+            let albedo = ground_albedo(hit.uv);
             if frame.view.y == 0u {
                 let light = sample_environment(basis);
                 let cos_l = dot(light.dir, n);
