@@ -653,14 +653,7 @@ impl<'a> Evaluator<'a> {
             Value::Number(_) | Value::Dynamic(_) => {
                 let element_type = num_type(&ty)
                     .ok_or_else(|| self.fail_at(frame, id, "the element's type is not known"))?;
-                let object = match object {
-                    Value::Number(numbers) => Typed::constant(numbers),
-                    Value::Dynamic(dynamic) => Typed {
-                        code: dynamic.code,
-                        ty: dynamic.ty,
-                    },
-                    _ => unreachable!("matched a number"),
-                };
+                let object = object.code().expect("a number");
                 Ok(Value::Dynamic(Box::new(Dynamic {
                     code: Code::Element {
                         object: Box::new(object),
@@ -800,15 +793,7 @@ impl<'a> Evaluator<'a> {
                         .or_else(|| value.num_type())
                         .ok_or("a number where another value is expected")?,
                 };
-                let typed = match value {
-                    Value::Number(numbers) => Typed::constant(numbers.clone()),
-                    Value::Dynamic(dynamic) => Typed {
-                        code: dynamic.code.clone(),
-                        ty: dynamic.ty,
-                    },
-                    Value::Enum { value, .. } => Typed::constant(Numbers::int(i64::from(*value))),
-                    _ => unreachable!("matched a number"),
-                };
+                let typed = value.code().expect("a number");
                 Ok(Operand::Number(typed.converted(target)))
             }
             Value::Struct { fields, .. } => {
@@ -854,27 +839,18 @@ impl<'a> Evaluator<'a> {
 
     fn bool_code(&self, frame: &Frame<'_>, id: ExprId, value: Value) -> Result<Typed, Failure> {
         match value {
-            Value::Number(numbers) => Ok(Typed::constant(numbers).converted(NumType::BOOL)),
-            Value::Dynamic(dynamic) => Ok(Typed {
-                code: dynamic.code,
-                ty: dynamic.ty,
+            Value::Number(_) | Value::Dynamic(_) => {
+                Ok(value.code().expect("a number").converted(NumType::BOOL))
             }
-            .converted(NumType::BOOL)),
             other => Err(self.fail_at(frame, id, format!("a condition is {}", other.describe()))),
         }
     }
 
     fn int_code(&self, frame: &Frame<'_>, id: ExprId, value: Value) -> Result<Typed, Failure> {
-        match value {
-            Value::Number(numbers) => Ok(Typed::constant(numbers).converted(NumType::INT)),
-            Value::Dynamic(dynamic) => Ok(Typed {
-                code: dynamic.code,
-                ty: dynamic.ty,
-            }
-            .converted(NumType::INT)),
-            Value::Enum { value, .. } => Ok(Typed::constant(Numbers::int(i64::from(value)))),
-            other => Err(self.fail_at(frame, id, format!("an index is {}", other.describe()))),
-        }
+        value
+            .code()
+            .map(|typed| typed.converted(NumType::INT))
+            .ok_or_else(|| self.fail_at(frame, id, format!("an index is {}", value.describe())))
     }
 
     fn case_label(&self, frame: &Frame<'_>, id: ExprId, value: Value) -> Result<i32, Failure> {

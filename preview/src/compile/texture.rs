@@ -113,24 +113,10 @@ pub fn call<'a>(
     let mut typed = Vec::new();
     for (value, operand_type) in operands {
         let value = value.ok_or_else(|| evaluator.fail_at(frame, id, "an argument is missing"))?;
-        let value = match value {
-            Value::Enum { value, .. } => Value::Number(Numbers::int(i64::from(value))),
-            value => value,
-        };
-        typed.push(match value.converted(operand_type) {
-            Ok(Value::Number(numbers)) => Typed::constant(numbers),
-            Ok(Value::Dynamic(dynamic)) => Typed {
-                code: dynamic.code,
-                ty: dynamic.ty,
-            },
-            _ => {
-                return Err(evaluator.fail_at(
-                    frame,
-                    id,
-                    "an argument of a texture lookup is not a number",
-                ));
-            }
-        });
+        let code = value.code().ok_or_else(|| {
+            evaluator.fail_at(frame, id, "an argument of a texture lookup is not a number")
+        })?;
+        typed.push(code.converted(operand_type));
     }
     // The value is the shader's to compute, from the texture's texels.
     let returns = match ty.shape {

@@ -184,6 +184,21 @@ pub enum StructType {
 }
 
 impl Value {
+    /// A number, known or dynamic, or an enum value (as `int`), as code
+    /// of the intermediate form of its own type; `None` for other values.
+    pub fn code(&self) -> Option<super::code::Typed> {
+        use super::code::Typed;
+        match self {
+            Value::Number(numbers) => Some(Typed::constant(numbers.clone())),
+            Value::Dynamic(dynamic) => Some(Typed {
+                code: dynamic.code.clone(),
+                ty: dynamic.ty,
+            }),
+            Value::Enum { value, .. } => Some(Typed::constant(Numbers::int(i64::from(*value)))),
+            _ => None,
+        }
+    }
+
     pub fn number(&self) -> Option<&Numbers> {
         match self {
             Value::Number(numbers) => Some(numbers),
