@@ -61,8 +61,18 @@ fn transform_normal(m: &Matrix, n: V3) -> V3 {
 /// extent 2.35 units, centred over the origin, its lowest point on the
 /// ground at y = -1.35.
 pub fn load(path: &Path) -> Result<Mesh, String> {
-    let (document, buffers, _) =
-        gltf::import(path).map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+    regular_file(path)?;
+    let gltf::Gltf { document, blob } = gltf::Gltf::open(path)
+        .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+    // Images are not read: the preview shades with the MDL material.
+    let base = path.parent().unwrap_or(Path::new("."));
+    for buffer in document.buffers() {
+        if let gltf::buffer::Source::Uri(uri) = buffer.source() {
+            buffer_file(base, uri).map_err(|error| format!("{}: {error}", path.display()))?;
+        }
+    }
+    let buffers = gltf::import_buffers(&document, Some(base), blob)
+        .map_err(|error| format!("cannot read the buffers of {}: {error}", path.display()))?;
     let mut mesh = Mesh::default();
     let scene = document
         .default_scene()
@@ -76,7 +86,15 @@ pub fn load(path: &Path) -> Result<Mesh, String> {
     ];
     let mut pending: Vec<(gltf::Node, Matrix)> =
         scene.nodes().map(|node| (node, identity)).collect();
+    let mut visited = std::collections::HashSet::new();
     while let Some((node, parent)) = pending.pop() {
+        if !visited.insert(node.index()) {
+            return Err(format!(
+                "{}: node {} is reached twice; the nodes of a scene form disjoint trees (glTF 2.0, 3.5.3)",
+                path.display(),
+                node.index()
+            ));
+        }
         let world = multiply(&parent, &node.transform().matrix());
         if let Some(node_mesh) = node.mesh() {
             for primitive in node_mesh.primitives() {
@@ -104,12 +122,118 @@ pub fn load(path: &Path) -> Result<Mesh, String> {
     Ok(mesh)
 }
 
+/// The most bytes a glTF file or one of its buffer files may hold: more
+/// than the GPU's storage bindings take.
+const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// A file to read whole: a regular file (not a FIFO or a device such as
+/// `/dev/zero`), of at most [`MAX_FILE_BYTES`].
+fn regular_file(path: &Path) -> Result<(), String> {
+    let metadata = std::fs::metadata(path)
+        .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+    if !metadata.is_file() {
+        return Err(format!("{} is not a regular file", path.display()));
+    }
+    if metadata.len() > MAX_FILE_BYTES {
+        return Err(format!(
+            "{} holds {} bytes, more than the {MAX_FILE_BYTES} a mesh may",
+            path.display(),
+            metadata.len()
+        ));
+    }
+    Ok(())
+}
+
+/// A buffer's file is kept beside the glTF file: a relative path below
+/// its folder (or a `data:` URI), to a regular file.
+fn buffer_file(base: &Path, uri: &str) -> Result<(), String> {
+    if uri.starts_with("data:") {
+        return Ok(());
+    }
+    let escapes = uri.starts_with('/')
+        || uri.contains('\\')
+        || uri.contains(':')
+        || uri
+            .split('/')
+            .any(|part| part == ".." || part.eq_ignore_ascii_case("%2e%2e"));
+    if escapes {
+        return Err(format!(
+            "the buffer `{uri}` is not a path below the file's folder"
+        ));
+    }
+    regular_file(&base.join(uri))
+}
+
+/// Every accessor a primitive reads has a component type and shape the
+/// attribute allows (glTF 2.0, 3.7.2.1) and lies within its buffer view
+/// and buffer: the gltf crate panics on those it does not expect.
+fn check_accessors(
+    primitive: &gltf::Primitive,
+    buffers: &[gltf::buffer::Data],
+) -> Result<(), String> {
+    use gltf::Semantic;
+    use gltf::accessor::{DataType as D, Dimensions};
+    let mut checks: Vec<(String, gltf::Accessor, &[D], Dimensions)> = Vec::new();
+    if let Some(indices) = primitive.indices() {
+        checks.push((
+            "indices".into(),
+            indices,
+            &[D::U8, D::U16, D::U32],
+            Dimensions::Scalar,
+        ));
+    }
+    for (semantic, accessor) in primitive.attributes() {
+        let (types, dimensions): (&[D], Dimensions) = match semantic {
+            Semantic::Positions | Semantic::Normals => (&[D::F32], Dimensions::Vec3),
+            Semantic::Tangents => (&[D::F32], Dimensions::Vec4),
+            Semantic::TexCoords(0) => (&[D::F32, D::U8, D::U16], Dimensions::Vec2),
+            _ => continue,
+        };
+        checks.push((format!("{semantic:?}"), accessor, types, dimensions));
+    }
+    for (what, accessor, types, dimensions) in checks {
+        let index = accessor.index();
+        if !types.contains(&accessor.data_type()) || accessor.dimensions() != dimensions {
+            return Err(format!(
+                "accessor {index} ({what}) is {:?} {:?}, where glTF allows {dimensions:?} of {types:?}",
+                accessor.dimensions(),
+                accessor.data_type()
+            ));
+        }
+        let Some(view) = accessor.view() else {
+            return Err(format!("accessor {index} ({what}) has no buffer view"));
+        };
+        let buffer_length = buffers
+            .get(view.buffer().index())
+            .map_or(0, |data| data.len());
+        let element = accessor.size();
+        let stride = view.stride().unwrap_or(element);
+        let end = accessor.count().checked_sub(1).map_or(Some(0), |last| {
+            stride
+                .checked_mul(last)
+                .and_then(|bytes| bytes.checked_add(accessor.offset() + element))
+        });
+        let fits_view = end.is_some_and(|end| end <= view.length());
+        let fits_buffer = view
+            .offset()
+            .checked_add(view.length())
+            .is_some_and(|end| end <= buffer_length);
+        if !fits_view || !fits_buffer {
+            return Err(format!(
+                "accessor {index} ({what}) reaches past its buffer view or buffer"
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn add_primitive(
     mesh: &mut Mesh,
     primitive: &gltf::Primitive,
     buffers: &[gltf::buffer::Data],
     world: &Matrix,
 ) -> Result<(), String> {
+    check_accessors(primitive, buffers)?;
     let reader = primitive.reader(|buffer| Some(&buffers[buffer.index()]));
     let positions: Vec<V3> = reader
         .read_positions()

@@ -81,6 +81,9 @@ pub fn write(
     exposure: f32,
     tone_map: ToneMap,
 ) -> Result<(), String> {
+    // Encoded in memory and written in one call, so that a failed write
+    // (a full disk) is reported: a buffered writer's last flush is not.
+    let mut encoded = std::io::Cursor::new(Vec::new());
     let result = match destination(path)? {
         Format::Png => {
             let bytes: Vec<u8> = rendered
@@ -90,16 +93,18 @@ pub fn write(
                 .collect();
             image::RgbImage::from_raw(rendered.width, rendered.height, bytes)
                 .ok_or("the image has the wrong size")?
-                .save(path)
+                .write_to(&mut encoded, image::ImageFormat::Png)
         }
         Format::Exr => {
             let values: Vec<f32> = rendered.pixels.iter().flatten().copied().collect();
             image::Rgb32FImage::from_raw(rendered.width, rendered.height, values)
                 .ok_or("the image has the wrong size")?
-                .save(path)
+                .write_to(&mut encoded, image::ImageFormat::OpenExr)
         }
     };
-    result.map_err(|error| format!("cannot write {}: {error}", path.display()))
+    result.map_err(|error| format!("cannot encode {}: {error}", path.display()))?;
+    std::fs::write(path, encoded.into_inner())
+        .map_err(|error| format!("cannot write {}: {error}", path.display()))
 }
 
 #[cfg(test)]

@@ -442,3 +442,131 @@ fn albedo(
     };
     render(gpu, material, &settings, |_| {}).unwrap().pixels
 }
+
+/// A glTF file of one triangle whose buffer is `buffer` (a URI), with
+/// positions at byte 0 and, where given, indices of `index_type` (a glTF
+/// component type) at byte 36; `nodes` is the JSON of the nodes.
+fn hostile(
+    dir: &std::path::Path,
+    name: &str,
+    buffer: &str,
+    index_type: Option<u32>,
+    nodes: &str,
+) -> std::path::PathBuf {
+    let indices = match index_type {
+        Some(component) => format!(
+            r#", {{"bufferView": 1, "componentType": {component}, "count": 3, "type": "SCALAR"}}"#
+        ),
+        None => String::new(),
+    };
+    let primitive_indices = if index_type.is_some() {
+        r#", "indices": 1"#
+    } else {
+        ""
+    };
+    let gltf = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}],
+  "nodes": {nodes},
+  "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}{primitive_indices}}}]}}],
+  "buffers": [{{"byteLength": 48, "uri": "{buffer}"}}],
+  "bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 12}}],
+  "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}}{indices}]}}"#
+    );
+    let path = dir.join(name);
+    std::fs::write(&path, gltf).unwrap();
+    path
+}
+
+/// The triangle's 48 bytes: positions, then three float "indices".
+fn triangle_bytes() -> Vec<u8> {
+    let floats = [
+        0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 2.0,
+    ];
+    floats.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// Issue: hardening, point 6. Bad glTF files are errors with their
+/// place, never a panic, a hang, runaway memory or a read outside the
+/// file's folder.
+#[test]
+fn hostile_gltf_files_are_errors() {
+    let dir = scratch("hostile");
+    let data = format!(
+        "data:application/octet-stream;base64,{}",
+        base64(&triangle_bytes())
+    );
+    let one_node = r#"[{"mesh": 0}]"#;
+    // The valid file loads, so that each error below is the one named.
+    let good = hostile(&dir, "good.gltf", &data, None, one_node);
+    assert!(load(&good).is_ok());
+    let cases: Vec<(std::path::PathBuf, &str)> = vec![
+        // Float indices made the gltf crate panic (`unreachable!`).
+        (
+            hostile(&dir, "float-indices.gltf", &data, Some(5126), one_node),
+            "accessor 1",
+        ),
+        // A node that is its own child, and a two-node cycle.
+        (
+            hostile(
+                &dir,
+                "self.gltf",
+                &data,
+                None,
+                r#"[{"mesh": 0, "children": [0]}]"#,
+            ),
+            "reached twice",
+        ),
+        (
+            hostile(
+                &dir,
+                "cycle.gltf",
+                &data,
+                None,
+                r#"[{"mesh": 0, "children": [1]}, {"children": [0]}]"#,
+            ),
+            "reached twice",
+        ),
+        // A buffer outside the file's folder, or a device.
+        (
+            hostile(
+                &dir,
+                "escape.gltf",
+                "../../../../etc/passwd",
+                None,
+                one_node,
+            ),
+            "not a path below",
+        ),
+        (
+            hostile(&dir, "absolute.gltf", "/etc/passwd", None, one_node),
+            "not a path below",
+        ),
+    ];
+    let zero = dir.join("zero.bin");
+    let _ = std::fs::remove_file(&zero);
+    std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+    let mut cases = cases;
+    cases.push((
+        hostile(&dir, "zero.gltf", "zero.bin", None, one_node),
+        "not a regular file",
+    ));
+    let glb_zero = dir.join("zero.glb");
+    let _ = std::fs::remove_file(&glb_zero);
+    std::os::unix::fs::symlink("/dev/zero", &glb_zero).unwrap();
+    cases.push((glb_zero, "not a regular file"));
+    // A view that reaches past its buffer.
+    let short = format!(
+        "data:application/octet-stream;base64,{}",
+        base64(&triangle_bytes()[..24])
+    );
+    cases.push((
+        hostile(&dir, "short.gltf", &short, None, one_node),
+        "buffer",
+    ));
+    for (path, expected) in cases {
+        match load(&path) {
+            Ok(_) => panic!("{} loads", path.display()),
+            Err(error) => assert!(error.contains(expected), "{}: {error}", path.display()),
+        }
+    }
+}

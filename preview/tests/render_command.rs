@@ -237,3 +237,31 @@ fn the_ground_is_a_checker_by_default_and_plain_on_request() {
         "checker {checker}, plain {plain}"
     );
 }
+
+/// Issue: hardening, point 6: a write that fails (a full disk) is an
+/// error, not a success.
+#[test]
+fn a_failed_write_of_the_image_is_an_error() {
+    let dir = std::env::temp_dir().join(format!("mdl-preview-full-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let full = dir.join("full.png");
+    let _ = std::fs::remove_file(&full);
+    std::os::unix::fs::symlink("/dev/full", &full).unwrap();
+    let output = preview(&[
+        "render",
+        "--builtin",
+        "diffuse",
+        "--spp",
+        "1",
+        "--size",
+        "8x8",
+        "-o",
+        full.to_str().unwrap(),
+    ]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("cannot write") && stderr.contains("full.png"),
+        "{stderr}"
+    );
+}
