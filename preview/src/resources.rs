@@ -99,7 +99,7 @@ pub fn load_measurement(path: &str) -> Result<Mbsdf, String> {
             )),
         };
     }
-    let bytes = std::fs::read(path).map_err(|error| format!("{path}: {error}"))?;
+    let bytes = read_data_file(path)?;
     Mbsdf::parse(&bytes).map_err(|error| format!("{path}: {error}"))
 }
 
@@ -115,13 +115,33 @@ pub fn load_profile(path: &str) -> Result<Arc<LightProfile>, String> {
             }
         }
     } else {
-        let bytes = std::fs::read(path).map_err(|error| format!("{path}: {error}"))?;
+        let bytes = read_data_file(path)?;
         // IES files are ASCII in practice; other bytes are kept as they are.
         String::from_utf8_lossy(&bytes).into_owned()
     };
     LightProfile::parse(&text)
         .map(Arc::new)
         .map_err(|error| format!("{path}: {error}"))
+}
+
+/// The most bytes a measurement or light profile file may hold.
+const MAX_DATA_FILE_BYTES: u64 = 1 << 30;
+
+/// The bytes of a measured data file: a regular file (not a FIFO or a
+/// device such as `/dev/zero`, which would block or never end) of at most
+/// [`MAX_DATA_FILE_BYTES`].
+fn read_data_file(path: &str) -> Result<Vec<u8>, String> {
+    let metadata = std::fs::metadata(path).map_err(|error| format!("{path}: {error}"))?;
+    if !metadata.is_file() {
+        return Err(format!("{path}: not a regular file"));
+    }
+    if metadata.len() > MAX_DATA_FILE_BYTES {
+        return Err(format!(
+            "{path}: {} bytes, more than the {MAX_DATA_FILE_BYTES} a measured data file may hold",
+            metadata.len()
+        ));
+    }
+    std::fs::read(path).map_err(|error| format!("{path}: {error}"))
 }
 
 /// The reference GGX model (roughness 0.3, a copper tint) sampled on a
@@ -205,6 +225,18 @@ mod tests {
             load_profile("/no/such/file.ies")
                 .unwrap_err()
                 .contains("/no/such/file.ies")
+        );
+        // Issue: hardening, point 6: a device is not read until memory
+        // runs out.
+        assert!(
+            load_measurement("/dev/zero")
+                .unwrap_err()
+                .contains("not a regular file")
+        );
+        assert!(
+            load_profile("/dev/zero")
+                .unwrap_err()
+                .contains("not a regular file")
         );
     }
 }
