@@ -38,6 +38,9 @@ pub struct Emitter {
 #[derive(Default)]
 pub struct Declarations {
     pub wgsl: Vec<String>,
+    /// The MDL each generated WGSL function comes from, by its name in the
+    /// shader: where a validation failure is reported.
+    pub origins: Vec<(String, Failure)>,
     functions: HashMap<String, String>,
     structs: HashMap<ItemRef, String>,
     constants: HashMap<String, String>,
@@ -144,6 +147,9 @@ impl<'a> Evaluator<'a> {
                 };
                 self.declarations.wgsl.push(definition.wgsl());
                 self.declarations.functions.insert(key, name.clone());
+                let declared = callee.item.declaration.name_in_unit.clone();
+                let origin = self.fail(&callee, declared, "");
+                self.declarations.origins.push((name.clone(), origin));
                 name
             }
         };

@@ -185,8 +185,14 @@ pub fn compile(
     material.functions = std::mem::take(&mut evaluator.functions);
     material.declarations = std::mem::take(&mut evaluator.declarations.wgsl);
     material.textures = std::mem::take(&mut evaluator.textures);
-    crate::shader::integrator_module(&material)
-        .map_err(|error| bug(format!("the generated WGSL does not validate: {error}")))?;
+    if let Err(error) = crate::shader::integrator_module(&material) {
+        let message = format!("compiler bug: the generated WGSL does not validate: {error}");
+        let at = origin_of(&evaluator.declarations.origins, &error).unwrap_or(&at_name);
+        return Err(vec![CompileMessage::error(Failure {
+            message,
+            ..at.clone()
+        })]);
+    }
     Ok(Compiled {
         name: frame.item.declaration.name.clone(),
         material,
@@ -484,4 +490,45 @@ fn range_bound(value: Option<&Value>, maximum: bool) -> Option<f32> {
         .copied()
         .reduce(fold)
         .map(|v| v as f32)
+}
+
+/// The MDL that a validation failure's function was generated from: the
+/// first origin whose WGSL function naga names (`'NAME'`) in `error`.
+fn origin_of<'o>(origins: &'o [(String, Failure)], error: &str) -> Option<&'o Failure> {
+    origins
+        .iter()
+        .find(|(name, _)| error.contains(&format!("'{name}'")))
+        .map(|(_, origin)| origin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_validation_failure_is_placed_at_the_mdl_its_function_came_from() {
+        let mut host = AnalysisHost::new();
+        let file = host.add_file(String::new());
+        let place = |start: usize| Failure {
+            file,
+            range: start..start + 3,
+            message: String::new(),
+            needs_code: false,
+        };
+        let origins = vec![
+            ("mdl_base_noise_0".to_string(), place(10)),
+            ("material_fn_mdl_input_0".to_string(), place(40)),
+        ];
+        let error = "error: Function [92] 'material_fn_mdl_input_0' is invalid";
+        assert_eq!(
+            origin_of(&origins, error).map(|f| f.range.clone()),
+            Some(40..43)
+        );
+        let error = "Function [3] 'mdl_base_noise_0' is invalid";
+        assert_eq!(
+            origin_of(&origins, error).map(|f| f.range.clone()),
+            Some(10..13)
+        );
+        assert!(origin_of(&origins, "Function [1] 'lobe_eval' is invalid").is_none());
+    }
 }

@@ -53,7 +53,8 @@ pub fn input(
                 ..ty
             });
             let body = typed.function_body();
-            Ok(json!({"function": evaluator.function(returns, body)}))
+            let origin = evaluator.fail_at(frame, id, "");
+            Ok(json!({"function": evaluator.function(returns, body, origin)}))
         }
         Value::Enum { value, .. } => Ok(json!(*value as f32)),
         other => Err(evaluator.fail_at(
@@ -77,7 +78,8 @@ fn finite(v: f64) -> f32 {
 
 impl Evaluator<'_> {
     /// The name of the function with this body, added when new.
-    pub fn function(&mut self, returns: FunctionType, body: String) -> String {
+    /// `origin` is where the MDL that the body computes is.
+    pub fn function(&mut self, returns: FunctionType, body: String, origin: Failure) -> String {
         if let Some(known) = self
             .functions
             .iter()
@@ -86,6 +88,10 @@ impl Evaluator<'_> {
             return known.name.clone();
         }
         let name = format!("mdl_input_{}", self.functions.len());
+        // The shader names it `material_fn_<name>` (codegen).
+        self.declarations
+            .origins
+            .push((format!("material_fn_{name}"), origin));
         self.functions.push(Function {
             name: name.clone(),
             returns,
