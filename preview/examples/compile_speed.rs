@@ -12,14 +12,18 @@ use mdl_preview::compile::{compile, exported_materials};
 
 const RUNS: usize = 5;
 
+/// Times MDL text to validated WGSL for every exported material.
+#[derive(clap::Parser)]
+struct Arguments {
+    /// The search roots whose modules are compiled.
+    #[arg(required = true, value_name = "ROOT")]
+    roots: Vec<PathBuf>,
+}
+
 fn main() {
-    let roots: Vec<PathBuf> = std::env::args().skip(1).map(PathBuf::from).collect();
-    if roots.is_empty() {
-        eprintln!("usage: compile_speed ROOT...");
-        std::process::exit(2);
-    }
+    let arguments = <Arguments as clap::Parser>::parse();
     let mut timings = Vec::new();
-    for root in roots {
+    for root in arguments.roots {
         let workspace = match mdl_loader::load(&LoadOptions {
             include: vec![root.clone()],
             paths: vec![root.clone()],

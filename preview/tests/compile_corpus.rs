@@ -4,39 +4,21 @@
 //! that depends on the shading state or a parameter always compiles, as
 //! generated WGSL functions: no warning says it falls back.
 
-use std::path::Path;
+mod common;
 
-use mdl_loader::LoadOptions;
-use mdl_preview::compile::{compile, exported_materials};
+use mdl_preview::compile::compile;
 
 #[test]
 fn every_exported_material_of_the_corpora_compiles() {
-    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/corpus");
-    if !corpus.is_dir() {
-        assert!(
-            std::env::var_os("MDL_REQUIRE_CORPUS").is_none(),
-            "MDL_REQUIRE_CORPUS is set but {} is missing",
-            corpus.display()
-        );
+    let Some(corpus) = common::corpus() else {
         return;
-    }
+    };
     let mut failures = Vec::new();
     let mut compiled = 0;
-    for version in ["mdl-sdk-2019", "mdl-sdk-2025"] {
-        let root = corpus.join(version);
-        let workspace = mdl_loader::load(&LoadOptions {
-            include: vec![root.clone()],
-            paths: vec![root.clone()],
-        })
-        .expect("the corpus loads");
-        for path in &workspace.reported {
-            let file = workspace.files[path].id;
-            let module = workspace
-                .host
-                .program()
-                .module_name(file)
-                .unwrap_or_default();
-            for name in exported_materials(&workspace.host, file) {
+    for version in common::VERSIONS {
+        let workspace = common::load_root(&corpus.join(version));
+        for (file, module, materials) in common::modules(&workspace) {
+            for name in materials {
                 let qualified = format!("{module}::{name}");
                 match compile(&workspace.host, file, Some(&name)) {
                     Ok(result) => {

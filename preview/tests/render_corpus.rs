@@ -6,10 +6,10 @@
 //! (`core_definitions.<name>.png` in the corpus) into one side-by-side
 //! sheet, `target/tmp/thumbnails/core_definitions.png`, for a look.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
-use mdl_loader::LoadOptions;
-use mdl_preview::compile::exported_materials;
 use mdl_preview::environment::EnvironmentMap;
 use mdl_preview::mdl_source::compile_in;
 use mdl_preview::output::ToneMap;
@@ -57,16 +57,9 @@ fn middle_luminance(rendered: &Rendered) -> f32 {
 #[test]
 #[ignore = "minutes on lavapipe; run with --ignored"]
 fn every_exported_material_of_the_corpora_renders() {
-    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/corpus");
-    if !corpus.is_dir() {
-        assert!(
-            std::env::var_os("MDL_REQUIRE_CORPUS").is_none(),
-            "MDL_REQUIRE_CORPUS is set but {} is missing",
-            corpus.display()
-        );
-        eprintln!("skipped: no corpus at {}", corpus.display());
+    let Some(corpus) = common::corpus() else {
         return;
-    }
+    };
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     let sheet_folder = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("thumbnails");
     std::fs::create_dir_all(&sheet_folder).unwrap();
@@ -85,30 +78,18 @@ fn every_exported_material_of_the_corpora_renders() {
     let mut failures = Vec::new();
     let mut sheet = Vec::new();
     let mut rendered_count = 0;
-    for version_name in ["mdl-sdk-2019", "mdl-sdk-2025"] {
+    for version_name in common::VERSIONS {
         let root = corpus.join(version_name);
-        let workspace = mdl_loader::load(&LoadOptions {
-            include: vec![root.clone()],
-            paths: vec![root.clone()],
-        })
-        .expect("the corpus loads");
-        for path in &workspace.reported {
-            let file = workspace.files[path].id;
+        let workspace = common::load_root(&root);
+        for (file, module, materials) in common::modules(&workspace) {
             if version(workspace.host.file_text(file)).is_none_or(|v| v > (1, 4)) {
                 continue;
             }
-            let module = workspace
-                .host
-                .program()
-                .module_name(file)
-                .unwrap_or_default();
             let for_sheet =
                 version_name == "mdl-sdk-2019" && module == "::nvidia::core_definitions";
-            for name in exported_materials(&workspace.host, file) {
+            for name in materials {
                 let qualified = format!("{version_name} {module}::{name}");
-                if module == "::nvidia::core_definitions"
-                    && SLOW_ON_LAVAPIPE.contains(&name.as_str())
-                {
+                if SLOW_ON_LAVAPIPE.contains(&name.as_str()) {
                     eprintln!("not rendered (slow on lavapipe): {qualified}");
                     continue;
                 }

@@ -203,21 +203,12 @@ pub fn resolved_paths(
             _ => thumbnail_references(db, workspace, context, node),
         })
         .collect();
-    let listing = ResourceListing {
-        roots: workspace.resources(db),
-        count: workspace.roots(db).len(),
-    };
-    let current = file_location(db, workspace, context.file);
-    let current = current.map(|location| CurrentModule {
-        root: location.root,
-        directory: location.directory(),
-    });
     references
         .into_iter()
         .filter(|reference| !reference.path.is_empty())
         .filter_map(|reference| {
-            let found = resolve_file_path(&listing, current, &reference.path).ok()?;
-            Some((reference.range, found.root, found.canonical))
+            let (root, canonical) = resolve_path(db, workspace, context.file, &reference.path)?;
+            Some((reference.range, root, canonical))
         })
         .collect()
 }

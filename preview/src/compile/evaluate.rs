@@ -682,17 +682,9 @@ impl<'a> Evaluator<'a> {
         arguments: Arguments,
     ) -> Result<(), Failure> {
         let parameters = &callee.item.body.roots.parameters;
-        let mut given: Vec<Option<Option<Value>>> = vec![None; parameters.len()];
-        for (position, (name, value)) in arguments.into_iter().enumerate() {
-            let index = match name {
-                Some(name) => parameters.iter().position(|p| p.name == name),
-                None => (position < parameters.len()).then_some(position),
-            };
-            let Some(index) = index else {
-                return Err(self.fail_at(frame, id, "an argument matches no parameter"));
-            };
-            given[index] = Some(value);
-        }
+        let names: Vec<&str> = parameters.iter().map(|p| p.name.as_str()).collect();
+        let mut given = match_arguments(&names, arguments)
+            .ok_or_else(|| self.fail_at(frame, id, "an argument matches no parameter"))?;
         for (index, parameter) in parameters.iter().enumerate() {
             let key = (parameter.name_range.start, parameter.name_range.end);
             let ty = callee
@@ -1794,17 +1786,11 @@ impl<'a> Evaluator<'a> {
         arguments: Vec<(Option<String>, Value)>,
     ) -> Evaluated {
         use crate::material::{Gamma, TextureFile};
-        let argument = |name: &str, position: usize| {
-            arguments
-                .iter()
-                .enumerate()
-                .find(|(index, (given, _))| match given {
-                    Some(given) => given == name,
-                    None => *index == position,
-                })
-                .map(|(_, (_, value))| value.clone())
-        };
-        let path = match argument("name", 0) {
+        // `texture_2d(string name, gamma_mode gamma)` (20.3).
+        let [name, gamma] = match_arguments(&["name", "gamma"], arguments)
+            .and_then(|given| <[Option<Value>; 2]>::try_from(given).ok())
+            .ok_or_else(|| self.fail(frame, range.clone(), "an argument matches no parameter"))?;
+        let path = match name {
             Some(Value::String(path)) if !path.is_empty() => path,
             _ => return Ok(Value::Texture(None)),
         };
@@ -1816,7 +1802,7 @@ impl<'a> Evaluator<'a> {
             ));
             return Ok(Value::Texture(None));
         }
-        let gamma = match argument("gamma", 1) {
+        let gamma = match gamma {
             Some(Value::Enum { value: 1, .. }) => Gamma::Linear,
             Some(Value::Enum { value: 2, .. }) => Gamma::Srgb,
             _ => Gamma::Default,
@@ -1920,17 +1906,10 @@ impl<'a> Evaluator<'a> {
             .ok_or_else(|| self.fail(frame, range.clone(), "the struct is not known"))?;
         let fields = declaration.item.body.roots.fields.clone();
         let field_types = self.program.struct_fields(item);
-        let mut given: Vec<Option<Value>> = vec![None; fields.len()];
-        for (position, (name, value)) in arguments.into_iter().enumerate() {
-            let index = match name {
-                Some(name) => fields.iter().position(|f| f.name == name),
-                None => (position < fields.len()).then_some(position),
-            };
-            let Some(index) = index else {
-                return Err(self.fail(frame, range, "an argument matches no field"));
-            };
-            given[index] = Some(value);
-        }
+        let names: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
+        let Some(mut given) = match_arguments(&names, arguments) else {
+            return Err(self.fail(frame, range, "an argument matches no field"));
+        };
         let mut values = Vec::new();
         for (index, field) in fields.iter().enumerate() {
             let ty = field_types
@@ -2020,6 +1999,24 @@ fn share(value: Value) -> Value {
         Value::Array(values) => Value::Array(values.into_iter().map(share).collect()),
         other => other,
     }
+}
+
+/// Arguments in the order of `names` (a declaration's parameters or a
+/// struct's fields), matched by position, then by name (12.5); `None`
+/// where one matches no name.
+fn match_arguments<T>(
+    names: &[&str],
+    arguments: impl IntoIterator<Item = (Option<String>, T)>,
+) -> Option<Vec<Option<T>>> {
+    let mut given: Vec<Option<T>> = names.iter().map(|_| None).collect();
+    for (position, (name, value)) in arguments.into_iter().enumerate() {
+        let index = match name {
+            Some(name) => names.iter().position(|known| *known == name),
+            None => (position < names.len()).then_some(position),
+        }?;
+        given[index] = Some(value);
+    }
+    Some(given)
 }
 
 /// The size identifier of a size-deferred array type (`T[<n>]`).

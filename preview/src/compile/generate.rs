@@ -205,12 +205,7 @@ impl<'a> Evaluator<'a> {
             .as_ref()
             .map(|emitter| emitter.result.clone())
             .unwrap_or(Type::Unknown);
-        let value = self
-            .convert_value(&result, value)
-            .map_err(|message| self.fail_at(frame, at, message))?;
-        let operand = self
-            .operand(&value, &result)
-            .map_err(|message| self.fail_at(frame, at, message))?;
+        let operand = self.operand_at(frame, at, value, &result)?;
         push(frame, Statement::Return(operand));
         Ok(())
     }
@@ -505,12 +500,7 @@ impl<'a> Evaluator<'a> {
     ) -> Result<Value, String> {
         let wgsl = self.wgsl_type(ty, Some(&value))?;
         let operand = self.operand(&value, ty)?;
-        let emitter = frame
-            .emit
-            .as_mut()
-            .ok_or("a variable outside generated code")?;
-        let name = format!("l{}", emitter.next_name);
-        emitter.next_name += 1;
+        let name = new_name(frame).ok_or("a variable outside generated code")?;
         push(
             frame,
             Statement::Var {
@@ -531,11 +521,9 @@ impl<'a> Evaluator<'a> {
         value: Value,
     ) -> Result<Value, String> {
         let operand = self.operand(&value, ty)?;
-        let Some(emitter) = frame.emit.as_mut() else {
+        let Some(name) = new_name(frame) else {
             return Ok(value);
         };
-        let name = format!("l{}", emitter.next_name);
-        emitter.next_name += 1;
         push(
             frame,
             Statement::Let {
@@ -561,12 +549,7 @@ impl<'a> Evaluator<'a> {
             .type_of(target)
             .cloned()
             .unwrap_or(Type::Unknown);
-        let value = self
-            .convert_value(&ty, value)
-            .map_err(|message| self.fail_at(frame, target, message))?;
-        let operand = self
-            .operand(&value, &ty)
-            .map_err(|message| self.fail_at(frame, target, message))?;
+        let operand = self.operand_at(frame, target, value, &ty)?;
         push(
             frame,
             Statement::Assign {
@@ -575,6 +558,22 @@ impl<'a> Evaluator<'a> {
             },
         );
         Ok(())
+    }
+
+    /// `value` converted to `ty` (6.2) as generated code, a failure
+    /// placed at `at`.
+    fn operand_at(
+        &mut self,
+        frame: &Frame<'_>,
+        at: ExprId,
+        value: Value,
+        ty: &Type,
+    ) -> Result<Operand, Failure> {
+        let value = self
+            .convert_value(ty, value)
+            .map_err(|message| self.fail_at(frame, at, message))?;
+        self.operand(&value, ty)
+            .map_err(|message| self.fail_at(frame, at, message))
     }
 
     /// The variable, field or element an assignment's target names.
@@ -866,6 +865,15 @@ impl<'a> Evaluator<'a> {
             _ => Err(self.fail_at(frame, id, "a case label must be a constant (12.9)")),
         }
     }
+}
+
+/// A name for a new variable of the body being emitted; `None` outside
+/// one.
+fn new_name(frame: &mut Frame<'_>) -> Option<String> {
+    let emitter = frame.emit.as_mut()?;
+    let name = format!("l{}", emitter.next_name);
+    emitter.next_name += 1;
+    Some(name)
 }
 
 fn push(frame: &mut Frame<'_>, statement: Statement) {
