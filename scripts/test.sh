@@ -76,3 +76,18 @@ fi
 
 echo "== cargo test"
 cargo test --workspace --locked
+
+echo "== editors: Neovim 0.11 end to end (tests/editors/neovim.sh)"
+bash tests/editors/neovim.sh
+
+echo "== editors: the Helix set-up parses and its queries resolve"
+python3 - <<'PYTHON'
+import pathlib, tomllib
+config = tomllib.loads(pathlib.Path("editors/helix/languages.toml").read_text())
+language = next(l for l in config["language"] if l["name"] == "mdl")
+assert language["language-servers"] == ["mdl-lsp"], language
+assert config["language-server"]["mdl-lsp"]["command"] == "mdl-lsp"
+assert any(g["name"] == language["grammar"] for g in config["grammar"])
+queries = pathlib.Path("editors/helix/runtime/queries/mdl")
+assert (queries / "highlights.scm").is_file(), queries
+PYTHON

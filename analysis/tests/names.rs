@@ -327,3 +327,39 @@ fn enum_values_imported_with_their_types_clash_like_other_names_section_15_1() {
     let codes: Vec<&str> = host.diagnostics(m).iter().map(|d| d.code).collect();
     assert_eq!(codes, ["conflicting-unqualified-import"]);
 }
+
+/// Section 15.1: the names listed by `using ::m import name;` and
+/// `import ::m::name;` name the declaration they bring in, so references
+/// and rename include them, and work from them.
+#[test]
+fn references_and_rename_include_imported_names_section_15_1() {
+    let mut host = AnalysisHost::new();
+    let library = "mdl 1.4;\nexport color tint(color c) { return c; }\n";
+    let user = "mdl 1.4;\nusing ::lib import tint;\nimport ::lib::tint;\nexport color f(color c) { return tint(c) + lib::tint(c); }\n";
+    let library_id = host.add_file(library.to_string());
+    let user_id = host.add_file(user.to_string());
+    let listing = BTreeMap::from([
+        ("/lib.mdl".to_string(), library_id),
+        ("/user.mdl".to_string(), user_id),
+    ]);
+    host.set_search_roots(vec![("/root".to_string(), listing)]);
+    let in_user: Vec<usize> = user.match_indices("tint").map(|(at, _)| at).collect();
+    // (in the library, offset) pairs, sorted.
+    let mut sorted: Vec<_> = std::iter::once((true, library.find("tint").unwrap()))
+        .chain(in_user.iter().map(|&at| (false, at)))
+        .collect();
+    sorted.sort();
+    let starts = |found: Vec<(mdl_analysis::FileId, std::ops::Range<usize>)>| {
+        let mut starts: Vec<_> = found
+            .into_iter()
+            .map(|(file, range)| (file == library_id, range.start))
+            .collect();
+        starts.sort();
+        starts
+    };
+    // From the call, and from the name in the using declaration.
+    assert_eq!(starts(host.references(user_id, in_user[2])), sorted);
+    assert_eq!(starts(host.references(user_id, in_user[0] + 1)), sorted);
+    let edits = host.rename(user_id, in_user[0], "shade").unwrap();
+    assert_eq!(starts(edits), sorted);
+}

@@ -511,6 +511,13 @@ fn both_client_profiles_get_their_position_encoding_and_answers() {
             result["capabilities"]["positionEncoding"], encoding,
             "{profile}"
         );
+        // Both clients pull diagnostics from servers that offer it, and
+        // keep them apart from the pushed ones: offered, each would show
+        // twice.
+        assert!(
+            result["capabilities"].get("diagnosticProvider").is_none(),
+            "{profile}: {result}"
+        );
         assert_eq!(
             codes(&client.open(&main, text)),
             Vec::<String>::new(),

@@ -7,6 +7,7 @@ use crate::db::Db;
 use crate::hir::resolve::{Definition, file_names};
 use crate::hir::{ItemKind, item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
+use crate::modules::{ImportedNames, ModuleRef, module_exports, module_imports};
 
 /// What references share: a local of one file, or module-level items (all
 /// overloads of a function or annotation, which are one name).
@@ -77,6 +78,9 @@ pub fn target_at(
             local.name.clone(),
         ));
     }
+    if let Some(found) = imported_name_at(db, workspace, file, offset) {
+        return Some(found);
+    }
     let items = module_items(db, file);
     let index =
         (0..items.items.len()).find(|&index| contains(&item_name_range(db, file, index)))?;
@@ -84,6 +88,37 @@ pub fn target_at(
         items_target(db, file, index),
         items.items[index].name.clone(),
     ))
+}
+
+/// The declaration a name of an import declaration at `offset` brings in
+/// (`using ::m import name;`, `import ::m::name;`).
+fn imported_name_at(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    offset: usize,
+) -> Option<(Target, String)> {
+    module_imports(db, workspace, file)
+        .iter()
+        .find_map(|import| {
+            let Ok(ModuleRef::File(target)) = import.target else {
+                return None;
+            };
+            let ImportedNames::Names(names) = &import.names else {
+                return None;
+            };
+            let (name, _) = names
+                .iter()
+                .find(|(_, range)| range.start <= offset && offset <= range.end)?;
+            let exported = module_exports(db, workspace, target)
+                .names
+                .get(name)?
+                .first()?;
+            Some((
+                items_target(db, exported.origin, exported.item),
+                name.clone(),
+            ))
+        })
 }
 
 /// An item, with the other overloads of its name if it has some.
@@ -141,12 +176,52 @@ pub fn references(
                         found.push((other, simple_part(&reference.name, &reference.range)));
                     }
                 }
+                found.extend(
+                    imported_names(db, workspace, other, *file, indices)
+                        .map(|range| (other, range)),
+                );
             }
         }
     }
     found.sort_by_key(|(file, range)| (format!("{file:?}"), range.start));
     found.dedup();
     found
+}
+
+/// The names of `file`'s imports (`import ::m::name;`, `using ::m import
+/// name;`, section 15.1) that bring in one of the items `indices` of
+/// `declared`, directly or through a module that re-exports them.
+fn imported_names<'a>(
+    db: &'a dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    declared: SourceFile,
+    indices: &'a [usize],
+) -> impl Iterator<Item = Range<usize>> + 'a {
+    module_imports(db, workspace, file)
+        .iter()
+        .filter_map(move |import| {
+            let Ok(ModuleRef::File(target)) = import.target else {
+                return None;
+            };
+            let ImportedNames::Names(names) = &import.names else {
+                return None;
+            };
+            let exports = module_exports(db, workspace, target);
+            Some(
+                names
+                    .iter()
+                    .filter(move |(name, _)| {
+                        exports.names.get(name).is_some_and(|declarations| {
+                            declarations.iter().any(|exported| {
+                                exported.origin == declared && indices.contains(&exported.item)
+                            })
+                        })
+                    })
+                    .map(|(_, range)| range.clone()),
+            )
+        })
+        .flatten()
 }
 
 /// The range of the last segment of a possibly qualified name.

@@ -406,14 +406,11 @@ impl LanguageServer for Backend {
                     resolve_provider: Some(false),
                     work_done_progress_options: Default::default(),
                 }),
-                diagnostic_provider: Some(DiagnosticServerCapabilities::Options(
-                    DiagnosticOptions {
-                        identifier: Some("mdl".to_string()),
-                        inter_file_dependencies: true,
-                        workspace_diagnostics: true,
-                        work_done_progress_options: Default::default(),
-                    },
-                )),
+                // Not advertised, though `textDocument/diagnostic` and
+                // `workspace/diagnostic` are answered: clients that pull
+                // (VS Code's language client, Neovim 0.11) keep pushed and
+                // pulled diagnostics apart and would show each one twice.
+                diagnostic_provider: None,
                 workspace: Some(WorkspaceServerCapabilities {
                     workspace_folders: Some(WorkspaceFoldersServerCapabilities {
                         supported: Some(true),

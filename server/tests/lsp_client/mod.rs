@@ -280,9 +280,10 @@ pub fn vscode_capabilities() -> Value {
     })
 }
 
-/// The client capabilities Neovim (0.10) sends, in the parts the server
+/// The client capabilities Neovim (0.11) sends, in the parts the server
 /// reads: UTF-8 offered first, pulled configuration, watchers without
-/// relative patterns, progress, no snippets by default.
+/// relative patterns, progress, no snippets by default, pulled diagnostics
+/// without `workspace/diagnostic/refresh`.
 pub fn neovim_capabilities() -> Value {
     json!({
         "general": {"positionEncodings": ["utf-8", "utf-16", "utf-32"]},
@@ -298,7 +299,8 @@ pub fn neovim_capabilities() -> Value {
             "hover": {"contentFormat": ["markdown", "plaintext"]},
             "publishDiagnostics": {"relatedInformation": true, "tagSupport": {"valueSet": [1, 2]}},
             "semanticTokens": {"requests": {"range": false, "full": {"delta": true}},
-                "tokenTypes": [], "tokenModifiers": [], "formats": ["relative"]}
+                "tokenTypes": [], "tokenModifiers": [], "formats": ["relative"]},
+            "diagnostic": {"dynamicRegistration": false, "tagSupport": {"valueSet": [1, 2]}}
         },
         "window": {"workDoneProgress": true, "showMessage": {}}
     })
