@@ -77,6 +77,9 @@ fi
 echo "== cargo test"
 cargo test --workspace --locked
 
+echo "== editors: the VS Code extension type-checks, passes its tests and packages (scripts/package-vscode.sh)"
+bash scripts/package-vscode.sh
+
 echo "== editors: Neovim 0.11 end to end (tests/editors/neovim.sh)"
 bash tests/editors/neovim.sh
 

@@ -336,6 +336,11 @@ impl AnalysisHost {
         &file.syntax(&self.db).tree
     }
 
+    /// The file's syntax tree as text ([`crate::syntax::render_tree`]).
+    pub fn syntax_tree_text(&self, file: FileId) -> String {
+        crate::syntax::render_tree(self.syntax_tree(file), self.file_text(file))
+    }
+
     /// The edits that format the file (`docs/formatting.md`), or only
     /// those that touch `range`: byte ranges of its text with their
     /// replacements, sorted and non-overlapping. A file with syntax errors

@@ -38,7 +38,7 @@ pub fn run(files: &[PathBuf], print_tree: bool) -> ExitCode {
         };
         let tree = syntax::parse(&text);
         if print_tree {
-            let _ = writeln!(out, "{}", render_tree(&tree, &text));
+            let _ = writeln!(out, "{}", syntax::render_tree(&tree, &text));
         }
         let diagnostics = syntax::syntax_diagnostics(&tree, &text);
         let file_id = sources.add(path.display().to_string(), text);
@@ -88,61 +88,4 @@ fn to_report(file_id: usize, diagnostic: Diagnostic) -> Report<usize> {
         .with_code(diagnostic.code)
         .with_message(diagnostic.message)
         .with_labels(vec![Label::primary(file_id, diagnostic.range)])
-}
-
-/// The tree as an indented S-expression with field names and 1-based
-/// line:column positions, one node a line.
-fn render_tree(tree: &tree_sitter::Tree, text: &str) -> String {
-    let mut rendered = String::new();
-    let mut cursor = tree.walk();
-    let mut depth = 0usize;
-    'nodes: loop {
-        let node = cursor.node();
-        if node.is_named() || node.is_missing() {
-            let start = node.start_position();
-            let end = node.end_position();
-            rendered.push_str(&"  ".repeat(depth));
-            if let Some(field) = cursor.field_name() {
-                rendered.push_str(field);
-                rendered.push_str(": ");
-            }
-            let kind = if node.is_missing() {
-                format!("MISSING {}", node.kind())
-            } else {
-                node.kind().to_string()
-            };
-            rendered.push_str(&format!(
-                "({kind} {}:{}-{}:{}",
-                start.row + 1,
-                start.column + 1,
-                end.row + 1,
-                end.column + 1
-            ));
-            if node.named_child_count() == 0 && !node.is_missing() {
-                let snippet = &text[node.byte_range()];
-                if snippet.len() <= 40 && !snippet.contains('\n') {
-                    rendered.push_str(&format!(" {snippet:?}"));
-                }
-            }
-            rendered.push_str(")\n");
-        }
-        if cursor.goto_first_child() {
-            if node.is_named() {
-                depth += 1;
-            }
-            continue;
-        }
-        loop {
-            if cursor.goto_next_sibling() {
-                continue 'nodes;
-            }
-            if !cursor.goto_parent() {
-                break 'nodes;
-            }
-            if cursor.node().is_named() {
-                depth -= 1;
-            }
-        }
-    }
-    rendered
 }

@@ -719,7 +719,7 @@ fn a_configuration_change_sets_the_search_paths() {
 }
 
 #[test]
-fn a_preview_lens_on_each_material_explains_that_the_preview_is_absent() {
+fn a_preview_lens_on_each_material_runs_the_preview_command() {
     let root = workspace("lens");
     let main = root.join("lens.mdl");
     let text = "mdl 1.4;\nexport material plain() = material();\nfloat f() { return 1.0; }\nexport material variant(*) = plain();\n";
@@ -739,12 +739,32 @@ fn a_preview_lens_on_each_material_explains_that_the_preview_is_absent() {
     let lenses = lenses.as_array().unwrap();
     assert_eq!(lenses.len(), 2, "{lenses:?}");
     assert_eq!(lenses[0]["command"]["title"], "Preview material");
+    // The window itself is opened in tests/editors (a real mdl-preview
+    // under Xvfb); here, a preview binary that is not there is a clear
+    // answer and message, never a hang or a crash.
+    assert_eq!(
+        lenses[0]["command"]["arguments"],
+        json!([main_uri, "plain"])
+    );
+    client.notify(
+        "workspace/didChangeConfiguration",
+        json!({"settings": {"mdl": {"preview": {"path": "/nowhere/mdl-preview"}}}}),
+    );
     let answer = client.request(
         "workspace/executeCommand",
         json!({"command": "mdl.previewMaterial", "arguments": lenses[0]["command"]["arguments"]}),
     );
-    assert_eq!(answer["shown"], false);
-    assert!(answer["message"].as_str().unwrap().contains("plain"));
+    assert_eq!(answer["shown"], false, "{answer}");
+    let message = answer["message"].as_str().unwrap();
+    assert!(
+        message.contains("mdl.preview.path") && message.contains("/nowhere/mdl-preview"),
+        "{message}"
+    );
+    let elsewhere = client.request(
+        "workspace/executeCommand",
+        json!({"command": "mdl.previewMaterial", "arguments": ["file:///nowhere/absent.mdl", "plain"]}),
+    );
+    assert_eq!(elsewhere["shown"], false, "{elsewhere}");
     client.stop();
 }
 
@@ -933,5 +953,31 @@ fn completion_sorts_the_expected_type_first() {
     // The string parameter, the constructor `string`, then the rest.
     assert_eq!(labels[..2], ["s", "string"], "{items:?}");
     assert!(labels.iter().position(|l| *l == "n").unwrap() > 1);
+    client.stop();
+}
+
+#[test]
+fn the_syntax_tree_request_answers_the_open_text() {
+    let root = workspace("syntax-tree");
+    let main = root.join("tree.mdl");
+    let text = "mdl 1.4;\nexport float f() { return 1.0; }\n";
+    std::fs::write(&main, "mdl 1.4;\n").unwrap();
+    let mut client = Client::start();
+    initialize(&mut client, &root);
+    // The unsaved text is the one answered, not the file on disk.
+    client.open(&main, text);
+    let answer = client.request(
+        "mdl/syntaxTree",
+        json!({"textDocument": {"uri": uri(&main)}}),
+    );
+    let tree = answer["tree"].as_str().unwrap();
+    assert!(tree.starts_with("(source_file 1:1-3:1)"), "{tree}");
+    assert!(tree.contains("(function_declaration 2:1-2:33)"), "{tree}");
+    assert!(tree.contains("(float_literal 2:27-2:30 \"1.0\")"), "{tree}");
+    let unknown = client.request(
+        "mdl/syntaxTree",
+        json!({"textDocument": {"uri": uri(&root.join("absent.mdl"))}}),
+    );
+    assert!(unknown.is_null(), "{unknown}");
     client.stop();
 }

@@ -111,6 +111,19 @@ fn malformed_messages_are_answered_and_the_server_reads_on() {
     assert_eq!(status.code(), Some(0), "exit after shutdown");
 }
 
+/// A client that goes away (its editor killed, or quit before `exit`)
+/// ends the server, even while a handler waits on that client: here the
+/// `workspace/configuration` request sent after `initialized`.
+#[test]
+fn the_end_of_input_ends_the_server_while_it_waits_on_the_client() {
+    let client = started();
+    let status = client.close_and_wait_at_most(std::time::Duration::from_secs(20));
+    assert!(
+        status.is_some(),
+        "the server did not end after its input did"
+    );
+}
+
 #[test]
 fn exit_without_shutdown_ends_with_status_1() {
     let mut client = started();

@@ -2,7 +2,8 @@
 # End-to-end test of the Neovim set-up: Neovim 0.11 (scripts/install-neovim.sh)
 # with tests/editors/neovim/init.lua alone (the shipped editors/neovim folder
 # on the runtimepath and `vim.lsp.enable('mdl_lsp')`), the debug mdl-lsp on
-# PATH, in a copy of tests/editors/workspace. With ../shared/corpus present,
+# PATH (and the debug mdl-preview beside it, for the preview window, under
+# Xvfb), in a copy of tests/editors/workspace. With ../shared/corpus present,
 # it also opens a module that imports ::base from the 2019 corpus.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -10,7 +11,14 @@ root=$(pwd)
 export PATH="$HOME/.cargo/bin:$PATH"
 
 nvim=$(bash scripts/install-neovim.sh)
-cargo build --quiet --locked -p mdl-lsp --bin mdl-lsp
+cargo build --quiet --locked -p mdl-lsp --bin mdl-lsp -p mdl-preview --bin mdl-preview
+# The preview window runs under a virtual display, on lavapipe where there
+# is no GPU (as in scripts/test.sh).
+if [ -z "${VK_ICD_FILENAMES:-}" ]; then
+    lavapipe=$(bash scripts/install-lavapipe.sh)
+    export VK_ICD_FILENAMES="$lavapipe/lvp_icd.json"
+    export LD_LIBRARY_PATH="$lavapipe/usr/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+fi
 
 work=$(mktemp -d)
 trap '[ -f "$work/xdg-state/nvim/lsp.log" ] && tail -c 4000 "$work/xdg-state/nvim/lsp.log" > /tmp/neovim-e2e-lsp.log; rm -rf "$work"' EXIT
@@ -33,5 +41,14 @@ env PATH="$root/target/debug:$PATH" \
     XDG_RUNTIME_DIR="$work/xdg-runtime" \
     MDL_SYSTEM_PATH="$base_root" MDL_USER_PATH="" MDL_TEST_BASE_ROOT="$base_root" \
     MDL_EDITOR_EXPECTED="$root/tests/editors/expected" \
-    timeout 120 "$nvim" --headless -u "$root/tests/editors/neovim/init.lua" \
+    timeout 180 xvfb-run --auto-servernum "$nvim" --headless -u "$root/tests/editors/neovim/init.lua" \
         -c "luafile $root/tests/editors/neovim/e2e.lua"
+
+# The server closes its preview window when it exits.
+cd "$root"
+if pgrep -f "mdl-preview window --mdl $work" >/dev/null; then
+    echo "not ok - the preview window outlived the language server" >&2
+    pkill -f "mdl-preview window --mdl $work" || true
+    exit 1
+fi
+echo "ok - the preview window closed with the language server"

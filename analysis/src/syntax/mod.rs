@@ -3,12 +3,14 @@
 
 mod comments;
 mod errors;
+mod render;
 pub mod units;
 mod version;
 mod walk;
 
 pub use comments::nested_comments;
 pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
+pub use render::render_tree;
 pub use version::{MdlVersion, declared_version};
 pub use walk::{children_with_fields, preorder, preorder_from, preorder_with_ancestors};
 

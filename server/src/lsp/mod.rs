@@ -11,6 +11,7 @@
 mod cancellation;
 mod pending_changes;
 mod positions;
+mod preview_window;
 mod state;
 mod trace;
 mod transport;
@@ -48,8 +49,10 @@ pub fn serve() -> std::process::ExitCode {
             trace: backend_level,
             progress_tokens: AtomicU32::new(0),
             watcher_registrations: AtomicU32::new(0),
+            preview: preview_window::PreviewWindow::default(),
         })
         .custom_method("$/setTrace", Backend::set_trace)
+        .custom_method(SYNTAX_TREE_REQUEST, Backend::syntax_tree)
         .finish();
         let client = service.inner().client.clone();
         let service = Traced {
@@ -61,6 +64,21 @@ pub fn serve() -> std::process::ExitCode {
         };
         transport::serve(service, socket).await
     })
+}
+
+/// The editors' syntax tree view asks for a document's tree as text
+/// (`docs/server.md`, "Requests of this server").
+pub const SYNTAX_TREE_REQUEST: &str = "mdl/syntaxTree";
+
+#[derive(Debug, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct SyntaxTreeParams {
+    text_document: TextDocumentIdentifier,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct SyntaxTreeAnswer {
+    tree: String,
 }
 
 /// The command of the "Preview material" code lens: arguments are the
@@ -80,6 +98,7 @@ struct Backend {
     /// How many times the watchers were registered (each new registration
     /// replaces the one before).
     watcher_registrations: AtomicU32,
+    preview: preview_window::PreviewWindow,
 }
 
 impl Backend {
@@ -309,8 +328,52 @@ impl Backend {
         }
     }
 
+    /// Opens the preview window of `material` in the document `uri`.
+    fn open_preview(
+        &self,
+        uri: &str,
+        material: &str,
+    ) -> std::result::Result<preview_window::Opened, String> {
+        let uri: Uri = uri
+            .parse()
+            .map_err(|_| format!("`{uri}` is no URI of a document"))?;
+        let (module, search_paths, configured) = self
+            .answer(|state| {
+                (
+                    state.document_path(&uri),
+                    state.roots(),
+                    state.preview_binary(),
+                )
+            })
+            .map_err(|_| "the server failed to look up the document".to_string())?;
+        let module = module.ok_or_else(|| {
+            format!(
+                "the preview shows materials of MDL files, and {} is none the server knows",
+                uri.as_str()
+            )
+        })?;
+        let binary = preview_window::find_binary(configured.as_deref())?;
+        self.preview.open(
+            preview_window::PreviewRequest {
+                binary,
+                module,
+                material: material.to_string(),
+                search_paths,
+            },
+            self.client.clone(),
+        )
+    }
+
     async fn set_trace(&self, params: SetTraceParams) {
         self.trace.set(params.value);
+    }
+
+    async fn syntax_tree(&self, params: SyntaxTreeParams) -> Result<Option<SyntaxTreeAnswer>> {
+        self.answer(|state| {
+            state
+                .syntax_tree_text(&params.text_document.uri)
+                .map(|tree| SyntaxTreeAnswer { tree })
+        })
     }
 }
 
@@ -734,19 +797,38 @@ impl LanguageServer for Backend {
                 params.command
             )));
         }
-        let material = params
-            .arguments
-            .get(1)
-            .and_then(|name| name.as_str())
-            .unwrap_or("the material")
-            .to_string();
-        let message = format!(
-            "The material preview is not part of mdl-lsp yet, so `{material}` cannot be shown; it comes with the preview renderer."
-        );
-        self.client.show_message(MessageType::INFO, &message).await;
-        Ok(Some(
-            serde_json::json!({ "shown": false, "message": message }),
-        ))
+        let (Some(document), Some(material)) = (
+            params.arguments.first().and_then(|uri| uri.as_str()),
+            params.arguments.get(1).and_then(|name| name.as_str()),
+        ) else {
+            return Err(tower_lsp_server::jsonrpc::Error::invalid_params(
+                "mdl.previewMaterial takes the document's URI and the material's name",
+            ));
+        };
+        let material = material.to_string();
+        let outcome = self.open_preview(document, &material);
+        let answer = match outcome {
+            Ok(opened) => {
+                let message = match opened {
+                    preview_window::Opened::AlreadyOpen { .. } => {
+                        format!("the preview of `{material}` is open already")
+                    }
+                    _ => format!("opened the preview of `{material}`"),
+                };
+                self.client
+                    .log_message(
+                        MessageType::INFO,
+                        format!("{message} (pid {})", opened.pid()),
+                    )
+                    .await;
+                serde_json::json!({ "shown": true, "pid": opened.pid(), "message": message })
+            }
+            Err(message) => {
+                self.client.show_message(MessageType::ERROR, &message).await;
+                serde_json::json!({ "shown": false, "message": message })
+            }
+        };
+        Ok(Some(answer))
     }
 
     async fn document_color(&self, params: DocumentColorParams) -> Result<Vec<ColorInformation>> {

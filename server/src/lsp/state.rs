@@ -53,6 +53,8 @@ pub struct State {
     semantic_results_made: u64,
     /// The client takes completion snippets (`snippetSupport`).
     completion_snippets: bool,
+    /// The `mdl.preview.path` setting: the `mdl-preview` binary.
+    preview_binary: Option<PathBuf>,
     /// Whole texts that changes set and the analysis does not have yet:
     /// in a burst of changes that each send the whole document, only the
     /// last is parsed (`apply_pending_texts` hands them over).
@@ -82,6 +84,7 @@ impl Default for State {
             semantic_results: HashMap::new(),
             semantic_results_made: 0,
             completion_snippets: false,
+            preview_binary: None,
             pending_texts: HashMap::new(),
         }
     }
@@ -138,6 +141,13 @@ impl State {
     /// `searchPaths` of a settings object (`initializationOptions`, or the
     /// `mdl` section of the configuration). Returns whether it had them.
     fn take_settings(&mut self, settings: &serde_json::Value) -> bool {
+        if let Some(preview) = settings.get("preview") {
+            self.preview_binary = preview
+                .get("path")
+                .and_then(|path| path.as_str())
+                .filter(|path| !path.trim().is_empty())
+                .map(PathBuf::from);
+        }
         let Some(paths) = settings
             .get("searchPaths")
             .and_then(|paths| paths.as_array())
@@ -1165,6 +1175,23 @@ impl State {
                 })
             })
             .collect()
+    }
+
+    /// The `mdl.preview.path` setting.
+    pub fn preview_binary(&self) -> Option<PathBuf> {
+        self.preview_binary.clone()
+    }
+
+    /// The file-system path of a document the server knows.
+    pub fn document_path(&self, uri: &Uri) -> Option<PathBuf> {
+        self.file_of(uri)?;
+        Self::path_of(uri)
+    }
+
+    /// `mdl/syntaxTree`: the document's syntax tree as text.
+    pub fn syntax_tree_text(&self, uri: &Uri) -> Option<String> {
+        self.file_of(uri)
+            .map(|file| self.host.syntax_tree_text(file))
     }
 
     /// `color(r, g, b)` and `color(v)` with number literals: a swatch and a

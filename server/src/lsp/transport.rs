@@ -325,8 +325,13 @@ where
     let shutdown = Arc::new(AtomicBool::new(false));
     let exited = Arc::new(AtomicBool::new(false));
     let (sender, receiver) = tokio::sync::mpsc::unbounded_channel();
-    let exit_read = Arc::new(tokio::sync::Notify::new());
-    read_input_on_a_thread(sender, shutdown.clone(), exited.clone(), exit_read.clone());
+    let input_ended = Arc::new(tokio::sync::Notify::new());
+    read_input_on_a_thread(
+        sender,
+        shutdown.clone(),
+        exited.clone(),
+        input_ended.clone(),
+    );
     let forwarder = tokio::spawn(forward(receiver, to_server, stdout.clone()));
     let writer = tokio::spawn(copy_output(from_server, stdout.clone()));
     let serving = tower_lsp_server::Server::new(server_input, server_output, socket)
@@ -334,12 +339,12 @@ where
         .serve(service);
     // tower-lsp-server waits for its running handlers before it returns,
     // and one may wait on the client for ever (a configuration request it
-    // will not answer after `exit`): the process ends a moment after
-    // `exit` whatever runs.
+    // will not answer after `exit`, or once it is gone): the process ends
+    // a moment after `exit` or the end of input, whatever runs.
     tokio::select! {
         () = serving => {}
         () = async {
-            exit_read.notified().await;
+            input_ended.notified().await;
             tokio::time::sleep(EXIT_GRACE).await;
         } => {}
     }
@@ -375,12 +380,13 @@ enum Forward {
 /// (and counting document changes, `pending_changes`) goes on while the
 /// server's one thread analyses: a burst of edits is read, and
 /// coalesced, while the first of them is handled. Ends at the end of
-/// input or after `exit`, which closes the server's input.
+/// input or after `exit`, which closes the server's input, and then
+/// notifies `input_ended`.
 fn read_input_on_a_thread(
     sender: tokio::sync::mpsc::UnboundedSender<Forward>,
     shutdown: Arc<AtomicBool>,
     exited: Arc<AtomicBool>,
-    exit_read: Arc<tokio::sync::Notify>,
+    input_ended: Arc<tokio::sync::Notify>,
 ) {
     std::thread::spawn(move || {
         let Ok(runtime) = tokio::runtime::Builder::new_current_thread()
@@ -389,15 +395,10 @@ fn read_input_on_a_thread(
         else {
             return;
         };
-        runtime.block_on(read_input(
-            tokio::io::stdin(),
-            sender,
-            shutdown,
-            exited.clone(),
-        ));
-        if exited.load(Ordering::SeqCst) {
-            exit_read.notify_one();
-        }
+        runtime.block_on(read_input(tokio::io::stdin(), sender, shutdown, exited));
+        // After `exit`, or at the end of input (the client is gone and will
+        // answer nothing a handler waits for), the server ends shortly.
+        input_ended.notify_one();
         // A read of stdin still waiting must not hold the thread.
         runtime.shutdown_background();
     });

@@ -80,6 +80,25 @@ impl Client {
         self.child.wait().unwrap()
     }
 
+    /// Closes the server's input and waits at most `limit` for it to end;
+    /// its status, or `None` (and the server killed) when it did not end.
+    pub fn close_and_wait_at_most(
+        mut self,
+        limit: std::time::Duration,
+    ) -> Option<std::process::ExitStatus> {
+        drop(self.stdin);
+        let started = std::time::Instant::now();
+        while started.elapsed() < limit {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return Some(status);
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        None
+    }
+
     pub fn send(&mut self, message: &Value) {
         let body = message.to_string();
         write!(self.stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).unwrap();

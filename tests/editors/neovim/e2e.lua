@@ -244,6 +244,27 @@ local function main()
     'formatting gave:\n' .. text(messy_buf) .. '\nexpected:\n' .. table.concat(expected, '\n'))
   step('formatting')
 
+  -- The "Preview material" code lens opens the preview window (a real
+  -- mdl-preview under Xvfb), which reads the saved module.
+  vim.cmd('silent wall')
+  vim.cmd.buffer(main_buf)
+  local main_path = vim.api.nvim_buf_get_name(main_buf)
+  local function preview_running()
+    return vim.system({ 'pgrep', '-f', 'mdl-preview window --mdl ' .. main_path }):wait().code == 0
+  end
+  cursor_on('export material plastic')
+  vim.lsp.codelens.refresh({ bufnr = main_buf })
+  wait_for('the Preview material code lens', function()
+    return #vim.lsp.codelens.get(main_buf) > 0
+  end)
+  vim.lsp.codelens.run()
+  wait_for('the preview window to start', preview_running)
+  -- A preview that cannot compile the material or open its window exits
+  -- at once; this one stays.
+  vim.wait(3000)
+  check(preview_running(), 'the preview window exited: see the LSP log')
+  step('the Preview material code lens opens the preview window')
+
   -- With a folder that holds the SDK's base.mdl, a module importing ::base
   -- checks clean and its definitions lead into base.mdl.
   local base_root = vim.env.MDL_TEST_BASE_ROOT
