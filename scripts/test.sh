@@ -78,7 +78,10 @@ echo "== cargo test"
 cargo test --workspace --locked
 
 echo "== editors: the VS Code extension type-checks, passes its tests and packages (scripts/package-vscode.sh)"
-bash scripts/package-vscode.sh
+vsix=$(bash scripts/package-vscode.sh)
+
+echo "== editors: VS Code end to end (tests/editors/vscode.sh, code-server with the .vsix)"
+MDL_VSIX="$vsix" bash tests/editors/vscode.sh
 
 echo "== editors: Neovim 0.11 end to end (tests/editors/neovim.sh)"
 bash tests/editors/neovim.sh

@@ -24,6 +24,10 @@ export async function previewMaterialAtCursor(session: Session): Promise<void> {
       editor.document.uri,
     )) ?? [];
   const material = materialAt(symbols, editor.selection.active);
+  session.log.info(
+    `preview at ${editor.document.uri.toString()}:${editor.selection.active.line + 1}: ` +
+      `${symbols.length} symbols, material ${material ?? "none"}`,
+  );
   if (!material) {
     void vscode.window.showInformationMessage(
       "There is no material at the cursor: put the cursor inside a material definition.",

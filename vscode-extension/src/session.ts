@@ -61,7 +61,8 @@ export class Session implements vscode.Disposable {
       return;
     }
     this.log.info(`starting ${found.path} (from ${found.source})`);
-    const executable = { command: found.path, args: ["--stdio"], options: { env } };
+    // The client adds `--stdio` itself (TransportKind.stdio).
+    const executable = { command: found.path, options: { env } };
     const serverOptions: ServerOptions = {
       run: { ...executable, transport: TransportKind.stdio },
       debug: { ...executable, transport: TransportKind.stdio },

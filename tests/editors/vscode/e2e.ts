@@ -1,0 +1,263 @@
+// End-to-end test of the VS Code extension: code-server (VS Code 1.139 in a
+// browser) with the built .vsix installed, driven through Chromium by
+// playwright-core as a user's keys and mouse would. Run by
+// tests/editors/vscode.sh, which starts code-server on MDL_E2E_URL with a
+// copy of tests/editors/workspace; run with Node 24 (type stripping).
+import { execFileSync } from "node:child_process";
+import * as fs from "node:fs";
+import * as path from "node:path";
+import { chromium, type Locator, type Page } from "playwright-core";
+
+const url = required("MDL_E2E_URL");
+const workspace = required("MDL_E2E_WORKSPACE");
+const artifacts = required("MDL_E2E_ARTIFACTS");
+const timeout = 60_000;
+
+function required(name: string): string {
+  const value = process.env[name];
+  if (!value) {
+    throw new Error(`${name} is not set: run tests/editors/vscode.sh`);
+  }
+  return value;
+}
+
+function step(name: string): void {
+  process.stdout.write(`ok - ${name}\n`);
+}
+
+/** The text of the active editor's visible lines. */
+async function editorText(page: Page): Promise<string> {
+  const lines = page.locator(".editor-group-container.active .monaco-editor .view-lines").first();
+  return (await lines.innerText()).replace(/\u00a0/g, " ");
+}
+
+async function waitForEditorText(page: Page, what: string, test: (text: string) => boolean): Promise<string> {
+  const started = Date.now();
+  let text = "";
+  while (Date.now() - started < timeout) {
+    text = await editorText(page);
+    if (test(text)) {
+      return text;
+    }
+    await page.waitForTimeout(200);
+  }
+  throw new Error(`timed out waiting for ${what}; the editor shows:\n${text}`);
+}
+
+/**
+ * Chooses the row of the quick input (the command palette, Quick Open)
+ * that shows `label`, once the list has caught up with the typed filter
+ * and focuses it, and waits for the quick input to close.
+ */
+async function choose(page: Page, label: string): Promise<void> {
+  const focused = page.locator(".quick-input-list .monaco-list-row.focused", { hasText: label }).first();
+  await focused.waitFor({ state: "visible", timeout });
+  await page.keyboard.press("Enter");
+  await page.locator(".quick-input-widget").waitFor({ state: "hidden", timeout });
+}
+
+/** Runs a command of the command palette by its title. */
+async function runCommand(page: Page, title: string): Promise<void> {
+  await page.keyboard.press("F1");
+  const input = page.locator(".quick-input-widget input");
+  await input.waitFor({ state: "visible", timeout });
+  await input.fill(`>${title}`);
+  await choose(page, title);
+}
+
+async function openFile(page: Page, name: string): Promise<void> {
+  await page.keyboard.press("Control+P");
+  const input = page.locator(".quick-input-widget input");
+  await input.waitFor({ state: "visible", timeout });
+  await input.fill(name);
+  await choose(page, name);
+  await page.locator(".tab.active", { hasText: name }).waitFor({ timeout });
+}
+
+async function goTo(page: Page, line: number, column: number): Promise<void> {
+  await page.keyboard.press("Control+G");
+  const input = page.locator(".quick-input-widget input");
+  await input.waitFor({ state: "visible", timeout });
+  await input.fill(`:${line}:${column}`);
+  await page.locator(".quick-input-list .monaco-list-row.focused", { hasText: `line ${line}` }).first()
+    .waitFor({ state: "visible", timeout });
+  await page.keyboard.press("Enter");
+  await page.locator(".statusbar-item", { hasText: `Ln ${line}, Col ${column}` }).waitFor({ timeout });
+}
+
+/** The colour of the first token spelled `text` on the visible lines. */
+async function colourOf(page: Page, text: string): Promise<string> {
+  const spelled = new RegExp(`^${text.replace(/[.*+?^${}()|[\]\\]/g, "\\$&")}$`);
+  const started = Date.now();
+  // The editor renders its lines again as decorations arrive (colour
+  // swatches, inlay hints), which detaches the span found before.
+  while (Date.now() - started < timeout) {
+    const token = page
+      .locator(".editor-group-container.active .view-lines span span")
+      .filter({ hasText: spelled })
+      .first();
+    const colour = await token
+      .evaluate((element) => (element.isConnected ? getComputedStyle(element).color : ""), undefined, { timeout: 1000 })
+      .catch(() => "");
+    if (colour) {
+      return colour;
+    }
+    await page.waitForTimeout(200);
+  }
+  throw new Error(`no token ${JSON.stringify(text)} on the visible lines`);
+}
+
+function previewRunning(module: string): boolean {
+  try {
+    execFileSync("pgrep", ["-f", `mdl-preview window --mdl ${module}`]);
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+/** The text of `locator` once it holds every one of `needles`. */
+async function textWith(locator: Locator, what: string, ...needles: string[]): Promise<string> {
+  await locator.waitFor({ state: "visible", timeout });
+  const started = Date.now();
+  let text = "";
+  while (Date.now() - started < timeout) {
+    text = (await locator.innerText().catch(() => "")).replace(/\u00a0/g, " ");
+    if (needles.every((needle) => text.includes(needle))) {
+      return text;
+    }
+    await locator.page().waitForTimeout(200);
+  }
+  throw new Error(`timed out waiting for ${what}; it shows:\n${text}`);
+}
+
+async function main(page: Page): Promise<void> {
+  await page.goto(`${url}/?folder=${encodeURIComponent(workspace)}`);
+  await page.locator(".monaco-workbench").waitFor({ timeout });
+  await openFile(page, "main.mdl");
+
+  // The TextMate grammar colours the module (Default Dark Modern).
+  await waitForEditorText(page, "main.mdl", (text) => text.includes("export material plastic"));
+  const colours = {
+    export: await colourOf(page, "export"),
+    version: await colourOf(page, "1.4"),
+    import: await colourOf(page, "import"),
+    float: await colourOf(page, "0.8"),
+  };
+  const expected = {
+    export: "rgb(86, 156, 214)",
+    version: "rgb(181, 206, 168)",
+    import: "rgb(197, 134, 192)",
+    float: "rgb(181, 206, 168)",
+  };
+  if (JSON.stringify(colours) !== JSON.stringify(expected)) {
+    throw new Error(`TextMate colours ${JSON.stringify(colours)}, expected ${JSON.stringify(expected)}`);
+  }
+  step("the TextMate grammar colours keywords, numbers and imports");
+
+  // The status bar item shows the server running.
+  const running = page.locator('.statusbar-item[aria-label="MDL language server: running"]');
+  await running.waitFor({ timeout });
+  step("the status bar item shows the server running");
+
+  // The Problems panel lists the module's error.
+  await runCommand(page, "View: Focus Problems");
+  await textWith(page.locator(".markers-panel"), "the Problems panel", "cannot find name `lerp`");
+  step("the Problems panel lists the unknown name `lerp`");
+
+  // Hover over the call of `tint`.
+  await openFile(page, "main.mdl");
+  await goTo(page, 9, 60);
+  await runCommand(page, "Show or Focus Hover");
+  await textWith(page.locator(".monaco-hover", { hasText: "color tint(color c)" }).first(), "the hover",
+    "color tint(color c)", "A warmer shade of a colour");
+  await page.keyboard.press("Escape");
+  step("hover shows the signature and description of tint");
+
+  // Completion after `df::` while typing.
+  await goTo(page, 12, 1);
+  await page.keyboard.type("export material other() = df::", { delay: 20 });
+  await page.locator(".suggest-widget .monaco-list-row").first().waitFor({ state: "visible", timeout });
+  // The list is long and only its visible rows are in the page: narrow it.
+  await page.keyboard.type("diffuse_r", { delay: 20 });
+  const suggestion = page.locator(".suggest-widget .monaco-list-row", { hasText: "diffuse_reflection_bsdf" });
+  await suggestion.first().waitFor({ state: "visible", timeout });
+  await page.keyboard.press("Escape");
+  // The typed line was the empty last one: empty it again.
+  await page.keyboard.press("End");
+  await page.keyboard.press("Shift+Home");
+  await page.keyboard.press("Shift+Home");
+  await page.keyboard.press("Backspace");
+  await waitForEditorText(page, "the typed line to go", (text) => !text.includes("material other"));
+  step("completion after df:: lists diffuse_reflection_bsdf");
+
+  // The quick fix imports ::math::lerp, and the error goes.
+  await goTo(page, 9, 56);
+  await runCommand(page, "Quick Fix...");
+  const fix = page.locator(".action-widget .monaco-list-row", { hasText: "using ::math import lerp;" }).first();
+  await fix.waitFor({ state: "visible", timeout });
+  await fix.click();
+  await waitForEditorText(page, "the quick fix", (text) => text.includes("using ::math import lerp;"));
+  await page.locator('.statusbar-item[aria-label="No Problems"]').waitFor({ timeout });
+  step("the quick fix adds `using ::math import lerp;` and the Problems panel empties");
+
+  // Rename `tint` across both modules.
+  await goTo(page, 10, 60);
+  await page.keyboard.press("F2");
+  const renameBox = page.locator(".rename-box input");
+  await renameBox.waitFor({ state: "visible", timeout });
+  await renameBox.fill("shade");
+  await page.keyboard.press("Enter");
+  await waitForEditorText(page, "the rename in main.mdl", // Inlay hints (`c:`) sit inside the call in the rendered text.
+    (text) => text.includes("shade(") && !text.includes("tint(") && text.includes("import shade;"));
+  await openFile(page, "lib.mdl");
+  await waitForEditorText(page, "the rename in lib.mdl", (text) => text.includes("export color shade(color c)"));
+  step("rename reaches the declaration in lib.mdl and the using declaration");
+
+  // The preview command starts the preview window for the saved module.
+  await runCommand(page, "File: Save All");
+  await openFile(page, "main.mdl");
+  await goTo(page, 8, 5);
+  await runCommand(page, "MDL: Preview Material at Cursor");
+  const module = path.join(workspace, "scene", "main.mdl");
+  const started = Date.now();
+  while (!previewRunning(module)) {
+    if (Date.now() - started > timeout) {
+      throw new Error("the preview window did not start");
+    }
+    await page.waitForTimeout(250);
+  }
+  // A preview that cannot compile the material or open its window exits
+  // at once; this one stays.
+  await page.waitForTimeout(3000);
+  if (!previewRunning(module)) {
+    throw new Error("the preview window exited: see the server's log");
+  }
+  step("MDL: Preview Material at Cursor starts the preview window");
+
+  // The status bar item opens the server's log.
+  await running.click();
+  await textWith(page.locator(".part.panel .monaco-editor .view-lines").first(), "the server's log",
+    "opened the preview of `plastic`");
+  step("the status bar item opens the log, which tells of the preview");
+}
+
+const browser = await chromium.launch({
+  executablePath: "/usr/bin/chromium",
+  args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync"],
+});
+const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
+let failed = false;
+try {
+  await main(page);
+} catch (error) {
+  failed = true;
+  fs.mkdirSync(artifacts, { recursive: true });
+  const shot = path.join(artifacts, "vscode-failure.png");
+  await page.screenshot({ path: shot }).catch(() => undefined);
+  process.stderr.write(`not ok - ${error instanceof Error ? error.stack ?? error.message : String(error)}\n`);
+  process.stderr.write(`(a screenshot is at ${shot})\n`);
+}
+await browser.close();
+process.exit(failed ? 1 : 0);
