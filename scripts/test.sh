@@ -77,6 +77,9 @@ fi
 echo "== cargo test"
 cargo test --workspace --locked
 
+echo "== the protocol surface with VS Code's and Neovim's capabilities (tests/protocol.sh, pytest-lsp)"
+bash tests/protocol.sh
+
 echo "== editors: the VS Code extension type-checks, passes its tests and packages (scripts/package-vscode.sh)"
 vsix=$(bash scripts/package-vscode.sh)
 

@@ -395,7 +395,7 @@ impl LanguageServer for Backend {
             self.trace.set(trace);
         }
         self.apply(|state| state.initialize(&params, encoding));
-        self.apply(|state| state.set_completion_capabilities(&params.capabilities));
+        self.apply(|state| state.take_client_capabilities(&params.capabilities));
         Ok(InitializeResult {
             capabilities: ServerCapabilities {
                 position_encoding: Some(if offers_utf8 {

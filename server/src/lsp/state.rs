@@ -55,6 +55,8 @@ pub struct State {
     completion_snippets: bool,
     /// The `mdl.preview.path` setting: the `mdl-preview` binary.
     preview_binary: Option<PathBuf>,
+    /// The client shows a document link's tooltip (`tooltipSupport`).
+    link_tooltips: bool,
     /// Whole texts that changes set and the analysis does not have yet:
     /// in a burst of changes that each send the whole document, only the
     /// last is parsed (`apply_pending_texts` hands them over).
@@ -85,6 +87,7 @@ impl Default for State {
             semantic_results_made: 0,
             completion_snippets: false,
             preview_binary: None,
+            link_tooltips: false,
             pending_texts: HashMap::new(),
         }
     }
@@ -569,14 +572,21 @@ impl State {
         self.host.symbol_at(file, offset)?.declaration
     }
 
-    /// Whether the client declared `snippetSupport` for completion items.
-    pub fn set_completion_capabilities(&mut self, capabilities: &ClientCapabilities) {
+    /// What the client declared it shows: `snippetSupport` for completion
+    /// items, `tooltipSupport` for document links.
+    pub fn take_client_capabilities(&mut self, capabilities: &ClientCapabilities) {
         self.completion_snippets = capabilities
             .text_document
             .as_ref()
             .and_then(|document| document.completion.as_ref())
             .and_then(|completion| completion.completion_item.as_ref())
             .and_then(|item| item.snippet_support)
+            .unwrap_or(false);
+        self.link_tooltips = capabilities
+            .text_document
+            .as_ref()
+            .and_then(|document| document.document_link.as_ref())
+            .and_then(|links| links.tooltip_support)
             .unwrap_or(false);
     }
 
@@ -1233,7 +1243,7 @@ impl State {
                 links.push(DocumentLink {
                     range: positions::range(text, &range, encoding),
                     target: Some(target),
-                    tooltip: Some(path.display().to_string()),
+                    tooltip: self.link_tooltips.then(|| path.display().to_string()),
                     data: None,
                 });
             }
@@ -1247,7 +1257,7 @@ impl State {
                 links.push(DocumentLink {
                     range: positions::range(text, &range, encoding),
                     target: Some(target),
-                    tooltip: Some(path.display().to_string()),
+                    tooltip: self.link_tooltips.then(|| path.display().to_string()),
                     data: None,
                 });
             }

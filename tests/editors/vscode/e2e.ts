@@ -21,8 +21,15 @@ function required(name: string): string {
   return value;
 }
 
-function step(name: string): void {
-  process.stdout.write(`ok - ${name}\n`);
+let steps = 0;
+
+/** Reports a step that passed, with a screenshot of what the window shows. */
+async function step(page: Page, name: string): Promise<void> {
+  steps += 1;
+  fs.mkdirSync(artifacts, { recursive: true });
+  const shot = path.join(artifacts, `vscode-${String(steps).padStart(2, "0")}.png`);
+  await page.screenshot({ path: shot });
+  process.stdout.write(`ok - ${name} (${path.relative(process.cwd(), shot)})\n`);
 }
 
 /** The text of the active editor's visible lines. */
@@ -153,17 +160,25 @@ async function main(page: Page): Promise<void> {
   if (JSON.stringify(colours) !== JSON.stringify(expected)) {
     throw new Error(`TextMate colours ${JSON.stringify(colours)}, expected ${JSON.stringify(expected)}`);
   }
-  step("the TextMate grammar colours keywords, numbers and imports");
+  await step(page, "the TextMate grammar colours keywords, numbers and imports");
 
   // The status bar item shows the server running.
   const running = page.locator('.statusbar-item[aria-label="MDL language server: running"]');
   await running.waitFor({ timeout });
-  step("the status bar item shows the server running");
+  await step(page, "the status bar item shows the server running");
+
+  // How long the extension took to activate, as VS Code measured it.
+  await runCommand(page, "Developer: Show Running Extensions");
+  const row = page.locator(".runtime-extensions-editor .monaco-list-row", { hasText: "MDL: NVIDIA Material Definition Language" });
+  const activation = await textWith(row.first(), "the extension's activation time", "ms");
+  const milliseconds = Number(/(\d+)\s*ms/.exec(activation)?.[1]);
+  await step(page, `VS Code measured the extension's activation: ${milliseconds} ms`);
+  await page.keyboard.press("Control+W");
 
   // The Problems panel lists the module's error.
   await runCommand(page, "View: Focus Problems");
   await textWith(page.locator(".markers-panel"), "the Problems panel", "cannot find name `lerp`");
-  step("the Problems panel lists the unknown name `lerp`");
+  await step(page, "the Problems panel lists the unknown name `lerp`");
 
   // Hover over the call of `tint`.
   await openFile(page, "main.mdl");
@@ -171,8 +186,8 @@ async function main(page: Page): Promise<void> {
   await runCommand(page, "Show or Focus Hover");
   await textWith(page.locator(".monaco-hover", { hasText: "color tint(color c)" }).first(), "the hover",
     "color tint(color c)", "A warmer shade of a colour");
+  await step(page, "hover shows the signature and description of tint");
   await page.keyboard.press("Escape");
-  step("hover shows the signature and description of tint");
 
   // Completion after `df::` while typing.
   await goTo(page, 12, 1);
@@ -182,6 +197,7 @@ async function main(page: Page): Promise<void> {
   await page.keyboard.type("diffuse_r", { delay: 20 });
   const suggestion = page.locator(".suggest-widget .monaco-list-row", { hasText: "diffuse_reflection_bsdf" });
   await suggestion.first().waitFor({ state: "visible", timeout });
+  await step(page, "completion after df:: lists diffuse_reflection_bsdf");
   await page.keyboard.press("Escape");
   // The typed line was the empty last one: empty it again.
   await page.keyboard.press("End");
@@ -189,7 +205,6 @@ async function main(page: Page): Promise<void> {
   await page.keyboard.press("Shift+Home");
   await page.keyboard.press("Backspace");
   await waitForEditorText(page, "the typed line to go", (text) => !text.includes("material other"));
-  step("completion after df:: lists diffuse_reflection_bsdf");
 
   // The quick fix imports ::math::lerp, and the error goes.
   await goTo(page, 9, 56);
@@ -199,7 +214,7 @@ async function main(page: Page): Promise<void> {
   await fix.click();
   await waitForEditorText(page, "the quick fix", (text) => text.includes("using ::math import lerp;"));
   await page.locator('.statusbar-item[aria-label="No Problems"]').waitFor({ timeout });
-  step("the quick fix adds `using ::math import lerp;` and the Problems panel empties");
+  await step(page, "the quick fix adds `using ::math import lerp;` and the Problems panel empties");
 
   // Rename `tint` across both modules.
   await goTo(page, 10, 60);
@@ -212,7 +227,7 @@ async function main(page: Page): Promise<void> {
     (text) => text.includes("shade(") && !text.includes("tint(") && text.includes("import shade;"));
   await openFile(page, "lib.mdl");
   await waitForEditorText(page, "the rename in lib.mdl", (text) => text.includes("export color shade(color c)"));
-  step("rename reaches the declaration in lib.mdl and the using declaration");
+  await step(page, "rename reaches the declaration in lib.mdl and the using declaration");
 
   // The preview command starts the preview window for the saved module.
   await runCommand(page, "File: Save All");
@@ -233,13 +248,13 @@ async function main(page: Page): Promise<void> {
   if (!previewRunning(module)) {
     throw new Error("the preview window exited: see the server's log");
   }
-  step("MDL: Preview Material at Cursor starts the preview window");
+  await step(page, "MDL: Preview Material at Cursor starts the preview window");
 
   // The status bar item opens the server's log.
   await running.click();
   await textWith(page.locator(".part.panel .monaco-editor .view-lines").first(), "the server's log",
     "opened the preview of `plastic`");
-  step("the status bar item opens the log, which tells of the preview");
+  await step(page, "the status bar item opens the log, which tells of the preview");
 }
 
 const browser = await chromium.launch({
