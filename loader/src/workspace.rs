@@ -72,6 +72,31 @@ impl Workspace {
         Ok(file)
     }
 
+    /// Gives a module the text an editor has for it, unsaved edits
+    /// included, and reads what that text imports.
+    pub fn set_text(&mut self, path: &Path, text: String) -> Result<(), String> {
+        let file = self.file_at(path)?;
+        self.unread.remove(&file);
+        self.host.set_file_text(file, text);
+        self.reach(vec![file])
+    }
+
+    /// Gives a module the text of its file again (its editor closed it).
+    pub fn reload(&mut self, path: &Path) -> Result<(), String> {
+        let file = self.file_at(path)?;
+        self.unread.remove(&file);
+        self.host.set_file_text(file, read_text(path, false)?);
+        self.reach(vec![file])
+    }
+
+    fn file_at(&self, path: &Path) -> Result<FileId, String> {
+        let canonical = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+        self.files
+            .get(&canonical)
+            .map(|file| file.id)
+            .ok_or_else(|| format!("{} lies on none of the search paths", path.display()))
+    }
+
     /// Reads `files`, what they import (transitively) and the resources
     /// those modules reference, where not read already.
     pub fn reach(&mut self, files: Vec<FileId>) -> Result<(), String> {

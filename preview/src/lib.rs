@@ -15,6 +15,7 @@ pub mod compile;
 pub mod display;
 pub mod environment;
 pub mod gltf_mesh;
+pub mod live;
 pub mod material;
 pub mod mdl_source;
 pub mod measured;

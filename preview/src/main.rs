@@ -170,6 +170,12 @@ enum Command {
         /// by default the render follows the viewport's size in pixels.
         #[arg(long, value_parser = parse_size)]
         size: Option<(u32, u32)>,
+        /// Follow the language server's live link on standard input and
+        /// output (`docs/preview.md`, "The live link"): the editor's texts,
+        /// unsaved edits included, compiled as they change. Needs
+        /// `--mdl FILE.mdl --name MATERIAL`.
+        #[arg(long)]
+        live: bool,
     },
     /// Render every exported material of an MDL module to
     /// `DIR/<module>.<material>.png` (the SDK's thumbnail names), in one
@@ -189,6 +195,50 @@ enum Command {
     },
     /// List the built-in materials.
     List,
+}
+
+/// The live link's session (`window --live`): the texts the server sends
+/// first, the material compiled from them (or, when they do not compile,
+/// the grey diffuse with the error beside it), and the updates that follow.
+fn live_session(
+    mdl: &MdlArgs,
+) -> Result<
+    (
+        Material,
+        std::sync::mpsc::Receiver<mdl_preview::live::Update>,
+        Option<String>,
+    ),
+    Failure,
+> {
+    use mdl_preview::live;
+    let module = mdl
+        .mdl
+        .clone()
+        .filter(|module| !mdl_loader::is_module_name(module))
+        .ok_or("--live needs --mdl FILE.mdl")?;
+    let name = mdl.name.clone().ok_or("--live needs --name MATERIAL")?;
+    let mut session = live::Session::open(mdl.include.clone(), PathBuf::from(module), name)?;
+    let mut input = std::io::BufReader::new(std::io::stdin());
+    live::read_until_start(&mut session, &mut input)?;
+    let first = session.compile();
+    if let Some(report) = live::report(&first, session.material_name()) {
+        live::write_report(&mut std::io::stdout(), &report);
+    }
+    let (material, error) = match first {
+        live::Update::Material { material, .. } => (*material, None),
+        live::Update::Error(message) => {
+            eprint!("{message}");
+            let grey = mdl_preview::builtins::builtin("diffuse")
+                .ok_or("the built-in material `diffuse` is missing")?;
+            (grey, Some(message))
+        }
+        live::Update::Raise | live::Update::Close => {
+            return Err("the live link ended before the first material".into());
+        }
+    };
+    let (sender, updates) = std::sync::mpsc::channel();
+    live::follow(session, input, std::io::stdout(), sender);
+    Ok((material, updates, error))
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -340,11 +390,17 @@ fn run(cli: Cli) -> Result<(), Failure> {
             frames,
             screenshot,
             size,
+            live,
         } => {
             if let Some(path) = &screenshot {
                 mdl_preview::output::destination(path)?;
             }
-            let material = scene.material()?;
+            let (material, live, error) = if live {
+                let (material, updates, error) = live_session(&scene.mdl)?;
+                (material, Some(updates), error)
+            } else {
+                (scene.material()?, None, None)
+            };
             let mut settings = scene.settings()?;
             // Until the viewport's size is known.
             (settings.width, settings.height) = size.unwrap_or((640, 560));
@@ -354,6 +410,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 frames,
                 screenshot,
                 fixed_size: size.is_some(),
+                live,
+                error,
             })?;
             Ok(())
         }

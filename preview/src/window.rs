@@ -30,6 +30,12 @@ pub struct WindowOptions {
     pub screenshot: Option<PathBuf>,
     /// Keep the settings' size instead of following the viewport.
     pub fixed_size: bool,
+    /// The live link's updates (`--live`): new materials as the editor's
+    /// text changes, or the error that keeps the last one shown.
+    pub live: Option<std::sync::mpsc::Receiver<crate::live::Update>>,
+    /// An error to show from the start (the editor's text did not compile
+    /// when the window opened).
+    pub error: Option<String>,
 }
 
 /// Opens the window and runs until it is closed.
@@ -148,6 +154,11 @@ struct PreviewApp {
     close_after: Option<u32>,
     opened: Instant,
     screenshot: Option<PathBuf>,
+    /// What the renderer was made with, to make it again for a new shader.
+    settings: RenderSettings,
+    live: Option<std::sync::mpsc::Receiver<crate::live::Update>>,
+    /// Why the shown material is not the editor's text: the first error.
+    error: Option<String>,
 }
 
 impl PreviewApp {
@@ -158,6 +169,7 @@ impl PreviewApp {
     ) -> Result<PreviewApp, String> {
         let settings = options.settings;
         let renderer = Renderer::new(&gpu, &options.material, &settings)?;
+        let kept_settings = settings.clone();
         for note in renderer.notes() {
             eprintln!("mdl-preview: note: {note}");
         }
@@ -210,6 +222,9 @@ impl PreviewApp {
             close_after: options.frames,
             opened: Instant::now(),
             screenshot: options.screenshot,
+            settings: kept_settings,
+            live: options.live,
+            error: options.error,
         };
         app.restart_view();
         Ok(app)
@@ -260,6 +275,72 @@ impl PreviewApp {
         }
         self.band_rows = self.band_rows.min(size[1]);
         self.started = Instant::now();
+    }
+
+    /// Takes what the live link sent since the last frame.
+    fn follow_live(&mut self, ctx: &egui::Context) {
+        let Some(updates) = &self.live else {
+            return;
+        };
+        let pending: Vec<_> = updates.try_iter().collect();
+        for update in pending {
+            match update {
+                crate::live::Update::Material { material, shader } => {
+                    self.error = None;
+                    match shader {
+                        crate::live::ShaderChange::Unchanged => {}
+                        crate::live::ShaderChange::Parameters => {
+                            self.material.parameters = material.parameters;
+                            self.restart_parameters();
+                        }
+                        crate::live::ShaderChange::Rebuilt => self.rebuild(*material),
+                    }
+                }
+                crate::live::Update::Error(message) => self.error = Some(message),
+                crate::live::Update::Raise => {
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Focus);
+                }
+                crate::live::Update::Close => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+            }
+        }
+    }
+
+    /// A new shader for a material whose code changed; the view, its size
+    /// and the camera stay. A material the renderer refuses keeps the old
+    /// one on screen, with the reason.
+    fn rebuild(&mut self, material: Material) {
+        let [width, height] = self.renderer.size();
+        let settings = RenderSettings {
+            width,
+            height,
+            ..self.settings.clone()
+        };
+        let renderer = match Renderer::new(&self.gpu, &material, &settings) {
+            Ok(renderer) => renderer,
+            Err(error) => {
+                self.error = Some(error);
+                return;
+            }
+        };
+        self.renderer = renderer;
+        match self.display.fit(&self.gpu, &self.renderer) {
+            Ok(true) => self
+                .render_state
+                .renderer
+                .write()
+                .update_egui_texture_from_wgpu_texture(
+                    &self.gpu.device,
+                    self.display.view(),
+                    wgpu::FilterMode::Linear,
+                    self.texture,
+                ),
+            Ok(false) => {}
+            Err(error) => self.error = Some(error),
+        }
+        self.panel = panel_layout(&material.parameters);
+        self.material = material;
+        self.restart_parameters();
+        self.restart_view();
     }
 
     fn restart_parameters(&mut self) {
@@ -322,12 +403,30 @@ impl PreviewApp {
 impl eframe::App for PreviewApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        self.follow_live(&ctx);
         let mut parameters_changed = false;
         let mut view_changed = false;
         egui::Panel::right("controls")
             .min_size(260.0)
             .show(ui, |ui| {
                 ui.heading("Material");
+                if let Some(error) = &self.error {
+                    // The first message, with the lines it points at.
+                    let first: String = error
+                        .split("\n\n")
+                        .next()
+                        .unwrap_or(error)
+                        .lines()
+                        .take(8)
+                        .collect::<Vec<_>>()
+                        .join("\n");
+                    ui.colored_label(
+                        egui::Color32::from_rgb(0xf0, 0x60, 0x50),
+                        "The text does not compile; the last material that did is shown:",
+                    );
+                    ui.label(egui::RichText::new(first).monospace().size(11.0));
+                    ui.separator();
+                }
                 parameters_changed = self.parameters_ui(ui);
                 ui.separator();
                 ui.heading("View");

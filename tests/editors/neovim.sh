@@ -46,9 +46,9 @@ env PATH="$root/target/debug:$PATH" \
 
 # The server closes its preview window when it exits.
 cd "$root"
-if pgrep -f "mdl-preview window --mdl $work" >/dev/null; then
+if pgrep -f "mdl-preview window --live --mdl $work" >/dev/null; then
     echo "not ok - the preview window outlived the language server" >&2
-    pkill -f "mdl-preview window --mdl $work" || true
+    pkill -f "mdl-preview window --live --mdl $work" || true
     exit 1
 fi
 echo "ok - the preview window closed with the language server"

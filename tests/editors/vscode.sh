@@ -96,12 +96,12 @@ fi
 kill -- "-$server_pid" 2>/dev/null || true
 server_pid=""
 for _ in $(seq 1 40); do
-    pgrep -f "mdl-preview window --mdl $work" >/dev/null || break
+    pgrep -f "mdl-preview window --live --mdl $work" >/dev/null || break
     sleep 0.25
 done
-if pgrep -f "mdl-preview window --mdl $work" >/dev/null; then
+if pgrep -f "mdl-preview window --live --mdl $work" >/dev/null; then
     echo "not ok - the preview window outlived VS Code" >&2
-    pkill -f "mdl-preview window --mdl $work" || true
+    pkill -f "mdl-preview window --live --mdl $work" || true
     exit 1
 fi
 echo "ok - closing VS Code closed the language server and the preview window"

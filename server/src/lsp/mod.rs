@@ -337,12 +337,13 @@ impl Backend {
         let uri: Uri = uri
             .parse()
             .map_err(|_| format!("`{uri}` is no URI of a document"))?;
-        let (module, search_paths, configured) = self
+        let (module, search_paths, configured, documents) = self
             .answer(|state| {
                 (
                     state.document_path(&uri),
                     state.roots(),
                     state.preview_binary(),
+                    state.open_documents(),
                 )
             })
             .map_err(|_| "the server failed to look up the document".to_string())?;
@@ -360,8 +361,20 @@ impl Backend {
                 material: material.to_string(),
                 search_paths,
             },
+            documents,
             self.client.clone(),
         )
+    }
+
+    /// Hands the preview window, when one is open, the document's text as
+    /// the editor has it now.
+    fn forward_to_preview(&self, uri: &Uri) {
+        if !self.preview.is_open() {
+            return;
+        }
+        if let Ok(Some((path, text))) = self.answer(|state| state.open_document(uri)) {
+            self.preview.document_changed(&path, &text);
+        }
     }
 
     async fn set_trace(&self, params: SetTraceParams) {
@@ -505,6 +518,7 @@ impl LanguageServer for Backend {
     async fn did_open(&self, params: DidOpenTextDocumentParams) {
         let document = params.text_document;
         self.apply(|state| state.open(&document.uri, document.text, document.version));
+        self.forward_to_preview(&document.uri);
         self.log_problems(Vec::new()).await;
         self.publish().await;
     }
@@ -514,8 +528,10 @@ impl LanguageServer for Backend {
         let _ = self.answer_unflushed(|state| {
             state.change(&document.uri, document.version, params.content_changes)
         });
-        // The last change of a burst publishes for all of them.
+        // The last change of a burst publishes for all of them, and hands
+        // the preview the text they made.
         if pending_changes::last_of_burst().await {
+            self.forward_to_preview(&document.uri);
             self.publish().await;
         }
     }
@@ -563,6 +579,11 @@ impl LanguageServer for Backend {
 
     async fn did_close(&self, params: DidCloseTextDocumentParams) {
         let uri = params.text_document.uri;
+        if self.preview.is_open()
+            && let Ok(Some(path)) = self.answer(|state| state.document_path(&uri))
+        {
+            self.preview.document_closed(&path);
+        }
         self.apply(|state| state.close(&uri));
         self.client.publish_diagnostics(uri, Vec::new(), None).await;
         self.publish().await;
@@ -812,6 +833,9 @@ impl LanguageServer for Backend {
                 let message = match opened {
                     preview_window::Opened::AlreadyOpen { .. } => {
                         format!("the preview of `{material}` is open already")
+                    }
+                    preview_window::Opened::Switched { .. } => {
+                        format!("the preview window shows `{material}` now")
                     }
                     _ => format!("opened the preview of `{material}`"),
                 };

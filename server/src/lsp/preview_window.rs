@@ -1,17 +1,25 @@
-//! The material preview: one `mdl-preview window` process per server,
-//! opened by the `mdl.previewMaterial` command. It runs in a process of
-//! its own, so that a GPU failure or a closed window never takes the
-//! language server down, and a preview that crashed can be opened again;
-//! the server learns when it exits and says so in the client's log.
+//! The material preview: one `mdl-preview window --live` process per
+//! server, opened by the `mdl.previewMaterial` command. It runs in a
+//! process of its own, so that a GPU failure or a closed window never
+//! takes the language server down, and a preview that crashed can be
+//! opened again; the server learns when it exits and says so in the
+//! client's log. Through the live link (`docs/preview.md`, "The live
+//! link": JSON lines on the window's standard input and output) the
+//! window gets the text of every open document as the editor has it, and
+//! switches material without a new process.
 
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::sync::{Arc, Mutex};
 
-use tokio::io::{AsyncBufReadExt, BufReader};
-use tokio::sync::oneshot;
+use serde_json::json;
+use tokio::io::{AsyncBufReadExt, AsyncWriteExt, BufReader};
+use tokio::sync::mpsc;
 use tower_lsp_server::Client;
 use tower_lsp_server::ls_types::MessageType;
+
+/// The version of the live link's messages this server writes.
+const PROTOCOL: u32 = 1;
 
 /// The binary's file name on this platform.
 const BINARY: &str = if cfg!(windows) {
@@ -34,16 +42,16 @@ pub struct PreviewRequest {
 pub enum Opened {
     /// A new window, none was open.
     Started { pid: u32 },
-    /// That material's window was open already.
+    /// That material's window was open already, and is raised.
     AlreadyOpen { pid: u32 },
-    /// The window of another material was closed for this one's.
-    Replaced { pid: u32 },
+    /// The open window shows this material now.
+    Switched { pid: u32 },
 }
 
 impl Opened {
     pub fn pid(self) -> u32 {
         match self {
-            Opened::Started { pid } | Opened::AlreadyOpen { pid } | Opened::Replaced { pid } => pid,
+            Opened::Started { pid } | Opened::AlreadyOpen { pid } | Opened::Switched { pid } => pid,
         }
     }
 }
@@ -51,10 +59,11 @@ impl Opened {
 struct Running {
     request: PreviewRequest,
     pid: u32,
-    /// Each window gets a number, so that the task of a replaced one does
-    /// not forget its successor when it ends.
+    /// Each window gets a number, so that the task of an old one does not
+    /// forget its successor when it ends.
     number: u64,
-    stop: Option<oneshot::Sender<()>>,
+    /// Lines for the window's standard input.
+    input: mpsc::UnboundedSender<String>,
 }
 
 #[derive(Default)]
@@ -69,25 +78,47 @@ pub struct PreviewWindow {
     windows: Arc<Mutex<Windows>>,
 }
 
+fn message(kind: &str, fields: serde_json::Value) -> String {
+    let mut message = json!({ "protocol": PROTOCOL, "kind": kind });
+    if let (Some(message), serde_json::Value::Object(fields)) = (message.as_object_mut(), fields) {
+        message.extend(fields);
+    }
+    message.to_string()
+}
+
 impl PreviewWindow {
-    /// Opens the preview of `request`: keeps the window when it shows that
-    /// material of that module already, and otherwise closes the open one
-    /// and starts another.
-    pub fn open(&self, request: PreviewRequest, client: Client) -> Result<Opened, String> {
+    /// Opens the preview of `request`: raises the window when it shows
+    /// that material already, switches the open one to it otherwise, and
+    /// starts one, handing it `documents` (the open documents' texts),
+    /// when none is open.
+    pub fn open(
+        &self,
+        request: PreviewRequest,
+        documents: Vec<(PathBuf, String)>,
+        client: Client,
+    ) -> Result<Opened, String> {
         let mut windows = self.windows.lock().unwrap_or_else(|e| e.into_inner());
-        let mut replaced = false;
         if let Some(running) = &mut windows.running {
-            if running.request == request {
-                return Ok(Opened::AlreadyOpen { pid: running.pid });
+            let show = message(
+                "show",
+                json!({ "module": request.module, "material": request.material }),
+            );
+            if running.input.send(show).is_ok() {
+                let pid = running.pid;
+                let same = running.request == request;
+                running.request = request;
+                return Ok(if same {
+                    Opened::AlreadyOpen { pid }
+                } else {
+                    Opened::Switched { pid }
+                });
             }
-            if let Some(stop) = running.stop.take() {
-                let _ = stop.send(());
-            }
-            replaced = true;
+            // The window is going; a new one replaces it.
         }
         let mut command = tokio::process::Command::new(&request.binary);
         command
             .arg("window")
+            .arg("--live")
             .arg("--mdl")
             .arg(&request.module)
             .arg("--name")
@@ -96,8 +127,8 @@ impl PreviewWindow {
             command.arg("-I").arg(path);
         }
         command
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             // A server that exits takes its window with it.
             .kill_on_drop(true);
@@ -110,17 +141,26 @@ impl PreviewWindow {
         let pid = child.id().unwrap_or(0);
         windows.opened += 1;
         let number = windows.opened;
-        let (stop, stopped) = oneshot::channel();
+        let (input, lines) = mpsc::unbounded_channel::<String>();
+        for (path, text) in documents {
+            let _ = input.send(message("document", json!({ "path": path, "text": text })));
+        }
+        let _ = input.send(message("start", json!({})));
         windows.running = Some(Running {
             request: request.clone(),
             pid,
             number,
-            stop: Some(stop),
+            input,
         });
         drop(windows);
 
-        // The preview's own messages (compile errors, GPU failures) go to
-        // the client's log.
+        if let Some(stdin) = child.stdin.take() {
+            tokio::spawn(write_lines(stdin, lines));
+        }
+        if let Some(stdout) = child.stdout.take() {
+            tokio::spawn(log_reports(stdout, client.clone()));
+        }
+        // The preview's own messages (GPU failures, notes) go to the log.
         if let Some(stderr) = child.stderr.take() {
             let client = client.clone();
             tokio::spawn(async move {
@@ -133,28 +173,25 @@ impl PreviewWindow {
             });
         }
         let shared = self.windows.clone();
-        let material = request.material.clone();
         tokio::spawn(async move {
-            let closed_by_server;
-            let status = tokio::select! {
-                status = child.wait() => { closed_by_server = false; status }
-                _ = stopped => {
-                    closed_by_server = true;
-                    let _ = child.start_kill();
-                    child.wait().await
-                }
-            };
-            {
+            let status = child.wait().await;
+            let material = {
                 let mut windows = shared.lock().unwrap_or_else(|e| e.into_inner());
-                if windows.running.as_ref().is_some_and(|r| r.number == number) {
+                let material = windows
+                    .running
+                    .as_ref()
+                    .filter(|running| running.number == number)
+                    .map(|running| running.request.material.clone());
+                if material.is_some() {
                     windows.running = None;
                 }
-            }
+                material.unwrap_or_default()
+            };
             let status = match status {
                 Ok(status) => status.to_string(),
                 Err(error) => error.to_string(),
             };
-            let failed = !closed_by_server && !status.contains("exit status: 0");
+            let failed = !status.contains("exit status: 0");
             let message = format!("the preview of `{material}` (pid {pid}) closed: {status}");
             client
                 .log_message(
@@ -177,11 +214,69 @@ impl PreviewWindow {
                     .await;
             }
         });
-        Ok(if replaced {
-            Opened::Replaced { pid }
-        } else {
-            Opened::Started { pid }
-        })
+        Ok(Opened::Started { pid })
+    }
+
+    /// Hands the window a document's text as the editor has it.
+    pub fn document_changed(&self, path: &Path, text: &str) {
+        self.send(message("document", json!({ "path": path, "text": text })));
+    }
+
+    /// Tells the window the editor closed a document: the file counts again.
+    pub fn document_closed(&self, path: &Path) {
+        self.send(message("document_closed", json!({ "path": path })));
+    }
+
+    /// Whether a window is open.
+    pub fn is_open(&self) -> bool {
+        let windows = self.windows.lock().unwrap_or_else(|e| e.into_inner());
+        windows.running.is_some()
+    }
+
+    fn send(&self, line: String) {
+        let windows = self.windows.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(running) = &windows.running {
+            let _ = running.input.send(line);
+        }
+    }
+}
+
+/// Writes the live link's lines to the window until it or the server goes.
+async fn write_lines(
+    mut stdin: tokio::process::ChildStdin,
+    mut lines: mpsc::UnboundedReceiver<String>,
+) {
+    while let Some(mut line) = lines.recv().await {
+        line.push('\n');
+        if stdin.write_all(line.as_bytes()).await.is_err() || stdin.flush().await.is_err() {
+            break;
+        }
+    }
+}
+
+/// The window's reports, in the client's log: what it shows now, or why
+/// the editor's text does not compile.
+async fn log_reports(stdout: tokio::process::ChildStdout, client: Client) {
+    let mut lines = BufReader::new(stdout).lines();
+    while let Ok(Some(line)) = lines.next_line().await {
+        let report: serde_json::Value = serde_json::from_str(&line).unwrap_or_default();
+        let material = report["material"].as_str().unwrap_or("?");
+        let text = match report["kind"].as_str() {
+            Some("compiled") => format!(
+                "the preview shows `{material}` ({})",
+                match report["shader"].as_str() {
+                    Some("rebuilt") => "a new shader",
+                    Some("parameters") => "new parameter values, the same shader",
+                    _ => "unchanged",
+                }
+            ),
+            Some("error") => format!(
+                "the preview keeps its last image: `{material}` does not compile:\n{}",
+                report["message"].as_str().unwrap_or_default()
+            ),
+            _ => format!("mdl-preview: {line}"),
+        };
+        client.log_message(MessageType::INFO, text).await;
     }
 }
 

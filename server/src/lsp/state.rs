@@ -1187,6 +1187,27 @@ impl State {
             .collect()
     }
 
+    /// The open documents' paths and texts, as the editor has them.
+    pub fn open_documents(&self) -> Vec<(PathBuf, String)> {
+        self.open
+            .keys()
+            .filter_map(|path| {
+                let file = self.by_path.get(path)?;
+                Some((path.clone(), self.host.file_text(*file).to_string()))
+            })
+            .collect()
+    }
+
+    /// An open document's path and text, as the editor has it.
+    pub fn open_document(&self, uri: &Uri) -> Option<(PathBuf, String)> {
+        let path = Self::path_of(uri)?;
+        if !self.open.contains_key(&path) {
+            return None;
+        }
+        let file = self.by_path.get(&path)?;
+        Some((path, self.host.file_text(*file).to_string()))
+    }
+
     /// The `mdl.preview.path` setting.
     pub fn preview_binary(&self) -> Option<PathBuf> {
         self.preview_binary.clone()

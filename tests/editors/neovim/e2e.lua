@@ -250,7 +250,7 @@ local function main()
   vim.cmd.buffer(main_buf)
   local main_path = vim.api.nvim_buf_get_name(main_buf)
   local function preview_running()
-    return vim.system({ 'pgrep', '-f', 'mdl-preview window --mdl ' .. main_path }):wait().code == 0
+    return vim.system({ 'pgrep', '-f', 'mdl-preview window --live --mdl ' .. main_path }):wait().code == 0
   end
   cursor_on('export material plastic')
   vim.lsp.codelens.refresh({ bufnr = main_buf })
@@ -264,6 +264,42 @@ local function main()
   vim.wait(3000)
   check(preview_running(), 'the preview window exited: see the LSP log')
   step('the Preview material code lens opens the preview window')
+
+  -- The live link: what the window reports reaches the server's log, which
+  -- Neovim writes to its LSP log.
+  local function logged(needle)
+    local file = io.open(vim.lsp.get_log_path())
+    if not file then
+      return false
+    end
+    local all = file:read('*a')
+    file:close()
+    return all:find(needle, 1, true) ~= nil
+  end
+  wait_for('the preview to report the material', function()
+    return logged('the preview shows `plastic` (a new shader)')
+  end)
+  -- A new default colour, unsaved: the same shader, new parameter values.
+  row = cursor_on('color(0.8, 0.2, 0.1)')
+  vim.bo[main_buf].undolevels = vim.bo[main_buf].undolevels
+  vim.api.nvim_buf_set_lines(main_buf, row - 1, row, false, {
+    (lines(main_buf)[row]:gsub('color%(0%.8, 0%.2, 0%.1%)', 'color(0.1, 0.8, 0.2)')),
+  })
+  wait_for('the preview to take the new default', function()
+    return logged('the preview shows `plastic` (new parameter values, the same shader)')
+  end)
+  -- A mistake: the window keeps its last image and says why.
+  row = cursor_on('lerp(')
+  vim.bo[main_buf].undolevels = vim.bo[main_buf].undolevels
+  vim.api.nvim_buf_set_lines(main_buf, row - 1, row, false, { (lines(main_buf)[row]:gsub('lerp%(', 'lerpp(')) })
+  wait_for('the preview to report the error', function()
+    return logged('the preview keeps its last image: `plastic` does not compile')
+  end)
+  vim.cmd('silent undo')
+  wait_for('the preview to show the fixed text', function()
+    return logged('the preview shows `plastic` (unchanged)')
+  end)
+  step('the live link: unsaved edits reach the preview, a new default keeps the shader, an error keeps the image')
 
   -- With a folder that holds the SDK's base.mdl, a module importing ::base
   -- checks clean and its definitions lead into base.mdl.

@@ -116,7 +116,7 @@ async function colourOf(page: Page, text: string): Promise<string> {
 
 function previewRunning(module: string): boolean {
   try {
-    execFileSync("pgrep", ["-f", `mdl-preview window --mdl ${module}`]);
+    execFileSync("pgrep", ["-f", `mdl-preview window --live --mdl ${module}`]);
     return true;
   } catch {
     return false;

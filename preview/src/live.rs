@@ -1,0 +1,339 @@
+//! The live link between the language server and its preview window
+//! (`mdl-preview window --live`): the server writes one JSON message a
+//! line to the window's standard input, the window answers one a line on
+//! its standard output (`docs/preview.md`, "The live link"). The server
+//! sends the text of every open document as the editor has it, unsaved
+//! edits included; the window compiles the material again from those
+//! texts, swaps the shader only when the code changed (a new default
+//! value only rewrites the parameter buffer), and keeps its last good
+//! image while the text does not compile.
+
+use std::collections::HashMap;
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+
+use serde::{Deserialize, Serialize};
+
+use crate::material::Material;
+use crate::mdl_source::{self, LoadError};
+
+/// The version of the messages; a message of another version is refused.
+pub const PROTOCOL: u32 = 1;
+
+/// What the server tells the window.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ToPreview {
+    /// The text of a module as the editor has it.
+    Document { path: PathBuf, text: String },
+    /// The editor closed the module: its text is the file's again.
+    DocumentClosed { path: PathBuf },
+    /// Show this material of this module (and come to the front).
+    Show { module: PathBuf, material: String },
+    /// The documents open when the window started have been sent: compile.
+    Start,
+}
+
+/// What the window tells the server.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum FromPreview {
+    /// The material compiled and is shown; `shader` says what changed.
+    Compiled {
+        material: String,
+        shader: ShaderChange,
+    },
+    /// The material does not compile; the window keeps its last image.
+    Error { material: String, message: String },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShaderChange {
+    /// A new shader: the material's code changed.
+    Rebuilt,
+    /// Only parameter values (defaults) changed: a new parameter buffer.
+    Parameters,
+    /// Nothing the window shows changed.
+    Unchanged,
+}
+
+#[derive(Deserialize, Serialize)]
+struct Envelope<T> {
+    protocol: u32,
+    #[serde(flatten)]
+    message: T,
+}
+
+/// One message as a line, without its newline.
+pub fn encode<T: Serialize>(message: &T) -> String {
+    serde_json::to_string(&Envelope {
+        protocol: PROTOCOL,
+        message,
+    })
+    .expect("messages serialize")
+}
+
+/// A line as a message, or why it is none.
+pub fn decode<T: for<'de> Deserialize<'de>>(line: &str) -> Result<T, String> {
+    let value: serde_json::Value =
+        serde_json::from_str(line).map_err(|error| format!("not JSON: {error}"))?;
+    match value.get("protocol").and_then(|v| v.as_u64()) {
+        Some(version) if version == u64::from(PROTOCOL) => {}
+        Some(version) => {
+            return Err(format!(
+                "protocol {version}, but this mdl-preview speaks protocol {PROTOCOL}"
+            ));
+        }
+        None => return Err("no protocol version".to_string()),
+    }
+    serde_json::from_value::<Envelope<T>>(value)
+        .map(|envelope| envelope.message)
+        .map_err(|error| format!("not a message: {error}"))
+}
+
+/// What the window shows next.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Update {
+    /// A new material to show, and how it differs from the last.
+    Material {
+        material: Box<Material>,
+        shader: ShaderChange,
+    },
+    /// The text does not compile: the message, rendered with its lines.
+    Error(String),
+    /// Come to the front.
+    Raise,
+    /// The server is gone: close.
+    Close,
+}
+
+/// The module and material shown, the workspace they compile in, and the
+/// last material that compiled.
+pub struct Session {
+    include: Vec<PathBuf>,
+    module: PathBuf,
+    material: String,
+    workspace: mdl_loader::Workspace,
+    /// The editor's texts, by canonical path, kept across workspace loads.
+    documents: HashMap<PathBuf, String>,
+    shown: Option<Material>,
+}
+
+impl Session {
+    /// Loads the workspace of `module` from its search paths.
+    pub fn open(
+        include: Vec<PathBuf>,
+        module: PathBuf,
+        material: String,
+    ) -> Result<Session, String> {
+        let workspace = load_workspace(&include, &module)?;
+        Ok(Session {
+            include,
+            module,
+            material,
+            workspace,
+            documents: HashMap::new(),
+            shown: None,
+        })
+    }
+
+    /// The material last shown, if one compiled.
+    pub fn shown(&self) -> Option<&Material> {
+        self.shown.as_ref()
+    }
+
+    pub fn material_name(&self) -> &str {
+        &self.material
+    }
+
+    /// Applies a message; whether the material must be compiled again.
+    pub fn apply(&mut self, message: ToPreview) -> Result<bool, String> {
+        match message {
+            ToPreview::Document { path, text } => {
+                let path = canonical(&path);
+                self.workspace.set_text(&path, text.clone())?;
+                self.documents.insert(path, text);
+                Ok(true)
+            }
+            ToPreview::DocumentClosed { path } => {
+                let path = canonical(&path);
+                if self.documents.remove(&path).is_some() {
+                    self.workspace.reload(&path)?;
+                }
+                Ok(true)
+            }
+            ToPreview::Show { module, material } => {
+                let module = canonical(&module);
+                if module != self.module {
+                    // Another module may lie on other search roots.
+                    let mut workspace = load_workspace(&self.include, &module)?;
+                    for (path, text) in &self.documents {
+                        // Documents outside this workspace's roots do not
+                        // matter to it.
+                        let _ = workspace.set_text(path, text.clone());
+                    }
+                    self.workspace = workspace;
+                    self.module = module;
+                }
+                let changed = material != self.material;
+                self.material = material;
+                Ok(changed)
+            }
+            ToPreview::Start => Ok(true),
+        }
+    }
+
+    /// Compiles the material from the current texts.
+    pub fn compile(&mut self) -> Update {
+        let module = self.module.to_string_lossy().into_owned();
+        let compiled = self
+            .workspace
+            .module(&module)
+            .map_err(LoadError::Workspace)
+            .and_then(|file| mdl_source::compile_in(&self.workspace, file, Some(&self.material)));
+        let loaded = match compiled {
+            Ok(loaded) => loaded,
+            Err(LoadError::Workspace(message)) | Err(LoadError::Compile(message)) => {
+                return Update::Error(message);
+            }
+        };
+        let material = loaded.compiled.material;
+        let shader = match &self.shown {
+            Some(shown) if *shown == material => ShaderChange::Unchanged,
+            Some(shown) if same_code(shown, &material) => ShaderChange::Parameters,
+            _ => ShaderChange::Rebuilt,
+        };
+        self.shown = Some(material.clone());
+        Update::Material {
+            material: Box::new(material),
+            shader,
+        }
+    }
+}
+
+/// Whether two materials differ in their parameters' values at most: the
+/// shader of one renders the other with the other's parameter buffer.
+pub fn same_code(a: &Material, b: &Material) -> bool {
+    if a.parameters.len() != b.parameters.len() {
+        return false;
+    }
+    let mut b_with_a_values = b.clone();
+    for (parameter, from) in b_with_a_values.parameters.iter_mut().zip(&a.parameters) {
+        parameter.value = from.value.clone();
+    }
+    b_with_a_values == *a
+}
+
+fn canonical(path: &Path) -> PathBuf {
+    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
+}
+
+fn load_workspace(include: &[PathBuf], module: &Path) -> Result<mdl_loader::Workspace, String> {
+    mdl_loader::load(&mdl_loader::LoadOptions {
+        include: include.to_vec(),
+        paths: vec![module.to_path_buf()],
+    })
+}
+
+/// Reads the server's messages from `input` until `start` (the documents
+/// open when the window was asked for), applying them to the session.
+pub fn read_until_start(session: &mut Session, input: &mut impl BufRead) -> Result<(), String> {
+    let mut line = String::new();
+    loop {
+        line.clear();
+        let read = input
+            .read_line(&mut line)
+            .map_err(|error| format!("cannot read the live link: {error}"))?;
+        if read == 0 {
+            return Err("the live link ended before `start`".to_string());
+        }
+        match decode::<ToPreview>(line.trim_end()) {
+            Ok(ToPreview::Start) => return Ok(()),
+            Ok(message) => {
+                if let Err(error) = session.apply(message) {
+                    eprintln!("mdl-preview: {error}");
+                }
+            }
+            Err(error) => eprintln!("mdl-preview: a message of the live link is refused: {error}"),
+        }
+    }
+}
+
+/// What the window reports on its output for an update, if anything.
+pub fn report(update: &Update, material: &str) -> Option<FromPreview> {
+    match update {
+        Update::Material { shader, .. } => Some(FromPreview::Compiled {
+            material: material.to_string(),
+            shader: *shader,
+        }),
+        Update::Error(message) => Some(FromPreview::Error {
+            material: material.to_string(),
+            message: message.clone(),
+        }),
+        Update::Raise | Update::Close => None,
+    }
+}
+
+/// Writes a report as one line of `output`.
+pub fn write_report(output: &mut impl Write, report: &FromPreview) {
+    let _ = writeln!(output, "{}", encode(report));
+    let _ = output.flush();
+}
+
+/// Follows the server's messages on threads of their own until the input
+/// ends: each burst of messages (all those already written) is applied and
+/// compiled once, and the outcome sent to the window and reported on
+/// `output`. At the end of input (the server is gone) the window closes.
+pub fn follow(
+    mut session: Session,
+    input: impl BufRead + Send + 'static,
+    mut output: impl Write + Send + 'static,
+    updates: mpsc::Sender<Update>,
+) {
+    let (lines, received) = mpsc::channel::<String>();
+    std::thread::spawn(move || {
+        for line in input.lines() {
+            let Ok(line) = line else { break };
+            if lines.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    std::thread::spawn(move || {
+        while let Ok(first) = received.recv() {
+            let mut burst = vec![first];
+            burst.extend(received.try_iter());
+            let mut recompile = false;
+            for line in burst {
+                let message = match decode::<ToPreview>(&line) {
+                    Ok(message) => message,
+                    Err(error) => {
+                        eprintln!("mdl-preview: a message of the live link is refused: {error}");
+                        continue;
+                    }
+                };
+                let raise = matches!(message, ToPreview::Show { .. });
+                match session.apply(message) {
+                    Ok(changed) => recompile |= changed,
+                    Err(error) => eprintln!("mdl-preview: {error}"),
+                }
+                if raise && updates.send(Update::Raise).is_err() {
+                    return;
+                }
+            }
+            if !recompile {
+                continue;
+            }
+            let update = session.compile();
+            if let Some(report) = report(&update, session.material_name()) {
+                write_report(&mut output, &report);
+            }
+            if updates.send(update).is_err() {
+                return;
+            }
+        }
+        let _ = updates.send(Update::Close);
+    });
+}
