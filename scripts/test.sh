@@ -29,14 +29,7 @@ fi
 # that holds mitsuba 3.9.1 (variant scalar_rgb), made once.
 mitsuba_venv="$HOME/.cache/mdl-lsp-tools/mitsuba-venv"
 if ! "$mitsuba_venv/bin/python" -c 'import mitsuba, numpy; assert mitsuba.__version__ == "3.9.1"' >/dev/null 2>&1; then
-    rm -rf "$mitsuba_venv"
-    mkdir -p "$(dirname "$mitsuba_venv")"
-    if ! python3 -m venv "$mitsuba_venv"; then
-        # Debian's python3 makes virtual environments with python3-venv only.
-        rm -rf "$mitsuba_venv"
-        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv
-        python3 -m venv "$mitsuba_venv"
-    fi
+    bash scripts/python-venv.sh "$mitsuba_venv"
     "$mitsuba_venv/bin/pip" install --quiet mitsuba==3.9.1 numpy
 fi
 export MDL_MITSUBA_PYTHON="$mitsuba_venv/bin/python"

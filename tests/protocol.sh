@@ -10,13 +10,7 @@ export PATH="$HOME/.cargo/bin:$PATH"
 
 venv="$HOME/.cache/mdl-lsp-tools/pytest-lsp-1.0.1"
 if ! "$venv/bin/python" -c 'import importlib.metadata as m; assert m.version("pytest-lsp") == "1.0.1"' >/dev/null 2>&1; then
-    rm -rf "$venv"
-    mkdir -p "$(dirname "$venv")"
-    if ! python3 -m venv "$venv"; then
-        rm -rf "$venv"
-        apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv
-        python3 -m venv "$venv"
-    fi
+    bash scripts/python-venv.sh "$venv"
     "$venv/bin/pip" install --quiet pytest-lsp==1.0.1 pygls==3.0.0 lsprotocol==2025.0.0 \
         pytest==9.2.0 pytest-asyncio==1.5.0
 fi

@@ -33,6 +33,9 @@ pub enum ToPreview {
     Show { module: PathBuf, material: String },
     /// The documents open when the window started have been sent: compile.
     Start,
+    /// Save the render to `path` (PNG or EXR, with the window's tone
+    /// mapping) once it has `samples` samples per pixel.
+    Screenshot { path: PathBuf, samples: u32 },
 }
 
 /// What the window tells the server.
@@ -46,6 +49,15 @@ pub enum FromPreview {
     },
     /// The material does not compile; the window keeps its last image.
     Error { material: String, message: String },
+    /// A screenshot was saved (or `error` says why not), with the mean
+    /// linear colour of the image's central fifth: the object.
+    Screenshot {
+        path: PathBuf,
+        samples: u32,
+        centre: [f32; 3],
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        error: Option<String>,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
@@ -105,6 +117,8 @@ pub enum Update {
     Error(String),
     /// Come to the front.
     Raise,
+    /// Save the render once it has this many samples per pixel.
+    Screenshot { path: PathBuf, samples: u32 },
     /// The server is gone: close.
     Close,
 }
@@ -182,6 +196,8 @@ impl Session {
                 Ok(changed)
             }
             ToPreview::Start => Ok(true),
+            // The window's business, not the texts'.
+            ToPreview::Screenshot { .. } => Ok(false),
         }
     }
 
@@ -272,7 +288,7 @@ pub fn report(update: &Update, material: &str) -> Option<FromPreview> {
             material: material.to_string(),
             message: message.clone(),
         }),
-        Update::Raise | Update::Close => None,
+        Update::Raise | Update::Close | Update::Screenshot { .. } => None,
     }
 }
 
@@ -314,6 +330,12 @@ pub fn follow(
                         continue;
                     }
                 };
+                if let ToPreview::Screenshot { path, samples } = message {
+                    if updates.send(Update::Screenshot { path, samples }).is_err() {
+                        return;
+                    }
+                    continue;
+                }
                 let raise = matches!(message, ToPreview::Show { .. });
                 match session.apply(message) {
                     Ok(changed) => recompile |= changed,

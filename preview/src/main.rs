@@ -232,7 +232,7 @@ fn live_session(
                 .ok_or("the built-in material `diffuse` is missing")?;
             (grey, Some(message))
         }
-        live::Update::Raise | live::Update::Close => {
+        live::Update::Raise | live::Update::Close | live::Update::Screenshot { .. } => {
             return Err("the live link ended before the first material".into());
         }
     };

@@ -159,6 +159,9 @@ struct PreviewApp {
     live: Option<std::sync::mpsc::Receiver<crate::live::Update>>,
     /// Why the shown material is not the editor's text: the first error.
     error: Option<String>,
+    /// A screenshot the live link asked for: where, and after how many
+    /// samples per pixel.
+    pending_screenshot: Option<(PathBuf, u32)>,
 }
 
 impl PreviewApp {
@@ -225,6 +228,7 @@ impl PreviewApp {
             settings: kept_settings,
             live: options.live,
             error: options.error,
+            pending_screenshot: None,
         };
         app.restart_view();
         Ok(app)
@@ -263,18 +267,51 @@ impl PreviewApp {
             }
         };
         if resized {
-            self.render_state
-                .renderer
-                .write()
-                .update_egui_texture_from_wgpu_texture(
-                    &self.gpu.device,
-                    self.display.view(),
-                    wgpu::FilterMode::Linear,
-                    self.texture,
-                );
+            self.show_display_texture();
         }
         self.band_rows = self.band_rows.min(size[1]);
         self.started = Instant::now();
+    }
+
+    /// Saves the screenshot the live link asked for once the render has
+    /// its samples, and reports it on standard output.
+    fn take_screenshot_when_ready(&mut self) {
+        let Some((_, samples)) = &self.pending_screenshot else {
+            return;
+        };
+        if self.renderer.samples() < *samples {
+            return;
+        }
+        let (path, _) = self.pending_screenshot.take().expect("pending");
+        let (centre, error) = match self.renderer.image(&self.gpu) {
+            Ok(rendered) => {
+                let written = crate::output::write(&rendered, &path, self.exposure, self.tone_map);
+                (centre_mean(&rendered), written.err())
+            }
+            Err(error) => ([0.0; 3], Some(error)),
+        };
+        crate::live::write_report(
+            &mut std::io::stdout(),
+            &crate::live::FromPreview::Screenshot {
+                path,
+                samples: self.renderer.samples(),
+                centre,
+                error,
+            },
+        );
+    }
+
+    /// egui draws the display's texture, made anew when its size changed.
+    fn show_display_texture(&mut self) {
+        self.render_state
+            .renderer
+            .write()
+            .update_egui_texture_from_wgpu_texture(
+                &self.gpu.device,
+                self.display.view(),
+                wgpu::FilterMode::Linear,
+                self.texture,
+            );
     }
 
     /// Takes what the live link sent since the last frame.
@@ -301,6 +338,9 @@ impl PreviewApp {
                     ctx.send_viewport_cmd(egui::ViewportCommand::Focus);
                 }
                 crate::live::Update::Close => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+                crate::live::Update::Screenshot { path, samples } => {
+                    self.pending_screenshot = Some((path, samples));
+                }
             }
         }
     }
@@ -324,16 +364,7 @@ impl PreviewApp {
         };
         self.renderer = renderer;
         match self.display.fit(&self.gpu, &self.renderer) {
-            Ok(true) => self
-                .render_state
-                .renderer
-                .write()
-                .update_egui_texture_from_wgpu_texture(
-                    &self.gpu.device,
-                    self.display.view(),
-                    wgpu::FilterMode::Linear,
-                    self.texture,
-                ),
+            Ok(true) => self.show_display_texture(),
             Ok(false) => {}
             Err(error) => self.error = Some(error),
         }
@@ -517,6 +548,7 @@ impl eframe::App for PreviewApp {
             }
         }
         self.traced_until = Instant::now();
+        self.take_screenshot_when_ready();
         // egui's own pass, submitted after this, draws the texture.
         self.display.show(&self.gpu, self.exposure, self.tone_map);
         self.frames += 1;
@@ -662,6 +694,25 @@ fn parameter_ui(ui: &mut egui::Ui, index: usize, parameter: &mut Parameter) -> b
         .inner
     })
     .inner
+}
+
+/// The mean linear colour of the image's central fifth (in each
+/// direction), where the object stands.
+fn centre_mean(rendered: &crate::render::Rendered) -> [f32; 3] {
+    let (width, height) = (rendered.width as usize, rendered.height as usize);
+    let (columns, rows) = (width * 2 / 5..width * 3 / 5, height * 2 / 5..height * 3 / 5);
+    let mut sum = [0.0f64; 3];
+    let mut count = 0usize;
+    for row in rows {
+        for column in columns.clone() {
+            let pixel = rendered.pixels[row * width + column];
+            for channel in 0..3 {
+                sum[channel] += f64::from(pixel[channel]);
+            }
+            count += 1;
+        }
+    }
+    sum.map(|total| (total / count.max(1) as f64) as f32)
 }
 
 /// The settings a window starts with, at its viewport's resolution.

@@ -729,7 +729,7 @@ fn a_preview_lens_on_each_material_runs_the_preview_command() {
     let capabilities = initialize(&mut client, &root);
     assert_eq!(
         capabilities["capabilities"]["executeCommandProvider"]["commands"],
-        json!(["mdl.previewMaterial"])
+        json!(["mdl.previewMaterial", "mdl.previewScreenshot"])
     );
     client.open(&main, text);
     let lenses = client.request(
@@ -765,6 +765,12 @@ fn a_preview_lens_on_each_material_runs_the_preview_command() {
         json!({"command": "mdl.previewMaterial", "arguments": ["file:///nowhere/absent.mdl", "plain"]}),
     );
     assert_eq!(elsewhere["shown"], false, "{elsewhere}");
+    // No window is open to take a screenshot.
+    let screenshot = client.request(
+        "workspace/executeCommand",
+        json!({"command": "mdl.previewScreenshot", "arguments": [root.join("shot.png"), 1]}),
+    );
+    assert_eq!(screenshot["requested"], false, "{screenshot}");
     client.stop();
 }
 

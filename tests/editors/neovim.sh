@@ -28,6 +28,7 @@ git -C "$work/workspace" init --quiet
 for dir in config data state cache runtime; do mkdir -p "$work/xdg-$dir"; done
 # The parser is built by the runtime folder itself, as on a user's machine.
 rm -rf editors/neovim/parser
+mkdir -p target/editors-e2e
 
 base_root=""
 if [ -f "$root/../shared/corpus/mdl-sdk-2019/base.mdl" ]; then
@@ -40,7 +41,7 @@ env PATH="$root/target/debug:$PATH" \
     XDG_STATE_HOME="$work/xdg-state" XDG_CACHE_HOME="$work/xdg-cache" \
     XDG_RUNTIME_DIR="$work/xdg-runtime" \
     MDL_SYSTEM_PATH="$base_root" MDL_USER_PATH="" MDL_TEST_BASE_ROOT="$base_root" \
-    MDL_EDITOR_EXPECTED="$root/tests/editors/expected" \
+    MDL_EDITOR_EXPECTED="$root/tests/editors/expected" MDL_EDITOR_ARTIFACTS="$root/target/editors-e2e" \
     timeout 180 xvfb-run --auto-servernum "$nvim" --headless -u "$root/tests/editors/neovim/init.lua" \
         -c "luafile $root/tests/editors/neovim/e2e.lua"
 

@@ -85,6 +85,10 @@ struct SyntaxTreeAnswer {
 /// document's URI and the material's name (`docs/server.md`).
 pub const PREVIEW_COMMAND: &str = "mdl.previewMaterial";
 
+/// Saves the preview window's render: arguments are the file (PNG or EXR)
+/// and the samples per pixel to wait for (`docs/server.md`).
+pub const PREVIEW_SCREENSHOT_COMMAND: &str = "mdl.previewScreenshot";
+
 /// The id under which the file watchers are registered.
 const WATCHERS_REGISTRATION: &str = "mdl-lsp/watched-files";
 
@@ -447,7 +451,10 @@ impl LanguageServer for Backend {
                     resolve_provider: Some(false),
                 }),
                 execute_command_provider: Some(ExecuteCommandOptions {
-                    commands: vec![PREVIEW_COMMAND.to_string()],
+                    commands: vec![
+                        PREVIEW_COMMAND.to_string(),
+                        PREVIEW_SCREENSHOT_COMMAND.to_string(),
+                    ],
                     work_done_progress_options: Default::default(),
                 }),
                 type_definition_provider: Some(TypeDefinitionProviderCapability::Simple(true)),
@@ -812,6 +819,20 @@ impl LanguageServer for Backend {
         &self,
         params: ExecuteCommandParams,
     ) -> Result<Option<serde_json::Value>> {
+        if params.command == PREVIEW_SCREENSHOT_COMMAND {
+            let Some(path) = params.arguments.first().and_then(|path| path.as_str()) else {
+                return Err(tower_lsp_server::jsonrpc::Error::invalid_params(
+                    "mdl.previewScreenshot takes the file to write and the samples per pixel",
+                ));
+            };
+            let samples = params
+                .arguments
+                .get(1)
+                .and_then(|samples| samples.as_u64())
+                .map_or(1, |samples| samples.min(u64::from(u32::MAX)) as u32);
+            let requested = self.preview.screenshot(std::path::Path::new(path), samples);
+            return Ok(Some(serde_json::json!({ "requested": requested })));
+        }
         if params.command != PREVIEW_COMMAND {
             return Err(tower_lsp_server::jsonrpc::Error::invalid_params(format!(
                 "unknown command `{}`",

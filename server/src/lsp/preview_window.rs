@@ -222,6 +222,17 @@ impl PreviewWindow {
         self.send(message("document", json!({ "path": path, "text": text })));
     }
 
+    /// Asks the window to save its render to `path` once it has `samples`
+    /// samples per pixel; whether a window is open to ask.
+    pub fn screenshot(&self, path: &Path, samples: u32) -> bool {
+        let open = self.is_open();
+        self.send(message(
+            "screenshot",
+            json!({ "path": path, "samples": samples }),
+        ));
+        open
+    }
+
     /// Tells the window the editor closed a document: the file counts again.
     pub fn document_closed(&self, path: &Path) {
         self.send(message("document_closed", json!({ "path": path })));
@@ -270,6 +281,15 @@ async fn log_reports(stdout: tokio::process::ChildStdout, client: Client) {
                     _ => "unchanged",
                 }
             ),
+            Some("screenshot") => match report["error"].as_str() {
+                None => format!(
+                    "the preview saved a screenshot to {} after {} samples per pixel; its centre averages {}",
+                    report["path"].as_str().unwrap_or("?"),
+                    report["samples"],
+                    report["centre"]
+                ),
+                Some(error) => format!("the preview could not save a screenshot: {error}"),
+            },
             Some("error") => format!(
                 "the preview keeps its last image: `{material}` does not compile:\n{}",
                 report["message"].as_str().unwrap_or_default()

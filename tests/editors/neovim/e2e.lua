@@ -279,6 +279,30 @@ local function main()
   wait_for('the preview to report the material', function()
     return logged('the preview shows `plastic` (a new shader)')
   end)
+  -- The window's render, saved on request: the mean colour of its centre,
+  -- where the ball stands.
+  local shots = 0
+  local function centre_colour()
+    shots = shots + 1
+    local path = vim.fs.joinpath(vim.env.MDL_EDITOR_ARTIFACTS, 'neovim-preview-' .. shots .. '.png')
+    client_of(main_buf):exec_cmd({ title = 'screenshot', command = 'mdl.previewScreenshot', arguments = { path, 2 } })
+    local found
+    wait_for('the screenshot ' .. path, function()
+      local file = io.open(vim.lsp.get_log_path())
+      local all = file and file:read('*a') or ''
+      if file then
+        file:close()
+      end
+      local r, g, b = all:match('saved a screenshot to ' .. vim.pesc(path) .. ' after %d+ samples per pixel; its centre averages %[([%d.e-]+),([%d.e-]+),([%d.e-]+)%]')
+      if r then
+        found = { tonumber(r), tonumber(g), tonumber(b) }
+      end
+      return found ~= nil
+    end)
+    return found, path
+  end
+  local before, before_path = centre_colour()
+  check(before[1] > before[2], 'the red plastic is not red: ' .. vim.inspect(before))
   -- A new default colour, unsaved: the same shader, new parameter values.
   row = cursor_on('color(0.8, 0.2, 0.1)')
   vim.bo[main_buf].undolevels = vim.bo[main_buf].undolevels
@@ -288,6 +312,10 @@ local function main()
   wait_for('the preview to take the new default', function()
     return logged('the preview shows `plastic` (new parameter values, the same shader)')
   end)
+  local after, after_path = centre_colour()
+  check(after[2] > after[1] and after[2] > before[2],
+    'the ball did not turn green: ' .. vim.inspect(before) .. ' then ' .. vim.inspect(after))
+  step('the preview\'s render follows the unsaved colour (' .. before_path .. ', ' .. after_path .. ')')
   -- A mistake: the window keeps its last image and says why.
   row = cursor_on('lerp(')
   vim.bo[main_buf].undolevels = vim.bo[main_buf].undolevels
