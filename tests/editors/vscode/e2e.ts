@@ -129,7 +129,8 @@ async function textWith(locator: Locator, what: string, ...needles: string[]): P
   const started = Date.now();
   let text = "";
   while (Date.now() - started < timeout) {
-    text = (await locator.innerText().catch(() => "")).replace(/\u00a0/g, " ");
+    // Wrapped lines (the Output view wraps) are joined again.
+    text = (await locator.innerText().catch(() => "")).replace(/\s+/g, " ");
     if (needles.every((needle) => text.includes(needle))) {
       return text;
     }
@@ -207,10 +208,21 @@ async function main(page: Page): Promise<void> {
   await waitForEditorText(page, "the typed line to go", (text) => !text.includes("material other"));
 
   // The quick fix imports ::math::lerp, and the error goes.
+  // The diagnostics of the typed line may still be the editor's when the
+  // menu first opens, with no fix for `lerp` yet: it is opened again.
   await goTo(page, 9, 56);
-  await runCommand(page, "Quick Fix...");
   const fix = page.locator(".action-widget .monaco-list-row", { hasText: "using ::math import lerp;" }).first();
-  await fix.waitFor({ state: "visible", timeout });
+  for (let attempt = 1; ; attempt++) {
+    await runCommand(page, "Quick Fix...");
+    const shown = await fix.waitFor({ state: "visible", timeout: 10_000 }).then(() => true, () => false);
+    if (shown) {
+      break;
+    }
+    if (attempt === 3) {
+      throw new Error("the quick fix for `lerp` is not offered");
+    }
+    await page.keyboard.press("Escape");
+  }
   await fix.click();
   await waitForEditorText(page, "the quick fix", (text) => text.includes("using ::math import lerp;"));
   await page.locator('.statusbar-item[aria-label="No Problems"]').waitFor({ timeout });
@@ -250,11 +262,22 @@ async function main(page: Page): Promise<void> {
   }
   await step(page, "MDL: Preview Material at Cursor starts the preview window");
 
-  // The status bar item opens the server's log.
+  // The live link: an unsaved new default colour reaches the window, which
+  // keeps its shader and takes the new parameter values.
+  const line = "export material plastic(color base = color(";
+  await goTo(page, 7, line.length + 1);
+  for (let i = 0; i < "0.8, 0.2, 0.1".length; i++) {
+    await page.keyboard.press("Shift+ArrowRight");
+  }
+  await page.keyboard.type("0.1, 0.8, 0.2");
+  await waitForEditorText(page, "the new colour", (text) => text.includes("color(0.1, 0.8, 0.2)"));
+
+  // The status bar item opens the server's log, which tells of the preview
+  // and of what the window did with the edit.
   await running.click();
   await textWith(page.locator(".part.panel .monaco-editor .view-lines").first(), "the server's log",
-    "opened the preview of `plastic`");
-  await step(page, "the status bar item opens the log, which tells of the preview");
+    "opened the preview of `plastic`", "the preview shows `plastic` (new parameter values, the same shader)");
+  await step(page, "the status bar item opens the log: the preview took the unsaved colour without a new shader");
 }
 
 const browser = await chromium.launch({
