@@ -50,6 +50,7 @@ pub fn serve() -> std::process::ExitCode {
             progress_tokens: AtomicU32::new(0),
             watcher_registrations: AtomicU32::new(0),
             preview: preview_window::PreviewWindow::default(),
+            changed_since_burst: Default::default(),
         })
         .custom_method("$/setTrace", Backend::set_trace)
         .custom_method(SYNTAX_TREE_REQUEST, Backend::syntax_tree)
@@ -103,6 +104,8 @@ struct Backend {
     /// replaces the one before).
     watcher_registrations: AtomicU32,
     preview: preview_window::PreviewWindow,
+    /// The documents changed since the last burst of changes ended.
+    changed_since_burst: std::sync::Mutex<std::collections::BTreeSet<Uri>>,
 }
 
 impl Backend {
@@ -535,10 +538,22 @@ impl LanguageServer for Backend {
         let _ = self.answer_unflushed(|state| {
             state.change(&document.uri, document.version, params.content_changes)
         });
+        self.changed_since_burst
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(document.uri);
         // The last change of a burst publishes for all of them, and hands
-        // the preview the text they made.
+        // the preview the texts of every document they changed.
         if pending_changes::last_of_burst().await {
-            self.forward_to_preview(&document.uri);
+            let changed = std::mem::take(
+                &mut *self
+                    .changed_since_burst
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner()),
+            );
+            for uri in &changed {
+                self.forward_to_preview(uri);
+            }
             self.publish().await;
         }
     }
