@@ -615,6 +615,24 @@ impl AnalysisHost {
         crate::ide::colors::color_literals(&self.db, file)
     }
 
+    /// The edit that makes `value` the default of a material's parameter:
+    /// the preview's write-back of a value moved in its panel.
+    pub fn parameter_default_edit(
+        &self,
+        file: FileId,
+        material: &str,
+        parameter: &str,
+        value: &crate::ide::parameter_edit::EditedValue,
+    ) -> Result<crate::ide::parameter_edit::SourceEdit, String> {
+        crate::ide::parameter_edit::parameter_default_edit(
+            &self.program(),
+            file,
+            material,
+            parameter,
+            value,
+        )
+    }
+
     /// The names visible at a byte offset.
     pub fn scope_at(&self, file: FileId, offset: usize) -> Vec<crate::ide::ScopeEntry> {
         crate::ide::scope_at(&self.db, self.workspace, file, offset)

@@ -15,7 +15,7 @@ use std::sync::mpsc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::material::Material;
+use crate::material::{Material, ParameterValue};
 use crate::mdl_source::{self, LoadError};
 
 /// The version of the messages; a message of another version is refused.
@@ -29,13 +29,108 @@ pub enum ToPreview {
     Document { path: PathBuf, text: String },
     /// The editor closed the module: its text is the file's again.
     DocumentClosed { path: PathBuf },
-    /// Show this material of this module (and come to the front).
-    Show { module: PathBuf, material: String },
+    /// Show this material of this module, and come to the front unless
+    /// `raise` is false (the window follows the editor's cursor).
+    Show {
+        module: PathBuf,
+        material: String,
+        #[serde(default = "yes", skip_serializing_if = "is_true")]
+        raise: bool,
+    },
     /// The documents open when the window started have been sent: compile.
     Start,
     /// Save the render to `path` (PNG or EXR, with the window's tone
     /// mapping) once it has `samples` samples per pixel.
     Screenshot { path: PathBuf, samples: u32 },
+    /// Set a parameter of the shown material as the panel does when its
+    /// control is moved (written back when write-back is on).
+    SetParameter {
+        parameter: String,
+        value: PanelValue,
+    },
+    /// Turn the panel's write-back on or off.
+    WriteBack { enabled: bool },
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(value: &bool) -> bool {
+    *value
+}
+
+/// A value of the panel: a number, `[r, g, b]`, `true` or `false`,
+/// `{"int": N}` or `{"enum": NAME}`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum PanelValue {
+    Float(f64),
+    Color([f64; 3]),
+    Bool(bool),
+    Int {
+        int: i64,
+    },
+    Enum {
+        #[serde(rename = "enum")]
+        name: String,
+    },
+}
+
+impl PanelValue {
+    pub fn of(value: &ParameterValue) -> PanelValue {
+        match value {
+            ParameterValue::Float(v) => PanelValue::Float(f64::from(*v)),
+            ParameterValue::Color(c) => PanelValue::Color(c.map(f64::from)),
+            ParameterValue::Bool(b) => PanelValue::Bool(*b),
+            ParameterValue::Int { int } => PanelValue::Int {
+                int: i64::from(*int),
+            },
+            ParameterValue::Enum { selected, .. } => PanelValue::Enum {
+                name: selected.clone(),
+            },
+        }
+    }
+
+    /// `current` with this value, or why it does not fit `current`'s kind.
+    pub fn applied_to(&self, current: &ParameterValue) -> Result<ParameterValue, String> {
+        Ok(match (self, current) {
+            (PanelValue::Float(v), ParameterValue::Float(_)) => ParameterValue::Float(*v as f32),
+            (PanelValue::Int { int }, ParameterValue::Float(_)) => {
+                ParameterValue::Float(*int as f32)
+            }
+            (PanelValue::Color(c), ParameterValue::Color(_)) => {
+                ParameterValue::Color(c.map(|v| v as f32))
+            }
+            (PanelValue::Float(v), ParameterValue::Color(_)) => {
+                ParameterValue::Color([*v as f32; 3])
+            }
+            (PanelValue::Bool(b), ParameterValue::Bool(_)) => ParameterValue::Bool(*b),
+            (PanelValue::Int { int }, ParameterValue::Int { .. }) => ParameterValue::Int {
+                int: i32::try_from(*int).map_err(|_| format!("{int} does not fit an int"))?,
+            },
+            (PanelValue::Enum { name }, ParameterValue::Enum { choices, .. }) => {
+                if !choices.iter().any(|choice| choice.name == *name) {
+                    let names: Vec<&str> = choices.iter().map(|c| c.name.as_str()).collect();
+                    return Err(format!(
+                        "the enum has no value `{name}`; it has {}",
+                        names.join(", ")
+                    ));
+                }
+                ParameterValue::Enum {
+                    selected: name.clone(),
+                    choices: choices.clone(),
+                }
+            }
+            (value, current) => {
+                return Err(format!(
+                    "{} does not fit a parameter of kind {}",
+                    serde_json::to_string(value).unwrap_or_default(),
+                    current.kind_name()
+                ));
+            }
+        })
+    }
 }
 
 /// What the window tells the server.
@@ -58,6 +153,32 @@ pub enum FromPreview {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         error: Option<String>,
     },
+    /// The window showed an update: the first frame in which every pixel
+    /// has a sample of an edited text's material (`edit`), or the frame
+    /// after a parameter was set (`parameter`), `milliseconds` after the
+    /// update reached the window.
+    Frame {
+        material: String,
+        cause: FrameCause,
+        milliseconds: f64,
+    },
+    /// Write this value into the source as the parameter's default: the
+    /// user moved it in the panel with write-back on.
+    WriteBack {
+        material: String,
+        parameter: String,
+        value: PanelValue,
+    },
+}
+
+/// What a [`FromPreview::Frame`] showed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrameCause {
+    /// A new compile of the editor's texts.
+    Edit,
+    /// A parameter set in the panel or by `set_parameter`.
+    Parameter,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
@@ -110,6 +231,9 @@ pub fn decode<T: for<'de> Deserialize<'de>>(line: &str) -> Result<T, String> {
 pub enum Update {
     /// A new material to show, and how it differs from the last.
     Material {
+        /// The module file and the material's name in it.
+        module: PathBuf,
+        name: String,
         material: Box<Material>,
         shader: ShaderChange,
     },
@@ -119,6 +243,13 @@ pub enum Update {
     Raise,
     /// Save the render once it has this many samples per pixel.
     Screenshot { path: PathBuf, samples: u32 },
+    /// Set a parameter as the panel would.
+    SetParameter {
+        parameter: String,
+        value: PanelValue,
+    },
+    /// Turn write-back on or off.
+    WriteBack(bool),
     /// The server is gone: close.
     Close,
 }
@@ -178,7 +309,9 @@ impl Session {
                 }
                 Ok(true)
             }
-            ToPreview::Show { module, material } => {
+            ToPreview::Show {
+                module, material, ..
+            } => {
                 let module = canonical(&module);
                 if module != self.module {
                     // Another module may lie on other search roots.
@@ -197,7 +330,9 @@ impl Session {
             }
             ToPreview::Start => Ok(true),
             // The window's business, not the texts'.
-            ToPreview::Screenshot { .. } => Ok(false),
+            ToPreview::Screenshot { .. }
+            | ToPreview::SetParameter { .. }
+            | ToPreview::WriteBack { .. } => Ok(false),
         }
     }
 
@@ -223,6 +358,8 @@ impl Session {
         };
         self.shown = Some(material.clone());
         Update::Material {
+            module: self.module.clone(),
+            name: self.material.clone(),
             material: Box::new(material),
             shader,
         }
@@ -288,7 +425,51 @@ pub fn report(update: &Update, material: &str) -> Option<FromPreview> {
             material: material.to_string(),
             message: message.clone(),
         }),
-        Update::Raise | Update::Close | Update::Screenshot { .. } => None,
+        Update::Raise
+        | Update::Close
+        | Update::Screenshot { .. }
+        | Update::SetParameter { .. }
+        | Update::WriteBack(_) => None,
+    }
+}
+
+/// How long a value moved in the panel rests before it is written back.
+pub const WRITE_BACK_REST: std::time::Duration = std::time::Duration::from_millis(300);
+
+/// The parameters moved in the panel and not yet written back. A value is
+/// written once it has rested for [`WRITE_BACK_REST`] with no pointer
+/// button held, so that dragging a slider or a colour is one edit in the
+/// editor (one undo), not one a frame.
+#[derive(Debug, Default)]
+pub struct PendingWriteBack {
+    moved: std::collections::BTreeMap<usize, std::time::Instant>,
+}
+
+impl PendingWriteBack {
+    /// The parameter at `index` was moved at `at`.
+    pub fn moved(&mut self, index: usize, at: std::time::Instant) {
+        self.moved.insert(index, at);
+    }
+
+    /// The parameters to write back now, taken from the pending ones: all
+    /// of them once the last move has rested and no button is `held`.
+    pub fn due(&mut self, now: std::time::Instant, held: bool) -> Vec<usize> {
+        let rested = self
+            .moved
+            .values()
+            .all(|&at| now.saturating_duration_since(at) >= WRITE_BACK_REST);
+        if held || !rested {
+            return Vec::new();
+        }
+        std::mem::take(&mut self.moved).into_keys().collect()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.moved.is_empty()
+    }
+
+    pub fn clear(&mut self) {
+        self.moved.clear();
     }
 }
 
@@ -330,13 +511,25 @@ pub fn follow(
                         continue;
                     }
                 };
-                if let ToPreview::Screenshot { path, samples } = message {
-                    if updates.send(Update::Screenshot { path, samples }).is_err() {
+                let for_the_window = match &message {
+                    ToPreview::Screenshot { path, samples } => Some(Update::Screenshot {
+                        path: path.clone(),
+                        samples: *samples,
+                    }),
+                    ToPreview::SetParameter { parameter, value } => Some(Update::SetParameter {
+                        parameter: parameter.clone(),
+                        value: value.clone(),
+                    }),
+                    ToPreview::WriteBack { enabled } => Some(Update::WriteBack(*enabled)),
+                    _ => None,
+                };
+                if let Some(update) = for_the_window {
+                    if updates.send(update).is_err() {
                         return;
                     }
                     continue;
                 }
-                let raise = matches!(message, ToPreview::Show { .. });
+                let raise = matches!(message, ToPreview::Show { raise: true, .. });
                 match session.apply(message) {
                     Ok(changed) => recompile |= changed,
                     Err(error) => eprintln!("mdl-preview: {error}"),

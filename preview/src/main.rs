@@ -176,6 +176,26 @@ enum Command {
         /// `--mdl FILE.mdl --name MATERIAL`.
         #[arg(long)]
         live: bool,
+        /// With --live, start with the panel's write-back on: a value moved
+        /// in the panel is written into the source through the server.
+        #[arg(long, requires = "live")]
+        write_back: bool,
+        /// The window's size in points, WIDTHxHEIGHT (cut to the screen).
+        #[arg(long, value_parser = parse_size, default_value = "980x640")]
+        window_size: (u32, u32),
+        /// Where the window opens: at the screen's `right` or `left` edge,
+        /// or in its `centre`, beside the editor; by default where the
+        /// window manager puts it.
+        #[arg(long, value_parser = clap::value_parser!(mdl_preview::placement::Placement))]
+        placement: Option<mdl_preview::placement::Placement>,
+        /// Keep the window above other windows (a panel toggle too).
+        #[arg(long)]
+        always_on_top: bool,
+        /// With --live, the file that keeps the camera and environment of
+        /// each material shown (by default `mdl-preview/views.json` in the
+        /// user's state directory).
+        #[arg(long, value_name = "FILE", requires = "live")]
+        views: Option<PathBuf>,
     },
     /// Render every exported material of an MDL module to
     /// `DIR/<module>.<material>.png` (the SDK's thumbnail names), in one
@@ -202,14 +222,9 @@ enum Command {
 /// the grey diffuse with the error beside it), and the updates that follow.
 fn live_session(
     mdl: &MdlArgs,
-) -> Result<
-    (
-        Material,
-        std::sync::mpsc::Receiver<mdl_preview::live::Update>,
-        Option<String>,
-    ),
-    Failure,
-> {
+    write_back: bool,
+    views: Option<PathBuf>,
+) -> Result<(Material, mdl_preview::window::LiveLink, Option<String>), Failure> {
     use mdl_preview::live;
     let module = mdl
         .mdl
@@ -217,7 +232,7 @@ fn live_session(
         .filter(|module| !mdl_loader::is_module_name(module))
         .ok_or("--live needs --mdl FILE.mdl")?;
     let name = mdl.name.clone().ok_or("--live needs --name MATERIAL")?;
-    let mut session = live::Session::open(mdl.include.clone(), PathBuf::from(module), name)?;
+    let mut session = live::Session::open(mdl.include.clone(), PathBuf::from(&module), name)?;
     let mut input = std::io::BufReader::new(std::io::stdin());
     live::read_until_start(&mut session, &mut input)?;
     let first = session.compile();
@@ -232,13 +247,18 @@ fn live_session(
                 .ok_or("the built-in material `diffuse` is missing")?;
             (grey, Some(message))
         }
-        live::Update::Raise | live::Update::Close | live::Update::Screenshot { .. } => {
-            return Err("the live link ended before the first material".into());
-        }
+        _ => return Err("the live link ended before the first material".into()),
     };
     let (sender, updates) = std::sync::mpsc::channel();
+    let link = mdl_preview::window::LiveLink {
+        updates,
+        module: std::fs::canonicalize(&module).unwrap_or_else(|_| PathBuf::from(&module)),
+        material: session.material_name().to_string(),
+        write_back,
+        views,
+    };
     live::follow(session, input, std::io::stdout(), sender);
-    Ok((material, updates, error))
+    Ok((material, link, error))
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -391,13 +411,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
             screenshot,
             size,
             live,
+            write_back,
+            window_size,
+            placement,
+            always_on_top,
+            views,
         } => {
             if let Some(path) = &screenshot {
                 mdl_preview::output::destination(path)?;
             }
             let (material, live, error) = if live {
-                let (material, updates, error) = live_session(&scene.mdl)?;
-                (material, Some(updates), error)
+                let views = views.or_else(mdl_preview::view_memory::ViewMemory::default_file);
+                let (material, link, error) = live_session(&scene.mdl, write_back, views)?;
+                (material, Some(link), error)
             } else {
                 (scene.material()?, None, None)
             };
@@ -412,6 +438,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 fixed_size: size.is_some(),
                 live,
                 error,
+                window_size: [window_size.0 as f32, window_size.1 as f32],
+                placement,
+                always_on_top,
             })?;
             Ok(())
         }

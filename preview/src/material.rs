@@ -638,6 +638,17 @@ pub struct EnumChoice {
 }
 
 impl ParameterValue {
+    /// The kind's name in messages.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            ParameterValue::Float(_) => "float",
+            ParameterValue::Color(_) => "color",
+            ParameterValue::Bool(_) => "bool",
+            ParameterValue::Int { .. } => "int",
+            ParameterValue::Enum { .. } => "enum",
+        }
+    }
+
     /// The parameter's entry in the parameter buffer. An enum whose
     /// selection names none of its choices (which `check_parameters`
     /// reports) reads as its first choice, a value the enum has, or 0

@@ -90,6 +90,34 @@ fn level(entries: &[(usize, &[&str])]) -> Vec<PanelItem> {
     items
 }
 
+/// The parameters of a new compile of the shown material, with the values
+/// moved in the panel kept: a parameter whose default is the one it had
+/// (`old_defaults`) keeps its panel value (`panel`), one whose default
+/// changed in the source, or that is new, takes the source's.
+pub fn keep_panel_edits(
+    old_defaults: &[Parameter],
+    panel: &[Parameter],
+    new: &[Parameter],
+) -> Vec<Parameter> {
+    let find = |list: &[Parameter], name: &str| -> Option<usize> {
+        list.iter().position(|parameter| parameter.name == name)
+    };
+    new.iter()
+        .map(|parameter| {
+            let mut kept = parameter.clone();
+            if let (Some(old), Some(shown)) = (
+                find(old_defaults, &parameter.name),
+                find(panel, &parameter.name),
+            ) && old_defaults[old].value == parameter.value
+                && panel[shown].value.kind_name() == parameter.value.kind_name()
+            {
+                kept.value = panel[shown].value.clone();
+            }
+            kept
+        })
+        .collect()
+}
+
 /// What a number's slider spans and what bounds its value.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NumberRange {

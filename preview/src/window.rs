@@ -17,7 +17,7 @@ use eframe::egui;
 use crate::display::Display;
 use crate::material::{Material, Parameter, ParameterValue};
 use crate::output::ToneMap;
-use crate::panel::{NumberRange, PanelItem, panel_layout};
+use crate::panel::{NumberRange, PanelItem, keep_panel_edits, panel_layout};
 use crate::render::{Camera, Environment, Gpu, RenderSettings, Renderer, Shape, View};
 
 /// What the window starts with.
@@ -30,20 +30,42 @@ pub struct WindowOptions {
     pub screenshot: Option<PathBuf>,
     /// Keep the settings' size instead of following the viewport.
     pub fixed_size: bool,
-    /// The live link's updates (`--live`): new materials as the editor's
-    /// text changes, or the error that keeps the last one shown.
-    pub live: Option<std::sync::mpsc::Receiver<crate::live::Update>>,
+    /// The live link (`--live`).
+    pub live: Option<LiveLink>,
     /// An error to show from the start (the editor's text did not compile
     /// when the window opened).
     pub error: Option<String>,
+    /// The window's size in points, cut to the screen when it is placed.
+    pub window_size: [f32; 2],
+    /// Where on the screen it opens; `None` leaves it to the window manager.
+    pub placement: Option<crate::placement::Placement>,
+    pub always_on_top: bool,
+}
+
+/// The window's side of the live link.
+pub struct LiveLink {
+    /// New materials as the editor's text changes, or the error that
+    /// keeps the last one shown, and the server's other requests.
+    pub updates: std::sync::mpsc::Receiver<crate::live::Update>,
+    /// The module file and the name of the material shown first.
+    pub module: PathBuf,
+    pub material: String,
+    /// Whether the panel's write-back starts on.
+    pub write_back: bool,
+    /// The file that keeps each material's camera and environment.
+    pub views: Option<PathBuf>,
 }
 
 /// Opens the window and runs until it is closed.
 pub fn run(options: WindowOptions) -> Result<(), String> {
+    let mut viewport = egui::ViewportBuilder::default()
+        .with_title("mdl-preview")
+        .with_inner_size(options.window_size);
+    if options.always_on_top {
+        viewport = viewport.with_always_on_top();
+    }
     let native = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_title("mdl-preview")
-            .with_inner_size([980.0, 640.0]),
+        viewport,
         renderer: eframe::Renderer::Wgpu,
         wgpu_options: wgpu_options(),
         ..Default::default()
@@ -157,6 +179,29 @@ struct PreviewApp {
     /// What the renderer was made with, to make it again for a new shader.
     settings: RenderSettings,
     live: Option<std::sync::mpsc::Receiver<crate::live::Update>>,
+    /// The live material's module and name, for write-back and the views.
+    live_module: PathBuf,
+    live_material: String,
+    /// Each material's camera and environment, and the key of the one
+    /// shown (live only).
+    memory: crate::view_memory::ViewMemory,
+    shown_key: Option<String>,
+    /// When the view last changed and is not yet remembered.
+    view_changed_at: Option<Instant>,
+    /// Where to place the window once the screen's size is known, and for
+    /// how many more frames to wait for it.
+    placement: Option<(crate::placement::Placement, [f32; 2], u32)>,
+    always_on_top: bool,
+    /// Whether values moved in the panel are written into the source.
+    write_back: bool,
+    pending_write_back: crate::live::PendingWriteBack,
+    /// The parameters as the source gives them (the last compiled
+    /// defaults): an update keeps the panel's value of a parameter whose
+    /// default did not change.
+    defaults: Vec<Parameter>,
+    /// An update not yet on screen, since when, and what it was (live
+    /// only): reported once a frame shows it.
+    awaiting_frame: Option<(Instant, crate::live::FrameCause)>,
     /// Why the shown material is not the editor's text: the first error.
     error: Option<String>,
     /// A screenshot the live link asked for: where, and after how many
@@ -194,6 +239,7 @@ impl PreviewApp {
             Shape::Sphere => [0.0, 0.0, 0.0],
             _ => [0.0, -0.18, 0.0],
         };
+        let defaults = options.material.parameters.clone();
         let mut app = PreviewApp {
             gpu,
             renderer,
@@ -226,12 +272,116 @@ impl PreviewApp {
             opened: Instant::now(),
             screenshot: options.screenshot,
             settings: kept_settings,
-            live: options.live,
+            defaults,
+            write_back: options.live.as_ref().is_some_and(|live| live.write_back),
+            live_material: options
+                .live
+                .as_ref()
+                .map(|live| live.material.clone())
+                .unwrap_or_default(),
+            live_module: options
+                .live
+                .as_ref()
+                .map(|live| live.module.clone())
+                .unwrap_or_default(),
+            memory: crate::view_memory::ViewMemory::load(
+                options.live.as_ref().and_then(|live| live.views.clone()),
+            ),
+            shown_key: options
+                .live
+                .as_ref()
+                .map(|live| crate::view_memory::ViewMemory::key(&live.module, &live.material)),
+            view_changed_at: None,
+            placement: options
+                .placement
+                .map(|placement| (placement, options.window_size, 30)),
+            always_on_top: options.always_on_top,
+            live: options.live.map(|live| live.updates),
+            pending_write_back: Default::default(),
+            awaiting_frame: None,
             error: options.error,
             pending_screenshot: None,
         };
+        if let Some(view) = app.shown_key.as_deref().and_then(|key| app.memory.get(key)) {
+            app.apply_view(view);
+        }
         app.restart_view();
         Ok(app)
+    }
+
+    /// How the window shows the material now, apart from the material.
+    fn remembered_view(&self) -> crate::view_memory::RememberedView {
+        crate::view_memory::RememberedView {
+            target: self.target,
+            yaw: self.yaw,
+            pitch: self.pitch,
+            distance: self.distance,
+            environment_rotation_degrees: self.rotation_degrees,
+            environment_intensity: self.intensity,
+            exposure: self.exposure,
+        }
+    }
+
+    fn apply_view(&mut self, view: crate::view_memory::RememberedView) {
+        self.target = view.target;
+        self.yaw = view.yaw;
+        self.pitch = view.pitch;
+        self.distance = view.distance;
+        if self.environment_map {
+            self.rotation_degrees = view.environment_rotation_degrees;
+            self.intensity = view.environment_intensity;
+        }
+        self.exposure = view.exposure;
+    }
+
+    /// Keeps the shown material's view in the file.
+    fn remember_view(&mut self) {
+        self.view_changed_at = None;
+        let Some(key) = self.shown_key.clone() else {
+            return;
+        };
+        self.memory.remember(&key, self.remembered_view());
+        if let Err(error) = self.memory.save() {
+            eprintln!("mdl-preview: {error}");
+        }
+    }
+
+    /// Another material is shown: the last one's view is kept, and this
+    /// one's, if it was shown before, comes back.
+    fn switch_view(&mut self, module: &std::path::Path, material: &str) {
+        let key = crate::view_memory::ViewMemory::key(module, material);
+        if self.shown_key.as_deref() == Some(key.as_str()) {
+            return;
+        }
+        self.remember_view();
+        self.shown_key = Some(key.clone());
+        if let Some(view) = self.memory.get(&key) {
+            self.apply_view(view);
+            self.restart_view();
+        }
+    }
+
+    /// Moves the window to its place once the screen's size is known (it
+    /// is not on the first frame with some window systems).
+    fn place_window(&mut self, ctx: &egui::Context) {
+        let Some((placement, size, frames_left)) = self.placement else {
+            return;
+        };
+        let screen = ctx.input(|input| input.viewport().monitor_size);
+        match screen {
+            Some(screen) if screen.x > 0.0 && screen.y > 0.0 => {
+                let screen = [screen.x, screen.y];
+                let size = crate::placement::fitted_size(screen, size);
+                let [x, y] = crate::placement::position(placement, screen, size);
+                ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(egui::vec2(
+                    size[0], size[1],
+                )));
+                ctx.send_viewport_cmd(egui::ViewportCommand::OuterPosition(egui::pos2(x, y)));
+                self.placement = None;
+            }
+            _ if frames_left == 0 => self.placement = None,
+            _ => self.placement = Some((placement, size, frames_left - 1)),
+        }
     }
 
     fn camera(&self) -> Camera {
@@ -322,15 +472,39 @@ impl PreviewApp {
         let pending: Vec<_> = updates.try_iter().collect();
         for update in pending {
             match update {
-                crate::live::Update::Material { material, shader } => {
+                crate::live::Update::Material {
+                    module,
+                    name,
+                    material,
+                    shader,
+                } => {
                     self.error = None;
+                    self.switch_view(&module, &name);
+                    self.live_module = module;
+                    let mut material = *material;
+                    let compiled_defaults = material.parameters.clone();
+                    if name == self.live_material {
+                        material.parameters = keep_panel_edits(
+                            &self.defaults,
+                            &self.material.parameters,
+                            &material.parameters,
+                        );
+                    } else {
+                        // Another material: nothing moved is its.
+                        self.pending_write_back.clear();
+                        self.live_material = name;
+                    }
+                    self.defaults = compiled_defaults;
+                    if shader != crate::live::ShaderChange::Unchanged {
+                        self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Edit));
+                    }
                     match shader {
                         crate::live::ShaderChange::Unchanged => {}
                         crate::live::ShaderChange::Parameters => {
                             self.material.parameters = material.parameters;
                             self.restart_parameters();
                         }
-                        crate::live::ShaderChange::Rebuilt => self.rebuild(*material),
+                        crate::live::ShaderChange::Rebuilt => self.rebuild(material),
                     }
                 }
                 crate::live::Update::Error(message) => self.error = Some(message),
@@ -340,6 +514,13 @@ impl PreviewApp {
                 crate::live::Update::Close => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
                 crate::live::Update::Screenshot { path, samples } => {
                     self.pending_screenshot = Some((path, samples));
+                }
+                crate::live::Update::SetParameter { parameter, value } => {
+                    self.set_parameter(&parameter, &value);
+                }
+                crate::live::Update::WriteBack(enabled) => {
+                    self.write_back = enabled;
+                    self.pending_write_back.clear();
                 }
             }
         }
@@ -374,24 +555,138 @@ impl PreviewApp {
         self.restart_view();
     }
 
+    /// Sets a parameter as the panel does when its control is moved, and
+    /// writes it back at once when write-back is on (a set value is a
+    /// finished gesture).
+    fn set_parameter(&mut self, name: &str, value: &crate::live::PanelValue) {
+        let Some(index) = self
+            .material
+            .parameters
+            .iter()
+            .position(|parameter| parameter.name == name)
+        else {
+            eprintln!(
+                "mdl-preview: `{}` has no parameter `{name}` in the panel",
+                self.live_material
+            );
+            return;
+        };
+        let parameter = &mut self.material.parameters[index];
+        match value.applied_to(&parameter.value) {
+            Ok(value) => parameter.value = value,
+            Err(error) => {
+                eprintln!("mdl-preview: the parameter `{name}` cannot be set: {error}");
+                return;
+            }
+        }
+        self.restart_parameters();
+        self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Parameter));
+        if self.write_back {
+            self.write_back_parameter(index);
+        }
+    }
+
+    /// Reports the update a frame now shows: an edit once every pixel has
+    /// a sample of it, a parameter at the frame after it was set.
+    fn report_shown_update(&mut self) {
+        let Some((since, cause)) = self.awaiting_frame else {
+            return;
+        };
+        if cause == crate::live::FrameCause::Edit && self.renderer.samples() < 1 {
+            return;
+        }
+        self.awaiting_frame = None;
+        crate::live::write_report(
+            &mut std::io::stdout(),
+            &crate::live::FromPreview::Frame {
+                material: self.live_material.clone(),
+                cause,
+                milliseconds: since.elapsed().as_secs_f64() * 1000.0,
+            },
+        );
+    }
+
+    /// Asks the server to write a parameter's panel value into the source.
+    fn write_back_parameter(&self, index: usize) {
+        let Some(parameter) = self.material.parameters.get(index) else {
+            return;
+        };
+        crate::live::write_report(
+            &mut std::io::stdout(),
+            &crate::live::FromPreview::WriteBack {
+                material: self.live_material.clone(),
+                parameter: parameter.name.clone(),
+                value: crate::live::PanelValue::of(&parameter.value),
+            },
+        );
+    }
+
+    /// Writes back the values moved in the panel that have come to rest.
+    fn write_back_rested(&mut self, ctx: &egui::Context) {
+        if self.pending_write_back.is_empty() {
+            return;
+        }
+        let held = ctx.input(|input| input.pointer.any_down());
+        for index in self.pending_write_back.due(Instant::now(), held) {
+            self.write_back_parameter(index);
+        }
+    }
+
     fn restart_parameters(&mut self) {
         self.renderer
             .set_parameters(&self.gpu, &self.material.parameter_buffer());
         self.started = Instant::now();
     }
 
-    /// The parameter panel; whether a value changed.
-    fn parameters_ui(&mut self, ui: &mut egui::Ui) -> bool {
+    /// The parameter panel; the indices of the values that changed.
+    fn parameters_ui(&mut self, ui: &mut egui::Ui) -> Vec<usize> {
+        if self.live.is_some() {
+            let toggled = ui
+                .checkbox(&mut self.write_back, "write changes into the source")
+                .on_hover_text(
+                    "A value moved here becomes the parameter's default in the editor's text, \
+                     as one edit you can undo there.",
+                )
+                .changed();
+            if toggled {
+                self.pending_write_back.clear();
+            }
+        }
         if self.panel.is_empty() {
             ui.label("The material has no parameters to show.");
-            return false;
+            return Vec::new();
         }
-        items_ui(ui, &self.panel, &mut self.material.parameters, "")
+        let mut changed = Vec::new();
+        items_ui(
+            ui,
+            &self.panel,
+            &mut self.material.parameters,
+            "",
+            &mut changed,
+        );
+        changed
     }
 
     fn controls_ui(&mut self, ui: &mut egui::Ui) -> bool {
         let mut view_changed = false;
-        ui.add(egui::Slider::new(&mut self.exposure, -6.0..=6.0).text("exposure"));
+        if ui
+            .add(egui::Slider::new(&mut self.exposure, -6.0..=6.0).text("exposure"))
+            .changed()
+        {
+            // Not the render's business, but the view's, to remember.
+            self.view_changed_at = Some(Instant::now());
+        }
+        if ui
+            .checkbox(&mut self.always_on_top, "stay on top")
+            .changed()
+        {
+            ui.ctx()
+                .send_viewport_cmd(egui::ViewportCommand::WindowLevel(if self.always_on_top {
+                    egui::WindowLevel::AlwaysOnTop
+                } else {
+                    egui::WindowLevel::Normal
+                }));
+        }
         egui::ComboBox::from_label("tone mapping")
             .selected_text(match self.tone_map {
                 ToneMap::Filmic => "filmic",
@@ -432,10 +727,16 @@ impl PreviewApp {
 }
 
 impl eframe::App for PreviewApp {
+    fn on_exit(&mut self) {
+        if self.view_changed_at.is_some() {
+            self.remember_view();
+        }
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         self.follow_live(&ctx);
-        let mut parameters_changed = false;
+        let mut parameters_changed = Vec::new();
         let mut view_changed = false;
         egui::Panel::right("controls")
             .min_size(260.0)
@@ -516,18 +817,42 @@ impl eframe::App for PreviewApp {
                 }
             }
         });
-        if parameters_changed {
+        if !parameters_changed.is_empty() {
             self.restart_parameters();
+            if self.live.is_some() {
+                self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Parameter));
+            }
+            if self.write_back {
+                let now = Instant::now();
+                for index in parameters_changed {
+                    self.pending_write_back.moved(index, now);
+                }
+            }
         }
+        self.write_back_rested(&ctx);
         if view_changed {
             self.restart_view();
+            self.view_changed_at = Some(Instant::now());
         }
+        let held = ctx.input(|input| input.pointer.any_down());
+        if self
+            .view_changed_at
+            .is_some_and(|at| at.elapsed().as_secs_f32() > 1.0 && !held)
+        {
+            self.remember_view();
+        }
+        self.place_window(&ctx);
         // Bands of rows until a frame's budget is spent, each band's size
         // following how long the last one took.
         let frame_started = Instant::now();
         let interface_seconds = self.traced_until.elapsed().as_secs_f64();
-        let budget =
-            (interface_seconds * TRACE_SHARE).clamp(FRAME_BUDGET_SECONDS, MAX_FRAME_BUDGET_SECONDS);
+        let budget = match self.awaiting_frame {
+            // A moved value shows at the next frame: it traces one short
+            // budget, not a long one, first.
+            Some((_, crate::live::FrameCause::Parameter)) => FRAME_BUDGET_SECONDS,
+            _ => (interface_seconds * TRACE_SHARE)
+                .clamp(FRAME_BUDGET_SECONDS, MAX_FRAME_BUDGET_SECONDS),
+        };
         let band_budget = budget / BANDS_PER_FRAME;
         loop {
             let band_started = Instant::now();
@@ -551,6 +876,7 @@ impl eframe::App for PreviewApp {
         self.take_screenshot_when_ready();
         // egui's own pass, submitted after this, draws the texture.
         self.display.show(&self.gpu, self.exposure, self.tone_map);
+        self.report_shown_update();
         self.frames += 1;
         if self.close_after.is_some_and(|frames| self.frames >= frames) {
             if let Some(path) = &self.screenshot {
@@ -584,27 +910,28 @@ fn items_ui(
     items: &[PanelItem],
     parameters: &mut [Parameter],
     path: &str,
-) -> bool {
-    let mut changed = false;
+    changed: &mut Vec<usize>,
+) {
     for item in items {
         match item {
             PanelItem::Parameter(index) => {
-                if let Some(parameter) = parameters.get_mut(*index) {
-                    changed |= parameter_ui(ui, *index, parameter);
+                if let Some(parameter) = parameters.get_mut(*index)
+                    && parameter_ui(ui, *index, parameter)
+                {
+                    changed.push(*index);
                 }
             }
             PanelItem::Group(group) => {
                 let path = format!("{path}/{}", group.name);
-                changed |= egui::CollapsingHeader::new(&group.name)
+                egui::CollapsingHeader::new(&group.name)
                     .id_salt(&path)
                     .default_open(true)
-                    .show(ui, |ui| items_ui(ui, &group.items, parameters, &path))
-                    .body_returned
-                    .unwrap_or(false);
+                    .show(ui, |ui| {
+                        items_ui(ui, &group.items, parameters, &path, changed)
+                    });
             }
         }
     }
-    changed
 }
 
 /// One parameter's row: its label and the widget of its kind, greyed out

@@ -5,7 +5,10 @@
 
 use std::path::{Path, PathBuf};
 
-use mdl_preview::live::{self, FromPreview, Session, ShaderChange, ToPreview, Update};
+use mdl_preview::live::{
+    self, FromPreview, PanelValue, PendingWriteBack, Session, ShaderChange, ToPreview, Update,
+};
+use mdl_preview::material::{EnumChoice, Parameter, ParameterValue};
 
 const PLASTIC: &str = "mdl 1.4;\nimport ::df::*;\n\nexport material plastic(color base = color(0.8, 0.2, 0.1))\n= material(\n    surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: base))\n);\n";
 
@@ -117,6 +120,7 @@ fn messages_carry_their_protocol_version() {
     let line = live::encode(&ToPreview::Show {
         module: PathBuf::from("/m.mdl"),
         material: "plastic".to_string(),
+        raise: true,
     });
     assert_eq!(
         line,
@@ -126,7 +130,8 @@ fn messages_carry_their_protocol_version() {
         live::decode::<ToPreview>(&line).unwrap(),
         ToPreview::Show {
             module: PathBuf::from("/m.mdl"),
-            material: "plastic".to_string()
+            material: "plastic".to_string(),
+            raise: true,
         }
     );
     let error = live::decode::<ToPreview>(r#"{"protocol":2,"kind":"start"}"#).unwrap_err();
@@ -139,5 +144,163 @@ fn messages_carry_their_protocol_version() {
     assert_eq!(
         report,
         r#"{"protocol":1,"kind":"compiled","material":"plastic","shader":"parameters"}"#
+    );
+}
+
+#[test]
+fn a_show_that_follows_the_cursor_does_not_raise_the_window() {
+    let line =
+        r#"{"protocol":1,"kind":"show","module":"/m.mdl","material":"plastic","raise":false}"#;
+    assert_eq!(
+        live::decode::<ToPreview>(line).unwrap(),
+        ToPreview::Show {
+            module: PathBuf::from("/m.mdl"),
+            material: "plastic".to_string(),
+            raise: false,
+        }
+    );
+}
+
+#[test]
+fn panel_values_travel_in_the_shapes_of_the_material_model() {
+    let set = r#"{"protocol":1,"kind":"set_parameter","parameter":"base","value":[0.1,0.8,0.2]}"#;
+    assert_eq!(
+        live::decode::<ToPreview>(set).unwrap(),
+        ToPreview::SetParameter {
+            parameter: "base".to_string(),
+            value: PanelValue::Color([0.1, 0.8, 0.2]),
+        }
+    );
+    let shapes = [
+        (r#"0.5"#, PanelValue::Float(0.5)),
+        (r#"true"#, PanelValue::Bool(true)),
+        (r#"{"int":3}"#, PanelValue::Int { int: 3 }),
+        (
+            r#"{"enum":"clear"}"#,
+            PanelValue::Enum {
+                name: "clear".into(),
+            },
+        ),
+    ];
+    for (json, value) in shapes {
+        assert_eq!(
+            serde_json::from_str::<PanelValue>(json).unwrap(),
+            value,
+            "{json}"
+        );
+        assert_eq!(serde_json::to_string(&value).unwrap(), json);
+    }
+    let report = live::encode(&FromPreview::WriteBack {
+        material: "plastic".to_string(),
+        parameter: "base".to_string(),
+        value: PanelValue::Color([0.25, 0.5, 1.0]),
+    });
+    assert_eq!(
+        report,
+        r#"{"protocol":1,"kind":"write_back","material":"plastic","parameter":"base","value":[0.25,0.5,1.0]}"#
+    );
+    assert_eq!(
+        live::decode::<ToPreview>(r#"{"protocol":1,"kind":"write_back","enabled":true}"#).unwrap(),
+        ToPreview::WriteBack { enabled: true }
+    );
+}
+
+#[test]
+fn a_panel_value_fits_its_parameter_or_says_why_not() {
+    let choices = vec![
+        EnumChoice {
+            name: "clear".into(),
+            value: 0,
+            display_name: None,
+        },
+        EnumChoice {
+            name: "frosted".into(),
+            value: 1,
+            display_name: None,
+        },
+    ];
+    let mode = ParameterValue::Enum {
+        selected: "clear".into(),
+        choices: choices.clone(),
+    };
+    assert_eq!(
+        PanelValue::Enum {
+            name: "frosted".into()
+        }
+        .applied_to(&mode)
+        .unwrap(),
+        ParameterValue::Enum {
+            selected: "frosted".into(),
+            choices
+        }
+    );
+    let missing = PanelValue::Enum {
+        name: "milky".into(),
+    }
+    .applied_to(&mode)
+    .unwrap_err();
+    assert!(
+        missing.contains("no value `milky`") && missing.contains("clear, frosted"),
+        "{missing}"
+    );
+    // A grey for a colour, a whole number for a float.
+    assert_eq!(
+        PanelValue::Float(0.5)
+            .applied_to(&ParameterValue::Color([0.0; 3]))
+            .unwrap(),
+        ParameterValue::Color([0.5; 3])
+    );
+    assert_eq!(
+        PanelValue::Int { int: 2 }
+            .applied_to(&ParameterValue::Float(0.0))
+            .unwrap(),
+        ParameterValue::Float(2.0)
+    );
+    let wrong = PanelValue::Bool(true)
+        .applied_to(&ParameterValue::Float(0.0))
+        .unwrap_err();
+    assert!(wrong.contains("kind float"), "{wrong}");
+    let big = PanelValue::Int { int: 1 << 40 }
+        .applied_to(&ParameterValue::Int { int: 0 })
+        .unwrap_err();
+    assert!(big.contains("does not fit an int"), "{big}");
+}
+
+#[test]
+fn a_moved_value_is_written_back_once_it_rests_with_no_button_held() {
+    let start = std::time::Instant::now();
+    let rest = live::WRITE_BACK_REST;
+    let mut pending = PendingWriteBack::default();
+    pending.moved(2, start);
+    pending.moved(0, start + rest / 2);
+    // Still moving, or held: nothing yet.
+    assert!(pending.due(start + rest, false).is_empty());
+    assert!(pending.due(start + rest * 2, true).is_empty());
+    // Both once the last move has rested, and only once.
+    assert_eq!(pending.due(start + rest * 2, false), vec![0, 2]);
+    assert!(pending.due(start + rest * 3, false).is_empty());
+    assert!(pending.is_empty());
+}
+
+#[test]
+fn a_new_compile_keeps_what_the_panel_moved_unless_the_source_changed_that_default() {
+    let parameter = |name: &str, value: f32| Parameter::new(name, ParameterValue::Float(value));
+    let old_defaults = [parameter("a", 0.1), parameter("b", 0.2)];
+    let panel = [parameter("a", 0.7), parameter("b", 0.8)];
+    // `b`'s default changed in the source, `c` is new.
+    let new = [
+        parameter("a", 0.1),
+        parameter("b", 0.3),
+        parameter("c", 0.4),
+    ];
+    let kept = mdl_preview::panel::keep_panel_edits(&old_defaults, &panel, &new);
+    let values: Vec<&ParameterValue> = kept.iter().map(|p| &p.value).collect();
+    assert_eq!(
+        values,
+        [
+            &ParameterValue::Float(0.7),
+            &ParameterValue::Float(0.3),
+            &ParameterValue::Float(0.4)
+        ]
     );
 }

@@ -729,7 +729,11 @@ fn a_preview_lens_on_each_material_runs_the_preview_command() {
     let capabilities = initialize(&mut client, &root);
     assert_eq!(
         capabilities["capabilities"]["executeCommandProvider"]["commands"],
-        json!(["mdl.previewMaterial", "mdl.previewScreenshot"])
+        json!([
+            "mdl.previewMaterial",
+            "mdl.previewScreenshot",
+            "mdl.previewSetParameter"
+        ])
     );
     client.open(&main, text);
     let lenses = client.request(
@@ -771,6 +775,21 @@ fn a_preview_lens_on_each_material_runs_the_preview_command() {
         json!({"command": "mdl.previewScreenshot", "arguments": [root.join("shot.png"), 1]}),
     );
     assert_eq!(screenshot["requested"], false, "{screenshot}");
+    let moved = client.request(
+        "workspace/executeCommand",
+        json!({"command": "mdl.previewSetParameter", "arguments": ["tint", [0.5, 0.5, 0.5]]}),
+    );
+    assert_eq!(moved["requested"], false, "{moved}");
+    // The cursor's moves are taken quietly while no window follows them.
+    client.notify(
+        "mdl/cursorMoved",
+        json!({"textDocument": {"uri": main_uri}, "position": {"line": 1, "character": 20}}),
+    );
+    let pinned = client.request(
+        "workspace/executeCommand",
+        json!({"command": "mdl.previewMaterial", "arguments": [main_uri, "plain", {"pin": true}]}),
+    );
+    assert_eq!(pinned["shown"], false, "{pinned}");
     client.stop();
 }
 

@@ -45,8 +45,13 @@ env PATH="$root/target/debug:$PATH" \
     timeout 180 xvfb-run --auto-servernum "$nvim" --headless -u "$root/tests/editors/neovim/init.lua" \
         -c "luafile $root/tests/editors/neovim/e2e.lua"
 
-# The server closes its preview window when it exits.
+# The server closes its preview window when it exits (or, when Neovim had
+# to kill it, the window closes at the end of its input): within seconds.
 cd "$root"
+for _ in $(seq 1 40); do
+    pgrep -f "mdl-preview window --live --mdl $work" >/dev/null || break
+    sleep 0.25
+done
 if pgrep -f "mdl-preview window --live --mdl $work" >/dev/null; then
     echo "not ok - the preview window outlived the language server" >&2
     pkill -f "mdl-preview window --live --mdl $work" || true

@@ -49,8 +49,23 @@ cat > "$work/profile/User/settings.json" <<JSON
   "extensions.autoCheckUpdates": false,
   "extensions.autoUpdate": false,
   "editor.minimap.enabled": false,
-  "git.enabled": false
+  "git.enabled": false,
+  "mdl.preview.writeBack": true
 }
+JSON
+# Keys bound to the server's preview commands (their arguments one object,
+# as a key binding gives them): screenshots of the window's render, and a
+# parameter set as the window's panel would set it.
+artifacts="$root/target/editors-e2e"
+cat > "$work/profile/User/keybindings.json" <<JSON
+[
+  {"key": "ctrl+shift+alt+1", "command": "mdl.previewScreenshot",
+   "args": {"path": "$artifacts/vscode-preview-green.png", "samples": 2}},
+  {"key": "ctrl+shift+alt+2", "command": "mdl.previewSetParameter",
+   "args": {"parameter": "base", "value": [0.1, 0.2, 0.9]}},
+  {"key": "ctrl+shift+alt+3", "command": "mdl.previewScreenshot",
+   "args": {"path": "$artifacts/vscode-preview-blue.png", "samples": 2}}
+]
 JSON
 # The extension runs beside code-server, a remote of the browser: settings
 # of the machine (binaries' paths) are the remote machine's.

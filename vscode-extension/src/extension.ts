@@ -2,7 +2,7 @@
 // around it. The language itself (grammar, configuration, snippets and
 // semantic token scopes) is declared in package.json.
 import * as vscode from "vscode";
-import { previewMaterialAtCursor } from "./preview";
+import { followCursor, previewMaterialAtCursor } from "./preview";
 import { Session } from "./session";
 import { SyntaxTreeProvider, syntaxTreeScheme } from "./syntaxTree";
 
@@ -20,6 +20,8 @@ export async function activate(context: vscode.ExtensionContext): Promise<void> 
     vscode.commands.registerCommand("mdl.showLog", () => current.log.show()),
     vscode.commands.registerCommand("mdl.showSyntaxTree", () => syntaxTrees.show()),
     vscode.commands.registerCommand("mdl.previewMaterialAtCursor", () => previewMaterialAtCursor(current)),
+    vscode.commands.registerCommand("mdl.pinPreviewMaterialAtCursor", () => previewMaterialAtCursor(current, true)),
+    followCursor(current),
     vscode.workspace.onDidChangeConfiguration((event) => {
       // Search paths reach the running server as settings; the binary and
       // its environment need a new process.

@@ -7,6 +7,7 @@ pub mod completion;
 pub mod hover_notes;
 pub mod inlay_hints;
 pub mod inspect;
+pub mod parameter_edit;
 pub mod references;
 pub mod semantic;
 pub mod signature_help;

@@ -84,4 +84,66 @@ function M.ensure_parser()
   return false
 end
 
+--- How long the cursor rests before its place is sent to the server.
+local cursor_rest_ms = 150
+
+--- Sends the cursor's place in `buf` to the server (`mdl/cursorMoved`)
+--- once it rests, so that an unpinned preview window follows the material
+--- under it (the `mdl.preview.followCursor` setting).
+function M.follow_cursor(client, buf)
+  local timer = assert(vim.uv.new_timer())
+  local group = vim.api.nvim_create_augroup('mdl_follow_cursor_' .. buf, { clear = true })
+  vim.api.nvim_create_autocmd({ 'CursorMoved', 'CursorMovedI' }, {
+    group = group,
+    buffer = buf,
+    callback = function()
+      timer:stop()
+      timer:start(cursor_rest_ms, 0, vim.schedule_wrap(function()
+        if client:is_stopped() or vim.api.nvim_get_current_buf() ~= buf then
+          return
+        end
+        client:notify('mdl/cursorMoved', vim.lsp.util.make_position_params(0, client.offset_encoding))
+      end))
+    end,
+  })
+  vim.api.nvim_create_autocmd({ 'BufWipeout', 'LspDetach' }, {
+    group = group,
+    buffer = buf,
+    once = true,
+    callback = function()
+      timer:stop()
+      timer:close()
+      pcall(vim.api.nvim_del_augroup_by_id, group)
+    end,
+  })
+end
+
+--- Opens the preview of the material at the cursor (the last "Preview
+--- material" code lens at or above it), pinned to it when `pin` is true.
+function M.preview(pin)
+  local buf = vim.api.nvim_get_current_buf()
+  local client = vim.lsp.get_clients({ bufnr = buf, name = 'mdl_lsp' })[1]
+  if not client then
+    vim.notify('mdl: no mdl-lsp attached to this buffer', vim.log.levels.ERROR)
+    return
+  end
+  local line = vim.api.nvim_win_get_cursor(0)[1] - 1
+  local found
+  for _, lens in ipairs(vim.lsp.codelens.get(buf)) do
+    if lens.command and lens.command.command == 'mdl.previewMaterial' and lens.range.start.line <= line
+      and (not found or lens.range.start.line > found.range.start.line) then
+      found = lens
+    end
+  end
+  if not found then
+    vim.notify('mdl: there is no material at the cursor', vim.log.levels.WARN)
+    return
+  end
+  local arguments = vim.deepcopy(found.command.arguments)
+  if pin then
+    table.insert(arguments, { pin = true })
+  end
+  client:exec_cmd({ title = found.command.title, command = 'mdl.previewMaterial', arguments = arguments }, { bufnr = buf })
+end
+
 return M

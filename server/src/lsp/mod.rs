@@ -17,7 +17,7 @@ mod trace;
 mod transport;
 
 use std::sync::atomic::{AtomicU32, Ordering};
-use std::sync::{Mutex, OnceLock};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
 use tower_lsp_server::jsonrpc::Result;
@@ -44,7 +44,7 @@ pub fn serve() -> std::process::ExitCode {
         let backend_level = level.clone();
         let (service, socket) = LspService::build(|client| Backend {
             client,
-            state: Mutex::new(State::default()),
+            state: Arc::new(Mutex::new(State::default())),
             capabilities: OnceLock::new(),
             trace: backend_level,
             progress_tokens: AtomicU32::new(0),
@@ -54,6 +54,7 @@ pub fn serve() -> std::process::ExitCode {
         })
         .custom_method("$/setTrace", Backend::set_trace)
         .custom_method(SYNTAX_TREE_REQUEST, Backend::syntax_tree)
+        .custom_method(CURSOR_MOVED_NOTIFICATION, Backend::cursor_moved)
         .finish();
         let client = service.inner().client.clone();
         let service = Traced {
@@ -90,12 +91,29 @@ pub const PREVIEW_COMMAND: &str = "mdl.previewMaterial";
 /// and the samples per pixel to wait for (`docs/server.md`).
 pub const PREVIEW_SCREENSHOT_COMMAND: &str = "mdl.previewScreenshot";
 
+/// Sets a parameter of the preview window's material as its panel would:
+/// arguments are the parameter's name and its value (`docs/server.md`).
+pub const PREVIEW_SET_PARAMETER_COMMAND: &str = "mdl.previewSetParameter";
+
+/// The editors tell the server where the cursor is, so that the preview
+/// can follow the material under it (`docs/server.md`).
+pub const CURSOR_MOVED_NOTIFICATION: &str = "mdl/cursorMoved";
+
+#[derive(Debug, serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct CursorMovedParams {
+    text_document: TextDocumentIdentifier,
+    position: Position,
+}
+
 /// The id under which the file watchers are registered.
 const WATCHERS_REGISTRATION: &str = "mdl-lsp/watched-files";
 
 struct Backend {
     client: Client,
-    state: Mutex<State>,
+    /// Shared with the preview window's reader, which asks for the edits
+    /// that write values back into the source.
+    state: Arc<Mutex<State>>,
     /// What the client said it can do, in `initialize`.
     capabilities: OnceLock<ClientCapabilities>,
     trace: TraceLevel,
@@ -335,21 +353,23 @@ impl Backend {
         }
     }
 
-    /// Opens the preview window of `material` in the document `uri`.
+    /// Opens the preview window of `material` in the document `uri`; a
+    /// pinned one does not follow the cursor.
     fn open_preview(
         &self,
         uri: &str,
         material: &str,
+        pinned: bool,
     ) -> std::result::Result<preview_window::Opened, String> {
         let uri: Uri = uri
             .parse()
             .map_err(|_| format!("`{uri}` is no URI of a document"))?;
-        let (module, search_paths, configured, documents) = self
+        let (module, search_paths, settings, documents) = self
             .answer(|state| {
                 (
                     state.document_path(&uri),
                     state.roots(),
-                    state.preview_binary(),
+                    state.preview_settings(),
                     state.open_documents(),
                 )
             })
@@ -360,7 +380,17 @@ impl Backend {
                 uri.as_str()
             )
         })?;
-        let binary = preview_window::find_binary(configured.as_deref())?;
+        let binary = preview_window::find_binary(settings.path.as_deref())?;
+        let state = self.state.clone();
+        let write_back: preview_window::WriteBackEdit =
+            Arc::new(move |module, material, parameter, value| {
+                let mut state = state.lock().unwrap_or_else(|e| e.into_inner());
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    state.apply_pending_texts();
+                    state.write_back_edit(module, material, parameter, value)
+                }))
+                .unwrap_or_else(|_| Err("the server failed to make the edit".to_string()))
+            });
         self.preview.open(
             preview_window::PreviewRequest {
                 binary,
@@ -368,9 +398,40 @@ impl Backend {
                 material: material.to_string(),
                 search_paths,
             },
+            pinned,
+            &settings,
             documents,
             self.client.clone(),
+            write_back,
         )
+    }
+
+    /// `mdl/cursorMoved`: an unpinned preview window shows the material
+    /// under the cursor, when `mdl.preview.followCursor` is on.
+    async fn cursor_moved(&self, params: CursorMovedParams) {
+        if !self.preview.is_open() {
+            return;
+        }
+        let found = self
+            .answer(|state| {
+                state
+                    .preview_settings()
+                    .follow_cursor
+                    .then(|| state.material_at(&params.text_document.uri, params.position))
+            })
+            .ok()
+            .flatten()
+            .flatten();
+        if let Some((module, material)) = found
+            && self.preview.follow(&module, &material)
+        {
+            self.client
+                .log_message(
+                    MessageType::INFO,
+                    format!("the preview follows the cursor to `{material}`"),
+                )
+                .await;
+        }
     }
 
     /// Hands the preview window, when one is open, the document's text as
@@ -457,6 +518,7 @@ impl LanguageServer for Backend {
                     commands: vec![
                         PREVIEW_COMMAND.to_string(),
                         PREVIEW_SCREENSHOT_COMMAND.to_string(),
+                        PREVIEW_SET_PARAMETER_COMMAND.to_string(),
                     ],
                     work_done_progress_options: Default::default(),
                 }),
@@ -561,11 +623,22 @@ impl LanguageServer for Backend {
     /// Settings in the notification are taken as they are; a client that
     /// sends none (as VS Code does) is asked for them.
     async fn did_change_configuration(&self, params: DidChangeConfigurationParams) {
+        let write_back = |backend: &Backend| {
+            backend
+                .answer(|state| state.preview_settings().write_back)
+                .ok()
+        };
+        let before = write_back(self);
         let given = self
             .answer(|state| state.configure(&params.settings))
             .unwrap_or(false);
         if !given {
             self.pull_configuration().await;
+        }
+        if let Some(after) = write_back(self)
+            && before != Some(after)
+        {
+            self.preview.set_write_back(after);
         }
         self.index("configuration changed").await;
         self.register_watchers().await;
@@ -835,17 +908,39 @@ impl LanguageServer for Backend {
         params: ExecuteCommandParams,
     ) -> Result<Option<serde_json::Value>> {
         if params.command == PREVIEW_SCREENSHOT_COMMAND {
-            let Some(path) = params.arguments.first().and_then(|path| path.as_str()) else {
+            // `[path, samples]`, or one object (a key binding's `args`).
+            let (path, samples) = match params.arguments.as_slice() {
+                [serde_json::Value::Object(options)] => {
+                    (options.get("path"), options.get("samples"))
+                }
+                arguments => (arguments.first(), arguments.get(1)),
+            };
+            let Some(path) = path.and_then(|path| path.as_str()) else {
                 return Err(tower_lsp_server::jsonrpc::Error::invalid_params(
                     "mdl.previewScreenshot takes the file to write and the samples per pixel",
                 ));
             };
-            let samples = params
-                .arguments
-                .get(1)
+            let samples = samples
                 .and_then(|samples| samples.as_u64())
                 .map_or(1, |samples| samples.min(u64::from(u32::MAX)) as u32);
             let requested = self.preview.screenshot(std::path::Path::new(path), samples);
+            return Ok(Some(serde_json::json!({ "requested": requested })));
+        }
+        if params.command == PREVIEW_SET_PARAMETER_COMMAND {
+            // `[parameter, value]`, or one object (a key binding's `args`).
+            let (parameter, value) = match params.arguments.as_slice() {
+                [serde_json::Value::Object(options)] => {
+                    (options.get("parameter"), options.get("value"))
+                }
+                arguments => (arguments.first(), arguments.get(1)),
+            };
+            let (Some(parameter), Some(value)) = (parameter.and_then(|name| name.as_str()), value)
+            else {
+                return Err(tower_lsp_server::jsonrpc::Error::invalid_params(
+                    "mdl.previewSetParameter takes the parameter's name and its value",
+                ));
+            };
+            let requested = self.preview.set_parameter(parameter, value.clone());
             return Ok(Some(serde_json::json!({ "requested": requested })));
         }
         if params.command != PREVIEW_COMMAND {
@@ -862,8 +957,14 @@ impl LanguageServer for Backend {
                 "mdl.previewMaterial takes the document's URI and the material's name",
             ));
         };
+        let pinned = params
+            .arguments
+            .get(2)
+            .and_then(|options| options.get("pin"))
+            .and_then(|pin| pin.as_bool())
+            .unwrap_or(false);
         let material = material.to_string();
-        let outcome = self.open_preview(document, &material);
+        let outcome = self.open_preview(document, &material, pinned);
         let answer = match outcome {
             Ok(opened) => {
                 let message = match opened {

@@ -13,6 +13,7 @@ use tower_lsp_server::ls_types::*;
 use super::positions::{self, Encoding};
 
 mod documents;
+mod preview;
 mod roots;
 mod token_delta;
 
@@ -53,8 +54,8 @@ pub struct State {
     semantic_results_made: u64,
     /// The client takes completion snippets (`snippetSupport`).
     completion_snippets: bool,
-    /// The `mdl.preview.path` setting: the `mdl-preview` binary.
-    preview_binary: Option<PathBuf>,
+    /// The `mdl.preview.*` settings.
+    preview: super::preview_window::PreviewSettings,
     /// The client shows a document link's tooltip (`tooltipSupport`).
     link_tooltips: bool,
     /// Whole texts that changes set and the analysis does not have yet:
@@ -86,7 +87,7 @@ impl Default for State {
             semantic_results: HashMap::new(),
             semantic_results_made: 0,
             completion_snippets: false,
-            preview_binary: None,
+            preview: Default::default(),
             link_tooltips: false,
             pending_texts: HashMap::new(),
         }
@@ -145,11 +146,7 @@ impl State {
     /// `mdl` section of the configuration). Returns whether it had them.
     fn take_settings(&mut self, settings: &serde_json::Value) -> bool {
         if let Some(preview) = settings.get("preview") {
-            self.preview_binary = preview
-                .get("path")
-                .and_then(|path| path.as_str())
-                .filter(|path| !path.trim().is_empty())
-                .map(PathBuf::from);
+            self.preview = super::preview_window::PreviewSettings::from_settings(preview);
         }
         let Some(paths) = settings
             .get("searchPaths")
@@ -1208,9 +1205,9 @@ impl State {
         Some((path, self.host.file_text(*file).to_string()))
     }
 
-    /// The `mdl.preview.path` setting.
-    pub fn preview_binary(&self) -> Option<PathBuf> {
-        self.preview_binary.clone()
+    /// The `mdl.preview.*` settings.
+    pub fn preview_settings(&self) -> super::preview_window::PreviewSettings {
+        self.preview.clone()
     }
 
     /// The file-system path of a document the server knows.

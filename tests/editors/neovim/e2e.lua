@@ -323,11 +323,45 @@ local function main()
   wait_for('the preview to report the error', function()
     return logged('the preview keeps its last image: `plastic` does not compile')
   end)
+  wait_for('the error as a diagnostic', function()
+    return #vim.diagnostic.get(main_buf, { severity = vim.diagnostic.severity.ERROR }) > 0
+  end)
+  local kept, kept_path = centre_colour()
+  check(kept[2] > kept[1] and kept[2] > kept[3], 'the last good image was not kept: ' .. vim.inspect(kept))
   vim.cmd('silent undo')
   wait_for('the preview to show the fixed text', function()
     return logged('the preview shows `plastic` (unchanged)')
   end)
-  step('the live link: unsaved edits reach the preview, a new default keeps the shader, an error keeps the image')
+  step('the live link: unsaved edits reach the preview, a new default keeps the shader, an error keeps the image ('
+    .. kept_path .. ')')
+
+  -- Write-back: with mdl.preview.writeBack on, a parameter set as the
+  -- window's panel sets it comes back as a workspace/applyEdit, which
+  -- Neovim applies to the buffer as one change (one undo).
+  local client = client_of(main_buf)
+  client.settings = vim.tbl_deep_extend('force', client.settings or {}, { mdl = { preview = { writeBack = true } } })
+  client:notify('workspace/didChangeConfiguration', { settings = client.settings })
+  vim.bo[main_buf].undolevels = vim.bo[main_buf].undolevels
+  client:exec_cmd({ title = 'set a parameter', command = 'mdl.previewSetParameter', arguments = { 'base', { 0.1, 0.2, 0.9 } } })
+  wait_for('the written-back colour in the buffer', function()
+    return text(main_buf):find('color(0.1, 0.2, 0.9)', 1, true) ~= nil
+  end)
+  wait_for('the write-back in the log', function()
+    return logged('the preview wrote `base = color(0.1, 0.2, 0.9)` of `plastic`')
+  end)
+  local blue, blue_path = centre_colour()
+  check(blue[3] > blue[1] and blue[3] > blue[2], 'the written-back colour is not rendered: ' .. vim.inspect(blue))
+  vim.cmd('silent undo')
+  check(text(main_buf):find('color(0.1, 0.8, 0.2)', 1, true) ~= nil,
+    'one undo does not take the write-back away:\n' .. text(main_buf))
+  step('a value set in the preview is written into the buffer as one undoable change, and rendered (' .. blue_path .. ')')
+  -- :MdlPreview! pins the open window to the material at the cursor.
+  cursor_on('export material plastic')
+  vim.cmd('MdlPreview!')
+  wait_for('the pinned preview', function()
+    return logged('the preview of `plastic` is open already')
+  end)
+  step(':MdlPreview! pins the open preview to the material at the cursor')
 
   -- With a folder that holds the SDK's base.mdl, a module importing ::base
   -- checks clean and its definitions lead into base.mdl.

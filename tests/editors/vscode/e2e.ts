@@ -63,13 +63,31 @@ async function choose(page: Page, label: string): Promise<void> {
   await page.locator(".quick-input-widget").waitFor({ state: "hidden", timeout });
 }
 
-/** Runs a command of the command palette by its title. */
+/**
+ * Runs a command of the command palette by its title: the row whose label
+ * is the title, which need not be the first (the palette's fuzzy match
+ * may rank a longer title that holds the same words above it).
+ */
 async function runCommand(page: Page, title: string): Promise<void> {
   await page.keyboard.press("F1");
   const input = page.locator(".quick-input-widget input");
   await input.waitFor({ state: "visible", timeout });
   await input.fill(`>${title}`);
-  await choose(page, title);
+  const row = page.locator(".quick-input-list .monaco-list-row .label-name").filter({ hasText: title });
+  await row.first().waitFor({ state: "visible", timeout });
+  const started = Date.now();
+  while (Date.now() - started < timeout) {
+    const focused = page.locator(".quick-input-list .monaco-list-row.focused .label-name");
+    const label = (await focused.first().innerText({ timeout: 1000 }).catch(() => "")).replace(/\s+/g, " ").trim();
+    if (label === title || label.startsWith(`${title} `)) {
+      await page.keyboard.press("Enter");
+      await page.locator(".quick-input-widget").waitFor({ state: "hidden", timeout });
+      return;
+    }
+    await page.keyboard.press("ArrowDown");
+    await page.waitForTimeout(100);
+  }
+  throw new Error(`the command palette has no row "${title}"`);
 }
 
 async function openFile(page: Page, name: string): Promise<void> {
@@ -275,9 +293,46 @@ async function main(page: Page): Promise<void> {
   // The status bar item opens the server's log, which tells of the preview
   // and of what the window did with the edit.
   await running.click();
+  // (The log's view holds its last lines only: the compile errors of the
+  // colour typed half-way come before.)
   await textWith(page.locator(".part.panel .monaco-editor .view-lines").first(), "the server's log",
-    "opened the preview of `plastic`", "the preview shows `plastic` (new parameter values, the same shader)");
+    "the preview shows `plastic` (new parameter values, the same shader)");
   await step(page, "the status bar item opens the log: the preview took the unsaved colour without a new shader");
+
+  // The window's render shows the unsaved colour: a screenshot (a key bound
+  // to mdl.previewScreenshot in keybindings.json), whose report in the log
+  // gives the mean colour of the render's centre.
+  const log = page.locator(".part.panel .monaco-editor .view-lines").first();
+  await page.keyboard.press("Control+Shift+Alt+1");
+  const green = lastCentre(await textWith(log, "the green screenshot", "green.png after"));
+  if (!(green[1] > green[0] && green[1] > green[2])) {
+    throw new Error(`the render's centre is not green: ${JSON.stringify(green)}`);
+  }
+  await step(page, `the preview's render shows the unsaved colour (centre ${JSON.stringify(green)})`);
+
+  // Write-back (mdl.preview.writeBack is on): a parameter set as the panel
+  // sets it comes back as an edit of the default in the editor, and the
+  // window renders the edited text.
+  await page.keyboard.press("Control+Shift+Alt+2");
+  await openFile(page, "main.mdl");
+  await waitForEditorText(page, "the written-back colour", (text) => text.includes("color(0.1, 0.2, 0.9)"));
+  await textWith(log, "the write-back in the log", "the preview wrote `base");
+  await page.keyboard.press("Control+Shift+Alt+3");
+  const blue = lastCentre(await textWith(log, "the blue screenshot", "blue.png after"));
+  if (!(blue[2] > blue[0] && blue[2] > blue[1])) {
+    throw new Error(`the render's centre is not blue: ${JSON.stringify(blue)}`);
+  }
+  await step(page, `a value set in the preview is written into the editor's text and rendered (centre ${JSON.stringify(blue)})`);
+}
+
+/** The colour of the last screenshot report in the log's text. */
+function lastCentre(text: string): number[] {
+  const reports = [...text.matchAll(/averages\s*\[([-\d.,\se]+)\]/g)];
+  const last = reports.at(-1);
+  if (!last) {
+    throw new Error(`no screenshot report in the log:\n${text}`);
+  }
+  return last[1].split(",").map((number) => Number(number.trim()));
 }
 
 const browser = await chromium.launch({
