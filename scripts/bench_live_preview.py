@@ -3,10 +3,11 @@ an LSP client (pygls) drives mdl-lsp, which drives the real mdl-preview
 window, on a corpus material that uses ::base, and times from the client's
 side:
 
-- a text edit of a parameter's default (`didChange`) to the first frame in
-  which every pixel has a sample of the edited material (the same shader,
-  new parameter values);
-- a text edit of the material's code (a new shader) to that frame;
+- a text edit of a parameter's default (`didChange`) to the window's
+  compiled report, to the first frame that shows the edit and to its
+  first whole sample (every pixel), the same shader with new parameter
+  values;
+- the same for a text edit of the material's code (a new shader);
 - a parameter set as the panel sets it (`mdl.previewSetParameter`) to the
   next frame.
 
@@ -124,7 +125,7 @@ async def main() -> None:
     )
     assert opened["shown"], opened
     await log.next(rf"the preview shows `{MATERIAL}` \(a new shader\)")
-    await log.next(rf"the preview showed the edit of `{MATERIAL}`")
+    await log.next(rf"the preview showed the edit of `{MATERIAL}` in a whole sample")
 
     declaration = text.index(f"export material {MATERIAL}(")
     default = text.index("color diffuse_color = color(.5)", declaration)
@@ -146,25 +147,41 @@ async def main() -> None:
         return sent
 
     old_default = "color diffuse_color = color(.5)"
-    defaults, compiles = [], []
+    async def edit(new_text: str, compiled_pattern: str) -> tuple[float, float, float]:
+        """From didChange to the compiled report, to the first frame that
+        shows the edit and to its first whole sample, in milliseconds."""
+        sent = change(new_text)
+        compiled = await log.next(compiled_pattern)
+        first = await log.next(rf"the preview showed the edit of `{MATERIAL}` in (its first frame|a whole sample)")
+        if "whole sample" in log.messages[log.seen - 1][1]:
+            whole = first
+        else:
+            whole = await log.next(rf"the preview showed the edit of `{MATERIAL}` in a whole sample")
+        return ((compiled - sent) * 1000, (first - sent) * 1000, (whole - sent) * 1000)
+
+    compiles, defaults, default_wholes = [], [], []
     for index in range(arguments.edits):
         grey = 0.3 + 0.01 * (index % 40)
-        sent = change(edited(f"color diffuse_color = color({grey:.2f})", old_default, default))
-        compiled = await log.next(rf"the preview shows `{MATERIAL}` \(new parameter values")
-        shown = await log.next(rf"the preview showed the edit of `{MATERIAL}`")
-        compiles.append((compiled - sent) * 1000)
-        defaults.append((shown - sent) * 1000)
+        times = await edit(
+            edited(f"color diffuse_color = color({grey:.2f})", old_default, default),
+            rf"the preview shows `{MATERIAL}` \(new parameter values",
+        )
+        compiles.append(times[0])
+        defaults.append(times[1])
+        default_wholes.append(times[2])
 
     # A change of code: the diffuse tint scaled, and back.
     tint = text.index("tint: diffuse_color", declaration)
-    rebuilds, rebuild_compiles = [], []
+    rebuilds, rebuild_compiles, rebuild_wholes = [], [], []
     for index in range(arguments.rebuilds):
         factor = 0.9 if index % 2 == 0 else 0.8
-        sent = change(edited(f"tint: diffuse_color * {factor}", "tint: diffuse_color", tint))
-        compiled = await log.next(rf"the preview shows `{MATERIAL}` \(a new shader\)")
-        shown = await log.next(rf"the preview showed the edit of `{MATERIAL}`")
-        rebuild_compiles.append((compiled - sent) * 1000)
-        rebuilds.append((shown - sent) * 1000)
+        times = await edit(
+            edited(f"tint: diffuse_color * {factor}", "tint: diffuse_color", tint),
+            rf"the preview shows `{MATERIAL}` \(a new shader\)",
+        )
+        rebuild_compiles.append(times[0])
+        rebuilds.append(times[1])
+        rebuild_wholes.append(times[2])
 
     sliders = []
     for index in range(arguments.edits):
@@ -180,9 +197,11 @@ async def main() -> None:
 
     print(f"{MODULE} `{MATERIAL}` at 256x256, VK_ICD_FILENAMES={os.environ.get('VK_ICD_FILENAMES', 'unset')}")
     print(summary("didChange of a default -> compiled (log)", compiles))
-    print(summary("didChange of a default -> first whole frame", defaults))
+    print(summary("didChange of a default -> first frame showing it", defaults))
+    print(summary("didChange of a default -> first whole sample", default_wholes))
     print(summary("didChange of code -> compiled (log)", rebuild_compiles))
-    print(summary("didChange of code -> first whole frame", rebuilds))
+    print(summary("didChange of code -> first frame showing it", rebuilds))
+    print(summary("didChange of code -> first whole sample", rebuild_wholes))
     print(summary("set parameter -> next frame", sliders))
     await client.shutdown_async(None)
     client.exit(None)

@@ -153,14 +153,16 @@ pub enum FromPreview {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         error: Option<String>,
     },
-    /// The window showed an update: the first frame in which every pixel
-    /// has a sample of an edited text's material (`edit`), or the frame
-    /// after a parameter was set (`parameter`), `milliseconds` after the
-    /// update reached the window.
+    /// The window showed an update, `milliseconds` after it reached the
+    /// window: an edited text's material (`edit`) in the first frame after
+    /// it and again in the first frame where every pixel has a sample of
+    /// it (`whole`), or a parameter set (`parameter`) in the next frame.
     Frame {
         material: String,
         cause: FrameCause,
         milliseconds: f64,
+        /// Whether every pixel of the frame has a sample of the update.
+        whole: bool,
     },
     /// Write this value into the source as the parameter's default: the
     /// user moved it in the panel with write-back on.

@@ -202,6 +202,9 @@ struct PreviewApp {
     /// An update not yet on screen, since when, and what it was (live
     /// only): reported once a frame shows it.
     awaiting_frame: Option<(Instant, crate::live::FrameCause)>,
+    /// Set once the first frame after an edit was reported, until its
+    /// whole sample is.
+    reported_first_frame: Option<Instant>,
     /// Why the shown material is not the editor's text: the first error.
     error: Option<String>,
     /// A screenshot the live link asked for: where, and after how many
@@ -240,6 +243,7 @@ impl PreviewApp {
             _ => [0.0, -0.18, 0.0],
         };
         let defaults = options.material.parameters.clone();
+        let live_window = options.live.is_some();
         let mut app = PreviewApp {
             gpu,
             renderer,
@@ -298,7 +302,9 @@ impl PreviewApp {
             always_on_top: options.always_on_top,
             live: options.live.map(|live| live.updates),
             pending_write_back: Default::default(),
-            awaiting_frame: None,
+            // The first material's first whole frame is reported too.
+            awaiting_frame: live_window.then(|| (Instant::now(), crate::live::FrameCause::Edit)),
+            reported_first_frame: None,
             error: options.error,
             pending_screenshot: None,
         };
@@ -497,6 +503,7 @@ impl PreviewApp {
                     self.defaults = compiled_defaults;
                     if shader != crate::live::ShaderChange::Unchanged {
                         self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Edit));
+                        self.reported_first_frame = None;
                     }
                     match shader {
                         crate::live::ShaderChange::Unchanged => {}
@@ -581,27 +588,37 @@ impl PreviewApp {
         }
         self.restart_parameters();
         self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Parameter));
+        self.reported_first_frame = None;
         if self.write_back {
             self.write_back_parameter(index);
         }
     }
 
-    /// Reports the update a frame now shows: an edit once every pixel has
-    /// a sample of it, a parameter at the frame after it was set.
+    /// Reports the update a frame now shows: an edit in the first frame
+    /// after it and in the first whole sample of it, a parameter in the
+    /// frame after it was set.
     fn report_shown_update(&mut self) {
         let Some((since, cause)) = self.awaiting_frame else {
             return;
         };
-        if cause == crate::live::FrameCause::Edit && self.renderer.samples() < 1 {
+        let whole = self.renderer.samples() >= 1;
+        let first = self.reported_first_frame.is_none();
+        if !first && !whole {
             return;
         }
-        self.awaiting_frame = None;
+        if whole || cause == crate::live::FrameCause::Parameter {
+            self.awaiting_frame = None;
+            self.reported_first_frame = None;
+        } else {
+            self.reported_first_frame = Some(since);
+        }
         crate::live::write_report(
             &mut std::io::stdout(),
             &crate::live::FromPreview::Frame {
                 material: self.live_material.clone(),
                 cause,
                 milliseconds: since.elapsed().as_secs_f64() * 1000.0,
+                whole,
             },
         );
     }
@@ -821,6 +838,7 @@ impl eframe::App for PreviewApp {
             self.restart_parameters();
             if self.live.is_some() {
                 self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Parameter));
+                self.reported_first_frame = None;
             }
             if self.write_back {
                 let now = Instant::now();

@@ -1,7 +1,8 @@
 // The window's view of a progressive render, made on the GPU so that no
 // frame reads the accumulation back: each pixel's mean radiance, exposed,
 // tone mapped (the ACES fit of Narkowicz 2015, or clamped) and sRGB
-// encoded into an 8-bit texture. `output::display` is the same on the CPU.
+// encoded into an 8-bit texture. `output::display` is the same on the CPU
+// (for whole images, where every pixel has samples).
 
 struct Settings {
     width: u32,
@@ -33,6 +34,12 @@ fn show(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let sum = accumulation[id.y * settings.width + id.x];
+    // A pixel the restarted render has not reached yet keeps what was shown
+    // (the last image, until the new one's first sample covers it), so that
+    // an edit sweeps over the old image instead of blacking it out.
+    if sum.w <= 0.0 {
+        return;
+    }
     let exposed = sum.xyz / max(sum.w, 1.0) * settings.scale;
     var mapped = exposed;
     if settings.tone_map == 0u {

@@ -452,12 +452,16 @@ async fn follow_reports(
             ),
             Some("frame") => {
                 let milliseconds = report["milliseconds"].as_f64().unwrap_or(f64::NAN);
-                let text = match report["cause"].as_str() {
-                    Some("parameter") => format!(
+                let whole = report["whole"].as_bool().unwrap_or(false);
+                let text = match (report["cause"].as_str(), whole) {
+                    (Some("parameter"), _) => format!(
                         "the preview showed the new parameter value of `{material}` {milliseconds:.0} ms after it arrived"
                     ),
-                    _ => format!(
-                        "the preview showed the edit of `{material}` in a whole frame {milliseconds:.0} ms after the compiled material arrived"
+                    (_, false) => format!(
+                        "the preview showed the edit of `{material}` in its first frame {milliseconds:.0} ms after the compiled material arrived"
+                    ),
+                    (_, true) => format!(
+                        "the preview showed the edit of `{material}` in a whole sample {milliseconds:.0} ms after the compiled material arrived"
                     ),
                 };
                 // Timings are for the log's finest level: one an edit.
