@@ -3,7 +3,7 @@
 reference of preview/tests/mitsuba.rs.
 
     mitsuba_reference.py MATERIAL OUT.bin [--size N] [--spp N] [--max-depth N]
-                         [--ground | --no-ground] [--seed N]
+                         [--ground | --no-ground] [--seed N] [--time]
 
 The scene is the one `Shape::Sphere` renders (preview/src/render.rs): the unit
 sphere at the origin, seen from (0, 0.35, 3.4) looking at the origin, up +y,
@@ -40,6 +40,7 @@ Materials (each mapped exactly onto a preview material, see docs/preview.md):
 import argparse
 import struct
 import sys
+import time
 
 import mitsuba as mi
 import numpy as np
@@ -137,9 +138,14 @@ def main():
     parser.add_argument("--max-depth", type=int, default=64)
     parser.add_argument("--ground", action=argparse.BooleanOptionalAction, default=True)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--time", action="store_true", help="print the render's seconds (scene loaded) on standard output")
     args = parser.parse_args()
 
-    image = mi.render(scene(args.material, args.size, args.spp, args.max_depth, args.ground, args.seed))
+    loaded = scene(args.material, args.size, args.spp, args.max_depth, args.ground, args.seed)
+    started = time.perf_counter()
+    image = mi.render(loaded)
+    if args.time:
+        print(f"{time.perf_counter() - started:.4f}")
     pixels = np.asarray(image, dtype="<f4")
     if pixels.ndim != 3 or pixels.shape[2] != 3:
         sys.exit(f"unexpected image shape {pixels.shape}")

@@ -172,23 +172,9 @@ fn agrees_within(
     Ok(())
 }
 
-const DIFFUSE: &str = r#"{"surface": {"scattering":
-    {"kind": "diffuse_reflection", "tint": [0.8, 0.4, 0.2]}}}"#;
-const GGX: &str = r#"{"surface": {"scattering":
-    {"kind": "microfacet_ggx_smith", "tint": [0.95, 0.64, 0.54], "roughness_u": 0.3}}}"#;
-const GLASS: &str = r#"{"ior": 1.5, "surface": {"scattering":
-    {"kind": "specular", "tint": 1.0, "mode": "scatter_reflect_transmit"}}}"#;
-const ROUGH_GLASS: &str = r#"{"ior": 1.5, "surface": {"scattering":
-    {"kind": "microfacet_ggx_smith", "tint": 1.0, "roughness_u": 0.2,
-     "mode": "scatter_reflect_transmit"}}}"#;
-
-/// A scattering medium inside the glass (13.1 `material_volume`, 21.3
-/// `anisotropic_vdf`): coloured coefficients, forward scattering.
-const MEDIUM: &str = r#"{"ior": 1.5, "surface": {"scattering":
-    {"kind": "specular", "tint": 1.0, "mode": "scatter_reflect_transmit"}},
-    "volume": {"absorption_coefficient": [0.05, 0.1, 0.2],
-               "scattering_coefficient": [0.4, 0.8, 1.6],
-               "scattering": {"directional_bias": 0.4}}}"#;
+#[path = "common/mitsuba_scenes.rs"]
+mod mitsuba_scenes;
+use mitsuba_scenes::{DIFFUSE, GGX, GLASS, MEDIUM, ROUGH_GLASS};
 
 #[test]
 fn a_diffuse_sphere_matches_mitsuba() {
