@@ -64,7 +64,9 @@ cat > "$work/profile/User/keybindings.json" <<JSON
   {"key": "ctrl+shift+alt+2", "command": "mdl.previewSetParameter",
    "args": {"parameter": "base", "value": [0.1, 0.2, 0.9]}},
   {"key": "ctrl+shift+alt+3", "command": "mdl.previewScreenshot",
-   "args": {"path": "$artifacts/vscode-preview-blue.png", "samples": 2}}
+   "args": {"path": "$artifacts/vscode-preview-blue.png", "samples": 2}},
+  {"key": "ctrl+shift+alt+4", "command": "mdl.previewScreenshot",
+   "args": {"path": "$artifacts/vscode-preview-kept.png", "samples": 2}}
 ]
 JSON
 # The extension runs beside code-server, a remote of the browser: settings

@@ -203,3 +203,10 @@ async def test_the_window_follows_the_editor_and_writes_back(client: LanguageCli
     await screenshot_centre(client, client.root / "pinned.png", seen)
     followed = [m.message for m in client.log_messages[before:] if "follows the cursor" in m.message]
     assert not followed, followed
+
+    # Each material's camera and environment are kept (here: in the
+    # XDG_STATE_HOME that tests/protocol.sh makes), by module and name.
+    views = pathlib.Path(os.environ["XDG_STATE_HOME"]) / "mdl-preview" / "views.json"
+    kept = json.loads(views.read_text())["views"]
+    module = str(path.resolve())
+    assert {f"{module}::plastic", f"{module}::matte"} <= set(kept), kept

@@ -310,6 +310,33 @@ async function main(page: Page): Promise<void> {
   }
   await step(page, `the preview's render shows the unsaved colour (centre ${JSON.stringify(green)})`);
 
+  // A mistake (the material's closing parenthesis deleted): the window
+  // keeps its last image and says why, and the Problems panel has the
+  // error; undoing it shows the material again.
+  await openFile(page, "main.mdl");
+  await goTo(page, 7, 1);
+  await page.keyboard.press("End");
+  await page.keyboard.press("Backspace");
+  await waitForEditorText(page, "the broken line", (text) => text.includes("color(0.1, 0.8, 0.2)\n"));
+  // (The log's view shows the end of the window's message: its error.)
+  await textWith(log, "the preview's error", "expected `)` [missing-token]");
+  await page.keyboard.press("Control+Shift+Alt+4");
+  const kept = lastCentre(await textWith(log, "the kept screenshot", "kept.png after"));
+  if (!(kept[1] > kept[0] && kept[1] > kept[2])) {
+    throw new Error(`the last good image was not kept: ${JSON.stringify(kept)}`);
+  }
+  // The editor has the same error.
+  await runCommand(page, "View: Focus Problems");
+  await textWith(page.locator(".markers-panel"), "the error in the Problems panel", "expected `)`");
+  await step(page, `a syntax error keeps the preview's last image (centre ${JSON.stringify(kept)}); the window and the Problems panel report it`);
+  await openFile(page, "main.mdl");
+  await page.keyboard.press("Control+Z");
+  // Back to the server's log.
+  await running.click();
+  await waitForEditorText(page, "the fixed line", (text) => text.includes("color(0.1, 0.8, 0.2))"));
+  await textWith(log, "the fixed material in the log", "the preview shows `plastic` (unchanged)");
+  await step(page, "undoing the mistake shows the material again");
+
   // Write-back (mdl.preview.writeBack is on): a parameter set as the panel
   // sets it comes back as an edit of the default in the editor, and the
   // window renders the edited text.
