@@ -330,15 +330,47 @@ impl AnalysisHost {
         crate::ide::signature_help::signature_help(&self.db, self.workspace, file, offset)
     }
 
-    /// The file's syntax tree, for the editor features that read syntax
-    /// alone (folding).
-    pub fn syntax_tree(&self, file: FileId) -> &tree_sitter::Tree {
-        &file.syntax(&self.db).tree
-    }
-
     /// The file's syntax tree as text ([`crate::syntax::render_tree`]).
     pub fn syntax_tree_text(&self, file: FileId) -> String {
-        crate::syntax::render_tree(self.syntax_tree(file), self.file_text(file))
+        crate::syntax::render_tree(&file.syntax(&self.db).tree, self.file_text(file))
+    }
+
+    /// The foldable blocks, lists and comments of the file.
+    pub fn folds(&self, file: FileId) -> Vec<crate::ide::structure::Fold> {
+        crate::ide::structure::folds(&self.db, file)
+    }
+
+    /// The syntax nodes' ranges around `offset`, innermost first.
+    pub fn selection_ranges(&self, file: FileId, offset: usize) -> Vec<Range<usize>> {
+        crate::ide::structure::selection_ranges(&self.db, file, offset)
+    }
+
+    /// The keyword or name at `offset`, and its range.
+    pub fn word_at(&self, file: FileId, offset: usize) -> Option<(String, Range<usize>)> {
+        crate::ide::structure::word_at(&self.db, file, offset)
+    }
+
+    /// Where a new import of the file goes.
+    pub fn import_insertion(&self, file: FileId) -> usize {
+        crate::ide::structure::import_insertion(&self.db, file)
+    }
+
+    /// The fields of the struct declared at `range`.
+    pub fn struct_fields(
+        &self,
+        file: FileId,
+        range: Range<usize>,
+    ) -> Vec<crate::ide::structure::StructField> {
+        crate::ide::structure::struct_fields(&self.db, file, range)
+    }
+
+    /// The struct field or vector component under `offset`, for hover.
+    pub fn field_hover(
+        &self,
+        file: FileId,
+        offset: usize,
+    ) -> Option<crate::ide::structure::FieldHover> {
+        crate::ide::structure::field_hover(&self.db, self.workspace, file, offset)
     }
 
     /// The edits that format the file (`docs/formatting.md`), or only

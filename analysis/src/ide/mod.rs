@@ -12,6 +12,7 @@ pub mod references;
 pub mod semantic;
 pub mod signature_help;
 pub mod spec_sections;
+pub mod structure;
 
 use std::ops::Range;
 

@@ -415,7 +415,7 @@ impl State {
         if let Some(hover) = self.field_hover(file, offset) {
             return Some(hover);
         }
-        if let Some((word, range)) = self.word_at(file, offset)
+        if let Some((word, range)) = self.host.word_at(file, offset)
             && let Some(section) = mdl_analysis::ide::spec_sections::builtin_type_section(&word)
         {
             return Some(Hover {
@@ -441,51 +441,14 @@ impl State {
     /// A struct field where it is declared or selected (`value.field`),
     /// or a vector component.
     fn field_hover(&self, file: FileId, offset: usize) -> Option<Hover> {
+        let field = self.host.field_hover(file, offset)?;
         let text = self.host.file_text(file);
-        let node = self
-            .host
-            .syntax_tree(file)
-            .root_node()
-            .descendant_for_byte_range(offset, offset)?;
-        let parent = node.parent()?;
-        let name = text.get(node.byte_range())?;
-        let (shown, note) = match parent.kind() {
-            "field_declaration" if parent.child_by_field_name("name") == Some(node) => {
-                let ty = text.get(parent.child_by_field_name("type")?.byte_range())?;
-                let mut owner = parent.parent();
-                while let Some(found) = owner
-                    && found.kind() != "struct_declaration"
-                {
-                    owner = found.parent();
-                }
-                let owner = owner
-                    .and_then(|owner| owner.child_by_field_name("name"))
-                    .and_then(|owner| text.get(owner.byte_range()))?;
-                (format!("{ty} {name}"), format!("field of struct `{owner}`"))
-            }
-            "member_expression" if parent.child_by_field_name("member") == Some(node) => {
-                let object = parent.child_by_field_name("object")?;
-                let owner = self
-                    .host
-                    .type_at(file, object.end_byte().saturating_sub(1))?;
-                let ty = self.host.type_at(file, node.start_byte())?;
-                let what = if owner.starts_with(|c: char| c.is_ascii_lowercase())
-                    && mdl_analysis::ide::spec_sections::builtin_type_section(&owner) == Some("6.8")
-                {
-                    format!("component of `{owner}` (MDL 1.4 section 6.8.3)")
-                } else {
-                    format!("field of `{owner}`")
-                };
-                (format!("{ty} {name}"), what)
-            }
-            _ => return None,
-        };
         Some(Hover {
             contents: HoverContents::Markup(MarkupContent {
                 kind: MarkupKind::Markdown,
-                value: format!("```mdl\n{shown}\n```\n\n{note}"),
+                value: format!("```mdl\n{}\n```\n\n{}", field.shown, field.note),
             }),
-            range: Some(positions::range(text, &node.byte_range(), self.encoding())),
+            range: Some(positions::range(text, &field.range, self.encoding())),
         })
     }
 
@@ -522,19 +485,6 @@ impl State {
                 })
                 .collect(),
         ))
-    }
-
-    /// The keyword or name of the smallest syntax node at `offset`.
-    fn word_at(&self, file: FileId, offset: usize) -> Option<(String, std::ops::Range<usize>)> {
-        let text = self.host.file_text(file);
-        let node = self
-            .host
-            .syntax_tree(file)
-            .root_node()
-            .descendant_for_byte_range(offset, offset)?;
-        let word = text.get(node.byte_range())?;
-        (!word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'))
-            .then(|| (word.to_string(), node.byte_range()))
     }
 
     /// Where the name under the cursor is defined: for a function declared
@@ -772,32 +722,18 @@ impl State {
         let text = self.host.file_text(file);
         let encoding = self.encoding();
         let mut ranges = Vec::new();
-        mdl_analysis::syntax::preorder(self.host.syntax_tree(file), |node| {
-            let foldable = matches!(
-                node.kind(),
-                "compound_statement"
-                    | "parameter_list"
-                    | "argument_list"
-                    | "annotation_block"
-                    | "field_declaration_list"
-                    | "enumerator_list"
-                    | "switch_body"
-                    | "comment"
-            );
-            if foldable {
-                let start = positions::position(text, node.start_byte(), encoding);
-                let end = positions::position(text, node.end_byte(), encoding);
-                if end.line > start.line {
-                    ranges.push(FoldingRange {
-                        start_line: start.line,
-                        end_line: end.line,
-                        kind: (node.kind() == "comment").then_some(FoldingRangeKind::Comment),
-                        ..Default::default()
-                    });
-                }
+        for fold in self.host.folds(file) {
+            let start = positions::position(text, fold.range.start, encoding);
+            let end = positions::position(text, fold.range.end, encoding);
+            if end.line > start.line {
+                ranges.push(FoldingRange {
+                    start_line: start.line,
+                    end_line: end.line,
+                    kind: fold.comment.then_some(FoldingRangeKind::Comment),
+                    ..Default::default()
+                });
             }
-            true
-        });
+        }
         Some(ranges)
     }
 
@@ -900,7 +836,7 @@ impl State {
         };
         let text = self.host.file_text(file);
         let encoding = self.encoding();
-        let after_imports = self.import_insertion(file);
+        let after_imports = self.host.import_insertion(file);
         let insert = |at: usize, line: String| {
             let position = positions::position(text, at, encoding);
             TextEdit::new(Range::new(position, position), line)
@@ -1038,23 +974,6 @@ impl State {
         actions
     }
 
-    /// Where a new import goes: after the last import (or the version
-    /// line).
-    fn import_insertion(&self, file: FileId) -> usize {
-        let root = self.host.syntax_tree(file).root_node();
-        let mut cursor = root.walk();
-        root.named_children(&mut cursor)
-            .filter(|node| {
-                matches!(
-                    node.kind(),
-                    "import_declaration" | "using_declaration" | "version_declaration"
-                )
-            })
-            .map(|node| node.end_byte())
-            .max()
-            .unwrap_or(0)
-    }
-
     pub fn type_definition(&self, uri: &Uri, position: Position) -> Option<Location> {
         let file = self.file_of(uri)?;
         let offset = self.offset_of(file, position);
@@ -1071,20 +990,12 @@ impl State {
         let file = self.file_of(uri)?;
         let text = self.host.file_text(file);
         let encoding = self.encoding();
-        let root = self.host.syntax_tree(file).root_node();
         Some(
             positions
                 .iter()
                 .map(|position| {
                     let offset = positions::offset(text, *position, encoding);
-                    let mut ranges = Vec::new();
-                    let mut node = root.descendant_for_byte_range(offset, offset);
-                    while let Some(current) = node {
-                        if ranges.last() != Some(&current.byte_range()) {
-                            ranges.push(current.byte_range());
-                        }
-                        node = current.parent();
-                    }
+                    let ranges = self.host.selection_ranges(file, offset);
                     let mut selection: Option<SelectionRange> = None;
                     for range in ranges.into_iter().rev() {
                         selection = Some(SelectionRange {
@@ -1369,39 +1280,18 @@ impl State {
     fn struct_fields(&self, file: FileId, range: &std::ops::Range<usize>) -> Vec<DocumentSymbol> {
         let text = self.host.file_text(file);
         let encoding = self.encoding();
-        let Some(mut node) = self
-            .host
-            .syntax_tree(file)
-            .root_node()
-            .descendant_for_byte_range(range.start, range.end)
-        else {
-            return Vec::new();
-        };
-        while node.kind() != "struct_declaration" {
-            match node.parent() {
-                Some(parent) => node = parent,
-                None => return Vec::new(),
-            }
-        }
-        let Some(body) = node.child_by_field_name("body") else {
-            return Vec::new();
-        };
-        let mut cursor = body.walk();
-        body.named_children(&mut cursor)
-            .filter(|field| field.kind() == "field_declaration")
-            .filter_map(|field| {
-                let name = field.child_by_field_name("name")?;
-                let ty = field.child_by_field_name("type")?;
-                Some(DocumentSymbol {
-                    name: text.get(name.byte_range())?.to_string(),
-                    detail: Some(text.get(ty.byte_range())?.to_string()),
-                    kind: SymbolKind::FIELD,
-                    tags: None,
-                    deprecated: None,
-                    range: positions::range(text, &field.byte_range(), encoding),
-                    selection_range: positions::range(text, &name.byte_range(), encoding),
-                    children: None,
-                })
+        self.host
+            .struct_fields(file, range.clone())
+            .into_iter()
+            .map(|field| DocumentSymbol {
+                name: field.name,
+                detail: Some(field.ty),
+                kind: SymbolKind::FIELD,
+                tags: None,
+                deprecated: None,
+                range: positions::range(text, &field.range, encoding),
+                selection_range: positions::range(text, &field.name_range, encoding),
+                children: None,
             })
             .collect()
     }

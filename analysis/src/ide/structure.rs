@@ -1,0 +1,201 @@
+//! Answers from the shape of a file's syntax tree, for the editor features
+//! that need no meaning: folds, selection ranges, the word at an offset,
+//! where a new import goes, a struct's fields, and the field or vector
+//! component under the cursor. They speak in byte ranges and text, so
+//! that no host sees the syntax tree.
+
+use std::ops::Range;
+
+use crate::db::Db;
+use crate::input::{SourceFile, Workspace};
+use crate::syntax::parse_file;
+
+/// A block, list, annotation block or comment that may fold.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Fold {
+    pub range: Range<usize>,
+    pub comment: bool,
+}
+
+/// Every foldable node: compound statements, parameter, argument, field
+/// and enumerator lists, annotation blocks, switch bodies and comments.
+pub fn folds(db: &dyn Db, file: SourceFile) -> Vec<Fold> {
+    let mut found = Vec::new();
+    crate::syntax::preorder(&parse_file(db, file).tree, |node| {
+        let foldable = matches!(
+            node.kind(),
+            "compound_statement"
+                | "parameter_list"
+                | "argument_list"
+                | "annotation_block"
+                | "field_declaration_list"
+                | "enumerator_list"
+                | "switch_body"
+                | "comment"
+        );
+        if foldable {
+            found.push(Fold {
+                range: node.byte_range(),
+                comment: node.kind() == "comment",
+            });
+        }
+        true
+    });
+    found
+}
+
+/// The ranges of the syntax nodes around `offset`, innermost first, each
+/// once.
+pub fn selection_ranges(db: &dyn Db, file: SourceFile, offset: usize) -> Vec<Range<usize>> {
+    let root = parse_file(db, file).tree.root_node();
+    let mut ranges: Vec<Range<usize>> = Vec::new();
+    let mut node = root.descendant_for_byte_range(offset, offset);
+    while let Some(current) = node {
+        if ranges.last() != Some(&current.byte_range()) {
+            ranges.push(current.byte_range());
+        }
+        node = current.parent();
+    }
+    ranges
+}
+
+/// The keyword or name of the smallest syntax node at `offset`.
+pub fn word_at(db: &dyn Db, file: SourceFile, offset: usize) -> Option<(String, Range<usize>)> {
+    let text = file.text(db);
+    let node = parse_file(db, file)
+        .tree
+        .root_node()
+        .descendant_for_byte_range(offset, offset)?;
+    let word = text.get(node.byte_range())?;
+    (!word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'))
+        .then(|| (word.to_string(), node.byte_range()))
+}
+
+/// Where a new import goes: after the last import or using declaration,
+/// else after the version line, else at the start.
+pub fn import_insertion(db: &dyn Db, file: SourceFile) -> usize {
+    let root = parse_file(db, file).tree.root_node();
+    let mut cursor = root.walk();
+    root.named_children(&mut cursor)
+        .filter(|node| {
+            matches!(
+                node.kind(),
+                "import_declaration" | "using_declaration" | "version_declaration"
+            )
+        })
+        .map(|node| node.end_byte())
+        .max()
+        .unwrap_or(0)
+}
+
+/// A field of a struct declaration, as written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StructField {
+    pub name: String,
+    pub ty: String,
+    /// The whole field declaration.
+    pub range: Range<usize>,
+    pub name_range: Range<usize>,
+}
+
+/// The fields of the struct whose declaration holds `range`.
+pub fn struct_fields(db: &dyn Db, file: SourceFile, range: Range<usize>) -> Vec<StructField> {
+    let text = file.text(db);
+    let Some(mut node) = parse_file(db, file)
+        .tree
+        .root_node()
+        .descendant_for_byte_range(range.start, range.end)
+    else {
+        return Vec::new();
+    };
+    while node.kind() != "struct_declaration" {
+        match node.parent() {
+            Some(parent) => node = parent,
+            None => return Vec::new(),
+        }
+    }
+    let Some(body) = node.child_by_field_name("body") else {
+        return Vec::new();
+    };
+    let mut cursor = body.walk();
+    body.named_children(&mut cursor)
+        .filter(|field| field.kind() == "field_declaration")
+        .filter_map(|field| {
+            let name = field.child_by_field_name("name")?;
+            let ty = field.child_by_field_name("type")?;
+            Some(StructField {
+                name: text.get(name.byte_range())?.to_string(),
+                ty: text.get(ty.byte_range())?.to_string(),
+                range: field.byte_range(),
+                name_range: name.byte_range(),
+            })
+        })
+        .collect()
+}
+
+/// A struct field where it is declared or selected, or a vector
+/// component: what hover shows of it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FieldHover {
+    /// `TYPE NAME`, as MDL writes it.
+    pub shown: String,
+    /// What it is a field or component of.
+    pub note: String,
+    /// The name under the cursor.
+    pub range: Range<usize>,
+}
+
+/// The field's name under `offset`, declared (`struct s { float f; }`) or
+/// selected (`value.f`, `v.x`).
+pub fn field_hover(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    offset: usize,
+) -> Option<FieldHover> {
+    let text = file.text(db);
+    let node = parse_file(db, file)
+        .tree
+        .root_node()
+        .descendant_for_byte_range(offset, offset)?;
+    let parent = node.parent()?;
+    let name = text.get(node.byte_range())?;
+    let type_at = |offset: usize| {
+        super::type_at(db, workspace, file, offset)
+            .map(|ty| crate::hir::signatures::describe_type(db, &ty))
+    };
+    let (shown, note) = match parent.kind() {
+        "field_declaration" if parent.child_by_field_name("name") == Some(node) => {
+            let ty = text.get(parent.child_by_field_name("type")?.byte_range())?;
+            let mut owner = parent.parent();
+            while let Some(found) = owner
+                && found.kind() != "struct_declaration"
+            {
+                owner = found.parent();
+            }
+            let owner = owner
+                .and_then(|owner| owner.child_by_field_name("name"))
+                .and_then(|owner| text.get(owner.byte_range()))?;
+            (format!("{ty} {name}"), format!("field of struct `{owner}`"))
+        }
+        "member_expression" if parent.child_by_field_name("member") == Some(node) => {
+            let object = parent.child_by_field_name("object")?;
+            let owner = type_at(object.end_byte().saturating_sub(1))?;
+            let ty = type_at(node.start_byte())?;
+            let what = if owner.starts_with(|c: char| c.is_ascii_lowercase())
+                && super::spec_sections::builtin_type_section(&owner) == Some("6.8")
+            {
+                format!("component of `{owner}` (MDL 1.4 section 6.8.3)")
+            } else {
+                format!("field of `{owner}`")
+            };
+            (format!("{ty} {name}"), what)
+        }
+        _ => return None,
+    };
+    Some(FieldHover {
+        shown,
+        note,
+        range: node.byte_range(),
+    })
+}

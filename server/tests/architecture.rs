@@ -1,0 +1,51 @@
+//! The architecture invariants of docs/architecture.md that a test can
+//! check by reading the crates' manifests and sources.
+
+const SERVER_MANIFEST: &str = include_str!("../Cargo.toml");
+const HOST: &str = include_str!("../../analysis/src/host.rs");
+
+/// Architecture invariant: the server never sees tree-sitter. Its crate
+/// does not depend on it, and the analysis' host hands out no syntax tree:
+/// folds, selection ranges, the word at the cursor, field hover, import
+/// insertion and struct fields are answers of `analysis/src/ide`.
+#[test]
+fn the_server_never_sees_tree_sitter() {
+    let dependencies: Vec<&str> = SERVER_MANIFEST
+        .lines()
+        .map(str::trim)
+        .filter(|line| line.starts_with("tree-sitter") || line.starts_with("tree_sitter"))
+        .collect();
+    assert!(
+        dependencies.is_empty(),
+        "server/Cargo.toml depends on tree-sitter: {dependencies:?}"
+    );
+    for source in server_sources() {
+        let text = std::fs::read_to_string(&source).unwrap();
+        assert!(
+            !text.contains("tree_sitter::"),
+            "{} names tree_sitter",
+            source.display()
+        );
+    }
+    assert!(
+        !HOST.contains("-> &tree_sitter::Tree") && !HOST.contains("pub fn syntax_tree("),
+        "AnalysisHost hands out a syntax tree"
+    );
+}
+
+fn server_sources() -> Vec<std::path::PathBuf> {
+    let mut found = Vec::new();
+    let mut pending = vec![std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src")];
+    while let Some(dir) = pending.pop() {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if path.extension().is_some_and(|ext| ext == "rs") {
+                found.push(path);
+            }
+        }
+    }
+    assert!(found.len() > 10, "the server's sources: {found:?}");
+    found
+}
