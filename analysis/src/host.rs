@@ -330,6 +330,11 @@ impl AnalysisHost {
         crate::ide::signature_help::signature_help(&self.db, self.workspace, file, offset)
     }
 
+    /// Where each line of the file starts (memoized per text).
+    pub fn line_index(&self, file: FileId) -> &crate::line_index::LineIndex {
+        crate::line_index::line_index(&self.db, file)
+    }
+
     /// The file's syntax tree as text ([`crate::syntax::render_tree`]).
     pub fn syntax_tree_text(&self, file: FileId) -> String {
         crate::syntax::render_tree(&file.syntax(&self.db).tree, self.file_text(file))

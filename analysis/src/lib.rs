@@ -15,6 +15,7 @@ pub mod hir;
 mod host;
 pub mod ide;
 pub mod input;
+pub mod line_index;
 pub mod modules;
 pub mod program;
 pub mod syntax;

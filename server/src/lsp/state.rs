@@ -264,14 +264,18 @@ impl State {
         for change in changes {
             match (change.range, self.pending_texts.get_mut(&id)) {
                 (Some(range), Some(pending)) => {
-                    let start = positions::offset(pending, range.start, encoding);
-                    let end = positions::offset(pending, range.end, encoding).max(start);
+                    // A text that the burst's changes are still making has
+                    // no memoized index: one for it, as it stands.
+                    let index = mdl_analysis::line_index::LineIndex::new(pending);
+                    let lines = positions::Lines::new(pending, &index);
+                    let start = positions::offset(lines, range.start, encoding);
+                    let end = positions::offset(lines, range.end, encoding).max(start);
                     pending.replace_range(start..end, &change.text);
                 }
                 (Some(range), None) => {
-                    let text = self.host.file_text(id);
-                    let start = positions::offset(text, range.start, encoding);
-                    let end = positions::offset(text, range.end, encoding).max(start);
+                    let lines = self.lines(id);
+                    let start = positions::offset(lines, range.start, encoding);
+                    let end = positions::offset(lines, range.end, encoding).max(start);
                     self.host.edit_file(id, start..end, &change.text);
                 }
                 (None, _) => {
@@ -326,7 +330,7 @@ impl State {
     }
 
     fn diagnostics(&self, file: FileId) -> Vec<Diagnostic> {
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         self.host
             .diagnostics(file)
@@ -356,7 +360,7 @@ impl State {
                         .iter()
                         .filter_map(|related| {
                             let path = self.paths.get(&related.file)?;
-                            let related_text = self.host.file_text(related.file);
+                            let related_text = self.lines(related.file);
                             Some(DiagnosticRelatedInformation {
                                 location: Location::new(
                                     Uri::from_file_path(path)?,
@@ -373,13 +377,18 @@ impl State {
     }
 
     fn offset_of(&self, file: FileId, position: Position) -> usize {
-        positions::offset(self.host.file_text(file), position, self.encoding())
+        positions::offset(self.lines(file), position, self.encoding())
+    }
+
+    /// The file's text with its line index, for position conversions.
+    fn lines(&self, file: FileId) -> positions::Lines<'_> {
+        positions::Lines::new(self.host.file_text(file), self.host.line_index(file))
     }
 
     pub fn hover(&self, uri: &Uri, position: Position) -> Option<Hover> {
         let file = self.file_of(uri)?;
         let offset = self.offset_of(file, position);
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         if let Some(symbol) = self.host.symbol_at(file, offset) {
             let shown = match (&symbol.declaration_text, &symbol.detail) {
                 (Some(declaration), _) => declaration.clone(),
@@ -442,7 +451,7 @@ impl State {
     /// or a vector component.
     fn field_hover(&self, file: FileId, offset: usize) -> Option<Hover> {
         let field = self.host.field_hover(file, offset)?;
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         Some(Hover {
             contents: HoverContents::Markup(MarkupContent {
                 kind: MarkupKind::Markdown,
@@ -467,7 +476,7 @@ impl State {
         if self.is_read_only(file) {
             return Ok(None);
         }
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         let bytes = range.map(|range| {
             positions::offset(text, range.start, encoding)
@@ -626,7 +635,7 @@ impl State {
         let path = self.paths.get(&file)?;
         Some(Location::new(
             Uri::from_file_path(path)?,
-            positions::range(self.host.file_text(file), range, self.encoding()),
+            positions::range(self.lines(file), range, self.encoding()),
         ))
     }
 
@@ -662,7 +671,7 @@ impl State {
             return Vec::new();
         };
         let offset = self.offset_of(file, position);
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         self.host
             .references(file, offset)
             .into_iter()
@@ -678,11 +687,7 @@ impl State {
         let file = self.file_of(uri)?;
         let offset = self.offset_of(file, position);
         let range = self.host.rename_range(file, offset)?;
-        Some(positions::range(
-            self.host.file_text(file),
-            &range,
-            self.encoding(),
-        ))
+        Some(positions::range(self.lines(file), &range, self.encoding()))
     }
 
     pub fn rename(
@@ -719,7 +724,7 @@ impl State {
     /// comment lines.
     pub fn folding_ranges(&self, uri: &Uri) -> Option<Vec<FoldingRange>> {
         let file = self.file_of(uri)?;
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         let mut ranges = Vec::new();
         for fold in self.host.folds(file) {
@@ -777,7 +782,7 @@ impl State {
     /// relative to each other as LSP wants them.
     pub fn semantic_tokens(&self, uri: &Uri, range: Option<Range>) -> Option<SemanticTokens> {
         let file = self.file_of(uri)?;
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         let (from, to) = match range {
             Some(range) => (
@@ -834,7 +839,7 @@ impl State {
         let Some(file) = self.file_of(uri) else {
             return Vec::new();
         };
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         let after_imports = self.host.import_insertion(file);
         let insert = |at: usize, line: String| {
@@ -988,7 +993,7 @@ impl State {
         positions: &[Position],
     ) -> Option<Vec<SelectionRange>> {
         let file = self.file_of(uri)?;
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         Some(
             positions
@@ -1017,7 +1022,7 @@ impl State {
         let Some(file) = self.file_of(uri) else {
             return Vec::new();
         };
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         self.host
             .outline(file)
@@ -1049,7 +1054,7 @@ impl State {
     pub fn inlay_hints(&self, uri: &Uri, range: Range) -> Option<Vec<InlayHint>> {
         use mdl_analysis::ide::inlay_hints::InlayHintKind as Kind;
         let file = self.file_of(uri)?;
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         let bytes = positions::offset(text, range.start, encoding)
             ..positions::offset(text, range.end, encoding);
@@ -1139,7 +1144,7 @@ impl State {
         let Some(file) = self.file_of(uri) else {
             return Vec::new();
         };
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         self.host
             .color_literals(file)
@@ -1162,7 +1167,7 @@ impl State {
         let Some(file) = self.file_of(uri) else {
             return Vec::new();
         };
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         let mut links = Vec::new();
         for (range, target) in self.host.import_targets(file) {
@@ -1226,7 +1231,7 @@ impl State {
     #[allow(deprecated)]
     pub fn document_symbols(&self, uri: &Uri) -> Option<Vec<DocumentSymbol>> {
         let file = self.file_of(uri)?;
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         let outline = self.host.outline(file);
         let mut symbols: Vec<DocumentSymbol> = Vec::new();
@@ -1278,7 +1283,7 @@ impl State {
     /// types.
     #[allow(deprecated)]
     fn struct_fields(&self, file: FileId, range: &std::ops::Range<usize>) -> Vec<DocumentSymbol> {
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let encoding = self.encoding();
         self.host
             .struct_fields(file, range.clone())

@@ -19,7 +19,7 @@ impl State {
     /// position.
     pub fn material_at(&self, uri: &Uri, position: Position) -> Option<(PathBuf, String)> {
         let file = self.file_of(uri)?;
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let offset = positions::offset(text, position, self.encoding());
         let (item, _, _) = self
             .host
@@ -65,7 +65,7 @@ impl State {
         let edit = self
             .host
             .parameter_default_edit(file, material, parameter, &value)?;
-        let text = self.host.file_text(file);
+        let text = self.lines(file);
         let uri = Uri::from_file_path(&module)
             .ok_or_else(|| format!("{} has no file URI", module.display()))?;
         #[allow(clippy::mutable_key_type)]
