@@ -61,14 +61,6 @@ fn check_default_order(parameters: Node, out: &mut Vec<Diagnostic>) {
     }
 }
 
-pub(crate) fn same_parameters(a: &Signature, b: &Signature) -> bool {
-    a.parameters.len() == b.parameters.len()
-        && a.parameters
-            .iter()
-            .zip(&b.parameters)
-            .all(|(x, y)| x.ty == y.ty)
-}
-
 /// Groups the module's function declarations by name and parameter types
 /// (typedefs resolved, so a typedef name does not make a new overload,
 /// section 10). Returns, for every declaration, the first of its group.
@@ -115,7 +107,7 @@ fn check_repeated_declarations(
         let group = groups.entry(item.name.as_str()).or_default();
         let first = group
             .iter()
-            .find(|(_, known)| same_parameters(known, &signature))
+            .find(|(_, known)| crate::hir::signatures::same_parameters(known, &signature))
             .map(|(first, known)| (*first, known.clone()));
         match first {
             None => {

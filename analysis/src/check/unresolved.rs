@@ -105,7 +105,7 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
                 format!("no annotation `{name}` is declared or imported; the annotation is ignored (MDL 1.4 section 14)"),
             ),
             (Unresolved::Unknown, use_kind) => {
-                let visible = crate::ide::scope_at(db, workspace, file, range.start);
+                let visible = crate::hir::scope::scope_at(db, workspace, file, range.start);
                 let hint = crate::diagnostic_hint::closest(name, visible.iter().map(|entry| entry.name.as_str()))
                     .map(|near| format!("; did you mean `{near}`?"))
                     .unwrap_or_default();

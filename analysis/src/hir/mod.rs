@@ -9,6 +9,7 @@ pub mod enable_if;
 pub mod infer;
 mod items;
 pub mod resolve;
+pub mod scope;
 pub mod signatures;
 pub mod typed;
 pub mod uniformity;

@@ -581,3 +581,13 @@ fn standard_item_type(db: &dyn Db, workspace: Workspace, module: &str, name: &st
             item_type(db, workspace, ItemRef { file: *file, index })
         })
 }
+
+/// Whether two signatures take the same parameter types: overloads differ
+/// in them (section 10).
+pub(crate) fn same_parameters(a: &Signature, b: &Signature) -> bool {
+    a.parameters.len() == b.parameters.len()
+        && a.parameters
+            .iter()
+            .zip(&b.parameters)
+            .all(|(x, y)| x.ty == y.ty)
+}

@@ -16,23 +16,15 @@ pub mod structure;
 
 use std::ops::Range;
 
+pub use crate::hir::scope::{ScopeEntry, SymbolKind, scope_at};
+
 use crate::db::Db;
 use crate::hir::infer::file_types;
-use crate::hir::resolve::{Definition, LocalKind, file_names};
+use crate::hir::resolve::{Definition, file_names};
 use crate::hir::signatures::{constant_type, describe_type, function_signature, item_type};
 use crate::hir::{ItemKind, item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
-use crate::modules::{ImportedNames, ModuleRef, module_exports, module_imports};
 use crate::types::{ItemRef, Type};
-
-/// What a name stands for.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum SymbolKind {
-    Local(LocalKind),
-    Item(ItemKind),
-    /// Declared in a module whose declarations are not known.
-    External,
-}
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SymbolInfo {
@@ -318,77 +310,6 @@ pub fn type_at(db: &dyn Db, workspace: Workspace, file: SourceFile, offset: usiz
     types.type_at(offset).cloned()
 }
 
-/// A name visible at a position.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ScopeEntry {
-    pub name: String,
-    pub kind: SymbolKind,
-}
-
-/// The names visible at `offset` (section 4 and 15.1): the locals in
-/// scope there (the innermost of each name), the module's declarations
-/// made so far, the names imported unqualified, and the module qualifiers
-/// of the imports.
-pub fn scope_at(
-    db: &dyn Db,
-    workspace: Workspace,
-    file: SourceFile,
-    offset: usize,
-) -> Vec<ScopeEntry> {
-    let mut entries: Vec<ScopeEntry> = Vec::new();
-    let push = |name: &str, kind: SymbolKind, entries: &mut Vec<ScopeEntry>| {
-        if !entries.iter().any(|entry| entry.name == name) {
-            entries.push(ScopeEntry {
-                name: name.to_string(),
-                kind,
-            });
-        }
-    };
-    let names = file_names(db, workspace, file);
-    let mut locals: Vec<_> = names
-        .locals
-        .iter()
-        .filter(|local| {
-            local.scope.start <= offset
-                && offset <= local.scope.end
-                && local.name_range.end <= offset
-        })
-        .collect();
-    // Innermost scope first, then the latest declaration.
-    locals.sort_by_key(|local| (local.scope.len(), std::cmp::Reverse(local.name_range.start)));
-    for local in locals {
-        push(&local.name, SymbolKind::Local(local.kind), &mut entries);
-    }
-    for (_, item) in module_items(db, file)
-        .items
-        .iter()
-        .enumerate()
-        .filter(|(index, _)| item_name_range(db, file, *index).start < offset)
-    {
-        push(&item.name, SymbolKind::Item(item.kind), &mut entries);
-    }
-    for import in module_imports(db, workspace, file) {
-        if import.unqualified
-            && let Ok(ModuleRef::File(target)) = import.target
-        {
-            for (name, declarations) in &module_exports(db, workspace, target).names {
-                let listed = match &import.names {
-                    ImportedNames::All => true,
-                    ImportedNames::Names(names) => names.iter().any(|(listed, _)| listed == name),
-                };
-                if listed && let Some(first) = declarations.first() {
-                    push(name, SymbolKind::Item(first.kind), &mut entries);
-                }
-            }
-        }
-        let qualifier = import.path.qualifier();
-        if !qualifier.is_empty() {
-            push(&qualifier, SymbolKind::External, &mut entries);
-        }
-    }
-    entries
-}
-
 /// The declarations of the function whose name is at `name_range` in
 /// `file` that have its parameter types: a function may be declared by a
 /// prototype first and defined with its body later (section 12). Returns
@@ -418,7 +339,7 @@ pub fn function_declarations(
             items[other].kind == ItemKind::Function
                 && items[other].name == items[index].name
                 && function_signature(db, workspace, ItemRef { file, index: other }).is_some_and(
-                    |other| crate::check::functions::same_parameters(&other, &signature),
+                    |other| crate::hir::signatures::same_parameters(&other, &signature),
                 )
         })
         .collect();
