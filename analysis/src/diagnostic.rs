@@ -13,6 +13,23 @@ pub enum Severity {
     Hint,
 }
 
+/// A quick fix of a diagnostic: a title and the edits of the file, each a
+/// byte range of its text and the text that replaces it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Fix {
+    pub title: String,
+    pub edits: Vec<(Range<usize>, String)>,
+}
+
+impl Fix {
+    pub(crate) fn insert(title: String, at: usize, text: String) -> Fix {
+        Fix {
+            title,
+            edits: vec![(at..at, text)],
+        }
+    }
+}
+
 /// One finding about a source file, located by byte offsets into its text.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Diagnostic {

@@ -355,11 +355,6 @@ impl AnalysisHost {
         crate::ide::structure::word_at(&self.db, file, offset)
     }
 
-    /// Where a new import of the file goes.
-    pub fn import_insertion(&self, file: FileId) -> usize {
-        crate::ide::structure::import_insertion(&self.db, file)
-    }
-
     /// The fields of the struct declared at `range`.
     pub fn struct_fields(
         &self,
@@ -398,12 +393,7 @@ impl AnalysisHost {
     /// The file of a module named `::a::b` (or `a::b`), if a search root
     /// lists it.
     pub fn module_file(&self, name: &str) -> Option<FileId> {
-        let wanted = format!("::{}", name.trim_start_matches("::"));
-        crate::modules::file_locations(&self.db, self.workspace)
-            .iter()
-            .filter(|(_, location)| location.module_name() == wanted)
-            .min_by_key(|(_, location)| location.root)
-            .map(|(file, _)| *file)
+        crate::modules::module_file(&self.db, self.workspace, name)
     }
 
     /// What to offer at a byte offset, by context (`ide::completion`):
@@ -430,24 +420,6 @@ impl AnalysisHost {
     /// What every name of the file is, for semantic highlighting.
     pub fn semantic_tokens(&self, file: FileId) -> Vec<crate::ide::semantic::Token> {
         crate::ide::semantic::semantic_tokens(&self.db, self.workspace, file)
-    }
-
-    /// The modules on the search paths (the standard ones included) that
-    /// export a declaration of that name, by qualified name, sorted.
-    pub fn modules_exporting(&self, name: &str) -> Vec<String> {
-        let mut found: Vec<String> = crate::modules::file_locations(&self.db, self.workspace)
-            .iter()
-            .filter(|(file, location)| {
-                location.canonical.ends_with(".mdl")
-                    && crate::modules::module_exports(&self.db, self.workspace, **file)
-                        .names
-                        .contains_key(name)
-            })
-            .map(|(_, location)| location.module_name())
-            .collect();
-        found.sort();
-        found.dedup();
-        found
     }
 
     /// What the annotations of the symbol at a byte offset say: display
@@ -668,6 +640,21 @@ impl AnalysisHost {
             parameter,
             value,
         )
+    }
+
+    /// The quick fixes of the diagnostic `code` reported at `range`.
+    pub fn fixes(
+        &self,
+        file: FileId,
+        code: &str,
+        range: Range<usize>,
+    ) -> Vec<crate::diagnostic::Fix> {
+        crate::check::fixes(&self.db, self.workspace, file, code, range)
+    }
+
+    /// One fix of every diagnostic of `code` in the file, where it has one.
+    pub fn fix_all(&self, file: FileId, code: &str) -> Option<crate::diagnostic::Fix> {
+        crate::check::fix_all(&self.db, self.workspace, file, code)
     }
 
     /// The names visible at a byte offset.

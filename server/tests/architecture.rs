@@ -49,3 +49,20 @@ fn server_sources() -> Vec<std::path::PathBuf> {
     assert!(found.len() > 10, "the server's sources: {found:?}");
     found
 }
+
+/// Architecture invariant: quick fixes live next to the diagnostic they
+/// fix, in the analysis (`check::fixes`), not in the server: the server's
+/// sources name no code that has a fix.
+#[test]
+fn the_server_names_no_code_it_fixes() {
+    for source in server_sources() {
+        let text = std::fs::read_to_string(&source).unwrap();
+        for code in mdl_analysis::check::FIXED_CODES {
+            assert!(
+                !text.contains(&format!("\"{code}\"")),
+                "{} names the diagnostic code `{code}`",
+                source.display()
+            );
+        }
+    }
+}

@@ -21,7 +21,7 @@ mod unused_import;
 pub use unused_import::{UnusedImport, unused_imports};
 
 use crate::db::Db;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Fix};
 use crate::input::{SourceFile, Workspace};
 use crate::syntax::{
     MdlVersion, file_version, parse_file, reserved_word_as_name, syntax_error_diagnostics,
@@ -233,4 +233,53 @@ fn unit_node_checks<'db>(
         true
     });
     diagnostics
+}
+
+/// The codes whose diagnostics have quick fixes ([`fixes`]).
+pub const FIXED_CODES: [&str; 4] = [
+    "missing-version",
+    "module-not-imported",
+    "unknown-name",
+    "unused-import",
+];
+
+/// The quick fixes of the diagnostic `code` reported at `range`: each
+/// code's handler stands next to the check that reports it. None for a
+/// module of a version the checks do not know.
+pub fn fixes(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    code: &str,
+    range: std::ops::Range<usize>,
+) -> Vec<Fix> {
+    if newer_than_checked(db, file) {
+        return Vec::new();
+    }
+    let written = file.text(db).get(range.clone()).unwrap_or_default();
+    match code {
+        "missing-version" => structure::missing_version_fixes(),
+        "module-not-imported" => {
+            unresolved::module_not_imported_fixes(db, workspace, file, written)
+        }
+        "unknown-name" => unresolved::unknown_name_fixes(db, workspace, file, written),
+        "unused-import" => unused_import::unused_import_fixes(db, workspace, file, range),
+        _ => Vec::new(),
+    }
+}
+
+/// One fix of every diagnostic of `code` in the file at once, where the
+/// code has one (`unused-import`: all unused imports removed).
+pub fn fix_all(db: &dyn Db, workspace: Workspace, file: SourceFile, code: &str) -> Option<Fix> {
+    if newer_than_checked(db, file) {
+        return None;
+    }
+    match code {
+        "unused-import" => unused_import::remove_all_unused_imports(db, workspace, file),
+        _ => None,
+    }
+}
+
+fn newer_than_checked(db: &dyn Db, file: SourceFile) -> bool {
+    crate::syntax::file_version(db, file).is_some_and(|version| version > CHECKED_VERSION)
 }

@@ -8,7 +8,7 @@ use std::ops::Range;
 use tree_sitter::{Node, Tree};
 
 use super::CHECKED_VERSION;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Fix};
 use crate::input::SourceFile;
 use crate::syntax::MdlVersion;
 
@@ -158,6 +158,15 @@ fn check_module_order(
             format!("a module must start with its MDL version declaration, such as `mdl {CHECKED_VERSION};` (MDL 1.4 section 4.1)"),
         ));
     }
+}
+
+/// The fix of `missing-version`: the version declaration at the start.
+pub(crate) fn missing_version_fixes() -> Vec<Fix> {
+    vec![Fix::insert(
+        format!("Insert `mdl {CHECKED_VERSION};`"),
+        0,
+        format!("mdl {CHECKED_VERSION};\n"),
+    )]
 }
 
 /// The version number of the first version declaration, `1.4` in

@@ -2,7 +2,7 @@
 //! declared twice in one scope, and locals that nothing uses.
 
 use crate::db::Db;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Fix};
 use crate::hir::resolve::{
     Definition, LocalDeclaration, LocalKind, Reference, Unresolved, UseKind, file_names,
     is_type_item,
@@ -255,4 +255,62 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
         });
     }
     diagnostics
+}
+
+/// The fix of `module-not-imported` on `written` (`m::name`): import the
+/// module the qualifier names, when the search roots have it.
+pub(crate) fn module_not_imported_fixes(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    written: &str,
+) -> Vec<Fix> {
+    let qualifier = written
+        .rsplit_once("::")
+        .map_or(written, |(qualifier, _)| qualifier)
+        .trim_start_matches("::");
+    if crate::modules::module_file(db, workspace, qualifier).is_none() {
+        return Vec::new();
+    }
+    let at = crate::syntax::import_insertion(&crate::syntax::parse_file(db, file).tree);
+    vec![Fix::insert(
+        format!("Add `import ::{qualifier}::*;`"),
+        at,
+        format!("\nimport ::{qualifier}::*;"),
+    )]
+}
+
+/// The fixes of `unknown-name` on a simple name: from each of the first
+/// five modules that export it, a using declaration, or an import that
+/// the name is then written qualified with.
+pub(crate) fn unknown_name_fixes(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    written: &str,
+) -> Vec<Fix> {
+    if written.contains("::") {
+        return Vec::new();
+    }
+    let at = crate::syntax::import_insertion(&crate::syntax::parse_file(db, file).tree);
+    let mut fixes = Vec::new();
+    for module in crate::modules::modules_exporting(db, workspace, written)
+        .into_iter()
+        .take(5)
+    {
+        fixes.push(Fix::insert(
+            format!("Add `using {module} import {written};`"),
+            at,
+            format!("\nusing {module} import {written};"),
+        ));
+        fixes.push(Fix::insert(
+            format!(
+                "Add `import {module}::{written};` (then write `{}::{written}`)",
+                module.trim_start_matches("::")
+            ),
+            at,
+            format!("\nimport {module}::{written};"),
+        ));
+    }
+    fixes
 }

@@ -20,7 +20,7 @@
 use std::ops::Range;
 
 use crate::db::Db;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Fix};
 use std::collections::BTreeSet;
 
 use crate::hir::resolve::{Definition, Unresolved, unit_names};
@@ -161,6 +161,48 @@ pub fn unused_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
         }
     }
     found
+}
+
+/// The fix of the `unused-import` hint reported at `range`: the
+/// declaration, or the name of its list, removed with its separator.
+pub(crate) fn unused_import_fixes(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    range: Range<usize>,
+) -> Vec<Fix> {
+    let text = file.text(db);
+    unused_imports(db, workspace, file)
+        .iter()
+        .filter(|unused| unused.range == range)
+        .map(|unused| Fix {
+            title: format!(
+                "Remove the unused import `{}`",
+                text.get(range.clone()).unwrap_or_default().trim()
+            ),
+            edits: vec![(unused.removal.clone(), String::new())],
+        })
+        .collect()
+}
+
+/// Every unused import of the file removed at once, when there are
+/// several and their removals do not overlap.
+pub(crate) fn remove_all_unused_imports(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+) -> Option<Fix> {
+    let unused = unused_imports(db, workspace, file);
+    let disjoint = unused
+        .windows(2)
+        .all(|pair| pair[0].removal.end <= pair[1].removal.start);
+    (unused.len() > 1 && disjoint).then(|| Fix {
+        title: format!("Remove all {} unused imports", unused.len()),
+        edits: unused
+            .iter()
+            .map(|unused| (unused.removal.clone(), String::new()))
+            .collect(),
+    })
 }
 
 /// The `unused-import` hints of a file.

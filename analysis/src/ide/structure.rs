@@ -1,6 +1,6 @@
 //! Answers from the shape of a file's syntax tree, for the editor features
 //! that need no meaning: folds, selection ranges, the word at an offset,
-//! where a new import goes, a struct's fields, and the field or vector
+//! a struct's fields, and the field or vector
 //! component under the cursor. They speak in byte ranges and text, so
 //! that no host sees the syntax tree.
 
@@ -69,23 +69,6 @@ pub fn word_at(db: &dyn Db, file: SourceFile, offset: usize) -> Option<(String, 
     let word = text.get(node.byte_range())?;
     (!word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'))
         .then(|| (word.to_string(), node.byte_range()))
-}
-
-/// Where a new import goes: after the last import or using declaration,
-/// else after the version line, else at the start.
-pub fn import_insertion(db: &dyn Db, file: SourceFile) -> usize {
-    let root = parse_file(db, file).tree.root_node();
-    let mut cursor = root.walk();
-    root.named_children(&mut cursor)
-        .filter(|node| {
-            matches!(
-                node.kind(),
-                "import_declaration" | "using_declaration" | "version_declaration"
-            )
-        })
-        .map(|node| node.end_byte())
-        .max()
-        .unwrap_or(0)
 }
 
 /// A field of a struct declaration, as written.

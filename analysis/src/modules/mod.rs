@@ -195,3 +195,32 @@ impl FileListing for WorkspaceListing<'_> {
         self.roots[root].files.contains_key(canonical)
     }
 }
+
+/// The file of the module `name` (`a::b` or `::a::b`) on the search roots,
+/// the first root's where several have it.
+pub fn module_file(db: &dyn Db, workspace: Workspace, name: &str) -> Option<SourceFile> {
+    let wanted = format!("::{}", name.trim_start_matches("::"));
+    file_locations(db, workspace)
+        .iter()
+        .filter(|(_, location)| location.module_name() == wanted)
+        .min_by_key(|(_, location)| location.root)
+        .map(|(file, _)| *file)
+}
+
+/// The modules on the search paths (the standard ones included) that
+/// export a declaration of that name, by qualified name, sorted.
+pub fn modules_exporting(db: &dyn Db, workspace: Workspace, name: &str) -> Vec<String> {
+    let mut found: Vec<String> = file_locations(db, workspace)
+        .iter()
+        .filter(|(file, location)| {
+            location.canonical.ends_with(".mdl")
+                && module_exports(db, workspace, **file)
+                    .names
+                    .contains_key(name)
+        })
+        .map(|(_, location)| location.module_name())
+        .collect();
+    found.sort();
+    found.dedup();
+    found
+}

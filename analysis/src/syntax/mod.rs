@@ -12,7 +12,9 @@ pub use comments::nested_comments;
 pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
 pub use render::render_tree;
 pub use version::{MdlVersion, declared_version};
-pub use walk::{children_with_fields, preorder, preorder_from, preorder_with_ancestors};
+pub use walk::{
+    children_with_fields, import_insertion, preorder, preorder_from, preorder_with_ancestors,
+};
 
 use tree_sitter::{Parser, Tree};
 

@@ -59,3 +59,20 @@ pub fn children_with_fields<'tree>(node: Node<'tree>) -> Vec<(Option<&'tree str>
         .map(|(index, child)| (node.field_name_for_child(index as u32), child))
         .collect()
 }
+
+/// Where a new import goes: after the last import or using declaration,
+/// else after the version line, else at the start.
+pub fn import_insertion(tree: &Tree) -> usize {
+    let root = tree.root_node();
+    let mut cursor = root.walk();
+    root.named_children(&mut cursor)
+        .filter(|node| {
+            matches!(
+                node.kind(),
+                "import_declaration" | "using_declaration" | "version_declaration"
+            )
+        })
+        .map(|node| node.end_byte())
+        .max()
+        .unwrap_or(0)
+}

@@ -841,25 +841,23 @@ impl State {
         };
         let text = self.lines(file);
         let encoding = self.encoding();
-        let after_imports = self.host.import_insertion(file);
-        let insert = |at: usize, line: String| {
-            let position = positions::position(text, at, encoding);
-            TextEdit::new(Range::new(position, position), line)
+        // A fix's edits in LSP terms.
+        let edit_of = |fix: &mdl_analysis::diagnostic::Fix| WorkspaceEdit {
+            changes: Some(HashMap::from([(
+                uri.clone(),
+                fix.edits
+                    .iter()
+                    .map(|(range, text_to_write)| {
+                        TextEdit::new(
+                            positions::range(text, range, encoding),
+                            text_to_write.clone(),
+                        )
+                    })
+                    .collect(),
+            )])),
+            ..Default::default()
         };
         let mut actions = Vec::new();
-        let mut offer = |title: String, edit: TextEdit, diagnostic: &Diagnostic| {
-            actions.push(CodeActionOrCommand::CodeAction(CodeAction {
-                title,
-                kind: Some(CodeActionKind::QUICKFIX),
-                diagnostics: Some(vec![diagnostic.clone()]),
-                edit: Some(WorkspaceEdit {
-                    changes: Some(HashMap::from([(uri.clone(), vec![edit])])),
-                    ..Default::default()
-                }),
-                is_preferred: Some(true),
-                ..Default::default()
-            }));
-        };
         for diagnostic in &context.diagnostics {
             let code = match &diagnostic.code {
                 Some(NumberOrString::String(code)) => code.as_str(),
@@ -867,95 +865,36 @@ impl State {
             };
             let start = positions::offset(text, diagnostic.range.start, encoding);
             let end = positions::offset(text, diagnostic.range.end, encoding);
-            let written = text.get(start..end).unwrap_or("");
-            match code {
-                "missing-version" => offer(
-                    "Insert `mdl 1.4;`".to_string(),
-                    insert(0, "mdl 1.4;\n".to_string()),
-                    diagnostic,
-                ),
-                "module-not-imported" => {
-                    let qualifier = written
-                        .rsplit_once("::")
-                        .map_or(written, |(qualifier, _)| qualifier)
-                        .trim_start_matches("::");
-                    if self.host.module_file(qualifier).is_some() {
-                        let line = format!("\nimport ::{qualifier}::*;");
-                        offer(
-                            format!("Add `import ::{qualifier}::*;`"),
-                            insert(after_imports, line),
-                            diagnostic,
-                        );
-                    }
-                }
-                "unknown-name" if !written.contains("::") => {
-                    for module in self.host.modules_exporting(written).into_iter().take(5) {
-                        let line = format!("\nusing {module} import {written};");
-                        offer(
-                            format!("Add `using {module} import {written};`"),
-                            insert(after_imports, line.clone()),
-                            diagnostic,
-                        );
-                        let qualified = format!("\nimport {module}::{written};");
-                        offer(
-                            format!(
-                                "Add `import {module}::{written};` (then write `{}::{written}`)",
-                                module.trim_start_matches("::")
-                            ),
-                            insert(after_imports, qualified),
-                            diagnostic,
-                        );
-                    }
-                }
-                "unused-import" => {
-                    if let Some((_, removal)) = self
-                        .host
-                        .unused_import_removals(file)
-                        .into_iter()
-                        .find(|(reported, _)| *reported == (start..end))
-                    {
-                        offer(
-                            format!("Remove the unused import `{}`", written.trim()),
-                            TextEdit::new(
-                                positions::range(text, &removal, encoding),
-                                String::new(),
-                            ),
-                            diagnostic,
-                        );
-                    }
-                }
-                _ => {}
+            for fix in self.host.fixes(file, code, start..end) {
+                actions.push(CodeActionOrCommand::CodeAction(CodeAction {
+                    title: fix.title.clone(),
+                    kind: Some(CodeActionKind::QUICKFIX),
+                    diagnostics: Some(vec![diagnostic.clone()]),
+                    edit: Some(edit_of(&fix)),
+                    is_preferred: Some(true),
+                    ..Default::default()
+                }));
             }
         }
-        // All unused imports at once, when there are several.
-        let removals = self.host.unused_import_removals(file);
-        let asked = context.diagnostics.iter().any(|diagnostic| {
-            diagnostic.code == Some(NumberOrString::String("unused-import".to_string()))
-        });
-        let disjoint = removals
-            .windows(2)
-            .all(|pair| pair[0].1.end <= pair[1].1.start);
-        if asked && removals.len() > 1 && disjoint {
-            actions.push(CodeActionOrCommand::CodeAction(CodeAction {
-                title: format!("Remove all {} unused imports", removals.len()),
-                kind: Some(CodeActionKind::QUICKFIX),
-                edit: Some(WorkspaceEdit {
-                    changes: Some(HashMap::from([(
-                        uri.clone(),
-                        removals
-                            .iter()
-                            .map(|(_, removal)| {
-                                TextEdit::new(
-                                    positions::range(text, removal, encoding),
-                                    String::new(),
-                                )
-                            })
-                            .collect(),
-                    )])),
+        // One fix of all a code's diagnostics at once, for each code asked
+        // about that has one (all unused imports removed).
+        let codes: std::collections::BTreeSet<&str> = context
+            .diagnostics
+            .iter()
+            .filter_map(|diagnostic| match &diagnostic.code {
+                Some(NumberOrString::String(code)) => Some(code.as_str()),
+                _ => None,
+            })
+            .collect();
+        for code in codes {
+            if let Some(fix) = self.host.fix_all(file, code) {
+                actions.push(CodeActionOrCommand::CodeAction(CodeAction {
+                    title: fix.title.clone(),
+                    kind: Some(CodeActionKind::QUICKFIX),
+                    edit: Some(edit_of(&fix)),
                     ..Default::default()
-                }),
-                ..Default::default()
-            }));
+                }));
+            }
         }
         // A refactoring at the cursor: the positional arguments of the call
         // there become named ones (section 12).
@@ -964,7 +903,10 @@ impl State {
         if !positional.is_empty() {
             let edits: Vec<TextEdit> = positional
                 .iter()
-                .map(|(argument, name)| insert(argument.start, format!("{name}: ")))
+                .map(|(argument, name)| {
+                    let at = positions::position(text, argument.start, encoding);
+                    TextEdit::new(Range::new(at, at), format!("{name}: "))
+                })
                 .collect();
             actions.push(CodeActionOrCommand::CodeAction(CodeAction {
                 title: "Name the positional arguments".to_string(),
