@@ -77,7 +77,7 @@ struct SceneArgs {
     #[arg(long, value_name = "LUMINANCE")]
     clamp: Option<f32>,
     /// The longest path, in bounces.
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = mdl_preview::render::DEFAULT_MAX_DEPTH)]
     max_depth: u32,
     /// The ground under the object: a checker as in the SDK's thumbnails,
     /// a plain grey, or none (`--furnace` has none).

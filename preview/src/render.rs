@@ -142,6 +142,13 @@ pub enum Ground {
     Checker,
 }
 
+/// The longest path by default, in bounces. Russian roulette ends most
+/// paths long before (after three bounces, on what they carry), so a long
+/// limit costs little; paths trapped in glass by total internal reflection
+/// need it: at 32 the glass shader ball lost 1.3% of its energy in one band
+/// of the white furnace (docs/benchmarks.md).
+pub const DEFAULT_MAX_DEPTH: u32 = 128;
+
 impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
@@ -151,7 +158,7 @@ impl Default for RenderSettings {
             width: 256,
             height: 256,
             samples_per_pixel: 64,
-            max_depth: 32,
+            max_depth: DEFAULT_MAX_DEPTH,
             environment: Environment::studio(),
             ground: Ground::Checker,
             firefly_clamp: None,

@@ -30,7 +30,8 @@ fn furnace_within(name: &str, material: &Material, shape: Shape, low: f64, high:
         width: SIZE,
         height: SIZE,
         samples_per_pixel: spp,
-        max_depth: 64,
+        // The default depth: what a user's render gets.
+        max_depth: RenderSettings::default().max_depth,
         environment: Environment::Uniform([1.0; 3]),
         ground: Ground::None,
         firefly_clamp: None,
