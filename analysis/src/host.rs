@@ -1,6 +1,7 @@
 //! The host's handle on the analysis: it sets inputs (file texts, search
 //! roots) and asks for answers. The analysis itself never touches disk.
 
+use crate::syntax::{field, kind};
 use std::collections::BTreeMap;
 use std::ops::Range;
 
@@ -448,16 +449,16 @@ impl AnalysisHost {
                 .descendant_for_byte_range(call.range.start, call.range.end)
                 .and_then(|name| {
                     std::iter::successors(Some(name), |n| n.parent())
-                        .find(|n| n.kind() == "call_expression")
+                        .find(|n| n.kind() == kind::CALL_EXPRESSION)
                 })
-                .and_then(|call| call.child_by_field_name("arguments"))
+                .and_then(|call| call.child_by_field_name(field::ARGUMENTS))
             else {
                 continue;
             };
             let mut cursor = arguments.walk();
             for (argument, parameter) in arguments
                 .named_children(&mut cursor)
-                .take_while(|argument| argument.kind() != "named_argument")
+                .take_while(|argument| argument.kind() != kind::NAMED_ARGUMENT)
                 .zip(&signature.parameters)
             {
                 // `f(x)` where the argument already says the name.
@@ -585,12 +586,12 @@ impl AnalysisHost {
             .descendant_for_byte_range(offset, offset)
             .and_then(|node| {
                 std::iter::successors(Some(node), |n| n.parent())
-                    .find(|n| n.kind() == "call_expression")
+                    .find(|n| n.kind() == kind::CALL_EXPRESSION)
             })
         else {
             return Vec::new();
         };
-        let Some(function) = call.child_by_field_name("function") else {
+        let Some(function) = call.child_by_field_name(field::FUNCTION) else {
             return Vec::new();
         };
         let types = crate::hir::infer::file_types(&self.db, self.workspace, file);
@@ -607,13 +608,13 @@ impl AnalysisHost {
         else {
             return Vec::new();
         };
-        let Some(arguments) = call.child_by_field_name("arguments") else {
+        let Some(arguments) = call.child_by_field_name(field::ARGUMENTS) else {
             return Vec::new();
         };
         let mut cursor = arguments.walk();
         arguments
             .named_children(&mut cursor)
-            .take_while(|argument| argument.kind() != "named_argument")
+            .take_while(|argument| argument.kind() != kind::NAMED_ARGUMENT)
             .zip(&signature.parameters)
             .map(|(argument, parameter)| (argument.byte_range(), parameter.name.clone()))
             .collect()

@@ -3,6 +3,7 @@
 //! finding is a warning: an annotation is metadata, and section 14 treats a
 //! wrong one as ignored, not as an error of the module.
 
+use crate::syntax::{field, kind};
 use std::cmp::Ordering;
 
 use tree_sitter::Node;
@@ -30,7 +31,7 @@ pub fn check_unit(
     let file = context.file;
     let mut blocks = Vec::new();
     crate::syntax::preorder(tree, |node| {
-        if node.kind() == "annotation_block" {
+        if node.kind() == kind::ANNOTATION_BLOCK {
             blocks.push(node);
         }
         !node.is_error()
@@ -57,7 +58,7 @@ pub fn check_unit(
     let mut cursor = root.walk();
     for declaration in root
         .named_children(&mut cursor)
-        .filter(|node| node.kind() == "function_declaration")
+        .filter(|node| node.kind() == kind::FUNCTION_DECLARATION)
     {
         out.extend(crate::hir::enable_if::check_declaration(
             db,
@@ -86,20 +87,20 @@ enum Annotated {
 fn annotated(block: Node) -> Option<Annotated> {
     let parent = block.parent()?;
     Some(match parent.kind() {
-        "module_annotation" => Annotated::Module,
-        "package_annotation" => Annotated::Package,
+        kind::MODULE_ANNOTATION => Annotated::Module,
+        kind::PACKAGE_ANNOTATION => Annotated::Package,
         "function_declaration" | "function_variant"
             if parent
-                .child_by_field_name("return_annotations")
+                .child_by_field_name(field::RETURN_ANNOTATIONS)
                 .is_some_and(|b| b.id() == block.id()) =>
         {
             Annotated::ReturnValue
         }
-        "function_declaration" | "function_variant" => Annotated::Function,
-        "parameter" => Annotated::Parameter,
-        "struct_declaration" | "enum_declaration" => Annotated::Type,
-        "field_declaration" => Annotated::Field,
-        "enumerator" => Annotated::Value,
+        kind::FUNCTION_DECLARATION | kind::FUNCTION_VARIANT => Annotated::Function,
+        kind::PARAMETER => Annotated::Parameter,
+        kind::STRUCT_DECLARATION | kind::ENUM_DECLARATION => Annotated::Type,
+        kind::FIELD_DECLARATION => Annotated::Field,
+        kind::ENUMERATOR => Annotated::Value,
         _ => Annotated::Variable,
     })
 }
@@ -218,8 +219,8 @@ fn check_ranges(
     }
     let Some(default) = block
         .parent()
-        .filter(|parent| parent.kind() == "parameter")
-        .and_then(|parameter| parameter.child_by_field_name("default"))
+        .filter(|parent| parent.kind() == kind::PARAMETER)
+        .and_then(|parameter| parameter.child_by_field_name(field::DEFAULT))
     else {
         return;
     };
@@ -407,8 +408,8 @@ fn module_version(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Option
     let mut cursor = root.walk();
     let block = root
         .named_children(&mut cursor)
-        .find(|node| node.kind() == "module_annotation")?
-        .child_by_field_name("annotations")?;
+        .find(|node| node.kind() == kind::MODULE_ANNOTATION)?
+        .child_by_field_name(field::ANNOTATIONS)?;
     annotation_uses(db, workspace, context, block)
         .iter()
         .find(|annotation| annotation.is_standard("version"))

@@ -3,6 +3,7 @@
 //! annotation arguments; and the integer values that must make sense there
 //! (no division by zero, no negative size, no repeated case label).
 
+use crate::syntax::{field, kind};
 use std::collections::BTreeMap;
 
 use tree_sitter::Node;
@@ -13,7 +14,7 @@ use crate::hir::resolve::{Definition, LocalKind};
 
 pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     match node.kind() {
-        "constant_declaration" => {
+        kind::CONSTANT_DECLARATION => {
             let mut cursor = node.walk();
             let declarators: Vec<Node> = node
                 .children_by_field_name("declarator", &mut cursor)
@@ -35,8 +36,8 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
                 }
             }
         }
-        "enumerator" => {
-            if let Some(value) = node.child_by_field_name("value")
+        kind::ENUMERATOR => {
+            if let Some(value) = node.child_by_field_name(field::VALUE)
                 && require_constant(
                     context,
                     value,
@@ -55,10 +56,10 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
                 ));
             }
         }
-        "array_type" => {
+        kind::ARRAY_TYPE => {
             let Some(size) = node
-                .child_by_field_name("size")
-                .filter(|size| size.kind() != "deferred_size")
+                .child_by_field_name(field::SIZE)
+                .filter(|size| size.kind() != kind::DEFERRED_SIZE)
             else {
                 return;
             };
@@ -92,10 +93,10 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
                 ));
             }
         }
-        "switch_body" => check_case_labels(context, node, out),
-        "annotation_declaration" => check_annotation_parameters(context, node, out),
-        "annotation" => {
-            if let Some(arguments) = node.child_by_field_name("arguments")
+        kind::SWITCH_BODY => check_case_labels(context, node, out),
+        kind::ANNOTATION_DECLARATION => check_annotation_parameters(context, node, out),
+        kind::ANNOTATION => {
+            if let Some(arguments) = node.child_by_field_name(field::ARGUMENTS)
                 && let Some(problem) = context.non_constant_part(arguments)
             {
                 out.push(Diagnostic::warning(
@@ -117,7 +118,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
 /// constant expressions, parameters of types that have no constants
 /// (resources, distribution functions, materials) could never be set.
 fn check_annotation_parameters(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(list) = node.child_by_field_name("parameters") else {
+    let Some(list) = node.child_by_field_name(field::PARAMETERS) else {
         return;
     };
     let syntax = crate::hir::SyntaxContext {
@@ -128,10 +129,10 @@ fn check_annotation_parameters(context: &ConstantContext, node: Node, out: &mut 
     let mut cursor = list.walk();
     let parameters: Vec<Node> = list
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == "parameter")
+        .filter(|n| n.kind() == kind::PARAMETER)
         .collect();
     for parameter in parameters {
-        if let Some(default) = parameter.child_by_field_name("default") {
+        if let Some(default) = parameter.child_by_field_name(field::DEFAULT) {
             require_constant(
                 context,
                 default,
@@ -140,7 +141,7 @@ fn check_annotation_parameters(context: &ConstantContext, node: Node, out: &mut 
                 out,
             );
         }
-        let Some(ty_node) = parameter.child_by_field_name("type") else {
+        let Some(ty_node) = parameter.child_by_field_name(field::TYPE) else {
             continue;
         };
         use crate::types::Type;
@@ -186,13 +187,13 @@ fn check_self_reference(
     value: Node,
     out: &mut Vec<Diagnostic>,
 ) -> bool {
-    let Some(name) = declarator.child_by_field_name("name") else {
+    let Some(name) = declarator.child_by_field_name(field::NAME) else {
         return false;
     };
     let mut found = None;
     crate::syntax::preorder_from(value, |node| {
         if found.is_none()
-            && matches!(node.kind(), "identifier" | "qualified_name")
+            && matches!(node.kind(), kind::IDENTIFIER | kind::QUALIFIED_NAME)
             && let Some(Ok(crate::hir::resolve::Definition::Item { file, index })) = context
                 .names
                 .reference_at(&node.byte_range())
@@ -276,7 +277,7 @@ fn require_constant(
 }
 
 fn is_size_identifier(context: &ConstantContext, size: Node) -> bool {
-    size.kind() == "identifier"
+    size.kind() == kind::IDENTIFIER
         && matches!(
             context
                 .names
@@ -295,16 +296,16 @@ fn check_case_labels(context: &ConstantContext, body: Node, out: &mut Vec<Diagno
     let mut cursor = body.walk();
     let cases: Vec<Node> = body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == "switch_case")
+        .filter(|n| n.kind() == kind::SWITCH_CASE)
         .collect();
     let mut all_labels_known = true;
     let has_default = {
         let mut cursor = body.walk();
         body.named_children(&mut cursor)
-            .any(|n| n.kind() == "default_case")
+            .any(|n| n.kind() == kind::DEFAULT_CASE)
     };
     for case in cases {
-        let Some(value) = case.child_by_field_name("value") else {
+        let Some(value) = case.child_by_field_name(field::VALUE) else {
             all_labels_known = false;
             continue;
         };
@@ -350,13 +351,13 @@ fn check_enum_coverage(
 ) {
     let Some(condition) = body
         .parent()
-        .and_then(|switch| switch.child_by_field_name("condition"))
+        .and_then(|switch| switch.child_by_field_name(field::CONDITION))
     else {
         return;
     };
     let types = context.types;
     let inner = |node: Node| -> std::ops::Range<usize> {
-        if node.kind() == "parenthesized_expression" {
+        if node.kind() == kind::PARENTHESIZED_EXPRESSION {
             node.named_child(0)
                 .map_or(node.byte_range(), |n| n.byte_range())
         } else {

@@ -4,6 +4,7 @@
 //! calls with a fixed-size result (12.6), and exported functions whose
 //! signatures name only what importers can reach (15.2).
 
+use crate::syntax::{field, kind};
 use tree_sitter::Node;
 
 use crate::diagnostic::Diagnostic;
@@ -19,11 +20,11 @@ pub fn check_node(
     out: &mut Vec<Diagnostic>,
 ) {
     match node.kind() {
-        "constant_declaration" => {
+        kind::CONSTANT_DECLARATION => {
             if let Some(qualifier) = node
-                .child_by_field_name("type")
-                .filter(|ty| ty.kind() == "frequency_qualified_type")
-                .and_then(|ty| ty.child_by_field_name("qualifier"))
+                .child_by_field_name(field::TYPE)
+                .filter(|ty| ty.kind() == kind::FREQUENCY_QUALIFIED_TYPE)
+                .and_then(|ty| ty.child_by_field_name(field::QUALIFIER))
             {
                 out.push(Diagnostic::error(
                     "frequency-on-constant",
@@ -35,7 +36,7 @@ pub fn check_node(
                 ));
             }
         }
-        "field_declaration" => {
+        kind::FIELD_DECLARATION => {
             if let Some(size) = deferred_size_of(node, "type") {
                 out.push(Diagnostic::error(
                     "deferred-array-field",
@@ -44,23 +45,23 @@ pub fn check_node(
                 ));
             }
         }
-        "array_type" => {
-            if node.child_by_field_name("size").is_none() {
+        kind::ARRAY_TYPE => {
+            if node.child_by_field_name(field::SIZE).is_none() {
                 check_unsized_array(node, ancestors, out);
             }
             check_nested_array(context, node, out);
         }
-        "switch_body" => check_default_labels(context, node, out),
-        "struct_declaration" => {
+        kind::SWITCH_BODY => check_default_labels(context, node, out),
+        kind::STRUCT_DECLARATION => {
             check_field_default_order(context, node, out);
             check_duplicate_fields(context, node, out);
             check_self_containment(context, node, out);
         }
-        "function_variant" => {
+        kind::FUNCTION_VARIANT => {
             check_variant(node, out);
             check_variant_default_order(context, node, out);
         }
-        "function_declaration" => {
+        kind::FUNCTION_DECLARATION => {
             if let Some(size) = deferred_size_of(node, "return_type") {
                 out.push(Diagnostic::error(
                     "deferred-size-in-return",
@@ -68,7 +69,10 @@ pub fn check_node(
                     "a return type cannot declare a size identifier: `T[<n>]` belongs in the parameters, and the return type may then use `T[n]` (MDL 1.4 sections 7, 12.5)",
                 ));
             }
-            if node.child(0).is_some_and(|c| c.kind() == "export_keyword") {
+            if node
+                .child(0)
+                .is_some_and(|c| c.kind() == kind::EXPORT_KEYWORD)
+            {
                 check_exported_signature(context, node, out);
             }
             check_material_frequency(context, node, out);
@@ -81,12 +85,14 @@ pub fn check_node(
 /// gives one to functions only); NVIDIA's compiler rejects
 /// `material m() uniform = ...`.
 fn check_material_frequency(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(frequency) = node.child_by_field_name("frequency") else {
+    let Some(frequency) = node.child_by_field_name(field::FREQUENCY) else {
         return;
     };
-    let is_material = node.child_by_field_name("return_type").is_some_and(|ty| {
-        ty.kind() == "builtin_type" && &context.text[ty.byte_range()] == "material"
-    });
+    let is_material = node
+        .child_by_field_name(field::RETURN_TYPE)
+        .is_some_and(|ty| {
+            ty.kind() == kind::BUILTIN_TYPE && &context.text[ty.byte_range()] == "material"
+        });
     if is_material {
         out.push(Diagnostic::error(
             "material-frequency",
@@ -105,16 +111,16 @@ fn check_material_frequency(context: &ConstantContext, node: Node, out: &mut Vec
 /// module's own unexported declarations are errors.
 fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut Vec<Diagnostic>) {
     let mut parts = Vec::new();
-    if let Some(return_type) = function.child_by_field_name("return_type") {
+    if let Some(return_type) = function.child_by_field_name(field::RETURN_TYPE) {
         parts.push((return_type, "its return type"));
     }
-    if let Some(parameters) = function.child_by_field_name("parameters") {
+    if let Some(parameters) = function.child_by_field_name(field::PARAMETERS) {
         let mut cursor = parameters.walk();
         for parameter in parameters
             .named_children(&mut cursor)
-            .filter(|p| p.kind() == "parameter")
+            .filter(|p| p.kind() == kind::PARAMETER)
         {
-            if let Some(ty) = parameter.child_by_field_name("type") {
+            if let Some(ty) = parameter.child_by_field_name(field::TYPE) {
                 parts.push((ty, "a parameter type"));
             }
             for field in ["default", "arguments"] {
@@ -126,7 +132,7 @@ fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut
     }
     let items = &module_items(context.db, context.file).items;
     let function_name = function
-        .child_by_field_name("name")
+        .child_by_field_name(field::NAME)
         .map_or("", |name| &context.text[name.byte_range()]);
     for (part, role) in parts {
         let mut stack = vec![part];
@@ -157,17 +163,17 @@ fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut
 /// Section 8: "All uninitialized fields, if any, must precede the first
 /// initialized field."
 fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(body) = node.child_by_field_name("body") else {
+    let Some(body) = node.child_by_field_name(field::BODY) else {
         return;
     };
     let mut cursor = body.walk();
     let mut first_initialized: Option<Node> = None;
     for field in body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == "field_declaration")
+        .filter(|n| n.kind() == kind::FIELD_DECLARATION)
     {
-        let name = field.child_by_field_name("name").unwrap_or(field);
-        match (field.child_by_field_name("value"), first_initialized) {
+        let name = field.child_by_field_name(field::NAME).unwrap_or(field);
+        match (field.child_by_field_name(field::VALUE), first_initialized) {
             (Some(_), None) => first_initialized = Some(name),
             (None, Some(initialized)) => out.push(
                 Diagnostic::error(
@@ -193,8 +199,8 @@ fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Ve
 /// contains itself would be infinitely large.
 fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
     let (Some(name), Some(body)) = (
-        node.child_by_field_name("name"),
-        node.child_by_field_name("body"),
+        node.child_by_field_name(field::NAME),
+        node.child_by_field_name(field::BODY),
     ) else {
         return;
     };
@@ -204,8 +210,8 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
     let mut cursor = body.walk();
     for field_type in body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == "field_declaration")
-        .filter_map(|field| field.child_by_field_name("type"))
+        .filter(|n| n.kind() == kind::FIELD_DECLARATION)
+        .filter_map(|field| field.child_by_field_name(field::TYPE))
     {
         let mut stack = vec![field_type];
         while let Some(part) = stack.pop() {
@@ -239,16 +245,16 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
 
 /// Section 8: a struct's fields have distinct names.
 fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(body) = node.child_by_field_name("body") else {
+    let Some(body) = node.child_by_field_name(field::BODY) else {
         return;
     };
     let mut seen: std::collections::HashMap<&str, Node> = std::collections::HashMap::new();
-    let struct_name = node.child_by_field_name("name");
+    let struct_name = node.child_by_field_name(field::NAME);
     let mut cursor = body.walk();
     for name in body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == "field_declaration")
-        .filter_map(|field| field.child_by_field_name("name"))
+        .filter(|n| n.kind() == kind::FIELD_DECLARATION)
+        .filter_map(|field| field.child_by_field_name(field::NAME))
     {
         let text = &context.text[name.byte_range()];
         // Section 8: a field "cannot have the same name as the structure
@@ -297,15 +303,15 @@ fn check_variant(node: Node, out: &mut Vec<Diagnostic>) {
             "a function variant cannot return a size-deferred array (MDL 1.4 section 12.6)",
         ));
     }
-    let Some(body) = node.child_by_field_name("body") else {
+    let Some(body) = node.child_by_field_name(field::BODY) else {
         return;
     };
-    let result = if body.kind() == "let_expression" {
-        body.child_by_field_name("body")
+    let result = if body.kind() == kind::LET_EXPRESSION {
+        body.child_by_field_name(field::BODY)
     } else {
         Some(body)
     };
-    if let Some(result) = result.filter(|r| r.kind() != "call_expression" && !r.has_error()) {
+    if let Some(result) = result.filter(|r| r.kind() != kind::CALL_EXPRESSION && !r.has_error()) {
         out.push(Diagnostic::error(
             "variant-not-call",
             result.byte_range(),
@@ -319,7 +325,7 @@ fn check_variant(node: Node, out: &mut Vec<Diagnostic>) {
 /// variant": an argument of the variant's call gives its parameter a
 /// default, so a later parameter left without one is an error.
 fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(name) = node.child_by_field_name("name") else {
+    let Some(name) = node.child_by_field_name(field::NAME) else {
         return;
     };
     let Some(index) = context.item_named_at(&name.byte_range()) else {
@@ -357,24 +363,26 @@ fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut 
         return;
     };
     let mut cursor = call
-        .child_by_field_name("arguments")
+        .child_by_field_name(field::ARGUMENTS)
         .map(|arguments| arguments.walk());
-    let argument = call.child_by_field_name("arguments").and_then(|arguments| {
-        let cursor = cursor.as_mut()?;
-        let mut positional = 0;
-        arguments.named_children(cursor).find(|argument| {
-            let index = if argument.kind() == "named_argument" {
-                let name = argument
-                    .child_by_field_name("name")
-                    .map_or("", |name| &context.text[name.byte_range()]);
-                original.parameters.iter().position(|p| p.name == name)
-            } else {
-                positional += 1;
-                Some(positional - 1)
-            };
-            index == Some(defaulted)
-        })
-    });
+    let argument = call
+        .child_by_field_name(field::ARGUMENTS)
+        .and_then(|arguments| {
+            let cursor = cursor.as_mut()?;
+            let mut positional = 0;
+            arguments.named_children(cursor).find(|argument| {
+                let index = if argument.kind() == kind::NAMED_ARGUMENT {
+                    let name = argument
+                        .child_by_field_name(field::NAME)
+                        .map_or("", |name| &context.text[name.byte_range()]);
+                    original.parameters.iter().position(|p| p.name == name)
+                } else {
+                    positional += 1;
+                    Some(positional - 1)
+                };
+                index == Some(defaulted)
+            })
+        });
     let range = argument.map_or(call.byte_range(), |argument| argument.byte_range());
     out.push(Diagnostic::error(
         "variant-default-order",
@@ -389,10 +397,10 @@ fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut 
 /// Section 7: "Multi-dimensional arrays are not available in MDL", also
 /// not through a typedef of an array type.
 fn check_nested_array(context: &ConstantContext, array_type: Node, out: &mut Vec<Diagnostic>) {
-    let Some(element) = array_type.child_by_field_name("element") else {
+    let Some(element) = array_type.child_by_field_name(field::ELEMENT) else {
         return;
     };
-    if !matches!(element.kind(), "type_identifier" | "qualified_type") {
+    if !matches!(element.kind(), kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE) {
         return;
     }
     let syntax = crate::hir::SyntaxContext {
@@ -418,7 +426,7 @@ fn check_default_labels(context: &ConstantContext, body: Node, out: &mut Vec<Dia
     let mut cursor = body.walk();
     let defaults: Vec<Node> = body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == "default_case")
+        .filter(|n| n.kind() == kind::DEFAULT_CASE)
         .collect();
     if let [first, rest @ ..] = defaults.as_slice() {
         for later in rest {
@@ -449,21 +457,21 @@ fn check_default_labels(context: &ConstantContext, body: Node, out: &mut Vec<Dia
 fn check_unsized_array(array_type: Node, ancestors: &[Node], out: &mut Vec<Diagnostic>) {
     let Some(at) = ancestors
         .iter()
-        .rposition(|node| node.kind() != "frequency_qualified_type")
+        .rposition(|node| node.kind() != kind::FREQUENCY_QUALIFIED_TYPE)
     else {
         return;
     };
     let holder = ancestors[at];
     let grandparent = at.checked_sub(2).map(|index| ancestors[index]);
     let role = match holder.kind() {
-        "call_expression" => return,
-        "variable_declaration" | "constant_declaration" => {
+        kind::CALL_EXPRESSION => return,
+        kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
             let mut cursor = holder.walk();
             let uninitialized = holder
                 .children_by_field_name("declarator", &mut cursor)
                 .any(|declarator| {
-                    declarator.child_by_field_name("value").is_none()
-                        && declarator.child_by_field_name("arguments").is_none()
+                    declarator.child_by_field_name(field::VALUE).is_none()
+                        && declarator.child_by_field_name(field::ARGUMENTS).is_none()
                 });
             if !uninitialized {
                 return;
@@ -473,14 +481,14 @@ fn check_unsized_array(array_type: Node, ancestors: &[Node], out: &mut Vec<Diagn
         // Section 18 declares `anno::key_words(string[] words)` so.
         "parameter"
             if grandparent
-                .is_some_and(|declaration| declaration.kind() == "annotation_declaration") =>
+                .is_some_and(|declaration| declaration.kind() == kind::ANNOTATION_DECLARATION) =>
         {
             return;
         }
-        "parameter" => "a parameter (a size-deferred `T[<n>]` takes any size)",
-        "function_declaration" | "function_variant" => "a return type",
-        "typedef_declaration" => "a typedef",
-        "field_declaration" => "a struct field",
+        kind::PARAMETER => "a parameter (a size-deferred `T[<n>]` takes any size)",
+        kind::FUNCTION_DECLARATION | kind::FUNCTION_VARIANT => "a return type",
+        kind::TYPEDEF_DECLARATION => "a typedef",
+        kind::FIELD_DECLARATION => "a struct field",
         _ => return,
     };
     out.push(Diagnostic::error(
@@ -496,7 +504,7 @@ fn check_unsized_array(array_type: Node, ancestors: &[Node], out: &mut Vec<Diagn
 fn deferred_size_of<'t>(declaration: Node<'t>, field: &str) -> Option<Node<'t>> {
     declaration
         .child_by_field_name(field)
-        .filter(|ty| ty.kind() == "array_type")
-        .and_then(|ty| ty.child_by_field_name("size"))
-        .filter(|size| size.kind() == "deferred_size")
+        .filter(|ty| ty.kind() == kind::ARRAY_TYPE)
+        .and_then(|ty| ty.child_by_field_name(field::SIZE))
+        .filter(|size| size.kind() == kind::DEFERRED_SIZE)
 }

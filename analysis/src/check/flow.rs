@@ -6,6 +6,7 @@
 //! A loop whose condition is the constant `true` (or a `for` without one)
 //! only ends through a break; everything else is taken to end.
 
+use crate::syntax::{field, kind};
 use std::collections::HashSet;
 
 use tree_sitter::Node;
@@ -21,14 +22,14 @@ use crate::types::Type;
 const MAX_DEPTH: usize = 200;
 
 pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    if node.kind() != "function_declaration" || node.has_error() {
+    if node.kind() != kind::FUNCTION_DECLARATION || node.has_error() {
         return;
     }
     // A material's body is an expression; only compound bodies can end
     // without a return.
     let Some(body) = node
-        .child_by_field_name("body")
-        .filter(|body| body.kind() == "compound_statement")
+        .child_by_field_name(field::BODY)
+        .filter(|body| body.kind() == kind::COMPOUND_STATEMENT)
     else {
         return;
     };
@@ -41,7 +42,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
     };
     if flow.completes(body) == End::Reached {
         let name = node
-            .child_by_field_name("name")
+            .child_by_field_name(field::NAME)
             .map_or("", |name| &context.text[name.byte_range()]);
         let end = body.end_byte().saturating_sub(1)..body.end_byte();
         flow.out.push(Diagnostic::error(
@@ -91,25 +92,25 @@ impl Flow<'_, '_> {
     fn completes_within(&mut self, statement: Node) -> End {
         let field = |name| statement.child_by_field_name(name);
         match statement.kind() {
-            "return_statement" => End::Unreached,
-            "break_statement" if self.loops + self.switches > 0 => End::Unreached,
-            "continue_statement" if self.loops > 0 => End::Unreached,
-            "compound_statement" => self.sequence(statements(statement)),
-            "if_statement" => {
+            kind::RETURN_STATEMENT => End::Unreached,
+            kind::BREAK_STATEMENT if self.loops + self.switches > 0 => End::Unreached,
+            kind::CONTINUE_STATEMENT if self.loops > 0 => End::Unreached,
+            kind::COMPOUND_STATEMENT => self.sequence(statements(statement)),
+            kind::IF_STATEMENT => {
                 let consequence = field("consequence").map_or(End::Reached, |s| self.completes(s));
                 match field("alternative") {
                     Some(alternative) => self.completes(alternative).min(consequence),
                     None => End::Reached,
                 }
             }
-            "while_statement" | "for_statement" => {
+            kind::WHILE_STATEMENT | kind::FOR_STATEMENT => {
                 // The body is looked at for its unreachable statements.
                 if let Some(body) = field("body") {
                     self.loop_body(body);
                 }
                 let endless = match field("condition") {
                     Some(condition) => self.is_constant_true(condition),
-                    None => statement.kind() == "for_statement",
+                    None => statement.kind() == kind::FOR_STATEMENT,
                 };
                 if !endless || field("body").is_some_and(breaks_out) {
                     End::Reached
@@ -117,7 +118,7 @@ impl Flow<'_, '_> {
                     End::Unreached
                 }
             }
-            "do_statement" => {
+            kind::DO_STATEMENT => {
                 let body = field("body");
                 let body_end = body.map_or(End::Reached, |body| self.loop_body(body));
                 let endless = field("condition").is_some_and(|c| self.is_constant_true(c));
@@ -131,7 +132,7 @@ impl Flow<'_, '_> {
                     body_end
                 }
             }
-            "switch_statement" => field("body").map_or(End::Reached, |body| {
+            kind::SWITCH_STATEMENT => field("body").map_or(End::Reached, |body| {
                 self.switches += 1;
                 let end = self.switch_completes(statement, body);
                 self.switches -= 1;
@@ -175,7 +176,7 @@ impl Flow<'_, '_> {
         let mut cursor = body.walk();
         let cases: Vec<Node> = body
             .named_children(&mut cursor)
-            .filter(|n| matches!(n.kind(), "switch_case" | "default_case"))
+            .filter(|n| matches!(n.kind(), kind::SWITCH_CASE | kind::DEFAULT_CASE))
             .collect();
         let mut last = End::Reached;
         for case in &cases {
@@ -184,7 +185,7 @@ impl Flow<'_, '_> {
         if last == End::Reached || cases.iter().copied().any(breaks_out) {
             return End::Reached;
         }
-        if cases.iter().any(|case| case.kind() == "default_case") {
+        if cases.iter().any(|case| case.kind() == kind::DEFAULT_CASE) {
             last
         } else if self.names_every_enum_value(switch, &cases) {
             End::ReachedOnlyOutsideEnum
@@ -195,7 +196,7 @@ impl Flow<'_, '_> {
 
     fn names_every_enum_value(&self, switch: Node, cases: &[Node]) -> bool {
         let context = self.context;
-        let Some(condition) = switch.child_by_field_name("condition") else {
+        let Some(condition) = switch.child_by_field_name(field::CONDITION) else {
             return false;
         };
         let types = context.types;
@@ -210,7 +211,7 @@ impl Flow<'_, '_> {
         };
         let labels: HashSet<i64> = cases
             .iter()
-            .filter_map(|case| case.child_by_field_name("value"))
+            .filter_map(|case| case.child_by_field_name(field::VALUE))
             .filter_map(|value| context.int_value(value).ok().flatten())
             .collect();
         let items = &module_items(context.db, enumeration.file).items;
@@ -238,11 +239,11 @@ impl Flow<'_, '_> {
 /// The statements directly in a block or case, without comments and the
 /// case label.
 fn statements<'t>(node: Node<'t>) -> impl Iterator<Item = Node<'t>> {
-    let value = node.child_by_field_name("value").map(|v| v.id());
+    let value = node.child_by_field_name(field::VALUE).map(|v| v.id());
     let mut cursor = node.walk();
     let children: Vec<Node<'t>> = node
         .named_children(&mut cursor)
-        .filter(|child| child.kind() != "comment" && Some(child.id()) != value)
+        .filter(|child| child.kind() != kind::COMMENT && Some(child.id()) != value)
         .collect();
     children.into_iter()
 }
@@ -269,7 +270,7 @@ fn finds_jump(node: Node, jump: &str, also_nested: &[&str]) -> bool {
         for child in current.named_children(&mut cursor) {
             let nested_target = matches!(
                 child.kind(),
-                "while_statement" | "do_statement" | "for_statement"
+                kind::WHILE_STATEMENT | kind::DO_STATEMENT | kind::FOR_STATEMENT
             ) || also_nested.contains(&child.kind());
             if !nested_target {
                 stack.push(child);

@@ -5,6 +5,7 @@
 //! bodies of `if` and loops, an assignment as a condition, and the same
 //! operand on both sides of an operator.
 
+use crate::syntax::{field, kind};
 use tree_sitter::Node;
 
 use crate::diagnostic::Diagnostic;
@@ -14,24 +15,24 @@ pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
         return;
     }
     match node.kind() {
-        "expression_statement" => no_effect(node, out),
-        "if_statement" | "while_statement" | "for_statement" | "do_statement" => {
+        kind::EXPRESSION_STATEMENT => no_effect(node, out),
+        kind::IF_STATEMENT | kind::WHILE_STATEMENT | kind::FOR_STATEMENT | kind::DO_STATEMENT => {
             control_statement(node, out)
         }
-        "binary_expression" => identical_operands(node, text, out),
+        kind::BINARY_EXPRESSION => identical_operands(node, text, out),
         _ => {}
     }
 }
 
 fn control_statement(node: Node, out: &mut Vec<Diagnostic>) {
     let body = match node.kind() {
-        "if_statement" => node.child_by_field_name("consequence"),
-        _ => node.child_by_field_name("body"),
+        kind::IF_STATEMENT => node.child_by_field_name(field::CONSEQUENCE),
+        _ => node.child_by_field_name(field::BODY),
     };
     if let Some(body) = body
-        && body.kind() == "expression_statement"
+        && body.kind() == kind::EXPRESSION_STATEMENT
         && body.named_child_count() == 0
-        && node.kind() != "do_statement"
+        && node.kind() != kind::DO_STATEMENT
     {
         out.push(Diagnostic::warning(
             "empty-body",
@@ -41,15 +42,15 @@ fn control_statement(node: Node, out: &mut Vec<Diagnostic>) {
     }
     // The parentheses of `if (...)`, `while (...)` and `do ... while (...)`
     // are the statement's; a second pair marks an intended assignment.
-    let mut condition = node.child_by_field_name("condition");
-    if node.kind() != "for_statement" {
+    let mut condition = node.child_by_field_name(field::CONDITION);
+    if node.kind() != kind::FOR_STATEMENT {
         condition = condition
-            .filter(|c| c.kind() == "parenthesized_expression")
+            .filter(|c| c.kind() == kind::PARENTHESIZED_EXPRESSION)
             .and_then(|c| c.named_child(0));
     }
-    if let Some(assignment) = condition.filter(|c| c.kind() == "assignment_expression")
+    if let Some(assignment) = condition.filter(|c| c.kind() == kind::ASSIGNMENT_EXPRESSION)
         && assignment
-            .child_by_field_name("operator")
+            .child_by_field_name(field::OPERATOR)
             .is_some_and(|operator| operator.kind() == "=")
     {
         out.push(Diagnostic::warning(
@@ -63,9 +64,9 @@ fn control_statement(node: Node, out: &mut Vec<Diagnostic>) {
 /// `x - x`, `a == a`, `b && b`: the result does not depend on the operand.
 fn identical_operands(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
     let (Some(left), Some(right), Some(operator)) = (
-        node.child_by_field_name("left"),
-        node.child_by_field_name("right"),
-        node.child_by_field_name("operator"),
+        node.child_by_field_name(field::LEFT),
+        node.child_by_field_name(field::RIGHT),
+        node.child_by_field_name(field::OPERATOR),
     ) else {
         return;
     };
@@ -87,7 +88,7 @@ fn identical_operands(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
     let named = |n: Node| {
         let mut found = false;
         crate::syntax::preorder_from(n, |node| {
-            found |= matches!(node.kind(), "identifier" | "qualified_name");
+            found |= matches!(node.kind(), kind::IDENTIFIER | kind::QUALIFIED_NAME);
             !found
         });
         found
@@ -104,7 +105,7 @@ fn identical_operands(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
 }
 
 fn no_effect(node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(expression) = node.named_child(0).filter(|n| n.kind() != "comment") else {
+    let Some(expression) = node.named_child(0).filter(|n| n.kind() != kind::COMMENT) else {
         return;
     };
     if !has_effect(expression) {
@@ -121,7 +122,10 @@ fn has_effect(expression: Node) -> bool {
     while let Some(node) = stack.pop() {
         if matches!(
             node.kind(),
-            "assignment_expression" | "update_expression" | "call_expression" | "operator_call"
+            kind::ASSIGNMENT_EXPRESSION
+                | kind::UPDATE_EXPRESSION
+                | kind::CALL_EXPRESSION
+                | kind::OPERATOR_CALL
         ) {
             return true;
         }

@@ -2,6 +2,7 @@
 //! material and distribution function types, the form of a material
 //! definition, and let-expression variables (13.8).
 
+use crate::syntax::{field, kind};
 use std::collections::HashSet;
 
 use tree_sitter::Node;
@@ -41,10 +42,10 @@ pub fn check_unit(
     let root = tree.root_node();
     let mut cursor = root.walk();
     for node in root.named_children(&mut cursor) {
-        if node.kind() == "function_declaration" {
+        if node.kind() == kind::FUNCTION_DECLARATION {
             checker.declaration(node);
         }
-        if node.kind() == "function_variant" {
+        if node.kind() == kind::FUNCTION_VARIANT {
             checker.function_variant_lets(node);
         }
     }
@@ -114,7 +115,7 @@ impl Checker<'_> {
     }
 
     fn declaration(&mut self, node: Node) {
-        let Some(return_type) = node.child_by_field_name("return_type") else {
+        let Some(return_type) = node.child_by_field_name(field::RETURN_TYPE) else {
             return;
         };
         let result = self.lower(return_type);
@@ -144,11 +145,11 @@ impl Checker<'_> {
                 ));
             }
         }
-        if let Some(body) = node.child_by_field_name("body")
-            && body.kind() == "compound_statement"
+        if let Some(body) = node.child_by_field_name(field::BODY)
+            && body.kind() == kind::COMPOUND_STATEMENT
         {
             let name = node
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .map_or("", |name| &self.context.text[name.byte_range()]);
             self.diagnostics.push(Diagnostic::error(
                 "material-body",
@@ -174,10 +175,10 @@ impl Checker<'_> {
                 self.restricted_in_function(ty_node, &part, "parameter");
             }
         }
-        let Some(body) = node.child_by_field_name("body") else {
+        let Some(body) = node.child_by_field_name(field::BODY) else {
             return;
         };
-        if body.kind() != "compound_statement" {
+        if body.kind() != kind::COMPOUND_STATEMENT {
             // Section 12's grammar: a function body is a compound
             // statement; `= expression;` defines materials (13.5) and, in
             // later versions, functions too.
@@ -192,13 +193,15 @@ impl Checker<'_> {
         let mut reported = Vec::new();
         let mut declarations = Vec::new();
         crate::syntax::preorder_from(body, |node| {
-            if node.kind() == "variable_declaration" || node.kind() == "constant_declaration" {
+            if node.kind() == kind::VARIABLE_DECLARATION
+                || node.kind() == kind::CONSTANT_DECLARATION
+            {
                 declarations.push(node);
             }
             !node.is_error()
         });
         for declaration in declarations {
-            let Some(ty_node) = declaration.child_by_field_name("type") else {
+            let Some(ty_node) = declaration.child_by_field_name(field::TYPE) else {
                 continue;
             };
             if let Some(part) = self.restricted_part(&self.lower(ty_node), 0) {
@@ -217,21 +220,21 @@ impl Checker<'_> {
     /// variant's may be of any type (13.8).
     fn function_variant_lets(&mut self, variant: Node) {
         let is_material = variant
-            .child_by_field_name("return_type")
+            .child_by_field_name(field::RETURN_TYPE)
             .is_some_and(|ty| self.lower(ty) == Type::Material);
-        let Some(body) = variant.child_by_field_name("body") else {
+        let Some(body) = variant.child_by_field_name(field::BODY) else {
             return;
         };
-        if is_material || body.kind() != "let_expression" {
+        if is_material || body.kind() != kind::LET_EXPRESSION {
             return;
         }
         let mut cursor = body.walk();
         let declarations: Vec<Node> = body
             .named_children(&mut cursor)
-            .filter(|child| child.kind() == "variable_declaration")
+            .filter(|child| child.kind() == kind::VARIABLE_DECLARATION)
             .collect();
         for declaration in declarations {
-            let Some(ty_node) = declaration.child_by_field_name("type") else {
+            let Some(ty_node) = declaration.child_by_field_name(field::TYPE) else {
                 continue;
             };
             if let Some(part) = self.restricted_part(&self.lower(ty_node), 0) {
@@ -245,7 +248,7 @@ impl Checker<'_> {
     fn lets_in_function(&mut self, body: Node) {
         let mut lets = Vec::new();
         crate::syntax::preorder_from(body, |node| {
-            if node.kind() == "let_expression" {
+            if node.kind() == kind::LET_EXPRESSION {
                 lets.push(node);
                 return false;
             }
@@ -307,13 +310,13 @@ impl Checker<'_> {
     }
 
     fn parameter_types<'t>(&self, node: Node<'t>) -> Vec<(Node<'t>, Type)> {
-        let Some(list) = node.child_by_field_name("parameters") else {
+        let Some(list) = node.child_by_field_name(field::PARAMETERS) else {
             return Vec::new();
         };
         let mut cursor = list.walk();
         list.named_children(&mut cursor)
-            .filter(|n| n.kind() == "parameter")
-            .filter_map(|parameter| parameter.child_by_field_name("type"))
+            .filter(|n| n.kind() == kind::PARAMETER)
+            .filter_map(|parameter| parameter.child_by_field_name(field::TYPE))
             .map(|ty| (ty, self.lower(ty)))
             .collect()
     }
@@ -324,8 +327,8 @@ impl Checker<'_> {
         let mut assignments = Vec::new();
         crate::syntax::preorder(tree, |node| {
             match node.kind() {
-                "let_expression" => {
-                    let body = node.child_by_field_name("body");
+                kind::LET_EXPRESSION => {
+                    let body = node.child_by_field_name(field::BODY);
                     let mut cursor = node.walk();
                     for declaration in node
                         .named_children(&mut cursor)
@@ -335,19 +338,19 @@ impl Checker<'_> {
                         for declarator in
                             declaration.children_by_field_name("declarator", &mut declarators)
                         {
-                            if let Some(name) = declarator.child_by_field_name("name") {
+                            if let Some(name) = declarator.child_by_field_name(field::NAME) {
                                 let_variables.insert((name.start_byte(), name.end_byte()));
                             }
                         }
                     }
                 }
-                "assignment_expression" => {
-                    if let Some(left) = node.child_by_field_name("left") {
+                kind::ASSIGNMENT_EXPRESSION => {
+                    if let Some(left) = node.child_by_field_name(field::LEFT) {
                         assignments.push(left);
                     }
                 }
-                "update_expression" => {
-                    if let Some(argument) = node.child_by_field_name("argument") {
+                kind::UPDATE_EXPRESSION => {
+                    if let Some(argument) = node.child_by_field_name(field::ARGUMENT) {
                         assignments.push(argument);
                     }
                 }

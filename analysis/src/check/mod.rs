@@ -3,6 +3,7 @@
 //! syntax errors and one warning, until newer versions are supported: a
 //! false error is worse than none.
 
+use crate::syntax::kind;
 mod annotations;
 mod constants;
 mod declarations;
@@ -220,7 +221,7 @@ fn unit_node_checks<'db>(
             .copied()
             .unwrap_or(false)
         {
-            if node.kind() == "reserved_identifier" {
+            if node.kind() == kind::RESERVED_IDENTIFIER {
                 diagnostics.push(reserved_word_as_name(node, text));
             }
             structure::check_node(node, text, &mut diagnostics);

@@ -4,6 +4,7 @@
 //! module, with their extensions, uv-tileset markers and file formats; and
 //! where resource types may be used at all.
 
+use crate::syntax::{field, kind};
 use std::collections::BTreeMap;
 use std::ops::Range;
 
@@ -97,20 +98,20 @@ pub fn check_unit(
     crate::syntax::preorder_with_ancestors(tree, |node, ancestors| {
         if matches!(
             node.kind(),
-            "call_expression"
-                | "parameter"
-                | "annotation_block"
-                | "variable_declaration"
-                | "constant_declaration"
-                | "field_declaration"
-                | "function_declaration"
-                | "array_type"
+            kind::CALL_EXPRESSION
+                | kind::PARAMETER
+                | kind::ANNOTATION_BLOCK
+                | kind::VARIABLE_DECLARATION
+                | kind::CONSTANT_DECLARATION
+                | kind::FIELD_DECLARATION
+                | kind::FUNCTION_DECLARATION
+                | kind::ARRAY_TYPE
         ) {
             nodes.push(node);
-            if node.kind() == "variable_declaration"
+            if node.kind() == kind::VARIABLE_DECLARATION
                 && ancestors
                     .last()
-                    .is_some_and(|parent| parent.kind() == "let_expression")
+                    .is_some_and(|parent| parent.kind() == kind::LET_EXPRESSION)
             {
                 let_variables.insert(node.id());
             }
@@ -119,18 +120,18 @@ pub fn check_unit(
     });
     for node in nodes {
         match node.kind() {
-            "call_expression" => {
+            kind::CALL_EXPRESSION => {
                 references.extend(constructor_path(db, workspace, context, node));
                 check_name_is_literal(context, types, node, &mut out);
             }
-            "parameter" => {
+            kind::PARAMETER => {
                 references.extend(parameter_default_path(db, workspace, context, node));
                 check_parameter_use(db, workspace, context, node, &mut out);
             }
-            "annotation_block" => {
+            kind::ANNOTATION_BLOCK => {
                 references.extend(thumbnail_references(db, workspace, context, node));
             }
-            "variable_declaration" if let_variables.contains(&node.id()) => {}
+            kind::VARIABLE_DECLARATION if let_variables.contains(&node.id()) => {}
             _ => check_type_use(db, workspace, context, node, &mut out),
         }
     }
@@ -185,7 +186,7 @@ pub fn resolved_paths(
     crate::syntax::preorder(tree, |node| {
         if matches!(
             node.kind(),
-            "call_expression" | "parameter" | "annotation_block"
+            kind::CALL_EXPRESSION | kind::PARAMETER | kind::ANNOTATION_BLOCK
         ) {
             nodes.push(node);
         }
@@ -194,10 +195,10 @@ pub fn resolved_paths(
     let references: Vec<Reference> = nodes
         .into_iter()
         .flat_map(|node| match node.kind() {
-            "call_expression" => constructor_path(db, workspace, context, node)
+            kind::CALL_EXPRESSION => constructor_path(db, workspace, context, node)
                 .into_iter()
                 .collect(),
-            "parameter" => parameter_default_path(db, workspace, context, node)
+            kind::PARAMETER => parameter_default_path(db, workspace, context, node)
                 .into_iter()
                 .collect(),
             _ => thumbnail_references(db, workspace, context, node),
@@ -236,16 +237,16 @@ pub fn resolve_path(
 
 /// The name argument of a resource constructor, positional or named.
 fn name_argument<'tree>(call: Node<'tree>, text: &str) -> Option<Node<'tree>> {
-    let arguments = call.child_by_field_name("arguments")?;
+    let arguments = call.child_by_field_name(field::ARGUMENTS)?;
     let mut cursor = arguments.walk();
     let first = arguments.named_children(&mut cursor).find(|argument| {
-        argument.kind() != "named_argument"
+        argument.kind() != kind::NAMED_ARGUMENT
             || argument
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .is_some_and(|name| &text[name.byte_range()] == "name")
     })?;
-    if first.kind() == "named_argument" {
-        first.child_by_field_name("value")
+    if first.kind() == kind::NAMED_ARGUMENT {
+        first.child_by_field_name(field::VALUE)
     } else {
         Some(first)
     }
@@ -261,10 +262,10 @@ fn check_name_is_literal(
     call: Node,
     out: &mut Vec<Diagnostic>,
 ) {
-    let Some(function) = call.child_by_field_name("function") else {
+    let Some(function) = call.child_by_field_name(field::FUNCTION) else {
         return;
     };
-    let is_resource = function.kind() == "builtin_type"
+    let is_resource = function.kind() == kind::BUILTIN_TYPE
         && Type::builtin(&context.text[function.byte_range()])
             .is_some_and(|ty| ResourceKind::of(&ty).is_some());
     if !is_resource {
@@ -272,7 +273,10 @@ fn check_name_is_literal(
     }
     // A name that is no string at all is the type check's to report.
     if let Some(name) = name_argument(call, context.text)
-        && !matches!(name.kind(), "string_literal" | "concatenated_string")
+        && !matches!(
+            name.kind(),
+            kind::STRING_LITERAL | kind::CONCATENATED_STRING
+        )
         && types
             .type_of(&name.byte_range())
             .is_none_or(|ty| *ty == Type::String)
@@ -295,8 +299,8 @@ fn constructor_path(
     context: SyntaxContext<'_>,
     call: Node,
 ) -> Option<Reference> {
-    let function = call.child_by_field_name("function")?;
-    if function.kind() != "builtin_type" {
+    let function = call.child_by_field_name(field::FUNCTION)?;
+    if function.kind() != kind::BUILTIN_TYPE {
         return None;
     }
     let kind = ResourceKind::of(&Type::builtin(&context.text[function.byte_range()])?)?;
@@ -320,11 +324,14 @@ fn parameter_default_path(
         db,
         workspace,
         context,
-        parameter.child_by_field_name("type")?,
+        parameter.child_by_field_name(field::TYPE)?,
     );
     let kind = ResourceKind::of(&ty)?;
-    let default = parameter.child_by_field_name("default")?;
-    if !matches!(default.kind(), "string_literal" | "concatenated_string") {
+    let default = parameter.child_by_field_name(field::DEFAULT)?;
+    if !matches!(
+        default.kind(),
+        kind::STRING_LITERAL | kind::CONCATENATED_STRING
+    ) {
         return None;
     }
     literal_path(db, workspace, context, default).map(|path| Reference {
@@ -343,7 +350,10 @@ fn literal_path(
     context: SyntaxContext<'_>,
     node: Node,
 ) -> Option<String> {
-    if !matches!(node.kind(), "string_literal" | "concatenated_string") {
+    if !matches!(
+        node.kind(),
+        kind::STRING_LITERAL | kind::CONCATENATED_STRING
+    ) {
         return None;
     }
     match evaluate(db, workspace, context, node).ok()?? {
@@ -832,14 +842,14 @@ fn check_parameter_use(
     parameter: Node,
     out: &mut Vec<Diagnostic>,
 ) {
-    let Some(ty_node) = parameter.child_by_field_name("type") else {
+    let Some(ty_node) = parameter.child_by_field_name(field::TYPE) else {
         return;
     };
     // Annotation parameters of these types are reported on their own.
     let in_annotation = parameter
         .parent()
         .and_then(|list| list.parent())
-        .is_some_and(|declaration| declaration.kind() == "annotation_declaration");
+        .is_some_and(|declaration| declaration.kind() == kind::ANNOTATION_DECLARATION);
     if in_annotation {
         return;
     }
@@ -847,9 +857,9 @@ fn check_parameter_use(
     if ResourceKind::of(&ty).is_none() {
         return;
     }
-    let uniform = ty_node.kind() == "frequency_qualified_type"
+    let uniform = ty_node.kind() == kind::FREQUENCY_QUALIFIED_TYPE
         && ty_node
-            .child_by_field_name("qualifier")
+            .child_by_field_name(field::QUALIFIER)
             .is_some_and(|q| &context.text[q.byte_range()] == "uniform");
     if !uniform {
         out.push(Diagnostic::error(
@@ -874,11 +884,14 @@ fn check_type_use(
 ) {
     let (ty_node, role) = match node.kind() {
         // A let-expression's are left out by the caller.
-        "variable_declaration" => (node.child_by_field_name("type"), "a variable"),
-        "constant_declaration" => (node.child_by_field_name("type"), "a constant"),
-        "field_declaration" => (node.child_by_field_name("type"), "a struct field"),
-        "function_declaration" => (node.child_by_field_name("return_type"), "a return type"),
-        "array_type" => (node.child_by_field_name("element"), "an array element"),
+        kind::VARIABLE_DECLARATION => (node.child_by_field_name(field::TYPE), "a variable"),
+        kind::CONSTANT_DECLARATION => (node.child_by_field_name(field::TYPE), "a constant"),
+        kind::FIELD_DECLARATION => (node.child_by_field_name(field::TYPE), "a struct field"),
+        kind::FUNCTION_DECLARATION => (
+            node.child_by_field_name(field::RETURN_TYPE),
+            "a return type",
+        ),
+        kind::ARRAY_TYPE => (node.child_by_field_name(field::ELEMENT), "an array element"),
         _ => return,
     };
     let Some(ty_node) = ty_node else {

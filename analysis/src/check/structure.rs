@@ -3,6 +3,7 @@
 //! declarations; no variables at module level; `export` only there; and
 //! no syntax that only later MDL versions have.
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use tree_sitter::{Node, Tree};
@@ -16,7 +17,7 @@ pub fn version_declaration_range(tree: &Tree) -> Option<Range<usize>> {
     let root = tree.root_node();
     let mut cursor = root.walk();
     root.named_children(&mut cursor)
-        .find(|item| item.kind() == "version_declaration")
+        .find(|item| item.kind() == kind::VERSION_DECLARATION)
         .map(|item| item.byte_range())
 }
 
@@ -79,14 +80,14 @@ fn check_module_order(
     let mut cursor = root.walk();
     let items: Vec<Node> = root
         .named_children(&mut cursor)
-        .filter(|item| item.kind() != "comment" && !item.is_error())
+        .filter(|item| item.kind() != kind::COMMENT && !item.is_error())
         .collect();
     let mut stage = Stage::Start;
     let mut first_version: Option<Range<usize>> = None;
     let mut first_module_annotation: Option<Range<usize>> = None;
     for item in &items {
         match item.kind() {
-            "version_declaration" => {
+            kind::VERSION_DECLARATION => {
                 if first_version.is_some() {
                     out.push(Diagnostic::error(
                         "duplicate-version",
@@ -106,7 +107,7 @@ fn check_module_order(
                 check_version_number(*item, text, out);
                 stage = stage.max(Stage::Version);
             }
-            "import_declaration" | "using_declaration" => {
+            kind::IMPORT_DECLARATION | kind::USING_DECLARATION => {
                 if stage > Stage::Imports {
                     out.push(Diagnostic::error(
                         "import-after-declaration",
@@ -116,7 +117,7 @@ fn check_module_order(
                 }
                 stage = stage.max(Stage::Imports);
             }
-            "module_annotation" => {
+            kind::MODULE_ANNOTATION => {
                 if let Some(first) = &first_module_annotation {
                     out.push(
                         Diagnostic::error(
@@ -136,8 +137,8 @@ fn check_module_order(
                 first_module_annotation.get_or_insert(item.byte_range());
                 stage = stage.max(Stage::ModuleAnnotation);
             }
-            "package_annotation" => {}
-            "variable_declaration" => {
+            kind::PACKAGE_ANNOTATION => {}
+            kind::VARIABLE_DECLARATION => {
                 out.push(Diagnostic::error(
                     "global-variable",
                     item.byte_range(),
@@ -176,12 +177,16 @@ pub fn version_number_range(tree: &Tree) -> Option<Range<usize>> {
     let mut cursor = root.walk();
     let declaration = root
         .named_children(&mut cursor)
-        .find(|item| item.kind() == "version_declaration")?;
-    Some(declaration.child_by_field_name("version")?.byte_range())
+        .find(|item| item.kind() == kind::VERSION_DECLARATION)?;
+    Some(
+        declaration
+            .child_by_field_name(field::VERSION)?
+            .byte_range(),
+    )
 }
 
 fn check_version_number(declaration: Node, text: &str, out: &mut Vec<Diagnostic>) {
-    let Some(literal) = declaration.child_by_field_name("version") else {
+    let Some(literal) = declaration.child_by_field_name(field::VERSION) else {
         return;
     };
     let written = &text[literal.byte_range()];
@@ -213,20 +218,22 @@ fn newer_feature(node: Node, text: &str) -> Option<(&'static str, Range<usize>)>
             .map(|child| child.byte_range())
     };
     match node.kind() {
-        "cast_expression" => Some(("cast expressions are", keyword())),
-        "auto_type" => Some(("the `auto` type is", node.byte_range())),
-        "declarative_keyword" => Some((
+        kind::CAST_EXPRESSION => Some(("cast expressions are", keyword())),
+        kind::AUTO_TYPE => Some(("the `auto` type is", node.byte_range())),
+        kind::DECLARATIVE_KEYWORD => Some((
             "declarative functions and structures are",
             node.byte_range(),
         )),
-        "struct_category_declaration" => Some(("structure categories are", keyword())),
-        "operator_call" => Some(("operator functions are", keyword())),
-        "unicode_identifier" => Some(("quoted module names are", node.byte_range())),
+        kind::STRUCT_CATEGORY_DECLARATION => Some(("structure categories are", keyword())),
+        kind::OPERATOR_CALL => Some(("operator functions are", keyword())),
+        kind::UNICODE_IDENTIFIER => Some(("quoted module names are", node.byte_range())),
         "builtin_type" if &text[node.byte_range()] == "hair_bsdf" => {
             Some(("the `hair_bsdf` type is", node.byte_range()))
         }
-        "struct_declaration" => field("category").map(|range| ("structure categories are", range)),
-        "annotation_declaration" => {
+        kind::STRUCT_DECLARATION => {
+            field("category").map(|range| ("structure categories are", range))
+        }
+        kind::ANNOTATION_DECLARATION => {
             field("annotations").map(|range| ("annotations on annotation declarations are", range))
         }
         "," if node
@@ -254,7 +261,7 @@ pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
             if node
                 .parent()
                 .and_then(|p| p.parent())
-                .is_some_and(|pp| pp.kind() != "source_file") =>
+                .is_some_and(|pp| pp.kind() != kind::SOURCE_FILE) =>
         {
             out.push(Diagnostic::error(
                 "local-export",
@@ -262,7 +269,9 @@ pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
                 "only module-level declarations can be exported (MDL 1.4 section 15.2)",
             ));
         }
-        "return_statement" if node.child_by_field_name("value").is_none() && !node.has_error() => {
+        kind::RETURN_STATEMENT
+            if node.child_by_field_name(field::VALUE).is_none() && !node.has_error() =>
+        {
             out.push(Diagnostic::error(
                 "return-without-value",
                 node.byte_range(),

@@ -17,6 +17,7 @@
 //! `using m import *`, and the names in `anno::enable_if` conditions
 //! (section 18) use the imports that bring them.
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use crate::db::Db;
@@ -304,11 +305,11 @@ fn is_value_of(
 fn enable_if_names(tree: &tree_sitter::Tree, text: &str) -> Vec<(String, String)> {
     let mut names = Vec::new();
     crate::syntax::preorder(tree, |node| {
-        if node.kind() == "annotation"
+        if node.kind() == kind::ANNOTATION
             && node
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .is_some_and(|name| text[name.byte_range()].ends_with("enable_if"))
-            && let Some(arguments) = node.child_by_field_name("arguments")
+            && let Some(arguments) = node.child_by_field_name(field::ARGUMENTS)
         {
             let condition = &text[arguments.byte_range()];
             let mut rest = condition;
@@ -335,7 +336,7 @@ fn qualified_import_range(tree: &tree_sitter::Tree, import: &Import) -> Range<us
         .descendant_for_byte_range(import.path_range.start, import.path_range.start)
         .and_then(|node| {
             std::iter::successors(Some(node), |n| n.parent())
-                .find(|n| n.kind() == "qualified_import")
+                .find(|n| n.kind() == kind::QUALIFIED_IMPORT)
         })
         .map_or(import.path_range.clone(), |node| node.byte_range())
 }

@@ -2,6 +2,7 @@
 //! breaks, the indentation of the nesting and the spacing rules of
 //! `docs/formatting.md`. The input has `\n` line ends only.
 
+use crate::syntax::kind;
 use tree_sitter::{Node, Tree};
 
 /// Spaces per indentation level.
@@ -66,7 +67,7 @@ fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
     let mut cursor = tree.walk();
     'nodes: loop {
         let node = cursor.node();
-        let atomic = matches!(node.kind(), "string_literal" | "comment");
+        let atomic = matches!(node.kind(), kind::STRING_LITERAL | kind::COMMENT);
         let parent_kind = frames.last().map_or("", |frame| frame.node.kind());
         let first_child = frames.last().is_none_or(|frame| frame.children_seen == 0);
         if let Some(frame) = frames.last_mut() {
@@ -89,7 +90,7 @@ fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
                 line += 1;
             }
             let mut token_text = &text[node.byte_range()];
-            let comment = if node.kind() != "comment" {
+            let comment = if node.kind() != kind::COMMENT {
                 None
             } else if token_text.starts_with("//") {
                 token_text = token_text.trim_end();
@@ -278,12 +279,15 @@ fn keeps_context_indent(context: Node, child: Node, token: Node, own_token: bool
     }
     child.start_byte() == token.start_byte()
         && match child.kind() {
-            "compound_statement" | "field_declaration_list" | "enumerator_list" | "switch_body" => {
-                true
-            }
+            kind::COMPOUND_STATEMENT
+            | kind::FIELD_DECLARATION_LIST
+            | kind::ENUMERATOR_LIST
+            | kind::SWITCH_BODY => true,
             // An enumerator's or a field's annotations on a line of their
             // own are indented under it, as the corpus writes them.
-            "annotation_block" => !matches!(context.kind(), "enumerator" | "field_declaration"),
+            kind::ANNOTATION_BLOCK => {
+                !matches!(context.kind(), kind::ENUMERATOR | kind::FIELD_DECLARATION)
+            }
             _ => false,
         }
 }

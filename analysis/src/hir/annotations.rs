@@ -4,6 +4,7 @@
 //! the standard annotations' meaning, `enable_if` and `mdl-lsp inspect`
 //! read them.
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use tree_sitter::Node;
@@ -68,7 +69,7 @@ pub fn annotation_uses(
     let mut cursor = block.walk();
     block
         .named_children(&mut cursor)
-        .filter(|node| node.kind() == "annotation")
+        .filter(|node| node.kind() == kind::ANNOTATION)
         .filter_map(|annotation| annotation_use(db, workspace, context, annotation))
         .collect()
 }
@@ -79,7 +80,7 @@ fn annotation_use(
     context: SyntaxContext<'_>,
     annotation: Node,
 ) -> Option<AnnotationUse> {
-    let name = annotation.child_by_field_name("name")?;
+    let name = annotation.child_by_field_name(field::NAME)?;
     let written = context.text[name.byte_range()].to_string();
     let declaration = match context
         .names
@@ -100,7 +101,7 @@ fn annotation_use(
     let standard = declaration
         .is_some_and(|item| standard_module(db, workspace, item.file) == Some(StdModule::Anno));
     let arguments: Vec<Node> = annotation
-        .child_by_field_name("arguments")
+        .child_by_field_name(field::ARGUMENTS)
         .map(|list| {
             let mut cursor = list.walk();
             list.named_children(&mut cursor).collect()
@@ -125,11 +126,11 @@ fn annotation_use(
         .collect();
     let mut positional = 0;
     for argument in arguments {
-        let (slot, value_node) = if argument.kind() == "named_argument" {
+        let (slot, value_node) = if argument.kind() == kind::NAMED_ARGUMENT {
             let parameter = argument
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .map_or("", |n| &context.text[n.byte_range()]);
-            let Some(value) = argument.child_by_field_name("value") else {
+            let Some(value) = argument.child_by_field_name(field::VALUE) else {
                 continue;
             };
             (parameters.iter().position(|p| p == parameter), value)
@@ -218,13 +219,13 @@ pub fn item_deprecation(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Opt
         return None;
     }
     let kind = match declaration.kind {
-        ItemKind::Function => "function_declaration",
-        ItemKind::Variant => "function_variant",
-        ItemKind::Struct => "struct_declaration",
-        ItemKind::Enum => "enum_declaration",
-        ItemKind::Typedef => "typedef_declaration",
-        ItemKind::Annotation => "annotation_declaration",
-        ItemKind::Constant => "constant_declaration",
+        ItemKind::Function => kind::FUNCTION_DECLARATION,
+        ItemKind::Variant => kind::FUNCTION_VARIANT,
+        ItemKind::Struct => kind::STRUCT_DECLARATION,
+        ItemKind::Enum => kind::ENUM_DECLARATION,
+        ItemKind::Typedef => kind::TYPEDEF_DECLARATION,
+        ItemKind::Annotation => kind::ANNOTATION_DECLARATION,
+        ItemKind::Constant => kind::CONSTANT_DECLARATION,
         _ => return None,
     };
     let (context, node) = super::item_syntax(db, workspace, item, kind)?;
@@ -234,12 +235,12 @@ pub fn item_deprecation(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Opt
         node.children_by_field_name("declarator", &mut cursor)
             .find(|declarator| {
                 declarator
-                    .child_by_field_name("name")
+                    .child_by_field_name(field::NAME)
                     .is_some_and(|name| name.byte_range() == declaration.name_in_unit)
             })?
-            .child_by_field_name("annotations")?
+            .child_by_field_name(field::ANNOTATIONS)?
     } else {
-        node.child_by_field_name("annotations")?
+        node.child_by_field_name(field::ANNOTATIONS)?
     };
     annotation_uses(db, workspace, context, block)
         .iter()

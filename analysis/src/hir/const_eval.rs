@@ -10,6 +10,7 @@
 //! subscripts (7.4, 6.9.3) and struct fields (8.2). Calls that leave struct
 //! fields to their defaults, and named arguments, are "not known".
 
+use crate::syntax::{field, kind};
 use std::collections::HashSet;
 use std::fmt;
 use std::ops::Range;
@@ -123,27 +124,27 @@ impl<'a> Evaluator<'a> {
         node: Node,
     ) -> Result<Option<ConstValue>, DivisionByZero> {
         Ok(match node.kind() {
-            "integer_literal"
-            | "float_literal"
-            | "boolean_literal"
-            | "string_literal"
-            | "concatenated_string" => literal(node, context.text),
-            "parenthesized_expression" => match node.named_child(0) {
+            kind::INTEGER_LITERAL
+            | kind::FLOAT_LITERAL
+            | kind::BOOLEAN_LITERAL
+            | kind::STRING_LITERAL
+            | kind::CONCATENATED_STRING => literal(node, context.text),
+            kind::PARENTHESIZED_EXPRESSION => match node.named_child(0) {
                 Some(inner) => return self.expression(context, inner),
                 None => None,
             },
-            "unary_expression" => {
-                let Some(argument) = node.child_by_field_name("argument") else {
+            kind::UNARY_EXPRESSION => {
+                let Some(argument) = node.child_by_field_name(field::ARGUMENT) else {
                     return Ok(None);
                 };
                 let operator = operator_text(node, context.text);
                 self.expression(context, argument)?
                     .and_then(|value| unary(operator, value))
             }
-            "binary_expression" => {
+            kind::BINARY_EXPRESSION => {
                 let (Some(left), Some(right)) = (
-                    node.child_by_field_name("left"),
-                    node.child_by_field_name("right"),
+                    node.child_by_field_name(field::LEFT),
+                    node.child_by_field_name(field::RIGHT),
                 ) else {
                     return Ok(None);
                 };
@@ -160,11 +161,11 @@ impl<'a> Evaluator<'a> {
                     _ => None,
                 }
             }
-            "conditional_expression" => {
+            kind::CONDITIONAL_EXPRESSION => {
                 let (Some(condition), Some(consequence), Some(alternative)) = (
-                    node.child_by_field_name("condition"),
-                    node.child_by_field_name("consequence"),
-                    node.child_by_field_name("alternative"),
+                    node.child_by_field_name(field::CONDITION),
+                    node.child_by_field_name(field::CONSEQUENCE),
+                    node.child_by_field_name(field::ALTERNATIVE),
                 ) else {
                     return Ok(None);
                 };
@@ -177,10 +178,10 @@ impl<'a> Evaluator<'a> {
                     _ => None,
                 }
             }
-            "member_expression" => {
+            kind::MEMBER_EXPRESSION => {
                 let (Some(object), Some(member)) = (
-                    node.child_by_field_name("object"),
-                    node.child_by_field_name("member"),
+                    node.child_by_field_name(field::OBJECT),
+                    node.child_by_field_name(field::MEMBER),
                 ) else {
                     return Ok(None);
                 };
@@ -188,7 +189,7 @@ impl<'a> Evaluator<'a> {
                 self.expression(context, object)?
                     .and_then(|value| component(value, member))
             }
-            "identifier" | "qualified_name" => {
+            kind::IDENTIFIER | kind::QUALIFIED_NAME => {
                 match context
                     .names
                     .reference_at(&node.byte_range())
@@ -198,10 +199,10 @@ impl<'a> Evaluator<'a> {
                     _ => None,
                 }
             }
-            "subscript_expression" => {
+            kind::SUBSCRIPT_EXPRESSION => {
                 let (Some(object), Some(index)) = (
-                    node.child_by_field_name("object"),
-                    node.child_by_field_name("index"),
+                    node.child_by_field_name(field::OBJECT),
+                    node.child_by_field_name(field::INDEX),
                 ) else {
                     return Ok(None);
                 };
@@ -212,7 +213,7 @@ impl<'a> Evaluator<'a> {
                     _ => None,
                 }
             }
-            "call_expression" => return self.call(context, node),
+            kind::CALL_EXPRESSION => return self.call(context, node),
             _ => None,
         })
     }
@@ -223,8 +224,8 @@ impl<'a> Evaluator<'a> {
         node: Node,
     ) -> Result<Option<ConstValue>, DivisionByZero> {
         let (Some(function), Some(arguments)) = (
-            node.child_by_field_name("function"),
-            node.child_by_field_name("arguments"),
+            node.child_by_field_name(field::FUNCTION),
+            node.child_by_field_name(field::ARGUMENTS),
         ) else {
             return Ok(None);
         };
@@ -235,7 +236,7 @@ impl<'a> Evaluator<'a> {
         for argument in argument_nodes {
             // Named arguments are not evaluated: which parameter each one
             // sets is the overload resolution's business.
-            if argument.kind() == "named_argument" {
+            if argument.kind() == kind::NAMED_ARGUMENT {
                 all_known = false;
                 continue;
             }
@@ -249,11 +250,11 @@ impl<'a> Evaluator<'a> {
         }
         let text = context.text;
         Ok(match function.kind() {
-            "builtin_type" => {
+            kind::BUILTIN_TYPE => {
                 Type::builtin(&text[function.byte_range()]).and_then(|ty| construct(&ty, values))
             }
-            "array_type" => self.array(context, function, values),
-            "identifier" | "qualified_name" => {
+            kind::ARRAY_TYPE => self.array(context, function, values),
+            kind::IDENTIFIER | kind::QUALIFIED_NAME => {
                 match context
                     .names
                     .reference_at(&function.byte_range())
@@ -290,12 +291,12 @@ impl<'a> Evaluator<'a> {
         array_type: Node,
         values: Vec<ConstValue>,
     ) -> Option<ConstValue> {
-        let element = array_type.child_by_field_name("element")?;
+        let element = array_type.child_by_field_name(field::ELEMENT)?;
         let element_type = self.declared_type(context, element);
         if element_type == Type::Unknown {
             return None;
         }
-        let size = match array_type.child_by_field_name("size") {
+        let size = match array_type.child_by_field_name(field::SIZE) {
             None => None,
             Some(size) => match self.expression(context, size).ok().flatten()?.as_int()? {
                 n if n < 0 => return None,
@@ -324,11 +325,11 @@ impl<'a> Evaluator<'a> {
     /// being evaluated, and a plain lowering would then recurse unguarded.
     fn declared_type(&self, context: SyntaxContext<'_>, ty: Node) -> Type {
         match ty.kind() {
-            "builtin_type" => {
+            kind::BUILTIN_TYPE => {
                 Type::builtin(&context.text[ty.byte_range()]).unwrap_or(Type::Unknown)
             }
-            "array_type" => Type::Array(Box::new(Type::Unknown), ArraySize::Unknown),
-            "type_identifier" | "qualified_type" => match context
+            kind::ARRAY_TYPE => Type::Array(Box::new(Type::Unknown), ArraySize::Unknown),
+            kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE => match context
                 .names
                 .reference_at(&ty.byte_range())
                 .map(|r| &r.resolution)
@@ -363,20 +364,20 @@ impl<'a> Evaluator<'a> {
         // The fields are read here rather than through `struct_fields`, whose
         // array sizes may name the constant being evaluated.
         let (struct_context, node) =
-            item_syntax(self.db, self.workspace, item, "struct_declaration")?;
-        let body = node.child_by_field_name("body")?;
+            item_syntax(self.db, self.workspace, item, kind::STRUCT_DECLARATION)?;
+        let body = node.child_by_field_name(field::BODY)?;
         let mut cursor = body.walk();
         let fields: Vec<(String, Type)> = body
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == "field_declaration")
+            .filter(|n| n.kind() == kind::FIELD_DECLARATION)
             .map(|field| {
                 let name = field
-                    .child_by_field_name("name")
+                    .child_by_field_name(field::NAME)
                     .map_or(String::new(), |n| {
                         struct_context.text[n.byte_range()].to_string()
                     });
                 let ty = field
-                    .child_by_field_name("type")
+                    .child_by_field_name(field::TYPE)
                     .map_or(Type::Unknown, |ty| self.declared_type(struct_context, ty));
                 (name, ty)
             })
@@ -426,9 +427,9 @@ impl<'a> Evaluator<'a> {
             ItemKind::Constant => {
                 let declared = declarator
                     .parent()
-                    .and_then(|declaration| declaration.child_by_field_name("type"))
+                    .and_then(|declaration| declaration.child_by_field_name(field::TYPE))
                     .map_or(Type::Unknown, |ty| self.declared_type(context, ty));
-                if let Some(value) = declarator.child_by_field_name("value") {
+                if let Some(value) = declarator.child_by_field_name(field::VALUE) {
                     let value = self.expression(context, value).ok().flatten()?;
                     match declared {
                         Type::Struct(_) | Type::Enum(_) | Type::Array(..) | Type::Unknown => {
@@ -437,7 +438,7 @@ impl<'a> Evaluator<'a> {
                         ty => convert(&ty, value),
                     }
                 } else {
-                    let arguments = declarator.child_by_field_name("arguments")?;
+                    let arguments = declarator.child_by_field_name(field::ARGUMENTS)?;
                     let mut cursor = arguments.walk();
                     let mut values = Vec::new();
                     for argument in arguments.named_children(&mut cursor) {
@@ -449,7 +450,7 @@ impl<'a> Evaluator<'a> {
                     }
                 }
             }
-            ItemKind::EnumValue => match declarator.child_by_field_name("value") {
+            ItemKind::EnumValue => match declarator.child_by_field_name(field::VALUE) {
                 Some(value) => match self.expression(context, value).ok().flatten()? {
                     ConstValue::Int(v) => Some(ConstValue::Int(v)),
                     other => convert(&Type::Scalar(Scalar::Int), other),
@@ -568,7 +569,7 @@ fn float_text(value: f64, suffix: &str) -> String {
 }
 
 fn operator_text<'t>(node: Node, text: &'t str) -> &'t str {
-    node.child_by_field_name("operator")
+    node.child_by_field_name(field::OPERATOR)
         .map_or("", |o| &text[o.byte_range()])
 }
 
@@ -577,10 +578,10 @@ fn operator_text<'t>(node: Node, text: &'t str) -> &'t str {
 pub(crate) fn literal(node: Node, text: &str) -> Option<ConstValue> {
     let source = &text[node.byte_range()];
     match node.kind() {
-        "integer_literal" => parse_integer(source).map(|v| ConstValue::Int(v as i32)),
-        "float_literal" => parse_float(source),
-        "boolean_literal" => Some(ConstValue::Bool(source == "true")),
-        "string_literal" | "concatenated_string" => {
+        kind::INTEGER_LITERAL => parse_integer(source).map(|v| ConstValue::Int(v as i32)),
+        kind::FLOAT_LITERAL => parse_float(source),
+        kind::BOOLEAN_LITERAL => Some(ConstValue::Bool(source == "true")),
+        kind::STRING_LITERAL | kind::CONCATENATED_STRING => {
             Some(ConstValue::String(string_value(node, text)))
         }
         _ => None,
@@ -616,8 +617,8 @@ pub(crate) fn string_value(node: Node, text: &str) -> String {
     let mut cursor = node.walk();
     for part in node.named_children(&mut cursor) {
         match part.kind() {
-            "string_content" => value.push_str(&text[part.byte_range()]),
-            "escape_sequence" => value.push_str(&unescape(&text[part.byte_range()])),
+            kind::STRING_CONTENT => value.push_str(&text[part.byte_range()]),
+            kind::ESCAPE_SEQUENCE => value.push_str(&unescape(&text[part.byte_range()])),
             _ => value.push_str(&string_value(part, text)),
         }
     }

@@ -1,6 +1,7 @@
 //! Constant expressions (section 6.5): which expressions are constant, and
 //! (through `const_eval`) their values.
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use tree_sitter::Node;
@@ -66,13 +67,13 @@ impl ConstantContext<'_> {
             })
         };
         match node.kind() {
-            "boolean_literal"
-            | "integer_literal"
-            | "float_literal"
-            | "string_literal"
-            | "concatenated_string"
-            | "enum_literal" => None,
-            "identifier" | "reserved_identifier" | "qualified_name" => {
+            kind::BOOLEAN_LITERAL
+            | kind::INTEGER_LITERAL
+            | kind::FLOAT_LITERAL
+            | kind::STRING_LITERAL
+            | kind::CONCATENATED_STRING
+            | kind::ENUM_LITERAL => None,
+            kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::QUALIFIED_NAME => {
                 match self
                     .names
                     .reference_at(&node.byte_range())
@@ -96,14 +97,14 @@ impl ConstantContext<'_> {
                     _ => None,
                 }
             }
-            "parenthesized_expression"
-            | "binary_expression"
-            | "unary_expression"
-            | "member_expression"
-            | "subscript_expression"
-            | "conditional_expression"
-            | "argument_list"
-            | "named_argument" => {
+            kind::PARENTHESIZED_EXPRESSION
+            | kind::BINARY_EXPRESSION
+            | kind::UNARY_EXPRESSION
+            | kind::MEMBER_EXPRESSION
+            | kind::SUBSCRIPT_EXPRESSION
+            | kind::CONDITIONAL_EXPRESSION
+            | kind::ARGUMENT_LIST
+            | kind::NAMED_ARGUMENT => {
                 let children = crate::syntax::children_with_fields(node);
                 children
                     .into_iter()
@@ -112,11 +113,11 @@ impl ConstantContext<'_> {
                     })
                     .find_map(|(_, child)| self.non_constant_part_within(child, depth + 1))
             }
-            "call_expression" => {
-                let function = node.child_by_field_name("function")?;
+            kind::CALL_EXPRESSION => {
+                let function = node.child_by_field_name(field::FUNCTION)?;
                 let constant_callee = match function.kind() {
-                    "builtin_type" | "array_type" => true,
-                    "identifier" | "qualified_name" => {
+                    kind::BUILTIN_TYPE | kind::ARRAY_TYPE => true,
+                    kind::IDENTIFIER | kind::QUALIFIED_NAME => {
                         match self
                             .names
                             .reference_at(&function.byte_range())
@@ -147,14 +148,14 @@ impl ConstantContext<'_> {
                         reason: "only constructors and standard math functions can be called in a constant expression",
                     });
                 }
-                node.child_by_field_name("arguments")
+                node.child_by_field_name(field::ARGUMENTS)
                     .and_then(|arguments| self.non_constant_part_within(arguments, depth + 1))
             }
-            "assignment_expression" | "update_expression" => {
+            kind::ASSIGNMENT_EXPRESSION | kind::UPDATE_EXPRESSION => {
                 here("an assignment is not a constant expression")
             }
-            "let_expression" => here("a let-expression is not a constant expression"),
-            "comma_expression" => here("the sequence operator is not a constant expression"),
+            kind::LET_EXPRESSION => here("a let-expression is not a constant expression"),
+            kind::COMMA_EXPRESSION => here("the sequence operator is not a constant expression"),
             _ => None,
         }
     }

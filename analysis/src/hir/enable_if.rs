@@ -8,6 +8,7 @@
 //! was read in, inside the string literal where the condition has no
 //! escape sequences (else the literal as a whole).
 
+use crate::syntax::{field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
 
@@ -104,10 +105,10 @@ impl Condition {
     /// The condition's expression node in the wrapped text.
     fn expression(&self) -> Option<Node<'_>> {
         let function = self.tree.root_node().named_child(1)?;
-        let body = function.child_by_field_name("body")?;
+        let body = function.child_by_field_name(field::BODY)?;
         let statement = body.named_child(0)?;
-        (statement.kind() == "return_statement")
-            .then(|| statement.child_by_field_name("value"))
+        (statement.kind() == kind::RETURN_STATEMENT)
+            .then(|| statement.child_by_field_name(field::VALUE))
             .flatten()
     }
 
@@ -153,25 +154,25 @@ fn conditions_of(
 ) -> (Vec<Condition>, Vec<ParameterInfo>) {
     let mut conditions = Vec::new();
     let mut parameters = Vec::new();
-    let Some(list) = declaration.child_by_field_name("parameters") else {
+    let Some(list) = declaration.child_by_field_name(field::PARAMETERS) else {
         return (conditions, parameters);
     };
     let mut cursor = list.walk();
     for parameter in list
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == "parameter")
+        .filter(|n| n.kind() == kind::PARAMETER)
     {
         let name = parameter
-            .child_by_field_name("name")
+            .child_by_field_name(field::NAME)
             .map_or(String::new(), |n| context.text[n.byte_range()].to_string());
         let ty = parameter
-            .child_by_field_name("type")
+            .child_by_field_name(field::TYPE)
             .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
         parameters.push(ParameterInfo {
             name: name.clone(),
             ty,
         });
-        let Some(block) = parameter.child_by_field_name("annotations") else {
+        let Some(block) = parameter.child_by_field_name(field::ANNOTATIONS) else {
             continue;
         };
         for annotation in annotation_uses(db, workspace, context, block) {
@@ -297,23 +298,23 @@ impl ConditionChecker<'_> {
             return Ok(Type::Unknown);
         }
         match node.kind() {
-            "boolean_literal" => Ok(Type::BOOL),
-            "integer_literal" => Ok(Type::INT),
-            "float_literal" => Ok(if self.condition.source(node).ends_with(['d', 'D']) {
+            kind::BOOLEAN_LITERAL => Ok(Type::BOOL),
+            kind::INTEGER_LITERAL => Ok(Type::INT),
+            kind::FLOAT_LITERAL => Ok(if self.condition.source(node).ends_with(['d', 'D']) {
                 Type::DOUBLE
             } else {
                 Type::FLOAT
             }),
-            "string_literal" | "concatenated_string" => Ok(Type::String),
-            "enum_literal" => Ok(Type::Unknown),
-            "parenthesized_expression" => match node.named_child(0) {
+            kind::STRING_LITERAL | kind::CONCATENATED_STRING => Ok(Type::String),
+            kind::ENUM_LITERAL => Ok(Type::Unknown),
+            kind::PARENTHESIZED_EXPRESSION => match node.named_child(0) {
                 Some(inner) => self.expression(inner, depth + 1),
                 None => Ok(Type::Unknown),
             },
-            "identifier" | "qualified_name" => self.name(node),
-            "unary_expression" => {
+            kind::IDENTIFIER | kind::QUALIFIED_NAME => self.name(node),
+            kind::UNARY_EXPRESSION => {
                 let operator = self.operator(node);
-                let Some(argument) = node.child_by_field_name("argument") else {
+                let Some(argument) = node.child_by_field_name(field::ARGUMENT) else {
                     return Ok(Type::Unknown);
                 };
                 if !matches!(operator, "!" | "~" | "-" | "+") {
@@ -332,11 +333,11 @@ impl ConditionChecker<'_> {
                     )
                 })
             }
-            "binary_expression" => {
+            kind::BINARY_EXPRESSION => {
                 let operator = self.operator(node);
                 let (Some(left), Some(right)) = (
-                    node.child_by_field_name("left"),
-                    node.child_by_field_name("right"),
+                    node.child_by_field_name(field::LEFT),
+                    node.child_by_field_name(field::RIGHT),
                 ) else {
                     return Ok(Type::Unknown);
                 };
@@ -364,10 +365,10 @@ impl ConditionChecker<'_> {
                     )
                 })
             }
-            "member_expression" => {
+            kind::MEMBER_EXPRESSION => {
                 let (Some(object), Some(member)) = (
-                    node.child_by_field_name("object"),
-                    node.child_by_field_name("member"),
+                    node.child_by_field_name(field::OBJECT),
+                    node.child_by_field_name(field::MEMBER),
                 ) else {
                     return Ok(Type::Unknown);
                 };
@@ -381,10 +382,10 @@ impl ConditionChecker<'_> {
                     )
                 })
             }
-            "subscript_expression" => {
+            kind::SUBSCRIPT_EXPRESSION => {
                 let (Some(object), Some(index)) = (
-                    node.child_by_field_name("object"),
-                    node.child_by_field_name("index"),
+                    node.child_by_field_name(field::OBJECT),
+                    node.child_by_field_name(field::INDEX),
                 ) else {
                     return Ok(Type::Unknown);
                 };
@@ -397,7 +398,7 @@ impl ConditionChecker<'_> {
                     _ => Type::Unknown,
                 })
             }
-            "call_expression" => self.call(node, depth),
+            kind::CALL_EXPRESSION => self.call(node, depth),
             _ => Err(self.forbidden(node, "this kind of expression")),
         }
     }
@@ -413,14 +414,14 @@ impl ConditionChecker<'_> {
     }
 
     fn operator<'n>(&'n self, node: Node) -> &'n str {
-        node.child_by_field_name("operator")
+        node.child_by_field_name(field::OPERATOR)
             .map_or("", |operator| self.condition.source(operator))
     }
 
     /// A parameter of the declaration, or a constant or enum value.
     fn name(&self, node: Node) -> Checked {
         let text = self.condition.source(node);
-        if node.kind() == "identifier"
+        if node.kind() == kind::IDENTIFIER
             && let Some(parameter) = self.parameters.iter().find(|p| p.name == text)
         {
             if parameter.name == self.condition.parameter {
@@ -474,11 +475,11 @@ impl ConditionChecker<'_> {
     }
 
     fn call(&self, node: Node, depth: usize) -> Checked {
-        let Some(function) = node.child_by_field_name("function") else {
+        let Some(function) = node.child_by_field_name(field::FUNCTION) else {
             return Ok(Type::Unknown);
         };
         let arguments: Vec<Node> = node
-            .child_by_field_name("arguments")
+            .child_by_field_name(field::ARGUMENTS)
             .map(|list| {
                 let mut cursor = list.walk();
                 list.named_children(&mut cursor).collect()
@@ -493,7 +494,7 @@ impl ConditionChecker<'_> {
         ) && self.standard_function(name, simple)
         {
             for argument in &arguments {
-                let is_resource_parameter = argument.kind() == "identifier"
+                let is_resource_parameter = argument.kind() == kind::IDENTIFIER
                     && self
                         .parameters
                         .iter()
@@ -508,8 +509,8 @@ impl ConditionChecker<'_> {
             return Ok(Type::BOOL);
         }
         for argument in &arguments {
-            let value = if argument.kind() == "named_argument" {
-                argument.child_by_field_name("value")
+            let value = if argument.kind() == kind::NAMED_ARGUMENT {
+                argument.child_by_field_name(field::VALUE)
             } else {
                 Some(*argument)
             };
@@ -518,8 +519,8 @@ impl ConditionChecker<'_> {
             }
         }
         match function.kind() {
-            "builtin_type" => Ok(Type::builtin(name).unwrap_or(Type::Unknown)),
-            "identifier" | "qualified_name" if self.is_math_function(name, simple) => {
+            kind::BUILTIN_TYPE => Ok(Type::builtin(name).unwrap_or(Type::Unknown)),
+            kind::IDENTIFIER | kind::QUALIFIED_NAME if self.is_math_function(name, simple) => {
                 Ok(Type::Unknown)
             }
             _ => Err(self.forbidden(function, &format!("a call of `{name}`"))),
@@ -667,7 +668,7 @@ pub fn evaluate_item_conditions(
     item: ItemRef,
     given: &HashMap<String, ArgumentValue>,
 ) -> Vec<EvaluatedCondition> {
-    let Some((context, node)) = super::item_syntax(db, workspace, item, "function_declaration")
+    let Some((context, node)) = super::item_syntax(db, workspace, item, kind::FUNCTION_DECLARATION)
     else {
         return Vec::new();
     };
@@ -705,22 +706,22 @@ fn default_values(
     declaration: Node,
 ) -> HashMap<String, ArgumentValue> {
     let mut values = HashMap::new();
-    let Some(list) = declaration.child_by_field_name("parameters") else {
+    let Some(list) = declaration.child_by_field_name(field::PARAMETERS) else {
         return values;
     };
     let mut cursor = list.walk();
     for parameter in list
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == "parameter")
+        .filter(|n| n.kind() == kind::PARAMETER)
     {
         let (Some(name), Some(default)) = (
-            parameter.child_by_field_name("name"),
-            parameter.child_by_field_name("default"),
+            parameter.child_by_field_name(field::NAME),
+            parameter.child_by_field_name(field::DEFAULT),
         ) else {
             continue;
         };
         let ty = parameter
-            .child_by_field_name("type")
+            .child_by_field_name(field::TYPE)
             .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
         let value = if is_resource(&ty) {
             ArgumentValue::Resource {
@@ -740,14 +741,14 @@ fn default_values(
 /// `texture_2d()` and `texture_2d("")` are invalid references (section
 /// 20.3); a constructor with a non-empty path is taken as valid.
 fn resource_default_is_valid(context: SyntaxContext<'_>, default: Node) -> bool {
-    let Some(arguments) = default.child_by_field_name("arguments") else {
+    let Some(arguments) = default.child_by_field_name(field::ARGUMENTS) else {
         return false;
     };
     let Some(first) = arguments.named_child(0) else {
         return false;
     };
     let text = &context.text[first.byte_range()];
-    first.kind() == "string_literal" && text != "\"\""
+    first.kind() == kind::STRING_LITERAL && text != "\"\""
 }
 
 /// The three-valued evaluation of section 18.
@@ -799,10 +800,10 @@ impl ConditionEvaluator<'_> {
         }
         let known = |value: Option<ConstValue>| value.map_or(Value::NotAValue, Value::Known);
         match node.kind() {
-            "parenthesized_expression" => node
+            kind::PARENTHESIZED_EXPRESSION => node
                 .named_child(0)
                 .map_or(Value::NotAValue, |inner| self.value(inner, depth + 1)),
-            "identifier" | "qualified_name" => {
+            kind::IDENTIFIER | kind::QUALIFIED_NAME => {
                 let text = self.condition.source(node);
                 match self.values.get(text) {
                     Some(ArgumentValue::Value(value)) => Value::Known(value.clone()),
@@ -821,13 +822,13 @@ impl ConditionEvaluator<'_> {
                     ),
                 }
             }
-            "binary_expression" => {
+            kind::BINARY_EXPRESSION => {
                 let operator = node
-                    .child_by_field_name("operator")
+                    .child_by_field_name(field::OPERATOR)
                     .map_or("", |o| self.condition.source(o));
                 let (Some(left), Some(right)) = (
-                    node.child_by_field_name("left"),
-                    node.child_by_field_name("right"),
+                    node.child_by_field_name(field::LEFT),
+                    node.child_by_field_name(field::RIGHT),
                 ) else {
                     return Value::NotAValue;
                 };
@@ -849,19 +850,19 @@ impl ConditionEvaluator<'_> {
                     _ => Value::NotAValue,
                 }
             }
-            "unary_expression" => {
+            kind::UNARY_EXPRESSION => {
                 let operator = node
-                    .child_by_field_name("operator")
+                    .child_by_field_name(field::OPERATOR)
                     .map_or("", |o| self.condition.source(o));
                 match node
-                    .child_by_field_name("argument")
+                    .child_by_field_name(field::ARGUMENT)
                     .map(|argument| self.value(argument, depth + 1))
                 {
                     Some(Value::Known(value)) => known(const_eval::unary(operator, value)),
                     _ => Value::NotAValue,
                 }
             }
-            "call_expression" => self.call(node, depth),
+            kind::CALL_EXPRESSION => self.call(node, depth),
             // Literals, members, subscripts and constructors evaluate as
             // the constant expressions they are when no parameter is in
             // them; with one, through the parameter's value.
@@ -870,13 +871,13 @@ impl ConditionEvaluator<'_> {
     }
 
     fn call(&self, node: Node, depth: usize) -> Value {
-        let Some(function) = node.child_by_field_name("function") else {
+        let Some(function) = node.child_by_field_name(field::FUNCTION) else {
             return Value::NotAValue;
         };
         let name = self.condition.source(function);
         let simple = name.rsplit("::").next().unwrap_or(name);
         let arguments: Vec<Node> = node
-            .child_by_field_name("arguments")
+            .child_by_field_name(field::ARGUMENTS)
             .map(|list| {
                 let mut cursor = list.walk();
                 list.named_children(&mut cursor).collect()
@@ -901,7 +902,7 @@ impl ConditionEvaluator<'_> {
                 Value::NotAValue => return Value::NotAValue,
             }
         }
-        if function.kind() == "builtin_type" {
+        if function.kind() == kind::BUILTIN_TYPE {
             return Type::builtin(name)
                 .and_then(|ty| const_eval::construct(&ty, values))
                 .map_or(Value::NotAValue, Value::Known);
@@ -913,10 +914,10 @@ impl ConditionEvaluator<'_> {
     /// evaluator; with parameters, member and subscript of their values.
     fn constant(&self, node: Node, depth: usize) -> Value {
         match node.kind() {
-            "member_expression" => {
+            kind::MEMBER_EXPRESSION => {
                 let (Some(object), Some(member)) = (
-                    node.child_by_field_name("object"),
-                    node.child_by_field_name("member"),
+                    node.child_by_field_name(field::OBJECT),
+                    node.child_by_field_name(field::MEMBER),
                 ) else {
                     return Value::NotAValue;
                 };
@@ -936,10 +937,10 @@ impl ConditionEvaluator<'_> {
                     _ => Value::NotAValue,
                 }
             }
-            "subscript_expression" => {
+            kind::SUBSCRIPT_EXPRESSION => {
                 let (Some(object), Some(index)) = (
-                    node.child_by_field_name("object"),
-                    node.child_by_field_name("index"),
+                    node.child_by_field_name(field::OBJECT),
+                    node.child_by_field_name(field::INDEX),
                 ) else {
                     return Value::NotAValue;
                 };

@@ -4,6 +4,7 @@
 //! cannot be determined is `Unknown`, which satisfies every rule, so one
 //! mistake gives one diagnostic and unmodeled constructs give none.
 
+use crate::syntax::{field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
 
@@ -221,8 +222,8 @@ impl<'db> Inferer<'db> {
     fn item(&mut self, node: Node) {
         self.current_function = None;
         match node.kind() {
-            "function_declaration" => {
-                let result = self.lower(node.child_by_field_name("return_type"));
+            kind::FUNCTION_DECLARATION => {
+                let result = self.lower(node.child_by_field_name(field::RETURN_TYPE));
                 self.locals.clear();
                 self.current_function = module_items(self.db, self.file)
                     .items
@@ -232,12 +233,12 @@ impl<'db> Inferer<'db> {
                         file: self.file,
                         index,
                     });
-                if let Some(parameters) = node.child_by_field_name("parameters") {
+                if let Some(parameters) = node.child_by_field_name(field::PARAMETERS) {
                     self.parameters(parameters);
                 }
                 self.return_type = Some(result.clone());
-                if let Some(body) = node.child_by_field_name("body") {
-                    if body.kind() == "compound_statement" {
+                if let Some(body) = node.child_by_field_name(field::BODY) {
+                    if body.kind() == kind::COMPOUND_STATEMENT {
                         self.statement(body, 0);
                     } else {
                         self.in_expression_body = true;
@@ -248,22 +249,22 @@ impl<'db> Inferer<'db> {
                 }
                 self.return_type = None;
             }
-            "function_variant" => {
+            kind::FUNCTION_VARIANT => {
                 self.locals.clear();
-                if let Some(body) = node.child_by_field_name("body") {
-                    let call = if body.kind() == "let_expression" {
-                        body.child_by_field_name("body")
+                if let Some(body) = node.child_by_field_name(field::BODY) {
+                    let call = if body.kind() == kind::LET_EXPRESSION {
+                        body.child_by_field_name(field::BODY)
                     } else {
                         Some(body)
                     };
                     self.variant_call = call
-                        .filter(|call| call.kind() == "call_expression")
+                        .filter(|call| call.kind() == kind::CALL_EXPRESSION)
                         .map(|call| call.byte_range());
                     self.in_expression_body = true;
                     let ty = self.expression(body, 0);
                     self.in_expression_body = false;
                     self.variant_call = None;
-                    let declared = self.lower(node.child_by_field_name("return_type"));
+                    let declared = self.lower(node.child_by_field_name(field::RETURN_TYPE));
                     // A size-deferred return type is an error of its own.
                     let deferred = matches!(declared, Type::Array(_, ArraySize::Deferred(_)));
                     if ty.is_known() && declared.is_known() && !deferred && ty != declared {
@@ -279,13 +280,13 @@ impl<'db> Inferer<'db> {
                     }
                 }
             }
-            "constant_declaration" | "variable_declaration" => self.declaration(node, 0),
-            "struct_declaration" => {
-                if let Some(body) = node.child_by_field_name("body") {
+            kind::CONSTANT_DECLARATION | kind::VARIABLE_DECLARATION => self.declaration(node, 0),
+            kind::STRUCT_DECLARATION => {
+                if let Some(body) = node.child_by_field_name(field::BODY) {
                     let mut cursor = body.walk();
                     let fields: Vec<Node> = body.named_children(&mut cursor).collect();
                     for field in fields {
-                        if let Some(value) = field.child_by_field_name("value") {
+                        if let Some(value) = field.child_by_field_name(field::VALUE) {
                             self.expression(value, 0);
                         }
                     }
@@ -299,18 +300,18 @@ impl<'db> Inferer<'db> {
         let mut cursor = list.walk();
         let parameters: Vec<Node> = list
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == "parameter")
+            .filter(|n| n.kind() == kind::PARAMETER)
             .collect();
         for parameter in parameters {
-            let ty = self.lower(parameter.child_by_field_name("type"));
-            if let Some(default) = parameter.child_by_field_name("default") {
+            let ty = self.lower(parameter.child_by_field_name(field::TYPE));
+            if let Some(default) = parameter.child_by_field_name(field::DEFAULT) {
                 let default_type = self.expression(default, 0);
                 self.check_initializer(default, &default_type, &ty);
             }
-            if let Some(arguments) = parameter.child_by_field_name("arguments") {
+            if let Some(arguments) = parameter.child_by_field_name(field::ARGUMENTS) {
                 self.arguments(arguments, 0);
             }
-            if let Some(name) = parameter.child_by_field_name("name") {
+            if let Some(name) = parameter.child_by_field_name(field::NAME) {
                 self.declared_types.push((name.byte_range(), ty.clone()));
                 self.locals.insert((name.start_byte(), name.end_byte()), ty);
             }
@@ -318,24 +319,24 @@ impl<'db> Inferer<'db> {
     }
 
     fn declaration(&mut self, node: Node, depth: usize) {
-        let ty = self.lower(node.child_by_field_name("type"));
+        let ty = self.lower(node.child_by_field_name(field::TYPE));
         let mut cursor = node.walk();
         let declarators: Vec<Node> = node
             .children_by_field_name("declarator", &mut cursor)
             .collect();
-        let type_node = node.child_by_field_name("type");
+        let type_node = node.child_by_field_name(field::TYPE);
         for declarator in declarators {
-            if let Some(value) = declarator.child_by_field_name("value") {
+            if let Some(value) = declarator.child_by_field_name(field::VALUE) {
                 let value_type = self.expression(value, depth + 1);
                 self.check_initializer(value, &value_type, &ty);
             }
-            if let Some(list) = declarator.child_by_field_name("arguments") {
+            if let Some(list) = declarator.child_by_field_name(field::ARGUMENTS) {
                 let arguments = self.arguments(list, depth + 1);
                 if let Some(type_node) = type_node {
                     self.construct(declarator, type_node, &ty, &arguments);
                 }
             }
-            if let Some(name) = declarator.child_by_field_name("name") {
+            if let Some(name) = declarator.child_by_field_name(field::NAME) {
                 self.declared_types.push((name.byte_range(), ty.clone()));
                 self.locals
                     .insert((name.start_byte(), name.end_byte()), ty.clone());
@@ -398,40 +399,45 @@ impl<'db> Inferer<'db> {
             return;
         }
         match node.kind() {
-            "variable_declaration" | "constant_declaration" => self.declaration(node, depth),
-            "return_statement" => {
-                if let Some(value) = node.child_by_field_name("value") {
+            kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
+                self.declaration(node, depth)
+            }
+            kind::RETURN_STATEMENT => {
+                if let Some(value) = node.child_by_field_name(field::VALUE) {
                     let ty = self.expression(value, depth + 1);
                     if let Some(expected) = self.return_type.clone() {
                         self.check_return(value, &ty, &expected);
                     }
                 }
             }
-            "expression_statement" => {
+            kind::EXPRESSION_STATEMENT => {
                 if let Some(expression) = node.named_child(0) {
                     self.expression(expression, depth + 1);
                 }
             }
-            "struct_declaration" | "enum_declaration" | "typedef_declaration" => {}
+            kind::STRUCT_DECLARATION | kind::ENUM_DECLARATION | kind::TYPEDEF_DECLARATION => {}
             // Section 11.3: `break` ends a loop or a switch, `continue` a loop.
-            "break_statement" if self.enclosing.is_empty() => {
+            kind::BREAK_STATEMENT if self.enclosing.is_empty() => {
                 self.diagnostics.push(Diagnostic::error(
                     "break-outside-loop",
                     node.byte_range(),
                     "`break` can only stand in a loop or a switch (MDL 1.4 section 11.3)",
                 ))
             }
-            "continue_statement" if !self.enclosing.contains(&true) => {
+            kind::CONTINUE_STATEMENT if !self.enclosing.contains(&true) => {
                 self.diagnostics.push(Diagnostic::error(
                     "continue-outside-loop",
                     node.byte_range(),
                     "`continue` can only stand in a loop (MDL 1.4 section 11.3)",
                 ))
             }
-            "for_statement" | "while_statement" | "do_statement" | "switch_statement" => {
-                self.enclosing.push(node.kind() != "switch_statement");
-                if node.kind() == "switch_statement"
-                    && let Some(condition) = node.child_by_field_name("condition")
+            kind::FOR_STATEMENT
+            | kind::WHILE_STATEMENT
+            | kind::DO_STATEMENT
+            | kind::SWITCH_STATEMENT => {
+                self.enclosing.push(node.kind() != kind::SWITCH_STATEMENT);
+                if node.kind() == kind::SWITCH_STATEMENT
+                    && let Some(condition) = node.child_by_field_name(field::CONDITION)
                 {
                     let ty = self.expression(condition, depth + 1);
                     if !ty.converts_to(&Type::INT) {
@@ -444,13 +450,13 @@ impl<'db> Inferer<'db> {
                     self.switch_conditions.push(ty);
                 }
                 self.statement_children(node, depth);
-                if node.kind() == "switch_statement" {
+                if node.kind() == kind::SWITCH_STATEMENT {
                     self.switch_conditions.pop();
                 }
                 self.enclosing.pop();
             }
-            "switch_case" => {
-                if let Some(value) = node.child_by_field_name("value") {
+            kind::SWITCH_CASE => {
+                if let Some(value) = node.child_by_field_name(field::VALUE) {
                     let label = self.expression(value, depth + 1);
                     // The switch compares int values (an enum condition
                     // converts to int), so a label is any constant that
@@ -488,10 +494,10 @@ impl<'db> Inferer<'db> {
             return;
         }
         let keyword = match statement.kind() {
-            "if_statement" => "if",
-            "while_statement" => "while",
-            "do_statement" => "do ... while",
-            "for_statement" => "for",
+            kind::IF_STATEMENT => "if",
+            kind::WHILE_STATEMENT => "while",
+            kind::DO_STATEMENT => "do ... while",
+            kind::FOR_STATEMENT => "for",
             _ => return,
         };
         let section = if keyword == "if" { "11.1" } else { "11.2" };
@@ -512,8 +518,8 @@ impl<'db> Inferer<'db> {
                 continue;
             }
             match field {
-                Some("condition") if node.kind() == "switch_statement" => {}
-                Some("value") if node.kind() == "switch_case" => {}
+                Some("condition") if node.kind() == kind::SWITCH_STATEMENT => {}
+                Some("value") if node.kind() == kind::SWITCH_CASE => {}
                 Some("condition") => {
                     let ty = self.expression(child, depth + 1);
                     self.check_statement_condition(node, child, &ty);
@@ -524,11 +530,11 @@ impl<'db> Inferer<'db> {
                 _ if child.kind().ends_with("_statement")
                     || matches!(
                         child.kind(),
-                        "variable_declaration"
-                            | "constant_declaration"
-                            | "switch_body"
-                            | "switch_case"
-                            | "default_case"
+                        kind::VARIABLE_DECLARATION
+                            | kind::CONSTANT_DECLARATION
+                            | kind::SWITCH_BODY
+                            | kind::SWITCH_CASE
+                            | kind::DEFAULT_CASE
                     ) =>
                 {
                     self.statement(child, depth + 1)
@@ -552,36 +558,38 @@ impl<'db> Inferer<'db> {
         }
         let text = &self.text[node.byte_range()];
         match node.kind() {
-            "boolean_literal" => Type::BOOL,
-            "integer_literal" => Type::INT,
-            "float_literal" => {
+            kind::BOOLEAN_LITERAL => Type::BOOL,
+            kind::INTEGER_LITERAL => Type::INT,
+            kind::FLOAT_LITERAL => {
                 if text.ends_with(['d', 'D']) {
                     Type::DOUBLE
                 } else {
                     Type::FLOAT
                 }
             }
-            "string_literal" | "concatenated_string" => Type::String,
-            "enum_literal" => Type::IntensityMode,
-            "identifier" | "reserved_identifier" | "qualified_name" => self.name_type(node),
-            "parenthesized_expression" => node
+            kind::STRING_LITERAL | kind::CONCATENATED_STRING => Type::String,
+            kind::ENUM_LITERAL => Type::IntensityMode,
+            kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::QUALIFIED_NAME => {
+                self.name_type(node)
+            }
+            kind::PARENTHESIZED_EXPRESSION => node
                 .named_child(0)
                 .map_or(Type::Unknown, |inner| self.expression(inner, depth + 1)),
-            "comma_expression" => {
-                if let Some(left) = node.child_by_field_name("left") {
+            kind::COMMA_EXPRESSION => {
+                if let Some(left) = node.child_by_field_name(field::LEFT) {
                     self.expression(left, depth + 1);
                 }
-                node.child_by_field_name("right")
+                node.child_by_field_name(field::RIGHT)
                     .map_or(Type::Unknown, |right| self.expression(right, depth + 1))
             }
-            "call_expression" => self.call(node, depth),
-            "member_expression" => self.member(node, depth),
-            "subscript_expression" => self.subscript(node, depth),
-            "binary_expression" => self.binary(node, depth),
-            "unary_expression" | "update_expression" => self.unary(node, depth),
-            "assignment_expression" => self.assignment(node, depth),
-            "conditional_expression" => self.conditional(node, depth),
-            "let_expression" => {
+            kind::CALL_EXPRESSION => self.call(node, depth),
+            kind::MEMBER_EXPRESSION => self.member(node, depth),
+            kind::SUBSCRIPT_EXPRESSION => self.subscript(node, depth),
+            kind::BINARY_EXPRESSION => self.binary(node, depth),
+            kind::UNARY_EXPRESSION | kind::UPDATE_EXPRESSION => self.unary(node, depth),
+            kind::ASSIGNMENT_EXPRESSION => self.assignment(node, depth),
+            kind::CONDITIONAL_EXPRESSION => self.conditional(node, depth),
+            kind::LET_EXPRESSION => {
                 let outer = std::mem::replace(&mut self.in_expression_body, true);
                 let mut cursor = node.walk();
                 let declarations: Vec<Node> = node
@@ -591,19 +599,19 @@ impl<'db> Inferer<'db> {
                     self.declaration(declaration, depth + 1);
                 }
                 let ty = node
-                    .child_by_field_name("body")
+                    .child_by_field_name(field::BODY)
                     .map_or(Type::Unknown, |body| self.expression(body, depth + 1));
                 self.in_expression_body = outer;
                 ty
             }
-            "cast_expression" => {
-                if let Some(value) = node.child_by_field_name("value") {
+            kind::CAST_EXPRESSION => {
+                if let Some(value) = node.child_by_field_name(field::VALUE) {
                     self.expression(value, depth + 1);
                 }
-                self.lower(node.child_by_field_name("type"))
+                self.lower(node.child_by_field_name(field::TYPE))
             }
-            "operator_call" => {
-                if let Some(arguments) = node.child_by_field_name("arguments") {
+            kind::OPERATOR_CALL => {
+                if let Some(arguments) = node.child_by_field_name(field::ARGUMENTS) {
                     self.arguments(arguments, depth);
                 }
                 Type::Unknown
@@ -678,15 +686,15 @@ impl<'db> Inferer<'db> {
         nodes
             .into_iter()
             .map(|argument| {
-                if argument.kind() == "named_argument" {
+                if argument.kind() == kind::NAMED_ARGUMENT {
                     let name = argument
-                        .child_by_field_name("name")
+                        .child_by_field_name(field::NAME)
                         .map(|name| (self.text[name.byte_range()].to_string(), name.byte_range()));
                     let ty = argument
-                        .child_by_field_name("value")
+                        .child_by_field_name(field::VALUE)
                         .map_or(Type::Unknown, |value| self.expression(value, depth + 1));
                     let range = argument
-                        .child_by_field_name("value")
+                        .child_by_field_name(field::VALUE)
                         .map_or(argument.byte_range(), |v| v.byte_range());
                     Argument { name, ty, range }
                 } else {
@@ -703,7 +711,7 @@ impl<'db> Inferer<'db> {
 
     fn call(&mut self, node: Node, depth: usize) -> Type {
         let arguments = node
-            .child_by_field_name("arguments")
+            .child_by_field_name(field::ARGUMENTS)
             .map(|list| self.arguments(list, depth))
             .unwrap_or_default();
         // Appendix A: positional arguments come first, named ones after.
@@ -721,16 +729,16 @@ impl<'db> Inferer<'db> {
             ));
             return Type::Unknown;
         }
-        let Some(function) = node.child_by_field_name("function") else {
+        let Some(function) = node.child_by_field_name(field::FUNCTION) else {
             return Type::Unknown;
         };
         match function.kind() {
-            "builtin_type" => {
+            kind::BUILTIN_TYPE => {
                 let ty = Type::builtin(&self.text[function.byte_range()]).unwrap_or(Type::Unknown);
                 self.construct(node, function, &ty, &arguments);
                 ty
             }
-            "array_type" => {
+            kind::ARRAY_TYPE => {
                 let ty = self.lower(Some(function));
                 self.construct(node, function, &ty, &arguments);
                 match ty {
@@ -740,7 +748,7 @@ impl<'db> Inferer<'db> {
                     other => other,
                 }
             }
-            "identifier" | "qualified_name" => {
+            kind::IDENTIFIER | kind::QUALIFIED_NAME => {
                 let Some(reference) = self.names.reference_at(&function.byte_range()) else {
                     return Type::Unknown;
                 };
@@ -841,8 +849,8 @@ impl<'db> Inferer<'db> {
         let mut candidates_of: HashMap<String, Vec<Signature>> = HashMap::new();
         for annotation in annotations {
             let (Some(name), Some(list)) = (
-                annotation.child_by_field_name("name"),
-                annotation.child_by_field_name("arguments"),
+                annotation.child_by_field_name(field::NAME),
+                annotation.child_by_field_name(field::ARGUMENTS),
             ) else {
                 continue;
             };
@@ -1035,7 +1043,7 @@ impl<'db> Inferer<'db> {
                 }
             }
         };
-        if function.kind() == "qualified_name" {
+        if function.kind() == kind::QUALIFIED_NAME {
             let mut cursor = function.walk();
             let qualifier: Vec<&str> = function
                 .children_by_field_name("module", &mut cursor)
@@ -1335,9 +1343,9 @@ impl<'db> Inferer<'db> {
 
     fn member(&mut self, node: Node, depth: usize) -> Type {
         let object = node
-            .child_by_field_name("object")
+            .child_by_field_name(field::OBJECT)
             .map_or(Type::Unknown, |object| self.expression(object, depth + 1));
-        let Some(member) = node.child_by_field_name("member") else {
+        let Some(member) = node.child_by_field_name(field::MEMBER) else {
             return Type::Unknown;
         };
         let name = &self.text[member.byte_range()];
@@ -1368,9 +1376,9 @@ impl<'db> Inferer<'db> {
 
     fn subscript(&mut self, node: Node, depth: usize) -> Type {
         let object = node
-            .child_by_field_name("object")
+            .child_by_field_name(field::OBJECT)
             .map_or(Type::Unknown, |object| self.expression(object, depth + 1));
-        if let Some(index) = node.child_by_field_name("index") {
+        if let Some(index) = node.child_by_field_name(field::INDEX) {
             let index_type = self.expression(index, depth + 1);
             if !index_type.converts_to(&Type::INT) {
                 self.diagnostics.push(Diagnostic::error(
@@ -1436,16 +1444,16 @@ impl<'db> Inferer<'db> {
     }
 
     fn operator_text(&self, node: Node) -> &'db str {
-        node.child_by_field_name("operator")
+        node.child_by_field_name(field::OPERATOR)
             .map_or("", |op| &self.text[op.byte_range()])
     }
 
     fn binary(&mut self, node: Node, depth: usize) -> Type {
         let left = node
-            .child_by_field_name("left")
+            .child_by_field_name(field::LEFT)
             .map_or(Type::Unknown, |l| self.expression(l, depth + 1));
         let right = node
-            .child_by_field_name("right")
+            .child_by_field_name(field::RIGHT)
             .map_or(Type::Unknown, |r| self.expression(r, depth + 1));
         let token = self.operator_text(node);
         let Some(op) = BinaryOperator::from_token(token) else {
@@ -1488,7 +1496,7 @@ impl<'db> Inferer<'db> {
             return None;
         }
         let range = node
-            .child_by_field_name("operator")
+            .child_by_field_name(field::OPERATOR)
             .map_or(node.byte_range(), |op| op.byte_range());
         Some(Diagnostic::error(
             "enum-comparison",
@@ -1506,7 +1514,7 @@ impl<'db> Inferer<'db> {
     /// (described as MDL writes their types); reported at the operator.
     fn no_matching_operator(&mut self, node: Node, token: &str, operands: &str) {
         let range = node
-            .child_by_field_name("operator")
+            .child_by_field_name(field::OPERATOR)
             .map_or(node.byte_range(), |op| op.byte_range());
         self.diagnostics.push(Diagnostic::error(
             "no-matching-operator",
@@ -1516,12 +1524,12 @@ impl<'db> Inferer<'db> {
     }
 
     fn unary(&mut self, node: Node, depth: usize) -> Type {
-        let argument = node.child_by_field_name("argument");
+        let argument = node.child_by_field_name(field::ARGUMENT);
         let operand = argument.map_or(Type::Unknown, |argument| {
             self.expression(argument, depth + 1)
         });
         let token = self.operator_text(node);
-        if node.kind() == "update_expression"
+        if node.kind() == kind::UPDATE_EXPRESSION
             && let Some(argument) = argument
             && let Some(diagnostic) = self.not_an_lvalue(argument, token)
         {
@@ -1542,9 +1550,9 @@ impl<'db> Inferer<'db> {
     }
 
     fn assignment(&mut self, node: Node, depth: usize) -> Type {
-        let left_node = node.child_by_field_name("left");
+        let left_node = node.child_by_field_name(field::LEFT);
         let left = left_node.map_or(Type::Unknown, |l| self.expression(l, depth + 1));
-        let right_node = node.child_by_field_name("right");
+        let right_node = node.child_by_field_name(field::RIGHT);
         let right = right_node.map_or(Type::Unknown, |r| self.expression(r, depth + 1));
         let token = self.operator_text(node);
         if let Some(left_node) = left_node
@@ -1590,9 +1598,9 @@ impl<'db> Inferer<'db> {
         let mut base = target;
         loop {
             base = match base.kind() {
-                "parenthesized_expression" => base.named_child(0)?,
-                "member_expression" | "subscript_expression" => {
-                    base.child_by_field_name("object")?
+                kind::PARENTHESIZED_EXPRESSION => base.named_child(0)?,
+                kind::MEMBER_EXPRESSION | kind::SUBSCRIPT_EXPRESSION => {
+                    base.child_by_field_name(field::OBJECT)?
                 }
                 _ => break,
             };
@@ -1606,7 +1614,7 @@ impl<'db> Inferer<'db> {
         };
         if !matches!(
             base.kind(),
-            "identifier" | "reserved_identifier" | "qualified_name"
+            kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::QUALIFIED_NAME
         ) {
             return error(
                 "only variables, their fields and their elements can be assigned to (MDL 1.4 section 6.4)"
@@ -1647,7 +1655,7 @@ impl<'db> Inferer<'db> {
     /// expression. Operands that differ only by an implicit conversion
     /// (`b ? 1 : 0.5`) take the wider type, as the MDL SDK does.
     fn conditional(&mut self, node: Node, depth: usize) -> Type {
-        if let Some(condition) = node.child_by_field_name("condition") {
+        if let Some(condition) = node.child_by_field_name(field::CONDITION) {
             let ty = self.expression(condition, depth + 1);
             if ty.is_known() && ty != Type::BOOL {
                 self.diagnostics.push(Diagnostic::error(
@@ -1661,10 +1669,10 @@ impl<'db> Inferer<'db> {
             }
         }
         let consequence = node
-            .child_by_field_name("consequence")
+            .child_by_field_name(field::CONSEQUENCE)
             .map_or(Type::Unknown, |c| self.expression(c, depth + 1));
         let alternative = node
-            .child_by_field_name("alternative")
+            .child_by_field_name(field::ALTERNATIVE)
             .map_or(Type::Unknown, |a| self.expression(a, depth + 1));
         if alternative.converts_to(&consequence) && consequence.is_known() {
             consequence

@@ -4,6 +4,7 @@
 //! declaration's name or kind leaves this result equal to the last one.
 //! [`item_name_range`] and [`item_range`] give the ranges in the file.
 
+use crate::syntax::{field, kind};
 use std::collections::BTreeMap;
 use std::ops::Range;
 
@@ -182,14 +183,14 @@ fn shifted(range: &Range<usize>, by: usize) -> Range<usize> {
 
 fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
     let kind = match node.kind() {
-        "function_declaration" => ItemKind::Function,
-        "function_variant" => ItemKind::Variant,
-        "struct_declaration" => ItemKind::Struct,
-        "enum_declaration" => ItemKind::Enum,
-        "typedef_declaration" => ItemKind::Typedef,
-        "annotation_declaration" => ItemKind::Annotation,
-        "struct_category_declaration" => ItemKind::StructCategory,
-        "constant_declaration" => {
+        kind::FUNCTION_DECLARATION => ItemKind::Function,
+        kind::FUNCTION_VARIANT => ItemKind::Variant,
+        kind::STRUCT_DECLARATION => ItemKind::Struct,
+        kind::ENUM_DECLARATION => ItemKind::Enum,
+        kind::TYPEDEF_DECLARATION => ItemKind::Typedef,
+        kind::ANNOTATION_DECLARATION => ItemKind::Annotation,
+        kind::STRUCT_CATEGORY_DECLARATION => ItemKind::StructCategory,
+        kind::CONSTANT_DECLARATION => {
             let exported = is_exported(node);
             let mut cursor = node.walk();
             for declarator in node.children_by_field_name("declarator", &mut cursor) {
@@ -216,12 +217,12 @@ fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
     }
     if kind == ItemKind::Enum
         && named
-        && let Some(body) = node.child_by_field_name("body")
+        && let Some(body) = node.child_by_field_name(field::BODY)
     {
         let mut cursor = body.walk();
         for value in body
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == "enumerator")
+            .filter(|n| n.kind() == kind::ENUMERATOR)
         {
             let before = items.len();
             push_named(
@@ -247,7 +248,7 @@ fn push_named(
     text: &str,
     items: &mut Vec<Item>,
 ) {
-    let Some(name) = node.child_by_field_name("name") else {
+    let Some(name) = node.child_by_field_name(field::NAME) else {
         return;
     };
     if name.is_missing() || name.byte_range().is_empty() {
@@ -269,13 +270,13 @@ fn push_named(
 /// The version of an `added_in(major, minor)`-like annotation on a
 /// function declaration.
 fn version_gate(node: Node, text: &str, annotation: &str) -> Option<MdlVersion> {
-    let block = node.child_by_field_name("annotations")?;
+    let block = node.child_by_field_name(field::ANNOTATIONS)?;
     let mut cursor = block.walk();
     let found = block.named_children(&mut cursor).find(|a| {
-        a.child_by_field_name("name")
+        a.child_by_field_name(field::NAME)
             .is_some_and(|name| &text[name.byte_range()] == annotation)
     })?;
-    let arguments = found.child_by_field_name("arguments")?;
+    let arguments = found.child_by_field_name(field::ARGUMENTS)?;
     let mut cursor = arguments.walk();
     let numbers: Vec<u32> = arguments
         .named_children(&mut cursor)
@@ -289,5 +290,5 @@ fn version_gate(node: Node, text: &str, annotation: &str) -> Option<MdlVersion> 
 
 fn is_exported(node: Node) -> bool {
     node.child(0)
-        .is_some_and(|first| first.kind() == "export_keyword")
+        .is_some_and(|first| first.kind() == kind::EXPORT_KEYWORD)
 }

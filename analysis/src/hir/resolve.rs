@@ -11,6 +11,7 @@
 //! file leaves it valid. [`file_names`] joins the units' results with
 //! offsets in the file.
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use tree_sitter::Node;
@@ -222,63 +223,65 @@ impl Resolver<'_> {
             return;
         }
         match node.kind() {
-            "function_declaration" | "function_variant" => self.function(node, depth),
-            "compound_statement" | "switch_case" | "default_case" => {
+            kind::FUNCTION_DECLARATION | kind::FUNCTION_VARIANT => self.function(node, depth),
+            kind::COMPOUND_STATEMENT | kind::SWITCH_CASE | kind::DEFAULT_CASE => {
                 self.scoped(node, depth, |this, node, depth| this.children(node, depth))
             }
-            "for_statement" => {
+            kind::FOR_STATEMENT => {
                 self.scoped(node, depth, |this, node, depth| this.children(node, depth))
             }
-            "let_expression" => {
+            kind::LET_EXPRESSION => {
                 self.scoped(node, depth, |this, node, depth| this.children(node, depth))
             }
-            "variable_declaration" | "constant_declaration" => self.declaration(node, depth),
-            "struct_declaration" | "enum_declaration" | "typedef_declaration"
+            kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
+                self.declaration(node, depth)
+            }
+            kind::STRUCT_DECLARATION | kind::ENUM_DECLARATION | kind::TYPEDEF_DECLARATION
                 if !self.scopes.is_empty() =>
             {
                 self.local_type(node, depth)
             }
-            "struct_declaration" | "enum_declaration" | "typedef_declaration" => {
+            kind::STRUCT_DECLARATION | kind::ENUM_DECLARATION | kind::TYPEDEF_DECLARATION => {
                 self.children_except_names(node, depth)
             }
-            "deferred_size" => {}
-            "identifier" | "reserved_identifier" => self.reference(node, UseKind::Value),
-            "qualified_name" => self.reference(node, UseKind::Value),
-            "type_identifier" | "qualified_type" => self.reference(node, UseKind::Type),
-            "annotation" => {
-                if let Some(name) = node.child_by_field_name("name") {
+            kind::DEFERRED_SIZE => {}
+            kind::IDENTIFIER | kind::RESERVED_IDENTIFIER => self.reference(node, UseKind::Value),
+            kind::QUALIFIED_NAME => self.reference(node, UseKind::Value),
+            kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE => self.reference(node, UseKind::Type),
+            kind::ANNOTATION => {
+                if let Some(name) = node.child_by_field_name(field::NAME) {
                     self.reference(name, UseKind::Annotation);
                 }
-                if let Some(arguments) = node.child_by_field_name("arguments") {
+                if let Some(arguments) = node.child_by_field_name(field::ARGUMENTS) {
                     self.walk(arguments, depth + 1);
                 }
             }
-            "member_expression" => {
-                if let Some(object) = node.child_by_field_name("object") {
+            kind::MEMBER_EXPRESSION => {
+                if let Some(object) = node.child_by_field_name(field::OBJECT) {
                     self.walk(object, depth + 1);
                 }
             }
-            "named_argument" => {
-                if let Some(value) = node.child_by_field_name("value") {
+            kind::NAMED_ARGUMENT => {
+                if let Some(value) = node.child_by_field_name(field::VALUE) {
                     self.walk(value, depth + 1);
                 }
             }
             // Names in these are declarations or module paths, not uses.
-            "import_declaration"
-            | "using_declaration"
-            | "version_declaration"
-            | "enumerator"
-            | "annotation_declaration"
-            | "struct_category_declaration" => {
-                if node.kind() == "enumerator" {
+            kind::IMPORT_DECLARATION
+            | kind::USING_DECLARATION
+            | kind::VERSION_DECLARATION
+            | kind::ENUMERATOR
+            | kind::ANNOTATION_DECLARATION
+            | kind::STRUCT_CATEGORY_DECLARATION => {
+                if node.kind() == kind::ENUMERATOR {
                     for field in ["value", "annotations"] {
                         if let Some(child) = node.child_by_field_name(field) {
                             self.walk(child, depth + 1);
                         }
                     }
                 }
-                if node.kind() == "annotation_declaration"
-                    && let Some(parameters) = node.child_by_field_name("parameters")
+                if node.kind() == kind::ANNOTATION_DECLARATION
+                    && let Some(parameters) = node.child_by_field_name(field::PARAMETERS)
                 {
                     self.scoped(parameters, depth, |this, parameters, depth| {
                         this.parameters(parameters, depth, true)
@@ -314,15 +317,15 @@ impl Resolver<'_> {
             range: node.byte_range(),
             locals: Vec::new(),
         });
-        if let Some(parameters) = node.child_by_field_name("parameters") {
+        if let Some(parameters) = node.child_by_field_name(field::PARAMETERS) {
             let mut cursor = parameters.walk();
             let deferred: Vec<Node> = parameters
                 .named_children(&mut cursor)
-                .filter_map(|parameter| parameter.child_by_field_name("type"))
+                .filter_map(|parameter| parameter.child_by_field_name(field::TYPE))
                 .filter_map(|ty| find_deferred_size(ty))
                 .collect();
             for size in deferred {
-                if let Some(name) = size.child_by_field_name("name") {
+                if let Some(name) = size.child_by_field_name(field::NAME) {
                     self.declare(name, LocalKind::SizeIdentifier, true);
                 }
             }
@@ -332,10 +335,10 @@ impl Resolver<'_> {
             match field {
                 Some("name") => {}
                 Some("parameters") => {
-                    let has_body = node.child_by_field_name("body").is_some();
+                    let has_body = node.child_by_field_name(field::BODY).is_some();
                     self.parameters(child, depth + 1, !has_body)
                 }
-                Some("body") if child.kind() == "compound_statement" => {
+                Some("body") if child.kind() == kind::COMPOUND_STATEMENT => {
                     // The body's own braces do not open a second scope.
                     self.children(child, depth + 1);
                 }
@@ -350,7 +353,7 @@ impl Resolver<'_> {
         let mut cursor = parameters.walk();
         let list: Vec<Node> = parameters
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == "parameter")
+            .filter(|n| n.kind() == kind::PARAMETER)
             .collect();
         for parameter in list {
             for field in ["type", "default", "arguments", "annotations"] {
@@ -358,15 +361,15 @@ impl Resolver<'_> {
                     self.walk(child, depth + 1);
                 }
             }
-            if let Some(name) = parameter.child_by_field_name("name") {
+            if let Some(name) = parameter.child_by_field_name(field::NAME) {
                 let exempt = without_body || has_unused_annotation(parameter, self.text);
                 let Some(parameter_index) = self.declare(name, LocalKind::Parameter, exempt) else {
                     continue;
                 };
                 let size_name = parameter
-                    .child_by_field_name("type")
+                    .child_by_field_name(field::TYPE)
                     .and_then(find_deferred_size)
-                    .and_then(|size| size.child_by_field_name("name"));
+                    .and_then(|size| size.child_by_field_name(field::NAME));
                 if let Some(size_name) = size_name
                     && let Some(size) = self
                         .names
@@ -388,12 +391,12 @@ impl Resolver<'_> {
             self.children_except_names(node, depth);
             return;
         }
-        let kind = if node.kind() == "constant_declaration" {
+        let kind = if node.kind() == kind::CONSTANT_DECLARATION {
             LocalKind::Constant
         } else {
             LocalKind::Variable
         };
-        if let Some(ty) = node.child_by_field_name("type") {
+        if let Some(ty) = node.child_by_field_name(field::TYPE) {
             self.walk(ty, depth + 1);
         }
         let mut cursor = node.walk();
@@ -406,7 +409,7 @@ impl Resolver<'_> {
                     self.walk(child, depth + 1);
                 }
             }
-            if let Some(name) = declarator.child_by_field_name("name") {
+            if let Some(name) = declarator.child_by_field_name(field::NAME) {
                 let marked = has_unused_annotation(declarator, self.text);
                 self.declare(name, kind, marked);
             }
@@ -415,19 +418,19 @@ impl Resolver<'_> {
 
     fn local_type(&mut self, node: Node, depth: usize) {
         self.children_except_names(node, depth);
-        if let Some(name) = node.child_by_field_name("name") {
+        if let Some(name) = node.child_by_field_name(field::NAME) {
             self.declare(name, LocalKind::Type, true);
         }
-        if node.kind() == "enum_declaration"
-            && let Some(body) = node.child_by_field_name("body")
+        if node.kind() == kind::ENUM_DECLARATION
+            && let Some(body) = node.child_by_field_name(field::BODY)
         {
             let mut cursor = body.walk();
             let values: Vec<Node> = body
                 .named_children(&mut cursor)
-                .filter(|n| n.kind() == "enumerator")
+                .filter(|n| n.kind() == kind::ENUMERATOR)
                 .collect();
             for value in values {
-                if let Some(name) = value.child_by_field_name("name") {
+                if let Some(name) = value.child_by_field_name(field::NAME) {
                     self.declare(name, LocalKind::EnumValue, true);
                 }
             }
@@ -501,7 +504,7 @@ impl Resolver<'_> {
         let range = node.byte_range();
         let name = self.text[range.clone()].to_string();
         let resolution = match node.kind() {
-            "qualified_name" | "qualified_type" => self.resolve_qualified(node),
+            kind::QUALIFIED_NAME | kind::QUALIFIED_TYPE => self.resolve_qualified(node),
             _ => self.resolve_unqualified(&name, range.start),
         };
         self.names.references.push(Reference {
@@ -586,7 +589,7 @@ impl Resolver<'_> {
     /// `m::x`, `::m::x`, `p::m::x`: `x` imported through an import whose
     /// package path (without `::`, `.` or `..`) is `m` (section 15.1).
     fn resolve_qualified(&mut self, node: Node) -> Result<Definition, Unresolved> {
-        let Some(name_node) = node.child_by_field_name("name") else {
+        let Some(name_node) = node.child_by_field_name(field::NAME) else {
             return Err(Unresolved::Unknown);
         };
         let name = &self.text[name_node.byte_range()];
@@ -643,23 +646,25 @@ impl Resolver<'_> {
 /// The `<n>` of a size-deferred array type, if the type is one.
 fn find_deferred_size(ty: Node) -> Option<Node> {
     match ty.kind() {
-        "array_type" => ty
-            .child_by_field_name("size")
-            .filter(|size| size.kind() == "deferred_size"),
-        "frequency_qualified_type" => ty.child_by_field_name("type").and_then(find_deferred_size),
+        kind::ARRAY_TYPE => ty
+            .child_by_field_name(field::SIZE)
+            .filter(|size| size.kind() == kind::DEFERRED_SIZE),
+        kind::FREQUENCY_QUALIFIED_TYPE => ty
+            .child_by_field_name(field::TYPE)
+            .and_then(find_deferred_size),
         _ => None,
     }
 }
 
 /// Whether a declarator or parameter carries `anno::unused(...)`.
 fn has_unused_annotation(node: Node, text: &str) -> bool {
-    let Some(block) = node.child_by_field_name("annotations") else {
+    let Some(block) = node.child_by_field_name(field::ANNOTATIONS) else {
         return false;
     };
     let mut cursor = block.walk();
     block.named_children(&mut cursor).any(|annotation| {
         annotation
-            .child_by_field_name("name")
+            .child_by_field_name(field::NAME)
             .is_some_and(|name| text[name.byte_range()].ends_with("unused"))
     })
 }

@@ -1,6 +1,7 @@
 //! The types that declarations give: of type syntax, of a typedef, of a
 //! function's parameters and result, of a struct's fields, of a constant.
 
+use crate::syntax::{field, kind};
 use tree_sitter::Node;
 
 use super::resolve::Definition;
@@ -93,13 +94,13 @@ pub fn lower_type(
 ) -> Type {
     let text = context.text;
     match node.kind() {
-        "builtin_type" => Type::builtin(&text[node.byte_range()]).unwrap_or(Type::Unknown),
-        "frequency_qualified_type" => node
-            .child_by_field_name("type")
+        kind::BUILTIN_TYPE => Type::builtin(&text[node.byte_range()]).unwrap_or(Type::Unknown),
+        kind::FREQUENCY_QUALIFIED_TYPE => node
+            .child_by_field_name(field::TYPE)
             .map_or(Type::Unknown, |inner| {
                 lower_type(db, workspace, context, inner)
             }),
-        "type_identifier" | "qualified_type" => match context
+        kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE => match context
             .names
             .reference_at(&node.byte_range())
             .map(|r| &r.resolution)
@@ -114,23 +115,23 @@ pub fn lower_type(
             ),
             _ => Type::Unknown,
         },
-        "array_type" => {
+        kind::ARRAY_TYPE => {
             let element = node
-                .child_by_field_name("element")
+                .child_by_field_name(field::ELEMENT)
                 .map_or(Type::Unknown, |element| {
                     lower_type(db, workspace, context, element)
                 });
-            let size = match node.child_by_field_name("size") {
+            let size = match node.child_by_field_name(field::SIZE) {
                 None => ArraySize::Deferred(String::new()),
-                Some(size) if size.kind() == "deferred_size" => size
-                    .child_by_field_name("name")
+                Some(size) if size.kind() == kind::DEFERRED_SIZE => size
+                    .child_by_field_name(field::NAME)
                     .map_or(ArraySize::Unknown, |name| {
                         ArraySize::Deferred(text[name.byte_range()].to_string())
                     }),
-                Some(size) if size.kind() == "integer_literal" => text[size.byte_range()]
+                Some(size) if size.kind() == kind::INTEGER_LITERAL => text[size.byte_range()]
                     .parse()
                     .map_or(ArraySize::Unknown, ArraySize::Immediate),
-                Some(size) if size.kind() == "identifier" => match context
+                Some(size) if size.kind() == kind::IDENTIFIER => match context
                     .names
                     .reference_at(&size.byte_range())
                     .map(|r| &r.resolution)
@@ -174,8 +175,8 @@ pub fn item_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
     match declaration.kind {
         ItemKind::Struct => Type::Struct(item),
         ItemKind::Enum => Type::Enum(item),
-        ItemKind::Typedef => item_syntax(db, workspace, item, "typedef_declaration")
-            .and_then(|(context, node)| Some((context, node.child_by_field_name("type")?)))
+        ItemKind::Typedef => item_syntax(db, workspace, item, kind::TYPEDEF_DECLARATION)
+            .and_then(|(context, node)| Some((context, node.child_by_field_name(field::TYPE)?)))
             .map_or(Type::Unknown, |(context, ty)| {
                 lower_type(db, workspace, context, ty)
             }),
@@ -193,31 +194,31 @@ pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> O
     if declaration.kind == ItemKind::Variant {
         return variant_signature(db, workspace, item);
     }
-    let kind = if declaration.kind == ItemKind::Annotation {
-        "annotation_declaration"
+    let declared_as = if declaration.kind == ItemKind::Annotation {
+        kind::ANNOTATION_DECLARATION
     } else {
-        "function_declaration"
+        kind::FUNCTION_DECLARATION
     };
-    let (context, node) = item_syntax(db, workspace, item, kind)?;
+    let (context, node) = item_syntax(db, workspace, item, declared_as)?;
     let result = node
-        .child_by_field_name("return_type")
+        .child_by_field_name(field::RETURN_TYPE)
         .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
     let text = context.text;
     let mut parameters = Vec::new();
-    if let Some(list) = node.child_by_field_name("parameters") {
+    if let Some(list) = node.child_by_field_name(field::PARAMETERS) {
         let mut cursor = list.walk();
         for parameter in list
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == "parameter")
+            .filter(|n| n.kind() == kind::PARAMETER)
         {
             let ty = parameter
-                .child_by_field_name("type")
+                .child_by_field_name(field::TYPE)
                 .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
             let name = parameter
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .map_or(String::new(), |n| text[n.byte_range()].to_string());
-            let has_default = parameter.child_by_field_name("default").is_some()
-                || parameter.child_by_field_name("arguments").is_some();
+            let has_default = parameter.child_by_field_name(field::DEFAULT).is_some()
+                || parameter.child_by_field_name(field::ARGUMENTS).is_some();
             parameters.push(Parameter {
                 name,
                 ty,
@@ -236,7 +237,7 @@ pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> O
 /// call sets now with defaults (sections 12.6, 13.6), and its own return
 /// type.
 fn variant_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Option<Signature> {
-    let (context, node) = item_syntax(db, workspace, item, "function_variant")?;
+    let (context, node) = item_syntax(db, workspace, item, kind::FUNCTION_VARIANT)?;
     let call = variant_call(node)?;
     let underlying = variant_callee(db, workspace, item)?;
     let mut signature = function_signature(db, workspace, underlying)?;
@@ -245,24 +246,24 @@ fn variant_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Option
     }
     signature.item = Some(item);
     signature.result = node
-        .child_by_field_name("return_type")
+        .child_by_field_name(field::RETURN_TYPE)
         .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
     Some(signature)
 }
 
 /// The call on the right of a variant, inside a let-expression or not.
 pub fn variant_call(variant: Node) -> Option<Node> {
-    let mut body = variant.child_by_field_name("body")?;
-    while body.kind() == "let_expression" {
-        body = body.child_by_field_name("body")?;
+    let mut body = variant.child_by_field_name(field::BODY)?;
+    while body.kind() == kind::LET_EXPRESSION {
+        body = body.child_by_field_name(field::BODY)?;
     }
-    (body.kind() == "call_expression").then_some(body)
+    (body.kind() == kind::CALL_EXPRESSION).then_some(body)
 }
 
 /// The function or variant that a variant's call resolves to.
 pub fn variant_callee(db: &dyn Db, workspace: Workspace, variant: ItemRef) -> Option<ItemRef> {
-    let (_, node) = item_syntax(db, workspace, variant, "function_variant")?;
-    let function = variant_call(node)?.child_by_field_name("function")?;
+    let (_, node) = item_syntax(db, workspace, variant, kind::FUNCTION_VARIANT)?;
+    let function = variant_call(node)?.child_by_field_name(field::FUNCTION)?;
     let declaration = module_items(db, variant.file).items.get(variant.index)?;
     let unit = *crate::syntax::units::file_units(db, variant.file).get(declaration.unit)?;
     super::infer::unit_types(db, workspace, unit)
@@ -274,16 +275,16 @@ pub fn variant_callee(db: &dyn Db, workspace: Workspace, variant: ItemRef) -> Op
 
 /// The parameters of `signature` that a variant's call gives arguments.
 pub fn variant_set_parameters(call: Node, text: &str, signature: &Signature) -> Vec<usize> {
-    let Some(arguments) = call.child_by_field_name("arguments") else {
+    let Some(arguments) = call.child_by_field_name(field::ARGUMENTS) else {
         return Vec::new();
     };
     let mut cursor = arguments.walk();
     let mut positional = 0;
     let mut set = Vec::new();
     for argument in arguments.named_children(&mut cursor) {
-        let index = if argument.kind() == "named_argument" {
+        let index = if argument.kind() == kind::NAMED_ARGUMENT {
             let name = argument
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .map_or("", |name| &text[name.byte_range()]);
             signature.parameters.iter().position(|p| p.name == name)
         } else {
@@ -298,23 +299,23 @@ pub fn variant_set_parameters(call: Node, text: &str, signature: &Signature) -> 
 /// The fields of a struct, in order, as the parameters of its constructor.
 #[salsa::tracked(returns(ref))]
 pub fn struct_fields(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Parameter> {
-    let Some((context, node)) = item_syntax(db, workspace, item, "struct_declaration") else {
+    let Some((context, node)) = item_syntax(db, workspace, item, kind::STRUCT_DECLARATION) else {
         return Vec::new();
     };
-    let Some(body) = node.child_by_field_name("body") else {
+    let Some(body) = node.child_by_field_name(field::BODY) else {
         return Vec::new();
     };
     let mut cursor = body.walk();
     body.named_children(&mut cursor)
-        .filter(|n| n.kind() == "field_declaration")
+        .filter(|n| n.kind() == kind::FIELD_DECLARATION)
         .map(|field| Parameter {
             name: field
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .map_or(String::new(), |n| context.text[n.byte_range()].to_string()),
             ty: field
-                .child_by_field_name("type")
+                .child_by_field_name(field::TYPE)
                 .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty)),
-            has_default: field.child_by_field_name("value").is_some(),
+            has_default: field.child_by_field_name(field::VALUE).is_some(),
         })
         .collect()
 }
@@ -322,8 +323,8 @@ pub fn struct_fields(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Pa
 /// The declared type of a module-level constant.
 #[salsa::tracked(returns(clone))]
 pub fn constant_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
-    item_syntax(db, workspace, item, "constant_declaration")
-        .and_then(|(context, node)| Some((context, node.child_by_field_name("type")?)))
+    item_syntax(db, workspace, item, kind::CONSTANT_DECLARATION)
+        .and_then(|(context, node)| Some((context, node.child_by_field_name(field::TYPE)?)))
         .map_or(Type::Unknown, |(context, ty)| {
             lower_type(db, workspace, context, ty)
         })

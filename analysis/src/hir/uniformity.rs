@@ -8,6 +8,7 @@
 //!
 //! Like names and types this is computed per unit, in the unit's offsets.
 
+use crate::syntax::{field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
 
@@ -71,8 +72,8 @@ pub struct FunctionFrequencies {
 
 /// The modifier of type syntax, if it has one.
 fn type_frequency(ty: Node, text: &str) -> Option<Frequency> {
-    (ty.kind() == "frequency_qualified_type")
-        .then(|| ty.child_by_field_name("qualifier"))
+    (ty.kind() == kind::FREQUENCY_QUALIFIED_TYPE)
+        .then(|| ty.child_by_field_name(field::QUALIFIER))
         .flatten()
         .and_then(|qualifier| Frequency::of(&text[qualifier.byte_range()]))
 }
@@ -83,7 +84,7 @@ pub fn function_frequencies(
     workspace: Workspace,
     item: ItemRef,
 ) -> FunctionFrequencies {
-    let Some((context, node)) = item_syntax(db, workspace, item, "function_declaration") else {
+    let Some((context, node)) = item_syntax(db, workspace, item, kind::FUNCTION_DECLARATION) else {
         return FunctionFrequencies::default();
     };
     function_node_frequencies(node, context.text)
@@ -91,27 +92,27 @@ pub fn function_frequencies(
 
 fn function_node_frequencies(node: Node, text: &str) -> FunctionFrequencies {
     let mut parameters = Vec::new();
-    if let Some(list) = node.child_by_field_name("parameters") {
+    if let Some(list) = node.child_by_field_name(field::PARAMETERS) {
         let mut cursor = list.walk();
         for parameter in list
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == "parameter")
+            .filter(|n| n.kind() == kind::PARAMETER)
         {
             let name = parameter
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .map_or(String::new(), |n| text[n.byte_range()].to_string());
             let frequency = parameter
-                .child_by_field_name("type")
+                .child_by_field_name(field::TYPE)
                 .and_then(|ty| type_frequency(ty, text));
             parameters.push((name, frequency));
         }
     }
     FunctionFrequencies {
         function: node
-            .child_by_field_name("frequency")
+            .child_by_field_name(field::FREQUENCY)
             .and_then(|f| Frequency::of(&text[f.byte_range()])),
         result: node
-            .child_by_field_name("return_type")
+            .child_by_field_name(field::RETURN_TYPE)
             .and_then(|ty| type_frequency(ty, text)),
         parameters,
     }
@@ -131,8 +132,8 @@ pub fn function_is_varying(db: &dyn Db, workspace: Workspace, item: ItemRef) -> 
         }
         None => {}
     }
-    let (_, node) = item_syntax(db, workspace, item, "function_declaration")?;
-    node.child_by_field_name("body")?;
+    let (_, node) = item_syntax(db, workspace, item, kind::FUNCTION_DECLARATION)?;
+    node.child_by_field_name(field::BODY)?;
     let declaration = module_items(db, item.file).items.get(item.index)?;
     let unit = *file_units(db, item.file).get(declaration.unit)?;
     let calls = &unit_types(db, workspace, unit).calls;
@@ -280,9 +281,9 @@ impl Checker<'_> {
 
     fn declaration(&mut self, node: Node) {
         match node.kind() {
-            "function_declaration" => self.function(node),
-            "function_variant" => {
-                if let Some(body) = node.child_by_field_name("body") {
+            kind::FUNCTION_DECLARATION => self.function(node),
+            kind::FUNCTION_VARIANT => {
+                if let Some(body) = node.child_by_field_name(field::BODY) {
                     self.until_stable(|this| {
                         this.expression(body, 0);
                     });
@@ -296,14 +297,14 @@ impl Checker<'_> {
     fn function(&mut self, node: Node) {
         let frequencies = function_node_frequencies(node, self.context.text);
         self.locals.clear();
-        if let Some(list) = node.child_by_field_name("parameters") {
+        if let Some(list) = node.child_by_field_name(field::PARAMETERS) {
             let mut cursor = list.walk();
             for (parameter, (_, frequency)) in list
                 .named_children(&mut cursor)
-                .filter(|n| n.kind() == "parameter")
+                .filter(|n| n.kind() == kind::PARAMETER)
                 .zip(&frequencies.parameters)
             {
-                if let Some(name) = parameter.child_by_field_name("name") {
+                if let Some(name) = parameter.child_by_field_name(field::NAME) {
                     let variance = match frequency {
                         Some(Frequency::Uniform) => Variance::Uniform,
                         Some(Frequency::Varying) => Variance::Varying,
@@ -323,17 +324,17 @@ impl Checker<'_> {
         self.function = Some(Function {
             frequencies,
             name: node
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .map_or(String::new(), |name| self.text(name).to_string()),
         });
-        let parameters = node.child_by_field_name("parameters");
-        let body = node.child_by_field_name("body");
+        let parameters = node.child_by_field_name(field::PARAMETERS);
+        let body = node.child_by_field_name(field::BODY);
         self.until_stable(|this| {
             if let Some(parameters) = parameters {
                 this.parameter_defaults(parameters);
             }
             match body {
-                Some(body) if body.kind() == "compound_statement" => this.statement(body, 0),
+                Some(body) if body.kind() == kind::COMPOUND_STATEMENT => this.statement(body, 0),
                 Some(body) => {
                     let variance = this.expression(body, 0);
                     this.returned(body, variance);
@@ -377,17 +378,17 @@ impl Checker<'_> {
         let mut cursor = parameters.walk();
         let list: Vec<Node> = parameters
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == "parameter")
+            .filter(|n| n.kind() == kind::PARAMETER)
             .collect();
         for parameter in list {
             let declared = parameter
-                .child_by_field_name("type")
+                .child_by_field_name(field::TYPE)
                 .and_then(|ty| type_frequency(ty, self.context.text));
-            if let Some(default) = parameter.child_by_field_name("default") {
+            if let Some(default) = parameter.child_by_field_name(field::DEFAULT) {
                 let variance = self.expression(default, 0);
                 if declared == Some(Frequency::Uniform) && variance == Variance::Varying {
                     let name = parameter
-                        .child_by_field_name("name")
+                        .child_by_field_name(field::NAME)
                         .map_or("", |name| self.text(name));
                     let message = format!(
                         "the default of uniform parameter `{name}` is varying (MDL 1.4 section 12.2)"
@@ -413,14 +414,16 @@ impl Checker<'_> {
             return;
         }
         match node.kind() {
-            "variable_declaration" | "constant_declaration" => self.variable_declaration(node),
-            "return_statement" => {
+            kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
+                self.variable_declaration(node)
+            }
+            kind::RETURN_STATEMENT => {
                 if let Some(value) = node.named_child(0) {
                     let variance = self.expression(value, depth + 1);
                     self.returned(value, variance);
                 }
             }
-            "struct_declaration" | "enum_declaration" | "typedef_declaration" => {}
+            kind::STRUCT_DECLARATION | kind::ENUM_DECLARATION | kind::TYPEDEF_DECLARATION => {}
             kind if is_expression(kind) => {
                 self.expression(node, depth + 1);
             }
@@ -436,14 +439,14 @@ impl Checker<'_> {
 
     fn variable_declaration(&mut self, node: Node) {
         let declared = node
-            .child_by_field_name("type")
+            .child_by_field_name(field::TYPE)
             .and_then(|ty| type_frequency(ty, self.context.text));
         let mut cursor = node.walk();
         let declarators: Vec<Node> = node
             .children_by_field_name("declarator", &mut cursor)
             .collect();
         for declarator in declarators {
-            let Some(name) = declarator.child_by_field_name("name") else {
+            let Some(name) = declarator.child_by_field_name(field::NAME) else {
                 continue;
             };
             let key = (name.start_byte(), name.end_byte());
@@ -456,10 +459,10 @@ impl Checker<'_> {
                 became_varying: None,
             });
             let mut values = Vec::new();
-            if let Some(value) = declarator.child_by_field_name("value") {
+            if let Some(value) = declarator.child_by_field_name(field::VALUE) {
                 values.push(value);
             }
-            if let Some(arguments) = declarator.child_by_field_name("arguments") {
+            if let Some(arguments) = declarator.child_by_field_name(field::ARGUMENTS) {
                 let mut cursor = arguments.walk();
                 values.extend(arguments.named_children(&mut cursor));
             }
@@ -525,8 +528,8 @@ impl Checker<'_> {
         };
         // The value of a let-expression is its body's.
         let mut value = value;
-        while value.kind() == "let_expression"
-            && let Some(body) = value.child_by_field_name("body")
+        while value.kind() == kind::LET_EXPRESSION
+            && let Some(body) = value.child_by_field_name(field::BODY)
         {
             value = body;
         }
@@ -547,18 +550,18 @@ impl Checker<'_> {
             return Variance::Auto;
         }
         match node.kind() {
-            "boolean_literal"
-            | "integer_literal"
-            | "float_literal"
-            | "string_literal"
-            | "concatenated_string"
-            | "enum_literal" => Variance::Uniform,
-            "identifier" | "qualified_name" => self.name(node),
-            "call_expression" => self.call(node, depth),
-            "assignment_expression" => {
+            kind::BOOLEAN_LITERAL
+            | kind::INTEGER_LITERAL
+            | kind::FLOAT_LITERAL
+            | kind::STRING_LITERAL
+            | kind::CONCATENATED_STRING
+            | kind::ENUM_LITERAL => Variance::Uniform,
+            kind::IDENTIFIER | kind::QUALIFIED_NAME => self.name(node),
+            kind::CALL_EXPRESSION => self.call(node, depth),
+            kind::ASSIGNMENT_EXPRESSION => {
                 let (Some(left), Some(right)) = (
-                    node.child_by_field_name("left"),
-                    node.child_by_field_name("right"),
+                    node.child_by_field_name(field::LEFT),
+                    node.child_by_field_name(field::RIGHT),
                 ) else {
                     return Variance::Auto;
                 };
@@ -576,21 +579,21 @@ impl Checker<'_> {
                 }
                 variance
             }
-            "conditional_expression" => self.conditional(node, depth),
-            "let_expression" => {
+            kind::CONDITIONAL_EXPRESSION => self.conditional(node, depth),
+            kind::LET_EXPRESSION => {
                 let mut cursor = node.walk();
                 let children: Vec<Node> = node.named_children(&mut cursor).collect();
-                let body = node.child_by_field_name("body");
+                let body = node.child_by_field_name(field::BODY);
                 for child in children.iter().filter(|c| Some(**c) != body) {
                     self.statement(*child, depth + 1);
                 }
                 body.map_or(Variance::Auto, |body| self.expression(body, depth + 1))
             }
-            "member_expression" => node
-                .child_by_field_name("object")
+            kind::MEMBER_EXPRESSION => node
+                .child_by_field_name(field::OBJECT)
                 .map_or(Variance::Auto, |object| self.expression(object, depth + 1)),
-            "named_argument" => node
-                .child_by_field_name("value")
+            kind::NAMED_ARGUMENT => node
+                .child_by_field_name(field::VALUE)
                 .map_or(Variance::Auto, |value| self.expression(value, depth + 1)),
             _ => {
                 let mut cursor = node.walk();
@@ -639,9 +642,9 @@ impl Checker<'_> {
     /// needs a uniform condition.
     fn conditional(&mut self, node: Node, depth: usize) -> Variance {
         let (Some(condition), Some(consequence), Some(alternative)) = (
-            node.child_by_field_name("condition"),
-            node.child_by_field_name("consequence"),
-            node.child_by_field_name("alternative"),
+            node.child_by_field_name(field::CONDITION),
+            node.child_by_field_name(field::CONSEQUENCE),
+            node.child_by_field_name(field::ALTERNATIVE),
         ) else {
             return Variance::Auto;
         };
@@ -673,9 +676,9 @@ impl Checker<'_> {
     }
 
     fn call(&mut self, node: Node, depth: usize) -> Variance {
-        let function = node.child_by_field_name("function");
+        let function = node.child_by_field_name(field::FUNCTION);
         let arguments: Vec<Node> = node
-            .child_by_field_name("arguments")
+            .child_by_field_name(field::ARGUMENTS)
             .map(|list| {
                 let mut cursor = list.walk();
                 list.named_children(&mut cursor).collect()
@@ -697,9 +700,9 @@ impl Checker<'_> {
         let mut from_arguments = Variance::Uniform;
         let mut positional = 0;
         for (argument, variance) in arguments.iter().zip(&variances) {
-            let parameter = if argument.kind() == "named_argument" {
+            let parameter = if argument.kind() == kind::NAMED_ARGUMENT {
                 let name = argument
-                    .child_by_field_name("name")
+                    .child_by_field_name(field::NAME)
                     .map_or("", |name| &self.context.text[name.byte_range()]);
                 frequencies.parameters.iter().position(|(p, _)| p == name)
             } else {
@@ -714,8 +717,10 @@ impl Checker<'_> {
             match frequency {
                 Some(Frequency::Uniform) => {
                     if *variance == Variance::Varying {
-                        let value = if argument.kind() == "named_argument" {
-                            argument.child_by_field_name("value").unwrap_or(*argument)
+                        let value = if argument.kind() == kind::NAMED_ARGUMENT {
+                            argument
+                                .child_by_field_name(field::VALUE)
+                                .unwrap_or(*argument)
                         } else {
                             *argument
                         };
@@ -803,7 +808,7 @@ impl Checker<'_> {
     fn struct_modifiers_within(&mut self, node: Node) {
         let mut qualified = Vec::new();
         crate::syntax::preorder_from(node, |node| {
-            if node.kind() == "frequency_qualified_type" {
+            if node.kind() == kind::FREQUENCY_QUALIFIED_TYPE {
                 qualified.push(node);
             }
             !node.is_error()
@@ -815,15 +820,15 @@ impl Checker<'_> {
 
     fn struct_modifier(&mut self, node: Node) {
         let (Some(qualifier), Some(inner)) = (
-            node.child_by_field_name("qualifier"),
-            node.child_by_field_name("type"),
+            node.child_by_field_name(field::QUALIFIER),
+            node.child_by_field_name(field::TYPE),
         ) else {
             return;
         };
         let Some(whole) = Frequency::of(self.text(qualifier)) else {
             return;
         };
-        if !matches!(inner.kind(), "type_identifier" | "qualified_type") {
+        if !matches!(inner.kind(), kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE) {
             return;
         }
         let Some(Ok(Definition::Item { file, index })) = self
@@ -839,24 +844,24 @@ impl Checker<'_> {
             return;
         }
         let Some((context, declaration)) =
-            item_syntax(self.db, self.workspace, item, "struct_declaration")
+            item_syntax(self.db, self.workspace, item, kind::STRUCT_DECLARATION)
         else {
             return;
         };
-        let Some(body) = declaration.child_by_field_name("body") else {
+        let Some(body) = declaration.child_by_field_name(field::BODY) else {
             return;
         };
         let mut cursor = body.walk();
         let conflicting = body
             .named_children(&mut cursor)
-            .filter(|field| field.kind() == "field_declaration")
+            .filter(|field| field.kind() == kind::FIELD_DECLARATION)
             .find_map(|field| {
                 let frequency = field
-                    .child_by_field_name("type")
+                    .child_by_field_name(field::TYPE)
                     .and_then(|ty| type_frequency(ty, context.text))?;
                 (frequency != whole).then(|| {
                     let name = field
-                        .child_by_field_name("name")
+                        .child_by_field_name(field::NAME)
                         .map_or("", |name| &context.text[name.byte_range()]);
                     (name.to_string(), frequency)
                 })

@@ -30,6 +30,7 @@ use crate::hir::signatures::{
 use crate::hir::{ItemKind, item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{ModuleRef, file_location, module_exports, module_imports};
+use crate::syntax::{field, kind};
 use crate::types::{ItemRef, Type};
 
 use super::{SymbolKind, type_at};
@@ -357,7 +358,9 @@ fn after_if_without_else(db: &dyn Db, file: SourceFile, head: &str, start: usize
     };
     std::iter::successors(Some(node), |n| n.parent())
         .take_while(|n| n.end_byte() == end)
-        .any(|n| n.kind() == "if_statement" && n.child_by_field_name("alternative").is_none())
+        .any(|n| {
+            n.kind() == kind::IF_STATEMENT && n.child_by_field_name(field::ALTERNATIVE).is_none()
+        })
 }
 
 /// Whether the text ends with a number literal (`1.` starts a float, not

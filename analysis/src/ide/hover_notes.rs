@@ -2,6 +2,7 @@
 //! display name, the description, ranges, deprecation, and for a
 //! parameter its `enable_if` condition with the value for the defaults.
 
+use crate::syntax::{field, kind};
 use std::collections::HashMap;
 
 use tree_sitter::Node;
@@ -58,10 +59,10 @@ pub fn item_notes(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Strin
         return Vec::new();
     };
     let node_kind = match declaration.kind {
-        ItemKind::Function => "function_declaration",
-        ItemKind::Variant => "function_variant",
-        ItemKind::Struct => "struct_declaration",
-        ItemKind::Enum => "enum_declaration",
+        ItemKind::Function => kind::FUNCTION_DECLARATION,
+        ItemKind::Variant => kind::FUNCTION_VARIANT,
+        ItemKind::Struct => kind::STRUCT_DECLARATION,
+        ItemKind::Enum => kind::ENUM_DECLARATION,
         _ => return Vec::new(),
     };
     let Some((context, node)) = item_syntax(db, workspace, item, node_kind) else {
@@ -71,7 +72,7 @@ pub fn item_notes(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Strin
         db,
         workspace,
         context,
-        node.child_by_field_name("annotations"),
+        node.child_by_field_name(field::ANNOTATIONS),
     )
 }
 
@@ -86,20 +87,20 @@ fn parameter_notes(
     let Some(name) = root.descendant_for_byte_range(name_range.start, name_range.end) else {
         return Vec::new();
     };
-    let Some(parameter) = name.parent().filter(|p| p.kind() == "parameter") else {
+    let Some(parameter) = name.parent().filter(|p| p.kind() == kind::PARAMETER) else {
         return Vec::new();
     };
     let mut found = notes(
         db,
         workspace,
         context,
-        parameter.child_by_field_name("annotations"),
+        parameter.child_by_field_name(field::ANNOTATIONS),
     );
     // The enable_if value: of the function the parameter belongs to.
     let function = std::iter::successors(parameter.parent(), |n| n.parent())
-        .find(|n| n.kind() == "function_declaration");
+        .find(|n| n.kind() == kind::FUNCTION_DECLARATION);
     if let Some(function) = function
-        && let Some(function_name) = function.child_by_field_name("name")
+        && let Some(function_name) = function.child_by_field_name(field::NAME)
     {
         let items = module_items(db, file);
         let index = (0..items.items.len())

@@ -5,6 +5,7 @@
 //! property, and the property that section 6.3 infers for variables
 //! declared without `uniform` or `varying` (MDL 1.4's auto-typed ones).
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use tree_sitter::Node;
@@ -78,10 +79,10 @@ pub fn deferred_size_hints(
         let mut bound: Vec<Option<Node>> = vec![None; signature.parameters.len()];
         let mut cursor = arguments.walk();
         for (position, argument) in arguments.named_children(&mut cursor).enumerate() {
-            if argument.kind() == "named_argument" {
+            if argument.kind() == kind::NAMED_ARGUMENT {
                 let (Some(name), Some(value)) = (
-                    argument.child_by_field_name("name"),
-                    argument.child_by_field_name("value"),
+                    argument.child_by_field_name(field::NAME),
+                    argument.child_by_field_name(field::VALUE),
                 ) else {
                     continue;
                 };
@@ -144,20 +145,20 @@ pub fn auto_type_hints(
         if node.end_byte() < range.start || node.start_byte() > range.end || node.is_error() {
             return false;
         }
-        if node.kind() != "variable_declaration" {
+        if node.kind() != kind::VARIABLE_DECLARATION {
             return true;
         }
-        let Some(ty) = node.child_by_field_name("type") else {
+        let Some(ty) = node.child_by_field_name(field::TYPE) else {
             return true;
         };
         let (written, simple) = match ty.kind() {
-            "frequency_qualified_type" => (true, ty.child_by_field_name("type")),
+            kind::FREQUENCY_QUALIFIED_TYPE => (true, ty.child_by_field_name(field::TYPE)),
             _ => (false, Some(ty)),
         };
         let Some(simple) = simple else {
             return true;
         };
-        if simple.kind() != "auto_type" {
+        if simple.kind() != kind::AUTO_TYPE {
             // Section 6.3: without `uniform` or `varying` the variable is
             // auto-typed; its uses decide its property.
             if !written {
@@ -166,7 +167,7 @@ pub fn auto_type_hints(
                 let mut cursor = node.walk();
                 let names = node
                     .children_by_field_name("declarator", &mut cursor)
-                    .filter_map(|declarator| declarator.child_by_field_name("name"));
+                    .filter_map(|declarator| declarator.child_by_field_name(field::NAME));
                 let properties: Vec<&str> = names
                     .filter(|name| range.start <= name.end_byte() && name.end_byte() <= range.end)
                     .filter_map(|name| {
@@ -193,8 +194,8 @@ pub fn auto_type_hints(
         let mut cursor = node.walk();
         for declarator in node.children_by_field_name("declarator", &mut cursor) {
             let (Some(name), Some(value)) = (
-                declarator.child_by_field_name("name"),
-                declarator.child_by_field_name("value"),
+                declarator.child_by_field_name(field::NAME),
+                declarator.child_by_field_name(field::VALUE),
             ) else {
                 continue;
             };
@@ -247,7 +248,7 @@ fn call_arguments<'tree>(root: Node<'tree>, name: &Range<usize>) -> Option<Node<
     root.descendant_for_byte_range(name.start, name.end)
         .and_then(|node| {
             std::iter::successors(Some(node), |n| n.parent())
-                .find(|n| n.kind() == "call_expression")
+                .find(|n| n.kind() == kind::CALL_EXPRESSION)
         })
-        .and_then(|call| call.child_by_field_name("arguments"))
+        .and_then(|call| call.child_by_field_name(field::ARGUMENTS))
 }

@@ -5,6 +5,7 @@
 //! source and as constant values, annotations with evaluated arguments and
 //! `enable_if` conditions with their values for the defaults.
 
+use crate::syntax::{field, kind};
 use std::collections::HashMap;
 
 use serde::Serialize;
@@ -144,8 +145,8 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
     let mut annotations = Vec::new();
     let mut cursor = root.walk();
     for node in root.named_children(&mut cursor) {
-        if node.kind() == "module_annotation"
-            && let Some(block) = node.child_by_field_name("annotations")
+        if node.kind() == kind::MODULE_ANNOTATION
+            && let Some(block) = node.child_by_field_name(field::ANNOTATIONS)
         {
             annotations = summarize_annotations(db, workspace, context, Some(block));
         }
@@ -185,14 +186,14 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
             }
             ItemKind::Struct => {
                 if let Some((context, node)) =
-                    item_syntax(db, workspace, reference, "struct_declaration")
+                    item_syntax(db, workspace, reference, kind::STRUCT_DECLARATION)
                 {
                     let fields = node
-                        .child_by_field_name("body")
+                        .child_by_field_name(field::BODY)
                         .map(|body| {
                             let mut cursor = body.walk();
                             body.named_children(&mut cursor)
-                                .filter(|n| n.kind() == "field_declaration")
+                                .filter(|n| n.kind() == kind::FIELD_DECLARATION)
                                 .map(|field| {
                                     parameter_summary(db, workspace, context, field, "value", None)
                                 })
@@ -206,7 +207,7 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
                             db,
                             workspace,
                             context,
-                            node.child_by_field_name("annotations"),
+                            node.child_by_field_name(field::ANNOTATIONS),
                         ),
                         fields,
                     });
@@ -224,13 +225,13 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
                             .and_then(|v| v.as_int()),
                     })
                     .collect();
-                let annotations = item_syntax(db, workspace, reference, "enum_declaration")
+                let annotations = item_syntax(db, workspace, reference, kind::ENUM_DECLARATION)
                     .map(|(context, node)| {
                         summarize_annotations(
                             db,
                             workspace,
                             context,
-                            node.child_by_field_name("annotations"),
+                            node.child_by_field_name(field::ANNOTATIONS),
                         )
                     })
                     .unwrap_or_default();
@@ -263,8 +264,8 @@ fn function_summary(
     let signature = function_signature(db, workspace, item)?;
     let kind = module_items(db, item.file).items.get(item.index)?.kind;
     let node_kind = match kind {
-        ItemKind::Variant => "function_variant",
-        ItemKind::Annotation => "annotation_declaration",
+        ItemKind::Variant => kind::FUNCTION_VARIANT,
+        ItemKind::Annotation => kind::ANNOTATION_DECLARATION,
         _ => "function_declaration",
     };
     let (context, node) = item_syntax(db, workspace, item, node_kind)?;
@@ -302,11 +303,11 @@ fn function_summary(
             })
             .collect(),
         _ => node
-            .child_by_field_name("parameters")
+            .child_by_field_name(field::PARAMETERS)
             .map(|list| {
                 let mut cursor = list.walk();
                 list.named_children(&mut cursor)
-                    .filter(|n| n.kind() == "parameter")
+                    .filter(|n| n.kind() == kind::PARAMETER)
                     .map(|parameter| {
                         let mut summary =
                             parameter_summary(db, workspace, context, parameter, "default", None);
@@ -329,7 +330,7 @@ fn function_summary(
             db,
             workspace,
             context,
-            node.child_by_field_name("annotations"),
+            node.child_by_field_name(field::ANNOTATIONS),
         ),
         parameters,
     })
@@ -345,11 +346,11 @@ fn parameter_summary(
     default_field: &str,
     enable_if: Option<EnableIfSummary>,
 ) -> ParameterSummary {
-    let ty_node = node.child_by_field_name("type");
+    let ty_node = node.child_by_field_name(field::TYPE);
     let ty = ty_node.map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
     let frequency = ty_node
-        .filter(|ty| ty.kind() == "frequency_qualified_type")
-        .and_then(|ty| ty.child_by_field_name("qualifier"))
+        .filter(|ty| ty.kind() == kind::FREQUENCY_QUALIFIED_TYPE)
+        .and_then(|ty| ty.child_by_field_name(field::QUALIFIER))
         .map_or("auto", |qualifier| {
             match &context.text[qualifier.byte_range()] {
                 "uniform" => "uniform",
@@ -374,7 +375,7 @@ fn parameter_summary(
         });
     ParameterSummary {
         name: node
-            .child_by_field_name("name")
+            .child_by_field_name(field::NAME)
             .map_or(String::new(), |name| {
                 context.text[name.byte_range()].to_string()
             }),
@@ -385,7 +386,7 @@ fn parameter_summary(
             db,
             workspace,
             context,
-            node.child_by_field_name("annotations"),
+            node.child_by_field_name(field::ANNOTATIONS),
         ),
         enable_if,
     }

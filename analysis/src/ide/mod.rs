@@ -2,6 +2,7 @@
 //! under the cursor and where it is declared, the type there, and the
 //! names in scope there.
 
+use crate::syntax::{field, kind};
 pub mod colors;
 pub mod completion;
 pub mod hover_notes;
@@ -224,22 +225,22 @@ fn declaration_text(
     .find_map(|kind| crate::hir::item_syntax(db, workspace, item, kind))?;
     let text = context.text;
     let (start, end) = match node.kind() {
-        "function_declaration" => (
-            node.child_by_field_name("return_type")?.start_byte(),
-            node.child_by_field_name("frequency")
-                .or_else(|| node.child_by_field_name("parameters"))?
+        kind::FUNCTION_DECLARATION => (
+            node.child_by_field_name(field::RETURN_TYPE)?.start_byte(),
+            node.child_by_field_name(field::FREQUENCY)
+                .or_else(|| node.child_by_field_name(field::PARAMETERS))?
                 .end_byte(),
         ),
-        "function_variant" => (
-            node.child_by_field_name("return_type")?.start_byte(),
-            node.child_by_field_name("name")?.end_byte(),
+        kind::FUNCTION_VARIANT => (
+            node.child_by_field_name(field::RETURN_TYPE)?.start_byte(),
+            node.child_by_field_name(field::NAME)?.end_byte(),
         ),
         _ => {
             let mut start = node.start_byte();
             let mut cursor = node.walk();
             if let Some(export) = node
                 .children(&mut cursor)
-                .find(|child| child.kind() == "export_keyword")
+                .find(|child| child.kind() == kind::EXPORT_KEYWORD)
             {
                 start = export.end_byte();
             }
@@ -252,7 +253,7 @@ fn declaration_text(
         if inner.end_byte() <= start || inner.start_byte() >= end {
             return inner.start_byte() < end;
         }
-        if inner.kind() == "annotation_block" || inner.kind() == "comment" {
+        if inner.kind() == kind::ANNOTATION_BLOCK || inner.kind() == kind::COMMENT {
             cuts.push(inner.byte_range());
             return false;
         }
@@ -265,7 +266,7 @@ fn declaration_text(
         at = cut.end;
     }
     header.push_str(text.get(at..end)?);
-    if node.kind() == "function_variant" {
+    if node.kind() == kind::FUNCTION_VARIANT {
         header.push_str("(*)");
     }
     let lines: Vec<&str> = header
@@ -332,7 +333,7 @@ pub fn function_declarations(
             ItemRef { file, index },
             "function_declaration",
         )
-        .is_some_and(|(_, node)| node.child_by_field_name("body").is_some())
+        .is_some_and(|(_, node)| node.child_by_field_name(field::BODY).is_some())
     };
     let same: Vec<usize> = (0..items.len())
         .filter(|&other| {

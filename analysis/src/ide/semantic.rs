@@ -10,6 +10,7 @@
 //! type is declared so, or that are varying (declared `varying` or calling
 //! something varying, 12.2).
 
+use crate::syntax::{field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
 
@@ -174,15 +175,15 @@ pub fn semantic_tokens(db: &dyn Db, workspace: Workspace, file: SourceFile) -> V
     // declarations.
     crate::syntax::preorder(&parse_file(db, file).tree, |node| {
         let member = match node.kind() {
-            "member_expression" => node.child_by_field_name("member"),
-            "field_declaration" => node.child_by_field_name("name"),
+            kind::MEMBER_EXPRESSION => node.child_by_field_name(field::MEMBER),
+            kind::FIELD_DECLARATION => node.child_by_field_name(field::NAME),
             _ => None,
         };
         if let Some(member) = member {
             tokens.push(Token {
                 range: member.byte_range(),
                 kind: TokenKind::Property,
-                modifiers: if node.kind() == "field_declaration" {
+                modifiers: if node.kind() == kind::FIELD_DECLARATION {
                     DECLARATION
                 } else {
                     0

@@ -9,6 +9,7 @@ use crate::hir::signatures::{describe_type, function_signature};
 use crate::hir::{ItemKind, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::syntax::parse_file;
+use crate::syntax::{field, kind};
 use crate::types::ItemRef;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -31,8 +32,8 @@ pub fn signature_help(
     // The innermost call whose parentheses hold the cursor.
     let mut node = root.descendant_for_byte_range(offset, offset)?;
     let call = loop {
-        if node.kind() == "call_expression"
-            && let Some(arguments) = node.child_by_field_name("arguments")
+        if node.kind() == kind::CALL_EXPRESSION
+            && let Some(arguments) = node.child_by_field_name(field::ARGUMENTS)
             && arguments.start_byte() < offset
             && (offset < arguments.end_byte()
                 || arguments
@@ -43,8 +44,8 @@ pub fn signature_help(
         }
         node = node.parent()?;
     };
-    let function = call.child_by_field_name("function")?;
-    let arguments = call.child_by_field_name("arguments")?;
+    let function = call.child_by_field_name(field::FUNCTION)?;
+    let arguments = call.child_by_field_name(field::ARGUMENTS)?;
     let Some(Ok(Definition::Item {
         file: origin,
         index,
@@ -87,9 +88,9 @@ pub fn signature_help(
         if child.kind() == "," {
             position += 1;
             named = None;
-        } else if child.kind() == "named_argument" && child.end_byte() >= offset {
+        } else if child.kind() == kind::NAMED_ARGUMENT && child.end_byte() >= offset {
             named = child
-                .child_by_field_name("name")
+                .child_by_field_name(field::NAME)
                 .map(|n| text[n.byte_range()].to_string());
         }
     }

@@ -4,6 +4,7 @@
 //! component under the cursor. They speak in byte ranges and text, so
 //! that no host sees the syntax tree.
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use crate::db::Db;
@@ -24,19 +25,19 @@ pub fn folds(db: &dyn Db, file: SourceFile) -> Vec<Fold> {
     crate::syntax::preorder(&parse_file(db, file).tree, |node| {
         let foldable = matches!(
             node.kind(),
-            "compound_statement"
-                | "parameter_list"
-                | "argument_list"
-                | "annotation_block"
-                | "field_declaration_list"
-                | "enumerator_list"
-                | "switch_body"
-                | "comment"
+            kind::COMPOUND_STATEMENT
+                | kind::PARAMETER_LIST
+                | kind::ARGUMENT_LIST
+                | kind::ANNOTATION_BLOCK
+                | kind::FIELD_DECLARATION_LIST
+                | kind::ENUMERATOR_LIST
+                | kind::SWITCH_BODY
+                | kind::COMMENT
         );
         if foldable {
             found.push(Fold {
                 range: node.byte_range(),
-                comment: node.kind() == "comment",
+                comment: node.kind() == kind::COMMENT,
             });
         }
         true
@@ -91,21 +92,21 @@ pub fn struct_fields(db: &dyn Db, file: SourceFile, range: Range<usize>) -> Vec<
     else {
         return Vec::new();
     };
-    while node.kind() != "struct_declaration" {
+    while node.kind() != kind::STRUCT_DECLARATION {
         match node.parent() {
             Some(parent) => node = parent,
             None => return Vec::new(),
         }
     }
-    let Some(body) = node.child_by_field_name("body") else {
+    let Some(body) = node.child_by_field_name(field::BODY) else {
         return Vec::new();
     };
     let mut cursor = body.walk();
     body.named_children(&mut cursor)
-        .filter(|field| field.kind() == "field_declaration")
+        .filter(|field| field.kind() == kind::FIELD_DECLARATION)
         .filter_map(|field| {
-            let name = field.child_by_field_name("name")?;
-            let ty = field.child_by_field_name("type")?;
+            let name = field.child_by_field_name(field::NAME)?;
+            let ty = field.child_by_field_name(field::TYPE)?;
             Some(StructField {
                 name: text.get(name.byte_range())?.to_string(),
                 ty: text.get(ty.byte_range())?.to_string(),
@@ -148,21 +149,21 @@ pub fn field_hover(
             .map(|ty| crate::hir::signatures::describe_type(db, &ty))
     };
     let (shown, note) = match parent.kind() {
-        "field_declaration" if parent.child_by_field_name("name") == Some(node) => {
-            let ty = text.get(parent.child_by_field_name("type")?.byte_range())?;
+        "field_declaration" if parent.child_by_field_name(field::NAME) == Some(node) => {
+            let ty = text.get(parent.child_by_field_name(field::TYPE)?.byte_range())?;
             let mut owner = parent.parent();
             while let Some(found) = owner
-                && found.kind() != "struct_declaration"
+                && found.kind() != kind::STRUCT_DECLARATION
             {
                 owner = found.parent();
             }
             let owner = owner
-                .and_then(|owner| owner.child_by_field_name("name"))
+                .and_then(|owner| owner.child_by_field_name(field::NAME))
                 .and_then(|owner| text.get(owner.byte_range()))?;
             (format!("{ty} {name}"), format!("field of struct `{owner}`"))
         }
-        "member_expression" if parent.child_by_field_name("member") == Some(node) => {
-            let object = parent.child_by_field_name("object")?;
+        "member_expression" if parent.child_by_field_name(field::MEMBER) == Some(node) => {
+            let object = parent.child_by_field_name(field::OBJECT)?;
             let owner = type_at(object.end_byte().saturating_sub(1))?;
             let ty = type_at(node.start_byte())?;
             let what = if owner.starts_with(|c: char| c.is_ascii_lowercase())

@@ -2,6 +2,7 @@
 //! (section 15.1: "changing the scope operator to the forward slash and
 //! appending the .mdl file extension").
 
+use crate::syntax::kind;
 use tree_sitter::Node;
 
 /// How a package path starts.
@@ -74,14 +75,14 @@ pub(crate) fn path_parts(node: Node, text: &str) -> (PathPrefix, Vec<PathName>) 
                     _ => PathPrefix::Parent(1),
                 }
             }
-            "identifier" => names.push((
+            kind::IDENTIFIER => names.push((
                 Some(text[child.byte_range()].to_string()),
                 child.byte_range(),
             )),
-            "unicode_identifier" => {
+            kind::UNICODE_IDENTIFIER => {
                 names.push((Some(unquote(&text[child.byte_range()])), child.byte_range()))
             }
-            "wildcard" => names.push((None, child.byte_range())),
+            kind::WILDCARD => names.push((None, child.byte_range())),
             _ => {}
         }
     }

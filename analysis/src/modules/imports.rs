@@ -1,5 +1,6 @@
 //! Import declarations (section 15.1) and what they resolve to.
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use super::file_resolution::{CurrentModule, FileResolutionError, resolve_file_path};
@@ -85,11 +86,11 @@ pub fn module_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
     let mut cursor = root.walk();
     for item in root.named_children(&mut cursor) {
         match item.kind() {
-            "import_declaration" => {
+            kind::IMPORT_DECLARATION => {
                 let mut item_cursor = item.walk();
                 for qualified in item
                     .named_children(&mut item_cursor)
-                    .filter(|n| n.kind() == "qualified_import")
+                    .filter(|n| n.kind() == kind::QUALIFIED_IMPORT)
                 {
                     let (prefix, mut parts) = path_parts(qualified, text);
                     let Some((last, last_range)) = parts.pop() else {
@@ -124,8 +125,8 @@ pub fn module_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
                     });
                 }
             }
-            "using_declaration" => {
-                let Some(module) = item.child_by_field_name("module") else {
+            kind::USING_DECLARATION => {
+                let Some(module) = item.child_by_field_name(field::MODULE) else {
                     continue;
                 };
                 let (prefix, parts) = path_parts(module, text);
@@ -201,5 +202,5 @@ pub fn import_brings(db: &dyn Db, workspace: Workspace, import: &Import, name: &
 fn has_export(declaration: tree_sitter::Node) -> bool {
     declaration
         .child(0)
-        .is_some_and(|first| first.kind() == "export_keyword")
+        .is_some_and(|first| first.kind() == kind::EXPORT_KEYWORD)
 }

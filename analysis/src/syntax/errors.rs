@@ -1,6 +1,7 @@
 //! Diagnostics from the syntax tree alone: ERROR and MISSING nodes,
 //! comments and strings never closed, and reserved words used as names.
 
+use crate::syntax::kind;
 use std::ops::Range;
 
 use tree_sitter::{Node, Tree};
@@ -71,7 +72,7 @@ fn walk_syntax(tree: &Tree, text: &str, reserved_words: bool, diagnostics: &mut 
         }
         if node.is_missing() {
             diagnostics.push(missing_token(node));
-        } else if reserved_words && node.kind() == "reserved_identifier" {
+        } else if reserved_words && node.kind() == kind::RESERVED_IDENTIFIER {
             diagnostics.push(reserved_word_as_name(node, text));
         }
         reserved_words || node.has_error()
@@ -90,7 +91,7 @@ fn unterminated_strings(tree: &Tree, text: &str) -> Vec<Range<usize>> {
             .descendant_for_byte_range(at, at + 1)
             .filter(|quote| quote.kind() == "\"")
             .and_then(|quote| quote.parent())
-            .filter(|literal| literal.kind() == "string_literal" && literal.start_byte() == at);
+            .filter(|literal| literal.kind() == kind::STRING_LITERAL && literal.start_byte() == at);
         match literal {
             Some(literal) => {
                 let range = literal.byte_range();

@@ -3,6 +3,7 @@
 
 mod comments;
 mod errors;
+pub mod kinds;
 mod render;
 pub mod units;
 mod version;
@@ -10,6 +11,7 @@ mod walk;
 
 pub use comments::nested_comments;
 pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
+pub use kinds::{field, kind, token};
 pub use render::render_tree;
 pub use version::{MdlVersion, declared_version};
 pub use walk::{

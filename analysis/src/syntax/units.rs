@@ -5,6 +5,7 @@
 //! function body changes that unit's text alone, and the results of every
 //! other unit stay valid (they are not even re-verified against the edit).
 
+use crate::syntax::kind;
 use tree_sitter::Node;
 
 use super::{ParsedFile, parse_file};
@@ -80,6 +81,6 @@ pub fn file_unit(db: &dyn Db, file: SourceFile, ordinal: usize) -> Option<Unit<'
 fn unit_nodes(root: Node) -> Vec<Node> {
     let mut cursor = root.walk();
     root.named_children(&mut cursor)
-        .filter(|node| node.kind() != "comment" && !node.is_error())
+        .filter(|node| node.kind() != kind::COMMENT && !node.is_error())
         .collect()
 }

@@ -1,5 +1,6 @@
 //! Walking syntax trees.
 
+use crate::syntax::kind;
 use tree_sitter::{Node, Tree};
 
 /// Visits the nodes of the tree in pre-order; `visit` returns whether to
@@ -69,7 +70,7 @@ pub fn import_insertion(tree: &Tree) -> usize {
         .filter(|node| {
             matches!(
                 node.kind(),
-                "import_declaration" | "using_declaration" | "version_declaration"
+                kind::IMPORT_DECLARATION | kind::USING_DECLARATION | kind::VERSION_DECLARATION
             )
         })
         .map(|node| node.end_byte())

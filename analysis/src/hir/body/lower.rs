@@ -1,6 +1,7 @@
 //! Syntax tree to body IR. Only this module (and the syntax-level checks)
 //! reads the bodies' trees; it reads each node once.
 
+use crate::syntax::{field, kind};
 use std::ops::Range;
 
 use tree_sitter::{Node, Tree};
@@ -27,7 +28,7 @@ pub(super) fn lower_unit(tree: &Tree, text: &str) -> Body {
     let mut cursor = root.walk();
     let declaration = root
         .named_children(&mut cursor)
-        .find(|node| node.kind() != "comment" && !node.is_error());
+        .find(|node| node.kind() != kind::COMMENT && !node.is_error());
     if let Some(declaration) = declaration {
         lowerer.declaration(declaration);
     }
@@ -75,9 +76,9 @@ impl Lowerer<'_> {
 
     fn declaration(&mut self, node: Node) {
         match node.kind() {
-            "function_declaration" | "function_variant" => {
+            kind::FUNCTION_DECLARATION | kind::FUNCTION_VARIANT => {
                 self.body.roots.return_type = node
-                    .child_by_field_name("return_type")
+                    .child_by_field_name(field::RETURN_TYPE)
                     .map(|ty| self.type_ref(ty, 0));
                 for field in ["return_annotations", "annotations"] {
                     if let Some(block) = node.child_by_field_name(field) {
@@ -85,36 +86,36 @@ impl Lowerer<'_> {
                         self.body.roots.annotations.extend(annotations);
                     }
                 }
-                if let Some(parameters) = node.child_by_field_name("parameters") {
+                if let Some(parameters) = node.child_by_field_name(field::PARAMETERS) {
                     self.body.roots.parameters = self.parameters(parameters);
                 }
-                self.body.roots.body = node.child_by_field_name("body").map(|body| {
-                    if body.kind() == "compound_statement" {
+                self.body.roots.body = node.child_by_field_name(field::BODY).map(|body| {
+                    if body.kind() == kind::COMPOUND_STATEMENT {
                         BodyRoot::Block(self.statement(body, 0))
                     } else {
                         BodyRoot::Expr(self.expression(body, 0))
                     }
                 });
             }
-            "struct_declaration" => {
+            kind::STRUCT_DECLARATION => {
                 self.declaration_annotations(node);
-                if let Some(list) = node.child_by_field_name("body") {
+                if let Some(list) = node.child_by_field_name(field::BODY) {
                     let mut cursor = list.walk();
                     let fields: Vec<Node> = list
                         .named_children(&mut cursor)
-                        .filter(|field| field.kind() == "field_declaration")
+                        .filter(|field| field.kind() == kind::FIELD_DECLARATION)
                         .collect();
                     self.body.roots.fields =
                         fields.into_iter().map(|field| self.field(field)).collect();
                 }
             }
-            "enum_declaration" => {
+            kind::ENUM_DECLARATION => {
                 self.declaration_annotations(node);
-                if let Some(list) = node.child_by_field_name("body") {
+                if let Some(list) = node.child_by_field_name(field::BODY) {
                     let mut cursor = list.walk();
                     let enumerators: Vec<Node> = list
                         .named_children(&mut cursor)
-                        .filter(|value| value.kind() == "enumerator")
+                        .filter(|value| value.kind() == kind::ENUMERATOR)
                         .collect();
                     self.body.roots.enumerators = enumerators
                         .into_iter()
@@ -122,21 +123,23 @@ impl Lowerer<'_> {
                         .collect();
                 }
             }
-            "constant_declaration" | "variable_declaration" => {
+            kind::CONSTANT_DECLARATION | kind::VARIABLE_DECLARATION => {
                 self.body.roots.declaration = Some(self.variables(node, 0));
             }
-            "typedef_declaration" => {
+            kind::TYPEDEF_DECLARATION => {
                 self.body.roots.typedef = node
-                    .child_by_field_name("type")
+                    .child_by_field_name(field::TYPE)
                     .map(|ty| self.type_ref(ty, 0));
             }
-            "annotation_declaration" => {
+            kind::ANNOTATION_DECLARATION => {
                 self.declaration_annotations(node);
-                if let Some(parameters) = node.child_by_field_name("parameters") {
+                if let Some(parameters) = node.child_by_field_name(field::PARAMETERS) {
                     self.body.roots.parameters = self.parameters(parameters);
                 }
             }
-            "module_annotation" | "package_annotation" | "struct_category_declaration" => {
+            kind::MODULE_ANNOTATION
+            | kind::PACKAGE_ANNOTATION
+            | kind::STRUCT_CATEGORY_DECLARATION => {
                 self.declaration_annotations(node);
             }
             _ => {}
@@ -144,7 +147,7 @@ impl Lowerer<'_> {
     }
 
     fn declaration_annotations(&mut self, node: Node) {
-        if let Some(block) = node.child_by_field_name("annotations") {
+        if let Some(block) = node.child_by_field_name(field::ANNOTATIONS) {
             let annotations = self.annotation_block(block);
             self.body.roots.annotations.extend(annotations);
         }
@@ -154,14 +157,16 @@ impl Lowerer<'_> {
         let mut cursor = list.walk();
         let parameters: Vec<Node> = list
             .named_children(&mut cursor)
-            .filter(|parameter| parameter.kind() == "parameter")
+            .filter(|parameter| parameter.kind() == kind::PARAMETER)
             .collect();
         parameters
             .into_iter()
             .map(|parameter| {
-                let initializer = if let Some(default) = parameter.child_by_field_name("default") {
+                let initializer = if let Some(default) =
+                    parameter.child_by_field_name(field::DEFAULT)
+                {
                     Initializer::Value(self.expression(default, 0))
-                } else if let Some(arguments) = parameter.child_by_field_name("arguments") {
+                } else if let Some(arguments) = parameter.child_by_field_name(field::ARGUMENTS) {
                     Initializer::Arguments(self.arguments(arguments, 0))
                 } else {
                     Initializer::None
@@ -172,7 +177,7 @@ impl Lowerer<'_> {
     }
 
     fn field(&mut self, field: Node) -> Parameter {
-        let initializer = match field.child_by_field_name("value") {
+        let initializer = match field.child_by_field_name(field::VALUE) {
             Some(value) => Initializer::Value(self.expression(value, 0)),
             None => Initializer::None,
         };
@@ -181,11 +186,11 @@ impl Lowerer<'_> {
 
     fn parameter_like(&mut self, node: Node, default: Initializer) -> Parameter {
         let ty = node
-            .child_by_field_name("type")
+            .child_by_field_name(field::TYPE)
             .map_or(TypeRef::Missing, |ty| self.type_ref(ty, 0));
-        let name = node.child_by_field_name("name");
+        let name = node.child_by_field_name(field::NAME);
         let annotations = node
-            .child_by_field_name("annotations")
+            .child_by_field_name(field::ANNOTATIONS)
             .map(|block| self.annotation_block(block))
             .unwrap_or_default();
         Parameter {
@@ -203,14 +208,14 @@ impl Lowerer<'_> {
         let mut cursor = block.walk();
         let annotations: Vec<Node> = block
             .named_children(&mut cursor)
-            .filter(|annotation| annotation.kind() == "annotation")
+            .filter(|annotation| annotation.kind() == kind::ANNOTATION)
             .collect();
         annotations
             .into_iter()
             .filter_map(|annotation| {
-                let name = annotation.child_by_field_name("name")?;
+                let name = annotation.child_by_field_name(field::NAME)?;
                 let arguments = annotation
-                    .child_by_field_name("arguments")
+                    .child_by_field_name(field::ARGUMENTS)
                     .map(|arguments| self.arguments(arguments, 0))
                     .unwrap_or_default();
                 Some(AnnotationUse {
@@ -229,33 +234,34 @@ impl Lowerer<'_> {
             return TypeRef::Missing;
         }
         match node.kind() {
-            "builtin_type" => TypeRef::Builtin(self.source(node).to_string()),
-            "auto_type" => TypeRef::Auto,
-            "type_identifier" | "identifier" | "qualified_type" | "qualified_name" => {
-                TypeRef::Named(self.path(node))
-            }
-            "frequency_qualified_type" => {
+            kind::BUILTIN_TYPE => TypeRef::Builtin(self.source(node).to_string()),
+            kind::AUTO_TYPE => TypeRef::Auto,
+            kind::TYPE_IDENTIFIER
+            | kind::IDENTIFIER
+            | kind::QUALIFIED_TYPE
+            | kind::QUALIFIED_NAME => TypeRef::Named(self.path(node)),
+            kind::FREQUENCY_QUALIFIED_TYPE => {
                 let uniform = node
-                    .child_by_field_name("qualifier")
+                    .child_by_field_name(field::QUALIFIER)
                     .is_some_and(|qualifier| self.source(qualifier) == "uniform");
                 let ty = node
-                    .child_by_field_name("type")
+                    .child_by_field_name(field::TYPE)
                     .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1));
                 TypeRef::Qualified {
                     uniform,
                     ty: Box::new(ty),
                 }
             }
-            "array_type" => {
+            kind::ARRAY_TYPE => {
                 let element = node
-                    .child_by_field_name("element")
+                    .child_by_field_name(field::ELEMENT)
                     .map_or(TypeRef::Missing, |element| {
                         self.type_ref(element, depth + 1)
                     });
-                let size = match node.child_by_field_name("size") {
+                let size = match node.child_by_field_name(field::SIZE) {
                     None => ArraySizeRef::Unsized,
-                    Some(size) if size.kind() == "deferred_size" => ArraySizeRef::Deferred(
-                        size.child_by_field_name("name")
+                    Some(size) if size.kind() == kind::DEFERRED_SIZE => ArraySizeRef::Deferred(
+                        size.child_by_field_name(field::NAME)
                             .map_or(String::new(), |name| self.source(name).to_string()),
                     ),
                     Some(size) => ArraySizeRef::Expr(self.expression(size, depth + 1)),
@@ -273,7 +279,7 @@ impl Lowerer<'_> {
     fn path(&self, node: Node) -> Path {
         if matches!(
             node.kind(),
-            "identifier" | "reserved_identifier" | "type_identifier"
+            kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::TYPE_IDENTIFIER
         ) {
             return Path {
                 absolute: false,
@@ -303,16 +309,17 @@ impl Lowerer<'_> {
         if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
             return self.alloc_stmt(Stmt::Missing, range);
         }
-        let condition = |this: &mut Self, node: Node| match node.child_by_field_name("condition") {
-            Some(condition) => this.expression(condition, depth + 1),
-            None => this.missing_expr(node.end_byte()),
-        };
+        let condition =
+            |this: &mut Self, node: Node| match node.child_by_field_name(field::CONDITION) {
+                Some(condition) => this.expression(condition, depth + 1),
+                None => this.missing_expr(node.end_byte()),
+            };
         let stmt = match node.kind() {
-            "compound_statement" => {
+            kind::COMPOUND_STATEMENT => {
                 let mut cursor = node.walk();
                 let children: Vec<Node> = node
                     .named_children(&mut cursor)
-                    .filter(|child| child.kind() != "comment")
+                    .filter(|child| child.kind() != kind::COMMENT)
                     .collect();
                 Stmt::Block(
                     children
@@ -321,25 +328,27 @@ impl Lowerer<'_> {
                         .collect(),
                 )
             }
-            "expression_statement" => {
+            kind::EXPRESSION_STATEMENT => {
                 let mut cursor = node.walk();
                 let expression = node
                     .named_children(&mut cursor)
-                    .find(|child| child.kind() != "comment");
+                    .find(|child| child.kind() != kind::COMMENT);
                 Stmt::Expr(expression.map(|expression| self.expression(expression, depth + 1)))
             }
-            "variable_declaration" | "constant_declaration" => {
+            kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
                 return self.variables(node, depth + 1);
             }
-            "struct_declaration" | "enum_declaration" | "typedef_declaration" => Stmt::LocalType,
-            "if_statement" => {
+            kind::STRUCT_DECLARATION | kind::ENUM_DECLARATION | kind::TYPEDEF_DECLARATION => {
+                Stmt::LocalType
+            }
+            kind::IF_STATEMENT => {
                 let condition = condition(self, node);
-                let then = match node.child_by_field_name("consequence") {
+                let then = match node.child_by_field_name(field::CONSEQUENCE) {
                     Some(then) => self.statement(then, depth + 1),
                     None => self.alloc_stmt(Stmt::Missing, node.end_byte()..node.end_byte()),
                 };
                 let otherwise = node
-                    .child_by_field_name("alternative")
+                    .child_by_field_name(field::ALTERNATIVE)
                     .map(|otherwise| self.statement(otherwise, depth + 1));
                 Stmt::If {
                     condition,
@@ -347,26 +356,28 @@ impl Lowerer<'_> {
                     otherwise,
                 }
             }
-            "switch_statement" => {
+            kind::SWITCH_STATEMENT => {
                 let condition = condition(self, node);
                 let mut cases = Vec::new();
-                if let Some(body) = node.child_by_field_name("body") {
+                if let Some(body) = node.child_by_field_name(field::BODY) {
                     let mut cursor = body.walk();
                     let labels: Vec<Node> = body
                         .named_children(&mut cursor)
-                        .filter(|label| matches!(label.kind(), "switch_case" | "default_case"))
+                        .filter(|label| {
+                            matches!(label.kind(), kind::SWITCH_CASE | kind::DEFAULT_CASE)
+                        })
                         .collect();
                     for label in labels {
                         let value = label
-                            .child_by_field_name("value")
+                            .child_by_field_name(field::VALUE)
                             .map(|value| self.expression(value, depth + 1));
                         let mut cursor = label.walk();
                         let statements: Vec<Node> = label
                             .named_children(&mut cursor)
                             .filter(|child| {
                                 Some(child.id())
-                                    != label.child_by_field_name("value").map(|v| v.id())
-                                    && child.kind() != "comment"
+                                    != label.child_by_field_name(field::VALUE).map(|v| v.id())
+                                    && child.kind() != kind::COMMENT
                             })
                             .collect();
                         let body = statements
@@ -378,25 +389,25 @@ impl Lowerer<'_> {
                 }
                 Stmt::Switch { condition, cases }
             }
-            "while_statement" => {
+            kind::WHILE_STATEMENT => {
                 let condition = condition(self, node);
                 let body = self.child_statement(node, "body", depth);
                 Stmt::While { condition, body }
             }
-            "do_statement" => {
+            kind::DO_STATEMENT => {
                 let body = self.child_statement(node, "body", depth);
                 let condition = condition(self, node);
                 Stmt::DoWhile { body, condition }
             }
-            "for_statement" => {
+            kind::FOR_STATEMENT => {
                 let initializer = node
-                    .child_by_field_name("initializer")
+                    .child_by_field_name(field::INITIALIZER)
                     .map(|initializer| self.statement(initializer, depth + 1));
                 let condition = node
-                    .child_by_field_name("condition")
+                    .child_by_field_name(field::CONDITION)
                     .map(|condition| self.expression(condition, depth + 1));
                 let update = node
-                    .child_by_field_name("update")
+                    .child_by_field_name(field::UPDATE)
                     .map(|update| self.expression(update, depth + 1));
                 let body = self.child_statement(node, "body", depth);
                 Stmt::For {
@@ -406,10 +417,10 @@ impl Lowerer<'_> {
                     body,
                 }
             }
-            "break_statement" => Stmt::Break,
-            "continue_statement" => Stmt::Continue,
-            "return_statement" => Stmt::Return(
-                node.child_by_field_name("value")
+            kind::BREAK_STATEMENT => Stmt::Break,
+            kind::CONTINUE_STATEMENT => Stmt::Continue,
+            kind::RETURN_STATEMENT => Stmt::Return(
+                node.child_by_field_name(field::VALUE)
                     .map(|value| self.expression(value, depth + 1)),
             ),
             _ => Stmt::Missing,
@@ -426,9 +437,9 @@ impl Lowerer<'_> {
 
     /// A variable or constant declaration, as one statement.
     fn variables(&mut self, node: Node, depth: usize) -> StmtId {
-        let constant = node.kind() == "constant_declaration";
+        let constant = node.kind() == kind::CONSTANT_DECLARATION;
         let ty = node
-            .child_by_field_name("type")
+            .child_by_field_name(field::TYPE)
             .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1));
         let mut cursor = node.walk();
         let declarators: Vec<Node> = node
@@ -450,16 +461,16 @@ impl Lowerer<'_> {
 
     /// A variable's, constant's or enum value's name and initializer.
     fn declarator(&mut self, node: Node, depth: usize) -> Declarator {
-        let name = node.child_by_field_name("name");
-        let initializer = if let Some(value) = node.child_by_field_name("value") {
+        let name = node.child_by_field_name(field::NAME);
+        let initializer = if let Some(value) = node.child_by_field_name(field::VALUE) {
             Initializer::Value(self.expression(value, depth + 1))
-        } else if let Some(arguments) = node.child_by_field_name("arguments") {
+        } else if let Some(arguments) = node.child_by_field_name(field::ARGUMENTS) {
             Initializer::Arguments(self.arguments(arguments, depth + 1))
         } else {
             Initializer::None
         };
         let annotations = node
-            .child_by_field_name("annotations")
+            .child_by_field_name(field::ANNOTATIONS)
             .map(|block| self.annotation_block(block))
             .unwrap_or_default();
         Declarator {
@@ -478,16 +489,16 @@ impl Lowerer<'_> {
         let mut cursor = list.walk();
         let arguments: Vec<Node> = list
             .named_children(&mut cursor)
-            .filter(|argument| argument.kind() != "comment")
+            .filter(|argument| argument.kind() != kind::COMMENT)
             .collect();
         arguments
             .into_iter()
             .map(|argument| {
-                if argument.kind() == "named_argument" {
+                if argument.kind() == kind::NAMED_ARGUMENT {
                     let name = argument
-                        .child_by_field_name("name")
+                        .child_by_field_name(field::NAME)
                         .map(|name| self.source(name).to_string());
-                    let value = match argument.child_by_field_name("value") {
+                    let value = match argument.child_by_field_name(field::VALUE) {
                         Some(value) => self.expression(value, depth + 1),
                         None => self.missing_expr(argument.end_byte()),
                     };
@@ -510,7 +521,7 @@ impl Lowerer<'_> {
     }
 
     fn operator(&self, node: Node) -> &str {
-        node.child_by_field_name("operator")
+        node.child_by_field_name(field::OPERATOR)
             .map_or("", |operator| self.source(operator))
     }
 
@@ -520,11 +531,11 @@ impl Lowerer<'_> {
             return self.alloc_expr(Expr::Missing, range);
         }
         let expr = match node.kind() {
-            "parenthesized_expression" => {
+            kind::PARENTHESIZED_EXPRESSION => {
                 let mut cursor = node.walk();
                 let inner = node
                     .named_children(&mut cursor)
-                    .find(|child| child.kind() != "comment");
+                    .find(|child| child.kind() != kind::COMMENT);
                 let id = match inner {
                     Some(inner) => self.expression(inner, depth + 1),
                     None => self.missing_expr(node.end_byte()),
@@ -533,25 +544,29 @@ impl Lowerer<'_> {
                 self.by_range.push((range, id));
                 return id;
             }
-            "identifier" | "reserved_identifier" | "qualified_name" => Expr::Name(self.path(node)),
-            "builtin_type" => Expr::Name(Path {
+            kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::QUALIFIED_NAME => {
+                Expr::Name(self.path(node))
+            }
+            kind::BUILTIN_TYPE => Expr::Name(Path {
                 absolute: false,
                 segments: vec![self.source(node).to_string()],
             }),
-            "boolean_literal" => Expr::Literal(Literal::Bool(self.source(node) == "true")),
-            "integer_literal" => Expr::Literal(Literal::Int(self.source(node).to_string())),
-            "float_literal" => Expr::Literal(Literal::Float(self.source(node).to_string())),
-            "enum_literal" => Expr::Literal(Literal::IntensityMode(self.source(node).to_string())),
-            "string_literal" | "concatenated_string" => Expr::Literal(Literal::String(
+            kind::BOOLEAN_LITERAL => Expr::Literal(Literal::Bool(self.source(node) == "true")),
+            kind::INTEGER_LITERAL => Expr::Literal(Literal::Int(self.source(node).to_string())),
+            kind::FLOAT_LITERAL => Expr::Literal(Literal::Float(self.source(node).to_string())),
+            kind::ENUM_LITERAL => {
+                Expr::Literal(Literal::IntensityMode(self.source(node).to_string()))
+            }
+            kind::STRING_LITERAL | kind::CONCATENATED_STRING => Expr::Literal(Literal::String(
                 crate::hir::const_eval::string_value(node, self.text),
             )),
-            "call_expression" => {
-                let callee = match node.child_by_field_name("function") {
+            kind::CALL_EXPRESSION => {
+                let callee = match node.child_by_field_name(field::FUNCTION) {
                     Some(function) => match function.kind() {
-                        "identifier" | "reserved_identifier" | "qualified_name" => {
+                        kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::QUALIFIED_NAME => {
                             Callee::Name(self.path(function))
                         }
-                        "builtin_type" | "array_type" => {
+                        kind::BUILTIN_TYPE | kind::ARRAY_TYPE => {
                             Callee::Type(self.type_ref(function, depth + 1))
                         }
                         _ => Callee::Expr(self.expression(function, depth + 1)),
@@ -559,14 +574,14 @@ impl Lowerer<'_> {
                     None => Callee::Expr(self.missing_expr(node.start_byte())),
                 };
                 let arguments = node
-                    .child_by_field_name("arguments")
+                    .child_by_field_name(field::ARGUMENTS)
                     .map(|arguments| self.arguments(arguments, depth))
                     .unwrap_or_default();
                 Expr::Call { callee, arguments }
             }
-            "operator_call" => {
+            kind::OPERATOR_CALL => {
                 let arguments = node
-                    .child_by_field_name("arguments")
+                    .child_by_field_name(field::ARGUMENTS)
                     .map(|arguments| self.arguments(arguments, depth))
                     .unwrap_or_default();
                 Expr::Call {
@@ -574,17 +589,17 @@ impl Lowerer<'_> {
                     arguments,
                 }
             }
-            "member_expression" => Expr::Member {
+            kind::MEMBER_EXPRESSION => Expr::Member {
                 object: self.operand(node, "object", depth),
                 member: node
-                    .child_by_field_name("member")
+                    .child_by_field_name(field::MEMBER)
                     .map_or(String::new(), |member| self.source(member).to_string()),
             },
-            "subscript_expression" => Expr::Index {
+            kind::SUBSCRIPT_EXPRESSION => Expr::Index {
                 object: self.operand(node, "object", depth),
                 index: self.operand(node, "index", depth),
             },
-            "update_expression" => {
+            kind::UPDATE_EXPRESSION => {
                 let increment = self.operator(node) == "++";
                 let prefix = node
                     .child(0)
@@ -595,14 +610,14 @@ impl Lowerer<'_> {
                     operand: self.operand(node, "argument", depth),
                 }
             }
-            "unary_expression" => match UnaryOperator::from_token(self.operator(node)) {
+            kind::UNARY_EXPRESSION => match UnaryOperator::from_token(self.operator(node)) {
                 Some(op) => Expr::Unary {
                     op,
                     operand: self.operand(node, "argument", depth),
                 },
                 None => Expr::Missing,
             },
-            "binary_expression" => match BinaryOperator::from_token(self.operator(node)) {
+            kind::BINARY_EXPRESSION => match BinaryOperator::from_token(self.operator(node)) {
                 Some(op) => Expr::Binary {
                     op,
                     left: self.operand(node, "left", depth),
@@ -610,7 +625,7 @@ impl Lowerer<'_> {
                 },
                 None => Expr::Missing,
             },
-            "assignment_expression" => {
+            kind::ASSIGNMENT_EXPRESSION => {
                 let token = self.operator(node);
                 let op = if token == "=" {
                     None
@@ -623,16 +638,16 @@ impl Lowerer<'_> {
                     value: self.operand(node, "right", depth),
                 }
             }
-            "conditional_expression" => Expr::Conditional {
+            kind::CONDITIONAL_EXPRESSION => Expr::Conditional {
                 condition: self.operand(node, "condition", depth),
                 then: self.operand(node, "consequence", depth),
                 otherwise: self.operand(node, "alternative", depth),
             },
-            "comma_expression" => Expr::Sequence {
+            kind::COMMA_EXPRESSION => Expr::Sequence {
                 left: self.operand(node, "left", depth),
                 right: self.operand(node, "right", depth),
             },
-            "let_expression" => {
+            kind::LET_EXPRESSION => {
                 let mut cursor = node.walk();
                 let declarations: Vec<Node> = node
                     .children_by_field_name("declaration", &mut cursor)
@@ -646,9 +661,9 @@ impl Lowerer<'_> {
                     body: self.operand(node, "body", depth),
                 }
             }
-            "cast_expression" => Expr::Cast {
+            kind::CAST_EXPRESSION => Expr::Cast {
                 to: node
-                    .child_by_field_name("type")
+                    .child_by_field_name(field::TYPE)
                     .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1)),
                 value: self.operand(node, "value", depth),
             },

@@ -1,0 +1,103 @@
+//! Architecture invariant: the node kinds and field names the analysis
+//! uses come from `analysis/src/syntax/kinds.rs`, generated from the
+//! grammar's `tree-sitter-mdl/src/node-types.json`, so that a renamed node
+//! fails to compile instead of silently matching nothing. This test makes
+//! the file from node-types.json and compares (`UPDATE_EXPECT=1` writes
+//! it), and checks that no kind, keyword or field is written as a string
+//! where one is compared.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+fn constant(name: &str) -> String {
+    name.to_uppercase()
+}
+
+fn generated() -> String {
+    let types: serde_json::Value =
+        serde_json::from_str(include_str!("../../tree-sitter-mdl/src/node-types.json")).unwrap();
+    let mut named = BTreeSet::new();
+    let mut tokens = BTreeSet::new();
+    let mut fields = BTreeSet::new();
+    for node in types.as_array().unwrap() {
+        let name = node["type"].as_str().unwrap();
+        let word = name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        if node["named"].as_bool().unwrap() {
+            named.insert(name.to_string());
+        } else if word {
+            tokens.insert(name.to_string());
+        }
+        if let Some(node_fields) = node["fields"].as_object() {
+            fields.extend(node_fields.keys().cloned());
+        }
+    }
+    let mut out = String::from(
+        "//! The grammar's node kinds, keyword tokens and field names, generated\n\
+         //! from `tree-sitter-mdl/src/node-types.json` by\n\
+         //! `analysis/tests/syntax_kinds.rs` (`UPDATE_EXPECT=1 cargo test -p\n\
+         //! mdl-analysis --test syntax_kinds` writes it again). Do not edit.\n",
+    );
+    let mut module = |title: &str, name: &str, values: &BTreeSet<String>| {
+        out.push_str(&format!("\n/// {title}\npub mod {name} {{\n"));
+        for value in values {
+            out.push_str(&format!(
+                "    pub const {}: &str = \"{value}\";\n",
+                constant(value)
+            ));
+        }
+        out.push_str("}\n");
+    };
+    module("Named node kinds.", "kind", &named);
+    module(
+        "Keyword and word tokens (anonymous nodes).",
+        "token",
+        &tokens,
+    );
+    module("Field names.", "field", &fields);
+    out
+}
+
+#[test]
+fn the_kinds_are_those_of_the_grammar() {
+    expect_test::expect_file!["../src/syntax/kinds.rs"].assert_eq(&generated());
+}
+
+/// Where the analysis compares a node's kind or asks for a field, it
+/// names a constant, not a string.
+#[test]
+fn no_kind_or_field_is_written_as_a_string_where_it_is_compared() {
+    let mut pending = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("src")];
+    let mut offending = Vec::new();
+    while let Some(dir) = pending.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                pending.push(path);
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            for (number, line) in text.lines().enumerate() {
+                // Punctuation tokens (`-`, `=`, `,`) are compared as
+                // written: they have no names to rename.
+                let compared = ["kind() == \"", "kind() != \"", "child_by_field_name(\""];
+                let named = compared.iter().any(|pattern| {
+                    line.match_indices(pattern).any(|(at, _)| {
+                        line[at + pattern.len()..]
+                            .starts_with(|c: char| c.is_ascii_lowercase() || c == '_')
+                    })
+                });
+                if named {
+                    offending.push(format!(
+                        "{}:{}: {}",
+                        path.display(),
+                        number + 1,
+                        line.trim()
+                    ));
+                }
+            }
+        }
+    }
+    assert!(offending.is_empty(), "{}", offending.join("\n"));
+}
