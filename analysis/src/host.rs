@@ -204,21 +204,9 @@ impl AnalysisHost {
     }
 
     /// The module-level declarations of a file in source order, for an
-    /// outline: (item, whole range, name range); enum values follow their
-    /// enum with `parent` set.
-    pub fn outline(&self, file: FileId) -> Vec<(crate::hir::Item, Range<usize>, Range<usize>)> {
-        crate::hir::module_items(&self.db, file)
-            .items
-            .iter()
-            .enumerate()
-            .map(|(index, item)| {
-                (
-                    item.clone(),
-                    crate::hir::item_range(&self.db, file, index),
-                    crate::hir::item_name_range(&self.db, file, index),
-                )
-            })
-            .collect()
+    /// outline; enum values follow their enum with `parent` set.
+    pub fn outline(&self, file: FileId) -> Vec<crate::ide::outline::OutlineEntry> {
+        crate::ide::outline::outline(&self.db, self.workspace, file)
     }
 
     /// The files of the search roots the host set (the standard modules'
@@ -511,8 +499,8 @@ impl AnalysisHost {
     }
 
     /// Module-level declarations of the search roots' files whose names
-    /// contain the query's characters in order: (file, item, name range).
-    pub fn workspace_symbols(&self, query: &str) -> Vec<(FileId, crate::hir::Item, Range<usize>)> {
+    /// contain the query's characters in order.
+    pub fn workspace_symbols(&self, query: &str) -> Vec<crate::ide::outline::WorkspaceSymbol> {
         let query = query.to_lowercase();
         let matches = |name: &str| {
             let mut wanted = query.chars().peekable();
@@ -531,11 +519,12 @@ impl AnalysisHost {
                 .enumerate()
             {
                 if matches(&item.name) {
-                    found.push((
+                    found.push(crate::ide::outline::WorkspaceSymbol {
                         file,
-                        item.clone(),
-                        crate::hir::item_name_range(&self.db, file, index),
-                    ));
+                        name: item.name.clone(),
+                        kind: item.kind,
+                        name_range: crate::hir::item_name_range(&self.db, file, index),
+                    });
                 }
             }
         }

@@ -8,6 +8,7 @@ pub mod completion;
 pub mod hover_notes;
 pub mod inlay_hints;
 pub mod inspect;
+pub mod outline;
 pub mod parameter_edit;
 pub mod references;
 pub mod semantic;

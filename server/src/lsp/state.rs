@@ -969,21 +969,15 @@ impl State {
         self.host
             .outline(file)
             .into_iter()
-            .filter(|(item, _, _)| {
-                matches!(
-                    item.kind,
-                    mdl_analysis::hir::ItemKind::Function | mdl_analysis::hir::ItemKind::Variant
-                )
-            })
-            .filter(|(_, range, _)| text.get(range.clone()).is_some_and(is_material_declaration))
-            .map(|(item, _, name_range)| CodeLens {
-                range: positions::range(text, &name_range, encoding),
+            .filter(|entry| entry.material)
+            .map(|entry| CodeLens {
+                range: positions::range(text, &entry.name_range, encoding),
                 command: Some(Command {
                     title: "Preview material".to_string(),
                     command: super::PREVIEW_COMMAND.to_string(),
                     arguments: Some(vec![
                         serde_json::Value::String(uri.to_string()),
-                        serde_json::Value::String(item.name.clone()),
+                        serde_json::Value::String(entry.name.clone()),
                     ]),
                 }),
                 data: None,
@@ -1029,13 +1023,13 @@ impl State {
         self.host
             .workspace_symbols(query)
             .into_iter()
-            .filter_map(|(file, item, range)| {
+            .filter_map(|symbol| {
                 Some(SymbolInformation {
-                    name: item.name.clone(),
-                    kind: symbol_kind(item.kind),
+                    kind: symbol_kind(symbol.kind),
                     tags: None,
                     deprecated: None,
-                    location: self.location(file, &range)?,
+                    location: self.location(symbol.file, &symbol.name_range)?,
+                    name: symbol.name,
                     container_name: None,
                 })
             })
@@ -1179,11 +1173,9 @@ impl State {
         let mut symbols: Vec<DocumentSymbol> = Vec::new();
         // Index of each item's symbol among the top-level ones.
         let mut top_level: HashMap<usize, usize> = HashMap::new();
-        for (index, (item, range, name_range)) in outline.iter().enumerate() {
-            let is_material = matches!(
-                item.kind,
-                mdl_analysis::hir::ItemKind::Function | mdl_analysis::hir::ItemKind::Variant
-            ) && text.get(range.clone()).is_some_and(is_material_declaration);
+        for (index, item) in outline.iter().enumerate() {
+            let (range, name_range) = (&item.range, &item.name_range);
+            let is_material = item.material;
             let fields = (item.kind == mdl_analysis::hir::ItemKind::Struct)
                 .then(|| self.struct_fields(file, range))
                 .filter(|fields| !fields.is_empty());
@@ -1285,19 +1277,6 @@ pub fn color_presentations(color: Color, range: Range) -> Vec<ColorPresentation>
         text_edit: Some(TextEdit::new(range, label)),
         additional_text_edits: None,
     }]
-}
-
-/// Whether a declaration's text declares a material: its return type,
-/// after an optional `export`, is `material`.
-fn is_material_declaration(declaration: &str) -> bool {
-    let declaration = declaration.trim_start();
-    let declaration = declaration
-        .strip_prefix("export")
-        .unwrap_or(declaration)
-        .trim_start();
-    declaration
-        .strip_prefix("material")
-        .is_some_and(|rest| rest.starts_with(|c: char| c.is_whitespace() || c == '['))
 }
 
 fn symbol_kind(kind: mdl_analysis::hir::ItemKind) -> SymbolKind {

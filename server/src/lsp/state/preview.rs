@@ -21,22 +21,9 @@ impl State {
         let file = self.file_of(uri)?;
         let text = self.lines(file);
         let offset = positions::offset(text, position, self.encoding());
-        let (item, _, _) = self
-            .host
-            .outline(file)
-            .into_iter()
-            .find(|(item, range, _)| {
-                range.start <= offset
-                    && offset <= range.end
-                    && matches!(
-                        item.kind,
-                        mdl_analysis::hir::ItemKind::Function
-                            | mdl_analysis::hir::ItemKind::Variant
-                    )
-                    && text
-                        .get(range.clone())
-                        .is_some_and(super::is_material_declaration)
-            })?;
+        let item = self.host.outline(file).into_iter().find(|entry| {
+            entry.material && entry.range.start <= offset && offset <= entry.range.end
+        })?;
         Some((Self::path_of(uri)?, item.name))
     }
 
