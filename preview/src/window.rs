@@ -139,6 +139,26 @@ const TRACE_SHARE: f64 = 3.0;
 /// waiting on many small submissions. The band's rows follow it.
 const BANDS_PER_FRAME: f64 = 3.0;
 
+/// An update not yet reported as shown (`live::FromPreview::Frame`).
+#[derive(Clone, Copy)]
+struct AwaitedFrame {
+    /// When it reached the window.
+    since: Instant,
+    cause: crate::live::FrameCause,
+    /// An edit's first frame was reported; its whole sample is awaited.
+    first_frame_reported: bool,
+}
+
+impl AwaitedFrame {
+    fn new(cause: crate::live::FrameCause) -> AwaitedFrame {
+        AwaitedFrame {
+            since: Instant::now(),
+            cause,
+            first_frame_reported: false,
+        }
+    }
+}
+
 struct PreviewApp {
     gpu: Gpu,
     renderer: Renderer,
@@ -199,12 +219,9 @@ struct PreviewApp {
     /// defaults): an update keeps the panel's value of a parameter whose
     /// default did not change.
     defaults: Vec<Parameter>,
-    /// An update not yet on screen, since when, and what it was (live
-    /// only): reported once a frame shows it.
-    awaiting_frame: Option<(Instant, crate::live::FrameCause)>,
-    /// Set once the first frame after an edit was reported, until its
-    /// whole sample is.
-    reported_first_frame: Option<Instant>,
+    /// An update not yet on screen (live only): reported once a frame
+    /// shows it.
+    awaiting_frame: Option<AwaitedFrame>,
     /// Why the shown material is not the editor's text: the first error.
     error: Option<String>,
     /// A screenshot the live link asked for: where, and after how many
@@ -303,8 +320,7 @@ impl PreviewApp {
             live: options.live.map(|live| live.updates),
             pending_write_back: Default::default(),
             // The first material's first whole frame is reported too.
-            awaiting_frame: live_window.then(|| (Instant::now(), crate::live::FrameCause::Edit)),
-            reported_first_frame: None,
+            awaiting_frame: live_window.then(|| AwaitedFrame::new(crate::live::FrameCause::Edit)),
             error: options.error,
             pending_screenshot: None,
         };
@@ -502,8 +518,8 @@ impl PreviewApp {
                     }
                     self.defaults = compiled_defaults;
                     if shader != crate::live::ShaderChange::Unchanged {
-                        self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Edit));
-                        self.reported_first_frame = None;
+                        self.awaiting_frame =
+                            Some(AwaitedFrame::new(crate::live::FrameCause::Edit));
                     }
                     match shader {
                         crate::live::ShaderChange::Unchanged => {}
@@ -587,8 +603,7 @@ impl PreviewApp {
             }
         }
         self.restart_parameters();
-        self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Parameter));
-        self.reported_first_frame = None;
+        self.awaiting_frame = Some(AwaitedFrame::new(crate::live::FrameCause::Parameter));
         if self.write_back {
             self.write_back_parameter(index);
         }
@@ -598,19 +613,18 @@ impl PreviewApp {
     /// after it and in the first whole sample of it, a parameter in the
     /// frame after it was set.
     fn report_shown_update(&mut self) {
-        let Some((since, cause)) = self.awaiting_frame else {
+        let Some(awaited) = &mut self.awaiting_frame else {
             return;
         };
+        let (since, cause) = (awaited.since, awaited.cause);
         let whole = self.renderer.samples() >= 1;
-        let first = self.reported_first_frame.is_none();
-        if !first && !whole {
+        if awaited.first_frame_reported && !whole {
             return;
         }
         if whole || cause == crate::live::FrameCause::Parameter {
             self.awaiting_frame = None;
-            self.reported_first_frame = None;
         } else {
-            self.reported_first_frame = Some(since);
+            awaited.first_frame_reported = true;
         }
         crate::live::write_report(
             &mut std::io::stdout(),
@@ -837,8 +851,7 @@ impl eframe::App for PreviewApp {
         if !parameters_changed.is_empty() {
             self.restart_parameters();
             if self.live.is_some() {
-                self.awaiting_frame = Some((Instant::now(), crate::live::FrameCause::Parameter));
-                self.reported_first_frame = None;
+                self.awaiting_frame = Some(AwaitedFrame::new(crate::live::FrameCause::Parameter));
             }
             if self.write_back {
                 let now = Instant::now();
@@ -867,7 +880,10 @@ impl eframe::App for PreviewApp {
         let budget = match self.awaiting_frame {
             // A moved value shows at the next frame: it traces one short
             // budget, not a long one, first.
-            Some((_, crate::live::FrameCause::Parameter)) => FRAME_BUDGET_SECONDS,
+            Some(AwaitedFrame {
+                cause: crate::live::FrameCause::Parameter,
+                ..
+            }) => FRAME_BUDGET_SECONDS,
             _ => (interface_seconds * TRACE_SHARE)
                 .clamp(FRAME_BUDGET_SECONDS, MAX_FRAME_BUDGET_SECONDS),
         };
