@@ -8,30 +8,21 @@ use std::path::Path;
 
 fn emitted_codes() -> BTreeSet<String> {
     let mut codes = BTreeSet::new();
-    let mut pending = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("src")];
-    while let Some(dir) = pending.pop() {
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                pending.push(path);
-                continue;
-            }
-            let source = std::fs::read_to_string(&path).unwrap();
-            // Every constructor and helper names the code first:
-            // `Diagnostic::error("code", ...)`, `self.error("code", ...)`,
-            // `error("code", ...)`.
-            for constructor in ["error(", "warning(", "hint("] {
-                for (at, _) in source.match_indices(constructor) {
-                    let rest = source[at + constructor.len()..].trim_start();
-                    if let Some(quoted) = rest.strip_prefix('"') {
-                        let code = &quoted[..quoted.find('"').unwrap()];
-                        // Codes are kebab-case; other helpers take a message.
-                        if code
-                            .bytes()
-                            .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
-                        {
-                            codes.insert(code.to_string());
-                        }
+    for (_, source) in common::crate_sources("src") {
+        // Every constructor and helper names the code first:
+        // `Diagnostic::error("code", ...)`, `self.error("code", ...)`,
+        // `error("code", ...)`.
+        for constructor in ["error(", "warning(", "hint("] {
+            for (at, _) in source.match_indices(constructor) {
+                let rest = source[at + constructor.len()..].trim_start();
+                if let Some(quoted) = rest.strip_prefix('"') {
+                    let code = &quoted[..quoted.find('"').unwrap()];
+                    // Codes are kebab-case; other helpers take a message.
+                    if code
+                        .bytes()
+                        .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
+                    {
+                        codes.insert(code.to_string());
                     }
                 }
             }

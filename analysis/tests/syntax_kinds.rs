@@ -6,8 +6,9 @@
 //! it), and checks that no kind, keyword or field is written as a string
 //! where one is compared.
 
+mod common;
+
 use std::collections::BTreeSet;
-use std::path::Path;
 
 fn constant(name: &str) -> String {
     name.to_uppercase()
@@ -68,34 +69,25 @@ fn the_kinds_are_those_of_the_grammar() {
 /// names a constant, not a string.
 #[test]
 fn no_kind_or_field_is_written_as_a_string_where_it_is_compared() {
-    let mut pending = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("src")];
     let mut offending = Vec::new();
-    while let Some(dir) = pending.pop() {
-        for entry in std::fs::read_dir(&dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                pending.push(path);
-                continue;
-            }
-            let text = std::fs::read_to_string(&path).unwrap();
-            for (number, line) in text.lines().enumerate() {
-                // Punctuation tokens (`-`, `=`, `,`) are compared as
-                // written: they have no names to rename.
-                let compared = ["kind() == \"", "kind() != \"", "child_by_field_name(\""];
-                let named = compared.iter().any(|pattern| {
-                    line.match_indices(pattern).any(|(at, _)| {
-                        line[at + pattern.len()..]
-                            .starts_with(|c: char| c.is_ascii_lowercase() || c == '_')
-                    })
-                });
-                if named {
-                    offending.push(format!(
-                        "{}:{}: {}",
-                        path.display(),
-                        number + 1,
-                        line.trim()
-                    ));
-                }
+    for (path, text) in common::crate_sources("src") {
+        for (number, line) in text.lines().enumerate() {
+            // Punctuation tokens (`-`, `=`, `,`) are compared as
+            // written: they have no names to rename.
+            let compared = ["kind() == \"", "kind() != \"", "child_by_field_name(\""];
+            let named = compared.iter().any(|pattern| {
+                line.match_indices(pattern).any(|(at, _)| {
+                    line[at + pattern.len()..]
+                        .starts_with(|c: char| c.is_ascii_lowercase() || c == '_')
+                })
+            });
+            if named {
+                offending.push(format!(
+                    "{}:{}: {}",
+                    path.display(),
+                    number + 1,
+                    line.trim()
+                ));
             }
         }
     }

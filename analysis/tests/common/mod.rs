@@ -10,6 +10,26 @@ use mdl_analysis::AnalysisHost;
 
 pub mod fixture;
 
+/// The Rust sources under `dir` of the analysis crate (`src`, `src/check`),
+/// each with its text.
+pub fn crate_sources(dir: &str) -> Vec<(std::path::PathBuf, String)> {
+    let mut found = Vec::new();
+    let mut pending = vec![std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(dir)];
+    while let Some(dir) = pending.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                pending.push(path);
+            } else if path.extension().is_some_and(|ext| ext == "rs") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                found.push((path, text));
+            }
+        }
+    }
+    assert!(!found.is_empty(), "no sources under {dir}");
+    found
+}
+
 /// The findings of every fixture (path, text), with its path.
 pub fn check_files(files: &[(&str, &str)]) -> Vec<(String, &'static str, String)> {
     let mut host = AnalysisHost::new();
