@@ -14,18 +14,15 @@
 //! `MDL_MITSUBA_PYTHON=... cargo run --release -p mdl-preview --example
 //! convergence` (scripts/test.sh makes the Mitsuba environment).
 
-use std::path::PathBuf;
-use std::process::Command;
 use std::time::Instant;
 
 use mdl_preview::material::Material;
-use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, render};
+use mdl_preview::render::{Gpu, render};
 
 #[path = "../tests/common/mitsuba_scenes.rs"]
 mod mitsuba_scenes;
+use mitsuba_scenes::{MAX_DEPTH, SIZE};
 
-const SIZE: u32 = 64;
-const MAX_DEPTH: u32 = 64;
 /// Mitsuba's rendering time whose noise the preview is to reach.
 const MITSUBA_SECONDS: f64 = 10.0;
 /// The preview's first, short render, from which the samples it needs
@@ -47,20 +44,12 @@ fn noise(a: &Image, b: &Image) -> f64 {
 fn mitsuba(material: &str, ground: bool, spp: u32, seed: u32) -> (Image, f64) {
     let python = std::env::var("MDL_MITSUBA_PYTHON")
         .expect("MDL_MITSUBA_PYTHON names the python of the Mitsuba environment");
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scripts/mitsuba_reference.py");
     let out = std::env::temp_dir().join(format!(
         "mdl-convergence-{}-{material}-{seed}.bin",
         std::process::id()
     ));
-    let output = Command::new(&python)
-        .arg(&script)
-        .arg(material)
-        .arg(&out)
-        .args(["--size", &SIZE.to_string()])
-        .args(["--spp", &spp.to_string()])
-        .args(["--max-depth", &MAX_DEPTH.to_string()])
+    let output = mitsuba_scenes::mitsuba_command(&python, material, &out, spp, ground)
         .args(["--seed", &seed.to_string()])
-        .arg(if ground { "--ground" } else { "--no-ground" })
         .arg("--time")
         .output()
         .unwrap_or_else(|error| panic!("cannot run {python}: {error}"));
@@ -75,32 +64,12 @@ fn mitsuba(material: &str, ground: bool, spp: u32, seed: u32) -> (Image, f64) {
         .expect("the script prints the render's seconds");
     let bytes = std::fs::read(&out).unwrap();
     let _ = std::fs::remove_file(&out);
-    let floats: Vec<f32> = bytes[8..]
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
-        .collect();
-    (
-        floats.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
-        seconds,
-    )
+    (mitsuba_scenes::read_mitsuba_image(&bytes), seconds)
 }
 
 /// The preview's render and its seconds (the integrator's compile included).
 fn preview(gpu: &Gpu, material: &Material, ground: bool, spp: u32, seed: u32) -> (Image, f64) {
-    let settings = RenderSettings {
-        shape: Shape::Sphere,
-        camera: None,
-        view: Default::default(),
-        width: SIZE,
-        height: SIZE,
-        samples_per_pixel: spp,
-        max_depth: MAX_DEPTH,
-        environment: Environment::Uniform([1.0; 3]),
-        ground: if ground { Ground::Plain } else { Ground::None },
-        firefly_clamp: None,
-        next_event_estimation: true,
-        seed,
-    };
+    let settings = mitsuba_scenes::sphere_settings(spp, ground, seed);
     let started = Instant::now();
     let rendered = render(gpu, material, &settings, |_| {}).expect("the scene renders");
     (rendered.pixels, started.elapsed().as_secs_f64())

@@ -10,14 +10,16 @@
 //! shows the plane's reflection and refraction, and the plane the
 //! sphere's shadow.
 
-use std::path::PathBuf;
-use std::process::Command;
-
 use mdl_preview::material::Material;
-use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, render};
+use mdl_preview::render::{Gpu, render};
 
-const SIZE: u32 = 64;
-const MAX_DEPTH: u32 = 64;
+#[path = "common/mitsuba_scenes.rs"]
+mod mitsuba_scenes;
+use mitsuba_scenes::{
+    DIFFUSE, GGX, GLASS, MEDIUM, ROUGH_GLASS, SIZE, mitsuba_command, read_mitsuba_image,
+    sphere_settings,
+};
+
 /// The preview's samples per pixel (lavapipe's time bounds it).
 const OURS_SPP: u32 = 512;
 /// Mitsuba's (scalar_rgb renders 64x64 at 1,024 in about 1 s).
@@ -52,58 +54,29 @@ fn python() -> String {
 /// Mitsuba's render of the scene with `material` (a name that
 /// scripts/mitsuba_reference.py knows).
 fn mitsuba(material: &str, ground: bool) -> Vec<[f32; 3]> {
-    let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scripts/mitsuba_reference.py");
     let out = std::env::temp_dir().join(format!(
         "mdl-preview-mitsuba-{}-{material}-{ground}-{:?}.bin",
         std::process::id(),
         std::thread::current().id()
     ));
     let python = python();
-    let status = Command::new(&python)
-        .arg(&script)
-        .arg(material)
-        .arg(&out)
-        .args(["--size", &SIZE.to_string()])
-        .args(["--spp", &MITSUBA_SPP.to_string()])
-        .args(["--max-depth", &MAX_DEPTH.to_string()])
-        .arg(if ground { "--ground" } else { "--no-ground" })
+    let status = mitsuba_command(&python, material, &out, MITSUBA_SPP, ground)
         .status()
         .unwrap_or_else(|error| panic!("cannot run {python}: {error}"));
     assert!(
         status.success(),
-        "{} {material} failed: {status}",
-        script.display()
+        "mitsuba_reference.py {material} failed: {status}"
     );
     let bytes = std::fs::read(&out).unwrap();
     let _ = std::fs::remove_file(&out);
-    let word = |i: usize| u32::from_le_bytes(bytes[4 * i..4 * i + 4].try_into().unwrap());
-    assert_eq!((word(0), word(1)), (SIZE, SIZE), "Mitsuba's image size");
-    let floats: Vec<f32> = bytes[8..]
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
-        .collect();
-    assert_eq!(floats.len(), (SIZE * SIZE * 3) as usize);
-    floats.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+    read_mitsuba_image(&bytes)
 }
 
 /// The preview's render of the same scene.
 fn ours(material: &str, ground: bool) -> Vec<[f32; 3]> {
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
     let material = Material::from_json(material).unwrap();
-    let settings = RenderSettings {
-        shape: Shape::Sphere,
-        camera: None,
-        view: Default::default(),
-        width: SIZE,
-        height: SIZE,
-        samples_per_pixel: OURS_SPP,
-        max_depth: MAX_DEPTH,
-        environment: Environment::Uniform([1.0; 3]),
-        ground: if ground { Ground::Plain } else { Ground::None },
-        firefly_clamp: None,
-        next_event_estimation: true,
-        seed: 11,
-    };
+    let settings = sphere_settings(OURS_SPP, ground, 11);
     let rendered = render(&gpu, &material, &settings, |_| {}).unwrap();
     assert_eq!(rendered.counts.accounted(), rendered.counts.started);
     rendered.pixels
@@ -171,10 +144,6 @@ fn agrees_within(
     }
     Ok(())
 }
-
-#[path = "common/mitsuba_scenes.rs"]
-mod mitsuba_scenes;
-use mitsuba_scenes::{DIFFUSE, GGX, GLASS, MEDIUM, ROUGH_GLASS};
 
 #[test]
 fn a_diffuse_sphere_matches_mitsuba() {
