@@ -292,8 +292,7 @@ impl AnalysisHost {
     /// to delete). The deletion takes the whole line of a declaration alone
     /// on its line, or one name of a list with its comma.
     pub fn unused_import_removals(&self, file: FileId) -> Vec<(Range<usize>, Range<usize>)> {
-        let version = *crate::syntax::file_version(&self.db, file);
-        if version.is_some_and(|version| version > crate::check::CHECKED_VERSION) {
+        if crate::check::newer_than_checked(&self.db, file) {
             return Vec::new();
         }
         crate::check::unused_imports(&self.db, self.workspace, file)

@@ -281,6 +281,8 @@ pub fn fix_all(db: &dyn Db, workspace: Workspace, file: SourceFile, code: &str) 
     }
 }
 
-fn newer_than_checked(db: &dyn Db, file: SourceFile) -> bool {
+/// Whether the module declares a version newer than the checks know: it
+/// gets no findings and no fixes.
+pub(crate) fn newer_than_checked(db: &dyn Db, file: SourceFile) -> bool {
     crate::syntax::file_version(db, file).is_some_and(|version| version > CHECKED_VERSION)
 }
