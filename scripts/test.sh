@@ -93,3 +93,6 @@ assert any(g["name"] == language["grammar"] for g in config["grammar"])
 queries = pathlib.Path("editors/helix/runtime/queries/mdl")
 assert (queries / "highlights.scm").is_file(), queries
 PYTHON
+
+echo "== fuzzing: every target for 10 seconds (scripts/fuzz.sh, docs/fuzzing.md)"
+bash scripts/fuzz.sh --seconds 10

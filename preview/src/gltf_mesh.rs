@@ -62,8 +62,7 @@ fn transform_normal(m: &Matrix, n: V3) -> V3 {
 /// ground at y = -1.35.
 pub fn load(path: &Path) -> Result<Mesh, String> {
     regular_file(path)?;
-    let gltf::Gltf { document, blob } = gltf::Gltf::open(path)
-        .map_err(|error| format!("cannot read {}: {error}", path.display()))?;
+    let gltf::Gltf { document, blob } = read_document(path)?;
     // Images are not read: the preview shades with the MDL material.
     let base = path.parent().unwrap_or(Path::new("."));
     for buffer in document.buffers() {
@@ -142,6 +141,49 @@ fn regular_file(path: &Path) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// The file's document, validated. What the gltf crate reads unchecked
+/// (and panics on) is checked first: the length a GLB header declares,
+/// and the accessor that each primitive's attributes name, which
+/// gltf-json's own validation reads before it checks the index.
+fn read_document(path: &Path) -> Result<gltf::Gltf, String> {
+    let cannot_read =
+        |error: &dyn std::fmt::Display| format!("cannot read {}: {error}", path.display());
+    let bytes = std::fs::read(path).map_err(|error| cannot_read(&error))?;
+    // The gltf crate subtracts the header's size from the length a GLB
+    // header declares before it compares them.
+    if let Some(header) = bytes.strip_prefix(b"glTF") {
+        let declared = header
+            .get(4..8)
+            .map(|length| u32::from_le_bytes(length.try_into().expect("four bytes")));
+        if !declared.is_some_and(|length| (12..=bytes.len() as u64).contains(&u64::from(length))) {
+            return Err(format!(
+                "{}: the GLB header declares a length of {declared:?} bytes, but the file has {} (glTF 2.0, 4.4.3.1)",
+                path.display(),
+                bytes.len()
+            ));
+        }
+    }
+    let gltf::Gltf { document, blob } =
+        gltf::Gltf::from_slice_without_validation(&bytes).map_err(|error| cannot_read(&error))?;
+    let json = document.into_json();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            for index in primitive.attributes.values() {
+                if index.value() >= json.accessors.len() {
+                    return Err(format!(
+                        "{}: mesh {m} primitive {p} names accessor {}, but the file has {} (glTF 2.0, 5.1)",
+                        path.display(),
+                        index.value(),
+                        json.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
+    let document = gltf::Document::from_json(json).map_err(|error| cannot_read(&error))?;
+    Ok(gltf::Gltf { document, blob })
 }
 
 /// A buffer's file is kept beside the glTF file: a relative path below

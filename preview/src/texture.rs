@@ -10,6 +10,10 @@ use crate::material::{Gamma, TextureFile};
 /// 1024² RGBA float image is 16 MiB of the measured data buffer).
 pub const MAX_SIDE: u32 = 1024;
 
+/// The largest texture file read: beyond any image the preview scales
+/// down to [`MAX_SIDE`].
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
 /// A decoded texture: linear RGBA rows from the top of the image.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texels {
@@ -26,12 +30,25 @@ pub fn load(texture: &TextureFile) -> Result<Texels, String> {
     if !metadata.is_file() {
         return Err(format!("{path}: not a regular file"));
     }
-    let image = image::ImageReader::open(path)
-        .and_then(|reader| reader.with_guessed_format())
-        .map_err(|error| format!("{path}: {error}"))?
+    if metadata.len() > MAX_FILE_BYTES {
+        return Err(format!(
+            "{path}: the file has {} bytes, more than the {} MiB a texture may have",
+            metadata.len(),
+            MAX_FILE_BYTES >> 20
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|error| format!("{path}: {error}"))?;
+    read(&bytes, texture.gamma).map_err(|error| format!("{path}: {error}"))
+}
+
+/// Decodes an image file's bytes, its format told by its contents.
+pub fn read(bytes: &[u8], gamma: Gamma) -> Result<Texels, String> {
+    let image = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|error| error.to_string())?
         .decode()
-        .map_err(|error| format!("{path}: {error}"))?;
-    Ok(decode(image, texture.gamma))
+        .map_err(|error| error.to_string())?;
+    Ok(decode(image, gamma))
 }
 
 /// The image as linear RGBA: sRGB-decoded where the gamma mode says so,

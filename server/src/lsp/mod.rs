@@ -40,32 +40,71 @@ pub fn serve() -> std::process::ExitCode {
         }
     };
     runtime.block_on(async {
-        let level = TraceLevel::default();
-        let backend_level = level.clone();
-        let (service, socket) = LspService::build(|client| Backend {
-            client,
-            state: Arc::new(Mutex::new(State::default())),
-            capabilities: OnceLock::new(),
-            trace: backend_level,
-            progress_tokens: AtomicU32::new(0),
-            watcher_registrations: AtomicU32::new(0),
-            preview: preview_window::PreviewWindow::default(),
-            changed_since_burst: Default::default(),
-        })
-        .custom_method("$/setTrace", Backend::set_trace)
-        .custom_method(SYNTAX_TREE_REQUEST, Backend::syntax_tree)
-        .custom_method(CURSOR_MOVED_NOTIFICATION, Backend::cursor_moved)
-        .finish();
-        let client = service.inner().client.clone();
-        let service = Traced {
-            inner: pending_changes::CountChanges {
-                inner: cancellation::Cancellable::new(service),
-            },
-            client,
-            level,
-        };
+        let (service, socket) = service();
         transport::serve(service, socket).await
     })
+}
+
+/// The server's messages as a tower service, with its layers (tracing,
+/// the count of queued changes, cancellation), and the socket on which it
+/// sends the client its requests and notifications. Whoever feeds it
+/// calls [`message_read`] for each message as it reads it, as the
+/// transport does, before handing it over.
+pub fn service() -> (
+    impl tower::Service<
+        tower_lsp_server::jsonrpc::Request,
+        Response = Option<tower_lsp_server::jsonrpc::Response>,
+        Error = tower_lsp_server::ExitedError,
+        Future = impl std::future::Future<
+            Output = std::result::Result<
+                Option<tower_lsp_server::jsonrpc::Response>,
+                tower_lsp_server::ExitedError,
+            >,
+        > + Send,
+    > + Send
+    + 'static,
+    tower_lsp_server::ClientSocket,
+) {
+    let level = TraceLevel::default();
+    let backend_level = level.clone();
+    let (service, socket) = LspService::build(|client| Backend {
+        client,
+        state: Arc::new(Mutex::new(State::default())),
+        capabilities: OnceLock::new(),
+        trace: backend_level,
+        progress_tokens: AtomicU32::new(0),
+        watcher_registrations: AtomicU32::new(0),
+        preview: preview_window::PreviewWindow::default(),
+        changed_since_burst: Default::default(),
+    })
+    .custom_method("$/setTrace", Backend::set_trace)
+    .custom_method(SYNTAX_TREE_REQUEST, Backend::syntax_tree)
+    .custom_method(CURSOR_MOVED_NOTIFICATION, Backend::cursor_moved)
+    .finish();
+    let client = service.inner().client.clone();
+    let service = Traced {
+        inner: pending_changes::CountChanges {
+            inner: cancellation::Cancellable::new(service),
+        },
+        client,
+        level,
+    };
+    (service, socket)
+}
+
+/// A message of `method` was read from the client: the server counts
+/// document changes that wait for their turn (`pending_changes`).
+pub fn message_read(method: &str) {
+    if method == "textDocument/didChange" {
+        pending_changes::change_read();
+    }
+}
+
+/// What the transport reads from a stream of bytes (the base protocol's
+/// framing, `transport`): each well-formed message's method (`None` for a
+/// response), or the error a malformed one is answered with.
+pub fn read_messages(input: &[u8]) -> Vec<std::result::Result<Option<String>, (i64, String)>> {
+    transport::read_all(input)
 }
 
 /// The editors' syntax tree view asks for a document's tree as text

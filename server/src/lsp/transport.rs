@@ -358,6 +358,28 @@ where
     }
 }
 
+/// Every message of `input` as the transport reads it: its method, or the
+/// error a malformed one is answered with.
+pub fn read_all(input: &[u8]) -> Vec<Result<Option<String>, (i64, String)>> {
+    let Ok(runtime) = tokio::runtime::Builder::new_current_thread().build() else {
+        return Vec::new();
+    };
+    runtime.block_on(async {
+        let mut reader = Reader {
+            input: BufReader::new(input),
+            pending_marker: false,
+        };
+        let mut read = Vec::new();
+        while let Some(incoming) = reader.next().await {
+            read.push(match incoming {
+                Incoming::Message { method, .. } => Ok(method),
+                Incoming::Malformed { code, message, .. } => Err((code, message)),
+            });
+        }
+        read
+    })
+}
+
 fn frame(body: &[u8]) -> Vec<u8> {
     let mut framed = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
     framed.extend_from_slice(body);
@@ -423,8 +445,8 @@ async fn read_input(
                 let exit = method.as_deref() == Some("exit");
                 match method.as_deref() {
                     Some("shutdown") => shutdown.store(true, Ordering::SeqCst),
-                    Some("textDocument/didChange") => super::pending_changes::change_read(),
-                    _ => {}
+                    Some(method) => super::message_read(method),
+                    None => {}
                 }
                 if exit {
                     exited.store(true, Ordering::SeqCst);
