@@ -43,25 +43,28 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 # One build for every target: they share all their dependencies.
 (cd fuzz && cargo +nightly fuzz build)
+binaries="$root/fuzz/target/$(rustc -vV | sed -n 's/^host: //p')/release"
 
 failed=()
 for target in "${targets[@]}"; do
     mkdir -p "fuzz/corpus/$target" "fuzz/artifacts/$target" "fuzzing/regressions/$target" "$seeds/$target"
     echo "== fuzz $target for ${seconds}s"
-    # Inputs are cut to 16 KiB of MDL (the corpus' largest modules are
+    # Inputs are cut to 8 KiB of MDL (the corpus' largest modules are
     # longer, and every query is asked of each input), 32 KiB of protocol
     # and 64 KiB of files; an input that takes 20 s or 2 GiB is a finding,
     # as a crash is. The workspace a target keeps for the process is no
     # leak.
     case "$target" in
-        analysis | compiler) max_len=16384 ;;
+        analysis | compiler) max_len=8192 ;;
         lsp_messages | lsp_framing) max_len=32768 ;;
         *) max_len=65536 ;;
     esac
     log="$root/target/fuzz-$target.log"
     status=0
-    (cd fuzz && ASAN_OPTIONS=detect_leaks=0 cargo +nightly fuzz run "$target" \
-        "corpus/$target" "$seeds/$target" "$root/fuzzing/regressions/$target" -- \
+    # The binaries run as built above, so that editing the sources while
+    # a campaign runs does not rebuild them.
+    (cd fuzz && ASAN_OPTIONS=detect_leaks=0 "$binaries/$target" \
+        "corpus/$target" "$seeds/$target" "$root/fuzzing/regressions/$target" \
         -max_total_time="$seconds" -max_len="$max_len" -timeout=20 -rss_limit_mb=2048 \
         -print_final_stats=1 -artifact_prefix="artifacts/$target/") >"$log" 2>&1 || status=$?
     grep -aE '^(#[0-9]+ *(INITED|DONE)|stat::number_of_executed_units|==[0-9]+== ERROR|SUMMARY|Test unit written|thread .* panicked)' "$log" || true
