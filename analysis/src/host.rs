@@ -1,13 +1,13 @@
 //! The host's handle on the analysis: it sets inputs (file texts, search
 //! roots) and asks for answers. The analysis itself never touches disk.
 
-use crate::syntax::{field, kind};
 use std::collections::BTreeMap;
 use std::ops::Range;
 
 use salsa::Setter;
 use tree_sitter::{InputEdit, Point};
 
+pub use crate::archive::ArchiveListing;
 use crate::archive::ArchiveProblem;
 use crate::check::file_diagnostics;
 use crate::db::{ExecutionLog, RootDatabase};
@@ -20,19 +20,6 @@ pub use crate::modules::FileLocation;
 
 /// A file known to the analysis.
 pub type FileId = SourceFile;
-
-/// An opened archive: its manifest and modules as files of the analysis.
-#[derive(Clone, Debug)]
-pub struct ArchiveListing {
-    /// The index of its search root among the host's roots.
-    pub root: usize,
-    pub name: String,
-    pub manifest: FileId,
-    /// The modules by canonical path, as the search root lists them.
-    pub modules: Vec<(String, FileId)>,
-    /// Container rule violations found while opening it.
-    pub problems: Vec<ArchiveProblem>,
-}
 
 pub struct AnalysisHost {
     db: RootDatabase,
@@ -419,116 +406,23 @@ impl AnalysisHost {
     /// Parameter names for the positional arguments of the resolved calls
     /// in `range`: (the argument's start, the parameter's name).
     pub fn parameter_hints(&self, file: FileId, range: Range<usize>) -> Vec<(usize, String)> {
-        let types = crate::hir::infer::file_types(&self.db, self.workspace, file);
-        let root = file.syntax(&self.db).tree.root_node();
-        let mut hints = Vec::new();
-        for call in types
-            .calls
-            .iter()
-            .filter(|call| range.start <= call.range.start && call.range.end <= range.end)
-        {
-            let Some(signature) =
-                crate::hir::signatures::function_signature(&self.db, self.workspace, call.callee)
-            else {
-                continue;
-            };
-            let Some(arguments) = root
-                .descendant_for_byte_range(call.range.start, call.range.end)
-                .and_then(|name| {
-                    std::iter::successors(Some(name), |n| n.parent())
-                        .find(|n| n.kind() == kind::CALL_EXPRESSION)
-                })
-                .and_then(|call| call.child_by_field_name(field::ARGUMENTS))
-            else {
-                continue;
-            };
-            let mut cursor = arguments.walk();
-            for (argument, parameter) in arguments
-                .named_children(&mut cursor)
-                .take_while(|argument| argument.kind() != kind::NAMED_ARGUMENT)
-                .zip(&signature.parameters)
-            {
-                // `f(x)` where the argument already says the name.
-                if self.file_text(file)[argument.byte_range()] != parameter.name {
-                    hints.push((argument.start_byte(), parameter.name.clone()));
-                }
-            }
-        }
-        hints.sort();
-        hints
+        crate::ide::arguments::parameter_hints(&self.db, self.workspace, file, range)
     }
 
     /// The inlay hints of the calls and declarations in `range`, sorted by
-    /// offset: parameter names before positional arguments (`name:`, as
-    /// [`Self::parameter_hints`]), sizes bound to size-deferred array
-    /// parameters after their arguments (`n = 3`, section 12.5), and the
-    /// inferred type of `auto` variables after their names, with the
-    /// uniform or varying property when it is known (`: varying float3`,
-    /// section 6.3).
+    /// offset (`ide::inlay_hints`).
     pub fn inlay_hints(
         &self,
         file: FileId,
         range: Range<usize>,
     ) -> Vec<crate::ide::inlay_hints::InlayHintData> {
-        use crate::ide::inlay_hints::{InlayHintData, InlayHintKind};
-        let mut hints: Vec<InlayHintData> = self
-            .parameter_hints(file, range.clone())
-            .into_iter()
-            .map(|(offset, name)| InlayHintData {
-                offset,
-                label: format!("{name}:"),
-                kind: InlayHintKind::Parameter,
-                before: true,
-            })
-            .collect();
-        hints.extend(crate::ide::inlay_hints::deferred_size_hints(
-            &self.db,
-            self.workspace,
-            file,
-            range.clone(),
-        ));
-        hints.extend(crate::ide::inlay_hints::auto_type_hints(
-            &self.db,
-            self.workspace,
-            file,
-            range,
-        ));
-        hints.sort();
-        hints
+        crate::ide::inlay_hints::inlay_hints(&self.db, self.workspace, file, range)
     }
 
     /// Module-level declarations of the search roots' files whose names
     /// contain the query's characters in order.
     pub fn workspace_symbols(&self, query: &str) -> Vec<crate::ide::outline::WorkspaceSymbol> {
-        let query = query.to_lowercase();
-        let matches = |name: &str| {
-            let mut wanted = query.chars().peekable();
-            for c in name.to_lowercase().chars() {
-                if wanted.peek() == Some(&c) {
-                    wanted.next();
-                }
-            }
-            wanted.peek().is_none()
-        };
-        let mut found = Vec::new();
-        for file in self.user_files() {
-            for (index, item) in crate::hir::module_items(&self.db, file)
-                .items
-                .iter()
-                .enumerate()
-            {
-                if matches(&item.name) {
-                    found.push(crate::ide::outline::WorkspaceSymbol {
-                        file,
-                        name: item.name.clone(),
-                        kind: item.kind,
-                        name_range: crate::hir::item_name_range(&self.db, file, index),
-                    });
-                }
-            }
-        }
-        found.truncate(500);
-        found
+        crate::ide::outline::workspace_symbols(&self.db, &self.user_files(), query)
     }
 
     /// The MDL 1.4 section that specifies the declaration at `range` of a
@@ -551,61 +445,13 @@ impl AnalysisHost {
     /// The declaration of the struct or enum type of what is at `offset`
     /// (a name or an expression): its file and name range.
     pub fn type_definition(&self, file: FileId, offset: usize) -> Option<(FileId, Range<usize>)> {
-        let ty = crate::ide::type_at(&self.db, self.workspace, file, offset)?;
-        let item = match ty {
-            crate::types::Type::Struct(item) | crate::types::Type::Enum(item) => item,
-            crate::types::Type::Array(element, _) => match *element {
-                crate::types::Type::Struct(item) | crate::types::Type::Enum(item) => item,
-                _ => return None,
-            },
-            _ => return None,
-        };
-        Some((
-            item.file,
-            crate::hir::item_name_range(&self.db, item.file, item.index),
-        ))
+        crate::ide::type_definition(&self.db, self.workspace, file, offset)
     }
 
     /// For the resolved call around `offset`: its positional arguments with
     /// the parameter names they bind, as (argument range, name).
     pub fn positional_arguments(&self, file: FileId, offset: usize) -> Vec<(Range<usize>, String)> {
-        let root = file.syntax(&self.db).tree.root_node();
-        let Some(call) = root
-            .descendant_for_byte_range(offset, offset)
-            .and_then(|node| {
-                std::iter::successors(Some(node), |n| n.parent())
-                    .find(|n| n.kind() == kind::CALL_EXPRESSION)
-            })
-        else {
-            return Vec::new();
-        };
-        let Some(function) = call.child_by_field_name(field::FUNCTION) else {
-            return Vec::new();
-        };
-        let types = crate::hir::infer::file_types(&self.db, self.workspace, file);
-        let Some(callee) = types
-            .calls
-            .iter()
-            .find(|c| c.range == function.byte_range())
-            .map(|c| c.callee)
-        else {
-            return Vec::new();
-        };
-        let Some(signature) =
-            crate::hir::signatures::function_signature(&self.db, self.workspace, callee)
-        else {
-            return Vec::new();
-        };
-        let Some(arguments) = call.child_by_field_name(field::ARGUMENTS) else {
-            return Vec::new();
-        };
-        let mut cursor = arguments.walk();
-        arguments
-            .named_children(&mut cursor)
-            .take_while(|argument| argument.kind() != kind::NAMED_ARGUMENT)
-            .zip(&signature.parameters)
-            .map(|(argument, parameter)| (argument.byte_range(), parameter.name.clone()))
-            .collect()
+        crate::ide::arguments::positional_arguments(&self.db, self.workspace, file, offset)
     }
 
     /// The colour literals of the file: each call's range and its colour.
@@ -702,128 +548,18 @@ impl AnalysisHost {
     /// modules, and modules that the search root also holds outside the
     /// archive (24.1.3). All are located in the manifest.
     pub fn archive_diagnostics(&self, archive: &ArchiveListing) -> Vec<Diagnostic> {
-        let mut diagnostics: Vec<Diagnostic> = archive
-            .problems
-            .iter()
-            .map(|problem| Diagnostic {
-                code: problem.code,
-                severity: problem.severity,
-                message: problem.message.clone(),
-                range: 0..0,
-                related: Vec::new(),
-            })
-            .collect();
-        let modules: Vec<SourceFile> = archive.modules.iter().map(|(_, file)| *file).collect();
-        diagnostics.extend(
-            crate::archive::manifest_diagnostics(
-                &self.db,
-                self.workspace,
-                archive.manifest,
-                modules,
-            )
-            .iter()
-            .cloned(),
-        );
-        // Host roots come after the standard modules' root.
-        if let Some(root) = self.workspace.roots(&self.db).get(archive.root + 1) {
-            for (canonical, file) in &archive.modules {
-                if root
-                    .files
-                    .get(canonical)
-                    .is_some_and(|listed| listed != file)
-                {
-                    diagnostics.push(Diagnostic::error(
-                        "archive-duplicate-content",
-                        0..0,
-                        format!("the search root holds `{canonical}` beside the archive that contains it; an archive's contents must not be duplicated in its search root (MDL 1.4 section 24.1.3)"),
-                    ));
-                }
-            }
-        }
-        diagnostics
+        crate::archive::listing_diagnostics(&self.db, self.workspace, archive)
     }
 
     /// Warnings for the archive's dependencies that the installed archives
-    /// do not satisfy (24.2.2): a dependency `name 1.2.3` needs an archive
-    /// `name.mdr` of a compatible version (the same major version, and not
-    /// older).
+    /// do not satisfy, and for imports from other archives that no
+    /// dependency declares (24.2.2).
     pub fn archive_dependency_diagnostics(
         &self,
         archive: &ArchiveListing,
         installed: &[ArchiveListing],
     ) -> Vec<Diagnostic> {
-        let version_of = |listing: &ArchiveListing| -> Option<semver::Version> {
-            let (fields, _) = crate::archive::parse_manifest(self.file_text(listing.manifest));
-            fields
-                .iter()
-                .find(|field| field.key == "version")
-                .and_then(|field| semver::Version::parse(&field.value).ok())
-        };
-        let (fields, _) = crate::archive::parse_manifest(self.file_text(archive.manifest));
-        let mut diagnostics = Vec::new();
-        for field in fields.iter().filter(|field| field.key == "dependency") {
-            let Some((name, required)) = field.value.split_once(' ') else {
-                continue;
-            };
-            let Ok(requirement) = semver::VersionReq::parse(&format!("^{required}")) else {
-                continue;
-            };
-            let found = installed
-                .iter()
-                .find(|other| other.name.strip_suffix(".mdr") == Some(name));
-            let message = match found.map(version_of) {
-                None => format!(
-                    "the dependency `{name}` is not installed: no search root holds `{name}.mdr` (MDL 1.4 section 24.2.2)"
-                ),
-                Some(Some(version)) if requirement.matches(&version) => continue,
-                Some(Some(version)) => format!(
-                    "the dependency `{name}` needs version {required} or a later compatible one, and the installed archive is {version} (MDL 1.4 section 24.2.2)"
-                ),
-                Some(None) => format!(
-                    "the installed `{name}.mdr` has no valid version to compare with {required}"
-                ),
-            };
-            diagnostics.push(Diagnostic::warning(
-                "archive-dependency",
-                field.value_range.clone(),
-                message,
-            ));
-        }
-        // Section 24.2.2: "a warning ... if dependencies are detected that
-        // are missing in the manifest": a module of this archive imports
-        // one of another archive that no `dependency` names.
-        let declared: Vec<&str> = fields
-            .iter()
-            .filter(|field| field.key == "dependency")
-            .filter_map(|field| field.value.split_once(' ').map(|(name, _)| name))
-            .collect();
-        let mut reported = Vec::new();
-        for (_, module) in &archive.modules {
-            for import in crate::modules::module_imports(&self.db, self.workspace, *module) {
-                let Ok(crate::modules::ModuleRef::File(target)) = import.target else {
-                    continue;
-                };
-                let Some(other) = installed.iter().find(|other| {
-                    other.name != archive.name && other.modules.iter().any(|(_, id)| *id == target)
-                }) else {
-                    continue;
-                };
-                let name = other.name.trim_end_matches(".mdr");
-                if declared.contains(&name) || reported.contains(&name) {
-                    continue;
-                }
-                reported.push(name);
-                diagnostics.push(Diagnostic::warning(
-                    "archive-dependency",
-                    0..0,
-                    format!(
-                        "modules of this archive import `{}` from `{name}.mdr`, but the manifest declares no `dependency` on `{name}` (MDL 1.4 section 24.2.2)",
-                        import.path
-                    ),
-                ));
-            }
-        }
-        diagnostics
+        crate::archive::dependency_diagnostics(&self.db, self.workspace, archive, installed)
     }
 
     /// Every diagnostic of the file, sorted by position.

@@ -6,10 +6,12 @@
 //! checks the manifest (24.2) against what the archive holds.
 
 mod container;
+mod listing;
 mod manifest;
 
 pub use container::{
     ArchiveContents, ArchiveProblem, MARKER, MAX_MANIFEST_BYTES, MAX_MODULE_BYTES,
     MAX_MODULES_BYTES, open_archive, open_archive_from, unsafe_entry_name,
 };
+pub use listing::{ArchiveListing, dependency_diagnostics, listing_diagnostics};
 pub use manifest::{ManifestField, manifest_diagnostics, parse_manifest};

@@ -1,5 +1,5 @@
 //! Inlay hints: what the text leaves implicit. Parameter names of
-//! positional arguments (`AnalysisHost::parameter_hints`), the sizes that a
+//! positional arguments (`ide::arguments::parameter_hints`), the sizes that a
 //! call binds to size-deferred array parameters (sections 7 and 12.5), and
 //! the inferred type of `auto` variables with their uniform or varying
 //! property, and the property that section 6.3 infers for variables
@@ -17,6 +17,34 @@ use crate::hir::uniformity::file_local_frequencies;
 use crate::input::{SourceFile, Workspace};
 use crate::syntax::parse_file;
 use crate::types::{ArraySize, Type};
+
+/// The inlay hints of the calls and declarations in `range`, sorted by
+/// offset: parameter names before positional arguments (`name:`), sizes
+/// bound to size-deferred array parameters after their arguments
+/// (`n = 3`, section 12.5), and the inferred type of `auto` variables
+/// after their names, with the uniform or varying property when it is
+/// known (`: varying float3`, section 6.3).
+pub fn inlay_hints(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    range: Range<usize>,
+) -> Vec<InlayHintData> {
+    let mut hints: Vec<InlayHintData> =
+        crate::ide::arguments::parameter_hints(db, workspace, file, range.clone())
+            .into_iter()
+            .map(|(offset, name)| InlayHintData {
+                offset,
+                label: format!("{name}:"),
+                kind: InlayHintKind::Parameter,
+                before: true,
+            })
+            .collect();
+    hints.extend(deferred_size_hints(db, workspace, file, range.clone()));
+    hints.extend(auto_type_hints(db, workspace, file, range));
+    hints.sort();
+    hints
+}
 
 /// What a hint says, in the terms of the LSP's inlay hint kinds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -3,6 +3,7 @@
 //! names in scope there.
 
 use crate::syntax::{field, kind};
+pub mod arguments;
 pub mod colors;
 pub mod completion;
 pub mod hover_notes;
@@ -351,4 +352,24 @@ pub fn function_declarations(
         item_name_range(db, file, first),
         with_body.map(|other| item_name_range(db, file, other)),
     ))
+}
+
+/// The declaration of the struct or enum type of what is at `offset` (a
+/// name or an expression, or an array of such a type): its file and name
+/// range.
+pub fn type_definition(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    offset: usize,
+) -> Option<(SourceFile, Range<usize>)> {
+    let item = match type_at(db, workspace, file, offset)? {
+        Type::Struct(item) | Type::Enum(item) => item,
+        Type::Array(element, _) => match *element {
+            Type::Struct(item) | Type::Enum(item) => item,
+            _ => return None,
+        },
+        _ => return None,
+    };
+    Some((item.file, item_name_range(db, item.file, item.index)))
 }

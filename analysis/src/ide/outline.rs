@@ -57,3 +57,33 @@ pub struct WorkspaceSymbol {
     pub kind: ItemKind,
     pub name_range: Range<usize>,
 }
+
+/// The module-level declarations of `files` whose names contain the
+/// query's characters in order (case aside), at most 500.
+pub fn workspace_symbols(db: &dyn Db, files: &[SourceFile], query: &str) -> Vec<WorkspaceSymbol> {
+    let query = query.to_lowercase();
+    let matches = |name: &str| {
+        let mut wanted = query.chars().peekable();
+        for c in name.to_lowercase().chars() {
+            if wanted.peek() == Some(&c) {
+                wanted.next();
+            }
+        }
+        wanted.peek().is_none()
+    };
+    let mut found = Vec::new();
+    for &file in files {
+        for (index, item) in module_items(db, file).items.iter().enumerate() {
+            if matches(&item.name) {
+                found.push(WorkspaceSymbol {
+                    file,
+                    name: item.name.clone(),
+                    kind: item.kind,
+                    name_range: item_name_range(db, file, index),
+                });
+            }
+        }
+    }
+    found.truncate(500);
+    found
+}
