@@ -332,10 +332,12 @@ fn enable_if_names(tree: &tree_sitter::Tree, text: &str) -> Vec<(String, String)
 
 /// The range of the `qualified_import` of an import declaration.
 fn qualified_import_range(tree: &tree_sitter::Tree, import: &Import) -> Range<usize> {
-    tree.root_node()
-        .descendant_for_byte_range(import.path_range.start, import.path_range.start)
+    let root = tree.root_node();
+    root.descendant_for_byte_range(import.path_range.start, import.path_range.start)
         .and_then(|node| {
-            std::iter::successors(Some(node), |n| n.parent())
+            crate::syntax::ancestors(root, node)
+                .into_iter()
+                .rev()
                 .find(|n| n.kind() == kind::QUALIFIED_IMPORT)
         })
         .map_or(import.path_range.clone(), |node| node.byte_range())

@@ -9,7 +9,7 @@ use crate::db::Db;
 use crate::hir::infer::file_types;
 use crate::hir::signatures::function_signature;
 use crate::input::{SourceFile, Workspace};
-use crate::syntax::{field, kind};
+use crate::syntax::{ancestors, field, kind};
 
 /// Parameter names for the positional arguments of the resolved calls
 /// in `range`: (the argument's start, the parameter's name), sorted. An
@@ -32,7 +32,7 @@ pub fn parameter_hints(
     {
         let Some(call_node) = root
             .descendant_for_byte_range(call.range.start, call.range.end)
-            .and_then(enclosing_call)
+            .and_then(|node| enclosing_call(root, node))
         else {
             continue;
         };
@@ -57,7 +57,7 @@ pub fn positional_arguments(
     let root = file.syntax(db).tree.root_node();
     let Some(call) = root
         .descendant_for_byte_range(offset, offset)
-        .and_then(enclosing_call)
+        .and_then(|node| enclosing_call(root, node))
     else {
         return Vec::new();
     };
@@ -79,9 +79,12 @@ pub fn positional_arguments(
         .collect()
 }
 
-/// The call expression that `node` is part of.
-fn enclosing_call(node: Node) -> Option<Node> {
-    std::iter::successors(Some(node), |n| n.parent()).find(|n| n.kind() == kind::CALL_EXPRESSION)
+/// The innermost call expression that `node` is part of.
+fn enclosing_call<'tree>(root: Node<'tree>, node: Node<'tree>) -> Option<Node<'tree>> {
+    ancestors(root, node)
+        .into_iter()
+        .rev()
+        .find(|n| n.kind() == kind::CALL_EXPRESSION)
 }
 
 /// The positional arguments of `call` (those before the first named one)

@@ -97,7 +97,9 @@ fn parameter_notes(
         parameter.child_by_field_name(field::ANNOTATIONS),
     );
     // The enable_if value: of the function the parameter belongs to.
-    let function = std::iter::successors(parameter.parent(), |n| n.parent())
+    let function = crate::syntax::ancestors(root, parameter)
+        .into_iter()
+        .rev()
         .find(|n| n.kind() == kind::FUNCTION_DECLARATION);
     if let Some(function) = function
         && let Some(function_name) = function.child_by_field_name(field::NAME)

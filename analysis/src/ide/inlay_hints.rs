@@ -275,7 +275,9 @@ fn deferred_size(ty: &Type) -> Option<&str> {
 fn call_arguments<'tree>(root: Node<'tree>, name: &Range<usize>) -> Option<Node<'tree>> {
     root.descendant_for_byte_range(name.start, name.end)
         .and_then(|node| {
-            std::iter::successors(Some(node), |n| n.parent())
+            crate::syntax::ancestors(root, node)
+                .into_iter()
+                .rev()
                 .find(|n| n.kind() == kind::CALL_EXPRESSION)
         })
         .and_then(|call| call.child_by_field_name(field::ARGUMENTS))

@@ -30,20 +30,22 @@ pub fn signature_help(
     let text = file.text(db);
     let root = parse_file(db, file).tree.root_node();
     // The innermost call whose parentheses hold the cursor.
-    let mut node = root.descendant_for_byte_range(offset, offset)?;
-    let call = loop {
-        if node.kind() == kind::CALL_EXPRESSION
-            && let Some(arguments) = node.child_by_field_name(field::ARGUMENTS)
-            && arguments.start_byte() < offset
-            && (offset < arguments.end_byte()
-                || arguments
-                    .child(arguments.child_count().saturating_sub(1))
-                    .is_some_and(|c| c.is_missing()))
-        {
-            break node;
-        }
-        node = node.parent()?;
-    };
+    let leaf = root.descendant_for_byte_range(offset, offset)?;
+    let call = crate::syntax::ancestors(root, leaf)
+        .into_iter()
+        .rev()
+        .find(|node| {
+            node.kind() == kind::CALL_EXPRESSION
+                && node
+                    .child_by_field_name(field::ARGUMENTS)
+                    .is_some_and(|arguments| {
+                        arguments.start_byte() < offset
+                            && (offset < arguments.end_byte()
+                                || arguments
+                                    .child(arguments.child_count().saturating_sub(1))
+                                    .is_some_and(|c| c.is_missing()))
+                    })
+        })?;
     let function = call.child_by_field_name(field::FUNCTION)?;
     let arguments = call.child_by_field_name(field::ARGUMENTS)?;
     let Some(Ok(Definition::Item {

@@ -50,12 +50,13 @@ pub fn folds(db: &dyn Db, file: SourceFile) -> Vec<Fold> {
 pub fn selection_ranges(db: &dyn Db, file: SourceFile, offset: usize) -> Vec<Range<usize>> {
     let root = parse_file(db, file).tree.root_node();
     let mut ranges: Vec<Range<usize>> = Vec::new();
-    let mut node = root.descendant_for_byte_range(offset, offset);
-    while let Some(current) = node {
-        if ranges.last() != Some(&current.byte_range()) {
-            ranges.push(current.byte_range());
+    let Some(leaf) = root.descendant_for_byte_range(offset, offset) else {
+        return ranges;
+    };
+    for node in crate::syntax::ancestors(root, leaf).into_iter().rev() {
+        if ranges.last() != Some(&node.byte_range()) {
+            ranges.push(node.byte_range());
         }
-        node = current.parent();
     }
     ranges
 }

@@ -18,7 +18,7 @@ pub use walk::{
     children_with_fields, import_insertion, preorder, preorder_from, preorder_with_ancestors,
 };
 
-use tree_sitter::{Parser, Tree};
+use tree_sitter::{Node, Parser, Tree};
 
 use crate::db::Db;
 use crate::input::SourceFile;
@@ -75,6 +75,25 @@ impl PartialEq for ParsedFile {
     fn eq(&self, _other: &Self) -> bool {
         false
     }
+}
+
+/// The nodes from `root` down to `node`, both included, outermost first.
+/// Found from the top, one child a level: `Node::parent` searches down
+/// from the root itself, so walking up with it costs the square of the
+/// depth, minutes on generated input nested 100,000 deep.
+pub fn ancestors<'tree>(root: Node<'tree>, node: Node<'tree>) -> Vec<Node<'tree>> {
+    let mut path = vec![root];
+    let mut current = root;
+    while current.id() != node.id() {
+        match current.child_with_descendant(node) {
+            Some(child) if child.id() != current.id() => {
+                path.push(child);
+                current = child;
+            }
+            _ => break,
+        }
+    }
+    path
 }
 
 /// The syntax tree of a file.

@@ -362,7 +362,9 @@ fn after_if_without_else(db: &dyn Db, file: SourceFile, head: &str, start: usize
     let Some(node) = root.descendant_for_byte_range(end - 1, end) else {
         return false;
     };
-    std::iter::successors(Some(node), |n| n.parent())
+    crate::syntax::ancestors(root, node)
+        .into_iter()
+        .rev()
         .take_while(|n| n.end_byte() == end)
         .any(|n| {
             n.kind() == kind::IF_STATEMENT && n.child_by_field_name(field::ALTERNATIVE).is_none()
