@@ -146,3 +146,38 @@ fn pathological_inputs_never_panic() {
         host.diagnostics(id);
     }
 }
+
+/// Selection ranges around a literal deep in a generated chain of 1,000
+/// additions: each range inside the next, from the literal out to the
+/// whole file, at most `MAX_SELECTION_RANGES` of them (the protocol nests
+/// each range in the next one, which clients follow by recursion).
+#[test]
+fn selection_ranges_of_a_deep_chain_are_bounded_and_nested() {
+    let terms: Vec<String> = (0..1000).map(|i| format!("{i}.0")).collect();
+    let text = format!(
+        "mdl 1.4;\nexport float f() {{\n    return {};\n}}\n",
+        terms.join(" + ")
+    );
+    let mut host = AnalysisHost::new();
+    let file = host.add_file(text.clone());
+    host.set_search_roots(vec![(
+        "root".to_string(),
+        BTreeMap::from([("/m.mdl".to_string(), file)]),
+    )]);
+    let offset = text.find("500.0").unwrap();
+    let ranges = host.selection_ranges(file, offset);
+    assert_eq!(
+        ranges.len(),
+        mdl_analysis::ide::structure::MAX_SELECTION_RANGES
+    );
+    assert_eq!(&text[ranges[0].clone()], "500.0");
+    assert_eq!(ranges.last().unwrap().clone(), 0..text.len());
+    for pair in ranges.windows(2) {
+        assert!(
+            pair[1].start <= pair[0].start && pair[0].end <= pair[1].end && pair[0] != pair[1],
+            "{:?} is not inside {:?}",
+            pair[0],
+            pair[1]
+        );
+    }
+}

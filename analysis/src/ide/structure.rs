@@ -45,8 +45,15 @@ pub fn folds(db: &dyn Db, file: SourceFile) -> Vec<Fold> {
     found
 }
 
+/// The most ranges a selection answer holds: the protocol nests each in
+/// the next, and a client (or the server's own serializer) follows the
+/// nesting by recursion.
+pub const MAX_SELECTION_RANGES: usize = 200;
+
 /// The ranges of the syntax nodes around `offset`, innermost first, each
-/// once.
+/// once. Beyond [`MAX_SELECTION_RANGES`] (generated input nested deeper),
+/// the innermost three quarters and the outermost quarter of that count
+/// are kept: still each inside the next.
 pub fn selection_ranges(db: &dyn Db, file: SourceFile, offset: usize) -> Vec<Range<usize>> {
     let root = parse_file(db, file).tree.root_node();
     let mut ranges: Vec<Range<usize>> = Vec::new();
@@ -57,6 +64,10 @@ pub fn selection_ranges(db: &dyn Db, file: SourceFile, offset: usize) -> Vec<Ran
         if ranges.last() != Some(&node.byte_range()) {
             ranges.push(node.byte_range());
         }
+    }
+    if ranges.len() > MAX_SELECTION_RANGES {
+        let outermost = MAX_SELECTION_RANGES / 4;
+        ranges.drain(MAX_SELECTION_RANGES - outermost..ranges.len() - outermost);
     }
     ranges
 }
