@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The figures of the hardening issue, for one `mdl-lsp` binary.
 
-    python3 scripts/bench_hardening.py BINARY CORPUS_ROOT [hover|archive]
+    python3 scripts/bench_hardening.py BINARY CORPUS_ROOT [hover|archive|server]
 
 prints one line per case: its name, the wall time in seconds (or
 `timeout` past the limit) and the peak resident memory in MiB, measured
@@ -138,6 +138,130 @@ def hover_after_edits(binary, base, edits):
     return elapsed
 
 
+def memory_of(pid):
+    """(resident MiB now, peak resident MiB) of a process, from /proc."""
+    fields = {}
+    with open(f"/proc/{pid}/status") as status:
+        for line in status:
+            key, _, value = line.partition(":")
+            fields[key] = value.strip()
+    return int(fields["VmRSS"].split()[0]) / 1024, int(fields["VmHWM"].split()[0]) / 1024
+
+
+class Server:
+    """The language server over pipes, answered in order by a reader of
+    its output; `wait_for(predicate)` returns the first message (after
+    those already read) that satisfies it, or None after `limit` s."""
+
+    def __init__(self, binary):
+        self.process = subprocess.Popen(
+            [binary], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL
+        )
+        self.messages = []
+        self.arrived = threading.Condition()
+        threading.Thread(target=self._read, daemon=True).start()
+        self.send({"jsonrpc": "2.0", "id": 0, "method": "initialize",
+                   "params": {"processId": None, "rootUri": None, "capabilities": {}}})
+        self.wait_for(lambda message: message.get("id") == 0)
+        self.send({"jsonrpc": "2.0", "method": "initialized", "params": {}})
+
+    def _read(self):
+        while True:
+            message = read_message(self.process.stdout)
+            with self.arrived:
+                if message is None:
+                    self.messages.append(None)
+                    self.arrived.notify_all()
+                    return
+                self.messages.append(message)
+                self.arrived.notify_all()
+
+    def send(self, message):
+        self.process.stdin.write(framed(message))
+        self.process.stdin.flush()
+
+    def wait_for(self, predicate, limit=LIMIT * 40):
+        deadline = time.time() + limit
+        seen = 0
+        with self.arrived:
+            while True:
+                for message in self.messages[seen:]:
+                    if message is not None and predicate(message):
+                        self.messages.remove(message)
+                        return message
+                seen = len(self.messages)
+                if None in self.messages or time.time() > deadline:
+                    return None
+                self.arrived.wait(timeout=max(0.0, deadline - time.time()))
+
+    def close(self):
+        self.process.kill()
+        self.process.wait()
+
+
+def large_documents(binary, scratch):
+    """For documents of 1, 4 and 20 MB: the seconds from didOpen to their
+    diagnostics, the server's peak and resident memory then, and its
+    resident memory after didClose; and the seconds a selection range of
+    a 100,000-term chain takes, with a hover sent right after it."""
+    function = "export float f{i}(float x = 1.0) {{\n    float y = x * 2.0 + {i}.0;\n    return y > 0.5 ? y : -y;\n}}\n"
+    for megabytes in (1, 4, 20):
+        parts = ["mdl 1.4;\n"]
+        size, i = len(parts[0]), 0
+        while size < megabytes * 1_000_000:
+            part = function.format(i=i)
+            parts.append(part)
+            size += len(part)
+            i += 1
+        text = "".join(parts)
+        server = Server(binary)
+        uri = "file://" + os.path.join(scratch, f"large{megabytes}.mdl")
+        started = time.time()
+        server.send({"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {
+            "textDocument": {"uri": uri, "languageId": "mdl", "version": 1, "text": text}}})
+        published = server.wait_for(lambda m: m.get("method") == "textDocument/publishDiagnostics"
+                                    and m["params"]["uri"] == uri)
+        elapsed = time.time() - started
+        resident, peak = memory_of(server.process.pid)
+        server.send({"jsonrpc": "2.0", "method": "textDocument/didClose", "params": {
+            "textDocument": {"uri": uri}}})
+        server.send({"jsonrpc": "2.0", "id": 1, "method": "workspace/symbol", "params": {"query": "zz"}})
+        server.wait_for(lambda m: m.get("id") == 1)
+        time.sleep(1)
+        closed, _ = memory_of(server.process.pid)
+        server.close()
+        seconds = "no diagnostics" if published is None else f"{elapsed:.2f} s"
+        print(f"server, a document of {megabytes} MB: {seconds} to its diagnostics, "
+              f"peak {peak:.0f} MiB, resident {resident:.0f} MiB, after didClose {closed:.0f} MiB")
+    terms = " +\n        ".join(f"{i}.0" for i in range(100_000))
+    text = f"mdl 1.4;\nexport float f() {{\n    return {terms};\n}}\n"
+    server = Server(binary)
+    uri = "file://" + os.path.join(scratch, "chain.mdl")
+    server.send({"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {
+        "textDocument": {"uri": uri, "languageId": "mdl", "version": 1, "text": text}}})
+    server.wait_for(lambda m: m.get("method") == "textDocument/publishDiagnostics")
+    middle = {"line": 50_000, "character": 8}
+    started = time.time()
+    server.send({"jsonrpc": "2.0", "id": 2, "method": "textDocument/selectionRange", "params": {
+        "textDocument": {"uri": uri}, "positions": [middle]}})
+    server.send({"jsonrpc": "2.0", "id": 3, "method": "textDocument/hover", "params": {
+        "textDocument": {"uri": uri}, "position": middle}})
+    answer = server.wait_for(lambda m: m.get("id") == 2)
+    selection = time.time() - started
+    server.wait_for(lambda m: m.get("id") == 3)
+    hover = time.time() - started
+    depth = 0
+    ranges = answer.get("result") or [] if answer else []
+    node = ranges[0] if ranges else None
+    while node:
+        depth += 1
+        node = node.get("parent")
+    _, peak = memory_of(server.process.pid)
+    server.close()
+    print(f"server, selection range in a 100,000-term chain: {selection:.2f} s ({depth} ranges), "
+          f"the hover behind it {hover:.2f} s, peak {peak:.0f} MiB")
+
+
 def main():
     binary, corpus = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     only = sys.argv[3] if len(sys.argv) > 3 else None
@@ -147,6 +271,12 @@ def main():
         print(f"hover after 1,000 rapid edits of base.mdl: {total:.2f} s from the first edit, {after:.2f} s from the last")
         return
     scratch = tempfile.mkdtemp(prefix="mdl-bench-")
+    if only == "server":
+        try:
+            large_documents(binary, scratch)
+        finally:
+            shutil.rmtree(scratch, ignore_errors=True)
+        return
     try:
         # 1. An archive of 1 MB holding a module of 1 GB.
         root = os.path.join(scratch, "archive")

@@ -76,6 +76,10 @@ fn check_repeated_declarations(
     let items = &module_items(db, file).items;
     let root = parse_file(db, file).tree.root_node();
     let mut canonical = BTreeMap::new();
+    // The first declaration with a body of each group, by the group's
+    // first declaration: kept as the declarations go by, so that a module
+    // of many functions is checked in linear time.
+    let mut definitions: BTreeMap<usize, usize> = BTreeMap::new();
     let mut groups: BTreeMap<&str, Vec<(usize, Signature)>> = BTreeMap::new();
     let node_of = |index: usize| {
         let range = item_range(db, file, index);
@@ -103,8 +107,12 @@ fn check_repeated_declarations(
         let Some(signature) = function_signature(db, workspace, ItemRef { file, index }) else {
             continue;
         };
+        let body = has_body(index);
         if signature.parameters.iter().any(|p| !p.ty.is_known()) {
             canonical.insert(index, index);
+            if body {
+                definitions.insert(index, index);
+            }
             continue;
         }
         let group = groups.entry(item.name.as_str()).or_default();
@@ -133,10 +141,17 @@ fn check_repeated_declarations(
                     );
                 }
                 canonical.insert(index, index);
+                if body {
+                    definitions.insert(index, index);
+                }
                 group.push((index, signature));
             }
             Some((first, first_signature)) => {
                 canonical.insert(index, first);
+                let earlier_definition = definitions.get(&first).copied();
+                if body {
+                    definitions.entry(first).or_insert(index);
+                }
                 let here = item_name_range(db, file, index);
                 let there = item_name_range(db, file, first);
                 if first_signature.result != signature.result
@@ -208,12 +223,7 @@ fn check_repeated_declarations(
                         .with_related(file, there.clone(), "first declared here"),
                     );
                 }
-                let earlier_definition = (0..index)
-                    .filter(|other| canonical.get(other) == Some(&first) && *other != index)
-                    .find(|other| has_body(*other));
-                if has_body(index)
-                    && let Some(earlier) = earlier_definition
-                {
+                if body && let Some(earlier) = earlier_definition {
                     out.push(
                         Diagnostic::error(
                             "duplicate-definition",
@@ -236,7 +246,7 @@ fn check_repeated_declarations(
             }
         }
     }
-    check_definitions_exist(db, workspace, file, &canonical, &has_body, out);
+    check_definitions_exist(db, workspace, file, &canonical, &definitions, out);
     canonical
 }
 
@@ -248,7 +258,7 @@ fn check_definitions_exist(
     workspace: Workspace,
     file: SourceFile,
     canonical: &BTreeMap<usize, usize>,
-    has_body: &dyn Fn(usize) -> bool,
+    definitions: &BTreeMap<usize, usize>,
     out: &mut Vec<Diagnostic>,
 ) {
     // A package file may not declare anything (15.7), which is reported
@@ -267,11 +277,7 @@ fn check_definitions_exist(
         if signature.is_none_or(|s| s.parameters.iter().any(|p| !p.ty.is_known())) {
             continue;
         }
-        let defined = canonical
-            .iter()
-            .filter(|(_, first)| **first == index)
-            .any(|(declaration, _)| has_body(*declaration));
-        if !defined {
+        if !definitions.contains_key(&index) {
             out.push(Diagnostic::error(
                 "missing-definition",
                 item_name_range(db, file, index),
