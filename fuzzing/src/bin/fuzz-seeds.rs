@@ -64,21 +64,16 @@ fn write_seeds(options: &Options) -> Result<usize, String> {
     )];
     let mut resources = Vec::new();
     if let Some(corpus) = &options.corpus {
-        for path in files_under(corpus).map_err(|error| format!("{}: {error}", corpus.display()))? {
-            let name = seed_name(corpus, &path);
-            match path.extension().and_then(|extension| extension.to_str()) {
-                Some("mdl") => {
-                    let text = std::fs::read_to_string(&path)
-                        .map_err(|error| format!("{}: {error}", path.display()))?;
-                    modules.push((name, text));
-                }
-                Some("png" | "jpg" | "exr" | "hdr" | "mbsdf" | "ies") => {
-                    let size = std::fs::metadata(&path).map_or(u64::MAX, |meta| meta.len());
-                    if size <= LARGEST_RESOURCE {
-                        resources.push((name, path));
-                    }
-                }
-                _ => {}
+        let listed = |error: std::io::Error| format!("{}: {error}", corpus.display());
+        for path in mdl_loader::files::mdl_files_under(corpus).map_err(listed)? {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|error| format!("{}: {error}", path.display()))?;
+            modules.push((seed_name(corpus, &path), text));
+        }
+        for path in mdl_loader::files::resource_files_under(corpus).map_err(listed)? {
+            let size = std::fs::metadata(&path).map_or(u64::MAX, |meta| meta.len());
+            if size <= LARGEST_RESOURCE {
+                resources.push((seed_name(corpus, &path), path));
             }
         }
     }
@@ -149,24 +144,6 @@ fn write_seeds(options: &Options) -> Result<usize, String> {
         seeds.add("gltf", name, &bytes).map_err(io)?;
     }
     Ok(seeds.count)
-}
-
-fn files_under(root: &Path) -> std::io::Result<Vec<PathBuf>> {
-    let mut found = Vec::new();
-    let mut pending = vec![root.to_path_buf()];
-    while let Some(folder) = pending.pop() {
-        for entry in std::fs::read_dir(&folder)? {
-            let entry = entry?;
-            let kind = entry.file_type()?;
-            if kind.is_dir() {
-                pending.push(entry.path());
-            } else if kind.is_file() {
-                found.push(entry.path());
-            }
-        }
-    }
-    found.sort();
-    Ok(found)
 }
 
 /// A seed's file name: its path below the corpus, one component.
