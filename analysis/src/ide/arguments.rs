@@ -80,7 +80,7 @@ pub fn positional_arguments(
 }
 
 /// The innermost call expression that `node` is part of.
-fn enclosing_call<'tree>(root: Node<'tree>, node: Node<'tree>) -> Option<Node<'tree>> {
+pub(crate) fn enclosing_call<'tree>(root: Node<'tree>, node: Node<'tree>) -> Option<Node<'tree>> {
     ancestors(root, node)
         .into_iter()
         .rev()

@@ -274,11 +274,6 @@ fn deferred_size(ty: &Type) -> Option<&str> {
 /// The argument list of the call whose callee name spans `name`.
 fn call_arguments<'tree>(root: Node<'tree>, name: &Range<usize>) -> Option<Node<'tree>> {
     root.descendant_for_byte_range(name.start, name.end)
-        .and_then(|node| {
-            crate::syntax::ancestors(root, node)
-                .into_iter()
-                .rev()
-                .find(|n| n.kind() == kind::CALL_EXPRESSION)
-        })
+        .and_then(|node| crate::ide::arguments::enclosing_call(root, node))
         .and_then(|call| call.child_by_field_name(field::ARGUMENTS))
 }
