@@ -20,8 +20,8 @@ use crate::material::{
 /// One elemental distribution function of the flattened tree.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lobe {
-    /// A WGSL expression of type `vec3<f32>` (it may read `cos_o` and the
-    /// parameter buffer `params`).
+    /// A WGSL expression of type `vec3<f32>` in `lobe_weights`: a literal
+    /// or a name bound there.
     pub weight: String,
     /// A factor of both directions (a `vec3<f32>` expression of `wo` and
     /// `wi`) that the modifiers `fresnel_factor` and `directional_factor`
@@ -422,22 +422,26 @@ fn lobe{index}_frame() -> mat3x3<f32> {{ {frame} }}",
     }
     let framed = |lobe: &Lobe| lobe.normal.is_some() || lobe.tangent.is_some();
     let cases = |body: &dyn Fn(usize, &Lobe) -> String, default: &str| {
-        let mut text = String::from("    switch lobe {\n");
-        for (index, lobe) in lobes.iter().enumerate() {
-            writeln!(text, "        case {index}u: {{ {} }}", body(index, lobe)).unwrap();
-        }
-        writeln!(text, "        default: {{ {default} }}\n    }}").unwrap();
+        let mut text = String::new();
+        lobe_dispatch(&mut text, &lobes, 0..lobes.len(), body, default);
         text
     };
+    // Every lobe's weight at once: the integrator reads them all for each
+    // direction it scatters from.
     writeln!(
         out,
-        "fn lobe_weight(lobe: u32, wo: vec3<f32>) -> vec3<f32> {{\n    let cos_o = wo.z;\n{}}}",
-        cases(
-            &|_, lobe| format!("return {};", lobe.weight),
-            "return vec3<f32>(0.0);"
-        )
+        "const LOBE_SLOTS: u32 = {}u;\nfn lobe_weights(wo: vec3<f32>) -> array<vec3<f32>, LOBE_SLOTS> {{\n    let cos_o = wo.z;",
+        lobes.len().max(1)
     )
     .unwrap();
+    for statement in top.weights.borrow().iter() {
+        writeln!(out, "    {statement}").unwrap();
+    }
+    writeln!(out, "    var weights: array<vec3<f32>, LOBE_SLOTS>;").unwrap();
+    for (index, lobe) in lobes.iter().enumerate() {
+        writeln!(out, "    weights[{index}] = {};", lobe.weight).unwrap();
+    }
+    writeln!(out, "    return weights;\n}}").unwrap();
     writeln!(
         out,
         "fn lobe_tint(lobe: u32) -> vec3<f32> {{\n{}}}",
@@ -509,10 +513,48 @@ fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSampl
     Ok(out)
 }
 
+/// The most cases one `switch` over the lobes has.
+const SWITCH_CASES: usize = 16;
+
+/// Code that runs `body` of the lobe whose index is `lobe`, among those of
+/// `range`, and `default` for any other index: a `switch` of at most
+/// `SWITCH_CASES` cases, under a balanced tree of `if`s where there are
+/// more lobes. Drivers turn a `switch` into a chain of nested `if`s and
+/// walk it recursively (lavapipe overflows its stack at about a hundred
+/// cases), so no chain is longer than `SWITCH_CASES` plus the tree's depth.
+fn lobe_dispatch(
+    out: &mut String,
+    lobes: &[Lobe],
+    range: std::ops::Range<usize>,
+    body: &dyn Fn(usize, &Lobe) -> String,
+    default: &str,
+) {
+    if range.len() <= SWITCH_CASES {
+        out.push_str("switch lobe {\n");
+        for index in range {
+            writeln!(
+                out,
+                "    case {index}u: {{ {} }}",
+                body(index, &lobes[index])
+            )
+            .unwrap();
+        }
+        writeln!(out, "    default: {{ {default} }}\n}}").unwrap();
+        return;
+    }
+    let middle = range.start + range.len() / 2;
+    writeln!(out, "if lobe < {middle}u {{").unwrap();
+    lobe_dispatch(out, lobes, range.start..middle, body, default);
+    out.push_str("} else {\n");
+    lobe_dispatch(out, lobes, middle..range.end, body, default);
+    out.push_str("}\n");
+}
+
 /// What the nodes above a BSDF node give the lobes below it.
 #[derive(Clone)]
 struct Context {
-    /// The weight (a `vec3<f32>` expression, it may read `cos_o`).
+    /// The weight: a `vec3<f32>` literal, or the name a statement of
+    /// `lobe_weights` binds it to.
     weight: String,
     /// The product of the directional modifiers above (see `Lobe`).
     factor: Option<String>,
@@ -524,6 +566,12 @@ struct Context {
     /// Functions the tree's nodes need (measured curves), shared by every
     /// context of one material.
     functions: std::rc::Rc<std::cell::RefCell<Vec<String>>>,
+    /// The statements of `lobe_weights`, shared by every context of one
+    /// material. Each node's weight is bound once, as its parent's weight
+    /// times its own factor, so the code grows with the tree, not with
+    /// the sum of its depths; and sums over a mixer's components are
+    /// loops, so no chain of operations is as long as a mixer is wide.
+    weights: std::rc::Rc<std::cell::RefCell<Vec<String>>>,
 }
 
 impl Context {
@@ -534,14 +582,41 @@ impl Context {
             normal: None,
             film: None,
             functions: Default::default(),
+            weights: Default::default(),
         }
     }
 
+    /// A name for `lobe_weights` that no other statement uses.
+    fn fresh(&self, prefix: &str) -> String {
+        format!("{prefix}{}", self.weights.borrow().len())
+    }
+
+    /// Adds `statement` to `lobe_weights`.
+    fn state(&self, statement: String) {
+        self.weights.borrow_mut().push(statement);
+    }
+
+    /// This context with its weight multiplied by `w` (a `vec3<f32>` or
+    /// `f32` expression, which may read `cos_o`).
     fn weighted(&self, w: &str) -> Context {
+        let name = self.fresh("w");
+        self.state(format!("let {name} = {} * {w};", self.weight));
         Context {
-            weight: format!("({} * {w})", self.weight),
+            weight: name,
             ..self.clone()
         }
+    }
+
+    /// Binds `values` (expressions of type `ty`) to the elements of a new
+    /// array of `lobe_weights`, and returns the array's name.
+    fn array(&self, ty: &str, values: &[String]) -> String {
+        let name = self.fresh("m");
+        self.state(format!(
+            "var {name} = array<{ty}, {}>({});",
+            values.len(),
+            values.join(", ")
+        ));
+        name
     }
 
     fn with_factor(&self, f: String) -> Context {
@@ -582,8 +657,7 @@ impl Context {
     /// The reflectance (a `vec3<f32>` expression) at `cos_o` of a
     /// dielectric interface of index `ior`, an `f32` or, with `colored`, a
     /// `vec3<f32>` expression, through the film if there is one. (A grey
-    /// index computes one Fresnel term, not three: `lobe_weight` is
-    /// inlined at every call, and the driver compiles each copy.)
+    /// index computes one Fresnel term, not three.)
     fn dielectric_reflectance(&self, cos: &str, ior: &str, colored: bool) -> String {
         match (&self.film, colored) {
             (Some((thickness, film_ior)), true) => {
@@ -801,17 +875,28 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                     }
                 })
                 .collect::<Result<_, _>>()?;
-            let total = match (weights.is_empty(), colored) {
-                (true, _) => "1.0".to_string(),
-                (false, false) => format!("max(1.0, {})", weights.join(" + ")),
-                (false, true) => format!("max(1.0, max_channel({}))", weights.join(" + ")),
-            };
+            if weights.is_empty() {
+                return Ok(Vec::new());
+            }
+            let ty = if colored { "vec3<f32>" } else { "f32" };
+            let shares = context.array(ty, &weights);
+            let sum = context.fresh("s");
+            context.state(format!(
+                "var {sum} = {ty}(0.0); for (var k = 0u; k < {}u; k++) {{ {sum} += {shares}[k]; }}",
+                weights.len()
+            ));
+            let total = context.fresh("t");
+            context.state(if colored {
+                format!("let {total} = max(1.0, max_channel({sum}));")
+            } else {
+                format!("let {total} = max(1.0, {sum});")
+            });
             let mut lobes = Vec::new();
-            for (component, w) in components.iter().zip(&weights) {
+            for (index, component) in components.iter().enumerate() {
                 lobes.extend(flatten(
                     material,
                     &component.component,
-                    &context.weighted(&format!("({w} / {total})")),
+                    &context.weighted(&format!("({shares}[{index}] / {total})")),
                 )?);
             }
             lobes
@@ -821,25 +906,34 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             // S_{k−1}), S_k the sum of the first k + 1 weights clamped to
             // [0, 1] (per channel for the colour form).
             let colored = matches!(bsdf, Bsdf::ColorClampedMix { .. });
+            let weights: Vec<String> = components
+                .iter()
+                .map(|component| {
+                    Ok(if colored {
+                        clamp01(color(material, &component.weight)?)
+                    } else {
+                        format!(
+                            "vec3<f32>(clamp({}, 0.0, 1.0))",
+                            scalar(material, &component.weight)?
+                        )
+                    })
+                })
+                .collect::<Result<_, String>>()?;
+            if weights.is_empty() {
+                return Ok(Vec::new());
+            }
+            let shares = context.array("vec3<f32>", &weights);
+            context.state(format!(
+                "{{ var before = vec3<f32>(0.0); for (var k = 0u; k < {}u; k++) {{ let sum = before + {shares}[k]; {shares}[k] = min(vec3<f32>(1.0), sum) - min(vec3<f32>(1.0), before); before = sum; }} }}",
+                weights.len()
+            ));
             let mut lobes = Vec::new();
-            let mut before = "vec3<f32>(0.0)".to_string();
-            for component in components {
-                let w = if colored {
-                    clamp01(color(material, &component.weight)?)
-                } else {
-                    format!(
-                        "vec3<f32>(clamp({}, 0.0, 1.0))",
-                        scalar(material, &component.weight)?
-                    )
-                };
-                let sum = format!("({before} + {w})");
-                let share = format!("(min(vec3<f32>(1.0), {sum}) - min(vec3<f32>(1.0), {before}))");
+            for (index, component) in components.iter().enumerate() {
                 lobes.extend(flatten(
                     material,
                     &component.component,
-                    &context.weighted(&share),
+                    &context.weighted(&format!("{shares}[{index}]")),
                 )?);
-                before = sum;
             }
             lobes
         }

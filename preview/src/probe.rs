@@ -128,7 +128,7 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
 
 /// The generated code of `material` (`codegen`, constant inputs only: the
 /// probe binds no parameter buffer) on direction pairs: the value is what
-/// the integrator sums, `Σ lobe_weight · lobe_eval` over the front's
+/// the integrator sums, `Σ lobe_weights · lobe_eval` over the front's
 /// lobes, and the density is the integrator's mixture, each lobe's
 /// `lobe_pdf` weighted by the luminance of its weight.
 pub fn evaluate_material(
@@ -142,16 +142,18 @@ pub fn evaluate_material(
     let helpers = "fn probe_luminance(c: vec3<f32>) -> f32 { return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722)); }
 fn material_value(wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
     var value = vec3<f32>(0.0);
+    var weights = lobe_weights(wo);
     for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
-        value += lobe_weight(lobe, wo) * lobe_eval(lobe, wo, wi);
+        value += weights[lobe] * lobe_eval(lobe, wo, wi);
     }
     return value;
 }
 fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
     var total = 0.0;
     var pdf = 0.0;
+    var weights = lobe_weights(wo);
     for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
-        let w = probe_luminance(lobe_weight(lobe, wo));
+        let w = probe_luminance(weights[lobe]);
         total += w;
         if !lobe_is_delta(lobe) {
             pdf += w * lobe_pdf(lobe, wo, wi);

@@ -183,3 +183,40 @@ fn lossless_materials_written_in_mdl_vanish_in_the_furnace() {
              df::bsdf_component(1.0 - w, inner.surface.scattering)))));\n",
     );
 }
+
+/// Mixers wider than a driver takes in one `switch`, and layers nested
+/// deep, conserve what they mix (21.5.1, 21.5.2): 128 white diffuse
+/// components whose weights sum to one (clamped) or to two (normalized
+/// back to one), and 24 `fresnel_layer`s of a mirror, each over the next,
+/// over a white diffuse base.
+#[test]
+fn wide_mixes_and_deep_layers_vanish_in_the_furnace() {
+    let white = r#"{"kind": "diffuse_reflection", "tint": 1.0}"#;
+    let mix = |kind: &str, weight: f32| {
+        let components = vec![format!(r#"{{"weight": {weight}, "component": {white}}}"#); 128];
+        format!(
+            r#"{{"kind": "{kind}", "components": [{}]}}"#,
+            components.join(", ")
+        )
+    };
+    let mut layers = white.to_string();
+    for _ in 0..24 {
+        layers = format!(
+            r#"{{"kind": "fresnel_layer", "ior": 1.5,
+                "layer": {{"kind": "specular", "tint": 1.0, "mode": "scatter_reflect"}},
+                "base": {layers}}}"#
+        );
+    }
+    for (name, bsdf) in [
+        ("a clamped mix of 128", mix("clamped_mix", 1.0 / 128.0)),
+        (
+            "a normalized mix of 128",
+            mix("normalized_mix", 2.0 / 128.0),
+        ),
+        ("24 nested fresnel_layers", layers),
+    ] {
+        let material =
+            Material::from_json(&format!(r#"{{"surface": {{"scattering": {bsdf}}}}}"#)).unwrap();
+        furnace_within(name, &material, Shape::Sphere, 0.99, 1.01);
+    }
+}

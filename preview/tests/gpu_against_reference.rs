@@ -888,7 +888,7 @@ fn thin_film_splits_a_smooth_dielectric_by_its_reflectance_section_21_4() {
     }
 }
 
-/// `lobe_weight` of each lobe of `material` at `wo`.
+/// `lobe_weights` of each lobe of `material` at `wo`.
 fn evaluate_weights(gpu: &Gpu, material: &Material, wo: Vec3) -> Vec<[f32; 3]> {
     (0..2)
         .map(|lobe| {
@@ -897,7 +897,7 @@ fn evaluate_weights(gpu: &Gpu, material: &Material, wo: Vec3) -> Vec<[f32; 3]> {
                 gpu,
                 &generated,
                 None,
-                &format!("lobe_weight({lobe}u, wo)"),
+                &format!("lobe_weights(wo)[{lobe}u]"),
                 "0.0",
                 &[(array(wo), array(wo))],
             )

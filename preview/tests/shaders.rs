@@ -294,3 +294,72 @@ fn the_built_ins_show_every_distribution_function() {
     assert!(modes.contains(&IntensityMode::IntensityRadiantExitance));
     assert!(scattering && functions && normals);
 }
+
+/// `depth` `fresnel_layer`s, each a rough reflection over the next, over a
+/// diffuse base.
+fn nested_fresnel_layers(depth: usize) -> Material {
+    let mut bsdf = r#"{"kind": "diffuse_reflection", "tint": 0.8}"#.to_string();
+    for i in 0..depth {
+        bsdf = format!(
+            r#"{{"kind": "fresnel_layer", "ior": 1.5,
+                "layer": {{"kind": "microfacet_ggx_smith", "tint": 1.0, "roughness_u": {}}},
+                "base": {bsdf}}}"#,
+            0.1 + 0.001 * i as f32
+        );
+    }
+    Material::from_json(&format!(r#"{{"surface": {{"scattering": {bsdf}}}}}"#)).unwrap()
+}
+
+/// A `kind` mix of `width` diffuse components.
+fn wide_mix(kind: &str, width: usize) -> Material {
+    let components: Vec<String> = (0..width)
+        .map(|i| {
+            format!(
+                r#"{{"weight": {}, "component": {{"kind": "diffuse_reflection", "tint": {}}}}}"#,
+                1.0 / width as f32,
+                (i % 7) as f32 / 7.0
+            )
+        })
+        .collect();
+    Material::from_json(&format!(
+        r#"{{"surface": {{"scattering": {{"kind": "{kind}", "components": [{}]}}}}}}"#,
+        components.join(", ")
+    ))
+    .unwrap()
+}
+
+/// A material made for a size.
+type MaterialOfSize = dyn Fn(usize) -> Material;
+
+/// The generated code grows linearly with the BSDF tree, in depth and in
+/// width (21.5): doubling the tree adds about twice what the previous
+/// doubling added (four times, were a node's code as long as its depth, or
+/// a mixer's sums as long as its width), and the largest integrators
+/// validate.
+#[test]
+fn generated_code_grows_linearly_with_deep_and_wide_trees() {
+    use mdl_preview::codegen::material_wgsl;
+    let trees: [(&str, &MaterialOfSize, usize); 4] = [
+        ("nested fresnel_layers", &nested_fresnel_layers, 15),
+        ("normalized_mix", &|n| wide_mix("normalized_mix", n), 250),
+        ("clamped_mix", &|n| wide_mix("clamped_mix", n), 250),
+        (
+            "color_clamped_mix",
+            &|n| wide_mix("color_clamped_mix", n),
+            250,
+        ),
+    ];
+    for (name, tree, size) in trees {
+        let length = |size| material_wgsl(&tree(size)).unwrap().len();
+        let [quarter, half, whole] = [size, 2 * size, 4 * size].map(length);
+        assert!(
+            (whole - half) * 10 < (half - quarter) * 23,
+            "{name}: {quarter}, {half} and {whole} bytes for {size}, {} and {}",
+            2 * size,
+            4 * size
+        );
+        if let Err(error) = integrator(&tree(4 * size)) {
+            panic!("{name} of {}: {error}", 4 * size);
+        }
+    }
+}

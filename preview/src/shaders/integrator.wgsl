@@ -479,11 +479,12 @@ struct Scattering {
 fn scattering(wo: vec3<f32>, wi: vec3<f32>, selection_total: f32, first: u32, end: u32, eta: f32) -> Scattering {
     var value = vec3<f32>(0.0);
     var pdf = 0.0;
+    var weights = lobe_weights(wo);
     for (var lobe = first; lobe < end; lobe++) {
         if lobe_is_delta(lobe) {
             continue;
         }
-        let weight = lobe_weight(lobe, wo);
+        let weight = weights[lobe];
         value += weight * lobe_eval_eta(lobe, wo, wi, eta);
         pdf += luminance(weight) / selection_total * lobe_pdf_eta(lobe, wo, wi, eta);
     }
@@ -598,8 +599,9 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                         end = BACK_FIRST + BACK_COUNT;
                     }
                     let wo = to_local(shading_basis, -dir);
+                    var weights = lobe_weights(wo);
                     for (var lobe = first; lobe < end; lobe++) {
-                        value += lobe_weight(lobe, wo) * lobe_tint(lobe);
+                        value += weights[lobe] * lobe_tint(lobe);
                     }
                 }
             } else if hit.kind == HIT_GROUND {
@@ -749,8 +751,9 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
             var has_smooth = false;
             var chosen = LOBE_COUNT;
             var chosen_weight = vec3<f32>(0.0);
+            var weights = lobe_weights(wo);
             for (var lobe = first; lobe < end; lobe++) {
-                let weight = lobe_weight(lobe, wo);
+                let weight = weights[lobe];
                 let w = luminance(weight);
                 if w > 0.0 {
                     selection_total += w;
