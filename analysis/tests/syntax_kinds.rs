@@ -56,7 +56,16 @@ fn generated() -> String {
         "token",
         &tokens,
     );
-    module("Field names.", "field", &fields);
+    // tree-sitter numbers the fields from one in the order of their names.
+    out.push_str("\n/// Field names, with the ids the grammar gives them.\npub mod field {\n    use crate::syntax::Field;\n\n");
+    for (index, value) in fields.iter().enumerate() {
+        out.push_str(&format!(
+            "    pub const {}: Field = Field::new({}, \"{value}\");\n",
+            constant(value),
+            index + 1
+        ));
+    }
+    out.push_str("}\n");
     out
 }
 
@@ -65,8 +74,33 @@ fn the_kinds_are_those_of_the_grammar() {
     expect_test::expect_file!["../src/syntax/kinds.rs"].assert_eq(&generated());
 }
 
+/// The ids written beside the field names are those the parser gives.
+#[test]
+fn the_field_ids_are_those_of_the_parser() {
+    let language: tree_sitter::Language = tree_sitter_mdl::LANGUAGE.into();
+    let generated = generated();
+    let fields = generated.split("pub mod field {").nth(1).unwrap();
+    let mut count = 0;
+    for line in fields.lines() {
+        let Some(arguments) = line.split("Field::new(").nth(1) else {
+            continue;
+        };
+        let (id, name) = arguments.split_once(", ").unwrap();
+        let name = name.trim_end_matches(");").trim_matches('"');
+        let id: u16 = id.parse().unwrap();
+        assert_eq!(
+            language.field_id_for_name(name).map(|id| id.get()),
+            Some(id),
+            "{name}"
+        );
+        count += 1;
+    }
+    assert_eq!(count, language.field_count(), "every field of the parser");
+}
+
 /// Where the analysis compares a node's kind or asks for a field, it
-/// names a constant, not a string.
+/// names a constant, not a string; and it asks by id (`NodeExt`), never
+/// by name, which tree-sitter looks up anew at every call.
 #[test]
 fn no_kind_or_field_is_written_as_a_string_where_it_is_compared() {
     let mut offending = Vec::new();
@@ -81,7 +115,10 @@ fn no_kind_or_field_is_written_as_a_string_where_it_is_compared() {
                         .starts_with(|c: char| c.is_ascii_lowercase() || c == '_')
                 })
             });
-            if named {
+            let by_name = [".kind()", "child_by_field_name(", "children_by_field_name("]
+                .iter()
+                .any(|call| line.contains(call));
+            if named || by_name {
                 offending.push(format!(
                     "{}:{}: {}",
                     path.display(),

@@ -2,6 +2,7 @@
 //! fields, and the module and export lists, which must be correct and
 //! complete for what the archive holds.
 
+use crate::syntax::NodeExt;
 use crate::syntax::field;
 use std::collections::{BTreeMap, BTreeSet};
 use std::ops::Range;
@@ -159,7 +160,7 @@ fn export_key(
             let node = root.descendant_for_byte_range(range.start, range.end)?;
             let text = file.text(db);
             let is_material = node
-                .child_by_field_name(field::RETURN_TYPE)
+                .field(field::RETURN_TYPE)
                 .is_some_and(|ty| &text[ty.byte_range()] == "material");
             if is_material {
                 "exports.material"

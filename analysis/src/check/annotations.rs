@@ -3,6 +3,7 @@
 //! finding is a warning: an annotation is metadata, and section 14 treats a
 //! wrong one as ignored, not as an error of the module.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::cmp::Ordering;
 
@@ -31,7 +32,7 @@ pub fn check_unit(
     let file = context.file;
     let mut blocks = Vec::new();
     crate::syntax::preorder(tree, |node| {
-        if node.kind() == kind::ANNOTATION_BLOCK {
+        if node.node_kind() == kind::ANNOTATION_BLOCK {
             blocks.push(node);
         }
         !node.is_error()
@@ -58,7 +59,7 @@ pub fn check_unit(
     let mut cursor = root.walk();
     for declaration in root
         .named_children(&mut cursor)
-        .filter(|node| node.kind() == kind::FUNCTION_DECLARATION)
+        .filter(|node| node.node_kind() == kind::FUNCTION_DECLARATION)
     {
         out.extend(crate::hir::enable_if::check_declaration(
             db,
@@ -86,12 +87,12 @@ enum Annotated {
 
 fn annotated(block: Node) -> Option<Annotated> {
     let parent = block.parent()?;
-    Some(match parent.kind() {
+    Some(match parent.node_kind() {
         kind::MODULE_ANNOTATION => Annotated::Module,
         kind::PACKAGE_ANNOTATION => Annotated::Package,
         "function_declaration" | "function_variant"
             if parent
-                .child_by_field_name(field::RETURN_ANNOTATIONS)
+                .field(field::RETURN_ANNOTATIONS)
                 .is_some_and(|b| b.id() == block.id()) =>
         {
             Annotated::ReturnValue
@@ -219,8 +220,8 @@ fn check_ranges(
     }
     let Some(default) = block
         .parent()
-        .filter(|parent| parent.kind() == kind::PARAMETER)
-        .and_then(|parameter| parameter.child_by_field_name(field::DEFAULT))
+        .filter(|parent| parent.node_kind() == kind::PARAMETER)
+        .and_then(|parameter| parameter.field(field::DEFAULT))
     else {
         return;
     };
@@ -408,8 +409,8 @@ fn module_version(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Option
     let mut cursor = root.walk();
     let block = root
         .named_children(&mut cursor)
-        .find(|node| node.kind() == kind::MODULE_ANNOTATION)?
-        .child_by_field_name(field::ANNOTATIONS)?;
+        .find(|node| node.node_kind() == kind::MODULE_ANNOTATION)?
+        .field(field::ANNOTATIONS)?;
     annotation_uses(db, workspace, context, block)
         .iter()
         .find(|annotation| annotation.is_standard("version"))

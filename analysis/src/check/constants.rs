@@ -3,6 +3,7 @@
 //! annotation arguments; and the integer values that must make sense there
 //! (no division by zero, no negative size, no repeated case label).
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::BTreeMap;
 
@@ -13,15 +14,13 @@ use crate::hir::constant::ConstantContext;
 use crate::hir::resolve::{Definition, LocalKind};
 
 pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    match node.kind() {
+    match node.node_kind() {
         kind::CONSTANT_DECLARATION => {
             let mut cursor = node.walk();
-            let declarators: Vec<Node> = node
-                .children_by_field_name("declarator", &mut cursor)
-                .collect();
+            let declarators: Vec<Node> = node.fields(field::DECLARATOR, &mut cursor).collect();
             for declarator in declarators {
-                for field in ["value", "arguments"] {
-                    if let Some(value) = declarator.child_by_field_name(field) {
+                for field in [field::VALUE, field::ARGUMENTS] {
+                    if let Some(value) = declarator.field(field) {
                         if check_self_reference(context, declarator, value, out) {
                             continue;
                         }
@@ -37,7 +36,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
             }
         }
         kind::ENUMERATOR => {
-            if let Some(value) = node.child_by_field_name(field::VALUE)
+            if let Some(value) = node.field(field::VALUE)
                 && require_constant(
                     context,
                     value,
@@ -58,8 +57,8 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
         }
         kind::ARRAY_TYPE => {
             let Some(size) = node
-                .child_by_field_name(field::SIZE)
-                .filter(|size| size.kind() != kind::DEFERRED_SIZE)
+                .field(field::SIZE)
+                .filter(|size| size.node_kind() != kind::DEFERRED_SIZE)
             else {
                 return;
             };
@@ -96,7 +95,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
         kind::SWITCH_BODY => check_case_labels(context, node, out),
         kind::ANNOTATION_DECLARATION => check_annotation_parameters(context, node, out),
         kind::ANNOTATION => {
-            if let Some(arguments) = node.child_by_field_name(field::ARGUMENTS)
+            if let Some(arguments) = node.field(field::ARGUMENTS)
                 && let Some(problem) = context.non_constant_part(arguments)
             {
                 out.push(Diagnostic::warning(
@@ -118,7 +117,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
 /// constant expressions, parameters of types that have no constants
 /// (resources, distribution functions, materials) could never be set.
 fn check_annotation_parameters(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(list) = node.child_by_field_name(field::PARAMETERS) else {
+    let Some(list) = node.field(field::PARAMETERS) else {
         return;
     };
     let syntax = crate::hir::SyntaxContext {
@@ -129,10 +128,10 @@ fn check_annotation_parameters(context: &ConstantContext, node: Node, out: &mut 
     let mut cursor = list.walk();
     let parameters: Vec<Node> = list
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::PARAMETER)
+        .filter(|n| n.node_kind() == kind::PARAMETER)
         .collect();
     for parameter in parameters {
-        if let Some(default) = parameter.child_by_field_name(field::DEFAULT) {
+        if let Some(default) = parameter.field(field::DEFAULT) {
             require_constant(
                 context,
                 default,
@@ -141,7 +140,7 @@ fn check_annotation_parameters(context: &ConstantContext, node: Node, out: &mut 
                 out,
             );
         }
-        let Some(ty_node) = parameter.child_by_field_name(field::TYPE) else {
+        let Some(ty_node) = parameter.field(field::TYPE) else {
             continue;
         };
         use crate::types::Type;
@@ -187,13 +186,13 @@ fn check_self_reference(
     value: Node,
     out: &mut Vec<Diagnostic>,
 ) -> bool {
-    let Some(name) = declarator.child_by_field_name(field::NAME) else {
+    let Some(name) = declarator.field(field::NAME) else {
         return false;
     };
     let mut found = None;
     crate::syntax::preorder_from(value, |node| {
         if found.is_none()
-            && matches!(node.kind(), kind::IDENTIFIER | kind::QUALIFIED_NAME)
+            && matches!(node.node_kind(), kind::IDENTIFIER | kind::QUALIFIED_NAME)
             && let Some(Ok(crate::hir::resolve::Definition::Item { file, index })) = context
                 .names
                 .reference_at(&node.byte_range())
@@ -277,7 +276,7 @@ fn require_constant(
 }
 
 fn is_size_identifier(context: &ConstantContext, size: Node) -> bool {
-    size.kind() == kind::IDENTIFIER
+    size.node_kind() == kind::IDENTIFIER
         && matches!(
             context
                 .names
@@ -296,16 +295,16 @@ fn check_case_labels(context: &ConstantContext, body: Node, out: &mut Vec<Diagno
     let mut cursor = body.walk();
     let cases: Vec<Node> = body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::SWITCH_CASE)
+        .filter(|n| n.node_kind() == kind::SWITCH_CASE)
         .collect();
     let mut all_labels_known = true;
     let has_default = {
         let mut cursor = body.walk();
         body.named_children(&mut cursor)
-            .any(|n| n.kind() == kind::DEFAULT_CASE)
+            .any(|n| n.node_kind() == kind::DEFAULT_CASE)
     };
     for case in cases {
-        let Some(value) = case.child_by_field_name(field::VALUE) else {
+        let Some(value) = case.field(field::VALUE) else {
             all_labels_known = false;
             continue;
         };
@@ -351,13 +350,13 @@ fn check_enum_coverage(
 ) {
     let Some(condition) = body
         .parent()
-        .and_then(|switch| switch.child_by_field_name(field::CONDITION))
+        .and_then(|switch| switch.field(field::CONDITION))
     else {
         return;
     };
     let types = context.types;
     let inner = |node: Node| -> std::ops::Range<usize> {
-        if node.kind() == kind::PARENTHESIZED_EXPRESSION {
+        if node.node_kind() == kind::PARENTHESIZED_EXPRESSION {
             node.named_child(0)
                 .map_or(node.byte_range(), |n| n.byte_range())
         } else {

@@ -4,6 +4,7 @@
 //! calls with a fixed-size result (12.6), and exported functions whose
 //! signatures name only what importers can reach (15.2).
 
+use crate::syntax::{Field, NodeExt};
 use crate::syntax::{field, kind};
 use tree_sitter::Node;
 
@@ -19,12 +20,12 @@ pub fn check_node(
     ancestors: &[Node],
     out: &mut Vec<Diagnostic>,
 ) {
-    match node.kind() {
+    match node.node_kind() {
         kind::CONSTANT_DECLARATION => {
             if let Some(qualifier) = node
-                .child_by_field_name(field::TYPE)
-                .filter(|ty| ty.kind() == kind::FREQUENCY_QUALIFIED_TYPE)
-                .and_then(|ty| ty.child_by_field_name(field::QUALIFIER))
+                .field(field::TYPE)
+                .filter(|ty| ty.node_kind() == kind::FREQUENCY_QUALIFIED_TYPE)
+                .and_then(|ty| ty.field(field::QUALIFIER))
             {
                 out.push(Diagnostic::error(
                     "frequency-on-constant",
@@ -37,7 +38,7 @@ pub fn check_node(
             }
         }
         kind::FIELD_DECLARATION => {
-            if let Some(size) = deferred_size_of(node, "type") {
+            if let Some(size) = deferred_size_of(node, field::TYPE) {
                 out.push(Diagnostic::error(
                     "deferred-array-field",
                     size.byte_range(),
@@ -46,7 +47,7 @@ pub fn check_node(
             }
         }
         kind::ARRAY_TYPE => {
-            if node.child_by_field_name(field::SIZE).is_none() {
+            if node.field(field::SIZE).is_none() {
                 check_unsized_array(node, ancestors, out);
             }
             check_nested_array(context, node, out);
@@ -62,7 +63,7 @@ pub fn check_node(
             check_variant_default_order(context, node, out);
         }
         kind::FUNCTION_DECLARATION => {
-            if let Some(size) = deferred_size_of(node, "return_type") {
+            if let Some(size) = deferred_size_of(node, field::RETURN_TYPE) {
                 out.push(Diagnostic::error(
                     "deferred-size-in-return",
                     size.byte_range(),
@@ -71,7 +72,7 @@ pub fn check_node(
             }
             if node
                 .child(0)
-                .is_some_and(|c| c.kind() == kind::EXPORT_KEYWORD)
+                .is_some_and(|c| c.node_kind() == kind::EXPORT_KEYWORD)
             {
                 check_exported_signature(context, node, out);
             }
@@ -85,14 +86,12 @@ pub fn check_node(
 /// gives one to functions only); NVIDIA's compiler rejects
 /// `material m() uniform = ...`.
 fn check_material_frequency(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(frequency) = node.child_by_field_name(field::FREQUENCY) else {
+    let Some(frequency) = node.field(field::FREQUENCY) else {
         return;
     };
-    let is_material = node
-        .child_by_field_name(field::RETURN_TYPE)
-        .is_some_and(|ty| {
-            ty.kind() == kind::BUILTIN_TYPE && &context.text[ty.byte_range()] == "material"
-        });
+    let is_material = node.field(field::RETURN_TYPE).is_some_and(|ty| {
+        ty.node_kind() == kind::BUILTIN_TYPE && &context.text[ty.byte_range()] == "material"
+    });
     if is_material {
         out.push(Diagnostic::error(
             "material-frequency",
@@ -111,20 +110,20 @@ fn check_material_frequency(context: &ConstantContext, node: Node, out: &mut Vec
 /// module's own unexported declarations are errors.
 fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut Vec<Diagnostic>) {
     let mut parts = Vec::new();
-    if let Some(return_type) = function.child_by_field_name(field::RETURN_TYPE) {
+    if let Some(return_type) = function.field(field::RETURN_TYPE) {
         parts.push((return_type, "its return type"));
     }
-    if let Some(parameters) = function.child_by_field_name(field::PARAMETERS) {
+    if let Some(parameters) = function.field(field::PARAMETERS) {
         let mut cursor = parameters.walk();
         for parameter in parameters
             .named_children(&mut cursor)
-            .filter(|p| p.kind() == kind::PARAMETER)
+            .filter(|p| p.node_kind() == kind::PARAMETER)
         {
-            if let Some(ty) = parameter.child_by_field_name(field::TYPE) {
+            if let Some(ty) = parameter.field(field::TYPE) {
                 parts.push((ty, "a parameter type"));
             }
-            for field in ["default", "arguments"] {
-                if let Some(default) = parameter.child_by_field_name(field) {
+            for field in [field::DEFAULT, field::ARGUMENTS] {
+                if let Some(default) = parameter.field(field) {
                     parts.push((default, "a parameter default"));
                 }
             }
@@ -132,7 +131,7 @@ fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut
     }
     let items = &module_items(context.db, context.file).items;
     let function_name = function
-        .child_by_field_name(field::NAME)
+        .field(field::NAME)
         .map_or("", |name| &context.text[name.byte_range()]);
     for (part, role) in parts {
         let mut stack = vec![part];
@@ -163,17 +162,17 @@ fn check_exported_signature(context: &ConstantContext, function: Node, out: &mut
 /// Section 8: "All uninitialized fields, if any, must precede the first
 /// initialized field."
 fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(body) = node.child_by_field_name(field::BODY) else {
+    let Some(body) = node.field(field::BODY) else {
         return;
     };
     let mut cursor = body.walk();
     let mut first_initialized: Option<Node> = None;
     for field in body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::FIELD_DECLARATION)
+        .filter(|n| n.node_kind() == kind::FIELD_DECLARATION)
     {
-        let name = field.child_by_field_name(field::NAME).unwrap_or(field);
-        match (field.child_by_field_name(field::VALUE), first_initialized) {
+        let name = field.field(field::NAME).unwrap_or(field);
+        match (field.field(field::VALUE), first_initialized) {
             (Some(_), None) => first_initialized = Some(name),
             (None, Some(initialized)) => out.push(
                 Diagnostic::error(
@@ -198,10 +197,7 @@ fn check_field_default_order(context: &ConstantContext, node: Node, out: &mut Ve
 /// Section 8: fields have built-in or other struct types; a struct that
 /// contains itself would be infinitely large.
 fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let (Some(name), Some(body)) = (
-        node.child_by_field_name(field::NAME),
-        node.child_by_field_name(field::BODY),
-    ) else {
+    let (Some(name), Some(body)) = (node.field(field::NAME), node.field(field::BODY)) else {
         return;
     };
     let Some(own_index) = context.item_named_at(&name.byte_range()) else {
@@ -210,8 +206,8 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
     let mut cursor = body.walk();
     for field_type in body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::FIELD_DECLARATION)
-        .filter_map(|field| field.child_by_field_name(field::TYPE))
+        .filter(|n| n.node_kind() == kind::FIELD_DECLARATION)
+        .filter_map(|field| field.field(field::TYPE))
     {
         let mut stack = vec![field_type];
         while let Some(part) = stack.pop() {
@@ -245,16 +241,16 @@ fn check_self_containment(context: &ConstantContext, node: Node, out: &mut Vec<D
 
 /// Section 8: a struct's fields have distinct names.
 fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(body) = node.child_by_field_name(field::BODY) else {
+    let Some(body) = node.field(field::BODY) else {
         return;
     };
     let mut seen: std::collections::HashMap<&str, Node> = std::collections::HashMap::new();
-    let struct_name = node.child_by_field_name(field::NAME);
+    let struct_name = node.field(field::NAME);
     let mut cursor = body.walk();
     for name in body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::FIELD_DECLARATION)
-        .filter_map(|field| field.child_by_field_name(field::NAME))
+        .filter(|n| n.node_kind() == kind::FIELD_DECLARATION)
+        .filter_map(|field| field.field(field::NAME))
     {
         let text = &context.text[name.byte_range()];
         // Section 8: a field "cannot have the same name as the structure
@@ -296,22 +292,24 @@ fn check_duplicate_fields(context: &ConstantContext, node: Node, out: &mut Vec<D
 /// and "Function variants cannot have size-deferred array types as return
 /// types."
 fn check_variant(node: Node, out: &mut Vec<Diagnostic>) {
-    if let Some(size) = deferred_size_of(node, "return_type") {
+    if let Some(size) = deferred_size_of(node, field::RETURN_TYPE) {
         out.push(Diagnostic::error(
             "variant-deferred-return",
             size.byte_range(),
             "a function variant cannot return a size-deferred array (MDL 1.4 section 12.6)",
         ));
     }
-    let Some(body) = node.child_by_field_name(field::BODY) else {
+    let Some(body) = node.field(field::BODY) else {
         return;
     };
-    let result = if body.kind() == kind::LET_EXPRESSION {
-        body.child_by_field_name(field::BODY)
+    let result = if body.node_kind() == kind::LET_EXPRESSION {
+        body.field(field::BODY)
     } else {
         Some(body)
     };
-    if let Some(result) = result.filter(|r| r.kind() != kind::CALL_EXPRESSION && !r.has_error()) {
+    if let Some(result) =
+        result.filter(|r| r.node_kind() != kind::CALL_EXPRESSION && !r.has_error())
+    {
         out.push(Diagnostic::error(
             "variant-not-call",
             result.byte_range(),
@@ -325,7 +323,7 @@ fn check_variant(node: Node, out: &mut Vec<Diagnostic>) {
 /// variant": an argument of the variant's call gives its parameter a
 /// default, so a later parameter left without one is an error.
 fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(name) = node.child_by_field_name(field::NAME) else {
+    let Some(name) = node.field(field::NAME) else {
         return;
     };
     let Some(index) = context.item_named_at(&name.byte_range()) else {
@@ -363,26 +361,24 @@ fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut 
         return;
     };
     let mut cursor = call
-        .child_by_field_name(field::ARGUMENTS)
+        .field(field::ARGUMENTS)
         .map(|arguments| arguments.walk());
-    let argument = call
-        .child_by_field_name(field::ARGUMENTS)
-        .and_then(|arguments| {
-            let cursor = cursor.as_mut()?;
-            let mut positional = 0;
-            arguments.named_children(cursor).find(|argument| {
-                let index = if argument.kind() == kind::NAMED_ARGUMENT {
-                    let name = argument
-                        .child_by_field_name(field::NAME)
-                        .map_or("", |name| &context.text[name.byte_range()]);
-                    original.parameters.iter().position(|p| p.name == name)
-                } else {
-                    positional += 1;
-                    Some(positional - 1)
-                };
-                index == Some(defaulted)
-            })
-        });
+    let argument = call.field(field::ARGUMENTS).and_then(|arguments| {
+        let cursor = cursor.as_mut()?;
+        let mut positional = 0;
+        arguments.named_children(cursor).find(|argument| {
+            let index = if argument.node_kind() == kind::NAMED_ARGUMENT {
+                let name = argument
+                    .field(field::NAME)
+                    .map_or("", |name| &context.text[name.byte_range()]);
+                original.parameters.iter().position(|p| p.name == name)
+            } else {
+                positional += 1;
+                Some(positional - 1)
+            };
+            index == Some(defaulted)
+        })
+    });
     let range = argument.map_or(call.byte_range(), |argument| argument.byte_range());
     out.push(Diagnostic::error(
         "variant-default-order",
@@ -397,10 +393,13 @@ fn check_variant_default_order(context: &ConstantContext, node: Node, out: &mut 
 /// Section 7: "Multi-dimensional arrays are not available in MDL", also
 /// not through a typedef of an array type.
 fn check_nested_array(context: &ConstantContext, array_type: Node, out: &mut Vec<Diagnostic>) {
-    let Some(element) = array_type.child_by_field_name(field::ELEMENT) else {
+    let Some(element) = array_type.field(field::ELEMENT) else {
         return;
     };
-    if !matches!(element.kind(), kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE) {
+    if !matches!(
+        element.node_kind(),
+        kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE
+    ) {
         return;
     }
     let syntax = crate::hir::SyntaxContext {
@@ -426,7 +425,7 @@ fn check_default_labels(context: &ConstantContext, body: Node, out: &mut Vec<Dia
     let mut cursor = body.walk();
     let defaults: Vec<Node> = body
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::DEFAULT_CASE)
+        .filter(|n| n.node_kind() == kind::DEFAULT_CASE)
         .collect();
     if let [first, rest @ ..] = defaults.as_slice() {
         for later in rest {
@@ -457,21 +456,21 @@ fn check_default_labels(context: &ConstantContext, body: Node, out: &mut Vec<Dia
 fn check_unsized_array(array_type: Node, ancestors: &[Node], out: &mut Vec<Diagnostic>) {
     let Some(at) = ancestors
         .iter()
-        .rposition(|node| node.kind() != kind::FREQUENCY_QUALIFIED_TYPE)
+        .rposition(|node| node.node_kind() != kind::FREQUENCY_QUALIFIED_TYPE)
     else {
         return;
     };
     let holder = ancestors[at];
     let grandparent = at.checked_sub(2).map(|index| ancestors[index]);
-    let role = match holder.kind() {
+    let role = match holder.node_kind() {
         kind::CALL_EXPRESSION => return,
         kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
             let mut cursor = holder.walk();
             let uninitialized = holder
-                .children_by_field_name("declarator", &mut cursor)
+                .fields(field::DECLARATOR, &mut cursor)
                 .any(|declarator| {
-                    declarator.child_by_field_name(field::VALUE).is_none()
-                        && declarator.child_by_field_name(field::ARGUMENTS).is_none()
+                    declarator.field(field::VALUE).is_none()
+                        && declarator.field(field::ARGUMENTS).is_none()
                 });
             if !uninitialized {
                 return;
@@ -480,8 +479,9 @@ fn check_unsized_array(array_type: Node, ancestors: &[Node], out: &mut Vec<Diagn
         }
         // Section 18 declares `anno::key_words(string[] words)` so.
         "parameter"
-            if grandparent
-                .is_some_and(|declaration| declaration.kind() == kind::ANNOTATION_DECLARATION) =>
+            if grandparent.is_some_and(|declaration| {
+                declaration.node_kind() == kind::ANNOTATION_DECLARATION
+            }) =>
         {
             return;
         }
@@ -501,10 +501,10 @@ fn check_unsized_array(array_type: Node, ancestors: &[Node], out: &mut Vec<Diagn
 }
 
 /// The `<n>` of a declaration's `T[<n>]` type in `field`.
-fn deferred_size_of<'t>(declaration: Node<'t>, field: &str) -> Option<Node<'t>> {
+fn deferred_size_of<'t>(declaration: Node<'t>, field: Field) -> Option<Node<'t>> {
     declaration
-        .child_by_field_name(field)
-        .filter(|ty| ty.kind() == kind::ARRAY_TYPE)
-        .and_then(|ty| ty.child_by_field_name(field::SIZE))
-        .filter(|size| size.kind() == kind::DEFERRED_SIZE)
+        .field(field)
+        .filter(|ty| ty.node_kind() == kind::ARRAY_TYPE)
+        .and_then(|ty| ty.field(field::SIZE))
+        .filter(|size| size.node_kind() == kind::DEFERRED_SIZE)
 }

@@ -6,6 +6,7 @@
 //! A loop whose condition is the constant `true` (or a `for` without one)
 //! only ends through a break; everything else is taken to end.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::HashSet;
 
@@ -22,14 +23,14 @@ use crate::types::Type;
 const MAX_DEPTH: usize = 200;
 
 pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnostic>) {
-    if node.kind() != kind::FUNCTION_DECLARATION || node.has_error() {
+    if node.node_kind() != kind::FUNCTION_DECLARATION || node.has_error() {
         return;
     }
     // A material's body is an expression; only compound bodies can end
     // without a return.
     let Some(body) = node
-        .child_by_field_name(field::BODY)
-        .filter(|body| body.kind() == kind::COMPOUND_STATEMENT)
+        .field(field::BODY)
+        .filter(|body| body.node_kind() == kind::COMPOUND_STATEMENT)
     else {
         return;
     };
@@ -42,7 +43,7 @@ pub fn check_node(context: &ConstantContext, node: Node, out: &mut Vec<Diagnosti
     };
     if flow.completes(body) == End::Reached {
         let name = node
-            .child_by_field_name(field::NAME)
+            .field(field::NAME)
             .map_or("", |name| &context.text[name.byte_range()]);
         let end = body.end_byte().saturating_sub(1)..body.end_byte();
         flow.out.push(Diagnostic::error(
@@ -90,38 +91,39 @@ impl Flow<'_, '_> {
     }
 
     fn completes_within(&mut self, statement: Node) -> End {
-        let field = |name| statement.child_by_field_name(name);
-        match statement.kind() {
+        let child = |name| statement.field(name);
+        match statement.node_kind() {
             kind::RETURN_STATEMENT => End::Unreached,
             kind::BREAK_STATEMENT if self.loops + self.switches > 0 => End::Unreached,
             kind::CONTINUE_STATEMENT if self.loops > 0 => End::Unreached,
             kind::COMPOUND_STATEMENT => self.sequence(statements(statement)),
             kind::IF_STATEMENT => {
-                let consequence = field("consequence").map_or(End::Reached, |s| self.completes(s));
-                match field("alternative") {
+                let consequence =
+                    child(field::CONSEQUENCE).map_or(End::Reached, |s| self.completes(s));
+                match child(field::ALTERNATIVE) {
                     Some(alternative) => self.completes(alternative).min(consequence),
                     None => End::Reached,
                 }
             }
             kind::WHILE_STATEMENT | kind::FOR_STATEMENT => {
                 // The body is looked at for its unreachable statements.
-                if let Some(body) = field("body") {
+                if let Some(body) = child(field::BODY) {
                     self.loop_body(body);
                 }
-                let endless = match field("condition") {
+                let endless = match child(field::CONDITION) {
                     Some(condition) => self.is_constant_true(condition),
-                    None => statement.kind() == kind::FOR_STATEMENT,
+                    None => statement.node_kind() == kind::FOR_STATEMENT,
                 };
-                if !endless || field("body").is_some_and(breaks_out) {
+                if !endless || child(field::BODY).is_some_and(breaks_out) {
                     End::Reached
                 } else {
                     End::Unreached
                 }
             }
             kind::DO_STATEMENT => {
-                let body = field("body");
+                let body = child(field::BODY);
                 let body_end = body.map_or(End::Reached, |body| self.loop_body(body));
-                let endless = field("condition").is_some_and(|c| self.is_constant_true(c));
+                let endless = child(field::CONDITION).is_some_and(|c| self.is_constant_true(c));
                 let breaks = body.is_some_and(breaks_out);
                 let continues = body.is_some_and(continues_loop);
                 if breaks || (!endless && (body_end == End::Reached || continues)) {
@@ -132,7 +134,7 @@ impl Flow<'_, '_> {
                     body_end
                 }
             }
-            kind::SWITCH_STATEMENT => field("body").map_or(End::Reached, |body| {
+            kind::SWITCH_STATEMENT => child(field::BODY).map_or(End::Reached, |body| {
                 self.switches += 1;
                 let end = self.switch_completes(statement, body);
                 self.switches -= 1;
@@ -176,7 +178,7 @@ impl Flow<'_, '_> {
         let mut cursor = body.walk();
         let cases: Vec<Node> = body
             .named_children(&mut cursor)
-            .filter(|n| matches!(n.kind(), kind::SWITCH_CASE | kind::DEFAULT_CASE))
+            .filter(|n| matches!(n.node_kind(), kind::SWITCH_CASE | kind::DEFAULT_CASE))
             .collect();
         let mut last = End::Reached;
         for case in &cases {
@@ -185,7 +187,10 @@ impl Flow<'_, '_> {
         if last == End::Reached || cases.iter().copied().any(breaks_out) {
             return End::Reached;
         }
-        if cases.iter().any(|case| case.kind() == kind::DEFAULT_CASE) {
+        if cases
+            .iter()
+            .any(|case| case.node_kind() == kind::DEFAULT_CASE)
+        {
             last
         } else if self.names_every_enum_value(switch, &cases) {
             End::ReachedOnlyOutsideEnum
@@ -196,7 +201,7 @@ impl Flow<'_, '_> {
 
     fn names_every_enum_value(&self, switch: Node, cases: &[Node]) -> bool {
         let context = self.context;
-        let Some(condition) = switch.child_by_field_name(field::CONDITION) else {
+        let Some(condition) = switch.field(field::CONDITION) else {
             return false;
         };
         let types = context.types;
@@ -211,7 +216,7 @@ impl Flow<'_, '_> {
         };
         let labels: HashSet<i64> = cases
             .iter()
-            .filter_map(|case| case.child_by_field_name(field::VALUE))
+            .filter_map(|case| case.field(field::VALUE))
             .filter_map(|value| context.int_value(value).ok().flatten())
             .collect();
         let items = &module_items(context.db, enumeration.file).items;
@@ -239,11 +244,11 @@ impl Flow<'_, '_> {
 /// The statements directly in a block or case, without comments and the
 /// case label.
 fn statements<'t>(node: Node<'t>) -> impl Iterator<Item = Node<'t>> {
-    let value = node.child_by_field_name(field::VALUE).map(|v| v.id());
+    let value = node.field(field::VALUE).map(|v| v.id());
     let mut cursor = node.walk();
     let children: Vec<Node<'t>> = node
         .named_children(&mut cursor)
-        .filter(|child| child.kind() != kind::COMMENT && Some(child.id()) != value)
+        .filter(|child| child.node_kind() != kind::COMMENT && Some(child.id()) != value)
         .collect();
     children.into_iter()
 }
@@ -263,15 +268,15 @@ fn continues_loop(node: Node) -> bool {
 fn finds_jump(node: Node, jump: &str, also_nested: &[&str]) -> bool {
     let mut stack = vec![node];
     while let Some(current) = stack.pop() {
-        if current.kind() == jump {
+        if current.node_kind() == jump {
             return true;
         }
         let mut cursor = current.walk();
         for child in current.named_children(&mut cursor) {
             let nested_target = matches!(
-                child.kind(),
+                child.node_kind(),
                 kind::WHILE_STATEMENT | kind::DO_STATEMENT | kind::FOR_STATEMENT
-            ) || also_nested.contains(&child.kind());
+            ) || also_nested.contains(&child.node_kind());
             if !nested_target {
                 stack.push(child);
             }

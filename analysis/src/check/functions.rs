@@ -3,6 +3,7 @@
 //! definition and at least one, one return type per parameter list), and
 //! no recursion, direct or through other functions.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -23,9 +24,9 @@ pub fn check(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Vec<Diagnos
     let mut cursor = root.walk();
     for item in root.named_children(&mut cursor) {
         if matches!(
-            item.kind(),
+            item.node_kind(),
             kind::FUNCTION_DECLARATION | kind::ANNOTATION_DECLARATION
-        ) && let Some(parameters) = item.child_by_field_name(field::PARAMETERS)
+        ) && let Some(parameters) = item.field(field::PARAMETERS)
         {
             check_default_order(parameters, &mut diagnostics);
         }
@@ -42,16 +43,14 @@ fn check_default_order(parameters: Node, out: &mut Vec<Diagnostic>) {
     let mut defaulted = None;
     for parameter in parameters
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::PARAMETER)
+        .filter(|n| n.node_kind() == kind::PARAMETER)
     {
-        let has_default = parameter.child_by_field_name(field::DEFAULT).is_some()
-            || parameter.child_by_field_name(field::ARGUMENTS).is_some();
+        let has_default = parameter.field(field::DEFAULT).is_some()
+            || parameter.field(field::ARGUMENTS).is_some();
         match (has_default, defaulted) {
             (true, None) => defaulted = Some(parameter),
             (false, Some(_)) => {
-                let name = parameter
-                    .child_by_field_name(field::NAME)
-                    .unwrap_or(parameter);
+                let name = parameter.field(field::NAME).unwrap_or(parameter);
                 out.push(Diagnostic::error(
                     "default-before-required",
                     name.byte_range(),
@@ -85,7 +84,7 @@ fn check_repeated_declarations(
         let range = item_range(db, file, index);
         root.descendant_for_byte_range(range.start, range.end)
             .map(|mut node| {
-                while node.kind() != kind::FUNCTION_DECLARATION {
+                while node.node_kind() != kind::FUNCTION_DECLARATION {
                     match node.parent() {
                         Some(parent) => node = parent,
                         None => break,
@@ -96,7 +95,7 @@ fn check_repeated_declarations(
     };
     let has_body = |index: usize| {
         node_of(index)
-            .and_then(|node| node.child_by_field_name(field::BODY))
+            .and_then(|node| node.field(field::BODY))
             .is_some()
     };
     for (index, item) in items
@@ -175,8 +174,8 @@ fn check_repeated_declarations(
                 // The first declaration carries the annotations; NVIDIA's
                 // compiler rejects them on a later one.
                 if let Some(annotations) = node_of(index).and_then(|node| {
-                    node.child_by_field_name(field::ANNOTATIONS)
-                        .or_else(|| node.child_by_field_name(field::RETURN_ANNOTATIONS))
+                    node.field(field::ANNOTATIONS)
+                        .or_else(|| node.field(field::RETURN_ANNOTATIONS))
                 }) {
                     out.push(
                         Diagnostic::error(
@@ -200,14 +199,14 @@ fn check_repeated_declarations(
                     .position(|(here, there)| here.name != there.name)
                 {
                     let parameter_name = node_of(index)
-                        .and_then(|node| node.child_by_field_name(field::PARAMETERS))
+                        .and_then(|node| node.field(field::PARAMETERS))
                         .and_then(|list| {
                             let mut cursor = list.walk();
                             list.named_children(&mut cursor)
-                                .filter(|n| n.kind() == kind::PARAMETER)
+                                .filter(|n| n.node_kind() == kind::PARAMETER)
                                 .nth(position)
                         })
-                        .and_then(|parameter| parameter.child_by_field_name(field::NAME))
+                        .and_then(|parameter| parameter.field(field::NAME))
                         .map_or(here.clone(), |name| name.byte_range());
                     out.push(
                         Diagnostic::error(

@@ -5,6 +5,7 @@
 //! bodies of `if` and loops, an assignment as a condition, and the same
 //! operand on both sides of an operator.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use tree_sitter::Node;
 
@@ -14,7 +15,7 @@ pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
     if node.has_error() {
         return;
     }
-    match node.kind() {
+    match node.node_kind() {
         kind::EXPRESSION_STATEMENT => no_effect(node, out),
         kind::IF_STATEMENT | kind::WHILE_STATEMENT | kind::FOR_STATEMENT | kind::DO_STATEMENT => {
             control_statement(node, out)
@@ -25,14 +26,14 @@ pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
 }
 
 fn control_statement(node: Node, out: &mut Vec<Diagnostic>) {
-    let body = match node.kind() {
-        kind::IF_STATEMENT => node.child_by_field_name(field::CONSEQUENCE),
-        _ => node.child_by_field_name(field::BODY),
+    let body = match node.node_kind() {
+        kind::IF_STATEMENT => node.field(field::CONSEQUENCE),
+        _ => node.field(field::BODY),
     };
     if let Some(body) = body
-        && body.kind() == kind::EXPRESSION_STATEMENT
+        && body.node_kind() == kind::EXPRESSION_STATEMENT
         && body.named_child_count() == 0
-        && node.kind() != kind::DO_STATEMENT
+        && node.node_kind() != kind::DO_STATEMENT
     {
         out.push(Diagnostic::warning(
             "empty-body",
@@ -42,16 +43,16 @@ fn control_statement(node: Node, out: &mut Vec<Diagnostic>) {
     }
     // The parentheses of `if (...)`, `while (...)` and `do ... while (...)`
     // are the statement's; a second pair marks an intended assignment.
-    let mut condition = node.child_by_field_name(field::CONDITION);
-    if node.kind() != kind::FOR_STATEMENT {
+    let mut condition = node.field(field::CONDITION);
+    if node.node_kind() != kind::FOR_STATEMENT {
         condition = condition
-            .filter(|c| c.kind() == kind::PARENTHESIZED_EXPRESSION)
+            .filter(|c| c.node_kind() == kind::PARENTHESIZED_EXPRESSION)
             .and_then(|c| c.named_child(0));
     }
-    if let Some(assignment) = condition.filter(|c| c.kind() == kind::ASSIGNMENT_EXPRESSION)
+    if let Some(assignment) = condition.filter(|c| c.node_kind() == kind::ASSIGNMENT_EXPRESSION)
         && assignment
-            .child_by_field_name(field::OPERATOR)
-            .is_some_and(|operator| operator.kind() == "=")
+            .field(field::OPERATOR)
+            .is_some_and(|operator| operator.node_kind() == "=")
     {
         out.push(Diagnostic::warning(
             "assignment-as-condition",
@@ -64,9 +65,9 @@ fn control_statement(node: Node, out: &mut Vec<Diagnostic>) {
 /// `x - x`, `a == a`, `b && b`: the result does not depend on the operand.
 fn identical_operands(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
     let (Some(left), Some(right), Some(operator)) = (
-        node.child_by_field_name(field::LEFT),
-        node.child_by_field_name(field::RIGHT),
-        node.child_by_field_name(field::OPERATOR),
+        node.field(field::LEFT),
+        node.field(field::RIGHT),
+        node.field(field::OPERATOR),
     ) else {
         return;
     };
@@ -88,7 +89,7 @@ fn identical_operands(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
     let named = |n: Node| {
         let mut found = false;
         crate::syntax::preorder_from(n, |node| {
-            found |= matches!(node.kind(), kind::IDENTIFIER | kind::QUALIFIED_NAME);
+            found |= matches!(node.node_kind(), kind::IDENTIFIER | kind::QUALIFIED_NAME);
             !found
         });
         found
@@ -105,7 +106,10 @@ fn identical_operands(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
 }
 
 fn no_effect(node: Node, out: &mut Vec<Diagnostic>) {
-    let Some(expression) = node.named_child(0).filter(|n| n.kind() != kind::COMMENT) else {
+    let Some(expression) = node
+        .named_child(0)
+        .filter(|n| n.node_kind() != kind::COMMENT)
+    else {
         return;
     };
     if !has_effect(expression) {
@@ -121,7 +125,7 @@ fn has_effect(expression: Node) -> bool {
     let mut stack = vec![expression];
     while let Some(node) = stack.pop() {
         if matches!(
-            node.kind(),
+            node.node_kind(),
             kind::ASSIGNMENT_EXPRESSION
                 | kind::UPDATE_EXPRESSION
                 | kind::CALL_EXPRESSION

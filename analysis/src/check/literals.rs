@@ -2,6 +2,7 @@
 //! with the digits 8 or 9, integers too large for `int`, unknown escape
 //! sequences and escapes of no Unicode scalar value.
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 use tree_sitter::Node;
 
@@ -9,7 +10,7 @@ use crate::diagnostic::Diagnostic;
 
 /// `ancestors`: the node's, root first.
 pub fn check_node(node: Node, ancestors: &[Node], text: &str, out: &mut Vec<Diagnostic>) {
-    match node.kind() {
+    match node.node_kind() {
         kind::INTEGER_LITERAL => check_integer(node, ancestors.last().copied(), text, out),
         kind::ESCAPE_SEQUENCE => check_escape(node, text, out),
         _ => {}
@@ -38,8 +39,8 @@ fn check_integer(node: Node, parent: Option<Node>, text: &str, out: &mut Vec<Dia
     };
     // `-2147483648` is the negation of a literal one above the largest int.
     let negated = parent.is_some_and(|parent| {
-        parent.kind() == kind::UNARY_EXPRESSION
-            && parent.child(0).is_some_and(|op| op.kind() == "-")
+        parent.node_kind() == kind::UNARY_EXPRESSION
+            && parent.child(0).is_some_and(|op| op.node_kind() == "-")
     });
     let limit: u64 = if negated { 1 << 31 } else { (1 << 31) - 1 };
     let fits = u64::from_str_radix(digits, radix).is_ok_and(|value| value <= limit);

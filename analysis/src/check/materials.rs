@@ -2,6 +2,7 @@
 //! material and distribution function types, the form of a material
 //! definition, and let-expression variables (13.8).
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::HashSet;
 
@@ -42,10 +43,10 @@ pub fn check_unit(
     let root = tree.root_node();
     let mut cursor = root.walk();
     for node in root.named_children(&mut cursor) {
-        if node.kind() == kind::FUNCTION_DECLARATION {
+        if node.node_kind() == kind::FUNCTION_DECLARATION {
             checker.declaration(node);
         }
-        if node.kind() == kind::FUNCTION_VARIANT {
+        if node.node_kind() == kind::FUNCTION_VARIANT {
             checker.function_variant_lets(node);
         }
     }
@@ -115,7 +116,7 @@ impl Checker<'_> {
     }
 
     fn declaration(&mut self, node: Node) {
-        let Some(return_type) = node.child_by_field_name(field::RETURN_TYPE) else {
+        let Some(return_type) = node.field(field::RETURN_TYPE) else {
             return;
         };
         let result = self.lower(return_type);
@@ -145,11 +146,11 @@ impl Checker<'_> {
                 ));
             }
         }
-        if let Some(body) = node.child_by_field_name(field::BODY)
-            && body.kind() == kind::COMPOUND_STATEMENT
+        if let Some(body) = node.field(field::BODY)
+            && body.node_kind() == kind::COMPOUND_STATEMENT
         {
             let name = node
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .map_or("", |name| &self.context.text[name.byte_range()]);
             self.diagnostics.push(Diagnostic::error(
                 "material-body",
@@ -175,10 +176,10 @@ impl Checker<'_> {
                 self.restricted_in_function(ty_node, &part, "parameter");
             }
         }
-        let Some(body) = node.child_by_field_name(field::BODY) else {
+        let Some(body) = node.field(field::BODY) else {
             return;
         };
-        if body.kind() != kind::COMPOUND_STATEMENT {
+        if body.node_kind() != kind::COMPOUND_STATEMENT {
             // Section 12's grammar: a function body is a compound
             // statement; `= expression;` defines materials (13.5) and, in
             // later versions, functions too.
@@ -193,15 +194,15 @@ impl Checker<'_> {
         let mut reported = Vec::new();
         let mut declarations = Vec::new();
         crate::syntax::preorder_from(body, |node| {
-            if node.kind() == kind::VARIABLE_DECLARATION
-                || node.kind() == kind::CONSTANT_DECLARATION
+            if node.node_kind() == kind::VARIABLE_DECLARATION
+                || node.node_kind() == kind::CONSTANT_DECLARATION
             {
                 declarations.push(node);
             }
             !node.is_error()
         });
         for declaration in declarations {
-            let Some(ty_node) = declaration.child_by_field_name(field::TYPE) else {
+            let Some(ty_node) = declaration.field(field::TYPE) else {
                 continue;
             };
             if let Some(part) = self.restricted_part(&self.lower(ty_node), 0) {
@@ -220,21 +221,21 @@ impl Checker<'_> {
     /// variant's may be of any type (13.8).
     fn function_variant_lets(&mut self, variant: Node) {
         let is_material = variant
-            .child_by_field_name(field::RETURN_TYPE)
+            .field(field::RETURN_TYPE)
             .is_some_and(|ty| self.lower(ty) == Type::Material);
-        let Some(body) = variant.child_by_field_name(field::BODY) else {
+        let Some(body) = variant.field(field::BODY) else {
             return;
         };
-        if is_material || body.kind() != kind::LET_EXPRESSION {
+        if is_material || body.node_kind() != kind::LET_EXPRESSION {
             return;
         }
         let mut cursor = body.walk();
         let declarations: Vec<Node> = body
             .named_children(&mut cursor)
-            .filter(|child| child.kind() == kind::VARIABLE_DECLARATION)
+            .filter(|child| child.node_kind() == kind::VARIABLE_DECLARATION)
             .collect();
         for declaration in declarations {
-            let Some(ty_node) = declaration.child_by_field_name(field::TYPE) else {
+            let Some(ty_node) = declaration.field(field::TYPE) else {
                 continue;
             };
             if let Some(part) = self.restricted_part(&self.lower(ty_node), 0) {
@@ -248,7 +249,7 @@ impl Checker<'_> {
     fn lets_in_function(&mut self, body: Node) {
         let mut lets = Vec::new();
         crate::syntax::preorder_from(body, |node| {
-            if node.kind() == kind::LET_EXPRESSION {
+            if node.node_kind() == kind::LET_EXPRESSION {
                 lets.push(node);
                 return false;
             }
@@ -310,13 +311,13 @@ impl Checker<'_> {
     }
 
     fn parameter_types<'t>(&self, node: Node<'t>) -> Vec<(Node<'t>, Type)> {
-        let Some(list) = node.child_by_field_name(field::PARAMETERS) else {
+        let Some(list) = node.field(field::PARAMETERS) else {
             return Vec::new();
         };
         let mut cursor = list.walk();
         list.named_children(&mut cursor)
-            .filter(|n| n.kind() == kind::PARAMETER)
-            .filter_map(|parameter| parameter.child_by_field_name(field::TYPE))
+            .filter(|n| n.node_kind() == kind::PARAMETER)
+            .filter_map(|parameter| parameter.field(field::TYPE))
             .map(|ty| (ty, self.lower(ty)))
             .collect()
     }
@@ -326,31 +327,29 @@ impl Checker<'_> {
         let mut let_variables = HashSet::new();
         let mut assignments = Vec::new();
         crate::syntax::preorder(tree, |node| {
-            match node.kind() {
+            match node.node_kind() {
                 kind::LET_EXPRESSION => {
-                    let body = node.child_by_field_name(field::BODY);
+                    let body = node.field(field::BODY);
                     let mut cursor = node.walk();
                     for declaration in node
                         .named_children(&mut cursor)
                         .filter(|child| Some(*child) != body)
                     {
                         let mut declarators = declaration.walk();
-                        for declarator in
-                            declaration.children_by_field_name("declarator", &mut declarators)
-                        {
-                            if let Some(name) = declarator.child_by_field_name(field::NAME) {
+                        for declarator in declaration.fields(field::DECLARATOR, &mut declarators) {
+                            if let Some(name) = declarator.field(field::NAME) {
                                 let_variables.insert((name.start_byte(), name.end_byte()));
                             }
                         }
                     }
                 }
                 kind::ASSIGNMENT_EXPRESSION => {
-                    if let Some(left) = node.child_by_field_name(field::LEFT) {
+                    if let Some(left) = node.field(field::LEFT) {
                         assignments.push(left);
                     }
                 }
                 kind::UPDATE_EXPRESSION => {
-                    if let Some(argument) = node.child_by_field_name(field::ARGUMENT) {
+                    if let Some(argument) = node.field(field::ARGUMENT) {
                         assignments.push(argument);
                     }
                 }

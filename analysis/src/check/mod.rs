@@ -3,6 +3,7 @@
 //! syntax errors and one warning, until newer versions are supported: a
 //! false error is worse than none.
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 mod annotations;
 mod constants;
@@ -221,7 +222,7 @@ fn unit_node_checks<'db>(
             .copied()
             .unwrap_or(false)
         {
-            if node.kind() == kind::RESERVED_IDENTIFIER {
+            if node.node_kind() == kind::RESERVED_IDENTIFIER {
                 diagnostics.push(reserved_word_as_name(node, text));
             }
             structure::check_node(node, text, &mut diagnostics);

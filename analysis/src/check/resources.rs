@@ -4,6 +4,7 @@
 //! module, with their extensions, uv-tileset markers and file formats; and
 //! where resource types may be used at all.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -97,7 +98,7 @@ pub fn check_unit(
     let mut let_variables = std::collections::HashSet::new();
     crate::syntax::preorder_with_ancestors(tree, |node, ancestors| {
         if matches!(
-            node.kind(),
+            node.node_kind(),
             kind::CALL_EXPRESSION
                 | kind::PARAMETER
                 | kind::ANNOTATION_BLOCK
@@ -108,10 +109,10 @@ pub fn check_unit(
                 | kind::ARRAY_TYPE
         ) {
             nodes.push(node);
-            if node.kind() == kind::VARIABLE_DECLARATION
+            if node.node_kind() == kind::VARIABLE_DECLARATION
                 && ancestors
                     .last()
-                    .is_some_and(|parent| parent.kind() == kind::LET_EXPRESSION)
+                    .is_some_and(|parent| parent.node_kind() == kind::LET_EXPRESSION)
             {
                 let_variables.insert(node.id());
             }
@@ -119,7 +120,7 @@ pub fn check_unit(
         !node.is_error()
     });
     for node in nodes {
-        match node.kind() {
+        match node.node_kind() {
             kind::CALL_EXPRESSION => {
                 references.extend(constructor_path(db, workspace, context, node));
                 check_name_is_literal(context, types, node, &mut out);
@@ -185,7 +186,7 @@ pub fn resolved_paths(
     let mut nodes = Vec::new();
     crate::syntax::preorder(tree, |node| {
         if matches!(
-            node.kind(),
+            node.node_kind(),
             kind::CALL_EXPRESSION | kind::PARAMETER | kind::ANNOTATION_BLOCK
         ) {
             nodes.push(node);
@@ -194,7 +195,7 @@ pub fn resolved_paths(
     });
     let references: Vec<Reference> = nodes
         .into_iter()
-        .flat_map(|node| match node.kind() {
+        .flat_map(|node| match node.node_kind() {
             kind::CALL_EXPRESSION => constructor_path(db, workspace, context, node)
                 .into_iter()
                 .collect(),
@@ -237,16 +238,16 @@ pub fn resolve_path(
 
 /// The name argument of a resource constructor, positional or named.
 fn name_argument<'tree>(call: Node<'tree>, text: &str) -> Option<Node<'tree>> {
-    let arguments = call.child_by_field_name(field::ARGUMENTS)?;
+    let arguments = call.field(field::ARGUMENTS)?;
     let mut cursor = arguments.walk();
     let first = arguments.named_children(&mut cursor).find(|argument| {
-        argument.kind() != kind::NAMED_ARGUMENT
+        argument.node_kind() != kind::NAMED_ARGUMENT
             || argument
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .is_some_and(|name| &text[name.byte_range()] == "name")
     })?;
-    if first.kind() == kind::NAMED_ARGUMENT {
-        first.child_by_field_name(field::VALUE)
+    if first.node_kind() == kind::NAMED_ARGUMENT {
+        first.field(field::VALUE)
     } else {
         Some(first)
     }
@@ -262,10 +263,10 @@ fn check_name_is_literal(
     call: Node,
     out: &mut Vec<Diagnostic>,
 ) {
-    let Some(function) = call.child_by_field_name(field::FUNCTION) else {
+    let Some(function) = call.field(field::FUNCTION) else {
         return;
     };
-    let is_resource = function.kind() == kind::BUILTIN_TYPE
+    let is_resource = function.node_kind() == kind::BUILTIN_TYPE
         && Type::builtin(&context.text[function.byte_range()])
             .is_some_and(|ty| ResourceKind::of(&ty).is_some());
     if !is_resource {
@@ -274,7 +275,7 @@ fn check_name_is_literal(
     // A name that is no string at all is the type check's to report.
     if let Some(name) = name_argument(call, context.text)
         && !matches!(
-            name.kind(),
+            name.node_kind(),
             kind::STRING_LITERAL | kind::CONCATENATED_STRING
         )
         && types
@@ -299,8 +300,8 @@ fn constructor_path(
     context: SyntaxContext<'_>,
     call: Node,
 ) -> Option<Reference> {
-    let function = call.child_by_field_name(field::FUNCTION)?;
-    if function.kind() != kind::BUILTIN_TYPE {
+    let function = call.field(field::FUNCTION)?;
+    if function.node_kind() != kind::BUILTIN_TYPE {
         return None;
     }
     let kind = ResourceKind::of(&Type::builtin(&context.text[function.byte_range()])?)?;
@@ -320,16 +321,11 @@ fn parameter_default_path(
     context: SyntaxContext<'_>,
     parameter: Node,
 ) -> Option<Reference> {
-    let ty = lower_type(
-        db,
-        workspace,
-        context,
-        parameter.child_by_field_name(field::TYPE)?,
-    );
+    let ty = lower_type(db, workspace, context, parameter.field(field::TYPE)?);
     let kind = ResourceKind::of(&ty)?;
-    let default = parameter.child_by_field_name(field::DEFAULT)?;
+    let default = parameter.field(field::DEFAULT)?;
     if !matches!(
-        default.kind(),
+        default.node_kind(),
         kind::STRING_LITERAL | kind::CONCATENATED_STRING
     ) {
         return None;
@@ -351,7 +347,7 @@ fn literal_path(
     node: Node,
 ) -> Option<String> {
     if !matches!(
-        node.kind(),
+        node.node_kind(),
         kind::STRING_LITERAL | kind::CONCATENATED_STRING
     ) {
         return None;
@@ -842,14 +838,14 @@ fn check_parameter_use(
     parameter: Node,
     out: &mut Vec<Diagnostic>,
 ) {
-    let Some(ty_node) = parameter.child_by_field_name(field::TYPE) else {
+    let Some(ty_node) = parameter.field(field::TYPE) else {
         return;
     };
     // Annotation parameters of these types are reported on their own.
     let in_annotation = parameter
         .parent()
         .and_then(|list| list.parent())
-        .is_some_and(|declaration| declaration.kind() == kind::ANNOTATION_DECLARATION);
+        .is_some_and(|declaration| declaration.node_kind() == kind::ANNOTATION_DECLARATION);
     if in_annotation {
         return;
     }
@@ -857,9 +853,9 @@ fn check_parameter_use(
     if ResourceKind::of(&ty).is_none() {
         return;
     }
-    let uniform = ty_node.kind() == kind::FREQUENCY_QUALIFIED_TYPE
+    let uniform = ty_node.node_kind() == kind::FREQUENCY_QUALIFIED_TYPE
         && ty_node
-            .child_by_field_name(field::QUALIFIER)
+            .field(field::QUALIFIER)
             .is_some_and(|q| &context.text[q.byte_range()] == "uniform");
     if !uniform {
         out.push(Diagnostic::error(
@@ -882,16 +878,13 @@ fn check_type_use(
     node: Node,
     out: &mut Vec<Diagnostic>,
 ) {
-    let (ty_node, role) = match node.kind() {
+    let (ty_node, role) = match node.node_kind() {
         // A let-expression's are left out by the caller.
-        kind::VARIABLE_DECLARATION => (node.child_by_field_name(field::TYPE), "a variable"),
-        kind::CONSTANT_DECLARATION => (node.child_by_field_name(field::TYPE), "a constant"),
-        kind::FIELD_DECLARATION => (node.child_by_field_name(field::TYPE), "a struct field"),
-        kind::FUNCTION_DECLARATION => (
-            node.child_by_field_name(field::RETURN_TYPE),
-            "a return type",
-        ),
-        kind::ARRAY_TYPE => (node.child_by_field_name(field::ELEMENT), "an array element"),
+        kind::VARIABLE_DECLARATION => (node.field(field::TYPE), "a variable"),
+        kind::CONSTANT_DECLARATION => (node.field(field::TYPE), "a constant"),
+        kind::FIELD_DECLARATION => (node.field(field::TYPE), "a struct field"),
+        kind::FUNCTION_DECLARATION => (node.field(field::RETURN_TYPE), "a return type"),
+        kind::ARRAY_TYPE => (node.field(field::ELEMENT), "an array element"),
         _ => return,
     };
     let Some(ty_node) = ty_node else {

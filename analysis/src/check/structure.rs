@@ -3,6 +3,7 @@
 //! declarations; no variables at module level; `export` only there; and
 //! no syntax that only later MDL versions have.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -17,7 +18,7 @@ pub fn version_declaration_range(tree: &Tree) -> Option<Range<usize>> {
     let root = tree.root_node();
     let mut cursor = root.walk();
     root.named_children(&mut cursor)
-        .find(|item| item.kind() == kind::VERSION_DECLARATION)
+        .find(|item| item.node_kind() == kind::VERSION_DECLARATION)
         .map(|item| item.byte_range())
 }
 
@@ -35,7 +36,7 @@ pub fn check(
     let root = tree.root_node();
     let mut cursor = root.walk();
     for item in root.named_children(&mut cursor) {
-        match (item.kind(), package_file) {
+        match (item.node_kind(), package_file) {
             ("package_annotation", false) => diagnostics.push(Diagnostic::error(
                 "package-annotation-in-module",
                 item.byte_range(),
@@ -80,13 +81,13 @@ fn check_module_order(
     let mut cursor = root.walk();
     let items: Vec<Node> = root
         .named_children(&mut cursor)
-        .filter(|item| item.kind() != kind::COMMENT && !item.is_error())
+        .filter(|item| item.node_kind() != kind::COMMENT && !item.is_error())
         .collect();
     let mut stage = Stage::Start;
     let mut first_version: Option<Range<usize>> = None;
     let mut first_module_annotation: Option<Range<usize>> = None;
     for item in &items {
-        match item.kind() {
+        match item.node_kind() {
             kind::VERSION_DECLARATION => {
                 if first_version.is_some() {
                     out.push(Diagnostic::error(
@@ -177,16 +178,12 @@ pub fn version_number_range(tree: &Tree) -> Option<Range<usize>> {
     let mut cursor = root.walk();
     let declaration = root
         .named_children(&mut cursor)
-        .find(|item| item.kind() == kind::VERSION_DECLARATION)?;
-    Some(
-        declaration
-            .child_by_field_name(field::VERSION)?
-            .byte_range(),
-    )
+        .find(|item| item.node_kind() == kind::VERSION_DECLARATION)?;
+    Some(declaration.field(field::VERSION)?.byte_range())
 }
 
 fn check_version_number(declaration: Node, text: &str, out: &mut Vec<Diagnostic>) {
-    let Some(literal) = declaration.child_by_field_name(field::VERSION) else {
+    let Some(literal) = declaration.field(field::VERSION) else {
         return;
     };
     let written = &text[literal.byte_range()];
@@ -213,11 +210,8 @@ fn newer_feature(node: Node, text: &str) -> Option<(&'static str, Range<usize>)>
         node.child(0)
             .map_or(node.byte_range(), |first| first.byte_range())
     };
-    let field = |name| {
-        node.child_by_field_name(name)
-            .map(|child| child.byte_range())
-    };
-    match node.kind() {
+    let child = |name| node.field(name).map(|child| child.byte_range());
+    match node.node_kind() {
         kind::CAST_EXPRESSION => Some(("cast expressions are", keyword())),
         kind::AUTO_TYPE => Some(("the `auto` type is", node.byte_range())),
         kind::DECLARATIVE_KEYWORD => Some((
@@ -231,14 +225,13 @@ fn newer_feature(node: Node, text: &str) -> Option<(&'static str, Range<usize>)>
             Some(("the `hair_bsdf` type is", node.byte_range()))
         }
         kind::STRUCT_DECLARATION => {
-            field("category").map(|range| ("structure categories are", range))
+            child(field::CATEGORY).map(|range| ("structure categories are", range))
         }
-        kind::ANNOTATION_DECLARATION => {
-            field("annotations").map(|range| ("annotations on annotation declarations are", range))
-        }
+        kind::ANNOTATION_DECLARATION => child(field::ANNOTATIONS)
+            .map(|range| ("annotations on annotation declarations are", range)),
         "," if node
             .next_sibling()
-            .is_some_and(|next| matches!(next.kind(), ")" | "}" | "]]")) =>
+            .is_some_and(|next| matches!(next.node_kind(), ")" | "}" | "]]")) =>
         {
             Some(("trailing commas are", node.byte_range()))
         }
@@ -256,12 +249,12 @@ pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
             format!("{feature} not part of MDL {CHECKED_VERSION}, only of later versions"),
         ));
     }
-    match node.kind() {
+    match node.node_kind() {
         "export_keyword"
             if node
                 .parent()
                 .and_then(|p| p.parent())
-                .is_some_and(|pp| pp.kind() != kind::SOURCE_FILE) =>
+                .is_some_and(|pp| pp.node_kind() != kind::SOURCE_FILE) =>
         {
             out.push(Diagnostic::error(
                 "local-export",
@@ -269,9 +262,7 @@ pub fn check_node(node: Node, text: &str, out: &mut Vec<Diagnostic>) {
                 "only module-level declarations can be exported (MDL 1.4 section 15.2)",
             ));
         }
-        kind::RETURN_STATEMENT
-            if node.child_by_field_name(field::VALUE).is_none() && !node.has_error() =>
-        {
+        kind::RETURN_STATEMENT if node.field(field::VALUE).is_none() && !node.has_error() => {
             out.push(Diagnostic::error(
                 "return-without-value",
                 node.byte_range(),

@@ -17,6 +17,7 @@
 //! `using m import *`, and the names in `anno::enable_if` conditions
 //! (section 18) use the imports that bring them.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -305,11 +306,11 @@ fn is_value_of(
 fn enable_if_names(tree: &tree_sitter::Tree, text: &str) -> Vec<(String, String)> {
     let mut names = Vec::new();
     crate::syntax::preorder(tree, |node| {
-        if node.kind() == kind::ANNOTATION
+        if node.node_kind() == kind::ANNOTATION
             && node
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .is_some_and(|name| text[name.byte_range()].ends_with("enable_if"))
-            && let Some(arguments) = node.child_by_field_name(field::ARGUMENTS)
+            && let Some(arguments) = node.field(field::ARGUMENTS)
         {
             let condition = &text[arguments.byte_range()];
             let mut rest = condition;
@@ -338,7 +339,7 @@ fn qualified_import_range(tree: &tree_sitter::Tree, import: &Import) -> Range<us
             crate::syntax::ancestors(root, node)
                 .into_iter()
                 .rev()
-                .find(|n| n.kind() == kind::QUALIFIED_IMPORT)
+                .find(|n| n.node_kind() == kind::QUALIFIED_IMPORT)
         })
         .map_or(import.path_range.clone(), |node| node.byte_range())
 }

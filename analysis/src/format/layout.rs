@@ -2,6 +2,7 @@
 //! breaks, the indentation of the nesting and the spacing rules of
 //! `docs/formatting.md`. The input has `\n` line ends only.
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 use tree_sitter::{Node, Tree};
 
@@ -67,8 +68,8 @@ fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
     let mut cursor = tree.walk();
     'nodes: loop {
         let node = cursor.node();
-        let atomic = matches!(node.kind(), kind::STRING_LITERAL | kind::COMMENT);
-        let parent_kind = frames.last().map_or("", |frame| frame.node.kind());
+        let atomic = matches!(node.node_kind(), kind::STRING_LITERAL | kind::COMMENT);
+        let parent_kind = frames.last().map_or("", |frame| frame.node.node_kind());
         let first_child = frames.last().is_none_or(|frame| frame.children_seen == 0);
         if let Some(frame) = frames.last_mut() {
             frame.children_seen += 1;
@@ -90,7 +91,7 @@ fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
                 line += 1;
             }
             let mut token_text = &text[node.byte_range()];
-            let comment = if node.kind() != kind::COMMENT {
+            let comment = if node.node_kind() != kind::COMMENT {
                 None
             } else if token_text.starts_with("//") {
                 token_text = token_text.trim_end();
@@ -102,14 +103,14 @@ fn tokens<'t>(tree: &'t Tree, text: &'t str) -> Vec<Token<'t>> {
             if !node.is_named()
                 && let Some(frame) = frames.last_mut()
             {
-                if is_opener(node.kind()) {
+                if is_opener(node.node_kind()) {
                     frame.open.push(index);
-                } else if is_closer(node.kind()) {
+                } else if is_closer(node.node_kind()) {
                     frame.open.pop();
                 }
             }
             tokens.push(Token {
-                kind: node.kind(),
+                kind: node.node_kind(),
                 named: node.is_named(),
                 parent_kind,
                 first_child,
@@ -165,7 +166,7 @@ fn indent_rule(frames: &[Frame], token: Node) -> IndentRule {
         next = frame.decider_below;
         let child = frames.get(depth + 1).map_or(token, |inner| inner.node);
         if let Some(&opener) = frame.open.last() {
-            let closes = child == token && !token.is_named() && is_closer(token.kind());
+            let closes = child == token && !token.is_named() && is_closer(token.node_kind());
             return IndentRule {
                 base: Some(opener),
                 deeper: !closes,
@@ -221,7 +222,7 @@ fn is_continuation_context(node: Node, parent_kind: &str) -> bool {
     if node.is_extra() {
         return false;
     }
-    let kind = node.kind();
+    let kind = node.node_kind();
     let listed = matches!(
         kind,
         "version_declaration"
@@ -267,9 +268,9 @@ fn is_continuation_context(node: Node, parent_kind: &str) -> bool {
 /// parameters that start a line. `own_token`: the token is a child of the
 /// context itself.
 fn keeps_context_indent(context: Node, child: Node, token: Node, own_token: bool) -> bool {
-    let kind = token.kind();
+    let kind = token.node_kind();
     if own_token && !token.is_named() {
-        match (context.kind(), kind) {
+        match (context.node_kind(), kind) {
             ("if_statement", "else") | ("do_statement", "while") | ("let_expression", "in") => {
                 return true;
             }
@@ -278,16 +279,17 @@ fn keeps_context_indent(context: Node, child: Node, token: Node, own_token: bool
         }
     }
     child.start_byte() == token.start_byte()
-        && match child.kind() {
+        && match child.node_kind() {
             kind::COMPOUND_STATEMENT
             | kind::FIELD_DECLARATION_LIST
             | kind::ENUMERATOR_LIST
             | kind::SWITCH_BODY => true,
             // An enumerator's or a field's annotations on a line of their
             // own are indented under it, as the corpus writes them.
-            kind::ANNOTATION_BLOCK => {
-                !matches!(context.kind(), kind::ENUMERATOR | kind::FIELD_DECLARATION)
-            }
+            kind::ANNOTATION_BLOCK => !matches!(
+                context.node_kind(),
+                kind::ENUMERATOR | kind::FIELD_DECLARATION
+            ),
             _ => false,
         }
 }

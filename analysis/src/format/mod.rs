@@ -6,6 +6,7 @@
 //! - `edits`: the difference between a text and its formatted form as
 //!   minimal line edits, for document and range formatting.
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 mod edits;
 mod layout;
@@ -161,7 +162,7 @@ fn verify(text: &str, tree: &tree_sitter::Tree, formatted: &str) -> Result<(), F
 fn token_texts<'t>(tree: &tree_sitter::Tree, text: &'t str) -> Vec<(usize, &'t str)> {
     let mut tokens = Vec::new();
     crate::syntax::preorder(tree, |node| {
-        let atomic = node.kind() == kind::STRING_LITERAL || node.kind() == kind::COMMENT;
+        let atomic = node.node_kind() == kind::STRING_LITERAL || node.node_kind() == kind::COMMENT;
         if atomic || node.child_count() == 0 {
             if !node.byte_range().is_empty() {
                 tokens.push((node.start_byte(), text[node.byte_range()].trim_end()));

@@ -4,6 +4,7 @@
 //! the standard annotations' meaning, `enable_if` and `mdl-lsp inspect`
 //! read them.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -69,7 +70,7 @@ pub fn annotation_uses(
     let mut cursor = block.walk();
     block
         .named_children(&mut cursor)
-        .filter(|node| node.kind() == kind::ANNOTATION)
+        .filter(|node| node.node_kind() == kind::ANNOTATION)
         .filter_map(|annotation| annotation_use(db, workspace, context, annotation))
         .collect()
 }
@@ -80,7 +81,7 @@ fn annotation_use(
     context: SyntaxContext<'_>,
     annotation: Node,
 ) -> Option<AnnotationUse> {
-    let name = annotation.child_by_field_name(field::NAME)?;
+    let name = annotation.field(field::NAME)?;
     let written = context.text[name.byte_range()].to_string();
     let declaration = match context
         .names
@@ -101,7 +102,7 @@ fn annotation_use(
     let standard = declaration
         .is_some_and(|item| standard_module(db, workspace, item.file) == Some(StdModule::Anno));
     let arguments: Vec<Node> = annotation
-        .child_by_field_name(field::ARGUMENTS)
+        .field(field::ARGUMENTS)
         .map(|list| {
             let mut cursor = list.walk();
             list.named_children(&mut cursor).collect()
@@ -126,11 +127,11 @@ fn annotation_use(
         .collect();
     let mut positional = 0;
     for argument in arguments {
-        let (slot, value_node) = if argument.kind() == kind::NAMED_ARGUMENT {
+        let (slot, value_node) = if argument.node_kind() == kind::NAMED_ARGUMENT {
             let parameter = argument
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .map_or("", |n| &context.text[n.byte_range()]);
-            let Some(value) = argument.child_by_field_name(field::VALUE) else {
+            let Some(value) = argument.field(field::VALUE) else {
                 continue;
             };
             (parameters.iter().position(|p| p == parameter), value)
@@ -232,15 +233,15 @@ pub fn item_deprecation(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Opt
     let block = if declaration.kind == ItemKind::Constant {
         // The annotations of a constant stand on its declarator.
         let mut cursor = node.walk();
-        node.children_by_field_name("declarator", &mut cursor)
+        node.fields(field::DECLARATOR, &mut cursor)
             .find(|declarator| {
                 declarator
-                    .child_by_field_name(field::NAME)
+                    .field(field::NAME)
                     .is_some_and(|name| name.byte_range() == declaration.name_in_unit)
             })?
-            .child_by_field_name(field::ANNOTATIONS)?
+            .field(field::ANNOTATIONS)?
     } else {
-        node.child_by_field_name(field::ANNOTATIONS)?
+        node.field(field::ANNOTATIONS)?
     };
     annotation_uses(db, workspace, context, block)
         .iter()

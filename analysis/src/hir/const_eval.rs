@@ -10,6 +10,7 @@
 //! subscripts (7.4, 6.9.3) and struct fields (8.2). Calls that leave struct
 //! fields to their defaults, and named arguments, are "not known".
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::HashSet;
 use std::fmt;
@@ -123,7 +124,7 @@ impl<'a> Evaluator<'a> {
         context: SyntaxContext<'_>,
         node: Node,
     ) -> Result<Option<ConstValue>, DivisionByZero> {
-        Ok(match node.kind() {
+        Ok(match node.node_kind() {
             kind::INTEGER_LITERAL
             | kind::FLOAT_LITERAL
             | kind::BOOLEAN_LITERAL
@@ -134,7 +135,7 @@ impl<'a> Evaluator<'a> {
                 None => None,
             },
             kind::UNARY_EXPRESSION => {
-                let Some(argument) = node.child_by_field_name(field::ARGUMENT) else {
+                let Some(argument) = node.field(field::ARGUMENT) else {
                     return Ok(None);
                 };
                 let operator = operator_text(node, context.text);
@@ -142,10 +143,8 @@ impl<'a> Evaluator<'a> {
                     .and_then(|value| unary(operator, value))
             }
             kind::BINARY_EXPRESSION => {
-                let (Some(left), Some(right)) = (
-                    node.child_by_field_name(field::LEFT),
-                    node.child_by_field_name(field::RIGHT),
-                ) else {
+                let (Some(left), Some(right)) = (node.field(field::LEFT), node.field(field::RIGHT))
+                else {
                     return Ok(None);
                 };
                 let operator = operator_text(node, context.text);
@@ -163,9 +162,9 @@ impl<'a> Evaluator<'a> {
             }
             kind::CONDITIONAL_EXPRESSION => {
                 let (Some(condition), Some(consequence), Some(alternative)) = (
-                    node.child_by_field_name(field::CONDITION),
-                    node.child_by_field_name(field::CONSEQUENCE),
-                    node.child_by_field_name(field::ALTERNATIVE),
+                    node.field(field::CONDITION),
+                    node.field(field::CONSEQUENCE),
+                    node.field(field::ALTERNATIVE),
                 ) else {
                     return Ok(None);
                 };
@@ -179,10 +178,9 @@ impl<'a> Evaluator<'a> {
                 }
             }
             kind::MEMBER_EXPRESSION => {
-                let (Some(object), Some(member)) = (
-                    node.child_by_field_name(field::OBJECT),
-                    node.child_by_field_name(field::MEMBER),
-                ) else {
+                let (Some(object), Some(member)) =
+                    (node.field(field::OBJECT), node.field(field::MEMBER))
+                else {
                     return Ok(None);
                 };
                 let member = &context.text[member.byte_range()];
@@ -200,10 +198,9 @@ impl<'a> Evaluator<'a> {
                 }
             }
             kind::SUBSCRIPT_EXPRESSION => {
-                let (Some(object), Some(index)) = (
-                    node.child_by_field_name(field::OBJECT),
-                    node.child_by_field_name(field::INDEX),
-                ) else {
+                let (Some(object), Some(index)) =
+                    (node.field(field::OBJECT), node.field(field::INDEX))
+                else {
                     return Ok(None);
                 };
                 let object = self.expression(context, object)?;
@@ -223,10 +220,9 @@ impl<'a> Evaluator<'a> {
         context: SyntaxContext<'_>,
         node: Node,
     ) -> Result<Option<ConstValue>, DivisionByZero> {
-        let (Some(function), Some(arguments)) = (
-            node.child_by_field_name(field::FUNCTION),
-            node.child_by_field_name(field::ARGUMENTS),
-        ) else {
+        let (Some(function), Some(arguments)) =
+            (node.field(field::FUNCTION), node.field(field::ARGUMENTS))
+        else {
             return Ok(None);
         };
         let mut cursor = arguments.walk();
@@ -236,7 +232,7 @@ impl<'a> Evaluator<'a> {
         for argument in argument_nodes {
             // Named arguments are not evaluated: which parameter each one
             // sets is the overload resolution's business.
-            if argument.kind() == kind::NAMED_ARGUMENT {
+            if argument.node_kind() == kind::NAMED_ARGUMENT {
                 all_known = false;
                 continue;
             }
@@ -249,7 +245,7 @@ impl<'a> Evaluator<'a> {
             return Ok(None);
         }
         let text = context.text;
-        Ok(match function.kind() {
+        Ok(match function.node_kind() {
             kind::BUILTIN_TYPE => {
                 Type::builtin(&text[function.byte_range()]).and_then(|ty| construct(&ty, values))
             }
@@ -291,12 +287,12 @@ impl<'a> Evaluator<'a> {
         array_type: Node,
         values: Vec<ConstValue>,
     ) -> Option<ConstValue> {
-        let element = array_type.child_by_field_name(field::ELEMENT)?;
+        let element = array_type.field(field::ELEMENT)?;
         let element_type = self.declared_type(context, element);
         if element_type == Type::Unknown {
             return None;
         }
-        let size = match array_type.child_by_field_name(field::SIZE) {
+        let size = match array_type.field(field::SIZE) {
             None => None,
             Some(size) => match self.expression(context, size).ok().flatten()?.as_int()? {
                 n if n < 0 => return None,
@@ -324,7 +320,7 @@ impl<'a> Evaluator<'a> {
     /// evaluating array sizes or typedefs: those may name the constant
     /// being evaluated, and a plain lowering would then recurse unguarded.
     fn declared_type(&self, context: SyntaxContext<'_>, ty: Node) -> Type {
-        match ty.kind() {
+        match ty.node_kind() {
             kind::BUILTIN_TYPE => {
                 Type::builtin(&context.text[ty.byte_range()]).unwrap_or(Type::Unknown)
             }
@@ -365,19 +361,17 @@ impl<'a> Evaluator<'a> {
         // array sizes may name the constant being evaluated.
         let (struct_context, node) =
             item_syntax(self.db, self.workspace, item, kind::STRUCT_DECLARATION)?;
-        let body = node.child_by_field_name(field::BODY)?;
+        let body = node.field(field::BODY)?;
         let mut cursor = body.walk();
         let fields: Vec<(String, Type)> = body
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == kind::FIELD_DECLARATION)
+            .filter(|n| n.node_kind() == kind::FIELD_DECLARATION)
             .map(|field| {
-                let name = field
-                    .child_by_field_name(field::NAME)
-                    .map_or(String::new(), |n| {
-                        struct_context.text[n.byte_range()].to_string()
-                    });
+                let name = field.field(field::NAME).map_or(String::new(), |n| {
+                    struct_context.text[n.byte_range()].to_string()
+                });
                 let ty = field
-                    .child_by_field_name(field::TYPE)
+                    .field(field::TYPE)
                     .map_or(Type::Unknown, |ty| self.declared_type(struct_context, ty));
                 (name, ty)
             })
@@ -427,9 +421,9 @@ impl<'a> Evaluator<'a> {
             ItemKind::Constant => {
                 let declared = declarator
                     .parent()
-                    .and_then(|declaration| declaration.child_by_field_name(field::TYPE))
+                    .and_then(|declaration| declaration.field(field::TYPE))
                     .map_or(Type::Unknown, |ty| self.declared_type(context, ty));
-                if let Some(value) = declarator.child_by_field_name(field::VALUE) {
+                if let Some(value) = declarator.field(field::VALUE) {
                     let value = self.expression(context, value).ok().flatten()?;
                     match declared {
                         Type::Struct(_) | Type::Enum(_) | Type::Array(..) | Type::Unknown => {
@@ -438,7 +432,7 @@ impl<'a> Evaluator<'a> {
                         ty => convert(&ty, value),
                     }
                 } else {
-                    let arguments = declarator.child_by_field_name(field::ARGUMENTS)?;
+                    let arguments = declarator.field(field::ARGUMENTS)?;
                     let mut cursor = arguments.walk();
                     let mut values = Vec::new();
                     for argument in arguments.named_children(&mut cursor) {
@@ -450,7 +444,7 @@ impl<'a> Evaluator<'a> {
                     }
                 }
             }
-            ItemKind::EnumValue => match declarator.child_by_field_name(field::VALUE) {
+            ItemKind::EnumValue => match declarator.field(field::VALUE) {
                 Some(value) => match self.expression(context, value).ok().flatten()? {
                     ConstValue::Int(v) => Some(ConstValue::Int(v)),
                     other => convert(&Type::Scalar(Scalar::Int), other),
@@ -569,7 +563,7 @@ fn float_text(value: f64, suffix: &str) -> String {
 }
 
 fn operator_text<'t>(node: Node, text: &'t str) -> &'t str {
-    node.child_by_field_name(field::OPERATOR)
+    node.field(field::OPERATOR)
         .map_or("", |o| &text[o.byte_range()])
 }
 
@@ -577,7 +571,7 @@ fn operator_text<'t>(node: Node, text: &'t str) -> &'t str {
 /// integers, `f` and `d` floats, strings with their escapes.
 pub(crate) fn literal(node: Node, text: &str) -> Option<ConstValue> {
     let source = &text[node.byte_range()];
-    match node.kind() {
+    match node.node_kind() {
         kind::INTEGER_LITERAL => parse_integer(source).map(|v| ConstValue::Int(v as i32)),
         kind::FLOAT_LITERAL => parse_float(source),
         kind::BOOLEAN_LITERAL => Some(ConstValue::Bool(source == "true")),
@@ -616,7 +610,7 @@ pub(crate) fn string_value(node: Node, text: &str) -> String {
     let mut value = String::new();
     let mut cursor = node.walk();
     for part in node.named_children(&mut cursor) {
-        match part.kind() {
+        match part.node_kind() {
             kind::STRING_CONTENT => value.push_str(&text[part.byte_range()]),
             kind::ESCAPE_SEQUENCE => value.push_str(&unescape(&text[part.byte_range()])),
             _ => value.push_str(&string_value(part, text)),

@@ -1,6 +1,7 @@
 //! Constant expressions (section 6.5): which expressions are constant, and
 //! (through `const_eval`) their values.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -66,7 +67,7 @@ impl ConstantContext<'_> {
                 reason,
             })
         };
-        match node.kind() {
+        match node.node_kind() {
             kind::BOOLEAN_LITERAL
             | kind::INTEGER_LITERAL
             | kind::FLOAT_LITERAL
@@ -114,8 +115,8 @@ impl ConstantContext<'_> {
                     .find_map(|(_, child)| self.non_constant_part_within(child, depth + 1))
             }
             kind::CALL_EXPRESSION => {
-                let function = node.child_by_field_name(field::FUNCTION)?;
-                let constant_callee = match function.kind() {
+                let function = node.field(field::FUNCTION)?;
+                let constant_callee = match function.node_kind() {
                     kind::BUILTIN_TYPE | kind::ARRAY_TYPE => true,
                     kind::IDENTIFIER | kind::QUALIFIED_NAME => {
                         match self
@@ -148,7 +149,7 @@ impl ConstantContext<'_> {
                         reason: "only constructors and standard math functions can be called in a constant expression",
                     });
                 }
-                node.child_by_field_name(field::ARGUMENTS)
+                node.field(field::ARGUMENTS)
                     .and_then(|arguments| self.non_constant_part_within(arguments, depth + 1))
             }
             kind::ASSIGNMENT_EXPRESSION | kind::UPDATE_EXPRESSION => {

@@ -3,6 +3,7 @@
 //! what the per-declaration queries use, or a whole file (offsets in the
 //! file), which is what the file-level checks and the IDE use.
 
+use crate::syntax::NodeExt;
 use tree_sitter::Node;
 
 use super::module_items;
@@ -67,11 +68,11 @@ pub fn item_syntax<'db>(
     let declaration = module_items(db, item.file).items.get(item.index)?;
     let unit = file_unit(db, item.file, declaration.unit)?;
     let node = match &declaration.enumerator_in_unit {
-        None => unit_node(db, unit).filter(|node| node.kind() == kind)?,
+        None => unit_node(db, unit).filter(|node| node.node_kind() == kind)?,
         Some(range) => {
             let root = unit_tree(db, unit).tree.root_node();
             let mut node = root.descendant_for_byte_range(range.start, range.end)?;
-            while node.kind() != kind || node.byte_range() != *range {
+            while node.node_kind() != kind || node.byte_range() != *range {
                 node = node.parent()?;
             }
             node

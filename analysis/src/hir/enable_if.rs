@@ -8,6 +8,7 @@
 //! was read in, inside the string literal where the condition has no
 //! escape sequences (else the literal as a whole).
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -105,10 +106,10 @@ impl Condition {
     /// The condition's expression node in the wrapped text.
     fn expression(&self) -> Option<Node<'_>> {
         let function = self.tree.root_node().named_child(1)?;
-        let body = function.child_by_field_name(field::BODY)?;
+        let body = function.field(field::BODY)?;
         let statement = body.named_child(0)?;
-        (statement.kind() == kind::RETURN_STATEMENT)
-            .then(|| statement.child_by_field_name(field::VALUE))
+        (statement.node_kind() == kind::RETURN_STATEMENT)
+            .then(|| statement.field(field::VALUE))
             .flatten()
     }
 
@@ -154,25 +155,25 @@ fn conditions_of(
 ) -> (Vec<Condition>, Vec<ParameterInfo>) {
     let mut conditions = Vec::new();
     let mut parameters = Vec::new();
-    let Some(list) = declaration.child_by_field_name(field::PARAMETERS) else {
+    let Some(list) = declaration.field(field::PARAMETERS) else {
         return (conditions, parameters);
     };
     let mut cursor = list.walk();
     for parameter in list
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::PARAMETER)
+        .filter(|n| n.node_kind() == kind::PARAMETER)
     {
         let name = parameter
-            .child_by_field_name(field::NAME)
+            .field(field::NAME)
             .map_or(String::new(), |n| context.text[n.byte_range()].to_string());
         let ty = parameter
-            .child_by_field_name(field::TYPE)
+            .field(field::TYPE)
             .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
         parameters.push(ParameterInfo {
             name: name.clone(),
             ty,
         });
-        let Some(block) = parameter.child_by_field_name(field::ANNOTATIONS) else {
+        let Some(block) = parameter.field(field::ANNOTATIONS) else {
             continue;
         };
         for annotation in annotation_uses(db, workspace, context, block) {
@@ -297,7 +298,7 @@ impl ConditionChecker<'_> {
         if depth > MAX_DEPTH {
             return Ok(Type::Unknown);
         }
-        match node.kind() {
+        match node.node_kind() {
             kind::BOOLEAN_LITERAL => Ok(Type::BOOL),
             kind::INTEGER_LITERAL => Ok(Type::INT),
             kind::FLOAT_LITERAL => Ok(if self.condition.source(node).ends_with(['d', 'D']) {
@@ -314,7 +315,7 @@ impl ConditionChecker<'_> {
             kind::IDENTIFIER | kind::QUALIFIED_NAME => self.name(node),
             kind::UNARY_EXPRESSION => {
                 let operator = self.operator(node);
-                let Some(argument) = node.child_by_field_name(field::ARGUMENT) else {
+                let Some(argument) = node.field(field::ARGUMENT) else {
                     return Ok(Type::Unknown);
                 };
                 if !matches!(operator, "!" | "~" | "-" | "+") {
@@ -335,10 +336,8 @@ impl ConditionChecker<'_> {
             }
             kind::BINARY_EXPRESSION => {
                 let operator = self.operator(node);
-                let (Some(left), Some(right)) = (
-                    node.child_by_field_name(field::LEFT),
-                    node.child_by_field_name(field::RIGHT),
-                ) else {
+                let (Some(left), Some(right)) = (node.field(field::LEFT), node.field(field::RIGHT))
+                else {
                     return Ok(Type::Unknown);
                 };
                 const PERMITTED: [&str; 18] = [
@@ -366,10 +365,9 @@ impl ConditionChecker<'_> {
                 })
             }
             kind::MEMBER_EXPRESSION => {
-                let (Some(object), Some(member)) = (
-                    node.child_by_field_name(field::OBJECT),
-                    node.child_by_field_name(field::MEMBER),
-                ) else {
+                let (Some(object), Some(member)) =
+                    (node.field(field::OBJECT), node.field(field::MEMBER))
+                else {
                     return Ok(Type::Unknown);
                 };
                 let ty = self.expression(object, depth + 1)?;
@@ -383,10 +381,9 @@ impl ConditionChecker<'_> {
                 })
             }
             kind::SUBSCRIPT_EXPRESSION => {
-                let (Some(object), Some(index)) = (
-                    node.child_by_field_name(field::OBJECT),
-                    node.child_by_field_name(field::INDEX),
-                ) else {
+                let (Some(object), Some(index)) =
+                    (node.field(field::OBJECT), node.field(field::INDEX))
+                else {
                     return Ok(Type::Unknown);
                 };
                 let ty = self.expression(object, depth + 1)?;
@@ -414,14 +411,14 @@ impl ConditionChecker<'_> {
     }
 
     fn operator<'n>(&'n self, node: Node) -> &'n str {
-        node.child_by_field_name(field::OPERATOR)
+        node.field(field::OPERATOR)
             .map_or("", |operator| self.condition.source(operator))
     }
 
     /// A parameter of the declaration, or a constant or enum value.
     fn name(&self, node: Node) -> Checked {
         let text = self.condition.source(node);
-        if node.kind() == kind::IDENTIFIER
+        if node.node_kind() == kind::IDENTIFIER
             && let Some(parameter) = self.parameters.iter().find(|p| p.name == text)
         {
             if parameter.name == self.condition.parameter {
@@ -475,11 +472,11 @@ impl ConditionChecker<'_> {
     }
 
     fn call(&self, node: Node, depth: usize) -> Checked {
-        let Some(function) = node.child_by_field_name(field::FUNCTION) else {
+        let Some(function) = node.field(field::FUNCTION) else {
             return Ok(Type::Unknown);
         };
         let arguments: Vec<Node> = node
-            .child_by_field_name(field::ARGUMENTS)
+            .field(field::ARGUMENTS)
             .map(|list| {
                 let mut cursor = list.walk();
                 list.named_children(&mut cursor).collect()
@@ -494,7 +491,7 @@ impl ConditionChecker<'_> {
         ) && self.standard_function(name, simple)
         {
             for argument in &arguments {
-                let is_resource_parameter = argument.kind() == kind::IDENTIFIER
+                let is_resource_parameter = argument.node_kind() == kind::IDENTIFIER
                     && self
                         .parameters
                         .iter()
@@ -509,8 +506,8 @@ impl ConditionChecker<'_> {
             return Ok(Type::BOOL);
         }
         for argument in &arguments {
-            let value = if argument.kind() == kind::NAMED_ARGUMENT {
-                argument.child_by_field_name(field::VALUE)
+            let value = if argument.node_kind() == kind::NAMED_ARGUMENT {
+                argument.field(field::VALUE)
             } else {
                 Some(*argument)
             };
@@ -518,7 +515,7 @@ impl ConditionChecker<'_> {
                 self.expression(value, depth + 1)?;
             }
         }
-        match function.kind() {
+        match function.node_kind() {
             kind::BUILTIN_TYPE => Ok(Type::builtin(name).unwrap_or(Type::Unknown)),
             kind::IDENTIFIER | kind::QUALIFIED_NAME if self.is_math_function(name, simple) => {
                 Ok(Type::Unknown)
@@ -706,22 +703,22 @@ fn default_values(
     declaration: Node,
 ) -> HashMap<String, ArgumentValue> {
     let mut values = HashMap::new();
-    let Some(list) = declaration.child_by_field_name(field::PARAMETERS) else {
+    let Some(list) = declaration.field(field::PARAMETERS) else {
         return values;
     };
     let mut cursor = list.walk();
     for parameter in list
         .named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::PARAMETER)
+        .filter(|n| n.node_kind() == kind::PARAMETER)
     {
         let (Some(name), Some(default)) = (
-            parameter.child_by_field_name(field::NAME),
-            parameter.child_by_field_name(field::DEFAULT),
+            parameter.field(field::NAME),
+            parameter.field(field::DEFAULT),
         ) else {
             continue;
         };
         let ty = parameter
-            .child_by_field_name(field::TYPE)
+            .field(field::TYPE)
             .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
         let value = if is_resource(&ty) {
             ArgumentValue::Resource {
@@ -741,14 +738,14 @@ fn default_values(
 /// `texture_2d()` and `texture_2d("")` are invalid references (section
 /// 20.3); a constructor with a non-empty path is taken as valid.
 fn resource_default_is_valid(context: SyntaxContext<'_>, default: Node) -> bool {
-    let Some(arguments) = default.child_by_field_name(field::ARGUMENTS) else {
+    let Some(arguments) = default.field(field::ARGUMENTS) else {
         return false;
     };
     let Some(first) = arguments.named_child(0) else {
         return false;
     };
     let text = &context.text[first.byte_range()];
-    first.kind() == kind::STRING_LITERAL && text != "\"\""
+    first.node_kind() == kind::STRING_LITERAL && text != "\"\""
 }
 
 /// The three-valued evaluation of section 18.
@@ -799,7 +796,7 @@ impl ConditionEvaluator<'_> {
             return Value::NotAValue;
         }
         let known = |value: Option<ConstValue>| value.map_or(Value::NotAValue, Value::Known);
-        match node.kind() {
+        match node.node_kind() {
             kind::PARENTHESIZED_EXPRESSION => node
                 .named_child(0)
                 .map_or(Value::NotAValue, |inner| self.value(inner, depth + 1)),
@@ -824,12 +821,10 @@ impl ConditionEvaluator<'_> {
             }
             kind::BINARY_EXPRESSION => {
                 let operator = node
-                    .child_by_field_name(field::OPERATOR)
+                    .field(field::OPERATOR)
                     .map_or("", |o| self.condition.source(o));
-                let (Some(left), Some(right)) = (
-                    node.child_by_field_name(field::LEFT),
-                    node.child_by_field_name(field::RIGHT),
-                ) else {
+                let (Some(left), Some(right)) = (node.field(field::LEFT), node.field(field::RIGHT))
+                else {
                     return Value::NotAValue;
                 };
                 let a = self.value(left, depth + 1);
@@ -852,10 +847,10 @@ impl ConditionEvaluator<'_> {
             }
             kind::UNARY_EXPRESSION => {
                 let operator = node
-                    .child_by_field_name(field::OPERATOR)
+                    .field(field::OPERATOR)
                     .map_or("", |o| self.condition.source(o));
                 match node
-                    .child_by_field_name(field::ARGUMENT)
+                    .field(field::ARGUMENT)
                     .map(|argument| self.value(argument, depth + 1))
                 {
                     Some(Value::Known(value)) => known(const_eval::unary(operator, value)),
@@ -871,13 +866,13 @@ impl ConditionEvaluator<'_> {
     }
 
     fn call(&self, node: Node, depth: usize) -> Value {
-        let Some(function) = node.child_by_field_name(field::FUNCTION) else {
+        let Some(function) = node.field(field::FUNCTION) else {
             return Value::NotAValue;
         };
         let name = self.condition.source(function);
         let simple = name.rsplit("::").next().unwrap_or(name);
         let arguments: Vec<Node> = node
-            .child_by_field_name(field::ARGUMENTS)
+            .field(field::ARGUMENTS)
             .map(|list| {
                 let mut cursor = list.walk();
                 list.named_children(&mut cursor).collect()
@@ -902,7 +897,7 @@ impl ConditionEvaluator<'_> {
                 Value::NotAValue => return Value::NotAValue,
             }
         }
-        if function.kind() == kind::BUILTIN_TYPE {
+        if function.node_kind() == kind::BUILTIN_TYPE {
             return Type::builtin(name)
                 .and_then(|ty| const_eval::construct(&ty, values))
                 .map_or(Value::NotAValue, Value::Known);
@@ -913,12 +908,11 @@ impl ConditionEvaluator<'_> {
     /// A sub-expression without parameters, through the constant
     /// evaluator; with parameters, member and subscript of their values.
     fn constant(&self, node: Node, depth: usize) -> Value {
-        match node.kind() {
+        match node.node_kind() {
             kind::MEMBER_EXPRESSION => {
-                let (Some(object), Some(member)) = (
-                    node.child_by_field_name(field::OBJECT),
-                    node.child_by_field_name(field::MEMBER),
-                ) else {
+                let (Some(object), Some(member)) =
+                    (node.field(field::OBJECT), node.field(field::MEMBER))
+                else {
                     return Value::NotAValue;
                 };
                 match self.value(object, depth + 1) {
@@ -938,10 +932,9 @@ impl ConditionEvaluator<'_> {
                 }
             }
             kind::SUBSCRIPT_EXPRESSION => {
-                let (Some(object), Some(index)) = (
-                    node.child_by_field_name(field::OBJECT),
-                    node.child_by_field_name(field::INDEX),
-                ) else {
+                let (Some(object), Some(index)) =
+                    (node.field(field::OBJECT), node.field(field::INDEX))
+                else {
                     return Value::NotAValue;
                 };
                 let index = match self.value(index, depth + 1) {

@@ -4,6 +4,7 @@
 //! declaration's name or kind leaves this result equal to the last one.
 //! [`item_name_range`] and [`item_range`] give the ranges in the file.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -182,7 +183,7 @@ fn shifted(range: &Range<usize>, by: usize) -> Range<usize> {
 }
 
 fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
-    let kind = match node.kind() {
+    let kind = match node.node_kind() {
         kind::FUNCTION_DECLARATION => ItemKind::Function,
         kind::FUNCTION_VARIANT => ItemKind::Variant,
         kind::STRUCT_DECLARATION => ItemKind::Struct,
@@ -193,7 +194,7 @@ fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
         kind::CONSTANT_DECLARATION => {
             let exported = is_exported(node);
             let mut cursor = node.walk();
-            for declarator in node.children_by_field_name("declarator", &mut cursor) {
+            for declarator in node.fields(field::DECLARATOR, &mut cursor) {
                 push_named(
                     ItemKind::Constant,
                     declarator,
@@ -217,12 +218,12 @@ fn lower_item(node: Node, text: &str, items: &mut Vec<Item>) {
     }
     if kind == ItemKind::Enum
         && named
-        && let Some(body) = node.child_by_field_name(field::BODY)
+        && let Some(body) = node.field(field::BODY)
     {
         let mut cursor = body.walk();
         for value in body
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == kind::ENUMERATOR)
+            .filter(|n| n.node_kind() == kind::ENUMERATOR)
         {
             let before = items.len();
             push_named(
@@ -248,7 +249,7 @@ fn push_named(
     text: &str,
     items: &mut Vec<Item>,
 ) {
-    let Some(name) = node.child_by_field_name(field::NAME) else {
+    let Some(name) = node.field(field::NAME) else {
         return;
     };
     if name.is_missing() || name.byte_range().is_empty() {
@@ -270,13 +271,13 @@ fn push_named(
 /// The version of an `added_in(major, minor)`-like annotation on a
 /// function declaration.
 fn version_gate(node: Node, text: &str, annotation: &str) -> Option<MdlVersion> {
-    let block = node.child_by_field_name(field::ANNOTATIONS)?;
+    let block = node.field(field::ANNOTATIONS)?;
     let mut cursor = block.walk();
     let found = block.named_children(&mut cursor).find(|a| {
-        a.child_by_field_name(field::NAME)
+        a.field(field::NAME)
             .is_some_and(|name| &text[name.byte_range()] == annotation)
     })?;
-    let arguments = found.child_by_field_name(field::ARGUMENTS)?;
+    let arguments = found.field(field::ARGUMENTS)?;
     let mut cursor = arguments.walk();
     let numbers: Vec<u32> = arguments
         .named_children(&mut cursor)
@@ -290,5 +291,5 @@ fn version_gate(node: Node, text: &str, annotation: &str) -> Option<MdlVersion> 
 
 fn is_exported(node: Node) -> bool {
     node.child(0)
-        .is_some_and(|first| first.kind() == kind::EXPORT_KEYWORD)
+        .is_some_and(|first| first.node_kind() == kind::EXPORT_KEYWORD)
 }

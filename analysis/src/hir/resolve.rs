@@ -11,6 +11,7 @@
 //! file leaves it valid. [`file_names`] joins the units' results with
 //! offsets in the file.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -222,7 +223,7 @@ impl Resolver<'_> {
         if depth > MAX_DEPTH {
             return;
         }
-        match node.kind() {
+        match node.node_kind() {
             kind::FUNCTION_DECLARATION | kind::FUNCTION_VARIANT => self.function(node, depth),
             kind::COMPOUND_STATEMENT | kind::SWITCH_CASE | kind::DEFAULT_CASE => {
                 self.scoped(node, depth, |this, node, depth| this.children(node, depth))
@@ -249,20 +250,20 @@ impl Resolver<'_> {
             kind::QUALIFIED_NAME => self.reference(node, UseKind::Value),
             kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE => self.reference(node, UseKind::Type),
             kind::ANNOTATION => {
-                if let Some(name) = node.child_by_field_name(field::NAME) {
+                if let Some(name) = node.field(field::NAME) {
                     self.reference(name, UseKind::Annotation);
                 }
-                if let Some(arguments) = node.child_by_field_name(field::ARGUMENTS) {
+                if let Some(arguments) = node.field(field::ARGUMENTS) {
                     self.walk(arguments, depth + 1);
                 }
             }
             kind::MEMBER_EXPRESSION => {
-                if let Some(object) = node.child_by_field_name(field::OBJECT) {
+                if let Some(object) = node.field(field::OBJECT) {
                     self.walk(object, depth + 1);
                 }
             }
             kind::NAMED_ARGUMENT => {
-                if let Some(value) = node.child_by_field_name(field::VALUE) {
+                if let Some(value) = node.field(field::VALUE) {
                     self.walk(value, depth + 1);
                 }
             }
@@ -273,15 +274,15 @@ impl Resolver<'_> {
             | kind::ENUMERATOR
             | kind::ANNOTATION_DECLARATION
             | kind::STRUCT_CATEGORY_DECLARATION => {
-                if node.kind() == kind::ENUMERATOR {
-                    for field in ["value", "annotations"] {
-                        if let Some(child) = node.child_by_field_name(field) {
+                if node.node_kind() == kind::ENUMERATOR {
+                    for field in [field::VALUE, field::ANNOTATIONS] {
+                        if let Some(child) = node.field(field) {
                             self.walk(child, depth + 1);
                         }
                     }
                 }
-                if node.kind() == kind::ANNOTATION_DECLARATION
-                    && let Some(parameters) = node.child_by_field_name(field::PARAMETERS)
+                if node.node_kind() == kind::ANNOTATION_DECLARATION
+                    && let Some(parameters) = node.field(field::PARAMETERS)
                 {
                     self.scoped(parameters, depth, |this, parameters, depth| {
                         this.parameters(parameters, depth, true)
@@ -317,15 +318,15 @@ impl Resolver<'_> {
             range: node.byte_range(),
             locals: Vec::new(),
         });
-        if let Some(parameters) = node.child_by_field_name(field::PARAMETERS) {
+        if let Some(parameters) = node.field(field::PARAMETERS) {
             let mut cursor = parameters.walk();
             let deferred: Vec<Node> = parameters
                 .named_children(&mut cursor)
-                .filter_map(|parameter| parameter.child_by_field_name(field::TYPE))
+                .filter_map(|parameter| parameter.field(field::TYPE))
                 .filter_map(|ty| find_deferred_size(ty))
                 .collect();
             for size in deferred {
-                if let Some(name) = size.child_by_field_name(field::NAME) {
+                if let Some(name) = size.field(field::NAME) {
                     self.declare(name, LocalKind::SizeIdentifier, true);
                 }
             }
@@ -335,10 +336,10 @@ impl Resolver<'_> {
             match field {
                 Some("name") => {}
                 Some("parameters") => {
-                    let has_body = node.child_by_field_name(field::BODY).is_some();
+                    let has_body = node.field(field::BODY).is_some();
                     self.parameters(child, depth + 1, !has_body)
                 }
-                Some("body") if child.kind() == kind::COMPOUND_STATEMENT => {
+                Some("body") if child.node_kind() == kind::COMPOUND_STATEMENT => {
                     // The body's own braces do not open a second scope.
                     self.children(child, depth + 1);
                 }
@@ -353,23 +354,28 @@ impl Resolver<'_> {
         let mut cursor = parameters.walk();
         let list: Vec<Node> = parameters
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == kind::PARAMETER)
+            .filter(|n| n.node_kind() == kind::PARAMETER)
             .collect();
         for parameter in list {
-            for field in ["type", "default", "arguments", "annotations"] {
-                if let Some(child) = parameter.child_by_field_name(field) {
+            for field in [
+                field::TYPE,
+                field::DEFAULT,
+                field::ARGUMENTS,
+                field::ANNOTATIONS,
+            ] {
+                if let Some(child) = parameter.field(field) {
                     self.walk(child, depth + 1);
                 }
             }
-            if let Some(name) = parameter.child_by_field_name(field::NAME) {
+            if let Some(name) = parameter.field(field::NAME) {
                 let exempt = without_body || has_unused_annotation(parameter, self.text);
                 let Some(parameter_index) = self.declare(name, LocalKind::Parameter, exempt) else {
                     continue;
                 };
                 let size_name = parameter
-                    .child_by_field_name(field::TYPE)
+                    .field(field::TYPE)
                     .and_then(find_deferred_size)
-                    .and_then(|size| size.child_by_field_name(field::NAME));
+                    .and_then(|size| size.field(field::NAME));
                 if let Some(size_name) = size_name
                     && let Some(size) = self
                         .names
@@ -391,25 +397,23 @@ impl Resolver<'_> {
             self.children_except_names(node, depth);
             return;
         }
-        let kind = if node.kind() == kind::CONSTANT_DECLARATION {
+        let kind = if node.node_kind() == kind::CONSTANT_DECLARATION {
             LocalKind::Constant
         } else {
             LocalKind::Variable
         };
-        if let Some(ty) = node.child_by_field_name(field::TYPE) {
+        if let Some(ty) = node.field(field::TYPE) {
             self.walk(ty, depth + 1);
         }
         let mut cursor = node.walk();
-        let declarators: Vec<Node> = node
-            .children_by_field_name("declarator", &mut cursor)
-            .collect();
+        let declarators: Vec<Node> = node.fields(field::DECLARATOR, &mut cursor).collect();
         for declarator in declarators {
-            for field in ["value", "arguments", "annotations"] {
-                if let Some(child) = declarator.child_by_field_name(field) {
+            for field in [field::VALUE, field::ARGUMENTS, field::ANNOTATIONS] {
+                if let Some(child) = declarator.field(field) {
                     self.walk(child, depth + 1);
                 }
             }
-            if let Some(name) = declarator.child_by_field_name(field::NAME) {
+            if let Some(name) = declarator.field(field::NAME) {
                 let marked = has_unused_annotation(declarator, self.text);
                 self.declare(name, kind, marked);
             }
@@ -418,19 +422,19 @@ impl Resolver<'_> {
 
     fn local_type(&mut self, node: Node, depth: usize) {
         self.children_except_names(node, depth);
-        if let Some(name) = node.child_by_field_name(field::NAME) {
+        if let Some(name) = node.field(field::NAME) {
             self.declare(name, LocalKind::Type, true);
         }
-        if node.kind() == kind::ENUM_DECLARATION
-            && let Some(body) = node.child_by_field_name(field::BODY)
+        if node.node_kind() == kind::ENUM_DECLARATION
+            && let Some(body) = node.field(field::BODY)
         {
             let mut cursor = body.walk();
             let values: Vec<Node> = body
                 .named_children(&mut cursor)
-                .filter(|n| n.kind() == kind::ENUMERATOR)
+                .filter(|n| n.node_kind() == kind::ENUMERATOR)
                 .collect();
             for value in values {
-                if let Some(name) = value.child_by_field_name(field::NAME) {
+                if let Some(name) = value.field(field::NAME) {
                     self.declare(name, LocalKind::EnumValue, true);
                 }
             }
@@ -441,7 +445,7 @@ impl Resolver<'_> {
     fn children_except_names(&mut self, node: Node, depth: usize) {
         let children = crate::syntax::children_with_fields(node);
         for (field, child) in children {
-            match (field, child.kind()) {
+            match (field, child.node_kind()) {
                 (Some("name"), _) => {}
                 (_, "field_declaration_list") => {
                     let mut fields_cursor = child.walk();
@@ -503,7 +507,7 @@ impl Resolver<'_> {
         }
         let range = node.byte_range();
         let name = self.text[range.clone()].to_string();
-        let resolution = match node.kind() {
+        let resolution = match node.node_kind() {
             kind::QUALIFIED_NAME | kind::QUALIFIED_TYPE => self.resolve_qualified(node),
             _ => self.resolve_unqualified(&name, range.start),
         };
@@ -589,13 +593,13 @@ impl Resolver<'_> {
     /// `m::x`, `::m::x`, `p::m::x`: `x` imported through an import whose
     /// package path (without `::`, `.` or `..`) is `m` (section 15.1).
     fn resolve_qualified(&mut self, node: Node) -> Result<Definition, Unresolved> {
-        let Some(name_node) = node.child_by_field_name(field::NAME) else {
+        let Some(name_node) = node.field(field::NAME) else {
             return Err(Unresolved::Unknown);
         };
         let name = &self.text[name_node.byte_range()];
         let mut cursor = node.walk();
         let qualifier: Vec<&str> = node
-            .children_by_field_name("module", &mut cursor)
+            .fields(field::MODULE, &mut cursor)
             .map(|module| self.text[module.byte_range()].trim_matches('\''))
             .collect();
         let qualifier = qualifier.join("::");
@@ -645,26 +649,24 @@ impl Resolver<'_> {
 
 /// The `<n>` of a size-deferred array type, if the type is one.
 fn find_deferred_size(ty: Node) -> Option<Node> {
-    match ty.kind() {
+    match ty.node_kind() {
         kind::ARRAY_TYPE => ty
-            .child_by_field_name(field::SIZE)
-            .filter(|size| size.kind() == kind::DEFERRED_SIZE),
-        kind::FREQUENCY_QUALIFIED_TYPE => ty
-            .child_by_field_name(field::TYPE)
-            .and_then(find_deferred_size),
+            .field(field::SIZE)
+            .filter(|size| size.node_kind() == kind::DEFERRED_SIZE),
+        kind::FREQUENCY_QUALIFIED_TYPE => ty.field(field::TYPE).and_then(find_deferred_size),
         _ => None,
     }
 }
 
 /// Whether a declarator or parameter carries `anno::unused(...)`.
 fn has_unused_annotation(node: Node, text: &str) -> bool {
-    let Some(block) = node.child_by_field_name(field::ANNOTATIONS) else {
+    let Some(block) = node.field(field::ANNOTATIONS) else {
         return false;
     };
     let mut cursor = block.walk();
     block.named_children(&mut cursor).any(|annotation| {
         annotation
-            .child_by_field_name(field::NAME)
+            .field(field::NAME)
             .is_some_and(|name| text[name.byte_range()].ends_with("unused"))
     })
 }

@@ -1,6 +1,7 @@
 //! The types that declarations give: of type syntax, of a typedef, of a
 //! function's parameters and result, of a struct's fields, of a constant.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use tree_sitter::Node;
 
@@ -93,13 +94,11 @@ pub fn lower_type(
     node: Node,
 ) -> Type {
     let text = context.text;
-    match node.kind() {
+    match node.node_kind() {
         kind::BUILTIN_TYPE => Type::builtin(&text[node.byte_range()]).unwrap_or(Type::Unknown),
-        kind::FREQUENCY_QUALIFIED_TYPE => node
-            .child_by_field_name(field::TYPE)
-            .map_or(Type::Unknown, |inner| {
-                lower_type(db, workspace, context, inner)
-            }),
+        kind::FREQUENCY_QUALIFIED_TYPE => node.field(field::TYPE).map_or(Type::Unknown, |inner| {
+            lower_type(db, workspace, context, inner)
+        }),
         kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE => match context
             .names
             .reference_at(&node.byte_range())
@@ -116,22 +115,20 @@ pub fn lower_type(
             _ => Type::Unknown,
         },
         kind::ARRAY_TYPE => {
-            let element = node
-                .child_by_field_name(field::ELEMENT)
-                .map_or(Type::Unknown, |element| {
-                    lower_type(db, workspace, context, element)
-                });
-            let size = match node.child_by_field_name(field::SIZE) {
+            let element = node.field(field::ELEMENT).map_or(Type::Unknown, |element| {
+                lower_type(db, workspace, context, element)
+            });
+            let size = match node.field(field::SIZE) {
                 None => ArraySize::Deferred(String::new()),
-                Some(size) if size.kind() == kind::DEFERRED_SIZE => size
-                    .child_by_field_name(field::NAME)
-                    .map_or(ArraySize::Unknown, |name| {
+                Some(size) if size.node_kind() == kind::DEFERRED_SIZE => {
+                    size.field(field::NAME).map_or(ArraySize::Unknown, |name| {
                         ArraySize::Deferred(text[name.byte_range()].to_string())
-                    }),
-                Some(size) if size.kind() == kind::INTEGER_LITERAL => text[size.byte_range()]
+                    })
+                }
+                Some(size) if size.node_kind() == kind::INTEGER_LITERAL => text[size.byte_range()]
                     .parse()
                     .map_or(ArraySize::Unknown, ArraySize::Immediate),
-                Some(size) if size.kind() == kind::IDENTIFIER => match context
+                Some(size) if size.node_kind() == kind::IDENTIFIER => match context
                     .names
                     .reference_at(&size.byte_range())
                     .map(|r| &r.resolution)
@@ -176,7 +173,7 @@ pub fn item_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
         ItemKind::Struct => Type::Struct(item),
         ItemKind::Enum => Type::Enum(item),
         ItemKind::Typedef => item_syntax(db, workspace, item, kind::TYPEDEF_DECLARATION)
-            .and_then(|(context, node)| Some((context, node.child_by_field_name(field::TYPE)?)))
+            .and_then(|(context, node)| Some((context, node.field(field::TYPE)?)))
             .map_or(Type::Unknown, |(context, ty)| {
                 lower_type(db, workspace, context, ty)
             }),
@@ -201,24 +198,24 @@ pub fn function_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> O
     };
     let (context, node) = item_syntax(db, workspace, item, declared_as)?;
     let result = node
-        .child_by_field_name(field::RETURN_TYPE)
+        .field(field::RETURN_TYPE)
         .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
     let text = context.text;
     let mut parameters = Vec::new();
-    if let Some(list) = node.child_by_field_name(field::PARAMETERS) {
+    if let Some(list) = node.field(field::PARAMETERS) {
         let mut cursor = list.walk();
         for parameter in list
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == kind::PARAMETER)
+            .filter(|n| n.node_kind() == kind::PARAMETER)
         {
             let ty = parameter
-                .child_by_field_name(field::TYPE)
+                .field(field::TYPE)
                 .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
             let name = parameter
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .map_or(String::new(), |n| text[n.byte_range()].to_string());
-            let has_default = parameter.child_by_field_name(field::DEFAULT).is_some()
-                || parameter.child_by_field_name(field::ARGUMENTS).is_some();
+            let has_default = parameter.field(field::DEFAULT).is_some()
+                || parameter.field(field::ARGUMENTS).is_some();
             parameters.push(Parameter {
                 name,
                 ty,
@@ -246,24 +243,24 @@ fn variant_signature(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Option
     }
     signature.item = Some(item);
     signature.result = node
-        .child_by_field_name(field::RETURN_TYPE)
+        .field(field::RETURN_TYPE)
         .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
     Some(signature)
 }
 
 /// The call on the right of a variant, inside a let-expression or not.
 pub fn variant_call(variant: Node) -> Option<Node> {
-    let mut body = variant.child_by_field_name(field::BODY)?;
-    while body.kind() == kind::LET_EXPRESSION {
-        body = body.child_by_field_name(field::BODY)?;
+    let mut body = variant.field(field::BODY)?;
+    while body.node_kind() == kind::LET_EXPRESSION {
+        body = body.field(field::BODY)?;
     }
-    (body.kind() == kind::CALL_EXPRESSION).then_some(body)
+    (body.node_kind() == kind::CALL_EXPRESSION).then_some(body)
 }
 
 /// The function or variant that a variant's call resolves to.
 pub fn variant_callee(db: &dyn Db, workspace: Workspace, variant: ItemRef) -> Option<ItemRef> {
     let (_, node) = item_syntax(db, workspace, variant, kind::FUNCTION_VARIANT)?;
-    let function = variant_call(node)?.child_by_field_name(field::FUNCTION)?;
+    let function = variant_call(node)?.field(field::FUNCTION)?;
     let declaration = module_items(db, variant.file).items.get(variant.index)?;
     let unit = *crate::syntax::units::file_units(db, variant.file).get(declaration.unit)?;
     super::infer::unit_types(db, workspace, unit)
@@ -275,16 +272,16 @@ pub fn variant_callee(db: &dyn Db, workspace: Workspace, variant: ItemRef) -> Op
 
 /// The parameters of `signature` that a variant's call gives arguments.
 pub fn variant_set_parameters(call: Node, text: &str, signature: &Signature) -> Vec<usize> {
-    let Some(arguments) = call.child_by_field_name(field::ARGUMENTS) else {
+    let Some(arguments) = call.field(field::ARGUMENTS) else {
         return Vec::new();
     };
     let mut cursor = arguments.walk();
     let mut positional = 0;
     let mut set = Vec::new();
     for argument in arguments.named_children(&mut cursor) {
-        let index = if argument.kind() == kind::NAMED_ARGUMENT {
+        let index = if argument.node_kind() == kind::NAMED_ARGUMENT {
             let name = argument
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .map_or("", |name| &text[name.byte_range()]);
             signature.parameters.iter().position(|p| p.name == name)
         } else {
@@ -302,20 +299,20 @@ pub fn struct_fields(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Pa
     let Some((context, node)) = item_syntax(db, workspace, item, kind::STRUCT_DECLARATION) else {
         return Vec::new();
     };
-    let Some(body) = node.child_by_field_name(field::BODY) else {
+    let Some(body) = node.field(field::BODY) else {
         return Vec::new();
     };
     let mut cursor = body.walk();
     body.named_children(&mut cursor)
-        .filter(|n| n.kind() == kind::FIELD_DECLARATION)
+        .filter(|n| n.node_kind() == kind::FIELD_DECLARATION)
         .map(|field| Parameter {
             name: field
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .map_or(String::new(), |n| context.text[n.byte_range()].to_string()),
             ty: field
-                .child_by_field_name(field::TYPE)
+                .field(field::TYPE)
                 .map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty)),
-            has_default: field.child_by_field_name(field::VALUE).is_some(),
+            has_default: field.field(field::VALUE).is_some(),
         })
         .collect()
 }
@@ -324,7 +321,7 @@ pub fn struct_fields(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Pa
 #[salsa::tracked(returns(clone))]
 pub fn constant_type(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Type {
     item_syntax(db, workspace, item, kind::CONSTANT_DECLARATION)
-        .and_then(|(context, node)| Some((context, node.child_by_field_name(field::TYPE)?)))
+        .and_then(|(context, node)| Some((context, node.field(field::TYPE)?)))
         .map_or(Type::Unknown, |(context, ty)| {
             lower_type(db, workspace, context, ty)
         })

@@ -8,6 +8,7 @@
 //!
 //! Like names and types this is computed per unit, in the unit's offsets.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -72,8 +73,8 @@ pub struct FunctionFrequencies {
 
 /// The modifier of type syntax, if it has one.
 fn type_frequency(ty: Node, text: &str) -> Option<Frequency> {
-    (ty.kind() == kind::FREQUENCY_QUALIFIED_TYPE)
-        .then(|| ty.child_by_field_name(field::QUALIFIER))
+    (ty.node_kind() == kind::FREQUENCY_QUALIFIED_TYPE)
+        .then(|| ty.field(field::QUALIFIER))
         .flatten()
         .and_then(|qualifier| Frequency::of(&text[qualifier.byte_range()]))
 }
@@ -92,27 +93,27 @@ pub fn function_frequencies(
 
 fn function_node_frequencies(node: Node, text: &str) -> FunctionFrequencies {
     let mut parameters = Vec::new();
-    if let Some(list) = node.child_by_field_name(field::PARAMETERS) {
+    if let Some(list) = node.field(field::PARAMETERS) {
         let mut cursor = list.walk();
         for parameter in list
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == kind::PARAMETER)
+            .filter(|n| n.node_kind() == kind::PARAMETER)
         {
             let name = parameter
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .map_or(String::new(), |n| text[n.byte_range()].to_string());
             let frequency = parameter
-                .child_by_field_name(field::TYPE)
+                .field(field::TYPE)
                 .and_then(|ty| type_frequency(ty, text));
             parameters.push((name, frequency));
         }
     }
     FunctionFrequencies {
         function: node
-            .child_by_field_name(field::FREQUENCY)
+            .field(field::FREQUENCY)
             .and_then(|f| Frequency::of(&text[f.byte_range()])),
         result: node
-            .child_by_field_name(field::RETURN_TYPE)
+            .field(field::RETURN_TYPE)
             .and_then(|ty| type_frequency(ty, text)),
         parameters,
     }
@@ -133,7 +134,7 @@ pub fn function_is_varying(db: &dyn Db, workspace: Workspace, item: ItemRef) -> 
         None => {}
     }
     let (_, node) = item_syntax(db, workspace, item, kind::FUNCTION_DECLARATION)?;
-    node.child_by_field_name(field::BODY)?;
+    node.field(field::BODY)?;
     let declaration = module_items(db, item.file).items.get(item.index)?;
     let unit = *file_units(db, item.file).get(declaration.unit)?;
     let calls = &unit_types(db, workspace, unit).calls;
@@ -280,10 +281,10 @@ impl Checker<'_> {
     }
 
     fn declaration(&mut self, node: Node) {
-        match node.kind() {
+        match node.node_kind() {
             kind::FUNCTION_DECLARATION => self.function(node),
             kind::FUNCTION_VARIANT => {
-                if let Some(body) = node.child_by_field_name(field::BODY) {
+                if let Some(body) = node.field(field::BODY) {
                     self.until_stable(|this| {
                         this.expression(body, 0);
                     });
@@ -297,14 +298,14 @@ impl Checker<'_> {
     fn function(&mut self, node: Node) {
         let frequencies = function_node_frequencies(node, self.context.text);
         self.locals.clear();
-        if let Some(list) = node.child_by_field_name(field::PARAMETERS) {
+        if let Some(list) = node.field(field::PARAMETERS) {
             let mut cursor = list.walk();
             for (parameter, (_, frequency)) in list
                 .named_children(&mut cursor)
-                .filter(|n| n.kind() == kind::PARAMETER)
+                .filter(|n| n.node_kind() == kind::PARAMETER)
                 .zip(&frequencies.parameters)
             {
-                if let Some(name) = parameter.child_by_field_name(field::NAME) {
+                if let Some(name) = parameter.field(field::NAME) {
                     let variance = match frequency {
                         Some(Frequency::Uniform) => Variance::Uniform,
                         Some(Frequency::Varying) => Variance::Varying,
@@ -324,17 +325,19 @@ impl Checker<'_> {
         self.function = Some(Function {
             frequencies,
             name: node
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .map_or(String::new(), |name| self.text(name).to_string()),
         });
-        let parameters = node.child_by_field_name(field::PARAMETERS);
-        let body = node.child_by_field_name(field::BODY);
+        let parameters = node.field(field::PARAMETERS);
+        let body = node.field(field::BODY);
         self.until_stable(|this| {
             if let Some(parameters) = parameters {
                 this.parameter_defaults(parameters);
             }
             match body {
-                Some(body) if body.kind() == kind::COMPOUND_STATEMENT => this.statement(body, 0),
+                Some(body) if body.node_kind() == kind::COMPOUND_STATEMENT => {
+                    this.statement(body, 0)
+                }
                 Some(body) => {
                     let variance = this.expression(body, 0);
                     this.returned(body, variance);
@@ -378,17 +381,17 @@ impl Checker<'_> {
         let mut cursor = parameters.walk();
         let list: Vec<Node> = parameters
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == kind::PARAMETER)
+            .filter(|n| n.node_kind() == kind::PARAMETER)
             .collect();
         for parameter in list {
             let declared = parameter
-                .child_by_field_name(field::TYPE)
+                .field(field::TYPE)
                 .and_then(|ty| type_frequency(ty, self.context.text));
-            if let Some(default) = parameter.child_by_field_name(field::DEFAULT) {
+            if let Some(default) = parameter.field(field::DEFAULT) {
                 let variance = self.expression(default, 0);
                 if declared == Some(Frequency::Uniform) && variance == Variance::Varying {
                     let name = parameter
-                        .child_by_field_name(field::NAME)
+                        .field(field::NAME)
                         .map_or("", |name| self.text(name));
                     let message = format!(
                         "the default of uniform parameter `{name}` is varying (MDL 1.4 section 12.2)"
@@ -413,7 +416,7 @@ impl Checker<'_> {
         if depth > MAX_DEPTH || node.is_error() {
             return;
         }
-        match node.kind() {
+        match node.node_kind() {
             kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
                 self.variable_declaration(node)
             }
@@ -439,14 +442,12 @@ impl Checker<'_> {
 
     fn variable_declaration(&mut self, node: Node) {
         let declared = node
-            .child_by_field_name(field::TYPE)
+            .field(field::TYPE)
             .and_then(|ty| type_frequency(ty, self.context.text));
         let mut cursor = node.walk();
-        let declarators: Vec<Node> = node
-            .children_by_field_name("declarator", &mut cursor)
-            .collect();
+        let declarators: Vec<Node> = node.fields(field::DECLARATOR, &mut cursor).collect();
         for declarator in declarators {
-            let Some(name) = declarator.child_by_field_name(field::NAME) else {
+            let Some(name) = declarator.field(field::NAME) else {
                 continue;
             };
             let key = (name.start_byte(), name.end_byte());
@@ -459,10 +460,10 @@ impl Checker<'_> {
                 became_varying: None,
             });
             let mut values = Vec::new();
-            if let Some(value) = declarator.child_by_field_name(field::VALUE) {
+            if let Some(value) = declarator.field(field::VALUE) {
                 values.push(value);
             }
-            if let Some(arguments) = declarator.child_by_field_name(field::ARGUMENTS) {
+            if let Some(arguments) = declarator.field(field::ARGUMENTS) {
                 let mut cursor = arguments.walk();
                 values.extend(arguments.named_children(&mut cursor));
             }
@@ -528,8 +529,8 @@ impl Checker<'_> {
         };
         // The value of a let-expression is its body's.
         let mut value = value;
-        while value.kind() == kind::LET_EXPRESSION
-            && let Some(body) = value.child_by_field_name(field::BODY)
+        while value.node_kind() == kind::LET_EXPRESSION
+            && let Some(body) = value.field(field::BODY)
         {
             value = body;
         }
@@ -549,7 +550,7 @@ impl Checker<'_> {
         if depth > MAX_DEPTH || node.is_error() {
             return Variance::Auto;
         }
-        match node.kind() {
+        match node.node_kind() {
             kind::BOOLEAN_LITERAL
             | kind::INTEGER_LITERAL
             | kind::FLOAT_LITERAL
@@ -559,10 +560,8 @@ impl Checker<'_> {
             kind::IDENTIFIER | kind::QUALIFIED_NAME => self.name(node),
             kind::CALL_EXPRESSION => self.call(node, depth),
             kind::ASSIGNMENT_EXPRESSION => {
-                let (Some(left), Some(right)) = (
-                    node.child_by_field_name(field::LEFT),
-                    node.child_by_field_name(field::RIGHT),
-                ) else {
+                let (Some(left), Some(right)) = (node.field(field::LEFT), node.field(field::RIGHT))
+                else {
                     return Variance::Auto;
                 };
                 let value = self.expression(right, depth + 1);
@@ -583,24 +582,24 @@ impl Checker<'_> {
             kind::LET_EXPRESSION => {
                 let mut cursor = node.walk();
                 let children: Vec<Node> = node.named_children(&mut cursor).collect();
-                let body = node.child_by_field_name(field::BODY);
+                let body = node.field(field::BODY);
                 for child in children.iter().filter(|c| Some(**c) != body) {
                     self.statement(*child, depth + 1);
                 }
                 body.map_or(Variance::Auto, |body| self.expression(body, depth + 1))
             }
             kind::MEMBER_EXPRESSION => node
-                .child_by_field_name(field::OBJECT)
+                .field(field::OBJECT)
                 .map_or(Variance::Auto, |object| self.expression(object, depth + 1)),
             kind::NAMED_ARGUMENT => node
-                .child_by_field_name(field::VALUE)
+                .field(field::VALUE)
                 .map_or(Variance::Auto, |value| self.expression(value, depth + 1)),
             _ => {
                 let mut cursor = node.walk();
                 let children: Vec<Node> = node.named_children(&mut cursor).collect();
                 children
                     .into_iter()
-                    .filter(|child| is_expression(child.kind()))
+                    .filter(|child| is_expression(child.node_kind()))
                     .map(|child| self.expression(child, depth + 1))
                     .max()
                     .unwrap_or(Variance::Uniform)
@@ -642,9 +641,9 @@ impl Checker<'_> {
     /// needs a uniform condition.
     fn conditional(&mut self, node: Node, depth: usize) -> Variance {
         let (Some(condition), Some(consequence), Some(alternative)) = (
-            node.child_by_field_name(field::CONDITION),
-            node.child_by_field_name(field::CONSEQUENCE),
-            node.child_by_field_name(field::ALTERNATIVE),
+            node.field(field::CONDITION),
+            node.field(field::CONSEQUENCE),
+            node.field(field::ALTERNATIVE),
         ) else {
             return Variance::Auto;
         };
@@ -676,9 +675,9 @@ impl Checker<'_> {
     }
 
     fn call(&mut self, node: Node, depth: usize) -> Variance {
-        let function = node.child_by_field_name(field::FUNCTION);
+        let function = node.field(field::FUNCTION);
         let arguments: Vec<Node> = node
-            .child_by_field_name(field::ARGUMENTS)
+            .field(field::ARGUMENTS)
             .map(|list| {
                 let mut cursor = list.walk();
                 list.named_children(&mut cursor).collect()
@@ -700,9 +699,9 @@ impl Checker<'_> {
         let mut from_arguments = Variance::Uniform;
         let mut positional = 0;
         for (argument, variance) in arguments.iter().zip(&variances) {
-            let parameter = if argument.kind() == kind::NAMED_ARGUMENT {
+            let parameter = if argument.node_kind() == kind::NAMED_ARGUMENT {
                 let name = argument
-                    .child_by_field_name(field::NAME)
+                    .field(field::NAME)
                     .map_or("", |name| &self.context.text[name.byte_range()]);
                 frequencies.parameters.iter().position(|(p, _)| p == name)
             } else {
@@ -717,10 +716,8 @@ impl Checker<'_> {
             match frequency {
                 Some(Frequency::Uniform) => {
                     if *variance == Variance::Varying {
-                        let value = if argument.kind() == kind::NAMED_ARGUMENT {
-                            argument
-                                .child_by_field_name(field::VALUE)
-                                .unwrap_or(*argument)
+                        let value = if argument.node_kind() == kind::NAMED_ARGUMENT {
+                            argument.field(field::VALUE).unwrap_or(*argument)
                         } else {
                             *argument
                         };
@@ -808,7 +805,7 @@ impl Checker<'_> {
     fn struct_modifiers_within(&mut self, node: Node) {
         let mut qualified = Vec::new();
         crate::syntax::preorder_from(node, |node| {
-            if node.kind() == kind::FREQUENCY_QUALIFIED_TYPE {
+            if node.node_kind() == kind::FREQUENCY_QUALIFIED_TYPE {
                 qualified.push(node);
             }
             !node.is_error()
@@ -819,16 +816,18 @@ impl Checker<'_> {
     }
 
     fn struct_modifier(&mut self, node: Node) {
-        let (Some(qualifier), Some(inner)) = (
-            node.child_by_field_name(field::QUALIFIER),
-            node.child_by_field_name(field::TYPE),
-        ) else {
+        let (Some(qualifier), Some(inner)) =
+            (node.field(field::QUALIFIER), node.field(field::TYPE))
+        else {
             return;
         };
         let Some(whole) = Frequency::of(self.text(qualifier)) else {
             return;
         };
-        if !matches!(inner.kind(), kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE) {
+        if !matches!(
+            inner.node_kind(),
+            kind::TYPE_IDENTIFIER | kind::QUALIFIED_TYPE
+        ) {
             return;
         }
         let Some(Ok(Definition::Item { file, index })) = self
@@ -848,20 +847,20 @@ impl Checker<'_> {
         else {
             return;
         };
-        let Some(body) = declaration.child_by_field_name(field::BODY) else {
+        let Some(body) = declaration.field(field::BODY) else {
             return;
         };
         let mut cursor = body.walk();
         let conflicting = body
             .named_children(&mut cursor)
-            .filter(|field| field.kind() == kind::FIELD_DECLARATION)
+            .filter(|field| field.node_kind() == kind::FIELD_DECLARATION)
             .find_map(|field| {
                 let frequency = field
-                    .child_by_field_name(field::TYPE)
+                    .field(field::TYPE)
                     .and_then(|ty| type_frequency(ty, context.text))?;
                 (frequency != whole).then(|| {
                     let name = field
-                        .child_by_field_name(field::NAME)
+                        .field(field::NAME)
                         .map_or("", |name| &context.text[name.byte_range()]);
                     (name.to_string(), frequency)
                 })

@@ -1,6 +1,7 @@
 //! Positional arguments and the parameters they bind (section 12.4): the
 //! parameter-name hints before them and the code action that names them.
 
+use crate::syntax::NodeExt;
 use std::ops::Range;
 
 use tree_sitter::Node;
@@ -61,7 +62,7 @@ pub fn positional_arguments(
     else {
         return Vec::new();
     };
-    let Some(function) = call.child_by_field_name(field::FUNCTION) else {
+    let Some(function) = call.field(field::FUNCTION) else {
         return Vec::new();
     };
     let types = file_types(db, workspace, file);
@@ -84,7 +85,7 @@ pub(crate) fn enclosing_call<'tree>(root: Node<'tree>, node: Node<'tree>) -> Opt
     ancestors(root, node)
         .into_iter()
         .rev()
-        .find(|n| n.kind() == kind::CALL_EXPRESSION)
+        .find(|n| n.node_kind() == kind::CALL_EXPRESSION)
 }
 
 /// The positional arguments of `call` (those before the first named one)
@@ -98,13 +99,13 @@ fn bound_parameters<'tree>(
     let Some(signature) = function_signature(db, workspace, callee) else {
         return Vec::new();
     };
-    let Some(arguments) = call.child_by_field_name(field::ARGUMENTS) else {
+    let Some(arguments) = call.field(field::ARGUMENTS) else {
         return Vec::new();
     };
     let mut cursor = arguments.walk();
     arguments
         .named_children(&mut cursor)
-        .take_while(|argument| argument.kind() != kind::NAMED_ARGUMENT)
+        .take_while(|argument| argument.node_kind() != kind::NAMED_ARGUMENT)
         .zip(&signature.parameters)
         .map(|(argument, parameter)| (argument, parameter.name.clone()))
         .collect()

@@ -1,6 +1,7 @@
 //! Colour literals for the editor's swatches: `color(r, g, b)` and
 //! `color(v)` whose arguments are number literals (section 6.11).
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -14,10 +15,10 @@ pub fn color_literals(db: &dyn Db, file: SourceFile) -> Vec<(Range<usize>, [f32;
     let text = file.text(db);
     let mut found = Vec::new();
     crate::syntax::preorder(&parse_file(db, file).tree, |node| {
-        if node.kind() == kind::CALL_EXPRESSION
-            && let Some(function) = node.child_by_field_name(field::FUNCTION)
+        if node.node_kind() == kind::CALL_EXPRESSION
+            && let Some(function) = node.field(field::FUNCTION)
             && &text[function.byte_range()] == "color"
-            && let Some(arguments) = node.child_by_field_name(field::ARGUMENTS)
+            && let Some(arguments) = node.field(field::ARGUMENTS)
         {
             let mut cursor = arguments.walk();
             let values: Option<Vec<f32>> = arguments

@@ -2,6 +2,7 @@
 //! display name, the description, ranges, deprecation, and for a
 //! parameter its `enable_if` condition with the value for the defaults.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::HashMap;
 
@@ -68,12 +69,7 @@ pub fn item_notes(db: &dyn Db, workspace: Workspace, item: ItemRef) -> Vec<Strin
     let Some((context, node)) = item_syntax(db, workspace, item, node_kind) else {
         return Vec::new();
     };
-    notes(
-        db,
-        workspace,
-        context,
-        node.child_by_field_name(field::ANNOTATIONS),
-    )
+    notes(db, workspace, context, node.field(field::ANNOTATIONS))
 }
 
 fn parameter_notes(
@@ -87,22 +83,17 @@ fn parameter_notes(
     let Some(name) = root.descendant_for_byte_range(name_range.start, name_range.end) else {
         return Vec::new();
     };
-    let Some(parameter) = name.parent().filter(|p| p.kind() == kind::PARAMETER) else {
+    let Some(parameter) = name.parent().filter(|p| p.node_kind() == kind::PARAMETER) else {
         return Vec::new();
     };
-    let mut found = notes(
-        db,
-        workspace,
-        context,
-        parameter.child_by_field_name(field::ANNOTATIONS),
-    );
+    let mut found = notes(db, workspace, context, parameter.field(field::ANNOTATIONS));
     // The enable_if value: of the function the parameter belongs to.
     let function = crate::syntax::ancestors(root, parameter)
         .into_iter()
         .rev()
-        .find(|n| n.kind() == kind::FUNCTION_DECLARATION);
+        .find(|n| n.node_kind() == kind::FUNCTION_DECLARATION);
     if let Some(function) = function
-        && let Some(function_name) = function.child_by_field_name(field::NAME)
+        && let Some(function_name) = function.field(field::NAME)
     {
         let items = module_items(db, file);
         let index = (0..items.items.len())

@@ -5,6 +5,7 @@
 //! property, and the property that section 6.3 infers for variables
 //! declared without `uniform` or `varying` (MDL 1.4's auto-typed ones).
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -107,11 +108,10 @@ pub fn deferred_size_hints(
         let mut bound: Vec<Option<Node>> = vec![None; signature.parameters.len()];
         let mut cursor = arguments.walk();
         for (position, argument) in arguments.named_children(&mut cursor).enumerate() {
-            if argument.kind() == kind::NAMED_ARGUMENT {
-                let (Some(name), Some(value)) = (
-                    argument.child_by_field_name(field::NAME),
-                    argument.child_by_field_name(field::VALUE),
-                ) else {
+            if argument.node_kind() == kind::NAMED_ARGUMENT {
+                let (Some(name), Some(value)) =
+                    (argument.field(field::NAME), argument.field(field::VALUE))
+                else {
                     continue;
                 };
                 if let Some(index) = signature
@@ -173,20 +173,20 @@ pub fn auto_type_hints(
         if node.end_byte() < range.start || node.start_byte() > range.end || node.is_error() {
             return false;
         }
-        if node.kind() != kind::VARIABLE_DECLARATION {
+        if node.node_kind() != kind::VARIABLE_DECLARATION {
             return true;
         }
-        let Some(ty) = node.child_by_field_name(field::TYPE) else {
+        let Some(ty) = node.field(field::TYPE) else {
             return true;
         };
-        let (written, simple) = match ty.kind() {
-            kind::FREQUENCY_QUALIFIED_TYPE => (true, ty.child_by_field_name(field::TYPE)),
+        let (written, simple) = match ty.node_kind() {
+            kind::FREQUENCY_QUALIFIED_TYPE => (true, ty.field(field::TYPE)),
             _ => (false, Some(ty)),
         };
         let Some(simple) = simple else {
             return true;
         };
-        if simple.kind() != kind::AUTO_TYPE {
+        if simple.node_kind() != kind::AUTO_TYPE {
             // Section 6.3: without `uniform` or `varying` the variable is
             // auto-typed; its uses decide its property.
             if !written {
@@ -194,8 +194,8 @@ pub fn auto_type_hints(
                     frequencies.get_or_insert_with(|| file_local_frequencies(db, workspace, file));
                 let mut cursor = node.walk();
                 let names = node
-                    .children_by_field_name("declarator", &mut cursor)
-                    .filter_map(|declarator| declarator.child_by_field_name(field::NAME));
+                    .fields(field::DECLARATOR, &mut cursor)
+                    .filter_map(|declarator| declarator.field(field::NAME));
                 let properties: Vec<&str> = names
                     .filter(|name| range.start <= name.end_byte() && name.end_byte() <= range.end)
                     .filter_map(|name| {
@@ -220,10 +220,10 @@ pub fn auto_type_hints(
             return true;
         }
         let mut cursor = node.walk();
-        for declarator in node.children_by_field_name("declarator", &mut cursor) {
+        for declarator in node.fields(field::DECLARATOR, &mut cursor) {
             let (Some(name), Some(value)) = (
-                declarator.child_by_field_name(field::NAME),
-                declarator.child_by_field_name(field::VALUE),
+                declarator.field(field::NAME),
+                declarator.field(field::VALUE),
             ) else {
                 continue;
             };
@@ -275,5 +275,5 @@ fn deferred_size(ty: &Type) -> Option<&str> {
 fn call_arguments<'tree>(root: Node<'tree>, name: &Range<usize>) -> Option<Node<'tree>> {
     root.descendant_for_byte_range(name.start, name.end)
         .and_then(|node| crate::ide::arguments::enclosing_call(root, node))
-        .and_then(|call| call.child_by_field_name(field::ARGUMENTS))
+        .and_then(|call| call.field(field::ARGUMENTS))
 }

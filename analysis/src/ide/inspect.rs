@@ -5,6 +5,7 @@
 //! source and as constant values, annotations with evaluated arguments and
 //! `enable_if` conditions with their values for the defaults.
 
+use crate::syntax::{Field, NodeExt};
 use crate::syntax::{field, kind};
 use std::collections::HashMap;
 
@@ -145,8 +146,8 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
     let mut annotations = Vec::new();
     let mut cursor = root.walk();
     for node in root.named_children(&mut cursor) {
-        if node.kind() == kind::MODULE_ANNOTATION
-            && let Some(block) = node.child_by_field_name(field::ANNOTATIONS)
+        if node.node_kind() == kind::MODULE_ANNOTATION
+            && let Some(block) = node.field(field::ANNOTATIONS)
         {
             annotations = summarize_annotations(db, workspace, context, Some(block));
         }
@@ -189,13 +190,20 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
                     item_syntax(db, workspace, reference, kind::STRUCT_DECLARATION)
                 {
                     let fields = node
-                        .child_by_field_name(field::BODY)
+                        .field(field::BODY)
                         .map(|body| {
                             let mut cursor = body.walk();
                             body.named_children(&mut cursor)
-                                .filter(|n| n.kind() == kind::FIELD_DECLARATION)
+                                .filter(|n| n.node_kind() == kind::FIELD_DECLARATION)
                                 .map(|field| {
-                                    parameter_summary(db, workspace, context, field, "value", None)
+                                    parameter_summary(
+                                        db,
+                                        workspace,
+                                        context,
+                                        field,
+                                        field::VALUE,
+                                        None,
+                                    )
                                 })
                                 .collect()
                         })
@@ -207,7 +215,7 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
                             db,
                             workspace,
                             context,
-                            node.child_by_field_name(field::ANNOTATIONS),
+                            node.field(field::ANNOTATIONS),
                         ),
                         fields,
                     });
@@ -231,7 +239,7 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
                             db,
                             workspace,
                             context,
-                            node.child_by_field_name(field::ANNOTATIONS),
+                            node.field(field::ANNOTATIONS),
                         )
                     })
                     .unwrap_or_default();
@@ -303,14 +311,20 @@ fn function_summary(
             })
             .collect(),
         _ => node
-            .child_by_field_name(field::PARAMETERS)
+            .field(field::PARAMETERS)
             .map(|list| {
                 let mut cursor = list.walk();
                 list.named_children(&mut cursor)
-                    .filter(|n| n.kind() == kind::PARAMETER)
+                    .filter(|n| n.node_kind() == kind::PARAMETER)
                     .map(|parameter| {
-                        let mut summary =
-                            parameter_summary(db, workspace, context, parameter, "default", None);
+                        let mut summary = parameter_summary(
+                            db,
+                            workspace,
+                            context,
+                            parameter,
+                            field::DEFAULT,
+                            None,
+                        );
                         summary.enable_if = conditions.get(&summary.name).cloned();
                         summary
                     })
@@ -326,12 +340,7 @@ fn function_summary(
         frequency: frequency_name(frequencies.as_ref().and_then(|f| f.function)),
         return_frequency: frequency_name(frequencies.as_ref().and_then(|f| f.result)),
         variant: kind == ItemKind::Variant,
-        annotations: summarize_annotations(
-            db,
-            workspace,
-            context,
-            node.child_by_field_name(field::ANNOTATIONS),
-        ),
+        annotations: summarize_annotations(db, workspace, context, node.field(field::ANNOTATIONS)),
         parameters,
     })
 }
@@ -343,51 +352,42 @@ fn parameter_summary(
     workspace: Workspace,
     context: SyntaxContext<'_>,
     node: Node,
-    default_field: &str,
+    default_field: Field,
     enable_if: Option<EnableIfSummary>,
 ) -> ParameterSummary {
-    let ty_node = node.child_by_field_name(field::TYPE);
+    let ty_node = node.field(field::TYPE);
     let ty = ty_node.map_or(Type::Unknown, |ty| lower_type(db, workspace, context, ty));
     let frequency = ty_node
-        .filter(|ty| ty.kind() == kind::FREQUENCY_QUALIFIED_TYPE)
-        .and_then(|ty| ty.child_by_field_name(field::QUALIFIER))
+        .filter(|ty| ty.node_kind() == kind::FREQUENCY_QUALIFIED_TYPE)
+        .and_then(|ty| ty.field(field::QUALIFIER))
         .map_or("auto", |qualifier| {
             match &context.text[qualifier.byte_range()] {
                 "uniform" => "uniform",
                 _ => "varying",
             }
         });
-    let default = node
-        .child_by_field_name(default_field)
-        .map(|default| DefaultSummary {
-            source: context.text[default.byte_range()].to_string(),
-            value: const_eval::evaluate(db, workspace, context, default)
-                .ok()
-                .flatten()
-                // As the parameter's type holds it: `float x = 0` is `0.0`.
-                .map(|value| match &ty {
-                    Type::Scalar(_) | Type::Vector(..) | Type::Matrix(..) | Type::Color => {
-                        const_eval::construct(&ty, vec![value.clone()]).unwrap_or(value)
-                    }
-                    _ => value,
-                })
-                .map(|value| value.to_string()),
-        });
+    let default = node.field(default_field).map(|default| DefaultSummary {
+        source: context.text[default.byte_range()].to_string(),
+        value: const_eval::evaluate(db, workspace, context, default)
+            .ok()
+            .flatten()
+            // As the parameter's type holds it: `float x = 0` is `0.0`.
+            .map(|value| match &ty {
+                Type::Scalar(_) | Type::Vector(..) | Type::Matrix(..) | Type::Color => {
+                    const_eval::construct(&ty, vec![value.clone()]).unwrap_or(value)
+                }
+                _ => value,
+            })
+            .map(|value| value.to_string()),
+    });
     ParameterSummary {
-        name: node
-            .child_by_field_name(field::NAME)
-            .map_or(String::new(), |name| {
-                context.text[name.byte_range()].to_string()
-            }),
+        name: node.field(field::NAME).map_or(String::new(), |name| {
+            context.text[name.byte_range()].to_string()
+        }),
         ty: describe_type(db, &ty),
         frequency,
         default,
-        annotations: summarize_annotations(
-            db,
-            workspace,
-            context,
-            node.child_by_field_name(field::ANNOTATIONS),
-        ),
+        annotations: summarize_annotations(db, workspace, context, node.field(field::ANNOTATIONS)),
         enable_if,
     }
 }

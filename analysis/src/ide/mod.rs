@@ -2,6 +2,7 @@
 //! under the cursor and where it is declared, the type there, and the
 //! names in scope there.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 pub mod arguments;
 pub mod colors;
@@ -226,23 +227,23 @@ fn declaration_text(
     .into_iter()
     .find_map(|kind| crate::hir::item_syntax(db, workspace, item, kind))?;
     let text = context.text;
-    let (start, end) = match node.kind() {
+    let (start, end) = match node.node_kind() {
         kind::FUNCTION_DECLARATION => (
-            node.child_by_field_name(field::RETURN_TYPE)?.start_byte(),
-            node.child_by_field_name(field::FREQUENCY)
-                .or_else(|| node.child_by_field_name(field::PARAMETERS))?
+            node.field(field::RETURN_TYPE)?.start_byte(),
+            node.field(field::FREQUENCY)
+                .or_else(|| node.field(field::PARAMETERS))?
                 .end_byte(),
         ),
         kind::FUNCTION_VARIANT => (
-            node.child_by_field_name(field::RETURN_TYPE)?.start_byte(),
-            node.child_by_field_name(field::NAME)?.end_byte(),
+            node.field(field::RETURN_TYPE)?.start_byte(),
+            node.field(field::NAME)?.end_byte(),
         ),
         _ => {
             let mut start = node.start_byte();
             let mut cursor = node.walk();
             if let Some(export) = node
                 .children(&mut cursor)
-                .find(|child| child.kind() == kind::EXPORT_KEYWORD)
+                .find(|child| child.node_kind() == kind::EXPORT_KEYWORD)
             {
                 start = export.end_byte();
             }
@@ -255,7 +256,7 @@ fn declaration_text(
         if inner.end_byte() <= start || inner.start_byte() >= end {
             return inner.start_byte() < end;
         }
-        if inner.kind() == kind::ANNOTATION_BLOCK || inner.kind() == kind::COMMENT {
+        if inner.node_kind() == kind::ANNOTATION_BLOCK || inner.node_kind() == kind::COMMENT {
             cuts.push(inner.byte_range());
             return false;
         }
@@ -268,7 +269,7 @@ fn declaration_text(
         at = cut.end;
     }
     header.push_str(text.get(at..end)?);
-    if node.kind() == kind::FUNCTION_VARIANT {
+    if node.node_kind() == kind::FUNCTION_VARIANT {
         header.push_str("(*)");
     }
     let lines: Vec<&str> = header
@@ -335,7 +336,7 @@ pub fn function_declarations(
             ItemRef { file, index },
             "function_declaration",
         )
-        .is_some_and(|(_, node)| node.child_by_field_name(field::BODY).is_some())
+        .is_some_and(|(_, node)| node.field(field::BODY).is_some())
     };
     let same: Vec<usize> = (0..items.len())
         .filter(|&other| {

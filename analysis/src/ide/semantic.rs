@@ -10,6 +10,7 @@
 //! type is declared so, or that are varying (declared `varying` or calling
 //! something varying, 12.2).
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -174,16 +175,16 @@ pub fn semantic_tokens(db: &dyn Db, workspace: Workspace, file: SourceFile) -> V
     // Fields: the member names of member expressions and of struct
     // declarations.
     crate::syntax::preorder(&parse_file(db, file).tree, |node| {
-        let member = match node.kind() {
-            kind::MEMBER_EXPRESSION => node.child_by_field_name(field::MEMBER),
-            kind::FIELD_DECLARATION => node.child_by_field_name(field::NAME),
+        let member = match node.node_kind() {
+            kind::MEMBER_EXPRESSION => node.field(field::MEMBER),
+            kind::FIELD_DECLARATION => node.field(field::NAME),
             _ => None,
         };
         if let Some(member) = member {
             tokens.push(Token {
                 range: member.byte_range(),
                 kind: TokenKind::Property,
-                modifiers: if node.kind() == kind::FIELD_DECLARATION {
+                modifiers: if node.node_kind() == kind::FIELD_DECLARATION {
                     DECLARATION
                 } else {
                     0

@@ -8,6 +8,7 @@ use crate::hir::resolve::{Definition, file_names};
 use crate::hir::signatures::{describe_type, function_signature};
 use crate::hir::{ItemKind, module_items};
 use crate::input::{SourceFile, Workspace};
+use crate::syntax::NodeExt;
 use crate::syntax::parse_file;
 use crate::syntax::{field, kind};
 use crate::types::ItemRef;
@@ -35,19 +36,17 @@ pub fn signature_help(
         .into_iter()
         .rev()
         .find(|node| {
-            node.kind() == kind::CALL_EXPRESSION
-                && node
-                    .child_by_field_name(field::ARGUMENTS)
-                    .is_some_and(|arguments| {
-                        arguments.start_byte() < offset
-                            && (offset < arguments.end_byte()
-                                || arguments
-                                    .child(arguments.child_count().saturating_sub(1))
-                                    .is_some_and(|c| c.is_missing()))
-                    })
+            node.node_kind() == kind::CALL_EXPRESSION
+                && node.field(field::ARGUMENTS).is_some_and(|arguments| {
+                    arguments.start_byte() < offset
+                        && (offset < arguments.end_byte()
+                            || arguments
+                                .child(arguments.child_count().saturating_sub(1))
+                                .is_some_and(|c| c.is_missing()))
+                })
         })?;
-    let function = call.child_by_field_name(field::FUNCTION)?;
-    let arguments = call.child_by_field_name(field::ARGUMENTS)?;
+    let function = call.field(field::FUNCTION)?;
+    let arguments = call.field(field::ARGUMENTS)?;
     let Some(Ok(Definition::Item {
         file: origin,
         index,
@@ -87,12 +86,12 @@ pub fn signature_help(
         if child.start_byte() >= offset {
             break;
         }
-        if child.kind() == "," {
+        if child.node_kind() == "," {
             position += 1;
             named = None;
-        } else if child.kind() == kind::NAMED_ARGUMENT && child.end_byte() >= offset {
+        } else if child.node_kind() == kind::NAMED_ARGUMENT && child.end_byte() >= offset {
             named = child
-                .child_by_field_name(field::NAME)
+                .field(field::NAME)
                 .map(|n| text[n.byte_range()].to_string());
         }
     }

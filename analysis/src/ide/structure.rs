@@ -4,6 +4,7 @@
 //! component under the cursor. They speak in byte ranges and text, so
 //! that no host sees the syntax tree.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -24,7 +25,7 @@ pub fn folds(db: &dyn Db, file: SourceFile) -> Vec<Fold> {
     let mut found = Vec::new();
     crate::syntax::preorder(&parse_file(db, file).tree, |node| {
         let foldable = matches!(
-            node.kind(),
+            node.node_kind(),
             kind::COMPOUND_STATEMENT
                 | kind::PARAMETER_LIST
                 | kind::ARGUMENT_LIST
@@ -37,7 +38,7 @@ pub fn folds(db: &dyn Db, file: SourceFile) -> Vec<Fold> {
         if foldable {
             found.push(Fold {
                 range: node.byte_range(),
-                comment: node.kind() == kind::COMMENT,
+                comment: node.node_kind() == kind::COMMENT,
             });
         }
         true
@@ -104,21 +105,21 @@ pub fn struct_fields(db: &dyn Db, file: SourceFile, range: Range<usize>) -> Vec<
     else {
         return Vec::new();
     };
-    while node.kind() != kind::STRUCT_DECLARATION {
+    while node.node_kind() != kind::STRUCT_DECLARATION {
         match node.parent() {
             Some(parent) => node = parent,
             None => return Vec::new(),
         }
     }
-    let Some(body) = node.child_by_field_name(field::BODY) else {
+    let Some(body) = node.field(field::BODY) else {
         return Vec::new();
     };
     let mut cursor = body.walk();
     body.named_children(&mut cursor)
-        .filter(|field| field.kind() == kind::FIELD_DECLARATION)
+        .filter(|field| field.node_kind() == kind::FIELD_DECLARATION)
         .filter_map(|field| {
-            let name = field.child_by_field_name(field::NAME)?;
-            let ty = field.child_by_field_name(field::TYPE)?;
+            let name = field.field(field::NAME)?;
+            let ty = field.field(field::TYPE)?;
             Some(StructField {
                 name: text.get(name.byte_range())?.to_string(),
                 ty: text.get(ty.byte_range())?.to_string(),
@@ -160,22 +161,22 @@ pub fn field_hover(
         super::type_at(db, workspace, file, offset)
             .map(|ty| crate::hir::signatures::describe_type(db, &ty))
     };
-    let (shown, note) = match parent.kind() {
-        "field_declaration" if parent.child_by_field_name(field::NAME) == Some(node) => {
-            let ty = text.get(parent.child_by_field_name(field::TYPE)?.byte_range())?;
+    let (shown, note) = match parent.node_kind() {
+        "field_declaration" if parent.field(field::NAME) == Some(node) => {
+            let ty = text.get(parent.field(field::TYPE)?.byte_range())?;
             let mut owner = parent.parent();
             while let Some(found) = owner
-                && found.kind() != kind::STRUCT_DECLARATION
+                && found.node_kind() != kind::STRUCT_DECLARATION
             {
                 owner = found.parent();
             }
             let owner = owner
-                .and_then(|owner| owner.child_by_field_name(field::NAME))
+                .and_then(|owner| owner.field(field::NAME))
                 .and_then(|owner| text.get(owner.byte_range()))?;
             (format!("{ty} {name}"), format!("field of struct `{owner}`"))
         }
-        "member_expression" if parent.child_by_field_name(field::MEMBER) == Some(node) => {
-            let object = parent.child_by_field_name(field::OBJECT)?;
+        "member_expression" if parent.field(field::MEMBER) == Some(node) => {
+            let object = parent.field(field::OBJECT)?;
             let owner = type_at(object.end_byte().saturating_sub(1))?;
             let ty = type_at(node.start_byte())?;
             let what = if owner.starts_with(|c: char| c.is_ascii_lowercase())

@@ -2,6 +2,7 @@
 //! (section 15.1: "changing the scope operator to the forward slash and
 //! appending the .mdl file extension").
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 use tree_sitter::Node;
 
@@ -66,7 +67,7 @@ pub(crate) fn path_parts(node: Node, text: &str) -> (PathPrefix, Vec<PathName>) 
     let mut names = Vec::new();
     let mut cursor = node.walk();
     for child in node.children(&mut cursor) {
-        match child.kind() {
+        match child.node_kind() {
             "::" if names.is_empty() => prefix = PathPrefix::Absolute,
             ".::" => prefix = PathPrefix::Current,
             "..::" => {

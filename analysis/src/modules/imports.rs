@@ -1,5 +1,6 @@
 //! Import declarations (section 15.1) and what they resolve to.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -85,12 +86,12 @@ pub fn module_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
     let root = tree.root_node();
     let mut cursor = root.walk();
     for item in root.named_children(&mut cursor) {
-        match item.kind() {
+        match item.node_kind() {
             kind::IMPORT_DECLARATION => {
                 let mut item_cursor = item.walk();
                 for qualified in item
                     .named_children(&mut item_cursor)
-                    .filter(|n| n.kind() == kind::QUALIFIED_IMPORT)
+                    .filter(|n| n.node_kind() == kind::QUALIFIED_IMPORT)
                 {
                     let (prefix, mut parts) = path_parts(qualified, text);
                     let Some((last, last_range)) = parts.pop() else {
@@ -126,7 +127,7 @@ pub fn module_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
                 }
             }
             kind::USING_DECLARATION => {
-                let Some(module) = item.child_by_field_name(field::MODULE) else {
+                let Some(module) = item.field(field::MODULE) else {
                     continue;
                 };
                 let (prefix, parts) = path_parts(module, text);
@@ -136,7 +137,7 @@ pub fn module_imports(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Ve
                 };
                 let mut names_cursor = item.walk();
                 let names: Vec<(String, Range<usize>)> = item
-                    .children_by_field_name("name", &mut names_cursor)
+                    .fields(field::NAME, &mut names_cursor)
                     .map(|name| (text[name.byte_range()].to_string(), name.byte_range()))
                     .collect();
                 let target = resolve(&path);
@@ -202,5 +203,5 @@ pub fn import_brings(db: &dyn Db, workspace: Workspace, import: &Import, name: &
 fn has_export(declaration: tree_sitter::Node) -> bool {
     declaration
         .child(0)
-        .is_some_and(|first| first.kind() == kind::EXPORT_KEYWORD)
+        .is_some_and(|first| first.node_kind() == kind::EXPORT_KEYWORD)
 }

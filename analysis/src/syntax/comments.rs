@@ -4,6 +4,7 @@
 //! reads them nested; this module reports where the readings differ and
 //! where a comment is never closed.
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 use std::ops::Range;
 
@@ -32,7 +33,7 @@ fn block_comments(tree: &Tree, text: &str) -> Vec<BlockComment> {
     let mut from = 0;
     while let Some(at) = text[from..].find("/*").map(|at| at + from) {
         let node = root.descendant_for_byte_range(at, at + 2);
-        match node.filter(|node| node.kind() == kind::COMMENT && node.start_byte() == at) {
+        match node.filter(|node| node.node_kind() == kind::COMMENT && node.start_byte() == at) {
             Some(node) => {
                 found.push(read_block_comment(at, &text.as_bytes()[node.byte_range()]));
                 from = node.end_byte().max(at + 2);

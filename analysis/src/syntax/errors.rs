@@ -1,6 +1,7 @@
 //! Diagnostics from the syntax tree alone: ERROR and MISSING nodes,
 //! comments and strings never closed, and reserved words used as names.
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 use std::ops::Range;
 
@@ -72,7 +73,7 @@ fn walk_syntax(tree: &Tree, text: &str, reserved_words: bool, diagnostics: &mut 
         }
         if node.is_missing() {
             diagnostics.push(missing_token(node));
-        } else if reserved_words && node.kind() == kind::RESERVED_IDENTIFIER {
+        } else if reserved_words && node.node_kind() == kind::RESERVED_IDENTIFIER {
             diagnostics.push(reserved_word_as_name(node, text));
         }
         reserved_words || node.has_error()
@@ -89,9 +90,11 @@ fn unterminated_strings(tree: &Tree, text: &str) -> Vec<Range<usize>> {
     while let Some(at) = text[from..].find('"').map(|at| at + from) {
         let literal = root
             .descendant_for_byte_range(at, at + 1)
-            .filter(|quote| quote.kind() == "\"")
+            .filter(|quote| quote.node_kind() == "\"")
             .and_then(|quote| quote.parent())
-            .filter(|literal| literal.kind() == kind::STRING_LITERAL && literal.start_byte() == at);
+            .filter(|literal| {
+                literal.node_kind() == kind::STRING_LITERAL && literal.start_byte() == at
+            });
         match literal {
             Some(literal) => {
                 let range = literal.byte_range();
@@ -136,9 +139,9 @@ fn unexpected_input(error: Node, text: &str) -> Diagnostic {
 
 fn missing_token(node: Node) -> Diagnostic {
     let message = if node.is_named() {
-        format!("expected {}", describe_named_kind(node.kind()))
+        format!("expected {}", describe_named_kind(node.node_kind()))
     } else {
-        format!("expected `{}`", node.kind())
+        format!("expected `{}`", node.node_kind())
     };
     Diagnostic::error(
         "missing-token",
@@ -196,7 +199,7 @@ fn first_leaf(node: Node) -> Node {
 
 fn is_keyword(node: Node, token: &str) -> bool {
     !node.is_named()
-        && node.kind() == token
+        && node.node_kind() == token
         && token.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 

@@ -258,40 +258,42 @@ pub mod token {
     pub const WHILE: &str = "while";
 }
 
-/// Field names.
+/// Field names, with the ids the grammar gives them.
 pub mod field {
-    pub const ABSOLUTE: &str = "absolute";
-    pub const ALTERNATIVE: &str = "alternative";
-    pub const ANNOTATIONS: &str = "annotations";
-    pub const ARGUMENT: &str = "argument";
-    pub const ARGUMENTS: &str = "arguments";
-    pub const BODY: &str = "body";
-    pub const CATEGORY: &str = "category";
-    pub const CONDITION: &str = "condition";
-    pub const CONSEQUENCE: &str = "consequence";
-    pub const DECLARATION: &str = "declaration";
-    pub const DECLARATOR: &str = "declarator";
-    pub const DEFAULT: &str = "default";
-    pub const ELEMENT: &str = "element";
-    pub const FREQUENCY: &str = "frequency";
-    pub const FUNCTION: &str = "function";
-    pub const INDEX: &str = "index";
-    pub const INITIALIZER: &str = "initializer";
-    pub const LEFT: &str = "left";
-    pub const MEMBER: &str = "member";
-    pub const MODULE: &str = "module";
-    pub const NAME: &str = "name";
-    pub const OBJECT: &str = "object";
-    pub const OPERATOR: &str = "operator";
-    pub const PARAMETERS: &str = "parameters";
-    pub const PREFIX: &str = "prefix";
-    pub const QUALIFIER: &str = "qualifier";
-    pub const RETURN_ANNOTATIONS: &str = "return_annotations";
-    pub const RETURN_TYPE: &str = "return_type";
-    pub const RIGHT: &str = "right";
-    pub const SIZE: &str = "size";
-    pub const TYPE: &str = "type";
-    pub const UPDATE: &str = "update";
-    pub const VALUE: &str = "value";
-    pub const VERSION: &str = "version";
+    use crate::syntax::Field;
+
+    pub const ABSOLUTE: Field = Field::new(1, "absolute");
+    pub const ALTERNATIVE: Field = Field::new(2, "alternative");
+    pub const ANNOTATIONS: Field = Field::new(3, "annotations");
+    pub const ARGUMENT: Field = Field::new(4, "argument");
+    pub const ARGUMENTS: Field = Field::new(5, "arguments");
+    pub const BODY: Field = Field::new(6, "body");
+    pub const CATEGORY: Field = Field::new(7, "category");
+    pub const CONDITION: Field = Field::new(8, "condition");
+    pub const CONSEQUENCE: Field = Field::new(9, "consequence");
+    pub const DECLARATION: Field = Field::new(10, "declaration");
+    pub const DECLARATOR: Field = Field::new(11, "declarator");
+    pub const DEFAULT: Field = Field::new(12, "default");
+    pub const ELEMENT: Field = Field::new(13, "element");
+    pub const FREQUENCY: Field = Field::new(14, "frequency");
+    pub const FUNCTION: Field = Field::new(15, "function");
+    pub const INDEX: Field = Field::new(16, "index");
+    pub const INITIALIZER: Field = Field::new(17, "initializer");
+    pub const LEFT: Field = Field::new(18, "left");
+    pub const MEMBER: Field = Field::new(19, "member");
+    pub const MODULE: Field = Field::new(20, "module");
+    pub const NAME: Field = Field::new(21, "name");
+    pub const OBJECT: Field = Field::new(22, "object");
+    pub const OPERATOR: Field = Field::new(23, "operator");
+    pub const PARAMETERS: Field = Field::new(24, "parameters");
+    pub const PREFIX: Field = Field::new(25, "prefix");
+    pub const QUALIFIER: Field = Field::new(26, "qualifier");
+    pub const RETURN_ANNOTATIONS: Field = Field::new(27, "return_annotations");
+    pub const RETURN_TYPE: Field = Field::new(28, "return_type");
+    pub const RIGHT: Field = Field::new(29, "right");
+    pub const SIZE: Field = Field::new(30, "size");
+    pub const TYPE: Field = Field::new(31, "type");
+    pub const UPDATE: Field = Field::new(32, "update");
+    pub const VALUE: Field = Field::new(33, "value");
+    pub const VERSION: Field = Field::new(34, "version");
 }

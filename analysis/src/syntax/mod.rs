@@ -4,6 +4,7 @@
 mod comments;
 mod errors;
 pub mod kinds;
+mod node;
 mod render;
 pub mod units;
 mod version;
@@ -12,6 +13,7 @@ mod walk;
 pub use comments::nested_comments;
 pub use errors::{reserved_word_as_name, syntax_diagnostics, syntax_error_diagnostics};
 pub use kinds::{field, kind, token};
+pub use node::{Field, NodeExt};
 pub use render::render_tree;
 pub use version::{MdlVersion, declared_version};
 pub use walk::{
@@ -65,7 +67,7 @@ impl ParsedFile {
 
 impl std::fmt::Debug for ParsedFile {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "ParsedFile({})", self.tree.root_node().kind())
+        write!(f, "ParsedFile({})", self.tree.root_node().node_kind())
     }
 }
 

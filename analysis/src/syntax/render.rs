@@ -1,6 +1,7 @@
 //! The syntax tree as text, for `mdl-lsp parse --tree` and the editors'
 //! syntax tree views.
 
+use crate::syntax::NodeExt;
 use tree_sitter::Tree;
 
 /// The tree as an indented S-expression with field names and 1-based
@@ -20,9 +21,9 @@ pub fn render_tree(tree: &Tree, text: &str) -> String {
                 rendered.push_str(": ");
             }
             let kind = if node.is_missing() {
-                format!("MISSING {}", node.kind())
+                format!("MISSING {}", node.node_kind())
             } else {
-                node.kind().to_string()
+                node.node_kind().to_string()
             };
             rendered.push_str(&format!(
                 "({kind} {}:{}-{}:{}",

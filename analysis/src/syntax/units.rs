@@ -5,6 +5,7 @@
 //! function body changes that unit's text alone, and the results of every
 //! other unit stay valid (they are not even re-verified against the edit).
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 use tree_sitter::Node;
 
@@ -81,6 +82,6 @@ pub fn file_unit(db: &dyn Db, file: SourceFile, ordinal: usize) -> Option<Unit<'
 fn unit_nodes(root: Node) -> Vec<Node> {
     let mut cursor = root.walk();
     root.named_children(&mut cursor)
-        .filter(|node| node.kind() != kind::COMMENT && !node.is_error())
+        .filter(|node| node.node_kind() != kind::COMMENT && !node.is_error())
         .collect()
 }

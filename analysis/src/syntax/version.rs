@@ -1,5 +1,6 @@
 //! The `mdl X.Y;` version declaration of section 4.1.
 
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use tree_sitter::Tree;
 
@@ -48,8 +49,8 @@ pub fn declared_version(tree: &Tree, text: &str) -> Option<MdlVersion> {
     let mut cursor = root.walk();
     let declaration = root
         .named_children(&mut cursor)
-        .find(|child| child.kind() == kind::VERSION_DECLARATION)?;
-    let literal = declaration.child_by_field_name(field::VERSION)?;
+        .find(|child| child.node_kind() == kind::VERSION_DECLARATION)?;
+    let literal = declaration.field(field::VERSION)?;
     MdlVersion::parse(literal.utf8_text(text.as_bytes()).ok()?)
 }
 

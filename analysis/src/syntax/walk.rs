@@ -1,5 +1,6 @@
 //! Walking syntax trees.
 
+use crate::syntax::NodeExt;
 use crate::syntax::kind;
 use tree_sitter::{Node, Tree};
 
@@ -69,7 +70,7 @@ pub fn import_insertion(tree: &Tree) -> usize {
     root.named_children(&mut cursor)
         .filter(|node| {
             matches!(
-                node.kind(),
+                node.node_kind(),
                 kind::IMPORT_DECLARATION | kind::USING_DECLARATION | kind::VERSION_DECLARATION
             )
         })

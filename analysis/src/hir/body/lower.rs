@@ -1,6 +1,7 @@
 //! Syntax tree to body IR. Only this module (and the syntax-level checks)
 //! reads the bodies' trees; it reads each node once.
 
+use crate::syntax::{Field, NodeExt};
 use crate::syntax::{field, kind};
 use std::ops::Range;
 
@@ -28,7 +29,7 @@ pub(super) fn lower_unit(tree: &Tree, text: &str) -> Body {
     let mut cursor = root.walk();
     let declaration = root
         .named_children(&mut cursor)
-        .find(|node| node.kind() != kind::COMMENT && !node.is_error());
+        .find(|node| node.node_kind() != kind::COMMENT && !node.is_error());
     if let Some(declaration) = declaration {
         lowerer.declaration(declaration);
     }
@@ -75,22 +76,22 @@ impl Lowerer<'_> {
     // Declarations.
 
     fn declaration(&mut self, node: Node) {
-        match node.kind() {
+        match node.node_kind() {
             kind::FUNCTION_DECLARATION | kind::FUNCTION_VARIANT => {
                 self.body.roots.return_type = node
-                    .child_by_field_name(field::RETURN_TYPE)
+                    .field(field::RETURN_TYPE)
                     .map(|ty| self.type_ref(ty, 0));
-                for field in ["return_annotations", "annotations"] {
-                    if let Some(block) = node.child_by_field_name(field) {
+                for field in [field::RETURN_ANNOTATIONS, field::ANNOTATIONS] {
+                    if let Some(block) = node.field(field) {
                         let annotations = self.annotation_block(block);
                         self.body.roots.annotations.extend(annotations);
                     }
                 }
-                if let Some(parameters) = node.child_by_field_name(field::PARAMETERS) {
+                if let Some(parameters) = node.field(field::PARAMETERS) {
                     self.body.roots.parameters = self.parameters(parameters);
                 }
-                self.body.roots.body = node.child_by_field_name(field::BODY).map(|body| {
-                    if body.kind() == kind::COMPOUND_STATEMENT {
+                self.body.roots.body = node.field(field::BODY).map(|body| {
+                    if body.node_kind() == kind::COMPOUND_STATEMENT {
                         BodyRoot::Block(self.statement(body, 0))
                     } else {
                         BodyRoot::Expr(self.expression(body, 0))
@@ -99,11 +100,11 @@ impl Lowerer<'_> {
             }
             kind::STRUCT_DECLARATION => {
                 self.declaration_annotations(node);
-                if let Some(list) = node.child_by_field_name(field::BODY) {
+                if let Some(list) = node.field(field::BODY) {
                     let mut cursor = list.walk();
                     let fields: Vec<Node> = list
                         .named_children(&mut cursor)
-                        .filter(|field| field.kind() == kind::FIELD_DECLARATION)
+                        .filter(|field| field.node_kind() == kind::FIELD_DECLARATION)
                         .collect();
                     self.body.roots.fields =
                         fields.into_iter().map(|field| self.field(field)).collect();
@@ -111,11 +112,11 @@ impl Lowerer<'_> {
             }
             kind::ENUM_DECLARATION => {
                 self.declaration_annotations(node);
-                if let Some(list) = node.child_by_field_name(field::BODY) {
+                if let Some(list) = node.field(field::BODY) {
                     let mut cursor = list.walk();
                     let enumerators: Vec<Node> = list
                         .named_children(&mut cursor)
-                        .filter(|value| value.kind() == kind::ENUMERATOR)
+                        .filter(|value| value.node_kind() == kind::ENUMERATOR)
                         .collect();
                     self.body.roots.enumerators = enumerators
                         .into_iter()
@@ -127,13 +128,11 @@ impl Lowerer<'_> {
                 self.body.roots.declaration = Some(self.variables(node, 0));
             }
             kind::TYPEDEF_DECLARATION => {
-                self.body.roots.typedef = node
-                    .child_by_field_name(field::TYPE)
-                    .map(|ty| self.type_ref(ty, 0));
+                self.body.roots.typedef = node.field(field::TYPE).map(|ty| self.type_ref(ty, 0));
             }
             kind::ANNOTATION_DECLARATION => {
                 self.declaration_annotations(node);
-                if let Some(parameters) = node.child_by_field_name(field::PARAMETERS) {
+                if let Some(parameters) = node.field(field::PARAMETERS) {
                     self.body.roots.parameters = self.parameters(parameters);
                 }
             }
@@ -147,7 +146,7 @@ impl Lowerer<'_> {
     }
 
     fn declaration_annotations(&mut self, node: Node) {
-        if let Some(block) = node.child_by_field_name(field::ANNOTATIONS) {
+        if let Some(block) = node.field(field::ANNOTATIONS) {
             let annotations = self.annotation_block(block);
             self.body.roots.annotations.extend(annotations);
         }
@@ -157,16 +156,14 @@ impl Lowerer<'_> {
         let mut cursor = list.walk();
         let parameters: Vec<Node> = list
             .named_children(&mut cursor)
-            .filter(|parameter| parameter.kind() == kind::PARAMETER)
+            .filter(|parameter| parameter.node_kind() == kind::PARAMETER)
             .collect();
         parameters
             .into_iter()
             .map(|parameter| {
-                let initializer = if let Some(default) =
-                    parameter.child_by_field_name(field::DEFAULT)
-                {
+                let initializer = if let Some(default) = parameter.field(field::DEFAULT) {
                     Initializer::Value(self.expression(default, 0))
-                } else if let Some(arguments) = parameter.child_by_field_name(field::ARGUMENTS) {
+                } else if let Some(arguments) = parameter.field(field::ARGUMENTS) {
                     Initializer::Arguments(self.arguments(arguments, 0))
                 } else {
                     Initializer::None
@@ -177,7 +174,7 @@ impl Lowerer<'_> {
     }
 
     fn field(&mut self, field: Node) -> Parameter {
-        let initializer = match field.child_by_field_name(field::VALUE) {
+        let initializer = match field.field(field::VALUE) {
             Some(value) => Initializer::Value(self.expression(value, 0)),
             None => Initializer::None,
         };
@@ -186,11 +183,11 @@ impl Lowerer<'_> {
 
     fn parameter_like(&mut self, node: Node, default: Initializer) -> Parameter {
         let ty = node
-            .child_by_field_name(field::TYPE)
+            .field(field::TYPE)
             .map_or(TypeRef::Missing, |ty| self.type_ref(ty, 0));
-        let name = node.child_by_field_name(field::NAME);
+        let name = node.field(field::NAME);
         let annotations = node
-            .child_by_field_name(field::ANNOTATIONS)
+            .field(field::ANNOTATIONS)
             .map(|block| self.annotation_block(block))
             .unwrap_or_default();
         Parameter {
@@ -208,14 +205,14 @@ impl Lowerer<'_> {
         let mut cursor = block.walk();
         let annotations: Vec<Node> = block
             .named_children(&mut cursor)
-            .filter(|annotation| annotation.kind() == kind::ANNOTATION)
+            .filter(|annotation| annotation.node_kind() == kind::ANNOTATION)
             .collect();
         annotations
             .into_iter()
             .filter_map(|annotation| {
-                let name = annotation.child_by_field_name(field::NAME)?;
+                let name = annotation.field(field::NAME)?;
                 let arguments = annotation
-                    .child_by_field_name(field::ARGUMENTS)
+                    .field(field::ARGUMENTS)
                     .map(|arguments| self.arguments(arguments, 0))
                     .unwrap_or_default();
                 Some(AnnotationUse {
@@ -233,7 +230,7 @@ impl Lowerer<'_> {
         if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
             return TypeRef::Missing;
         }
-        match node.kind() {
+        match node.node_kind() {
             kind::BUILTIN_TYPE => TypeRef::Builtin(self.source(node).to_string()),
             kind::AUTO_TYPE => TypeRef::Auto,
             kind::TYPE_IDENTIFIER
@@ -242,10 +239,10 @@ impl Lowerer<'_> {
             | kind::QUALIFIED_NAME => TypeRef::Named(self.path(node)),
             kind::FREQUENCY_QUALIFIED_TYPE => {
                 let uniform = node
-                    .child_by_field_name(field::QUALIFIER)
+                    .field(field::QUALIFIER)
                     .is_some_and(|qualifier| self.source(qualifier) == "uniform");
                 let ty = node
-                    .child_by_field_name(field::TYPE)
+                    .field(field::TYPE)
                     .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1));
                 TypeRef::Qualified {
                     uniform,
@@ -254,16 +251,18 @@ impl Lowerer<'_> {
             }
             kind::ARRAY_TYPE => {
                 let element = node
-                    .child_by_field_name(field::ELEMENT)
+                    .field(field::ELEMENT)
                     .map_or(TypeRef::Missing, |element| {
                         self.type_ref(element, depth + 1)
                     });
-                let size = match node.child_by_field_name(field::SIZE) {
+                let size = match node.field(field::SIZE) {
                     None => ArraySizeRef::Unsized,
-                    Some(size) if size.kind() == kind::DEFERRED_SIZE => ArraySizeRef::Deferred(
-                        size.child_by_field_name(field::NAME)
-                            .map_or(String::new(), |name| self.source(name).to_string()),
-                    ),
+                    Some(size) if size.node_kind() == kind::DEFERRED_SIZE => {
+                        ArraySizeRef::Deferred(
+                            size.field(field::NAME)
+                                .map_or(String::new(), |name| self.source(name).to_string()),
+                        )
+                    }
                     Some(size) => ArraySizeRef::Expr(self.expression(size, depth + 1)),
                 };
                 TypeRef::Array {
@@ -278,7 +277,7 @@ impl Lowerer<'_> {
     /// `x`, `a::b::x`, `::a::x` as written.
     fn path(&self, node: Node) -> Path {
         if matches!(
-            node.kind(),
+            node.node_kind(),
             kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::TYPE_IDENTIFIER
         ) {
             return Path {
@@ -290,10 +289,10 @@ impl Lowerer<'_> {
         let mut absolute = false;
         let mut segments = Vec::new();
         for (index, child) in node.children(&mut cursor).enumerate() {
-            match child.kind() {
+            match child.node_kind() {
                 "::" if index == 0 => absolute = true,
                 "::" => {}
-                _ if child.is_named() || matches!(child.kind(), "." | "..") => {
+                _ if child.is_named() || matches!(child.node_kind(), "." | "..") => {
                     segments.push(self.source(child).to_string());
                 }
                 _ => {}
@@ -309,17 +308,16 @@ impl Lowerer<'_> {
         if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
             return self.alloc_stmt(Stmt::Missing, range);
         }
-        let condition =
-            |this: &mut Self, node: Node| match node.child_by_field_name(field::CONDITION) {
-                Some(condition) => this.expression(condition, depth + 1),
-                None => this.missing_expr(node.end_byte()),
-            };
-        let stmt = match node.kind() {
+        let condition = |this: &mut Self, node: Node| match node.field(field::CONDITION) {
+            Some(condition) => this.expression(condition, depth + 1),
+            None => this.missing_expr(node.end_byte()),
+        };
+        let stmt = match node.node_kind() {
             kind::COMPOUND_STATEMENT => {
                 let mut cursor = node.walk();
                 let children: Vec<Node> = node
                     .named_children(&mut cursor)
-                    .filter(|child| child.kind() != kind::COMMENT)
+                    .filter(|child| child.node_kind() != kind::COMMENT)
                     .collect();
                 Stmt::Block(
                     children
@@ -332,7 +330,7 @@ impl Lowerer<'_> {
                 let mut cursor = node.walk();
                 let expression = node
                     .named_children(&mut cursor)
-                    .find(|child| child.kind() != kind::COMMENT);
+                    .find(|child| child.node_kind() != kind::COMMENT);
                 Stmt::Expr(expression.map(|expression| self.expression(expression, depth + 1)))
             }
             kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
@@ -343,12 +341,12 @@ impl Lowerer<'_> {
             }
             kind::IF_STATEMENT => {
                 let condition = condition(self, node);
-                let then = match node.child_by_field_name(field::CONSEQUENCE) {
+                let then = match node.field(field::CONSEQUENCE) {
                     Some(then) => self.statement(then, depth + 1),
                     None => self.alloc_stmt(Stmt::Missing, node.end_byte()..node.end_byte()),
                 };
                 let otherwise = node
-                    .child_by_field_name(field::ALTERNATIVE)
+                    .field(field::ALTERNATIVE)
                     .map(|otherwise| self.statement(otherwise, depth + 1));
                 Stmt::If {
                     condition,
@@ -359,25 +357,24 @@ impl Lowerer<'_> {
             kind::SWITCH_STATEMENT => {
                 let condition = condition(self, node);
                 let mut cases = Vec::new();
-                if let Some(body) = node.child_by_field_name(field::BODY) {
+                if let Some(body) = node.field(field::BODY) {
                     let mut cursor = body.walk();
                     let labels: Vec<Node> = body
                         .named_children(&mut cursor)
                         .filter(|label| {
-                            matches!(label.kind(), kind::SWITCH_CASE | kind::DEFAULT_CASE)
+                            matches!(label.node_kind(), kind::SWITCH_CASE | kind::DEFAULT_CASE)
                         })
                         .collect();
                     for label in labels {
                         let value = label
-                            .child_by_field_name(field::VALUE)
+                            .field(field::VALUE)
                             .map(|value| self.expression(value, depth + 1));
                         let mut cursor = label.walk();
                         let statements: Vec<Node> = label
                             .named_children(&mut cursor)
                             .filter(|child| {
-                                Some(child.id())
-                                    != label.child_by_field_name(field::VALUE).map(|v| v.id())
-                                    && child.kind() != kind::COMMENT
+                                Some(child.id()) != label.field(field::VALUE).map(|v| v.id())
+                                    && child.node_kind() != kind::COMMENT
                             })
                             .collect();
                         let body = statements
@@ -391,25 +388,25 @@ impl Lowerer<'_> {
             }
             kind::WHILE_STATEMENT => {
                 let condition = condition(self, node);
-                let body = self.child_statement(node, "body", depth);
+                let body = self.child_statement(node, field::BODY, depth);
                 Stmt::While { condition, body }
             }
             kind::DO_STATEMENT => {
-                let body = self.child_statement(node, "body", depth);
+                let body = self.child_statement(node, field::BODY, depth);
                 let condition = condition(self, node);
                 Stmt::DoWhile { body, condition }
             }
             kind::FOR_STATEMENT => {
                 let initializer = node
-                    .child_by_field_name(field::INITIALIZER)
+                    .field(field::INITIALIZER)
                     .map(|initializer| self.statement(initializer, depth + 1));
                 let condition = node
-                    .child_by_field_name(field::CONDITION)
+                    .field(field::CONDITION)
                     .map(|condition| self.expression(condition, depth + 1));
                 let update = node
-                    .child_by_field_name(field::UPDATE)
+                    .field(field::UPDATE)
                     .map(|update| self.expression(update, depth + 1));
-                let body = self.child_statement(node, "body", depth);
+                let body = self.child_statement(node, field::BODY, depth);
                 Stmt::For {
                     initializer,
                     condition,
@@ -420,7 +417,7 @@ impl Lowerer<'_> {
             kind::BREAK_STATEMENT => Stmt::Break,
             kind::CONTINUE_STATEMENT => Stmt::Continue,
             kind::RETURN_STATEMENT => Stmt::Return(
-                node.child_by_field_name(field::VALUE)
+                node.field(field::VALUE)
                     .map(|value| self.expression(value, depth + 1)),
             ),
             _ => Stmt::Missing,
@@ -428,8 +425,8 @@ impl Lowerer<'_> {
         self.alloc_stmt(stmt, range)
     }
 
-    fn child_statement(&mut self, node: Node, field: &str, depth: usize) -> StmtId {
-        match node.child_by_field_name(field) {
+    fn child_statement(&mut self, node: Node, field: Field, depth: usize) -> StmtId {
+        match node.field(field) {
             Some(child) => self.statement(child, depth + 1),
             None => self.alloc_stmt(Stmt::Missing, node.end_byte()..node.end_byte()),
         }
@@ -437,14 +434,12 @@ impl Lowerer<'_> {
 
     /// A variable or constant declaration, as one statement.
     fn variables(&mut self, node: Node, depth: usize) -> StmtId {
-        let constant = node.kind() == kind::CONSTANT_DECLARATION;
+        let constant = node.node_kind() == kind::CONSTANT_DECLARATION;
         let ty = node
-            .child_by_field_name(field::TYPE)
+            .field(field::TYPE)
             .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1));
         let mut cursor = node.walk();
-        let declarators: Vec<Node> = node
-            .children_by_field_name("declarator", &mut cursor)
-            .collect();
+        let declarators: Vec<Node> = node.fields(field::DECLARATOR, &mut cursor).collect();
         let declarators = declarators
             .into_iter()
             .map(|declarator| self.declarator(declarator, depth + 1))
@@ -461,16 +456,16 @@ impl Lowerer<'_> {
 
     /// A variable's, constant's or enum value's name and initializer.
     fn declarator(&mut self, node: Node, depth: usize) -> Declarator {
-        let name = node.child_by_field_name(field::NAME);
-        let initializer = if let Some(value) = node.child_by_field_name(field::VALUE) {
+        let name = node.field(field::NAME);
+        let initializer = if let Some(value) = node.field(field::VALUE) {
             Initializer::Value(self.expression(value, depth + 1))
-        } else if let Some(arguments) = node.child_by_field_name(field::ARGUMENTS) {
+        } else if let Some(arguments) = node.field(field::ARGUMENTS) {
             Initializer::Arguments(self.arguments(arguments, depth + 1))
         } else {
             Initializer::None
         };
         let annotations = node
-            .child_by_field_name(field::ANNOTATIONS)
+            .field(field::ANNOTATIONS)
             .map(|block| self.annotation_block(block))
             .unwrap_or_default();
         Declarator {
@@ -489,16 +484,16 @@ impl Lowerer<'_> {
         let mut cursor = list.walk();
         let arguments: Vec<Node> = list
             .named_children(&mut cursor)
-            .filter(|argument| argument.kind() != kind::COMMENT)
+            .filter(|argument| argument.node_kind() != kind::COMMENT)
             .collect();
         arguments
             .into_iter()
             .map(|argument| {
-                if argument.kind() == kind::NAMED_ARGUMENT {
+                if argument.node_kind() == kind::NAMED_ARGUMENT {
                     let name = argument
-                        .child_by_field_name(field::NAME)
+                        .field(field::NAME)
                         .map(|name| self.source(name).to_string());
-                    let value = match argument.child_by_field_name(field::VALUE) {
+                    let value = match argument.field(field::VALUE) {
                         Some(value) => self.expression(value, depth + 1),
                         None => self.missing_expr(argument.end_byte()),
                     };
@@ -513,15 +508,15 @@ impl Lowerer<'_> {
             .collect()
     }
 
-    fn operand(&mut self, node: Node, field: &str, depth: usize) -> ExprId {
-        match node.child_by_field_name(field) {
+    fn operand(&mut self, node: Node, field: Field, depth: usize) -> ExprId {
+        match node.field(field) {
             Some(child) => self.expression(child, depth + 1),
             None => self.missing_expr(node.end_byte()),
         }
     }
 
     fn operator(&self, node: Node) -> &str {
-        node.child_by_field_name(field::OPERATOR)
+        node.field(field::OPERATOR)
             .map_or("", |operator| self.source(operator))
     }
 
@@ -530,12 +525,12 @@ impl Lowerer<'_> {
         if depth > MAX_DEPTH || node.is_error() || node.is_missing() {
             return self.alloc_expr(Expr::Missing, range);
         }
-        let expr = match node.kind() {
+        let expr = match node.node_kind() {
             kind::PARENTHESIZED_EXPRESSION => {
                 let mut cursor = node.walk();
                 let inner = node
                     .named_children(&mut cursor)
-                    .find(|child| child.kind() != kind::COMMENT);
+                    .find(|child| child.node_kind() != kind::COMMENT);
                 let id = match inner {
                     Some(inner) => self.expression(inner, depth + 1),
                     None => self.missing_expr(node.end_byte()),
@@ -561,8 +556,8 @@ impl Lowerer<'_> {
                 crate::hir::const_eval::string_value(node, self.text),
             )),
             kind::CALL_EXPRESSION => {
-                let callee = match node.child_by_field_name(field::FUNCTION) {
-                    Some(function) => match function.kind() {
+                let callee = match node.field(field::FUNCTION) {
+                    Some(function) => match function.node_kind() {
                         kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::QUALIFIED_NAME => {
                             Callee::Name(self.path(function))
                         }
@@ -574,14 +569,14 @@ impl Lowerer<'_> {
                     None => Callee::Expr(self.missing_expr(node.start_byte())),
                 };
                 let arguments = node
-                    .child_by_field_name(field::ARGUMENTS)
+                    .field(field::ARGUMENTS)
                     .map(|arguments| self.arguments(arguments, depth))
                     .unwrap_or_default();
                 Expr::Call { callee, arguments }
             }
             kind::OPERATOR_CALL => {
                 let arguments = node
-                    .child_by_field_name(field::ARGUMENTS)
+                    .field(field::ARGUMENTS)
                     .map(|arguments| self.arguments(arguments, depth))
                     .unwrap_or_default();
                 Expr::Call {
@@ -590,38 +585,38 @@ impl Lowerer<'_> {
                 }
             }
             kind::MEMBER_EXPRESSION => Expr::Member {
-                object: self.operand(node, "object", depth),
+                object: self.operand(node, field::OBJECT, depth),
                 member: node
-                    .child_by_field_name(field::MEMBER)
+                    .field(field::MEMBER)
                     .map_or(String::new(), |member| self.source(member).to_string()),
             },
             kind::SUBSCRIPT_EXPRESSION => Expr::Index {
-                object: self.operand(node, "object", depth),
-                index: self.operand(node, "index", depth),
+                object: self.operand(node, field::OBJECT, depth),
+                index: self.operand(node, field::INDEX, depth),
             },
             kind::UPDATE_EXPRESSION => {
                 let increment = self.operator(node) == "++";
                 let prefix = node
                     .child(0)
-                    .is_some_and(|first| matches!(first.kind(), "++" | "--"));
+                    .is_some_and(|first| matches!(first.node_kind(), "++" | "--"));
                 Expr::Update {
                     increment,
                     prefix,
-                    operand: self.operand(node, "argument", depth),
+                    operand: self.operand(node, field::ARGUMENT, depth),
                 }
             }
             kind::UNARY_EXPRESSION => match UnaryOperator::from_token(self.operator(node)) {
                 Some(op) => Expr::Unary {
                     op,
-                    operand: self.operand(node, "argument", depth),
+                    operand: self.operand(node, field::ARGUMENT, depth),
                 },
                 None => Expr::Missing,
             },
             kind::BINARY_EXPRESSION => match BinaryOperator::from_token(self.operator(node)) {
                 Some(op) => Expr::Binary {
                     op,
-                    left: self.operand(node, "left", depth),
-                    right: self.operand(node, "right", depth),
+                    left: self.operand(node, field::LEFT, depth),
+                    right: self.operand(node, field::RIGHT, depth),
                 },
                 None => Expr::Missing,
             },
@@ -634,38 +629,37 @@ impl Lowerer<'_> {
                 };
                 Expr::Assign {
                     op,
-                    target: self.operand(node, "left", depth),
-                    value: self.operand(node, "right", depth),
+                    target: self.operand(node, field::LEFT, depth),
+                    value: self.operand(node, field::RIGHT, depth),
                 }
             }
             kind::CONDITIONAL_EXPRESSION => Expr::Conditional {
-                condition: self.operand(node, "condition", depth),
-                then: self.operand(node, "consequence", depth),
-                otherwise: self.operand(node, "alternative", depth),
+                condition: self.operand(node, field::CONDITION, depth),
+                then: self.operand(node, field::CONSEQUENCE, depth),
+                otherwise: self.operand(node, field::ALTERNATIVE, depth),
             },
             kind::COMMA_EXPRESSION => Expr::Sequence {
-                left: self.operand(node, "left", depth),
-                right: self.operand(node, "right", depth),
+                left: self.operand(node, field::LEFT, depth),
+                right: self.operand(node, field::RIGHT, depth),
             },
             kind::LET_EXPRESSION => {
                 let mut cursor = node.walk();
-                let declarations: Vec<Node> = node
-                    .children_by_field_name("declaration", &mut cursor)
-                    .collect();
+                let declarations: Vec<Node> =
+                    node.fields(field::DECLARATION, &mut cursor).collect();
                 let declarations = declarations
                     .into_iter()
                     .map(|declaration| self.variables(declaration, depth + 1))
                     .collect();
                 Expr::Let {
                     declarations,
-                    body: self.operand(node, "body", depth),
+                    body: self.operand(node, field::BODY, depth),
                 }
             }
             kind::CAST_EXPRESSION => Expr::Cast {
                 to: node
-                    .child_by_field_name(field::TYPE)
+                    .field(field::TYPE)
                     .map_or(TypeRef::Missing, |ty| self.type_ref(ty, depth + 1)),
-                value: self.operand(node, "value", depth),
+                value: self.operand(node, field::VALUE, depth),
             },
             _ => Expr::Missing,
         };

@@ -5,6 +5,7 @@ use crate::diagnostic::Diagnostic;
 use crate::hir::resolve::Definition;
 use crate::hir::signatures::Signature;
 use crate::hir::{ItemKind, module_items};
+use crate::syntax::NodeExt;
 use crate::syntax::field;
 use std::collections::HashMap;
 
@@ -17,7 +18,7 @@ impl<'db> Inferer<'db> {
     pub(super) fn annotations(&mut self) {
         let mut annotations = Vec::new();
         crate::syntax::preorder(self.tree, |node| {
-            let kind = node.kind();
+            let kind = node.node_kind();
             if kind == "annotation" {
                 annotations.push(node);
             }
@@ -36,8 +37,8 @@ impl<'db> Inferer<'db> {
         let mut candidates_of: HashMap<String, Vec<Signature>> = HashMap::new();
         for annotation in annotations {
             let (Some(name), Some(list)) = (
-                annotation.child_by_field_name(field::NAME),
-                annotation.child_by_field_name(field::ARGUMENTS),
+                annotation.field(field::NAME),
+                annotation.field(field::ARGUMENTS),
             ) else {
                 continue;
             };

@@ -11,6 +11,7 @@ use crate::hir::signatures::{
 use crate::hir::{ItemKind, module_items};
 use crate::input::SourceFile;
 use crate::modules::{ModuleRef, import_brings, module_exports, module_imports};
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use crate::types::{ArraySize, ItemRef, Type};
 use std::collections::HashMap;
@@ -29,15 +30,15 @@ impl<'db> Inferer<'db> {
         nodes
             .into_iter()
             .map(|argument| {
-                if argument.kind() == kind::NAMED_ARGUMENT {
+                if argument.node_kind() == kind::NAMED_ARGUMENT {
                     let name = argument
-                        .child_by_field_name(field::NAME)
+                        .field(field::NAME)
                         .map(|name| (self.text[name.byte_range()].to_string(), name.byte_range()));
                     let ty = argument
-                        .child_by_field_name(field::VALUE)
+                        .field(field::VALUE)
                         .map_or(Type::Unknown, |value| self.expression(value, depth + 1));
                     let range = argument
-                        .child_by_field_name(field::VALUE)
+                        .field(field::VALUE)
                         .map_or(argument.byte_range(), |v| v.byte_range());
                     Argument { name, ty, range }
                 } else {
@@ -54,7 +55,7 @@ impl<'db> Inferer<'db> {
 
     pub(super) fn call(&mut self, node: Node, depth: usize) -> Type {
         let arguments = node
-            .child_by_field_name(field::ARGUMENTS)
+            .field(field::ARGUMENTS)
             .map(|list| self.arguments(list, depth))
             .unwrap_or_default();
         // Appendix A: positional arguments come first, named ones after.
@@ -72,10 +73,10 @@ impl<'db> Inferer<'db> {
             ));
             return Type::Unknown;
         }
-        let Some(function) = node.child_by_field_name(field::FUNCTION) else {
+        let Some(function) = node.field(field::FUNCTION) else {
             return Type::Unknown;
         };
-        match function.kind() {
+        match function.node_kind() {
             kind::BUILTIN_TYPE => {
                 let ty = Type::builtin(&self.text[function.byte_range()]).unwrap_or(Type::Unknown);
                 self.construct(node, function, &ty, &arguments);
@@ -311,10 +312,10 @@ impl<'db> Inferer<'db> {
                 }
             }
         };
-        if function.kind() == kind::QUALIFIED_NAME {
+        if function.node_kind() == kind::QUALIFIED_NAME {
             let mut cursor = function.walk();
             let qualifier: Vec<&str> = function
-                .children_by_field_name("module", &mut cursor)
+                .fields(field::MODULE, &mut cursor)
                 .map(|module| self.text[module.byte_range()].trim_matches('\''))
                 .collect();
             let qualifier = qualifier.join("::");

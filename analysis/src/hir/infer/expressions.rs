@@ -6,6 +6,7 @@ use crate::diagnostic::Diagnostic;
 use crate::hir::resolve::{Definition, LocalKind};
 use crate::hir::signatures::constant_type;
 use crate::hir::{ItemKind, module_items};
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use crate::types::{
     ArraySize, BinaryOperator, ItemRef, Type, UnaryOperator, binary_result, unary_result,
@@ -28,7 +29,7 @@ impl<'db> Inferer<'db> {
             return Type::Unknown;
         }
         let text = &self.text[node.byte_range()];
-        match node.kind() {
+        match node.node_kind() {
             kind::BOOLEAN_LITERAL => Type::BOOL,
             kind::INTEGER_LITERAL => Type::INT,
             kind::FLOAT_LITERAL => {
@@ -47,10 +48,10 @@ impl<'db> Inferer<'db> {
                 .named_child(0)
                 .map_or(Type::Unknown, |inner| self.expression(inner, depth + 1)),
             kind::COMMA_EXPRESSION => {
-                if let Some(left) = node.child_by_field_name(field::LEFT) {
+                if let Some(left) = node.field(field::LEFT) {
                     self.expression(left, depth + 1);
                 }
-                node.child_by_field_name(field::RIGHT)
+                node.field(field::RIGHT)
                     .map_or(Type::Unknown, |right| self.expression(right, depth + 1))
             }
             kind::CALL_EXPRESSION => self.call(node, depth),
@@ -63,26 +64,25 @@ impl<'db> Inferer<'db> {
             kind::LET_EXPRESSION => {
                 let outer = std::mem::replace(&mut self.in_expression_body, true);
                 let mut cursor = node.walk();
-                let declarations: Vec<Node> = node
-                    .children_by_field_name("declaration", &mut cursor)
-                    .collect();
+                let declarations: Vec<Node> =
+                    node.fields(field::DECLARATION, &mut cursor).collect();
                 for declaration in declarations {
                     self.declaration(declaration, depth + 1);
                 }
                 let ty = node
-                    .child_by_field_name(field::BODY)
+                    .field(field::BODY)
                     .map_or(Type::Unknown, |body| self.expression(body, depth + 1));
                 self.in_expression_body = outer;
                 ty
             }
             kind::CAST_EXPRESSION => {
-                if let Some(value) = node.child_by_field_name(field::VALUE) {
+                if let Some(value) = node.field(field::VALUE) {
                     self.expression(value, depth + 1);
                 }
-                self.lower(node.child_by_field_name(field::TYPE))
+                self.lower(node.field(field::TYPE))
             }
             kind::OPERATOR_CALL => {
-                if let Some(arguments) = node.child_by_field_name(field::ARGUMENTS) {
+                if let Some(arguments) = node.field(field::ARGUMENTS) {
                     self.arguments(arguments, depth);
                 }
                 Type::Unknown
@@ -150,9 +150,9 @@ impl<'db> Inferer<'db> {
 
     pub(super) fn member(&mut self, node: Node, depth: usize) -> Type {
         let object = node
-            .child_by_field_name(field::OBJECT)
+            .field(field::OBJECT)
             .map_or(Type::Unknown, |object| self.expression(object, depth + 1));
-        let Some(member) = node.child_by_field_name(field::MEMBER) else {
+        let Some(member) = node.field(field::MEMBER) else {
             return Type::Unknown;
         };
         let name = &self.text[member.byte_range()];
@@ -183,9 +183,9 @@ impl<'db> Inferer<'db> {
 
     pub(super) fn subscript(&mut self, node: Node, depth: usize) -> Type {
         let object = node
-            .child_by_field_name(field::OBJECT)
+            .field(field::OBJECT)
             .map_or(Type::Unknown, |object| self.expression(object, depth + 1));
-        if let Some(index) = node.child_by_field_name(field::INDEX) {
+        if let Some(index) = node.field(field::INDEX) {
             let index_type = self.expression(index, depth + 1);
             if !index_type.converts_to(&Type::INT) {
                 self.diagnostics.push(Diagnostic::error(
@@ -251,16 +251,16 @@ impl<'db> Inferer<'db> {
     }
 
     pub(super) fn operator_text(&self, node: Node) -> &'db str {
-        node.child_by_field_name(field::OPERATOR)
+        node.field(field::OPERATOR)
             .map_or("", |op| &self.text[op.byte_range()])
     }
 
     pub(super) fn binary(&mut self, node: Node, depth: usize) -> Type {
         let left = node
-            .child_by_field_name(field::LEFT)
+            .field(field::LEFT)
             .map_or(Type::Unknown, |l| self.expression(l, depth + 1));
         let right = node
-            .child_by_field_name(field::RIGHT)
+            .field(field::RIGHT)
             .map_or(Type::Unknown, |r| self.expression(r, depth + 1));
         let token = self.operator_text(node);
         let Some(op) = BinaryOperator::from_token(token) else {
@@ -303,7 +303,7 @@ impl<'db> Inferer<'db> {
             return None;
         }
         let range = node
-            .child_by_field_name(field::OPERATOR)
+            .field(field::OPERATOR)
             .map_or(node.byte_range(), |op| op.byte_range());
         Some(Diagnostic::error(
             "enum-comparison",
@@ -321,7 +321,7 @@ impl<'db> Inferer<'db> {
     /// (described as MDL writes their types); reported at the operator.
     pub(super) fn no_matching_operator(&mut self, node: Node, token: &str, operands: &str) {
         let range = node
-            .child_by_field_name(field::OPERATOR)
+            .field(field::OPERATOR)
             .map_or(node.byte_range(), |op| op.byte_range());
         self.diagnostics.push(Diagnostic::error(
             "no-matching-operator",
@@ -331,12 +331,12 @@ impl<'db> Inferer<'db> {
     }
 
     pub(super) fn unary(&mut self, node: Node, depth: usize) -> Type {
-        let argument = node.child_by_field_name(field::ARGUMENT);
+        let argument = node.field(field::ARGUMENT);
         let operand = argument.map_or(Type::Unknown, |argument| {
             self.expression(argument, depth + 1)
         });
         let token = self.operator_text(node);
-        if node.kind() == kind::UPDATE_EXPRESSION
+        if node.node_kind() == kind::UPDATE_EXPRESSION
             && let Some(argument) = argument
             && let Some(diagnostic) = self.not_an_lvalue(argument, token)
         {
@@ -357,9 +357,9 @@ impl<'db> Inferer<'db> {
     }
 
     pub(super) fn assignment(&mut self, node: Node, depth: usize) -> Type {
-        let left_node = node.child_by_field_name(field::LEFT);
+        let left_node = node.field(field::LEFT);
         let left = left_node.map_or(Type::Unknown, |l| self.expression(l, depth + 1));
-        let right_node = node.child_by_field_name(field::RIGHT);
+        let right_node = node.field(field::RIGHT);
         let right = right_node.map_or(Type::Unknown, |r| self.expression(r, depth + 1));
         let token = self.operator_text(node);
         if let Some(left_node) = left_node
@@ -404,10 +404,10 @@ impl<'db> Inferer<'db> {
     pub(super) fn not_an_lvalue(&self, target: Node, operator: &str) -> Option<Diagnostic> {
         let mut base = target;
         loop {
-            base = match base.kind() {
+            base = match base.node_kind() {
                 kind::PARENTHESIZED_EXPRESSION => base.named_child(0)?,
                 kind::MEMBER_EXPRESSION | kind::SUBSCRIPT_EXPRESSION => {
-                    base.child_by_field_name(field::OBJECT)?
+                    base.field(field::OBJECT)?
                 }
                 _ => break,
             };
@@ -420,7 +420,7 @@ impl<'db> Inferer<'db> {
             ))
         };
         if !matches!(
-            base.kind(),
+            base.node_kind(),
             kind::IDENTIFIER | kind::RESERVED_IDENTIFIER | kind::QUALIFIED_NAME
         ) {
             return error(
@@ -462,7 +462,7 @@ impl<'db> Inferer<'db> {
     /// expression. Operands that differ only by an implicit conversion
     /// (`b ? 1 : 0.5`) take the wider type, as the MDL SDK does.
     pub(super) fn conditional(&mut self, node: Node, depth: usize) -> Type {
-        if let Some(condition) = node.child_by_field_name(field::CONDITION) {
+        if let Some(condition) = node.field(field::CONDITION) {
             let ty = self.expression(condition, depth + 1);
             if ty.is_known() && ty != Type::BOOL {
                 self.diagnostics.push(Diagnostic::error(
@@ -476,10 +476,10 @@ impl<'db> Inferer<'db> {
             }
         }
         let consequence = node
-            .child_by_field_name(field::CONSEQUENCE)
+            .field(field::CONSEQUENCE)
             .map_or(Type::Unknown, |c| self.expression(c, depth + 1));
         let alternative = node
-            .child_by_field_name(field::ALTERNATIVE)
+            .field(field::ALTERNATIVE)
             .map_or(Type::Unknown, |a| self.expression(a, depth + 1));
         if alternative.converts_to(&consequence) && consequence.is_known() {
             consequence

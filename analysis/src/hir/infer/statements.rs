@@ -5,6 +5,7 @@
 use crate::diagnostic::Diagnostic;
 use crate::hir::signatures::constructors;
 use crate::hir::{ItemKind, module_items};
+use crate::syntax::NodeExt;
 use crate::syntax::{field, kind};
 use crate::types::{ArraySize, ItemRef, Type};
 use tree_sitter::Node;
@@ -15,9 +16,9 @@ use super::{Argument, Inferer, MAX_DEPTH};
 impl<'db> Inferer<'db> {
     pub(super) fn item(&mut self, node: Node) {
         self.current_function = None;
-        match node.kind() {
+        match node.node_kind() {
             kind::FUNCTION_DECLARATION => {
-                let result = self.lower(node.child_by_field_name(field::RETURN_TYPE));
+                let result = self.lower(node.field(field::RETURN_TYPE));
                 self.locals.clear();
                 self.current_function = module_items(self.db, self.file)
                     .items
@@ -27,12 +28,12 @@ impl<'db> Inferer<'db> {
                         file: self.file,
                         index,
                     });
-                if let Some(parameters) = node.child_by_field_name(field::PARAMETERS) {
+                if let Some(parameters) = node.field(field::PARAMETERS) {
                     self.parameters(parameters);
                 }
                 self.return_type = Some(result.clone());
-                if let Some(body) = node.child_by_field_name(field::BODY) {
-                    if body.kind() == kind::COMPOUND_STATEMENT {
+                if let Some(body) = node.field(field::BODY) {
+                    if body.node_kind() == kind::COMPOUND_STATEMENT {
                         self.statement(body, 0);
                     } else {
                         self.in_expression_body = true;
@@ -45,20 +46,20 @@ impl<'db> Inferer<'db> {
             }
             kind::FUNCTION_VARIANT => {
                 self.locals.clear();
-                if let Some(body) = node.child_by_field_name(field::BODY) {
-                    let call = if body.kind() == kind::LET_EXPRESSION {
-                        body.child_by_field_name(field::BODY)
+                if let Some(body) = node.field(field::BODY) {
+                    let call = if body.node_kind() == kind::LET_EXPRESSION {
+                        body.field(field::BODY)
                     } else {
                         Some(body)
                     };
                     self.variant_call = call
-                        .filter(|call| call.kind() == kind::CALL_EXPRESSION)
+                        .filter(|call| call.node_kind() == kind::CALL_EXPRESSION)
                         .map(|call| call.byte_range());
                     self.in_expression_body = true;
                     let ty = self.expression(body, 0);
                     self.in_expression_body = false;
                     self.variant_call = None;
-                    let declared = self.lower(node.child_by_field_name(field::RETURN_TYPE));
+                    let declared = self.lower(node.field(field::RETURN_TYPE));
                     // A size-deferred return type is an error of its own.
                     let deferred = matches!(declared, Type::Array(_, ArraySize::Deferred(_)));
                     if ty.is_known() && declared.is_known() && !deferred && ty != declared {
@@ -76,11 +77,11 @@ impl<'db> Inferer<'db> {
             }
             kind::CONSTANT_DECLARATION | kind::VARIABLE_DECLARATION => self.declaration(node, 0),
             kind::STRUCT_DECLARATION => {
-                if let Some(body) = node.child_by_field_name(field::BODY) {
+                if let Some(body) = node.field(field::BODY) {
                     let mut cursor = body.walk();
                     let fields: Vec<Node> = body.named_children(&mut cursor).collect();
                     for field in fields {
-                        if let Some(value) = field.child_by_field_name(field::VALUE) {
+                        if let Some(value) = field.field(field::VALUE) {
                             self.expression(value, 0);
                         }
                     }
@@ -94,18 +95,18 @@ impl<'db> Inferer<'db> {
         let mut cursor = list.walk();
         let parameters: Vec<Node> = list
             .named_children(&mut cursor)
-            .filter(|n| n.kind() == kind::PARAMETER)
+            .filter(|n| n.node_kind() == kind::PARAMETER)
             .collect();
         for parameter in parameters {
-            let ty = self.lower(parameter.child_by_field_name(field::TYPE));
-            if let Some(default) = parameter.child_by_field_name(field::DEFAULT) {
+            let ty = self.lower(parameter.field(field::TYPE));
+            if let Some(default) = parameter.field(field::DEFAULT) {
                 let default_type = self.expression(default, 0);
                 self.check_initializer(default, &default_type, &ty);
             }
-            if let Some(arguments) = parameter.child_by_field_name(field::ARGUMENTS) {
+            if let Some(arguments) = parameter.field(field::ARGUMENTS) {
                 self.arguments(arguments, 0);
             }
-            if let Some(name) = parameter.child_by_field_name(field::NAME) {
+            if let Some(name) = parameter.field(field::NAME) {
                 self.declared_types.push((name.byte_range(), ty.clone()));
                 self.locals.insert((name.start_byte(), name.end_byte()), ty);
             }
@@ -113,24 +114,22 @@ impl<'db> Inferer<'db> {
     }
 
     pub(super) fn declaration(&mut self, node: Node, depth: usize) {
-        let ty = self.lower(node.child_by_field_name(field::TYPE));
+        let ty = self.lower(node.field(field::TYPE));
         let mut cursor = node.walk();
-        let declarators: Vec<Node> = node
-            .children_by_field_name("declarator", &mut cursor)
-            .collect();
-        let type_node = node.child_by_field_name(field::TYPE);
+        let declarators: Vec<Node> = node.fields(field::DECLARATOR, &mut cursor).collect();
+        let type_node = node.field(field::TYPE);
         for declarator in declarators {
-            if let Some(value) = declarator.child_by_field_name(field::VALUE) {
+            if let Some(value) = declarator.field(field::VALUE) {
                 let value_type = self.expression(value, depth + 1);
                 self.check_initializer(value, &value_type, &ty);
             }
-            if let Some(list) = declarator.child_by_field_name(field::ARGUMENTS) {
+            if let Some(list) = declarator.field(field::ARGUMENTS) {
                 let arguments = self.arguments(list, depth + 1);
                 if let Some(type_node) = type_node {
                     self.construct(declarator, type_node, &ty, &arguments);
                 }
             }
-            if let Some(name) = declarator.child_by_field_name(field::NAME) {
+            if let Some(name) = declarator.field(field::NAME) {
                 self.declared_types.push((name.byte_range(), ty.clone()));
                 self.locals
                     .insert((name.start_byte(), name.end_byte()), ty.clone());
@@ -192,12 +191,12 @@ impl<'db> Inferer<'db> {
         if depth > MAX_DEPTH || node.is_error() {
             return;
         }
-        match node.kind() {
+        match node.node_kind() {
             kind::VARIABLE_DECLARATION | kind::CONSTANT_DECLARATION => {
                 self.declaration(node, depth)
             }
             kind::RETURN_STATEMENT => {
-                if let Some(value) = node.child_by_field_name(field::VALUE) {
+                if let Some(value) = node.field(field::VALUE) {
                     let ty = self.expression(value, depth + 1);
                     if let Some(expected) = self.return_type.clone() {
                         self.check_return(value, &ty, &expected);
@@ -229,9 +228,10 @@ impl<'db> Inferer<'db> {
             | kind::WHILE_STATEMENT
             | kind::DO_STATEMENT
             | kind::SWITCH_STATEMENT => {
-                self.enclosing.push(node.kind() != kind::SWITCH_STATEMENT);
-                if node.kind() == kind::SWITCH_STATEMENT
-                    && let Some(condition) = node.child_by_field_name(field::CONDITION)
+                self.enclosing
+                    .push(node.node_kind() != kind::SWITCH_STATEMENT);
+                if node.node_kind() == kind::SWITCH_STATEMENT
+                    && let Some(condition) = node.field(field::CONDITION)
                 {
                     let ty = self.expression(condition, depth + 1);
                     if !ty.converts_to(&Type::INT) {
@@ -244,13 +244,13 @@ impl<'db> Inferer<'db> {
                     self.switch_conditions.push(ty);
                 }
                 self.statement_children(node, depth);
-                if node.kind() == kind::SWITCH_STATEMENT {
+                if node.node_kind() == kind::SWITCH_STATEMENT {
                     self.switch_conditions.pop();
                 }
                 self.enclosing.pop();
             }
             kind::SWITCH_CASE => {
-                if let Some(value) = node.child_by_field_name(field::VALUE) {
+                if let Some(value) = node.field(field::VALUE) {
                     let label = self.expression(value, depth + 1);
                     // The switch compares int values (an enum condition
                     // converts to int), so a label is any constant that
@@ -292,7 +292,7 @@ impl<'db> Inferer<'db> {
         if !ty.is_known() || *ty == Type::BOOL {
             return;
         }
-        let keyword = match statement.kind() {
+        let keyword = match statement.node_kind() {
             kind::IF_STATEMENT => "if",
             kind::WHILE_STATEMENT => "while",
             kind::DO_STATEMENT => "do ... while",
@@ -317,8 +317,8 @@ impl<'db> Inferer<'db> {
                 continue;
             }
             match field {
-                Some("condition") if node.kind() == kind::SWITCH_STATEMENT => {}
-                Some("value") if node.kind() == kind::SWITCH_CASE => {}
+                Some("condition") if node.node_kind() == kind::SWITCH_STATEMENT => {}
+                Some("value") if node.node_kind() == kind::SWITCH_CASE => {}
                 Some("condition") => {
                     let ty = self.expression(child, depth + 1);
                     self.check_statement_condition(node, child, &ty);
@@ -326,9 +326,9 @@ impl<'db> Inferer<'db> {
                 Some("value" | "update") => {
                     self.expression(child, depth + 1);
                 }
-                _ if child.kind().ends_with("_statement")
+                _ if child.node_kind().ends_with("_statement")
                     || matches!(
-                        child.kind(),
+                        child.node_kind(),
                         kind::VARIABLE_DECLARATION
                             | kind::CONSTANT_DECLARATION
                             | kind::SWITCH_BODY

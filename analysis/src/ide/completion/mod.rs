@@ -25,6 +25,7 @@ mod expected_type;
 mod modules;
 mod scan;
 
+use crate::syntax::NodeExt;
 use expected_type::{candidate_relevance, expected_type};
 use modules::{exported_names, import_candidates, module_at_path, module_file, module_members};
 use scan::{Context, Scan};
@@ -366,9 +367,7 @@ fn after_if_without_else(db: &dyn Db, file: SourceFile, head: &str, start: usize
         .into_iter()
         .rev()
         .take_while(|n| n.end_byte() == end)
-        .any(|n| {
-            n.kind() == kind::IF_STATEMENT && n.child_by_field_name(field::ALTERNATIVE).is_none()
-        })
+        .any(|n| n.node_kind() == kind::IF_STATEMENT && n.field(field::ALTERNATIVE).is_none())
 }
 
 /// Whether the text ends with a number literal (`1.` starts a float, not
