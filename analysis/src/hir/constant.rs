@@ -41,9 +41,9 @@ impl ConstantContext<'_> {
     /// The index of the file's item whose name is at `range` of the unit.
     pub fn item_named_at(&self, range: &Range<usize>) -> Option<usize> {
         module_items(self.db, self.file)
-            .items
-            .iter()
-            .position(|item| item.unit == self.unit && item.name_in_unit == *range)
+            .of_unit(self.unit)
+            .find(|(_, item)| item.name_in_unit == *range)
+            .map(|(index, _)| index)
     }
 }
 

@@ -129,6 +129,18 @@ impl ModuleItems {
     pub fn named<'a>(&'a self, name: &str) -> impl Iterator<Item = &'a Item> + 'a {
         self.indexed_named(name).map(|(_, item)| item)
     }
+
+    /// The items of unit `unit` with their indices, found by a binary
+    /// search: the items are in unit order, and a module may have tens of
+    /// thousands of units, each asking for its own.
+    pub fn of_unit(&self, unit: usize) -> impl Iterator<Item = (usize, &Item)> {
+        let first = self.items.partition_point(|item| item.unit < unit);
+        self.items[first..]
+            .iter()
+            .take_while(move |item| item.unit == unit)
+            .enumerate()
+            .map(move |(offset, item)| (first + offset, item))
+    }
 }
 
 #[salsa::tracked(returns(ref))]

@@ -21,10 +21,9 @@ impl<'db> Inferer<'db> {
                 let result = self.lower(node.field(field::RETURN_TYPE));
                 self.locals.clear();
                 self.current_function = module_items(self.db, self.file)
-                    .items
-                    .iter()
-                    .position(|item| item.unit == self.unit && item.kind == ItemKind::Function)
-                    .map(|index| ItemRef {
+                    .of_unit(self.unit)
+                    .find(|(_, item)| item.kind == ItemKind::Function)
+                    .map(|(index, _)| ItemRef {
                         file: self.file,
                         index,
                     });
