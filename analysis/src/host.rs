@@ -80,6 +80,16 @@ impl AnalysisHost {
         file.set_syntax(&mut self.db).to(syntax);
     }
 
+    /// Empties a file that no host will ask about again (a document that
+    /// only the client held, now closed), and lets go of what was computed
+    /// from its text: salsa keeps a query's last result until the query
+    /// runs again, so the file's diagnostics run once more, on nothing,
+    /// which drops its units and every result of theirs.
+    pub fn forget_file(&mut self, file: FileId) {
+        self.set_file_text(file, String::new());
+        let _ = self.diagnostics(file);
+    }
+
     /// Replaces the bytes `range` of the file's text by `replacement`,
     /// reparsing incrementally from the old tree. Panics if the range is
     /// not on character boundaries of the current text.

@@ -8,4 +8,5 @@ mod fmt_command;
 mod inspect_command;
 mod line_index;
 pub mod lsp;
+mod memory;
 mod parse_command;

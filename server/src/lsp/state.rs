@@ -317,7 +317,11 @@ impl State {
             Ok(bytes) => self
                 .host
                 .set_file_text(id, String::from_utf8_lossy(&bytes).into_owned()),
-            Err(_) => self.publish_listings(),
+            Err(_) => {
+                self.host.forget_file(id);
+                self.publish_listings();
+                crate::memory::give_back_freed();
+            }
         }
     }
 
