@@ -370,10 +370,7 @@ fn check_enum_coverage(
         return;
     };
     let missing: Vec<String> = crate::hir::module_items(context.db, item.file)
-        .items
-        .iter()
-        .enumerate()
-        .filter(|(_, value)| value.parent == Some(item.index))
+        .values_of(item.index)
         .filter(|(index, _)| {
             crate::hir::const_eval::item_value(context.db, context.workspace, item.file, *index)
                 .and_then(|value| value.as_int())

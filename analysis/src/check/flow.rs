@@ -219,13 +219,9 @@ impl Flow<'_, '_> {
             .filter_map(|case| case.field(field::VALUE))
             .filter_map(|value| context.int_value(value).ok().flatten())
             .collect();
-        let items = &module_items(context.db, enumeration.file).items;
-        items
-            .iter()
-            .enumerate()
-            .filter(|(_, item)| {
-                item.kind == ItemKind::EnumValue && item.parent == Some(enumeration.index)
-            })
+        module_items(context.db, enumeration.file)
+            .values_of(enumeration.index)
+            .filter(|(_, item)| item.kind == ItemKind::EnumValue)
             .all(|(index, _)| {
                 item_value(context.db, context.workspace, enumeration.file, index)
                     .and_then(|value| value.as_int())

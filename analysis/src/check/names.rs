@@ -127,10 +127,8 @@ fn check_unqualified_imports(
                         .filter(|declaration| declaration.kind == ItemKind::Enum)
                         .flat_map(|declaration| {
                             module_items(db, declaration.origin)
-                                .items
-                                .iter()
-                                .filter(|item| item.parent == Some(declaration.item))
-                                .map(|item| (item.name.clone(), range.clone()))
+                                .values_of(declaration.item)
+                                .map(|(_, item)| (item.name.clone(), range.clone()))
                                 .collect::<Vec<_>>()
                         })
                         .collect();

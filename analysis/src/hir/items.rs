@@ -130,6 +130,14 @@ impl ModuleItems {
         self.indexed_named(name).map(|(_, item)| item)
     }
 
+    /// The values of the enum `index` (the items whose parent it is), with
+    /// their indices: they are declared in the enum's own unit.
+    pub fn values_of(&self, index: usize) -> impl Iterator<Item = (usize, &Item)> {
+        let unit = self.items.get(index).map_or(usize::MAX, |item| item.unit);
+        self.of_unit(unit)
+            .filter(move |(_, item)| item.parent == Some(index))
+    }
+
     /// The items of unit `unit` with their indices, found by a binary
     /// search: the items are in unit order, and a module may have tens of
     /// thousands of units, each asking for its own.

@@ -223,10 +223,7 @@ pub fn module_summary(db: &dyn Db, workspace: Workspace, file: SourceFile) -> Mo
             }
             ItemKind::Enum => {
                 let values = items
-                    .items
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, value)| value.parent == Some(index))
+                    .values_of(index)
                     .map(|(value_index, value)| EnumValueSummary {
                         name: value.name.clone(),
                         value: const_eval::item_value(db, workspace, file, value_index)
