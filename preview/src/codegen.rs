@@ -514,7 +514,7 @@ fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSampl
 }
 
 /// The most cases one `switch` over the lobes has.
-const SWITCH_CASES: usize = 16;
+const SWITCH_CASES: usize = 32;
 
 /// Code that runs `body` of the lobe whose index is `lobe`, among those of
 /// `range`, and `default` for any other index: a `switch` of at most
