@@ -18,6 +18,7 @@ pub mod input;
 pub mod line_index;
 pub mod modules;
 pub mod program;
+mod symbol_kinds;
 pub mod syntax;
 pub mod types;
 

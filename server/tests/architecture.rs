@@ -66,3 +66,19 @@ fn the_server_names_no_code_it_fixes() {
         }
     }
 }
+
+/// Architecture invariant: the IDE API returns plain data, not the
+/// semantic model's types: the server reads the analysis' answers without
+/// naming `mdl_analysis::hir` (the kinds of declarations and locals it
+/// maps to the protocol's come from `mdl_analysis::ide`).
+#[test]
+fn the_server_names_no_semantic_model_type() {
+    for source in server_sources() {
+        let text = std::fs::read_to_string(&source).unwrap();
+        assert!(
+            !text.contains("mdl_analysis::hir"),
+            "{} names mdl_analysis::hir",
+            source.display()
+        );
+    }
+}

@@ -16,53 +16,7 @@ use crate::input::SourceFile;
 use crate::syntax::MdlVersion;
 use crate::syntax::units::{Unit, file_unit, file_units, unit_node, unit_starts};
 
-/// What a module-level declaration declares.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ItemKind {
-    Function,
-    /// `T f(*) = g(...)`: a function or material variant (12.6, 13.6).
-    Variant,
-    Struct,
-    Enum,
-    /// A value of an enum; enum values live in the enum's enclosing scope (9).
-    EnumValue,
-    Typedef,
-    Constant,
-    Annotation,
-    StructCategory,
-}
-
-impl ItemKind {
-    pub fn describe(self) -> &'static str {
-        match self {
-            ItemKind::Function => "function",
-            ItemKind::Variant => "variant",
-            ItemKind::Struct => "struct type",
-            ItemKind::Enum => "enum type",
-            ItemKind::EnumValue => "enum value",
-            ItemKind::Typedef => "typedef",
-            ItemKind::Constant => "constant",
-            ItemKind::Annotation => "annotation",
-            ItemKind::StructCategory => "struct category",
-        }
-    }
-
-    /// "an enum type", "a function", for messages.
-    pub fn describe_with_article(self) -> String {
-        let noun = self.describe();
-        let article = if noun.starts_with(['a', 'e', 'i', 'o', 'u']) {
-            "an"
-        } else {
-            "a"
-        };
-        format!("{article} {noun}")
-    }
-
-    /// Functions and annotations may be overloaded (12.3, 14).
-    pub fn is_overloadable(self) -> bool {
-        matches!(self, ItemKind::Function | ItemKind::Annotation)
-    }
-}
+pub use crate::symbol_kinds::ItemKind;
 
 /// One module-level declaration (or enum value).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]

@@ -23,17 +23,7 @@ use crate::input::{SourceFile, Workspace};
 use crate::modules::{Import, ModuleRef, import_brings, module_exports, module_imports};
 use crate::syntax::units::{Unit, unit_tree, units_with_starts};
 
-/// What a local name is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum LocalKind {
-    Variable,
-    Constant,
-    Parameter,
-    /// `n` of a `T[<n>]` parameter (section 7).
-    SizeIdentifier,
-    Type,
-    EnumValue,
-}
+pub use crate::symbol_kinds::LocalKind;
 
 /// A name looked up through one import.
 enum Imported {

@@ -4,19 +4,12 @@
 //! (completion) ask it, so it lives below both.
 
 use crate::db::Db;
-use crate::hir::resolve::{LocalKind, file_names};
-use crate::hir::{ItemKind, item_name_range, module_items};
+use crate::hir::resolve::file_names;
+use crate::hir::{item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{ImportedNames, ModuleRef, module_exports, module_imports};
 
-/// What a name stands for.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum SymbolKind {
-    Local(LocalKind),
-    Item(ItemKind),
-    /// Declared in a module whose declarations are not known.
-    External,
-}
+pub use crate::symbol_kinds::SymbolKind;
 
 /// A name visible at a position.
 #[derive(Clone, Debug, PartialEq, Eq)]

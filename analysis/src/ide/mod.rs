@@ -20,13 +20,14 @@ pub mod structure;
 
 use std::ops::Range;
 
-pub use crate::hir::scope::{ScopeEntry, SymbolKind, scope_at};
+pub use crate::hir::scope::{ScopeEntry, scope_at};
+pub use crate::symbol_kinds::{ItemKind, LocalKind, SymbolKind};
 
 use crate::db::Db;
 use crate::hir::infer::file_types;
 use crate::hir::resolve::{Definition, file_names};
 use crate::hir::signatures::{constant_type, describe_type, function_signature, item_type};
-use crate::hir::{ItemKind, item_name_range, module_items};
+use crate::hir::{item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::types::{ItemRef, Type};
 

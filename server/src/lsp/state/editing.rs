@@ -262,8 +262,8 @@ impl State {
 }
 
 pub(super) fn completion_kind(kind: &AnalysisSymbolKind) -> CompletionItemKind {
-    use mdl_analysis::hir::ItemKind;
-    use mdl_analysis::hir::resolve::LocalKind;
+    use mdl_analysis::ide::ItemKind;
+    use mdl_analysis::ide::LocalKind;
     match kind {
         AnalysisSymbolKind::Local(LocalKind::Parameter | LocalKind::Variable) => {
             CompletionItemKind::VARIABLE
@@ -288,7 +288,7 @@ pub(super) fn completion_kind(kind: &AnalysisSymbolKind) -> CompletionItemKind {
 pub(super) fn describe_kind(kind: &AnalysisSymbolKind) -> &'static str {
     match kind {
         AnalysisSymbolKind::Local(local) => {
-            use mdl_analysis::hir::resolve::LocalKind;
+            use mdl_analysis::ide::LocalKind;
             match local {
                 LocalKind::Variable => "local variable",
                 LocalKind::Constant => "local constant",

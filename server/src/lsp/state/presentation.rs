@@ -207,7 +207,7 @@ impl State {
         for (index, item) in outline.iter().enumerate() {
             let (range, name_range) = (&item.range, &item.name_range);
             let is_material = item.material;
-            let fields = (item.kind == mdl_analysis::hir::ItemKind::Struct)
+            let fields = (item.kind == mdl_analysis::ide::ItemKind::Struct)
                 .then(|| self.struct_fields(file, range))
                 .filter(|fields| !fields.is_empty());
             let symbol = DocumentSymbol {
@@ -316,8 +316,8 @@ pub fn color_presentations(color: Color, range: Range) -> Vec<ColorPresentation>
     }]
 }
 
-pub(super) fn symbol_kind(kind: mdl_analysis::hir::ItemKind) -> SymbolKind {
-    use mdl_analysis::hir::ItemKind;
+pub(super) fn symbol_kind(kind: mdl_analysis::ide::ItemKind) -> SymbolKind {
+    use mdl_analysis::ide::ItemKind;
     match kind {
         ItemKind::Function | ItemKind::Variant => SymbolKind::FUNCTION,
         ItemKind::Struct => SymbolKind::STRUCT,
