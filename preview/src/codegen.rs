@@ -864,61 +864,31 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
         Bsdf::NormalizedMix { components } | Bsdf::ColorNormalizedMix { components } => {
             // Weights whose sum exceeds one are divided by that sum; for
             // the colour form by the sum's largest channel (21.5.1).
+            // (A grey weight's channels are equal: its sum's largest
+            // channel is the sum.)
             let colored = matches!(bsdf, Bsdf::ColorNormalizedMix { .. });
-            let weights: Vec<String> = components
-                .iter()
-                .map(|c| {
-                    if colored {
-                        color(material, &c.weight).map(clamp01)
-                    } else {
-                        scalar(material, &c.weight).map(|w| format!("clamp({w}, 0.0, 1.0)"))
-                    }
-                })
-                .collect::<Result<_, _>>()?;
+            let weights = unit_weights(material, components, colored)?;
             if weights.is_empty() {
                 return Ok(Vec::new());
             }
-            let ty = if colored { "vec3<f32>" } else { "f32" };
-            let shares = context.array(ty, &weights);
+            let shares = context.array("vec3<f32>", &weights);
             let sum = context.fresh("s");
             context.state(format!(
-                "var {sum} = {ty}(0.0); for (var k = 0u; k < {}u; k++) {{ {sum} += {shares}[k]; }}",
+                "var {sum} = vec3<f32>(0.0); for (var k = 0u; k < {}u; k++) {{ {sum} += {shares}[k]; }}",
                 weights.len()
             ));
             let total = context.fresh("t");
-            context.state(if colored {
-                format!("let {total} = max(1.0, max_channel({sum}));")
-            } else {
-                format!("let {total} = max(1.0, {sum});")
-            });
-            let mut lobes = Vec::new();
-            for (index, component) in components.iter().enumerate() {
-                lobes.extend(flatten(
-                    material,
-                    &component.component,
-                    &context.weighted(&format!("({shares}[{index}] / {total})")),
-                )?);
-            }
-            lobes
+            context.state(format!("let {total} = max(1.0, max_channel({sum}));"));
+            mixed(material, components, context, |index| {
+                format!("({shares}[{index}] / {total})")
+            })?
         }
         Bsdf::ClampedMix { components } | Bsdf::ColorClampedMix { components } => {
             // The clamped weight of component k is min(1, S_k) − min(1,
             // S_{k−1}), S_k the sum of the first k + 1 weights clamped to
             // [0, 1] (per channel for the colour form).
             let colored = matches!(bsdf, Bsdf::ColorClampedMix { .. });
-            let weights: Vec<String> = components
-                .iter()
-                .map(|component| {
-                    Ok(if colored {
-                        clamp01(color(material, &component.weight)?)
-                    } else {
-                        format!(
-                            "vec3<f32>(clamp({}, 0.0, 1.0))",
-                            scalar(material, &component.weight)?
-                        )
-                    })
-                })
-                .collect::<Result<_, String>>()?;
+            let weights = unit_weights(material, components, colored)?;
             if weights.is_empty() {
                 return Ok(Vec::new());
             }
@@ -927,15 +897,9 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 "{{ var before = vec3<f32>(0.0); for (var k = 0u; k < {}u; k++) {{ let sum = before + {shares}[k]; {shares}[k] = min(vec3<f32>(1.0), sum) - min(vec3<f32>(1.0), before); before = sum; }} }}",
                 weights.len()
             ));
-            let mut lobes = Vec::new();
-            for (index, component) in components.iter().enumerate() {
-                lobes.extend(flatten(
-                    material,
-                    &component.component,
-                    &context.weighted(&format!("{shares}[{index}]")),
-                )?);
-            }
-            lobes
+            mixed(material, components, context, |index| {
+                format!("{shares}[{index}]")
+            })?
         }
         Bsdf::FresnelFactor {
             ior,
@@ -1184,6 +1148,47 @@ fn times(factor: Option<String>, f: String) -> String {
     }
 }
 
+/// The weights of a mixer's components clamped to [0, 1], as `vec3<f32>`
+/// expressions: per channel for the colour forms (21.5.1).
+fn unit_weights(
+    material: &Material,
+    components: &[crate::material::Component],
+    colored: bool,
+) -> Result<Vec<String>, String> {
+    components
+        .iter()
+        .map(|component| unit_weight(material, &component.weight, colored))
+        .collect()
+}
+
+/// One mixer weight clamped to [0, 1], as a `vec3<f32>` expression.
+fn unit_weight(material: &Material, weight: &Input, colored: bool) -> Result<String, String> {
+    Ok(if colored {
+        clamp01(color(material, weight)?)
+    } else {
+        format!("vec3<f32>(clamp({}, 0.0, 1.0))", scalar(material, weight)?)
+    })
+}
+
+/// The lobes of a mixer's components, component `k` weighted by
+/// `share(k)`.
+fn mixed(
+    material: &Material,
+    components: &[crate::material::Component],
+    context: &Context,
+    share: impl Fn(usize) -> String,
+) -> Result<Vec<Lobe>, String> {
+    let mut lobes = Vec::new();
+    for (index, component) in components.iter().enumerate() {
+        lobes.extend(flatten(
+            material,
+            &component.component,
+            &context.weighted(&share(index)),
+        )?);
+    }
+    Ok(lobes)
+}
+
 fn clamp01(v: String) -> String {
     format!("clamp({v}, vec3<f32>(0.0), vec3<f32>(1.0))")
 }
@@ -1360,14 +1365,7 @@ fn edf_value(material: &Material, edf: &Edf) -> Result<String, String> {
             let mut weights = Vec::new();
             let mut terms = Vec::new();
             for c in components {
-                let w = if colored {
-                    clamp01(color(material, &c.weight)?)
-                } else {
-                    format!(
-                        "vec3<f32>(clamp({}, 0.0, 1.0))",
-                        scalar(material, &c.weight)?
-                    )
-                };
+                let w = unit_weight(material, &c.weight, colored)?;
                 terms.push(format!("{w} * {}", edf_value(material, &c.component)?));
                 weights.push(w);
             }
@@ -1384,14 +1382,7 @@ fn edf_value(material: &Material, edf: &Edf) -> Result<String, String> {
             let mut before = "vec3<f32>(0.0)".to_string();
             let mut terms = vec!["vec3<f32>(0.0)".to_string()];
             for c in components {
-                let w = if colored {
-                    clamp01(color(material, &c.weight)?)
-                } else {
-                    format!(
-                        "vec3<f32>(clamp({}, 0.0, 1.0))",
-                        scalar(material, &c.weight)?
-                    )
-                };
+                let w = unit_weight(material, &c.weight, colored)?;
                 let sum = format!("({before} + {w})");
                 terms.push(format!(
                     "(min(vec3<f32>(1.0), {sum}) - min(vec3<f32>(1.0), {before})) * {}",

@@ -19,18 +19,19 @@ fn the_server_never_sees_tree_sitter() {
         dependencies.is_empty(),
         "server/Cargo.toml depends on tree-sitter: {dependencies:?}"
     );
-    for source in server_sources() {
-        let text = std::fs::read_to_string(&source).unwrap();
-        assert!(
-            !text.contains("tree_sitter::"),
-            "{} names tree_sitter",
-            source.display()
-        );
-    }
+    no_server_source_names("tree_sitter::");
     assert!(
         !HOST.contains("-> &tree_sitter::Tree") && !HOST.contains("pub fn syntax_tree("),
         "AnalysisHost hands out a syntax tree"
     );
+}
+
+/// Asserts that no source of the server contains `path`.
+fn no_server_source_names(path: &str) {
+    for source in server_sources() {
+        let text = std::fs::read_to_string(&source).unwrap();
+        assert!(!text.contains(path), "{} names {path}", source.display());
+    }
 }
 
 fn server_sources() -> Vec<std::path::PathBuf> {
@@ -73,12 +74,5 @@ fn the_server_names_no_code_it_fixes() {
 /// maps to the protocol's come from `mdl_analysis::ide`).
 #[test]
 fn the_server_names_no_semantic_model_type() {
-    for source in server_sources() {
-        let text = std::fs::read_to_string(&source).unwrap();
-        assert!(
-            !text.contains("mdl_analysis::hir"),
-            "{} names mdl_analysis::hir",
-            source.display()
-        );
-    }
+    no_server_source_names("mdl_analysis::hir");
 }
