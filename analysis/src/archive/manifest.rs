@@ -2,7 +2,6 @@
 //! fields, and the module and export lists, which must be correct and
 //! complete for what the archive holds.
 
-use crate::syntax::NodeExt;
 use crate::syntax::field;
 use std::collections::{BTreeMap, BTreeSet};
 use std::ops::Range;
@@ -13,7 +12,7 @@ use crate::hir::signatures::function_signature;
 use crate::hir::{ItemKind, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::file_location;
-use crate::syntax::{MdlVersion, file_version, parse_file};
+use crate::syntax::{MdlVersion, NodeExt, file_version, parse_file};
 use crate::types::{ItemRef, Type};
 
 /// One `key="value"` of a manifest; a value may continue on indented,

@@ -3,8 +3,7 @@
 //! finding is a warning: an annotation is metadata, and section 14 treats a
 //! wrong one as ignored, not as an error of the module.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::cmp::Ordering;
 
 use tree_sitter::Node;

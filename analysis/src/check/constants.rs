@@ -3,8 +3,7 @@
 //! annotation arguments; and the integer values that must make sense there
 //! (no division by zero, no negative size, no repeated case label).
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::BTreeMap;
 
 use tree_sitter::Node;

@@ -6,8 +6,7 @@
 //! A loop whose condition is the constant `true` (or a `for` without one)
 //! only ends through a break; everything else is taken to end.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::HashSet;
 
 use tree_sitter::Node;

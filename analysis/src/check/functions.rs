@@ -3,8 +3,7 @@
 //! definition and at least one, one return type per parameter list), and
 //! no recursion, direct or through other functions.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::{BTreeMap, BTreeSet};
 
 use tree_sitter::Node;

@@ -5,8 +5,7 @@
 //! bodies of `if` and loops, an assignment as a condition, and the same
 //! operand on both sides of an operator.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use tree_sitter::Node;
 
 use crate::diagnostic::Diagnostic;

@@ -2,8 +2,7 @@
 //! with the digits 8 or 9, integers too large for `int`, unknown escape
 //! sequences and escapes of no Unicode scalar value.
 
-use crate::syntax::NodeExt;
-use crate::syntax::kind;
+use crate::syntax::{NodeExt, kind};
 use tree_sitter::Node;
 
 use crate::diagnostic::Diagnostic;

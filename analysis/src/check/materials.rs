@@ -2,8 +2,7 @@
 //! material and distribution function types, the form of a material
 //! definition, and let-expression variables (13.8).
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::HashSet;
 
 use tree_sitter::Node;

@@ -3,7 +3,6 @@
 //! syntax errors and one warning, until newer versions are supported: a
 //! false error is worse than none.
 
-use crate::syntax::NodeExt;
 use crate::syntax::kind;
 mod annotations;
 mod constants;
@@ -26,7 +25,7 @@ use crate::db::Db;
 use crate::diagnostic::{Diagnostic, Fix};
 use crate::input::{SourceFile, Workspace};
 use crate::syntax::{
-    MdlVersion, file_version, parse_file, reserved_word_as_name, syntax_error_diagnostics,
+    MdlVersion, NodeExt, file_version, parse_file, reserved_word_as_name, syntax_error_diagnostics,
 };
 
 /// The newest version whose rules are checked.

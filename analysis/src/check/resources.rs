@@ -4,8 +4,7 @@
 //! module, with their extensions, uv-tileset markers and file formats; and
 //! where resource types may be used at all.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::BTreeMap;
 use std::ops::Range;
 

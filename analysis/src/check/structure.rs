@@ -3,8 +3,7 @@
 //! declarations; no variables at module level; `export` only there; and
 //! no syntax that only later MDL versions have.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use tree_sitter::{Node, Tree};

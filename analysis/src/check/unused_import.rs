@@ -17,8 +17,7 @@
 //! `using m import *`, and the names in `anno::enable_if` conditions
 //! (section 18) use the imports that bring them.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use crate::db::Db;

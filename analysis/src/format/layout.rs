@@ -2,8 +2,7 @@
 //! breaks, the indentation of the nesting and the spacing rules of
 //! `docs/formatting.md`. The input has `\n` line ends only.
 
-use crate::syntax::NodeExt;
-use crate::syntax::kind;
+use crate::syntax::{NodeExt, kind};
 use tree_sitter::{Node, Tree};
 
 /// Spaces per indentation level.

@@ -6,8 +6,7 @@
 //! - `edits`: the difference between a text and its formatted form as
 //!   minimal line edits, for document and range formatting.
 
-use crate::syntax::NodeExt;
-use crate::syntax::kind;
+use crate::syntax::{NodeExt, kind};
 mod edits;
 mod layout;
 

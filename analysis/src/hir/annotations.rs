@@ -4,8 +4,7 @@
 //! the standard annotations' meaning, `enable_if` and `mdl-lsp inspect`
 //! read them.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use tree_sitter::Node;

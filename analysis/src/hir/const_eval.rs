@@ -10,8 +10,7 @@
 //! subscripts (7.4, 6.9.3) and struct fields (8.2). Calls that leave struct
 //! fields to their defaults, and named arguments, are "not known".
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::HashSet;
 use std::fmt;
 use std::ops::Range;

@@ -1,8 +1,7 @@
 //! Constant expressions (section 6.5): which expressions are constant, and
 //! (through `const_eval`) their values.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use tree_sitter::Node;

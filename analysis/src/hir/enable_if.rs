@@ -8,8 +8,7 @@
 //! was read in, inside the string literal where the condition has no
 //! escape sequences (else the literal as a whole).
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
 

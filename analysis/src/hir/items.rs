@@ -4,8 +4,7 @@
 //! declaration's name or kind leaves this result equal to the last one.
 //! [`item_name_range`] and [`item_range`] give the ranges in the file.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::BTreeMap;
 use std::ops::Range;
 

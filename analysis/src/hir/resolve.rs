@@ -11,8 +11,7 @@
 //! file leaves it valid. [`file_names`] joins the units' results with
 //! offsets in the file.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use tree_sitter::Node;

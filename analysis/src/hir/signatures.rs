@@ -1,8 +1,7 @@
 //! The types that declarations give: of type syntax, of a typedef, of a
 //! function's parameters and result, of a struct's fields, of a constant.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use tree_sitter::Node;
 
 use super::resolve::Definition;

@@ -8,8 +8,7 @@
 //!
 //! Like names and types this is computed per unit, in the unit's offsets.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
 

@@ -1,7 +1,6 @@
 //! Positional arguments and the parameters they bind (section 12.4): the
 //! parameter-name hints before them and the code action that names them.
 
-use crate::syntax::NodeExt;
 use std::ops::Range;
 
 use tree_sitter::Node;
@@ -10,7 +9,7 @@ use crate::db::Db;
 use crate::hir::infer::file_types;
 use crate::hir::signatures::function_signature;
 use crate::input::{SourceFile, Workspace};
-use crate::syntax::{ancestors, field, kind};
+use crate::syntax::{NodeExt, ancestors, field, kind};
 
 /// Parameter names for the positional arguments of the resolved calls
 /// in `range`: (the argument's start, the parameter's name), sorted. An

@@ -1,8 +1,7 @@
 //! Colour literals for the editor's swatches: `color(r, g, b)` and
 //! `color(v)` whose arguments are number literals (section 6.11).
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use crate::db::Db;

@@ -2,8 +2,7 @@
 //! display name, the description, ranges, deprecation, and for a
 //! parameter its `enable_if` condition with the value for the defaults.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::HashMap;
 
 use tree_sitter::Node;

@@ -5,8 +5,7 @@
 //! property, and the property that section 6.3 infers for variables
 //! declared without `uniform` or `varying` (MDL 1.4's auto-typed ones).
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use tree_sitter::Node;

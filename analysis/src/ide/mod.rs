@@ -2,8 +2,7 @@
 //! under the cursor and where it is declared, the type there, and the
 //! names in scope there.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 pub mod arguments;
 pub mod colors;
 pub mod completion;

@@ -10,8 +10,7 @@
 //! type is declared so, or that are varying (declared `varying` or calling
 //! something varying, 12.2).
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::collections::HashMap;
 use std::ops::Range;
 

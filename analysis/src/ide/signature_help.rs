@@ -8,9 +8,8 @@ use crate::hir::resolve::{Definition, file_names};
 use crate::hir::signatures::{describe_type, function_signature};
 use crate::hir::{ItemKind, module_items};
 use crate::input::{SourceFile, Workspace};
-use crate::syntax::NodeExt;
 use crate::syntax::parse_file;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use crate::types::ItemRef;
 
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -4,8 +4,7 @@
 //! component under the cursor. They speak in byte ranges and text, so
 //! that no host sees the syntax tree.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use crate::db::Db;

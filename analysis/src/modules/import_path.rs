@@ -2,8 +2,7 @@
 //! (section 15.1: "changing the scope operator to the forward slash and
 //! appending the .mdl file extension").
 
-use crate::syntax::NodeExt;
-use crate::syntax::kind;
+use crate::syntax::{NodeExt, kind};
 use tree_sitter::Node;
 
 /// How a package path starts.

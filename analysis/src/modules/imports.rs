@@ -1,7 +1,6 @@
 //! Import declarations (section 15.1) and what they resolve to.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use std::ops::Range;
 
 use super::file_resolution::{CurrentModule, FileResolutionError, resolve_file_path};

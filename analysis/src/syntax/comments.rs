@@ -4,8 +4,7 @@
 //! reads them nested; this module reports where the readings differ and
 //! where a comment is never closed.
 
-use crate::syntax::NodeExt;
-use crate::syntax::kind;
+use crate::syntax::{NodeExt, kind};
 use std::ops::Range;
 
 use tree_sitter::Tree;

@@ -1,8 +1,7 @@
 //! Diagnostics from the syntax tree alone: ERROR and MISSING nodes,
 //! comments and strings never closed, and reserved words used as names.
 
-use crate::syntax::NodeExt;
-use crate::syntax::kind;
+use crate::syntax::{NodeExt, kind};
 use std::ops::Range;
 
 use tree_sitter::{Node, Tree};

@@ -5,8 +5,7 @@
 //! function body changes that unit's text alone, and the results of every
 //! other unit stay valid (they are not even re-verified against the edit).
 
-use crate::syntax::NodeExt;
-use crate::syntax::kind;
+use crate::syntax::{NodeExt, kind};
 use tree_sitter::Node;
 
 use super::{ParsedFile, parse_file};

@@ -1,7 +1,6 @@
 //! The `mdl X.Y;` version declaration of section 4.1.
 
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use tree_sitter::Tree;
 
 /// An MDL language version such as 1.4.

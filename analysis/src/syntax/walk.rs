@@ -1,7 +1,6 @@
 //! Walking syntax trees.
 
-use crate::syntax::NodeExt;
-use crate::syntax::kind;
+use crate::syntax::{NodeExt, kind};
 use tree_sitter::{Node, Tree};
 
 /// Visits the nodes of the tree in pre-order; `visit` returns whether to

@@ -5,8 +5,7 @@ use crate::diagnostic::Diagnostic;
 use crate::hir::resolve::Definition;
 use crate::hir::signatures::Signature;
 use crate::hir::{ItemKind, module_items};
-use crate::syntax::NodeExt;
-use crate::syntax::field;
+use crate::syntax::{NodeExt, field};
 use std::collections::HashMap;
 
 use super::Inferer;

@@ -11,8 +11,7 @@ use crate::hir::signatures::{
 use crate::hir::{ItemKind, module_items};
 use crate::input::SourceFile;
 use crate::modules::{ModuleRef, import_brings, module_exports, module_imports};
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use crate::types::{ArraySize, ItemRef, Type};
 use std::collections::HashMap;
 use std::ops::Range;

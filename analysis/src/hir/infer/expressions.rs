@@ -6,8 +6,7 @@ use crate::diagnostic::Diagnostic;
 use crate::hir::resolve::{Definition, LocalKind};
 use crate::hir::signatures::constant_type;
 use crate::hir::{ItemKind, module_items};
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use crate::types::{
     ArraySize, BinaryOperator, ItemRef, Type, UnaryOperator, binary_result, unary_result,
 };

@@ -5,8 +5,7 @@
 use crate::diagnostic::Diagnostic;
 use crate::hir::signatures::constructors;
 use crate::hir::{ItemKind, module_items};
-use crate::syntax::NodeExt;
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use crate::types::{ArraySize, ItemRef, Type};
 use tree_sitter::Node;
 

@@ -25,7 +25,6 @@ mod expected_type;
 mod modules;
 mod scan;
 
-use crate::syntax::NodeExt;
 use expected_type::{candidate_relevance, expected_type};
 use modules::{exported_names, import_candidates, module_at_path, module_file, module_members};
 use scan::{Context, Scan};
@@ -37,7 +36,7 @@ use crate::hir::signatures::{describe_type, struct_fields};
 use crate::hir::{ItemKind, item_name_range, module_items};
 use crate::input::{SourceFile, Workspace};
 use crate::modules::{ModuleRef, file_location, module_exports, module_imports};
-use crate::syntax::{field, kind};
+use crate::syntax::{NodeExt, field, kind};
 use crate::types::{ItemRef, Type};
 
 use super::{SymbolKind, type_at};
