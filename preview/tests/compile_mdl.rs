@@ -227,6 +227,74 @@ fn materials_that_instantiate_materials_are_inlined() {
 }
 
 #[test]
+fn a_conditional_between_distribution_functions_selects_at_run_time() {
+    // Section 13.9: a `?:` of BSDFs or materials on a uniform condition.
+    // Both operands are compiled, under a normalized mix whose weights
+    // are 1 and 0 as the parameter holds or not, so the window switches
+    // it by rewriting the buffer.
+    let compiled = compiled(
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material m(uniform bool mirror = true) = material(surface: material_surface(\n\
+             scattering: mirror ? df::specular_bsdf() : df::diffuse_reflection_bsdf(tint: color(0.5))));\n",
+        "m",
+    );
+    assert!(compiled.warnings.is_empty(), "{:?}", compiled.warnings);
+    let Bsdf::NormalizedMix { components } = &compiled.material.surface.scattering else {
+        panic!("{:?}", compiled.material.surface.scattering);
+    };
+    assert_eq!(components.len(), 2);
+    assert!(matches!(components[0].component, Bsdf::Specular { .. }));
+    assert!(matches!(
+        components[1].component,
+        Bsdf::DiffuseReflection { .. }
+    ));
+    expect!["return select(0.0, 1.0, (params[0].x != 0.0));"]
+        .assert_eq(function_body(&compiled, &components[0].weight));
+    expect!["return select(1.0, 0.0, (params[0].x != 0.0));"]
+        .assert_eq(function_body(&compiled, &components[1].weight));
+
+    // Between materials the selection goes field by field: the surfaces
+    // mix, the numbers are selected.
+    let switched = self::compiled(
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material glass() = material(ior: color(1.5), surface: material_surface(scattering: df::specular_bsdf(mode: df::scatter_reflect_transmit)));\n\
+         export material matte() = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf()));\n\
+         export material switch_material(uniform bool condition = false, material m1 = glass(), material m2 = matte()) = condition ? m1 : m2;\n",
+        "switch_material",
+    );
+    assert!(switched.warnings.is_empty(), "{:?}", switched.warnings);
+    assert!(
+        matches!(
+            &switched.material.surface.scattering,
+            Bsdf::NormalizedMix { components } if components.len() == 2
+        ),
+        "{:?}",
+        switched.material.surface.scattering
+    );
+    expect![
+        "return select(vec3<f32>(1.0, 1.0, 1.0), vec3<f32>(1.5, 1.5, 1.5), (params[0].x != 0.0));"
+    ]
+    .assert_eq(function_body(&switched, &switched.material.ior));
+
+    // What the shader cannot select between is taken at the defaults.
+    let modes = self::compiled(
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material m(uniform bool power = false) = material(surface: material_surface(\n\
+             emission: material_emission(emission: df::diffuse_edf(), intensity: color(1.0),\n\
+                 mode: power ? intensity_power : intensity_radiant_exitance)));\n",
+        "m",
+    );
+    assert_eq!(modes.warnings.len(), 1, "{:?}", modes.warnings);
+    assert!(
+        modes.warnings[0]
+            .message
+            .contains("a `?:` between enum values is compiled at its condition's value"),
+        "{}",
+        modes.warnings[0].message
+    );
+}
+
+#[test]
 fn mixes_take_component_arrays_of_literal_size() {
     // Section 21.5.1.
     let compiled = compiled(

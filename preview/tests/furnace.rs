@@ -6,8 +6,8 @@
 //! lavapipe 22.3 does).
 
 use mdl_preview::builtins::builtin;
-use mdl_preview::material::{Bsdf, Input, Material, ScatterMode, Value};
-use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Shape, render};
+use mdl_preview::material::{Bsdf, Input, Material, ParameterValue, ScatterMode, Value};
+use mdl_preview::render::{Environment, Gpu, Ground, RenderSettings, Renderer, Shape, render};
 
 const SIZE: u32 = 64;
 
@@ -138,8 +138,9 @@ fn a_rough_thin_walled_sheet_nearly_vanishes_in_the_furnace() {
     furnace_within("thin Beckmann 0.1", &material, Shape::Sphere, 0.97, 1.01);
 }
 
-/// A material written in MDL and compiled (`compile`), in the furnace.
-fn mdl_furnace(name: &str, text: &str) {
+/// A material written in MDL and compiled (`compile`), with nothing left
+/// out.
+fn compile_mdl(name: &str, text: &str) -> Material {
     let mut host = mdl_analysis::AnalysisHost::new();
     let file = host.add_file(text.to_string());
     host.set_search_roots(vec![(
@@ -148,17 +149,13 @@ fn mdl_furnace(name: &str, text: &str) {
     )]);
     let compiled = mdl_preview::compile::compile(&host, file, Some(name))
         .unwrap_or_else(|errors| panic!("{name} does not compile: {errors:?}"));
-    // A `?:` between BSDFs on a parameter is taken at its default, with a
-    // warning; nothing else is left out.
-    assert!(
-        compiled
-            .warnings
-            .iter()
-            .all(|warning| warning.message.contains("`?:`")),
-        "{:?}",
-        compiled.warnings
-    );
-    furnace_within(name, &compiled.material, Shape::Sphere, 0.99, 1.01);
+    assert!(compiled.warnings.is_empty(), "{:?}", compiled.warnings);
+    compiled.material
+}
+
+/// A material written in MDL, in the furnace.
+fn mdl_furnace(name: &str, text: &str) {
+    furnace_within(name, &compile_mdl(name, text), Shape::Sphere, 0.99, 1.01);
 }
 
 #[test]
@@ -171,17 +168,69 @@ fn lossless_materials_written_in_mdl_vanish_in_the_furnace() {
         "mdl 1.4;\nimport ::df::*;\n\
          export material white(color tint = color(1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n",
     );
-    mdl_furnace(
-        "layered",
-        "mdl 1.4;\nimport ::df::*;\n\
+    let layered = "mdl 1.4;\nimport ::df::*;\n\
          export material base(color tint = color(1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n\
          export material layered(uniform bool mirror = true, float w = 0.4) = let {\n\
              material inner = base(tint: color(1.0));\n\
              bsdf top = mirror ? df::specular_bsdf() : df::diffuse_reflection_bsdf();\n\
          } in material(surface: material_surface(scattering: df::normalized_mix(df::bsdf_component[2](\n\
              df::bsdf_component(w, df::fresnel_layer(ior: 1.5, layer: top, base: inner.surface.scattering)),\n\
-             df::bsdf_component(1.0 - w, inner.surface.scattering)))));\n",
+             df::bsdf_component(1.0 - w, inner.surface.scattering)))));\n";
+    mdl_furnace("layered", layered);
+    // The `?:` selects in the shader: its other side is as lossless.
+    let mut diffuse_top = compile_mdl("layered", layered);
+    assert_eq!(diffuse_top.parameters[0].name, "mirror");
+    diffuse_top.parameters[0].value = ParameterValue::Bool(false);
+    furnace_within("layered", &diffuse_top, Shape::Sphere, 0.99, 1.01);
+}
+
+/// A `?:` of materials on a uniform parameter (13.9) switches when the
+/// parameter's buffer entry changes, with the same shader: in the white
+/// furnace a red diffuse sphere becomes a blue one.
+#[test]
+fn a_conditional_material_switches_with_its_parameter_in_the_same_shader() {
+    let material = compile_mdl(
+        "switched",
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material tinted(color tint = color(1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n\
+         export material switched(uniform bool red = true) = red ? tinted(color(1.0, 0.0, 0.0)) : tinted(color(0.0, 0.0, 1.0));\n",
     );
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let settings = RenderSettings {
+        shape: Shape::Sphere,
+        camera: None,
+        view: Default::default(),
+        width: 16,
+        height: 16,
+        samples_per_pixel: 16,
+        max_depth: RenderSettings::default().max_depth,
+        environment: Environment::Uniform([1.0; 3]),
+        ground: Ground::None,
+        firefly_clamp: None,
+        next_event_estimation: true,
+        seed: 7,
+    };
+    let mut renderer = Renderer::new(&gpu, &material, &settings).unwrap();
+    // The centre pixel sees the sphere: one bounce off a convex diffuse
+    // surface into a white sky is the tint.
+    let centre = |renderer: &mut Renderer| {
+        renderer.step(&gpu, settings.samples_per_pixel);
+        let image = renderer.image(&gpu).unwrap();
+        image.pixels[(8 * 16 + 8) as usize]
+    };
+    let red = centre(&mut renderer);
+    let mut switched = material.clone();
+    switched.parameters[0].value = ParameterValue::Bool(false);
+    renderer.set_parameters(&gpu, &switched.parameter_buffer());
+    let blue = centre(&mut renderer);
+    for (pixel, expected) in [(red, [1.0, 0.0, 0.0]), (blue, [0.0, 0.0, 1.0])] {
+        for channel in 0..3 {
+            assert!(
+                (pixel[channel] - expected[channel]).abs() < 0.02,
+                "{pixel:?}, expected {expected:?}"
+            );
+        }
+    }
 }
 
 /// Mixers wider than a driver takes in one `switch`, and layers nested

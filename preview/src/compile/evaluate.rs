@@ -277,7 +277,15 @@ impl<'a> Evaluator<'a> {
                         let then_value = self.expression(frame, then)?;
                         let otherwise_value = self.expression(frame, otherwise)?;
                         let ty = self.num_type_of(frame, id);
-                        self.select(frame, id, *dynamic, then_value, otherwise_value, ty)
+                        super::select::select(
+                            self,
+                            frame,
+                            id,
+                            *dynamic,
+                            then_value,
+                            otherwise_value,
+                            ty,
+                        )
                     }
                     other => Err(self.fail_at(
                         frame,
@@ -1534,64 +1542,6 @@ impl<'a> Evaluator<'a> {
             },
             move |numbers| Some(fold(&numbers[0].values, &numbers[1].values)),
         )
-    }
-
-    fn select(
-        &mut self,
-        frame: &Frame<'_>,
-        id: ExprId,
-        condition: Dynamic,
-        then: Value,
-        otherwise: Value,
-        ty: Option<NumType>,
-    ) -> Evaluated {
-        let numeric = |value: &Value| matches!(value, Value::Number(_) | Value::Dynamic(_));
-        if numeric(&then) && numeric(&otherwise) {
-            let ty =
-                ty.ok_or_else(|| self.fail_at(frame, id, "the selection's type is not known"))?;
-            let condition = Value::Dynamic(Box::new(condition));
-            return self.combine(
-                frame,
-                frame.range(id),
-                ty,
-                vec![condition, then, otherwise],
-                |mut arguments| {
-                    let otherwise = arguments.pop().expect("three operands");
-                    let then = arguments.pop().expect("three operands");
-                    let condition = arguments.pop().expect("three operands");
-                    Code::Select {
-                        condition: Box::new(condition),
-                        then: Box::new(then.converted(ty)),
-                        otherwise: Box::new(otherwise.converted(ty)),
-                    }
-                },
-                |values| {
-                    let chosen = if values[0].values[0] != 0.0 {
-                        &values[1]
-                    } else {
-                        &values[2]
-                    };
-                    Some(chosen.convert(ty)?.values)
-                },
-            );
-        }
-        // Between distribution functions or structs the condition must be
-        // known: it is taken at the parameters' defaults.
-        match condition.at_defaults.as_ref().and_then(Numbers::as_bool) {
-            Some(decided) => {
-                self.warn(self.fail_at(
-                    frame,
-                    id,
-                    "a `?:` between distribution functions or structs whose condition is a parameter is compiled at the parameter's default; the window does not switch it yet",
-                ));
-                Ok(if decided { then } else { otherwise })
-            }
-            None => Err(self.fail_at(
-                frame,
-                id,
-                "a `?:` between distribution functions or structs whose condition varies over the surface is not compiled",
-            )),
-        }
     }
 
     /// Applies an operation to numbers: folded when every operand is

@@ -20,6 +20,7 @@ mod evaluate;
 mod generate;
 mod material_struct;
 mod model;
+mod select;
 mod standard;
 mod statement;
 mod texture;
