@@ -398,6 +398,16 @@ fn generated_functions_agree_with_the_compilers_evaluation() {
     }
 }
 
+/// `math::blackbody` (20.2) of a temperature known only in the shader,
+/// from 600 K to 19,800 K, against the compiler's folding of it.
+#[test]
+fn blackbody_in_the_shader_agrees_with_the_compilers_evaluation() {
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let points = [0.03, 0.06, 0.1, 0.16, 0.25, 0.33, 0.5, 0.75, 0.99];
+    let declared = differential(&gpu, "", "math::blackbody(X * 20000.0)", None, &points);
+    assert!(declared, "the shader declares no blackbody function");
+}
+
 /// With the corpus: `base.mdl`'s noise functions (loops over octaves,
 /// constant permutation tables, structs) on the GPU against the compiler.
 #[test]

@@ -323,10 +323,39 @@ fn mixes_take_component_arrays_of_literal_size() {
 }
 
 #[test]
-fn what_is_not_compiled_yet_is_one_located_warning_and_the_rest_renders() {
+fn blackbody_folds_or_follows_its_parameter() {
+    // Section 20.2: `math::blackbody` of a known temperature is a
+    // constant colour (Y = 1, so 6,500 K is near white); of a parameter,
+    // a function that calls the shader's blackbody.
     let text = "mdl 1.4;\nimport ::df::*;\nimport ::math::*;\n\
-        export material m(float kelvin = 5000.0) = material(surface: material_surface(\n\
-            scattering: df::diffuse_reflection_bsdf(tint: math::blackbody(kelvin), roughness: 0.25)));\n";
+        export material m(float kelvin = 2000.0) = material(surface: material_surface(\n\
+            scattering: df::diffuse_reflection_bsdf(tint: math::blackbody(6500.0)),\n\
+            emission: material_emission(emission: df::diffuse_edf(), intensity: math::blackbody(kelvin))));\n";
+    let compiled = compiled(text, "m");
+    assert!(compiled.warnings.is_empty(), "{:?}", compiled.warnings);
+    let Bsdf::DiffuseReflection { tint, .. } = &compiled.material.surface.scattering else {
+        panic!("{:?}", compiled.material.surface.scattering);
+    };
+    let Input::Constant(Value::Color(white)) = tint else {
+        panic!("{tint:?}");
+    };
+    assert!(white.iter().all(|c| (c - 1.0).abs() < 0.05), "{white:?}");
+    let emission = compiled
+        .material
+        .surface
+        .emission
+        .as_ref()
+        .expect("an emission");
+    expect!["return mdl_math_blackbody(params[0].x);"]
+        .assert_eq(function_body(&compiled, &emission.intensity));
+    assert_eq!(compiled.material.declarations.len(), 1);
+}
+
+#[test]
+fn what_is_not_compiled_yet_is_one_located_warning_and_the_rest_renders() {
+    let text = "mdl 1.4;\nimport ::df::*;\nimport ::state::*;\n\
+        export material m() = material(surface: material_surface(\n\
+            scattering: df::diffuse_reflection_bsdf(tint: color(state::motion()), roughness: 0.25)));\n";
     let compiled = compiled(text, "m");
     let Bsdf::DiffuseReflection { tint, roughness } = &compiled.material.surface.scattering else {
         panic!("{:?}", compiled.material.surface.scattering);
@@ -336,7 +365,7 @@ fn what_is_not_compiled_yet_is_one_located_warning_and_the_rest_renders() {
     assert_eq!(compiled.warnings.len(), 1, "{:?}", compiled.warnings);
     let warning = &compiled.warnings[0];
     assert_eq!(warning.severity, Severity::Warning);
-    assert_eq!(&text[warning.range.clone()], "math::blackbody(kelvin)");
+    assert_eq!(&text[warning.range.clone()], "state::motion()");
     assert!(
         warning.message.contains("is not compiled for the preview"),
         "{}",

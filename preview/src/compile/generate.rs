@@ -44,6 +44,17 @@ pub struct Declarations {
     functions: HashMap<String, String>,
     structs: HashMap<ItemRef, String>,
     constants: HashMap<String, String>,
+    helpers: std::collections::HashSet<&'static str>,
+}
+
+impl Declarations {
+    /// Declares the WGSL that `wgsl` makes, the first time `name` is
+    /// asked for: the helpers of standard functions.
+    pub fn declare_once(&mut self, name: &'static str, wgsl: impl FnOnce() -> String) {
+        if self.helpers.insert(name) {
+            self.wgsl.push(wgsl());
+        }
+    }
 }
 
 impl<'a> Evaluator<'a> {

@@ -14,6 +14,7 @@
 //! yet is compiled at the parameters' defaults or left at its default,
 //! with one located warning per cause; the rest renders.
 
+mod blackbody;
 mod code;
 mod distribution;
 mod evaluate;

@@ -167,6 +167,7 @@ fn math<'a>(
         "max_value" => R(|v| v.iter().copied().fold(f64::MIN, f64::max)),
         "min_value" => R(|v| v.iter().copied().fold(f64::MAX, f64::min)),
         "fmod" => return fmod(evaluator, frame, id, values, result),
+        "blackbody" => return blackbody(evaluator, frame, id, values),
         // The sine and the cosine, as an array of two (20.2).
         "sincos" => {
             let argument = values
@@ -443,6 +444,38 @@ fn geometric<'a>(
 }
 
 /// `math::fmod(a, b)`: `a - b * trunc(a / b)`, the sign of `a` (20.2).
+/// `math::blackbody` (20.2): folded where the temperature is known, else
+/// a call of the WGSL function `blackbody.rs` declares.
+fn blackbody<'a>(
+    evaluator: &mut Evaluator<'a>,
+    frame: &mut Frame<'a>,
+    id: ExprId,
+    values: Vec<Value>,
+) -> Evaluated {
+    let range = frame.range(id);
+    let kelvin = values
+        .into_iter()
+        .next()
+        .ok_or_else(|| evaluator.fail_at(frame, id, "an argument is missing"))?;
+    let value = evaluator.combine(
+        frame,
+        range,
+        NumType::COLOR,
+        vec![widen(kelvin, NumType::FLOAT)],
+        |arguments| Code::Call {
+            function: super::blackbody::WGSL_NAME,
+            arguments,
+        },
+        |numbers| Some(super::blackbody::blackbody(numbers[0].values[0]).to_vec()),
+    )?;
+    if matches!(value, Value::Dynamic(_)) {
+        evaluator
+            .declarations
+            .declare_once(super::blackbody::WGSL_NAME, super::blackbody::wgsl);
+    }
+    Ok(value)
+}
+
 fn fmod<'a>(
     evaluator: &mut Evaluator<'a>,
     frame: &mut Frame<'a>,
