@@ -51,6 +51,15 @@ impl<'a> Program<'a> {
         })
     }
 
+    /// The `anno::enable_if` conditions of a declaration's parameters
+    /// (18), lowered to plain data a host evaluates again as values change.
+    pub fn enable_if_conditions(
+        &self,
+        item: ItemRef,
+    ) -> Vec<crate::hir::enable_if::LoweredCondition> {
+        crate::hir::enable_if::lowered_item_conditions(self.db, self.workspace, item)
+    }
+
     /// The value of a module-level constant or enum value (6.5, 9).
     pub fn item_value(&self, item: ItemRef) -> Option<ConstValue> {
         crate::hir::const_eval::item_value(self.db, self.workspace, item.file, item.index)

@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, HashMap};
 
 use mdl_analysis::AnalysisHost;
 use mdl_analysis::hir::const_eval::ConstValue;
-use mdl_analysis::hir::enable_if::{ArgumentValue, Truth};
+use mdl_analysis::hir::enable_if::{ArgumentValue, ConditionExpr, Truth};
 
 fn host_with(text: &str) -> (AnalysisHost, mdl_analysis::FileId) {
     let mut host = AnalysisHost::new();
@@ -205,4 +205,49 @@ fn isvalid_reads_the_resource_parameter() {
         host.enable_if_conditions(file, "m", &given)[0].value,
         Truth::True
     );
+}
+
+#[test]
+fn lowered_conditions_evaluate_again_without_the_analysis() {
+    // Section 18's conditions as plain data: the constant `LIMIT` and the
+    // enum value `mask` are resolved when the condition is lowered, the
+    // parameters stay names, so a host that edits values evaluates the
+    // condition again (after a trip through JSON, as the preview's
+    // material model carries it).
+    let text = material_with_condition(
+        "(transparency > LIMIT || offset.x != 0.0) && alpha_mode == mask && tex::texture_isvalid(tex)",
+    );
+    let (host, file) = host_with(&text);
+    let program = host.program();
+    let items = program.items(file);
+    let index = items.iter().position(|item| item.name == "m").unwrap();
+    let conditions = program.enable_if_conditions(mdl_analysis::types::ItemRef { file, index });
+    assert_eq!(conditions.len(), 1);
+    assert_eq!(conditions[0].parameter, "p");
+    let json = serde_json::to_string(&conditions[0].expression).unwrap();
+    assert!(!json.contains("LIMIT") && !json.contains("mask"), "{json}");
+    let mut expression: ConditionExpr = serde_json::from_str(&json).unwrap();
+    assert_eq!(expression, conditions[0].expression);
+    let values = |transparency: f32, mode: i32| {
+        HashMap::from([
+            (
+                "transparency".to_string(),
+                ArgumentValue::Value(ConstValue::Float(transparency)),
+            ),
+            (
+                "offset".to_string(),
+                ArgumentValue::Value(ConstValue::Vector(vec![ConstValue::Float(0.0); 3])),
+            ),
+            (
+                "alpha_mode".to_string(),
+                ArgumentValue::Value(ConstValue::Int(mode)),
+            ),
+        ])
+    };
+    // The texture is not given: NaV, which `&&` keeps unless a side is false.
+    assert_eq!(expression.evaluate(&values(0.7, 1)), Truth::NotAValue);
+    assert_eq!(expression.evaluate(&values(0.7, 0)), Truth::False);
+    expression.bind("tex", &ArgumentValue::Resource { valid: true });
+    assert_eq!(expression.evaluate(&values(0.7, 1)), Truth::True);
+    assert_eq!(expression.evaluate(&values(0.2, 1)), Truth::False);
 }

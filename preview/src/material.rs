@@ -8,6 +8,10 @@
 //! Materials come from Rust (`builtins`) or from JSON files with the same
 //! shape (serde).
 
+use std::collections::HashMap;
+
+use mdl_analysis::hir::const_eval::ConstValue;
+use mdl_analysis::hir::enable_if::{ArgumentValue, ConditionExpr, Truth};
 use serde::{Deserialize, Serialize};
 
 /// A compiled material instance (section 13.1). Displacement is not
@@ -712,10 +716,24 @@ pub struct Parameter {
     #[serde(default, skip_serializing_if = "is_false")]
     pub hidden: bool,
     /// Whether the parameter's `anno::enable_if` condition holds (or the
-    /// parameter has none, or the condition is not-a-value): the
-    /// compiler evaluates it; the panel greys out a disabled parameter.
+    /// parameter has none, or the condition is not-a-value): the panel
+    /// greys out a disabled parameter. [`Material::refresh_enabled`]
+    /// evaluates it again for the values in the panel.
     #[serde(default = "yes", skip_serializing_if = "is_true")]
     pub enabled: bool,
+    /// The `anno::enable_if` condition (18), where the parameter has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub enable_if: Option<EnableIf>,
+}
+
+/// A parameter's `anno::enable_if` condition: as the string says it, and
+/// lowered by the analysis to an expression over the panel's parameters
+/// by name (the values of the material's other parameters bound in when
+/// it compiled).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EnableIf {
+    pub condition: String,
+    pub expression: ConditionExpr,
 }
 
 fn yes() -> bool {
@@ -744,6 +762,7 @@ impl Parameter {
             order: None,
             hidden: false,
             enabled: true,
+            enable_if: None,
         }
     }
 
@@ -761,6 +780,36 @@ impl Material {
             .map_err(|error| format!("invalid material JSON: {error}"))?;
         material.check_parameters()?;
         Ok(material)
+    }
+
+    /// Evaluates every parameter's `enable_if` condition again for the
+    /// parameters' current values (18): a parameter is disabled only
+    /// where its condition is false; not-a-value leaves it enabled.
+    pub fn refresh_enabled(&mut self) {
+        let values: HashMap<String, ArgumentValue> = self
+            .parameters
+            .iter()
+            .map(|parameter| {
+                let value = match &parameter.value {
+                    ParameterValue::Float(value) => ConstValue::Float(*value),
+                    ParameterValue::Color(rgb) => ConstValue::Color(*rgb),
+                    ParameterValue::Bool(value) => ConstValue::Bool(*value),
+                    ParameterValue::Int { int } => ConstValue::Int(*int),
+                    ParameterValue::Enum { selected, choices } => ConstValue::Int(
+                        choices
+                            .iter()
+                            .find(|choice| &choice.name == selected)
+                            .map_or(0, |choice| choice.value),
+                    ),
+                };
+                (parameter.name.clone(), ArgumentValue::Value(value))
+            })
+            .collect();
+        for parameter in &mut self.parameters {
+            if let Some(enable_if) = &parameter.enable_if {
+                parameter.enabled = enable_if.expression.evaluate(&values) != Truth::False;
+            }
+        }
     }
 
     /// The parameter buffer: one `vec4` per parameter (a colour in `xyz`,

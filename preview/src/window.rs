@@ -663,7 +663,11 @@ impl PreviewApp {
         }
     }
 
+    /// Sends the parameters' values to the renderer and evaluates their
+    /// `enable_if` conditions again, so that dependents grey out or come
+    /// back as a value changes.
     fn restart_parameters(&mut self) {
+        self.material.refresh_enabled();
         self.renderer
             .set_parameters(&self.gpu, &self.material.parameter_buffer());
         self.started = Instant::now();

@@ -323,6 +323,67 @@ fn mixes_take_component_arrays_of_literal_size() {
 }
 
 #[test]
+fn enable_if_conditions_are_evaluated_again_as_values_change() {
+    // Section 18: each parameter keeps its condition, lowered by the
+    // analysis; the panel's values decide it again, a resource's validity
+    // and the module's constants are bound in, not-a-value enables.
+    let text = "mdl 1.4;\nimport ::df::*;\nimport ::anno::*;\nimport ::tex::*;\n\
+        const float LIMIT = 0.5;\n\
+        export material m(\n\
+            bool use_coat = false,\n\
+            float coat = 0.5 [[ anno::enable_if(\"use_coat && coat_ior > LIMIT\") ]],\n\
+            float coat_ior = 1.5,\n\
+            uniform texture_2d map = texture_2d(),\n\
+            float map_scale = 1.0 [[ anno::enable_if(\"tex::texture_isvalid(map)\") ]],\n\
+            float3 offset = float3(1.0),\n\
+            float shift = 0.0 [[ anno::enable_if(\"offset.x > 0.0\") ]]\n\
+        ) = material(surface: material_surface(scattering: df::weighted_layer(weight: coat * map_scale + shift,\n\
+            layer: df::specular_bsdf(), base: df::diffuse_reflection_bsdf())));\n";
+    let mut compiled = compiled(text, "m");
+    let enabled = |compiled: &Compiled| -> Vec<(String, bool)> {
+        compiled
+            .material
+            .parameters
+            .iter()
+            .map(|parameter| (parameter.name.clone(), parameter.enabled))
+            .collect()
+    };
+    let state = |pairs: &[(&str, bool)]| -> Vec<(String, bool)> {
+        pairs
+            .iter()
+            .map(|(name, on)| (name.to_string(), *on))
+            .collect()
+    };
+    assert_eq!(
+        enabled(&compiled),
+        state(&[
+            ("use_coat", true),
+            ("coat", false),
+            ("coat_ior", true),
+            ("map_scale", false),
+            ("shift", true),
+        ])
+    );
+    let coat = &compiled.material.parameters[1];
+    assert_eq!(
+        coat.enable_if.as_ref().map(|e| e.condition.as_str()),
+        Some("use_coat && coat_ior > LIMIT")
+    );
+    // The condition travels in the model's JSON.
+    let json = serde_json::to_string(&compiled.material).unwrap();
+    let mut material: mdl_preview::material::Material = serde_json::from_str(&json).unwrap();
+    material.parameters[0].value = ParameterValue::Bool(true);
+    material.refresh_enabled();
+    assert!(material.parameters[1].enabled);
+    material.parameters[2].value = ParameterValue::Float(0.25);
+    material.refresh_enabled();
+    assert!(!material.parameters[1].enabled);
+    compiled.material.parameters[0].value = ParameterValue::Bool(true);
+    compiled.material.refresh_enabled();
+    assert!(compiled.material.parameters[1].enabled);
+}
+
+#[test]
 fn blackbody_folds_or_follows_its_parameter() {
     // Section 20.2: `math::blackbody` of a known temperature is a
     // constant colour (Y = 1, so 6,500 K is near white); of a parameter,

@@ -26,7 +26,8 @@ use crate::modules::{StdModule, standard_module};
 use crate::types::{ArraySize, ItemRef, Scalar, Type};
 
 /// A constant's value. Vectors hold scalars of one kind.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ConstValue {
     Bool(bool),
     Int(i32),

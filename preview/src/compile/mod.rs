@@ -32,11 +32,12 @@ use std::ops::Range;
 use mdl_analysis::hir::ItemKind;
 use mdl_analysis::hir::body::{BodyRoot, Initializer};
 use mdl_analysis::hir::const_eval::ConstValue;
+use mdl_analysis::hir::enable_if::ArgumentValue;
 use mdl_analysis::program::Program;
 use mdl_analysis::types::{ItemRef, Type};
 use mdl_analysis::{AnalysisHost, FileId, Severity};
 
-use crate::material::{EnumChoice, Material, Parameter, ParameterValue};
+use crate::material::{EnableIf, EnumChoice, Material, Parameter, ParameterValue};
 use code::{Code, NumType};
 use evaluate::{Evaluator, Failure, Frame};
 use value::{Dynamic, Kind, Value};
@@ -132,8 +133,9 @@ pub fn compile(
             "the material's declaration is not known",
         )]
     })?;
-    let parameters = bind_parameters(&mut evaluator, &mut frame)
+    let mut parameters = bind_parameters(&mut evaluator, &mut frame)
         .map_err(|failure| vec![CompileMessage::error(failure)])?;
+    attach_conditions(&evaluator, &frame, &mut parameters);
     evaluator.parameter_names = parameters
         .iter()
         .map(|parameter| parameter.name.clone())
@@ -184,6 +186,7 @@ pub fn compile(
     let mut material: Material =
         serde_json::from_value(json).map_err(|error| bug(error.to_string()))?;
     material.parameters = parameters;
+    material.refresh_enabled();
     material.functions = std::mem::take(&mut evaluator.functions);
     material.declarations = std::mem::take(&mut evaluator.declarations.wgsl);
     material.textures = std::mem::take(&mut evaluator.textures);
@@ -332,6 +335,87 @@ fn bind_parameters<'a>(
         );
     }
     Ok(parameters)
+}
+
+/// Gives each of the panel's parameters its `anno::enable_if` condition
+/// (18) as the analysis lowers it, with the values of the parameters the
+/// panel does not hold bound in: a resource's validity, a constant of a
+/// type the panel does not edit; what has no constant value stays NaV.
+fn attach_conditions(evaluator: &Evaluator<'_>, frame: &Frame<'_>, parameters: &mut [Parameter]) {
+    let conditions = evaluator.program.enable_if_conditions(frame.item.item);
+    if conditions.is_empty() {
+        return;
+    }
+    let fixed: Vec<(String, ArgumentValue)> = frame
+        .item
+        .body
+        .roots
+        .parameters
+        .iter()
+        .filter(|parameter| !parameters.iter().any(|shown| shown.name == parameter.name))
+        .map(|parameter| {
+            let key = (parameter.name_range.start, parameter.name_range.end);
+            let value = frame
+                .locals
+                .get(&key)
+                .map_or(ArgumentValue::NotAValue, condition_value);
+            (parameter.name.clone(), value)
+        })
+        .collect();
+    for condition in conditions {
+        let Some(parameter) = parameters
+            .iter_mut()
+            .find(|parameter| parameter.name == condition.parameter)
+        else {
+            continue;
+        };
+        let mut expression = condition.expression;
+        for (name, value) in &fixed {
+            expression.bind(name, value);
+        }
+        parameter.enable_if = Some(EnableIf {
+            condition: condition.condition,
+            expression,
+        });
+    }
+}
+
+/// A compiled value as the condition language sees it (18).
+fn condition_value(value: &Value) -> ArgumentValue {
+    match value {
+        Value::Texture(file) => ArgumentValue::Resource {
+            valid: file.is_some(),
+        },
+        Value::Resource(path) => ArgumentValue::Resource {
+            valid: path.is_some(),
+        },
+        Value::Enum { value, .. } => ArgumentValue::Value(ConstValue::Int(*value)),
+        Value::String(text) => ArgumentValue::Value(ConstValue::String(text.clone())),
+        Value::Number(numbers) => {
+            numbers_value(numbers).map_or(ArgumentValue::NotAValue, ArgumentValue::Value)
+        }
+        _ => ArgumentValue::NotAValue,
+    }
+}
+
+fn numbers_value(numbers: &value::Numbers) -> Option<ConstValue> {
+    let scalar = |v: f64| match numbers.ty.kind {
+        Kind::Bool => ConstValue::Bool(v != 0.0),
+        Kind::Int => ConstValue::Int(v as i32),
+        Kind::Float => ConstValue::Float(v as f32),
+    };
+    let values = &numbers.values;
+    Some(match numbers.ty.shape {
+        value::Shape::Scalar => scalar(*values.first()?),
+        value::Shape::Color => ConstValue::Color(numbers.rgb()?.map(|v| v as f32)),
+        value::Shape::Vector(_) => ConstValue::Vector(values.iter().map(|v| scalar(*v)).collect()),
+        value::Shape::Matrix(_, rows) => ConstValue::Matrix(
+            values
+                .chunks(rows as usize)
+                .map(|column| ConstValue::Vector(column.iter().map(|v| scalar(*v)).collect()))
+                .collect(),
+        ),
+    })
 }
 
 /// The panel's value of a parameter of a kind it edits, from its default,

@@ -14,6 +14,10 @@ use std::ops::Range;
 
 use tree_sitter::Node;
 
+mod expression;
+
+pub use expression::ConditionExpr;
+
 use super::annotations::{AnnotationUse, annotation_uses};
 use super::const_eval::{self, ConstValue};
 use super::signatures::{describe_type, lower_type};
@@ -655,6 +659,36 @@ pub struct EvaluatedCondition {
     pub value: Truth,
 }
 
+/// An `enable_if` condition of a declaration's parameter, lowered to
+/// plain data that a host evaluates for the values it holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoweredCondition {
+    pub parameter: String,
+    pub condition: String,
+    pub expression: ConditionExpr,
+}
+
+/// The lowered conditions of an item's parameters, in order.
+pub fn lowered_item_conditions(
+    db: &dyn Db,
+    workspace: Workspace,
+    item: ItemRef,
+) -> Vec<LoweredCondition> {
+    let Some((context, node)) = super::item_syntax(db, workspace, item, kind::FUNCTION_DECLARATION)
+    else {
+        return Vec::new();
+    };
+    let (conditions, parameters) = conditions_of(db, workspace, context, node);
+    conditions
+        .iter()
+        .map(|condition| LoweredCondition {
+            parameter: condition.parameter.clone(),
+            condition: condition.text.clone(),
+            expression: lower_condition(db, workspace, item.file, condition, &parameters),
+        })
+        .collect()
+}
+
 /// The conditions of an item's parameters, each evaluated for the values
 /// given (by parameter name); a parameter without a given value takes its
 /// default, or NaV when it has none or the default is not constant.
@@ -664,32 +698,24 @@ pub fn evaluate_item_conditions(
     item: ItemRef,
     given: &HashMap<String, ArgumentValue>,
 ) -> Vec<EvaluatedCondition> {
-    let Some((context, node)) = super::item_syntax(db, workspace, item, kind::FUNCTION_DECLARATION)
-    else {
-        return Vec::new();
-    };
-    let (conditions, parameters) = conditions_of(db, workspace, context, node);
+    let conditions = lowered_item_conditions(db, workspace, item);
     if conditions.is_empty() {
         return Vec::new();
     }
-    let defaults = default_values(db, workspace, context, node);
-    let values: HashMap<String, ArgumentValue> = parameters
-        .iter()
-        .map(|parameter| {
-            let value = given
-                .get(&parameter.name)
-                .or_else(|| defaults.get(&parameter.name))
-                .cloned()
-                .unwrap_or(ArgumentValue::NotAValue);
-            (parameter.name.clone(), value)
-        })
-        .collect();
+    let mut values = super::item_syntax(db, workspace, item, kind::FUNCTION_DECLARATION)
+        .map(|(context, node)| default_values(db, workspace, context, node))
+        .unwrap_or_default();
+    values.extend(
+        given
+            .iter()
+            .map(|(name, value)| (name.clone(), value.clone())),
+    );
     conditions
-        .iter()
+        .into_iter()
         .map(|condition| EvaluatedCondition {
-            parameter: condition.parameter.clone(),
-            condition: condition.text.clone(),
-            value: evaluate_condition(db, workspace, item.file, condition, &values),
+            value: condition.expression.evaluate(&values),
+            parameter: condition.parameter,
+            condition: condition.condition,
         })
         .collect()
 }
@@ -747,126 +773,105 @@ fn resource_default_is_valid(context: SyntaxContext<'_>, default: Node) -> bool 
     first.node_kind() == kind::STRING_LITERAL && text != "\"\""
 }
 
-/// The three-valued evaluation of section 18.
-fn evaluate_condition(
+/// The condition lowered to plain data: the declaration's `parameters`
+/// by name, other names resolved to the constants they are; what does
+/// not parse, or has no value in the condition language, is NaV.
+fn lower_condition(
     db: &dyn Db,
     workspace: Workspace,
     file: SourceFile,
     condition: &Condition,
-    values: &HashMap<String, ArgumentValue>,
-) -> Truth {
+    parameters: &[ParameterInfo],
+) -> ConditionExpr {
     if condition.tree.root_node().has_error() {
-        return Truth::NotAValue;
+        return ConditionExpr::NotAValue;
     }
     let Some(expression) = condition.expression() else {
-        return Truth::NotAValue;
+        return ConditionExpr::NotAValue;
     };
-    let evaluator = ConditionEvaluator {
+    let lowering = Lowering {
         db,
         workspace,
         file,
         condition,
-        values,
+        parameters,
     };
-    match evaluator.value(expression, 0) {
-        Value::Known(ConstValue::Bool(true)) => Truth::True,
-        Value::Known(ConstValue::Bool(false)) => Truth::False,
-        _ => Truth::NotAValue,
-    }
+    lowering.lower(expression, 0)
 }
 
-#[derive(Clone, Debug, PartialEq)]
-enum Value {
-    Known(ConstValue),
-    NotAValue,
-}
-
-struct ConditionEvaluator<'a> {
+struct Lowering<'a> {
     db: &'a dyn Db,
     workspace: Workspace,
     file: SourceFile,
     condition: &'a Condition,
-    values: &'a HashMap<String, ArgumentValue>,
+    parameters: &'a [ParameterInfo],
 }
 
-impl ConditionEvaluator<'_> {
-    fn value(&self, node: Node, depth: usize) -> Value {
+impl Lowering<'_> {
+    fn lower(&self, node: Node, depth: usize) -> ConditionExpr {
         if depth > MAX_DEPTH {
-            return Value::NotAValue;
+            return ConditionExpr::NotAValue;
         }
-        let known = |value: Option<ConstValue>| value.map_or(Value::NotAValue, Value::Known);
+        let known = |value: Option<ConstValue>| {
+            value.map_or(ConditionExpr::NotAValue, ConditionExpr::Constant)
+        };
+        let boxed = |node: Option<Node>| {
+            Box::new(node.map_or(ConditionExpr::NotAValue, |node| self.lower(node, depth + 1)))
+        };
+        let operator = |node: Node| {
+            node.field(field::OPERATOR)
+                .map_or(String::new(), |o| self.condition.source(o).to_string())
+        };
         match node.node_kind() {
             kind::PARENTHESIZED_EXPRESSION => node
                 .named_child(0)
-                .map_or(Value::NotAValue, |inner| self.value(inner, depth + 1)),
+                .map_or(ConditionExpr::NotAValue, |inner| {
+                    self.lower(inner, depth + 1)
+                }),
             kind::IDENTIFIER | kind::QUALIFIED_NAME => {
                 let text = self.condition.source(node);
-                match self.values.get(text) {
-                    Some(ArgumentValue::Value(value)) => Value::Known(value.clone()),
-                    Some(_) => Value::NotAValue,
-                    None => known(
-                        resolve_constant(self.db, self.workspace, self.file, text).and_then(
-                            |item| {
-                                const_eval::item_value(
-                                    self.db,
-                                    self.workspace,
-                                    item.file,
-                                    item.index,
-                                )
-                            },
-                        ),
-                    ),
-                }
-            }
-            kind::BINARY_EXPRESSION => {
-                let operator = node
-                    .field(field::OPERATOR)
-                    .map_or("", |o| self.condition.source(o));
-                let (Some(left), Some(right)) = (node.field(field::LEFT), node.field(field::RIGHT))
-                else {
-                    return Value::NotAValue;
-                };
-                let a = self.value(left, depth + 1);
-                let b = self.value(right, depth + 1);
-                let is = |v: &Value, truth: bool| *v == Value::Known(ConstValue::Bool(truth));
-                // The four exceptions of section 18.
-                match operator {
-                    "&&" if is(&a, false) || is(&b, false) => {
-                        return Value::Known(ConstValue::Bool(false));
-                    }
-                    "||" if is(&a, true) || is(&b, true) => {
-                        return Value::Known(ConstValue::Bool(true));
-                    }
-                    _ => {}
-                }
-                match (a, b) {
-                    (Value::Known(a), Value::Known(b)) => known(const_eval::binary(operator, a, b)),
-                    _ => Value::NotAValue,
-                }
-            }
-            kind::UNARY_EXPRESSION => {
-                let operator = node
-                    .field(field::OPERATOR)
-                    .map_or("", |o| self.condition.source(o));
-                match node
-                    .field(field::ARGUMENT)
-                    .map(|argument| self.value(argument, depth + 1))
+                if self
+                    .parameters
+                    .iter()
+                    .any(|parameter| parameter.name == text)
                 {
-                    Some(Value::Known(value)) => known(const_eval::unary(operator, value)),
-                    _ => Value::NotAValue,
+                    return ConditionExpr::Parameter(text.to_string());
                 }
+                known(
+                    resolve_constant(self.db, self.workspace, self.file, text).and_then(|item| {
+                        const_eval::item_value(self.db, self.workspace, item.file, item.index)
+                    }),
+                )
             }
+            kind::BINARY_EXPRESSION => ConditionExpr::Binary {
+                operator: operator(node),
+                left: boxed(node.field(field::LEFT)),
+                right: boxed(node.field(field::RIGHT)),
+            },
+            kind::UNARY_EXPRESSION => ConditionExpr::Unary {
+                operator: operator(node),
+                operand: boxed(node.field(field::ARGUMENT)),
+            },
             kind::CALL_EXPRESSION => self.call(node, depth),
-            // Literals, members, subscripts and constructors evaluate as
-            // the constant expressions they are when no parameter is in
-            // them; with one, through the parameter's value.
-            _ => self.constant(node, depth),
+            kind::MEMBER_EXPRESSION => match node.field(field::MEMBER) {
+                Some(member) => ConditionExpr::Member {
+                    object: boxed(node.field(field::OBJECT)),
+                    member: self.condition.source(member).to_string(),
+                },
+                None => ConditionExpr::NotAValue,
+            },
+            kind::SUBSCRIPT_EXPRESSION => ConditionExpr::Subscript {
+                object: boxed(node.field(field::OBJECT)),
+                index: boxed(node.field(field::INDEX)),
+            },
+            // Literals and what else the constant evaluator reads.
+            _ => known(const_eval::literal(node, &self.condition.wrapped)),
         }
     }
 
-    fn call(&self, node: Node, depth: usize) -> Value {
+    fn call(&self, node: Node, depth: usize) -> ConditionExpr {
         let Some(function) = node.field(field::FUNCTION) else {
-            return Value::NotAValue;
+            return ConditionExpr::NotAValue;
         };
         let name = self.condition.source(function);
         let simple = name.rsplit("::").next().unwrap_or(name);
@@ -881,87 +886,27 @@ impl ConditionEvaluator<'_> {
             simple,
             "texture_isvalid" | "light_profile_isvalid" | "bsdf_measurement_isvalid"
         ) {
-            return match arguments
-                .first()
-                .and_then(|argument| self.values.get(self.condition.source(*argument)))
-            {
-                Some(ArgumentValue::Resource { valid }) => Value::Known(ConstValue::Bool(*valid)),
-                _ => Value::NotAValue,
+            return match arguments.first() {
+                Some(argument) => {
+                    ConditionExpr::IsValid(self.condition.source(*argument).to_string())
+                }
+                None => ConditionExpr::NotAValue,
             };
         }
-        let mut values = Vec::new();
-        for argument in arguments {
-            match self.value(argument, depth + 1) {
-                Value::Known(value) => values.push(value),
-                Value::NotAValue => return Value::NotAValue,
-            }
-        }
+        let arguments = arguments
+            .into_iter()
+            .map(|argument| self.lower(argument, depth + 1))
+            .collect();
         if function.node_kind() == kind::BUILTIN_TYPE {
-            return Type::builtin(name)
-                .and_then(|ty| const_eval::construct(&ty, values))
-                .map_or(Value::NotAValue, Value::Known);
-        }
-        const_eval::math_function(simple, values).map_or(Value::NotAValue, Value::Known)
-    }
-
-    /// A sub-expression without parameters, through the constant
-    /// evaluator; with parameters, member and subscript of their values.
-    fn constant(&self, node: Node, depth: usize) -> Value {
-        match node.node_kind() {
-            kind::MEMBER_EXPRESSION => {
-                let (Some(object), Some(member)) =
-                    (node.field(field::OBJECT), node.field(field::MEMBER))
-                else {
-                    return Value::NotAValue;
-                };
-                match self.value(object, depth + 1) {
-                    Value::Known(ConstValue::Vector(elements)) => {
-                        let index = ["x", "y", "z", "w"]
-                            .iter()
-                            .position(|c| *c == self.condition.source(member));
-                        index
-                            .and_then(|i| elements.get(i).cloned())
-                            .map_or(Value::NotAValue, Value::Known)
-                    }
-                    Value::Known(ConstValue::Struct { fields, .. }) => fields
-                        .into_iter()
-                        .find(|(name, _)| name == self.condition.source(member))
-                        .map_or(Value::NotAValue, |(_, value)| Value::Known(value)),
-                    _ => Value::NotAValue,
-                }
+            ConditionExpr::Construct {
+                ty: name.to_string(),
+                arguments,
             }
-            kind::SUBSCRIPT_EXPRESSION => {
-                let (Some(object), Some(index)) =
-                    (node.field(field::OBJECT), node.field(field::INDEX))
-                else {
-                    return Value::NotAValue;
-                };
-                let index = match self.value(index, depth + 1) {
-                    Value::Known(value) => value.as_int(),
-                    Value::NotAValue => None,
-                };
-                match (
-                    self.value(object, depth + 1),
-                    index.and_then(|i| usize::try_from(i).ok()),
-                ) {
-                    (
-                        Value::Known(
-                            ConstValue::Vector(elements)
-                            | ConstValue::Matrix(elements)
-                            | ConstValue::Array {
-                                values: elements, ..
-                            },
-                        ),
-                        Some(i),
-                    ) => elements
-                        .into_iter()
-                        .nth(i)
-                        .map_or(Value::NotAValue, Value::Known),
-                    _ => Value::NotAValue,
-                }
+        } else {
+            ConditionExpr::Call {
+                function: simple.to_string(),
+                arguments,
             }
-            _ => const_eval::literal(node, &self.condition.wrapped)
-                .map_or(Value::NotAValue, Value::Known),
         }
     }
 }
