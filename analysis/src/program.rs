@@ -14,6 +14,7 @@ use crate::modules::{StdModule, file_location, standard_module};
 use crate::syntax::units::file_unit;
 use crate::types::{ItemRef, Type};
 
+pub use crate::check::{ResolvedTile, ResolvedTileset};
 pub use crate::modules::StdModule as StandardModule;
 
 #[derive(Clone, Copy)]
@@ -83,6 +84,19 @@ impl<'a> Program<'a> {
             .iter()
             .map(|field| (field.name.clone(), field.ty.clone()))
             .collect()
+    }
+
+    /// The tiles of a uv-tileset path written in `file` (2.3): the search
+    /// root and each tile's (u, v) index with its file's canonical path;
+    /// `None` where no file matches or two map to one tile. With `frame`,
+    /// a sequence marker (`<##>`, MDL 1.7) matches that frame.
+    pub fn resolve_tileset(
+        &self,
+        file: SourceFile,
+        path: &str,
+        frame: Option<u32>,
+    ) -> Option<crate::check::ResolvedTileset> {
+        crate::check::resolve_tileset(self.db, self.workspace, file, path, frame)
     }
 
     /// Where a resource path written in `file` resolves (section 2.2):

@@ -328,6 +328,13 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     if !material.textures.is_empty() {
         let base = material.resources().len() - material.textures.len();
         writeln!(out, "const TEXTURE_BASE: u32 = {base}u;").unwrap();
+        writeln!(
+            out,
+            "const TEXTURE_SINGLE: u32 = {}u;\nconst TEXTURE_TILESET: u32 = {}u;",
+            crate::resources::TEXTURE_SINGLE,
+            crate::resources::TEXTURE_TILESET
+        )
+        .unwrap();
         writeln!(out, "{}", include_str!("shaders/texture.wgsl")).unwrap();
     }
     for declaration in &material.declarations {

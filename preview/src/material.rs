@@ -972,7 +972,12 @@ impl Material {
     /// Visits the path of every measured resource the material names.
     pub fn visit_resource_paths(&mut self, visit: &mut impl FnMut(&mut String)) {
         for texture in &mut self.textures {
-            visit(&mut texture.path);
+            if texture.tiles.is_empty() {
+                visit(&mut texture.path);
+            }
+            for tile in &mut texture.tiles {
+                visit(&mut tile.path);
+            }
         }
         for surface in std::iter::once(&mut self.surface).chain(self.backface.as_mut()) {
             surface.scattering.visit_mut(&mut |bsdf| {
@@ -1002,13 +1007,36 @@ pub enum Resource {
     Texture(TextureFile),
 }
 
-/// An image file a material's functions look up, and how its values are
-/// decoded (20.3, `tex::gamma_mode`).
+/// An image file a material's functions look up, or a uv-tileset of them
+/// (2.3), and how its values are decoded (20.3, `tex::gamma_mode`).
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct TextureFile {
+    /// The file; for a uv-tileset, its path as written, with the marker.
     pub path: String,
     #[serde(default)]
     pub gamma: Gamma,
+    /// A uv-tileset's tiles; empty for a single image.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tiles: Vec<TextureTile>,
+}
+
+impl TextureFile {
+    /// A single image.
+    pub fn image(path: impl Into<String>, gamma: Gamma) -> TextureFile {
+        TextureFile {
+            path: path.into(),
+            gamma,
+            tiles: Vec::new(),
+        }
+    }
+}
+
+/// One tile of a uv-tileset: its (u, v) index and its file.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct TextureTile {
+    pub u: i32,
+    pub v: i32,
+    pub path: String,
 }
 
 /// `gamma_default` is sRGB for 8- and 16-bit images and linear for

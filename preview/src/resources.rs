@@ -10,7 +10,9 @@
 //! multiplier is the material's, set by the generated code); a profile's
 //! is its table's offset and resolution; a texture's its texels' offset,
 //! width, height and 1 (0 for an invalid texture), the texels RGBA floats
-//! row by row from the image's top. Offsets count floats from the start of
+//! row by row from the image's top, or for a uv-tileset the tile table's
+//! offset, the tile counts along u and v, 2 and the first tile's index
+//! (`pack_tileset`). Offsets count floats from the start of
 //! the buffer.
 //!
 //! `builtin:NAME` names data made in code, so that built-in materials need
@@ -64,9 +66,12 @@ pub fn measured_data(material: &Material) -> Result<Vec<f32>, String> {
             }
             // A texture that cannot be read is invalid: its header says so
             // and its lookups return 0 (20.3); the compiler warned of it.
+            Resource::Texture(texture) if !texture.tiles.is_empty() => {
+                pack_tileset(&mut data, header, texture);
+            }
             Resource::Texture(texture) => {
                 if let Ok(texels) = crate::texture::load(texture) {
-                    let words = [base, texels.width, texels.height, 1];
+                    let words = [base, texels.width, texels.height, TEXTURE_SINGLE];
                     for (slot, word) in words.iter().enumerate() {
                         data[header + slot] = f32::from_bits(*word);
                     }
@@ -79,6 +84,57 @@ pub fn measured_data(material: &Material) -> Result<Vec<f32>, String> {
         }
     }
     Ok(data)
+}
+
+/// A texture header's kind word: a single image, or a uv-tileset; 0 is
+/// an invalid texture. The generated code declares them for
+/// `shaders/texture.wgsl` (codegen).
+pub const TEXTURE_SINGLE: u32 = 1;
+pub const TEXTURE_TILESET: u32 = 2;
+
+/// The most tiles a uv-tileset's index range may span: a table entry each.
+const MAX_TILE_SLOTS: i64 = 1 << 16;
+
+/// A uv-tileset (2.3): the header names its tile table, the count of
+/// tiles along u and v from its first tile's (u, v) index; the table
+/// holds each tile's texels' offset, width, height and validity, row by
+/// row. A tile whose file cannot be read is a tile that does not exist
+/// (its lookups are 0); a range of tiles too wide is an invalid texture.
+fn pack_tileset(data: &mut Vec<f32>, header: usize, texture: &crate::material::TextureFile) {
+    let low_u = texture.tiles.iter().map(|tile| tile.u).min().unwrap_or(0);
+    let low_v = texture.tiles.iter().map(|tile| tile.v).min().unwrap_or(0);
+    let high_u = texture.tiles.iter().map(|tile| tile.u).max().unwrap_or(0);
+    let high_v = texture.tiles.iter().map(|tile| tile.v).max().unwrap_or(0);
+    let count_u = i64::from(high_u) - i64::from(low_u) + 1;
+    let count_v = i64::from(high_v) - i64::from(low_v) + 1;
+    if count_u * count_v > MAX_TILE_SLOTS {
+        return;
+    }
+    let table = data.len();
+    data.resize(table + 4 * (count_u * count_v) as usize, 0.0);
+    let words = [
+        table as u32,
+        count_u as u32,
+        count_v as u32,
+        TEXTURE_TILESET,
+        low_u as u32,
+        low_v as u32,
+    ];
+    for (slot, word) in words.iter().enumerate() {
+        data[header + slot] = f32::from_bits(*word);
+    }
+    let side = crate::texture::tile_side(texture.tiles.len());
+    for tile in &texture.tiles {
+        let Ok(texels) = crate::texture::load_file(&tile.path, texture.gamma, side) else {
+            continue;
+        };
+        let index = (i64::from(tile.v - low_v) * count_u + i64::from(tile.u - low_u)) as usize;
+        let entry = [data.len() as u32, texels.width, texels.height, 1];
+        for (slot, word) in entry.iter().enumerate() {
+            data[table + 4 * index + slot] = f32::from_bits(*word);
+        }
+        data.extend(texels.rgba.iter().flatten());
+    }
 }
 
 fn reference_mode(mode: ScatterMode) -> crate::reference::ScatterMode {

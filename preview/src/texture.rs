@@ -22,9 +22,20 @@ pub struct Texels {
     pub rgba: Vec<[f32; 4]>,
 }
 
-/// Reads and decodes a texture's file.
+/// Reads and decodes a single image's file.
 pub fn load(texture: &TextureFile) -> Result<Texels, String> {
-    let path = &texture.path;
+    load_file(&texture.path, texture.gamma, MAX_SIDE)
+}
+
+/// The longest side each tile of a uv-tileset of `count` tiles keeps: all
+/// together hold about the texels of one image of [`MAX_SIDE`].
+pub fn tile_side(count: usize) -> u32 {
+    let per_row = (count.max(1) as f64).sqrt().ceil() as u32;
+    (MAX_SIDE / per_row).max(16)
+}
+
+/// Reads and decodes an image file, scaled down to `max_side`.
+pub fn load_file(path: &str, gamma: Gamma, max_side: u32) -> Result<Texels, String> {
     let metadata = std::fs::metadata(path).map_err(|error| format!("{path}: {error}"))?;
     // A FIFO or a device would block or never end.
     if !metadata.is_file() {
@@ -38,22 +49,31 @@ pub fn load(texture: &TextureFile) -> Result<Texels, String> {
         ));
     }
     let bytes = std::fs::read(path).map_err(|error| format!("{path}: {error}"))?;
-    read(&bytes, texture.gamma).map_err(|error| format!("{path}: {error}"))
+    read_within(&bytes, gamma, max_side).map_err(|error| format!("{path}: {error}"))
 }
 
 /// Decodes an image file's bytes, its format told by its contents.
 pub fn read(bytes: &[u8], gamma: Gamma) -> Result<Texels, String> {
+    read_within(bytes, gamma, MAX_SIDE)
+}
+
+fn read_within(bytes: &[u8], gamma: Gamma, max_side: u32) -> Result<Texels, String> {
     let image = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|error| error.to_string())?
         .decode()
         .map_err(|error| error.to_string())?;
-    Ok(decode(image, gamma))
+    Ok(decode_within(image, gamma, max_side))
 }
 
 /// The image as linear RGBA: sRGB-decoded where the gamma mode says so,
 /// or by default for integer formats (20.3, `gamma_default`).
 pub fn decode(image: DynamicImage, gamma: Gamma) -> Texels {
+    decode_within(image, gamma, MAX_SIDE)
+}
+
+/// As [`decode`], scaled down to `max_side`.
+pub fn decode_within(image: DynamicImage, gamma: Gamma, max_side: u32) -> Texels {
     let floating = matches!(
         image,
         DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_)
@@ -63,8 +83,8 @@ pub fn decode(image: DynamicImage, gamma: Gamma) -> Texels {
         Gamma::Linear => false,
         Gamma::Default => !floating,
     };
-    let image = if image.width().max(image.height()) > MAX_SIDE {
-        image.resize(MAX_SIDE, MAX_SIDE, FilterType::Triangle)
+    let image = if image.width().max(image.height()) > max_side {
+        image.resize(max_side, max_side, FilterType::Triangle)
     } else {
         image
     };
@@ -126,10 +146,7 @@ mod tests {
         let big = DynamicImage::ImageLuma8(image::GrayImage::new(4096, 512));
         let texels = decode(big, Gamma::Default);
         assert_eq!((texels.width, texels.height), (MAX_SIDE, MAX_SIDE / 8));
-        let missing = TextureFile {
-            path: "/no/such/texture.png".into(),
-            gamma: Gamma::Default,
-        };
+        let missing = TextureFile::image("/no/such/texture.png", Gamma::Default);
         assert!(load(&missing).unwrap_err().contains("/no/such/texture.png"));
     }
 }

@@ -172,3 +172,76 @@ fn a_texture_that_is_not_found_is_invalid_with_a_warning() {
         &Input::Constant(mdl_preview::material::Value::Color([0.25; 3]))
     );
 }
+
+/// Solid 8-bit images: each tile of the tilesets below its own colour.
+const TILE_COLOURS: [[u8; 3]; 3] = [[250, 20, 20], [20, 250, 20], [20, 20, 250]];
+
+fn solid(dir: &Path, name: &str, colour: [u8; 3], width: u32) {
+    image::RgbImage::from_pixel(width, 4, image::Rgb(colour))
+        .save(dir.join(name))
+        .unwrap();
+}
+
+#[test]
+fn uv_tilesets_select_the_tile_of_each_coordinate() {
+    // Sections 2.3 and 20.3: `floor(coord)` selects the tile, the
+    // fraction is looked up in it, the wrap modes are ignored, a tile that
+    // does not exist reads 0; `width` and `texel` take the tile. A frame
+    // sequence marker (MDL 1.7) stands for the first frame.
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let dir = folder("tiles");
+    let [a, b, c] = TILE_COLOURS;
+    for (name, colour, width) in [
+        ("udim1001.png", a, 4),
+        ("udim1002.png", b, 8),
+        ("udim1011.png", c, 4),
+        ("zero_u0_v0.png", a, 4),
+        ("zero_u01_v00.png", b, 4),
+        ("one_u1_v1.png", a, 4),
+        ("one_u2_v1.png", b, 4),
+        ("seq.00.1001.png", a, 4),
+        ("seq.01.1001.png", c, 4),
+    ] {
+        solid(&dir, name, colour, width);
+    }
+    let [a, b, c] = TILE_COLOURS.map(|colour| colour.map(srgb));
+    let coordinate = "float2(state::texture_coordinate(0).x, state::texture_coordinate(0).y)";
+    let lookup = |path: &str, wrap: &str| {
+        format!("tex::lookup_color(texture_2d(\"{path}\"), {coordinate}{wrap})")
+    };
+    let (compiled, warnings) = compile_in(
+        &dir,
+        &lookup("udim<UDIM>.png", ", tex::wrap_clip, tex::wrap_clip"),
+    );
+    assert!(warnings.is_empty(), "{warnings}");
+    assert_eq!(compiled.material.textures[0].tiles.len(), 3);
+    let values = tint_at(
+        &gpu,
+        &compiled,
+        &[[0.5, 0.5], [1.5, 0.25], [0.5, 1.5], [1.5, 1.5], [-0.5, 0.5]],
+    );
+    for (value, expected) in values.iter().zip([a, b, c, [0.0; 3], [0.0; 3]]) {
+        assert!(close(*value, expected), "{values:?}");
+    }
+    for (path, expected) in [
+        ("zero<UVTILE0>.png", [a, b]),
+        ("one<UVTILE1>.png", [a, b]),
+        ("seq.<##>.<UDIM>.png", [a, [0.0; 3]]),
+    ] {
+        let (compiled, warnings) = compile_in(&dir, &lookup(path, ""));
+        assert!(warnings.is_empty(), "{path}: {warnings}");
+        let values = tint_at(&gpu, &compiled, &[[0.5, 0.5], [1.5, 0.5]]);
+        for (value, expected) in values.iter().zip(expected) {
+            assert!(close(*value, expected), "{path}: {values:?}");
+        }
+    }
+    // The second tile is 8 texels wide; a tile that does not exist, 0.
+    let sizes = "color(float(tex::width(texture_2d(\"udim<UDIM>.png\"), int2(1, 0))), \
+                 float(tex::width(texture_2d(\"udim<UDIM>.png\"), int2(5, 5))), \
+                 float(tex::height(texture_2d(\"udim<UDIM>.png\"), int2(0, 1)))) \
+                 + tex::texel_color(texture_2d(\"udim<UDIM>.png\"), int2(1, 1), int2(1, 0))";
+    let (compiled, _) = compile_in(&dir, sizes);
+    let value = tint_at(&gpu, &compiled, &[[0.5, 0.5]])[0];
+    let expected = [8.0 + b[0], b[1], 4.0 + b[2]];
+    assert!(close(value, expected), "{value:?}, expected {expected:?}");
+}

@@ -16,6 +16,9 @@ mod materials;
 mod names;
 mod resources;
 mod structure;
+mod tileset;
+
+pub use tileset::{ResolvedTile, ResolvedTileset};
 mod unresolved;
 mod unused_import;
 
@@ -137,6 +140,18 @@ pub fn resolve_resource(
     path: &str,
 ) -> Option<(usize, String)> {
     resources::resolve_path(db, workspace, file, path)
+}
+
+/// The tiles of a uv-tileset written in `file` (2.3): see
+/// [`resources::resolve_tileset`].
+pub fn resolve_tileset(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: SourceFile,
+    path: &str,
+    frame: Option<u32>,
+) -> Option<ResolvedTileset> {
+    resources::resolve_tileset(db, workspace, file, path, frame)
 }
 
 /// The node kinds that the node checks look at, by kind id.

@@ -23,6 +23,8 @@ use crate::modules::file_resolution::{
 };
 use crate::types::{TextureShape, Type};
 
+use super::tileset::{self, ResolvedTile, ResolvedTileset, TilesetPathError};
+
 /// What a file path names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum ResourceKind {
@@ -235,6 +237,38 @@ pub fn resolve_path(
     Some((found.root, found.canonical))
 }
 
+/// The tiles of the uv-tileset `path` written in `file` (2.3): each
+/// tile's (u, v) index and the canonical path of its file, in the search
+/// root that holds them; `None` where no file matches or two files map to
+/// one tile. With `frame`, a sequence marker in the name matches that
+/// frame.
+pub fn resolve_tileset(
+    db: &dyn Db,
+    workspace: Workspace,
+    file: crate::input::SourceFile,
+    path: &str,
+    frame: Option<u32>,
+) -> Option<ResolvedTileset> {
+    let current = file_location(db, workspace, file);
+    let current = current.map(|location| CurrentModule {
+        root: location.root,
+        directory: location.directory(),
+    });
+    let found = tileset::find_tiles(workspace.resources(db), current, path, frame).ok()??;
+    let mut tiles = Vec::with_capacity(found.tiles.len());
+    for ((u, v), mut files) in found.tiles {
+        if files.len() != 1 {
+            return None;
+        }
+        let canonical = files.pop()?;
+        tiles.push(ResolvedTile { u, v, canonical });
+    }
+    Some(ResolvedTileset {
+        root: found.root,
+        tiles,
+    })
+}
+
 /// The name argument of a resource constructor, positional or named.
 fn name_argument<'tree>(call: Node<'tree>, text: &str) -> Option<Node<'tree>> {
     let arguments = call.field(field::ARGUMENTS)?;
@@ -381,8 +415,6 @@ impl ResourceListing<'_> {
     }
 }
 
-const MARKERS: [&str; 3] = ["<UDIM>", "<UVTILE0>", "<UVTILE1>"];
-
 fn check_reference(
     listing: &ResourceListing,
     current: Option<&(usize, String)>,
@@ -441,11 +473,10 @@ fn check_reference(
         root: *root,
         directory,
     });
-    let marker = MARKERS.iter().find(|marker| path.contains(**marker));
-    if let Some(marker) = marker
+    if tileset::marker_of(path).is_some()
         && matches!(kind, ResourceKind::Texture(TextureShape::TwoD))
     {
-        check_tileset(listing, current_module, path, marker, &error, out);
+        check_tileset(listing, current_module, path, &error, out);
         return;
     }
     match resolve_file_path(listing, current_module, path) {
@@ -514,103 +545,45 @@ fn check_tileset(
     listing: &ResourceListing,
     current: Option<CurrentModule>,
     path: &str,
-    marker: &str,
     error: &dyn Fn(&'static str, String) -> Diagnostic,
     out: &mut Vec<Diagnostic>,
 ) {
-    let (directory, name) = match path.rsplit_once('/') {
-        Some((directory, name)) => (format!("{directory}/"), name),
-        None => (String::new(), path),
-    };
-    let Some((prefix, suffix)) = name.split_once(marker) else {
-        return;
-    };
-    // The directories to look in, in the order 2.2 resolves a file there.
-    let mut candidates: Vec<(Option<usize>, String)> = Vec::new();
-    if let Some(absolute) = directory.strip_prefix('/') {
-        candidates.push((None, format!("/{absolute}")));
-    } else if directory.starts_with("./") || directory.starts_with("../") {
-        let Some(current) = current else {
+    let found = match tileset::find_tiles(listing.roots, current, path, None) {
+        Ok(found) => found,
+        Err(TilesetPathError::RelativeWithoutModule) => {
             out.push(error("invalid-resource-path", format!("`{path}` is relative, but the module lies under no search path (MDL 1.4 section 2.2)")));
             return;
-        };
-        let mut parts: Vec<&str> = current
-            .directory
-            .split('/')
-            .filter(|p| !p.is_empty())
-            .collect();
-        for segment in directory.trim_end_matches('/').split('/') {
-            match segment {
-                "." => {}
-                ".." => {
-                    if parts.pop().is_none() {
-                        out.push(error(
-                            "invalid-resource-path",
-                            format!("`{path}` leads above the search path (MDL 1.4 section 2.2)"),
-                        ));
-                        return;
-                    }
-                }
-                other => parts.push(other),
-            }
         }
-        let normalized = if parts.is_empty() {
-            "/".to_string()
-        } else {
-            format!("/{}/", parts.join("/"))
-        };
-        candidates.push((Some(current.root), normalized));
-    } else {
-        if let Some(current) = current {
-            candidates.push((
-                Some(current.root),
-                format!("{}{directory}", current.directory),
+        Err(TilesetPathError::AboveSearchRoot) => {
+            out.push(error(
+                "invalid-resource-path",
+                format!("`{path}` leads above the search path (MDL 1.4 section 2.2)"),
             ));
-        }
-        candidates.push((None, format!("/{directory}")));
-    }
-    for (only_root, directory) in candidates {
-        for root in 0..listing.roots.len() {
-            if only_root.is_some_and(|only| only != root) {
-                continue;
-            }
-            let mut tiles: BTreeMap<(i64, i64), Vec<String>> = BTreeMap::new();
-            for canonical in listing.roots[root].keys() {
-                let Some(file_name) = canonical.strip_prefix(directory.as_str()) else {
-                    continue;
-                };
-                if file_name.contains('/') {
-                    continue;
-                }
-                if let Some(tile) = tile_of(file_name, prefix, suffix, marker) {
-                    tiles.entry(tile).or_default().push(canonical.clone());
-                }
-            }
-            if tiles.is_empty() {
-                continue;
-            }
-            for ((u, v), files) in &tiles {
-                if files.len() > 1 {
-                    out.push(error(
-                        "duplicate-tile",
-                        format!(
-                            "the files {} all map to tile ({u}, {v}) of `{path}` (MDL 1.4 section 2.3)",
-                            files
-                                .iter()
-                                .map(|f| format!("`{f}`"))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ),
-                    ));
-                }
-            }
             return;
         }
+    };
+    let Some(found) = found else {
+        out.push(missing_resource(error(
+            "resource-not-found",
+            format!("no file matches the uv-tileset `{path}` on the search paths (MDL 1.4 sections 2.2, 2.3)"),
+        )));
+        return;
+    };
+    for ((u, v), files) in &found.tiles {
+        if files.len() > 1 {
+            out.push(error(
+                "duplicate-tile",
+                format!(
+                    "the files {} all map to tile ({u}, {v}) of `{path}` (MDL 1.4 section 2.3)",
+                    files
+                        .iter()
+                        .map(|f| format!("`{f}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
     }
-    out.push(missing_resource(error(
-        "resource-not-found",
-        format!("no file matches the uv-tileset `{path}` on the search paths (MDL 1.4 sections 2.2, 2.3)"),
-    )));
 }
 
 /// A resource that no search path holds is a warning, as in NVIDIA's
@@ -620,36 +593,6 @@ fn check_tileset(
 fn missing_resource(mut diagnostic: Diagnostic) -> Diagnostic {
     diagnostic.severity = crate::diagnostic::Severity::Warning;
     diagnostic
-}
-
-/// The (u, v) index a file name stands for under a tileset pattern.
-fn tile_of(name: &str, prefix: &str, suffix: &str, marker: &str) -> Option<(i64, i64)> {
-    let middle = name.strip_prefix(prefix)?.strip_suffix(suffix)?;
-    match marker {
-        "<UDIM>" => {
-            if middle.len() != 4 || !middle.bytes().all(|b| b.is_ascii_digit()) {
-                return None;
-            }
-            let number: i64 = middle.parse().ok()?;
-            (number >= 1001).then(|| ((number - 1001) % 10, (number - 1001) / 10))
-        }
-        _ => {
-            let rest = middle.strip_prefix("_u")?;
-            let (u, v) = rest.split_once("_v")?;
-            let integer = |text: &str| -> Option<i64> {
-                let digits = text.strip_prefix('-').unwrap_or(text);
-                (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
-                    .then(|| text.parse().ok())
-                    .flatten()
-            };
-            let (u, v) = (integer(u)?, integer(v)?);
-            if marker == "<UVTILE1>" {
-                Some((u - 1, v - 1))
-            } else {
-                Some((u, v))
-            }
-        }
-    }
 }
 
 /// Whether the file's contents are in the format its extension names.

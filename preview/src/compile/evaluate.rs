@@ -1735,7 +1735,7 @@ impl<'a> Evaluator<'a> {
         shape: &mdl_analysis::types::TextureShape,
         arguments: Vec<(Option<String>, Value)>,
     ) -> Evaluated {
-        use crate::material::{Gamma, TextureFile};
+        use crate::material::{Gamma, TextureFile, TextureTile};
         // `texture_2d(string name, gamma_mode gamma)` (20.3).
         let [name, gamma] = match_arguments(&["name", "gamma"], arguments)
             .and_then(|given| <[Option<Value>; 2]>::try_from(given).ok())
@@ -1757,11 +1757,25 @@ impl<'a> Evaluator<'a> {
             Some(Value::Enum { value: 2, .. }) => Gamma::Srgb,
             _ => Gamma::Default,
         };
-        match self.program.resolve_resource(frame.item.item.file, &path) {
-            Some((_, canonical)) => Ok(Value::Texture(Some(TextureFile {
-                path: canonical,
-                gamma,
-            }))),
+        // A uv-tileset (2.3); a frame sequence marker (MDL 1.7) in its
+        // name is the first frame, which lookups without a frame read.
+        let file = frame.item.item.file;
+        if let Some(tileset) = self.program.resolve_tileset(file, &path, Some(0)) {
+            let tiles = tileset
+                .tiles
+                .into_iter()
+                .filter_map(|tile| {
+                    Some(TextureTile {
+                        u: i32::try_from(tile.u).ok()?,
+                        v: i32::try_from(tile.v).ok()?,
+                        path: tile.canonical,
+                    })
+                })
+                .collect();
+            return Ok(Value::Texture(Some(TextureFile { path, gamma, tiles })));
+        }
+        match self.program.resolve_resource(file, &path) {
+            Some((_, canonical)) => Ok(Value::Texture(Some(TextureFile::image(canonical, gamma)))),
             None => {
                 self.warn(self.fail(
                     frame,

@@ -70,6 +70,11 @@ pub fn call<'a>(
         shape: Shape::Vector(2),
     };
     let int2 = float2.with_kind(Kind::Int);
+    // MDL before 1.4 has no `uv_tile`: the tile (0, 0), a single image.
+    let uv_tile = parameter("uv_tile").or(Some(Value::Number(Numbers {
+        ty: int2,
+        values: vec![0.0, 0.0],
+    })));
     let (function, operands): (&'static str, Vec<(Option<Value>, NumType)>) = match name {
         "lookup_float" | "lookup_float2" | "lookup_float3" | "lookup_float4" | "lookup_color" => {
             let function = match name {
@@ -97,11 +102,21 @@ pub fn call<'a>(
             };
             (
                 function,
-                vec![(Some(index), NumType::INT), (parameter("coord"), int2)],
+                vec![
+                    (Some(index), NumType::INT),
+                    (parameter("coord"), int2),
+                    (uv_tile, int2),
+                ],
             )
         }
-        "width" => ("texture_width", vec![(Some(index), NumType::INT)]),
-        "height" => ("texture_height", vec![(Some(index), NumType::INT)]),
+        "width" => (
+            "texture_width",
+            vec![(Some(index), NumType::INT), (uv_tile, int2)],
+        ),
+        "height" => (
+            "texture_height",
+            vec![(Some(index), NumType::INT), (uv_tile, int2)],
+        ),
         _ => {
             return Err(evaluator.fail_at(
                 frame,
