@@ -16,6 +16,7 @@ use std::fmt::Write;
 use crate::material::{
     Bsdf, Edf, Function, FunctionType, Input, Material, Resource, ScatterMode, Value,
 };
+use crate::wgsl_constants::{Distribution, Shadowing, scatter_name};
 
 /// One elemental distribution function of the flattened tree.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,7 +48,8 @@ pub enum LobeKind {
     },
     Specular {
         tint: String,
-        mode: u32,
+        /// The scatter mode's constant (`wgsl_constants`).
+        mode: &'static str,
     },
     /// The microfacet family of `df.wgsl` (`microfacet_*`): `facets` is the
     /// WGSL `Facets` value (distribution, shadowing, mode, roughness).
@@ -144,7 +146,7 @@ impl LobeKind {
                 format!("diffuse_transmission_sample({tint}, wo, u)")
             }
             LobeKind::Specular { tint, mode } => {
-                format!("specular_sample({tint}, {mode}u, eta, THIN_WALLED, wo, u)")
+                format!("specular_sample({tint}, {mode}, eta, THIN_WALLED, wo, u)")
             }
             LobeKind::Microfacet { tint, facets, .. } => {
                 format!("microfacet_sample({tint}, {facets}, eta, THIN_WALLED, wo, u)")
@@ -216,7 +218,7 @@ fn shading_local(m: mat3x3<f32>, v: vec3<f32>) -> vec3<f32> {
 /// The headers of the measured data (`resources.rs`): a measurement's
 /// table with the material's multiplier, a profile's lookup.
 const MEASURED_HEADERS: &str = "fn measured_word(index: u32, slot: u32) -> u32 {
-    return bitcast<u32>(measured_data[8u * index + slot]);
+    return bitcast<u32>(measured_data[RESOURCE_HEADER_WORDS * index + slot]);
 }
 fn measured_table(index: u32, multiplier: f32) -> MeasuredTable {
     return MeasuredTable(measured_word(index, 0u), multiplier, measured_word(index, 2u), measured_word(index, 3u),
@@ -328,13 +330,6 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     if !material.textures.is_empty() {
         let base = material.resources().len() - material.textures.len();
         writeln!(out, "const TEXTURE_BASE: u32 = {base}u;").unwrap();
-        writeln!(
-            out,
-            "const TEXTURE_SINGLE: u32 = {}u;\nconst TEXTURE_TILESET: u32 = {}u;",
-            crate::resources::TEXTURE_SINGLE,
-            crate::resources::TEXTURE_TILESET
-        )
-        .unwrap();
         writeln!(out, "{}", include_str!("shaders/texture.wgsl")).unwrap();
     }
     for declaration in &material.declarations {
@@ -703,17 +698,17 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 (Some(_), ScatterMode::ScatterReflectTransmit) => context.film_split(
                     LobeKind::Specular {
                         tint: tint.clone(),
-                        mode: scatter_mode(ScatterMode::ScatterReflect),
+                        mode: scatter_name(ScatterMode::ScatterReflect),
                     },
                     LobeKind::Specular {
                         tint,
-                        mode: scatter_mode(ScatterMode::ScatterTransmit),
+                        mode: scatter_name(ScatterMode::ScatterTransmit),
                     },
                     None,
                 ),
                 _ => lobe(LobeKind::Specular {
                     tint,
-                    mode: scatter_mode(*mode),
+                    mode: scatter_name(*mode),
                 }),
             }
         }
@@ -752,15 +747,17 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             tangent_u,
             mode,
         } => {
-            // Distribution (0 GGX, 1 Beckmann, 2 Phong) and shadowing (0
-            // Smith, 1 v-cavities) of `df.wgsl`'s `facets`.
+            // The distribution and shadowing of `df.wgsl`'s `facets`.
             let (distribution, shadowing) = match bsdf {
-                Bsdf::MicrofacetGgxSmith { .. } => (0, 0),
-                Bsdf::MicrofacetBeckmannSmith { .. } => (1, 0),
-                Bsdf::MicrofacetGgxVcavities { .. } => (0, 1),
-                Bsdf::MicrofacetBeckmannVcavities { .. } => (1, 1),
-                _ => (2, 1),
+                Bsdf::MicrofacetGgxSmith { .. } => (Distribution::Ggx, Shadowing::Smith),
+                Bsdf::MicrofacetBeckmannSmith { .. } => (Distribution::Beckmann, Shadowing::Smith),
+                Bsdf::MicrofacetGgxVcavities { .. } => (Distribution::Ggx, Shadowing::Vcavities),
+                Bsdf::MicrofacetBeckmannVcavities { .. } => {
+                    (Distribution::Beckmann, Shadowing::Vcavities)
+                }
+                _ => (Distribution::Phong, Shadowing::Vcavities),
             };
+            let (distribution, shadowing) = (distribution.name(), shadowing.name());
             let u = scalar(material, roughness_u)?;
             let v = match roughness_v {
                 Some(v) => scalar(material, v)?,
@@ -770,8 +767,8 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             let tangent = tangent_of(tangent_u)?;
             let facets = |mode: ScatterMode| {
                 format!(
-                    "facets({distribution}u, {shadowing}u, {}u, {u}, {v})",
-                    scatter_mode(mode)
+                    "facets({distribution}, {shadowing}, {}, {u}, {v})",
+                    scatter_name(mode)
                 )
             };
             match (&context.film, mode) {
@@ -1198,15 +1195,6 @@ fn mixed(
 
 fn clamp01(v: String) -> String {
     format!("clamp({v}, vec3<f32>(0.0), vec3<f32>(1.0))")
-}
-
-/// The WGSL code of a `scatter_mode`: 0 reflect, 1 transmit, 2 both.
-fn scatter_mode(mode: ScatterMode) -> u32 {
-    match mode {
-        ScatterMode::ScatterReflect => 0,
-        ScatterMode::ScatterTransmit => 1,
-        ScatterMode::ScatterReflectTransmit => 2,
-    }
 }
 
 fn float(v: f32) -> String {

@@ -31,4 +31,5 @@ pub mod shader;
 pub mod texture;
 mod vector;
 pub mod view_memory;
+pub mod wgsl_constants;
 pub mod window;

@@ -287,7 +287,8 @@ fn run(
         ""
     };
     let source = format!(
-        "{}\n{measured}\n{prefix}\n{kernel}",
+        "{}\n{}\n{measured}\n{prefix}\n{kernel}",
+        crate::wgsl_constants::prelude(),
         include_str!("shaders/df.wgsl")
     );
     crate::shader::validate(&source)?;

@@ -4,6 +4,10 @@
 //! submitted a few samples at a time, so that no submission runs long
 //! enough to stall a window that shares the device.
 
+use crate::wgsl_constants::{
+    ENVIRONMENT_MAP, ENVIRONMENT_UNIFORM, GROUND_CHECKER, GROUND_NONE, GROUND_PLAIN, VIEW_ALBEDO,
+    VIEW_BEAUTY, VIEW_NORMAL,
+};
 use std::time::Instant;
 
 use bytemuck::{Pod, Zeroable};
@@ -612,7 +616,7 @@ impl Renderer {
         self.frame.camera_right = [camera.right[0], camera.right[1], camera.right[2], 0.0];
         self.frame.camera_up = [camera.up[0], camera.up[1], camera.up[2], 0.0];
         self.frame.environment_params[0] = rotation;
-        if self.frame.env_mode == 1 {
+        if self.frame.env_mode == ENVIRONMENT_MAP {
             self.frame.env_color = [intensity, intensity, intensity, 0.0];
         }
         self.frame.view[0] = view_code(view);
@@ -656,21 +660,21 @@ impl Renderer {
 
 fn view_code(view: View) -> u32 {
     match view {
-        View::Beauty => 0,
-        View::Albedo => 1,
-        View::Normal => 2,
+        View::Beauty => VIEW_BEAUTY,
+        View::Albedo => VIEW_ALBEDO,
+        View::Normal => VIEW_NORMAL,
     }
 }
 
 fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
     let (env_mode, env_color, size, rotation) = match &settings.environment {
-        Environment::Uniform([r, g, b]) => (0, [*r, *g, *b, 0.0], [1, 1], 0.0),
+        Environment::Uniform([r, g, b]) => (ENVIRONMENT_UNIFORM, [*r, *g, *b, 0.0], [1, 1], 0.0),
         Environment::Map {
             map,
             intensity,
             rotation,
         } => (
-            1,
+            ENVIRONMENT_MAP,
             [*intensity, *intensity, *intensity, 0.0],
             [map.width, map.height],
             *rotation,
@@ -689,9 +693,9 @@ fn frame_uniforms(settings: &RenderSettings) -> FrameUniforms {
         max_depth: settings.max_depth,
         env_mode,
         ground: match settings.ground {
-            Ground::None => 0,
-            Ground::Plain => 1,
-            Ground::Checker => 2,
+            Ground::None => GROUND_NONE,
+            Ground::Plain => GROUND_PLAIN,
+            Ground::Checker => GROUND_CHECKER,
         },
         seed: settings.seed,
         scene: (settings.shape != Shape::Sphere) as u32,

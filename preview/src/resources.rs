@@ -22,13 +22,14 @@
 
 use std::sync::Arc;
 
-use crate::material::{Material, Resource, ScatterMode};
+use crate::material::{Material, Resource};
 use crate::measured::LightProfile;
 use crate::measured::mbsdf::{Channels, Mbsdf, MbsdfPart};
 use crate::reference::measured::MeasuredBsdf;
+use crate::wgsl_constants::{RESOURCE_HEADER_WORDS, TEXTURE_SINGLE, TEXTURE_TILESET};
 
 /// Words per resource header.
-pub const HEADER_WORDS: usize = 8;
+pub const HEADER_WORDS: usize = RESOURCE_HEADER_WORDS as usize;
 
 /// The resolution a light profile is resampled to (θ from 0 to π, φ over
 /// the circle).
@@ -46,7 +47,7 @@ pub fn measured_data(material: &Material) -> Result<Vec<f32>, String> {
         match resource {
             Resource::Measurement { path, mode } => {
                 let measurement = load_measurement(path)?;
-                let model = MeasuredBsdf::new(&measurement, 1.0, reference_mode(*mode))
+                let model = MeasuredBsdf::new(&measurement, 1.0, *mode)
                     .map_err(|error| format!("{path}: {error}"))?;
                 let (table, tables) = model.gpu_table(base);
                 let words: [u32; HEADER_WORDS] = bytemuck::cast(table);
@@ -85,12 +86,6 @@ pub fn measured_data(material: &Material) -> Result<Vec<f32>, String> {
     }
     Ok(data)
 }
-
-/// A texture header's kind word: a single image, or a uv-tileset; 0 is
-/// an invalid texture. The generated code declares them for
-/// `shaders/texture.wgsl` (codegen).
-pub const TEXTURE_SINGLE: u32 = 1;
-pub const TEXTURE_TILESET: u32 = 2;
 
 /// The most tiles a uv-tileset's index range may span: a table entry each.
 const MAX_TILE_SLOTS: i64 = 1 << 16;
@@ -134,14 +129,6 @@ fn pack_tileset(data: &mut Vec<f32>, header: usize, texture: &crate::material::T
             data[table + 4 * index + slot] = f32::from_bits(*word);
         }
         data.extend(texels.rgba.iter().flatten());
-    }
-}
-
-fn reference_mode(mode: ScatterMode) -> crate::reference::ScatterMode {
-    match mode {
-        ScatterMode::ScatterReflect => crate::reference::ScatterMode::Reflect,
-        ScatterMode::ScatterTransmit => crate::reference::ScatterMode::Transmit,
-        ScatterMode::ScatterReflectTransmit => crate::reference::ScatterMode::ReflectTransmit,
     }
 }
 
@@ -208,7 +195,7 @@ pub fn tabulated_ggx() -> Mbsdf {
         0.3,
         0.3,
         Rgb::new(0.95, 0.64, 0.54),
-        crate::reference::ScatterMode::Reflect,
+        crate::reference::ScatterMode::ScatterReflect,
         1.5,
     );
     let (n_theta, n_phi) = (32usize, 32usize);
@@ -270,7 +257,12 @@ mod tests {
         assert_eq!(profile.intensity(2.0, 0.0), 0.0);
         let measurement = tabulated_ggx();
         assert!(
-            MeasuredBsdf::new(&measurement, 1.0, crate::reference::ScatterMode::Reflect).is_ok()
+            MeasuredBsdf::new(
+                &measurement,
+                1.0,
+                crate::reference::ScatterMode::ScatterReflect
+            )
+            .is_ok()
         );
         assert!(
             load_measurement("builtin:nothing")

@@ -16,7 +16,8 @@ const INTEGRATOR: &str = include_str!("shaders/integrator.wgsl");
 /// The whole compute shader for `material`.
 pub fn integrator_source(material: &Material) -> Result<String, String> {
     Ok(format!(
-        "{DISTRIBUTION_FUNCTIONS}\n{MEASURED}\n{}\n{INTEGRATOR}",
+        "{}\n{DISTRIBUTION_FUNCTIONS}\n{MEASURED}\n{}\n{INTEGRATOR}",
+        crate::wgsl_constants::prelude(),
         material_wgsl(material)?
     ))
 }

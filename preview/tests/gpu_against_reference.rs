@@ -161,8 +161,13 @@ fn diffuse_reflection_agrees_with_its_reference_section_21_1_1() {
 fn ggx_reflection_agrees_with_its_reference_section_21_1_3() {
     let gpu = gpu();
     for (u, v) in [(0.3f32, 0.3f32), (0.15, 0.6)] {
-        let reference =
-            Microfacet::ggx_smith(u, v, Rgb::new(1.0, 1.0, 1.0), ScatterMode::Reflect, 1.5);
+        let reference = Microfacet::ggx_smith(
+            u,
+            v,
+            Rgb::new(1.0, 1.0, 1.0),
+            ScatterMode::ScatterReflect,
+            1.5,
+        );
         let name = format!("ggx {u}/{v}");
         agrees(
             &gpu,
@@ -197,9 +202,9 @@ fn microfacet_family(
 ) {
     let gpu = gpu();
     let modes = [
-        (0u32, ScatterMode::Reflect),
-        (1, ScatterMode::Transmit),
-        (2, ScatterMode::ReflectTransmit),
+        (0u32, ScatterMode::ScatterReflect),
+        (1, ScatterMode::ScatterTransmit),
+        (2, ScatterMode::ScatterReflectTransmit),
     ];
     for (mode, reference_mode) in modes {
         for (u, v) in [(0.3f32, 0.3f32), (0.15, 0.5)] {
@@ -336,7 +341,7 @@ fn ggx_reference(roughness: f32) -> Microfacet {
         roughness,
         roughness,
         Rgb::new(1.0, 1.0, 1.0),
-        ScatterMode::Reflect,
+        ScatterMode::ScatterReflect,
         1.5,
     )
 }
@@ -648,7 +653,7 @@ fn thin_walled_microfacet_transmission_passes_straight_through_section_21_1_5() 
         0.3,
         0.3,
         Rgb::new(1.0, 0.8, 0.5),
-        ScatterMode::ReflectTransmit,
+        ScatterMode::ScatterReflectTransmit,
         1.5,
     );
     let f = "facets(1u, 0u, 2u, 0.3, 0.3)";
@@ -993,7 +998,7 @@ fn tangents_and_layer_normals_give_the_lobe_its_frame_section_21() {
             0.15,
             0.5,
             Rgb::new(1.0, 1.0, 1.0),
-            ScatterMode::Reflect,
+            ScatterMode::ScatterReflect,
             1.5,
         )
     };

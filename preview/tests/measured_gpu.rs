@@ -178,16 +178,16 @@ fn sec_21_1_4_measured_bsdf_wgsl_matches_the_reference() {
     let gpu = gpu();
     let m = synthetic();
     for (mode, mult) in [
-        (ScatterMode::Reflect, 1.0),
-        (ScatterMode::Transmit, 1.0),
-        (ScatterMode::ReflectTransmit, 1.0),
-        (ScatterMode::ReflectTransmit, 30.0),
+        (ScatterMode::ScatterReflect, 1.0),
+        (ScatterMode::ScatterTransmit, 1.0),
+        (ScatterMode::ScatterReflectTransmit, 1.0),
+        (ScatterMode::ScatterReflectTransmit, 30.0),
     ] {
         let b = MeasuredBsdf::new(&m, mult, mode).unwrap();
         agrees(&gpu, &format!("synthetic {mode:?} × {mult}"), &b, 2e-3);
     }
     if let Some(m) = carpaint() {
-        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::Reflect).unwrap();
+        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterReflect).unwrap();
         // The car paint changes by a factor of several between grid angles
         // 2° apart, which turns lavapipe's acos and atan2 (within 1e-4 rad
         // of Rust's, not correctly rounded) into value differences of up to

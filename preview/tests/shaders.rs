@@ -363,3 +363,50 @@ fn generated_code_grows_linearly_with_deep_and_wide_trees() {
         }
     }
 }
+
+/// The codes both sides of the Rust/WGSL border read are defined once,
+/// in `wgsl_constants.rs`: the prelude declares them with the values
+/// the Rust side writes, and the shaders compare by those names, never
+/// by a bare number.
+#[test]
+fn shared_codes_are_declared_once_and_named_in_the_shaders() {
+    use mdl_preview::material::ScatterMode;
+    use mdl_preview::wgsl_constants::{prelude, scatter_code, scatter_name};
+    let prelude = prelude();
+    for mode in [
+        ScatterMode::ScatterReflect,
+        ScatterMode::ScatterTransmit,
+        ScatterMode::ScatterReflectTransmit,
+    ] {
+        let declaration = format!(
+            "const {}: u32 = {}u;",
+            scatter_name(mode),
+            scatter_code(mode)
+        );
+        assert!(prelude.contains(&declaration), "{prelude}");
+    }
+    let shaders = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/shaders");
+    for file in [
+        "df.wgsl",
+        "integrator.wgsl",
+        "texture.wgsl",
+        "measured.wgsl",
+    ] {
+        let text = std::fs::read_to_string(shaders.join(file)).unwrap();
+        for (number, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            for field in ["mode", "dist", "shadow", "env_mode", "ground", "view.x"] {
+                for operator in ["==", "!="] {
+                    for digit in 0..10 {
+                        let bare = format!("{field} {operator} {digit}u");
+                        assert!(
+                            !code.contains(&bare),
+                            "{file}:{}: `{bare}` repeats a code of wgsl_constants.rs",
+                            number + 1
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

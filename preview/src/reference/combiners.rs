@@ -501,7 +501,7 @@ mod tests {
     use super::*;
 
     fn ggx(r: f32) -> Microfacet {
-        Microfacet::ggx_smith(r, r, Rgb::WHITE, ScatterMode::Reflect, 1.5)
+        Microfacet::ggx_smith(r, r, Rgb::WHITE, ScatterMode::ScatterReflect, 1.5)
     }
     fn lambert(c: Rgb) -> Box<dyn Bsdf> {
         Box::new(DiffuseReflection::new(c, 0.0))
@@ -529,7 +529,11 @@ mod tests {
             710,
         );
         // On a mirror the albedo is the conductor reflectance of wo.
-        let b = fresnel_factor(n, k, Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5));
+        let b = fresnel_factor(
+            n,
+            k,
+            Specular::new(Rgb::WHITE, ScatterMode::ScatterReflect, 1.5),
+        );
         for c in [1.0f32, 0.5, 0.1] {
             let wo = Vec3::from_spherical(c, 0.7);
             let s = b.sample(wo, [0.5; 3]).unwrap();
@@ -554,7 +558,7 @@ mod tests {
             nt,
             gt,
             5.0,
-            Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5),
+            Specular::new(Rgb::WHITE, ScatterMode::ScatterReflect, 1.5),
         );
         let s = b.sample(Vec3::new(0.0, 0.0, 1.0), [0.5; 3]).unwrap();
         assert!((s.weight - nt).max_component().abs() < 1e-6);
@@ -576,7 +580,7 @@ mod tests {
         );
         let b = measured_curve_factor(
             curve.clone(),
-            Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5),
+            Specular::new(Rgb::WHITE, ScatterMode::ScatterReflect, 1.5),
         );
         let at = |theta: f32| {
             b.sample(Vec3::from_spherical(theta.cos(), 0.3), [0.5; 3])
@@ -610,7 +614,7 @@ mod tests {
             (0.3, lambert(Rgb::new(0.9, 0.6, 0.2))),
             (
                 0.2,
-                Box::new(Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5)),
+                Box::new(Specular::new(Rgb::WHITE, ScatterMode::ScatterReflect, 1.5)),
             ),
         ]);
         check::all(&m, Reciprocity::Symmetric, 730);
@@ -743,7 +747,7 @@ mod tests {
         let l = Layer::fresnel(
             1.5,
             1.0,
-            Box::new(Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5)),
+            Box::new(Specular::new(Rgb::WHITE, ScatterMode::ScatterReflect, 1.5)),
             lambert(Rgb::WHITE),
         );
         for c in [1.0f32, 0.5, 0.05] {
@@ -792,7 +796,11 @@ mod tests {
             (Rgb::new(0.1, 0.8, 0.3), lambert(Rgb::WHITE)),
             (
                 Rgb::new(0.0, 0.1, 0.3),
-                Box::new(Specular::new(Rgb::WHITE, ScatterMode::ReflectTransmit, 1.5)),
+                Box::new(Specular::new(
+                    Rgb::WHITE,
+                    ScatterMode::ScatterReflectTransmit,
+                    1.5,
+                )),
             ),
         ]);
         check::all(&m, Reciprocity::Symmetric, 780);
@@ -837,7 +845,7 @@ mod tests {
         let l = Layer::color_fresnel(
             ior,
             Rgb::WHITE,
-            Box::new(Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5)),
+            Box::new(Specular::new(Rgb::WHITE, ScatterMode::ScatterReflect, 1.5)),
             lambert(Rgb::WHITE),
         );
         let wo = Vec3::from_spherical(0.3, 0.0);

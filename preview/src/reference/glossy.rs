@@ -207,14 +207,14 @@ mod tests {
     #[test]
     fn sec_21_1_3_simple_glossy_battery() {
         for (k, mode) in [
-            ScatterMode::Reflect,
-            ScatterMode::Transmit,
-            ScatterMode::ReflectTransmit,
+            ScatterMode::ScatterReflect,
+            ScatterMode::ScatterTransmit,
+            ScatterMode::ScatterReflectTransmit,
         ]
         .into_iter()
         .enumerate()
         {
-            let recip = if mode == ScatterMode::Reflect {
+            let recip = if mode == ScatterMode::ScatterReflect {
                 Reciprocity::Symmetric
             } else {
                 Reciprocity::Refractive(1.5)
@@ -234,7 +234,7 @@ mod tests {
         // ∫ D(h) cos θh dω = 1 for the isotropic Phong distribution with
         // exponent 2/roughness² (the model's projected-area normalization).
         for r in [0.2f32, 0.5] {
-            let b = simple_glossy(r, r, Rgb::WHITE, ScatterMode::Reflect, 1.5);
+            let b = simple_glossy(r, r, Rgb::WHITE, ScatterMode::ScatterReflect, 1.5);
             let n = 2000;
             let mut s = 0f64;
             for i in 0..n {

@@ -46,6 +46,7 @@
 //! reads the same block with the same index arithmetic.
 
 use super::{Bsdf, Rgb, Sample, ScatterMode, Vec3, canonical};
+use crate::material::IntensityMode;
 use crate::measured::ies::{LightProfile, light_profile_table_eval};
 use crate::measured::mbsdf::{Mbsdf, MbsdfPart};
 use std::f32::consts::{FRAC_PI_2, PI};
@@ -430,9 +431,9 @@ impl MeasuredBsdf {
         mode: ScatterMode,
     ) -> Result<MeasuredBsdf, String> {
         let (r, t) = match mode {
-            ScatterMode::Reflect => (reflection, None),
-            ScatterMode::Transmit => (None, transmission),
-            ScatterMode::ReflectTransmit => (reflection, transmission),
+            ScatterMode::ScatterReflect => (reflection, None),
+            ScatterMode::ScatterTransmit => (None, transmission),
+            ScatterMode::ScatterReflectTransmit => (reflection, transmission),
         };
         if r.is_none() && t.is_none() {
             return Err(format!(
@@ -492,11 +493,7 @@ impl MeasuredBsdf {
     pub fn gpu_table(&self, base: u32) -> (MeasuredTable, Vec<f32>) {
         let mut data = Vec::new();
         let mut desc = MeasuredTable {
-            mode: match self.mode {
-                ScatterMode::Reflect => 0,
-                ScatterMode::Transmit => 1,
-                ScatterMode::ReflectTransmit => 2,
-            },
+            mode: crate::wgsl_constants::scatter_code(self.mode),
             multiplier: self.multiplier,
             reflection: 0,
             reflection_n_theta: 0,
@@ -621,16 +618,6 @@ pub struct MeasuredEdf {
     pub multiplier: f32,
 }
 
-/// Section 13.1's `intensity_mode`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum IntensityMode {
-    RadiantExitance,
-    /// The power of the whole object, of surface area `area`.
-    Power {
-        area: f32,
-    },
-}
-
 impl MeasuredEdf {
     /// `e(ω)` for a unit direction in the light distribution frame.
     pub fn eval(&self, dir: Vec3) -> f32 {
@@ -644,21 +631,17 @@ impl MeasuredEdf {
     }
 
     /// The radiance a surface with this EDF (in its shading frame) emits
-    /// towards `dir` for `intensity` in `mode`.
-    pub fn radiance(&self, dir: Vec3, intensity: f32, mode: IntensityMode) -> f32 {
+    /// towards `dir` for `intensity` in `mode` (13.1); in power mode the
+    /// intensity is the whole object's, of surface area `area`.
+    pub fn radiance(&self, dir: Vec3, intensity: f32, mode: IntensityMode, area: f32) -> f32 {
         if dir.z <= 0.0 {
             return 0.0;
         }
         let l = intensity * self.eval(dir);
         match mode {
-            IntensityMode::RadiantExitance => l,
-            IntensityMode::Power { area } => {
-                if area > 0.0 {
-                    l / area
-                } else {
-                    0.0
-                }
-            }
+            IntensityMode::IntensityRadiantExitance => l,
+            IntensityMode::IntensityPower if area > 0.0 => l / area,
+            IntensityMode::IntensityPower => 0.0,
         }
     }
 
@@ -731,22 +714,24 @@ mod tests {
     fn sec_21_1_4_measured_synthetic_reflection_battery() {
         // Symmetric in θi ↔ θo and the albedo below one at multiplier 1:
         // reciprocal.
-        let b = MeasuredBsdf::new(&synthetic(true, false), 1.0, ScatterMode::Reflect).unwrap();
+        let b =
+            MeasuredBsdf::new(&synthetic(true, false), 1.0, ScatterMode::ScatterReflect).unwrap();
         assert!(b.scale(0.0) == 1.0 && b.scale(1.5) == 1.0);
         check::all(&b, Reciprocity::Symmetric, 70);
-        let s = MeasuredBsdf::new(&synthetic(false, false), 1.0, ScatterMode::Reflect).unwrap();
+        let s =
+            MeasuredBsdf::new(&synthetic(false, false), 1.0, ScatterMode::ScatterReflect).unwrap();
         check::all(&s, Reciprocity::Symmetric, 71);
     }
 
     #[test]
     fn sec_21_1_4_measured_synthetic_reflect_transmit_battery() {
         let m = synthetic(true, true);
-        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::ReflectTransmit).unwrap();
+        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterReflectTransmit).unwrap();
         check::all(&b, Reciprocity::None, 72);
-        let t = MeasuredBsdf::new(&m, 1.0, ScatterMode::Transmit).unwrap();
+        let t = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterTransmit).unwrap();
         check::all(&t, Reciprocity::Symmetric, 73);
         // A multiplier far beyond one: limited where the albedo reaches one.
-        let big = MeasuredBsdf::new(&m, 50.0, ScatterMode::ReflectTransmit).unwrap();
+        let big = MeasuredBsdf::new(&m, 50.0, ScatterMode::ScatterReflectTransmit).unwrap();
         check::all(&big, Reciprocity::None, 74);
     }
 
@@ -755,19 +740,19 @@ mod tests {
         let Some(m) = carpaint() else {
             return;
         };
-        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::Reflect).unwrap();
+        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterReflect).unwrap();
         // Measured data are not exactly reciprocal.
         check::all(&b, Reciprocity::None, 75);
-        let big = MeasuredBsdf::new(&m, 40.0, ScatterMode::ReflectTransmit).unwrap();
+        let big = MeasuredBsdf::new(&m, 40.0, ScatterMode::ScatterReflectTransmit).unwrap();
         check::all(&big, Reciprocity::None, 76);
     }
 
     #[test]
     fn sec_21_1_4_multiplier_is_limited_at_an_albedo_of_one() {
         let m = synthetic(true, true);
-        let one = MeasuredBsdf::new(&m, 1.0, ScatterMode::ReflectTransmit).unwrap();
-        let big = MeasuredBsdf::new(&m, 1000.0, ScatterMode::ReflectTransmit).unwrap();
-        let half = MeasuredBsdf::new(&m, 0.5, ScatterMode::ReflectTransmit).unwrap();
+        let one = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterReflectTransmit).unwrap();
+        let big = MeasuredBsdf::new(&m, 1000.0, ScatterMode::ScatterReflectTransmit).unwrap();
+        let half = MeasuredBsdf::new(&m, 0.5, ScatterMode::ScatterReflectTransmit).unwrap();
         for c in [1.0f32, 0.7, 0.3, 0.05] {
             let wo = Vec3::from_spherical(c, 0.4);
             let a1 = uniform_albedo(&one, wo, 400_000);
@@ -782,21 +767,21 @@ mod tests {
             assert!(a1 < 1.0);
         }
         // Transmit and reflect alone have their own, smaller albedos.
-        let r = MeasuredBsdf::new(&m, 1.0, ScatterMode::Reflect).unwrap();
-        let t = MeasuredBsdf::new(&m, 1.0, ScatterMode::Transmit).unwrap();
+        let r = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterReflect).unwrap();
+        let t = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterTransmit).unwrap();
         let wo = Vec3::from_spherical(0.8, 0.0);
         let sum = uniform_albedo(&r, wo, 200_000) + uniform_albedo(&t, wo, 200_000);
         assert!((sum - uniform_albedo(&one, wo, 200_000)).abs() < 0.03);
         // No data for the mode: an error.
         let only_r = synthetic(true, false);
-        assert!(MeasuredBsdf::new(&only_r, 1.0, ScatterMode::Transmit).is_err());
-        assert!(MeasuredBsdf::new(&only_r, 1.0, ScatterMode::ReflectTransmit).is_ok());
+        assert!(MeasuredBsdf::new(&only_r, 1.0, ScatterMode::ScatterTransmit).is_err());
+        assert!(MeasuredBsdf::new(&only_r, 1.0, ScatterMode::ScatterReflectTransmit).is_ok());
     }
 
     #[test]
     fn sec_21_1_4_value_follows_the_data_and_its_frame() {
         let m = synthetic(true, true);
-        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::ReflectTransmit).unwrap();
+        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterReflectTransmit).unwrap();
         for t in [0.0, 0.5, 1.0, 1.5] {
             assert_eq!(b.scale(t), 1.0);
         }
@@ -844,7 +829,7 @@ mod tests {
     #[test]
     fn sec_21_1_4_gpu_table_layout() {
         let m = synthetic(false, true);
-        let b = MeasuredBsdf::new(&m, 2.0, ScatterMode::ReflectTransmit).unwrap();
+        let b = MeasuredBsdf::new(&m, 2.0, ScatterMode::ScatterReflectTransmit).unwrap();
         let (desc, data) = b.gpu_table(100);
         let r = b.reflection.as_ref().unwrap();
         let t = b.transmission.as_ref().unwrap();
@@ -873,7 +858,7 @@ mod tests {
                 assert_eq!(r.conditional(k, c)[11], 1.0);
             }
         }
-        let only = MeasuredBsdf::new(&m, 1.0, ScatterMode::Transmit).unwrap();
+        let only = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterTransmit).unwrap();
         let (d, data) = only.gpu_table(0);
         assert_eq!(
             (d.reflection_n_theta, d.transmission, d.transmission_n_theta),
@@ -894,7 +879,7 @@ mod tests {
             }
         }
         let m = Mbsdf::parse(&write(&[], &[("MBSDF_DATA", 0, 4, 3, &v)])).unwrap();
-        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::Reflect).unwrap();
+        let b = MeasuredBsdf::new(&m, 1.0, ScatterMode::ScatterReflect).unwrap();
         assert_eq!(
             b.eval(Vec3::new(0.0, 0.0, 1.0), Vec3::from_spherical(0.5, 1.0)),
             Rgb::BLACK
@@ -920,12 +905,17 @@ mod tests {
         // Its exitance per unit intensity is a quarter.
         assert!((e.exitance() - 0.25).abs() < 1e-3, "{}", e.exitance());
         let d = Vec3::from_spherical(0.5, 1.0);
-        let l = e.radiance(d, 3.0, IntensityMode::RadiantExitance);
+        let l = e.radiance(d, 3.0, IntensityMode::IntensityRadiantExitance, 2.0);
         assert!((l - 3.0 / (4.0 * PI)).abs() < 1e-5);
-        let lp = e.radiance(d, 3.0, IntensityMode::Power { area: 2.0 });
+        let lp = e.radiance(d, 3.0, IntensityMode::IntensityPower, 2.0);
         assert!((lp - l / 2.0).abs() < 1e-6);
         assert_eq!(
-            e.radiance(d.flip_z(), 3.0, IntensityMode::RadiantExitance),
+            e.radiance(
+                d.flip_z(),
+                3.0,
+                IntensityMode::IntensityRadiantExitance,
+                2.0
+            ),
             0.0
         );
         // The SDK's rim light: brightest at the horizon of its frame.

@@ -292,9 +292,9 @@ impl Microfacet {
     /// Fresnel factor and selection probability of reflection at `wo·h`.
     fn reflect_terms(&self, cos_oh: f32, eta: f32) -> (f32, f32) {
         match self.mode {
-            ScatterMode::Reflect => (1.0, 1.0),
-            ScatterMode::Transmit => (0.0, 0.0),
-            ScatterMode::ReflectTransmit => {
+            ScatterMode::ScatterReflect => (1.0, 1.0),
+            ScatterMode::ScatterTransmit => (0.0, 0.0),
+            ScatterMode::ScatterReflectTransmit => {
                 let f = dielectric(cos_oh, eta);
                 (f, f)
             }
@@ -307,7 +307,7 @@ impl Microfacet {
     /// in exact arithmetic; from the denser side it is ill-conditioned near
     /// the critical angle, which broke reciprocity in f32.
     fn transmit_fresnel(&self, co: f32, ci: f32, eta: f32) -> f32 {
-        if self.mode != ScatterMode::ReflectTransmit {
+        if self.mode != ScatterMode::ScatterReflectTransmit {
             return self.reflect_terms(co, eta).0;
         }
         if eta >= 1.0 {
@@ -356,7 +356,7 @@ impl Bsdf for Microfacet {
             }
             self.tint * (fr * self.d(h) * self.g2(wo, wi, h, false) / (4.0 * wo.z))
         } else {
-            if self.mode == ScatterMode::Reflect {
+            if self.mode == ScatterMode::ScatterReflect {
                 return Rgb::BLACK;
             }
             let Some(h) = Self::transmit_h(wo, wi, eta) else {
@@ -385,7 +385,7 @@ impl Bsdf for Microfacet {
             }
             self.pdf_h(wo, h) * pr / (4.0 * co)
         } else {
-            if self.mode == ScatterMode::Reflect {
+            if self.mode == ScatterMode::ScatterReflect {
                 return 0.0;
             }
             let Some(h) = Self::transmit_h(wo, wi, eta) else {
@@ -413,9 +413,9 @@ impl Bsdf for Microfacet {
             return None;
         }
         let reflect_lobe = match self.mode {
-            ScatterMode::Reflect => true,
-            ScatterMode::Transmit => false,
-            ScatterMode::ReflectTransmit => u[2] < dielectric(co, eta),
+            ScatterMode::ScatterReflect => true,
+            ScatterMode::ScatterTransmit => false,
+            ScatterMode::ScatterReflectTransmit => u[2] < dielectric(co, eta),
         };
         if !reflect_lobe && (eta - 1.0).abs() < INDEX_MATCHED {
             // Index-matched boundary: refraction through any microfacet is
@@ -502,14 +502,14 @@ mod tests {
     use super::*;
 
     const MODES: [ScatterMode; 3] = [
-        ScatterMode::Reflect,
-        ScatterMode::Transmit,
-        ScatterMode::ReflectTransmit,
+        ScatterMode::ScatterReflect,
+        ScatterMode::ScatterTransmit,
+        ScatterMode::ScatterReflectTransmit,
     ];
 
     fn recip(mode: ScatterMode) -> Reciprocity {
         match mode {
-            ScatterMode::Reflect => Reciprocity::Symmetric,
+            ScatterMode::ScatterReflect => Reciprocity::Symmetric,
             _ => Reciprocity::Refractive(1.5),
         }
     }
@@ -554,7 +554,7 @@ mod tests {
                 0.4,
                 0.25,
                 Rgb::WHITE,
-                ScatterMode::Reflect,
+                ScatterMode::ScatterReflect,
                 1.5,
             );
             for wo in [
@@ -580,7 +580,7 @@ mod tests {
     /// Albedo of a GGX-Smith conductor with no Fresnel loss (`Reflect`
     /// mode, tint 1) at normal incidence.
     pub(crate) fn ggx_normal_albedo(r: f32) -> (f32, f32) {
-        let b = Microfacet::ggx_smith(r, r, Rgb::WHITE, ScatterMode::Reflect, 1.5);
+        let b = Microfacet::ggx_smith(r, r, Rgb::WHITE, ScatterMode::ScatterReflect, 1.5);
         let (a, se) = check::albedo(&b, Vec3::new(0.0, 0.0, 1.0), 400_000, 77);
         (a.r, se)
     }
@@ -596,7 +596,7 @@ mod tests {
         // Cross-check without the sampling code: quadrature of `eval` over
         // θi (at normal incidence the isotropic value does not depend on φi).
         for &(r, (a, se)) in &got {
-            let b = Microfacet::ggx_smith(r, r, Rgb::WHITE, ScatterMode::Reflect, 1.5);
+            let b = Microfacet::ggx_smith(r, r, Rgb::WHITE, ScatterMode::ScatterReflect, 1.5);
             let wo = Vec3::new(0.0, 0.0, 1.0);
             let n = 20_000;
             let dt = std::f64::consts::FRAC_PI_2 / n as f64;
@@ -629,7 +629,13 @@ mod tests {
     /// or, for transmission, from `wi` through the material.
     #[test]
     fn sec_21_1_5_vcavities_match_a_simulated_v_groove() {
-        let b = Microfacet::ggx_vcavities(0.3, 0.3, Rgb::WHITE, ScatterMode::ReflectTransmit, 1.5);
+        let b = Microfacet::ggx_vcavities(
+            0.3,
+            0.3,
+            Rgb::WHITE,
+            ScatterMode::ScatterReflectTransmit,
+            1.5,
+        );
         let zig = |a: f64, x: f64| {
             let p = 2.0 * a.cos();
             let xr = (x + a.cos()).rem_euclid(p) - a.cos();
@@ -699,7 +705,10 @@ mod tests {
 
     #[test]
     fn sec_21_1_5_index_matched_transmission_is_straight_through() {
-        for mode in [ScatterMode::Transmit, ScatterMode::ReflectTransmit] {
+        for mode in [
+            ScatterMode::ScatterTransmit,
+            ScatterMode::ScatterReflectTransmit,
+        ] {
             let b = Microfacet::ggx_smith(0.5, 0.5, Rgb::new(0.5, 1.0, 0.2), mode, 1.0);
             for wo in check::wo_grid() {
                 for wo in [wo, wo.flip_z()] {

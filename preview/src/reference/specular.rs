@@ -55,9 +55,9 @@ impl Bsdf for Specular {
         };
         let refracted = refract(wo, n, eta);
         match (self.mode, refracted) {
-            (ScatterMode::Reflect, _) | (_, None) => Some(refl),
-            (ScatterMode::Transmit, Some(wt)) => Some(Sample { wi: wt, ..refl }),
-            (ScatterMode::ReflectTransmit, Some(wt)) => {
+            (ScatterMode::ScatterReflect, _) | (_, None) => Some(refl),
+            (ScatterMode::ScatterTransmit, Some(wt)) => Some(Sample { wi: wt, ..refl }),
+            (ScatterMode::ScatterReflectTransmit, Some(wt)) => {
                 let f = dielectric(wo.z.abs(), eta);
                 if u[0] < f {
                     Some(Sample { pdf: f, ..refl })
@@ -81,7 +81,7 @@ mod tests {
 
     #[test]
     fn sec_21_1_2_specular_reflect_is_a_mirror_with_albedo_tint() {
-        let b = Specular::new(Rgb::WHITE, ScatterMode::Reflect, 1.5);
+        let b = Specular::new(Rgb::WHITE, ScatterMode::ScatterReflect, 1.5);
         for wo in check::wo_grid() {
             for wo in [wo, wo.flip_z()] {
                 let s = b.sample(wo, [0.3, 0.3, 0.3]).unwrap();
@@ -92,7 +92,7 @@ mod tests {
                 assert_eq!(a, Rgb::WHITE);
             }
         }
-        let t = Specular::new(Rgb::new(0.5, 0.25, 1.0), ScatterMode::Reflect, 1.5);
+        let t = Specular::new(Rgb::new(0.5, 0.25, 1.0), ScatterMode::ScatterReflect, 1.5);
         assert_eq!(
             check::albedo(&t, Vec3::new(0.0, 0.0, 1.0), 10, 1).0,
             Rgb::new(0.5, 0.25, 1.0)
@@ -101,7 +101,7 @@ mod tests {
 
     #[test]
     fn sec_21_1_2_specular_transmit_refracts_and_falls_back_to_reflection_on_tir() {
-        let b = Specular::new(Rgb::WHITE, ScatterMode::Transmit, 1.5);
+        let b = Specular::new(Rgb::WHITE, ScatterMode::ScatterTransmit, 1.5);
         for wo in check::wo_grid() {
             for wo in [wo, wo.flip_z()] {
                 let s = b.sample(wo, [0.5; 3]).unwrap();
@@ -124,7 +124,7 @@ mod tests {
 
     #[test]
     fn sec_21_1_2_specular_both_conserves_energy_and_splits_by_fresnel() {
-        let b = Specular::new(Rgb::WHITE, ScatterMode::ReflectTransmit, 1.5);
+        let b = Specular::new(Rgb::WHITE, ScatterMode::ScatterReflectTransmit, 1.5);
         let mut rng = Pcg32::new(5, 5);
         for wo in check::wo_grid() {
             for wo in [wo, wo.flip_z()] {

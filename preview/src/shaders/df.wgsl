@@ -113,7 +113,7 @@ fn diffuse_transmission_sample(tint: vec3<f32>, wo: vec3<f32>, u: vec3<f32>) -> 
 // transmitted light straight through (a thin-walled sheet, 13.1).
 fn specular_sample(tint: vec3<f32>, mode: u32, eta: f32, thin: bool, wo: vec3<f32>, u: vec3<f32>) -> LobeSample {
     let reflected = vec3<f32>(-wo.x, -wo.y, wo.z);
-    if mode == 0u {
+    if mode == SCATTER_REFLECT {
         return LobeSample(reflected, tint, 1.0, true, true);
     }
     var transmitted = -wo;
@@ -129,7 +129,7 @@ fn specular_sample(tint: vec3<f32>, mode: u32, eta: f32, thin: bool, wo: vec3<f3
     } else {
         reflectance = fresnel_dielectric(wo.z, eta);
     }
-    if mode == 1u {
+    if mode == SCATTER_TRANSMIT {
         return LobeSample(transmitted, tint, 1.0, true, true);
     }
     if u.z < reflectance {
@@ -268,10 +268,10 @@ fn mf_d(f: Facets, h: vec3<f32>) -> f32 {
     if h.z <= 0.0 {
         return 0.0;
     }
-    if f.dist == 0u {
+    if f.dist == DISTRIBUTION_GGX {
         return ggx_d(h, f.ax, f.ay);
     }
-    if f.dist == 1u {
+    if f.dist == DISTRIBUTION_BECKMANN {
         let z2 = h.z * h.z;
         let x = h.x / f.ax;
         let y = h.y / f.ay;
@@ -290,7 +290,7 @@ fn mf_lambda(f: Facets, w: vec3<f32>) -> f32 {
     if r2 <= 0.0 {
         return 0.0;
     }
-    if f.dist == 0u {
+    if f.dist == DISTRIBUTION_GGX {
         return 0.5 * (sqrt(1.0 + r2 / z2) - 1.0);
     }
     let a = abs(w.z) / sqrt(r2);
@@ -305,7 +305,7 @@ fn mf_g1(f: Facets, w: vec3<f32>, h: vec3<f32>) -> f32 {
     if wh * w.z <= 0.0 {
         return 0.0;
     }
-    if f.shadow == 0u {
+    if f.shadow == SHADOWING_SMITH {
         return 1.0 / (1.0 + mf_lambda(f, w));
     }
     return min(2.0 * abs(h.z * w.z) / abs(wh), 1.0);
@@ -314,7 +314,7 @@ fn mf_g1(f: Facets, w: vec3<f32>, h: vec3<f32>) -> f32 {
 fn mf_g2(f: Facets, wo: vec3<f32>, wi: vec3<f32>, h: vec3<f32>, transmit: bool) -> f32 {
     let go = mf_g1(f, wo, h);
     let gi = mf_g1(f, wi, h);
-    if f.shadow == 0u {
+    if f.shadow == SHADOWING_SMITH {
         return go * gi;
     }
     if transmit {
@@ -324,7 +324,7 @@ fn mf_g2(f: Facets, wo: vec3<f32>, wi: vec3<f32>, h: vec3<f32>, transmit: bool) 
 }
 
 fn mf_sample_h(f: Facets, wo: vec3<f32>, u0: f32, u1: f32) -> vec3<f32> {
-    if f.dist == 0u {
+    if f.dist == DISTRIBUTION_GGX {
         let v = normalize(vec3<f32>(f.ax * wo.x, f.ay * wo.y, wo.z));
         let len2 = v.x * v.x + v.y * v.y;
         var t1 = vec3<f32>(1.0, 0.0, 0.0);
@@ -341,7 +341,7 @@ fn mf_sample_h(f: Facets, wo: vec3<f32>, u0: f32, u1: f32) -> vec3<f32> {
         let nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * v;
         return normalize(vec3<f32>(f.ax * nh.x, f.ay * nh.y, max(0.0, nh.z)));
     }
-    if f.dist == 1u {
+    if f.dist == DISTRIBUTION_BECKMANN {
         let r = sqrt(-log(1.0 - u0));
         let phi = 2.0 * PI * u1;
         return normalize(vec3<f32>(-f.ax * r * cos(phi), -f.ay * r * sin(phi), 1.0));
@@ -372,14 +372,14 @@ fn mf_pdf_h(f: Facets, wo: vec3<f32>, h: vec3<f32>) -> f32 {
     if h.z <= 0.0 {
         return 0.0;
     }
-    if f.dist == 0u {
+    if f.dist == DISTRIBUTION_GGX {
         let woh = dot(wo, h);
         if woh <= 0.0 {
             return 0.0;
         }
         return woh * mf_d(f, h) / ((1.0 + ggx_lambda(wo, f.ax, f.ay)) * wo.z);
     }
-    if f.dist == 1u {
+    if f.dist == DISTRIBUTION_BECKMANN {
         return mf_d(f, h) * h.z;
     }
     let nu = 2.0 / (f.ax * f.ax);
@@ -389,10 +389,10 @@ fn mf_pdf_h(f: Facets, wo: vec3<f32>, h: vec3<f32>) -> f32 {
 
 // The Fresnel factor of reflection at wo.h (also its probability).
 fn mf_reflectance(f: Facets, cos_oh: f32, eta: f32) -> f32 {
-    if f.mode == 0u {
+    if f.mode == SCATTER_REFLECT {
         return 1.0;
     }
-    if f.mode == 1u {
+    if f.mode == SCATTER_TRANSMIT {
         return 0.0;
     }
     return fresnel_dielectric(cos_oh, eta);
@@ -401,7 +401,7 @@ fn mf_reflectance(f: Facets, cos_oh: f32, eta: f32) -> f32 {
 // The reflectance of a refraction pair, from the side of the lower index
 // (as the reference: from the denser side it is ill-conditioned).
 fn mf_pair_reflectance(f: Facets, co: f32, ci: f32, eta: f32) -> f32 {
-    if f.mode != 2u {
+    if f.mode != SCATTER_REFLECT_TRANSMIT {
         return mf_reflectance(f, co, eta);
     }
     if eta >= 1.0 {
@@ -448,7 +448,7 @@ fn microfacet_eval(tint: vec3<f32>, f: Facets, eta_in: f32, thin: bool, wo_in: v
         }
         return tint * (fr * mf_d(f, h) * mf_g2(f, wo, wi, h, false) / (4.0 * wo.z));
     }
-    if f.mode == 0u || thin {
+    if f.mode == SCATTER_REFLECT || thin {
         return vec3<f32>(0.0);
     }
     let h = mf_transmit_h(wo, wi, eta);
@@ -483,7 +483,7 @@ fn microfacet_pdf(f: Facets, eta_in: f32, thin: bool, wo_in: vec3<f32>, wi_in: v
         }
         return mf_pdf_h(f, wo, h) * pr / (4.0 * co);
     }
-    if f.mode == 0u || thin {
+    if f.mode == SCATTER_REFLECT || thin {
         return 0.0;
     }
     let h = mf_transmit_h(wo, wi, eta);
@@ -517,8 +517,8 @@ fn microfacet_sample(tint: vec3<f32>, f: Facets, eta_in: f32, thin: bool, wo_in:
     if pdf_h <= 0.0 {
         return no_sample();
     }
-    var reflect_lobe = f.mode == 0u;
-    if f.mode == 2u {
+    var reflect_lobe = f.mode == SCATTER_REFLECT;
+    if f.mode == SCATTER_REFLECT_TRANSMIT {
         reflect_lobe = u.z < fresnel_dielectric(co, eta);
     }
     var wi = vec3<f32>(0.0);

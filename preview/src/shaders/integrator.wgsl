@@ -96,7 +96,7 @@ const HIT_GROUND: u32 = 2u;
 // or the SDK thumbnails' checker of light and dark tiles half a unit wide
 // (`ground` 2).
 fn ground_albedo(uv: vec2<f32>) -> vec3<f32> {
-    if frame.ground == 2u {
+    if frame.ground == GROUND_CHECKER {
         let tile = vec2<i32>(floor(uv * 2.0));
         if ((tile.x + tile.y) & 1) == 0 {
             return vec3<f32>(0.8);
@@ -160,7 +160,7 @@ fn texel_of(uv: vec2<f32>) -> vec2<u32> {
 }
 
 fn environment(dir: vec3<f32>) -> vec3<f32> {
-    if frame.env_mode == 0u {
+    if frame.env_mode == ENVIRONMENT_UNIFORM {
         return frame.env_color.xyz;
     }
     let texel = texel_of(environment_uv(dir));
@@ -209,7 +209,7 @@ struct LightSample {
 // A direction towards the environment: by the map's distributions, or
 // cosine-weighted about `n` for a uniform environment.
 fn sample_environment(basis: mat3x3<f32>) -> LightSample {
-    if frame.env_mode == 0u {
+    if frame.env_mode == ENVIRONMENT_UNIFORM {
         let local = cosine_hemisphere(vec2<f32>(random(), random()));
         return LightSample(basis * local, local.z / PI);
     }
@@ -237,7 +237,7 @@ fn light_pdf_of(dir: vec3<f32>, n: vec3<f32>) -> f32 {
     if frame.view.y != 0u {
         return 0.0;
     }
-    if frame.env_mode == 0u {
+    if frame.env_mode == ENVIRONMENT_UNIFORM {
         return max(dot(dir, n), 0.0) / PI;
     }
     return environment_pdf(dir);
@@ -400,7 +400,7 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, any: bool) -> Hit {
             hit = Hit(HIT_SPHERE, t, p, n, uv, tangent, 1.0);
         }
     }
-    if frame.ground != 0u && dir.y < 0.0 {
+    if frame.ground != GROUND_NONE && dir.y < 0.0 {
         let t = (frame.scene_params.x - origin.y) / dir.y;
         if t > 1e-4 && t < hit.t {
             let p = origin + t * dir;
@@ -544,7 +544,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
 
     let aspect = f32(frame.width) / f32(frame.height);
     var jitter = vec2<f32>(random(), random());
-    if frame.view.x != 0u {
+    if frame.view.x != VIEW_BEAUTY {
         jitter = vec2<f32>(0.5);
     }
     let ndc = vec2<f32>(
@@ -575,7 +575,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
 
     for (var depth = 0u; depth < frame.max_depth; depth++) {
         let hit = intersect(origin, dir);
-        if frame.view.x != 0u {
+        if frame.view.x != VIEW_BEAUTY {
             // An AOV: what the camera ray meets, without transport (the
             // loop's ray, so that the traversal is compiled once less).
             var value = vec3<f32>(0.0);
@@ -587,7 +587,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                     n = -n;
                 }
                 shading_basis = shading_frame(facing_normal(n, -dir), hit.tangent);
-                if frame.view.x == 2u {
+                if frame.view.x == VIEW_NORMAL {
                     value = shading_state.normal * 0.5 + vec3<f32>(0.5);
                 } else {
                     // The lobes of the side seen: a thin-walled backface's
@@ -605,7 +605,7 @@ fn trace(@builtin(global_invocation_id) invocation: vec3<u32>) {
                     }
                 }
             } else if hit.kind == HIT_GROUND {
-                if frame.view.x == 2u {
+                if frame.view.x == VIEW_NORMAL {
                     value = hit.normal * 0.5 + vec3<f32>(0.5);
                 } else {
                     value = ground_albedo(hit.uv);

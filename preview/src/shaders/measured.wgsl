@@ -17,7 +17,7 @@
 //   conditional  n ci cp    per slice and theta_in cell: CDF over phi cells
 
 struct MeasuredTable {
-    mode: u32, // 0 reflect, 1 transmit, 2 both
+    mode: u32, // SCATTER_REFLECT, SCATTER_TRANSMIT or SCATTER_REFLECT_TRANSMIT
     multiplier: f32,
     reflection: u32,
     reflection_n_theta: u32, // 0: no reflection part

@@ -8,9 +8,9 @@
 // are RGBA floats row by row from the image's top; MDL's texture space
 // has its origin at the image's lower left. An invalid texture or a tile
 // that does not exist reads 0.
-// The generated code defines `TEXTURE_BASE`, the header kinds
-// `TEXTURE_SINGLE` and `TEXTURE_TILESET` (from resources.rs) and
-// includes `measured_word`.
+// The generated code defines `TEXTURE_BASE` and includes `measured_word`;
+// the header kinds `TEXTURE_SINGLE` and `TEXTURE_TILESET` are the
+// prelude's (wgsl_constants.rs).
 
 struct TextureImage {
     offset: u32,
