@@ -1,93 +1,89 @@
 //! Name resolution through the host: scopes, imports and the standard
-//! modules. Each test names the spec section of its rule.
+//! modules, as fixtures (`tests/common/fixture.rs`): the diagnostics of
+//! each fixture's modules are exactly its marks (`check_every_diagnostic`
+//! counts the `unused-` lints too). Each test names the spec section of
+//! its rule.
+
+mod common;
 
 use std::collections::BTreeMap;
 
+use common::fixture::{Fixture, check_every_diagnostic, check_fixture};
 use mdl_analysis::AnalysisHost;
-
-fn check_files(files: &[(&str, &str)], target: &str) -> Vec<(&'static str, String)> {
-    let mut host = AnalysisHost::new();
-    let mut listing = BTreeMap::new();
-    let mut wanted = None;
-    for (path, text) in files {
-        let id = host.add_file(text.to_string());
-        listing.insert(path.to_string(), id);
-        if *path == target {
-            wanted = Some(id);
-        }
-    }
-    host.set_search_roots(vec![("/root".to_string(), listing)]);
-    let file = wanted.expect("the target is among the files");
-    let text = host.file_text(file).to_string();
-    host.diagnostics(file)
-        .iter()
-        .map(|d| (d.code, text[d.range.clone()].to_string()))
-        .collect()
-}
-
-fn check(text: &str) -> Vec<(&'static str, String)> {
-    check_files(&[("/m.mdl", text)], "/m.mdl")
-}
-
-fn errors(text: &str) -> Vec<(&'static str, String)> {
-    check(text)
-        .into_iter()
-        .filter(|(code, _)| !code.starts_with("unused"))
-        .collect()
-}
 
 #[test]
 fn names_resolve_through_the_standard_modules_section_16() {
-    let text = "mdl 1.4;\nimport ::math::*;\nimport ::state::normal;\nimport ::anno::*;\nimport ::df::*;\n\
-        export float f(float x = 0.5 [[ anno::hard_range(0.0, 1.0) ]]) { return math::sin(x) + state::normal().x + math::PI; }\n\
-        export material m() = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf()));\n";
-    assert_eq!(check(text), vec![]);
+    check_every_diagnostic(
+        "mdl 1.4;
+import ::math::*;
+import ::state::normal;
+import ::anno::*;
+import ::df::*;
+export float f(float x = 0.5 [[ anno::hard_range(0.0, 1.0) ]]) { return math::sin(x) + state::normal().x + math::PI; }
+export material m() = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf()));
+",
+    );
 }
 
 #[test]
 fn std_re_exports_every_standard_module_section_16() {
-    let text = "mdl 1.4;\nimport std::*;\nexport float stdlib_example() { return std::sin(std::HALF_PI); }\n";
-    assert_eq!(check(text), vec![]);
+    check_every_diagnostic(
+        "mdl 1.4;
+import std::*;
+export float stdlib_example() { return std::sin(std::HALF_PI); }
+",
+    );
 }
 
 #[test]
 fn misspelled_names_are_errors() {
-    assert_eq!(
-        errors("mdl 1.4;\nimport ::math::*;\nfloat f(float x) { return math::sinn(x) + y; }\n"),
-        vec![
-            ("unknown-name", "math::sinn".to_string()),
-            ("unknown-name", "y".to_string())
-        ]
+    check_fixture(
+        "mdl 1.4;
+import ::math::*;
+float f(float x) { return math::sinn(x) + y; }
+//                        ^^^^^^^^^^ error[unknown-name]
+//                                        ^ error[unknown-name]
+",
     );
 }
 
 #[test]
 fn a_module_must_be_imported_to_qualify_a_name_section_15_1() {
-    assert_eq!(
-        errors("mdl 1.4;\nfloat f(float x) { return math::sin(x); }\n"),
-        vec![("module-not-imported", "math::sin".to_string())]
+    check_fixture(
+        "mdl 1.4;
+float f(float x) { return math::sin(x); }
+//                        ^^^^^^^^^ error[module-not-imported]
+",
     );
-    assert_eq!(
-        errors(
-            "mdl 1.4;\nimport ::math::cos;\nfloat f(float x) { return math::sin(x) + math::cos(x); }\n"
-        ),
-        vec![("not-imported", "math::sin".to_string())]
+    check_fixture(
+        "mdl 1.4;
+import ::math::cos;
+float f(float x) { return math::sin(x) + math::cos(x); }
+//                        ^^^^^^^^^ error[not-imported]
+",
     );
 }
 
 #[test]
 fn unqualified_use_needs_a_using_import_section_15_1() {
-    assert_eq!(
-        errors("mdl 1.4;\nimport ::math::*;\nfloat f(float x) { return sin(x); }\n"),
-        vec![("unknown-name", "sin".to_string())]
+    check_fixture(
+        "mdl 1.4;
+import ::math::*;
+float f(float x) { return sin(x); }
+//                        ^^^ error[unknown-name]
+",
     );
-    assert_eq!(
-        errors("mdl 1.4;\nusing ::math import sin;\nfloat f(float x) { return sin(x); }\n"),
-        vec![]
+    check_fixture(
+        "mdl 1.4;
+using ::math import sin;
+float f(float x) { return sin(x); }
+",
     );
-    assert_eq!(
-        errors("mdl 1.4;\nusing ::math import *;\nfloat f(float x) { return sin(x) * PI; }\n"),
-        vec![]
+    check_fixture(
+        "mdl 1.4;
+using ::math import *;
+float f(float x) { return sin(x) * PI; }
+",
     );
 }
 
@@ -96,59 +92,84 @@ fn importing_an_enum_type_imports_its_values() {
     // The MDL SDK's examples import `tex::gamma_mode` and use
     // `tex::gamma_linear`; `using base import mono_mode` brings
     // `mono_average` in unqualified.
-    let text = "mdl 1.4;\nimport ::tex::gamma_mode;\nusing ::df import scatter_mode;\n\
-        export tex::gamma_mode g() { return tex::gamma_linear; }\nexport scatter_mode s() { return scatter_reflect; }\n";
-    assert_eq!(check(text), vec![]);
+    check_every_diagnostic(
+        "mdl 1.4;
+import ::tex::gamma_mode;
+using ::df import scatter_mode;
+export tex::gamma_mode g() { return tex::gamma_linear; }
+export scatter_mode s() { return scatter_reflect; }
+",
+    );
 }
 
 #[test]
 fn module_level_declarations_are_visible_after_their_declaration() {
-    assert_eq!(
-        errors("mdl 1.4;\nfloat f() { return g(); }\nfloat g() { return 1.0; }\n"),
-        vec![("used-before-declaration", "g".to_string())]
+    check_fixture(
+        "mdl 1.4;
+float f() { return g(); }
+//                 ^ error[used-before-declaration]
+float g() { return 1.0; }
+",
     );
-    assert_eq!(
-        errors("mdl 1.4;\nfloat g();\nfloat f() { return g(); }\nfloat g() { return 1.0; }\n"),
-        vec![],
-        "a prototype declares it"
+    // A prototype declares it.
+    check_fixture(
+        "mdl 1.4;
+float g();
+float f() { return g(); }
+float g() { return 1.0; }
+",
     );
-    assert_eq!(
-        errors(
-            "mdl 1.4;\nstruct s { int a; };\nenum e { one = 1, two = one + 1 };\nconst int k = two;\ns f(e v = two) { return s(k); }\n"
-        ),
-        vec![]
+    check_fixture(
+        "mdl 1.4;
+struct s { int a; };
+enum e { one = 1, two = one + 1 };
+const int k = two;
+s f(e v = two) { return s(k); }
+",
     );
 }
 
 #[test]
 fn locals_follow_block_scopes_section_11() {
-    let text = "mdl 1.4;\nfloat f(int n) {\n  float sum = 0.0;\n  for (int i = 0; i < n; ++i) { float x = i; sum += x; }\n  \
-        switch (n) { case 0: { float y = 1.0; sum += y; } break; case 1: float z = 2.0; sum += z; break; }\n  \
-        return sum + i + x;\n}\n";
-    assert_eq!(
-        errors(text),
-        vec![
-            ("unknown-name", "i".to_string()),
-            ("unknown-name", "x".to_string())
-        ]
+    check_fixture(
+        "mdl 1.4;
+float f(int n) {
+  float sum = 0.0;
+  for (int i = 0; i < n; ++i) { float x = i; sum += x; }
+  switch (n) { case 0: { float y = 1.0; sum += y; } break; case 1: float z = 2.0; sum += z; break; }
+  return sum + i + x;
+//             ^ error[unknown-name]
+//                 ^ error[unknown-name]
+}
+",
     );
 }
 
 #[test]
 fn each_switch_case_is_its_own_scope() {
-    let text = "mdl 1.4;\nint f(int n) {\n  switch (n) { case 0: int a = 1; return a; case 1: return a; }\n  return 0;\n}\n";
-    assert_eq!(errors(text), vec![("unknown-name", "a".to_string())]);
+    check_fixture(
+        "mdl 1.4;
+int f(int n) {
+  switch (n) { case 0: int a = 1; return a; case 1: return a; }
+//                                                         ^ error[unknown-name]
+  return 0;
+}
+",
+    );
 }
 
 #[test]
 fn a_local_is_visible_after_its_declarator() {
-    assert_eq!(
-        errors("mdl 1.4;\nfloat f() { float a = 1.0, b = a; return b; }\n"),
-        vec![]
+    check_fixture(
+        "mdl 1.4;
+float f() { float a = 1.0, b = a; return b; }
+",
     );
-    assert_eq!(
-        errors("mdl 1.4;\nfloat f() { float b = a; float a = 1.0; return b + a; }\n"),
-        vec![("unknown-name", "a".to_string())]
+    check_fixture(
+        "mdl 1.4;
+float f() { float b = a; float a = 1.0; return b + a; }
+//                    ^ error[unknown-name]
+",
     );
 }
 
@@ -156,110 +177,140 @@ fn a_local_is_visible_after_its_declarator() {
 fn parameters_share_the_body_scope_section_12() {
     // "It is thus not possible to shadow function parameters immediately
     // in the function body."
-    assert_eq!(
-        errors("mdl 1.4;\nfloat f(float x) { float x = 2.0; return x; }\n"),
-        vec![("redeclaration", "x".to_string())]
+    check_fixture(
+        "mdl 1.4;
+float f(float x) { float x = 2.0; return x; }
+//                       ^ error[redeclaration]
+",
     );
-    assert_eq!(
-        errors("mdl 1.4;\nfloat f(float x) { { float x = 2.0; return x; } }\n"),
-        // Legal in a nested block; only the shadowing lint.
-        vec![("shadowed-parameter", "x".to_string())]
+    // Legal in a nested block; only the shadowing lint.
+    check_fixture(
+        "mdl 1.4;
+float f(float x) { { float x = 2.0; return x; } }
+//                         ^ warning[shadowed-parameter]
+",
     );
-    assert_eq!(
-        errors("mdl 1.4;\nfloat f() { float a; int a; return 1.0; }\n"),
-        vec![("redeclaration", "a".to_string())]
+    check_fixture(
+        "mdl 1.4;
+float f() { float a; int a; return 1.0; }
+//                       ^ error[redeclaration]
+",
     );
 }
 
 #[test]
 fn let_expressions_scope_their_variables_sections_12_7_and_13_8() {
-    let text = "mdl 1.4;\nimport ::df::*;\nmaterial m(color tint = color(1.0)) = let {\n  bsdf b = df::diffuse_reflection_bsdf(tint: tint);\n  \
-        material_surface s = material_surface(scattering: b);\n} in material(surface: s);\nfloat g() { return b; }\n";
-    assert_eq!(errors(text), vec![("unknown-name", "b".to_string())]);
+    check_fixture(
+        "mdl 1.4;
+import ::df::*;
+material m(color tint = color(1.0)) = let {
+  bsdf b = df::diffuse_reflection_bsdf(tint: tint);
+  material_surface s = material_surface(scattering: b);
+} in material(surface: s);
+float g() { return b; }
+//                 ^ error[unknown-name]
+",
+    );
 }
 
 #[test]
 fn size_identifiers_bind_in_parameters_return_type_and_body_section_12_5() {
-    let text = "mdl 1.4;\nint local_variable_example(int[<n>] a) {\n  int[n] b = a;\n  float[n] c;\n  return b[0] + n + int(c[0]);\n}\n\
-        float[N] copy(float[<N>] values) { return values; }\n";
-    assert_eq!(check(text), vec![]);
+    check_every_diagnostic(
+        "mdl 1.4;
+int local_variable_example(int[<n>] a) {
+  int[n] b = a;
+  float[n] c;
+  return b[0] + n + int(c[0]);
+}
+float[N] copy(float[<N>] values) { return values; }
+",
+    );
 }
 
 #[test]
 fn parameter_defaults_see_earlier_parameters() {
-    assert_eq!(
-        errors("mdl 1.4;\nint add(int a, int b = a + 1) { return a + b; }\n"),
-        vec![]
+    check_fixture(
+        "mdl 1.4;
+int add(int a, int b = a + 1) { return a + b; }
+",
     );
 }
 
 #[test]
 fn unknown_annotations_are_warnings_section_14() {
-    let found = check(
-        "mdl 1.4;\nimport ::anno::*;\nfloat f() [[ anno::no_such_thing(), my_marker() ]] { return 1.0; }\n",
+    check_every_diagnostic(
+        "mdl 1.4;
+import ::anno::*;
+float f() [[ anno::no_such_thing(), my_marker() ]] { return 1.0; }
+//           ^^^^^^^^^^^^^^^^^^^ warning[unknown-annotation]
+//                                  ^^^^^^^^^ warning[unknown-annotation]
+",
     );
-    assert_eq!(
-        found,
-        vec![
-            ("unknown-annotation", "anno::no_such_thing".to_string()),
-            ("unknown-annotation", "my_marker".to_string())
-        ]
-    );
-    assert_eq!(
-        check("mdl 1.4;\nannotation my_marker();\nfloat f() [[ my_marker() ]] { return 1.0; }\n"),
-        vec![]
+    check_every_diagnostic(
+        "mdl 1.4;
+annotation my_marker();
+float f() [[ my_marker() ]] { return 1.0; }
+",
     );
 }
 
 #[test]
 fn unused_variables_and_parameters_are_warnings() {
-    let found = check(
-        "mdl 1.4;\nimport ::anno::*;\nfloat f(float used, float unused_one, float quiet [[ anno::unused() ]]) {\n  \
-        float never = 1.0;\n  float also = 2.0 [[ anno::unused() ]];\n  return used;\n}\nfloat prototype(float x);\nfloat prototype(float x) { return x; }\n",
-    );
-    assert_eq!(
-        found,
-        vec![
-            ("unused-parameter", "unused_one".to_string()),
-            ("unused-variable", "never".to_string())
-        ]
+    check_every_diagnostic(
+        "mdl 1.4;
+import ::anno::*;
+float f(float used, float unused_one, float quiet [[ anno::unused() ]]) {
+//                        ^^^^^^^^^^ warning[unused-parameter]
+  float never = 1.0;
+//      ^^^^^ warning[unused-variable]
+  float also = 2.0 [[ anno::unused() ]];
+  return used;
+}
+float prototype(float x);
+float prototype(float x) { return x; }
+",
     );
 }
 
 #[test]
 fn using_a_size_identifier_uses_its_parameter() {
-    assert_eq!(
-        check("mdl 1.4;\nexport int size(color[<L>] a) { return L; }\n"),
-        vec![]
+    check_every_diagnostic(
+        "mdl 1.4;
+export int size(color[<L>] a) { return L; }
+",
     );
 }
 
 #[test]
 fn names_resolve_across_user_modules() {
-    let files = [
-        (
-            "/lib.mdl",
-            "mdl 1.4;\nexport struct pair { float a; float b; };\nexport enum mode { fast, slow };\nexport pair make(mode m = fast) { return pair(1.0, 2.0); }\n",
-        ),
-        (
-            "/app.mdl",
-            "mdl 1.4;\nimport ::lib::*;\nusing ::lib import mode;\nexport float f(mode m = slow) { return lib::make(m).a; }\nexport lib::pair g() { return lib::make(lib::fast); }\n",
-        ),
-    ];
-    assert_eq!(check_files(&files, "/app.mdl"), vec![]);
+    check_every_diagnostic(
+        "//- /lib.mdl
+mdl 1.4;
+export struct pair { float a; float b; };
+export enum mode { fast, slow };
+export pair make(mode m = fast) { return pair(1.0, 2.0); }
+//                    ^ warning[unused-parameter]
+//- /app.mdl
+mdl 1.4;
+import ::lib::*;
+using ::lib import mode;
+export float f(mode m = slow) { return lib::make(m).a; }
+export lib::pair g() { return lib::make(lib::fast); }
+",
+    );
 }
 
 #[test]
 fn misspellings_get_a_suggestion() {
-    let mut host = AnalysisHost::new();
-    let text = "mdl 1.4;\nimport ::df::*;\nmaterial f(color tint) = material(surface: material_surface(scattering: df::simple_glossy_bsdf(roughnes_u: 0.1, tint: tnit)));\n";
-    let id = host.add_file(text.to_string());
-    host.set_search_roots(vec![(
-        "/root".to_string(),
-        BTreeMap::from([("/m.mdl".to_string(), id)]),
-    )]);
+    let fixture = Fixture::parse(
+        "mdl 1.4;
+import ::df::*;
+material f(color tint) = material(surface: material_surface(scattering: df::simple_glossy_bsdf(roughnes_u: 0.1, tint: tnit)));
+",
+    );
+    let (host, ids) = fixture.host();
     let messages: Vec<String> = host
-        .diagnostics(id)
+        .diagnostics(ids[0].unwrap())
         .iter()
         .map(|d| d.message.clone())
         .collect();
@@ -279,28 +330,33 @@ fn misspellings_get_a_suggestion() {
 fn module_names_live_in_their_own_namespace_section_15_1() {
     // "Package and module names live in a separate namespace. In case of
     // ambiguities other declarations are preferred over a module."
-    let files = [
-        (
-            "/shapes/m.mdl",
-            "mdl 1.4;\nexport float size() { return 1.0; }\n",
-        ),
-        (
-            "/user.mdl",
-            "mdl 1.4;\nimport ::math::*;\nimport shapes::m::*;\n\
-             export float math(float x) { return x; }\n\
-             export struct m { float size; };\n\
-             export float shapes(float m) { return m; }\n\
-             export float g() {\n  m v = m(2.0);\n  float math = 0.5;\n  return math::sin(math) + math + v.size + shapes::m::size() + shapes(1.0);\n}\n",
-        ),
-    ];
-    assert_eq!(check_files(&files, "/user.mdl"), vec![]);
+    check_every_diagnostic(
+        "//- /shapes/m.mdl
+mdl 1.4;
+export float size() { return 1.0; }
+//- /user.mdl
+mdl 1.4;
+import ::math::*;
+import shapes::m::*;
+export float math(float x) { return x; }
+export struct m { float size; };
+export float shapes(float m) { return m; }
+export float g() {
+  m v = m(2.0);
+  float math = 0.5;
+  return math::sin(math) + math + v.size + shapes::m::size() + shapes(1.0);
+}
+",
+    );
 }
 
 #[test]
 fn a_parameter_declared_twice_is_one_error_section_12() {
-    assert_eq!(
-        check("mdl 1.4;\nfloat f(float a, float a) { return a; }\n"),
-        vec![("redeclaration", "a".to_string())]
+    check_every_diagnostic(
+        "mdl 1.4;
+float f(float a, float a) { return a; }
+//                     ^ error[redeclaration]
+",
     );
 }
 
@@ -309,23 +365,21 @@ fn enum_values_imported_with_their_types_clash_like_other_names_section_15_1() {
     // `using ::a import e1;` brings `e1`'s values unqualified, so two
     // enums with a value `red` imported unqualified from two modules
     // clash.
-    let mut host = AnalysisHost::new();
-    let a = host.add_file("mdl 1.4;\nexport enum e1 { red, green };\n".to_string());
-    let b = host.add_file("mdl 1.4;\nexport enum e2 { red, blue };\n".to_string());
-    let m = host.add_file(
-        "mdl 1.4;\nusing ::a import e1;\nusing ::b import e2;\nint f() { return green + blue; }\n"
-            .to_string(),
+    check_fixture(
+        "//- /a.mdl
+mdl 1.4;
+export enum e1 { red, green };
+//- /b.mdl
+mdl 1.4;
+export enum e2 { red, blue };
+//- /m.mdl
+mdl 1.4;
+using ::a import e1;
+using ::b import e2;
+//               ^^ error[conflicting-unqualified-import]
+int f() { return green + blue; }
+",
     );
-    host.set_search_roots(vec![(
-        "/root".to_string(),
-        BTreeMap::from([
-            ("/a.mdl".to_string(), a),
-            ("/b.mdl".to_string(), b),
-            ("/m.mdl".to_string(), m),
-        ]),
-    )]);
-    let codes: Vec<&str> = host.diagnostics(m).iter().map(|d| d.code).collect();
-    assert_eq!(codes, ["conflicting-unqualified-import"]);
 }
 
 /// Section 15.1: the names listed by `using ::m import name;` and

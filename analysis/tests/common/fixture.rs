@@ -242,6 +242,18 @@ fn marks_of(file: usize, text: &str) -> Vec<Mark> {
 /// the start of a longer diagnostic's range on its line).
 #[track_caller]
 pub fn check_fixture(text: &str) {
+    check_marks(text, false);
+}
+
+/// As [`check_fixture`], with the `unused-` diagnostics too: all of the
+/// modules' diagnostics are exactly the marks.
+#[track_caller]
+pub fn check_every_diagnostic(text: &str) {
+    check_marks(text, true);
+}
+
+#[track_caller]
+fn check_marks(text: &str, unused_too: bool) {
     let fixture = Fixture::parse(text);
     let (host, ids) = fixture.host();
     let mut found = Vec::new();
@@ -254,7 +266,7 @@ pub fn check_fixture(text: &str) {
                     && mark.code == diagnostic.code
                     && mark.range.start == diagnostic.range.start
             });
-            if diagnostic.code.starts_with("unused-") && !marked {
+            if diagnostic.code.starts_with("unused-") && !marked && !unused_too {
                 continue;
             }
             // Marks end at their line's end.
