@@ -2,7 +2,8 @@
 //! halves, loaded from a module's folder as `--mdl` loads it, looked up by
 //! the compiled material on the GPU (lavapipe without one) at texture
 //! coordinates of each half, for each gamma mode, wrap mode and crop; and
-//! a texture that is not found is invalid, with a warning.
+//! a texture that is not found is invalid, with a warning. The halves
+//! also show on their sides of the rendered sphere.
 
 use std::path::{Path, PathBuf};
 
@@ -124,6 +125,64 @@ fn the_halves_show_on_their_sides_in_each_gamma_mode() {
         );
         // The image's top row is at v = 1.
         assert!(close(values[2], [1.0; 3]), "{gamma}: top {:?}", values[2]);
+    }
+}
+
+/// The halves on the rendered sphere: in the white furnace a diffuse
+/// sphere shows its tint, and the tint looks the image up at
+/// `(2u - 1, v)`, so that the front of the sphere (u from 0.5 at its left
+/// edge to 1 at its right, seen from the camera) spans the whole image:
+/// its left part shows the left half, its right part the right half, in
+/// each gamma mode.
+#[test]
+fn the_halves_show_on_their_sides_of_the_rendered_sphere() {
+    use mdl_preview::render::{Environment, Ground, RenderSettings, Shape, render};
+    let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
+    let dir = folder("sphere");
+    const SIZE: u32 = 48;
+    let settings = RenderSettings {
+        shape: Shape::Sphere,
+        camera: None,
+        view: Default::default(),
+        width: SIZE,
+        height: SIZE,
+        samples_per_pixel: 4,
+        max_depth: RenderSettings::default().max_depth,
+        environment: Environment::Uniform([1.0; 3]),
+        ground: Ground::None,
+        firefly_clamp: None,
+        next_event_estimation: true,
+        seed: 3,
+    };
+    for (gamma, decode) in [
+        ("", srgb as fn(u8) -> f32),
+        (", tex::gamma_srgb", srgb),
+        (", tex::gamma_linear", |v| f32::from(v) / 255.0),
+    ] {
+        let tint = format!(
+            "tex::lookup_color(texture_2d(\"halves.png\"{gamma}), \
+             float2(2.0 * state::texture_coordinate(0).x - 1.0, 0.5))"
+        );
+        let (compiled, warnings) = compile_in(&dir, &tint);
+        assert!(warnings.is_empty(), "{warnings}");
+        let image = render(&gpu, &compiled.material, &settings, |_| {}).unwrap();
+        let pixel = |x: u32| image.pixels[((SIZE / 2) * SIZE + x) as usize];
+        let (left, right) = (pixel(SIZE * 3 / 10), pixel(SIZE * 7 / 10));
+        let near = |actual: [f32; 3], expected: [f32; 3]| {
+            actual
+                .iter()
+                .zip(expected)
+                .all(|(a, e)| (a - e).abs() < 0.02)
+        };
+        let (want_left, want_right) = (LEFT.map(decode), RIGHT.map(decode));
+        assert!(
+            near(left, want_left),
+            "{gamma}: the sphere's left shows {left:?}, not {want_left:?}"
+        );
+        assert!(
+            near(right, want_right),
+            "{gamma}: the sphere's right shows {right:?}, not {want_right:?}"
+        );
     }
 }
 
