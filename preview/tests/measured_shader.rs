@@ -7,9 +7,12 @@ use mdl_preview::shader::validate;
 const DF: &str = include_str!("../src/shaders/df.wgsl");
 const MEASURED: &str = include_str!("../src/shaders/measured.wgsl");
 
+/// The shader files after the prelude of shared constants, as every
+/// shader of the preview has them.
 fn source(extra: &str) -> String {
     format!(
-        "{DF}\n@group(0) @binding(3) var<storage, read> measured_data: array<f32>;\n{MEASURED}\n{extra}"
+        "{}\n{DF}\n@group(0) @binding(3) var<storage, read> measured_data: array<f32>;\n{MEASURED}\n{extra}",
+        mdl_preview::wgsl_constants::prelude()
     )
 }
 
