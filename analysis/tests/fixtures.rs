@@ -90,3 +90,20 @@ export float f(float x) { return x; }
 ",
     );
 }
+
+#[test]
+fn a_mark_of_the_first_columns_names_its_column() {
+    let fixture = Fixture::parse(
+        "mdl 1.4;
+float g = 1.0;
+//@0 ^^^^^^^^^^^^^^ error[global-variable]
+",
+    );
+    assert_eq!(fixture.marks.len(), 1);
+    assert_eq!(
+        &fixture.files[0].2[fixture.marks[0].range.clone()],
+        "float g = 1.0;"
+    );
+    assert_eq!(fixture.render(&fixture.marks), fixture.files[0].2);
+    check_fixture(&fixture.files[0].2);
+}

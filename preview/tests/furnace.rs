@@ -15,6 +15,25 @@ fn furnace(name: &str, shape: Shape) {
     furnace_within(name, &builtin(name).unwrap(), shape, 0.99, 1.01);
 }
 
+/// A uniform white environment and no ground, at the default depth (what
+/// a user's render gets).
+fn furnace_settings(shape: Shape, size: u32, samples_per_pixel: u32) -> RenderSettings {
+    RenderSettings {
+        shape,
+        camera: None,
+        view: Default::default(),
+        width: size,
+        height: size,
+        samples_per_pixel,
+        max_depth: RenderSettings::default().max_depth,
+        environment: Environment::Uniform([1.0; 3]),
+        ground: Ground::None,
+        firefly_clamp: None,
+        next_event_estimation: true,
+        seed: 7,
+    }
+}
+
 /// The furnace with every region's mean in `[low, high]`.
 fn furnace_within(name: &str, material: &Material, shape: Shape, low: f64, high: f64) {
     // The mesh costs lavapipe thirty times the sphere's time per ray.
@@ -23,21 +42,7 @@ fn furnace_within(name: &str, material: &Material, shape: Shape, low: f64, high:
         Shape::ShaderBall | Shape::Mesh(_) => 128,
     };
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
-    let settings = RenderSettings {
-        shape,
-        camera: None,
-        view: Default::default(),
-        width: SIZE,
-        height: SIZE,
-        samples_per_pixel: spp,
-        // The default depth: what a user's render gets.
-        max_depth: RenderSettings::default().max_depth,
-        environment: Environment::Uniform([1.0; 3]),
-        ground: Ground::None,
-        firefly_clamp: None,
-        next_event_estimation: true,
-        seed: 7,
-    };
+    let settings = furnace_settings(shape, SIZE, spp);
     let rendered = render(&gpu, material, &settings, |_| {}).unwrap();
     let counts = rendered.counts;
     assert_eq!(
@@ -196,20 +201,7 @@ fn a_conditional_material_switches_with_its_parameter_in_the_same_shader() {
          export material switched(uniform bool red = true) = red ? tinted(color(1.0, 0.0, 0.0)) : tinted(color(0.0, 0.0, 1.0));\n",
     );
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe through VK_ICD_FILENAMES)");
-    let settings = RenderSettings {
-        shape: Shape::Sphere,
-        camera: None,
-        view: Default::default(),
-        width: 16,
-        height: 16,
-        samples_per_pixel: 16,
-        max_depth: RenderSettings::default().max_depth,
-        environment: Environment::Uniform([1.0; 3]),
-        ground: Ground::None,
-        firefly_clamp: None,
-        next_event_estimation: true,
-        seed: 7,
-    };
+    let settings = furnace_settings(Shape::Sphere, 16, 16);
     let mut renderer = Renderer::new(&gpu, &material, &settings).unwrap();
     // The centre pixel sees the sphere: one bounce off a convex diffuse
     // surface into a white sky is the tint.

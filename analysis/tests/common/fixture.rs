@@ -15,7 +15,9 @@
 //! `$0` marks the cursor and is removed. A comment line of `^` marks the
 //! columns of the line above it (the closest one that is no mark) and
 //! names what is expected there: `error[code]`, `warning[code]`,
-//! `hint[code]`. Marks stay in the text, as the comments they are.
+//! `hint[code]`. A mark of the first two columns, which `//` covers,
+//! names its column: `//@0 ^^^^ error[code]`. Marks stay in the text, as
+//! the comments they are.
 
 use std::collections::BTreeMap;
 use std::ops::Range;
@@ -185,9 +187,13 @@ impl Fixture {
                     }) {
                         let column = mark.range.start - offset;
                         let width = (mark.range.end.min(end) - mark.range.start).max(1);
+                        let indent = if column < 2 {
+                            format!("@{column} ")
+                        } else {
+                            " ".repeat(column - 2)
+                        };
                         out.push_str(&format!(
-                            "//{}{} {}[{}]\n",
-                            " ".repeat(column.saturating_sub(2)),
+                            "//{indent}{} {}[{}]\n",
                             "^".repeat(width),
                             mark.severity.word(),
                             mark.code
@@ -202,9 +208,16 @@ impl Fixture {
 }
 
 fn is_mark_line(line: &str) -> bool {
-    line.trim_start()
-        .strip_prefix("//")
-        .is_some_and(|rest| rest.trim_start().starts_with('^'))
+    line.trim_start().strip_prefix("//").is_some_and(|rest| {
+        let rest = rest.trim_start();
+        let rest = match rest.strip_prefix('@') {
+            Some(column) => column
+                .trim_start_matches(|c: char| c.is_ascii_digit())
+                .trim_start(),
+            None => rest,
+        };
+        rest.starts_with('^')
+    })
 }
 
 /// The marks of one file's text.
@@ -218,13 +231,21 @@ fn marks_of(file: usize, text: &str) -> Vec<Mark> {
             let carets = line.find('^').unwrap();
             let width = line[carets..].chars().take_while(|c| *c == '^').count();
             let rest = line[carets + width..].trim();
+            // `//@N ^^^`: the column is N.
+            let column = line
+                .trim_start()
+                .strip_prefix("//@")
+                .and_then(|after| after.split_whitespace().next())
+                .map_or(carets, |column| {
+                    column.parse().expect("`//@N` names a column")
+                });
             let (word, code) = rest
                 .split_once('[')
                 .map(|(word, code)| (word, code.trim_end_matches(']')))
                 .unwrap_or_else(|| panic!("a mark names `severity[code]`: {line}"));
             marks.push(Mark {
                 file,
-                range: start + carets..start + carets + width,
+                range: start + column..start + column + width,
                 severity: SeverityName::parse(word.trim())
                     .unwrap_or_else(|| panic!("no severity `{word}` in {line}")),
                 code: code.to_string(),
