@@ -881,7 +881,7 @@ fn construct_matrix(
 
 /// The vector components of section 6.8.3 (`x`, `y`, `z`, `w`) and the
 /// fields of a struct (8.2).
-fn component(value: ConstValue, member: &str) -> Option<ConstValue> {
+pub(crate) fn component(value: ConstValue, member: &str) -> Option<ConstValue> {
     match value {
         ConstValue::Vector(elements) => {
             let index = ["x", "y", "z", "w"].iter().position(|c| *c == member)?;
@@ -897,7 +897,7 @@ fn component(value: ConstValue, member: &str) -> Option<ConstValue> {
 
 /// `a[i]` of an array (7.4), a vector (6.8.3) or a matrix, whose elements
 /// are its columns (6.9.3); out of bounds is "not known".
-fn subscript(value: ConstValue, index: i64) -> Option<ConstValue> {
+pub(crate) fn subscript(value: ConstValue, index: i64) -> Option<ConstValue> {
     let index = usize::try_from(index).ok()?;
     match value {
         ConstValue::Array { values, .. } => values.into_iter().nth(index),

@@ -141,45 +141,31 @@ impl ConditionExpr {
                 const_eval::binary(operator, a?, b?)
             }
             ConditionExpr::Construct { ty, arguments } => {
-                let arguments = arguments
-                    .iter()
-                    .map(|argument| argument.value(values))
-                    .collect::<Option<Vec<_>>>()?;
-                const_eval::construct(&Type::builtin(ty)?, arguments)
+                const_eval::construct(&Type::builtin(ty)?, all_values(arguments, values)?)
             }
             ConditionExpr::Call {
                 function,
                 arguments,
-            } => {
-                let arguments = arguments
-                    .iter()
-                    .map(|argument| argument.value(values))
-                    .collect::<Option<Vec<_>>>()?;
-                const_eval::math_function(function, arguments)
+            } => const_eval::math_function(function, all_values(arguments, values)?),
+            ConditionExpr::Member { object, member } => {
+                const_eval::component(object.value(values)?, member)
             }
-            ConditionExpr::Member { object, member } => match object.value(values)? {
-                ConstValue::Vector(elements) => {
-                    let index = ["x", "y", "z", "w"].iter().position(|c| c == member)?;
-                    elements.get(index).cloned()
-                }
-                ConstValue::Struct { fields, .. } => fields
-                    .into_iter()
-                    .find(|(name, _)| name == member)
-                    .map(|(_, value)| value),
-                _ => None,
-            },
             ConditionExpr::Subscript { object, index } => {
-                let index = usize::try_from(index.value(values)?.as_int()?).ok()?;
-                match object.value(values)? {
-                    ConstValue::Vector(elements)
-                    | ConstValue::Matrix(elements)
-                    | ConstValue::Array {
-                        values: elements, ..
-                    } => elements.into_iter().nth(index),
-                    _ => None,
-                }
+                let index = index.value(values)?.as_int()?;
+                const_eval::subscript(object.value(values)?, index)
             }
             ConditionExpr::NotAValue => None,
         }
     }
+}
+
+/// The values of all `arguments`, or NaV when one is.
+fn all_values(
+    arguments: &[ConditionExpr],
+    values: &HashMap<String, ArgumentValue>,
+) -> Option<Vec<ConstValue>> {
+    arguments
+        .iter()
+        .map(|argument| argument.value(values))
+        .collect()
 }
