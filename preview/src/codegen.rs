@@ -16,7 +16,8 @@ use std::fmt::Write;
 use crate::material::{
     Bsdf, Edf, Function, FunctionType, Input, Material, Resource, ScatterMode, Value,
 };
-use crate::wgsl_constants::{Distribution, Shadowing, scatter_name};
+use crate::reference::microfacet::{Distribution, Shadowing};
+use crate::wgsl_constants::scatter_name;
 
 /// One elemental distribution function of the flattened tree.
 #[derive(Clone, Debug, PartialEq)]
@@ -751,11 +752,11 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             let (distribution, shadowing) = match bsdf {
                 Bsdf::MicrofacetGgxSmith { .. } => (Distribution::Ggx, Shadowing::Smith),
                 Bsdf::MicrofacetBeckmannSmith { .. } => (Distribution::Beckmann, Shadowing::Smith),
-                Bsdf::MicrofacetGgxVcavities { .. } => (Distribution::Ggx, Shadowing::Vcavities),
+                Bsdf::MicrofacetGgxVcavities { .. } => (Distribution::Ggx, Shadowing::VCavities),
                 Bsdf::MicrofacetBeckmannVcavities { .. } => {
-                    (Distribution::Beckmann, Shadowing::Vcavities)
+                    (Distribution::Beckmann, Shadowing::VCavities)
                 }
-                _ => (Distribution::Phong, Shadowing::Vcavities),
+                _ => (Distribution::Phong, Shadowing::VCavities),
             };
             let (distribution, shadowing) = (distribution.name(), shadowing.name());
             let u = scalar(material, roughness_u)?;

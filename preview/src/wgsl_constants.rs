@@ -10,6 +10,7 @@
 use std::fmt::Write;
 
 use crate::material::ScatterMode;
+use crate::reference::microfacet::{Distribution, Shadowing};
 
 /// Words per resource header in `measured_data` (`resources.rs`).
 pub const RESOURCE_HEADER_WORDS: u32 = 8;
@@ -30,22 +31,6 @@ pub const VIEW_BEAUTY: u32 = 0;
 pub const VIEW_ALBEDO: u32 = 1;
 pub const VIEW_NORMAL: u32 = 2;
 
-/// The microfacet distribution of `df.wgsl`'s `Facets`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Distribution {
-    Ggx,
-    Beckmann,
-    /// The Phong lobe of `simple_glossy_bsdf` and its relatives.
-    Phong,
-}
-
-/// The masking-shadowing of `df.wgsl`'s `Facets`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shadowing {
-    Smith,
-    Vcavities,
-}
-
 /// A scatter mode's code in the shaders.
 pub fn scatter_code(mode: ScatterMode) -> u32 {
     match mode {
@@ -64,6 +49,8 @@ pub fn scatter_name(mode: ScatterMode) -> &'static str {
     }
 }
 
+/// The codes of the CPU reference's microfacet distributions in
+/// `df.wgsl`'s `Facets`.
 impl Distribution {
     pub fn code(self) -> u32 {
         match self {
@@ -82,18 +69,20 @@ impl Distribution {
     }
 }
 
+/// The codes of the CPU reference's masking-shadowing terms in
+/// `df.wgsl`'s `Facets`.
 impl Shadowing {
     pub fn code(self) -> u32 {
         match self {
             Shadowing::Smith => 0,
-            Shadowing::Vcavities => 1,
+            Shadowing::VCavities => 1,
         }
     }
 
     pub fn name(self) -> &'static str {
         match self {
             Shadowing::Smith => "SHADOWING_SMITH",
-            Shadowing::Vcavities => "SHADOWING_VCAVITIES",
+            Shadowing::VCavities => "SHADOWING_VCAVITIES",
         }
     }
 }
@@ -118,7 +107,7 @@ pub fn prelude() -> String {
     ] {
         constant(distribution.name(), distribution.code());
     }
-    for shadowing in [Shadowing::Smith, Shadowing::Vcavities] {
+    for shadowing in [Shadowing::Smith, Shadowing::VCavities] {
         constant(shadowing.name(), shadowing.code());
     }
     constant("RESOURCE_HEADER_WORDS", RESOURCE_HEADER_WORDS);
