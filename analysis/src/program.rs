@@ -95,7 +95,7 @@ impl<'a> Program<'a> {
         file: SourceFile,
         path: &str,
         frame: Option<u32>,
-    ) -> Option<crate::check::ResolvedTileset> {
+    ) -> Option<ResolvedTileset> {
         crate::check::resolve_tileset(self.db, self.workspace, file, path, frame)
     }
 

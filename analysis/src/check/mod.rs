@@ -17,10 +17,10 @@ mod names;
 mod resources;
 mod structure;
 mod tileset;
-
-pub use tileset::{ResolvedTile, ResolvedTileset};
 mod unresolved;
 mod unused_import;
+
+pub use tileset::{ResolvedTile, ResolvedTileset};
 
 pub use unused_import::{UnusedImport, unused_imports};
 
