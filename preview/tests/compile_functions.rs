@@ -237,6 +237,28 @@ fn arrays_indexed_at_run_time_local_and_constant() {
 }
 
 #[test]
+fn operands_read_twice_are_computed_once() {
+    // Section 20.2: `average` reads each component of its operand and
+    // `fmod` each operand twice (x - y * trunc(x / y)); an operand that is
+    // a call is bound to a `let` and computed once (`base.mdl`'s bump
+    // textures average texel lookups).
+    check(
+        "float f(float3 v, float x) { if (x > 0.5) return math::average(math::normalize(v + x)) + math::fmod(math::sin(x), math::cos(x)); return 0.0; }",
+        &format!("color(f(float3({U}), {U}))"),
+        expect![[r#"
+            fn mdl_m_f_0(state: ShadingState, p0_v: vec3<f32>, p1_x: f32) -> f32 {
+                if (p1_x > 0.5) {
+                    let v0 = normalize((p0_v + p1_x));
+                    let v1 = sin(p1_x);
+                    let v2 = cos(p1_x);
+                    return ((((v0.x + v0.y) + v0.z) / 3.0) + (v1 - (v2 * trunc((v1 / v2)))));
+                }
+                return 0.0;
+            }"#]],
+    );
+}
+
+#[test]
 fn size_deferred_arrays_get_one_function_per_size_and_overloads_their_own_names() {
     // Section 7 (size-deferred arrays `T[<n>]`), 12.3 (overloads).
     let text = "float total(float[<n>] values, float x) { float s = 0.0; for (int i = 0; i < n; ++i) { if (values[i] > x) s += values[i]; } return s; }\n\

@@ -258,6 +258,25 @@ pub struct Typed {
 }
 
 impl Typed {
+    /// The expression shared by every use of the result: written once, as
+    /// a `let`, where it is more than a constant, a parameter, a state
+    /// field or a place. Code that reads an operand twice (a component
+    /// after another, `x - y * trunc(x / y)`) takes it so, and does not
+    /// compute it twice.
+    pub fn shared(self) -> Typed {
+        match self.code {
+            Code::Shared(_)
+            | Code::Constant(_)
+            | Code::Parameter(_)
+            | Code::State(_)
+            | Code::Place(_) => self,
+            _ => Typed {
+                ty: self.ty,
+                code: Code::Shared(Rc::new(self)),
+            },
+        }
+    }
+
     pub fn constant(numbers: Numbers) -> Typed {
         Typed {
             ty: numbers.ty,

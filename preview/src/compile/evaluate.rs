@@ -1934,23 +1934,16 @@ pub fn num_type(ty: &Type) -> Option<NumType> {
 
 /// A value as a local holds it: its code shared by every use, so that
 /// code that uses a local many times (a loop) grows linearly.
-fn share(value: Value) -> Value {
+pub(super) fn share(value: Value) -> Value {
     match value {
         Value::Dynamic(mut dynamic) => {
-            if !matches!(
-                dynamic.code,
-                Code::Shared(_)
-                    | Code::Constant(_)
-                    | Code::Parameter(_)
-                    | Code::State(_)
-                    | Code::Place(_)
-            ) {
-                let code = std::mem::replace(&mut dynamic.code, Code::Parameter(0));
-                dynamic.code = Code::Shared(std::rc::Rc::new(Typed {
-                    code,
-                    ty: dynamic.ty,
-                }));
+            let code = std::mem::replace(&mut dynamic.code, Code::Parameter(0));
+            dynamic.code = Typed {
+                code,
+                ty: dynamic.ty,
             }
+            .shared()
+            .code;
             Value::Dynamic(dynamic)
         }
         Value::Struct { ty, fields } => Value::Struct {

@@ -178,6 +178,7 @@ fn math<'a>(
                 .num_type()
                 .ok_or_else(|| evaluator.fail_at(frame, id, "`math::sincos` takes a number"))?
                 .with_kind(super::value::Kind::Float);
+            let argument = super::evaluate::share(argument);
             let mut parts = Vec::new();
             for part in ["sin", "cos"] {
                 let arguments = vec![(None, argument.clone())];
@@ -270,7 +271,7 @@ fn math<'a>(
                 ty,
                 vec![operand],
                 move |mut arguments| {
-                    let vector = arguments.remove(0);
+                    let vector = arguments.remove(0).shared();
                     let parts: Vec<Typed> = (0..count as u8)
                         .map(|index| Typed {
                             code: Code::Component {
@@ -492,7 +493,7 @@ fn fmod<'a>(
         ty,
         operands,
         move |arguments| {
-            let (a, b) = (arguments[0].clone(), arguments[1].clone());
+            let (a, b) = (arguments[0].clone().shared(), arguments[1].clone().shared());
             let quotient = Typed {
                 code: Code::Binary {
                     op: "/",
