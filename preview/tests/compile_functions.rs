@@ -211,14 +211,15 @@ fn structs_as_locals_parameters_and_results_with_member_assignment() {
 #[test]
 fn arrays_indexed_at_run_time_local_and_constant() {
     // Sections 6.11 (arrays), 6.5 (module constants): a constant array
-    // indexed by the state becomes a constant of the module; a local one
-    // a variable.
+    // indexed by the state becomes a private variable of the module (which
+    // drivers index in place, where a `const` would be copied for each
+    // index); a local one a variable.
     check(
         "const float[4] table = float[](0.1, 0.2, 0.4, 0.8);\n\
          float f(int i, float x) { float[3] local; for (int k = 0; k < 3; ++k) local[k] = table[k + 1] * x; return local[i % 3] + table[i & 3]; }",
         &format!("color(f(int({U} * 8.0), {U}))"),
         expect![[r#"
-            const mdl_constant_0: array<f32, 4> = array<f32, 4>(0.1, 0.2, 0.4, 0.8);
+            var<private> mdl_constant_0: array<f32, 4> = array<f32, 4>(0.1, 0.2, 0.4, 0.8);
             fn mdl_m_f_0(state: ShadingState, p0_i: i32, p1_x: f32) -> f32 {
                 var l0: array<f32, 3> = array<f32, 3>(0.0, 0.0, 0.0);
                 var l1: i32 = 0i;
@@ -293,7 +294,7 @@ fn size_deferred_arrays_get_one_function_per_size_and_overloads_their_own_names(
         "{generated}"
     );
     assert!(
-        generated.contains("const mdl_constant_0: array<f32, 2> = array<f32, 2>(0.3, 0.7);"),
+        generated.contains("var<private> mdl_constant_0: array<f32, 2> = array<f32, 2>(0.3, 0.7);"),
         "{generated}"
     );
     assert!(generated.contains("p0_x: i32"), "{generated}");

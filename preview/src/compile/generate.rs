@@ -712,10 +712,16 @@ impl<'a> Evaluator<'a> {
             if let Some(name) = self.declarations.constants.get(&text) {
                 return Ok(Some(Place::named(name.clone())));
             }
+            // A private variable, not a `const`: SPIR-V cannot index a
+            // constant at run time, so each index of a `const` array
+            // copies the whole array into a local first, which drivers
+            // compile as a store of every element, on the stack of every
+            // invocation (a noise's tables, read in an unrolled loop,
+            // overflowed lavapipe's stack). The compiler never writes it.
             let name = format!("mdl_constant_{}", self.declarations.constants.len());
             self.declarations
                 .wgsl
-                .push(format!("const {name}: {text};"));
+                .push(format!("var<private> {name}: {text};"));
             self.declarations.constants.insert(text, name.clone());
             return Ok(Some(Place::named(name)));
         }
