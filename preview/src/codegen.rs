@@ -38,6 +38,8 @@ pub struct Lobe {
     pub kind: LobeKind,
 }
 
+/// An elemental distribution function with its inputs as WGSL
+/// expressions, which `material_evaluate` stores in `lobe_inputs`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LobeKind {
     DiffuseReflection {
@@ -49,16 +51,17 @@ pub enum LobeKind {
     },
     Specular {
         tint: String,
-        /// The scatter mode's constant (`wgsl_constants`).
-        mode: &'static str,
+        mode: ScatterMode,
     },
-    /// The microfacet family of `df.wgsl` (`microfacet_*`): `facets` is the
-    /// WGSL `Facets` value (distribution, shadowing, mode, roughness).
+    /// The microfacet family of `df.wgsl` (`microfacet_*`, its `Facets`);
+    /// `scatter_transmit` on a thin-walled surface is a delta.
     Microfacet {
         tint: String,
-        facets: String,
-        /// `scatter_transmit`, which on a thin-walled surface is a delta.
-        transmit_only: bool,
+        distribution: Distribution,
+        shadowing: Shadowing,
+        mode: ScatterMode,
+        roughness_u: String,
+        roughness_v: String,
     },
     /// A reflective glossy function of `df.wgsl` named `{function}_eval`,
     /// `_pdf`, `_sample` with roughness along u and v
@@ -69,54 +72,143 @@ pub enum LobeKind {
         roughness_u: String,
         roughness_v: String,
     },
-    /// `measured_bsdf` (21.1.4): `table` is the WGSL `MeasuredTable` value.
+    /// `measured_bsdf` (21.1.4): the index of its measurement among the
+    /// material's resources, and its multiplier (at least 0).
     Measured {
-        table: String,
+        index: usize,
+        multiplier: String,
     },
 }
 
+/// The functions of a kind of lobe read the lobe's inputs from `l`, a
+/// `LobeInputs` (see [`LobeKind::inputs`] for which field holds what).
 impl LobeKind {
+    /// The name of the kind's constant in the generated code: the lobes of
+    /// one kind share its functions.
+    fn name(&self) -> &'static str {
+        match self {
+            LobeKind::DiffuseReflection { .. } => "LOBE_DIFFUSE_REFLECTION",
+            LobeKind::DiffuseTransmission { .. } => "LOBE_DIFFUSE_TRANSMISSION",
+            LobeKind::Specular { .. } => "LOBE_SPECULAR",
+            LobeKind::Microfacet { .. } => "LOBE_MICROFACET",
+            LobeKind::Glossy { function, .. } if *function == "ward" => "LOBE_WARD",
+            LobeKind::Glossy { .. } => "LOBE_BACKSCATTERING_GLOSSY",
+            LobeKind::Measured { .. } => "LOBE_MEASURED",
+        }
+    }
+
     fn is_delta(&self, thin_walled: bool) -> bool {
         match self {
             LobeKind::Specular { .. } => true,
-            LobeKind::Microfacet { transmit_only, .. } => thin_walled && *transmit_only,
+            LobeKind::Microfacet { mode, .. } => {
+                thin_walled && *mode == ScatterMode::ScatterTransmit
+            }
             _ => false,
         }
+    }
+
+    /// The `LobeInputs` value of the lobe: its kind, its scatter mode,
+    /// distribution and shadowing codes (a measurement's index in `dist`),
+    /// its tint, and its roughness (along u in `a`, v in `b`; a
+    /// measurement's multiplier in `a`), then `frame` and the frame's
+    /// vectors, which [`Lobe::inputs`] fills in.
+    fn inputs(&self, thin_walled: bool) -> String {
+        use ScatterMode::{ScatterReflect, ScatterReflectTransmit, ScatterTransmit};
+        let (mode, dist, shadow, tint, a, b): (_, String, _, _, _, _) = match self {
+            LobeKind::DiffuseReflection { tint, roughness } => (
+                ScatterReflect,
+                "0u".into(),
+                "0u",
+                tint.as_str(),
+                roughness.as_str(),
+                "0.0",
+            ),
+            LobeKind::DiffuseTransmission { tint } => (
+                ScatterTransmit,
+                "0u".into(),
+                "0u",
+                tint.as_str(),
+                "0.0",
+                "0.0",
+            ),
+            LobeKind::Specular { tint, mode } => {
+                (*mode, "0u".into(), "0u", tint.as_str(), "0.0", "0.0")
+            }
+            LobeKind::Microfacet {
+                tint,
+                distribution,
+                shadowing,
+                mode,
+                roughness_u,
+                roughness_v,
+            } => (
+                *mode,
+                distribution.name().into(),
+                shadowing.name(),
+                tint.as_str(),
+                roughness_u.as_str(),
+                roughness_v.as_str(),
+            ),
+            LobeKind::Glossy {
+                tint,
+                roughness_u,
+                roughness_v,
+                ..
+            } => (
+                ScatterReflect,
+                "0u".into(),
+                "0u",
+                tint.as_str(),
+                roughness_u.as_str(),
+                roughness_v.as_str(),
+            ),
+            LobeKind::Measured { index, multiplier } => (
+                ScatterReflectTransmit,
+                format!("{index}u"),
+                "0u",
+                "vec3<f32>(0.0)",
+                multiplier.as_str(),
+                "0.0",
+            ),
+        };
+        format!(
+            "{}, {}, {dist}, {shadow}, {tint}, {a}, {b}, {}",
+            self.name(),
+            scatter_name(mode),
+            self.is_delta(thin_walled)
+        )
     }
 
     /// What the albedo AOV shows of the lobe: its tint, or a measured
     /// BSDF's albedo at normal incidence.
     fn tint(&self) -> String {
         match self {
-            LobeKind::DiffuseReflection { tint, .. }
-            | LobeKind::DiffuseTransmission { tint }
-            | LobeKind::Specular { tint, .. }
-            | LobeKind::Microfacet { tint, .. }
-            | LobeKind::Glossy { tint, .. } => tint.clone(),
-            LobeKind::Measured { table } => format!("measured_bsdf_albedo({table})"),
+            LobeKind::Measured { .. } => {
+                "measured_bsdf_albedo(measured_table(l.dist, l.a))".to_string()
+            }
+            _ => "l.tint".to_string(),
         }
     }
 
     /// `f(wo, wi) |cos θi|` in the lobe's frame.
     fn eval(&self) -> String {
         match self {
-            LobeKind::DiffuseReflection { tint, roughness } => {
-                format!("diffuse_reflection_eval({tint}, {roughness}, wo, wi)")
+            LobeKind::DiffuseReflection { .. } => {
+                "diffuse_reflection_eval(l.tint, l.a, wo, wi)".to_string()
             }
-            LobeKind::DiffuseTransmission { tint } => {
-                format!("diffuse_transmission_eval({tint}, wo, wi)")
+            LobeKind::DiffuseTransmission { .. } => {
+                "diffuse_transmission_eval(l.tint, wo, wi)".to_string()
             }
             LobeKind::Specular { .. } => "vec3<f32>(0.0)".to_string(),
-            LobeKind::Microfacet { tint, facets, .. } => {
-                format!("microfacet_eval({tint}, {facets}, eta, THIN_WALLED, wo, wi)")
+            LobeKind::Microfacet { .. } => {
+                "microfacet_eval(l.tint, lobe_facets(l), eta, THIN_WALLED, wo, wi)".to_string()
             }
-            LobeKind::Glossy {
-                function,
-                tint,
-                roughness_u,
-                roughness_v,
-            } => format!("{function}_eval({tint}, {roughness_u}, {roughness_v}, wo, wi)"),
-            LobeKind::Measured { table } => format!("measured_bsdf_eval({table}, wo, wi)"),
+            LobeKind::Glossy { function, .. } => {
+                format!("{function}_eval(l.tint, l.a, l.b, wo, wi)")
+            }
+            LobeKind::Measured { .. } => {
+                "measured_bsdf_eval(measured_table(l.dist, l.a), wo, wi)".to_string()
+            }
         }
     }
 
@@ -125,41 +217,51 @@ impl LobeKind {
             LobeKind::DiffuseReflection { .. } => "diffuse_reflection_pdf(wo, wi)".to_string(),
             LobeKind::DiffuseTransmission { .. } => "diffuse_transmission_pdf(wo, wi)".to_string(),
             LobeKind::Specular { .. } => "0.0".to_string(),
-            LobeKind::Microfacet { facets, .. } => {
-                format!("microfacet_pdf({facets}, eta, THIN_WALLED, wo, wi)")
+            LobeKind::Microfacet { .. } => {
+                "microfacet_pdf(lobe_facets(l), eta, THIN_WALLED, wo, wi)".to_string()
             }
-            LobeKind::Glossy {
-                function,
-                roughness_u,
-                roughness_v,
-                ..
-            } => format!("{function}_pdf({roughness_u}, {roughness_v}, wo, wi)"),
-            LobeKind::Measured { table } => format!("measured_bsdf_pdf({table}, wo, wi)"),
+            LobeKind::Glossy { function, .. } => format!("{function}_pdf(l.a, l.b, wo, wi)"),
+            LobeKind::Measured { .. } => {
+                "measured_bsdf_pdf(measured_table(l.dist, l.a), wo, wi)".to_string()
+            }
         }
     }
 
     fn sample(&self) -> String {
         match self {
-            LobeKind::DiffuseReflection { tint, roughness } => {
-                format!("diffuse_reflection_sample({tint}, {roughness}, wo, u)")
+            LobeKind::DiffuseReflection { .. } => {
+                "diffuse_reflection_sample(l.tint, l.a, wo, u)".to_string()
             }
-            LobeKind::DiffuseTransmission { tint } => {
-                format!("diffuse_transmission_sample({tint}, wo, u)")
+            LobeKind::DiffuseTransmission { .. } => {
+                "diffuse_transmission_sample(l.tint, wo, u)".to_string()
             }
-            LobeKind::Specular { tint, mode } => {
-                format!("specular_sample({tint}, {mode}, eta, THIN_WALLED, wo, u)")
+            LobeKind::Specular { .. } => {
+                "specular_sample(l.tint, l.mode, eta, THIN_WALLED, wo, u)".to_string()
             }
-            LobeKind::Microfacet { tint, facets, .. } => {
-                format!("microfacet_sample({tint}, {facets}, eta, THIN_WALLED, wo, u)")
+            LobeKind::Microfacet { .. } => {
+                "microfacet_sample(l.tint, lobe_facets(l), eta, THIN_WALLED, wo, u)".to_string()
             }
-            LobeKind::Glossy {
-                function,
-                tint,
-                roughness_u,
-                roughness_v,
-            } => format!("{function}_sample({tint}, {roughness_u}, {roughness_v}, wo, u)"),
-            LobeKind::Measured { table } => format!("measured_bsdf_sample({table}, wo, u)"),
+            LobeKind::Glossy { function, .. } => {
+                format!("{function}_sample(l.tint, l.a, l.b, wo, u)")
+            }
+            LobeKind::Measured { .. } => {
+                "measured_bsdf_sample(measured_table(l.dist, l.a), wo, u)".to_string()
+            }
         }
+    }
+}
+
+impl Lobe {
+    /// The `LobeInputs` constructor of the lobe.
+    fn inputs(&self, thin_walled: bool) -> String {
+        let frame = u32::from(self.normal.is_some()) | (u32::from(self.tangent.is_some()) << 1);
+        let black = "vec3<f32>(0.0)";
+        format!(
+            "LobeInputs({}, {frame}u, {}, {})",
+            self.kind.inputs(thin_walled),
+            self.normal.as_deref().unwrap_or(black),
+            self.tangent.as_deref().unwrap_or(black)
+        )
     }
 }
 
@@ -311,7 +413,13 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
     );
     let ior = scalar(material, &material.ior)?;
     let cutout = scalar(material, &material.geometry.cutout_opacity)?;
+    // The shading normal is computed before the other inputs, which see
+    // it as `state::normal()`: its function is called, not read.
     let normal = match &material.geometry.normal {
+        Some(Input::Function { function }) => as_color(
+            function_of(material, function)?,
+            format!("material_fn_{function}(shading_state)"),
+        ),
         Some(normal) => color(material, normal)?,
         None => "shading_state.normal".to_string(),
     };
@@ -384,51 +492,6 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         writeln!(out, "{line}").unwrap();
     }
 
-    // Each lobe's functions in its own frame, with its directional factor
-    // (21.4) on the value and on the sample's weight.
-    for (index, lobe) in lobes.iter().enumerate() {
-        let eval = match &lobe.factor {
-            Some(factor) => format!("({factor}) * {}", lobe.kind.eval()),
-            None => lobe.kind.eval(),
-        };
-        let sample_factor = match &lobe.factor {
-            Some(factor) => format!(" let wi = s.wi; s.weight *= {factor};"),
-            None => String::new(),
-        };
-        let kind_tint = lobe.kind.tint();
-        let tint = match &lobe.factor {
-            Some(factor) => format!(
-                "let wo = vec3<f32>(0.0, 0.0, 1.0); let wi = wo; return ({factor}) * {kind_tint};"
-            ),
-            None => format!("return {kind_tint};"),
-        };
-        let frame = if lobe.normal.is_some() || lobe.tangent.is_some() {
-            format!(
-                "return lobe_frame({}, {});",
-                lobe.normal.as_deref().unwrap_or("shading_basis[2]"),
-                lobe.tangent.as_deref().unwrap_or("shading_basis[0]")
-            )
-        } else {
-            "return shading_basis;".to_string()
-        };
-        writeln!(
-            out,
-            "fn lobe{index}_eval(wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32> {{ return {eval}; }}
-fn lobe{index}_pdf(wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> f32 {{ return {}; }}
-fn lobe{index}_sample(wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{ var s = {};{sample_factor} return s; }}
-fn lobe{index}_tint() -> vec3<f32> {{ {tint} }}
-fn lobe{index}_frame() -> mat3x3<f32> {{ {frame} }}",
-            lobe.kind.pdf(),
-            lobe.kind.sample(),
-        )
-        .unwrap();
-    }
-    let framed = |lobe: &Lobe| lobe.normal.is_some() || lobe.tangent.is_some();
-    let cases = |body: &dyn Fn(usize, &Lobe) -> String, default: &str| {
-        let mut text = String::new();
-        lobe_dispatch(&mut text, &lobes, 0..lobes.len(), body, default);
-        text
-    };
     // Every lobe's weight at once: the integrator reads them all for each
     // direction it scatters from.
     writeln!(
@@ -445,111 +508,234 @@ fn lobe{index}_frame() -> mat3x3<f32> {{ {frame} }}",
         writeln!(out, "    weights[{index}] = {};", lobe.weight).unwrap();
     }
     writeln!(out, "    return weights;\n}}").unwrap();
-    writeln!(
-        out,
-        "fn lobe_tint(lobe: u32) -> vec3<f32> {{\n{}}}",
-        cases(
-            &|index, _| format!("return lobe{index}_tint();"),
-            "return vec3<f32>(0.0);"
-        )
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "fn lobe_is_delta(lobe: u32) -> bool {{\n{}}}",
-        cases(
-            &|_, lobe| format!("return {};", lobe.kind.is_delta(material.thin_walled)),
-            "return false;"
-        )
-    )
-    .unwrap();
-    // The integrator's directions are local to the shading frame; a lobe
-    // with a frame of its own sees them in that one.
-    let in_frame = |index: usize, lobe: &Lobe, call: &str| {
-        if framed(lobe) {
-            format!(
-                "let m = lobe{index}_frame(); return lobe{index}_{call}(lobe_local(m, wo), lobe_local(m, wi), eta);"
-            )
-        } else {
-            format!("return lobe{index}_{call}(wo, wi, eta);")
+    let lobe_inputs = write_lobes(&mut out, &lobes, material.thin_walled);
+    write_evaluation(&mut out, material, &lobe_inputs);
+    Ok(out)
+}
+
+/// The lobes as data, as the SDK's generated code keeps a material's
+/// arguments in a block: `material_evaluate` fills `lobe_inputs` with each
+/// lobe's kind and inputs at the hit (the statements returned), and one
+/// function per kind of lobe serves every lobe of that kind. The driver
+/// inlines each call, so a function per lobe would be compiled once per
+/// lobe and per call site; this way the code grows with the number of
+/// lobes only by their inputs and weights.
+fn write_lobes(out: &mut String, lobes: &[Lobe], thin_walled: bool) -> Vec<String> {
+    let mut kinds: Vec<&LobeKind> = Vec::new();
+    for lobe in lobes {
+        if !kinds.iter().any(|kind| kind.name() == lobe.kind.name()) {
+            kinds.push(&lobe.kind);
         }
+    }
+    for (code, kind) in kinds.iter().enumerate() {
+        writeln!(out, "const {}: u32 = {code}u;", kind.name()).unwrap();
+    }
+    writeln!(out, "{LOBE_INPUTS}").unwrap();
+    let kind_switch = |call: &dyn Fn(&LobeKind) -> String, default: &str| {
+        let mut text = String::from("    switch l.kind {\n");
+        for kind in &kinds {
+            writeln!(
+                text,
+                "        case {}: {{ return {}; }}",
+                kind.name(),
+                call(kind)
+            )
+            .unwrap();
+        }
+        writeln!(text, "        default: {{ return {default}; }}\n    }}").unwrap();
+        text
     };
     writeln!(
         out,
-        "fn lobe_eval(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {{ return lobe_eval_eta(lobe, wo, wi, lobe_eta()); }}
-fn lobe_eval_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32> {{\n{}}}",
-        cases(
-            &|index, lobe| in_frame(index, lobe, "eval"),
-            "return vec3<f32>(0.0);"
-        )
+        "fn lobe_kind_eval(l: LobeInputs, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32> {{\n{}}}
+fn lobe_kind_pdf(l: LobeInputs, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> f32 {{\n{}}}
+fn lobe_kind_sample(l: LobeInputs, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{\n{}}}
+fn lobe_kind_tint(l: LobeInputs) -> vec3<f32> {{\n{}}}",
+        kind_switch(&LobeKind::eval, "vec3<f32>(0.0)"),
+        kind_switch(&LobeKind::pdf, "0.0"),
+        kind_switch(&LobeKind::sample, "no_sample()"),
+        kind_switch(&LobeKind::tint, "vec3<f32>(0.0)"),
     )
     .unwrap();
+    // The directional factors (21.4) are expressions of both directions in
+    // the lobe's frame, one per lobe that has one.
+    let factors: Vec<(usize, String)> = lobes
+        .iter()
+        .enumerate()
+        .filter_map(|(index, lobe)| Some((index, format!("return {};", lobe.factor.as_ref()?))))
+        .collect();
+    let mut factor = String::new();
+    lobe_dispatch(&mut factor, &factors, "return vec3<f32>(1.0);");
     writeln!(
         out,
-        "fn lobe_pdf(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> f32 {{ return lobe_pdf_eta(lobe, wo, wi, lobe_eta()); }}
-fn lobe_pdf_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> f32 {{\n{}}}",
-        cases(&|index, lobe| in_frame(index, lobe, "pdf"), "return 0.0;")
+        "fn lobe_factor(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {{\n{factor}}}"
     )
     .unwrap();
-    writeln!(
-        out,
-        "fn lobe_sample(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{
+    out.push_str(LOBE_FUNCTIONS);
+    lobes
+        .iter()
+        .enumerate()
+        .map(|(index, lobe)| format!("lobe_inputs[{index}] = {};", lobe.inputs(thin_walled)))
+        .collect()
+}
+
+/// What `material_evaluate` stores of each lobe: its kind (a constant of
+/// the generated code), codes and inputs, whether it is a delta, and the
+/// normal (bit 1 of `frame`) and tangent (bit 2) of its own frame.
+const LOBE_INPUTS: &str = "struct LobeInputs {
+    kind: u32,
+    mode: u32,
+    dist: u32,
+    shadow: u32,
+    tint: vec3<f32>,
+    a: f32,
+    b: f32,
+    delta: bool,
+    frame: u32,
+    normal: vec3<f32>,
+    tangent: vec3<f32>,
+}
+var<private> lobe_inputs: array<LobeInputs, LOBE_SLOTS>;
+fn lobe_facets(l: LobeInputs) -> Facets { return facets(l.dist, l.shadow, l.mode, l.a, l.b); }";
+
+/// The lobes' functions over `lobe_inputs`: the integrator's directions
+/// are local to the shading frame, and a lobe with a frame of its own sees
+/// them in that one; its directional factor scales the value and each
+/// sample's weight, not the density.
+const LOBE_FUNCTIONS: &str = "fn lobe_own_frame(l: LobeInputs) -> mat3x3<f32> {
+    var n = shading_basis[2];
+    if (l.frame & 1u) != 0u { n = l.normal; }
+    var t = shading_basis[0];
+    if (l.frame & 2u) != 0u { t = l.tangent; }
+    return lobe_frame(n, t);
+}
+fn lobe_tint(lobe: u32) -> vec3<f32> {
+    let up = vec3<f32>(0.0, 0.0, 1.0);
+    return lobe_factor(lobe, up, up) * lobe_kind_tint(lobe_inputs[lobe]);
+}
+fn lobe_is_delta(lobe: u32) -> bool { return lobe_inputs[lobe].delta; }
+fn lobe_eval(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> { return lobe_eval_eta(lobe, wo, wi, lobe_eta()); }
+fn lobe_eval_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32> {
+    let l = lobe_inputs[lobe];
+    var o = wo;
+    var i = wi;
+    if l.frame != 0u {
+        let m = lobe_own_frame(l);
+        o = lobe_local(m, wo);
+        i = lobe_local(m, wi);
+    }
+    return lobe_factor(lobe, o, i) * lobe_kind_eval(l, o, i, eta);
+}
+fn lobe_pdf(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> f32 { return lobe_pdf_eta(lobe, wo, wi, lobe_eta()); }
+fn lobe_pdf_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> f32 {
+    let l = lobe_inputs[lobe];
+    var o = wo;
+    var i = wi;
+    if l.frame != 0u {
+        let m = lobe_own_frame(l);
+        o = lobe_local(m, wo);
+        i = lobe_local(m, wi);
+    }
+    return lobe_kind_pdf(l, o, i, eta);
+}
+fn lobe_sample(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {
     let s = lobe_sample_of(lobe, wo, u, eta);
     lobe_eta_now = eta;
     lobe_eta_next = eta;
-    if s.valid && s.wi.z < 0.0 && !THIN_WALLED {{ lobe_eta_next = 1.0 / eta; }}
+    if s.valid && s.wi.z < 0.0 && !THIN_WALLED { lobe_eta_next = 1.0 / eta; }
     return s;
-}}
-fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{\n{}}}",
-        cases(
-            &|index, lobe| if framed(lobe) {
-                format!(
-                    "let m = lobe{index}_frame(); var s = lobe{index}_sample(lobe_local(m, wo), u, eta); s.wi = shading_local(m, s.wi); return s;"
-                )
-            } else {
-                format!("return lobe{index}_sample(wo, u, eta);")
-            },
-            "return no_sample();"
+}
+fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {
+    let l = lobe_inputs[lobe];
+    var m = shading_basis;
+    var o = wo;
+    if l.frame != 0u {
+        m = lobe_own_frame(l);
+        o = lobe_local(m, wo);
+    }
+    var s = lobe_kind_sample(l, o, u, eta);
+    s.weight *= lobe_factor(lobe, o, s.wi);
+    if l.frame != 0u {
+        s.wi = shading_local(m, s.wi);
+    }
+    return s;
+}
+";
+
+/// `material_evaluate()`, which the integrator calls at each hit once the
+/// shading state (its normal included) is set: it calls each function
+/// that an input reads and stores its value in a private variable, the
+/// SDK's texture results cache in the small, and then stores the lobes'
+/// inputs (`lobe_inputs`, statements that read those values).
+fn write_evaluation(out: &mut String, material: &Material, lobe_inputs: &[String]) {
+    let read: std::collections::BTreeSet<&str> = std::iter::once(out.as_str())
+        .chain(lobe_inputs.iter().map(String::as_str))
+        .flat_map(|text| {
+            text.match_indices(EVALUATED_PREFIX).map(move |(at, _)| {
+                let rest = &text[at + EVALUATED_PREFIX.len()..];
+                let end = rest
+                    .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                    .unwrap_or(rest.len());
+                &rest[..end]
+            })
+        })
+        .collect();
+    let functions: Vec<&Function> = material
+        .functions
+        .iter()
+        .filter(|function| read.contains(function.name.as_str()))
+        .collect();
+    let mut text = String::new();
+    for function in &functions {
+        writeln!(
+            text,
+            "var<private> {}: {};",
+            evaluated(&function.name),
+            return_type(function)
         )
-    )
-    .unwrap();
-    Ok(out)
+        .unwrap();
+    }
+    text.push_str("fn material_evaluate() {\n");
+    for function in &functions {
+        writeln!(
+            text,
+            "    {} = material_fn_{}(shading_state);",
+            evaluated(&function.name),
+            function.name
+        )
+        .unwrap();
+    }
+    for statement in lobe_inputs {
+        writeln!(text, "    {statement}").unwrap();
+    }
+    text.push_str("}\n");
+    out.push_str(&text);
 }
 
 /// The most cases one `switch` over the lobes has.
 const SWITCH_CASES: usize = 32;
 
-/// Code that runs `body` of the lobe whose index is `lobe`, among those of
-/// `range`, and `default` for any other index: a `switch` of at most
-/// `SWITCH_CASES` cases, under a balanced tree of `if`s where there are
-/// more lobes. Drivers turn a `switch` into a chain of nested `if`s and
-/// walk it recursively (lavapipe overflows its stack at about a hundred
-/// cases), so no chain is longer than `SWITCH_CASES` plus the tree's depth.
-fn lobe_dispatch(
-    out: &mut String,
-    lobes: &[Lobe],
-    range: std::ops::Range<usize>,
-    body: &dyn Fn(usize, &Lobe) -> String,
-    default: &str,
-) {
-    if range.len() <= SWITCH_CASES {
+/// Code that runs the body of `cases` whose lobe index is `lobe`, and
+/// `default` for any other index: a `switch` of at most `SWITCH_CASES`
+/// cases, under a balanced tree of `if`s where there are more. Drivers
+/// turn a `switch` into a chain of nested `if`s and walk it recursively
+/// (lavapipe overflows its stack at about a hundred cases), so no chain is
+/// longer than `SWITCH_CASES` plus the tree's depth. `cases` is in the
+/// order of the lobes.
+fn lobe_dispatch(out: &mut String, cases: &[(usize, String)], default: &str) {
+    if cases.len() <= SWITCH_CASES {
         out.push_str("switch lobe {\n");
-        for index in range {
-            writeln!(
-                out,
-                "    case {index}u: {{ {} }}",
-                body(index, &lobes[index])
-            )
-            .unwrap();
+        for (index, body) in cases {
+            writeln!(out, "    case {index}u: {{ {body} }}").unwrap();
         }
         writeln!(out, "    default: {{ {default} }}\n}}").unwrap();
         return;
     }
-    let middle = range.start + range.len() / 2;
-    writeln!(out, "if lobe < {middle}u {{").unwrap();
-    lobe_dispatch(out, lobes, range.start..middle, body, default);
+    let (low, high) = cases.split_at(cases.len() / 2);
+    writeln!(out, "if lobe < {}u {{", high[0].0).unwrap();
+    lobe_dispatch(out, low, default);
     out.push_str("} else {\n");
-    lobe_dispatch(out, lobes, middle..range.end, body, default);
+    lobe_dispatch(out, high, default);
     out.push_str("}\n");
 }
 
@@ -699,18 +885,15 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 (Some(_), ScatterMode::ScatterReflectTransmit) => context.film_split(
                     LobeKind::Specular {
                         tint: tint.clone(),
-                        mode: scatter_name(ScatterMode::ScatterReflect),
+                        mode: ScatterMode::ScatterReflect,
                     },
                     LobeKind::Specular {
                         tint,
-                        mode: scatter_name(ScatterMode::ScatterTransmit),
+                        mode: ScatterMode::ScatterTransmit,
                     },
                     None,
                 ),
-                _ => lobe(LobeKind::Specular {
-                    tint,
-                    mode: scatter_name(*mode),
-                }),
+                _ => lobe(LobeKind::Specular { tint, mode: *mode }),
             }
         }
         Bsdf::MicrofacetGgxSmith {
@@ -758,7 +941,6 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 }
                 _ => (Distribution::Phong, Shadowing::VCavities),
             };
-            let (distribution, shadowing) = (distribution.name(), shadowing.name());
             let u = scalar(material, roughness_u)?;
             let v = match roughness_v {
                 Some(v) => scalar(material, v)?,
@@ -766,37 +948,24 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
             };
             let tint = clamp01(color(material, tint)?);
             let tangent = tangent_of(tangent_u)?;
-            let facets = |mode: ScatterMode| {
-                format!(
-                    "facets({distribution}, {shadowing}, {}, {u}, {v})",
-                    scatter_name(mode)
-                )
+            let facets = |tint: String, mode: ScatterMode| LobeKind::Microfacet {
+                tint,
+                distribution,
+                shadowing,
+                mode,
+                roughness_u: u.clone(),
+                roughness_v: v.clone(),
             };
             match (&context.film, mode) {
                 // Under a film: the film's reflectance at the macroscopic
                 // angle splits reflection from transmission (the facets'
                 // own angles would need the film inside `df.wgsl`).
                 (Some(_), ScatterMode::ScatterReflectTransmit) => context.film_split(
-                    LobeKind::Microfacet {
-                        tint: tint.clone(),
-                        facets: facets(ScatterMode::ScatterReflect),
-                        transmit_only: false,
-                    },
-                    LobeKind::Microfacet {
-                        tint,
-                        facets: facets(ScatterMode::ScatterTransmit),
-                        transmit_only: true,
-                    },
+                    facets(tint.clone(), ScatterMode::ScatterReflect),
+                    facets(tint, ScatterMode::ScatterTransmit),
                     tangent,
                 ),
-                _ => lobe_with(
-                    LobeKind::Microfacet {
-                        tint,
-                        facets: facets(*mode),
-                        transmit_only: *mode == ScatterMode::ScatterTransmit,
-                    },
-                    tangent,
-                ),
+                _ => lobe_with(facets(tint, *mode), tangent),
             }
         }
         Bsdf::BackscatteringGlossyReflection {
@@ -846,10 +1015,8 @@ fn flatten(material: &Material, bsdf: &Bsdf, context: &Context) -> Result<Vec<Lo
                 },
             )?;
             lobe(LobeKind::Measured {
-                table: format!(
-                    "measured_table({index}u, max({}, 0.0))",
-                    scalar(material, multiplier)?
-                ),
+                index,
+                multiplier: format!("max({}, 0.0)", scalar(material, multiplier)?),
             })
         }
         Bsdf::ThinFilm {
@@ -1206,15 +1373,32 @@ fn float(v: f32) -> String {
     }
 }
 
+/// The value of one of the material's functions at the current hit: the
+/// one `material_evaluate` stored. Every input reads it there, so each
+/// function is called at one place only; the driver inlines every call,
+/// and a function read by several lobes (a noise, a bump) would otherwise
+/// be compiled once per lobe, per function of the lobe and per call of
+/// `lobe_weights`.
+fn evaluated(function: &str) -> String {
+    format!("{EVALUATED_PREFIX}{function}")
+}
+
+const EVALUATED_PREFIX: &str = "material_value_";
+
+/// A value of `function` as a `vec3<f32>` expression: a float as a grey.
+fn as_color(function: &Function, value: String) -> String {
+    match function.returns {
+        FunctionType::Float => format!("vec3<f32>({value})"),
+        FunctionType::Color | FunctionType::Float3 => value,
+    }
+}
+
 /// An input as a `vec3<f32>` expression.
 fn color(material: &Material, input: &Input) -> Result<String, String> {
     Ok(match input {
-        Input::Function { function } => match function_of(material, function)?.returns {
-            FunctionType::Float => format!("vec3<f32>(material_fn_{function}(shading_state))"),
-            FunctionType::Color | FunctionType::Float3 => {
-                format!("material_fn_{function}(shading_state)")
-            }
-        },
+        Input::Function { function } => {
+            as_color(function_of(material, function)?, evaluated(function))
+        }
         Input::Constant(value) => {
             let [r, g, b] = value.rgb();
             format!("vec3<f32>({}, {}, {})", float(r), float(g), float(b))
@@ -1242,9 +1426,10 @@ fn color(material: &Material, input: &Input) -> Result<String, String> {
 fn scalar(material: &Material, input: &Input) -> Result<String, String> {
     Ok(match input {
         Input::Function { function } => match function_of(material, function)?.returns {
-            FunctionType::Float => format!("material_fn_{function}(shading_state)"),
+            FunctionType::Float => evaluated(function),
             FunctionType::Color | FunctionType::Float3 => format!(
-                "dot(material_fn_{function}(shading_state), vec3<f32>(0.2126, 0.7152, 0.0722))"
+                "dot({}, vec3<f32>(0.2126, 0.7152, 0.0722))",
+                evaluated(function)
             ),
         },
         Input::Constant(Value::Float(v)) => float(*v),

@@ -141,6 +141,7 @@ pub fn evaluate_material(
     let pdf = "material_density(wo, wi)";
     let helpers = "fn probe_luminance(c: vec3<f32>) -> f32 { return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722)); }
 fn material_value(wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
+    material_evaluate();
     var value = vec3<f32>(0.0);
     var weights = lobe_weights(wo);
     for (var lobe = 0u; lobe < FRONT_COUNT; lobe++) {
@@ -149,6 +150,7 @@ fn material_value(wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {
     return value;
 }
 fn material_density(wo: vec3<f32>, wi: vec3<f32>) -> f32 {
+    material_evaluate();
     var total = 0.0;
     var pdf = 0.0;
     var weights = lobe_weights(wo);
@@ -221,7 +223,7 @@ fn probe(@builtin(global_invocation_id) id: vec3<u32>) {{
 }
 
 /// Samples of lobe `lobe` of `material`'s generated code
-/// (`lobe_sample(lobe, wo, u, material_ior())`), its modifiers' factors
+/// (`lobe_sample(lobe, wo, u, material_ior())` after `material_evaluate()`), its modifiers' factors
 /// included; constant inputs only.
 pub fn sample_material(
     gpu: &Gpu,
@@ -230,11 +232,18 @@ pub fn sample_material(
     inputs: &[([f32; 3], [f32; 3])],
 ) -> Result<Vec<Sampled>, String> {
     let generated = crate::codegen::material_wgsl(material)?;
+    let prefix = format!(
+        "{generated}
+fn material_sample(lobe: u32, wo: vec3<f32>, u: vec3<f32>) -> LobeSample {{
+    material_evaluate();
+    return lobe_sample(lobe, wo, u, material_ior());
+}}"
+    );
     sample_with(
         gpu,
-        &generated,
+        &prefix,
         None,
-        &format!("lobe_sample({lobe}u, wo, u, material_ior())"),
+        &format!("material_sample({lobe}u, wo, u)"),
         inputs,
     )
 }

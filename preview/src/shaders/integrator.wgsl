@@ -412,7 +412,9 @@ fn trace_ray(origin: vec3<f32>, dir: vec3<f32>, any: bool) -> Hit {
 }
 
 // The shading state of the material at a hit (section 19): the shading
-// normal is `geometry.normal`'s value, or the interpolated normal.
+// normal is `geometry.normal`'s value, or the interpolated normal. The
+// material's other inputs are then evaluated once, for every lobe and
+// every direction of this hit.
 fn enter_shading_state(hit: Hit) {
     let tangent_v = hit.handedness * cross(hit.normal, hit.tangent);
     shading_state = ShadingState(hit.position, hit.normal, hit.normal, vec3<f32>(hit.uv, 0.0), hit.tangent, tangent_v);
@@ -421,6 +423,7 @@ fn enter_shading_state(hit: Hit) {
         normal = hit.normal;
     }
     shading_state.normal = normalize(normal);
+    material_evaluate();
 }
 
 // The shading frame about `n` with its x axis along the tangent projected
