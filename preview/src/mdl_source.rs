@@ -53,8 +53,12 @@ pub fn compile_in(
 ) -> Result<LoadedMaterial, LoadError> {
     let mut compiled = crate::compile::compile(&workspace.host, file, name)
         .map_err(|errors| LoadError::Compile(render(workspace, &errors)))?;
-    let warnings = render(workspace, &compiled.warnings);
+    let mut warnings = render(workspace, &compiled.warnings);
     resolve_resources(workspace, file, &mut compiled);
+    for warning in crate::resources::invalidate_unreadable(&mut compiled.material) {
+        warnings.push_str(&warning);
+        warnings.push_str("\n\n");
+    }
     Ok(LoadedMaterial { compiled, warnings })
 }
 

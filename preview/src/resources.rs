@@ -19,6 +19,8 @@
 //! no files: `builtin:tabulated-ggx` (the reference GGX model of roughness
 //! 0.3 and a copper tint, sampled on the MBSDF grid) and
 //! `builtin:downlight` (an IES profile falling off as cos⁴ to 90°).
+//! [`INVALID`] names an invalid resource: a measurement without parts (a
+//! black BSDF), a profile that emits nothing.
 
 use std::sync::Arc;
 
@@ -27,6 +29,11 @@ use crate::measured::LightProfile;
 use crate::measured::mbsdf::{Channels, Mbsdf, MbsdfPart};
 use crate::reference::measured::MeasuredBsdf;
 use crate::wgsl_constants::{RESOURCE_HEADER_WORDS, TEXTURE_SINGLE, TEXTURE_TILESET};
+
+/// The path of an invalid measurement or light profile: the MDL host
+/// takes a file it cannot read as one (`invalidate_unreadable`), as it
+/// does an unreadable texture (20.3).
+pub const INVALID: &str = "builtin:invalid";
 
 /// Words per resource header.
 pub const HEADER_WORDS: usize = RESOURCE_HEADER_WORDS as usize;
@@ -45,6 +52,8 @@ pub fn measured_data(material: &Material) -> Result<Vec<f32>, String> {
         let header = index * HEADER_WORDS;
         let base = data.len() as u32;
         match resource {
+            // Without parts (a header of zeros) a measurement is black.
+            Resource::Measurement { path, .. } if path == INVALID => {}
             Resource::Measurement { path, mode } => {
                 let measurement = load_measurement(path)?;
                 let model = MeasuredBsdf::new(&measurement, 1.0, *mode)
@@ -57,9 +66,17 @@ pub fn measured_data(material: &Material) -> Result<Vec<f32>, String> {
                 data.extend_from_slice(&tables);
             }
             Resource::Profile { path } => {
-                let profile = load_profile(path)?;
-                let table = profile.gpu_table(PROFILE_THETA_STEPS, PROFILE_PHI_STEPS);
-                let words = [base, PROFILE_THETA_STEPS as u32, PROFILE_PHI_STEPS as u32];
+                let (table, words) = if path == INVALID {
+                    // The smallest table light_profile_eval reads, dark.
+                    (vec![0.0; 2], [base, 2, 1])
+                } else {
+                    let profile = load_profile(path)?;
+                    let table = profile.gpu_table(PROFILE_THETA_STEPS, PROFILE_PHI_STEPS);
+                    (
+                        table,
+                        [base, PROFILE_THETA_STEPS as u32, PROFILE_PHI_STEPS as u32],
+                    )
+                };
                 for (slot, word) in words.iter().enumerate() {
                     data[header + slot] = f32::from_bits(*word);
                 }
@@ -85,6 +102,43 @@ pub fn measured_data(material: &Material) -> Result<Vec<f32>, String> {
         }
     }
     Ok(data)
+}
+
+/// Replaces the path of each measurement and light profile of `material`
+/// that cannot be read by [`INVALID`], and says why for each, once.
+pub fn invalidate_unreadable(material: &mut Material) -> Vec<String> {
+    let mut unreadable: std::collections::BTreeMap<String, String> = Default::default();
+    for resource in material.resources() {
+        let failure = match &resource {
+            Resource::Measurement { path, .. } if path != INVALID => {
+                load_measurement(path).err().map(|error| (path, error))
+            }
+            Resource::Profile { path } if path != INVALID => {
+                load_profile(path).err().map(|error| (path, error))
+            }
+            _ => None,
+        };
+        if let Some((path, error)) = failure {
+            unreadable.insert(path.clone(), error);
+        }
+    }
+    material.visit_resource_paths(&mut |path| {
+        if unreadable.contains_key(path.as_str()) {
+            *path = INVALID.to_string();
+        }
+    });
+    unreadable
+        .into_iter()
+        .map(|(path, error)| {
+            let error = error
+                .strip_prefix(&format!("{path}: "))
+                .unwrap_or(&error)
+                .to_string();
+            format!(
+                "warning: {path}: {error}\n  = note: it is taken as an invalid resource: a measured BSDF of it is black, a light profile emits nothing"
+            )
+        })
+        .collect()
 }
 
 /// The most tiles a uv-tileset's index range may span: a table entry each.

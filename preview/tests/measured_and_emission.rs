@@ -419,3 +419,66 @@ fn missing_measured_data_is_an_error_naming_the_file() {
     material.surface.emission = None;
     assert!(render(&gpu, &material, &settings(Environment::studio(), 1), |_| {}).is_ok());
 }
+
+#[test]
+fn an_unreadable_measurement_in_mdl_is_an_invalid_resource_with_a_warning() {
+    // As an unreadable texture is an invalid texture (20.3), a measurement
+    // or light profile whose file cannot be read is an invalid resource
+    // (21.1.4, 21.2): the material compiles with a warning naming the
+    // file, and renders, black where the measurement scatters.
+    let folder = std::env::temp_dir().join(format!("mdl-invalid-measured-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(
+        folder.join("cut.mbsdf"),
+        b"NVIDIA ARC MBSDF V1\nMBSDF_DATA=\n",
+    )
+    .unwrap();
+    std::fs::write(
+        folder.join("m.mdl"),
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material m() = material(surface: material_surface(\
+             scattering: df::measured_bsdf(measurement: bsdf_measurement(\"./cut.mbsdf\")),\
+             emission: material_emission(\
+                 emission: df::measured_edf(profile: light_profile(\"./missing.ies\")),\
+                 intensity: color(1.0))));\n",
+    )
+    .unwrap();
+    let loaded = mdl_preview::mdl_source::load(&mdl_preview::mdl_source::MdlSource {
+        include: Vec::new(),
+        module: folder.join("m.mdl").display().to_string(),
+        name: None,
+    })
+    .unwrap_or_else(|_| panic!("the module compiles"));
+    let warnings = &loaded.warnings;
+    assert!(warnings.contains("cut.mbsdf"), "{warnings}");
+    assert!(warnings.contains("missing.ies"), "{warnings}");
+    assert_eq!(
+        warnings.matches("invalid resource").count(),
+        2,
+        "{warnings}"
+    );
+    let material = &loaded.compiled.material;
+    assert!(
+        material.resources().iter().all(|resource| match resource {
+            mdl_preview::material::Resource::Measurement { path, .. }
+            | mdl_preview::material::Resource::Profile { path } =>
+                path == mdl_preview::resources::INVALID,
+            _ => true,
+        }),
+        "{:?}",
+        material.resources()
+    );
+    let rendered = render(
+        &gpu(),
+        material,
+        &settings(Environment::studio(), 2),
+        |_| {},
+    )
+    .unwrap();
+    assert!(rendered.pixels.iter().flatten().all(|v| v.is_finite()));
+    // The ball neither scatters nor emits: what the camera sees in front
+    // of the studio is black.
+    let middle = rendered.pixels[(SIZE / 2 * SIZE + SIZE / 2) as usize];
+    assert_eq!(middle, [0.0; 3], "{middle:?}");
+    std::fs::remove_dir_all(&folder).unwrap();
+}
