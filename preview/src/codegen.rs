@@ -39,7 +39,7 @@ pub struct Lobe {
 }
 
 /// An elemental distribution function with its inputs as WGSL
-/// expressions, which `material_evaluate` stores in `lobe_inputs`.
+/// expressions, which `lobe_inputs(lobe)` returns as a `LobeInputs`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LobeKind {
     DiffuseReflection {
@@ -508,19 +508,23 @@ pub fn material_wgsl(material: &Material) -> Result<String, String> {
         writeln!(out, "    weights[{index}] = {};", lobe.weight).unwrap();
     }
     writeln!(out, "    return weights;\n}}").unwrap();
-    let lobe_inputs = write_lobes(&mut out, &lobes, material.thin_walled);
-    write_evaluation(&mut out, material, &lobe_inputs);
+    write_lobes(&mut out, &lobes, material.thin_walled);
+    write_evaluation(&mut out, material);
     Ok(out)
 }
 
 /// The lobes as data, as the SDK's generated code keeps a material's
-/// arguments in a block: `material_evaluate` fills `lobe_inputs` with each
-/// lobe's kind and inputs at the hit (the statements returned), and one
+/// arguments in a block: `lobe_inputs(lobe)` gives a lobe's kind and
+/// inputs at the hit (read from what `material_evaluate` stored), and one
 /// function per kind of lobe serves every lobe of that kind. The driver
 /// inlines each call, so a function per lobe would be compiled once per
 /// lobe and per call site; this way the code grows with the number of
-/// lobes only by their inputs and weights.
-fn write_lobes(out: &mut String, lobes: &[Lobe], thin_walled: bool) -> Vec<String> {
+/// lobes only by their inputs and weights. The inputs are a `switch`, not
+/// a private array filled at the hit: with reads of such an array at
+/// run-time indices lavapipe took far longer to build the shader
+/// (`carbon_composite`: 56 s against 23 s, a mix of 1,000: over 600 s
+/// against 209 s).
+fn write_lobes(out: &mut String, lobes: &[Lobe], thin_walled: bool) {
     let mut kinds: Vec<&LobeKind> = Vec::new();
     for lobe in lobes {
         if !kinds.iter().any(|kind| kind.name() == lobe.kind.name()) {
@@ -571,16 +575,23 @@ fn lobe_kind_tint(l: LobeInputs) -> vec3<f32> {{\n{}}}",
         "fn lobe_factor(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> {{\n{factor}}}"
     )
     .unwrap();
-    out.push_str(LOBE_FUNCTIONS);
-    lobes
+    let inputs: Vec<(usize, String)> = lobes
         .iter()
         .enumerate()
-        .map(|(index, lobe)| format!("lobe_inputs[{index}] = {};", lobe.inputs(thin_walled)))
-        .collect()
+        .map(|(index, lobe)| (index, format!("return {};", lobe.inputs(thin_walled))))
+        .collect();
+    let mut dispatch = String::new();
+    lobe_dispatch(&mut dispatch, &inputs, "return LobeInputs();");
+    writeln!(
+        out,
+        "fn lobe_inputs(lobe: u32) -> LobeInputs {{\n{dispatch}}}"
+    )
+    .unwrap();
+    out.push_str(LOBE_FUNCTIONS);
 }
 
-/// What `material_evaluate` stores of each lobe: its kind (a constant of
-/// the generated code), codes and inputs, whether it is a delta, and the
+/// What `lobe_inputs` gives of each lobe: its kind (a constant of the
+/// generated code), codes and inputs, whether it is a delta, and the
 /// normal (bit 1 of `frame`) and tangent (bit 2) of its own frame.
 const LOBE_INPUTS: &str = "struct LobeInputs {
     kind: u32,
@@ -595,10 +606,9 @@ const LOBE_INPUTS: &str = "struct LobeInputs {
     normal: vec3<f32>,
     tangent: vec3<f32>,
 }
-var<private> lobe_inputs: array<LobeInputs, LOBE_SLOTS>;
 fn lobe_facets(l: LobeInputs) -> Facets { return facets(l.dist, l.shadow, l.mode, l.a, l.b); }";
 
-/// The lobes' functions over `lobe_inputs`: the integrator's directions
+/// The lobes' functions over their `lobe_inputs`: the integrator's directions
 /// are local to the shading frame, and a lobe with a frame of its own sees
 /// them in that one; its directional factor scales the value and each
 /// sample's weight, not the density.
@@ -611,12 +621,12 @@ const LOBE_FUNCTIONS: &str = "fn lobe_own_frame(l: LobeInputs) -> mat3x3<f32> {
 }
 fn lobe_tint(lobe: u32) -> vec3<f32> {
     let up = vec3<f32>(0.0, 0.0, 1.0);
-    return lobe_factor(lobe, up, up) * lobe_kind_tint(lobe_inputs[lobe]);
+    return lobe_factor(lobe, up, up) * lobe_kind_tint(lobe_inputs(lobe));
 }
-fn lobe_is_delta(lobe: u32) -> bool { return lobe_inputs[lobe].delta; }
+fn lobe_is_delta(lobe: u32) -> bool { return lobe_inputs(lobe).delta; }
 fn lobe_eval(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> vec3<f32> { return lobe_eval_eta(lobe, wo, wi, lobe_eta()); }
 fn lobe_eval_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32> {
-    let l = lobe_inputs[lobe];
+    let l = lobe_inputs(lobe);
     var o = wo;
     var i = wi;
     if l.frame != 0u {
@@ -628,7 +638,7 @@ fn lobe_eval_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> vec3<f32>
 }
 fn lobe_pdf(lobe: u32, wo: vec3<f32>, wi: vec3<f32>) -> f32 { return lobe_pdf_eta(lobe, wo, wi, lobe_eta()); }
 fn lobe_pdf_eta(lobe: u32, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> f32 {
-    let l = lobe_inputs[lobe];
+    let l = lobe_inputs(lobe);
     var o = wo;
     var i = wi;
     if l.frame != 0u {
@@ -646,7 +656,7 @@ fn lobe_sample(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {
     return s;
 }
 fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {
-    let l = lobe_inputs[lobe];
+    let l = lobe_inputs(lobe);
     var m = shading_basis;
     var o = wo;
     if l.frame != 0u {
@@ -665,19 +675,16 @@ fn lobe_sample_of(lobe: u32, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSampl
 /// `material_evaluate()`, which the integrator calls at each hit once the
 /// shading state (its normal included) is set: it calls each function
 /// that an input reads and stores its value in a private variable, the
-/// SDK's texture results cache in the small, and then stores the lobes'
-/// inputs (`lobe_inputs`, statements that read those values).
-fn write_evaluation(out: &mut String, material: &Material, lobe_inputs: &[String]) {
-    let read: std::collections::BTreeSet<&str> = std::iter::once(out.as_str())
-        .chain(lobe_inputs.iter().map(String::as_str))
-        .flat_map(|text| {
-            text.match_indices(EVALUATED_PREFIX).map(move |(at, _)| {
-                let rest = &text[at + EVALUATED_PREFIX.len()..];
-                let end = rest
-                    .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-                    .unwrap_or(rest.len());
-                &rest[..end]
-            })
+/// SDK's texture results cache in the small.
+fn write_evaluation(out: &mut String, material: &Material) {
+    let read: std::collections::BTreeSet<&str> = out
+        .match_indices(EVALUATED_PREFIX)
+        .map(|(at, _)| {
+            let rest = &out[at + EVALUATED_PREFIX.len()..];
+            let end = rest
+                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .unwrap_or(rest.len());
+            &rest[..end]
         })
         .collect();
     let functions: Vec<&Function> = material
@@ -704,9 +711,6 @@ fn write_evaluation(out: &mut String, material: &Material, lobe_inputs: &[String
             function.name
         )
         .unwrap();
-    }
-    for statement in lobe_inputs {
-        writeln!(text, "    {statement}").unwrap();
     }
     text.push_str("}\n");
     out.push_str(&text);
