@@ -15,13 +15,6 @@ use mdl_preview::mdl_source::compile_in;
 use mdl_preview::output::ToneMap;
 use mdl_preview::render::{Environment, Gpu, RenderSettings, Rendered, render};
 
-/// Materials that compile and validate (`compile_corpus.rs`) but whose
-/// shader lavapipe did not build in 5 minutes: the flake noise of
-/// `base.mdl` behind a `noise_type` parameter (both noises stay in the
-/// shader), evaluated several times for its bump. They are left out of the
-/// render here until the generated code is smaller.
-const SLOW_ON_LAVAPIPE: [&str; 3] = ["apply_metallicflakes", "flake_paint", "gun_metal"];
-
 /// The side of the sheet's thumbnails, and of every other render.
 const SHEET_SIZE: u32 = 96;
 const SIZE: u32 = 24;
@@ -50,12 +43,7 @@ fn middle_luminance(rendered: &Rendered) -> f32 {
     sum / count as f32
 }
 
-/// Not run by `scripts/test.sh`: on lavapipe the corpus' shaders take from
-/// 1 s to over 100 s each to build (`carbon_composite`: 106 s), so the run
-/// takes many minutes; `cargo test --release -p mdl-preview --test
-/// render_corpus -- --ignored` runs it.
 #[test]
-#[ignore = "minutes on lavapipe; run with --ignored"]
 fn every_exported_material_of_the_corpora_renders() {
     let Some(corpus) = common::corpus() else {
         return;
@@ -89,10 +77,6 @@ fn every_exported_material_of_the_corpora_renders() {
                 version_name == "mdl-sdk-2019" && module == "::nvidia::core_definitions";
             for name in materials {
                 let qualified = format!("{version_name} {module}::{name}");
-                if SLOW_ON_LAVAPIPE.contains(&name.as_str()) {
-                    eprintln!("not rendered (slow on lavapipe): {qualified}");
-                    continue;
-                }
                 let started = std::time::Instant::now();
                 let loaded = match compile_in(&workspace, file, Some(&name)) {
                     Ok(loaded) => loaded,
