@@ -1,69 +1,72 @@
 //! Function and material variants (MDL 1.4 sections 12.6, 12.7, 13.6):
-//! their signatures, calls of them, and their rules.
+//! their signatures, calls of them, and their rules, as fixtures
+//! (`tests/common/fixture.rs`).
 
 mod common;
 
+use common::fixture::check_fixture;
 use common::{check, check_files};
 
-const EXAMPLE: &str = "mdl 1.4;\n\
-    float example_function( float a, color b = color(0), bool c = false) { return c ? a : 0.0; }\n\
-    float example_variant(*) = example_function( c: true);\n";
+const EXAMPLE: &str = "mdl 1.4;
+float example_function( float a, color b = color(0), bool c = false) { return c ? a : 0.0; }
+float example_variant(*) = example_function( c: true);
+";
 
 #[test]
 fn the_example_of_section_12_6_and_calls_of_it() {
-    assert_eq!(check(EXAMPLE), vec![]);
+    check_fixture(EXAMPLE);
     // The variant has the signature `example_variant(float a, color b =
     // color(0), bool c = true)`: `a` is still required.
-    let calls = format!(
-        "{EXAMPLE}float use() {{ return example_variant(1.0) + example_variant(a: 2.0, c: false); }}\n\
-         float wrong() {{ return example_variant(); }}\n\
-         float wrong_type() {{ return example_variant(\"one\"); }}\n"
-    );
-    assert_eq!(
-        check(&calls),
-        vec![
-            ("missing-argument", "example_variant()".to_string()),
-            ("argument-type-mismatch", "\"one\"".to_string()),
-        ]
-    );
+    check_fixture(&format!(
+        "{EXAMPLE}float use() {{ return example_variant(1.0) + example_variant(a: 2.0, c: false); }}
+float wrong() {{ return example_variant(); }}
+//                     ^^^^^^^^^^^^^^^^^ error[missing-argument]
+float wrong_type() {{ return example_variant(\"one\"); }}
+//                                          ^^^^^ error[argument-type-mismatch]
+"
+    ));
 }
 
 #[test]
 fn variants_of_variants_keep_the_parameters_section_13_6() {
-    let text = "mdl 1.4;\nimport ::df::*;\n\
-        material diffuse_material( color tint = color( 1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n\
-        material green_material( * ) = diffuse_material( color( 0.5, 1.0, 0.5 ) );\n\
-        material light_green_material( * ) = green_material( color( 0.7, 1.0, 0.7 ) );\n\
-        material use() = light_green_material(tint: color(0.1));\n\
-        material wrong() = light_green_material(shade: color(0.1));\n";
-    assert_eq!(
-        check(text),
-        vec![("unknown-parameter", "shade".to_string())]
+    check_fixture(
+        "mdl 1.4;
+import ::df::*;
+material diffuse_material( color tint = color( 1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));
+material green_material( * ) = diffuse_material( color( 0.5, 1.0, 0.5 ) );
+material light_green_material( * ) = green_material( color( 0.7, 1.0, 0.7 ) );
+material use() = light_green_material(tint: color(0.1));
+material wrong() = light_green_material(shade: color(0.1));
+//                                      ^^^^^ error[unknown-parameter]
+",
     );
 }
 
 #[test]
 fn a_variant_keeps_defaults_after_the_required_parameters_section_12_6() {
-    let text = "mdl 1.4;\n\
-        float g(float a, float b, float c = 1.0) { return a + b + c; }\n\
-        float v(*) = g(a: 2.0);\n\
-        float w(*) = g(b: 2.0);\n\
-        float x(*) = g(1.0, 2.0);\n";
-    assert_eq!(
-        check(text),
-        vec![("variant-default-order", "a: 2.0".to_string())]
+    check_fixture(
+        "mdl 1.4;
+float g(float a, float b, float c = 1.0) { return a + b + c; }
+float v(*) = g(a: 2.0);
+//             ^^^^^^ error[variant-default-order]
+float w(*) = g(b: 2.0);
+float x(*) = g(1.0, 2.0);
+",
     );
 }
 
 #[test]
 fn variants_are_not_overloaded_section_12_6() {
-    let text = "mdl 1.4;\n\
-        float g(float a = 1.0) { return a; }\n\
-        float v(*) = g(a: 2.0);\n\
-        float v(*) = g(a: 3.0);\n\
-        float v(int i) { return 1.0; }\n";
-    let codes: Vec<&str> = check(text).iter().map(|(code, _)| *code).collect();
-    assert_eq!(codes, ["redeclaration", "redeclaration"]);
+    check_fixture(
+        "mdl 1.4;
+float g(float a = 1.0) { return a; }
+float v(*) = g(a: 2.0);
+float v(*) = g(a: 3.0);
+//    ^ error[redeclaration]
+float v(int i) { return 1.0; }
+//    ^ error[redeclaration]
+",
+    );
 }
 
 #[test]
