@@ -1,12 +1,22 @@
 //! The material rules of MDL 1.4 section 13: the spec's examples of 13.4 to
-//! 13.9 check clean, and each restriction is reported once.
+//! 13.9 check clean, and each restriction is reported once (as fixtures,
+//! `tests/common/fixture.rs`, except the spec's literal text, which is
+//! checked as written and reordered).
 
 mod common;
 
 use common::check;
+use common::fixture::check_fixture;
 
 fn module(body: &str) -> String {
     format!("mdl 1.4;\nimport ::df::*;\nimport ::state::*;\n{body}\n")
+}
+
+/// Checks the fixture of a module of `body`'s lines, and their marks,
+/// after the version and the imports of [`module`].
+#[track_caller]
+fn check_module(body: &str) {
+    check_fixture(&module(body));
 }
 
 #[test]
@@ -58,127 +68,128 @@ fn the_examples_of_sections_13_4_to_13_8() {
 
 #[test]
 fn functions_cannot_use_the_material_types_section_13() {
-    assert_eq!(
-        check(&module(
-            "bsdf make() { return df::diffuse_reflection_bsdf(); }"
-        )),
-        vec![("material-type-in-function", "bsdf".to_string())]
+    check_module(
+        "bsdf make() { return df::diffuse_reflection_bsdf(); }
+//@0 ^^^^ error[material-type-in-function]
+",
     );
-    assert_eq!(
-        check(&module("float f(material m) { return 1.0; }")),
-        vec![("material-type-in-function", "material".to_string())]
+    check_module(
+        "float f(material m) { return 1.0; }
+//      ^^^^^^^^ error[material-type-in-function]
+",
     );
-    assert_eq!(
-        check(&module(
-            "float f() {\n  material_surface s = material_surface();\n  return 1.0;\n}"
-        )),
-        vec![("material-type-in-function", "material_surface".to_string())]
+    check_module(
+        "float f() {
+  material_surface s = material_surface();
+//^^^^^^^^^^^^^^^^ error[material-type-in-function]
+  return 1.0;
+}
+",
     );
     // Structs and arrays that hold them are restricted alike (13.1).
-    assert_eq!(
-        check(&module(
-            "struct layered { bsdf top; float weight; };\nfloat f(layered l) { return l.weight; }"
-        )),
-        vec![("material-type-in-function", "layered".to_string())]
+    check_module(
+        "struct layered { bsdf top; float weight; };
+float f(layered l) { return l.weight; }
+//      ^^^^^^^ error[material-type-in-function]
+",
     );
-    assert_eq!(
-        check(&module("float f(edf[2] e) { return 1.0; }")),
-        vec![("material-type-in-function", "edf[2]".to_string())]
+    check_module(
+        "float f(edf[2] e) { return 1.0; }
+//      ^^^^^^ error[material-type-in-function]
+",
     );
     // A distribution function called in a function body: one error for
     // the outermost value.
-    assert_eq!(
-        check(&module(
-            "float f() {\n  df::weighted_layer(weight: 0.5, layer: df::specular_bsdf());\n  return 1.0;\n}"
-        )),
-        vec![(
-            "material-type-in-function",
-            "df::weighted_layer(weight: 0.5, layer: df::specular_bsdf())".to_string()
-        )]
+    check_module(
+        "float f() {
+  df::weighted_layer(weight: 0.5, layer: df::specular_bsdf());
+//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[material-type-in-function]
+  return 1.0;
+}
+",
     );
 }
 
 #[test]
 fn material_parameters_may_be_materials_but_not_their_parts_section_13_5() {
-    assert_eq!(
-        check(&module(
-            "material m(bsdf scattering) = material(surface: material_surface(scattering: scattering));"
-        )),
-        vec![("material-parameter-type", "bsdf".to_string())]
+    check_module(
+        "material m(bsdf scattering) = material(surface: material_surface(scattering: scattering));
+//         ^^^^ error[material-parameter-type]
+",
     );
-    assert_eq!(
-        check(&module(
-            "material m(material_geometry g) = material(geometry: g);"
-        )),
-        vec![("material-parameter-type", "material_geometry".to_string())]
+    check_module(
+        "material m(material_geometry g) = material(geometry: g);
+//         ^^^^^^^^^^^^^^^^^ error[material-parameter-type]
+",
     );
-    assert_eq!(
-        check(&module("material m(material base, float w = 1.0) = base;")),
-        vec![]
+    check_module(
+        "material m(material base, float w = 1.0) = base;
+",
     );
 }
 
 #[test]
 fn a_material_definition_is_an_expression_section_13_5() {
-    assert_eq!(
-        check(&module("material m() { return material(); }")),
-        vec![("material-body", "{ return material(); }".to_string())]
+    check_module(
+        "material m() { return material(); }
+//           ^^^^^^^^^^^^^^^^^^^^^^ error[material-body]
+",
     );
 }
 
 #[test]
 fn let_variables_are_read_only_section_13_8() {
-    assert_eq!(
-        check(&module(
-            "material m(float w = 0.5) = let {\n  float a = w;\n  float b = (a = 2.0);\n} in material();"
-        )),
-        vec![("let-variable-assignment", "a".to_string())]
+    check_module(
+        "material m(float w = 0.5) = let {
+  float a = w;
+  float b = (a = 2.0);
+//           ^ error[let-variable-assignment]
+} in material();
+",
     );
 }
 
 #[test]
 fn functions_have_statement_bodies_in_mdl_1_4_sections_12_and_13_5() {
-    assert_eq!(
-        check(&module("float sq(float x) = x * x;")),
-        vec![("newer-syntax", "x * x".to_string())]
+    check_module(
+        "float sq(float x) = x * x;
+//                  ^^^^^ error[newer-syntax]
+",
     );
     // Variants and materials keep `=`.
-    assert_eq!(
-        check(&module(
-            "float g(float a = 1.0) { return a; }\nfloat v(*) = g(a: 2.0);\nmaterial m() = material();"
-        )),
-        vec![]
+    check_module(
+        "float g(float a = 1.0) { return a; }
+float v(*) = g(a: 2.0);
+material m() = material();
+",
     );
 }
 
 #[test]
 fn let_expressions_belong_to_materials_and_variants_sections_12_7_and_13_8() {
-    assert_eq!(
-        check(&module("float f() { return let float a = 1.0; in a; }")),
-        vec![("let-outside-material", "let".to_string())]
+    check_module(
+        "float f() { return let float a = 1.0; in a; }
+//                 ^^^ error[let-outside-material]
+",
     );
-    assert_eq!(
-        check(&module(
-            "float g(float a = 1.0) { return a; }\nfloat v(*) = let { float t = 2.0; } in g(a: t);"
-        )),
-        vec![]
+    check_module(
+        "float g(float a = 1.0) { return a; }
+float v(*) = let { float t = 2.0; } in g(a: t);
+",
     );
 }
 
 #[test]
 fn a_function_variant_s_let_variables_have_parameter_types_section_12_7() {
-    assert_eq!(
-        check(&module(
-            "float g(float a = 1.0) { return a; }\nfloat v(*) = let { bsdf b = df::specular_bsdf(); } in g(a: 2.0);"
-        )),
-        vec![("material-type-in-function", "bsdf".to_string())]
+    check_module(
+        "float g(float a = 1.0) { return a; }
+float v(*) = let { bsdf b = df::specular_bsdf(); } in g(a: 2.0);
+//                 ^^^^ error[material-type-in-function]
+",
     );
     // A material variant's let may hold any type (13.8).
-    assert_eq!(
-        check(&module(
-            "material base(color tint = color(1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n\
-             material v(*) = let { color c = color(0.5); } in base(tint: c);"
-        )),
-        vec![]
+    check_module(
+        "material base(color tint = color(1.0)) = material(surface: material_surface(scattering: df::diffuse_reflection_bsdf(tint: tint)));\n\
+             material v(*) = let { color c = color(0.5); } in base(tint: c);",
     );
 }
