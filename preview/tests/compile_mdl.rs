@@ -487,3 +487,32 @@ fn a_value_used_many_times_is_written_once() {
     assert_eq!(body.matches("let v").count(), 41, "{body}");
     assert!(body.len() < 4000, "{} bytes: {body}", body.len());
 }
+
+#[test]
+fn a_measured_distribution_of_an_invalid_resource_is_black_without_a_warning() {
+    // `bsdf_measurement()` and `light_profile()` without a file are invalid
+    // resources (6.13, 6.14), legal MDL: the measured BSDF is black and the
+    // profile dark, as for a file that cannot be read.
+    let compiled = compiled(
+        "mdl 1.4;\nimport ::df::*;\n\
+         export material m(uniform bsdf_measurement measurement = bsdf_measurement()) = material(\
+             surface: material_surface(\
+                 scattering: df::measured_bsdf(measurement: measurement),\
+                 emission: material_emission(\
+                     emission: df::measured_edf(profile: light_profile()),\
+                     intensity: color(1.0))));\n",
+        "m",
+    );
+    assert!(compiled.warnings.is_empty(), "{:#?}", compiled.warnings);
+    let resources = compiled.material.resources();
+    assert_eq!(resources.len(), 2, "{resources:?}");
+    assert!(
+        resources.iter().all(|resource| matches!(
+            resource,
+            mdl_preview::material::Resource::Measurement { path, .. }
+            | mdl_preview::material::Resource::Profile { path }
+                if path == mdl_preview::resources::INVALID
+        )),
+        "{resources:?}"
+    );
+}

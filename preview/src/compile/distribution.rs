@@ -166,12 +166,10 @@ fn field<'a>(
                 .collect::<Result<_, _>>()?,
         ),
         Value::Resource(Some(path)) => json!(path),
-        Value::Resource(None) => {
-            return Err(fail(
-                evaluator,
-                format!("the `{name}` of a measured distribution function is not a valid resource"),
-            ));
-        }
+        // `bsdf_measurement()` and `light_profile()` are invalid resources
+        // (6.13, 6.14): a measured BSDF of one is black, a profile of one
+        // dark.
+        Value::Resource(None) => json!(crate::resources::INVALID),
         Value::Dynamic(dynamic)
             if (name == "tangent_u"
                 && dynamic.code == Code::State(StateField::TextureTangentU))
