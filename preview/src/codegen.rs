@@ -190,65 +190,54 @@ impl LobeKind {
         }
     }
 
-    /// `f(wo, wi) |cos θi|` in the lobe's frame.
-    fn eval(&self) -> String {
+    /// The kind's functions of `df.wgsl` over `l`, in the lobe's frame:
+    /// `f(wo, wi) |cos θi|`, the density of `wi`, and a sample from `wo`.
+    fn functions(&self) -> KindFunctions {
+        let of = |eval: &str, pdf: &str, sample: &str| KindFunctions {
+            eval: eval.to_string(),
+            pdf: pdf.to_string(),
+            sample: sample.to_string(),
+        };
         match self {
-            LobeKind::DiffuseReflection { .. } => {
-                "diffuse_reflection_eval(l.tint, l.a, wo, wi)".to_string()
-            }
-            LobeKind::DiffuseTransmission { .. } => {
-                "diffuse_transmission_eval(l.tint, wo, wi)".to_string()
-            }
-            LobeKind::Specular { .. } => "vec3<f32>(0.0)".to_string(),
-            LobeKind::Microfacet { .. } => {
-                "microfacet_eval(l.tint, lobe_facets(l), eta, THIN_WALLED, wo, wi)".to_string()
-            }
-            LobeKind::Glossy { function, .. } => {
-                format!("{function}_eval(l.tint, l.a, l.b, wo, wi)")
-            }
-            LobeKind::Measured { .. } => {
-                "measured_bsdf_eval(measured_table(l.dist, l.a), wo, wi)".to_string()
-            }
+            LobeKind::DiffuseReflection { .. } => of(
+                "diffuse_reflection_eval(l.tint, l.a, wo, wi)",
+                "diffuse_reflection_pdf(wo, wi)",
+                "diffuse_reflection_sample(l.tint, l.a, wo, u)",
+            ),
+            LobeKind::DiffuseTransmission { .. } => of(
+                "diffuse_transmission_eval(l.tint, wo, wi)",
+                "diffuse_transmission_pdf(wo, wi)",
+                "diffuse_transmission_sample(l.tint, wo, u)",
+            ),
+            LobeKind::Specular { .. } => of(
+                "vec3<f32>(0.0)",
+                "0.0",
+                "specular_sample(l.tint, l.mode, eta, THIN_WALLED, wo, u)",
+            ),
+            LobeKind::Microfacet { .. } => of(
+                "microfacet_eval(l.tint, lobe_facets(l), eta, THIN_WALLED, wo, wi)",
+                "microfacet_pdf(lobe_facets(l), eta, THIN_WALLED, wo, wi)",
+                "microfacet_sample(l.tint, lobe_facets(l), eta, THIN_WALLED, wo, u)",
+            ),
+            LobeKind::Glossy { function, .. } => KindFunctions {
+                eval: format!("{function}_eval(l.tint, l.a, l.b, wo, wi)"),
+                pdf: format!("{function}_pdf(l.a, l.b, wo, wi)"),
+                sample: format!("{function}_sample(l.tint, l.a, l.b, wo, u)"),
+            },
+            LobeKind::Measured { .. } => of(
+                "measured_bsdf_eval(measured_table(l.dist, l.a), wo, wi)",
+                "measured_bsdf_pdf(measured_table(l.dist, l.a), wo, wi)",
+                "measured_bsdf_sample(measured_table(l.dist, l.a), wo, u)",
+            ),
         }
     }
+}
 
-    fn pdf(&self) -> String {
-        match self {
-            LobeKind::DiffuseReflection { .. } => "diffuse_reflection_pdf(wo, wi)".to_string(),
-            LobeKind::DiffuseTransmission { .. } => "diffuse_transmission_pdf(wo, wi)".to_string(),
-            LobeKind::Specular { .. } => "0.0".to_string(),
-            LobeKind::Microfacet { .. } => {
-                "microfacet_pdf(lobe_facets(l), eta, THIN_WALLED, wo, wi)".to_string()
-            }
-            LobeKind::Glossy { function, .. } => format!("{function}_pdf(l.a, l.b, wo, wi)"),
-            LobeKind::Measured { .. } => {
-                "measured_bsdf_pdf(measured_table(l.dist, l.a), wo, wi)".to_string()
-            }
-        }
-    }
-
-    fn sample(&self) -> String {
-        match self {
-            LobeKind::DiffuseReflection { .. } => {
-                "diffuse_reflection_sample(l.tint, l.a, wo, u)".to_string()
-            }
-            LobeKind::DiffuseTransmission { .. } => {
-                "diffuse_transmission_sample(l.tint, wo, u)".to_string()
-            }
-            LobeKind::Specular { .. } => {
-                "specular_sample(l.tint, l.mode, eta, THIN_WALLED, wo, u)".to_string()
-            }
-            LobeKind::Microfacet { .. } => {
-                "microfacet_sample(l.tint, lobe_facets(l), eta, THIN_WALLED, wo, u)".to_string()
-            }
-            LobeKind::Glossy { function, .. } => {
-                format!("{function}_sample(l.tint, l.a, l.b, wo, u)")
-            }
-            LobeKind::Measured { .. } => {
-                "measured_bsdf_sample(measured_table(l.dist, l.a), wo, u)".to_string()
-            }
-        }
-    }
+/// WGSL expressions of one kind of lobe (see [`LobeKind::functions`]).
+struct KindFunctions {
+    eval: String,
+    pdf: String,
+    sample: String,
 }
 
 impl Lobe {
@@ -555,9 +544,9 @@ fn write_lobes(out: &mut String, lobes: &[Lobe], thin_walled: bool) {
 fn lobe_kind_pdf(l: LobeInputs, wo: vec3<f32>, wi: vec3<f32>, eta: f32) -> f32 {{\n{}}}
 fn lobe_kind_sample(l: LobeInputs, wo: vec3<f32>, u: vec3<f32>, eta: f32) -> LobeSample {{\n{}}}
 fn lobe_kind_tint(l: LobeInputs) -> vec3<f32> {{\n{}}}",
-        kind_switch(&LobeKind::eval, "vec3<f32>(0.0)"),
-        kind_switch(&LobeKind::pdf, "0.0"),
-        kind_switch(&LobeKind::sample, "no_sample()"),
+        kind_switch(&|kind| kind.functions().eval, "vec3<f32>(0.0)"),
+        kind_switch(&|kind| kind.functions().pdf, "0.0"),
+        kind_switch(&|kind| kind.functions().sample, "no_sample()"),
         kind_switch(&LobeKind::tint, "vec3<f32>(0.0)"),
     )
     .unwrap();
